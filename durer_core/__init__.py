@@ -1,0 +1,13 @@
+"""durer_core: the pure core of the Duerer test bed (numpy only, never Qt).
+
+    import durer_core as dc
+    d = dc.render(dc.cube(), dc.View())
+"""
+
+from .drawing import Drawing
+from .model import MAX_COORDINATE, Model, cube, plane_rotation
+from .render import PRECISIONS, STRATEGIES, render
+from .view import View
+
+__all__ = ["Drawing", "MAX_COORDINATE", "Model", "PRECISIONS", "STRATEGIES", "View",
+           "cube", "plane_rotation", "render"]

@@ -1,0 +1,49 @@
+"""What render() hands the canvas: dots and segments in picture millimetres."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+
+def _frozen(a, dtype, shape_tail) -> np.ndarray:
+    a = np.ascontiguousarray(a, dtype=dtype).reshape((-1,) + shape_tail)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class Drawing:
+    """The 2D result of rendering, in picture coordinates (mm, y up, 0..scale).
+
+    dots            : (K, 2) float64, one row per visible vertex, ascending vertex order
+    dot_vertices    : (K,) int64, which vertex each dot is
+    segments        : (M, 2, 2) float64, one row per visible edge, ascending edge order;
+                      segments[i, 0] lies toward the edge's first vertex
+    segment_edges   : (M,) int64, which edge each segment is
+    segment_clipped : (M, 2) bool, whether clipping moved that end
+    scale           : the picture square's side in mm
+    """
+
+    dots: np.ndarray
+    dot_vertices: np.ndarray
+    segments: np.ndarray
+    segment_edges: np.ndarray
+    segment_clipped: np.ndarray
+    scale: float = 100.0
+
+    def __post_init__(self):
+        object.__setattr__(self, "dots", _frozen(self.dots, np.float64, (2,)))
+        object.__setattr__(self, "dot_vertices", _frozen(self.dot_vertices, np.int64, ()))
+        object.__setattr__(self, "segments", _frozen(self.segments, np.float64, (2, 2)))
+        object.__setattr__(self, "segment_edges", _frozen(self.segment_edges, np.int64, ()))
+        object.__setattr__(self, "segment_clipped", _frozen(self.segment_clipped, bool, (2,)))
+        if not (len(self.dots) == len(self.dot_vertices)
+                and len(self.segments) == len(self.segment_edges) == len(self.segment_clipped)):
+            raise ValueError("Drawing arrays disagree in length")
+
+    @property
+    def n_clipped(self) -> int:
+        """How many segments had at least one end moved by clipping."""
+        return int(self.segment_clipped.any(axis=1).sum())

@@ -1,0 +1,73 @@
+"""Rational rendering with fractions.Fraction: every decision exact, every output
+correctly rounded to float64.  Slow (a Python loop per edge): it is the oracle."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+
+class ExactFrame:
+    def __init__(self, view):
+        self.xmin, self.xmax = Fraction(view.xmin), Fraction(view.xmax)
+        self.ymin, self.ymax = Fraction(view.ymin), Fraction(view.ymax)
+        self.near = Fraction(view.near)
+        self.far = None if view.far is None else Fraction(view.far)
+        self.scale = Fraction(view.scale)
+
+    def distances(self, p):
+        x, y, z = p
+        d = [z - self.near, x - self.xmin * z, self.xmax * z - x,
+             y - self.ymin * z, self.ymax * z - y]
+        if self.far is not None:
+            d.append(self.far - z)
+        return d
+
+    def inside(self, p) -> bool:
+        return all(d >= 0 for d in self.distances(p))
+
+    def picture(self, p) -> tuple[float, float]:
+        """Correctly rounded picture coordinates (mm) of a point in the volume."""
+        x, y, z = p
+        X = self.scale * (1 - (x / z - self.xmin) / (self.xmax - self.xmin))
+        Y = self.scale * (y / z - self.ymin) / (self.ymax - self.ymin)
+        return float(X), float(Y)
+
+    def clip(self, a, b):
+        """The part of segment a-b inside the volume, as (t0, t1) parameters from a
+        (0 <= t0 < t1 <= 1), or None when it has no positive length."""
+        if a == b:
+            return None
+        t0, t1 = Fraction(0), Fraction(1)
+        for da, db in zip(self.distances(a), self.distances(b)):
+            if da < 0 and db < 0:
+                return None
+            if da < 0:
+                t0 = max(t0, da / (da - db))
+            elif db < 0:
+                t1 = min(t1, da / (da - db))
+        return (t0, t1) if t0 < t1 else None
+
+
+def render_exact(vertices: np.ndarray, edges: np.ndarray, view):
+    """Returns (dots, dot_vertices, segments, segment_edges, segment_clipped) arrays."""
+    f = ExactFrame(view)
+    pts = [tuple(Fraction(c) for c in row) for row in vertices.tolist()]
+    dot_v = [i for i, p in enumerate(pts) if f.inside(p)]
+    dots = [f.picture(pts[i]) for i in dot_v]
+    segs, seg_e, seg_c = [], [], []
+    for j, (i0, i1) in enumerate(edges.tolist()):
+        a, b = pts[i0], pts[i1]
+        r = f.clip(a, b)
+        if r is None:
+            continue
+        t0, t1 = r
+        pa = tuple(ca + t0 * (cb - ca) for ca, cb in zip(a, b))
+        pb = tuple(ca + t1 * (cb - ca) for ca, cb in zip(a, b))
+        segs.append((f.picture(pa), f.picture(pb)))
+        seg_e.append(j)
+        seg_c.append((t0 > 0, t1 < 1))
+    return (np.array(dots, dtype=np.float64).reshape(-1, 2), np.array(dot_v, dtype=np.int64),
+            np.array(segs, dtype=np.float64).reshape(-1, 2, 2), np.array(seg_e, dtype=np.int64),
+            np.array(seg_c, dtype=bool).reshape(-1, 2))

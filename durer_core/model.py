@@ -1,0 +1,188 @@
+"""The model: vertices, edges and (where a feature needs them) faces. Nothing else.
+
+Faces are wound counter-clockwise seen from outside, as OBJ, OFF and PLY wind them,
+so that (P1 - P0) x (P2 - P0) points outward.  The book's Exercise 3.3 uses
+w = (P2 - P1) x (P1 - P0), which is the same vector with the opposite sign: it assumes
+clockwise faces.  Test a face against the eye with our winding, not the book's.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Coordinates larger than this in magnitude are refused.  Below it every scene
+#: renders without overflow (render() rescales by a power of two where needed).
+MAX_COORDINATE = 1e300
+
+_PLANES = {"xy": (0, 1), "yz": (1, 2), "xz": (0, 2)}
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a = np.array(a, copy=True)
+    a.setflags(write=False)
+    return a
+
+
+class Model:
+    """An immutable wireframe.
+
+    vertices : (n, 3) float64, read-only
+    edges    : (m, 2) int64, read-only; duplicates are kept as given
+    faces    : tuple of (k,) int64 read-only arrays, k >= 3, counter-clockwise from outside
+    name     : str
+    """
+
+    __slots__ = ("vertices", "edges", "faces", "name")
+
+    def __init__(self, vertices, edges, faces=None, name: str = ""):
+        v = np.asarray(vertices, dtype=np.float64)
+        if v.size == 0:
+            v = v.reshape(0, 3)
+        if v.ndim != 2 or v.shape[1] != 3:
+            raise ValueError(f"vertices must have shape (n, 3), got {v.shape}")
+        bad = ~np.isfinite(v).all(axis=1)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise ValueError(f"vertex {i} has a non-finite coordinate {tuple(v[i].tolist())}")
+        big = (np.abs(v) > MAX_COORDINATE).any(axis=1)
+        if big.any():
+            i = int(np.flatnonzero(big)[0])
+            raise ValueError(
+                f"vertex {i} has a coordinate beyond {MAX_COORDINATE:g} in magnitude "
+                f"{tuple(v[i].tolist())}")
+        n = len(v)
+        e = _as_index_array(edges, "edges")
+        if e.size == 0:
+            e = e.reshape(0, 2)
+        if e.ndim != 2 or e.shape[1] != 2:
+            raise ValueError(f"edges must have shape (m, 2), got {e.shape}")
+        _check_indices(e, n, "edge")
+        loops = e[:, 0] == e[:, 1]
+        if loops.any():
+            j = int(np.flatnonzero(loops)[0])
+            raise ValueError(f"edge {j} joins vertex {int(e[j, 0])} to itself")
+        fs = []
+        for k, f in enumerate(() if faces is None else faces):
+            fa = _as_index_array(f, f"face {k}")
+            if fa.ndim != 1 or len(fa) < 3:
+                raise ValueError(f"face {k} must list at least 3 vertex indices, got {fa.tolist()}")
+            _check_indices(fa.reshape(1, -1), n, f"face {k}", row_label=False)
+            fs.append(_readonly(fa))
+        object.__setattr__(self, "vertices", _readonly(v))
+        object.__setattr__(self, "edges", _readonly(e))
+        object.__setattr__(self, "faces", tuple(fs))
+        object.__setattr__(self, "name", str(name))
+
+    def __setattr__(self, key, value):
+        raise AttributeError("Model is immutable: build a new one")
+
+    def __repr__(self) -> str:
+        return (f"Model(name={self.name!r}, vertices={len(self.vertices)}, "
+                f"edges={len(self.edges)}, faces={len(self.faces)})")
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, Model):
+            return NotImplemented
+        return (self.name == other.name
+                and np.array_equal(self.vertices, other.vertices)
+                and np.array_equal(self.edges, other.edges)
+                and len(self.faces) == len(other.faces)
+                and all(np.array_equal(a, b) for a, b in zip(self.faces, other.faces)))
+
+    __hash__ = None
+
+    # -- transforms ---------------------------------------------------------------
+    def bounding_box_center(self) -> np.ndarray:
+        """(3,) float64: the centre of the bounding box, computed as lo/2 + hi/2 so
+        that it cannot overflow.  (0, 0, 0) for an empty model."""
+        if len(self.vertices) == 0:
+            return np.zeros(3)
+        lo = self.vertices.min(axis=0)
+        hi = self.vertices.max(axis=0)
+        return lo / 2 + hi / 2
+
+    def transformed(self, matrix, center=None) -> "Model":
+        """A new Model with every vertex mapped to C + M (P - C).
+
+        matrix : (3, 3) array-like;  center : (3,) or None for the bounding-box centre.
+        """
+        m = np.asarray(matrix, dtype=np.float64)
+        if m.shape != (3, 3) or not np.isfinite(m).all():
+            raise ValueError(f"matrix must be a finite 3x3, got shape {m.shape}")
+        if len(self.vertices) == 0:
+            return self
+        c = self.bounding_box_center() if center is None else np.asarray(center, np.float64)
+        if c.shape != (3,) or not np.isfinite(c).all():
+            raise ValueError(f"center must be 3 finite numbers, got {c!r}")
+        v = (self.vertices - c) @ m.T + c
+        return Model(v, self.edges, self.faces, self.name)
+
+    def rotated(self, plane: str, angle: float, center=None) -> "Model":
+        """A new Model rotated by `angle` radians in `plane` ("xy", "yz" or "xz"),
+        from the first axis toward the second, about `center` (default: the
+        bounding-box centre)."""
+        return self.transformed(plane_rotation(plane, angle), center)
+
+    def translated(self, offset) -> "Model":
+        """A new Model moved by offset : (3,)."""
+        o = np.asarray(offset, dtype=np.float64)
+        if o.shape != (3,) or not np.isfinite(o).all():
+            raise ValueError(f"offset must be 3 finite numbers, got {o!r}")
+        return Model(self.vertices + o, self.edges, self.faces, self.name)
+
+
+def plane_rotation(plane: str, angle: float) -> np.ndarray:
+    """(3, 3) float64: rotation by `angle` in `plane`, from its first axis toward its
+    second ("xy": x' = x cos t - y sin t, y' = x sin t + y cos t)."""
+    if plane not in _PLANES:
+        raise ValueError(f"plane must be one of 'xy', 'yz', 'xz', got {plane!r}")
+    angle = float(angle)
+    if not np.isfinite(angle):
+        raise ValueError(f"angle must be finite, got {angle!r}")
+    i, j = _PLANES[plane]
+    c, s = np.cos(angle), np.sin(angle)
+    r = np.eye(3)
+    r[i, i], r[i, j], r[j, i], r[j, j] = c, -s, s, c
+    return r
+
+
+def _as_index_array(a, what: str) -> np.ndarray:
+    arr = np.asarray(a)
+    if arr.size == 0:
+        return arr.astype(np.int64)
+    if arr.dtype.kind == "b" or arr.dtype.kind not in "iuf":
+        raise ValueError(f"{what} must be integer indices, got dtype {arr.dtype}")
+    if arr.dtype.kind == "f":
+        if not np.isfinite(arr).all() or (arr != np.round(arr)).any():
+            raise ValueError(f"{what} must be whole numbers")
+    if arr.dtype.kind == "u" and arr.size and arr.max() > np.iinfo(np.int64).max:
+        raise ValueError(f"{what}: index too large")
+    return arr.astype(np.int64)
+
+
+def _check_indices(idx: np.ndarray, n: int, what: str, row_label: bool = True) -> None:
+    bad = (idx < 0) | (idx >= n)
+    if bad.any():
+        r, c = (int(x) for x in np.argwhere(bad)[0])
+        where = f"{what} {r}" if row_label else what
+        val = int(idx[r, c])
+        if val < 0:
+            raise ValueError(f"{where} names vertex {val}: indices must not be negative")
+        span = f"0..{n - 1}" if n else "none"
+        raise ValueError(f"{where} names vertex {val}, but the model has {n} vertices ({span})")
+
+
+def cube() -> Model:
+    """The book's cube (CGPP 3e, section 3.3): side 1, front face at z = 2.5."""
+    v = [(-.5, -.5, 2.5), (-.5, .5, 2.5), (.5, .5, 2.5), (.5, -.5, 2.5),
+         (-.5, -.5, 3.5), (-.5, .5, 3.5), (.5, .5, 3.5), (.5, -.5, 3.5)]
+    e = [(0, 1), (1, 2), (2, 3), (3, 0), (0, 4), (1, 5), (2, 6), (3, 7),
+         (4, 5), (5, 6), (6, 7), (7, 4)]
+    # Counter-clockwise seen from outside: (P1-P0) x (P2-P0) points out of the cube.
+    f = [(0, 1, 2, 3),      # front, z = 2.5, normal -z (toward the eye)
+         (4, 7, 6, 5),      # back,  z = 3.5, normal +z
+         (0, 4, 5, 1),      # x = -0.5, normal -x
+         (3, 2, 6, 7),      # x = +0.5, normal +x
+         (0, 3, 7, 4),      # y = -0.5, normal -y
+         (1, 5, 6, 2)]      # y = +0.5, normal +y
+    return Model(v, e, f, name="cube")

@@ -1,0 +1,77 @@
+"""The view: a pinhole eye at the origin looking down +z, a square window in the
+picture plane z = 1, a near plane and an optional far plane, and the picture's size."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+#: Relative tolerance for "the window is square" (the book requires width = height
+#: so that nothing is distorted).
+SQUARE_TOLERANCE = 1e-9
+
+
+@dataclass(frozen=True)
+class View:
+    """Camera settings.  The view volume is the closed pyramid through the window,
+    cut by the near plane (and the far plane when given):
+
+        z >= near,  xmin*z <= x <= xmax*z,  ymin*z <= y <= ymax*z  (z <= far)
+
+    Picture coordinates (mm, y up) follow Listing 3.5 exactly:
+        X = scale * (1 - (x/z - xmin) / (xmax - xmin))
+        Y = scale * (y/z - ymin) / (ymax - ymin)
+    so (xmin, ymin, 1) lands at (scale, 0) and (xmax, ymax, 1) at (0, scale).  The
+    book's Inline Exercise 3.5 claims (0, 1) and (1, 0); its own formula and shipped
+    program say otherwise, and we follow the formula.
+    """
+
+    xmin: float = -0.5
+    xmax: float = 0.5
+    ymin: float = -0.5
+    ymax: float = 0.5
+    near: float = 0.001
+    far: float | None = None
+    scale: float = 100.0
+
+    def __post_init__(self):
+        for name in ("xmin", "xmax", "ymin", "ymax", "near", "scale"):
+            _set_float(self, name)
+        if self.far is not None:
+            _set_float(self, "far")
+        if self.xmax <= self.xmin:
+            raise ValueError(f"xmax ({self.xmax:g}) must be greater than xmin ({self.xmin:g})")
+        if self.ymax <= self.ymin:
+            raise ValueError(f"ymax ({self.ymax:g}) must be greater than ymin ({self.ymin:g})")
+        w, h = self.xmax - self.xmin, self.ymax - self.ymin
+        if not (math.isfinite(w) and math.isfinite(h)):
+            raise ValueError("the window is too wide: its width overflows a float")
+        if abs(w - h) > SQUARE_TOLERANCE * max(w, h):
+            raise ValueError(
+                f"the window must be square: width {w:g} and height {h:g} differ "
+                "(the picture would be distorted)")
+        if self.near <= 0:
+            raise ValueError(f"near ({self.near:g}) must be greater than 0: the eye is at z = 0")
+        if self.far is not None and self.far <= self.near:
+            raise ValueError(f"far ({self.far:g}) must be greater than near ({self.near:g})")
+        if self.scale <= 0:
+            raise ValueError(f"scale ({self.scale:g}) must be greater than 0")
+
+    @property
+    def width(self) -> float:
+        return self.xmax - self.xmin
+
+    def as_dict(self) -> dict:
+        return {"xmin": self.xmin, "xmax": self.xmax, "ymin": self.ymin, "ymax": self.ymax,
+                "near": self.near, "far": self.far, "scale": self.scale}
+
+
+def _set_float(view: View, name: str) -> None:
+    value = getattr(view, name)
+    try:
+        f = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a number, got {value!r}") from None
+    if not math.isfinite(f):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    object.__setattr__(view, name, f)
