@@ -6,8 +6,11 @@
 
 from .drawing import Drawing
 from .model import MAX_COORDINATE, Model, cube, plane_rotation
+from .placement import frame_model, frame_offset, needs_framing
 from .render import PRECISIONS, STRATEGIES, render
+from .rotation import Rotation
 from .view import View
 
-__all__ = ["Drawing", "MAX_COORDINATE", "Model", "PRECISIONS", "STRATEGIES", "View",
-           "cube", "plane_rotation", "render"]
+__all__ = ["Drawing", "MAX_COORDINATE", "Model", "PRECISIONS", "Rotation", "STRATEGIES",
+           "View", "cube", "frame_model", "frame_offset", "needs_framing", "plane_rotation",
+           "render"]
