@@ -1,0 +1,135 @@
+"""Export the picture: File > Export as PNG, SVG or PDF."""
+
+from __future__ import annotations
+
+import os
+import tempfile
+
+from PySide6.QtCore import QMarginsF, QPointF, QRectF, QSize, QSizeF
+from PySide6.QtGui import QImage, QPageLayout, QPageSize, QPainter, QPdfWriter, QTransform
+from PySide6.QtSvg import QSvgGenerator
+
+from .paper import PaperLook, paint_paper
+
+#: Device pixels per mm in every export: 254 dpi, so that 1 mm is exactly 10 px and
+#: sizes in mm need no rounding beyond 0.1 mm.
+PX_PER_MM = 10.0
+DPI = 254
+#: A PNG side never exceeds this many pixels: pictures wider than ~600 mm are
+#: written at a lower resolution (still recorded in the file's dots-per-metre).
+MAX_PNG_PX = 6000
+#: Exported lines and labels, in device pixels at PX_PER_MM: 0.12 mm hairlines and
+#: 2.2 mm (about 6 pt) labels, sizes that read well on paper.
+EXPORT_LOOK = PaperLook(hairline=1.2, font_px=22.0, px_per_ui=2.0)
+
+FORMATS = (".png", ".svg", ".pdf")
+
+
+def export_picture(paper, path: str) -> None:
+    """Write the picture square with its axes margin as .png, .svg or .pdf (by extension,
+    case-insensitive; anything else -> ValueError naming the known ones). SVG and PDF at
+    true scale (1 scene mm = 1 mm on paper); PNG at a documented resolution. Atomic:
+    write a temporary file in the same folder, then os.replace; on failure the old file
+    is untouched and an OSError propagates."""
+    path = os.fspath(path)
+    ext = os.path.splitext(path)[1].lower()
+    writers = {".png": _write_png, ".svg": _write_svg, ".pdf": _write_pdf}
+    if ext not in writers:
+        raise ValueError(f"cannot export {os.path.basename(path)!r}: the file name must "
+                         f"end in {', '.join(FORMATS)}")
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=ext, dir=folder)
+    os.close(fd)
+    try:
+        writers[ext](paper, tmp)
+        os.chmod(tmp, _mode_for(path))
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+
+
+def _mode_for(path: str) -> int:
+    """The permissions the file would get if written directly (mkstemp makes 0600)."""
+    try:
+        return os.stat(path).st_mode & 0o777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
+
+
+def _paint(paper, painter: QPainter, ppm: float, look: PaperLook) -> None:
+    """Paint picture_rect() onto a device whose top-left is at (0, 0), ppm px per mm."""
+    r = paper.picture_rect()
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+    painter.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
+    # Scene (mm, y up) -> device (px, y down), the rect's top-left corner at (0, 0).
+    painter.setWorldTransform(QTransform(ppm, 0, 0, -ppm, -r.left() * ppm,
+                                         r.bottom() * ppm))
+    paint_paper(painter, r, r, ppm, paper.picture_scale, look)
+    # QGraphicsScene.render maps source to target without flipping y, so flip the
+    # device about the target's middle: what comes out is upright.
+    w, h = r.width() * ppm, r.height() * ppm
+    painter.setWorldTransform(QTransform(1, 0, 0, -1, 0, h))
+    paper.scene().render(painter, QRectF(0, 0, w, h), r)
+
+
+def _device_size(paper, ppm: float) -> QSize:
+    r = paper.picture_rect()
+    return QSize(max(1, round(r.width() * ppm)), max(1, round(r.height() * ppm)))
+
+
+def _write_png(paper, path: str) -> None:
+    r = paper.picture_rect()
+    ppm = min(PX_PER_MM, MAX_PNG_PX / max(r.width(), r.height()))
+    image = QImage(_device_size(paper, ppm), QImage.Format.Format_ARGB32_Premultiplied)
+    image.setDotsPerMeterX(round(ppm * 1000))
+    image.setDotsPerMeterY(round(ppm * 1000))
+    image.fill(0xFFFFFFFF)
+    painter = QPainter(image)
+    try:
+        _paint(paper, painter, ppm, EXPORT_LOOK)
+    finally:
+        painter.end()
+    if not image.save(path, "PNG"):
+        raise OSError(f"could not write the PNG image {path}")
+
+
+def _write_svg(paper, path: str) -> None:
+    gen = QSvgGenerator()
+    gen.setFileName(path)
+    size = _device_size(paper, PX_PER_MM)
+    gen.setSize(size)
+    gen.setViewBox(QRectF(0, 0, size.width(), size.height()))
+    gen.setResolution(DPI)
+    gen.setTitle("Dürer picture")
+    painter = QPainter()
+    if not painter.begin(gen):
+        raise OSError(f"could not write the SVG file {path}")
+    try:
+        _paint(paper, painter, PX_PER_MM, EXPORT_LOOK)
+    finally:
+        painter.end()
+
+
+def _write_pdf(paper, path: str) -> None:
+    r = paper.picture_rect()
+    writer = QPdfWriter(path)
+    writer.setResolution(DPI)
+    writer.setPageLayout(QPageLayout(
+        QPageSize(QSizeF(r.width(), r.height()), QPageSize.Unit.Millimeter, "Dürer",
+                  QPageSize.SizeMatchPolicy.ExactMatch),
+        QPageLayout.Orientation.Portrait, QMarginsF(0, 0, 0, 0)))
+    writer.setTitle("Dürer picture")
+    painter = QPainter()
+    if not painter.begin(writer):
+        raise OSError(f"could not write the PDF file {path}")
+    try:
+        _paint(paper, painter, PX_PER_MM, EXPORT_LOOK)
+    finally:
+        if not painter.end():
+            raise OSError(f"could not finish the PDF file {path}")

@@ -1,0 +1,186 @@
+"""GraphPaper: the canvas.  A QGraphicsView over a scene whose units are millimetres,
+y up, showing a Drawing's dots and segments on graph paper (the book's GraphPaper,
+Listing 3.6 and Figure 3.8).
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
+from PySide6.QtGui import QPainter, QTransform
+from PySide6.QtWidgets import QFrame, QGraphicsScene, QGraphicsView, QToolTip
+
+from .layers import ItemLayer
+from .paper import MARGIN_MM, paint_paper
+
+#: Pixels per mm at zoom 1, as the book's GraphPaper (WPF units are 1/96 inch).
+PX_PER_MM = 96 / 25.4
+#: What true_scale() assumes when the screen reports a physical DPI that cannot be real.
+FALLBACK_DPI = 96.0
+#: Physical DPI (per logical pixel) that a real screen can have; outside it, fall back.
+SANE_DPI = (50.0, 400.0)
+#: The zoom may not go beyond these scales (px per mm), so the paper cannot collapse
+#: to a point or blow one millimetre up past the screen.
+MIN_PX_PER_MM = 0.05
+MAX_PX_PER_MM = 500.0
+#: The scene extends this far (mm) from the origin each way: the pannable paper.
+EXTENT_MM = 50_000.0
+#: Hover tolerance in screen pixels: a 0.6 mm segment is hard to hit when zoomed out.
+PICK_PX = 4.0
+
+
+def sane_dpi(physical_dpi: float, device_pixel_ratio: float = 1.0) -> float:
+    """Physical dots per inch per *logical* pixel, or FALLBACK_DPI when the screen
+    reports nonsense (0, NaN, a projector's 30 or an EDID's 2000)."""
+    try:
+        dpi = float(physical_dpi) / float(device_pixel_ratio or 1.0)
+    except (TypeError, ValueError, ZeroDivisionError):
+        return FALLBACK_DPI
+    if not (SANE_DPI[0] <= dpi <= SANE_DPI[1]):      # also false for NaN
+        return FALLBACK_DPI
+    return dpi
+
+
+class GraphPaper(QGraphicsView):
+    """Scene units are mm, y up (view transform flips y and scales by 96/25.4 px per mm
+    at zoom 1)."""
+
+    cursor_moved = Signal(float, float)      # scene position in mm (y up) under the mouse
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self._scene = QGraphicsScene(self)
+        self._scene.setSceneRect(-EXTENT_MM, -EXTENT_MM, 2 * EXTENT_MM, 2 * EXTENT_MM)
+        self.setScene(self._scene)
+        self._layer = ItemLayer(self._scene)
+        self._scale = 100.0          # the picture square's side (drawing.scale)
+        self.setFrameShape(QFrame.Shape.NoFrame)
+        self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        self.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setDragMode(QGraphicsView.DragMode.ScrollHandDrag)
+        # Zooming is done by hand (zoom_by / wheelEvent keep their own anchor).
+        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
+        self.setResizeAnchor(QGraphicsView.ViewportAnchor.AnchorViewCenter)
+        # The labels stay on screen when the axes are panned away, so every repaint
+        # redraws the whole background rather than scrolling the old pixels.
+        self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
+        self.setMouseTracking(True)
+        self._set_px_per_mm(PX_PER_MM)
+        self.centerOn(self.picture_rect().center())
+
+    # -- what is shown ------------------------------------------------------------
+    def show_drawing(self, drawing, model) -> None:
+        """Show a dc.Drawing; `model` is the displayed dc.Model (for tooltips' 3D source).
+        Replaces what was shown, reusing items where it can (a rotate click calls this
+        30 times a second: don't rebuild the scene or the background)."""
+        scale = float(drawing.scale)
+        if scale != self._scale:
+            self._scale = scale
+            self.viewport().update()
+        self._layer.set_drawing(drawing, model)
+
+    def set_dots_visible(self, on: bool) -> None:
+        self._layer.set_dots_visible(on)
+
+    def set_segments_visible(self, on: bool) -> None:
+        self._layer.set_segments_visible(on)
+
+    def picture_rect(self) -> QRectF:
+        """The picture square 0..scale plus MARGIN_MM on every side (room for the axes'
+        labels and arrows), in scene mm, y up: x from -MARGIN_MM to scale + MARGIN_MM."""
+        m = MARGIN_MM
+        return QRectF(-m, -m, self._scale + 2 * m, self._scale + 2 * m)
+
+    def item_tooltip_at(self, scene_pos: QPointF) -> str | None:
+        """What hovering at scene_pos (mm, y up) shows: the topmost visible dot or
+        segment within a few screen pixels, or None."""
+        return self._layer.tooltip_at(QPointF(scene_pos), PICK_PX / self.px_per_mm())
+
+    @property
+    def layer(self):
+        return self._layer
+
+    @property
+    def picture_scale(self) -> float:
+        return self._scale
+
+    # -- zoom ---------------------------------------------------------------------
+    def px_per_mm(self) -> float:
+        """The current scale: screen (logical) pixels per scene mm."""
+        return self.transform().m11()
+
+    def fit_picture(self) -> None:
+        """Zoom and centre so that picture_rect() fills the view."""
+        r = self.picture_rect()
+        vp = self.viewport().rect()
+        if vp.width() < 2 or vp.height() < 2:
+            return
+        self._set_px_per_mm(min(vp.width() / r.width(), vp.height() / r.height()))
+        self.centerOn(r.center())
+
+    def true_scale(self) -> None:
+        """1:1: 10 mm on screen measure 10 mm, from the screen's physical DPI (or
+        FALLBACK_DPI when it reports nonsense), keeping the view's centre."""
+        screen = self.screen()
+        dpi = sane_dpi(screen.physicalDotsPerInch(), screen.devicePixelRatio()) \
+            if screen is not None else FALLBACK_DPI
+        self._zoom_to(dpi / 25.4, self._viewport_center())
+
+    def zoom_by(self, factor: float) -> None:
+        """Zoom by `factor` (> 1 zooms in) about the view's centre."""
+        self._zoom_to(self.px_per_mm() * float(factor), self._viewport_center())
+
+    def scene_at(self, viewport_pos: QPointF) -> QPointF:
+        """Scene mm (y up) under a viewport position, without rounding to pixels."""
+        inv, _ = self.viewportTransform().inverted()
+        return inv.map(QPointF(viewport_pos))
+
+    def _viewport_center(self) -> QPointF:
+        return QPointF(self.viewport().rect().center()) + QPointF(0.5, 0.5)
+
+    def _set_px_per_mm(self, k: float) -> None:
+        k = min(MAX_PX_PER_MM, max(MIN_PX_PER_MM, k))
+        self.setTransform(QTransform.fromScale(k, -k))
+
+    def _zoom_to(self, k: float, anchor: QPointF) -> None:
+        """Set the scale to k px/mm keeping the scene point under `anchor` (viewport
+        pixels) where it is."""
+        if not (k > 0):
+            return
+        fixed = self.scene_at(anchor)
+        self._set_px_per_mm(k)
+        moved = self.viewportTransform().map(fixed) - anchor
+        h, v = self.horizontalScrollBar(), self.verticalScrollBar()
+        h.setValue(h.value() + round(moved.x()))
+        v.setValue(v.value() + round(moved.y()))
+
+    # -- Qt overrides -------------------------------------------------------------
+    def drawBackground(self, painter: QPainter, rect: QRectF) -> None:
+        frame = self.mapToScene(self.viewport().rect()).boundingRect()
+        paint_paper(painter, rect, frame, self.px_per_mm(), self._scale)
+
+    def wheelEvent(self, event) -> None:
+        delta = event.angleDelta().y() or event.angleDelta().x()
+        if delta == 0:
+            event.ignore()
+            return
+        # One notch (120) zooms by 1.2; trackpads send smaller steps.
+        self._zoom_to(self.px_per_mm() * 1.2 ** (delta / 120.0), event.position())
+        event.accept()
+
+    def mouseMoveEvent(self, event) -> None:
+        p = self.scene_at(event.position())
+        self.cursor_moved.emit(p.x(), p.y())
+        super().mouseMoveEvent(event)
+
+    def viewportEvent(self, event) -> bool:
+        if event.type() == QEvent.Type.ToolTip:
+            text = self.item_tooltip_at(self.scene_at(QPointF(event.pos())))
+            if text:
+                QToolTip.showText(event.globalPos(), text, self.viewport())
+            else:
+                QToolTip.hideText()
+                event.ignore()
+            return True
+        return super().viewportEvent(event)

@@ -1,0 +1,48 @@
+"""Colours, sizes and pens shared by the canvas and the exports (one place to tune the look).
+
+Sizes named *_MM are in scene millimetres (they scale with zoom, like ink on paper);
+sizes named *_PX are in screen pixels (they stay the same under zoom).
+"""
+
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QBrush, QColor, QPen
+
+# The book's Dot and Segment (Listing 3.6 / Figure 3.8), named by their WPF colours.
+DOT_RADIUS_MM = 1.5
+DOT_FILL = QColor("plum")
+DOT_OUTLINE = QColor("darkmagenta")
+DOT_OUTLINE_MM = 0.3
+SEGMENT_COLOR = QColor("darkseagreen")
+SEGMENT_WIDTH_MM = 0.6
+
+# Stacking: the paper is the background; segments above it, dots above segments
+# (Exercise 3.2: the book's dots were hidden behind the edges).
+SEGMENT_Z = 1.0
+DOT_Z = 2.0
+
+# Graph paper.
+PAPER = QColor(252, 251, 245)
+GRID_1MM = QColor(118, 160, 200, 60)
+GRID_5MM = QColor(108, 150, 195, 115)
+GRID_10MM = QColor(90, 130, 180, 170)
+AXIS = QColor(55, 62, 80)
+LABEL = QColor(70, 90, 120)
+SQUARE = QColor(160, 70, 60)
+
+
+def dot_pen() -> QPen:
+    pen = QPen(DOT_OUTLINE, DOT_OUTLINE_MM)
+    pen.setCosmetic(False)
+    return pen
+
+
+def dot_brush() -> QBrush:
+    return QBrush(DOT_FILL)
+
+
+def segment_pen() -> QPen:
+    # 0.6 mm of ink, not a hairline: it scales with zoom like the dots do.
+    pen = QPen(SEGMENT_COLOR, SEGMENT_WIDTH_MM)
+    pen.setCapStyle(Qt.PenCapStyle.RoundCap)
+    pen.setCosmetic(False)
+    return pen

@@ -1,0 +1,74 @@
+"""What hovering a dot or a segment says, as plain text (no Qt, so it is easy to test).
+
+    vertex_tooltip(3, (0.5, -0.5, 2.5), (30, 30))
+    -> "vertex 3  (0.5, -0.5, 2.5) → (30.00, 30.00) mm"
+    edge_tooltip(2, (2, 3), ((30, 70), (30, 30)))
+    -> "edge 2: 2–3  (30.00, 70.00) → (30.00, 30.00) mm"
+
+Model coordinates are shown as a person would write them (0.5, not 0.5000000001 or
+64.2857142857143); picture coordinates in mm with two decimals (0.01 mm is far finer
+than anything on a screen or a page).
+"""
+
+from __future__ import annotations
+
+import math
+
+ARROW = "\u2192"     # →
+DASH = "\u2013"      # – (en dash between the two vertex ids of an edge)
+
+
+def format_coord(x: float) -> str:
+    """A model coordinate with at most 4 decimals (trailing zeros dropped), or in
+    exponent notation when it is very large or very small: 0.5, -2.5, 64.2857, 1e-07."""
+    x = float(x)
+    if not math.isfinite(x):
+        return "?"
+    if x == 0.0:
+        return "0"       # also for -0.0: a sign on zero only confuses
+    if 1e-4 <= abs(x) < 1e7:
+        s = f"{x:.4f}".rstrip("0").rstrip(".")
+        return "0" if s in ("-0", "") else s
+    return f"{x:.4g}"
+
+
+def format_mm(x: float) -> str:
+    """A picture coordinate in mm with two decimals, never "-0.00"."""
+    x = float(x)
+    if not math.isfinite(x):
+        return "?"
+    s = f"{x:.2f}"
+    return "0.00" if s == "-0.00" else s
+
+
+def format_point3(p) -> str:
+    """(x, y, z) of a model vertex."""
+    return "(" + ", ".join(format_coord(c) for c in p) + ")"
+
+
+def format_point_mm(p) -> str:
+    """(X, Y) of a picture point, without the unit."""
+    return f"({format_mm(p[0])}, {format_mm(p[1])})"
+
+
+def vertex_tooltip(vertex: int, source, mm) -> str:
+    """vertex : the vertex's index in the model;  source : (3,) its model coordinates;
+    mm : (2,) where its dot is in the picture."""
+    return f"vertex {int(vertex)}  {format_point3(source)} {ARROW} {format_point_mm(mm)} mm"
+
+
+def edge_tooltip(edge: int, ends, mm, clipped=(False, False), sources=None) -> str:
+    """edge : the edge's index;  ends : (2,) its vertex indices;  mm : (2, 2) the drawn
+    segment, mm[0] toward ends[0];  clipped : (2,) whether clipping moved that end;
+    sources : optional (2, 3) model coordinates of the two vertices (a second line)."""
+    a, b = int(ends[0]), int(ends[1])
+    text = (f"edge {int(edge)}: {a}{DASH}{b}  "
+            f"{format_point_mm(mm[0])} {ARROW} {format_point_mm(mm[1])} mm")
+    c0, c1 = bool(clipped[0]), bool(clipped[1])
+    if c0 and c1:
+        text += ", clipped at both ends"
+    elif c0 or c1:
+        text += f", clipped at the end toward vertex {a if c0 else b}"
+    if sources is not None:
+        text += f"\nfrom {format_point3(sources[0])} to {format_point3(sources[1])}"
+    return text
