@@ -10,7 +10,7 @@ from PySide6.QtGui import QPainter, QTransform
 from PySide6.QtWidgets import QFrame, QGraphicsScene, QGraphicsView, QToolTip
 
 from .layers import ItemLayer
-from .paper import MARGIN_MM, paint_paper
+from .paper import MARGIN_MM, paint_paper, paint_rulers
 
 #: Pixels per mm at zoom 1, as the book's GraphPaper (WPF units are 1/96 inch).
 PX_PER_MM = 96 / 25.4
@@ -157,8 +157,15 @@ class GraphPaper(QGraphicsView):
 
     # -- Qt overrides -------------------------------------------------------------
     def drawBackground(self, painter: QPainter, rect: QRectF) -> None:
-        frame = self.mapToScene(self.viewport().rect()).boundingRect()
-        paint_paper(painter, rect, frame, self.px_per_mm(), self._scale)
+        paint_paper(painter, rect, self._visible_rect(), self.px_per_mm(), self._scale)
+
+    def drawForeground(self, painter: QPainter, rect: QRectF) -> None:
+        paint_rulers(painter, self._visible_rect(), self.px_per_mm(), self._scale)
+
+    def _visible_rect(self) -> QRectF:
+        """The scene rect (mm, y up) that the viewport shows."""
+        inv, _ = self.viewportTransform().inverted()
+        return inv.mapRect(QRectF(self.viewport().rect()))
 
     def wheelEvent(self, event) -> None:
         delta = event.angleDelta().y() or event.angleDelta().x()

@@ -101,10 +101,8 @@ class ItemLayer:
         pos = QPointF(scene_pos)
         t = float(tolerance)
         # Widen the probe in steps so that a near item wins over a farther one.
-        for probe_size in (1e-6, t / 4, t / 2, t):
-            if probe_size <= 0 and probe_size != 1e-6:
-                continue
-            hit = self._hit(pos, probe_size)
+        for probe in [1e-6] + ([t / 4, t / 2, t] if t > 0 else []):
+            hit = self._hit(pos, probe)
             if hit is not None:
                 return hit
         return None

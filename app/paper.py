@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QTransform
+from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF
 
 from . import style
 
@@ -24,11 +24,11 @@ MARGIN_MM = 14.0
 
 # A grid line family fades in between these spacings (device px), so zooming far out
 # thins the 1 mm lines away instead of turning the paper grey.
-_FADE_FROM_PX = 2.5
-_FADE_TO_PX = 7.0
+_FADE_FROM_PX = 2.0
+_FADE_TO_PX = 4.5
 # Grid steps in mm, finest first.  1, 5 and 10 are the book's graph paper; the
 # coarser ones take over when the paper is zoomed far out.
-_STEPS = (1, 5, 10, 50, 100, 500, 1000, 5000, 10000)
+_STEPS = (1, 5, 10, 50, 100, 500, 1000, 5000, 10000, 50000)
 # Label every 10 mm, or a coarser "nice" step when 10 mm would crowd the labels.
 _LABEL_STEPS = (10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000)
 
@@ -50,9 +50,19 @@ def _fade(spacing_px: float) -> float:
     return min(1.0, max(0.0, t))
 
 
-def _family_color(step: float):
-    # 1 mm fine, 5 mm stronger, 10 mm and coarser strongest.
-    return style.GRID_1MM if step < 5 else style.GRID_5MM if step < 10 else style.GRID_10MM
+def _mix(a: QColor, b: QColor, t: float) -> QColor:
+    t = min(1.0, max(0.0, t))
+    return QColor.fromRgbF(*(x + (y - x) * t for x, y in zip(a.getRgbF(), b.getRgbF())))
+
+
+def _family_color(level: float) -> QColor:
+    """Fine at level 0, stronger at 1, strongest from 2 on; in between, a blend.
+    A family's level is how many finer families are visible (fractions while they
+    fade), so at zoom 1 that is 1 mm fine, 5 mm stronger, 10 mm strongest, and when
+    zoomed out the coarser families take those roles over smoothly."""
+    if level <= 1.0:
+        return _mix(style.GRID_1MM, style.GRID_5MM, level)
+    return _mix(style.GRID_5MM, style.GRID_10MM, level - 1.0)
 
 
 def _multiples(lo: float, hi: float, step: float) -> range:
@@ -80,29 +90,25 @@ def _grid(painter: QPainter, rect: QRectF, ppm: float, look: PaperLook) -> None:
     x0, x1 = rect.left(), rect.right()
     y0, y1 = rect.top(), rect.bottom()
     painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)
-    done = set()      # steps drawn already, finest first; a line belongs to its coarsest
-    visible = [s for s in _STEPS if _fade(s * ppm) > 0.0]
-    for n, step in enumerate(visible):
-        coarser = visible[n + 1:]
-        alpha = _fade(step * ppm)
-        color = _family_color(step)
-        c = type(color)(color)
-        c.setAlphaF(color.alphaF() * alpha)
-        pen = QPen(c, look.hairline)
+    fades = [_fade(step * ppm) for step in _STEPS]
+    level = 0.0
+    for n, (step, fade) in enumerate(zip(_STEPS, fades)):
+        if fade <= 0.0:
+            continue
+        # Each line is drawn once, by the coarsest family it belongs to.
+        coarser = [s for s, f in zip(_STEPS[n + 1:], fades[n + 1:]) if f > 0.0]
+        color = _family_color(level)
+        color.setAlphaF(color.alphaF() * fade)
+        level += fade
+        pen = QPen(color, look.hairline)
         pen.setCosmetic(True)
         painter.setPen(pen)
-        lines = []
-        for k in _multiples(x0, x1, step):
-            x = k * step
-            if not any(x % s == 0 for s in coarser):
-                lines.append(QLineF(x, y0, x, y1))
-        for k in _multiples(y0, y1, step):
-            y = k * step
-            if not any(y % s == 0 for s in coarser):
-                lines.append(QLineF(x0, y, x1, y))
+        lines = [QLineF(k * step, y0, k * step, y1) for k in _multiples(x0, x1, step)
+                 if not any(k * step % c == 0 for c in coarser)]
+        lines += [QLineF(x0, k * step, x1, k * step) for k in _multiples(y0, y1, step)
+                  if not any(k * step % c == 0 for c in coarser)]
         if lines:
             painter.drawLines(lines)
-        done.add(step)
 
 
 def _square(painter: QPainter, scale: float, look: PaperLook) -> None:
@@ -113,10 +119,6 @@ def _square(painter: QPainter, scale: float, look: PaperLook) -> None:
     painter.setBrush(Qt.BrushStyle.NoBrush)
     painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
     painter.drawRect(QRectF(0.0, 0.0, scale, scale))
-
-
-def _device(painter: QPainter) -> QTransform:
-    return painter.worldTransform()
 
 
 def _axes(painter: QPainter, frame: QRectF, ppm: float, scale: float,
@@ -131,7 +133,7 @@ def _axes(painter: QPainter, frame: QRectF, ppm: float, scale: float,
     painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
     painter.drawLine(QLineF(start, 0.0, end, 0.0))
     painter.drawLine(QLineF(0.0, start, 0.0, end))
-    t = _device(painter)
+    t = painter.worldTransform()
     u = look.px_per_ui
     tip_x = t.map(QPointF(end, 0.0))
     tip_y = t.map(QPointF(0.0, end))
@@ -164,44 +166,89 @@ def _label_step(ppm: float, font_px: float) -> float:
     return _LABEL_STEPS[-1]
 
 
-def _labels(painter: QPainter, frame: QRectF, ppm: float, scale: float,
-            look: PaperLook) -> None:
-    """Numbers every 10 mm (or coarser when zoomed out) along the axes, kept inside
-    `frame` so they stay on screen when the axes are panned away."""
+def _label_rows(painter: QPainter, frame: QRectF, ppm: float, scale: float,
+                look: PaperLook):
+    """Where the numbers go, in device pixels: yields (sticky, x, baseline, text).
+
+    Numbers run every 10 mm (coarser when zoomed out) below the x axis and left of
+    the y axis.  When an axis is panned out of `frame`, its numbers stick to the
+    frame's edge instead (sticky=True) so the coordinates stay readable."""
     step = _label_step(ppm, look.font_px)
-    t = _device(painter)
+    t = painter.worldTransform()
     u = look.px_per_ui
+    fm = QFontMetricsF(_label_font(look))
+    top_left = t.map(QPointF(frame.left(), frame.bottom()))
+    bottom_right = t.map(QPointF(frame.right(), frame.top()))
+    origin = t.map(QPointF(0.0, 0.0))
+    gap = 3 * u
+    # Skip the numbers that would sit on an arrowhead's "X" or "Y".
+    tip = scale + AXIS_OVERSHOOT_MM
+    crowd = 2.5 * look.font_px / ppm
+
+    natural = origin.y() + gap + fm.ascent()
+    base = min(max(natural, top_left.y() + gap + fm.ascent()),
+               bottom_right.y() - gap - fm.descent())
+    for k in _multiples(frame.left(), frame.right(), step):
+        v = k * step
+        if k == 0 or abs(v - tip) < crowd:
+            continue
+        text = f"{v:g}"
+        x = t.map(QPointF(v, 0.0)).x() - fm.horizontalAdvance(text) / 2
+        yield base != natural, x, base, text
+
+    natural = origin.x() - gap
+    for k in _multiples(frame.top(), frame.bottom(), step):
+        v = k * step
+        if k == 0 or abs(v - tip) < crowd:
+            continue
+        text = f"{v:g}"
+        w = fm.horizontalAdvance(text)
+        right = min(max(natural, top_left.x() + gap + w), bottom_right.x() - gap)
+        y = t.map(QPointF(0.0, v)).y() + fm.capHeight() / 2
+        yield right != natural, right - w, y, text
+
+    yield (False, origin.x() - gap - fm.horizontalAdvance("0"),
+           origin.y() + gap + fm.ascent(), "0")
+
+
+def _label_font(look: PaperLook) -> QFont:
     font = QFont()
     font.setPixelSize(max(1, round(look.font_px)))
+    return font
+
+
+def _labels(painter: QPainter, frame: QRectF, ppm: float, scale: float,
+            look: PaperLook) -> None:
+    """The numbers printed on the paper beside the axes (not the sticky ones)."""
+    rows = [r for r in _label_rows(painter, frame, ppm, scale, look) if not r[0]]
+    painter.save()
+    painter.resetTransform()
+    painter.setFont(_label_font(look))
+    painter.setPen(style.LABEL)
+    for _, x, y, text in rows:
+        painter.drawText(QPointF(x, y), text)
+    painter.restore()
+
+
+def paint_rulers(painter: QPainter, frame: QRectF, px_per_mm: float, scale: float,
+                 look: PaperLook = SCREEN) -> None:
+    """The numbers of an axis panned out of `frame`, at the frame's edge on a paper-
+    coloured backing (drawn above the drawing, as a ruler would be)."""
+    rows = [r for r in _label_rows(painter, frame, px_per_mm, scale, look) if r[0]]
+    if not rows:
+        return
+    font = _label_font(look)
     fm = QFontMetricsF(font)
-    f0 = t.map(QPointF(frame.left(), frame.bottom()))      # top-left on the device
-    f1 = t.map(QPointF(frame.right(), frame.top()))        # bottom-right
-    origin = t.map(QPointF(0.0, 0.0))
+    pad = 2 * look.px_per_ui
     painter.save()
     painter.resetTransform()
     painter.setFont(font)
-    painter.setPen(style.LABEL)
-    gap = 3 * u
-    # x labels under the x axis, clamped to the frame.
-    base = min(max(origin.y() + gap + fm.ascent(), f0.y() + gap + fm.ascent()),
-               f1.y() - gap - fm.descent())
-    for k in _multiples(frame.left(), frame.right(), step):
-        if k == 0:
-            continue
-        text = f"{k * step:g}"
-        w = fm.horizontalAdvance(text)
-        x = t.map(QPointF(k * step, 0.0)).x()
-        painter.drawText(QPointF(x - w / 2, base), text)
-    # y labels left of the y axis, clamped to the frame.
-    for k in _multiples(frame.top(), frame.bottom(), step):
-        if k == 0:
-            continue
-        text = f"{k * step:g}"
-        w = fm.horizontalAdvance(text)
-        right = min(max(origin.x() - gap, f0.x() + gap + w), f1.x() - gap)
-        y = t.map(QPointF(0.0, k * step)).y()
-        painter.drawText(QPointF(right - w, y + fm.capHeight() / 2), text)
-    # "0" once, in the corner below-left of the origin.
-    w = fm.horizontalAdvance("0")
-    painter.drawText(QPointF(origin.x() - gap - w, origin.y() + gap + fm.ascent()), "0")
+    backing = QColor(style.PAPER)
+    backing.setAlphaF(0.85)
+    for _, x, y, text in rows:
+        box = QRectF(x - pad, y - fm.ascent() - pad / 2,
+                     fm.horizontalAdvance(text) + 2 * pad, fm.height() + pad)
+        painter.fillRect(box, backing)
+        painter.setPen(style.LABEL)
+        painter.drawText(QPointF(x, y), text)
     painter.restore()

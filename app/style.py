@@ -22,8 +22,8 @@ DOT_Z = 2.0
 
 # Graph paper.
 PAPER = QColor(252, 251, 245)
-GRID_1MM = QColor(118, 160, 200, 60)
-GRID_5MM = QColor(108, 150, 195, 115)
+GRID_1MM = QColor(120, 165, 205, 45)
+GRID_5MM = QColor(105, 148, 195, 100)
 GRID_10MM = QColor(90, 130, 180, 170)
 AXIS = QColor(55, 62, 80)
 LABEL = QColor(70, 90, 120)
