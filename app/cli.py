@@ -1,0 +1,239 @@
+"""The command line: python main.py [MODEL] [--plane P] [--rotate N] [--precision P]
+[--snapshot FILE] [--export-json FILE].
+
+Exit status 0 on success; 2 for a bad model file, a missing or unreadable file, an
+unwritable output or bad arguments, each with one line on stderr and no traceback.
+Qt is imported only when a window or a snapshot is needed: --export-json is the
+core alone and never creates a QApplication.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+import tempfile
+
+import durer_core as dc
+
+from .state import DEFAULT_STEP, Scene, drawing_to_json, load_errors, load_model
+
+PROG = "durer"
+HEADLESS_FILE = "durer.png"
+SNAPSHOT_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+class UsageError(Exception):
+    """Bad arguments; main() turns it into exit status 2."""
+
+
+class Failure(Exception):
+    """A file that cannot be read or written; main() turns it into exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):          # argparse would print the usage and exit
+        raise UsageError(message)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="main.py",
+                description="The Dürer renderer's test bed (CGPP 3e, chapter 3). With no "
+                            "MODEL it shows the book's cube.")
+    p.add_argument("model", nargs="?", metavar="MODEL",
+                   help="a model file (.durer, .txt, .obj, .off, .ply)")
+    p.add_argument("--plane", choices=("xy", "yz", "xz"), default="xy",
+                   help="the plane --rotate and the Rotate buttons turn in (default xy)")
+    p.add_argument("--rotate", type=int, default=0, metavar="N",
+                   help=f"apply N steps of {DEFAULT_STEP} rad (negative turns back), "
+                        "exactly as N clicks of Rotate would")
+    p.add_argument("--precision", choices=dc.PRECISIONS, default="float64",
+                   help="the renderer's arithmetic (default float64)")
+    out = p.add_mutually_exclusive_group()
+    out.add_argument("--snapshot", metavar="FILE",
+                     help="render the window (1200x900 px, fitted) offscreen to FILE "
+                          "(.png, .svg or .pdf) and exit")
+    out.add_argument("--export-json", metavar="FILE",
+                     help="write the drawing as JSON to FILE ('-' for stdout) and exit; "
+                          "no window")
+    return p
+
+
+def parse_args(argv) -> argparse.Namespace:
+    args = build_parser().parse_args(argv)
+    if args.snapshot is not None:
+        suffix = os.path.splitext(args.snapshot)[1].lower()
+        if suffix not in SNAPSHOT_SUFFIXES:
+            raise UsageError(f"--snapshot {args.snapshot}: the file must end in "
+                             ".png, .svg or .pdf")
+    return args
+
+
+def build_scene(args, keep_file_coordinates: bool = False) -> Scene:
+    """The scene the window would start with: the model (or the cube), placed, turned
+    by --rotate, in --precision.  Renders once, so that a model the core cannot draw
+    fails here, before any window."""
+    if args.model:
+        try:
+            model = load_model(args.model)
+        except load_errors() as e:
+            from_path = _file_message(args.model, e)
+            raise Failure(from_path) from None
+        scene = Scene(loaded=model, path=os.path.abspath(args.model))
+    else:
+        scene = Scene()
+    scene.precision = args.precision
+    scene.place(keep_file_coordinates)
+    if args.rotate:
+        scene.rotation.step(args.plane, DEFAULT_STEP, args.rotate)
+    try:
+        scene.render()
+    except ValueError as e:
+        raise Failure(f"{args.model or 'cube'}: cannot draw it: {e}") from None
+    return scene
+
+
+def _file_message(path: str, e: BaseException) -> str:
+    if isinstance(e, OSError):
+        return f"{path}: {e.strerror or e}"
+    text = str(e)
+    return text if os.path.basename(path) in text else f"{path}: {text}"
+
+
+def write_json(scene: Scene, path: str) -> None:
+    d, _, _ = scene.render()
+    doc = drawing_to_json(scene.loaded.name, scene.view, d)
+    text = json.dumps(doc, indent=1, allow_nan=False) + "\n"
+    if path == "-":
+        sys.stdout.write(text)
+        return
+    try:
+        _write_atomically(path, text)
+    except OSError as e:
+        raise Failure(f"{path}: cannot write: {e.strerror or e}") from None
+
+
+def _write_atomically(path: str, text: str) -> None:
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=".json", dir=folder)
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+# -- displays ---------------------------------------------------------------------------
+def headless_reason(env=None, platform: str | None = None) -> str | None:
+    """Why no window can be shown, or None when one probably can.  (Qt aborts the
+    process when it cannot open its display, so this is decided before Qt starts.)"""
+    env = os.environ if env is None else env
+    platform = sys.platform if platform is None else platform
+    qpa = env.get("QT_QPA_PLATFORM", "").strip().lower()
+    first = qpa.split(";")[0].split(":")[0]
+    if first in ("offscreen", "minimal"):
+        return f"QT_QPA_PLATFORM is {first}"
+    x11 = bool(env.get("DISPLAY"))
+    wayland = bool(env.get("WAYLAND_DISPLAY"))
+    if first == "xcb" and not x11:
+        return "QT_QPA_PLATFORM is xcb but DISPLAY is not set"
+    if first == "wayland" and not wayland:
+        return "QT_QPA_PLATFORM is wayland but WAYLAND_DISPLAY is not set"
+    if first:
+        return None                 # vnc, eglfs, linuxfb...: the user knows best
+    if platform.startswith(("linux", "freebsd", "openbsd", "netbsd")) and not (x11 or wayland):
+        return "neither DISPLAY nor WAYLAND_DISPLAY is set"
+    return None
+
+
+def _prepare_platform(offscreen: bool) -> None:
+    if offscreen:
+        os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    elif not os.environ.get("QT_QPA_PLATFORM") and sys.platform.startswith("linux"):
+        # A display that is set but cannot be opened would abort inside Qt; with a
+        # fallback list Qt starts offscreen instead, and we notice (see run()).
+        first = "wayland;xcb" if os.environ.get("WAYLAND_DISPLAY") else "xcb"
+        os.environ["QT_QPA_PLATFORM"] = first + ";offscreen"
+
+
+def _qt_app():
+    from PySide6.QtWidgets import QApplication
+
+    from . import settings as prefs
+    app = QApplication.instance() or QApplication(sys.argv[:1])
+    app.setOrganizationName(prefs.ORGANIZATION)
+    app.setApplicationName(prefs.APPLICATION)
+    return app
+
+
+def _snapshot(scene: Scene, plane: str, path: str) -> None:
+    from .snapshot import snapshot
+    from .window import MainWindow
+    window = MainWindow(scene, persist=False)
+    window.set_plane(plane)
+    try:
+        snapshot(window, path)
+    except OSError as e:
+        raise Failure(f"{path}: cannot write: {e.strerror or e}") from None
+    finally:
+        window.close()
+        window.deleteLater()
+
+
+def run(args) -> int:
+    if args.export_json is not None:
+        write_json(build_scene(args), args.export_json)
+        return 0
+    if args.snapshot is not None:
+        scene = build_scene(args)
+        _prepare_platform(offscreen=True)
+        _qt_app()
+        _snapshot(scene, args.plane, args.snapshot)
+        return 0
+
+    reason = headless_reason()
+    if reason is None:
+        _prepare_platform(offscreen=False)
+        app = _qt_app()
+        if app.platformName() in ("offscreen", "minimal"):
+            reason = "no display could be opened"
+    else:
+        _prepare_platform(offscreen=True)
+        app = _qt_app()
+    if reason is not None:
+        scene = build_scene(args)
+        _snapshot(scene, args.plane, HEADLESS_FILE)
+        print(f"{PROG}: no window: {reason}; wrote a snapshot of "
+              f"{scene.loaded.name or 'the model'} to {os.path.abspath(HEADLESS_FILE)}",
+              file=sys.stderr)
+        return 0
+
+    from . import settings as prefs
+    from .window import MainWindow, install_excepthook
+    scene = build_scene(args, keep_file_coordinates=prefs.get_bool("keep_file_coordinates"))
+    install_excepthook()
+    window = MainWindow(scene)
+    window.set_plane(args.plane)
+    if scene.path:
+        prefs.add_recent_file(scene.path)
+        prefs.set_last_folder(scene.path)
+        window.rebuild_recent_menu()
+    window.show()
+    return app.exec()
+
+
+def main(argv=None) -> int:
+    argv = sys.argv[1:] if argv is None else list(argv)
+    try:
+        return run(parse_args(argv))
+    except UsageError as e:
+        print(f"{PROG}: {e} (see python main.py --help)", file=sys.stderr)
+    except Failure as e:
+        print(f"{PROG}: {e}", file=sys.stderr)
+    except SystemExit as e:            # --help
+        return e.code if isinstance(e.code, int) else 0
+    return 2

@@ -1,0 +1,95 @@
+"""View > Window and planes…: edit the View, validated by the core's own View."""
+
+from __future__ import annotations
+
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFormLayout, QLabel,
+                               QLineEdit, QVBoxLayout)
+
+import durer_core as dc
+
+_FIELDS = (
+    ("xmin", "x min", "left edge of the window, at z = 1"),
+    ("xmax", "x max", "right edge of the window, at z = 1"),
+    ("ymin", "y min", "bottom edge of the window, at z = 1"),
+    ("ymax", "y max", "top edge of the window, at z = 1"),
+    ("near", "near", "nothing nearer than this is drawn (> 0: the eye is at z = 0)"),
+    ("far", "far", "nothing farther than this is drawn; empty for no far plane"),
+    ("scale", "scale (mm)", "the picture square's side, in millimetres"),
+)
+
+
+def _fmt(x: float | None) -> str:
+    """Shortest text that reads back as the same float ("100", "-0.5", "0.001")."""
+    if x is None:
+        return ""
+    text = repr(float(x))
+    return text[:-2] if text.endswith(".0") else text
+
+
+class ViewDialog(QDialog):
+    """Edits xmin, xmax, ymin, ymax, near, far (empty = none) and scale.  OK builds a
+    dc.View; if the core refuses it, its message is shown and the dialog stays open."""
+
+    def __init__(self, view: dc.View, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle("Window and planes")
+        self._view = view
+        self.edits: dict[str, QLineEdit] = {}
+        form = QFormLayout()
+        for key, label, tip in _FIELDS:
+            e = QLineEdit(_fmt(getattr(view, key)))
+            e.setToolTip(tip)
+            e.setPlaceholderText("none" if key == "far" else "")
+            e.textEdited.connect(lambda _t: self.error_label.clear())
+            self.edits[key] = e
+            form.addRow(label, e)
+        note = QLabel("The window must be square: x max − x min = y max − y min.")
+        note.setWordWrap(True)
+        note.setStyleSheet("color: palette(mid);")
+        self.error_label = QLabel()
+        self.error_label.setWordWrap(True)
+        self.error_label.setStyleSheet("color: #b00020;")
+        self.error_label.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok
+                                   | QDialogButtonBox.StandardButton.Cancel
+                                   | QDialogButtonBox.StandardButton.RestoreDefaults)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        buttons.button(QDialogButtonBox.StandardButton.RestoreDefaults).clicked.connect(
+            self.restore_defaults)
+        lay = QVBoxLayout(self)
+        lay.addLayout(form)
+        lay.addWidget(note)
+        lay.addWidget(self.error_label)
+        lay.addWidget(buttons)
+
+    def restore_defaults(self) -> None:
+        d = dc.View()
+        for key, e in self.edits.items():
+            e.setText(_fmt(getattr(d, key)))
+        self.error_label.clear()
+
+    def view(self) -> dc.View:
+        """The edited view; raises ValueError with a message for people."""
+        values = {}
+        for key, e in self.edits.items():
+            text = e.text().strip()
+            if key == "far" and not text:
+                values[key] = None
+            elif not text:
+                raise ValueError(f"{key} must be a number, got nothing")
+            else:
+                values[key] = text          # View parses and explains bad numbers
+        return dc.View(**values)
+
+    def accept(self) -> None:
+        try:
+            self._view = self.view()
+        except ValueError as e:
+            self.error_label.setText(str(e))
+            return
+        super().accept()
+
+    def result_view(self) -> dc.View:
+        return self._view

@@ -1,0 +1,65 @@
+"""The user's preferences, in one INI file on every platform.
+
+An explicit IniFormat (rather than the platform's native store) lets tests move the
+whole store to a temporary folder with QSettings.setPath(IniFormat, UserScope, dir).
+"""
+
+from __future__ import annotations
+
+import os
+
+from PySide6.QtCore import QSettings
+
+ORGANIZATION = "durer"
+APPLICATION = "durer"
+MAX_RECENT = 8
+
+
+def settings() -> QSettings:
+    return QSettings(QSettings.Format.IniFormat, QSettings.Scope.UserScope,
+                     ORGANIZATION, APPLICATION)
+
+
+def _str_list(value) -> list[str]:
+    # QSettings gives back a str for a one-element list and None for an empty one
+    if value is None:
+        return []
+    if isinstance(value, str):
+        return [value] if value else []
+    return [str(v) for v in value if v]
+
+
+def recent_files() -> list[str]:
+    return _str_list(settings().value("recent"))[:MAX_RECENT]
+
+
+def add_recent_file(path: str) -> list[str]:
+    path = os.path.abspath(path)
+    files = [path] + [p for p in recent_files() if p != path]
+    files = files[:MAX_RECENT]
+    settings().setValue("recent", files)
+    return files
+
+
+def clear_recent_files() -> None:
+    settings().remove("recent")
+
+
+def last_folder() -> str:
+    folder = settings().value("last_folder", "")
+    return folder if isinstance(folder, str) and os.path.isdir(folder) else os.getcwd()
+
+
+def set_last_folder(path: str) -> None:
+    settings().setValue("last_folder", os.path.dirname(os.path.abspath(path)))
+
+
+def get_bool(key: str, default: bool = False) -> bool:
+    v = settings().value(key, default)
+    if isinstance(v, str):       # INI stores booleans as "true"/"false"
+        return v.lower() in ("1", "true", "yes")
+    return bool(v)
+
+
+def set_bool(key: str, value: bool) -> None:
+    settings().setValue(key, bool(value))

@@ -1,0 +1,100 @@
+"""--snapshot: the whole main window, 1200 x 900 px, to .png, .svg or .pdf.
+
+Unlike File > Export (app/export.py, the picture square alone at true scale) this is
+a picture of the window as a user sees it: for the README and for checking the app
+without a screen.  Files are written to a temporary name and renamed, so a failed
+snapshot never leaves half a file behind.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+
+from PySide6.QtCore import QMarginsF, QPoint, QRect, QSize, QSizeF
+from PySide6.QtGui import QColor, QImage, QPageLayout, QPageSize, QPainter, QPdfWriter
+from PySide6.QtSvg import QSvgGenerator
+from PySide6.QtWidgets import QApplication, QWidget
+
+SNAPSHOT_SIZE = QSize(1200, 900)
+SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def prepare(window: QWidget, size: QSize = SNAPSHOT_SIZE) -> None:
+    """Lay the window out at `size` and fit the paper to the picture square."""
+    window.resize(size)
+    if not window.isVisible():
+        window.show()
+    QApplication.processEvents()
+    window.fit()
+    QApplication.processEvents()
+
+
+def snapshot(window: QWidget, path: str, size: QSize = SNAPSHOT_SIZE) -> None:
+    """Render `window` to `path`; the suffix picks the format.
+
+    Raises ValueError for an unknown suffix, OSError when the file cannot be written."""
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix not in SUFFIXES:
+        raise ValueError(f"{path}: a snapshot must end in .png, .svg or .pdf")
+    prepare(window, size)
+    folder = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".snapshot-", suffix=suffix, dir=folder)
+    os.close(fd)
+    try:
+        {".png": _png, ".svg": _svg, ".pdf": _pdf}[suffix](window, tmp, size)
+        os.chmod(tmp, _new_file_mode())           # mkstemp makes 0600
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _new_file_mode() -> int:
+    umask = os.umask(0)
+    os.umask(umask)
+    return 0o666 & ~umask
+
+
+def _paint(window: QWidget, device, scale: float = 1.0) -> None:
+    p = QPainter(device)
+    if not p.isActive():
+        raise OSError("cannot paint on the output")
+    try:
+        p.setRenderHint(QPainter.RenderHint.Antialiasing)
+        p.scale(scale, scale)
+        window.render(p, QPoint())
+    finally:
+        p.end()
+
+
+def _png(window: QWidget, path: str, size: QSize) -> None:
+    # an image of exactly `size`, whatever the screen's device pixel ratio
+    img = QImage(size, QImage.Format.Format_ARGB32_Premultiplied)
+    img.fill(QColor("white"))
+    _paint(window, img)
+    if not img.save(path, "PNG"):
+        raise OSError(f"{path}: could not write the PNG")
+
+
+def _svg(window: QWidget, path: str, size: QSize) -> None:
+    gen = QSvgGenerator()
+    gen.setFileName(path)
+    gen.setSize(size)
+    gen.setViewBox(QRect(0, 0, size.width(), size.height()))
+    gen.setResolution(96)
+    gen.setTitle(window.windowTitle())
+    gen.setDescription("A snapshot of the Dürer test bed's window")
+    _paint(window, gen)
+
+
+def _pdf(window: QWidget, path: str, size: QSize) -> None:
+    writer = QPdfWriter(path)
+    writer.setResolution(96)
+    page = QPageSize(QSizeF(size.width() * 72 / 96, size.height() * 72 / 96),
+                     QPageSize.Unit.Point, "snapshot", QPageSize.SizeMatchPolicy.ExactMatch)
+    writer.setPageLayout(QPageLayout(page, QPageLayout.Orientation.Portrait,
+                                     QMarginsF(0, 0, 0, 0)))
+    writer.setTitle(window.windowTitle())
+    _paint(window, writer, writer.width() / size.width())

@@ -1,0 +1,123 @@
+"""What the window shows, without Qt: the loaded model, where it is placed, how it is
+turned, the view and the precision.  The window and `--export-json` share it, so the
+JSON a script writes is the drawing the window would show.
+
+The displayed model is always `rotation.apply(loaded.translated(offset))`: every pose
+is computed from the loaded model, never by rotating rotated coordinates.  Nothing
+here does geometry of its own; it only composes core calls.
+"""
+
+from __future__ import annotations
+
+import copy
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+import durer_core as dc
+
+#: The formats the core reads, for file dialogs and drops.
+MODEL_SUFFIXES = (".durer", ".txt", ".obj", ".off", ".ply")
+
+#: Exercise 3.7's step, and the default of the step spin box.
+DEFAULT_STEP = 0.05
+
+
+class LoaderMissing(RuntimeError):
+    """The core has no file loader yet (durer_core.load_model)."""
+
+
+def load_model(path: str) -> dc.Model:
+    """dc.load_model(path); raises dc.ModelFormatError / OSError / ValueError."""
+    loader = getattr(dc, "load_model", None)
+    if loader is None:
+        raise LoaderMissing("this version of durer_core cannot read model files")
+    return loader(path)
+
+
+def load_errors() -> tuple[type[BaseException], ...]:
+    """The exceptions a failed load may raise; all of them mean "bad file"."""
+    errs: list[type[BaseException]] = [OSError, ValueError, LoaderMissing]
+    fmt = getattr(dc, "ModelFormatError", None)
+    if isinstance(fmt, type):
+        errs.append(fmt)
+    return tuple(errs)
+
+
+@dataclass
+class Scene:
+    """loaded   : the model as read from the file (or dc.cube())
+    path      : the file it came from, None for the built-in cube
+    offset    : (3,) float64, the placement translation (zeros: file coordinates)
+    placed_by : "" when not moved, else why ("auto", "frame")
+    rotation  : the accumulated dc.Rotation, about the placed model's box centre
+    """
+
+    loaded: dc.Model = field(default_factory=dc.cube)
+    path: str | None = None
+    offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    placed_by: str = ""
+    rotation: dc.Rotation = field(default_factory=dc.Rotation)
+    view: dc.View = field(default_factory=dc.View)
+    precision: str = "float64"
+
+    def copy(self) -> "Scene":
+        """A copy whose rotation can be stepped without touching this one (models and
+        views are immutable and shared)."""
+        c = copy.copy(self)
+        c.rotation = copy.deepcopy(self.rotation)
+        c.offset = np.array(self.offset, dtype=np.float64)
+        return c
+
+    # -- placement ----------------------------------------------------------------
+    def place(self, keep_file_coordinates: bool = False) -> None:
+        """Move the loaded model in front of the eye when it is not already wholly in
+        front of the near plane (the book's cube never moves), unless told to keep
+        the file's coordinates."""
+        if not keep_file_coordinates and dc.needs_framing(self.loaded, self.view):
+            self.offset = np.asarray(dc.frame_offset(self.loaded, self.view), np.float64)
+            self.placed_by = "auto"
+        else:
+            self.offset = np.zeros(3)
+            self.placed_by = ""
+
+    def frame(self) -> None:
+        """View > Frame model: centre the model in the window at ~80 % fill."""
+        self.offset = np.asarray(dc.frame_offset(self.loaded, self.view), np.float64)
+        self.placed_by = "frame" if np.any(self.offset) else ""
+
+    # -- what is shown ------------------------------------------------------------
+    def placed(self) -> dc.Model:
+        if not np.any(self.offset):
+            return self.loaded
+        return self.loaded.translated(self.offset)
+
+    def displayed(self) -> dc.Model:
+        return self.rotation.apply(self.placed())
+
+    def render(self) -> tuple[dc.Drawing, dc.Model, float]:
+        """(drawing, displayed model, seconds).  Raises the core's ValueError."""
+        t0 = time.perf_counter()
+        shown = self.displayed()
+        d = dc.render(shown, self.view, precision=self.precision)
+        for a in (d.dots, d.segments):
+            if not np.isfinite(a).all():
+                # the core promises finite output; never let a NaN reach the screen
+                raise ValueError("the renderer produced a non-finite coordinate")
+        return d, shown, time.perf_counter() - t0
+
+
+def drawing_to_json(model_name: str, view: dc.View, d: dc.Drawing) -> dict:
+    """The --export-json document (plain floats, so json writes them round-trip)."""
+    return {
+        "model": model_name,
+        "view": view.as_dict(),
+        "dots": [{"vertex": int(i), "mm": [float(x), float(y)]}
+                 for i, (x, y) in zip(d.dot_vertices.tolist(), d.dots.tolist())],
+        "segments": [{"edge": int(j), "mm": [[float(a), float(b)] for a, b in s],
+                      "clipped": [bool(c0), bool(c1)]}
+                     for j, s, (c0, c1) in zip(d.segment_edges.tolist(),
+                                               d.segments.tolist(),
+                                               d.segment_clipped.tolist())],
+    }
