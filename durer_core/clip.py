@@ -5,10 +5,13 @@ Every plane of the volume is written as a signed distance that is >= 0 inside:
     near   z - near            left    x - xmin*z       bottom  y - ymin*z
     far    far - z             right   xmax*z - x       top     ymax*z - y
 
-A vertex's outcode has bit p set when it is outside plane p.  An edge whose ends are
+A point's outcode has bit p set when it is outside plane p.  An edge whose ends are
 both inside is drawn as it is; one whose ends are both outside the same plane is
 dropped; the rest are clipped as in Mesa's do_clip_line: a parameter only for planes
 where the two ends' signs differ, each new end interpolated from its own original end.
+
+Points are held as three (n,) coordinate arrays (x, y, z), and the distances of each
+point to each plane are computed once and shared by the outcodes and the clipping.
 """
 
 from __future__ import annotations
@@ -34,78 +37,143 @@ class Frame:
         self.width = self.xmax - self.xmin
         self.height = self.ymax - self.ymin
         self.nplanes = 5 if self.far is None else 6
+        # Clipped ends are computed in a finer type where the platform has one
+        # (x87 extended on x86-64): near the eye a clipped end's error is magnified
+        # by 1/z, and float64 alone would miss the 1e-9 mm contract there.
+        fine = np.longdouble if self.dtype == np.float64 else self.dtype
+        self.fine = self if fine == self.dtype else Frame(view, fine, scene_scale)
+
+    def distance(self, plane: int, x, y, z) -> np.ndarray:
+        """Signed distance of points (x, y, z : (n,)) to one plane, >= 0 inside."""
+        if plane == NEAR:
+            return z - self.near
+        if plane == LEFT:
+            return x - self.xmin * z
+        if plane == RIGHT:
+            return self.xmax * z - x
+        if plane == BOTTOM:
+            return y - self.ymin * z
+        if plane == TOP:
+            return self.ymax * z - y
+        return self.far - z
 
     def distances(self, x, y, z) -> list[np.ndarray]:
-        """Signed distances of points (x, y, z : (n,) arrays) to each plane, in plane order."""
-        d = [z - self.near, x - self.xmin * z, self.xmax * z - x,
-             y - self.ymin * z, self.ymax * z - y]
-        if self.far is not None:
-            d.append(self.far - z)
-        return d
+        """Signed distances of points (x, y, z : (n,)) to each plane, in plane order."""
+        return [self.distance(p, x, y, z) for p in range(self.nplanes)]
 
-    def outcodes(self, x, y, z) -> np.ndarray:
+    @staticmethod
+    def outcodes(dist: list[np.ndarray]) -> np.ndarray:
         """(n,) uint8: bit p set when the point is outside plane p."""
-        code = np.zeros(np.shape(x), dtype=np.uint8)
-        for bit, d in enumerate(self.distances(x, y, z)):
-            code |= (d < 0).view(np.uint8) << np.uint8(bit)
+        code = (dist[0] < 0).view(np.uint8).copy()
+        for p in range(1, len(dist)):
+            code |= (dist[p] < 0).view(np.uint8) << np.uint8(p)
         return code
 
     def normalize(self, xp, yp) -> tuple[np.ndarray, np.ndarray]:
         """Listing 3.5 without the scale: picture fractions in [0, 1] from x/z, y/z."""
-        xp = np.clip(xp, self.xmin, self.xmax)
-        yp = np.clip(yp, self.ymin, self.ymax)
-        u = 1 - (xp - self.xmin) / self.width
-        v = (yp - self.ymin) / self.height
-        return u, v
+        # xp, yp are fresh temporaries of ours: work in place
+        np.minimum(np.maximum(xp, self.xmin, out=xp), self.xmax, out=xp)
+        np.minimum(np.maximum(yp, self.ymin, out=yp), self.ymax, out=yp)
+        xp -= self.xmin
+        xp /= self.width
+        np.subtract(1, xp, out=xp)
+        yp -= self.ymin
+        yp /= self.height
+        return xp, yp
 
-    def project(self, x, y, z, snap=None):
-        """Picture fractions (u, v) of points known to lie in front of the eye.
+    def project(self, x, y, z) -> tuple[np.ndarray, np.ndarray]:
+        """Picture fractions (u, v) of points inside the volume (so z >= near > 0)."""
+        return self.normalize(x / z, y / z)
 
-        snap : (n,) int or None — the plane that clipping put each point on (-1 for
-        none); the point's coordinate on that plane is set exactly rather than
-        recomputed, so rounding cannot move it off the plane.
+    def clip(self, x, y, z, dist, pv, ea, eb, ca, cb, scale):
+        """Clip edges ea[i] -> eb[i] (indices into the points x, y, z : (n,), whose
+        plane distances are `dist` and whose picture positions, where inside, are
+        pv : (n, 2) mm) with outcodes ca, cb : (m,) not both 0 and sharing no bit:
+        where one end is outside a plane the other is inside it, so no parameter is 0/0.
+
+        Returns (visible : (m,) bool, ends : (k, 2, 2) mm, clipped : (k, 2) bool) for
+        the k visible edges; ends[:, 0] lies toward ea.
         """
-        if snap is not None:
-            z = np.where(snap == NEAR, self.near, z)
-            if self.far is not None:
-                z = np.where(snap == FAR, self.far, z)
-            z = np.maximum(z, self.near)
-        # z >= near > 0 here; a quotient may only overflow for points that rounding
-        # pushed outside, and the clip in normalize() brings those back.
-        with np.errstate(over="ignore", under="ignore"):
-            xp = x / z
-            yp = y / z
-        if snap is not None:
-            xp = np.where(snap == LEFT, self.xmin, np.where(snap == RIGHT, self.xmax, xp))
-            yp = np.where(snap == BOTTOM, self.ymin, np.where(snap == TOP, self.ymax, yp))
+        t0, p0 = self._entering(dist, ea, eb, ca)
+        t1, p1 = self._entering(dist, eb, ea, cb)
+        visible = t0 + t1 < 1
+        ea, eb = ea[visible], eb[visible]
+        t0, t1, p0, p1 = t0[visible], t1[visible], p0[visible], p1[visible]
+        ends = np.empty((len(ea), 2, 2), dtype=np.float64)
+        for k, (a, b, t, p) in enumerate(((ea, eb, t0, p0), (eb, ea, t1, p1))):
+            rows = np.flatnonzero(p >= 0)
+            ends[:, k] = pv.take(a, axis=0)       # the rows of moved ends are replaced
+            u, v = self._clipped_end(x, y, z, a.take(rows), b.take(rows),
+                                     t.take(rows), p.take(rows))
+            ends[rows, k, 0] = u * scale
+            ends[rows, k, 1] = v * scale
+        return visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1)
+
+    def _entering(self, dist, ea, eb, code):
+        """For each edge a -> b, the largest parameter (from a) at which it enters a
+        plane that a is outside of, and that plane (-1 where a is inside all)."""
+        t = np.zeros(len(ea), dtype=self.dtype)
+        plane = np.full(len(ea), -1, dtype=np.int8)
+        for p, d in enumerate(dist):
+            rows = np.flatnonzero(code & np.uint8(1 << p))
+            if rows.size == 0:
+                continue
+            da, db = d.take(ea.take(rows)), d.take(eb.take(rows))
+            tp = da / (da - db)               # da < 0 <= db: in [0, 1], never 0/0
+            later = tp > t.take(rows)
+            rows = rows[later]
+            t[rows] = tp[later]
+            plane[rows] = p
+        return t, plane
+
+    def _clipped_end(self, x, y, z, ea, eb, t, plane):
+        """Picture fractions (u, v) of the point a + t (b - a) where edge a -> b
+        enters `plane`.  Where float64's error could reach ~1e-13 of the picture
+        (long edges cut close to the eye, where 1/z magnifies it), the point is
+        computed again in the fine type."""
+        a = [c.take(ea) for c in (x, y, z)]
+        b = [c.take(eb) for c in (x, y, z)]
+        xp, yp, qz = self._interpolate(a, b, t, plane)
+        if self.fine is not self:
+            span = np.maximum(np.maximum(np.abs(b[0] - a[0]), np.abs(b[1] - a[1])),
+                              np.abs(b[2] - a[2]))
+            risk = 16 * np.finfo(self.dtype).eps * span / (qz * self.width)
+            rows = np.flatnonzero(risk > 1e-13)
+            if rows.size:
+                ft = self.fine.dtype.type
+                fa = [c.take(rows).astype(ft) for c in a]
+                fb = [c.take(rows).astype(ft) for c in b]
+                fx, fy, _ = self.fine._interpolate(fa, fb, None, plane.take(rows))
+                xp[rows], yp[rows] = fx, fy       # already clamped to the window
         return self.normalize(xp, yp)
 
-    def clip(self, a: np.ndarray, b: np.ndarray):
-        """Clip edges a -> b, (m, 3) arrays whose ends are not both inside and not both
-        outside one plane.
-
-        Returns (visible : (m,) bool, u : (m, 2), v : (m, 2), clipped : (m, 2) bool):
-        picture fractions of the visible part's two ends, [:, 0] toward a.
-        """
-        da = np.stack(self.distances(a[:, 0], a[:, 1], a[:, 2]), axis=1)
-        db = np.stack(self.distances(b[:, 0], b[:, 1], b[:, 2]), axis=1)
-        out_a, out_b = da < 0, db < 0
-        # where a is out, b is in (else the edge was dropped), so da - db < 0: no 0/0.
-        ta = np.zeros_like(da)
-        np.divide(da, da - db, out=ta, where=out_a)
-        tb = np.zeros_like(db)
-        np.divide(db, db - da, out=tb, where=out_b)
-        pa, pb = ta.argmax(axis=1), tb.argmax(axis=1)
-        rows = np.arange(len(a))
-        t0, t1 = ta[rows, pa], tb[rows, pb]
-        visible = t0 + t1 < 1
-        t0, t1, pa, pb = t0[visible], t1[visible], pa[visible], pb[visible]
-        a, b = a[visible], b[visible]
-        ab = b - a
-        na = a + t0[:, None] * ab
-        nb = b - t1[:, None] * ab
-        moved_a, moved_b = t0 > 0, t1 > 0
-        ua, va = self.project(na[:, 0], na[:, 1], na[:, 2], np.where(moved_a, pa, -1))
-        ub, vb = self.project(nb[:, 0], nb[:, 1], nb[:, 2], np.where(moved_b, pb, -1))
-        return (visible, np.stack([ua, ub], axis=1), np.stack([va, vb], axis=1),
-                np.stack([moved_a, moved_b], axis=1))
+    def _interpolate(self, a, b, t, plane):
+        """(x/z, y/z, z) of the point a + t (b - a), in this frame's type, with a, b
+        lists of the (k,) coordinate arrays of the ends; t None computes the
+        parameter here from the ends' distances to `plane`."""
+        if t is None:
+            da = np.empty_like(a[0])
+            db = np.empty_like(a[0])
+            for p in range(self.nplanes):
+                rows = plane == p
+                da[rows] = self.distance(p, *(c[rows] for c in a))
+                db[rows] = self.distance(p, *(c[rows] for c in b))
+            t = da / (da - db)               # da < 0 <= db, as in _entering
+        q = [ca + t * (cb - ca) for ca, cb in zip(a, b)]
+        qx, qy, qz = q
+        qz[plane == NEAR] = self.near
+        if self.far is not None:
+            qz[plane == FAR] = self.far
+        # rounding may leave a point a hair on the eye's side of near
+        np.maximum(qz, self.near, out=qz)
+        # z >= near > 0 here; a quotient overflows only for a point that rounding
+        # pushed far outside, and the clamp below brings it back.
+        with np.errstate(over="ignore", under="ignore"):
+            xp, yp = qx / qz, qy / qz
+        xp[plane == LEFT] = self.xmin
+        xp[plane == RIGHT] = self.xmax
+        yp[plane == BOTTOM] = self.ymin
+        yp[plane == TOP] = self.ymax
+        np.minimum(np.maximum(xp, self.xmin, out=xp), self.xmax, out=xp)
+        np.minimum(np.maximum(yp, self.ymin, out=yp), self.ymax, out=yp)
+        return xp, yp, qz

@@ -69,48 +69,66 @@ def _render_float(vertices, edges, view, precision, strategy):
     f = Frame(view, dtype, s)
     if precision == "float32" and not (f.width > 0 and f.height > 0):
         raise ValueError("the window is too narrow for float32 at this position")
-    p = (vertices * s if s != 1.0 else vertices).astype(dtype, copy=False)
-    x, y, z = p[:, 0], p[:, 1], p[:, 2]
-    code = f.outcodes(x, y, z)
+    p = vertices * s if s != 1.0 else vertices
+    x, y, z = (np.ascontiguousarray(p[:, k], dtype=dtype) for k in range(3))
+    dist = f.distances(x, y, z)
+    code = f.outcodes(dist)
     inside = np.flatnonzero(code == 0)
-    pi = p[inside]
-    du, dv = f.project(pi[:, 0], pi[:, 1], pi[:, 2])
-    dots = _to_mm(du, dv, view.scale)
+    dots = _project_mm(f, x, y, z, inside, view.scale)
 
-    m = len(edges)
-    ca = code.take(edges[:, 0]) if m else np.zeros(0, np.uint8)
-    cb = code.take(edges[:, 1]) if m else np.zeros(0, np.uint8)
+    if strategy == "vertex":
+        # project each vertex once (the dots), then gather per edge
+        pv = np.empty((len(x), 2), dtype=np.float64)
+        pv[inside] = dots
+        ea, eb = edges[:, 0], edges[:, 1]
+    else:
+        # project both ends of every edge: the edge list's ends become the points
+        ends = edges.ravel()
+        x, y, z = x.take(ends), y.take(ends), z.take(ends)
+        dist = f.distances(x, y, z)
+        code = f.outcodes(dist)
+        ins = np.flatnonzero(code == 0)
+        pv = np.empty((len(x), 2), dtype=np.float64)
+        pv[ins] = _project_mm(f, x, y, z, ins, view.scale)
+        ea = np.arange(0, len(ends), 2)
+        eb = ea + 1
+    segs, seg_edges, clipped = _segments(f, x, y, z, dist, code, pv, ea, eb, view.scale)
+    return dots, inside.astype(np.int64), segs, seg_edges, clipped
+
+
+def _project_mm(f, x, y, z, rows, scale) -> np.ndarray:
+    """(k, 2) mm of the points `rows`, which lie inside the volume."""
+    u, v = f.project(x.take(rows), y.take(rows), z.take(rows))
+    return _to_mm(u, v, scale)
+
+
+def _segments(f, x, y, z, dist, code, pv, ea, eb, scale):
+    """Segments of edges ea[i] -> eb[i] over points x, y, z : (n,), in edge order.
+    pv : (n, 2) mm of the points, valid where they are inside."""
+    ca, cb = code.take(ea), code.take(eb)
     accept = (ca | cb) == 0
     cand = np.flatnonzero(~accept & ((ca & cb) == 0))
     acc = np.flatnonzero(accept)
+    seg_acc = np.empty((len(acc), 2, 2), dtype=np.float64)
+    seg_acc[:, 0] = pv.take(ea.take(acc), axis=0)
+    seg_acc[:, 1] = pv.take(eb.take(acc), axis=0)
+    if len(cand) == 0:
+        return seg_acc, acc, np.zeros((len(acc), 2), dtype=bool)
 
-    if strategy == "vertex":
-        # projected vertices, gathered per edge; rows of vertices outside are unused
-        pv = np.empty((len(p), 2), dtype=np.float64)
-        pv[inside] = dots
-        seg_acc = pv.take(edges.take(acc, axis=0), axis=0)
-    else:
-        ends = p.take(edges.take(acc, axis=0).ravel(), axis=0)
-        eu, ev = f.project(ends[:, 0], ends[:, 1], ends[:, 2])
-        seg_acc = _to_mm(eu, ev, view.scale).reshape(-1, 2, 2)
-
-    ec = edges.take(cand, axis=0)
-    vis, cu, cv, cclip = f.clip(p.take(ec[:, 0], axis=0), p.take(ec[:, 1], axis=0))
-    seg_c = np.stack([_to_mm(cu[:, 0], cv[:, 0], view.scale),
-                      _to_mm(cu[:, 1], cv[:, 1], view.scale)], axis=1)
+    vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
+                               ca.take(cand), cb.take(cand), scale)
     cvis = cand[vis]
-
     # merge the two kinds back into ascending edge order
-    keep = accept.copy()
+    keep = accept
     keep[cvis] = True
     seg_edges = np.flatnonzero(keep)
     rank = np.cumsum(keep) - 1
     segs = np.empty((len(seg_edges), 2, 2), dtype=np.float64)
     clipped = np.zeros((len(seg_edges), 2), dtype=bool)
-    segs[rank[acc]] = seg_acc
-    segs[rank[cvis]] = seg_c
-    clipped[rank[cvis]] = cclip
-    return dots, inside.astype(np.int64), segs, seg_edges, clipped
+    segs[rank.take(acc)] = seg_acc
+    segs[rank.take(cvis)] = seg_c
+    clipped[rank.take(cvis)] = cclip
+    return segs, seg_edges, clipped
 
 
 def _to_mm(u, v, scale: float) -> np.ndarray:
