@@ -12,7 +12,7 @@ import math
 from dataclasses import dataclass
 
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF
+from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QTransform
 
 from . import style
 
@@ -147,15 +147,38 @@ def _axes(painter: QPainter, frame: QRectF, ppm: float, scale: float,
                                    tip_x + QPointF(-length, half)]))
     painter.drawPolygon(QPolygonF([tip_y, tip_y + QPointF(-half, length),
                                    tip_y + QPointF(half, length)]))
+    painter.setFont(_letter_font(look))
+    painter.setPen(style.AXIS)
+    for (origin, letter) in _letters(t, scale, look):
+        painter.drawText(origin, letter)
+    painter.restore()
+
+
+def _letter_font(look: PaperLook) -> QFont:
     font = QFont()
     font.setPixelSize(max(1, round(1.25 * look.font_px)))
     font.setBold(True)
-    painter.setFont(font)
-    painter.setPen(style.AXIS)
-    fm = QFontMetricsF(font)
-    painter.drawText(tip_x + QPointF(4 * u, fm.capHeight() / 2), "X")
-    painter.drawText(tip_y + QPointF(-fm.horizontalAdvance("Y") / 2, -4 * u), "Y")
-    painter.restore()
+    return font
+
+
+def _letters(t: QTransform, scale: float, look: PaperLook):
+    """[(baseline origin, "X"), (baseline origin, "Y")] in device pixels: "X" right
+    of the x axis' arrow, "Y" above the y axis' arrow."""
+    end = scale + AXIS_OVERSHOOT_MM
+    fm = QFontMetricsF(_letter_font(look))
+    u = look.px_per_ui
+    tip_x, tip_y = t.map(QPointF(end, 0.0)), t.map(QPointF(0.0, end))
+    return [(tip_x + QPointF(4 * u, fm.capHeight() / 2), "X"),
+            (tip_y + QPointF(-fm.horizontalAdvance("Y") / 2, -4 * u), "Y")]
+
+
+def _letter_boxes(t: QTransform, scale: float, look: PaperLook) -> list[QRectF]:
+    """Where "X" and "Y" are on the device, with a little room around them."""
+    fm = QFontMetricsF(_letter_font(look))
+    pad = 3 * look.px_per_ui
+    return [QRectF(o.x() - pad, o.y() - fm.ascent() - pad,
+                   fm.horizontalAdvance(c) + 2 * pad, fm.height() + 2 * pad)
+            for o, c in _letters(t, scale, look)]
 
 
 def _label_step(ppm: float, font_px: float) -> float:
@@ -181,31 +204,33 @@ def _label_rows(painter: QPainter, frame: QRectF, ppm: float, scale: float,
     bottom_right = t.map(QPointF(frame.right(), frame.top()))
     origin = t.map(QPointF(0.0, 0.0))
     gap = 3 * u
-    # Skip the numbers that would sit on an arrowhead's "X" or "Y".
-    tip = scale + AXIS_OVERSHOOT_MM
-    crowd = 2.5 * look.font_px / ppm
+    # Leave out a number that would sit on the "X" or the "Y".
+    letters = _letter_boxes(t, scale, look)
+
+    def clear_of_letters(x, baseline, w):
+        box = QRectF(x, baseline - fm.ascent(), w, fm.height())
+        return not any(box.intersects(b) for b in letters)
 
     natural = origin.y() + gap + fm.ascent()
     base = min(max(natural, top_left.y() + gap + fm.ascent()),
                bottom_right.y() - gap - fm.descent())
     for k in _multiples(frame.left(), frame.right(), step):
         v = k * step
-        if k == 0 or abs(v - tip) < crowd:
-            continue
         text = f"{v:g}"
-        x = t.map(QPointF(v, 0.0)).x() - fm.horizontalAdvance(text) / 2
-        yield base != natural, x, base, text
+        w = fm.horizontalAdvance(text)
+        x = t.map(QPointF(v, 0.0)).x() - w / 2
+        if k != 0 and clear_of_letters(x, base, w):
+            yield base != natural, x, base, text
 
     natural = origin.x() - gap
     for k in _multiples(frame.top(), frame.bottom(), step):
         v = k * step
-        if k == 0 or abs(v - tip) < crowd:
-            continue
         text = f"{v:g}"
         w = fm.horizontalAdvance(text)
         right = min(max(natural, top_left.x() + gap + w), bottom_right.x() - gap)
         y = t.map(QPointF(0.0, v)).y() + fm.capHeight() / 2
-        yield right != natural, right - w, y, text
+        if k != 0 and clear_of_letters(right - w, y, w):
+            yield right != natural, right - w, y, text
 
     yield (False, origin.x() - gap - fm.horizontalAdvance("0"),
            origin.y() + gap + fm.ascent(), "0")
