@@ -5,6 +5,7 @@
 """
 
 from .drawing import Drawing
+from .files import ModelFormatError, load_model, save_model
 from .model import MAX_COORDINATE, Model, cube, plane_rotation
 from .placement import frame_model, frame_offset, needs_framing
 from .render import PRECISIONS, STRATEGIES, render
@@ -13,4 +14,4 @@ from .view import View
 
 __all__ = ["Drawing", "MAX_COORDINATE", "Model", "PRECISIONS", "Rotation", "STRATEGIES",
            "View", "cube", "frame_model", "frame_offset", "needs_framing", "plane_rotation",
-           "render"]
+           "render", "ModelFormatError", "load_model", "save_model"]

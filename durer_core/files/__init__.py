@@ -1,0 +1,102 @@
+"""Model files: load_model, save_model and ModelFormatError.
+
+    m = load_model("models/cube.durer")     # .durer/.txt (tagged), .obj, .off, .ply
+    save_model(m, "copy.durer")             # the tagged format, written atomically
+
+Each reader turns bytes into plain arrays and checks them line by line; only then
+is the Model built, so a call returns a complete, valid Model or raises.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+
+from . import obj, off, ply, tagged
+from .common import make_model
+from .errors import ModelFormatError
+
+#: extension -> parse(data: bytes, path) -> (vertices, edges, faces, name)
+READERS = {".durer": tagged.parse, ".txt": tagged.parse, ".obj": obj.parse,
+           ".off": off.parse, ".ply": ply.parse}
+WRITABLE = (".durer", ".txt")
+
+__all__ = ["ModelFormatError", "load_model", "parse_bytes", "save_model"]
+
+
+def _extension(path) -> str:
+    return os.path.splitext(os.fspath(path))[1].lower()
+
+
+def parse_bytes(data: bytes, ext: str, path="<bytes>"):
+    """The Model that a file with extension `ext` (".obj", ...) and content `data`
+    holds; `path` is only used in messages."""
+    reader = READERS.get(ext.lower())
+    if reader is None:
+        known = ", ".join(READERS)
+        raise ModelFormatError(path, None, f"unknown model file extension {ext or '(none)'!r} "
+                                           f"(expected one of {known})")
+    vertices, edges, faces, name = reader(data, path)
+    return make_model(path, vertices, edges, faces, name)
+
+
+def load_model(path):
+    """Read a Model from `path`; the format is chosen by the extension.
+
+    Malformed content raises ModelFormatError (a ValueError) naming the line;
+    a missing file, a directory or no permission raise the usual OSError.
+    """
+    path_s = os.fspath(path)
+    if isinstance(path_s, bytes):
+        path_s = os.fsdecode(path_s)
+    ext = _extension(path_s)
+    if ext not in READERS:
+        parse_bytes(b"", ext, path_s)          # raises, naming the known extensions
+    with open(path_s, "rb") as f:
+        data = f.read()
+    return parse_bytes(data, ext, path_s)
+
+
+def save_model(model, path) -> None:
+    """Write `model` in the tagged format to `path` (.durer or .txt).
+
+    The file is written next to its destination and renamed into place, so a save
+    that fails (disk full, a bad name) leaves any old file as it was.
+    """
+    path_s = os.fspath(path)
+    if isinstance(path_s, bytes):
+        path_s = os.fsdecode(path_s)
+    ext = _extension(path_s)
+    if ext not in WRITABLE:
+        raise ValueError(f"save_model writes the tagged format: the file name must end in "
+                         f".durer or .txt, got {path_s!r}")
+    if len(model.vertices) == 0:
+        raise ValueError("a model with no vertices cannot be saved (load_model would refuse it)")
+    data = tagged.write(model)
+    _write_atomically(path_s, data)
+
+
+def _write_atomically(path: str, data: bytes) -> None:
+    directory = os.path.dirname(os.path.abspath(path))
+    base = os.path.basename(path)
+    while True:
+        tmp = os.path.join(directory, f".{base}.{secrets.token_hex(6)}.tmp")
+        try:
+            # Mode 0o666 through the umask, as for any new file (mkstemp's 0o600
+            # would make every saved model private).
+            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+            break
+        except FileExistsError:
+            continue
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise

@@ -1,0 +1,200 @@
+"""Pieces shared by the readers: tokens, numbers, bulk row parsing, edges.
+
+Every reader has a slow path that walks the file line by line and is the
+definition of what is accepted and what each error says, and a fast path that
+parses regular rows with numpy.  The fast path returns None whenever the text
+holds anything it might read differently (letters, nan, a lone sign, ...), and the
+caller then runs the slow path, so both always agree (tests/core/test_files_fast.py
+checks that they do).
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from ..model import MAX_COORDINATE, Model
+from .errors import ModelFormatError
+
+BOM = b"\xef\xbb\xbf"
+#: bytes.split() splits on exactly these; the fast paths must agree with it.
+WHITESPACE = b" \t\n\r\x0b\x0c"
+
+_FLOAT = re.compile(rb"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+                    rb"|[+-]?(?:inf|infinity|nan)", re.IGNORECASE)
+_INT = re.compile(rb"[+-]?[0-9]+")
+_COMMENT = re.compile(rb"#[^\n]*")
+_WS_TABLE = np.zeros(256, dtype=bool)
+_WS_TABLE[list(WHITESPACE)] = True
+_FLOAT_CHARS = b"0123456789+-.eE" + WHITESPACE
+_INT_CHARS = b"0123456789+-" + WHITESPACE
+_LONE_SIGN = re.compile(rb"[+-](?![0-9.])")
+_INT_SENTINEL = np.iinfo(np.int64).min
+_INT_MAX = np.iinfo(np.int64).max
+
+
+# -- text -------------------------------------------------------------------------
+def strip_comments(data: bytes) -> bytes:
+    """Blank out '#' to the end of each line, keeping the line count, so that any
+    bytes (Latin-1, NUL, ...) are allowed inside comments."""
+    return _COMMENT.sub(b"", data) if b"#" in data else data
+
+
+def line_at(data: bytes, offset: int) -> int:
+    """1-based number of the line holding data[offset]."""
+    return data.count(b"\n", 0, offset) + 1
+
+
+def last_line(data: bytes) -> int:
+    """Number of the last line (a final newline does not start a new line)."""
+    n = data.count(b"\n") + 1
+    return n - 1 if data.endswith(b"\n") and n > 1 else n
+
+
+def show(token: bytes, limit: int = 40) -> str:
+    """A token quoted for a message: undecodable bytes and control characters as
+    \\xNN escapes, long tokens shortened."""
+    s = token.decode("utf-8", "backslashreplace")
+    s = "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in s)
+    if len(s) > limit:
+        s = s[:limit - 3] + "..."
+    return f"'{s}'"
+
+
+# -- numbers ----------------------------------------------------------------------
+def parse_float(token: bytes) -> float | None:
+    """A decimal number (as C, Python and every exporter write them; nan and inf
+    included, so that the caller can say "not finite"), or None."""
+    return float(token) if _FLOAT.fullmatch(token) else None
+
+
+def parse_int(token: bytes) -> int | None:
+    """A decimal integer of any size (the caller checks the range), or None."""
+    return int(token) if _INT.fullmatch(token) else None
+
+
+def coordinate_problem(x: float) -> str | None:
+    """Why x cannot be a coordinate, or None when it can."""
+    if x != x or x in (float("inf"), float("-inf")):
+        return "is not finite"
+    if abs(x) > MAX_COORDINATE:
+        return f"is beyond {MAX_COORDINATE:g} in magnitude"
+    return None
+
+
+def float_field(tok: bytes, what: str) -> tuple[float | None, str | None]:
+    """(value, None) for a usable coordinate, else (None, the error message)."""
+    x = parse_float(tok)
+    if x is None:
+        return None, f"{what} {show(tok)} is not a number (expected a decimal like -0.5 or 2.5e3)"
+    problem = coordinate_problem(x)
+    if problem:
+        return None, (f"{what} {show(tok)} {problem} (expected a finite number "
+                      f"of magnitude at most {MAX_COORDINATE:g})")
+    return x, None
+
+
+# -- bulk parsing -----------------------------------------------------------------
+def _count_tokens(text: bytes) -> int:
+    if not text:
+        return 0
+    ws = _WS_TABLE[np.frombuffer(text, dtype=np.uint8)]
+    return int(np.count_nonzero(ws[:-1] & ~ws[1:])) + (0 if ws[0] else 1)
+
+
+def fast_float_rows(text: bytes):
+    """Parse every line of `text` as whitespace-separated decimal numbers.
+
+    Returns (values (t,) float64, counts (L,) int64) where L is the number of lines
+    (text.split(b"\\n")) and counts[i] the number of values on line i, or None when
+    the text holds anything but plain decimals (then use the slow path).
+    """
+    if text.translate(None, _FLOAT_CHARS) or _LONE_SIGN.search(text):
+        return None
+    nlines = text.count(b"\n") + 1
+    # A nan after each line marks where it ends; the text itself has no 'n'.
+    marked = text.replace(b"\n", b" nan\n") + b" nan"
+    try:
+        vals = np.fromstring(marked, dtype=np.float64, sep=" ")
+    except ValueError:
+        return None
+    # fromstring may read "1-2" as two numbers; equal counts rule that out.
+    if len(vals) != _count_tokens(text) + nlines:
+        return None
+    ends = np.flatnonzero(np.isnan(vals))
+    if len(ends) != nlines:
+        return None
+    counts = np.diff(ends, prepend=-1) - 1
+    return vals[~np.isnan(vals)], counts
+
+
+def fast_int_rows(text: bytes):
+    """As fast_float_rows for decimal integers: (values (t,) int64, counts (L,)) or
+    None.  Integers beyond int64 also give None (the slow path reports them)."""
+    if text.translate(None, _INT_CHARS) or _LONE_SIGN.search(text):
+        return None
+    nlines = text.count(b"\n") + 1
+    marked = text.replace(b"\n", b" %d\n" % _INT_SENTINEL) + b" %d" % _INT_SENTINEL
+    try:
+        vals = np.fromstring(marked, dtype=np.int64, sep=" ")
+    except ValueError:
+        return None
+    if len(vals) != _count_tokens(text) + nlines:
+        return None
+    # fromstring saturates what does not fit, so the extremes are ambiguous.
+    is_end = vals == _INT_SENTINEL
+    ends = np.flatnonzero(is_end)
+    if len(ends) != nlines or (vals == _INT_MAX).any():
+        return None
+    counts = np.diff(ends, prepend=-1) - 1
+    return vals[~is_end], counts
+
+
+def row_starts(counts: np.ndarray) -> np.ndarray:
+    """(L,) int64: offset of each row's first value in the flat array."""
+    return np.concatenate(([0], np.cumsum(counts)[:-1])).astype(np.int64)
+
+
+# -- edges and faces --------------------------------------------------------------
+def boundary_pairs(flat: np.ndarray, counts: np.ndarray) -> np.ndarray:
+    """(sum(counts), 2) int64: the sides of polygons given as one flat (t,) array
+    of vertex indices and (f,) sizes, in order: (v0,v1), (v1,v2), ..., (vk,v0)."""
+    flat = np.asarray(flat, dtype=np.int64)
+    if len(flat) == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    starts = row_starts(counts)
+    nxt = np.roll(flat, -1)
+    nxt[starts + counts - 1] = flat[starts]
+    return np.stack([flat, nxt], axis=1)
+
+
+def union_edges(pairs: np.ndarray, n_vertices: int) -> np.ndarray:
+    """(k, 2) int64: each unordered pair of `pairs` (m, 2) once, in order of first
+    appearance and oriented as first seen; pairs joining a vertex to itself (the
+    zero-length side of a degenerate face) are dropped."""
+    pairs = np.asarray(pairs, dtype=np.int64).reshape(-1, 2)
+    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    if len(pairs) == 0:
+        return pairs
+    key = pairs.min(axis=1) * np.int64(max(n_vertices, 1)) + pairs.max(axis=1)
+    _, first = np.unique(key, return_index=True)
+    return pairs[np.sort(first)]
+
+
+def split_faces(flat: np.ndarray, counts: np.ndarray) -> list[np.ndarray]:
+    """The flat (t,) index array cut into one (k,) array per face."""
+    flat = np.asarray(flat, dtype=np.int64)
+    if len(counts) == 0:
+        return []
+    return np.split(flat, np.cumsum(counts)[:-1])
+
+
+def make_model(path, vertices, edges, faces, name: str) -> Model:
+    """Build the Model from arrays the reader has already validated line by line.
+    Model checks again; should it still object, that is reported as a format error
+    rather than leaking a bare ValueError."""
+    try:
+        return Model(vertices, edges, faces, name)
+    except ValueError as e:
+        raise ModelFormatError(path, None, str(e)) from None

@@ -1,0 +1,169 @@
+"""Geomview OFF and its variants, as MeshLab and friends write them.
+
+    OFF                      or COFF, NOFF, STOFF, CNOFF, ... (extra per-vertex
+    8 6 12                   values: normals, colours, texture coordinates)
+    x y z [extra ...]        nv vertex rows, one per line
+    k i1 ... ik [colour]     nf face rows, k >= 3, indices from 0
+
+The counts may share the header's line ("OFF 8 6 12"); the edge count is ignored;
+'#' starts a comment.  4OFF, nOFF and binary OFF are refused with a message.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+from . import common as c
+from .errors import ModelFormatError
+
+_HEADER = re.compile(rb"(ST)?(C)?(N)?(4)?(n)?OFF")
+
+
+def parse(data: bytes, path) -> tuple:
+    """(vertices (n, 3) float64, edges (m, 2) int64, faces list of (k,) int64, "")."""
+    if data.startswith(c.BOM):
+        data = data[len(c.BOM):]
+    lines = c.strip_comments(data).split(b"\n")
+    nv, nf, body, counts_line = _header(lines, path)
+    got = _fast(lines, body, nv, nf)
+    if got is None:
+        got = _slow(lines, body, nv, nf, counts_line, path)
+    vertices, flat, sizes = got
+    pairs = c.boundary_pairs(flat, sizes)
+    return vertices, c.union_edges(pairs, nv), c.split_faces(flat, sizes), ""
+
+
+def _nonblank(lines, start):
+    """(index, tokens) of each non-blank line from lines[start] on."""
+    for k in range(start, len(lines)):
+        toks = lines[k].split()
+        if toks:
+            yield k, toks
+
+
+def _eof(lines) -> int:
+    """Number of the last line (a final newline does not start one)."""
+    return len(lines) - 1 if len(lines) > 1 and not lines[-1] else len(lines)
+
+
+def _header(lines, path):
+    """(nv, nf, index of the first vertex line, line number of the counts)."""
+    rows = _nonblank(lines, 0)
+    first = next(rows, None)
+    if first is None:
+        raise ModelFormatError(path, 1, "the file is empty (expected 'OFF' and then the counts)")
+    k, toks = first
+    m = _HEADER.fullmatch(toks[0])
+    if not m:
+        raise ModelFormatError(path, k + 1, f"{c.show(toks[0])} is not an OFF header "
+                                            f"(expected OFF, COFF, NOFF, STOFF, ...)")
+    if m.group(4) or m.group(5):
+        raise ModelFormatError(path, k + 1, f"{c.show(toks[0])}: 4-D and n-D OFF files are not "
+                                            f"supported (expected 3-D vertices: OFF, COFF, NOFF, ...)")
+    rest = toks[1:]
+    if rest and rest[0].upper() == b"BINARY":
+        raise ModelFormatError(path, k + 1, "binary OFF is not supported (expected a text OFF file)")
+    if not rest:
+        nxt = next(rows, None)
+        if nxt is None:
+            raise ModelFormatError(path, k + 1, "the file ends after the header "
+                                                "(expected the counts: vertices faces edges)")
+        k, rest = nxt
+    line = k + 1
+    nums = [c.parse_int(t) for t in rest[:3]]
+    if len(rest) not in (2, 3) or any(n is None or n < 0 for n in nums):
+        shown = " ".join(t.decode("utf-8", "backslashreplace") for t in rest)
+        raise ModelFormatError(path, line, f"the counts '{shown}' are not 'vertices faces edges' "
+                                           f"(expected two or three whole numbers like 8 6 12)")
+    nv, nf = nums[0], nums[1]
+    if nv == 0:
+        raise ModelFormatError(path, line, "the counts say 0 vertices: no vertices "
+                               "(expected at least one)")
+    # Every vertex and face needs a line; a larger claim is wrong, and refusing it
+    # here means nothing is ever sized by it.
+    left = _eof(lines) - (k + 1)
+    if nv + nf > left:
+        raise ModelFormatError(path, line, f"the counts claim {nv} vertices and {nf} faces, but "
+                                           f"only {left} lines follow (expected one line for each)")
+    return nv, nf, k + 1, line
+
+
+def _fast(lines, body, nv, nf):
+    """The same as _slow for files with no blank lines inside the tables, or None."""
+    vparsed = c.fast_float_rows(b"\n".join(lines[body:body + nv]))
+    fparsed = c.fast_int_rows(b"\n".join(lines[body + nv:body + nv + nf])) if nf else \
+        (np.zeros(0, np.int64), np.zeros(0, np.int64))
+    if vparsed is None or fparsed is None or b"".join(lines[body + nv + nf:]).split():
+        return None
+    vals, counts = vparsed
+    if len(counts) != nv or (counts < 3).any():
+        return None
+    vertices = vals[c.row_starts(counts)[:, None] + np.arange(3)]
+    if not (np.isfinite(vertices).all() and (np.abs(vertices) <= c.MAX_COORDINATE).all()):
+        return None
+    if nf == 0:
+        return vertices, np.zeros(0, np.int64), np.zeros(0, np.int64)
+    ivals, fcounts = fparsed
+    if len(fcounts) != nf or (fcounts < 1).any():
+        return None
+    starts = c.row_starts(fcounts)
+    sizes = ivals[starts]
+    if (sizes < 3).any() or (fcounts < sizes + 1).any():
+        return None
+    # Position of each value within its row: 1..size are indices, the rest colour.
+    pos = np.arange(len(ivals)) - np.repeat(starts, fcounts)
+    flat = ivals[(pos >= 1) & (pos <= np.repeat(sizes, fcounts))]
+    if ((flat < 0) | (flat >= nv)).any():
+        return None
+    return vertices, flat, sizes
+
+
+def _slow(lines, body, nv, nf, counts_line, path):
+    vertices, flat, sizes = [], [], []
+    rows = _nonblank(lines, body)
+    for i in range(nv):
+        row = next(rows, None)
+        if row is None:
+            raise ModelFormatError(path, _eof(lines), f"the file ends after {i} of the {nv} vertices "
+                                                     f"announced on line {counts_line}")
+        k, toks = row
+        if len(toks) < 3:
+            raise ModelFormatError(path, k + 1, f"vertex {i} has {len(toks)} values (expected x y z, "
+                                                f"optionally followed by normals, colours, ...)")
+        xyz = []
+        for axis, tok in zip("xyz", toks):
+            x, err = c.float_field(tok, f"vertex {i}: {axis}")
+            if err:
+                raise ModelFormatError(path, k + 1, err)
+            xyz.append(x)
+        vertices.append(xyz)
+    for j in range(nf):
+        row = next(rows, None)
+        if row is None:
+            raise ModelFormatError(path, _eof(lines), f"the file ends after {j} of the {nf} faces "
+                                                     f"announced on line {counts_line}")
+        k, toks = row
+        size = c.parse_int(toks[0])
+        if size is None or size < 3:
+            raise ModelFormatError(path, k + 1, f"face {j} starts with {c.show(toks[0])} (expected "
+                                                f"its number of vertices, 3 or more)")
+        if len(toks) - 1 < size:
+            raise ModelFormatError(path, k + 1, f"face {j} says {size} vertices but lists "
+                                                f"{len(toks) - 1} (expected {size} indices)")
+        for tok in toks[1:size + 1]:
+            v = c.parse_int(tok)
+            if v is None or not 0 <= v < nv:
+                what = c.show(tok) if v is None else str(v)
+                raise ModelFormatError(path, k + 1, f"face {j} names vertex {what}, but there are "
+                                                    f"{nv} vertices (0\u2013{nv - 1})")
+            flat.append(v)
+        sizes.append(size)
+    extra = next(rows, None)
+    if extra is not None:
+        raise ModelFormatError(path, extra[0] + 1, f"a line after the last of the {nf} faces "
+                                                   f"announced on line {counts_line} (expected the "
+                                                   f"counts to match the file)")
+    return (np.array(vertices, dtype=np.float64).reshape(-1, 3),
+            np.array(flat, dtype=np.int64), np.array(sizes, dtype=np.int64))

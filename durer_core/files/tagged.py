@@ -1,0 +1,332 @@
+"""The book's tagged format (CGPP 3e section 3.5), read and written.
+
+    # Cube model by jfh          '#' starts a comment anywhere on a line
+    name: cube                   optional
+    nVerts: 8                    optional; checked against the table
+    vertTable:
+    0   -0.5  -0.5  2.5          index x y z; indices 0, 1, 2, ... in order
+    nEdges: 12                   optional
+    edgeTable:
+    0   0  1                     index vertex vertex
+    nFaces: 6                    optional
+    faceTable:
+    0   0 1 2 3                  index, then 3 or more vertices, counter-clockwise
+
+Edges are exactly the edgeTable and faces exactly the faceTable.
+"""
+
+from __future__ import annotations
+
+import difflib
+import re
+
+import numpy as np
+
+from . import common as c
+from .errors import ModelFormatError
+
+TABLES = {"vertTable": "vertices", "edgeTable": "edges", "faceTable": "faces"}
+COUNTS = {"nVerts": "vertTable", "nEdges": "edgeTable", "nFaces": "faceTable"}
+TAGS = ("name", "nVerts", "vertTable", "nEdges", "edgeTable", "nFaces", "faceTable")
+
+# A tag is a word and a colon at the start of a line; rows start with a digit.
+_TAG_LINE = re.compile(rb"(?m)^[ \t\r\x0b\x0c]*([A-Za-z_][A-Za-z0-9_]*)[ \t\r\x0b\x0c]*:([^\n]*)")
+# A vertTable row whose first token is not plain digits ("1.0", "1e0", "-0").
+_INDEX_NOT_DIGITS = re.compile(rb"(?m)^[ \t\r\x0b\x0c]*[0-9]*[^0-9 \t\r\x0b\x0c\n]")
+_NAME_ESCAPE = re.compile(r"\\(\\|x[0-9a-fA-F]{2}|u[0-9a-fA-F]{4}|U[0-9a-fA-F]{8})")
+
+
+class _Table:
+    """One parsed table.  rows: (n, k) array (vertices float64, edges int64) or a
+    list of (k,) int64 faces; lines: (n,) 1-based line of each row."""
+
+    def __init__(self, rows, lines, tag_line):
+        self.rows, self.lines, self.tag_line = rows, np.asarray(lines, np.int64), tag_line
+
+    def span(self) -> str:
+        if len(self.lines) == 0:
+            return f"the table on line {self.tag_line}"
+        return f"lines {self.lines[0]}\u2013{self.lines[-1]}"
+
+
+def parse(data: bytes, path) -> tuple:
+    """(vertices (n, 3) float64, edges (m, 2) int64, faces list of (k,) int64, name)."""
+    if data.startswith(c.BOM):
+        data = data[len(c.BOM):]
+    text = c.strip_comments(data)
+    total_lines = c.last_line(text)
+    tables: dict[str, _Table] = {}
+    counts: dict[str, tuple[int, int]] = {}     # tag -> (value, line)
+    name = ""
+    seen: dict[str, int] = {}
+    n_vertices = None
+
+    def fail(line, reason):
+        raise ModelFormatError(path, line, reason)
+
+    matches = list(_TAG_LINE.finditer(text))
+    line, pos = 1, 0
+    bounds = [m.start() for m in matches[1:]] + [len(text)]
+    _blank_or_fail(text[:matches[0].start() if matches else len(text)], 1, path)
+    for m, end in zip(matches, bounds):
+        line += text.count(b"\n", pos, m.start())
+        pos = m.start()
+        tag = m.group(1).decode("ascii")
+        value = m.group(2).strip(c.WHITESPACE)
+        body_start = m.end() + 1
+        body = text[body_start:end] if body_start <= end else b""
+        if tag not in TAGS:
+            fail(line, _unknown_tag(tag))
+        if tag in seen:
+            fail(line, f"a second '{tag}:' (the first is on line {seen[tag]}; expected each tag once)")
+        seen[tag] = line
+        if tag == "name":
+            name = _name(value, path, line)
+            _blank_or_fail(body, line + 1, path)
+        elif tag in COUNTS:
+            counts[tag] = (_count(tag, value, total_lines, path, line), line)
+            _blank_or_fail(body, line + 1, path)
+        else:
+            if value:
+                fail(line, f"unexpected {c.show(value)} after '{tag}:' "
+                           f"(expected the rows to start on the next line)")
+            if tag != "vertTable" and n_vertices is None:
+                fail(line, f"'{tag}:' comes before the vertTable: (expected the vertices "
+                           f"first, so that the {TABLES[tag]} can name them)")
+            reader = {"vertTable": _vertices, "edgeTable": _edges, "faceTable": _faces}[tag]
+            tables[tag] = reader(body, line + 1, line, n_vertices, path)
+            if tag == "vertTable":
+                n_vertices = len(tables[tag].rows)
+                if n_vertices == 0:
+                    fail(line, "the vertTable is empty: no vertices "
+                               "(expected rows 'index x y z' below it)")
+
+    if "vertTable" not in tables:
+        fail(total_lines, "the file has no vertTable: (expected a line 'vertTable:' "
+                          "followed by rows 'index x y z')")
+    for tag, (value, line) in counts.items():
+        table = tables.get(COUNTS[tag])
+        have = 0 if table is None else len(table.rows)
+        if value != have:
+            where = (f"there is no {COUNTS[tag]}:" if table is None
+                     else f"the {COUNTS[tag]} ({table.span()}) has {have} rows")
+            fail(line, f"{tag}: {value}, but {where} (expected the two to agree)")
+    edges = tables["edgeTable"].rows if "edgeTable" in tables else np.zeros((0, 2), np.int64)
+    faces = tables["faceTable"].rows if "faceTable" in tables else []
+    return tables["vertTable"].rows, edges, faces, name
+
+
+# -- tags ---------------------------------------------------------------------------
+def _unknown_tag(tag: str) -> str:
+    close = difflib.get_close_matches(tag, TAGS, n=1)
+    if not close:
+        close = [t for t in TAGS if t.lower() == tag.lower()]
+    hint = f"did you mean '{close[0]}:'? " if close else ""
+    return f"unknown tag '{tag}:' ({hint}tags are case-sensitive: {', '.join(t + ':' for t in TAGS)})"
+
+
+def _name(value: bytes, path, line) -> str:
+    try:
+        s = value.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ModelFormatError(path, line, f"the name {c.show(value)} is not valid UTF-8 "
+                                           f"(expected UTF-8 text)") from None
+    return unescape_name(s)
+
+
+def _count(tag, value: bytes, total_lines: int, path, line) -> int:
+    n = c.parse_int(value)
+    if n is None or n < 0:
+        raise ModelFormatError(path, line, f"{tag}: {c.show(value)} is not a count "
+                                           f"(expected a whole number like 8)")
+    # Each row needs a line of its own: a larger count cannot be right, and checking
+    # it here means nothing is ever sized by it.
+    if n > total_lines:
+        raise ModelFormatError(path, line, f"{tag}: {n} claims more rows than the whole file "
+                                           f"has lines ({total_lines})")
+    return n
+
+
+def _blank_or_fail(body: bytes, first_line: int, path) -> None:
+    """Text that belongs to no table must be blank."""
+    stripped = body.lstrip(c.WHITESPACE)
+    if not stripped:
+        return
+    line = first_line + body.count(b"\n", 0, len(body) - len(stripped))
+    row = stripped.split(b"\n", 1)[0].strip(c.WHITESPACE)
+    word = row.split()[0].decode("utf-8", "replace")
+    if word in TAGS:
+        raise ModelFormatError(path, line, f"'{word}' needs a colon (expected '{word}:')")
+    raise ModelFormatError(path, line, f"the row {c.show(row)} is outside any table "
+                                       f"(expected it below a vertTable:, edgeTable: or faceTable: line)")
+
+
+def _word_check(toks, lineno, path, table):
+    """A table row that starts with a word is most likely a tag without its colon."""
+    word = toks[0].decode("utf-8", "replace")
+    if word in TAGS:
+        raise ModelFormatError(path, lineno, f"'{word}' needs a colon (expected '{word}:')")
+
+
+def _index(tok: bytes, expected: int, lineno: int, path, table: str) -> None:
+    i = c.parse_int(tok)
+    if i is None:
+        raise ModelFormatError(path, lineno, f"the {table} row index {c.show(tok)} is not a whole "
+                                             f"number (expected {expected})")
+    if i != expected:
+        raise ModelFormatError(path, lineno, f"the {table} row index {i} is out of order "
+                                             f"(expected {expected}: rows are numbered 0, 1, 2, ... in order)")
+
+
+def _vertex_ref(tok: bytes, n: int, lineno: int, path, what: str) -> int:
+    v = c.parse_int(tok)
+    if v is None:
+        raise ModelFormatError(path, lineno, f"{what} names vertex {c.show(tok)}, which is not a "
+                                             f"whole number (expected an index 0\u2013{n - 1})")
+    if not 0 <= v < n:
+        raise ModelFormatError(path, lineno, f"{what} names vertex {v}, but the vertTable has "
+                                             f"{n} vertices (0\u2013{n - 1})")
+    return v
+
+
+# -- tables: a fast path over regular rows, then the line-by-line definition -------
+def _vertices(body, first_line, tag_line, _n, path) -> _Table:
+    fast = c.fast_float_rows(body)
+    if fast is not None and not _INDEX_NOT_DIGITS.search(body):
+        vals, counts = fast
+        if ((counts == 0) | (counts == 4)).all():
+            rows = vals.reshape(-1, 4)
+            xyz = rows[:, 1:]
+            if (np.array_equal(rows[:, 0], np.arange(len(rows)))
+                    and np.isfinite(xyz).all() and (np.abs(xyz) <= c.MAX_COORDINATE).all()):
+                return _Table(np.ascontiguousarray(xyz), first_line + np.flatnonzero(counts), tag_line)
+    rows, lines = [], []
+    for k, raw in enumerate(body.split(b"\n")):
+        toks = raw.split()
+        if not toks:
+            continue
+        lineno = first_line + k
+        _word_check(toks, lineno, path, "vertTable")
+        if len(toks) != 4:
+            raise ModelFormatError(path, lineno, f"a vertTable row has {len(toks)} fields "
+                                                 f"(expected 4: index x y z)")
+        _index(toks[0], len(rows), lineno, path, "vertTable")
+        xyz = []
+        for axis, tok in zip("xyz", toks[1:]):
+            x, err = c.float_field(tok, f"vertex {len(rows)}: {axis}")
+            if err:
+                raise ModelFormatError(path, lineno, err)
+            xyz.append(x)
+        rows.append(xyz)
+        lines.append(lineno)
+    return _Table(np.array(rows, dtype=np.float64).reshape(-1, 3), lines, tag_line)
+
+
+def _edges(body, first_line, tag_line, n, path) -> _Table:
+    fast = c.fast_int_rows(body)
+    if fast is not None:
+        vals, counts = fast
+        if ((counts == 0) | (counts == 3)).all():
+            rows = vals.reshape(-1, 3)
+            e = rows[:, 1:]
+            if (np.array_equal(rows[:, 0], np.arange(len(rows)))
+                    and ((e >= 0) & (e < n)).all() and (e[:, 0] != e[:, 1]).all()):
+                return _Table(np.ascontiguousarray(e), first_line + np.flatnonzero(counts), tag_line)
+    rows, lines = [], []
+    for k, raw in enumerate(body.split(b"\n")):
+        toks = raw.split()
+        if not toks:
+            continue
+        lineno = first_line + k
+        _word_check(toks, lineno, path, "edgeTable")
+        if len(toks) != 3:
+            raise ModelFormatError(path, lineno, f"an edgeTable row has {len(toks)} fields "
+                                                 f"(expected 3: index vertex vertex)")
+        j = len(rows)
+        _index(toks[0], j, lineno, path, "edgeTable")
+        a = _vertex_ref(toks[1], n, lineno, path, f"edge {j}")
+        b = _vertex_ref(toks[2], n, lineno, path, f"edge {j}")
+        if a == b:
+            raise ModelFormatError(path, lineno, f"edge {j} joins vertex {a} to itself "
+                                                 f"(expected two different vertices)")
+        rows.append((a, b))
+        lines.append(lineno)
+    return _Table(np.array(rows, dtype=np.int64).reshape(-1, 2), lines, tag_line)
+
+
+def _faces(body, first_line, tag_line, n, path) -> _Table:
+    fast = c.fast_int_rows(body)
+    if fast is not None:
+        vals, counts = fast
+        if ((counts == 0) | (counts >= 4)).all():
+            used = counts[counts > 0]
+            starts = c.row_starts(used)
+            keep = np.ones(len(vals), dtype=bool)
+            keep[starts] = False
+            refs = vals[keep]
+            if (np.array_equal(vals[starts], np.arange(len(used)))
+                    and ((refs >= 0) & (refs < n)).all()):
+                return _Table(c.split_faces(refs, used - 1), first_line + np.flatnonzero(counts),
+                              tag_line)
+    rows, lines = [], []
+    for k, raw in enumerate(body.split(b"\n")):
+        toks = raw.split()
+        if not toks:
+            continue
+        lineno = first_line + k
+        _word_check(toks, lineno, path, "faceTable")
+        j = len(rows)
+        _index(toks[0], j, lineno, path, "faceTable")
+        if len(toks) < 4:
+            raise ModelFormatError(path, lineno, f"face {j} lists {len(toks) - 1} vertices "
+                                                 f"(expected at least 3 after the index)")
+        rows.append(np.array([_vertex_ref(t, n, lineno, path, f"face {j}") for t in toks[1:]],
+                             dtype=np.int64))
+        lines.append(lineno)
+    return _Table(rows, lines, tag_line)
+
+
+# -- writing ------------------------------------------------------------------------
+def escape_name(name: str) -> str:
+    """The name on one line with no '#': backslash, '#', unprintable characters and
+    spaces at either end become \\\\, \\xNN, \\uNNNN or \\UNNNNNNNN."""
+    out = []
+    last = len(name) - 1
+    for i, ch in enumerate(name):
+        o = ord(ch)
+        if ch == "\\":
+            out.append("\\\\")
+        elif ch == "#" or not ch.isprintable() or (ch.isspace() and i in (0, last)):
+            out.append(f"\\x{o:02x}" if o < 0x100 else f"\\u{o:04x}" if o < 0x10000 else f"\\U{o:08x}")
+        else:
+            out.append(ch)
+    return "".join(out)
+
+
+def unescape_name(s: str) -> str:
+    """Inverse of escape_name; a backslash not starting one of its escapes is kept."""
+    def sub(m):
+        e = m.group(1)
+        if e == "\\":
+            return "\\"
+        o = int(e[1:], 16)
+        return chr(o) if o <= 0x10FFFF else m.group(0)
+    return _NAME_ESCAPE.sub(sub, s)
+
+
+def write(model) -> bytes:
+    """The model in the tagged format; floats as repr, so they read back bit for bit."""
+    out = ["# Duerer model file (CGPP 3e section 3.5 tagged format)"]
+    if model.name:
+        out.append(f"name: {escape_name(model.name)}")
+    out.append(f"nVerts: {len(model.vertices)}")
+    out.append("vertTable:")
+    out.extend(f"{i} {x!r} {y!r} {z!r}" for i, (x, y, z) in enumerate(model.vertices.tolist()))
+    out.append(f"nEdges: {len(model.edges)}")
+    out.append("edgeTable:")
+    out.extend(f"{i} {a} {b}" for i, (a, b) in enumerate(model.edges.tolist()))
+    if model.faces:
+        out.append(f"nFaces: {len(model.faces)}")
+        out.append("faceTable:")
+        out.extend(f"{i} " + " ".join(map(str, f.tolist())) for i, f in enumerate(model.faces))
+    return ("\n".join(out) + "\n").encode("utf-8")
