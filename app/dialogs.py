@@ -63,6 +63,10 @@ class ViewDialog(QDialog):
         lay.addWidget(note)
         lay.addWidget(self.error_label)
         lay.addWidget(buttons)
+        # room for a two-line message from the start, and an explicit minimum, so a
+        # message does not make the layout resize the dialog under the user's hands
+        self.error_label.setMinimumHeight(2 * self.fontMetrics().lineSpacing() + 4)
+        self.setMinimumSize(max(360, self.sizeHint().width()), self.sizeHint().height())
 
     def restore_defaults(self) -> None:
         d = dc.View()
@@ -89,6 +93,7 @@ class ViewDialog(QDialog):
         except ValueError as e:
             self.error_label.setText(str(e))
             return
+        self.error_label.clear()
         super().accept()
 
     def result_view(self) -> dc.View:

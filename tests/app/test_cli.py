@@ -1,0 +1,262 @@
+"""python main.py: exit codes, --export-json, --snapshot, and the headless default."""
+
+import json
+import os
+import struct
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPointF
+from PySide6.QtGui import QColor, QImage
+
+import durer_core as dc
+from app import cli, style
+from app.snapshot import snapshot
+from app.window import MainWindow
+
+from .conftest import centred_cube, requires_loader, write_tagged
+
+ROOT = Path(__file__).resolve().parents[2]
+MAIN = str(ROOT / "main.py")
+
+
+def run_main(*args, cwd=None, env=None, timeout=60):
+    e = dict(os.environ) if env is None else env
+    return subprocess.run([sys.executable, MAIN, *args], cwd=cwd or ROOT, env=e,
+                          capture_output=True, text=True, timeout=timeout)
+
+
+def png_size(path) -> tuple[int, int]:
+    data = Path(path).read_bytes()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    return struct.unpack(">II", data[16:24])
+
+
+def one_line_error(err: str) -> str:
+    assert "Traceback" not in err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert lines[0].startswith("durer: ")
+    return lines[0]
+
+
+# -- --export-json ----------------------------------------------------------------------
+def read_json(tmp_path, *args):
+    out = tmp_path / "d.json"
+    assert cli.main([*args, "--export-json", str(out)]) == 0
+    return json.loads(out.read_text(encoding="utf-8"))
+
+
+def check_json(doc, expected: dc.Drawing, view=dc.View()):
+    assert doc["view"] == view.as_dict()
+    assert [d["vertex"] for d in doc["dots"]] == expected.dot_vertices.tolist()
+    assert [d["mm"] for d in doc["dots"]] == expected.dots.tolist()      # exactly
+    assert [s["edge"] for s in doc["segments"]] == expected.segment_edges.tolist()
+    assert [s["mm"] for s in doc["segments"]] == expected.segments.tolist()
+    assert [s["clipped"] for s in doc["segments"]] == expected.segment_clipped.tolist()
+
+
+def test_export_json_is_the_cores_drawing_of_the_cube(tmp_path):
+    doc = read_json(tmp_path)
+    assert doc["model"] == "cube"
+    assert set(doc) == {"model", "view", "dots", "segments"}
+    check_json(doc, dc.render(dc.cube()))
+    assert doc["view"]["far"] is None
+    assert doc["dots"][3]["vertex"] == 3
+    assert doc["dots"][3]["mm"] == pytest.approx([30.0, 30.0], abs=1e-12)   # Figure 3.7b
+
+
+def test_export_json_rotate_is_n_clicks(tmp_path, qtbot):
+    doc = read_json(tmp_path, "--rotate", "-7", "--plane", "yz", "--precision", "exact")
+    r = dc.Rotation()
+    for _ in range(7):
+        r.step("yz", -0.05)
+    check_json(doc, dc.render(r.apply(dc.cube()), precision="exact"))
+    # ... and N clicks of the window's button give the very same numbers
+    w = MainWindow(persist=False)
+    qtbot.addWidget(w)
+    w.set_plane("yz")
+    w.set_precision("exact")
+    for _ in range(7):
+        w.rotate_minus_action.trigger()
+    check_json(doc, w.current_drawing())
+    near = dc.render(dc.cube().rotated("yz", -0.35))
+    assert np.abs(np.array([d["mm"] for d in doc["dots"]]) - near.dots).max() < 1e-12
+
+
+def test_export_json_to_stdout(capsys):
+    assert cli.main(["--export-json", "-"]) == 0
+    assert json.loads(capsys.readouterr().out)["model"] == "cube"
+
+
+@requires_loader
+def test_export_json_places_an_origin_centred_model(tmp_path):
+    v, e = centred_cube()
+    path = write_tagged(tmp_path / "centred.durer", v, e, name="centred")
+    doc = read_json(tmp_path, path)
+    loaded = dc.load_model(path)
+    assert dc.needs_framing(loaded, dc.View())
+    check_json(doc, dc.render(dc.frame_model(loaded, dc.View())))
+    assert doc["model"] == "centred" and len(doc["dots"]) == 8
+
+
+def test_export_json_creates_no_qapplication(tmp_path):
+    out = tmp_path / "d.json"
+    code = ("import sys; from app.cli import main; rc = main(['--export-json', %r]); "
+            "print(rc, any(m.startswith('PySide6') for m in sys.modules))" % str(out))
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
+                       text=True, timeout=60)
+    assert r.stdout.split() == ["0", "False"], r.stderr
+    assert json.loads(out.read_text())["model"] == "cube"
+
+
+# -- exit codes -----------------------------------------------------------------------
+@pytest.mark.parametrize("args", [
+    ["--plane", "zz"], ["--rotate", "x"], ["--precision", "float16"], ["--frobnicate"],
+    ["--snapshot", "a.gif"], ["--snapshot", "a.png", "--export-json", "a.json"],
+    ["a.durer", "b.durer"],
+])
+def test_bad_arguments_exit_2_with_one_line(args, capsys):
+    assert cli.main(args) == 2
+    captured = capsys.readouterr()
+    one_line_error(captured.err)
+    assert captured.out == ""
+
+
+def test_help_exits_0(capsys):
+    assert cli.main(["--help"]) == 0
+    assert "--export-json" in capsys.readouterr().out
+
+
+def test_unwritable_output_exits_2(tmp_path, capsys):
+    assert cli.main(["--export-json", str(tmp_path / "no" / "d.json")]) == 2
+    assert str(tmp_path / "no" / "d.json") in one_line_error(capsys.readouterr().err)
+    assert cli.main(["--snapshot", str(tmp_path / "no" / "s.png")]) == 2
+    assert "s.png" in one_line_error(capsys.readouterr().err)
+    assert list(tmp_path.iterdir()) == []
+
+
+@requires_loader
+def test_missing_and_bad_model_files_exit_2(tmp_path, capsys):
+    missing = tmp_path / "missing.durer"
+    assert cli.main([str(missing), "--export-json", str(tmp_path / "d.json")]) == 2
+    line = one_line_error(capsys.readouterr().err)
+    assert str(missing) in line and "No such file" in line
+    bad = tmp_path / "bad.durer"
+    bad.write_text("vertTable:\n0 0 0 1\n1 0 zero 1\n", encoding="utf-8")
+    assert cli.main([str(bad), "--export-json", str(tmp_path / "d.json")]) == 2
+    assert f"{bad}:3:" in one_line_error(capsys.readouterr().err)
+    assert cli.main([str(tmp_path), "--snapshot", str(tmp_path / "s.png")]) == 2
+    one_line_error(capsys.readouterr().err)
+    assert not (tmp_path / "d.json").exists() and not (tmp_path / "s.png").exists()
+
+
+def test_bad_arguments_in_a_real_process_exit_2_without_traceback():
+    r = run_main("--rotate", "lots")
+    assert r.returncode == 2
+    assert "--rotate" in one_line_error(r.stderr)
+
+
+# -- --snapshot -------------------------------------------------------------------------
+def test_snapshot_in_a_subprocess_is_1200_by_900(tmp_path):
+    out = tmp_path / "shot.png"
+    r = run_main("--snapshot", str(out), "--rotate", "2")
+    assert r.returncode == 0, r.stderr
+    assert r.stderr == "" and r.stdout == ""
+    assert png_size(out) == (1200, 900)
+    assert [p.name for p in tmp_path.iterdir()] == ["shot.png"]      # no temp file left
+
+
+def test_snapshot_svg_and_pdf(qtbot, tmp_path):
+    w = MainWindow(persist=False)
+    qtbot.addWidget(w)
+    snapshot(w, str(tmp_path / "s.svg"))
+    snapshot(w, str(tmp_path / "s.pdf"))
+    svg = (tmp_path / "s.svg").read_text(encoding="utf-8")
+    assert "<svg" in svg and 'viewBox="0 0 1200 900"' in svg
+    assert (tmp_path / "s.pdf").read_bytes().startswith(b"%PDF")
+    with pytest.raises(ValueError):
+        snapshot(w, str(tmp_path / "s.bmp"))
+
+
+def close(c: QColor, ref: QColor, tol=40) -> bool:
+    return all(abs(a - b) <= tol for a, b in zip(c.getRgb()[:3], ref.getRgb()[:3]))
+
+
+def test_snapshot_pixels_show_the_cubes_edges_where_the_core_put_them(qtbot, tmp_path):
+    w = MainWindow(persist=False)
+    qtbot.addWidget(w)
+    out = tmp_path / "s.png"
+    snapshot(w, str(out))
+    img = QImage(str(out))
+    assert (img.width(), img.height()) == (1200, 900)
+    paper = w.paper
+
+    def pixel(x_mm, y_mm):
+        p = paper.viewportTransform().map(QPointF(x_mm, y_mm))
+        q = paper.viewport().mapTo(w, p.toPoint())
+        return img.pixelColor(q)
+
+    d = w.current_drawing()
+    for seg in d.segments:
+        for t in (0.3, 0.5, 0.7):      # along the segment, away from the dots
+            x, y = seg[0] + t * (seg[1] - seg[0])
+            assert close(pixel(x, y), style.SEGMENT_COLOR), (seg, t, pixel(x, y).name())
+    for x, y in d.dots:
+        assert close(pixel(x, y), style.DOT_FILL), ((x, y), pixel(x, y).name())
+    # inside the front face, between the edges: paper, not ink
+    for x, y in [(52.5, 47.5), (33.5, 52.5), (47.5, 66.5)]:       # off the grid lines
+        c = pixel(x, y)
+        assert not close(c, style.SEGMENT_COLOR, 20) and not close(c, style.DOT_FILL, 20)
+        assert min(c.getRgb()[:3]) > 150, c.name()
+
+
+# -- headless ---------------------------------------------------------------------------
+def headless_env(**changes):
+    env = dict(os.environ)
+    for k, v in changes.items():
+        if v is None:
+            env.pop(k, None)
+        else:
+            env[k] = v
+    return env
+
+
+@pytest.mark.parametrize("env", [
+    {"QT_QPA_PLATFORM": "offscreen"},
+    {"QT_QPA_PLATFORM": None, "DISPLAY": None, "WAYLAND_DISPLAY": None},
+    # a display that is named but cannot be opened: Qt's fallback list, not an abort
+    {"QT_QPA_PLATFORM": None, "DISPLAY": ":97", "WAYLAND_DISPLAY": None},
+], ids=["offscreen", "no-display", "dead-display"])
+def test_headless_default_writes_durer_png_in_cwd(tmp_path, env):
+    r = run_main(cwd=tmp_path, env=headless_env(**env))
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr
+    assert "no window" in r.stderr and "durer.png" in r.stderr
+    assert png_size(tmp_path / "durer.png") == (1200, 900)
+
+
+@requires_loader
+def test_headless_with_a_bad_model_exits_2(tmp_path):
+    (tmp_path / "bad.obj").write_text("v 0 0 1\nl 1 9\n", encoding="utf-8")
+    r = run_main("bad.obj", cwd=tmp_path, env=headless_env(QT_QPA_PLATFORM="offscreen"))
+    assert r.returncode == 2
+    assert "bad.obj" in one_line_error(r.stderr)
+    assert not (tmp_path / "durer.png").exists()
+
+
+@pytest.mark.parametrize("env, reason", [
+    ({"QT_QPA_PLATFORM": "minimal", "DISPLAY": ":0"}, "minimal"),
+    ({"DISPLAY": "", "WAYLAND_DISPLAY": ""}, "DISPLAY"),
+    ({"QT_QPA_PLATFORM": "xcb"}, "DISPLAY"),
+    ({"DISPLAY": ":0"}, None),
+    ({"WAYLAND_DISPLAY": "wayland-0"}, None),
+    ({"QT_QPA_PLATFORM": "vnc"}, None),
+])
+def test_headless_reason(env, reason):
+    got = cli.headless_reason(env, "linux")
+    assert (got is None) if reason is None else (reason in got)
+    assert cli.headless_reason({}, "win32") is None
