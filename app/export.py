@@ -1,4 +1,23 @@
-"""Export the picture: File > Export as PNG, SVG or PDF."""
+"""Export the picture: File > Export as PNG, SVG or PDF.
+
+What is exported is the figure as the book prints it (Figure 3.8): the graph paper
+(grid, axes with their numbers, arrows and "X"/"Y"), the picture square 0..scale and
+the drawing's dots and segments as shown (hidden dots or segments stay hidden), over
+GraphPaper.picture_rect(): the square plus a MARGIN_MM (14 mm) margin on every side
+for the numbers and arrows.  For the default scale of 100 mm that is 128 x 128 mm.
+Pan and zoom do not matter: the export is always that rectangle.
+
+- SVG: true scale, width and height in mm, 10 user units per mm (254 dpi), so the
+  size is exact to 0.1 mm.
+- PDF: true scale, one page the size of the rectangle with no margins (PDF page
+  sizes are in points, 1/72 inch, so it is within 0.2 mm).
+- PNG: 10 px per mm (254 dpi, recorded in the file), 1280 x 1280 px for the default
+  picture; a picture wider than 400 mm (margin included) is written at a lower
+  resolution so that no side exceeds MAX_PNG_PX (4000) pixels.
+
+Lines that are hairlines on screen are 0.12 mm in an export, dots and segments
+keep their true size in mm (radius 1.5 mm, 0.6 mm wide).
+"""
 
 from __future__ import annotations
 
@@ -15,9 +34,9 @@ from .paper import PaperLook, paint_paper
 #: sizes in mm need no rounding beyond 0.1 mm.
 PX_PER_MM = 10.0
 DPI = 254
-#: A PNG side never exceeds this many pixels: pictures wider than ~600 mm are
-#: written at a lower resolution (still recorded in the file's dots-per-metre).
-MAX_PNG_PX = 6000
+#: A PNG side never exceeds this many pixels: pictures wider than 400 mm (with
+#: their margin) are written at a lower resolution, recorded in the file.
+MAX_PNG_PX = 4000
 #: Exported lines and labels, in device pixels at PX_PER_MM: 0.12 mm hairlines and
 #: 2.2 mm (about 6 pt) labels, sizes that read well on paper.
 EXPORT_LOOK = PaperLook(hairline=1.2, font_px=22.0, px_per_ui=2.0)
