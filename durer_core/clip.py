@@ -97,8 +97,9 @@ class Frame:
         t0, p0 = self._entering(dist, ea, eb, ca)
         t1, p1 = self._entering(dist, eb, ea, cb)
         visible = t0 + t1 < 1
-        ea, eb = ea[visible], eb[visible]
-        t0, t1, p0, p1 = t0[visible], t1[visible], p0[visible], p1[visible]
+        if not visible.all():
+            ea, eb = ea[visible], eb[visible]
+            t0, t1, p0, p1 = t0[visible], t1[visible], p0[visible], p1[visible]
         ends = np.empty((len(ea), 2, 2), dtype=np.float64)
         for k, (a, b, t, p) in enumerate(((ea, eb, t0, p0), (eb, ea, t1, p1))):
             rows = np.flatnonzero(p >= 0)

@@ -22,8 +22,9 @@ def needs_framing(model: Model, view: View) -> bool:
 
 def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
     """(3,) float64: the translation that puts the model's bounding-box centre on the
-    ray from the eye through the window's centre, at the depth where the box's front
-    face spans about `fill` of the window.  Zeros for an empty model."""
+    ray from the eye through the window's centre, at the depth where the projected
+    bounding box just fits the central `fill` of the window.  Zeros for an empty
+    model."""
     if not 0 < fill <= 1:
         raise ValueError(f"fill must be in (0, 1], got {fill!r}")
     v = model.vertices
@@ -31,18 +32,19 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
         return np.zeros(3)
     lo, hi = v.min(axis=0), v.max(axis=0)
     center = lo / 2 + hi / 2
-    half = hi / 2 - lo / 2                       # cannot overflow, unlike (hi - lo) / 2
-    h = float(max(half[0], half[1]))            # what the window has to hold
-    depth_half = float(half[2])
-    if h > 0:
-        # the front face at depth z - depth_half projects to 2h / (z - depth_half),
-        # which should be fill * width
-        z = depth_half + 2 * h / (fill * view.width)
-    else:                                        # a point or a line along z
-        z = depth_half + 1.0
-    z = max(z, depth_half + 2 * view.near)       # keep the front in front of near
+    hx, hy, hz = (float(h) for h in hi / 2 - lo / 2)   # cannot overflow, unlike hi - lo
     cx = view.xmin / 2 + view.xmax / 2
     cy = view.ymin / 2 + view.ymax / 2
+    # With the centre at z * (cx, cy, 1), a corner (sx hx, sy hy, sz hz) away from it
+    # projects at x/z - cx = (sx hx - cx sz hz) / (z + sz hz).  Asking every corner
+    # for |x/z - cx| <= fill * width / 2 gives the depth below; the front corners
+    # (sz = -1) are the binding ones.
+    reach = max(hx + abs(cx) * hz, hy + abs(cy) * hz)
+    if reach > 0:
+        z = hz + 2 * reach / (fill * view.width)
+    else:                                        # a single point
+        z = 1.0
+    z = max(z, hz + 2 * view.near)               # keep the front in front of near
     target = np.array([cx * z, cy * z, z])
     return target - center
 

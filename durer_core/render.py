@@ -78,21 +78,26 @@ def _render_float(vertices, edges, view, precision, strategy):
 
     if strategy == "vertex":
         # project each vertex once (the dots), then gather per edge
-        pv = np.empty((len(x), 2), dtype=np.float64)
+        pv = np.zeros((len(x), 2), dtype=np.float64)
         pv[inside] = dots
         ea, eb = edges[:, 0], edges[:, 1]
+        ca, cb = code.take(ea), code.take(eb)
+        ends = pv.take(edges, axis=0)
     else:
         # project both ends of every edge: the edge list's ends become the points
-        ends = edges.ravel()
-        x, y, z = x.take(ends), y.take(ends), z.take(ends)
+        flat = edges.ravel()
+        x, y, z = x.take(flat), y.take(flat), z.take(flat)
         dist = f.distances(x, y, z)
         code = f.outcodes(dist)
         ins = np.flatnonzero(code == 0)
-        pv = np.empty((len(x), 2), dtype=np.float64)
+        pv = np.zeros((len(x), 2), dtype=np.float64)
         pv[ins] = _project_mm(f, x, y, z, ins, view.scale)
-        ea = np.arange(0, len(ends), 2)
+        ea = np.arange(0, len(flat), 2)
         eb = ea + 1
-    segs, seg_edges, clipped = _segments(f, x, y, z, dist, code, pv, ea, eb, view.scale)
+        ca, cb = code[0::2], code[1::2]
+        ends = pv.reshape(-1, 2, 2)
+    segs, seg_edges, clipped = _segments(f, x, y, z, dist, pv, ends, ea, eb, ca, cb,
+                                         view.scale)
     return dots, inside.astype(np.int64), segs, seg_edges, clipped
 
 
@@ -102,32 +107,37 @@ def _project_mm(f, x, y, z, rows, scale) -> np.ndarray:
     return _to_mm(u, v, scale)
 
 
-def _segments(f, x, y, z, dist, code, pv, ea, eb, scale):
+def _segments(f, x, y, z, dist, pv, ends, ea, eb, ca, cb, scale):
     """Segments of edges ea[i] -> eb[i] over points x, y, z : (n,), in edge order.
-    pv : (n, 2) mm of the points, valid where they are inside."""
-    ca, cb = code.take(ea), code.take(eb)
-    accept = (ca | cb) == 0
-    cand = np.flatnonzero(~accept & ((ca & cb) == 0))
-    acc = np.flatnonzero(accept)
-    seg_acc = np.empty((len(acc), 2, 2), dtype=np.float64)
-    seg_acc[:, 0] = pv.take(ea.take(acc), axis=0)
-    seg_acc[:, 1] = pv.take(eb.take(acc), axis=0)
-    if len(cand) == 0:
-        return seg_acc, acc, np.zeros((len(acc), 2), dtype=bool)
 
-    vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
-                               ca.take(cand), cb.take(cand), scale)
+    pv   : (n, 2) mm of the points, valid where they are inside
+    ends : (m, 2, 2) pv gathered per edge, valid where both ends are inside; the rows
+           of clipped edges are overwritten in place
+    ca, cb : (m,) outcodes of the edges' ends
+    """
+    accept = (ca | cb) == 0
+    cmask = ~accept & ((ca & cb) == 0)
+    if cmask.all():                      # every edge needs clipping: no gathers
+        cand = np.arange(len(cmask))
+        vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea, eb, ca, cb, scale)
+    else:
+        cand = np.flatnonzero(cmask)
+        vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
+                                   ca.take(cand), cb.take(cand), scale)
     cvis = cand[vis]
-    # merge the two kinds back into ascending edge order
+    ends[cvis] = seg_c
     keep = accept
     keep[cvis] = True
-    seg_edges = np.flatnonzero(keep)
-    rank = np.cumsum(keep) - 1
-    segs = np.empty((len(seg_edges), 2, 2), dtype=np.float64)
+    if keep.all():                       # nothing dropped: no copy at all
+        seg_edges = np.arange(len(keep))
+        segs = ends
+        rank = cvis
+    else:
+        seg_edges = np.flatnonzero(keep)
+        segs = ends[keep]
+        rank = (np.cumsum(keep) - 1).take(cvis)
     clipped = np.zeros((len(seg_edges), 2), dtype=bool)
-    segs[rank.take(acc)] = seg_acc
-    segs[rank.take(cvis)] = seg_c
-    clipped[rank.take(cvis)] = cclip
+    clipped[rank] = cclip
     return segs, seg_edges, clipped
 
 

@@ -1,0 +1,82 @@
+"""The accumulated rotation and the placement of eye-centred models."""
+
+import numpy as np
+import pytest
+
+import durer_core as dc
+
+
+def test_one_step_equals_rotated():
+    r = dc.Rotation()
+    r.step("xy", 0.05)
+    m = dc.cube()
+    assert np.abs(r.apply(m).vertices - m.rotated("xy", 0.05).vertices).max() <= 1e-15
+    assert r.describe() == "xy +0.050 rad"
+
+
+def test_steps_premultiply_in_room_axes():
+    r = dc.Rotation()
+    r.step("xy", 0.3)
+    r.step("yz", -0.2)
+    want = dc.plane_rotation("yz", -0.2) @ dc.plane_rotation("xy", 0.3)
+    assert np.abs(r.matrix - want).max() < 1e-15
+    assert r.total("xy") == 0.3 and r.total("yz") == -0.2 and r.total("xz") == 0
+    assert r.describe() == "xy +0.300 rad, yz -0.200 rad"
+
+
+def test_100000_clicks_equal_one_rotation_by_the_total():
+    r = dc.Rotation()
+    r.step("xy", 0.05, 100_000)
+    m = dc.cube()
+    a = dc.render(r.apply(m))
+    b = dc.render(m.rotated("xy", 100_000 * 0.05))
+    assert np.abs(a.segments - b.segments).max() <= 1e-9
+    assert np.abs(r.matrix @ r.matrix.T - np.eye(3)).max() < 1e-15
+    assert r.total("xy") == pytest.approx(5000.0, abs=1e-9)
+
+
+def test_negative_count_turns_back_and_reset():
+    r = dc.Rotation()
+    r.step("xz", 0.05, 3)
+    r.step("xz", 0.05, -3)
+    assert np.abs(r.matrix - np.eye(3)).max() < 1e-15
+    assert r.total("xz") == 0
+    r.step("xy", 0.1)
+    r.reset()
+    assert r.is_identity() and r.describe() == "none"
+    m = dc.cube()
+    assert r.apply(m) is m
+
+
+def test_cube_needs_no_framing_but_book_sample_does():
+    v = dc.View()
+    assert not dc.needs_framing(dc.cube(), v)
+    centred = dc.cube().translated((0, 0, -3))
+    assert dc.needs_framing(centred, v)
+    assert not dc.needs_framing(dc.Model([], []), v)
+
+
+@pytest.mark.parametrize("view", [dc.View(), dc.View(xmin=0.5, xmax=1.5, ymin=-2, ymax=-1)])
+def test_framing_centres_the_box_on_the_window_ray_and_fills_80_percent(view):
+    centred = dc.cube().translated((0, 0, -3))
+    placed = dc.frame_model(centred, view)
+    off = placed.vertices - centred.vertices
+    assert np.allclose(off, off[0])                  # a pure translation
+    c = placed.bounding_box_center()
+    cx, cy = (view.xmin + view.xmax) / 2, (view.ymin + view.ymax) / 2
+    assert c[0] / c[2] == pytest.approx(cx) and c[1] / c[2] == pytest.approx(cy)
+    d = dc.render(placed, view)
+    assert d.n_clipped == 0 and len(d.dots) == 8     # all of it in view
+    # the farthest corner from the picture's centre reaches 80 % of its half-width
+    reach = np.abs(d.dots - 50).max()
+    assert reach == pytest.approx(40, abs=1e-9)
+
+
+def test_framing_a_single_point_and_a_flat_model():
+    v = dc.View()
+    p = dc.frame_model(dc.Model([[0, 0, 0]], []), v)
+    assert p.vertices[0, 2] > v.near and len(dc.render(p, v).dots) == 1
+    flat = dc.Model([[-1, -1, 0], [1, 1, 0]], [[0, 1]])
+    d = dc.render(dc.frame_model(flat, v), v)
+    assert d.segments.shape == (1, 2, 2)
+    assert np.abs(d.segments - [[[90, 10], [10, 90]]]).max() < 1e-9
