@@ -51,7 +51,7 @@ def _scene_scale(vertices: np.ndarray, view: View, precision: str) -> float:
     """A power of two s such that s * |P| * max(1, |window|) stays below the limit."""
     if len(vertices) == 0:
         return 1.0
-    m = float(np.abs(vertices).max())
+    m = max(float(vertices.max()), -float(vertices.min()))
     if precision == "float32" and m > float(np.finfo(np.float32).max):
         raise ValueError(f"coordinates up to {m:g} overflow float32; use float64")
     w = max(1.0, abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
@@ -81,7 +81,7 @@ def _render_float(vertices, edges, view, precision, strategy):
         pv = np.zeros((len(x), 2), dtype=np.float64)
         pv[inside] = dots
         ea, eb = edges[:, 0], edges[:, 1]
-        ca, cb = code.take(ea), code.take(eb)
+        codes = code.take(edges)
         ends = pv.take(edges, axis=0)
     else:
         # project both ends of every edge: the edge list's ends become the points
@@ -94,9 +94,9 @@ def _render_float(vertices, edges, view, precision, strategy):
         pv[ins] = _project_mm(f, x, y, z, ins, view.scale)
         ea = np.arange(0, len(flat), 2)
         eb = ea + 1
-        ca, cb = code[0::2], code[1::2]
+        codes = code.reshape(-1, 2)
         ends = pv.reshape(-1, 2, 2)
-    segs, seg_edges, clipped = _segments(f, x, y, z, dist, pv, ends, ea, eb, ca, cb,
+    segs, seg_edges, clipped = _segments(f, x, y, z, dist, pv, ends, ea, eb, codes,
                                          view.scale)
     return dots, inside.astype(np.int64), segs, seg_edges, clipped
 
@@ -107,23 +107,27 @@ def _project_mm(f, x, y, z, rows, scale) -> np.ndarray:
     return _to_mm(u, v, scale)
 
 
-def _segments(f, x, y, z, dist, pv, ends, ea, eb, ca, cb, scale):
+def _segments(f, x, y, z, dist, pv, ends, ea, eb, codes, scale):
     """Segments of edges ea[i] -> eb[i] over points x, y, z : (n,), in edge order.
 
     pv   : (n, 2) mm of the points, valid where they are inside
     ends : (m, 2, 2) pv gathered per edge, valid where both ends are inside; the rows
            of clipped edges are overwritten in place
-    ca, cb : (m,) outcodes of the edges' ends
+    codes : (m, 2) uint8, C-contiguous: the outcodes of the edges' two ends
     """
-    accept = (ca | cb) == 0
-    cmask = ~accept & ((ca & cb) == 0)
+    # both ends' codes at once, as one 16-bit word per edge
+    pair = codes.view(np.uint16).reshape(-1)
+    accept = pair == 0
+    cmask = ~accept & ((pair & (pair >> 8) & 0xFF) == 0)
     if cmask.all():                      # every edge needs clipping: no gathers
         cand = np.arange(len(cmask))
-        vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea, eb, ca, cb, scale)
+        vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea, eb, codes[:, 0], codes[:, 1],
+                                   scale)
     else:
         cand = np.flatnonzero(cmask)
+        cc = codes.take(cand, axis=0)
         vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
-                                   ca.take(cand), cb.take(cand), scale)
+                                   cc[:, 0], cc[:, 1], scale)
     cvis = cand[vis]
     ends[cvis] = seg_c
     keep = accept

@@ -1,0 +1,109 @@
+"""Render benchmarks: render() against the no-clipping baseline, and the
+strategy x precision x size table with errors against the exact renderer.
+
+    .venv/bin/python bench/bench_render.py [--quick]
+
+Times are the best of several runs (the machine is shared; the best run is the one
+least disturbed).  Errors are the largest and median distance in mm between a
+segment end and the exact (Fraction) answer, over a sample of edges.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import platform
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+import durer_core as dc  # noqa: E402
+from baseline import baseline  # noqa: E402
+from scenes import inside_scene, random_scene, straddle_scene  # noqa: E402
+
+
+def best_time(fn, repeat: int) -> float:
+    times = []
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def targets(m: int, repeat: int) -> None:
+    print(f"## render() against the baseline, {m:,} edges (best of {repeat})\n")
+    print("| scene | baseline ms | render ms | ratio | target |")
+    print("|---|---:|---:|---:|---:|")
+    for name, make, target in (("mostly inside", inside_scene, 2.0),
+                               ("every edge straddles a plane", straddle_scene, 5.0)):
+        v, e = make(m)
+        model = dc.Model(v, e)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tb = best_time(lambda: baseline(model.vertices, model.edges), repeat)
+        tr = best_time(lambda: dc.render(model), repeat)
+        ok = "met" if tr / tb <= target else "MISSED"
+        print(f"| {name} | {tb * 1e3:.1f} | {tr * 1e3:.1f} | {tr / tb:.2f}x | "
+              f"<= {target:g}x {ok} |")
+    print()
+
+
+def errors(model: dc.Model, d: dc.Drawing, sample: np.ndarray) -> tuple[float, float]:
+    """Max and median end error (mm) of `d` against exact, over edges `sample`."""
+    sub = dc.Model(model.vertices, model.edges[sample])
+    ex = dc.render(sub, precision="exact")
+    got = dict(zip(d.segment_edges.tolist(), d.segments))
+    errs = []
+    for k, j in enumerate(ex.segment_edges.tolist()):
+        e = int(sample[j])
+        if e in got:
+            errs.append(np.abs(got[e] - ex.segments[k]).max())
+    if not errs:
+        return float("nan"), float("nan")
+    return float(np.max(errs)), float(np.median(errs))
+
+
+def table(sizes, repeat: int, exact_limit: int) -> None:
+    print("## strategy x precision x size (random scenes crossing every plane)\n")
+    print("| edges | strategy | precision | ms | max error mm | median error mm |")
+    print("|---:|---|---|---:|---:|---:|")
+    rng = np.random.default_rng(5)
+    for m in sizes:
+        v, e = random_scene(m)
+        model = dc.Model(v, e)
+        sample = np.sort(rng.choice(m, size=min(m, 1000), replace=False))
+        for strategy in dc.STRATEGIES:
+            for precision in dc.PRECISIONS:
+                if precision == "exact" and m > exact_limit:
+                    continue
+                reps = 1 if precision == "exact" else repeat
+                t = best_time(lambda: dc.render(model, precision=precision,
+                                                strategy=strategy), reps)
+                d = dc.render(model, precision=precision, strategy=strategy)
+                mx, med = errors(model, d, sample)
+                print(f"| {m:,} | {strategy} | {precision} | {t * 1e3:.1f} | "
+                      f"{mx:.2e} | {med:.2e} |")
+    print()
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="smaller sizes, fewer runs")
+    args = ap.parse_args()
+    print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python "
+          f"{platform.python_version()}, numpy {np.__version__}\n")
+    if args.quick:
+        targets(100_000, 3)
+        table([1_000, 10_000], 3, 1_000)
+    else:
+        targets(1_000_000, 7)
+        table([1_000, 10_000, 100_000, 1_000_000], 5, 10_000)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
