@@ -212,6 +212,15 @@ def run(args) -> int:
               file=sys.stderr)
         return 0
 
+    window = open_window(args)
+    window.show()
+    return app.exec()
+
+
+def open_window(args):
+    """The interactive window for `args` (a QApplication must exist): the user's
+    preferences apply, the model joins the recent files, and an exception nobody
+    caught becomes a message box."""
     from . import settings as prefs
     from .window import MainWindow, install_excepthook
     scene = build_scene(args, keep_file_coordinates=prefs.get_bool("keep_file_coordinates"))
@@ -222,8 +231,7 @@ def run(args) -> int:
         prefs.add_recent_file(scene.path)
         prefs.set_last_folder(scene.path)
         window.rebuild_recent_menu()
-    window.show()
-    return app.exec()
+    return window
 
 
 def main(argv=None) -> int:
@@ -236,4 +244,9 @@ def main(argv=None) -> int:
         print(f"{PROG}: {e}", file=sys.stderr)
     except SystemExit as e:            # --help
         return e.code if isinstance(e.code, int) else 0
+    except Exception as e:             # noqa: BLE001 - a bug; still no traceback
+        print(f"{PROG}: internal error: {type(e).__name__}: {e}", file=sys.stderr)
+        if os.environ.get("DURER_DEBUG"):
+            raise
+        return 1
     return 2

@@ -32,11 +32,13 @@ class StatusFields:
                              "clipping, then updating the canvas")
         self.cursor = _label("The mouse position in picture millimetres (y up)")
         self.cursor.setMinimumWidth(150)
-        for i, w in enumerate((self.counts, self.rotation, self.placement, self.timing,
-                               self.cursor)):
+        # The counts are a "normal" widget: a temporary message (Opened..., moved by...)
+        # takes their place for a few seconds instead of being squeezed to nothing.
+        self.counts.setStyleSheet("QLabel { padding: 0 8px; }")
+        bar.addWidget(self.counts, 1)
+        for w in (self.rotation, self.placement, self.timing, self.cursor):
             # a thin rule between fields: the default style draws none
-            w.setStyleSheet("QLabel { padding: 0 8px; %s }"
-                            % ("" if i == 0 else "border-left: 1px solid palette(mid);"))
+            w.setStyleSheet("QLabel { padding: 0 8px; border-left: 1px solid palette(mid); }")
             bar.addPermanentWidget(w)
         self.update_cursor(None, None)
 

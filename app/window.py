@@ -15,7 +15,7 @@ import sys
 import time
 import traceback
 
-from PySide6.QtCore import QSize, Qt, QTimer
+from PySide6.QtCore import QEvent, QSize, Qt, QTimer
 from PySide6.QtGui import QAction, QActionGroup, QCloseEvent, QIcon, QKeySequence
 from PySide6.QtWidgets import (QApplication, QComboBox, QDialog, QDoubleSpinBox,
                                QFileDialog, QLabel, QMainWindow, QMenu, QMessageBox,
@@ -92,6 +92,7 @@ class MainWindow(QMainWindow):
         self.setCentralWidget(self.paper)
         self.status = StatusFields(self.statusBar())
         self.paper.cursor_moved.connect(self.status.update_cursor)
+        self.paper.viewport().installEventFilter(self)     # to blank the cursor on leave
 
         self._make_actions()
         self._make_menus()
@@ -141,7 +142,7 @@ class MainWindow(QMainWindow):
         self.export_action = self._action("&Export picture…", self.export_dialog, "Ctrl+E",
                                           "Save the picture square as PNG, SVG or PDF "
                                           "(SVG and PDF at true scale)")
-        self.quit_action = self._action("&Quit", self.close, QKeySequence.StandardKey.Quit)
+        self.quit_action = self._action("&Quit", self.close, "Ctrl+Q")
 
         self.fit_action = self._action("&Fit", self.fit, "Ctrl+0",
                                        "Fit the picture square to the window")
@@ -328,6 +329,11 @@ class MainWindow(QMainWindow):
         else:
             self.setWindowTitle(f"{name} (built in) — {APP_NAME}")
 
+    def eventFilter(self, watched, event) -> bool:
+        if event.type() == QEvent.Type.Leave and watched is self.paper.viewport():
+            self.status.update_cursor(None, None)
+        return super().eventFilter(watched, event)
+
     def showEvent(self, event) -> None:
         super().showEvent(event)
         if not self._fitted:
@@ -371,8 +377,8 @@ class MainWindow(QMainWindow):
         s = self.scene
         if s.placed_by == "auto":
             self.statusBar().showMessage(
-                f"{what}: it was not in front of the eye, so it was moved by "
-                f"{format_offset(s.offset)} (the file is unchanged)", 15000)
+                f"{what}: not in front of the eye, so moved by {format_offset(s.offset)} "
+                "(the file is unchanged)", 15000)
         else:
             self.statusBar().showMessage(what, 5000)
 
@@ -613,7 +619,9 @@ class MainWindow(QMainWindow):
 
     def _ask_save_path(self, title: str, filters: str, default_suffix: str) -> str:
         folder = prefs.last_folder() if self._persist else os.getcwd()
-        name = (self.scene.loaded.name or "durer") + default_suffix
+        stem = "".join(c if c.isalnum() or c in "-_. " else "_"
+                       for c in (self.scene.loaded.name or "durer")).strip() or "durer"
+        name = stem + default_suffix
         path, chosen = QFileDialog.getSaveFileName(self, title, os.path.join(folder, name),
                                                    filters)
         if path and not os.path.splitext(path)[1]:

@@ -260,3 +260,23 @@ def test_headless_reason(env, reason):
     got = cli.headless_reason(env, "linux")
     assert (got is None) if reason is None else (reason in got)
     assert cli.headless_reason({}, "win32") is None
+
+
+# -- the interactive window -----------------------------------------------------------
+@requires_loader
+def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
+    monkeypatch.setattr(sys, "excepthook", sys.excepthook)
+    path = str(ROOT / "models" / "book-sample.durer")
+    w = cli.open_window(cli.parse_args([path, "--plane", "yz", "--rotate", "2"]))
+    qtbot.addWidget(w)
+    assert w.plane() == "yz" and w.plane_box.currentText() == "yz"
+    assert w.scene.rotation.total("yz") == pytest.approx(0.1)
+    assert np.any(w.scene.offset)                         # placed in front of the eye
+    from app import settings as prefs
+    assert prefs.recent_files() == [path]
+    assert sys.excepthook is not sys.__excepthook__
+    # "Keep file coordinates" is the user's preference, and the window honours it
+    prefs.set_bool("keep_file_coordinates", True)
+    w2 = cli.open_window(cli.parse_args([path]))
+    qtbot.addWidget(w2)
+    assert not np.any(w2.scene.offset) and w2.keep_coords_action.isChecked()
