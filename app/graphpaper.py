@@ -50,6 +50,9 @@ class GraphPaper(QGraphicsView):
         super().__init__(parent)
         self._scene = QGraphicsScene(self)
         self._scene.setSceneRect(-EXTENT_MM, -EXTENT_MM, 2 * EXTENT_MM, 2 * EXTENT_MM)
+        # Every item moves on every rotate click: a BSP index would be rebuilt each
+        # time for nothing.
+        self._scene.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
         self.setScene(self._scene)
         self._layer = ItemLayer(self._scene)
         self._scale = 100.0          # the picture square's side (drawing.scale)

@@ -23,24 +23,26 @@ from . import style
 from .tooltips import edge_tooltip, vertex_tooltip
 
 
-class _DotItem(QGraphicsEllipseItem):
-    """A dot; `index` is its row in drawing.dots."""
-
-    def __init__(self, parent):
-        r = style.DOT_RADIUS_MM
-        super().__init__(-r, -r, 2 * r, 2 * r, parent)
-        self.setPen(style.dot_pen())
-        self.setBrush(style.dot_brush())
-        self.index = 0
+# Plain Qt items, not Python subclasses: a subclass makes Qt ask Python for every
+# paint() and boundingRect(), which costs about 20 us per item per repaint.  Each
+# item's row in the Drawing is its place in the layer's list, kept in data(ROW).
+ROW = 0
 
 
-class _SegmentItem(QGraphicsLineItem):
-    """A segment; `index` is its row in drawing.segments."""
+def _new_dot(parent: QGraphicsItem, row: int) -> QGraphicsEllipseItem:
+    r = style.DOT_RADIUS_MM
+    item = QGraphicsEllipseItem(-r, -r, 2 * r, 2 * r, parent)
+    item.setPen(style.dot_pen())
+    item.setBrush(style.dot_brush())
+    item.setData(ROW, row)
+    return item
 
-    def __init__(self, parent):
-        super().__init__(parent)
-        self.setPen(style.segment_pen())
-        self.index = 0
+
+def _new_segment(parent: QGraphicsItem, row: int) -> QGraphicsLineItem:
+    item = QGraphicsLineItem(parent)
+    item.setPen(style.segment_pen())
+    item.setData(ROW, row)
+    return item
 
 
 def _container(scene: QGraphicsScene, z: float) -> QGraphicsRectItem:
@@ -61,8 +63,8 @@ class ItemLayer:
         self._scene = scene
         self._segment_parent = _container(scene, style.SEGMENT_Z)
         self._dot_parent = _container(scene, style.DOT_Z)
-        self._dots: list[_DotItem] = []
-        self._segments: list[_SegmentItem] = []
+        self._dots: list[QGraphicsEllipseItem] = []
+        self._segments: list[QGraphicsLineItem] = []
         self._drawing = None
         self._model = None
 
@@ -70,15 +72,13 @@ class ItemLayer:
     def set_drawing(self, drawing, model) -> None:
         self._drawing, self._model = drawing, model
         dots = drawing.dots
-        _resize(self._dots, len(dots), lambda: _DotItem(self._dot_parent), self._scene)
-        for i, (item, p) in enumerate(zip(self._dots, dots.tolist())):
-            item.index = i
+        _resize(self._dots, len(dots), lambda i: _new_dot(self._dot_parent, i), self._scene)
+        for item, p in zip(self._dots, dots.tolist()):
             item.setPos(p[0], p[1])
         segs = drawing.segments
-        _resize(self._segments, len(segs), lambda: _SegmentItem(self._segment_parent),
+        _resize(self._segments, len(segs), lambda i: _new_segment(self._segment_parent, i),
                 self._scene)
-        for i, (item, s) in enumerate(zip(self._segments, segs.tolist())):
-            item.index = i
+        for item, s in zip(self._segments, segs.tolist()):
             item.setLine(QLineF(s[0][0], s[0][1], s[1][0], s[1][1]))
 
     def set_dots_visible(self, on: bool) -> None:
@@ -114,11 +114,12 @@ class ItemLayer:
                                       Qt.SortOrder.DescendingOrder):
             if not item.isVisible():
                 continue
-            if isinstance(item, _DotItem):
+            parent = item.parentItem()
+            if parent is self._dot_parent:
                 d = item.pos() - pos
-                dots.append((d.x() * d.x() + d.y() * d.y(), item.index))
-            elif isinstance(item, _SegmentItem) and segment is None:
-                segment = item.index
+                dots.append((d.x() * d.x() + d.y() * d.y(), item.data(ROW)))
+            elif parent is self._segment_parent and segment is None:
+                segment = item.data(ROW)
         if dots:
             return self._dot_text(min(dots)[1])
         if segment is not None:
@@ -144,9 +145,9 @@ class ItemLayer:
 
 
 def _resize(items: list, n: int, make, scene: QGraphicsScene) -> None:
-    """Grow or shrink `items` to n, making new ones with make() and taking surplus
+    """Grow or shrink `items` to n, making item i with make(i) and taking surplus
     ones out of the scene (their Python references go with them)."""
     while len(items) < n:
-        items.append(make())
+        items.append(make(len(items)))
     while len(items) > n:
         scene.removeItem(items.pop())

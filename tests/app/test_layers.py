@@ -69,8 +69,8 @@ def test_dots_are_stacked_above_segments(scene):
     layer.set_drawing(d, m)
     # Vertex 0 at (70, 30) is where edges 0, 3 and 4 start: a dot and three segments.
     under = [type(i).__name__ for i in scene.items(QPointF(70, 30)) if i.isVisible()]
-    assert under[0] == "_DotItem"
-    assert under.count("_SegmentItem") == 3
+    assert under[0] == "QGraphicsEllipseItem"
+    assert under.count("QGraphicsLineItem") == 3
 
 
 def test_tooltip_of_a_dot_and_of_a_segment(scene):
