@@ -1,6 +1,12 @@
 """GraphPaper: the canvas.  A QGraphicsView over a scene whose units are millimetres,
 y up, showing a Drawing's dots and segments on graph paper (the book's GraphPaper,
 Listing 3.6 and Figure 3.8).
+
+The wheel zooms about the cursor (1.2x a notch), dragging pans, hovering a dot or a
+segment shows its tooltip (from the layer, so a batched layer can answer too), and
+every mouse move reports the position in mm through cursor_moved.  The paper is
+drawn in drawBackground (only the exposed part, cosmetic lines); numbers of an axis
+that is panned out of sight stick to the view's edge, drawn in drawForeground.
 """
 
 from __future__ import annotations
