@@ -15,12 +15,16 @@ import numpy as np
 from . import common as c
 from .errors import ModelFormatError
 
-# A v, f or l statement: the keyword alone, then whitespace or the end of the line.
-_STMT = re.compile(rb"(?m)^[ \t\r\x0b\x0c]*([vfl])(?![^ \t\r\x0b\x0c\n])([^\n]*)")
-_NAME = re.compile(rb"(?m)^[ \t\r\x0b\x0c]*o[ \t\x0b\x0c]+([^\n]*)")
-# "/t/n" after a vertex index; only the index is used.  (A token with no index,
-# "/2", is kept so that the bulk parser refuses it and the slow path reports it.)
-_SLASHES = re.compile(rb"(?<=[0-9])/[^ \t\r\x0b\x0c\n]*")
+# v, f and l statements: the keyword alone, then whitespace or the end of the line.
+# Searched in b"\n" + text (see common.py for why the leading newline).
+_WS = rb"[ \t\r\x0b\x0c]*"
+_STMT = {k: re.compile(rb"\n" + _WS + k + rb"(?![^ \t\r\x0b\x0c\n])([^\n]*)") for k in (b"v", b"f", b"l")}
+_ANY = re.compile(rb"\n" + _WS + rb"([vfl])(?![^ \t\r\x0b\x0c\n])([^\n]*)")
+_FL = re.compile(rb"\n" + _WS + rb"[fl](?![^ \t\r\x0b\x0c\n])")
+_NAME = re.compile(rb"\n" + _WS + rb"o[ \t\x0b\x0c]+([^\n]*)")
+# "/t/n" after a vertex index; only the index is used.
+_SEPARATORS = [bytes([b]) for b in c.WHITESPACE]
+_SLASHES = re.compile(rb"/[^ \t\r\x0b\x0c\n]*")
 
 
 def parse(data: bytes, path) -> tuple:
@@ -31,7 +35,7 @@ def parse(data: bytes, path) -> tuple:
     if data.startswith(c.BOM):
         data = data[len(c.BOM):]
     text = c.strip_comments(data)
-    m = _NAME.search(text)
+    m = _NAME.search(b"\n" + text)
     name = m.group(1).strip(c.WHITESPACE).decode("utf-8", "replace") if m else ""
     got = _fast(text) if b"\\" not in text else None
     if got is None:
@@ -45,9 +49,18 @@ def parse(data: bytes, path) -> tuple:
 
 # -- the fast path: all v, f and l statements at once -------------------------------
 def _fast(text: bytes):
-    found = _STMT.findall(text)
-    kinds = np.frombuffer(b"".join(k for k, _ in found), dtype=np.uint8)
-    rest = {k: b"\n".join([r for kk, r in found if kk == k]) for k in (b"v", b"f", b"l")}
+    t = b"\n" + text
+    first = _FL.search(t)
+    rest = {k: _STMT[k].findall(t) for k in (b"v", b"f", b"l")}
+    if first is None or not (rest[b"f"] and rest[b"l"]) and not _STMT[b"v"].search(t, first.start()):
+        # The usual file: every v before the first f or l, and faces or polylines
+        # but not both, so statement order needs no bookkeeping.
+        kinds = np.frombuffer(b"v" * len(rest[b"v"]) + b"f" * len(rest[b"f"]) + b"l" * len(rest[b"l"]),
+                              dtype=np.uint8)
+    else:
+        found = _ANY.findall(t)
+        kinds = np.frombuffer(b"".join(k for k, _ in found), dtype=np.uint8)
+    rest = {k: b"\n".join(r) for k, r in rest.items()}
     is_v = kinds == ord("v")
     nv = int(is_v.sum())
     if nv == 0:
@@ -70,7 +83,13 @@ def _fast(text: bytes):
         sel = kinds == ord(kw)
         if not sel.any():
             continue
-        parsed = c.fast_int_rows(_SLASHES.sub(b"", rest[kw]))
+        refs_text = rest[kw]
+        if b"/" in refs_text:
+            # A token with no index ("/2") would vanish: leave it to the slow path.
+            if refs_text.startswith(b"/") or any(w + b"/" in refs_text for w in _SEPARATORS):
+                return None
+            refs_text = _SLASHES.sub(b"", refs_text)
+        parsed = c.fast_int_rows(refs_text)
         if parsed is None:
             return None
         refs, rc = parsed

@@ -30,9 +30,9 @@ COUNTS = {"nVerts": "vertTable", "nEdges": "edgeTable", "nFaces": "faceTable"}
 TAGS = ("name", "nVerts", "vertTable", "nEdges", "edgeTable", "nFaces", "faceTable")
 
 # A tag is a word and a colon at the start of a line; rows start with a digit.
-_TAG_LINE = re.compile(rb"(?m)^[ \t\r\x0b\x0c]*([A-Za-z_][A-Za-z0-9_]*)[ \t\r\x0b\x0c]*:([^\n]*)")
+_TAG_LINE = re.compile(rb"\n[ \t\r\x0b\x0c]*([A-Za-z_][A-Za-z0-9_]*)[ \t\r\x0b\x0c]*:([^\n]*)")
 # A vertTable row whose first token is not plain digits ("1.0", "1e0", "-0").
-_INDEX_NOT_DIGITS = re.compile(rb"(?m)^[ \t\r\x0b\x0c]*[0-9]*[^0-9 \t\r\x0b\x0c\n]")
+_INDEX_NOT_DIGITS = re.compile(rb"\n[ \t\r\x0b\x0c]*[0-9]*[^0-9 \t\r\x0b\x0c\n]")
 _NAME_ESCAPE = re.compile(r"\\(\\|x[0-9a-fA-F]{2}|u[0-9a-fA-F]{4}|U[0-9a-fA-F]{8})")
 
 
@@ -64,7 +64,9 @@ def parse(data: bytes, path) -> tuple:
     def fail(line, reason):
         raise ModelFormatError(path, line, reason)
 
-    matches = list(_TAG_LINE.finditer(text))
+    # Offsets in b"\n" + text are one more than in text: a match's start is the
+    # offset in text of its line, its end that of the newline ending it.
+    matches = list(_TAG_LINE.finditer(b"\n" + text))
     line, pos = 1, 0
     bounds = [m.start() for m in matches[1:]] + [len(text)]
     _blank_or_fail(text[:matches[0].start() if matches else len(text)], 1, path)
@@ -73,7 +75,7 @@ def parse(data: bytes, path) -> tuple:
         pos = m.start()
         tag = m.group(1).decode("ascii")
         value = m.group(2).strip(c.WHITESPACE)
-        body_start = m.end() + 1
+        body_start = m.end()
         body = text[body_start:end] if body_start <= end else b""
         if tag not in TAGS:
             fail(line, _unknown_tag(tag))
@@ -192,7 +194,7 @@ def _vertex_ref(tok: bytes, n: int, lineno: int, path, what: str) -> int:
 # -- tables: a fast path over regular rows, then the line-by-line definition -------
 def _vertices(body, first_line, tag_line, _n, path) -> _Table:
     fast = c.fast_float_rows(body)
-    if fast is not None and not _INDEX_NOT_DIGITS.search(body):
+    if fast is not None and not _INDEX_NOT_DIGITS.search(b"\n" + body):
         vals, counts = fast
         if ((counts == 0) | (counts == 4)).all():
             rows = vals.reshape(-1, 4)
