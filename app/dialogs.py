@@ -44,7 +44,7 @@ class ViewDialog(QDialog):
             e.textEdited.connect(lambda _t: self.error_label.clear())
             self.edits[key] = e
             form.addRow(label, e)
-        note = QLabel("The window must be square: x max − x min = y max − y min.")
+        note = QLabel("The window must be square (x max − x min = y max − y min).")
         note.setWordWrap(True)
         note.setStyleSheet("color: palette(mid);")
         self.error_label = QLabel()

@@ -57,7 +57,9 @@ def _new_file_mode() -> int:
     return 0o666 & ~umask
 
 
-def _paint(window: QWidget, device, scale: float = 1.0) -> None:
+def _paint(window: QWidget, device, scale: float = 1.0, raster=()) -> None:
+    """Render the window; then paint the widgets in `raster` again as images (for
+    devices that ignore clipping, where those widgets would be painted over)."""
     p = QPainter(device)
     if not p.isActive():
         raise OSError("cannot paint on the output")
@@ -65,6 +67,9 @@ def _paint(window: QWidget, device, scale: float = 1.0) -> None:
         p.setRenderHint(QPainter.RenderHint.Antialiasing)
         p.scale(scale, scale)
         window.render(p, QPoint())
+        for w in raster:
+            if w is not None and w.isVisible():
+                p.drawPixmap(w.mapTo(window, QPoint()), w.grab())
     finally:
         p.end()
 
@@ -86,7 +91,10 @@ def _svg(window: QWidget, path: str, size: QSize) -> None:
     gen.setResolution(96)
     gen.setTitle(window.windowTitle())
     gen.setDescription("A snapshot of the Dürer test bed's window")
-    _paint(window, gen)
+    # QMenuBar fills its empty area through a clip region, which SVG output ignores:
+    # the fill would cover the menu titles, so the bar goes in as a picture.
+    menu_bar = window.menuBar() if hasattr(window, "menuBar") else None
+    _paint(window, gen, raster=(menu_bar,))
 
 
 def _pdf(window: QWidget, path: str, size: QSize) -> None:

@@ -322,6 +322,7 @@ class MainWindow(QMainWindow):
         return self._shown
 
     def _update_title(self) -> None:
+        self.reload_action.setEnabled(bool(self.scene.path))   # the cube has no file
         name = self.scene.loaded.name or "untitled"
         if self.scene.path:
             self.setWindowTitle(f"{name} ({os.path.basename(self.scene.path)}) — {APP_NAME}")

@@ -263,3 +263,9 @@ def test_every_shipped_model_opens_and_rotates(window, boxes, name):
         window.set_plane(plane)
         assert window.rotate_step(+1)
     assert boxes == []
+
+
+def test_reload_is_only_offered_for_a_file(window, in_front):
+    assert not window.reload_action.isEnabled()
+    window.open_model(in_front)
+    assert window.reload_action.isEnabled()
