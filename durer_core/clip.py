@@ -102,8 +102,14 @@ class Frame:
             t0, t1, p0, p1 = t0[visible], t1[visible], p0[visible], p1[visible]
         ends = np.empty((len(ea), 2, 2), dtype=np.float64)
         for k, (a, b, t, p) in enumerate(((ea, eb, t0, p0), (eb, ea, t1, p1))):
-            rows = np.flatnonzero(p >= 0)
-            ends[:, k] = pv.take(a, axis=0)       # the rows of moved ends are replaced
+            moved = p >= 0
+            rows = np.flatnonzero(moved)
+            if len(rows) == 0:
+                ends[:, k] = pv.take(a, axis=0)
+                continue
+            if len(rows) < len(a):                # unmoved ends come from pv
+                still = np.flatnonzero(~moved)
+                ends[still, k] = pv.take(a.take(still), axis=0)
             u, v = self._clipped_end(x, y, z, a.take(rows), b.take(rows),
                                      t.take(rows), p.take(rows))
             ends[rows, k, 0] = u * scale
@@ -115,6 +121,8 @@ class Frame:
         plane that a is outside of, and that plane (-1 where a is inside all)."""
         t = np.zeros(len(ea), dtype=self.dtype)
         plane = np.full(len(ea), -1, dtype=np.int8)
+        if not code.any():
+            return t, plane
         for p, d in enumerate(dist):
             rows = np.flatnonzero(code & np.uint8(1 << p))
             if rows.size == 0:

@@ -82,7 +82,7 @@ def _render_float(vertices, edges, view, precision, strategy):
         pv[inside] = dots
         ea, eb = edges[:, 0], edges[:, 1]
         codes = code.take(edges)
-        ends = pv.take(edges, axis=0)
+        pairs = edges
     else:
         # project both ends of every edge: the edge list's ends become the points
         flat = edges.ravel()
@@ -95,8 +95,8 @@ def _render_float(vertices, edges, view, precision, strategy):
         ea = np.arange(0, len(flat), 2)
         eb = ea + 1
         codes = code.reshape(-1, 2)
-        ends = pv.reshape(-1, 2, 2)
-    segs, seg_edges, clipped = _segments(f, x, y, z, dist, pv, ends, ea, eb, codes,
+        pairs = None
+    segs, seg_edges, clipped = _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes,
                                          view.scale)
     return dots, inside.astype(np.int64), segs, seg_edges, clipped
 
@@ -107,41 +107,57 @@ def _project_mm(f, x, y, z, rows, scale) -> np.ndarray:
     return _to_mm(u, v, scale)
 
 
-def _segments(f, x, y, z, dist, pv, ends, ea, eb, codes, scale):
+def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
     """Segments of edges ea[i] -> eb[i] over points x, y, z : (n,), in edge order.
 
-    pv   : (n, 2) mm of the points, valid where they are inside
-    ends : (m, 2, 2) pv gathered per edge, valid where both ends are inside; the rows
-           of clipped edges are overwritten in place
+    pv    : (n, 2) mm of the points, valid where they are inside
+    pairs : (m, 2) the edges as indices into the points, or None when edge i is
+            the points 2i, 2i + 1 (so pv.reshape(m, 2, 2) is already per edge)
     codes : (m, 2) uint8, C-contiguous: the outcodes of the edges' two ends
     """
+    m = len(codes)
     # both ends' codes at once, as one 16-bit word per edge
     pair = codes.view(np.uint16).reshape(-1)
     accept = pair == 0
     cmask = ~accept & ((pair & (pair >> 8) & 0xFF) == 0)
-    if cmask.all():                      # every edge needs clipping: no gathers
-        cand = np.arange(len(cmask))
+    cand = np.flatnonzero(cmask)
+    if len(cand) == m:                   # every edge needs clipping: no gathers
         vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea, eb, codes[:, 0], codes[:, 1],
                                    scale)
     else:
-        cand = np.flatnonzero(cmask)
         cc = codes.take(cand, axis=0)
         vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
                                    cc[:, 0], cc[:, 1], scale)
     cvis = cand[vis]
-    ends[cvis] = seg_c
-    keep = accept
+    if len(cvis) == m:                   # everything was clipped and is visible
+        return seg_c, cvis, cclip
+    n_acc = int(np.count_nonzero(accept))
+    keep = accept.copy()
     keep[cvis] = True
-    if keep.all():                       # nothing dropped: no copy at all
-        seg_edges = np.arange(len(keep))
-        segs = ends
-        rank = cvis
-    else:
-        seg_edges = np.flatnonzero(keep)
-        segs = ends[keep]
-        rank = (np.cumsum(keep) - 1).take(cvis)
+    seg_edges = np.flatnonzero(keep)
     clipped = np.zeros((len(seg_edges), 2), dtype=bool)
-    clipped[rank] = cclip
+    if 2 * n_acc >= m:
+        # mostly accepted: gather every edge in one pass, patch the clipped, drop the rest
+        segs = pv.take(pairs, axis=0) if pairs is not None else pv.reshape(-1, 2, 2)
+        segs[cvis] = seg_c
+        if len(seg_edges) < m:
+            segs = segs[keep]
+            r = np.searchsorted(seg_edges, cvis)
+        else:
+            r = cvis
+        clipped[r] = cclip
+        return segs, seg_edges, clipped
+    # mostly clipped or dropped: gather only the accepted edges
+    rank = np.cumsum(keep) - 1
+    acc = np.flatnonzero(accept)
+    segs = np.empty((len(seg_edges), 2, 2), dtype=np.float64)
+    if pairs is not None:
+        segs[rank.take(acc)] = pv.take(pairs.take(acc, axis=0), axis=0)
+    else:
+        segs[rank.take(acc)] = pv.reshape(-1, 2, 2).take(acc, axis=0)
+    r = rank.take(cvis)
+    segs[r] = seg_c
+    clipped[r] = cclip
     return segs, seg_edges, clipped
 
 
