@@ -24,25 +24,18 @@ MODEL_SUFFIXES = (".durer", ".txt", ".obj", ".off", ".ply")
 DEFAULT_STEP = 0.05
 
 
-class LoaderMissing(RuntimeError):
-    """The core has no file loader yet (durer_core.load_model)."""
-
-
 def load_model(path: str) -> dc.Model:
-    """dc.load_model(path); raises dc.ModelFormatError / OSError / ValueError."""
-    loader = getattr(dc, "load_model", None)
-    if loader is None:
-        raise LoaderMissing("this version of durer_core cannot read model files")
-    return loader(path)
+    """dc.load_model(path); raises dc.ModelFormatError, OSError or ValueError."""
+    return dc.load_model(path)
+
+
+#: The exceptions a failed load may raise; all of them mean "bad file" (ModelFormatError
+#: is a ValueError, and listed for the reader).
+LOAD_ERRORS: tuple[type[BaseException], ...] = (dc.ModelFormatError, OSError, ValueError)
 
 
 def load_errors() -> tuple[type[BaseException], ...]:
-    """The exceptions a failed load may raise; all of them mean "bad file"."""
-    errs: list[type[BaseException]] = [OSError, ValueError, LoaderMissing]
-    fmt = getattr(dc, "ModelFormatError", None)
-    if isinstance(fmt, type):
-        errs.append(fmt)
-    return tuple(errs)
+    return LOAD_ERRORS
 
 
 @dataclass
