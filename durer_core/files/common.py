@@ -33,6 +33,8 @@ _COMMENT = re.compile(rb"#[^\n]*")
 _FLOAT_CHARS = b"0123456789+-.eE" + WHITESPACE
 _INT_CHARS = b"0123456789+-" + WHITESPACE
 _LONE_SIGN = re.compile(rb"[+-](?![0-9])")
+#: MAX_COORDINATE as people write it ("1e300", not Python's "1e+300").
+MAX_TEXT = f"{MAX_COORDINATE:.0e}".replace("e+", "e")
 _INT_SENTINEL = np.iinfo(np.int64).min
 _INT_MAX = np.iinfo(np.int64).max
 
@@ -77,12 +79,12 @@ def parse_int(token: bytes) -> int | None:
     return int(token) if _INT.fullmatch(token) else None
 
 
-def coordinate_problem(x: float) -> str | None:
-    """Why x cannot be a coordinate, or None when it can."""
-    if x != x or x in (float("inf"), float("-inf")):
+def coordinate_problem(x: float, token: bytes = b"") -> str | None:
+    """Why x (read from token) cannot be a coordinate, or None when it can."""
+    if x != x or (abs(x) == float("inf") and b"n" in token.lower()):
         return "is not finite"
-    if abs(x) > MAX_COORDINATE:
-        return f"is beyond {MAX_COORDINATE:g} in magnitude"
+    if abs(x) > MAX_COORDINATE:            # 1e999 overflows to inf: also "beyond"
+        return f"is beyond {MAX_TEXT} in magnitude"
     return None
 
 
@@ -91,10 +93,10 @@ def float_field(tok: bytes, what: str) -> tuple[float | None, str | None]:
     x = parse_float(tok)
     if x is None:
         return None, f"{what} {show(tok)} is not a number (expected a decimal like -0.5 or 2.5e3)"
-    problem = coordinate_problem(x)
+    problem = coordinate_problem(x, tok)
     if problem:
         return None, (f"{what} {show(tok)} {problem} (expected a finite number "
-                      f"of magnitude at most {MAX_COORDINATE:g})")
+                      f"of magnitude at most {MAX_TEXT})")
     return x, None
 
 
@@ -148,7 +150,8 @@ def fast_int_rows(text: bytes):
 
 def row_starts(counts: np.ndarray) -> np.ndarray:
     """(L,) int64: offset of each row's first value in the flat array."""
-    return np.concatenate(([0], np.cumsum(counts)[:-1])).astype(np.int64)
+    counts = np.asarray(counts, dtype=np.int64)
+    return np.cumsum(counts) - counts
 
 
 # -- edges and faces --------------------------------------------------------------

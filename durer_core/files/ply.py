@@ -118,7 +118,7 @@ def _header(data: bytes, path):
         else:
             fail(f"unknown header line {c.show(raw.strip())} (expected format, element, "
                  f"property, comment or end_header)")
-    end_line = len(head) + 1
+    end_line = len(head)             # head ends with the (empty) start of that line
     if not fmt_seen:
         raise ModelFormatError(path, end_line, "the header has no 'format' line")
     vertex = next((e for e in elements if e.name == "vertex"), None)
@@ -176,7 +176,7 @@ def _check_xyz(xyz: np.ndarray, fail_row):
     if bad.any():
         r = int(np.flatnonzero(bad)[0])
         fail_row(r, f"vertex {r} has the coordinates {tuple(xyz[r].tolist())} (expected finite "
-                    f"numbers of magnitude at most {c.MAX_COORDINATE:g})")
+                    f"numbers of magnitude at most {c.MAX_TEXT})")
 
 
 def _check_refs(flat, sizes, n, el, fail_row):
@@ -383,8 +383,9 @@ class _AsciiBody:
             t = 0
             for i, p in enumerate(el.props):
                 if t >= len(toks):
-                    self.fail(k, f"{el.name} {r} has {len(toks)} values, too few for its "
-                                 f"{len(el.props)} properties (expected a value for each)")
+                    self.fail(k, f"{el.name} {r} ends after {len(toks)} values, before its "
+                                 f"property '{p.name}' (expected a value for each of its "
+                                 f"{len(el.props)} properties)")
                 if p.count_code:
                     n = c.parse_int(toks[t])
                     if n is None or n < 0:

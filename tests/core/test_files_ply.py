@@ -178,8 +178,8 @@ def test_ascii_face_naming_a_missing_vertex(tmp_path):
 
 def test_ascii_short_rows(tmp_path):
     e = error(tmp_path, ascii_ply().replace("nan 1 1 1 255 2 0.5 0.25", "nan 1 1 1 255"))
-    assert (e.line, e.reason) == (25, "vertex 2 has 5 values, too few for its 6 properties "
-                                      "(expected a value for each)")
+    assert (e.line, e.reason) == (25, "vertex 2 ends after 5 values, before its property 'uv' "
+                                      "(expected a value for each of its 6 properties)")
     e = error(tmp_path, ascii_ply().replace("nan 1 1 1 255 2 0.5 0.25", "nan 1 1 1 255 2 0.5"))
     assert (e.line, e.reason) == (25, "vertex 2 says its list has 2 items but only 1 follow (expected 2)")
 
@@ -199,3 +199,8 @@ def test_ascii_too_few_rows(tmp_path):
 def test_ascii_face_count_too_large_reads_the_next_element_as_a_face(tmp_path):
     e = error(tmp_path, ascii_ply(nf=4))
     assert (e.line, e.reason) == (32, "face 3 says its list has 3 items but only 2 follow (expected 3)")
+
+
+def test_header_error_at_an_end_header_that_ends_the_file(tmp_path):
+    e = error(tmp_path, "ply\nelement vertex 1\nproperty float x\nend_header")
+    assert (e.line, e.reason) == (4, "the header has no 'format' line")

@@ -255,8 +255,8 @@ def test_token_that_is_not_a_number(tmp_path):
 
 
 @pytest.mark.parametrize("token, problem", [
-    ("nan", "is not finite"), ("-inf", "is not finite"), ("1e999", "is not finite"),
-    ("1e301", "is beyond 1e+300 in magnitude"),
+    ("nan", "is not finite"), ("-inf", "is not finite"), ("1e999", "is beyond 1e300 in magnitude"),
+    ("1e301", "is beyond 1e300 in magnitude"), ("-Infinity", "is not finite"),
 ])
 def test_non_finite_or_huge_coordinate(tmp_path, token, problem):
     e = error(tmp_path, CUBE_ROWS.replace("6   0.5   0.5  3.5", f"6   0.5   0.5  {token}"))
