@@ -20,6 +20,11 @@ import numpy as np
 
 NEAR, LEFT, RIGHT, BOTTOM, TOP, FAR = range(6)
 
+# per outcode: the plane of its lowest set bit, and whether it has more than one
+_LOWEST_PLANE = np.array([(c & -c).bit_length() - 1 if c else 0 for c in range(256)],
+                         dtype=np.int64)
+_MANY_PLANES = np.array([bin(c).count("1") > 1 for c in range(256)])
+
 
 class Frame:
     """The view's numbers in one floating type, after the scene has been rescaled by
@@ -57,12 +62,21 @@ class Frame:
             return self.ymax * z - y
         return self.far - z
 
-    def distances(self, x, y, z) -> list[np.ndarray]:
-        """Signed distances of points (x, y, z : (n,)) to each plane, in plane order."""
-        return [self.distance(p, x, y, z) for p in range(self.nplanes)]
+    def distances(self, x, y, z) -> np.ndarray:
+        """(planes, n): signed distances of points (x, y, z : (n,)) to each plane."""
+        d = np.empty((self.nplanes, len(x)), dtype=self.dtype)
+        # the same arithmetic as distance(), written into place
+        np.subtract(z, self.near, out=d[NEAR])
+        np.subtract(x, np.multiply(self.xmin, z, out=d[LEFT]), out=d[LEFT])
+        np.subtract(np.multiply(self.xmax, z, out=d[RIGHT]), x, out=d[RIGHT])
+        np.subtract(y, np.multiply(self.ymin, z, out=d[BOTTOM]), out=d[BOTTOM])
+        np.subtract(np.multiply(self.ymax, z, out=d[TOP]), y, out=d[TOP])
+        if self.far is not None:
+            np.subtract(self.far, z, out=d[FAR])
+        return d
 
     @staticmethod
-    def outcodes(dist: list[np.ndarray]) -> np.ndarray:
+    def outcodes(dist: np.ndarray) -> np.ndarray:
         """(n,) uint8: bit p set when the point is outside plane p."""
         code = (dist[0] < 0).view(np.uint8).copy()
         for p in range(1, len(dist)):
@@ -110,6 +124,11 @@ class Frame:
             if len(rows) < len(a):                # unmoved ends come from pv
                 still = np.flatnonzero(~moved)
                 ends[still, k] = pv.take(a.take(still), axis=0)
+            if len(rows) == len(a):               # every end moved: no gathers
+                u, v = self._clipped_end(x, y, z, a, b, t, p)
+                ends[:, k, 0] = u * scale
+                ends[:, k, 1] = v * scale
+                continue
             u, v = self._clipped_end(x, y, z, a.take(rows), b.take(rows),
                                      t.take(rows), p.take(rows))
             ends[rows, k, 0] = u * scale
@@ -121,18 +140,36 @@ class Frame:
         plane that a is outside of, and that plane (-1 where a is inside all)."""
         t = np.zeros(len(ea), dtype=self.dtype)
         plane = np.full(len(ea), -1, dtype=np.int8)
-        if not code.any():
+        rows = np.flatnonzero(code)
+        if rows.size == 0:
             return t, plane
-        for p, d in enumerate(dist):
-            rows = np.flatnonzero(code & np.uint8(1 << p))
-            if rows.size == 0:
+        n = dist.shape[1]
+        flat = dist.reshape(-1)
+        if rows.size == len(code):            # every end is outside: no gathers
+            ra, rb, c = ea, eb, code
+        else:
+            ra, rb, c = ea.take(rows), eb.take(rows), code.take(rows)
+        # most ends are outside one plane only: read its two distances directly
+        p = _LOWEST_PLANE.take(c)
+        da = flat.take(p * n + ra)
+        tp = da / (da - flat.take(p * n + rb))      # da < 0 <= db: in [0, 1], never 0/0
+        # the few outside several planes (near a corner of the volume) take the latest
+        many = np.flatnonzero(_MANY_PLANES.take(c))
+        for q in range(1, self.nplanes):      # the lowest plane is done already
+            k = many[(c.take(many) >> q) & 1 == 1]
+            if k.size == 0:
                 continue
-            da, db = d.take(ea.take(rows)), d.take(eb.take(rows))
-            tp = da / (da - db)               # da < 0 <= db: in [0, 1], never 0/0
-            later = tp > t.take(rows)
-            rows = rows[later]
-            t[rows] = tp[later]
-            plane[rows] = p
+            dq = dist[q]
+            qa = dq.take(ra.take(k))
+            tq = qa / (qa - dq.take(rb.take(k)))
+            later = tq > tp.take(k)
+            k = k[later]
+            tp[k] = tq[later]
+            p[k] = q
+        if rows.size == len(code):
+            return tp, p.astype(np.int8)
+        t[rows] = tp
+        plane[rows] = p
         return t, plane
 
     def _clipped_end(self, x, y, z, ea, eb, t, plane):
@@ -142,23 +179,24 @@ class Frame:
         computed again in the fine type."""
         a = [c.take(ea) for c in (x, y, z)]
         b = [c.take(eb) for c in (x, y, z)]
-        xp, yp, qz = self._interpolate(a, b, t, plane)
+        xp, yp, qz, (dx, dy, dz) = self._interpolate(a, b, t, plane)
         if self.fine is not self:
-            span = np.maximum(np.maximum(np.abs(b[0] - a[0]), np.abs(b[1] - a[1])),
-                              np.abs(b[2] - a[2]))
-            risk = 16 * np.finfo(self.dtype).eps * span / (qz * self.width)
-            rows = np.flatnonzero(risk > 1e-13)
+            # the error is about 16 eps |b - a| / (z w) of the picture
+            span = np.maximum(np.maximum(np.abs(dx, out=dx), np.abs(dy, out=dy), out=dx),
+                              np.abs(dz, out=dz), out=dx)
+            qz *= self.width * 1e-13 / (16 * np.finfo(self.dtype).eps)
+            rows = np.flatnonzero(span > qz)
             if rows.size:
                 ft = self.fine.dtype.type
                 fa = [c.take(rows).astype(ft) for c in a]
                 fb = [c.take(rows).astype(ft) for c in b]
-                fx, fy, _ = self.fine._interpolate(fa, fb, None, plane.take(rows))
+                fx, fy, _, _ = self.fine._interpolate(fa, fb, None, plane.take(rows))
                 xp[rows], yp[rows] = fx, fy       # already clamped to the window
         return self.normalize(xp, yp)
 
     def _interpolate(self, a, b, t, plane):
-        """(x/z, y/z, z) of the point a + t (b - a), in this frame's type, with a, b
-        lists of the (k,) coordinate arrays of the ends; t None computes the
+        """(x/z, y/z, z, b - a) of the point a + t (b - a), in this frame's type, with
+        a, b lists of the (k,) coordinate arrays of the ends; t None computes the
         parameter here from the ends' distances to `plane`."""
         if t is None:
             da = np.empty_like(a[0])
@@ -168,8 +206,8 @@ class Frame:
                 da[rows] = self.distance(p, *(c[rows] for c in a))
                 db[rows] = self.distance(p, *(c[rows] for c in b))
             t = da / (da - db)               # da < 0 <= db, as in _entering
-        q = [ca + t * (cb - ca) for ca, cb in zip(a, b)]
-        qx, qy, qz = q
+        deltas = [cb - ca for ca, cb in zip(a, b)]
+        qx, qy, qz = (np.add(ca, t * dk) for ca, dk in zip(a, deltas))
         qz[plane == NEAR] = self.near
         if self.far is not None:
             qz[plane == FAR] = self.far
@@ -178,11 +216,12 @@ class Frame:
         # z >= near > 0 here; a quotient overflows only for a point that rounding
         # pushed far outside, and the clamp below brings it back.
         with np.errstate(over="ignore", under="ignore"):
-            xp, yp = qx / qz, qy / qz
+            xp = np.divide(qx, qz, out=qx)
+            yp = np.divide(qy, qz, out=qy)
         xp[plane == LEFT] = self.xmin
         xp[plane == RIGHT] = self.xmax
         yp[plane == BOTTOM] = self.ymin
         yp[plane == TOP] = self.ymax
         np.minimum(np.maximum(xp, self.xmin, out=xp), self.xmax, out=xp)
         np.minimum(np.maximum(yp, self.ymin, out=yp), self.ymax, out=yp)
-        return xp, yp, qz
+        return xp, yp, qz, deltas

@@ -32,7 +32,7 @@ class Model:
     name     : str
     """
 
-    __slots__ = ("vertices", "edges", "faces", "name")
+    __slots__ = ("vertices", "edges", "faces", "name", "_max_abs")
 
     def __init__(self, vertices, edges, faces=None, name: str = ""):
         v = np.asarray(vertices, dtype=np.float64)
@@ -44,8 +44,9 @@ class Model:
         if bad.any():
             i = int(np.flatnonzero(bad)[0])
             raise ValueError(f"vertex {i} has a non-finite coordinate {tuple(v[i].tolist())}")
-        big = (np.abs(v) > MAX_COORDINATE).any(axis=1)
-        if big.any():
+        max_abs = max(float(v.max()), -float(v.min())) if v.size else 0.0
+        big = (np.abs(v) > MAX_COORDINATE).any(axis=1) if max_abs > MAX_COORDINATE else None
+        if big is not None:
             i = int(np.flatnonzero(big)[0])
             raise ValueError(
                 f"vertex {i} has a coordinate beyond {MAX_COORDINATE:g} in magnitude "
@@ -72,6 +73,12 @@ class Model:
         object.__setattr__(self, "edges", _readonly(e))
         object.__setattr__(self, "faces", tuple(fs))
         object.__setattr__(self, "name", str(name))
+        object.__setattr__(self, "_max_abs", max_abs)
+
+    @property
+    def max_abs(self) -> float:
+        """The largest |coordinate| (0 for an empty model), kept from validation."""
+        return self._max_abs
 
     def __setattr__(self, key, value):
         raise AttributeError("Model is immutable: build a new one")

@@ -42,16 +42,16 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
     if precision == "exact":
         parts = render_exact(model.vertices, model.edges, view)
     else:
-        parts = _render_float(model.vertices, model.edges, view, precision, strategy)
+        parts = _render_float(model, view, precision, strategy)
     dots, dot_v, segs, seg_e, seg_c = parts
     return Drawing(dots, dot_v, segs, seg_e, seg_c, scale=view.scale)
 
 
-def _scene_scale(vertices: np.ndarray, view: View, precision: str) -> float:
+def _scene_scale(model: Model, view: View, precision: str) -> float:
     """A power of two s such that s * |P| * max(1, |window|) stays below the limit."""
-    if len(vertices) == 0:
+    m = model.max_abs
+    if m == 0:
         return 1.0
-    m = max(float(vertices.max()), -float(vertices.min()))
     if precision == "float32" and m > float(np.finfo(np.float32).max):
         raise ValueError(f"coordinates up to {m:g} overflow float32; use float64")
     w = max(1.0, abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
@@ -63,14 +63,15 @@ def _scene_scale(vertices: np.ndarray, view: View, precision: str) -> float:
     return float(2.0 ** -k)
 
 
-def _render_float(vertices, edges, view, precision, strategy):
+def _render_float(model, view, precision, strategy):
+    vertices, edges = model.vertices, model.edges
     dtype = np.float32 if precision == "float32" else np.float64
-    s = _scene_scale(vertices, view, precision)
+    s = _scene_scale(model, view, precision)
     f = Frame(view, dtype, s)
     if precision == "float32" and not (f.width > 0 and f.height > 0):
         raise ValueError("the window is too narrow for float32 at this position")
     p = vertices * s if s != 1.0 else vertices
-    x, y, z = (np.ascontiguousarray(p[:, k], dtype=dtype) for k in range(3))
+    x, y, z = p.T.astype(dtype, order="C")          # one pass: three contiguous rows
     dist = f.distances(x, y, z)
     code = f.outcodes(dist)
     inside = np.flatnonzero(code == 0)

@@ -441,17 +441,25 @@ class _AsciiBody:
         i, _ = el.prop(*_FACE_LISTS)
         got, lines = self._rows(el, [i], self._int)
         rows = got[i]
+        self._in_range(rows, lines, n, "face")
+        flat = np.array([v for r in rows for v in r], np.int64)
         sizes = np.array([len(r) for r in rows], np.int64)
-        flat = np.array([v for r in rows for v in r], dtype=object)
-        flat = np.array([v if -1 <= v <= 2 ** 62 else -1 for v in flat], np.int64)
         return _faces_out(flat, sizes, n, el, self._fail_row(lines))
 
     def edges(self, el, n):
         ix = [el.prop("vertex1")[0], el.prop("vertex2")[0]]
         got, lines = self._rows(el, ix, self._int)
-        e = np.array([[v if -1 <= v <= 2 ** 62 else -1 for v in pair]
-                      for pair in zip(got[ix[0]], got[ix[1]])], np.int64).reshape(-1, 2)
-        return _edges_out(e, n, el, self._fail_row(lines))
+        pairs = list(zip(got[ix[0]], got[ix[1]]))
+        self._in_range(pairs, lines, n, "edge")
+        return _edges_out(np.array(pairs, np.int64).reshape(-1, 2), n, el, self._fail_row(lines))
+
+    def _in_range(self, rows, lines, n, what):
+        """Checked on Python ints first, so that a huge index is reported as written."""
+        for r, row in enumerate(rows):
+            for v in row:
+                if not 0 <= v < n:
+                    self.fail(lines[r], f"{what} {r} names vertex {v}, but the vertex element "
+                                        f"has {n} vertices (0\u2013{n - 1})")
 
     def skip(self, el):
         self._rows(el, [], None)

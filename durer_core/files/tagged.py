@@ -163,7 +163,7 @@ def _blank_or_fail(body: bytes, first_line: int, path) -> None:
                                        f"(expected it below a vertTable:, edgeTable: or faceTable: line)")
 
 
-def _word_check(toks, lineno, path, table):
+def _word_check(toks, lineno, path):
     """A table row that starts with a word is most likely a tag without its colon."""
     word = toks[0].decode("utf-8", "replace")
     if word in TAGS:
@@ -208,7 +208,7 @@ def _vertices(body, first_line, tag_line, _n, path) -> _Table:
         if not toks:
             continue
         lineno = first_line + k
-        _word_check(toks, lineno, path, "vertTable")
+        _word_check(toks, lineno, path)
         if len(toks) != 4:
             raise ModelFormatError(path, lineno, f"a vertTable row has {len(toks)} fields "
                                                  f"(expected 4: index x y z)")
@@ -240,7 +240,7 @@ def _edges(body, first_line, tag_line, n, path) -> _Table:
         if not toks:
             continue
         lineno = first_line + k
-        _word_check(toks, lineno, path, "edgeTable")
+        _word_check(toks, lineno, path)
         if len(toks) != 3:
             raise ModelFormatError(path, lineno, f"an edgeTable row has {len(toks)} fields "
                                                  f"(expected 3: index vertex vertex)")
@@ -276,7 +276,7 @@ def _faces(body, first_line, tag_line, n, path) -> _Table:
         if not toks:
             continue
         lineno = first_line + k
-        _word_check(toks, lineno, path, "faceTable")
+        _word_check(toks, lineno, path)
         j = len(rows)
         _index(toks[0], j, lineno, path, "faceTable")
         if len(toks) < 4:
