@@ -81,6 +81,8 @@ def outcome(ext, data):
         m = parse_bytes(data, ext, path)
     except dc.ModelFormatError as e:
         assert e.path == path
+        # Only binary PLY data (and a PLY header with no end) has no line to name.
+        assert e.line is not None or ext == ".ply", str(e)
         if e.line is None:
             assert str(e) == f"{path}: {e.reason}"
         else:

@@ -204,3 +204,9 @@ def test_ascii_face_count_too_large_reads_the_next_element_as_a_face(tmp_path):
 def test_header_error_at_an_end_header_that_ends_the_file(tmp_path):
     e = error(tmp_path, "ply\nelement vertex 1\nproperty float x\nend_header")
     assert (e.line, e.reason) == (4, "the header has no 'format' line")
+
+
+def test_ascii_huge_index_is_reported_as_written(tmp_path):
+    e = error(tmp_path, ascii_ply(faces=[(0, 1, 2, 3), (0, 1, 99999999999999999999999)]))
+    assert (e.line, e.reason) == (30, "face 1 names vertex 99999999999999999999999, but the vertex "
+                                      "element has 5 vertices (0\u20134)")
