@@ -62,13 +62,7 @@ class Model:
         if loops.any():
             j = int(np.flatnonzero(loops)[0])
             raise ValueError(f"edge {j} joins vertex {int(e[j, 0])} to itself")
-        fs = []
-        for k, f in enumerate(() if faces is None else faces):
-            fa = _as_index_array(f, f"face {k}")
-            if fa.ndim != 1 or len(fa) < 3:
-                raise ValueError(f"face {k} must list at least 3 vertex indices, got {fa.tolist()}")
-            _check_indices(fa.reshape(1, -1), n, f"face {k}", row_label=False)
-            fs.append(_readonly(fa))
+        fs = _faces(faces, n)
         object.__setattr__(self, "vertices", _readonly(v))
         object.__setattr__(self, "edges", _readonly(e))
         object.__setattr__(self, "faces", tuple(fs))
@@ -151,6 +145,33 @@ def plane_rotation(plane: str, angle: float) -> np.ndarray:
     r = np.eye(3)
     r[i, i], r[i, j], r[j, i], r[j, j] = c, -s, s, c
     return r
+
+
+def _faces(faces, n: int) -> tuple:
+    """Validate faces in bulk (files carry hundreds of thousands) and return them as
+    read-only views of one int64 array."""
+    arrs = [np.asarray(f) for f in (() if faces is None else faces)]
+    if not arrs:
+        return ()
+    for k, fa in enumerate(arrs):
+        if fa.ndim != 1 or len(fa) < 3:
+            raise ValueError(f"face {k} must list at least 3 vertex indices, got {fa.tolist()}")
+    lens = np.fromiter((len(fa) for fa in arrs), dtype=np.int64, count=len(arrs))
+    ends = np.cumsum(lens)
+    flat = np.concatenate(arrs)
+    try:
+        flat = _as_index_array(flat, "faces")
+    except ValueError:                      # say which face
+        for k, fa in enumerate(arrs):
+            _as_index_array(fa, f"face {k}")
+        raise
+    bad = (flat < 0) | (flat >= n)
+    if bad.any():
+        k = int(np.searchsorted(ends, np.flatnonzero(bad)[0], side="right"))
+        _check_indices(flat[ends[k] - lens[k]:ends[k]].reshape(1, -1), n, f"face {k}",
+                       row_label=False)
+    flat.setflags(write=False)
+    return tuple(np.split(flat, ends[:-1]))
 
 
 def _as_index_array(a, what: str) -> np.ndarray:
