@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import Model
+from .model import MAX_COORDINATE, Model
 from .view import View
 
 
@@ -24,7 +24,9 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
     """(3,) float64: the translation that puts the model's bounding-box centre on the
     ray from the eye through the window's centre, at the depth where the projected
     bounding box just fits the central `fill` of the window.  Zeros for an empty
-    model."""
+    model.  The depth never puts the box's front nearer than 2 * near, so a model much
+    smaller than near fills less.  Raises ValueError when the placed model would
+    pass MAX_COORDINATE."""
     if not 0 < fill <= 1:
         raise ValueError(f"fill must be in (0, 1], got {fill!r}")
     v = model.vertices
@@ -46,7 +48,13 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
         z = 1.0
     z = max(z, hz + 2 * view.near)               # keep the front in front of near
     target = np.array([cx * z, cy * z, z])
-    return target - center
+    offset = target - center
+    moved = np.maximum(np.abs(lo + offset), np.abs(hi + offset))
+    if not np.isfinite(offset).all() or moved.max() > MAX_COORDINATE:
+        raise ValueError(
+            f"the model is too large to move in front of the eye: its placed coordinates "
+            f"would pass the limit of {MAX_COORDINATE:g}")
+    return offset
 
 
 def frame_model(model: Model, view: View, fill: float = 0.8) -> Model:

@@ -44,11 +44,37 @@ class Rotation:
     def is_identity(self) -> bool:
         return bool(np.array_equal(self.matrix, np.eye(3)))
 
+    def net(self) -> tuple[float, np.ndarray]:
+        """(angle in [0, pi], unit axis (3,)) of the accumulated matrix: the one turn
+        that gives the same pose (axis (0, 0, 1) for the identity)."""
+        m = self.matrix
+        c = float(np.clip((np.trace(m) - 1) / 2, -1.0, 1.0))
+        axis = np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
+        s = float(np.linalg.norm(axis))
+        angle = float(np.arctan2(s / 2, c))
+        if s > 1e-12:
+            return angle, axis / s
+        if c > 0:                                 # no turn at all
+            return 0.0, np.array([0.0, 0.0, 1.0])
+        # a half turn: the axis is the column of m + I with the largest norm
+        b = m + np.eye(3)
+        k = int(np.argmax(np.linalg.norm(b, axis=0)))
+        return float(np.pi), b[:, k] / np.linalg.norm(b[:, k])
+
     def describe(self) -> str:
-        """For people: "xy +0.350 rad", "none", or several planes joined by commas."""
-        parts = [f"{p} {self.total(p):+.3f} rad" for p in PLANES
-                 if any(pp == p and n for (pp, _), n in self._counts.items())]
-        return ", ".join(parts) if parts else "none"
+        """For people: "none", "xy +0.350 rad", or, when the per-plane sums do not
+        tell the pose (turns in several planes do not commute, or more than a full
+        turn), those sums and the net turn: "xy +0.100, yz -0.050 rad; net 0.112 rad
+        about (0.45, -0.89, 0.00)"."""
+        used = [p for p in PLANES if any(pp == p and n for (pp, _), n in self._counts.items())]
+        if not used:
+            return "none"
+        sums = ", ".join(f"{p} {self.total(p):+.3f}" for p in used) + " rad"
+        if len(used) == 1 and abs(self.total(used[0])) <= np.pi:
+            return sums
+        angle, axis = self.net()
+        ax = ", ".join(f"{a:.2f}" for a in axis + 0.0)
+        return f"{sums}; net {angle:.3f} rad about ({ax})"
 
     def apply(self, model: Model) -> Model:
         """The model rotated about its own bounding-box centre, in the room's axes."""

@@ -80,3 +80,41 @@ def test_framing_a_single_point_and_a_flat_model():
     d = dc.render(dc.frame_model(flat, v), v)
     assert d.segments.shape == (1, 2, 2)
     assert np.abs(d.segments - [[[90, 10], [10, 90]]]).max() < 1e-9
+
+
+def test_describe_gives_the_net_turn_when_sums_do_not_tell_the_pose():
+    r = dc.Rotation()
+    r.step("xy", 0.05, 100_000)                 # 5000 rad = 795 turns and -1.416 rad
+    text = r.describe()
+    assert text.startswith("xy +5000.000 rad; net 1.416 rad about (0.00, 0.00, -1.00)")
+    r = dc.Rotation()
+    r.step("xy", 0.1)
+    r.step("yz", -0.05)
+    angle, axis = r.net()
+    want = dc.plane_rotation("yz", -0.05) @ dc.plane_rotation("xy", 0.1)
+    # the axis-angle form rebuilds the matrix (Rodrigues)
+    k = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    rebuilt = np.eye(3) + np.sin(angle) * k + (1 - np.cos(angle)) * k @ k
+    assert np.abs(rebuilt - want).max() < 1e-12
+    assert "; net " in r.describe()
+
+
+def test_net_of_a_half_turn_and_of_no_turn():
+    r = dc.Rotation()
+    assert r.net()[0] == 0.0
+    r.step("xz", np.pi)
+    angle, axis = r.net()
+    assert angle == pytest.approx(np.pi) and np.abs(np.abs(axis) - [0, 1, 0]).max() < 1e-8
+
+
+def test_framing_refuses_to_pass_the_coordinate_limit():
+    huge = dc.Model([[-1e300, -1e300, -1e300], [1e300, 1e300, 1e300]], [[0, 1]])
+    with pytest.raises(ValueError, match="too large to move in front of the eye"):
+        dc.frame_offset(huge, dc.View())
+
+
+def test_framing_something_far_smaller_than_near_keeps_it_in_front():
+    v = dc.View(near=0.001)
+    tiny = dc.Model([[-1e-9, -1e-9, -1e-9], [1e-9, 1e-9, 1e-9]], [[0, 1]])
+    placed = dc.frame_model(tiny, v)
+    assert placed.vertices[:, 2].min() >= v.near
