@@ -21,7 +21,7 @@ def test_steps_premultiply_in_room_axes():
     want = dc.plane_rotation("yz", -0.2) @ dc.plane_rotation("xy", 0.3)
     assert np.abs(r.matrix - want).max() < 1e-15
     assert r.total("xy") == 0.3 and r.total("yz") == -0.2 and r.total("xz") == 0
-    assert r.describe() == "xy +0.300 rad, yz -0.200 rad"
+    assert r.describe().startswith("xy +0.300, yz -0.200 rad; net ")
 
 
 def test_100000_clicks_equal_one_rotation_by_the_total():
