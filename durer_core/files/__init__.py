@@ -36,8 +36,20 @@ def parse_bytes(data: bytes, ext: str, path="<bytes>"):
         known = ", ".join(READERS)
         raise ModelFormatError(path, None, f"unknown model file extension {ext or '(none)'!r} "
                                            f"(expected one of {known})")
+    if ext.lower() != ".ply" and (data[:2] in (b"\xff\xfe", b"\xfe\xff") or _utf16_text(data)):
+        # what Notepad's "Unicode" saves: every other byte is NUL
+        raise ModelFormatError(path, 1, "the file is UTF-16 text (expected UTF-8 or ASCII: "
+                                        "save it again as UTF-8)")
     vertices, edges, faces, name = reader(data, path)
     return make_model(path, vertices, edges, faces, name)
+
+
+def _utf16_text(data: bytes) -> bool:
+    """Two characters of UTF-16 without a BOM: NUL at every other byte."""
+    if len(data) < 4:
+        return False
+    nul = [b == 0 for b in data[:4]]
+    return nul in ([False, True, False, True], [True, False, True, False])
 
 
 def load_model(path):
@@ -68,8 +80,8 @@ def save_model(model, path) -> None:
         path_s = os.fsdecode(path_s)
     ext = _extension(path_s)
     if ext not in WRITABLE:
-        raise ValueError(f"save_model writes the tagged format: the file name must end in "
-                         f".durer or .txt, got {path_s!r}")
+        raise ValueError(f"models are saved in the tagged Dürer format, so the file name must "
+                         f"end in .durer or .txt (got {os.path.basename(path_s)!r})")
     if len(model.vertices) == 0:
         raise ValueError("a model with no vertices cannot be saved (load_model would refuse it)")
     data = tagged.write(model)

@@ -39,6 +39,23 @@ _INT_SENTINEL = np.iinfo(np.int64).min
 _INT_MAX = np.iinfo(np.int64).max
 
 
+# -- words ------------------------------------------------------------------------
+_SINGULAR = {"vertices": "vertex", "faces": "face", "edges": "edge", "lines": "line",
+             "fields": "field"}
+
+
+def count(n: int, noun: str) -> str:
+    """"1 vertex", "3 vertices": messages read as a person would write them."""
+    return f"{n} {_SINGULAR.get(noun, noun) if n == 1 else noun}"
+
+
+def vertex_span(n: int) -> str:
+    """"8 vertices (0–7)", "1 vertex (0)", "0 vertices"."""
+    if n == 0:
+        return "0 vertices"
+    return f"{count(n, 'vertices')} ({'0' if n == 1 else f'0–{n - 1}'})"
+
+
 # -- text -------------------------------------------------------------------------
 def strip_comments(data: bytes) -> bytes:
     """Blank out '#' to the end of each line, keeping the line count, so that any

@@ -147,8 +147,9 @@ def _ref(tok: bytes, have: int, lineno: int, path, kw: str) -> int:
                                              f"-1\u2013-{have}: OBJ counts vertices from 1)")
     j = i - 1 if i > 0 else have + i
     if not 0 <= j < have:
-        raise ModelFormatError(path, lineno, f"'{kw}' names vertex {i}, but only {have} vertices "
-                                             f"are defined above this line")
+        raise ModelFormatError(path, lineno, f"'{kw}' names vertex {i}, but only "
+                                             f"{c.count(have, 'vertices')} are defined above "
+                                             f"this line")
     return j
 
 
@@ -174,7 +175,7 @@ def _slow(text: bytes, path):
             k = kw.decode()
             least = 3 if kw == b"f" else 2
             if len(toks) - 1 < least:
-                raise ModelFormatError(path, lineno, f"'{k}' lists {len(toks) - 1} vertices "
+                raise ModelFormatError(path, lineno, f"'{k}' lists {c.count(len(toks) - 1, 'vertices')} "
                                                      f"(expected at least {least})")
             refs = [_ref(t, len(vertices), lineno, path, k) for t in toks[1:]]
             if kw == b"f":

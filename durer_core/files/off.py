@@ -85,8 +85,10 @@ def _header(lines, path):
     # here means nothing is ever sized by it.
     left = _eof(lines) - (k + 1)
     if nv + nf > left:
-        raise ModelFormatError(path, line, f"the counts claim {nv} vertices and {nf} faces, but "
-                                           f"only {left} lines follow (expected one line for each)")
+        raise ModelFormatError(path, line, f"the counts claim {c.count(nv, 'vertices')} and "
+                                           f"{c.count(nf, 'faces')}, but only "
+                                           f"{c.count(left, 'lines')} follow (expected one line "
+                                           f"for each)")
     return nv, nf, k + 1, line
 
 
@@ -157,7 +159,7 @@ def _slow(lines, body, nv, nf, counts_line, path):
             if v is None or not 0 <= v < nv:
                 what = c.show(tok) if v is None else str(v)
                 raise ModelFormatError(path, k + 1, f"face {j} names vertex {what}, but there are "
-                                                    f"{nv} vertices (0\u2013{nv - 1})")
+                                                    f"{c.vertex_span(nv)}")
             flat.append(v)
         sizes.append(size)
     extra = next(rows, None)

@@ -185,8 +185,8 @@ def _check_refs(flat, sizes, n, el, fail_row):
     if bad.any():
         r = int(np.searchsorted(np.cumsum(sizes), np.flatnonzero(bad)[0], side="right"))
         v = int(flat[np.flatnonzero(bad)[0]])
-        fail_row(r, f"{el} {r} names vertex {v}, but the vertex element has {n} vertices "
-                    f"(0\u2013{n - 1})")
+        fail_row(r, f"{el} {r} names vertex {v}, but the vertex element has "
+                    f"{c.vertex_span(n)}")
 
 
 # -- binary -----------------------------------------------------------------------
@@ -459,7 +459,7 @@ class _AsciiBody:
             for v in row:
                 if not 0 <= v < n:
                     self.fail(lines[r], f"{what} {r} names vertex {v}, but the vertex element "
-                                        f"has {n} vertices (0\u2013{n - 1})")
+                                        f"has {c.vertex_span(n)}")
 
     def skip(self, el):
         self._rows(el, [], None)

@@ -163,11 +163,16 @@ def _blank_or_fail(body: bytes, first_line: int, path) -> None:
                                        f"(expected it below a vertTable:, edgeTable: or faceTable: line)")
 
 
-def _word_check(toks, lineno, path):
-    """A table row that starts with a word is most likely a tag without its colon."""
+def _word_check(toks, lineno, path, table: str, expected: int):
+    """A table row that starts with a word is most likely a tag without its colon,
+    a misspelt tag or stray text."""
     word = toks[0].decode("utf-8", "replace")
     if word in TAGS:
         raise ModelFormatError(path, lineno, f"'{word}' needs a colon (expected '{word}:')")
+    if toks[0][:1].isalpha() and c.parse_float(toks[0]) is None:
+        raise ModelFormatError(path, lineno, f"{c.show(toks[0])} is neither a row of the {table} "
+                                             f"nor a known tag (expected row {expected}, or a "
+                                             f"tag such as 'edgeTable:')")
 
 
 def _index(tok: bytes, expected: int, lineno: int, path, table: str) -> None:
@@ -187,7 +192,7 @@ def _vertex_ref(tok: bytes, n: int, lineno: int, path, what: str) -> int:
                                              f"whole number (expected an index 0\u2013{n - 1})")
     if not 0 <= v < n:
         raise ModelFormatError(path, lineno, f"{what} names vertex {v}, but the vertTable has "
-                                             f"{n} vertices (0\u2013{n - 1})")
+                                             f"{c.vertex_span(n)}")
     return v
 
 
@@ -208,9 +213,9 @@ def _vertices(body, first_line, tag_line, _n, path) -> _Table:
         if not toks:
             continue
         lineno = first_line + k
-        _word_check(toks, lineno, path)
+        _word_check(toks, lineno, path, "vertTable", len(rows))
         if len(toks) != 4:
-            raise ModelFormatError(path, lineno, f"a vertTable row has {len(toks)} fields "
+            raise ModelFormatError(path, lineno, f"a vertTable row has {c.count(len(toks), 'fields')} "
                                                  f"(expected 4: index x y z)")
         _index(toks[0], len(rows), lineno, path, "vertTable")
         xyz = []
@@ -240,9 +245,9 @@ def _edges(body, first_line, tag_line, n, path) -> _Table:
         if not toks:
             continue
         lineno = first_line + k
-        _word_check(toks, lineno, path)
+        _word_check(toks, lineno, path, "edgeTable", len(rows))
         if len(toks) != 3:
-            raise ModelFormatError(path, lineno, f"an edgeTable row has {len(toks)} fields "
+            raise ModelFormatError(path, lineno, f"an edgeTable row has {c.count(len(toks), 'fields')} "
                                                  f"(expected 3: index vertex vertex)")
         j = len(rows)
         _index(toks[0], j, lineno, path, "edgeTable")
@@ -276,11 +281,11 @@ def _faces(body, first_line, tag_line, n, path) -> _Table:
         if not toks:
             continue
         lineno = first_line + k
-        _word_check(toks, lineno, path)
+        _word_check(toks, lineno, path, "faceTable", len(rows))
         j = len(rows)
         _index(toks[0], j, lineno, path, "faceTable")
         if len(toks) < 4:
-            raise ModelFormatError(path, lineno, f"face {j} lists {len(toks) - 1} vertices "
+            raise ModelFormatError(path, lineno, f"face {j} lists {c.count(len(toks) - 1, 'vertices')} "
                                                  f"(expected at least 3 after the index)")
         rows.append(np.array([_vertex_ref(t, n, lineno, path, f"face {j}") for t in toks[1:]],
                              dtype=np.int64))

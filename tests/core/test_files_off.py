@@ -94,7 +94,7 @@ def test_bad_counts(tmp_path):
 def test_counts_that_claim_more_than_the_file_holds(tmp_path):
     e = error(tmp_path, off("OFF", VERTS, ["3 0 1 2"], counts="100000000000000 1 0"))
     assert e.line == 2
-    assert e.reason == ("the counts claim 100000000000000 vertices and 1 faces, but only 5 lines "
+    assert e.reason == ("the counts claim 100000000000000 vertices and 1 face, but only 5 lines "
                         "follow (expected one line for each)")
 
 
