@@ -9,8 +9,11 @@ import durer_core as dc
 
 from . import oracle
 
-coord = st.floats(-20, 20, allow_nan=False, allow_infinity=False, width=64)
-depth = st.floats(-5, 20, allow_nan=False, allow_infinity=False, width=64)
+# no coordinate so tiny that a power-of-two rescaling would make it subnormal: there
+# rescaling loses bits, and the invariance below is only claimed without underflow
+_normal = lambda v: v == 0 or abs(v) > 1e-280  # noqa: E731
+coord = st.floats(-20, 20, allow_nan=False, allow_infinity=False, width=64).filter(_normal)
+depth = st.floats(-5, 20, allow_nan=False, allow_infinity=False, width=64).filter(_normal)
 
 
 @st.composite
