@@ -16,9 +16,14 @@ point to each plane are computed once and shared by the outcodes and the clippin
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 NEAR, LEFT, RIGHT, BOTTOM, TOP, FAR = range(6)
+
+#: the largest magnitude a (rescaled) coordinate times the window's extent reaches
+LIMIT = {"float64": 2.0 ** 1000, "float32": 2.0 ** 100, "longdouble": 2.0 ** 1000}
 
 # per outcode: the plane of its lowest set bit, and whether it has more than one
 _LOWEST_PLANE = np.array([(c & -c).bit_length() - 1 if c else 0 for c in range(256)],
@@ -26,19 +31,31 @@ _LOWEST_PLANE = np.array([(c & -c).bit_length() - 1 if c else 0 for c in range(2
 _MANY_PLANES = np.array([bin(c).count("1") > 1 for c in range(256)])
 
 
+def _scaled(value: float, k: int) -> float:
+    """value * 2**k as a Python float, inf where that overflows."""
+    if value == 0 or math.frexp(value)[1] + k <= 1024:
+        return math.ldexp(value, k)
+    return math.inf
+
+
 class Frame:
     """The view's numbers in one floating type, after the scene has been rescaled by
     a power of two (which changes no projection) so that no distance can overflow."""
 
-    def __init__(self, view, dtype, scene_scale: float):
+    def __init__(self, view, dtype, exponent: int):
         t = np.dtype(dtype).type
         self.dtype = np.dtype(dtype)
         self.xmin, self.xmax = t(view.xmin), t(view.xmax)
         self.ymin, self.ymax = t(view.ymin), t(view.ymax)
-        tiny = np.finfo(self.dtype).smallest_subnormal
-        # the near plane must stay in front of the eye in this type
-        self.near = max(t(view.near * scene_scale), t(tiny))
-        self.far = None if view.far is None else max(t(view.far * scene_scale), self.near)
+        info = np.finfo(self.dtype)
+        limit = LIMIT["float32" if self.dtype == np.float32 else "float64"]
+        near = _scaled(view.near, exponent)
+        # a near plane beyond every coordinate leaves nothing in view; one below the
+        # type's smallest number must still stay in front of the eye
+        self.near = t(math.inf) if near > limit else max(t(near), t(info.smallest_subnormal))
+        far = None if view.far is None else _scaled(view.far, exponent)
+        # a far plane beyond every coordinate cuts nothing
+        self.far = None if far is None or far >= limit else max(t(far), self.near)
         self.width = self.xmax - self.xmin
         self.height = self.ymax - self.ymin
         self.nplanes = 5 if self.far is None else 6
@@ -46,7 +63,7 @@ class Frame:
         # (x87 extended on x86-64): near the eye a clipped end's error is magnified
         # by 1/z, and float64 alone would miss the 1e-9 mm contract there.
         fine = np.longdouble if self.dtype == np.float64 else self.dtype
-        self.fine = self if fine == self.dtype else Frame(view, fine, scene_scale)
+        self.fine = self if fine == self.dtype else Frame(view, fine, exponent)
 
     def distance(self, plane: int, x, y, z) -> np.ndarray:
         """Signed distance of points (x, y, z : (n,)) to one plane, >= 0 inside."""
@@ -126,13 +143,13 @@ class Frame:
                 ends[still, k] = pv.take(a.take(still), axis=0)
             if len(rows) == len(a):               # every end moved: no gathers
                 u, v = self._clipped_end(x, y, z, a, b, t, p)
-                ends[:, k, 0] = u * scale
-                ends[:, k, 1] = v * scale
+                ends[:, k, 0] = np.multiply(u, scale, dtype=np.float64)
+                ends[:, k, 1] = np.multiply(v, scale, dtype=np.float64)
                 continue
             u, v = self._clipped_end(x, y, z, a.take(rows), b.take(rows),
                                      t.take(rows), p.take(rows))
-            ends[rows, k, 0] = u * scale
-            ends[rows, k, 1] = v * scale
+            ends[rows, k, 0] = np.multiply(u, scale, dtype=np.float64)
+            ends[rows, k, 1] = np.multiply(v, scale, dtype=np.float64)
         return visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1)
 
     def _entering(self, dist, ea, eb, code):

@@ -18,9 +18,10 @@ _PLANES = {"xy": (0, 1), "yz": (1, 2), "xz": (0, 2)}
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.array(a, copy=True)
-    a.setflags(write=False)
-    return a
+    """A read-only copy that cannot be made writable again: its memory is an
+    immutable bytes object, so setflags(write=True) raises."""
+    a = np.ascontiguousarray(a)
+    return np.frombuffer(a.tobytes(), dtype=a.dtype).reshape(a.shape)
 
 
 class Model:
@@ -35,8 +36,8 @@ class Model:
     __slots__ = ("vertices", "edges", "faces", "name", "_max_abs")
 
     def __init__(self, vertices, edges, faces=None, name: str = ""):
-        v = np.asarray(vertices, dtype=np.float64)
-        if v.size == 0:
+        v = _as_coordinates(vertices)
+        if v.shape in ((0,), (0, 0)):
             v = v.reshape(0, 3)
         if v.ndim != 2 or v.shape[1] != 3:
             raise ValueError(f"vertices must have shape (n, 3), got {v.shape}")
@@ -53,7 +54,7 @@ class Model:
                 f"{tuple(v[i].tolist())}")
         n = len(v)
         e = _as_index_array(edges, "edges")
-        if e.size == 0:
+        if e.shape in ((0,), (0, 0)):
             e = e.reshape(0, 2)
         if e.ndim != 2 or e.shape[1] != 2:
             raise ValueError(f"edges must have shape (m, 2), got {e.shape}")
@@ -75,6 +76,9 @@ class Model:
         return self._max_abs
 
     def __setattr__(self, key, value):
+        raise AttributeError("Model is immutable: build a new one")
+
+    def __delattr__(self, key):
         raise AttributeError("Model is immutable: build a new one")
 
     def __repr__(self) -> str:
@@ -100,7 +104,9 @@ class Model:
             return np.zeros(3)
         lo = self.vertices.min(axis=0)
         hi = self.vertices.max(axis=0)
-        return lo / 2 + hi / 2
+        if self._max_abs > 1e300:
+            return lo / 2 + hi / 2          # lo + hi could overflow
+        return (lo + hi) / 2                # lo / 2 could underflow
 
     def transformed(self, matrix, center=None) -> "Model":
         """A new Model with every vertex mapped to C + M (P - C).
@@ -170,21 +176,39 @@ def _faces(faces, n: int) -> tuple:
         k = int(np.searchsorted(ends, np.flatnonzero(bad)[0], side="right"))
         _check_indices(flat[ends[k] - lens[k]:ends[k]].reshape(1, -1), n, f"face {k}",
                        row_label=False)
-    flat.setflags(write=False)
-    return tuple(np.split(flat, ends[:-1]))
+    return tuple(np.split(_readonly(flat), ends[:-1]))
+
+
+def _as_coordinates(a) -> np.ndarray:
+    """(n, 3) float64 from an array-like of real numbers, with a clear ValueError."""
+    arr = a if isinstance(a, np.ndarray) else _asarray(a, "vertices")
+    if arr.dtype.kind not in "biuf":
+        raise ValueError(f"vertices must be real numbers, got dtype {arr.dtype}")
+    return arr.astype(np.float64, copy=False)
+
+
+def _asarray(a, what: str) -> np.ndarray:
+    try:
+        return np.asarray(a)
+    except (OverflowError, TypeError, ValueError) as e:
+        raise ValueError(f"{what} must be an array of numbers ({e})") from None
 
 
 def _as_index_array(a, what: str) -> np.ndarray:
-    arr = np.asarray(a)
+    arr = a if isinstance(a, np.ndarray) else _asarray(a, what)
     if arr.size == 0:
-        return arr.astype(np.int64)
+        if arr.dtype.kind not in "biuf" and arr.dtype != object:
+            raise ValueError(f"{what} must be integer indices, got dtype {arr.dtype}")
+        return arr.astype(np.int64) if arr.dtype != object else np.zeros(arr.shape, np.int64)
     if arr.dtype.kind == "b" or arr.dtype.kind not in "iuf":
         raise ValueError(f"{what} must be integer indices, got dtype {arr.dtype}")
     if arr.dtype.kind == "f":
         if not np.isfinite(arr).all() or (arr != np.round(arr)).any():
             raise ValueError(f"{what} must be whole numbers")
-    if arr.dtype.kind == "u" and arr.size and arr.max() > np.iinfo(np.int64).max:
-        raise ValueError(f"{what}: index too large")
+        if (np.abs(arr) >= 2.0 ** 63).any():
+            raise ValueError(f"{what}: an index is far too large ({np.abs(arr).max():g})")
+    if arr.dtype.kind == "u" and arr.max() > np.iinfo(np.int64).max:
+        raise ValueError(f"{what}: an index is far too large ({int(arr.max())})")
     return arr.astype(np.int64)
 
 

@@ -46,6 +46,8 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
         z = hz + 2 * reach / (fill * view.width)
     else:                                        # a single point
         z = 1.0
+    if view.far is not None and z + hz > view.far:
+        z = view.far - hz                         # rather larger than cut by far
     z = max(z, hz + 2 * view.near)               # keep the front in front of near
     target = np.array([cx * z, cy * z, z])
     offset = target - center

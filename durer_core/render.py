@@ -8,9 +8,11 @@ numbers, so they agree to the bit.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .clip import Frame
+from .clip import LIMIT, Frame
 from .drawing import Drawing
 from .exact import render_exact
 from .model import Model
@@ -21,7 +23,7 @@ STRATEGIES = ("vertex", "edge")
 
 # Largest magnitude (of a coordinate times the window's extent) that the clipping
 # arithmetic may meet; past it the scene is rescaled by a power of two.
-_LIMIT = {"float64": 2.0 ** 1000, "float32": 2.0 ** 100}
+_LIMIT = LIMIT
 
 
 def render(model: Model, view: View | None = None, *, precision: str = "float64",
@@ -47,30 +49,40 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
     return Drawing(dots, dot_v, segs, seg_e, seg_c, scale=view.scale)
 
 
-def _scene_scale(model: Model, view: View, precision: str) -> float:
-    """A power of two s such that s * |P| * max(1, |window|) stays below the limit."""
+def _scene_exponent(model: Model, view: View, precision: str) -> int:
+    """k such that the scene times 2**k (which changes no projection, and is exact
+    barring underflow) keeps every distance of the clipping arithmetic finite: down
+    when |P| * max(1, |window|) could pass the type's limit, up when the whole scene
+    is so small that its numbers would be subnormal (or zero, in float32)."""
     m = model.max_abs
     if m == 0:
-        return 1.0
-    if precision == "float32" and m > float(np.finfo(np.float32).max):
-        raise ValueError(f"coordinates up to {m:g} overflow float32; use float64")
+        return 0
+    info = np.finfo(np.float32 if precision == "float32" else np.float64)
+    if precision == "float32":
+        if m > float(info.max):
+            raise ValueError(f"coordinates up to {m:g} overflow float32; use float64")
+        wmax = max(abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
+        if wmax > _LIMIT["float32"]:
+            raise ValueError(f"window bounds up to {wmax:g} are beyond what float32 can "
+                             "clip with; use float64")
     w = max(1.0, abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
     limit = _LIMIT[precision]
-    if m <= limit / w:
-        return 1.0
-    # m / (limit / w), without forming m * w, which could overflow
-    k = int(np.ceil(np.log2(m) - np.log2(limit / w)))
-    return float(2.0 ** -k)
+    if m > limit / w:
+        # m / (limit / w), without forming m * w, which could overflow
+        return -int(np.ceil(np.log2(m) - np.log2(limit / w)))
+    if m < float(info.tiny) * 2.0 ** 60:
+        return -math.frexp(m)[1]                  # brings the largest to [0.5, 1)
+    return 0
 
 
 def _render_float(model, view, precision, strategy):
     vertices, edges = model.vertices, model.edges
     dtype = np.float32 if precision == "float32" else np.float64
-    s = _scene_scale(model, view, precision)
-    f = Frame(view, dtype, s)
+    k = _scene_exponent(model, view, precision)
+    f = Frame(view, dtype, k)
     if precision == "float32" and not (f.width > 0 and f.height > 0):
         raise ValueError("the window is too narrow for float32 at this position")
-    p = vertices * s if s != 1.0 else vertices
+    p = np.ldexp(vertices, k) if k else vertices
     x, y, z = p.T.astype(dtype, order="C")          # one pass: three contiguous rows
     dist = f.distances(x, y, z)
     code = f.outcodes(dist)

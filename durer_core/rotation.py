@@ -28,6 +28,8 @@ class Rotation:
     def step(self, plane: str, angle: float, count: int = 1) -> None:
         """Rotate by `angle` in `plane`, `count` times (a negative count turns back),
         exactly as `count` clicks would."""
+        if int(count) != count:
+            raise ValueError(f"count must be a whole number of steps, got {count!r}")
         count = int(count)
         r = plane_rotation(plane, angle if count >= 0 else -angle)
         m = self.matrix

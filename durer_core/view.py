@@ -40,22 +40,22 @@ class View:
         if self.far is not None:
             _set_float(self, "far")
         if self.xmax <= self.xmin:
-            raise ValueError(f"xmax ({self.xmax:g}) must be greater than xmin ({self.xmin:g})")
+            raise ValueError(f"xmax ({self.xmax!r}) must be greater than xmin ({self.xmin!r})")
         if self.ymax <= self.ymin:
-            raise ValueError(f"ymax ({self.ymax:g}) must be greater than ymin ({self.ymin:g})")
+            raise ValueError(f"ymax ({self.ymax!r}) must be greater than ymin ({self.ymin!r})")
         w, h = self.xmax - self.xmin, self.ymax - self.ymin
         if not (math.isfinite(w) and math.isfinite(h)):
             raise ValueError("the window is too wide: its width overflows a float")
         if abs(w - h) > SQUARE_TOLERANCE * max(w, h):
             raise ValueError(
-                f"the window must be square: width {w:g} and height {h:g} differ "
+                f"the window must be square: width {w!r} and height {h!r} differ "
                 "(the picture would be distorted)")
         if self.near <= 0:
-            raise ValueError(f"near ({self.near:g}) must be greater than 0: the eye is at z = 0")
+            raise ValueError(f"near ({self.near!r}) must be greater than 0: the eye is at z = 0")
         if self.far is not None and self.far <= self.near:
-            raise ValueError(f"far ({self.far:g}) must be greater than near ({self.near:g})")
+            raise ValueError(f"far ({self.far!r}) must be greater than near ({self.near!r})")
         if self.scale <= 0:
-            raise ValueError(f"scale ({self.scale:g}) must be greater than 0")
+            raise ValueError(f"scale ({self.scale!r}) must be greater than 0")
 
     @property
     def width(self) -> float:

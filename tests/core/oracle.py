@@ -73,7 +73,8 @@ NEAR_PLANE = {"float64": 2.0 ** -40, "float32": 2.0 ** -14}
 def bound(view, precision, max_p, depth):
     """The accuracy contract: 16 eps scale max|P| / (z w), with z the output depth."""
     w = F(view.xmax) - F(view.xmin)
-    return 16 * EPS[precision] * view.scale * max_p / float(depth * w)
+    # max|P| / (z w) in Fractions first: for tiny scenes the product would underflow
+    return 16 * EPS[precision] * view.scale * float(F(max_p) / (depth * w))
 
 
 def compare(model, view, drawing, precision, factor=1.0):

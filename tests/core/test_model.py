@@ -161,3 +161,47 @@ def test_bounding_box_centre_cannot_overflow():
 def test_equality():
     assert dc.cube() == dc.cube()
     assert dc.cube() != dc.cube().rotated("xy", 0.1)
+
+
+def test_arrays_cannot_be_made_writable_again():
+    m = dc.cube()
+    for a in (m.vertices, m.edges, m.faces[0], m.faces[0].base):
+        with pytest.raises(ValueError):
+            a.setflags(write=True)
+    with pytest.raises(AttributeError):
+        del m.vertices
+
+
+@pytest.mark.parametrize("vertices, edges", [
+    (np.zeros((4, 0)), []), (np.zeros((0, 5)), []),
+    ([[0, 0, 1]], np.zeros((5, 0))), ([[0, 0, 1]], np.zeros((0, 3))),
+])
+def test_empty_arrays_of_the_wrong_shape_are_refused(vertices, edges):
+    with pytest.raises(ValueError, match="shape"):
+        dc.Model(vertices, edges)
+
+
+@pytest.mark.parametrize("edges", [[[0, 1e20]], [[0, 2 ** 63]], np.array([[0, 2 ** 64 - 1]], np.uint64)])
+def test_huge_indices_are_refused_without_a_numpy_warning(edges):
+    with pytest.raises(ValueError, match="far too large"):
+        dc.Model([[0, 0, 1], [0, 1, 1]], edges)
+
+
+@pytest.mark.parametrize("vertices", [[[10 ** 400, 0, 1]], np.array([[1j, 0, 1]]), [[1j, 0, 1]]])
+def test_coordinates_that_are_not_real_floats_are_refused(vertices):
+    with pytest.raises(ValueError):
+        dc.Model(vertices, [])
+
+
+def test_odd_but_valid_inputs():
+    v = np.asfortranarray(np.array([[0, 0, 1], [1, 2, 3], [3, 2, 1]], dtype=np.float32))
+    m = dc.Model(v[::1], np.array([[0, 1], [1, 2]], dtype=np.uint8))
+    assert m.vertices.dtype == np.float64 and m.edges.dtype == np.int64
+    assert m.vertices.flags.c_contiguous
+    assert dc.Model([[True, False, True]], []).vertices.tolist() == [[1, 0, 1]]
+
+
+def test_bounding_box_centre_of_subnormal_points():
+    m = dc.Model([(5e-324, 5e-324, 5e-324)], [])
+    assert m.bounding_box_center().tolist() == [5e-324] * 3
+    assert m.rotated("xy", 1.0).vertices.tolist() == m.vertices.tolist()

@@ -201,3 +201,77 @@ def test_oracle_on_extreme_scene():
     for s in dc.STRATEGIES:
         worst, checked = oracle.compare(m, view, dc.render(m, view, strategy=s), "float64")
         assert checked > 50
+
+
+def test_float32_clipped_ends_stay_within_an_odd_scale():
+    """The scale multiplies in float64: rounded to float32 it could pass scale."""
+    m = dc.Model([(-1, 0, 1), (0, 0, 1)], [(0, 1)])
+    v = dc.View(scale=46.985281273534724)
+    d = render_checked(m, v, precision="float32")
+    assert d.segments.max() <= v.scale
+
+
+def test_float32_refuses_a_window_beyond_its_range():
+    with pytest.raises(ValueError, match="float32"):
+        dc.render(dc.cube(), dc.View(xmin=-2e38, xmax=2e38, ymin=-2e38, ymax=2e38),
+                  precision="float32")
+
+
+@pytest.mark.parametrize("precision", ["float32", "float64"])
+@pytest.mark.parametrize("far, dots", [(1e39, 8), (1e300, 8), (1.7976931348623157e308, 8)])
+def test_far_planes_beyond_every_coordinate_cut_nothing(precision, far, dots):
+    d = render_checked(dc.cube(), dc.View(far=far), precision=precision)
+    assert len(d.dots) == dots and len(d.segments) == 12
+
+
+@pytest.mark.parametrize("precision", dc.PRECISIONS)
+def test_near_plane_beyond_every_coordinate_leaves_nothing(precision):
+    d = render_checked(dc.cube(), dc.View(near=1e39, far=1e300), precision=precision)
+    assert len(d.dots) == 0 and len(d.segments) == 0
+
+
+def test_far_near_the_largest_double_with_huge_depths():
+    m = dc.Model([(0, 0, -1e300), (0.1, 0.1, 1), (0, 0, 1e300)], [(0, 1), (1, 2)])
+    d = render_checked(m, dc.View(far=1.7976931348623157e308))
+    assert d.dot_vertices.tolist() == [1, 2]
+
+
+@pytest.mark.parametrize("precision", dc.PRECISIONS)
+@pytest.mark.parametrize("k", [-500, -1000, -1060])
+def test_whole_scenes_at_subnormal_sizes(precision, k):
+    """The book's cube scaled by 2**k with near scaled alike: the same picture (the
+    scene is rescaled up by a power of two before clipping)."""
+    s = 2.0 ** k
+    m = dc.Model(dc.cube().vertices * s, dc.cube().edges)
+    if not (m.vertices != 0).all():
+        pytest.skip("2**k has rounded some coordinates to zero")
+    d = render_checked(m, dc.View(near=0.001 * s), precision=precision)
+    book = dc.render(dc.cube())
+    assert d.dot_vertices.tolist() == list(range(8)) and len(d.segments) == 12
+    tol = 1e-4 if precision == "float32" else 1e-12
+    if k == -1060:                  # the cube's corners themselves are subnormal here
+        tol = 2.0
+    assert np.abs(d.dots - book.dots).max() <= tol
+
+
+@pytest.mark.parametrize("precision", dc.PRECISIONS)
+def test_smallest_subnormal_depth_and_near(precision):
+    m = dc.Model([(0, 0, 5e-324), (5e-324, 0, 5e-324)], [(0, 1)])
+    d = render_checked(m, dc.View(near=5e-324), precision=precision)
+    assert d.segments.tolist() == [[[50.0, 50.0], [0.0, 50.0]]]
+
+
+@pytest.mark.parametrize("precision", dc.PRECISIONS)
+def test_a_parameter_that_underflows_still_marks_the_end_clipped(precision):
+    m = dc.Model([(0, 0, 1e-320 - 5e-324), (0, 0, 10)], [(0, 1)])
+    d = render_checked(m, dc.View(near=1e-320), precision=precision)
+    assert d.segments.tolist() == [[[50.0, 50.0], [50.0, 50.0]]]
+    assert d.segment_clipped.tolist() == [[True, False]]
+
+
+@pytest.mark.parametrize("width", [0.5, 1.0])
+def test_subnormal_near_with_an_edge_through_the_eye(width):
+    m = dc.Model([(0, 0, -1), (0, 0, 1)], [(0, 1)])
+    v = dc.View(xmin=-width / 2, xmax=width / 2, ymin=-width / 2, ymax=width / 2, near=5e-324)
+    d = render_checked(m, v)
+    assert d.segments.tolist() in ([], [[[50.0, 50.0], [50.0, 50.0]]])

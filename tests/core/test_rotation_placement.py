@@ -118,3 +118,18 @@ def test_framing_something_far_smaller_than_near_keeps_it_in_front():
     tiny = dc.Model([[-1e-9, -1e-9, -1e-9], [1e-9, 1e-9, 1e-9]], [[0, 1]])
     placed = dc.frame_model(tiny, v)
     assert placed.vertices[:, 2].min() >= v.near
+
+
+def test_counts_must_be_whole():
+    with pytest.raises(ValueError, match="whole"):
+        dc.Rotation().step("xy", 0.05, 2.7)
+    r = dc.Rotation()
+    r.step("xy", 0.05, 3.0)
+    assert r.total("xy") == pytest.approx(0.15)
+
+
+def test_framing_respects_a_far_plane():
+    v = dc.View(far=2.0)
+    placed = dc.frame_model(dc.cube().translated((0, 0, -3)), v)
+    assert placed.vertices[:, 2].max() <= 2.0 + 1e-12
+    assert placed.vertices[:, 2].min() >= v.near

@@ -21,10 +21,10 @@ def test_defaults_are_the_books():
     (dict(xmin=0.5), "xmax (0.5) must be greater than xmin (0.5)"),
     (dict(ymax=-0.6), "ymax"),
     (dict(xmin=-0.5, xmax=1.5), "must be square"),
-    (dict(near=0), "near (0) must be greater than 0"),
+    (dict(near=0), "near (0.0) must be greater than 0"),
     (dict(near=-1), "near"),
     (dict(far=0.001), "far (0.001) must be greater than near"),
-    (dict(scale=0), "scale (0) must be greater than 0"),
+    (dict(scale=0), "scale (0.0) must be greater than 0"),
     (dict(xmin=-1e308, xmax=1e308, ymin=-1e308, ymax=1e308), "too wide"),
 ])
 def test_refusals(kwargs, words):
@@ -44,3 +44,9 @@ def test_view_is_frozen():
     v = dc.View()
     with pytest.raises(Exception):
         v.xmin = 0
+
+
+def test_messages_keep_every_digit():
+    with pytest.raises(ValueError) as info:
+        dc.View(xmin=1.0000001, xmax=1.0)
+    assert "xmax (1.0) must be greater than xmin (1.0000001)" in str(info.value)
