@@ -3,8 +3,9 @@
 What is exported is the figure as the book prints it (Figure 3.8): the graph paper
 (grid, axes with their numbers, arrows and "X"/"Y"), the picture square 0..scale and
 the drawing's dots and segments as shown (hidden dots or segments stay hidden), over
-GraphPaper.picture_rect(): the square plus a MARGIN_MM (14 mm) margin on every side
-for the numbers and arrows.  For the default scale of 100 mm that is 128 x 128 mm.
+GraphPaper.picture_rect(): the square plus a margin on every side for the numbers and
+arrows, 14 % of the square's side but at least 14 mm (paper.margin_mm).  For the
+default scale of 100 mm that is 128 x 128 mm; for 1000 mm, 1280 x 1280 mm.
 Pan and zoom do not matter: the export is always that rectangle.
 
 - SVG: true scale, width and height in mm, 10 user units per mm (254 dpi), so the
@@ -15,8 +16,10 @@ Pan and zoom do not matter: the export is always that rectangle.
   picture; a picture wider than 400 mm (margin included) is written at a lower
   resolution so that no side exceeds MAX_PNG_PX (4000) pixels.
 
-Lines that are hairlines on screen are 0.12 mm in an export, dots and segments
-keep their true size in mm (radius 1.5 mm, 0.6 mm wide).
+Lines that are hairlines on screen are 0.12 mm in an export, labels 2.2 mm, dots and
+segments keep their true size in mm (radius 1.5 mm, 0.6 mm wide).  A picture bigger
+than the book's 100 mm has all of these scaled by scale / 100 (style.ink_scale), so
+it is the book's figure enlarged, not a huge sheet of tiny print.
 """
 
 from __future__ import annotations
@@ -28,6 +31,7 @@ from PySide6.QtCore import QMarginsF, QRectF, QSize, QSizeF
 from PySide6.QtGui import QImage, QPageLayout, QPageSize, QPainter, QPdfWriter, QTransform
 from PySide6.QtSvg import QSvgGenerator
 
+from . import style
 from .paper import PaperLook, paint_paper
 
 #: Device pixels per mm in every export: 254 dpi, so that 1 mm is exactly 10 px and
@@ -40,6 +44,18 @@ MAX_PNG_PX = 4000
 #: Exported lines and labels, in device pixels at PX_PER_MM: 0.12 mm hairlines and
 #: 2.2 mm (about 6 pt) labels, sizes that read well on paper.
 EXPORT_LOOK = PaperLook(hairline=1.2, font_px=22.0, px_per_ui=2.0)
+#: SVG and PDF sides beyond this many device pixels (at 10 px per mm) would overflow
+#: Qt's integer sizes: such a picture (over 200 km) can only be exported as PNG.
+MAX_VECTOR_PX = 2e9
+
+
+def export_look(ppm: float, scale: float) -> PaperLook:
+    """EXPORT_LOOK for a device of `ppm` px per mm and a picture of side `scale`: a
+    picture bigger than the book's 100 mm gets labels, lines and arrows that much
+    bigger (style.ink_scale), so that it looks like the book's figure, enlarged."""
+    f = ppm / PX_PER_MM * style.ink_scale(scale)
+    return PaperLook(hairline=EXPORT_LOOK.hairline * f, font_px=EXPORT_LOOK.font_px * f,
+                     px_per_ui=EXPORT_LOOK.px_per_ui * f)
 
 FORMATS = (".png", ".svg", ".pdf")
 
@@ -81,7 +97,7 @@ def _mode_for(path: str) -> int:
         return 0o666 & ~umask
 
 
-def _paint(paper, painter: QPainter, ppm: float, look: PaperLook) -> None:
+def _paint(paper, painter: QPainter, ppm: float) -> None:
     """Paint picture_rect() onto a device whose top-left is at (0, 0), ppm px per mm."""
     r = paper.picture_rect()
     painter.setRenderHint(QPainter.RenderHint.Antialiasing, True)
@@ -89,7 +105,7 @@ def _paint(paper, painter: QPainter, ppm: float, look: PaperLook) -> None:
     # Scene (mm, y up) -> device (px, y down), the rect's top-left corner at (0, 0).
     painter.setWorldTransform(QTransform(ppm, 0, 0, -ppm, -r.left() * ppm,
                                          r.bottom() * ppm))
-    paint_paper(painter, r, r, ppm, paper.picture_scale, look)
+    paint_paper(painter, r, r, ppm, paper.picture_scale, export_look(ppm, paper.picture_scale))
     # QGraphicsScene.render maps source to target without flipping y, so flip the
     # device about the target's middle: what comes out is upright.
     w, h = r.width() * ppm, r.height() * ppm
@@ -111,14 +127,22 @@ def _write_png(paper, path: str) -> None:
     image.fill(0xFFFFFFFF)
     painter = QPainter(image)
     try:
-        _paint(paper, painter, ppm, EXPORT_LOOK)
+        _paint(paper, painter, ppm)
     finally:
         painter.end()
     if not image.save(path, "PNG"):
         raise OSError(f"could not write the PNG image {path}")
 
 
+def _check_vector_size(paper, kind: str) -> None:
+    r = paper.picture_rect()
+    if max(r.width(), r.height()) * PX_PER_MM > MAX_VECTOR_PX:
+        raise ValueError(f"the picture is {r.width() / 1e6:.3g} km wide: too large for "
+                         f"a true-scale {kind}; export it as PNG")
+
+
 def _write_svg(paper, path: str) -> None:
+    _check_vector_size(paper, "SVG")
     gen = QSvgGenerator()
     gen.setFileName(path)
     size = _device_size(paper, PX_PER_MM)
@@ -130,12 +154,13 @@ def _write_svg(paper, path: str) -> None:
     if not painter.begin(gen):
         raise OSError(f"could not write the SVG file {path}")
     try:
-        _paint(paper, painter, PX_PER_MM, EXPORT_LOOK)
+        _paint(paper, painter, PX_PER_MM)
     finally:
         painter.end()
 
 
 def _write_pdf(paper, path: str) -> None:
+    _check_vector_size(paper, "PDF")
     r = paper.picture_rect()
     writer = QPdfWriter(path)
     writer.setResolution(DPI)
@@ -148,7 +173,7 @@ def _write_pdf(paper, path: str) -> None:
     if not painter.begin(writer):
         raise OSError(f"could not write the PDF file {path}")
     try:
-        _paint(paper, painter, PX_PER_MM, EXPORT_LOOK)
+        _paint(paper, painter, PX_PER_MM)
     finally:
         if not painter.end():
             raise OSError(f"could not finish the PDF file {path}")

@@ -11,12 +11,14 @@ that is panned out of sight stick to the view's edge, drawn in drawForeground.
 
 from __future__ import annotations
 
+import math
+
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QPainter, QTransform
+from PySide6.QtGui import QCursor, QPainter, QTransform
 from PySide6.QtWidgets import QFrame, QGraphicsScene, QGraphicsView, QToolTip
 
 from .layers import ItemLayer
-from .paper import MARGIN_MM, paint_paper, paint_rulers
+from .paper import margin_mm, paint_paper, paint_rulers
 
 #: Pixels per mm at zoom 1, as the book's GraphPaper (WPF units are 1/96 inch).
 PX_PER_MM = 96 / 25.4
@@ -25,11 +27,31 @@ FALLBACK_DPI = 96.0
 #: Physical DPI (per logical pixel) that a real screen can have; outside it, fall back.
 SANE_DPI = (50.0, 400.0)
 #: The zoom may not go beyond these scales (px per mm), so the paper cannot collapse
-#: to a point or blow one millimetre up past the screen.
+#: to a point or blow one millimetre up past the screen.  For pictures so large that
+#: fitting them needs less, the limits follow the picture (zoom_limits).
 MIN_PX_PER_MM = 0.05
 MAX_PX_PER_MM = 500.0
-#: The scene extends this far (mm) from the origin each way: the pannable paper.
+#: The scene extends at least this far (mm) from the origin each way: the pannable
+#: paper; for big pictures EXTENT_PICTURES times the picture's side.
 EXTENT_MM = 50_000.0
+EXTENT_PICTURES = 4.0
+#: The whole paper, in pixels, must stay well inside Qt's int scroll bar range.
+MAX_SCENE_PX = 1e9
+
+
+def extent_mm(scale: float) -> float:
+    """How far the paper runs from the origin each way for a picture of side `scale`."""
+    return max(EXTENT_MM, EXTENT_PICTURES * float(scale))
+
+
+def zoom_limits(scale: float) -> tuple[float, float]:
+    """(min, max) px per mm for a picture of side `scale` mm: at least down to a tenth
+    of what shows the whole picture on a 1000 px view, at most MAX_PX_PER_MM, and never
+    so far in that the paper's width in pixels overflows the scroll bars."""
+    side = float(scale) + 2 * margin_mm(scale)
+    lo = min(MIN_PX_PER_MM, 100.0 / side)
+    hi = min(MAX_PX_PER_MM, MAX_SCENE_PX / (2 * extent_mm(scale)))
+    return lo, max(hi, 10 * lo)
 #: Hover tolerance in screen pixels: a 0.6 mm segment is hard to hit when zoomed out.
 PICK_PX = 4.0
 
@@ -55,7 +77,7 @@ class GraphPaper(QGraphicsView):
     def __init__(self, parent=None):
         super().__init__(parent)
         self._scene = QGraphicsScene(self)
-        self._scene.setSceneRect(-EXTENT_MM, -EXTENT_MM, 2 * EXTENT_MM, 2 * EXTENT_MM)
+        self._set_extent(100.0)
         # Every item moves on every rotate click: a BSP index would be rebuilt each
         # time for nothing.
         self._scene.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
@@ -79,15 +101,23 @@ class GraphPaper(QGraphicsView):
         self.centerOn(self.picture_rect().center())
 
     # -- what is shown ------------------------------------------------------------
-    def show_drawing(self, drawing, model) -> None:
-        """Show a dc.Drawing; `model` is the displayed dc.Model (for tooltips' 3D source).
-        Replaces what was shown, reusing items where it can (a rotate click calls this
-        30 times a second: don't rebuild the scene or the background)."""
+    def show_drawing(self, drawing, model, source=None) -> None:
+        """Show a dc.Drawing; `model` is the displayed dc.Model (for tooltips' 3D source),
+        `source` the loaded one when it differs (placed or rotated: the tooltips then
+        give the file's coordinates too).  Replaces what was shown, reusing items where
+        it can (a rotate click calls this 30 times a second: don't rebuild the scene or
+        the background)."""
         scale = float(drawing.scale)
         if scale != self._scale:
             self._scale = scale
+            self._set_extent(scale)
+            self._set_px_per_mm(self.px_per_mm())        # within the new limits
             self.viewport().update()
-        self._layer.set_drawing(drawing, model)
+        self._layer.set_drawing(drawing, model, source)
+
+    def _set_extent(self, scale: float) -> None:
+        e = extent_mm(scale)
+        self._scene.setSceneRect(-e, -e, 2 * e, 2 * e)
 
     def set_dots_visible(self, on: bool) -> None:
         self._layer.set_dots_visible(on)
@@ -96,9 +126,9 @@ class GraphPaper(QGraphicsView):
         self._layer.set_segments_visible(on)
 
     def picture_rect(self) -> QRectF:
-        """The picture square 0..scale plus MARGIN_MM on every side (room for the axes'
+        """The picture square 0..scale plus margin_mm(scale) on every side (room for the axes'
         labels and arrows), in scene mm, y up: x from -MARGIN_MM to scale + MARGIN_MM."""
-        m = MARGIN_MM
+        m = margin_mm(self._scale)
         return QRectF(-m, -m, self._scale + 2 * m, self._scale + 2 * m)
 
     def item_tooltip_at(self, scene_pos: QPointF) -> str | None:
@@ -148,9 +178,30 @@ class GraphPaper(QGraphicsView):
     def _viewport_center(self) -> QPointF:
         return QPointF(self.viewport().rect().center()) + QPointF(0.5, 0.5)
 
+    def zoom_limits(self) -> tuple[float, float]:
+        """(min, max) px per mm for the picture shown."""
+        return zoom_limits(getattr(self, "_scale", 100.0))
+
     def _set_px_per_mm(self, k: float) -> None:
-        k = min(MAX_PX_PER_MM, max(MIN_PX_PER_MM, k))
+        lo, hi = self.zoom_limits()
+        k = min(hi, max(lo, k))
         self.setTransform(QTransform.fromScale(k, -k))
+        self._report_cursor()
+
+    def _report_cursor(self) -> None:
+        """Tell where the mouse is after the paper moved under it (zoom, pan by keys,
+        resize): the status bar must not keep the old position."""
+        vp = self.viewport()
+        pos = vp.mapFromGlobal(QCursor.pos())
+        if vp.underMouse() and vp.rect().contains(pos):
+            p = self.scene_at(QPointF(pos))
+            self.cursor_moved.emit(p.x(), p.y())
+        else:
+            self.cursor_moved.emit(math.nan, math.nan)
+
+    def scrollContentsBy(self, dx: int, dy: int) -> None:
+        super().scrollContentsBy(dx, dy)
+        self._report_cursor()
 
     def _zoom_to(self, k: float, anchor: QPointF) -> None:
         """Set the scale to k px/mm keeping the scene point under `anchor` (viewport

@@ -16,21 +16,39 @@ from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygon
 
 from . import style
 
-#: How far the axes run past the picture square, in mm (the arrow tips).
+#: How far the axes run past the picture square, in mm (the arrow tips), for the
+#: book's 100 mm picture; bigger pictures scale it (axis_overshoot_mm).
 AXIS_OVERSHOOT_MM = 8.0
-#: The margin around the picture square that fit_picture() and the exports show,
-#: in mm: room for the numeric labels, the arrowheads and the "X"/"Y" labels.
+#: The margin around the picture square that fit_picture() and the exports show:
+#: room for the numeric labels, the arrowheads and the "X"/"Y" labels.  It is 14 %
+#: of the picture's side, and never less than MARGIN_MM.
 MARGIN_MM = 14.0
 
-# A grid line family fades in between these spacings (device px), so zooming far out
-# thins the 1 mm lines away instead of turning the paper grey.
+# A grid line family fades in between these spacings (device px, per px_per_ui), so
+# zooming far out thins the 1 mm lines away instead of turning the paper grey.
 _FADE_FROM_PX = 2.0
 _FADE_TO_PX = 4.5
+# Families finer than 1 mm need ten times the room, so they show only zoomed far in
+# (from about 40 px per mm), where the 1 mm squares would otherwise be empty.
+_SUB_MM_FADE = 10.0
 # Grid steps in mm, finest first.  1, 5 and 10 are the book's graph paper; the
-# coarser ones take over when the paper is zoomed far out.
-_STEPS = (1, 5, 10, 50, 100, 500, 1000, 5000, 10000, 50000)
-# Label every 10 mm, or a coarser "nice" step when 10 mm would crowd the labels.
-_LABEL_STEPS = (10, 20, 50, 100, 200, 500, 1000, 2000, 5000, 10000, 20000, 50000)
+# coarser ones take over when the paper is zoomed far out (or the picture is huge),
+# the 0.1 and 0.5 mm ones when it is zoomed far in.
+_STEPS = tuple(m * 10.0 ** e for e in range(-1, 14) for m in (1, 5))
+# Label every 10 mm, or a coarser "nice" step when 10 mm would crowd the labels;
+# zoomed so far in that 10 mm labels would be screens apart, a finer one.
+_LABEL_STEPS = tuple(m * 10.0 ** e for e in range(1, 14) for m in (1, 2, 5))
+_FINE_LABEL_STEPS = tuple(m * 10.0 ** e for e in (-1, 0) for m in (1, 2, 5))
+
+
+def margin_mm(scale: float) -> float:
+    """The margin around a picture of side `scale` mm (14 mm for the book's 100)."""
+    # written so that it is exactly 14.0 at 100 and 140.0 at 1000 (0.14 * 100 is not)
+    return max(MARGIN_MM, MARGIN_MM * float(scale) / 100.0)
+
+
+def axis_overshoot_mm(scale: float) -> float:
+    return AXIS_OVERSHOOT_MM * style.ink_scale(scale)
 
 
 @dataclass(frozen=True)
@@ -48,6 +66,18 @@ SCREEN = PaperLook()
 def _fade(spacing_px: float) -> float:
     t = (spacing_px - _FADE_FROM_PX) / (_FADE_TO_PX - _FADE_FROM_PX)
     return min(1.0, max(0.0, t))
+
+
+def _family_fade(step: float, ppm: float, look: "PaperLook") -> float:
+    spacing = step * ppm / look.px_per_ui
+    return _fade(spacing / _SUB_MM_FADE if step < 1 else spacing)
+
+
+def _is_multiple(k: int, step: float, coarser: float) -> bool:
+    """Whether k * step is a multiple of `coarser` (steps are 1 or 5 times a power of
+    ten, so the ratio is a whole number; no float remainder)."""
+    ratio = round(coarser / step)
+    return ratio >= 1 and k % ratio == 0
 
 
 def _mix(a: QColor, b: QColor, t: float) -> QColor:
@@ -90,7 +120,7 @@ def _grid(painter: QPainter, rect: QRectF, ppm: float, look: PaperLook) -> None:
     x0, x1 = rect.left(), rect.right()
     y0, y1 = rect.top(), rect.bottom()
     painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)
-    fades = [_fade(step * ppm) for step in _STEPS]
+    fades = [_family_fade(step, ppm, look) for step in _STEPS]
     level = 0.0
     for n, (step, fade) in enumerate(zip(_STEPS, fades)):
         if fade <= 0.0:
@@ -104,9 +134,9 @@ def _grid(painter: QPainter, rect: QRectF, ppm: float, look: PaperLook) -> None:
         pen.setCosmetic(True)
         painter.setPen(pen)
         lines = [QLineF(k * step, y0, k * step, y1) for k in _multiples(x0, x1, step)
-                 if not any(k * step % c == 0 for c in coarser)]
+                 if not any(_is_multiple(k, step, c) for c in coarser)]
         lines += [QLineF(x0, k * step, x1, k * step) for k in _multiples(y0, y1, step)
-                  if not any(k * step % c == 0 for c in coarser)]
+                  if not any(_is_multiple(k, step, c) for c in coarser)]
         if lines:
             painter.drawLines(lines)
 
@@ -125,8 +155,8 @@ def _axes(painter: QPainter, frame: QRectF, ppm: float, scale: float,
           look: PaperLook) -> None:
     """x and y axes from a little before the origin to past the square, with
     arrowheads and "X" / "Y" like the book's GraphPaper."""
-    end = scale + AXIS_OVERSHOOT_MM
-    start = -min(AXIS_OVERSHOOT_MM / 2, 0.5 * MARGIN_MM)
+    end = scale + axis_overshoot_mm(scale)
+    start = -min(axis_overshoot_mm(scale) / 2, 0.5 * margin_mm(scale))
     pen = QPen(style.AXIS, 1.5 * look.hairline)
     pen.setCosmetic(True)
     painter.setPen(pen)
@@ -164,7 +194,7 @@ def _letter_font(look: PaperLook) -> QFont:
 def _letters(t: QTransform, scale: float, look: PaperLook):
     """[(baseline origin, "X"), (baseline origin, "Y")] in device pixels: "X" right
     of the x axis' arrow, "Y" above the y axis' arrow."""
-    end = scale + AXIS_OVERSHOOT_MM
+    end = scale + axis_overshoot_mm(scale)
     fm = QFontMetricsF(_letter_font(look))
     u = look.px_per_ui
     tip_x, tip_y = t.map(QPointF(end, 0.0)), t.map(QPointF(0.0, end))
@@ -181,8 +211,22 @@ def _letter_boxes(t: QTransform, scale: float, look: PaperLook) -> list[QRectF]:
             for o, c in _letters(t, scale, look)]
 
 
-def _label_step(ppm: float, font_px: float) -> float:
-    need = 3.5 * font_px          # device px between label centres: room for "-1000"
+def _label_text(v: float, step: float) -> str:
+    """A label as people write it: "30", "-1000", "0.2" (no float noise)."""
+    decimals = max(0, -math.floor(math.log10(step) + 1e-9))
+    text = f"{v:.{decimals}f}"
+    return "0" if text.strip("-0.") == "" else text
+
+
+def _label_step(ppm: float, font_px: float, widest: float = 0.0) -> float:
+    """The label spacing (mm) at ppm device px per mm: 10 mm when that leaves room
+    between the labels, coarser when it does not (`widest`: the widest label, px),
+    finer when 10 mm labels would be so far apart that few or none show."""
+    need = max(3.5 * font_px, widest + 1.5 * font_px)   # room for "-1000" and more
+    if 10 * ppm >= 8 * need:
+        for s in _FINE_LABEL_STEPS:
+            if s * ppm >= 2 * need:
+                return s
     for s in _LABEL_STEPS:
         if s * ppm >= need:
             return s
@@ -196,10 +240,12 @@ def _label_rows(painter: QPainter, frame: QRectF, ppm: float, scale: float,
     Numbers run every 10 mm (coarser when zoomed out) below the x axis and left of
     the y axis.  When an axis is panned out of `frame`, its numbers stick to the
     frame's edge instead (sticky=True) so the coordinates stay readable."""
-    step = _label_step(ppm, look.font_px)
     t = painter.worldTransform()
     u = look.px_per_ui
     fm = QFontMetricsF(_label_font(look))
+    far = max(abs(frame.left()), abs(frame.right()), abs(frame.top()), abs(frame.bottom()))
+    widest = fm.horizontalAdvance(_label_text(-far, 10.0)) if far >= 1e4 else 0.0
+    step = _label_step(ppm, look.font_px, widest)
     top_left = t.map(QPointF(frame.left(), frame.bottom()))
     bottom_right = t.map(QPointF(frame.right(), frame.top()))
     origin = t.map(QPointF(0.0, 0.0))
@@ -216,7 +262,7 @@ def _label_rows(painter: QPainter, frame: QRectF, ppm: float, scale: float,
                bottom_right.y() - gap - fm.descent())
     for k in _multiples(frame.left(), frame.right(), step):
         v = k * step
-        text = f"{v:g}"
+        text = _label_text(v, step)
         w = fm.horizontalAdvance(text)
         x = t.map(QPointF(v, 0.0)).x() - w / 2
         if k != 0 and clear_of_letters(x, base, w):
@@ -225,7 +271,7 @@ def _label_rows(painter: QPainter, frame: QRectF, ppm: float, scale: float,
     natural = origin.x() - gap
     for k in _multiples(frame.top(), frame.bottom(), step):
         v = k * step
-        text = f"{v:g}"
+        text = _label_text(v, step)
         w = fm.horizontalAdvance(text)
         right = min(max(natural, top_left.x() + gap + w), bottom_right.x() - gap)
         y = t.map(QPointF(0.0, v)).y() + fm.capHeight() / 2

@@ -42,9 +42,22 @@ def dot_brush() -> QBrush:
     return QBrush(DOT_FILL)
 
 
-def segment_pen() -> QPen:
+#: The picture scale the book draws (Figure 3.8): its 1 mm graph paper, 1.5 mm dots
+#: and 0.6 mm segments are sized for a 100 mm picture.
+BOOK_SCALE = 100.0
+
+
+def ink_scale(scale: float) -> float:
+    """How much the ink (dots, segments, the margin, axis overshoot) grows for a
+    picture of side `scale` mm: 1 up to the book's 100 mm, scale / 100 beyond, so a
+    1000 mm picture looks like the book's 100 mm one, ten times larger."""
+    scale = float(scale)
+    return max(1.0, scale / BOOK_SCALE) if scale == scale else 1.0
+
+
+def segment_pen(ink: float = 1.0) -> QPen:
     # 0.6 mm of ink, not a hairline: it scales with zoom like the dots do.
-    pen = QPen(SEGMENT_COLOR, SEGMENT_WIDTH_MM)
+    pen = QPen(SEGMENT_COLOR, SEGMENT_WIDTH_MM * ink)
     pen.setCapStyle(Qt.PenCapStyle.RoundCap)
     pen.setCosmetic(False)
     return pen

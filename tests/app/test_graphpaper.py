@@ -79,9 +79,9 @@ def test_fit_shows_the_picture_square_and_its_margin(paper):
 def test_fit_follows_the_drawings_scale(paper):
     m = dc.cube()
     paper.show_drawing(dc.render(m, dc.View(scale=200)), m)
-    assert paper.picture_rect().width() == pytest.approx(228)
+    assert paper.picture_rect().width() == pytest.approx(200 * 1.28)     # 14 % margins
     paper.fit_picture()
-    assert paper.px_per_mm() == pytest.approx(paper.viewport().height() / 228)
+    assert paper.px_per_mm() == pytest.approx(paper.viewport().height() / 256)
 
 
 def test_true_scale_10_mm_measure_10_mm(paper):
