@@ -2,7 +2,10 @@
 
 A layer owns the scene items for one Drawing.  GraphPaper only calls:
 
-    set_drawing(drawing, model)     show this Drawing (model: the displayed dc.Model)
+    set_drawing(drawing, model, source=None)
+                                    show this Drawing (model: the displayed dc.Model;
+                                    source: the loaded one when they differ, for the
+                                    tooltips' "file:" coordinates)
     set_dots_visible(on) / set_segments_visible(on)
     tooltip_at(scene_pos, tolerance=0.0) -> str | None
     clear()
@@ -29,18 +32,22 @@ from .tooltips import edge_tooltip, vertex_tooltip
 ROW = 0
 
 
-def _new_dot(parent: QGraphicsItem, row: int) -> QGraphicsEllipseItem:
-    r = style.DOT_RADIUS_MM
-    item = QGraphicsEllipseItem(-r, -r, 2 * r, 2 * r, parent)
+def _dot_rect(ink: float) -> QRectF:
+    r = style.DOT_RADIUS_MM * ink
+    return QRectF(-r, -r, 2 * r, 2 * r)
+
+
+def _new_dot(parent: QGraphicsItem, row: int, ink: float = 1.0) -> QGraphicsEllipseItem:
+    item = QGraphicsEllipseItem(_dot_rect(ink), parent)
     item.setPen(style.dot_pen())
     item.setBrush(style.dot_brush())
     item.setData(ROW, row)
     return item
 
 
-def _new_segment(parent: QGraphicsItem, row: int) -> QGraphicsLineItem:
+def _new_segment(parent: QGraphicsItem, row: int, ink: float = 1.0) -> QGraphicsLineItem:
     item = QGraphicsLineItem(parent)
-    item.setPen(style.segment_pen())
+    item.setPen(style.segment_pen(ink))
     item.setData(ROW, row)
     return item
 
@@ -67,17 +74,29 @@ class ItemLayer:
         self._segments: list[QGraphicsLineItem] = []
         self._drawing = None
         self._model = None
+        self._source = None
+        self._ink = 1.0
 
     # -- the interface ------------------------------------------------------------
-    def set_drawing(self, drawing, model) -> None:
-        self._drawing, self._model = drawing, model
+    def set_drawing(self, drawing, model, source=None) -> None:
+        self._drawing, self._model, self._source = drawing, model, source
+        ink = style.ink_scale(drawing.scale)
+        if ink != self._ink:
+            # a bigger picture: dots and segments grow with it (style.ink_scale)
+            self._ink = ink
+            rect, pen = _dot_rect(ink), style.segment_pen(ink)
+            for item in self._dots:
+                item.setRect(rect)
+            for item in self._segments:
+                item.setPen(pen)
         dots = drawing.dots
-        _resize(self._dots, len(dots), lambda i: _new_dot(self._dot_parent, i), self._scene)
+        _resize(self._dots, len(dots), lambda i: _new_dot(self._dot_parent, i, ink),
+                self._scene)
         for item, p in zip(self._dots, dots.tolist()):
             item.setPos(p[0], p[1])
         segs = drawing.segments
-        _resize(self._segments, len(segs), lambda i: _new_segment(self._segment_parent, i),
-                self._scene)
+        _resize(self._segments, len(segs),
+                lambda i: _new_segment(self._segment_parent, i, ink), self._scene)
         for item, s in zip(self._segments, segs.tolist()):
             item.setLine(QLineF(s[0][0], s[0][1], s[1][0], s[1][1]))
 
@@ -90,7 +109,7 @@ class ItemLayer:
     def clear(self) -> None:
         _resize(self._dots, 0, None, self._scene)
         _resize(self._segments, 0, None, self._scene)
-        self._drawing = self._model = None
+        self._drawing = self._model = self._source = None
 
     def tooltip_at(self, scene_pos: QPointF, tolerance: float = 0.0) -> str | None:
         """The tooltip of the visible dot or segment under scene_pos, or else the
@@ -134,14 +153,16 @@ class ItemLayer:
     def _dot_text(self, i: int) -> str:
         d = self._drawing
         v = int(d.dot_vertices[i])
-        return vertex_tooltip(v, self._model.vertices[v], d.dots[i])
+        file = None if self._source is None else self._source.vertices[v]
+        return vertex_tooltip(v, self._model.vertices[v], d.dots[i], file=file)
 
     def _segment_text(self, i: int) -> str:
         d = self._drawing
         e = int(d.segment_edges[i])
         ends = self._model.edges[e]
+        files = None if self._source is None else self._source.vertices[ends]
         return edge_tooltip(e, ends, d.segments[i], d.segment_clipped[i],
-                            sources=self._model.vertices[ends])
+                            sources=self._model.vertices[ends], files=files)
 
 
 def _resize(items: list, n: int, make, scene: QGraphicsScene) -> None:

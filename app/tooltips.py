@@ -5,6 +5,9 @@
     edge_tooltip(2, (2, 3), ((30, 70), (30, 30)))
     -> "edge 2: 2–3  (30.00, 70.00) → (30.00, 30.00) mm"
 
+When the model shown was placed or rotated, its coordinates are not the file's: the
+tooltip then adds the file's own, "(file: -0.5, -0.5, -0.5)".
+
 Model coordinates are shown as a person would write them (0.5, not 0.5000000001 or
 64.2857142857143); picture coordinates in mm with two decimals (0.01 mm is far finer
 than anything on a screen or a page).
@@ -51,16 +54,22 @@ def format_point_mm(p) -> str:
     return f"({format_mm(p[0])}, {format_mm(p[1])})"
 
 
-def vertex_tooltip(vertex: int, source, mm) -> str:
-    """vertex : the vertex's index in the model;  source : (3,) its model coordinates;
-    mm : (2,) where its dot is in the picture."""
-    return f"vertex {int(vertex)}  {format_point3(source)} {ARROW} {format_point_mm(mm)} mm"
+def vertex_tooltip(vertex: int, source, mm, file=None) -> str:
+    """vertex : the vertex's index in the model;  source : (3,) its coordinates in the
+    displayed model;  mm : (2,) where its dot is in the picture;  file : optional (3,)
+    the same vertex as the file has it, when the model shown was placed or rotated."""
+    text = f"vertex {int(vertex)}  {format_point3(source)} {ARROW} {format_point_mm(mm)} mm"
+    if file is not None:
+        text += f"  (file: {format_point3(file)[1:-1]})"
+    return text
 
 
-def edge_tooltip(edge: int, ends, mm, clipped=(False, False), sources=None) -> str:
+def edge_tooltip(edge: int, ends, mm, clipped=(False, False), sources=None,
+                 files=None) -> str:
     """edge : the edge's index;  ends : (2,) its vertex indices;  mm : (2, 2) the drawn
     segment, mm[0] toward ends[0];  clipped : (2,) whether clipping moved that end;
-    sources : optional (2, 3) model coordinates of the two vertices (a second line)."""
+    sources : optional (2, 3) displayed coordinates of the two vertices (a second
+    line);  files : optional (2, 3) the same vertices as the file has them."""
     a, b = int(ends[0]), int(ends[1])
     text = (f"edge {int(edge)}: {a}{DASH}{b}  "
             f"{format_point_mm(mm[0])} {ARROW} {format_point_mm(mm[1])} mm")
@@ -71,4 +80,7 @@ def edge_tooltip(edge: int, ends, mm, clipped=(False, False), sources=None) -> s
         text += f", clipped at the end toward vertex {a if c0 else b}"
     if sources is not None:
         text += f"\nfrom {format_point3(sources[0])} to {format_point3(sources[1])}"
+    if files is not None:
+        text += (f"\n(file: from {format_point3(files[0])} "
+                 f"to {format_point3(files[1])})")
     return text
