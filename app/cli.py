@@ -17,11 +17,15 @@ import tempfile
 
 import durer_core as dc
 
-from .state import DEFAULT_STEP, Scene, drawing_to_json, load_errors, load_model
+from .state import (DEFAULT_STEP, Scene, drawing_to_json, load_errors, load_model,
+                    step_rotation)
 
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
 SNAPSHOT_SUFFIXES = (".png", ".svg", ".pdf")
+#: --rotate refuses more steps than this (ten million steps of 0.05 rad are about
+#: 80 000 turns: more is a typo, not an experiment).
+MAX_ROTATE = 10_000_000
 
 
 class UsageError(Exception):
@@ -67,6 +71,8 @@ def parse_args(argv) -> argparse.Namespace:
         if suffix not in SNAPSHOT_SUFFIXES:
             raise UsageError(f"--snapshot {args.snapshot}: the file must end in "
                              ".png, .svg or .pdf")
+    if abs(args.rotate) > MAX_ROTATE:
+        raise UsageError(f"--rotate {args.rotate}: at most {MAX_ROTATE:,} steps either way")
     return args
 
 
@@ -85,9 +91,12 @@ def build_scene(args, keep_file_coordinates: bool = False) -> Scene:
         scene = Scene()
     scene.precision = args.precision
     scene.place(keep_file_coordinates)
-    if args.rotate:
-        scene.rotation.step(args.plane, DEFAULT_STEP, args.rotate)
+    if scene.place_error:
+        print(f"{PROG}: note: {scene.name} is drawn in its file's coordinates: "
+              f"{scene.place_error}", file=sys.stderr)
     try:
+        if args.rotate:
+            step_rotation(scene.rotation, args.plane, DEFAULT_STEP, args.rotate)
         scene.render()
     except ValueError as e:
         raise Failure(f"{args.model or 'cube'}: cannot draw it: {e}") from None
@@ -103,7 +112,7 @@ def _file_message(path: str, e: BaseException) -> str:
 
 def write_json(scene: Scene, path: str) -> None:
     d, _, _ = scene.render()
-    doc = drawing_to_json(scene.loaded.name, scene.view, d)
+    doc = drawing_to_json(scene.name, scene.view, d)
     text = json.dumps(doc, indent=1, allow_nan=False) + "\n"
     if path == "-":
         sys.stdout.write(text)
@@ -153,7 +162,15 @@ def headless_reason(env=None, platform: str | None = None) -> str | None:
 def _prepare_platform(offscreen: bool) -> None:
     if offscreen:
         os.environ["QT_QPA_PLATFORM"] = "offscreen"
-    elif not os.environ.get("QT_QPA_PLATFORM") and sys.platform.startswith("linux"):
+    elif os.environ.get("QT_QPA_PLATFORM", "").strip():
+        # The user named a platform.  If its plugin cannot be loaded (xcb without
+        # its libraries) or cannot open its display, Qt would abort; with offscreen
+        # after it in the list Qt falls back instead, and we notice (see run()).
+        qpa = os.environ["QT_QPA_PLATFORM"].strip().rstrip(";")
+        names = [part.split(":")[0].strip().lower() for part in qpa.split(";")]
+        if "offscreen" not in names and "minimal" not in names:
+            os.environ["QT_QPA_PLATFORM"] = qpa + ";offscreen"
+    elif sys.platform.startswith("linux"):
         # A display that is set but cannot be opened would abort inside Qt; with a
         # fallback list Qt starts offscreen instead, and we notice (see run()).
         first = "wayland;xcb" if os.environ.get("WAYLAND_DISPLAY") else "xcb"
@@ -200,7 +217,10 @@ def run(args) -> int:
         _prepare_platform(offscreen=False)
         app = _qt_app()
         if app.platformName() in ("offscreen", "minimal"):
-            reason = "no display could be opened"
+            wanted = os.environ.get("QT_QPA_PLATFORM", "").split(";")[0]
+            reason = (f"the Qt platform {wanted} could not be started (its plugin or "
+                      "its display is missing)" if wanted and wanted != "offscreen"
+                      else "no display could be opened")
     else:
         _prepare_platform(offscreen=True)
         app = _qt_app()
@@ -208,7 +228,7 @@ def run(args) -> int:
         scene = build_scene(args)
         _snapshot(scene, args.plane, HEADLESS_FILE)
         print(f"{PROG}: no window: {reason}; wrote a snapshot of "
-              f"{scene.loaded.name or 'the model'} to {os.path.abspath(HEADLESS_FILE)}",
+              f"{scene.name} to {os.path.abspath(HEADLESS_FILE)}",
               file=sys.stderr)
         return 0
 

@@ -10,6 +10,7 @@ here does geometry of its own; it only composes core calls.
 from __future__ import annotations
 
 import copy
+import os
 import time
 from dataclasses import dataclass, field
 
@@ -22,6 +23,10 @@ MODEL_SUFFIXES = (".durer", ".txt", ".obj", ".off", ".ply")
 
 #: Exercise 3.7's step, and the default of the step spin box.
 DEFAULT_STEP = 0.05
+
+#: Up to this many steps, step_rotation() takes them one at a time (exactly the
+#: clicks); beyond it, it composes them by doubling (see step_rotation).
+CLICK_BY_CLICK = 1024
 
 
 def load_model(path: str) -> dc.Model:
@@ -54,6 +59,28 @@ class Scene:
     rotation: dc.Rotation = field(default_factory=dc.Rotation)
     view: dc.View = field(default_factory=dc.View)
     precision: str = "float64"
+    #: why the last automatic placement could not move the model ("" when it could)
+    place_error: str = ""
+
+    @property
+    def name(self) -> str:
+        """What to call the model: its own name, else its file's stem ("house" for
+        house.ply), else "cube" for the built-in one."""
+        if self.loaded.name.strip():
+            return self.loaded.name
+        if self.path:
+            stem = os.path.splitext(os.path.basename(self.path))[0]
+            if stem:
+                return stem
+        return "cube" if self.path is None else "untitled"
+
+    def file_vertex(self, i: int) -> np.ndarray:
+        """Vertex i as the file has it (before placement and rotation)."""
+        return self.loaded.vertices[int(i)]
+
+    def is_moved(self) -> bool:
+        """True when the shown coordinates differ from the file's (placed or turned)."""
+        return bool(np.any(self.offset)) or not self.rotation.is_identity()
 
     def copy(self) -> "Scene":
         """A copy whose rotation can be stepped without touching this one (models and
@@ -68,15 +95,26 @@ class Scene:
         """Move the loaded model in front of the eye when it is not already wholly in
         front of the near plane (the book's cube never moves), unless told to keep
         the file's coordinates."""
+        self.place_error = ""
         if not keep_file_coordinates and dc.needs_framing(self.loaded, self.view):
-            self.offset = np.asarray(dc.frame_offset(self.loaded, self.view), np.float64)
+            try:
+                offset = dc.frame_offset(self.loaded, self.view)
+            except ValueError as e:
+                # too large to move without passing the coordinate limit: show it
+                # where the file puts it, and say why (the window's status bar)
+                self.offset = np.zeros(3)
+                self.placed_by = ""
+                self.place_error = str(e)
+                return
+            self.offset = np.asarray(offset, np.float64)
             self.placed_by = "auto"
         else:
             self.offset = np.zeros(3)
             self.placed_by = ""
 
     def frame(self) -> None:
-        """View > Frame model: centre the model in the window at ~80 % fill."""
+        """View > Frame model: centre the model in the window at ~80 % fill.  Raises
+        the core's ValueError (and changes nothing) when it cannot be moved."""
         self.offset = np.asarray(dc.frame_offset(self.loaded, self.view), np.float64)
         self.placed_by = "frame" if np.any(self.offset) else ""
 
@@ -99,6 +137,41 @@ class Scene:
                 # the core promises finite output; never let a NaN reach the screen
                 raise ValueError("the renderer produced a non-finite coordinate")
         return d, shown, time.perf_counter() - t0
+
+
+def step_rotation(rotation: dc.Rotation, plane: str, step: float, count: int) -> None:
+    """`count` steps of `step` rad in `plane` (negative: back), as `count` clicks.
+
+    Up to CLICK_BY_CLICK steps go one by one through dc.Rotation.step, exactly the
+    clicks.  More are composed by doubling: one step of step * 2**i for each bit i of
+    |count| (multiplying by a power of two is exact, and the core builds each matrix
+    from that angle directly), so 10 000 000 steps cost 24 matrix products instead of
+    ten million.  The result is the same pose to rounding (closer to one turn by the
+    total angle than ten million products are), and total(plane) is still the sum."""
+    count = int(count)
+    n = abs(count)
+    if n <= CLICK_BY_CLICK:
+        if n:
+            rotation.step(plane, step, count)
+        return
+    sign = 1 if count > 0 else -1
+    i = 0
+    while n:
+        if n & 1:
+            rotation.step(plane, step * 2.0 ** i, sign)
+        n >>= 1
+        i += 1
+
+
+def drawing_fill(d: dc.Drawing) -> float:
+    """How much of the picture square's side the drawing spans (0..1), read off the
+    drawn dots and segments (0 when nothing is drawn)."""
+    pts = [a.reshape(-1, 2) for a in (d.dots, d.segments) if a.size]
+    if not pts:
+        return 0.0
+    p = np.concatenate(pts)
+    span = float(np.max(p.max(axis=0) - p.min(axis=0)))
+    return span / float(d.scale) if d.scale > 0 else 0.0
 
 
 def drawing_to_json(model_name: str, view: dc.View, d: dc.Drawing) -> dict:

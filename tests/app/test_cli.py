@@ -230,7 +230,10 @@ def headless_env(**changes):
     {"QT_QPA_PLATFORM": None, "DISPLAY": None, "WAYLAND_DISPLAY": None},
     # a display that is named but cannot be opened: Qt's fallback list, not an abort
     {"QT_QPA_PLATFORM": None, "DISPLAY": ":97", "WAYLAND_DISPLAY": None},
-], ids=["offscreen", "no-display", "dead-display"])
+    # the user names xcb for a display that is not there (or xcb's libraries are
+    # missing): offscreen is appended to their choice, so Qt falls back, no abort
+    {"QT_QPA_PLATFORM": "xcb", "DISPLAY": ":97", "WAYLAND_DISPLAY": None},
+], ids=["offscreen", "no-display", "dead-display", "named-xcb-dead-display"])
 def test_headless_default_writes_durer_png_in_cwd(tmp_path, env):
     r = run_main(cwd=tmp_path, env=headless_env(**env))
     assert r.returncode == 0, r.stderr
