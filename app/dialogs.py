@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFormLayout, QLabel,
                                QLineEdit, QVBoxLayout)
@@ -17,6 +19,19 @@ _FIELDS = (
     ("far", "far", "nothing farther than this is drawn; empty for no far plane"),
     ("scale", "scale (mm)", "the picture square's side, in millimetres"),
 )
+
+
+#: A plain decimal number: "-0.5", ".5", "2.5e3", "1e-9".  Stricter than float(),
+#: which also takes "1_000", "inf", "nan" and non-ASCII digits.
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+
+
+def parse_number(key: str, text: str) -> float:
+    """The value typed for `key`; ValueError with a message for people otherwise."""
+    if not _NUMBER.fullmatch(text):
+        hint = " (write 1000, not 1_000 or 1,000)" if any(c in text for c in "_,") else ""
+        raise ValueError(f"{key} must be a number, got {text!r}{hint}")
+    return float(text)
 
 
 def _fmt(x: float | None) -> str:
@@ -45,8 +60,7 @@ class ViewDialog(QDialog):
             self.edits[key] = e
             form.addRow(label, e)
         note = QLabel("The window must be square (x max − x min = y max − y min).")
-        note.setWordWrap(True)
-        note.setStyleSheet("color: palette(mid);")
+        note.setWordWrap(True)          # normal text colour: it must be readable
         self.error_label = QLabel()
         self.error_label.setWordWrap(True)
         self.error_label.setStyleSheet("color: #b00020;")
@@ -84,7 +98,7 @@ class ViewDialog(QDialog):
             elif not text:
                 raise ValueError(f"{key} must be a number, got nothing")
             else:
-                values[key] = text          # View parses and explains bad numbers
+                values[key] = parse_number(key, text)   # View checks the values
         return dc.View(**values)
 
     def accept(self) -> None:

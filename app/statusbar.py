@@ -1,37 +1,160 @@
 """The status bar's permanent fields: what was drawn, how it is turned and placed, how
-long it took, and where the mouse is (in picture millimetres)."""
+long it took, and where the mouse is (in picture millimetres).
+
+Every field, and the bar's temporary message, elides ("…") when the window is too
+narrow for it, and its tooltip then gives the whole text: nothing is cut off
+mid-word without a way to read the rest.
+"""
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
-from PySide6.QtWidgets import QLabel, QStatusBar
+from PySide6.QtCore import QRect, QSize, Qt
+from PySide6.QtGui import QPainter
+from PySide6.QtWidgets import QLabel, QStatusBar, QStyle, QStyleOption
 
 import durer_core as dc
 
+#: A field is never squeezed narrower than this many "x" widths (it elides first).
+MIN_FIELD_CHARS = 5
 
-def _label(tip: str) -> QLabel:
-    lab = QLabel()
-    lab.setToolTip(tip)
-    return lab
+
+class ElidedLabel(QLabel):
+    """A one-line label that elides its text on the right when it is given less room
+    than the text needs; text() is always the whole text, and the tooltip then starts
+    with it.  Its size hint asks for the whole text, its minimum for a few characters."""
+
+    def __init__(self, tip: str = ""):
+        super().__init__()
+        self._full = ""
+        self._tip = tip
+        self.setToolTip(tip)
+
+    # -- the text --------------------------------------------------------------------
+    def setText(self, text: str) -> None:                      # noqa: N802 - Qt's name
+        text = str(text)
+        if text == self._full and super().text():
+            return
+        self._full = text
+        self.updateGeometry()
+        self._refresh()
+
+    def text(self) -> str:
+        return self._full
+
+    def set_tip(self, tip: str) -> None:
+        self._tip = tip
+        self._refresh()
+
+    def is_elided(self) -> bool:
+        return super().text() != self._full
+
+    # -- layout ----------------------------------------------------------------------
+    def _extra(self) -> int:
+        """Width the label needs beyond its text (padding, border, margins)."""
+        return (self.width() - self.contentsRect().width()) + 2
+
+    def sizeHint(self) -> QSize:                               # noqa: N802
+        h = super().sizeHint()
+        return QSize(self.fontMetrics().horizontalAdvance(self._full) + self._extra(),
+                     h.height())
+
+    def minimumSizeHint(self) -> QSize:                        # noqa: N802
+        h = super().minimumSizeHint()
+        return QSize(self.fontMetrics().horizontalAdvance("x" * MIN_FIELD_CHARS)
+                     + self._extra(), h.height())
+
+    def resizeEvent(self, event) -> None:                      # noqa: N802
+        super().resizeEvent(event)
+        self._refresh()
+
+    def _refresh(self) -> None:
+        width = self.contentsRect().width()
+        shown = self.fontMetrics().elidedText(self._full, Qt.TextElideMode.ElideRight,
+                                              max(0, width))
+        if shown != self._full and not shown:
+            shown = "…"
+        if shown != super().text():
+            super().setText(shown)
+        tip = self._tip
+        if shown != self._full and self._full:
+            tip = self._full + ("\n\n" + tip if tip else "")
+        if tip != self.toolTip():
+            self.setToolTip(tip)
+
+
+class StatusBar(QStatusBar):
+    """A QStatusBar whose temporary message elides when the permanent fields leave it
+    too little room, with the whole message in the bar's tooltip."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.messageChanged.connect(self._message_changed)
+
+    def _message_rect(self) -> QRect:
+        # as QStatusBarPrivate::messageRect: from the left to the first permanent field
+        left, right = 6, self.width() - 12
+        for w in self.findChildren(QLabel):
+            if w.parent() is not None and w.isVisible() and getattr(w, "permanent", False):
+                right = min(right, w.x() - 2)
+        return QRect(left, 0, max(0, right - left), self.height())
+
+    def _message_changed(self, text: str) -> None:
+        r = self._message_rect()
+        elided = self.fontMetrics().elidedText(text, Qt.TextElideMode.ElideRight, r.width())
+        self.setToolTip(text if text and elided != text else "")
+
+    def resizeEvent(self, event) -> None:                      # noqa: N802
+        super().resizeEvent(event)
+        self._message_changed(self.currentMessage())
+
+    def paintEvent(self, event) -> None:                       # noqa: N802
+        message = self.currentMessage()
+        if not message:
+            super().paintEvent(event)
+            return
+        p = QPainter(self)
+        opt = QStyleOption()
+        opt.initFrom(self)
+        self.style().drawPrimitive(QStyle.PrimitiveElement.PE_PanelStatusBar, opt, p, self)
+        r = self._message_rect()
+        p.setPen(self.palette().windowText().color())
+        text = self.fontMetrics().elidedText(message, Qt.TextElideMode.ElideRight, r.width())
+        p.drawText(r, int(Qt.AlignmentFlag.AlignLeading | Qt.AlignmentFlag.AlignVCenter
+                          | Qt.TextFlag.TextSingleLine), text)
+        p.end()
 
 
 def format_offset(offset) -> str:
     return "(" + ", ".join(f"{v:+.3g}" for v in np.asarray(offset, float)) + ")"
 
 
+def format_ms(seconds: float) -> str:
+    ms = seconds * 1e3
+    return f"{ms:.1f} ms" if ms < 1000 else f"{seconds:.2f} s"
+
+
+#: The hint shown when a model's render shows nothing at all.
+NOTHING_IN_VIEW = "nothing in view — View ▸ Frame model (Ctrl+F)"
+
+
 class StatusFields:
     """Owns the labels; the window calls update_* after each change."""
 
     def __init__(self, bar: QStatusBar):
-        self.counts = _label("Vertices and edges in the model; dots and segments drawn "
-                             "(a segment is clipped when the view volume cut an end)")
-        self.rotation = _label("The accumulated rotation, per plane, since the model was "
-                               "loaded (View ▸ Reset rotation returns to the loaded pose)")
-        self.placement = _label("")
-        self.timing = _label("How long the last render took: the core's projection and "
-                             "clipping, then updating the canvas")
-        self.cursor = _label("The mouse position in picture millimetres (y up)")
-        self.cursor.setMinimumWidth(150)
+        self.counts = ElidedLabel("Vertices and edges in the model; dots and segments "
+                                  "drawn (a segment is clipped when the view volume cut "
+                                  "an end)")
+        self.rotation = ElidedLabel("The accumulated rotation since the model was loaded: "
+                                    "per plane, and the net turn when several planes "
+                                    "were used (Rotate ▸ Reset rotation, Ctrl+R, returns "
+                                    "to the loaded pose)")
+        self.placement = ElidedLabel("")
+        self.timing = ElidedLabel("How long the last render took: the core's projection "
+                                  "and clipping (render), then updating the canvas (draw)")
+        self.cursor = ElidedLabel("The mouse position in picture millimetres (y up)")
         # The counts are a "normal" widget: a temporary message (Opened..., moved by...)
         # takes their place for a few seconds instead of being squeezed to nothing.
         self.counts.setStyleSheet("QLabel { padding: 0 8px; }")
@@ -39,36 +162,56 @@ class StatusFields:
         for w in (self.rotation, self.placement, self.timing, self.cursor):
             # a thin rule between fields: the default style draws none
             w.setStyleSheet("QLabel { padding: 0 8px; border-left: 1px solid palette(mid); }")
+            w.permanent = True
             bar.addPermanentWidget(w)
         self.update_cursor(None, None)
 
     def update_drawing(self, model: dc.Model, d: dc.Drawing) -> None:
-        self.counts.setText(
-            f"{len(model.vertices)} vertices · {len(model.edges)} edges   "
-            f"{len(d.dots)} dots · {len(d.segments)} segments / {d.n_clipped} clipped")
+        text = (f"{len(model.vertices)} vertices · {len(model.edges)} edges   "
+                f"{len(d.dots)} dots · {len(d.segments)} segments / {d.n_clipped} clipped")
+        if len(model.vertices) and not len(d.dots) and not len(d.segments):
+            text += f" — {NOTHING_IN_VIEW}"
+        self.counts.setText(text)
 
     def update_rotation(self, rotation: dc.Rotation) -> None:
         self.rotation.setText(f"rotation: {rotation.describe()}")
 
-    def update_placement(self, placed_by: str, offset) -> None:
+    def update_placement(self, placed_by: str, offset, fill: float | None = None,
+                         place_error: str = "") -> None:
         if not placed_by:
-            self.placement.setText("not moved")
-            self.placement.setToolTip("The model is drawn where its file (or the book) puts it")
+            if place_error:
+                self.placement.setText("not moved (cannot be placed)")
+                self.placement.set_tip("The model is drawn where its file puts it: it "
+                                       f"could not be moved in front of the eye.\n{place_error}")
+            else:
+                self.placement.setText("not moved")
+                self.placement.set_tip("The model is drawn where its file (or the book) "
+                                       "puts it")
             return
         how = "auto-placed" if placed_by == "auto" else "framed"
         self.placement.setText(f"{how}: moved {format_offset(offset)}")
-        self.placement.setToolTip(
-            "The model was translated (never rotated or scaled; the file is untouched) "
-            "so that it sits in front of the eye, filling about 80 % of the window.\n"
-            "View ▸ Keep file coordinates turns the automatic move off.")
+        if fill is None:
+            fills = "so that it sits in front of the eye"
+        elif fill >= 0.7:
+            fills = f"so that it sits in front of the eye, filling {fill:.0%} of the picture"
+        else:
+            # the core keeps the front in front of the near plane: a model much smaller
+            # than near cannot be brought close enough to fill 80 %
+            fills = (f"so that it sits in front of the eye; it fills only {fill:.0%} of "
+                     "the picture (it is too small to come closer without crossing the "
+                     "near plane)" if fill >= 0.005 else
+                     "so that it sits in front of the eye; it fills less than 1 % of the "
+                     "picture (it is too small to come closer without crossing the "
+                     "near plane)")
+        self.placement.set_tip(
+            f"The model was translated (never rotated or scaled; the file is untouched) "
+            f"{fills}.\nView ▸ Keep file coordinates turns the automatic move off.")
 
     def update_timing(self, render_s: float, draw_s: float) -> None:
-        self.timing.setText(f"render {render_s * 1e3:.1f} ms")
-        self.timing.setToolTip(f"core render {render_s * 1e3:.2f} ms, "
-                               f"canvas update {draw_s * 1e3:.2f} ms")
+        self.timing.setText(f"render {format_ms(render_s)} · draw {format_ms(draw_s)}")
 
     def update_cursor(self, x: float | None, y: float | None) -> None:
-        if x is None:
+        if x is None or y is None or not (math.isfinite(x) and math.isfinite(y)):
             self.cursor.setText("x —  y — mm")
         else:
             self.cursor.setText(f"x {x:7.2f}  y {y:7.2f} mm")

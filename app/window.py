@@ -15,8 +15,9 @@ import sys
 import time
 import traceback
 
-from PySide6.QtCore import QEvent, QSize, Qt, QTimer
-from PySide6.QtGui import QAction, QActionGroup, QCloseEvent, QIcon, QKeySequence
+from PySide6.QtCore import QEvent, QLocale, QSize, Qt, QTimer
+from PySide6.QtGui import (QAction, QActionGroup, QCloseEvent, QCursor, QIcon,
+                           QKeySequence)
 from PySide6.QtWidgets import (QApplication, QComboBox, QDialog, QDoubleSpinBox,
                                QFileDialog, QLabel, QMainWindow, QMenu, QMessageBox,
                                QStyle, QToolBar)
@@ -27,15 +28,22 @@ from . import settings as prefs
 from .dialogs import ViewDialog
 from .graphpaper import GraphPaper
 from .icons import turn_icon
-from .state import DEFAULT_STEP, MODEL_SUFFIXES, Scene, load_errors, load_model
-from .statusbar import StatusFields, format_offset
+from .state import (DEFAULT_STEP, MODEL_SUFFIXES, Scene, drawing_fill, load_errors,
+                    load_model, step_rotation)
+from .statusbar import StatusBar, StatusFields, format_offset
 
 APP_NAME = "Dürer"
 MODEL_FILTER = ("Models (" + " ".join("*" + s for s in MODEL_SUFFIXES) + ");;"
                 "All files (*)")
 EXPORT_FILTER = "PNG image (*.png);;SVG drawing (*.svg);;PDF document (*.pdf)"
-SAVE_FILTER = "Dürer model (*.durer);;All files (*)"
+#: save_model writes the tagged format only, so the dialog offers only its suffixes.
+SAVE_FILTER = "Dürer models (*.durer *.txt)"
+SAVE_SUFFIXES = (".durer", ".txt")
 PLAY_INTERVAL_MS = 33          # about 30 steps a second
+#: A render (core + canvas) slower than this shows a busy cursor the next time.
+BUSY_CURSOR_S = 0.15
+#: Play stops, with a message, when one frame takes longer than this.
+PLAY_MAX_FRAME_S = 0.5
 
 # What a positive step does to the picture.  x is mirrored in the picture (X grows
 # leftward as x grows), so "from x toward y" is clockwise on screen.
@@ -61,6 +69,27 @@ def describe_file_error(path: str, e: BaseException) -> str:
     return text if path in text or os.path.basename(path) in text else f"{path}: {text}"
 
 
+class StepBox(QDoubleSpinBox):
+    """The step spin box: C locale (a decimal point, no thousands separator), and a
+    comma typed as a decimal point is read as one, so "0,3" is 0.3 rad, never 3."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        locale = QLocale.c()
+        locale.setNumberOptions(QLocale.NumberOption.OmitGroupSeparator
+                                | QLocale.NumberOption.RejectGroupSeparator)
+        self.setLocale(locale)
+
+    def validate(self, text, pos):
+        return super().validate(text.replace(",", "."), pos)
+
+    def valueFromText(self, text):
+        return super().valueFromText(text.replace(",", "."))
+
+    def fixup(self, text):
+        return super().fixup(text.replace(",", "."))
+
+
 def _icon(sp: QStyle.StandardPixmap) -> QIcon:
     return QApplication.style().standardIcon(sp)
 
@@ -80,6 +109,7 @@ class MainWindow(QMainWindow):
         self._drawing: dc.Drawing | None = None
         self._shown: dc.Model | None = None
         self._fitted = False
+        self._last_cost_s = 0.0       # core + canvas time of the last render
         self._timer = QTimer(self)
         self._timer.setInterval(PLAY_INTERVAL_MS)
         self._timer.timeout.connect(self._tick)
@@ -90,6 +120,7 @@ class MainWindow(QMainWindow):
         self.paper.viewport().setAcceptDrops(False)
         self.setAcceptDrops(True)
         self.setCentralWidget(self.paper)
+        self.setStatusBar(StatusBar(self))         # elides a long message
         self.status = StatusFields(self.statusBar())
         self.paper.cursor_moved.connect(self.status.update_cursor)
         self.paper.viewport().installEventFilter(self)     # to blank the cursor on leave
@@ -151,6 +182,10 @@ class MainWindow(QMainWindow):
                                               "on your screen")
         self.zoom_in_action = self._action("Zoom &in", lambda: self.paper.zoom_by(1.25),
                                            QKeySequence.StandardKey.ZoomIn)
+        # Ctrl+= too: "+" is Shift+= on most keyboards, and people press Ctrl+=
+        self.zoom_in_action.setShortcuts(
+            QKeySequence.keyBindings(QKeySequence.StandardKey.ZoomIn)
+            + [QKeySequence("Ctrl+=")])
         self.zoom_out_action = self._action("Zoom &out", lambda: self.paper.zoom_by(0.8),
                                             QKeySequence.StandardKey.ZoomOut)
         self.dots_action = self._action("Show &dots", self.paper.set_dots_visible, "D",
@@ -177,14 +212,17 @@ class MainWindow(QMainWindow):
         self.precision_actions: dict[str, QAction] = {}
         group = QActionGroup(self)
         for p in dc.PRECISIONS:
-            a = self._action(p, lambda on, p=p: on and self.set_precision(p),
-                             tip=f"Render in {p}", checkable=True)
+            # triggered, not toggled: it comes once the group has moved the tick, so
+            # a refusal can put the tick back (_sync_precision_actions) cleanly
+            a = QAction(p, self, checkable=True)
+            a.setToolTip(f"Render in {p}")
+            a.setStatusTip(a.toolTip())
+            a.triggered.connect(lambda _on=False, p=p: self.set_precision(p))
+            self.addAction(a)
             group.addAction(a)
             self.precision_actions[p] = a
-        first = self.precision_actions[self.scene.precision]
-        first.blockSignals(True)          # the first render comes at the end of __init__
-        first.setChecked(True)
-        first.blockSignals(False)
+        self._precision_group = group
+        self._sync_precision_actions()    # the first render comes at the end of __init__
 
         self.rotate_plus_action = self._action("Rotate +step", lambda: self.rotate_step(+1),
                                                "R")
@@ -259,7 +297,7 @@ class MainWindow(QMainWindow):
         tb.addAction(self.rotate_minus_action)
         tb.addAction(self.rotate_plus_action)
         tb.addWidget(QLabel(" step "))
-        self.step_box = QDoubleSpinBox(self)
+        self.step_box = StepBox(self)
         self.step_box.setDecimals(4)
         self.step_box.setRange(0.0001, math.pi)
         self.step_box.setSingleStep(0.01)
@@ -288,24 +326,37 @@ class MainWindow(QMainWindow):
         self.toolbar = tb
 
     # -- showing --------------------------------------------------------------------
-    def _adopt(self, scene: Scene) -> bool:
+    def _adopt(self, scene: Scene, refused: str | None = None) -> bool:
         """Render `scene`; if the core accepts it, make it the window's scene and show
-        it.  If not, say why and leave everything as it was."""
+        it.  If not, say why and leave everything as it was: in a message box, or,
+        when `refused` is given (e.g. "cannot rotate further"), in the status bar."""
+        busy = self._last_cost_s > BUSY_CURSOR_S or scene.precision == "exact"
+        if busy:
+            QApplication.setOverrideCursor(QCursor(Qt.CursorShape.WaitCursor))
         try:
-            d, shown, render_s = scene.render()
-        except ValueError as e:
-            self.stop_play()
-            self._error("Cannot draw this", str(e))
-            self.statusBar().showMessage(f"Not drawn: {e}", 10000)
-            return False
-        scale_changed = self._drawing is not None and self._drawing.scale != d.scale
-        t0 = time.perf_counter()
-        self.paper.show_drawing(d, shown)
-        draw_s = time.perf_counter() - t0
+            try:
+                d, shown, render_s = scene.render()
+            except ValueError as e:
+                self.stop_play()
+                if refused is None:
+                    self._error("Cannot draw this", str(e))
+                    self.statusBar().showMessage(f"Not drawn: {e}", 10000)
+                else:
+                    self.statusBar().showMessage(f"{refused}: {e}", 15000)
+                return False
+            scale_changed = self._drawing is not None and self._drawing.scale != d.scale
+            t0 = time.perf_counter()
+            self.paper.show_drawing(d, shown, scene.loaded if scene.is_moved() else None)
+            draw_s = time.perf_counter() - t0
+        finally:
+            if busy:
+                QApplication.restoreOverrideCursor()
+        self._last_cost_s = render_s + draw_s
         self.scene, self._drawing, self._shown = scene, d, shown
         self.status.update_drawing(shown, d)
         self.status.update_rotation(scene.rotation)
-        self.status.update_placement(scene.placed_by, scene.offset)
+        self.status.update_placement(scene.placed_by, scene.offset, drawing_fill(d),
+                                     scene.place_error)
         self.status.update_timing(render_s, draw_s)
         if scale_changed:
             self.paper.fit_picture()
@@ -323,7 +374,7 @@ class MainWindow(QMainWindow):
 
     def _update_title(self) -> None:
         self.reload_action.setEnabled(bool(self.scene.path))   # the cube has no file
-        name = self.scene.loaded.name or "untitled"
+        name = self.scene.name
         if self.scene.path:
             self.setWindowTitle(f"{name} ({os.path.basename(self.scene.path)}) — {APP_NAME}")
             self.setWindowFilePath(self.scene.path)
@@ -376,9 +427,13 @@ class MainWindow(QMainWindow):
 
     def _announce_placement(self, what: str) -> None:
         s = self.scene
-        if s.placed_by == "auto":
+        if s.place_error:
             self.statusBar().showMessage(
-                f"{what}: not in front of the eye, so moved by {format_offset(s.offset)} "
+                f"{what}: shown in file coordinates, it could not be moved in front of "
+                f"the eye: {s.place_error}", 20000)
+        elif s.placed_by == "auto":
+            self.statusBar().showMessage(
+                f"{what}: moved by {format_offset(s.offset)} to be in front of the eye "
                 "(the file is unchanged)", 15000)
         else:
             self.statusBar().showMessage(what, 5000)
@@ -465,7 +520,12 @@ class MainWindow(QMainWindow):
     # -- placement ------------------------------------------------------------------
     def frame_model(self) -> bool:
         scene = self.scene.copy()
-        scene.frame()
+        try:
+            scene.frame()
+        except ValueError as e:
+            self.statusBar().showMessage(f"Cannot frame the model: {e}", 15000)
+            return False
+        scene.place_error = ""
         if not self._adopt(scene):
             return False
         self.statusBar().showMessage(
@@ -499,13 +559,25 @@ class MainWindow(QMainWindow):
         return dialog.exec() == QDialog.DialogCode.Accepted
 
     def set_precision(self, precision: str) -> bool:
-        scene = self.scene.copy()
-        scene.precision = precision
-        ok = self._adopt(scene)
-        a = self.precision_actions[self.scene.precision]
-        if not a.isChecked():
-            a.setChecked(True)      # a refused precision puts the old tick back
+        if precision not in self.precision_actions:
+            raise ValueError(f"precision must be one of {', '.join(dc.PRECISIONS)}, "
+                             f"got {precision!r}")
+        ok = precision == self.scene.precision
+        if not ok:
+            scene = self.scene.copy()
+            scene.precision = precision
+            ok = self._adopt(scene)
+        self._sync_precision_actions()      # a refused precision puts the old tick back
         return ok
+
+    def _sync_precision_actions(self) -> None:
+        """Tick exactly the scene's precision.  Our slots listen to `triggered`, which
+        setChecked does not emit, so nothing re-renders; the group sees the change
+        and unticks the others."""
+        self.precision_actions[self.scene.precision].setChecked(True)
+        for p, a in self.precision_actions.items():
+            if a.isChecked() != (p == self.scene.precision):
+                a.setChecked(p == self.scene.precision)
 
     # -- rotate ---------------------------------------------------------------------
     def set_plane(self, plane: str) -> None:
@@ -544,13 +616,24 @@ class MainWindow(QMainWindow):
         """What a Rotate click does: R = plane_rotation(plane, sign * step) @ R, `count`
         times, then one render.  With render=False only the state moves (call
         render_now() afterwards)."""
+        self._commit_step_box()
         n = int(count) * (1 if sign >= 0 else -1)
         if not render:
-            self.scene.rotation.step(self._plane, self._step, n)
+            step_rotation(self.scene.rotation, self._plane, self._step, n)
             return True
         scene = self.scene.copy()
-        scene.rotation.step(self._plane, self._step, n)
-        return self._adopt(scene)
+        try:
+            step_rotation(scene.rotation, self._plane, self._step, n)
+        except ValueError as e:        # the core refuses to carry a vertex past 1e300
+            self.stop_play()
+            self.statusBar().showMessage(f"Cannot rotate further: {e}", 15000)
+            return False
+        return self._adopt(scene, refused="Cannot rotate further")
+
+    def _commit_step_box(self) -> None:
+        """Use the angle the box shows, even if the user typed it without Enter (a
+        toolbar click takes no focus, so the box would not commit it by itself)."""
+        self.step_box.interpretText()     # emits valueChanged -> set_step, if changed
 
     def reset_rotation(self) -> bool:
         scene = self.scene.copy()
@@ -579,11 +662,28 @@ class MainWindow(QMainWindow):
 
     def _tick(self) -> None:
         # the same path as the button; a refusal stops the animation (in _adopt)
-        self.rotate_step(+1)
+        if self.rotate_step(+1) and self._last_cost_s > PLAY_MAX_FRAME_S:
+            self.stop_play()
+            self.statusBar().showMessage(
+                f"Play stopped: one frame took {self._last_cost_s:.1f} s "
+                f"(render and draw) — too slow to animate"
+                + (" in exact arithmetic; try float64" if self.scene.precision == "exact"
+                   else ""), 15000)
 
     # -- out ------------------------------------------------------------------------
     def save_model_as(self, path: str) -> bool:
-        """Write the displayed (placed and rotated) model in the tagged format."""
+        """Write the displayed (placed and rotated) model in the tagged format: a
+        name without a suffix gets .durer, any other suffix is refused (the core
+        writes only the tagged format, whatever the name says)."""
+        stem, suffix = os.path.splitext(path)
+        if not suffix:
+            path += ".durer"
+        elif suffix.lower() not in SAVE_SUFFIXES:
+            self._error("Cannot save model",
+                        f"{os.path.basename(path)}: models are saved in the book's tagged "
+                        f"format, as .durer (or .txt). Dürer reads {suffix} files but "
+                        f"does not write them; choose a name ending in .durer.")
+            return False
         save = getattr(dc, "save_model", None)
         if save is None:
             self._error("Cannot save model", "this version of durer_core cannot write "
@@ -621,14 +721,19 @@ class MainWindow(QMainWindow):
     def _ask_save_path(self, title: str, filters: str, default_suffix: str) -> str:
         folder = prefs.last_folder() if self._persist else os.getcwd()
         stem = "".join(c if c.isalnum() or c in "-_. " else "_"
-                       for c in (self.scene.loaded.name or "durer")).strip() or "durer"
+                       for c in self.scene.name).strip() or "durer"
         name = stem + default_suffix
         path, chosen = QFileDialog.getSaveFileName(self, title, os.path.join(folder, name),
                                                    filters)
         if path and not os.path.splitext(path)[1]:
             # the filter the user picked names the suffix they forgot to type
             star = chosen.find("*.")
-            path += chosen[star + 1:chosen.find(")", star)] if star >= 0 else default_suffix
+            if star >= 0:
+                end = min(i for i in (chosen.find(" ", star), chosen.find(")", star),
+                                      len(chosen)) if i >= 0)
+                path += chosen[star + 1:end]
+            else:
+                path += default_suffix
         return path
 
     def _error(self, title: str, text: str) -> None:

@@ -48,7 +48,10 @@ def test_clicks_in_two_planes_premultiply_about_the_loaded_centre(qtbot, window)
     r = dc.plane_rotation("xz", 0.05) @ dc.plane_rotation("xy", 0.05)
     expected = dc.render(dc.cube().transformed(r, dc.cube().bounding_box_center()))
     assert max_diff(window.current_drawing(), expected) <= 1e-12
-    assert window.status.rotation.text() == "rotation: xy +0.050 rad, xz +0.050 rad"
+    # the per-plane sums, and (the core's describe) the net turn they make
+    text = window.status.rotation.text()
+    assert text == "rotation: " + window.scene.rotation.describe()
+    assert "xy +0.050" in text and "xz +0.050" in text
 
 
 def test_plus_step_in_xy_turns_the_picture_clockwise_as_the_tooltip_says(window):

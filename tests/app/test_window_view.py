@@ -22,7 +22,8 @@ def test_title_and_status_bar_describe_the_cube(window):
                                            "8 dots · 12 segments / 0 clipped")
     assert window.status.rotation.text() == "rotation: none"
     assert window.status.placement.text() == "not moved"
-    assert re.fullmatch(r"render \d+\.\d ms", window.status.timing.text())
+    # both costs: the core's render and the canvas update
+    assert re.fullmatch(r"render \d+\.\d ms · draw \d+\.\d ms", window.status.timing.text())
     window.paper.cursor_moved.emit(12.345, -6.7)
     assert window.status.cursor.text() == "x   12.35  y   -6.70 mm"
 
@@ -118,7 +119,7 @@ def test_view_dialog_changes_the_window(qtbot, window, monkeypatch):
     assert max_diff(window.current_drawing(), expected) == 0.0
     assert expected.n_clipped > 0
     assert f"/ {expected.n_clipped} clipped" in window.status.counts.text()
-    assert window.paper.picture_rect().width() == pytest.approx(120 + 2 * 14.0)
+    assert window.paper.picture_rect().width() == pytest.approx(120 * 1.28)   # 14 % margins
 
 
 def test_a_cancelled_view_dialog_changes_nothing(window, monkeypatch):

@@ -1,0 +1,389 @@
+"""Regression tests for the QA report on the window (one section per item): each
+would have caught the problem the tester found."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPointF, Qt
+from PySide6.QtGui import QImage, QKeySequence
+from PySide6.QtWidgets import QApplication
+
+import durer_core as dc
+from app import cli, paper as paper_mod, statusbar, style
+from app import graphpaper as gp
+from app.dialogs import ViewDialog
+from app.export import export_picture
+from app.state import Scene, step_rotation
+from app.window import SAVE_FILTER, MainWindow
+
+from .conftest import centred_cube, max_diff, requires_loader, write_tagged
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+@pytest.fixture
+def boxes(monkeypatch):
+    shown = []
+    monkeypatch.setattr("app.window.QMessageBox.critical",
+                        lambda parent, title, text: shown.append((title, text)))
+    return shown
+
+
+def make(qtbot, scene=None):
+    w = MainWindow(scene, persist=False)
+    qtbot.addWidget(w)
+    w.show()
+    qtbot.waitExposed(w)
+    return w
+
+
+def checked(w):
+    return [p for p, a in w.precision_actions.items() if a.isChecked()]
+
+
+# -- 1. the Precision menu ticks exactly the scene's precision ----------------------
+def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxes):
+    huge = dc.Model([(0, 0, 2), (1e299, 0, 1e299)], [(0, 1)], name="huge")
+    w = make(qtbot, Scene(loaded=huge))
+    for _ in range(2):                                  # refused twice, both times clean
+        w.precision_actions["float32"].trigger()
+        assert w.scene.precision == "float64"
+        assert checked(w) == ["float64"]
+        assert w.precision_actions["float32"].actionGroup().checkedAction() \
+            is w.precision_actions["float64"]
+    assert len(boxes) == 2                              # the second try was not ignored
+    w.set_view(dc.View())                               # any other change...
+    w._adopt(Scene())                                   # ...then a model float32 can draw
+    w.precision_actions["float32"].trigger()
+    assert w.scene.precision == "float32" and checked(w) == ["float32"]
+
+
+# -- 2. Rotate uses the angle the step box shows ------------------------------------
+def test_rotate_uses_a_typed_step_without_enter(qtbot):
+    w = make(qtbot)
+    le = w.step_box.lineEdit()
+    w.step_box.setFocus()
+    le.selectAll()
+    qtbot.keyClicks(le, "0.2")                          # no Enter
+    button = w.toolbar.widgetForAction(w.rotate_plus_action)
+    qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
+    assert w.scene.rotation.total("xy") == pytest.approx(0.2)
+    assert max_diff(w.current_drawing(), dc.render(dc.cube().rotated("xy", 0.2))) <= 1e-12
+
+
+def test_a_comma_in_the_step_is_a_decimal_point_not_a_thousands_separator(qtbot):
+    w = make(qtbot)
+    le = w.step_box.lineEdit()
+    le.selectAll()
+    qtbot.keyClicks(le, "0,3")
+    qtbot.keyClick(le, Qt.Key.Key_Return)
+    assert w.step() == pytest.approx(0.3)
+
+
+# -- 3. big pictures --------------------------------------------------------------------
+@pytest.mark.parametrize("scale", [1000.0, 1e6, 1e9])
+def test_big_pictures_fit_and_the_paper_reaches_past_them(qtbot, scale):
+    w = make(qtbot)
+    assert w.set_view(dc.View(scale=scale))
+    w.fit()
+    r = w.paper.picture_rect()
+    assert -r.left() == pytest.approx(0.14 * scale)                # margin follows scale
+    assert w.paper.sceneRect().contains(r)
+    assert w.paper.sceneRect().width() >= 8 * scale
+    vp = w.paper.viewport().rect()
+    shown = w.paper._visible_rect()
+    px = 2 / w.paper.px_per_mm()                                   # scroll bars are ints
+    assert shown.contains(r.adjusted(px, px, -px, -px))           # Fit shows it all
+    assert w.paper.px_per_mm() == pytest.approx(
+        min(vp.width(), vp.height()) / r.width(), rel=1e-6)
+    # dots and segments grow with the picture: a dot is 1.5 % of the side, as in the book
+    item = w.paper.layer._dots[0]
+    assert item.rect().width() == pytest.approx(2 * 1.5 * scale / 100)
+
+
+def test_margin_keeps_its_minimum_for_small_pictures():
+    assert paper_mod.margin_mm(100) == 14.0 and paper_mod.margin_mm(10) == 14.0
+    assert paper_mod.margin_mm(1000) == pytest.approx(140.0)
+
+
+def _plum(c):
+    return abs(c.red() - style.DOT_FILL.red()) < 25 and abs(c.green() - style.DOT_FILL.green()) \
+        < 25 and abs(c.blue() - style.DOT_FILL.blue()) < 25
+
+
+def test_export_of_a_1000_mm_picture_is_the_book_figure_enlarged(qtbot, tmp_path):
+    w = make(qtbot)
+    w.set_view(dc.View(scale=1000))
+    out = tmp_path / "big.png"
+    export_picture(w.paper, str(out))
+    img = QImage(str(out))
+    assert img.width() == img.height() == 4000                     # 1280 mm at 3.125 px/mm
+    ppm = 4000 / 1280
+    # the cube's dot at (700, 300) mm has a 15 mm radius: plum 10 mm from its centre
+    d = w.current_drawing().dots[0]
+    cx, cy = (d[0] + 140) * ppm, (1140 - d[1]) * ppm
+    assert _plum(img.pixelColor(round(cx + 10 * ppm), round(cy)))
+    # the grid is the book's at ten times the size: 10 mm lines, no 1 mm mesh (the
+    # paper between two 10 mm lines is plain)
+    row = round((1140 - 502.7) * ppm)
+    xs = range(round((140 + 500.6) * ppm), round((140 + 504.4) * ppm))
+    paper_px = sum(1 for x in xs if img.pixelColor(x, row).lightnessF()
+                   > style.PAPER.lightnessF() - 0.02)
+    assert paper_px >= 0.9 * len(xs)
+
+
+# -- 4. unnamed models are called after their file -----------------------------------
+@requires_loader
+def test_an_unnamed_model_is_called_after_its_file(qtbot, tmp_path, monkeypatch):
+    path = tmp_path / "house.obj"
+    path.write_text("v 0 0 2\nv 1 0 2\nv 0 1 2\nl 1 2\nl 2 3\n", encoding="utf-8")
+    w = make(qtbot)
+    assert w.open_model(str(path))
+    assert w.scene.name == "house"
+    assert w.windowTitle().startswith("house (house.obj)")
+    seen = []
+    monkeypatch.setattr("app.window.QFileDialog.getSaveFileName",
+                        lambda parent, title, start, filters: (seen.append(start), ("", ""))[1])
+    w.save_dialog()
+    w.export_dialog()
+    assert [os.path.basename(s) for s in seen] == ["house.durer", "house.png"]
+    out = tmp_path / "d.json"
+    assert cli.main([str(path), "--export-json", str(out)]) == 0
+    assert json.loads(out.read_text())["model"] == "house"
+
+
+# -- 6. timing, busy cursor, Play that cannot keep up --------------------------------
+def test_status_tells_render_and_draw_time(qtbot):
+    w = make(qtbot)
+    assert " · draw " in w.status.timing.text()
+    assert w.status.timing.text().startswith("render ")
+
+
+def test_play_stops_with_a_message_when_a_frame_is_too_slow(qtbot, monkeypatch):
+    monkeypatch.setattr("app.window.PLAY_MAX_FRAME_S", 0.0)
+    w = make(qtbot)
+    w.play_action.trigger()
+    qtbot.waitUntil(lambda: not w.is_playing(), timeout=3000)
+    assert "Play stopped" in w.statusBar().currentMessage()
+
+
+def test_exact_renders_show_a_busy_cursor(qtbot, monkeypatch):
+    w = make(qtbot)
+    calls = []
+    monkeypatch.setattr("app.window.QApplication.setOverrideCursor",
+                        lambda c: calls.append(c.shape()))
+    monkeypatch.setattr("app.window.QApplication.restoreOverrideCursor",
+                        lambda: calls.append("restore"))
+    w.precision_actions["exact"].trigger()
+    assert calls == [Qt.CursorShape.WaitCursor, "restore"]
+
+
+# -- 7, 13. the rotation field ---------------------------------------------------------
+def test_rotation_field_names_the_right_menu_and_shows_the_whole_text(qtbot):
+    w = make(qtbot)
+    assert "Rotate ▸ Reset rotation" in w.status.rotation.toolTip()
+    assert "View ▸ Reset" not in w.status.rotation.toolTip()
+    w.rotate_step(+1)
+    w.set_plane("yz")
+    w.rotate_step(+1)
+    w.resize(480, 320)
+    qtbot.waitUntil(lambda: w.width() <= 600)
+    QApplication.processEvents()
+    full = "rotation: " + w.scene.rotation.describe()
+    assert w.status.rotation.text() == full
+    if w.status.rotation.is_elided():
+        assert w.status.rotation.toolTip().startswith(full)
+
+
+# -- 8. long status texts elide, with the whole text to read ------------------------
+def test_a_long_message_elides_with_the_whole_text_in_the_tooltip(qtbot):
+    w = make(qtbot)
+    w.resize(700, 600)
+    QApplication.processEvents()
+    text = "Opened something.obj: moved by (+0, +0, +1.75) to be in front of the eye " * 3
+    w.statusBar().showMessage(text)
+    QApplication.processEvents()
+    assert w.statusBar().toolTip() == text
+
+
+def test_fields_elide_instead_of_being_cut_at_a_small_width(qtbot):
+    w = make(qtbot)
+    w.resize(480, 320)
+    QApplication.processEvents()
+    for lab in (w.status.rotation, w.status.placement, w.status.timing, w.status.cursor):
+        fm = lab.fontMetrics()
+        shown = QLabel_text(lab)
+        assert fm.horizontalAdvance(shown) <= lab.contentsRect().width() + 1
+        if lab.is_elided():
+            assert shown.endswith("…") and lab.toolTip().startswith(lab.text())
+
+
+def QLabel_text(lab):
+    from PySide6.QtWidgets import QLabel
+    return QLabel.text(lab)
+
+
+def test_zooming_by_keys_blanks_a_cursor_position_that_is_no_longer_true(qtbot):
+    w = make(qtbot)
+    w.status.update_cursor(731.11, -460.0)
+    w.zoom_in_action.trigger()                      # the mouse is not over the paper
+    assert "—" in w.status.cursor.text()
+
+
+# -- 9. tooltips of a moved model give the file's coordinates too ---------------------
+def test_tooltip_of_a_placed_model_gives_the_file_coordinates(qtbot):
+    v, e = centred_cube(1.0)
+    w = make(qtbot)
+    scene = Scene(loaded=dc.Model(v, e, name="centred"))
+    scene.place()
+    assert w._adopt(scene)
+    d = w.current_drawing()
+    i = int(d.dot_vertices[0])
+    tip = w.paper.item_tooltip_at(QPointF(*d.dots[0]))
+    file = ", ".join(f"{c:g}" for c in v[i])
+    shown = w.displayed_model().vertices[i]
+    assert f"(file: {file})" in tip
+    assert f"{shown[2]:g}" in tip                     # the moved z comes first
+    # the cube, not moved, has no "file:" part
+    assert w._adopt(Scene())
+    assert "file:" not in w.paper.item_tooltip_at(QPointF(*w.current_drawing().dots[0]))
+
+
+# -- 10. nothing in view / placement claims -------------------------------------------
+def test_an_empty_picture_says_so_with_a_hint(qtbot):
+    v, e = centred_cube(1.0)
+    w = make(qtbot)
+    scene = Scene(loaded=dc.Model(v, e))
+    scene.place(keep_file_coordinates=True)
+    assert w._adopt(scene)
+    assert "nothing in view" in w.status.counts.text()
+    assert "Frame model (Ctrl+F)" in w.status.counts.text()
+    w.frame_model()
+    assert "nothing in view" not in w.status.counts.text()
+
+
+def test_a_tiny_model_placement_does_not_claim_80_percent(qtbot):
+    s = 1e-9
+    v = [(-s, -s, -s), (s, -s, -s), (s, s, s), (-s, s, s)]
+    w = make(qtbot)
+    scene = Scene(loaded=dc.Model(v, [(0, 1), (1, 2), (2, 3)]))
+    scene.place()
+    assert w._adopt(scene)
+    tip = w.status.placement.toolTip()
+    assert "80 %" not in tip and "less than 1 %" in tip
+
+
+# -- 11. models that cannot be placed, rotations that would overflow -----------------
+def test_a_model_too_big_to_place_opens_in_file_coordinates(qtbot, tmp_path, boxes):
+    path = write_tagged(tmp_path / "max.durer",
+                        [(-1e300, -1e300, -1e300), (1e300, 1e300, 1e300)], [(0, 1)])
+    w = make(qtbot)
+    assert w.open_model(path)
+    assert not boxes
+    assert not np.any(w.scene.offset)
+    assert "file coordinates" in w.statusBar().currentMessage()
+    assert "cannot be placed" in w.status.placement.text()
+    assert not w.frame_model() and not boxes          # on demand: a message, no box
+    assert "Cannot frame" in w.statusBar().currentMessage()
+
+
+def test_a_rotation_past_the_coordinate_limit_is_refused_in_the_status_bar(qtbot, boxes):
+    big = dc.Model([(-1e300, -1e300, 1.0), (1e300, 1e300, 2.0)], [(0, 1)])
+    w = make(qtbot, Scene(loaded=big))
+    before = w.current_drawing()
+    assert not w.rotate_step(+1, count=16)              # 0.8 rad: the corner passes 1e300
+    assert not boxes
+    assert w.statusBar().currentMessage().startswith("Cannot rotate further")
+    assert w.current_drawing() is before and w.scene.rotation.is_identity()
+
+
+# -- 12. --rotate: a bound and a fast path ---------------------------------------------
+def test_rotate_count_is_bounded(capsys):
+    assert cli.main(["--rotate", "100000000000", "--export-json", "-"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "--rotate" in err
+
+
+def test_a_million_steps_are_fast_and_equal_one_turn_by_the_total():
+    r = dc.Rotation()
+    t0 = time.perf_counter()
+    step_rotation(r, "xz", 0.05, -1_000_000)
+    assert time.perf_counter() - t0 < 0.5
+    assert r.total("xz") == pytest.approx(-50_000.0)
+    got = dc.render(r.apply(dc.cube()))
+    assert max_diff(got, dc.render(dc.cube().rotated("xz", -50_000.0))) <= 1e-9
+    # few steps are taken click by click, exactly as before
+    a, b = dc.Rotation(), dc.Rotation()
+    step_rotation(a, "xy", 0.05, 7)
+    b.step("xy", 0.05, 7)
+    assert np.array_equal(a.matrix, b.matrix)
+
+
+# -- 14. Save model as / the View dialog's numbers -----------------------------------
+def test_save_offers_and_writes_only_the_tagged_format(qtbot, tmp_path, boxes):
+    assert "All files" not in SAVE_FILTER and "*.durer" in SAVE_FILTER
+    w = make(qtbot)
+    assert not w.save_model_as(str(tmp_path / "cube.obj"))
+    assert not (tmp_path / "cube.obj").exists()
+    assert "tagged format" in boxes[0][1] and "save_model" not in boxes[0][1]
+    assert w.save_model_as(str(tmp_path / "cube"))
+    assert (tmp_path / "cube.durer").exists()
+
+
+def test_a_no_suffix_name_from_the_dialog_gets_durer(qtbot, tmp_path, monkeypatch):
+    w = make(qtbot)
+    monkeypatch.setattr("app.window.QFileDialog.getSaveFileName",
+                        lambda *a: (str(tmp_path / "mine"), "Dürer models (*.durer *.txt)"))
+    w.save_dialog()
+    assert (tmp_path / "mine.durer").exists()
+
+
+@pytest.mark.parametrize("text", ["1_000", "1,000", "inf", "0x10", "١"])
+def test_view_dialog_takes_plain_numbers_only(qtbot, text):
+    d = ViewDialog(dc.View())
+    qtbot.addWidget(d)
+    d.edits["near"].setText(text)
+    d.accept()
+    assert d.result() != 1 and "near must be a number" in d.error_label.text()
+
+
+def test_view_dialog_note_has_normal_contrast(qtbot):
+    d = ViewDialog(dc.View())
+    qtbot.addWidget(d)
+    from PySide6.QtWidgets import QLabel
+    notes = [lab for lab in d.findChildren(QLabel) if "square" in lab.text()]
+    assert notes and all("mid" not in lab.styleSheet() for lab in notes)
+
+
+# -- 15. zoom ----------------------------------------------------------------------------
+def test_ctrl_equals_zooms_in(qtbot):
+    w = make(qtbot)
+    keys = [k.toString(QKeySequence.SequenceFormat.PortableText)
+            for k in w.zoom_in_action.shortcuts()]
+    assert "Ctrl+=" in keys and "Ctrl++" in keys
+
+
+def _label_pixels(img) -> int:
+    c = style.LABEL
+    return sum(1 for x in range(0, img.width(), 1) for y in range(0, img.height(), 2)
+               if abs(img.pixelColor(x, y).red() - c.red()) < 20
+               and abs(img.pixelColor(x, y).green() - c.green()) < 20
+               and abs(img.pixelColor(x, y).blue() - c.blue()) < 20)
+
+
+def test_at_the_highest_zoom_the_paper_still_has_numbers(qtbot):
+    w = make(qtbot)
+    w.paper.centerOn(30.3, 30.3)
+    w.paper.zoom_by(1e6)
+    assert w.paper.px_per_mm() == gp.MAX_PX_PER_MM
+    w.paper.centerOn(30.3, 30.3)
+    assert _label_pixels(w.paper.viewport().grab().toImage()) > 20
+    assert paper_mod._label_step(gp.MAX_PX_PER_MM, 11.0) < 1
+    assert paper_mod._label_step(gp.PX_PER_MM * 2, 11.0) == 10      # the book's 10 mm
