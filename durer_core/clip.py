@@ -168,21 +168,26 @@ class Frame:
             ra, rb, c = ea.take(rows), eb.take(rows), code.take(rows)
         # most ends are outside one plane only: read its two distances directly
         p = _LOWEST_PLANE.take(c)
-        da = flat.take(p * n + ra)
-        tp = da / (da - flat.take(p * n + rb))      # da < 0 <= db: in [0, 1], never 0/0
+        ia = p * n
+        ib = ia + rb
+        ia += ra
+        da = flat.take(ia)
+        tp = da / (da - flat.take(ib))      # da < 0 <= db: in [0, 1], never 0/0
         # the few outside several planes (near a corner of the volume) take the latest
         many = np.flatnonzero(_MANY_PLANES.take(c))
-        for q in range(1, self.nplanes):      # the lowest plane is done already
-            k = many[(c.take(many) >> q) & 1 == 1]
-            if k.size == 0:
-                continue
-            dq = dist[q]
-            qa = dq.take(ra.take(k))
-            tq = qa / (qa - dq.take(rb.take(k)))
-            later = tq > tp.take(k)
-            k = k[later]
-            tp[k] = tq[later]
-            p[k] = q
+        if many.size:
+            cm, ma, mb = c.take(many), ra.take(many), rb.take(many)
+            for q in range(1, self.nplanes):  # the lowest plane is done already
+                k = np.flatnonzero((cm >> q) & 1)
+                if k.size == 0:
+                    continue
+                dq = dist[q]
+                qa = dq.take(ma.take(k))
+                tq = qa / (qa - dq.take(mb.take(k)))
+                later = tq > tp.take(many.take(k))
+                k = many.take(k[later])
+                tp[k] = tq[later]
+                p[k] = q
         if rows.size == len(code):
             return tp, p.astype(np.int8)
         t[rows] = tp
@@ -196,11 +201,10 @@ class Frame:
         computed again in the fine type."""
         a = [c.take(ea) for c in (x, y, z)]
         b = [c.take(eb) for c in (x, y, z)]
-        xp, yp, qz, (dx, dy, dz) = self._interpolate(a, b, t, plane)
-        if self.fine is not self:
+        fine = self.fine is not self
+        xp, yp, qz, span = self._interpolate(a, b, t, plane, want_span=fine)
+        if fine:
             # the error is about 16 eps |b - a| / (z w) of the picture
-            span = np.maximum(np.maximum(np.abs(dx, out=dx), np.abs(dy, out=dy), out=dx),
-                              np.abs(dz, out=dz), out=dx)
             qz *= self.width * 1e-13 / (16 * np.finfo(self.dtype).eps)
             rows = np.flatnonzero(span > qz)
             if rows.size:
@@ -211,10 +215,11 @@ class Frame:
                 xp[rows], yp[rows] = fx, fy       # already clamped to the window
         return self.normalize(xp, yp)
 
-    def _interpolate(self, a, b, t, plane):
-        """(x/z, y/z, z, b - a) of the point a + t (b - a), in this frame's type, with
+    def _interpolate(self, a, b, t, plane, want_span=False):
+        """(x/z, y/z, z, span) of the point a + t (b - a), in this frame's type, with
         a, b lists of the (k,) coordinate arrays of the ends; t None computes the
-        parameter here from the ends' distances to `plane`."""
+        parameter here from the ends' distances to `plane`.  span is
+        max |b - a| over the coordinates when asked for, else None."""
         if t is None:
             da = np.empty_like(a[0])
             db = np.empty_like(a[0])
@@ -223,8 +228,16 @@ class Frame:
                 da[rows] = self.distance(p, *(c[rows] for c in a))
                 db[rows] = self.distance(p, *(c[rows] for c in b))
             t = da / (da - db)               # da < 0 <= db, as in _entering
-        deltas = [cb - ca for ca, cb in zip(a, b)]
-        qx, qy, qz = (np.add(ca, t * dk) for ca, dk in zip(a, deltas))
+        q = [np.subtract(cb, ca) for ca, cb in zip(a, b)]
+        span = None
+        if want_span:
+            span = np.abs(q[0])
+            for dk in q[1:]:
+                np.maximum(span, np.abs(dk), out=span)
+        for ca, dk in zip(a, q):             # a + t (b - a), in place
+            dk *= t
+            dk += ca
+        qx, qy, qz = q
         qz[plane == NEAR] = self.near
         if self.far is not None:
             qz[plane == FAR] = self.far
@@ -241,4 +254,4 @@ class Frame:
         yp[plane == TOP] = self.ymax
         np.minimum(np.maximum(xp, self.xmin, out=xp), self.xmax, out=xp)
         np.minimum(np.maximum(yp, self.ymin, out=yp), self.ymax, out=yp)
-        return xp, yp, qz, deltas
+        return xp, yp, qz, span
