@@ -12,6 +12,7 @@ that is panned out of sight stick to the view's edge, drawn in drawForeground.
 from __future__ import annotations
 
 import math
+import time
 
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QCursor, QPainter, QTransform
@@ -73,6 +74,7 @@ class GraphPaper(QGraphicsView):
     at zoom 1)."""
 
     cursor_moved = Signal(float, float)      # scene position in mm (y up) under the mouse
+    painted = Signal(float)                  # seconds the last repaint of the view took
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -242,6 +244,11 @@ class GraphPaper(QGraphicsView):
         super().mouseMoveEvent(event)
 
     def viewportEvent(self, event) -> bool:
+        if event.type() == QEvent.Type.Paint:
+            t0 = time.perf_counter()
+            done = super().viewportEvent(event)
+            self.painted.emit(time.perf_counter() - t0)
+            return done
         if event.type() == QEvent.Type.ToolTip:
             text = self.item_tooltip_at(self.scene_at(QPointF(event.pos())))
             if text:

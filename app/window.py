@@ -110,6 +110,8 @@ class MainWindow(QMainWindow):
         self._shown: dc.Model | None = None
         self._fitted = False
         self._last_cost_s = 0.0       # core + canvas time of the last render
+        self._pending_cost = None     # (render_s, update_s) until the repaint is timed
+        self._busy = False            # the wait cursor is up
         self._timer = QTimer(self)
         self._timer.setInterval(PLAY_INTERVAL_MS)
         self._timer.timeout.connect(self._tick)
@@ -123,6 +125,7 @@ class MainWindow(QMainWindow):
         self.setStatusBar(StatusBar(self))         # elides a long message
         self.status = StatusFields(self.statusBar())
         self.paper.cursor_moved.connect(self.status.update_cursor)
+        self.paper.painted.connect(self._painted)
         self.paper.viewport().installEventFilter(self)     # to blank the cursor on leave
 
         self._make_actions()
@@ -332,7 +335,8 @@ class MainWindow(QMainWindow):
         when `refused` is given (e.g. "cannot rotate further"), in the status bar."""
         busy = self._last_cost_s > BUSY_CURSOR_S or scene.precision == "exact"
         if busy:
-            QApplication.setOverrideCursor(QCursor(Qt.CursorShape.WaitCursor))
+            self._begin_busy()
+        adopted = False
         try:
             try:
                 d, shown, render_s = scene.render()
@@ -348,10 +352,13 @@ class MainWindow(QMainWindow):
             t0 = time.perf_counter()
             self.paper.show_drawing(d, shown, scene.loaded if scene.is_moved() else None)
             draw_s = time.perf_counter() - t0
+            adopted = True
         finally:
-            if busy:
-                QApplication.restoreOverrideCursor()
+            # a slow drawing is slow to paint too: the cursor stays busy until then
+            if busy and not (adopted and self.isVisible()):
+                self._end_busy()
         self._last_cost_s = render_s + draw_s
+        self._pending_cost = (render_s, draw_s)    # the repaint is added when it comes
         self.scene, self._drawing, self._shown = scene, d, shown
         self.status.update_drawing(shown, d)
         self.status.update_rotation(scene.rotation)
@@ -361,6 +368,38 @@ class MainWindow(QMainWindow):
         if scale_changed:
             self.paper.fit_picture()
         return True
+
+    def _begin_busy(self) -> None:
+        if not self._busy:
+            self._busy = True
+            QApplication.setOverrideCursor(QCursor(Qt.CursorShape.WaitCursor))
+            QTimer.singleShot(5000, self._end_busy)     # in case no repaint comes
+
+    def _end_busy(self) -> None:
+        if self._busy:
+            self._busy = False
+            QApplication.restoreOverrideCursor()
+
+    def _painted(self, paint_s: float) -> None:
+        """The first repaint after a new drawing: "draw" is the canvas update plus
+        painting it (Qt paints each item then; for big models that is the real cost)."""
+        self._end_busy()
+        if self._pending_cost is None:
+            return
+        render_s, update_s = self._pending_cost
+        self._pending_cost = None
+        self._last_cost_s = render_s + update_s + paint_s
+        self.status.update_timing(render_s, update_s + paint_s)
+        self._check_play_speed()
+
+    def _check_play_speed(self) -> None:
+        if self.is_playing() and self._last_cost_s > PLAY_MAX_FRAME_S:
+            self.stop_play()
+            self.statusBar().showMessage(
+                f"Play stopped: one frame took {self._last_cost_s:.1f} s "
+                f"(render and draw) — too slow to animate"
+                + (" in exact arithmetic; try float64" if self.scene.precision == "exact"
+                   else ""), 15000)
 
     def render_now(self) -> bool:
         """Render the current scene again (after rotate_step(render=False), say)."""
@@ -662,13 +701,8 @@ class MainWindow(QMainWindow):
 
     def _tick(self) -> None:
         # the same path as the button; a refusal stops the animation (in _adopt)
-        if self.rotate_step(+1) and self._last_cost_s > PLAY_MAX_FRAME_S:
-            self.stop_play()
-            self.statusBar().showMessage(
-                f"Play stopped: one frame took {self._last_cost_s:.1f} s "
-                f"(render and draw) — too slow to animate"
-                + (" in exact arithmetic; try float64" if self.scene.precision == "exact"
-                   else ""), 15000)
+        if self.rotate_step(+1):
+            self._check_play_speed()         # and again once the repaint is timed
 
     # -- out ------------------------------------------------------------------------
     def save_model_as(self, path: str) -> bool:
@@ -749,6 +783,7 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event: QCloseEvent) -> None:
         self.stop_play()
+        self._end_busy()
         if self._persist:
             prefs.settings().setValue("geometry", self.saveGeometry())
         super().closeEvent(event)

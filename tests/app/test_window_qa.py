@@ -182,7 +182,27 @@ def test_exact_renders_show_a_busy_cursor(qtbot, monkeypatch):
     monkeypatch.setattr("app.window.QApplication.restoreOverrideCursor",
                         lambda: calls.append("restore"))
     w.precision_actions["exact"].trigger()
-    assert calls == [Qt.CursorShape.WaitCursor, "restore"]
+    assert calls == [Qt.CursorShape.WaitCursor]           # until the slow paint is done
+    qtbot.waitUntil(lambda: calls == [Qt.CursorShape.WaitCursor, "restore"], timeout=3000)
+
+
+def test_draw_time_includes_painting_the_canvas(qtbot):
+    w = make(qtbot)
+    w.rotate_step(+1)
+    w.paper.painted.emit(0.25)                     # as the view's next repaint reports
+    text = w.status.timing.text()
+    draw_ms = float(text.split("draw ")[1].split(" ms")[0])
+    assert 250.0 <= draw_ms < 300.0
+    assert w._last_cost_s >= 0.25
+
+
+def test_play_stops_when_painting_a_frame_is_too_slow(qtbot):
+    w = make(qtbot)
+    w.play_action.trigger()
+    w.rotate_step(+1)
+    w.paper.painted.emit(0.8)                      # a 28 000-edge model's repaint
+    assert not w.is_playing()
+    assert "0.8 s" in w.statusBar().currentMessage()
 
 
 # -- 7, 13. the rotation field ---------------------------------------------------------
