@@ -94,9 +94,14 @@ def build_scene(args, keep_file_coordinates: bool = False) -> Scene:
     if scene.place_error:
         print(f"{PROG}: note: {scene.name} is drawn in its file's coordinates: "
               f"{scene.place_error}", file=sys.stderr)
-    try:
-        if args.rotate:
+    if args.rotate:
+        try:
             step_rotation(scene.rotation, args.plane, DEFAULT_STEP, args.rotate)
+            scene.displayed()
+        except ValueError as e:      # the core refuses to carry a vertex past 1e300
+            raise Failure(f"{args.model or 'cube'}: --rotate {args.rotate}: cannot "
+                          f"rotate it that far: {e}") from None
+    try:
         scene.render()
     except ValueError as e:
         raise Failure(f"{args.model or 'cube'}: cannot draw it: {e}") from None

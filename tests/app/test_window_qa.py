@@ -324,6 +324,14 @@ def test_a_rotation_past_the_coordinate_limit_is_refused_in_the_status_bar(qtbot
     assert w.current_drawing() is before and w.scene.rotation.is_identity()
 
 
+def test_cli_rotation_past_the_limit_is_one_line_exit_2(tmp_path, capsys):
+    path = write_tagged(tmp_path / "big.durer", [(-1e300, -1e300, 1.0), (1e300, 1e300, 2.0)],
+                        [(0, 1)])
+    assert cli.main([path, "--rotate", "16", "--export-json", "-"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "cannot rotate it that far" in err
+
+
 # -- 12. --rotate: a bound and a fast path ---------------------------------------------
 def test_rotate_count_is_bounded(capsys):
     assert cli.main(["--rotate", "100000000000", "--export-json", "-"]) == 2
