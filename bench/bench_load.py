@@ -94,7 +94,7 @@ def main():
     for label, mb, nv, ne, nf, p, t in rows:
         print(f"{label:<10} {mb:6.1f} {nv:9d} {ne:9d} {nf:8d} {p:8.2f} {t:7.2f}")
     print("parse = reading and checking the file; load = parse + building the Model "
-          "(Model checks each face in Python, which dominates for faces).")
+          "(best of three each, so load can come out below parse).  Target: 2 s.")
 
 
 if __name__ == "__main__":

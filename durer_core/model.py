@@ -162,7 +162,7 @@ def _faces(faces, n: int) -> tuple:
     for k, fa in enumerate(arrs):
         if fa.ndim != 1 or len(fa) < 3:
             raise ValueError(f"face {k} must list at least 3 vertex indices, got {fa.tolist()}")
-    lens = np.fromiter((len(fa) for fa in arrs), dtype=np.int64, count=len(arrs))
+    lens = np.fromiter(map(len, arrs), dtype=np.int64, count=len(arrs))
     ends = np.cumsum(lens)
     flat = np.concatenate(arrs)
     try:
@@ -176,7 +176,10 @@ def _faces(faces, n: int) -> tuple:
         k = int(np.searchsorted(ends, np.flatnonzero(bad)[0], side="right"))
         _check_indices(flat[ends[k] - lens[k]:ends[k]].reshape(1, -1), n, f"face {k}",
                        row_label=False)
-    return tuple(np.split(_readonly(flat), ends[:-1]))
+    flat = _readonly(flat)
+    # plain slices: np.split costs several microseconds a piece
+    bounds = ends.tolist()
+    return tuple(flat[a:b] for a, b in zip([0] + bounds[:-1], bounds))
 
 
 def _as_coordinates(a) -> np.ndarray:
