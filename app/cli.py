@@ -25,7 +25,7 @@ HEADLESS_FILE = "durer.png"
 SNAPSHOT_SUFFIXES = (".png", ".svg", ".pdf")
 #: --rotate refuses more steps than this (ten million steps of 0.05 rad are about
 #: 80 000 turns: more is a typo, not an experiment).
-MAX_ROTATE = 10_000_000
+MAX_ROTATE = 1_000_000         # exactly as many clicks: about 4 s at most
 
 
 class UsageError(Exception):

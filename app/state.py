@@ -24,10 +24,6 @@ MODEL_SUFFIXES = (".durer", ".txt", ".obj", ".off", ".ply")
 #: Exercise 3.7's step, and the default of the step spin box.
 DEFAULT_STEP = 0.05
 
-#: Up to this many steps, step_rotation() takes them one at a time (exactly the
-#: clicks); beyond it, it composes them by doubling (see step_rotation).
-CLICK_BY_CLICK = 1024
-
 
 def load_model(path: str) -> dc.Model:
     """dc.load_model(path); raises dc.ModelFormatError, OSError or ValueError."""
@@ -140,27 +136,11 @@ class Scene:
 
 
 def step_rotation(rotation: dc.Rotation, plane: str, step: float, count: int) -> None:
-    """`count` steps of `step` rad in `plane` (negative: back), as `count` clicks.
-
-    Up to CLICK_BY_CLICK steps go one by one through dc.Rotation.step, exactly the
-    clicks.  More are composed by doubling: one step of step * 2**i for each bit i of
-    |count| (multiplying by a power of two is exact, and the core builds each matrix
-    from that angle directly), so 10 000 000 steps cost 24 matrix products instead of
-    ten million.  The result is the same pose to rounding (closer to one turn by the
-    total angle than ten million products are), and total(plane) is still the sum."""
-    count = int(count)
-    n = abs(count)
-    if n <= CLICK_BY_CLICK:
-        if n:
-            rotation.step(plane, step, count)
-        return
-    sign = 1 if count > 0 else -1
-    i = 0
-    while n:
-        if n & 1:
-            rotation.step(plane, step * 2.0 ** i, sign)
-        n >>= 1
-        i += 1
+    """`count` steps of `step` rad in `plane` (negative: back), exactly as `count`
+    clicks: each one through dc.Rotation.step, so the pose is bit for bit the one the
+    clicks give (about 4 microseconds a step)."""
+    if count:
+        rotation.step(plane, step, int(count))
 
 
 def drawing_fill(d: dc.Drawing) -> float:
