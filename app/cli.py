@@ -13,9 +13,9 @@ import argparse
 import json
 import os
 import sys
-import tempfile
 
 import durer_core as dc
+from durer_core.files.atomic import replacing
 
 from .state import (DEFAULT_STEP, Scene, drawing_to_json, load_errors, load_model,
                     step_rotation)
@@ -129,16 +129,9 @@ def write_json(scene: Scene, path: str) -> None:
 
 
 def _write_atomically(path: str, text: str) -> None:
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=".json", dir=folder)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
+    with replacing(path, ".json") as tmp:
+        with open(tmp, "w", encoding="utf-8") as f:
             f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 # -- displays ---------------------------------------------------------------------------

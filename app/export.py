@@ -25,11 +25,12 @@ it is the book's figure enlarged, not a huge sheet of tiny print.
 from __future__ import annotations
 
 import os
-import tempfile
 
 from PySide6.QtCore import QMarginsF, QRectF, QSize, QSizeF
 from PySide6.QtGui import QImage, QPageLayout, QPageSize, QPainter, QPdfWriter, QTransform
 from PySide6.QtSvg import QSvgGenerator
+
+from durer_core.files.atomic import replacing
 
 from . import style
 from .paper import PaperLook, paint_paper
@@ -72,29 +73,8 @@ def export_picture(paper, path: str) -> None:
     if ext not in writers:
         raise ValueError(f"cannot export {os.path.basename(path)!r}: the file name must "
                          f"end in {', '.join(FORMATS)}")
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".export-", suffix=ext, dir=folder)
-    os.close(fd)
-    try:
+    with replacing(path, ext) as tmp:
         writers[ext](paper, tmp)
-        os.chmod(tmp, _mode_for(path))
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-
-
-def _mode_for(path: str) -> int:
-    """The permissions the file would get if written directly (mkstemp makes 0600)."""
-    try:
-        return os.stat(path).st_mode & 0o777
-    except OSError:
-        umask = os.umask(0)
-        os.umask(umask)
-        return 0o666 & ~umask
 
 
 def _paint(paper, painter: QPainter, ppm: float) -> None:

@@ -9,12 +9,13 @@ snapshot never leaves half a file behind.
 from __future__ import annotations
 
 import os
-import tempfile
 
 from PySide6.QtCore import QMarginsF, QPoint, QRect, QSize, QSizeF
 from PySide6.QtGui import QColor, QImage, QPageLayout, QPageSize, QPainter, QPdfWriter
 from PySide6.QtSvg import QSvgGenerator
 from PySide6.QtWidgets import QApplication, QWidget
+
+from durer_core.files.atomic import replacing
 
 SNAPSHOT_SIZE = QSize(1200, 900)
 SUFFIXES = (".png", ".svg", ".pdf")
@@ -38,23 +39,8 @@ def snapshot(window: QWidget, path: str, size: QSize = SNAPSHOT_SIZE) -> None:
     if suffix not in SUFFIXES:
         raise ValueError(f"{path}: a snapshot must end in .png, .svg or .pdf")
     prepare(window, size)
-    folder = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".snapshot-", suffix=suffix, dir=folder)
-    os.close(fd)
-    try:
+    with replacing(path, suffix) as tmp:
         {".png": _png, ".svg": _svg, ".pdf": _pdf}[suffix](window, tmp, size)
-        os.chmod(tmp, _new_file_mode())           # mkstemp makes 0600
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _new_file_mode() -> int:
-    umask = os.umask(0)
-    os.umask(umask)
-    return 0o666 & ~umask
 
 
 def _paint(window: QWidget, device, scale: float = 1.0, raster=()) -> None:

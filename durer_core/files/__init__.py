@@ -10,9 +10,9 @@ is the Model built, so a call returns a complete, valid Model or raises.
 from __future__ import annotations
 
 import os
-import secrets
 
 from . import obj, off, ply, tagged
+from .atomic import replacing
 from .common import make_model
 from .errors import ModelFormatError
 
@@ -85,30 +85,8 @@ def save_model(model, path) -> None:
     if len(model.vertices) == 0:
         raise ValueError("a model with no vertices cannot be saved (load_model would refuse it)")
     data = tagged.write(model)
-    _write_atomically(path_s, data)
-
-
-def _write_atomically(path: str, data: bytes) -> None:
-    directory = os.path.dirname(os.path.abspath(path))
-    base = os.path.basename(path)
-    while True:
-        tmp = os.path.join(directory, f".{base}.{secrets.token_hex(6)}.tmp")
-        try:
-            # Mode 0o666 through the umask, as for any new file (mkstemp's 0o600
-            # would make every saved model private).
-            fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
-            break
-        except FileExistsError:
-            continue
-    try:
-        with os.fdopen(fd, "wb") as f:
+    with replacing(path_s, ".tmp") as tmp:
+        with open(tmp, "wb") as f:
             f.write(data)
             f.flush()
             os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
