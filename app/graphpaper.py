@@ -98,6 +98,10 @@ class GraphPaper(QGraphicsView):
         # The labels stay on screen when the axes are panned away, so every repaint
         # redraws the whole background rather than scrolling the old pixels.
         self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
+        # Painting the graph paper is most of a repaint (~70 ms at 1200 x 900): keep
+        # it as a pixmap, so that a rotate click only repaints the dots and segments.
+        # Zooming and resizing drop the cache by themselves; panning does below.
+        self.setCacheMode(QGraphicsView.CacheModeFlag.CacheBackground)
         self.setMouseTracking(True)
         self._set_px_per_mm(PX_PER_MM)
         self.centerOn(self.picture_rect().center())
@@ -114,6 +118,7 @@ class GraphPaper(QGraphicsView):
             self._scale = scale
             self._set_extent(scale)
             self._set_px_per_mm(self.px_per_mm())        # within the new limits
+            self.resetCachedContent()                    # the paper shows the scale
             self.viewport().update()
         self._layer.set_drawing(drawing, model, source)
 
@@ -202,6 +207,8 @@ class GraphPaper(QGraphicsView):
             self.cursor_moved.emit(math.nan, math.nan)
 
     def scrollContentsBy(self, dx: int, dy: int) -> None:
+        # the paper's numbers depend on what is visible: draw it afresh, not scrolled
+        self.resetCachedContent()
         super().scrollContentsBy(dx, dy)
         self._report_cursor()
 

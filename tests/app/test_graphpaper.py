@@ -279,3 +279,48 @@ def test_a_clipped_edge_on_the_canvas(paper):
     paper.show_drawing(dc.render(m, dc.View()), m)
     text = paper.item_tooltip_at(QPointF(20, 50))
     assert "clipped" in text and "vertex 1" in text and "(0.00, 50.00)" in text
+
+
+def _same_state_fresh(qtbot, paper, scale_view):
+    """A new paper showing what `paper` shows, at its transform and scroll position."""
+    q = GraphPaper()
+    qtbot.addWidget(q)
+    q.resize(paper.size())
+    q.show()
+    qtbot.waitExposed(q)
+    m = dc.cube()
+    q.show_drawing(dc.render(m, scale_view), m)
+    q.setTransform(paper.transform())
+    q.horizontalScrollBar().setValue(paper.horizontalScrollBar().value())
+    q.verticalScrollBar().setValue(paper.verticalScrollBar().value())
+    return q
+
+
+def test_the_cached_paper_is_redrawn_after_a_pan(qtbot, paper):
+    """The graph paper is kept as a pixmap between rotate clicks; a pan must not
+    scroll stale pixels (the axis numbers stick to the edges)."""
+    _image(paper)                                    # fill the cache
+    paper.horizontalScrollBar().setValue(paper.horizontalScrollBar().value() + 173)
+    paper.verticalScrollBar().setValue(paper.verticalScrollBar().value() - 61)
+    fresh = _same_state_fresh(qtbot, paper, dc.View())
+    assert _image(paper) == _image(fresh)
+
+
+def test_the_cached_paper_follows_a_new_picture_scale(qtbot, paper):
+    _image(paper)
+    m = dc.cube()
+    v = dc.View(scale=60)
+    paper.show_drawing(dc.render(m, v), m)           # the outlined square shrinks
+    fresh = _same_state_fresh(qtbot, paper, v)
+    assert _image(paper) == _image(fresh)
+
+
+def test_a_rotate_click_reuses_the_cached_paper(qtbot, paper, monkeypatch):
+    _image(paper)
+    calls = []
+    real = gp_module.paint_paper
+    monkeypatch.setattr(gp_module, "paint_paper", lambda *a, **k: (calls.append(1), real(*a, **k)))
+    m = dc.cube().rotated("xy", 0.05)
+    paper.show_drawing(dc.render(m, dc.View()), m)
+    _image(paper)
+    assert calls == []
