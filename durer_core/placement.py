@@ -25,7 +25,8 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
     ray from the eye through the window's centre, at the depth where the projected
     bounding box just fits the central `fill` of the window.  Zeros for an empty
     model.  The depth never puts the box's front nearer than 2 * near, so a model much
-    smaller than near fills less.  Raises ValueError when the placed model would
+    smaller than near fills less; with a far plane the box's back stays in front of
+    it, and a box too deep for the space between near and far is centred in it.  Raises ValueError when the placed model would
     pass MAX_COORDINATE."""
     if not 0 < fill <= 1:
         raise ValueError(f"fill must be in (0, 1], got {fill!r}")
@@ -46,9 +47,14 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
         z = hz + 2 * reach / (fill * view.width)
     else:                                        # a single point
         z = 1.0
-    if view.far is not None and z + hz > view.far:
-        z = view.far - hz                         # rather larger than cut by far
-    z = max(z, hz + 2 * view.near)               # keep the front in front of near
+    lo = hz + 2 * view.near                      # keep the front in front of near
+    if view.far is None:
+        z = max(z, lo)
+    else:
+        hi = (view.far - hz) * (1 - 1e-12)       # and the back short of far
+        # rather larger than cut; where the box is deeper than near..far allows,
+        # centre it between them
+        z = min(max(z, lo), hi) if lo <= hi else view.near / 2 + view.far / 2
     target = np.array([cx * z, cy * z, z])
     offset = target - center
     moved = np.maximum(np.abs(lo + offset), np.abs(hi + offset))

@@ -9,6 +9,7 @@ is the Model built, so a call returns a complete, valid Model or raises.
 
 from __future__ import annotations
 
+import errno
 import os
 
 from . import obj, off, ply, tagged
@@ -63,6 +64,10 @@ def load_model(path):
         path_s = os.fsdecode(path_s)
     ext = _extension(path_s)
     if ext not in READERS:
+        # a mistyped name or a folder is an OSError first, as for any file
+        if os.path.isdir(path_s):
+            raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), path_s)
+        os.stat(path_s)
         parse_bytes(b"", ext, path_s)          # raises, naming the known extensions
     with open(path_s, "rb") as f:
         data = f.read()

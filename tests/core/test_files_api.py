@@ -190,3 +190,12 @@ def test_box_is_1_by_2_by_3():
     v = m.vertices
     assert (v.max(axis=0) - v.min(axis=0)).tolist() == [1.0, 2.0, 3.0]
     assert len(m.edges) == 12 and len(m.faces) == 6
+
+
+def test_a_missing_or_folder_path_without_a_known_extension_is_an_os_error(tmp_path):
+    with pytest.raises(FileNotFoundError):
+        dc.load_model(tmp_path / "cub")              # a mistyped name, no extension
+    with pytest.raises(FileNotFoundError):
+        dc.load_model(tmp_path / "cube.stl")
+    with pytest.raises(IsADirectoryError):
+        dc.load_model(tmp_path)

@@ -133,3 +133,17 @@ def test_framing_respects_a_far_plane():
     placed = dc.frame_model(dc.cube().translated((0, 0, -3)), v)
     assert placed.vertices[:, 2].max() <= 2.0 + 1e-12
     assert placed.vertices[:, 2].min() >= v.near
+
+
+@pytest.mark.parametrize("near, far, segments", [(3, 5, 12), (2, 4, 12), (0.5, 1.0, None),
+                                                 (50, 60, 12), (1, 3, 12)])
+def test_framing_fits_the_box_between_near_and_far(near, far, segments):
+    v = dc.View(near=near, far=far)
+    placed = dc.frame_model(dc.cube().translated((0, 0, -3)), v)
+    z = placed.vertices[:, 2]
+    d = dc.render(placed, v, precision="exact")
+    if segments is None:                         # 1 deep, only 0.5 between: centred
+        assert z.min() + z.max() == pytest.approx(near + far)
+    else:
+        assert near <= z.min() and z.max() <= far
+        assert len(d.segments) == segments and d.n_clipped == 0
