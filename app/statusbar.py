@@ -152,8 +152,9 @@ class StatusFields:
                                     "were used (Rotate ▸ Reset rotation, Ctrl+R, returns "
                                     "to the loaded pose)")
         self.placement = ElidedLabel("")
-        self.timing = ElidedLabel("How long the last render took: the core's projection "
-                                  "and clipping (render), then updating the canvas (draw)")
+        self.timing = ElidedLabel("The renderer's arithmetic (View ▸ Precision) and how long "
+                                  "the last render took: the core's projection and "
+                                  "clipping (render), then updating the canvas (draw)")
         self.cursor = ElidedLabel("The mouse position in picture millimetres (y up)")
         # The counts are a "normal" widget: a temporary message (Opened..., moved by...)
         # takes their place for a few seconds instead of being squeezed to nothing.
@@ -198,17 +199,18 @@ class StatusFields:
             # the core keeps the front in front of the near plane: a model much smaller
             # than near cannot be brought close enough to fill 80 %
             fills = (f"so that it sits in front of the eye; it fills only {fill:.0%} of "
-                     "the picture (it is too small to come closer without crossing the "
-                     "near plane)" if fill >= 0.005 else
+                     "the picture (the near and far planes keep it from filling more)"
+                     if fill >= 0.005 else
                      "so that it sits in front of the eye; it fills less than 1 % of the "
-                     "picture (it is too small to come closer without crossing the "
-                     "near plane)")
+                     "picture (the near and far planes keep it from filling more)")
         self.placement.set_tip(
             f"The model was translated (never rotated or scaled; the file is untouched) "
             f"{fills}.\nView ▸ Keep file coordinates turns the automatic move off.")
 
-    def update_timing(self, render_s: float, draw_s: float) -> None:
-        self.timing.setText(f"render {format_ms(render_s)} · draw {format_ms(draw_s)}")
+    def update_timing(self, render_s: float, draw_s: float, precision: str = "float64") -> None:
+        # the precision is named here, beside what it costs
+        self.timing.setText(f"{precision}: render {format_ms(render_s)} · "
+                            f"draw {format_ms(draw_s)}")
 
     def update_cursor(self, x: float | None, y: float | None) -> None:
         if x is None or y is None or not (math.isfinite(x) and math.isfinite(y)):

@@ -364,7 +364,7 @@ class MainWindow(QMainWindow):
         self.status.update_rotation(scene.rotation)
         self.status.update_placement(scene.placed_by, scene.offset, drawing_fill(d),
                                      scene.place_error)
-        self.status.update_timing(render_s, draw_s)
+        self.status.update_timing(render_s, draw_s, scene.precision)
         if scale_changed:
             self.paper.fit_picture()
         return True
@@ -389,7 +389,7 @@ class MainWindow(QMainWindow):
         render_s, update_s = self._pending_cost
         self._pending_cost = None
         self._last_cost_s = render_s + update_s + paint_s
-        self.status.update_timing(render_s, update_s + paint_s)
+        self.status.update_timing(render_s, update_s + paint_s, self.scene.precision)
         self._check_play_speed()
 
     def _check_play_speed(self) -> None:
@@ -448,6 +448,7 @@ class MainWindow(QMainWindow):
         try:
             model = load_model(path)
         except load_errors() as e:
+            self.statusBar().showMessage(f"Could not open {os.path.basename(path)}", 10000)
             self._error("Cannot open model", describe_file_error(path, e))
             return False
         scene = Scene(loaded=model, path=path, view=self.scene.view,
@@ -487,6 +488,9 @@ class MainWindow(QMainWindow):
         try:
             model = load_model(path)
         except load_errors() as e:
+            # replace an older "Reloaded ..." that would now say the opposite
+            self.statusBar().showMessage(f"Reload failed: {os.path.basename(path)} is "
+                                         "unchanged on screen", 10000)
             self._error("Cannot reload model", describe_file_error(path, e))
             return False
         scene = self.scene.copy()

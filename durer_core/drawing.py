@@ -43,6 +43,15 @@ class Drawing:
                 and len(self.segments) == len(self.segment_edges) == len(self.segment_clipped)):
             raise ValueError("Drawing arrays disagree in length")
 
+    def fill(self) -> float:
+        """How much of the picture square's side the drawing spans (0..1): the larger
+        of the width and height of what is drawn, over scale; 0 when nothing is."""
+        pts = [a.reshape(-1, 2) for a in (self.dots, self.segments) if a.size]
+        if not pts:
+            return 0.0
+        p = np.concatenate(pts)
+        return float((p.max(axis=0) - p.min(axis=0)).max() / self.scale)
+
     @property
     def n_clipped(self) -> int:
         """How many segments had at least one end moved by clipping."""

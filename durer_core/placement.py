@@ -47,14 +47,14 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
         z = hz + 2 * reach / (fill * view.width)
     else:                                        # a single point
         z = 1.0
-    lo = hz + 2 * view.near                      # keep the front in front of near
+    z_lo = hz + 2 * view.near                    # keep the front in front of near
     if view.far is None:
-        z = max(z, lo)
+        z = max(z, z_lo)
     else:
-        hi = (view.far - hz) * (1 - 1e-12)       # and the back short of far
+        z_hi = (view.far - hz) * (1 - 1e-12)     # and the back short of far
         # rather larger than cut; where the box is deeper than near..far allows,
         # centre it between them
-        z = min(max(z, lo), hi) if lo <= hi else view.near / 2 + view.far / 2
+        z = min(max(z, z_lo), z_hi) if z_lo <= z_hi else view.near / 2 + view.far / 2
     target = np.array([cx * z, cy * z, z])
     offset = target - center
     moved = np.maximum(np.abs(lo + offset), np.abs(hi + offset))

@@ -162,7 +162,7 @@ def test_an_unnamed_model_is_called_after_its_file(qtbot, tmp_path, monkeypatch)
 def test_status_tells_render_and_draw_time(qtbot):
     w = make(qtbot)
     assert " · draw " in w.status.timing.text()
-    assert w.status.timing.text().startswith("render ")
+    assert w.status.timing.text().startswith("float64: render ")
 
 
 def test_play_stops_with_a_message_when_a_frame_is_too_slow(qtbot, monkeypatch):

@@ -23,7 +23,7 @@ def test_title_and_status_bar_describe_the_cube(window):
     assert window.status.rotation.text() == "rotation: none"
     assert window.status.placement.text() == "not moved"
     # both costs: the core's render and the canvas update
-    assert re.fullmatch(r"render \d+\.\d ms · draw \d+\.\d ms", window.status.timing.text())
+    assert re.fullmatch(r"float64: render \d+\.\d ms · draw \d+\.\d ms", window.status.timing.text())
     window.paper.cursor_moved.emit(12.345, -6.7)
     assert window.status.cursor.text() == "x   12.35  y   -6.70 mm"
 

@@ -81,3 +81,11 @@ def test_rotated_cube_one_step():
     f = dc.render(m)
     assert np.abs(e.dots - f.dots).max() <= 1e-12
     assert np.abs(e.segments - f.segments).max() <= 1e-12
+
+
+def test_fill_is_the_drawn_span_over_the_picture_side():
+    d = dc.render(dc.cube())
+    assert d.fill() == pytest.approx(0.4)          # dots from 30 to 70 mm
+    assert dc.render(dc.Model([[0, 0, -1]], [])).fill() == 0.0
+    v = dc.View(scale=50)
+    assert dc.render(dc.cube(), v).fill() == pytest.approx(0.4)

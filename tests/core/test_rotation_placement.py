@@ -147,3 +147,9 @@ def test_framing_fits_the_box_between_near_and_far(near, far, segments):
     else:
         assert near <= z.min() and z.max() <= far
         assert len(d.segments) == segments and d.n_clipped == 0
+
+
+def test_framing_refuses_the_limit_with_a_far_plane_too():
+    huge = dc.Model([[-1e300, -1e300, -1e300], [1e300, 1e300, 1e300]], [[0, 1]])
+    with pytest.raises(ValueError, match="too large to move in front of the eye"):
+        dc.frame_offset(huge, dc.View(far=1e301))
