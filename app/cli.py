@@ -17,6 +17,7 @@ import sys
 import durer_core as dc
 from durer_core.files.atomic import replacing
 
+from .messages import describe_file_error
 from .state import (DEFAULT_STEP, Scene, drawing_to_json, load_errors, load_model,
                     step_rotation)
 
@@ -84,7 +85,7 @@ def build_scene(args, keep_file_coordinates: bool = False) -> Scene:
         try:
             model = load_model(args.model)
         except load_errors() as e:
-            from_path = _file_message(args.model, e)
+            from_path = describe_file_error(args.model, e)
             raise Failure(from_path) from None
         scene = Scene(loaded=model, path=os.path.abspath(args.model))
     else:
@@ -106,13 +107,6 @@ def build_scene(args, keep_file_coordinates: bool = False) -> Scene:
     except ValueError as e:
         raise Failure(f"{args.model or 'cube'}: cannot draw it: {e}") from None
     return scene
-
-
-def _file_message(path: str, e: BaseException) -> str:
-    if isinstance(e, OSError):
-        return f"{path}: {e.strerror or e}"
-    text = str(e)
-    return text if os.path.basename(path) in text else f"{path}: {text}"
 
 
 def write_json(scene: Scene, path: str) -> None:

@@ -28,6 +28,7 @@ from . import settings as prefs
 from .dialogs import ViewDialog
 from .graphpaper import GraphPaper
 from .icons import turn_icon
+from .messages import describe_file_error
 from .state import (DEFAULT_STEP, MODEL_SUFFIXES, Scene, drawing_fill, load_errors,
                     load_model, step_rotation)
 from .statusbar import StatusBar, StatusFields, format_offset
@@ -59,14 +60,6 @@ _PLANE_TIPS = {
     "yz": "yz: about the horizontal axis, tipping toward or away from you",
     "xz": "xz: about the vertical axis, turning left or right",
 }
-
-
-def describe_file_error(path: str, e: BaseException) -> str:
-    """One message for people, naming the file (and the line, when the loader knows)."""
-    if isinstance(e, OSError):
-        return f"{path}: {e.strerror or e}"
-    text = str(e)
-    return text if path in text or os.path.basename(path) in text else f"{path}: {text}"
 
 
 class StepBox(QDoubleSpinBox):
