@@ -18,8 +18,7 @@ import durer_core as dc
 from durer_core.files.atomic import replacing
 
 from .messages import describe_file_error
-from .state import (DEFAULT_STEP, Scene, drawing_to_json, load_errors, load_model,
-                    step_rotation)
+from .state import DEFAULT_STEP, LOAD_ERRORS, Scene, drawing_to_json, step_rotation
 
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
@@ -83,8 +82,8 @@ def build_scene(args, keep_file_coordinates: bool = False) -> Scene:
     fails here, before any window."""
     if args.model:
         try:
-            model = load_model(args.model)
-        except load_errors() as e:
+            model = dc.load_model(args.model)
+        except LOAD_ERRORS as e:
             from_path = describe_file_error(args.model, e)
             raise Failure(from_path) from None
         scene = Scene(loaded=model, path=os.path.abspath(args.model))

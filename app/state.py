@@ -24,19 +24,9 @@ MODEL_SUFFIXES = (".durer", ".txt", ".obj", ".off", ".ply")
 #: Exercise 3.7's step, and the default of the step spin box.
 DEFAULT_STEP = 0.05
 
-
-def load_model(path: str) -> dc.Model:
-    """dc.load_model(path); raises dc.ModelFormatError, OSError or ValueError."""
-    return dc.load_model(path)
-
-
-#: The exceptions a failed load may raise; all of them mean "bad file" (ModelFormatError
-#: is a ValueError, and listed for the reader).
+#: The exceptions dc.load_model raises for a file it cannot read; all of them mean "bad
+#: file" (ModelFormatError is a ValueError, and listed for the reader).
 LOAD_ERRORS: tuple[type[BaseException], ...] = (dc.ModelFormatError, OSError, ValueError)
-
-
-def load_errors() -> tuple[type[BaseException], ...]:
-    return LOAD_ERRORS
 
 
 @dataclass
@@ -69,10 +59,6 @@ class Scene:
             if stem:
                 return stem
         return "cube" if self.path is None else "untitled"
-
-    def file_vertex(self, i: int) -> np.ndarray:
-        """Vertex i as the file has it (before placement and rotation)."""
-        return self.loaded.vertices[int(i)]
 
     def is_moved(self) -> bool:
         """True when the shown coordinates differ from the file's (placed or turned)."""
@@ -141,17 +127,6 @@ def step_rotation(rotation: dc.Rotation, plane: str, step: float, count: int) ->
     clicks give (about 4 microseconds a step)."""
     if count:
         rotation.step(plane, step, int(count))
-
-
-def drawing_fill(d: dc.Drawing) -> float:
-    """How much of the picture square's side the drawing spans (0..1), read off the
-    drawn dots and segments (0 when nothing is drawn)."""
-    pts = [a.reshape(-1, 2) for a in (d.dots, d.segments) if a.size]
-    if not pts:
-        return 0.0
-    p = np.concatenate(pts)
-    span = float(np.max(p.max(axis=0) - p.min(axis=0)))
-    return span / float(d.scale) if d.scale > 0 else 0.0
 
 
 def drawing_to_json(model_name: str, view: dc.View, d: dc.Drawing) -> dict:

@@ -29,8 +29,7 @@ from .dialogs import ViewDialog
 from .graphpaper import GraphPaper
 from .icons import turn_icon
 from .messages import describe_file_error
-from .state import (DEFAULT_STEP, MODEL_SUFFIXES, Scene, drawing_fill, load_errors,
-                    load_model, step_rotation)
+from .state import DEFAULT_STEP, LOAD_ERRORS, MODEL_SUFFIXES, Scene, step_rotation
 from .statusbar import StatusBar, StatusFields, format_offset
 
 APP_NAME = "Dürer"
@@ -355,7 +354,7 @@ class MainWindow(QMainWindow):
         self.scene, self._drawing, self._shown = scene, d, shown
         self.status.update_drawing(shown, d)
         self.status.update_rotation(scene.rotation)
-        self.status.update_placement(scene.placed_by, scene.offset, drawing_fill(d),
+        self.status.update_placement(scene.placed_by, scene.offset, d.fill(),
                                      scene.place_error)
         self.status.update_timing(render_s, draw_s, scene.precision)
         if scale_changed:
@@ -439,8 +438,8 @@ class MainWindow(QMainWindow):
         the model, rotation, placement and recent list stay as they were."""
         path = os.path.abspath(path)
         try:
-            model = load_model(path)
-        except load_errors() as e:
+            model = dc.load_model(path)
+        except LOAD_ERRORS as e:
             self.statusBar().showMessage(f"Could not open {os.path.basename(path)}", 10000)
             self._error("Cannot open model", describe_file_error(path, e))
             return False
@@ -479,8 +478,8 @@ class MainWindow(QMainWindow):
             return False
         path = self.scene.path
         try:
-            model = load_model(path)
-        except load_errors() as e:
+            model = dc.load_model(path)
+        except LOAD_ERRORS as e:
             # replace an older "Reloaded ..." that would now say the opposite
             self.statusBar().showMessage(f"Reload failed: {os.path.basename(path)} is "
                                          "unchanged on screen", 10000)
