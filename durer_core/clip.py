@@ -22,8 +22,9 @@ import numpy as np
 
 NEAR, LEFT, RIGHT, BOTTOM, TOP, FAR = range(6)
 
-#: the largest magnitude a (rescaled) coordinate times the window's extent reaches
-LIMIT = {"float64": 2.0 ** 1000, "float32": 2.0 ** 100, "longdouble": 2.0 ** 1000}
+#: the largest magnitude (of a coordinate times the window's extent) that the
+#: clipping arithmetic may meet; past it render() rescales the scene by a power of two
+LIMIT = {"float64": 2.0 ** 1000, "float32": 2.0 ** 100}
 
 # per outcode: the plane of its lowest set bit, and whether it has more than one
 _LOWEST_PLANE = np.array([(c & -c).bit_length() - 1 if c else 0 for c in range(256)],

@@ -98,15 +98,12 @@ class Model:
 
     # -- transforms ---------------------------------------------------------------
     def bounding_box_center(self) -> np.ndarray:
-        """(3,) float64: the centre of the bounding box, computed as lo/2 + hi/2 so
-        that it cannot overflow.  (0, 0, 0) for an empty model."""
+        """(3,) float64: the centre of the bounding box, (lo + hi) / 2, which cannot
+        overflow below MAX_COORDINATE (and, unlike lo/2 + hi/2, keeps subnormal
+        points where they are).  (0, 0, 0) for an empty model."""
         if len(self.vertices) == 0:
             return np.zeros(3)
-        lo = self.vertices.min(axis=0)
-        hi = self.vertices.max(axis=0)
-        if self._max_abs > 1e300:
-            return lo / 2 + hi / 2          # lo + hi could overflow
-        return (lo + hi) / 2                # lo / 2 could underflow
+        return (self.vertices.min(axis=0) + self.vertices.max(axis=0)) / 2
 
     def transformed(self, matrix, center=None) -> "Model":
         """A new Model with every vertex mapped to C + M (P - C).
@@ -223,8 +220,11 @@ def _check_indices(idx: np.ndarray, n: int, what: str, row_label: bool = True) -
         val = int(idx[r, c])
         if val < 0:
             raise ValueError(f"{where} names vertex {val}: indices must not be negative")
-        span = f"0..{n - 1}" if n else "none"
-        raise ValueError(f"{where} names vertex {val}, but the model has {n} vertices ({span})")
+        if n == 0:
+            raise ValueError(f"{where} names vertex {val}, but the model has no vertices")
+        span = "0" if n == 1 else f"0..{n - 1}"
+        raise ValueError(f"{where} names vertex {val}, but the model has "
+                         f"{n} {'vertex' if n == 1 else 'vertices'} ({span})")
 
 
 def cube() -> Model:

@@ -21,9 +21,6 @@ from .view import View
 PRECISIONS = ("float32", "float64", "exact")
 STRATEGIES = ("vertex", "edge")
 
-# Largest magnitude (of a coordinate times the window's extent) that the clipping
-# arithmetic may meet; past it the scene is rescaled by a power of two.
-_LIMIT = LIMIT
 
 
 def render(model: Model, view: View | None = None, *, precision: str = "float64",
@@ -62,11 +59,11 @@ def _scene_exponent(model: Model, view: View, precision: str) -> int:
         if m > float(info.max):
             raise ValueError(f"coordinates up to {m:g} overflow float32; use float64")
         wmax = max(abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
-        if wmax > _LIMIT["float32"]:
+        if wmax > LIMIT["float32"]:
             raise ValueError(f"window bounds up to {wmax:g} are beyond what float32 can "
                              "clip with; use float64")
     w = max(1.0, abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
-    limit = _LIMIT[precision]
+    limit = LIMIT[precision]
     if m > limit / w:
         # m / (limit / w), without forming m * w, which could overflow
         return -int(np.ceil(np.log2(m) - np.log2(limit / w)))

@@ -41,7 +41,7 @@ _INT_MAX = np.iinfo(np.int64).max
 
 # -- words ------------------------------------------------------------------------
 _SINGULAR = {"vertices": "vertex", "faces": "face", "edges": "edge", "lines": "line",
-             "fields": "field"}
+             "fields": "field", "rows": "row"}
 
 
 def count(n: int, noun: str) -> str:

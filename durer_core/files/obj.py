@@ -148,7 +148,8 @@ def _ref(tok: bytes, have: int, lineno: int, path, kw: str) -> int:
     j = i - 1 if i > 0 else have + i
     if not 0 <= j < have:
         raise ModelFormatError(path, lineno, f"'{kw}' names vertex {i}, but only "
-                                             f"{c.count(have, 'vertices')} are defined above "
+                                             f"{c.count(have, 'vertices')} "
+                                             f"{'is' if have == 1 else 'are'} defined above "
                                              f"this line")
     return j
 

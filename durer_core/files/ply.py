@@ -210,8 +210,9 @@ class _BinaryBody:
     def _frombuffer(self, el, dt):
         need = el.count * dt.itemsize
         if self.off + need > len(self.data):
-            self.fail(f"the file ends inside element '{el.name}' (expected {el.count} rows of "
-                      f"{dt.itemsize} bytes, {need} in all, but only {len(self.data) - self.off} remain)")
+            self.fail(f"the file ends inside element '{el.name}' (expected "
+                      f"{c.count(el.count, 'rows')} of {dt.itemsize} bytes, {need} in all, "
+                      f"but only {len(self.data) - self.off} remain)")
         arr = np.frombuffer(self.data, dt, el.count, self.off)
         self.off += need
         return arr

@@ -45,16 +45,24 @@ def test_missing_file_directory_and_permission_are_os_errors(tmp_path):
     (tmp_path / "dir.obj").mkdir()
     with pytest.raises(IsADirectoryError):
         dc.load_model(tmp_path / "dir.obj")
+
+
+
+def test_no_permission_is_a_permission_error(tmp_path, monkeypatch):
     p = tmp_path / "secret.off"
     p.write_text("OFF\n1 0 0\n0 0 1\n")
-    p.chmod(0)
-    try:
-        if os.access(p, os.R_OK):           # root reads anything
-            pytest.skip("running as root: permissions are not enforced")
-        with pytest.raises(PermissionError):
-            dc.load_model(p)
-    finally:
-        p.chmod(0o644)
+    # CI runs as root, who may read anything: make the open refuse as the OS would
+    import builtins
+    real_open = builtins.open
+
+    def refusing_open(file, *args, **kwargs):
+        if os.fspath(file) == str(p):
+            raise PermissionError(13, "Permission denied", str(p))
+        return real_open(file, *args, **kwargs)
+
+    monkeypatch.setattr(builtins, "open", refusing_open)
+    with pytest.raises(PermissionError):
+        dc.load_model(p)
 
 
 def test_path_may_be_str_or_pathlike(tmp_path):

@@ -43,3 +43,11 @@ def test_saving_another_format_says_why(tmp_path):
         dc.save_model(dc.cube(), tmp_path / "cube.obj")
     assert "tagged" in str(info.value) and ".durer" in str(info.value)
     assert "save_model" not in str(info.value)
+
+
+def test_one_vertex_defined_above_reads_in_the_singular():
+    e = error(b"v 0 0 1\nl 1 2\n", ".obj")
+    assert "but only 1 vertex is defined above this line" in str(e)
+    with pytest.raises(ValueError) as info:
+        dc.Model([[0, 0, 1]], [[0, 1]])
+    assert str(info.value) == "edge 0 names vertex 1, but the model has 1 vertex (0)"

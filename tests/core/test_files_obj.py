@@ -7,25 +7,20 @@ import pytest
 
 import durer_core as dc
 
+from .files_helpers import error_as, load_as
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def load(tmp_path, text, name="m.obj"):
-    p = tmp_path / name
-    p.write_bytes(text if isinstance(text, bytes) else text.encode())
-    return dc.load_model(p)
-
-
-def error(tmp_path, text):
-    p = tmp_path / "m.obj"
-    p.write_bytes(text if isinstance(text, bytes) else text.encode())
-    with pytest.raises(dc.ModelFormatError) as info:
-        dc.load_model(p)
-    assert str(info.value).startswith(f"{p}:{info.value.line}: ")
-    return info.value
-
-
 QUAD = "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+
+
+def load(tmp_path, data, name="m.obj"):
+    return load_as(tmp_path, data, name)
+
+
+def error(tmp_path, data):
+    return error_as(tmp_path, data, "m.obj")
 
 
 def test_blender_style_file(tmp_path):

@@ -6,27 +6,22 @@ import pytest
 
 import durer_core as dc
 
+from .files_helpers import error_as, load_as
+
 ROOT = Path(__file__).resolve().parents[2]
 VERTS = ["0 0 1", "1 0 1", "1 1 1", "0 1 1"]
 
 
-def load(tmp_path, text):
-    p = tmp_path / "m.off"
-    p.write_bytes(text if isinstance(text, bytes) else text.encode())
-    return dc.load_model(p)
-
-
-def error(tmp_path, text):
-    p = tmp_path / "m.off"
-    p.write_bytes(text if isinstance(text, bytes) else text.encode())
-    with pytest.raises(dc.ModelFormatError) as info:
-        dc.load_model(p)
-    assert str(info.value).startswith(f"{p}:{info.value.line}: ")
-    return info.value
-
-
 def off(header, verts, faces, counts="4 2 0"):
     return "\n".join([header, counts] + verts + faces) + "\n"
+
+
+def load(tmp_path, data, name="m.off"):
+    return load_as(tmp_path, data, name)
+
+
+def error(tmp_path, data):
+    return error_as(tmp_path, data, "m.off")
 
 
 def test_plain_off_with_counts_on_their_own_line(tmp_path):

@@ -8,25 +8,11 @@ import pytest
 
 import durer_core as dc
 
+from .files_helpers import error_as, load_as
+
 ROOT = Path(__file__).resolve().parents[2]
 VERTS = [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1), (0.5, 0.5, 2)]
 FACES = [(0, 1, 2, 3), (0, 1, 4), (1, 2, 4)]           # a quad and two triangles
-
-
-def load(tmp_path, data):
-    p = tmp_path / "m.ply"
-    p.write_bytes(data if isinstance(data, bytes) else data.encode())
-    return dc.load_model(p)
-
-
-def error(tmp_path, data):
-    p = tmp_path / "m.ply"
-    p.write_bytes(data if isinstance(data, bytes) else data.encode())
-    with pytest.raises(dc.ModelFormatError) as info:
-        dc.load_model(p)
-    e = info.value
-    assert str(e).startswith(f"{p}:{e.line}: " if e.line is not None else f"{p}: ")
-    return e
 
 
 HEADER = """ply
@@ -82,6 +68,14 @@ EXPECTED_EDGES = [[0, 1], [1, 2], [2, 3], [3, 0], [1, 4], [4, 0], [2, 4], [3, 4]
 def check(m, faces=FACES):
     assert m.vertices.tolist() == [list(map(float, v)) for v in VERTS]
     assert [f.tolist() for f in m.faces] == [list(f) for f in faces]
+
+
+def load(tmp_path, data, name="m.ply"):
+    return load_as(tmp_path, data, name)
+
+
+def error(tmp_path, data):
+    return error_as(tmp_path, data, "m.ply")
 
 
 def test_ascii_with_extra_properties_and_elements(tmp_path):

@@ -1,13 +1,16 @@
 """The book's tagged format (CGPP 3e section 3.5): good files, and one test per
 kind of error, each checking the line that the message names."""
 
-import time
+import tracemalloc
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import durer_core as dc
+
+from .files_helpers import error_as, load_as
+from .files_helpers import write as write_file
 
 ROOT = Path(__file__).resolve().parents[2]
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
@@ -39,23 +42,15 @@ edgeTable:
 
 
 def write(tmp_path, text, name="m.durer"):
-    p = tmp_path / name
-    p.write_bytes(text if isinstance(text, bytes) else text.encode("utf-8"))
-    return p
+    return write_file(tmp_path, text, name)
 
 
 def load(tmp_path, text, name="m.durer"):
-    return dc.load_model(write(tmp_path, text, name))
+    return load_as(tmp_path, text, name)
 
 
 def error(tmp_path, text, name="m.durer"):
-    p = write(tmp_path, text, name)
-    with pytest.raises(dc.ModelFormatError) as info:
-        dc.load_model(p)
-    e = info.value
-    assert str(e).startswith(f"{p}:{e.line}: " if e.line is not None else f"{p}: ")
-    assert e.path == str(p)
-    return e
+    return error_as(tmp_path, text, name)
 
 
 # -- good files ---------------------------------------------------------------------
@@ -241,9 +236,14 @@ def test_count_that_is_not_a_number(tmp_path):
 
 
 def test_huge_count_fails_at_once(tmp_path):
-    t = time.perf_counter()
-    e = error(tmp_path, "# c\nnVerts: 100000000000000\n" + CUBE_ROWS)
-    assert time.perf_counter() - t < 1.0
+    """Nothing is sized by the claimed count: the refusal allocates next to nothing."""
+    tracemalloc.start()
+    try:
+        e = error(tmp_path, "# c\nnVerts: 100000000000000\n" + CUBE_ROWS)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert peak < 1_000_000                      # bytes; the claim would need ~2.4 PB
     assert e.line == 2
     assert e.reason == "nVerts: 100000000000000 claims more rows than the whole file has lines (24)"
 

@@ -243,8 +243,7 @@ def test_whole_scenes_at_subnormal_sizes(precision, k):
     scene is rescaled up by a power of two before clipping)."""
     s = 2.0 ** k
     m = dc.Model(dc.cube().vertices * s, dc.cube().edges)
-    if not (m.vertices != 0).all():
-        pytest.skip("2**k has rounded some coordinates to zero")
+    assert (m.vertices != 0).all()               # 2**-1060 * 0.5 is still subnormal, not 0
     d = render_checked(m, dc.View(near=0.001 * s), precision=precision)
     book = dc.render(dc.cube())
     assert d.dot_vertices.tolist() == list(range(8)) and len(d.segments) == 12
