@@ -92,7 +92,9 @@ def main():
     print(f"{'file':<10} {'MB':>6} {'vertices':>9} {'edges':>9} {'faces':>8} "
           f"{'parse s':>8} {'load s':>7}")
     for label, mb, nv, ne, nf, p, t in rows:
-        print(f"{label:<10} {mb:6.1f} {nv:9d} {ne:9d} {nf:8d} {p:8.2f} {t:7.2f}")
+        verdict = "met" if t <= 2.0 else "MISSED"
+        print(f"{label:<10} {mb:6.1f} {nv:9d} {ne:9d} {nf:8d} {p:8.2f} {t:7.2f}  "
+              f"<= 2 s {verdict}")
     print("parse = reading and checking the file; load = parse + building the Model "
           "(best of three each, so load can come out below parse).  Target: 2 s.")
 

@@ -52,25 +52,27 @@ def targets(m: int, repeat: int) -> None:
     print()
 
 
-def errors(model: dc.Model, d: dc.Drawing, sample: np.ndarray) -> tuple[float, float]:
-    """Max and median end error (mm) of `d` against exact, over edges `sample`."""
+def errors(model: dc.Model, d: dc.Drawing, sample: np.ndarray):
+    """(max, median end error in mm, disagreements) of `d` against exact over the
+    edges `sample`; a disagreement is an edge one side draws and the other does not
+    (allowed only within rounding of a plane)."""
     sub = dc.Model(model.vertices, model.edges[sample])
     ex = dc.render(sub, precision="exact")
     got = dict(zip(d.segment_edges.tolist(), d.segments))
-    errs = []
-    for k, j in enumerate(ex.segment_edges.tolist()):
-        e = int(sample[j])
-        if e in got:
-            errs.append(np.abs(got[e] - ex.segments[k]).max())
+    want = {int(sample[j]): s for j, s in zip(ex.segment_edges.tolist(), ex.segments)}
+    errs = [np.abs(got[e] - s).max() for e, s in want.items() if e in got]
+    in_sample = set(sample.tolist())
+    disagree = len(set(want) ^ (set(got) & in_sample))
     if not errs:
-        return float("nan"), float("nan")
-    return float(np.max(errs)), float(np.median(errs))
+        return float("nan"), float("nan"), disagree
+    return float(np.max(errs)), float(np.median(errs)), disagree
 
 
 def table(sizes, repeat: int, exact_limit: int) -> None:
     print("## strategy x precision x size (random scenes crossing every plane)\n")
-    print("| edges | strategy | precision | ms | max error mm | median error mm |")
-    print("|---:|---|---|---:|---:|---:|")
+    print("| edges | strategy | precision | ms | max error mm | median error mm | "
+          "drawn by one side only |")
+    print("|---:|---|---|---:|---:|---:|---:|")
     rng = np.random.default_rng(5)
     for m in sizes:
         v, e = random_scene(m)
@@ -84,9 +86,13 @@ def table(sizes, repeat: int, exact_limit: int) -> None:
                 t = best_time(lambda: dc.render(model, precision=precision,
                                                 strategy=strategy), reps)
                 d = dc.render(model, precision=precision, strategy=strategy)
-                mx, med = errors(model, d, sample)
+                if precision == "exact":         # the reference itself: time only
+                    print(f"| {m:,} | {strategy} | {precision} | {t * 1e3:.1f} | "
+                          f"(reference) | (reference) | |")
+                    continue
+                mx, med, dis = errors(model, d, sample)
                 print(f"| {m:,} | {strategy} | {precision} | {t * 1e3:.1f} | "
-                      f"{mx:.2e} | {med:.2e} |")
+                      f"{mx:.2e} | {med:.2e} | {dis} |")
     print()
 
 
