@@ -714,13 +714,8 @@ class MainWindow(QMainWindow):
                         f"format, as .durer (or .txt). Dürer reads {suffix} files but "
                         f"does not write them; choose a name ending in .durer.")
             return False
-        save = getattr(dc, "save_model", None)
-        if save is None:
-            self._error("Cannot save model", "this version of durer_core cannot write "
-                                             "model files")
-            return False
         try:
-            save(self._shown, path)
+            dc.save_model(self._shown, path)
         except (OSError, ValueError) as e:
             self._error("Cannot save model", describe_file_error(path, e))
             return False
