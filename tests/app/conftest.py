@@ -27,10 +27,6 @@ import numpy as np  # noqa: E402
 
 import durer_core as dc  # noqa: E402
 
-requires_loader = pytest.mark.skipif(
-    not hasattr(dc, "load_model"), reason="durer_core.load_model has not landed yet")
-
-
 def write_tagged(path, vertices, edges, name="test model"):
     """Write a model in the book's tagged format (by hand, so a test of the window does
     not depend on dc.save_model)."""
@@ -47,6 +43,16 @@ def centred_cube(side=2.0):
     c = dc.cube()
     v = (c.vertices - c.bounding_box_center()) * side
     return v.tolist(), c.edges.tolist()
+
+
+@pytest.fixture
+def boxes(monkeypatch):
+    """Record message boxes (title, text) instead of showing them."""
+    from PySide6.QtWidgets import QMessageBox
+    shown = []
+    monkeypatch.setattr(QMessageBox, "critical",
+                        lambda parent, title, text: shown.append((title, text)))
+    return shown
 
 
 @pytest.fixture

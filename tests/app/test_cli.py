@@ -17,7 +17,7 @@ from app import cli, style
 from app.snapshot import snapshot
 from app.window import MainWindow
 
-from .conftest import centred_cube, requires_loader, write_tagged
+from .conftest import centred_cube, write_tagged
 
 ROOT = Path(__file__).resolve().parents[2]
 MAIN = str(ROOT / "main.py")
@@ -92,7 +92,6 @@ def test_export_json_to_stdout(capsys):
     assert json.loads(capsys.readouterr().out)["model"] == "cube"
 
 
-@requires_loader
 def test_export_json_places_an_origin_centred_model(tmp_path):
     v, e = centred_cube()
     path = write_tagged(tmp_path / "centred.durer", v, e, name="centred")
@@ -139,7 +138,6 @@ def test_unwritable_output_exits_2(tmp_path, capsys):
     assert list(tmp_path.iterdir()) == []
 
 
-@requires_loader
 def test_missing_and_bad_model_files_exit_2(tmp_path, capsys):
     missing = tmp_path / "missing.durer"
     assert cli.main([str(missing), "--export-json", str(tmp_path / "d.json")]) == 2
@@ -242,7 +240,6 @@ def test_headless_default_writes_durer_png_in_cwd(tmp_path, env):
     assert png_size(tmp_path / "durer.png") == (1200, 900)
 
 
-@requires_loader
 def test_headless_with_a_bad_model_exits_2(tmp_path):
     (tmp_path / "bad.obj").write_text("v 0 0 1\nl 1 9\n", encoding="utf-8")
     r = run_main("bad.obj", cwd=tmp_path, env=headless_env(QT_QPA_PLATFORM="offscreen"))
@@ -266,7 +263,6 @@ def test_headless_reason(env, reason):
 
 
 # -- the interactive window -----------------------------------------------------------
-@requires_loader
 def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
     monkeypatch.setattr(sys, "excepthook", sys.excepthook)
     path = str(ROOT / "models" / "book-sample.durer")

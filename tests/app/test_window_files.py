@@ -12,19 +12,9 @@ import durer_core as dc
 from app import settings as prefs
 from app.window import MainWindow
 
-from .conftest import centred_cube, max_diff, requires_loader, write_tagged
+from .conftest import centred_cube, max_diff, write_tagged
 
-pytestmark = requires_loader
 MODELS = Path(__file__).resolve().parents[2] / "models"
-
-
-@pytest.fixture
-def boxes(monkeypatch):
-    """Record message boxes instead of showing them."""
-    shown = []
-    monkeypatch.setattr("app.window.QMessageBox.critical",
-                        lambda parent, title, text: shown.append((title, text)))
-    return shown
 
 
 @pytest.fixture

@@ -22,17 +22,9 @@ from app.export import export_picture
 from app.state import Scene, step_rotation
 from app.window import SAVE_FILTER, MainWindow
 
-from .conftest import centred_cube, max_diff, requires_loader, write_tagged
+from .conftest import centred_cube, max_diff, write_tagged
 
 ROOT = Path(__file__).resolve().parents[2]
-
-
-@pytest.fixture
-def boxes(monkeypatch):
-    shown = []
-    monkeypatch.setattr("app.window.QMessageBox.critical",
-                        lambda parent, title, text: shown.append((title, text)))
-    return shown
 
 
 def make(qtbot, scene=None):
@@ -139,7 +131,6 @@ def test_export_of_a_1000_mm_picture_is_the_book_figure_enlarged(qtbot, tmp_path
 
 
 # -- 4. unnamed models are called after their file -----------------------------------
-@requires_loader
 def test_an_unnamed_model_is_called_after_its_file(qtbot, tmp_path, monkeypatch):
     path = tmp_path / "house.obj"
     path.write_text("v 0 0 2\nv 1 0 2\nv 0 1 2\nl 1 2\nl 2 3\n", encoding="utf-8")
