@@ -1,4 +1,5 @@
-"""Toolbar icons the platform style does not have: turning arrows for Rotate ±step."""
+"""Toolbar icons: the platform style's, and the turning arrows for Rotate ±step that
+it does not have."""
 
 from __future__ import annotations
 
@@ -6,6 +7,12 @@ import math
 
 from PySide6.QtCore import QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QIcon, QPainter, QPainterPath, QPen, QPixmap, QPolygonF
+from PySide6.QtWidgets import QApplication, QStyle
+
+
+def standard_icon(sp: QStyle.StandardPixmap) -> QIcon:
+    """The application style's icon `sp` (Open, Reload, Play...)."""
+    return QApplication.style().standardIcon(sp)
 
 
 def turn_icon(clockwise: bool, color: str = "#2f4f4f", size: int = 32) -> QIcon:

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDropEvent
+from PySide6.QtWidgets import QApplication
 
 import durer_core as dc
 from app import settings as prefs
@@ -30,7 +31,7 @@ def choose(monkeypatch, path, seen=None):
         if seen is not None:
             seen.update(start=start, filters=filters)
         return path, "Models"
-    monkeypatch.setattr("app.window.QFileDialog.getOpenFileName", ask)
+    monkeypatch.setattr("app.files_ui.QFileDialog.getOpenFileName", ask)
 
 
 def test_open_through_the_dialog(window, monkeypatch, in_front):
@@ -224,10 +225,20 @@ def test_dropping_a_file_opens_it(window, in_front):
     assert window.scene.path == in_front
 
 
+def test_drops_reach_the_window_through_qt(window, in_front):
+    """The drag and drop handlers live in a mixin (app/files_ui.py): Qt's own event
+    dispatch must find them, not only a direct call."""
+    enter, drop, _mime = drag_events(in_front)
+    QApplication.sendEvent(window, enter)
+    assert enter.isAccepted()
+    QApplication.sendEvent(window, drop)
+    assert window.scene.path == in_front
+
+
 def test_save_model_as_writes_the_displayed_model(window, monkeypatch, tmp_path):
     window.frame_model()
     window.rotate_step(+1, count=4)
-    monkeypatch.setattr("app.window.QFileDialog.getSaveFileName",
+    monkeypatch.setattr("app.files_ui.QFileDialog.getSaveFileName",
                         lambda *a: (str(tmp_path / "posed"), "Dürer model (*.durer)"))
     window.save_action.trigger()
     back = dc.load_model(str(tmp_path / "posed.durer"))

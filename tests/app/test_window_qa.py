@@ -139,7 +139,7 @@ def test_an_unnamed_model_is_called_after_its_file(qtbot, tmp_path, monkeypatch)
     assert w.scene.name == "house"
     assert w.windowTitle().startswith("house (house.obj)")
     seen = []
-    monkeypatch.setattr("app.window.QFileDialog.getSaveFileName",
+    monkeypatch.setattr("app.files_ui.QFileDialog.getSaveFileName",
                         lambda parent, title, start, filters: (seen.append(start), ("", ""))[1])
     w.save_dialog()
     w.export_dialog()
@@ -355,7 +355,7 @@ def test_save_offers_and_writes_only_the_tagged_format(qtbot, tmp_path, boxes):
 
 def test_a_no_suffix_name_from_the_dialog_gets_durer(qtbot, tmp_path, monkeypatch):
     w = make(qtbot)
-    monkeypatch.setattr("app.window.QFileDialog.getSaveFileName",
+    monkeypatch.setattr("app.files_ui.QFileDialog.getSaveFileName",
                         lambda *a: (str(tmp_path / "mine"), "Dürer models (*.durer *.txt)"))
     w.save_dialog()
     assert (tmp_path / "mine.durer").exists()

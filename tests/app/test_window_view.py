@@ -151,7 +151,7 @@ def test_export_dialog_adds_the_chosen_suffix(window, tmp_path, monkeypatch):
     def ask(parent, title, start, filters):
         seen.update(title=title, start=start, filters=filters)
         return str(tmp_path / "picture"), "SVG drawing (*.svg)"
-    monkeypatch.setattr("app.window.QFileDialog.getSaveFileName", ask)
+    monkeypatch.setattr("app.files_ui.QFileDialog.getSaveFileName", ask)
     window.export_action.trigger()
     assert (tmp_path / "picture.svg").stat().st_size > 1000
     assert "*.png" in seen["filters"] and "*.pdf" in seen["filters"]
