@@ -169,9 +169,14 @@ def _prepare_platform(offscreen: bool) -> None:
 
 
 def _qt_app():
+    """The QApplication, named for the settings, with the last-resort excepthook in
+    place: an exception raised inside Qt (a paint event, a slot) is one line on stderr,
+    never a traceback, on the headless and --snapshot paths as in the window."""
     from PySide6.QtWidgets import QApplication
 
     from . import settings as prefs
+    from .excepthook import install_excepthook
+    install_excepthook()
     app = QApplication.instance() or QApplication(sys.argv[:1])
     app.setOrganizationName(prefs.ORGANIZATION)
     app.setApplicationName(prefs.APPLICATION)

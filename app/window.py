@@ -27,7 +27,7 @@ import durer_core as dc
 
 from . import settings as prefs
 from .actions import ActionsMixin
-from .excepthook import install_excepthook
+from .excepthook import install_excepthook, last_resort_hook
 from .files_ui import SAVE_FILTER, FilesMixin
 from .graphpaper import GraphPaper
 from .rotate_ui import RotateMixin
@@ -35,7 +35,7 @@ from .state import DEFAULT_STEP, Scene
 from .statusbar import StatusBar, StatusFields
 from .view_ui import ViewMixin
 
-__all__ = ["MainWindow", "install_excepthook", "SAVE_FILTER"]
+__all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER"]
 
 APP_NAME = "Dürer"
 PLAY_INTERVAL_MS = 33          # about 30 steps a second

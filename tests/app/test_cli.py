@@ -15,7 +15,7 @@ from PySide6.QtGui import QColor, QImage
 import durer_core as dc
 from app import cli, style
 from app.snapshot import snapshot
-from app.window import MainWindow
+from app.window import MainWindow, last_resort_hook
 
 from .conftest import centred_cube, write_tagged
 
@@ -240,6 +240,54 @@ def test_headless_default_writes_durer_png_in_cwd(tmp_path, env):
     assert png_size(tmp_path / "durer.png") == (1200, 900)
 
 
+def test_creating_the_qapplication_installs_the_last_resort_hook(monkeypatch):
+    """--snapshot and the headless snapshot never open_window(): _qt_app, which every
+    path that starts Qt goes through, must install the hook itself."""
+    monkeypatch.setattr(sys, "excepthook", sys.__excepthook__)
+    cli._qt_app()
+    assert sys.excepthook is last_resort_hook
+
+
+# Exceptions raised inside Qt go to sys.excepthook, whose default prints a traceback.
+# A slot (the window's repaint-timing slot): Qt carries on, the snapshot is written.
+_RAISE_IN_A_SLOT = """
+import sys
+from app import cli, window
+def boom(self, paint_s):
+    raise RuntimeError("boom")
+window.MainWindow._painted = boom
+sys.exit(cli.main(sys.argv[1:]))
+"""
+# A virtual override nested in the window's paint: PySide also passes the error on to
+# the Python caller (window.render), which main() reports as an internal error.
+_RAISE_IN_A_PAINT_OVERRIDE = _RAISE_IN_A_SLOT.replace(
+    "self, paint_s", "self, painter, rect").replace(
+    "window.MainWindow._painted", "window.GraphPaper.drawForeground")
+
+
+def _run_code(code, args, cwd):
+    env = headless_env(QT_QPA_PLATFORM="offscreen", DURER_DEBUG=None, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-c", code, *args], cwd=cwd, env=env,
+                          capture_output=True, text=True, timeout=60)
+
+
+@pytest.mark.parametrize("args", [["--snapshot", "s.png"], []], ids=["snapshot", "headless"])
+def test_an_error_in_a_slot_on_the_snapshot_paths_is_one_line(tmp_path, args):
+    r = _run_code(_RAISE_IN_A_SLOT, args, tmp_path)
+    assert r.returncode == 0, r.stderr
+    assert "Traceback" not in r.stderr
+    errors = [line for line in r.stderr.splitlines() if "boom" in line]
+    assert errors and set(errors) == {"durer: unexpected error: RuntimeError: boom"}
+    assert (tmp_path / ("s.png" if args else "durer.png")).exists()
+
+
+def test_an_error_in_a_paint_override_during_a_snapshot_shows_no_traceback(tmp_path):
+    r = _run_code(_RAISE_IN_A_PAINT_OVERRIDE, ["--snapshot", "s.png"], tmp_path)
+    assert r.returncode in (0, 1), r.stderr          # 1: reported as a bug, one line
+    assert "Traceback" not in r.stderr
+    assert "durer: unexpected error: RuntimeError: " in r.stderr
+
+
 def test_headless_with_a_bad_model_exits_2(tmp_path):
     (tmp_path / "bad.obj").write_text("v 0 0 1\nl 1 9\n", encoding="utf-8")
     r = run_main("bad.obj", cwd=tmp_path, env=headless_env(QT_QPA_PLATFORM="offscreen"))
@@ -273,7 +321,7 @@ def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
     assert np.any(w.scene.offset)                         # placed in front of the eye
     from app import settings as prefs
     assert prefs.recent_files() == [path]
-    assert sys.excepthook is not sys.__excepthook__
+    assert sys.excepthook is last_resort_hook            # ours, not pytest-qt's
     # "Keep file coordinates" is the user's preference, and the window honours it
     prefs.set_bool("keep_file_coordinates", True)
     w2 = cli.open_window(cli.parse_args([path]))

@@ -180,3 +180,40 @@ def test_excepthook_prints_one_line_not_a_traceback(capsys, monkeypatch):
         sys.excepthook(*sys.exc_info())
     err = capsys.readouterr().err
     assert err == "durer: unexpected error: RuntimeError: boom\n"
+
+
+def _raise_and_hook(hook):
+    try:
+        raise RuntimeError("boom")
+    except RuntimeError:
+        hook(*sys.exc_info())
+
+
+def test_excepthook_on_a_screen_shows_one_message_box(capsys, monkeypatch, boxes):
+    from app.window import last_resort_hook
+    from PySide6.QtWidgets import QApplication
+    monkeypatch.delenv("DURER_DEBUG", raising=False)
+    monkeypatch.setattr(QApplication, "platformName", lambda: "xcb")   # a real screen
+    _raise_and_hook(last_resort_hook)
+    assert len(boxes) == 1
+    title, text = boxes[0]
+    assert title == "Unexpected error" and "RuntimeError: boom" in text
+    assert "Traceback" not in text
+    assert capsys.readouterr().err == "durer: unexpected error: RuntimeError: boom\n"
+
+
+def test_excepthook_offscreen_shows_no_box(capsys, monkeypatch, boxes):
+    from app.window import last_resort_hook
+    monkeypatch.delenv("DURER_DEBUG", raising=False)
+    _raise_and_hook(last_resort_hook)
+    assert boxes == []
+    assert capsys.readouterr().err == "durer: unexpected error: RuntimeError: boom\n"
+
+
+def test_excepthook_with_durer_debug_adds_the_traceback(capsys, monkeypatch, boxes):
+    from app.window import last_resort_hook
+    monkeypatch.setenv("DURER_DEBUG", "1")
+    _raise_and_hook(last_resort_hook)
+    err = capsys.readouterr().err
+    assert err.startswith("durer: unexpected error: RuntimeError: boom\n")
+    assert "Traceback" in err
