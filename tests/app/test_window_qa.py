@@ -179,11 +179,12 @@ def test_exact_renders_show_a_busy_cursor(qtbot, monkeypatch):
 def test_draw_time_includes_painting_the_canvas(qtbot):
     w = make(qtbot)
     w.rotate_step(+1)
+    render_s, update_s = w._pending_cost           # what the click measured, whatever
     w.paper.painted.emit(0.25)                     # as the view's next repaint reports
-    text = w.status.timing.text()
-    draw_ms = float(text.split("draw ")[1].split(" ms")[0])
-    assert 250.0 <= draw_ms < 300.0
-    assert w._last_cost_s >= 0.25
+    assert w.status.timing.text() == (f"float64: render {statusbar.format_ms(render_s)}"
+                                      f" · draw {statusbar.format_ms(update_s + 0.25)}")
+    assert w._last_cost_s == render_s + update_s + 0.25
+    assert w._pending_cost is None                 # one repaint is counted once
 
 
 def test_play_stops_when_painting_a_frame_is_too_slow(qtbot):
