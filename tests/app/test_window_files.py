@@ -52,8 +52,11 @@ def test_open_through_the_dialog(window, monkeypatch, in_front):
     assert window.status.counts.text().startswith("4 vertices · 5 edges")
 
 
-def test_a_bad_file_changes_nothing(window, monkeypatch, boxes, in_front, tmp_path):
-    window.open_model(in_front)
+def test_a_bad_file_changes_nothing(window, monkeypatch, boxes, tmp_path):
+    # an auto-placed model, so a failed open that reset the placement would show
+    assert window.open_model(str(MODELS / "book-sample.durer"))
+    assert np.any(window.scene.offset) and window.scene.placed_by == "auto"
+    placement = window.status.placement.text()
     window.rotate_step(+1)
     window.rotate_step(+1)
     before = (window.scene.loaded, window.scene.rotation.matrix.copy(),
@@ -72,6 +75,7 @@ def test_a_bad_file_changes_nothing(window, monkeypatch, boxes, in_front, tmp_pa
     assert np.array_equal(after[1], before[1]) and np.array_equal(after[2], before[2])
     assert after[4:] == before[4:]
     assert window.scene.rotation.total("xy") == pytest.approx(0.1)
+    assert window.scene.placed_by == "auto" and window.status.placement.text() == placement
 
 
 @pytest.mark.parametrize("name, error", [
