@@ -23,8 +23,8 @@ from .state import DEFAULT_STEP, LOAD_ERRORS, Scene, drawing_to_json, step_rotat
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
 SNAPSHOT_SUFFIXES = (".png", ".svg", ".pdf")
-#: --rotate refuses more steps than this (ten million steps of 0.05 rad are about
-#: 80 000 turns: more is a typo, not an experiment).
+#: --rotate refuses more steps than this (a million steps of 0.05 rad are about 8 000
+#: turns: more is a typo, not an experiment).
 MAX_ROTATE = 1_000_000         # exactly as many clicks: about 4 s at most
 
 

@@ -133,8 +133,8 @@ class GraphPaper(QGraphicsView):
         self._layer.set_segments_visible(on)
 
     def picture_rect(self) -> QRectF:
-        """The picture square 0..scale plus margin_mm(scale) on every side (room for the axes'
-        labels and arrows), in scene mm, y up: x from -MARGIN_MM to scale + MARGIN_MM."""
+        """The picture square 0..scale plus m = margin_mm(scale) on every side (room for
+        the axes' labels and arrows), in scene mm, y up: x and y from -m to scale + m."""
         m = margin_mm(self._scale)
         return QRectF(-m, -m, self._scale + 2 * m, self._scale + 2 * m)
 

@@ -24,7 +24,7 @@ def turn_icon(clockwise: bool, color: str = "#2f4f4f", size: int = 32) -> QIcon:
     c, r = size / 2, size * 0.32
     pen = QPen(QColor(color), size * 0.1, Qt.PenStyle.SolidLine, Qt.PenCapStyle.FlatCap)
     p.setPen(pen)
-    # Qt angles are counter-clockwise, in 1/16 degree; leave a gap at the top
+    # QPainterPath angles are in degrees, counter-clockwise; leave a gap at the top
     start, span = (120, 300) if not clockwise else (60, -300)
     path = QPainterPath()
     path.arcMoveTo(QRectF(c - r, c - r, 2 * r, 2 * r), start)
