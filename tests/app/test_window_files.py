@@ -180,6 +180,18 @@ def test_reload_reads_the_edited_file_and_keeps_the_rotation(window, boxes, in_f
     assert window.current_drawing() is before
 
 
+def test_a_failed_reload_replaces_the_reloaded_message(window, boxes, in_front):
+    window.open_model(in_front)
+    assert window.reload()
+    assert window.statusBar().currentMessage().startswith("Reloaded tetra.durer")
+    Path(in_front).write_text("name: broken\nvertTable:\n0 0 zero 1\n", encoding="utf-8")
+    assert not window.reload()
+    message = window.statusBar().currentMessage()
+    assert message.startswith("Reload failed: tetra.durer")      # not a stale "Reloaded"
+    assert "Reloaded" not in message
+    assert len(boxes) == 1 and boxes[0][0] == "Cannot reload model"
+
+
 def test_reload_of_the_built_in_cube_says_why_not(window):
     assert not window.reload()
     assert "built-in" in window.statusBar().currentMessage()

@@ -156,6 +156,18 @@ def test_status_tells_render_and_draw_time(qtbot):
     assert w.status.timing.text().startswith("float64: render ")
 
 
+@pytest.mark.parametrize("precision", ["float32", "exact", "float64"])
+def test_the_timing_field_names_the_precision_in_use(qtbot, precision):
+    w = make(qtbot)
+    w.set_precision("exact" if precision == "float64" else "float64")
+    assert w.set_precision(precision)
+    text = w.status.timing.text()
+    assert text.startswith(f"{precision}: render ") and " · draw " in text
+    w.paper.painted.emit(0.01)                     # the repaint's update keeps the name
+    text = w.status.timing.text()
+    assert text.startswith(f"{precision}: render ") and " · draw " in text
+
+
 def test_play_stops_with_a_message_when_a_frame_is_too_slow(qtbot, monkeypatch):
     monkeypatch.setattr("app.window.PLAY_MAX_FRAME_S", 0.0)
     w = make(qtbot)
