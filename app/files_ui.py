@@ -144,7 +144,7 @@ class FilesMixin:
         """Write the displayed (placed and rotated) model in the tagged format: a
         name without a suffix gets .durer, any other suffix is refused (the core
         writes only the tagged format, whatever the name says)."""
-        stem, suffix = os.path.splitext(path)
+        suffix = os.path.splitext(path)[1]
         if not suffix:
             path += ".durer"
         elif suffix.lower() not in SAVE_SUFFIXES:
