@@ -8,6 +8,8 @@ clockwise faces.  Test a face against the eye with our winding, not the book's.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 
 #: Coordinates larger than this in magnitude are refused.  Below it every scene
@@ -150,23 +152,58 @@ def plane_rotation(plane: str, angle: float) -> np.ndarray:
     return r
 
 
+class FaceRuns(Sequence):
+    """Faces as file readers hold them: one flat index array and the number of
+    vertices of each face.  Model takes it wherever it takes a list of faces, and
+    checks it without a Python step per face.
+
+    flat : (t,) int, counts : (f,) int with counts.sum() == t
+    """
+
+    def __init__(self, flat, counts):
+        self.flat = np.asarray(flat)
+        self.counts = np.asarray(counts, dtype=np.int64).reshape(-1)
+        self.ends = np.cumsum(self.counts)
+        if self.flat.ndim != 1 or (len(self.ends) and self.ends[-1] != len(self.flat)):
+            raise ValueError("face counts do not add up to the flat index array")
+
+    def __len__(self) -> int:
+        return len(self.counts)
+
+    def __getitem__(self, k):
+        if isinstance(k, slice):
+            return [self[i] for i in range(*k.indices(len(self)))]
+        k = range(len(self))[k]
+        return self.flat[self.ends[k] - self.counts[k]:self.ends[k]]
+
+
 def _faces(faces, n: int) -> tuple:
     """Validate faces in bulk (files carry hundreds of thousands) and return them as
     read-only views of one int64 array."""
-    arrs = [np.asarray(f) for f in (() if faces is None else faces)]
-    if not arrs:
+    if faces is None or len(faces) == 0:
         return ()
-    for k, fa in enumerate(arrs):
-        if fa.ndim != 1 or len(fa) < 3:
-            raise ValueError(f"face {k} must list at least 3 vertex indices, got {fa.tolist()}")
-    lens = np.fromiter(map(len, arrs), dtype=np.int64, count=len(arrs))
-    ends = np.cumsum(lens)
-    flat = np.concatenate(arrs)
+    if isinstance(faces, FaceRuns):
+        lens, ends, flat = faces.counts, faces.ends, faces.flat
+        short = np.flatnonzero(lens < 3)
+        if short.size:
+            k = int(short[0])
+            raise ValueError(f"face {k} must list at least 3 vertex indices, "
+                             f"got {faces[k].tolist()}")
+        arrs = faces
+    else:
+        arrs = [np.asarray(f) for f in faces]
+        for k, fa in enumerate(arrs):
+            if fa.ndim != 1 or len(fa) < 3:
+                raise ValueError(f"face {k} must list at least 3 vertex indices, "
+                                 f"got {fa.tolist()}")
+        lens = np.fromiter(map(len, arrs), dtype=np.int64, count=len(arrs))
+        ends = np.cumsum(lens)
+        flat = np.concatenate(arrs)
     try:
         flat = _as_index_array(flat, "faces")
     except ValueError:                      # say which face
-        for k, fa in enumerate(arrs):
-            _as_index_array(fa, f"face {k}")
+        for k in range(len(arrs)):
+            _as_index_array(arrs[k], f"face {k}")
         raise
     bad = (flat < 0) | (flat >= n)
     if bad.any():

@@ -19,7 +19,7 @@ import re
 
 import numpy as np
 
-from ..model import MAX_COORDINATE, Model
+from ..model import MAX_COORDINATE, FaceRuns, Model
 from .errors import ModelFormatError
 
 BOM = b"\xef\xbb\xbf"
@@ -197,15 +197,10 @@ def union_edges(pairs: np.ndarray, n_vertices: int) -> np.ndarray:
     return pairs[np.sort(first)]
 
 
-def split_faces(flat: np.ndarray, counts: np.ndarray) -> list[np.ndarray]:
-    """The flat (t,) index array cut into one (k,) array per face."""
-    flat = np.asarray(flat, dtype=np.int64)
-    if len(counts) == 0:
-        return []
-    if (counts == counts[0]).all():             # all triangles, say: rows of a 2-D view
-        return list(flat.reshape(len(counts), -1))
-    ends = np.cumsum(counts).tolist()           # np.split is several times slower
-    return [flat[a:b] for a, b in zip([0] + ends[:-1], ends)]
+def split_faces(flat: np.ndarray, counts: np.ndarray) -> FaceRuns:
+    """The flat (t,) index array as a sequence of one (k,) array per face, which the
+    Model checks in bulk."""
+    return FaceRuns(np.asarray(flat, dtype=np.int64), counts)
 
 
 def make_model(path, vertices, edges, faces, name: str) -> Model:

@@ -205,3 +205,19 @@ def test_bounding_box_centre_of_subnormal_points():
     m = dc.Model([(5e-324, 5e-324, 5e-324)], [])
     assert m.bounding_box_center().tolist() == [5e-324] * 3
     assert m.rotated("xy", 1.0).vertices.tolist() == m.vertices.tolist()
+
+
+def test_face_runs_give_the_same_model_as_a_list_of_faces():
+    from durer_core.model import FaceRuns
+    v = [[0, 0, 1], [1, 0, 1], [1, 1, 1], [0, 1, 1], [0.5, 0.5, 2]]
+    runs = FaceRuns([0, 1, 2, 3, 0, 1, 4], [4, 3])
+    assert [f.tolist() for f in runs] == [[0, 1, 2, 3], [0, 1, 4]] and len(runs) == 2
+    a = dc.Model(v, [], runs)
+    b = dc.Model(v, [], [[0, 1, 2, 3], [0, 1, 4]])
+    assert a == b
+    with pytest.raises(ValueError, match="face 1 must list at least 3"):
+        dc.Model(v, [], FaceRuns([0, 1, 2, 0, 1], [3, 2]))
+    with pytest.raises(ValueError, match="face 1 names vertex 5"):
+        dc.Model(v, [], FaceRuns([0, 1, 2, 0, 1, 5], [3, 3]))
+    with pytest.raises(ValueError, match="add up"):
+        FaceRuns([0, 1, 2], [4])
