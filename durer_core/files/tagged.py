@@ -197,6 +197,18 @@ def _vertex_ref(tok: bytes, n: int, lineno: int, path, what: str) -> int:
 
 
 # -- tables: a fast path over regular rows, then the line-by-line definition -------
+def _rows(body: bytes, first_line: int, path, table: str):
+    """(line number, tokens) of each non-blank row of a table's body, after checking
+    it does not start with a word (a tag without its colon, or stray text)."""
+    j = 0
+    for k, raw in enumerate(body.split(b"\n")):
+        toks = raw.split()
+        if toks:
+            _word_check(toks, first_line + k, path, table, j)
+            yield first_line + k, toks
+            j += 1
+
+
 def _vertices(body, first_line, tag_line, _n, path) -> _Table:
     fast = c.fast_float_rows(body)
     if fast is not None and not _INDEX_NOT_DIGITS.search(b"\n" + body):
@@ -208,12 +220,7 @@ def _vertices(body, first_line, tag_line, _n, path) -> _Table:
                     and np.isfinite(xyz).all() and (np.abs(xyz) <= c.MAX_COORDINATE).all()):
                 return _Table(np.ascontiguousarray(xyz), first_line + np.flatnonzero(counts), tag_line)
     rows, lines = [], []
-    for k, raw in enumerate(body.split(b"\n")):
-        toks = raw.split()
-        if not toks:
-            continue
-        lineno = first_line + k
-        _word_check(toks, lineno, path, "vertTable", len(rows))
+    for lineno, toks in _rows(body, first_line, path, "vertTable"):
         if len(toks) != 4:
             raise ModelFormatError(path, lineno, f"a vertTable row has {c.count(len(toks), 'fields')} "
                                                  f"(expected 4: index x y z)")
@@ -240,12 +247,7 @@ def _edges(body, first_line, tag_line, n, path) -> _Table:
                     and ((e >= 0) & (e < n)).all() and (e[:, 0] != e[:, 1]).all()):
                 return _Table(np.ascontiguousarray(e), first_line + np.flatnonzero(counts), tag_line)
     rows, lines = [], []
-    for k, raw in enumerate(body.split(b"\n")):
-        toks = raw.split()
-        if not toks:
-            continue
-        lineno = first_line + k
-        _word_check(toks, lineno, path, "edgeTable", len(rows))
+    for lineno, toks in _rows(body, first_line, path, "edgeTable"):
         if len(toks) != 3:
             raise ModelFormatError(path, lineno, f"an edgeTable row has {c.count(len(toks), 'fields')} "
                                                  f"(expected 3: index vertex vertex)")
@@ -276,12 +278,7 @@ def _faces(body, first_line, tag_line, n, path) -> _Table:
                 return _Table(c.split_faces(refs, used - 1), first_line + np.flatnonzero(counts),
                               tag_line)
     rows, lines = [], []
-    for k, raw in enumerate(body.split(b"\n")):
-        toks = raw.split()
-        if not toks:
-            continue
-        lineno = first_line + k
-        _word_check(toks, lineno, path, "faceTable", len(rows))
+    for lineno, toks in _rows(body, first_line, path, "faceTable"):
         j = len(rows)
         _index(toks[0], j, lineno, path, "faceTable")
         if len(toks) < 4:
