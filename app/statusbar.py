@@ -198,11 +198,11 @@ class StatusFields:
         else:
             # the core keeps the front in front of the near plane: a model much smaller
             # than near cannot be brought close enough to fill 80 %
-            fills = (f"so that it sits in front of the eye; it fills only {fill:.0%} of "
-                     "the picture (the near and far planes keep it from filling more)"
-                     if fill >= 0.005 else
-                     "so that it sits in front of the eye; it fills less than 1 % of the "
-                     "picture (the near and far planes keep it from filling more)")
+            # the fill is read off the drawing as it is now (turned, clipped...)
+            fills = (f"so that it sits in front of the eye; as drawn now it fills "
+                     f"{fill:.0%} of the picture" if fill >= 0.005 else
+                     "so that it sits in front of the eye; as drawn now it fills less "
+                     "than 1 % of the picture")
         self.placement.set_tip(
             f"The model was translated (never rotated or scaled; the file is untouched) "
             f"{fills}.\nView ▸ Keep file coordinates turns the automatic move off.")

@@ -85,11 +85,11 @@ def table(sizes, repeat: int, exact_limit: int) -> None:
                 reps = 1 if precision == "exact" else repeat
                 t = best_time(lambda: dc.render(model, precision=precision,
                                                 strategy=strategy), reps)
-                d = dc.render(model, precision=precision, strategy=strategy)
                 if precision == "exact":         # the reference itself: time only
                     print(f"| {m:,} | {strategy} | {precision} | {t * 1e3:.1f} | "
                           f"(reference) | (reference) | |")
                     continue
+                d = dc.render(model, precision=precision, strategy=strategy)
                 mx, med, dis = errors(model, d, sample)
                 print(f"| {m:,} | {strategy} | {precision} | {t * 1e3:.1f} | "
                       f"{mx:.2e} | {med:.2e} | {dis} |")

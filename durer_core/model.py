@@ -8,8 +8,6 @@ clockwise faces.  Test a face against the eye with our winding, not the book's.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
 import numpy as np
 
 #: Coordinates larger than this in magnitude are refused.  Below it every scene
@@ -152,7 +150,7 @@ def plane_rotation(plane: str, angle: float) -> np.ndarray:
     return r
 
 
-class FaceRuns(Sequence):
+class FaceRuns:
     """Faces as file readers hold them: one flat index array and the number of
     vertices of each face.  Model takes it wherever it takes a list of faces, and
     checks it without a Python step per face.
@@ -170,17 +168,22 @@ class FaceRuns(Sequence):
     def __len__(self) -> int:
         return len(self.counts)
 
-    def __getitem__(self, k):
-        if isinstance(k, slice):
-            return [self[i] for i in range(*k.indices(len(self)))]
+    def __getitem__(self, k: int) -> np.ndarray:
         k = range(len(self))[k]
         return self.flat[self.ends[k] - self.counts[k]:self.ends[k]]
+
+    def __iter__(self):
+        return (self[k] for k in range(len(self)))
 
 
 def _faces(faces, n: int) -> tuple:
     """Validate faces in bulk (files carry hundreds of thousands) and return them as
     read-only views of one int64 array."""
-    if faces is None or len(faces) == 0:
+    if faces is None:
+        return ()
+    if not isinstance(faces, FaceRuns):
+        faces = list(faces)                 # a generator of faces is fine too
+    if len(faces) == 0:
         return ()
     if isinstance(faces, FaceRuns):
         lens, ends, flat = faces.counts, faces.ends, faces.flat

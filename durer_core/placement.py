@@ -7,6 +7,8 @@ find a translation (never a rotation or a scale) that brings such a model into v
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .model import MAX_COORDINATE, Model
@@ -24,10 +26,11 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
     """(3,) float64: the translation that puts the model's bounding-box centre on the
     ray from the eye through the window's centre, at the depth where the projected
     bounding box just fits the central `fill` of the window.  Zeros for an empty
-    model.  The depth never puts the box's front nearer than 2 * near, so a model much
-    smaller than near fills less; with a far plane the box's back stays in front of
-    it, and a box too deep for the space between near and far is centred in it.  Raises ValueError when the placed model would
-    pass MAX_COORDINATE."""
+    model.  The box's front stays behind the near plane (2 * near where there is
+    room), so a model much smaller than near fills less; with a far plane its back
+    stays in front of far, and a box deeper than the space between near and far is
+    centred in it.  Raises ValueError when the placed model would pass
+    MAX_COORDINATE."""
     if not 0 < fill <= 1:
         raise ValueError(f"fill must be in (0, 1], got {fill!r}")
     v = model.vertices
@@ -47,16 +50,24 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
         z = hz + 2 * reach / (fill * view.width)
     else:                                        # a single point
         z = 1.0
-    z_lo = hz + 2 * view.near                    # keep the front in front of near
-    if view.far is None:
-        z = max(z, z_lo)
+    if view.far is not None and 2 * hz > view.far - view.near:
+        z = view.near / 2 + view.far / 2         # deeper than near..far: centre it
+        offset = np.array([cx * z, cy * z, z]) - center
     else:
-        z_hi = (view.far - hz) * (1 - 1e-12)     # and the back short of far
-        # rather larger than cut; where the box is deeper than near..far allows,
-        # centre it between them
-        z = min(max(z, z_lo), z_hi) if z_lo <= z_hi else view.near / 2 + view.far / 2
-    target = np.array([cx * z, cy * z, z])
-    offset = target - center
+        far = math.inf if view.far is None else view.far
+        # the front at 2 near where that leaves room, else at near itself
+        z_lo = min(hz + 2 * view.near, max(hz + view.near, far - hz))
+        z = min(max(z, z_lo), far - hz)
+        offset = np.array([cx * z, cy * z, z]) - center
+        # the depth limits hold for the translated numbers, rounding included
+        for _ in range(4):
+            back, front = hi[2] + offset[2], lo[2] + offset[2]
+            if back > far:
+                offset[2] = np.nextafter(offset[2] - (back - far), -math.inf)
+            elif front < view.near:
+                offset[2] = np.nextafter(offset[2] + (view.near - front), math.inf)
+            else:
+                break
     moved = np.maximum(np.abs(lo + offset), np.abs(hi + offset))
     if not np.isfinite(offset).all() or moved.max() > MAX_COORDINATE:
         raise ValueError(

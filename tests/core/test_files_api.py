@@ -47,7 +47,6 @@ def test_missing_file_directory_and_permission_are_os_errors(tmp_path):
         dc.load_model(tmp_path / "dir.obj")
 
 
-
 def test_no_permission_is_a_permission_error(tmp_path, monkeypatch):
     p = tmp_path / "secret.off"
     p.write_text("OFF\n1 0 0\n0 0 1\n")

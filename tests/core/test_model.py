@@ -221,3 +221,9 @@ def test_face_runs_give_the_same_model_as_a_list_of_faces():
         dc.Model(v, [], FaceRuns([0, 1, 2, 0, 1, 5], [3, 3]))
     with pytest.raises(ValueError, match="add up"):
         FaceRuns([0, 1, 2], [4])
+
+
+def test_faces_may_come_from_a_generator():
+    v = [[0, 0, 1], [1, 0, 1], [1, 1, 1]]
+    m = dc.Model(v, [], (f for f in [[0, 1, 2], [2, 1, 0]]))
+    assert [f.tolist() for f in m.faces] == [[0, 1, 2], [2, 1, 0]]

@@ -136,7 +136,7 @@ def test_framing_respects_a_far_plane():
 
 
 @pytest.mark.parametrize("near, far, segments", [(3, 5, 12), (2, 4, 12), (0.5, 1.0, None),
-                                                 (50, 60, 12), (1, 3, 12)])
+                                                 (50, 60, 12), (1, 3, 12), (0.6, 2.1, 12)])
 def test_framing_fits_the_box_between_near_and_far(near, far, segments):
     v = dc.View(near=near, far=far)
     placed = dc.frame_model(dc.cube().translated((0, 0, -3)), v)
@@ -153,3 +153,17 @@ def test_framing_refuses_the_limit_with_a_far_plane_too():
     huge = dc.Model([[-1e300, -1e300, -1e300], [1e300, 1e300, 1e300]], [[0, 1]])
     with pytest.raises(ValueError, match="too large to move in front of the eye"):
         dc.frame_offset(huge, dc.View(far=1e301))
+
+
+def test_framed_boxes_stay_between_near_and_far_to_the_last_bit():
+    rng = np.random.default_rng(4)
+    for _ in range(2000):
+        lo = rng.uniform(-1e3, 1e3, 3)
+        hi = lo + rng.uniform(0, 10, 3) * 10.0 ** rng.integers(-3, 2)
+        near = float(rng.uniform(0.01, 5))
+        depth = float(hi[2] - lo[2])
+        far = near + depth * float(rng.uniform(1.0, 1.5)) + 1e-9
+        v = dc.View(near=near, far=far)
+        placed = dc.frame_model(dc.Model([lo, hi], [[0, 1]]), v)
+        z = placed.vertices[:, 2]
+        assert near <= z.min() and z.max() <= far, (lo, hi, near, far)
