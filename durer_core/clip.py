@@ -66,24 +66,10 @@ class Frame:
         fine = np.longdouble if self.dtype == np.float64 else self.dtype
         self.fine = self if fine == self.dtype else Frame(view, fine, exponent)
 
-    def distance(self, plane: int, x, y, z) -> np.ndarray:
-        """Signed distance of points (x, y, z : (n,)) to one plane, >= 0 inside."""
-        if plane == NEAR:
-            return z - self.near
-        if plane == LEFT:
-            return x - self.xmin * z
-        if plane == RIGHT:
-            return self.xmax * z - x
-        if plane == BOTTOM:
-            return y - self.ymin * z
-        if plane == TOP:
-            return self.ymax * z - y
-        return self.far - z
-
     def distances(self, x, y, z) -> np.ndarray:
         """(planes, n): signed distances of points (x, y, z : (n,)) to each plane."""
         d = np.empty((self.nplanes, len(x)), dtype=self.dtype)
-        # the same arithmetic as distance(), written into place
+        # written into place: this runs over every point of every render
         np.subtract(z, self.near, out=d[NEAR])
         np.subtract(x, np.multiply(self.xmin, z, out=d[LEFT]), out=d[LEFT])
         np.subtract(np.multiply(self.xmax, z, out=d[RIGHT]), x, out=d[RIGHT])
@@ -139,18 +125,15 @@ class Frame:
             if len(rows) == 0:
                 ends[:, k] = pv.take(a, axis=0)
                 continue
-            if len(rows) < len(a):                # unmoved ends come from pv
+            if len(rows) == len(a):               # every end moved: no gathers
+                sel, pick = slice(None), (lambda arr: arr)
+            else:                                 # unmoved ends come from pv
                 still = np.flatnonzero(~moved)
                 ends[still, k] = pv.take(a.take(still), axis=0)
-            if len(rows) == len(a):               # every end moved: no gathers
-                u, v = self._clipped_end(x, y, z, a, b, t, p)
-                ends[:, k, 0] = np.multiply(u, scale, dtype=np.float64)
-                ends[:, k, 1] = np.multiply(v, scale, dtype=np.float64)
-                continue
-            u, v = self._clipped_end(x, y, z, a.take(rows), b.take(rows),
-                                     t.take(rows), p.take(rows))
-            ends[rows, k, 0] = np.multiply(u, scale, dtype=np.float64)
-            ends[rows, k, 1] = np.multiply(v, scale, dtype=np.float64)
+                sel, pick = rows, (lambda arr: arr.take(rows))
+            u, v = self._clipped_end(x, y, z, pick(a), pick(b), pick(t), pick(p))
+            ends[sel, k, 0] = np.multiply(u, scale, dtype=np.float64)
+            ends[sel, k, 1] = np.multiply(v, scale, dtype=np.float64)
         return visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1)
 
     def _entering(self, dist, ea, eb, code):
@@ -221,13 +204,10 @@ class Frame:
         a, b lists of the (k,) coordinate arrays of the ends; t None computes the
         parameter here from the ends' distances to `plane`.  span is
         max |b - a| over the coordinates when asked for, else None."""
-        if t is None:
-            da = np.empty_like(a[0])
-            db = np.empty_like(a[0])
-            for p in range(self.nplanes):
-                rows = plane == p
-                da[rows] = self.distance(p, *(c[rows] for c in a))
-                db[rows] = self.distance(p, *(c[rows] for c in b))
+        if t is None:                        # each end's distance to its own plane
+            rows = np.arange(len(plane))
+            da = self.distances(*a)[plane, rows]
+            db = self.distances(*b)[plane, rows]
             t = da / (da - db)               # da < 0 <= db, as in _entering
         q = [np.subtract(cb, ca) for ca, cb in zip(a, b)]
         span = None
