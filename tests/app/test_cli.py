@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import struct
 import subprocess
 import sys
@@ -285,7 +286,10 @@ def test_an_error_in_a_paint_override_during_a_snapshot_shows_no_traceback(tmp_p
     r = _run_code(_RAISE_IN_A_PAINT_OVERRIDE, ["--snapshot", "s.png"], tmp_path)
     assert r.returncode in (0, 1), r.stderr          # 1: reported as a bug, one line
     assert "Traceback" not in r.stderr
-    assert "durer: unexpected error: RuntimeError: " in r.stderr
+    # Which of our two one-line reports it reaches depends on the binding: PySide6
+    # 6.11 and 6.12 hand the error to the excepthook as well, 6.8 only to the caller.
+    assert re.search(r"^durer: (unexpected|internal) error: RuntimeError: .*boom$",
+                     r.stderr, re.MULTILINE), r.stderr
 
 
 def test_headless_with_a_bad_model_exits_2(tmp_path):

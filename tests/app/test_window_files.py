@@ -5,7 +5,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+import PySide6
+from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import QApplication
 
@@ -218,6 +219,12 @@ def test_open_recent(window, tmp_path, in_front):
     assert prefs.recent_files() == []
 
 
+#: Qt 6.12 gave QDragEnterEvent a QPointF constructor and deprecated the QPoint one,
+#: which was the only one before: each Qt gets the one it does not warn about.
+DRAG_POS = (QPointF(100, 100) if PySide6.__version_info__[:2] >= (6, 12)
+            else QPoint(100, 100))
+
+
 def drag_events(path_or_text):
     mime = QMimeData()
     if os.path.sep in path_or_text:
@@ -226,8 +233,7 @@ def drag_events(path_or_text):
         mime.setText(path_or_text)
     kw = (Qt.DropAction.CopyAction, mime, Qt.MouseButton.LeftButton,
           Qt.KeyboardModifier.NoModifier)
-    return (QDragEnterEvent(QPointF(100, 100).toPoint(), *kw),
-            QDropEvent(QPointF(100, 100), *kw), mime)
+    return (QDragEnterEvent(DRAG_POS, *kw), QDropEvent(QPointF(100, 100), *kw), mime)
 
 
 def test_dropping_a_file_opens_it(window, in_front):
