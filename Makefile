@@ -1,8 +1,13 @@
 # Two commands set everything up on a fresh machine: `make run` and `make test`.
 # Each creates .venv/ when missing and re-installs only when pyproject.toml changed,
 # with one stamp per extra so that `make run` then `make test` still installs pytest.
+# `make test PYTHON=python3.12` builds and uses its own .venv-python3.12/, and
+# `make test QT=6.8.0` pins PySide6-Essentials in a .venv-qt6.8.0/ of its own, so the
+# interpreters and Qt versions CI tries never share (or clobber) an environment.
 PYTHON ?= python3
-VENV := .venv
+QT ?=
+VENV ?= .venv$(if $(filter-out python3,$(notdir $(PYTHON))),-$(notdir $(PYTHON)))$(if $(QT),-qt$(QT))
+QT_PIN := $(if $(QT),'PySide6-Essentials==$(QT)')
 PY := $(VENV)/bin/python
 
 .PHONY: run test bench clean
@@ -12,11 +17,11 @@ $(PY):
 	$(PY) -m pip install --quiet --upgrade pip
 
 $(VENV)/.stamp-run: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e .
+	$(PY) -m pip install --quiet -e . $(QT_PIN)
 	touch $@
 
 $(VENV)/.stamp-test: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[test]'
+	$(PY) -m pip install --quiet -e '.[test]' $(QT_PIN)
 	touch $@
 
 run: $(VENV)/.stamp-run
@@ -29,4 +34,4 @@ bench: $(VENV)/.stamp-test
 	$(PY) bench/run.py
 
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis
+	rm -rf .venv .venv-* .pytest_cache .hypothesis
