@@ -1,0 +1,111 @@
+"""The window on a real X server (Xvfb, Qt's xcb platform), driven by the X pointer.
+
+Offscreen Qt hides what only a display shows (focus, tooltips, window sizes), so this
+starts Xvfb, runs tests/app/x11_driver.py in a process of its own with
+QT_QPA_PLATFORM=xcb, and checks what it reports: one Rotate +step click drew the
+cube turned by one step, resting on a dot showed that dot's tooltip, and File > Quit
+closed the app with status 0.
+
+It needs Xvfb and xdotool (Debian: `apt-get install xvfb xdotool` and the xcb
+libraries the README lists; `.ci/run` installs them).  Without them it skips and says
+why, except in CI (CI=true), where a missing X server is a failure.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+import durer_core as dc
+
+DRIVER = Path(__file__).with_name("x11_driver.py")
+SCREEN = "1280x1024x24"
+
+
+def _missing_tools() -> list[str]:
+    return [t for t in ("Xvfb", "xdotool") if shutil.which(t) is None]
+
+
+@pytest.fixture
+def x_display():
+    """A private Xvfb: its display name (":N", chosen by Xvfb itself)."""
+    missing = _missing_tools()
+    if missing:
+        why = (f"no real X server here: {' and '.join(missing)} not installed "
+               "(apt-get install xvfb xdotool)")
+        if os.environ.get("CI"):
+            pytest.fail(f"{why}; CI must run the X11 smoke test")
+        pytest.skip(why)
+    read, write = os.pipe()
+    xvfb = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write), "-screen", "0", SCREEN, "-nolisten", "tcp"],
+        pass_fds=(write,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    os.close(write)
+    try:
+        with os.fdopen(read) as f:
+            number = f.readline().strip()     # written once the server accepts clients
+        if not number:
+            err = xvfb.stderr.read().decode(errors="replace")[-2000:]
+            pytest.fail(f"Xvfb did not start: {err}")
+        yield f":{number}"
+    finally:
+        xvfb.terminate()
+        try:
+            xvfb.wait(10)
+        except subprocess.TimeoutExpired:
+            xvfb.kill()
+            xvfb.wait()
+        xvfb.stderr.close()
+
+
+def _run_driver(display: str, tmp_path: Path) -> tuple[dict, subprocess.CompletedProcess]:
+    env = dict(os.environ, DISPLAY=display, QT_QPA_PLATFORM="xcb",
+               XDG_CONFIG_HOME=str(tmp_path), XDG_RUNTIME_DIR=str(tmp_path))
+    env.pop("WAYLAND_DISPLAY", None)
+    os.chmod(tmp_path, 0o700)        # Qt wants a private runtime dir
+    done = subprocess.run([sys.executable, str(DRIVER)], env=env, capture_output=True,
+                          text=True, timeout=120)
+    lines = done.stdout.strip().splitlines()
+    assert lines, f"the driver printed nothing (status {done.returncode}):\n{done.stderr}"
+    return json.loads(lines[-1]), done
+
+
+def test_rotate_hover_and_quit_in_a_real_x_window(x_display, tmp_path):
+    report, done = _run_driver(x_display, tmp_path)
+    context = f"report {report}\nstderr:\n{done.stderr}"
+    assert "error" not in report, context
+    assert report["platform"] == "xcb", context
+    assert report["exposed"], context
+
+    # the click turned the cube by exactly one default step in xy, the drawing the
+    # core gives for that pose, to the bit
+    assert report["rotated"], context
+    rotation = dc.Rotation()
+    rotation.step("xy", 0.05)
+    want = dc.render(rotation.apply(dc.cube()), dc.View())
+    got = report["after"]
+    assert got["dot_vertices"] == want.dot_vertices.tolist()
+    assert got["dots"] == want.dots.tolist()
+    assert got["segment_edges"] == want.segment_edges.tolist()
+    assert got["segments"] == want.segments.tolist()
+    assert report["before"]["dots"] == dc.render(dc.cube(), dc.View()).dots.tolist()
+
+    # the tooltip Qt showed for the pointer resting on the dot is that dot's
+    assert report["tooltip_shown"], context
+    k = report["hovered_vertex"]
+    x, y = want.dots[list(want.dot_vertices).index(k)]
+    assert report["tooltip"] == report["expected_tooltip"], context
+    assert report["tooltip"].startswith(f"vertex {k} "), context
+    assert f"→ ({x:.2f}, {y:.2f}) mm" in report["tooltip"], context
+
+    # File > Quit ends the application normally, with nothing on stderr from Qt
+    assert report["file_menu_opened"], context
+    assert report["closed"], context
+    assert report["exit_status"] == 0 and done.returncode == 0, context
+    assert done.stderr.strip() == "", context

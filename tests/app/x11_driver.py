@@ -1,0 +1,129 @@
+"""The app on a real X server, driven by real input: run by tests/app/test_x11_smoke.py
+in a process of its own (Qt's platform is chosen once per process, and the rest of the
+suite is offscreen).
+
+    python tests/app/x11_driver.py      # with DISPLAY set and QT_QPA_PLATFORM=xcb
+
+It opens the window as a user gets it, then moves and clicks the X pointer with
+xdotool, so the events come from the X server, not from Qt's own test helpers: it
+clicks Rotate +step on the toolbar, rests the pointer on a dot until Qt shows the
+tooltip, and quits through the File menu.  It prints one JSON report on stdout and
+exits with the status of the application's event loop.
+
+Widgets are found the way a user finds them, by their visible text, so the driver
+does not depend on how the window names its attributes.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(
+    os.path.abspath(__file__)))))
+
+from PySide6.QtCore import QEventLoop, QPoint, QPointF, QTimer  # noqa: E402
+from PySide6.QtWidgets import QApplication, QMenu, QToolBar, QToolTip  # noqa: E402
+
+import durer_core as dc  # noqa: E402
+from app.window import MainWindow  # noqa: E402
+
+#: How long one step may take to show its effect (a tooltip waits ~700 ms by itself).
+STEP_TIMEOUT_S = 10.0
+
+
+def xdotool(*args: str) -> None:
+    subprocess.run(["xdotool", *args], check=True, timeout=10)
+
+
+def move_and_click(global_pos: QPoint, click: bool = True) -> None:
+    xdotool("mousemove", "--sync", str(global_pos.x()), str(global_pos.y()))
+    if click:
+        xdotool("click", "1")
+
+
+def wait_for(app: QApplication, condition, timeout: float = STEP_TIMEOUT_S) -> bool:
+    """Let Qt handle what the X server sends until `condition()` holds."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        app.processEvents(QEventLoop.ProcessEventsFlag.AllEvents, 50)
+        if condition():
+            return True
+        time.sleep(0.01)
+    return False
+
+
+def plain(text: str) -> str:
+    """A menu or action text as shown: without the & of its mnemonic."""
+    return text.replace("&", "")
+
+
+def drawing_report(d: dc.Drawing) -> dict:
+    return {"dot_vertices": d.dot_vertices.tolist(), "dots": d.dots.tolist(),
+            "segment_edges": d.segment_edges.tolist(), "segments": d.segments.tolist()}
+
+
+def drive(app: QApplication, window: MainWindow, report: dict) -> None:
+    """The user's steps; each records what it saw before the next one starts."""
+    report["exposed"] = wait_for(app, lambda: window.isVisible()
+                                 and window.windowHandle().isExposed())
+    report["screen"] = list(window.screen().availableGeometry().getRect())
+    report["before"] = drawing_report(window.current_drawing())
+
+    # 1. Rotate +step, on the toolbar
+    toolbar = window.findChild(QToolBar)
+    action = next(a for a in toolbar.actions() if plain(a.text()) == "Rotate +step")
+    button = toolbar.widgetForAction(action)
+    before = window.current_drawing()
+    move_and_click(button.mapToGlobal(button.rect().center()))
+    report["rotated"] = wait_for(app, lambda: window.current_drawing() is not before)
+    report["after"] = drawing_report(window.current_drawing())
+
+    # 2. rest the pointer on the first dot until its tooltip shows
+    paper = window.paper
+    d = window.current_drawing()
+    dot = QPointF(*d.dots[0])
+    report["hovered_vertex"] = int(d.dot_vertices[0])
+    report["expected_tooltip"] = paper.item_tooltip_at(dot)
+    on_screen = paper.viewport().mapToGlobal(paper.mapFromScene(dot))
+    move_and_click(on_screen, click=False)
+    report["tooltip_shown"] = wait_for(
+        app, lambda: QToolTip.isVisible() and bool(QToolTip.text()))
+    report["tooltip"] = QToolTip.text()
+
+    # 3. File > Quit, with the pointer
+    bar = window.menuBar()
+    file_menu = next(m for m in window.findChildren(QMenu) if plain(m.title()) == "File")
+    move_and_click(bar.mapToGlobal(bar.actionGeometry(file_menu.menuAction()).center()))
+    report["file_menu_opened"] = wait_for(app, file_menu.isVisible)
+    quit_action = next(a for a in file_menu.actions() if plain(a.text()) == "Quit")
+    move_and_click(file_menu.mapToGlobal(file_menu.actionGeometry(quit_action).center()))
+    report["closed"] = wait_for(app, lambda: not window.isVisible())
+
+
+def main() -> int:
+    app = QApplication(sys.argv[:1])
+    report: dict = {"platform": app.platformName()}
+    window = MainWindow(persist=False)
+    window.show()
+    # a watchdog: whatever goes wrong, the process ends and still reports
+    QTimer.singleShot(int(6 * STEP_TIMEOUT_S * 1000), lambda: app.exit(3))
+
+    def run() -> None:
+        try:
+            drive(app, window, report)
+        except Exception as e:          # noqa: BLE001 - reported, then the loop ends
+            report["error"] = f"{type(e).__name__}: {e}"
+            app.exit(4)
+    QTimer.singleShot(0, run)
+    status = app.exec()          # File > Quit closes the last window, which ends it
+    report["exit_status"] = status
+    print(json.dumps(report))
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
