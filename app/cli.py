@@ -1,5 +1,5 @@
-"""The command line: python main.py [MODEL] [--plane P] [--rotate N] [--precision P]
-[--snapshot FILE] [--export-json FILE].
+"""The command line: durer (or python main.py) [MODEL] [--plane P] [--rotate N]
+[--precision P] [--snapshot FILE] [--export-json FILE].
 
 Exit status 0 on success; 2 for a bad model file, a missing or unreadable file, an
 unwritable output or bad arguments, each with one line on stderr and no traceback.
@@ -41,8 +41,15 @@ class _Parser(argparse.ArgumentParser):
         raise UsageError(message)
 
 
+def invoked_as() -> str:
+    """How the user started the program, for --help and the hint after a usage error:
+    "durer" (the command pip installs) or "python main.py"."""
+    name = os.path.basename(sys.argv[0] if sys.argv else "")
+    return "python main.py" if not name or name.endswith(".py") or name == "-c" else name
+
+
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="main.py",
+    p = _Parser(prog=invoked_as(),
                 description="The Dürer renderer's test bed (CGPP 3e, chapter 3). With no "
                             "MODEL it shows the book's cube.")
     p.add_argument("model", nargs="?", metavar="MODEL",
@@ -255,7 +262,7 @@ def main(argv=None) -> int:
     try:
         return run(parse_args(argv))
     except UsageError as e:
-        print(f"{PROG}: {e} (see python main.py --help)", file=sys.stderr)
+        print(f"{PROG}: {e} (see {invoked_as()} --help)", file=sys.stderr)
     except Failure as e:
         print(f"{PROG}: {e}", file=sys.stderr)
     except SystemExit as e:            # --help
