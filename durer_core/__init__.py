@@ -2,16 +2,20 @@
 
     import durer_core as dc
     d = dc.render(dc.cube(), dc.View())
+
+Everything the app uses is named here; app/ never imports a submodule (a test checks).
 """
 
 from .drawing import Drawing
-from .files import ModelFormatError, load_model, save_model
-from .model import MAX_COORDINATE, Model, cube, plane_rotation
+from .files import (MODEL_SUFFIXES, SAVE_SUFFIXES, ModelFormatError, load_model,
+                    parse_decimal, replacing, save_model)
+from .model import MAX_COORDINATE, PLANES, Model, cube, plane_rotation
 from .placement import frame_model, frame_offset, needs_framing
 from .render import PRECISIONS, STRATEGIES, render
 from .rotation import Rotation
 from .view import View
 
-__all__ = ["Drawing", "MAX_COORDINATE", "Model", "PRECISIONS", "Rotation", "STRATEGIES",
-           "View", "cube", "frame_model", "frame_offset", "needs_framing", "plane_rotation",
-           "render", "ModelFormatError", "load_model", "save_model"]
+__all__ = ["Drawing", "MAX_COORDINATE", "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
+           "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "cube", "frame_model",
+           "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render",
+           "ModelFormatError", "load_model", "replacing", "save_model"]

@@ -14,7 +14,11 @@ import numpy as np
 #: renders without overflow (render() rescales by a power of two where needed).
 MAX_COORDINATE = 1e300
 
-_PLANES = {"xy": (0, 1), "yz": (1, 2), "xz": (0, 2)}
+#: The planes a rotation can turn in, each as (first axis, second axis): "xy" turns
+#: x toward y (the book's footnote 6).
+_PLANE_AXES = {"xy": (0, 1), "yz": (1, 2), "xz": (0, 2)}
+#: Their names, in the order menus list them.
+PLANES = tuple(_PLANE_AXES)
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -138,12 +142,12 @@ class Model:
 def plane_rotation(plane: str, angle: float) -> np.ndarray:
     """(3, 3) float64: rotation by `angle` in `plane`, from its first axis toward its
     second ("xy": x' = x cos t - y sin t, y' = x sin t + y cos t)."""
-    if plane not in _PLANES:
-        raise ValueError(f"plane must be one of 'xy', 'yz', 'xz', got {plane!r}")
+    if plane not in _PLANE_AXES:
+        raise ValueError(f"plane must be one of {', '.join(PLANES)}, got {plane!r}")
     angle = float(angle)
     if not np.isfinite(angle):
         raise ValueError(f"angle must be finite, got {angle!r}")
-    i, j = _PLANES[plane]
+    i, j = _PLANE_AXES[plane]
     c, s = np.cos(angle), np.sin(angle)
     r = np.eye(3)
     r[i, i], r[i, j], r[j, i], r[j, j] = c, -s, s, c

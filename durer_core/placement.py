@@ -37,7 +37,7 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
     if len(v) == 0:
         return np.zeros(3)
     lo, hi = v.min(axis=0), v.max(axis=0)
-    center = lo / 2 + hi / 2
+    center = model.bounding_box_center()        # the one formula rotations use too
     hx, hy, hz = (float(h) for h in hi / 2 - lo / 2)   # cannot overflow, unlike hi - lo
     cx = view.xmin / 2 + view.xmax / 2
     cy = view.ymin / 2 + view.ymax / 2

@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .model import Model, plane_rotation
-
-PLANES = ("xy", "yz", "xz")
+from .model import PLANES, Model, plane_rotation
 
 
 class Rotation:

@@ -14,15 +14,18 @@ import os
 
 from . import obj, off, ply, tagged
 from .atomic import replacing
-from .common import make_model
+from .common import make_model, parse_decimal
 from .errors import ModelFormatError
 
 #: extension -> parse(data: bytes, path) -> (vertices, edges, faces, name)
 READERS = {".durer": tagged.parse, ".txt": tagged.parse, ".obj": obj.parse,
            ".off": off.parse, ".ply": ply.parse}
-WRITABLE = (".durer", ".txt")
+#: What load_model reads (any case) and what save_model writes (the tagged format).
+MODEL_SUFFIXES = tuple(READERS)
+SAVE_SUFFIXES = (".durer", ".txt")
 
-__all__ = ["ModelFormatError", "load_model", "parse_bytes", "save_model"]
+__all__ = ["MODEL_SUFFIXES", "SAVE_SUFFIXES", "ModelFormatError", "load_model",
+           "parse_bytes", "parse_decimal", "replacing", "save_model"]
 
 
 def _extension(path) -> str:
@@ -84,7 +87,7 @@ def save_model(model, path) -> None:
     if isinstance(path_s, bytes):
         path_s = os.fsdecode(path_s)
     ext = _extension(path_s)
-    if ext not in WRITABLE:
+    if ext not in SAVE_SUFFIXES:
         raise ValueError(f"models are saved in the tagged Dürer format, so the file name must "
                          f"end in .durer or .txt (got {os.path.basename(path_s)!r})")
     if len(model.vertices) == 0:

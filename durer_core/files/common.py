@@ -26,8 +26,12 @@ BOM = b"\xef\xbb\xbf"
 #: bytes.split() splits on exactly these; the fast paths must agree with it.
 WHITESPACE = b" \t\n\r\x0b\x0c"
 
-_FLOAT = re.compile(rb"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
-                    rb"|[+-]?(?:inf|infinity|nan)", re.IGNORECASE)
+#: A plain decimal number, as people and exporters write one: "-0.5", ".5", "2.5e3".
+#: Stricter than float(), which also takes "1_000", "inf", "nan" and non-ASCII digits.
+DECIMAL = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+_DECIMAL_TEXT = re.compile(DECIMAL)
+# in files, nan and inf are read too, so that the caller can say "not finite"
+_FLOAT = re.compile(DECIMAL.encode() + rb"|[+-]?(?:inf|infinity|nan)", re.IGNORECASE)
 _INT = re.compile(rb"[+-]?[0-9]+")
 _COMMENT = re.compile(rb"#[^\n]*")
 _FLOAT_CHARS = b"0123456789+-.eE" + WHITESPACE
@@ -89,6 +93,14 @@ def parse_float(token: bytes) -> float | None:
     """A decimal number (as C, Python and every exporter write them; nan and inf
     included, so that the caller can say "not finite"), or None."""
     return float(token) if _FLOAT.fullmatch(token) else None
+
+
+def parse_decimal(text: str) -> float:
+    """The float a plain decimal number (DECIMAL) names; ValueError for anything
+    else, "1_000", "1,000", "inf" and "nan" included."""
+    if not _DECIMAL_TEXT.fullmatch(text):
+        raise ValueError(f"not a plain decimal number: {text!r}")
+    return float(text)
 
 
 def parse_int(token: bytes) -> int | None:
