@@ -1,21 +1,25 @@
-"""The window's actions, menus and toolbars (a mixin of MainWindow).
+"""The window's controls: actions, menus, the toolbar with its step and plane boxes.
 
-Each action is added to the window itself too, so its shortcut works even when the
-menus and toolbars are hidden.  The slots are MainWindow's methods (app/window.py and
-its other mixins); this module only builds and wires.
+Controls builds them on a QMainWindow and wires each one to a method of `intents`
+(the Intents below: what the user asked for).  It keeps no state of its own:
+show() makes every tick, box and label say what the controller holds.  Each action is
+added to the window itself too, so its shortcut works even when the menus and
+toolbars are hidden.
 """
 
 from __future__ import annotations
 
 import math
+import os
+from typing import Protocol
 
 from PySide6.QtCore import QSize, Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
-from PySide6.QtWidgets import QComboBox, QLabel, QMenu, QStyle, QToolBar
+from PySide6.QtWidgets import QComboBox, QLabel, QMainWindow, QMenu, QStyle, QToolBar
 
 import durer_core as dc
 
-from . import settings as prefs
+from .controller import Controller
 from .icons import standard_icon, turn_icon
 from .stepbox import StepBox
 
@@ -26,14 +30,57 @@ PLANE_TIPS = {
     "xz": "xz: about the vertical axis, turning left or right",
 }
 
+# What a positive step does to the picture.  x is mirrored in the picture (X grows
+# leftward as x grows), so "from x toward y" is clockwise on screen.
+TURN = {
+    "xy": ("turns the picture clockwise", "turns the picture counter-clockwise"),
+    "yz": ("tips the top away from you (the front rises)",
+           "tips the top toward you (the front sinks)"),
+    "xz": ("swings the front to the left (the left side goes back)",
+           "swings the front to the right (the right side goes back)"),
+}
 
-class ActionsMixin:
-    """Builds open_action, reload_action, ..., the menus, the toolbar, step_box and
-    plane_box.  Expects the MainWindow methods the actions call."""
+
+class Intents(Protocol):
+    """What the controls ask for (MainWindow implements it)."""
+
+    def open_dialog(self) -> None: ...
+    def open_model(self, path: str) -> bool: ...
+    def clear_recent(self) -> None: ...
+    def reload(self) -> bool: ...
+    def save_dialog(self) -> None: ...
+    def export_dialog(self) -> None: ...
+    def close(self) -> bool: ...
+    def fit(self) -> None: ...
+    def true_scale(self) -> None: ...
+    def zoom_by(self, factor: float) -> None: ...
+    def set_option(self, name: str, on: bool) -> None: ...
+    def frame_model(self) -> bool: ...
+    def set_keep_file_coordinates(self, keep: bool) -> bool: ...
+    def view_dialog(self) -> None: ...
+    def set_precision(self, precision: str) -> bool: ...
+    def rotate_step(self, sign: int = +1, count: int = 1) -> bool: ...
+    def toggle_play(self) -> None: ...
+    def reset_rotation(self) -> bool: ...
+    def set_plane(self, plane: str) -> None: ...
+    def set_step(self, radians: float) -> None: ...
+    def about(self) -> None: ...
+
+
+class Controls:
+    """Builds open_action, reload_action, ..., the menus, `toolbar`, `step_box` and
+    `plane_box` on `window`; their signals call `intents`."""
+
+    def __init__(self, window: QMainWindow, intents: Intents):
+        self._window = window
+        self._intents = intents
+        self._make_actions()
+        self._make_menus()
+        self._make_toolbar()
 
     def _action(self, text: str, slot, shortcut=None, tip: str = "", icon=None,
                 checkable: bool = False) -> QAction:
-        a = QAction(text, self)
+        a = QAction(text, self._window)
         if shortcut is not None:
             a.setShortcut(QKeySequence(shortcut))
         if icon is not None:
@@ -43,96 +90,89 @@ class ActionsMixin:
             a.setToolTip(tip)
             a.setStatusTip(tip)
         (a.toggled if checkable else a.triggered).connect(slot)
-        self.addAction(a)        # shortcuts work even when menus and toolbars are hidden
+        self._window.addAction(a)     # shortcuts work even when menus and toolbars are hidden
         return a
 
     def _make_actions(self) -> None:
-        sp = QStyle.StandardPixmap
-        self.open_action = self._action("&Open model…", self.open_dialog,
+        i, sp = self._intents, QStyle.StandardPixmap
+        suffixes = ", ".join(dc.MODEL_SUFFIXES)
+        self.open_action = self._action("&Open model…", i.open_dialog,
                                         QKeySequence.StandardKey.Open,
-                                        "Open a model file (.durer, .txt, .obj, .off, .ply)",
+                                        f"Open a model file ({suffixes})",
                                         sp.SP_DialogOpenButton)
-        self.reload_action = self._action("&Reload", self.reload, "F5",
+        self.reload_action = self._action("&Reload", i.reload, "F5",
                                           "Read the current file again (after editing it)",
                                           sp.SP_BrowserReload)
-        self.save_action = self._action("&Save model as…", self.save_dialog,
+        self.save_action = self._action("&Save model as…", i.save_dialog,
                                         QKeySequence.StandardKey.SaveAs,
                                         "Write the model as displayed (placed and rotated) "
                                         "in the tagged .durer format", sp.SP_DialogSaveButton)
-        self.export_action = self._action("&Export picture…", self.export_dialog, "Ctrl+E",
+        self.export_action = self._action("&Export picture…", i.export_dialog, "Ctrl+E",
                                           "Save the picture square as PNG, SVG or PDF "
                                           "(SVG and PDF at true scale)")
-        self.quit_action = self._action("&Quit", self.close, "Ctrl+Q")
+        self.quit_action = self._action("&Quit", i.close, "Ctrl+Q")
 
-        self.fit_action = self._action("&Fit", self.fit, "Ctrl+0",
+        self.fit_action = self._action("&Fit", i.fit, "Ctrl+0",
                                        "Fit the picture square to the window")
-        self.true_scale_action = self._action("&True scale", self.true_scale, "Ctrl+1",
+        self.true_scale_action = self._action("&True scale", i.true_scale, "Ctrl+1",
                                               "1:1 — 10 mm on the paper measure 10 mm "
                                               "on your screen")
-        self.zoom_in_action = self._action("Zoom &in", lambda: self.paper.zoom_by(1.25),
+        self.zoom_in_action = self._action("Zoom &in", lambda: i.zoom_by(1.25),
                                            QKeySequence.StandardKey.ZoomIn)
         # Ctrl+= too: "+" is Shift+= on most keyboards, and people press Ctrl+=
         self.zoom_in_action.setShortcuts(
             QKeySequence.keyBindings(QKeySequence.StandardKey.ZoomIn)
             + [QKeySequence("Ctrl+=")])
-        self.zoom_out_action = self._action("Zoom &out", lambda: self.paper.zoom_by(0.8),
+        self.zoom_out_action = self._action("Zoom &out", lambda: i.zoom_by(0.8),
                                             QKeySequence.StandardKey.ZoomOut)
-        self.dots_action = self._action("Show &dots", self.paper.set_dots_visible, "D",
-                                        "Show the projected vertices", checkable=True)
-        self.segments_action = self._action("Show &segments", self.paper.set_segments_visible,
-                                            "S", "Show the projected edges", checkable=True)
-        self.dots_action.setChecked(True)
-        self.segments_action.setChecked(True)
-        self.frame_action = self._action("F&rame model", self.frame_model, "Ctrl+F",
+        self.dots_action = self._action("Show &dots", lambda on: i.set_option("dots", on),
+                                        "D", "Show the projected vertices", checkable=True)
+        self.segments_action = self._action("Show &segments",
+                                            lambda on: i.set_option("segments", on), "S",
+                                            "Show the projected edges", checkable=True)
+        self.frame_action = self._action("F&rame model", i.frame_model, "Ctrl+F",
                                          "Move the model (translate only) so that it sits "
                                          "in front of the eye and fills ~80 % of the window")
         self.keep_coords_action = self._action(
-            "&Keep file coordinates", self.set_keep_file_coordinates,
+            "&Keep file coordinates", i.set_keep_file_coordinates,
             tip="Draw models where their files put them, even behind the eye "
                 "(no automatic placement)", checkable=True)
-        if self._persist:
-            self.keep_coords_action.blockSignals(True)
-            self.keep_coords_action.setChecked(prefs.get_bool("keep_file_coordinates"))
-            self.keep_coords_action.blockSignals(False)
-        self.view_action = self._action("&Window and planes…", self.view_dialog,
+        self.view_action = self._action("&Window and planes…", i.view_dialog,
                                         "Ctrl+Shift+W",
                                         "Edit the window, the near and far planes and the "
                                         "picture's size")
         self.precision_actions: dict[str, QAction] = {}
-        group = QActionGroup(self)
+        group = QActionGroup(self._window)
         for p in dc.PRECISIONS:
             # triggered, not toggled: it comes once the group has moved the tick, so
-            # a refusal can put the tick back (_sync_precision_actions) cleanly
-            a = QAction(p, self, checkable=True)
+            # a refusal can put the tick back (show) cleanly
+            a = QAction(p, self._window, checkable=True)
             a.setToolTip(f"Render in {p}")
             a.setStatusTip(a.toolTip())
-            a.triggered.connect(lambda _on=False, p=p: self.set_precision(p))
-            self.addAction(a)
+            a.triggered.connect(lambda _on=False, p=p: i.set_precision(p))
+            self._window.addAction(a)
             group.addAction(a)
             self.precision_actions[p] = a
-        self._precision_group = group
-        self._sync_precision_actions()    # the first render comes at the end of __init__
 
-        self.rotate_plus_action = self._action("Rotate +step", lambda: self.rotate_step(+1),
+        self.rotate_plus_action = self._action("Rotate +step", lambda: i.rotate_step(+1),
                                                "R")
-        self.rotate_minus_action = self._action("Rotate −step", lambda: self.rotate_step(-1),
+        self.rotate_minus_action = self._action("Rotate −step", lambda: i.rotate_step(-1),
                                                 "Shift+R")
         # in xy, +step turns the picture clockwise (x is mirrored in the picture)
         self.rotate_plus_action.setIcon(turn_icon(clockwise=True))
         self.rotate_minus_action.setIcon(turn_icon(clockwise=False))
-        self.play_action = self._action("Play", self.toggle_play, "Space",
+        self.play_action = self._action("Play", i.toggle_play, "Space",
                                         "Animate: one +step per tick, about 30 a second",
                                         sp.SP_MediaPlay)
-        self.reset_rotation_action = self._action("Reset rotation", self.reset_rotation,
+        self.reset_rotation_action = self._action("Reset rotation", i.reset_rotation,
                                                   "Ctrl+R", "Return to the loaded pose")
-        self.about_action = self._action("&About Dürer", self.about)
+        self.about_action = self._action("&About Dürer", i.about)
 
     def _make_menus(self) -> None:
-        mb = self.menuBar()
+        mb = self._window.menuBar()
         m = mb.addMenu("&File")
         m.addAction(self.open_action)
-        self.recent_menu = QMenu("Open &Recent", self)
-        self.recent_menu.aboutToShow.connect(self.rebuild_recent_menu)
+        self.recent_menu = QMenu("Open &Recent", self._window)
         m.addMenu(self.recent_menu)
         m.addAction(self.reload_action)
         m.addSeparator()
@@ -140,7 +180,6 @@ class ActionsMixin:
         m.addAction(self.export_action)
         m.addSeparator()
         m.addAction(self.quit_action)
-        self.rebuild_recent_menu()
 
         m = mb.addMenu("&View")
         for a in (self.fit_action, self.true_scale_action, self.zoom_in_action,
@@ -162,12 +201,12 @@ class ActionsMixin:
                   self.reset_rotation_action):
             m.addAction(a)
         self.plane_menu_actions: dict[str, QAction] = {}
-        group = QActionGroup(self)
+        group = QActionGroup(self._window)
         m.addSeparator()
-        for p in ("xy", "yz", "xz"):
-            a = QAction(f"Plane {p}", self, checkable=True)
+        for p in dc.PLANES:
+            a = QAction(f"Plane {p}", self._window, checkable=True)
             a.setToolTip(PLANE_TIPS[p])
-            a.toggled.connect(lambda on, p=p: on and self.set_plane(p))
+            a.toggled.connect(lambda on, p=p: on and self._intents.set_plane(p))
             group.addAction(a)
             m.addAction(a)
             self.plane_menu_actions[p] = a
@@ -175,8 +214,8 @@ class ActionsMixin:
         m = mb.addMenu("&Help")
         m.addAction(self.about_action)
 
-    def _make_toolbars(self) -> None:
-        tb = QToolBar("Main", self)
+    def _make_toolbar(self) -> None:
+        tb = QToolBar("Main", self._window)
         tb.setObjectName("main-toolbar")
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
         tb.setIconSize(QSize(18, 18))
@@ -186,24 +225,23 @@ class ActionsMixin:
         tb.addAction(self.rotate_minus_action)
         tb.addAction(self.rotate_plus_action)
         tb.addWidget(QLabel(" step "))
-        self.step_box = StepBox(self)
+        self.step_box = StepBox(self._window)
         self.step_box.setDecimals(4)
         self.step_box.setRange(0.0001, math.pi)
         self.step_box.setSingleStep(0.01)
         self.step_box.setSuffix(" rad")
-        self.step_box.setValue(self._step)
         self.step_box.setToolTip("The angle of one Rotate click, in radians "
                                  "(Exercise 3.7 suggests 0.05)")
         self.step_box.setKeyboardTracking(False)
-        self.step_box.valueChanged.connect(self.set_step)
+        self.step_box.valueChanged.connect(self._intents.set_step)
         tb.addWidget(self.step_box)
         tb.addWidget(QLabel("  plane "))
-        self.plane_box = QComboBox(self)
-        for i, p in enumerate(("xy", "yz", "xz")):
+        self.plane_box = QComboBox(self._window)
+        for n, p in enumerate(dc.PLANES):
             self.plane_box.addItem(p)
-            self.plane_box.setItemData(i, PLANE_TIPS[p], Qt.ItemDataRole.ToolTipRole)
+            self.plane_box.setItemData(n, PLANE_TIPS[p], Qt.ItemDataRole.ToolTipRole)
         self.plane_box.setToolTip("The plane the Rotate buttons turn the model in")
-        self.plane_box.currentTextChanged.connect(self.set_plane)
+        self.plane_box.currentTextChanged.connect(self._intents.set_plane)
         tb.addWidget(self.plane_box)
         tb.addSeparator()
         tb.addAction(self.play_action)
@@ -211,5 +249,79 @@ class ActionsMixin:
         tb.addSeparator()
         tb.addAction(self.fit_action)
         tb.addAction(self.true_scale_action)
-        self.addToolBar(tb)
+        self._window.addToolBar(tb)
         self.toolbar = tb
+
+    # -- reflecting the controller ------------------------------------------------------
+    def show(self, controller: Controller, playing: bool) -> None:
+        """Make every control say what `controller` holds.  Signals are blocked while
+        a box or a tick is set, so nothing is asked of the controller again."""
+        _tick_one(self.precision_actions, controller.state.precision)
+        _tick_one(self.plane_menu_actions, controller.plane)
+        _set_checked(self.keep_coords_action, controller.keep_file_coordinates)
+        _set_checked(self.dots_action, controller.options["dots"])
+        _set_checked(self.segments_action, controller.options["segments"])
+        if self.plane_box.currentText() != controller.plane:
+            self.plane_box.blockSignals(True)
+            self.plane_box.setCurrentText(controller.plane)
+            self.plane_box.blockSignals(False)
+        if abs(self.step_box.value() - controller.step) > 1e-12:
+            self.step_box.blockSignals(True)
+            self.step_box.setValue(controller.step)
+            self.step_box.blockSignals(False)
+        plus, minus = TURN[controller.plane]
+        self.rotate_plus_action.setToolTip(
+            f"Rotate by +step in {controller.plane} (R): {plus}")
+        self.rotate_minus_action.setToolTip(
+            f"Rotate by −step in {controller.plane} (Shift+R): {minus}")
+        for a in (self.rotate_plus_action, self.rotate_minus_action):
+            a.setStatusTip(a.toolTip())
+        self.reload_action.setEnabled(bool(controller.state.path))   # the cube has no file
+        self.play_action.setText("Pause" if playing else "Play")
+        self.play_action.setIcon(standard_icon(
+            QStyle.StandardPixmap.SP_MediaPause if playing
+            else QStyle.StandardPixmap.SP_MediaPlay))
+
+    def commit_step(self) -> None:
+        """Use the angle the box shows, even if the user typed it without Enter (a
+        toolbar click takes no focus, so the box would not commit it by itself)."""
+        self.step_box.interpretText()     # emits valueChanged -> set_step, if changed
+
+    def show_recent(self, files: list[str]) -> None:
+        """File > Open Recent: `files`, newest first; those gone since are greyed out."""
+        m = self.recent_menu
+        m.clear()
+        for n, path in enumerate(files, 1):
+            exists = os.path.isfile(path)
+            label = f"&{n}  {os.path.basename(path)}" + ("" if exists else "  (missing)")
+            a = m.addAction(label)
+            a.setToolTip(path)
+            a.setStatusTip(path)
+            a.setData(path)
+            a.setEnabled(exists)
+            a.triggered.connect(lambda _=False, p=path: self._intents.open_model(p))
+        if not files:
+            m.addAction("(no recent files)").setEnabled(False)
+        m.addSeparator()
+        clear = m.addAction("Clear list")
+        clear.setEnabled(bool(files))
+        clear.triggered.connect(self._intents.clear_recent)
+
+
+def _tick_one(actions: dict[str, QAction], key: str) -> None:
+    """Tick actions[key] and untick the others.  Not blocked: a blocked action would
+    not tell its group either; the precision slots listen to `triggered`, which
+    setChecked does not emit, and a plane that is already the controller's changes
+    nothing.  The right one first: its group then unticks the others."""
+    actions[key].setChecked(True)
+    for k, a in actions.items():
+        if a.isChecked() != (k == key):
+            a.setChecked(k == key)
+
+
+def _set_checked(action: QAction, on: bool) -> None:
+    """Tick or untick without emitting toggled: the controller already holds `on`."""
+    if action.isChecked() != bool(on):
+        action.blockSignals(True)
+        action.setChecked(bool(on))
+        action.blockSignals(False)

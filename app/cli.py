@@ -15,14 +15,14 @@ import os
 import sys
 
 import durer_core as dc
-from durer_core.files.atomic import replacing
 
+from .controller import Controller, Refusal
+from .formats import PICTURE_SUFFIXES, suffix_list
 from .messages import describe_file_error
-from .state import DEFAULT_STEP, LOAD_ERRORS, Scene, drawing_to_json, step_rotation
+from .viewstate import DEFAULT_STEP, LOAD_ERRORS, drawing_to_json
 
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
-SNAPSHOT_SUFFIXES = (".png", ".svg", ".pdf")
 #: --rotate refuses more steps than this (a million steps of 0.05 rad are about 8 000
 #: turns: more is a typo, not an experiment).
 MAX_ROTATE = 1_000_000         # exactly as many clicks: about 4 s at most
@@ -47,7 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
                             "MODEL it shows the book's cube.")
     p.add_argument("model", nargs="?", metavar="MODEL",
                    help="a model file (.durer, .txt, .obj, .off, .ply)")
-    p.add_argument("--plane", choices=("xy", "yz", "xz"), default="xy",
+    p.add_argument("--plane", choices=dc.PLANES, default="xy",
                    help="the plane --rotate and the Rotate buttons turn in (default xy)")
     p.add_argument("--rotate", type=int, default=0, metavar="N",
                    help=f"apply N steps of {DEFAULT_STEP} rad (negative turns back), "
@@ -68,63 +68,57 @@ def parse_args(argv) -> argparse.Namespace:
     args = build_parser().parse_args(argv)
     if args.snapshot is not None:
         suffix = os.path.splitext(args.snapshot)[1].lower()
-        if suffix not in SNAPSHOT_SUFFIXES:
+        if suffix not in PICTURE_SUFFIXES:
             raise UsageError(f"--snapshot {args.snapshot}: the file must end in "
-                             ".png, .svg or .pdf")
+                             f"{suffix_list()}")
     if abs(args.rotate) > MAX_ROTATE:
         raise UsageError(f"--rotate {args.rotate}: at most {MAX_ROTATE:,} steps either way")
     return args
 
 
-def build_scene(args, keep_file_coordinates: bool = False) -> Scene:
-    """The scene the window would start with: the model (or the cube), placed, turned
-    by --rotate, in --precision.  Renders once, so that a model the core cannot draw
-    fails here, before any window."""
+def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
+    """What the window would start with: the model (or the cube), placed, turned by
+    --rotate in --plane, in --precision, rendered.  A model the core cannot draw fails
+    here, before any window."""
+    who = args.model or "cube"
+    model = path = None
     if args.model:
         try:
             model = dc.load_model(args.model)
         except LOAD_ERRORS as e:
-            from_path = describe_file_error(args.model, e)
-            raise Failure(from_path) from None
-        scene = Scene(loaded=model, path=os.path.abspath(args.model))
-    else:
-        scene = Scene()
-    scene.precision = args.precision
-    scene.place(keep_file_coordinates)
-    if scene.place_error:
-        print(f"{PROG}: note: {scene.name} is drawn in its file's coordinates: "
-              f"{scene.place_error}", file=sys.stderr)
-    if args.rotate:
-        try:
-            step_rotation(scene.rotation, args.plane, DEFAULT_STEP, args.rotate)
-            scene.displayed()
-        except ValueError as e:      # the core refuses to carry a vertex past 1e300
-            raise Failure(f"{args.model or 'cube'}: --rotate {args.rotate}: cannot "
-                          f"rotate it that far: {e}") from None
+            raise Failure(describe_file_error(args.model, e)) from None
+        path = args.model
     try:
-        scene.render()
+        c = Controller(model, path, keep_file_coordinates=keep_file_coordinates,
+                       precision=args.precision)
     except ValueError as e:
-        raise Failure(f"{args.model or 'cube'}: cannot draw it: {e}") from None
-    return scene
+        raise Failure(f"{who}: cannot draw it: {e}") from None
+    if c.state.place_error:
+        print(f"{PROG}: note: {c.state.name} is drawn in its file's coordinates: "
+              f"{c.state.place_error}", file=sys.stderr)
+    c.set_plane(args.plane)
+    if args.rotate:
+        refusals: list[Refusal] = []
+        c.subscribe(lambda event: isinstance(event, Refusal) and refusals.append(event))
+        if not c.rotate(+1, args.rotate):       # the core refuses to pass 1e300
+            raise Failure(f"{who}: --rotate {args.rotate}: cannot rotate it that far: "
+                          f"{refusals[-1].text}")
+    return c
 
 
-def write_json(scene: Scene, path: str) -> None:
-    d, _, _ = scene.render()
-    doc = drawing_to_json(scene.name, scene.view, d)
+def write_json(controller: Controller, path: str) -> None:
+    s = controller.state
+    doc = drawing_to_json(s.name, s.view, controller.drawing)
     text = json.dumps(doc, indent=1, allow_nan=False) + "\n"
     if path == "-":
         sys.stdout.write(text)
         return
     try:
-        _write_atomically(path, text)
+        with dc.replacing(path, ".json") as tmp:
+            with open(tmp, "w", encoding="utf-8") as f:
+                f.write(text)
     except OSError as e:
         raise Failure(f"{path}: cannot write: {e.strerror or e}") from None
-
-
-def _write_atomically(path: str, text: str) -> None:
-    with replacing(path, ".json") as tmp:
-        with open(tmp, "w", encoding="utf-8") as f:
-            f.write(text)
 
 
 # -- displays ---------------------------------------------------------------------------
@@ -183,11 +177,10 @@ def _qt_app():
     return app
 
 
-def _snapshot(scene: Scene, plane: str, path: str) -> None:
+def _snapshot(controller: Controller, path: str) -> None:
     from .snapshot import snapshot
     from .window import MainWindow
-    window = MainWindow(scene, persist=False)
-    window.set_plane(plane)
+    window = MainWindow(controller, persist=False)
     try:
         snapshot(window, path)
     except OSError as e:
@@ -199,13 +192,13 @@ def _snapshot(scene: Scene, plane: str, path: str) -> None:
 
 def run(args) -> int:
     if args.export_json is not None:
-        write_json(build_scene(args), args.export_json)
+        write_json(build_controller(args), args.export_json)
         return 0
     if args.snapshot is not None:
-        scene = build_scene(args)
+        controller = build_controller(args)
         _prepare_platform(offscreen=True)
         _qt_app()
-        _snapshot(scene, args.plane, args.snapshot)
+        _snapshot(controller, args.snapshot)
         return 0
 
     reason = headless_reason()
@@ -221,10 +214,10 @@ def run(args) -> int:
         _prepare_platform(offscreen=True)
         app = _qt_app()
     if reason is not None:
-        scene = build_scene(args)
-        _snapshot(scene, args.plane, HEADLESS_FILE)
+        controller = build_controller(args)
+        _snapshot(controller, HEADLESS_FILE)
         print(f"{PROG}: no window: {reason}; wrote a snapshot of "
-              f"{scene.name} to {os.path.abspath(HEADLESS_FILE)}",
+              f"{controller.state.name} to {os.path.abspath(HEADLESS_FILE)}",
               file=sys.stderr)
         return 0
 
@@ -239,13 +232,14 @@ def open_window(args):
     caught becomes a message box."""
     from . import settings as prefs
     from .window import MainWindow, install_excepthook
-    scene = build_scene(args, keep_file_coordinates=prefs.get_bool("keep_file_coordinates"))
+    controller = build_controller(
+        args, keep_file_coordinates=prefs.get_bool("keep_file_coordinates"))
     install_excepthook()
-    window = MainWindow(scene)
-    window.set_plane(args.plane)
-    if scene.path:
-        prefs.add_recent_file(scene.path)
-        prefs.set_last_folder(scene.path)
+    window = MainWindow(controller)
+    path = controller.state.path
+    if path:
+        prefs.add_recent_file(path)
+        prefs.set_last_folder(path)
         window.rebuild_recent_menu()
     return window
 

@@ -1,12 +1,17 @@
-"""View > Window and planes…: edit the View, validated by the core's own View."""
+"""The window's dialogs: View > Window and planes… (the View, validated by the core's
+own View), and the file dialogs of Open, Save model as and Export.
+
+The window opens every dialog through run(), ask_open_path() and ask_save_path(), so a
+test replaces one function instead of a window's private method.
+"""
 
 from __future__ import annotations
 
-import re
+import os
 
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFormLayout, QLabel,
-                               QLineEdit, QVBoxLayout)
+from PySide6.QtWidgets import (QDialog, QDialogButtonBox, QFileDialog, QFormLayout,
+                               QLabel, QLineEdit, QVBoxLayout, QWidget)
 
 import durer_core as dc
 
@@ -21,17 +26,14 @@ _FIELDS = (
 )
 
 
-#: A plain decimal number: "-0.5", ".5", "2.5e3", "1e-9".  Stricter than float(),
-#: which also takes "1_000", "inf", "nan" and non-ASCII digits.
-_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
-
-
 def parse_number(key: str, text: str) -> float:
-    """The value typed for `key`; ValueError with a message for people otherwise."""
-    if not _NUMBER.fullmatch(text):
+    """The value typed for `key`, a plain decimal as in model files (dc.parse_decimal:
+    not "1_000", "inf" or "nan"); ValueError with a message for people otherwise."""
+    try:
+        return dc.parse_decimal(text)
+    except ValueError:
         hint = " (write 1000, not 1_000 or 1,000)" if any(c in text for c in "_,") else ""
-        raise ValueError(f"{key} must be a number, got {text!r}{hint}")
-    return float(text)
+        raise ValueError(f"{key} must be a number, got {text!r}{hint}") from None
 
 
 def _fmt(x: float | None) -> str:
@@ -112,3 +114,32 @@ class ViewDialog(QDialog):
 
     def result_view(self) -> dc.View:
         return self._view
+
+
+def run(dialog: QDialog) -> bool:
+    """Show a modal dialog; True when the user accepted it."""
+    return dialog.exec() == QDialog.DialogCode.Accepted
+
+
+def ask_open_path(parent: QWidget, start: str, filters: str) -> str:
+    """The file the user picked to open, or "" when they cancelled."""
+    path, _ = QFileDialog.getOpenFileName(parent, "Open model", start, filters)
+    return path
+
+
+def ask_save_path(parent: QWidget, title: str, folder: str, stem: str, filters: str,
+                  default_suffix: str) -> str:
+    """The file the user picked to write, or "".  A name typed without a suffix gets
+    the one of the filter they picked (else `default_suffix`)."""
+    stem = "".join(c if c.isalnum() or c in "-_. " else "_" for c in stem).strip() or "durer"
+    path, chosen = QFileDialog.getSaveFileName(
+        parent, title, os.path.join(folder, stem + default_suffix), filters)
+    if path and not os.path.splitext(path)[1]:
+        star = chosen.find("*.")
+        if star >= 0:
+            end = min(i for i in (chosen.find(" ", star), chosen.find(")", star),
+                                  len(chosen)) if i >= 0)
+            path += chosen[star + 1:end]
+        else:
+            path += default_suffix
+    return path

@@ -30,9 +30,10 @@ from PySide6.QtCore import QMarginsF, QRectF, QSize, QSizeF
 from PySide6.QtGui import QImage, QPageLayout, QPageSize, QPainter, QPdfWriter, QTransform
 from PySide6.QtSvg import QSvgGenerator
 
-from durer_core.files.atomic import replacing
+import durer_core as dc
 
 from . import style
+from .formats import suffix_list
 from .paper import PaperLook, paint_paper
 
 #: Device pixels per mm in every export: 254 dpi, so that 1 mm is exactly 10 px and
@@ -58,8 +59,6 @@ def export_look(ppm: float, scale: float) -> PaperLook:
     return PaperLook(hairline=EXPORT_LOOK.hairline * f, font_px=EXPORT_LOOK.font_px * f,
                      px_per_ui=EXPORT_LOOK.px_per_ui * f)
 
-FORMATS = (".png", ".svg", ".pdf")
-
 
 def export_picture(paper, path: str) -> None:
     """Write the picture square with its axes margin as .png, .svg or .pdf (by extension,
@@ -72,8 +71,8 @@ def export_picture(paper, path: str) -> None:
     writers = {".png": _write_png, ".svg": _write_svg, ".pdf": _write_pdf}
     if ext not in writers:
         raise ValueError(f"cannot export {os.path.basename(path)!r}: the file name must "
-                         f"end in {', '.join(FORMATS)}")
-    with replacing(path, ext) as tmp:
+                         f"end in {suffix_list()}")
+    with dc.replacing(path, ext) as tmp:
         writers[ext](paper, tmp)
 
 

@@ -13,3 +13,8 @@ def describe_file_error(path: str, e: BaseException) -> str:
         return f"{path}: {e.strerror or e}"
     text = str(e)
     return text if os.path.basename(path) in text else f"{path}: {text}"
+
+
+def format_offset(offset) -> str:
+    """A placement translation as people read it: "(+0, +0, +1.75)"."""
+    return "(" + ", ".join(f"{float(v):+.3g}" for v in offset) + ")"

@@ -15,10 +15,11 @@ from PySide6.QtGui import QColor, QImage, QPageLayout, QPageSize, QPainter, QPdf
 from PySide6.QtSvg import QSvgGenerator
 from PySide6.QtWidgets import QApplication, QWidget
 
-from durer_core.files.atomic import replacing
+import durer_core as dc
+
+from .formats import PICTURE_SUFFIXES, suffix_list
 
 SNAPSHOT_SIZE = QSize(1200, 900)
-SUFFIXES = (".png", ".svg", ".pdf")
 
 
 def prepare(window: QWidget, size: QSize = SNAPSHOT_SIZE) -> None:
@@ -36,10 +37,10 @@ def snapshot(window: QWidget, path: str, size: QSize = SNAPSHOT_SIZE) -> None:
 
     Raises ValueError for an unknown suffix, OSError when the file cannot be written."""
     suffix = os.path.splitext(path)[1].lower()
-    if suffix not in SUFFIXES:
-        raise ValueError(f"{path}: a snapshot must end in .png, .svg or .pdf")
+    if suffix not in PICTURE_SUFFIXES:
+        raise ValueError(f"{path}: a snapshot must end in {suffix_list()}")
     prepare(window, size)
-    with replacing(path, suffix) as tmp:
+    with dc.replacing(path, suffix) as tmp:
         {".png": _png, ".svg": _svg, ".pdf": _pdf}[suffix](window, tmp, size)
 
 

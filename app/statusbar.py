@@ -10,12 +10,13 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from PySide6.QtCore import QRect, QSize, Qt
 from PySide6.QtGui import QPainter
 from PySide6.QtWidgets import QLabel, QStatusBar, QStyle, QStyleOption
 
 import durer_core as dc
+
+from .messages import format_offset
 
 #: A field is never squeezed narrower than this many "x" widths (it elides first).
 MIN_FIELD_CHARS = 5
@@ -125,10 +126,6 @@ class StatusBar(QStatusBar):
         p.drawText(r, int(Qt.AlignmentFlag.AlignLeading | Qt.AlignmentFlag.AlignVCenter
                           | Qt.TextFlag.TextSingleLine), text)
         p.end()
-
-
-def format_offset(offset) -> str:
-    return "(" + ", ".join(f"{v:+.3g}" for v in np.asarray(offset, float)) + ")"
 
 
 def format_ms(seconds: float) -> str:

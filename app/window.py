@@ -1,17 +1,14 @@
-"""The main window: the GraphPaper, the status bar, and rendering what the scene holds.
+"""The main window: a thin shell around the controller (app/controller.py).
 
-The window owns a `Scene` (app/state.py): the loaded model, its placement offset, the
-accumulated rotation, the view and the precision.  Every change is made on a copy of
-the scene, rendered, and only then adopted (_adopt), so a file that fails to load or a
-view the renderer refuses changes nothing on screen.  The commands live in mixins:
+It builds the controls (app/actions.py), the canvas (app/graphpaper.py), the status
+bar (app/statusbar.py) and the dialogs (app/dialogs.py); it forwards what the user
+asks for to the controller and shows what the controller announces, through the
+Qt signals of app/adapter.py.  It holds no model, pose or view of its own.
 
-    app/actions.py    actions, menus, toolbars
-    app/files_ui.py   Open, Reload, Open Recent, drops, Save model as, Export
-    app/view_ui.py    placement (Frame model, Keep file coordinates), view, precision
-    app/rotate_ui.py  Rotate, Play, Reset rotation
-
-Dialogs are opened through small methods (_ask_open_path, _error, ...) so tests can
-replace them.
+    from_model(model)    a window showing a dc.Model as if opened from a file
+    rotate_step(sign)    one Rotate click: render and show
+    current_drawing()    the dc.Drawing on screen
+    paper.item_tooltip_at(scene_pos)   what hovering there shows (mm, y up), or None
 """
 
 from __future__ import annotations
@@ -19,56 +16,48 @@ from __future__ import annotations
 import os
 import time
 
-from PySide6.QtCore import QEvent, Qt, QTimer
-from PySide6.QtGui import QCloseEvent, QCursor
-from PySide6.QtWidgets import QApplication, QMainWindow, QMessageBox
+from PySide6.QtCore import QEvent, QTimer
+from PySide6.QtGui import QCloseEvent
+from PySide6.QtWidgets import QMainWindow, QMessageBox
 
 import durer_core as dc
 
+from . import dialogs
 from . import settings as prefs
-from .actions import ActionsMixin
+from .actions import Controls
+from .adapter import ControllerSignals
+from .controller import Changed, Controller, Note, Picture, Refusal
+from .dialogs import ViewDialog
 from .excepthook import install_excepthook, last_resort_hook
-from .files_ui import SAVE_FILTER, FilesMixin
+from .formats import EXPORT_FILTER, MODEL_FILTER, SAVE_FILTER
 from .graphpaper import GraphPaper
-from .rotate_ui import RotateMixin
-from .state import DEFAULT_STEP, Scene
+from .play import FrameClock, Player
 from .statusbar import StatusBar, StatusFields
-from .view_ui import ViewMixin
 
 __all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER"]
 
 APP_NAME = "Dürer"
-PLAY_INTERVAL_MS = 33          # about 30 steps a second
-#: A render (core + canvas) slower than this shows a busy cursor the next time.
-BUSY_CURSOR_S = 0.15
-#: Play stops, with a message, when one frame takes longer than this.
-PLAY_MAX_FRAME_S = 0.5
 
 
-class MainWindow(ActionsMixin, FilesMixin, ViewMixin, RotateMixin, QMainWindow):
-    """scene   : what to show first (default: the book's cube, unmoved)
-    persist : read and write the user's settings (recent files, last folder, the
-              "Keep file coordinates" preference, window geometry); off for --snapshot
+class MainWindow(QMainWindow):
+    """controller : what to show (default: the book's cube, unmoved)
+    persist       : read and write the user's settings (recent files, last folder,
+                    "Keep file coordinates", window geometry); off for --snapshot
     """
 
-    def __init__(self, scene: Scene | None = None, *, persist: bool = True, parent=None):
+    def __init__(self, controller: Controller | None = None, *, persist: bool = True,
+                 parent=None):
         super().__init__(parent)
         self._persist = persist
-        self.scene = scene if scene is not None else Scene()
-        self._plane = "xy"
-        self._step = DEFAULT_STEP
-        self._drawing: dc.Drawing | None = None
-        self._shown: dc.Model | None = None
+        if controller is None:
+            controller = Controller(keep_file_coordinates=self._keep_preference())
+        self.controller = controller
+        self.clock = FrameClock()
+        self.player = Player(self, self._tick, self._show_controls)
         self._fitted = False
-        self._last_cost_s = 0.0       # core + canvas time of the last render
-        self._pending_cost = None     # (render_s, update_s) until the repaint is timed
-        self._busy = False            # the wait cursor is up
-        self._timer = QTimer(self)
-        self._timer.setInterval(PLAY_INTERVAL_MS)
-        self._timer.timeout.connect(self._tick)
 
         self.paper = GraphPaper(self)
-        # drops land on the window, not on the scene (which has no use for them)
+        # drops land on the window, not on the canvas (which has no use for them)
         self.paper.setAcceptDrops(False)
         self.paper.viewport().setAcceptDrops(False)
         self.setAcceptDrops(True)
@@ -79,9 +68,17 @@ class MainWindow(ActionsMixin, FilesMixin, ViewMixin, RotateMixin, QMainWindow):
         self.paper.painted.connect(self._painted)
         self.paper.viewport().installEventFilter(self)     # to blank the cursor on leave
 
-        self._make_actions()
-        self._make_menus()
-        self._make_toolbars()
+        self.controls = Controls(self, self)
+        self.controls.recent_menu.aboutToShow.connect(self.rebuild_recent_menu)
+        self.rebuild_recent_menu()
+
+        self.signals = ControllerSignals(controller, self)
+        self.signals.rendering.connect(lambda r: self.clock.before_render(r.precision))
+        self.signals.picture.connect(self._show_picture)
+        self.signals.refused.connect(self._show_refusal)
+        self.signals.noted.connect(self._show_note)
+        self.signals.changed.connect(self._show_change)
+
         # An explicit minimum keeps the layout from re-imposing its own on every status
         # text change (and lets a small screen shrink the window below the toolbar).
         self.setMinimumSize(480, 320)
@@ -90,102 +87,242 @@ class MainWindow(ActionsMixin, FilesMixin, ViewMixin, RotateMixin, QMainWindow):
             geometry = prefs.settings().value("geometry")
             if geometry is not None:
                 self.restoreGeometry(geometry)
-        self.set_plane("xy")
-        self.render_now()
-        self._update_title()
+        self._show_picture(controller.picture)
+        self._show_change(Changed("options"))
         self.paper.setFocus()
 
-    # -- showing --------------------------------------------------------------------
-    def _adopt(self, scene: Scene, refused: str | None = None) -> bool:
-        """Render `scene`; if the core accepts it, make it the window's scene and show
-        it.  If not, say why and leave everything as it was: in a message box, or,
-        when `refused` is given (e.g. "cannot rotate further"), in the status bar."""
-        busy = self._last_cost_s > BUSY_CURSOR_S or scene.precision == "exact"
-        if busy:
-            self._begin_busy()
-        adopted = False
-        try:
-            try:
-                d, shown, render_s = scene.render()
-            except ValueError as e:
-                self.stop_play()
-                if refused is None:
-                    self._error("Cannot draw this", str(e))
-                    self.statusBar().showMessage(f"Not drawn: {e}", 10000)
-                else:
-                    self.statusBar().showMessage(f"{refused}: {e}", 15000)
-                return False
-            scale_changed = self._drawing is not None and self._drawing.scale != d.scale
-            t0 = time.perf_counter()
-            self.paper.show_drawing(d, shown, scene.loaded if scene.is_moved() else None)
-            draw_s = time.perf_counter() - t0
-            adopted = True
-        finally:
-            # a slow drawing is slow to paint too: the cursor stays busy until then
-            if busy and not (adopted and self.isVisible()):
-                self._end_busy()
-        self._last_cost_s = render_s + draw_s
-        self._pending_cost = (render_s, draw_s)    # the repaint is added when it comes
-        self.scene, self._drawing, self._shown = scene, d, shown
-        self.status.update_drawing(shown, d)
-        self.status.update_rotation(scene.rotation)
-        self.status.update_placement(scene.placed_by, scene.offset, d.fill(),
-                                     scene.place_error)
-        self.status.update_timing(render_s, draw_s, scene.precision)
+    @classmethod
+    def from_model(cls, model: dc.Model, persist: bool = False) -> "MainWindow":
+        """A window showing `model` exactly as if it had been opened from a file
+        (placed unless Keep file coordinates is on, unrotated, float64)."""
+        keep = persist and prefs.get_bool("keep_file_coordinates")
+        return cls(Controller(model, keep_file_coordinates=keep), persist=persist)
+
+    def _keep_preference(self) -> bool:
+        return self._persist and prefs.get_bool("keep_file_coordinates")
+
+    # -- what the controller announces ---------------------------------------------------
+    def _show_picture(self, p: Picture) -> None:
+        scale_changed = self.paper.picture_scale != p.drawing.scale
+        t0 = time.perf_counter()
+        self.paper.show_drawing(p.drawing, p.model, p.source)
+        update_s = time.perf_counter() - t0
+        if not self.isVisible():
+            self.clock.end_busy()         # no repaint will come to end it
+        self.clock.drawn(p.render_s, update_s)
+        s = p.state
+        self.status.update_drawing(p.model, p.drawing)
+        self.status.update_rotation(s.rotation)
+        self.status.update_placement(s.placed_by, s.offset, p.drawing.fill(), s.place_error)
+        self.status.update_timing(p.render_s, update_s, s.precision)
         if scale_changed:
             self.paper.fit_picture()
-        return True
+        self._show_title()
+        self._show_controls()
+        if p.message:
+            self.statusBar().showMessage(p.message, p.timeout_ms)
 
-    def _begin_busy(self) -> None:
-        if not self._busy:
-            self._busy = True
-            QApplication.setOverrideCursor(QCursor(Qt.CursorShape.WaitCursor))
-            QTimer.singleShot(5000, self._end_busy)     # in case no repaint comes
+    def _show_refusal(self, r: Refusal) -> None:
+        self.clock.end_busy()
+        if r.render_failed:
+            self.stop_play()
+        self.statusBar().showMessage(r.status, r.timeout_ms)
+        if r.title is not None:
+            self._error(r.title, r.text)
+        self._show_controls()              # a refused precision puts the old tick back
 
-    def _end_busy(self) -> None:
-        if self._busy:
-            self._busy = False
-            QApplication.restoreOverrideCursor()
+    def _show_note(self, n: Note) -> None:
+        self.statusBar().showMessage(n.text, n.timeout_ms)
+
+    def _show_change(self, c: Changed) -> None:
+        if c.what == "options":
+            self.paper.set_dots_visible(self.controller.options["dots"])
+            self.paper.set_segments_visible(self.controller.options["segments"])
+        elif c.what == "keep_file_coordinates" and self._persist:
+            prefs.set_bool("keep_file_coordinates", self.controller.keep_file_coordinates)
+        self._show_controls()
+
+    def _show_controls(self) -> None:
+        self.controls.show(self.controller, self.is_playing())
+
+    def _show_title(self) -> None:
+        s = self.controller.state
+        self.setWindowTitle(f"{s.name} ({self.controller.origin()}) — {APP_NAME}")
+        if s.path:
+            self.setWindowFilePath(s.path)
 
     def _painted(self, paint_s: float) -> None:
-        """The first repaint after a new drawing: "draw" is the canvas update plus
-        painting it (Qt paints each item then; for big models that is the real cost)."""
-        self._end_busy()
-        if self._pending_cost is None:
-            return
-        render_s, update_s = self._pending_cost
-        self._pending_cost = None
-        self._last_cost_s = render_s + update_s + paint_s
-        self.status.update_timing(render_s, update_s + paint_s, self.scene.precision)
-        self._check_play_speed()
+        """A repaint: the first after a new drawing completes its cost ("draw" is the
+        canvas update plus painting it; for big models painting is the real cost)."""
+        cost = self.clock.painted(paint_s)
+        if cost is not None:
+            self.status.update_timing(*cost, self.controller.state.precision)
+            self._check_play_speed()
 
     def _check_play_speed(self) -> None:
-        if self.is_playing() and self._last_cost_s > PLAY_MAX_FRAME_S:
+        if self.is_playing() and self.clock.too_slow_to_play():
             self.stop_play()
+            exact = self.controller.state.precision == "exact"
             self.statusBar().showMessage(
-                f"Play stopped: one frame took {self._last_cost_s:.1f} s "
+                f"Play stopped: one frame took {self.clock.last_s:.1f} s "
                 f"(render and draw) — too slow to animate"
-                + (" in exact arithmetic; try float64" if self.scene.precision == "exact"
-                   else ""), 15000)
+                + (" in exact arithmetic; try float64" if exact else ""), 15000)
 
-    def render_now(self) -> bool:
-        """Render the current scene again (after rotate_step(render=False), say)."""
-        return self._adopt(self.scene)
-
+    # -- what the window shows -----------------------------------------------------------
     def current_drawing(self) -> dc.Drawing:
-        return self._drawing
+        return self.controller.drawing
 
     def displayed_model(self) -> dc.Model:
-        return self._shown
+        return self.controller.shown
 
-    def _update_title(self) -> None:
-        self.reload_action.setEnabled(bool(self.scene.path))   # the cube has no file
-        name = self.scene.name
-        if self.scene.path:
-            self.setWindowTitle(f"{name} ({os.path.basename(self.scene.path)}) — {APP_NAME}")
-            self.setWindowFilePath(self.scene.path)
+    def plane(self) -> str:
+        return self.controller.plane
+
+    def step(self) -> float:
+        return self.controller.step
+
+    # -- the user's intents (actions.Intents) ------------------------------------------
+    def open_dialog(self) -> None:
+        start = prefs.last_folder() if self._persist else os.getcwd()
+        path = dialogs.ask_open_path(self, start, MODEL_FILTER)
+        if path:
+            self.open_model(path)
+
+    def open_model(self, path: str) -> bool:
+        """Load `path` and show it; on failure a message box, and nothing changes
+        (the model, its rotation and placement, the recent list)."""
+        if not self.controller.open(path):
+            return False
+        if self._persist:
+            prefs.add_recent_file(self.controller.state.path)
+            prefs.set_last_folder(self.controller.state.path)
+        self.rebuild_recent_menu()
+        self.paper.fit_picture()
+        return True
+
+    def reload(self) -> bool:
+        return self.controller.reload()
+
+    def rebuild_recent_menu(self) -> None:
+        self.controls.show_recent(prefs.recent_files() if self._persist else [])
+
+    def clear_recent(self) -> None:
+        prefs.clear_recent_files()
+        self.rebuild_recent_menu()
+
+    def save_model_as(self, path: str) -> bool:
+        return self.controller.save(path)
+
+    def save_dialog(self) -> None:
+        path = self._ask_save_path("Save model as", SAVE_FILTER, dc.SAVE_SUFFIXES[0])
+        if path:
+            self.save_model_as(path)
+
+    def export(self, path: str) -> bool:
+        """Export the picture square (app/export.py): .png, .svg or .pdf."""
+        from .export import export_picture
+        from .messages import describe_file_error
+        try:
+            export_picture(self.paper, path)
+        except (OSError, ValueError) as e:
+            self._error("Cannot export", describe_file_error(path, e))
+            return False
+        self.statusBar().showMessage(f"Exported {path}", 5000)
+        return True
+
+    def export_dialog(self) -> None:
+        path = self._ask_save_path("Export picture", EXPORT_FILTER, ".png")
+        if path:
+            self.export(path)
+
+    def _ask_save_path(self, title: str, filters: str, default_suffix: str) -> str:
+        folder = prefs.last_folder() if self._persist else os.getcwd()
+        return dialogs.ask_save_path(self, title, folder, self.controller.state.name,
+                                     filters, default_suffix)
+
+    def fit(self) -> None:
+        self.paper.fit_picture()
+
+    def true_scale(self) -> None:
+        self.paper.true_scale()
+
+    def zoom_by(self, factor: float) -> None:
+        self.paper.zoom_by(factor)
+
+    def set_option(self, name: str, on: bool) -> None:
+        self.controller.set_option(name, on)
+
+    def frame_model(self) -> bool:
+        return self.controller.frame()
+
+    def set_keep_file_coordinates(self, keep: bool) -> bool:
+        return self.controller.set_keep_file_coordinates(keep)
+
+    def view_dialog(self) -> None:
+        dialog = ViewDialog(self.controller.state.view, self)
+        if dialogs.run(dialog):
+            self.set_view(dialog.result_view())
+
+    def set_view(self, view: dc.View) -> bool:
+        return self.controller.set_view(view)
+
+    def set_precision(self, precision: str) -> bool:
+        ok = self.controller.set_precision(precision)
+        self._show_controls()          # the group moved the tick before asking
+        return ok
+
+    def set_plane(self, plane: str) -> None:
+        self.controller.set_plane(plane)
+
+    def set_step(self, radians: float) -> None:
+        self.controller.set_step(radians)
+
+    def rotate_step(self, sign: int = +1, count: int = 1) -> bool:
+        """What a Rotate click does (`count` clicks at once), with the step the box
+        shows: R = plane_rotation(plane, sign * step) @ R, then one render."""
+        self.controls.commit_step()
+        return self.controller.rotate(sign, count)
+
+    def reset_rotation(self) -> bool:
+        return self.controller.reset()
+
+    def toggle_play(self) -> None:
+        self.player.toggle()
+
+    def stop_play(self) -> None:
+        self.player.stop()
+
+    def is_playing(self) -> bool:
+        return self.player.is_playing()
+
+    def _tick(self) -> None:
+        # the same path as the button; a refusal stops the animation (_show_refusal)
+        if self.rotate_step(+1):
+            self._check_play_speed()         # and again once the repaint is timed
+
+    def about(self) -> None:
+        QMessageBox.about(
+            self, f"About {APP_NAME}",
+            "<p><b>Dürer</b>: the test bed of the Dürer renderer of <i>Computer Graphics: "
+            "Principles and Practice</i> (3rd ed.), chapter 3.</p>"
+            "<p>Every dot and segment is what <tt>durer_core.render()</tt> returned; "
+            "hover one to see where it came from.</p>")
+
+    def _error(self, title: str, text: str) -> None:
+        QMessageBox.critical(self, title, text)
+
+    # -- Qt overrides ---------------------------------------------------------------------
+    def dragEnterEvent(self, event) -> None:
+        if _dropped_path(event.mimeData()):
+            event.acceptProposedAction()
         else:
-            self.setWindowTitle(f"{name} (built in) — {APP_NAME}")
+            event.ignore()
+
+    def dropEvent(self, event) -> None:
+        path = _dropped_path(event.mimeData())
+        if path:
+            event.acceptProposedAction()
+            self.open_model(path)
 
     def eventFilter(self, watched, event) -> bool:
         if event.type() == QEvent.Type.Leave and watched is self.paper.viewport():
@@ -198,26 +335,19 @@ class MainWindow(ActionsMixin, FilesMixin, ViewMixin, RotateMixin, QMainWindow):
             self._fitted = True
             QTimer.singleShot(0, self.paper.fit_picture)   # once the layout has a size
 
-    def fit(self) -> None:
-        self.paper.fit_picture()
-
-    def true_scale(self) -> None:
-        self.paper.true_scale()
-
-    def _error(self, title: str, text: str) -> None:
-        QMessageBox.critical(self, title, text)
-
-    def about(self) -> None:
-        QMessageBox.about(
-            self, f"About {APP_NAME}",
-            "<p><b>Dürer</b>: the test bed of the Dürer renderer of <i>Computer Graphics: "
-            "Principles and Practice</i> (3rd ed.), chapter 3.</p>"
-            "<p>Every dot and segment is what <tt>durer_core.render()</tt> returned; "
-            "hover one to see where it came from.</p>")
-
     def closeEvent(self, event: QCloseEvent) -> None:
         self.stop_play()
-        self._end_busy()
+        self.clock.end_busy()
         if self._persist:
             prefs.settings().setValue("geometry", self.saveGeometry())
         super().closeEvent(event)
+
+
+def _dropped_path(mime) -> str | None:
+    """The first local file among the dropped URLs, or None."""
+    if not mime.hasUrls():
+        return None
+    for url in mime.urls():
+        if url.isLocalFile() and os.path.isfile(url.toLocalFile()):
+            return url.toLocalFile()
+    return None

@@ -81,7 +81,7 @@ def test_export_json_rotate_is_n_clicks(tmp_path, qtbot):
     w.set_plane("yz")
     w.set_precision("exact")
     for _ in range(7):
-        w.rotate_minus_action.trigger()
+        w.controls.rotate_minus_action.trigger()
     check_json(doc, w.current_drawing())
     near = dc.render(dc.cube().rotated("yz", -0.35))
     assert np.abs(np.array([d["mm"] for d in doc["dots"]]) - near.dots).max() < 1e-12
@@ -316,9 +316,9 @@ def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
     path = str(ROOT / "models" / "book-sample.durer")
     w = cli.open_window(cli.parse_args([path, "--plane", "yz", "--rotate", "2"]))
     qtbot.addWidget(w)
-    assert w.plane() == "yz" and w.plane_box.currentText() == "yz"
-    assert w.scene.rotation.total("yz") == pytest.approx(0.1)
-    assert np.any(w.scene.offset)                         # placed in front of the eye
+    assert w.plane() == "yz" and w.controls.plane_box.currentText() == "yz"
+    assert w.controller.state.rotation.total("yz") == pytest.approx(0.1)
+    assert np.any(w.controller.state.offset)                         # placed in front of the eye
     from app import settings as prefs
     assert prefs.recent_files() == [path]
     assert sys.excepthook is last_resort_hook            # ours, not pytest-qt's
@@ -326,4 +326,4 @@ def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
     prefs.set_bool("keep_file_coordinates", True)
     w2 = cli.open_window(cli.parse_args([path]))
     qtbot.addWidget(w2)
-    assert not np.any(w2.scene.offset) and w2.keep_coords_action.isChecked()
+    assert not np.any(w2.controller.state.offset) and w2.controls.keep_coords_action.isChecked()

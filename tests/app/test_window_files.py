@@ -31,23 +31,23 @@ def choose(monkeypatch, path, seen=None):
         if seen is not None:
             seen.update(start=start, filters=filters)
         return path, "Models"
-    monkeypatch.setattr("app.files_ui.QFileDialog.getOpenFileName", ask)
+    monkeypatch.setattr("app.dialogs.QFileDialog.getOpenFileName", ask)
 
 
 def test_open_through_the_dialog(window, monkeypatch, in_front):
     seen = {}
     choose(monkeypatch, in_front, seen)
-    window.open_action.trigger()
+    window.controls.open_action.trigger()
     loaded = dc.load_model(in_front)
-    assert window.scene.loaded == loaded and window.scene.path == in_front
+    assert window.controller.state.loaded == loaded and window.controller.state.path == in_front
     assert max_diff(window.current_drawing(), dc.render(loaded)) == 0.0
-    assert not np.any(window.scene.offset)                       # already in front
+    assert not np.any(window.controller.state.offset)                       # already in front
     assert window.windowTitle() == "tetra (tetra.durer) — Dürer"
     assert seen["filters"].startswith("Models (*.durer *.txt *.obj *.off *.ply)")
     assert "All files (*)" in seen["filters"]
     assert prefs.recent_files() == [in_front]
     # the next dialog starts in the folder the last file came from
-    window.open_action.trigger()
+    window.controls.open_action.trigger()
     assert seen["start"] == os.path.dirname(in_front)
     assert window.status.counts.text().startswith("4 vertices · 5 edges")
 
@@ -55,27 +55,27 @@ def test_open_through_the_dialog(window, monkeypatch, in_front):
 def test_a_bad_file_changes_nothing(window, monkeypatch, boxes, tmp_path):
     # an auto-placed model, so a failed open that reset the placement would show
     assert window.open_model(str(MODELS / "book-sample.durer"))
-    assert np.any(window.scene.offset) and window.scene.placed_by == "auto"
+    assert np.any(window.controller.state.offset) and window.controller.state.placed_by == "auto"
     placement = window.status.placement.text()
     window.rotate_step(+1)
     window.rotate_step(+1)
-    before = (window.scene.loaded, window.scene.rotation.matrix.copy(),
-              window.scene.offset.copy(), window.current_drawing(), window.windowTitle(),
+    before = (window.controller.state.loaded, window.controller.state.rotation.matrix.copy(),
+              window.controller.state.offset.copy(), window.current_drawing(), window.windowTitle(),
               prefs.recent_files())
     bad = tmp_path / "bad.durer"
     bad.write_text("name: bad\nvertTable:\n0 0 0 1\n1 0 0 2\n2 0 zero 3\n", encoding="utf-8")
     choose(monkeypatch, str(bad))
-    window.open_action.trigger()
+    window.controls.open_action.trigger()
     assert len(boxes) == 1
     title, text = boxes[0]
     assert f"{bad}:5:" in text                           # the loader's file and line
-    after = (window.scene.loaded, window.scene.rotation.matrix, window.scene.offset,
+    after = (window.controller.state.loaded, window.controller.state.rotation.matrix, window.controller.state.offset,
              window.current_drawing(), window.windowTitle(), prefs.recent_files())
     assert after[0] is before[0] and after[3] is before[3]
     assert np.array_equal(after[1], before[1]) and np.array_equal(after[2], before[2])
     assert after[4:] == before[4:]
-    assert window.scene.rotation.total("xy") == pytest.approx(0.1)
-    assert window.scene.placed_by == "auto" and window.status.placement.text() == placement
+    assert window.controller.state.rotation.total("xy") == pytest.approx(0.1)
+    assert window.controller.state.placed_by == "auto" and window.status.placement.text() == placement
 
 
 @pytest.mark.parametrize("name, error", [
@@ -88,22 +88,22 @@ def test_unreadable_files_show_a_message(window, boxes, tmp_path, name, error):
     before = window.current_drawing()
     assert not window.open_model(str(tmp_path / name))
     assert len(boxes) == 1 and error in boxes[0][1] and name in boxes[0][1]
-    assert window.current_drawing() is before and window.scene.path is None
+    assert window.current_drawing() is before and window.controller.state.path is None
 
 
 def test_an_origin_centred_model_is_placed_in_front(window, monkeypatch):
     path = str(MODELS / "book-sample.durer")
     choose(monkeypatch, path)
-    window.open_action.trigger()
+    window.controls.open_action.trigger()
     loaded = dc.load_model(path)
-    view = window.scene.view
+    view = window.controller.state.view
     assert dc.needs_framing(loaded, view)
-    assert np.array_equal(window.scene.offset, dc.frame_offset(loaded, view))
+    assert np.array_equal(window.controller.state.offset, dc.frame_offset(loaded, view))
     shown = window.displayed_model()
     assert np.allclose(shown.bounding_box_center()[:2], 0.0)          # on the line of sight
     assert shown.vertices[:, 2].min() > view.near
     assert shown.edges.tolist() == loaded.edges.tolist()
-    assert np.allclose(shown.vertices - loaded.vertices, window.scene.offset)   # moved only
+    assert np.allclose(shown.vertices - loaded.vertices, window.controller.state.offset)   # moved only
     d = window.current_drawing()
     assert max_diff(d, dc.render(dc.frame_model(loaded, view))) == 0.0
     assert len(d.dots) == 8 and d.n_clipped == 0
@@ -114,17 +114,17 @@ def test_an_origin_centred_model_is_placed_in_front(window, monkeypatch):
 
 
 def test_the_book_cube_is_never_moved(window):
-    assert not np.any(window.scene.offset) and window.scene.placed_by == ""
+    assert not np.any(window.controller.state.offset) and window.controller.state.placed_by == ""
     path = str(MODELS / "cube.durer")
     assert window.open_model(path)
-    assert not np.any(window.scene.offset)
+    assert not np.any(window.controller.state.offset)
     assert max_diff(window.current_drawing(), dc.render(dc.cube())) < 1e-12
 
 
 def test_rotation_turns_the_placed_model_about_its_centre(window, tmp_path):
     v, e = centred_cube(side=3.0)
     window.open_model(write_tagged(tmp_path / "c.durer", v, e))
-    placed = window.scene.placed()
+    placed = window.controller.state.placed()
     window.set_plane("xz")
     window.rotate_step(+1, count=3)
     expected = dc.render(placed.rotated("xz", 0.15))
@@ -135,28 +135,28 @@ def test_keep_file_coordinates(window, tmp_path, qtbot):
     v, e = centred_cube()
     path = write_tagged(tmp_path / "c.durer", v, e)
     window.open_model(path)
-    assert np.any(window.scene.offset)
-    window.keep_coords_action.trigger()
+    assert np.any(window.controller.state.offset)
+    window.controls.keep_coords_action.trigger()
     assert prefs.get_bool("keep_file_coordinates")
-    assert not np.any(window.scene.offset)
+    assert not np.any(window.controller.state.offset)
     assert max_diff(window.current_drawing(), dc.render(dc.load_model(path))) == 0.0
     assert window.status.placement.text() == "not moved"
     # a new window remembers the preference, and a file opened there stays put
     w2 = MainWindow()
     qtbot.addWidget(w2)
-    assert w2.keep_coords_action.isChecked()
+    assert w2.controls.keep_coords_action.isChecked()
     w2.open_model(path)
-    assert not np.any(w2.scene.offset)
-    window.keep_coords_action.trigger()                  # back to automatic placement
-    assert np.array_equal(window.scene.offset, dc.frame_offset(window.scene.loaded,
-                                                               window.scene.view))
+    assert not np.any(w2.controller.state.offset)
+    window.controls.keep_coords_action.trigger()                  # back to automatic placement
+    assert np.array_equal(window.controller.state.offset, dc.frame_offset(window.controller.state.loaded,
+                                                               window.controller.state.view))
 
 
 def test_frame_model_on_demand_keeps_the_rotation(window):
     window.rotate_step(+1)
-    window.frame_action.trigger()
+    window.controls.frame_action.trigger()
     offset = dc.frame_offset(dc.cube(), dc.View())
-    assert np.array_equal(window.scene.offset, offset)
+    assert np.array_equal(window.controller.state.offset, offset)
     expected = dc.render(dc.cube().translated(offset).rotated("xy", 0.05))
     assert max_diff(window.current_drawing(), expected) <= 1e-12
     assert window.status.placement.text().startswith("framed: moved")
@@ -167,9 +167,9 @@ def test_reload_reads_the_edited_file_and_keeps_the_rotation(window, boxes, in_f
     window.rotate_step(+1)
     text = Path(in_front).read_text()
     Path(in_front).write_text(text.replace("3 -0.2 0.3 3.0", "3 -0.25 0.35 3.0"))
-    window.reload_action.trigger()
-    assert window.scene.loaded.vertices[3].tolist() == [-0.25, 0.35, 3.0]
-    assert window.scene.rotation.total("xy") == pytest.approx(0.05)
+    window.controls.reload_action.trigger()
+    assert window.controller.state.loaded.vertices[3].tolist() == [-0.25, 0.35, 3.0]
+    assert window.controller.state.rotation.total("xy") == pytest.approx(0.05)
     expected = dc.render(dc.load_model(in_front).rotated("xy", 0.05))
     assert max_diff(window.current_drawing(), expected) <= 1e-12
     # a file broken in the editor: a message, and the last good model stays
@@ -203,17 +203,17 @@ def test_open_recent(window, tmp_path, in_front):
     for p in paths:
         window.open_model(p)
     window.rebuild_recent_menu()
-    entries = [a for a in window.recent_menu.actions() if a.data()]
+    entries = [a for a in window.controls.recent_menu.actions() if a.data()]
     assert [a.data() for a in entries] == paths[::-1][:prefs.MAX_RECENT]
     assert entries[0].text().startswith("&1  m9.durer")
     os.remove(paths[8])
     window.rebuild_recent_menu()
-    entries = [a for a in window.recent_menu.actions() if a.data()]
+    entries = [a for a in window.controls.recent_menu.actions() if a.data()]
     assert not entries[1].isEnabled() and "(missing)" in entries[1].text()
     entries[3].trigger()                                   # m6
-    assert window.scene.path == paths[6]
+    assert window.controller.state.path == paths[6]
     assert prefs.recent_files()[:2] == [paths[6], paths[9]]
-    clear = [a for a in window.recent_menu.actions() if a.text() == "Clear list"][0]
+    clear = [a for a in window.controls.recent_menu.actions() if a.text() == "Clear list"][0]
     clear.trigger()
     assert prefs.recent_files() == []
 
@@ -238,32 +238,32 @@ def test_dropping_a_file_opens_it(window, in_front):
     window.dragEnterEvent(enter)
     assert enter.isAccepted()
     window.dropEvent(drop)
-    assert window.scene.path == in_front
+    assert window.controller.state.path == in_front
 
 
 def test_drops_reach_the_window_through_qt(window, in_front):
-    """The drag and drop handlers live in a mixin (app/files_ui.py): Qt's own event
-    dispatch must find them, not only a direct call."""
+    """Qt's own event dispatch must find the window's drag and drop handlers, not
+    only a direct call."""
     enter, drop, _mime = drag_events(in_front)
     QApplication.sendEvent(window, enter)
     assert enter.isAccepted()
     QApplication.sendEvent(window, drop)
-    assert window.scene.path == in_front
+    assert window.controller.state.path == in_front
 
 
 def test_save_model_as_writes_the_displayed_model(window, monkeypatch, tmp_path):
     window.frame_model()
     window.rotate_step(+1, count=4)
-    monkeypatch.setattr("app.files_ui.QFileDialog.getSaveFileName",
+    monkeypatch.setattr("app.dialogs.QFileDialog.getSaveFileName",
                         lambda *a: (str(tmp_path / "posed"), "Dürer model (*.durer)"))
-    window.save_action.trigger()
+    window.controls.save_action.trigger()
     back = dc.load_model(str(tmp_path / "posed.durer"))
     shown = window.displayed_model()
     assert np.array_equal(back.edges, shown.edges)
     assert np.abs(back.vertices - shown.vertices).max() <= 1e-12
     # and opening what was saved shows the same picture, unmoved
     window.open_model(str(tmp_path / "posed.durer"))
-    assert not np.any(window.scene.offset)
+    assert not np.any(window.controller.state.offset)
 
 
 def test_save_errors_go_to_a_message_box(window, boxes, tmp_path):
@@ -283,6 +283,26 @@ def test_every_shipped_model_opens_and_rotates(window, boxes, name):
 
 
 def test_reload_is_only_offered_for_a_file(window, in_front):
-    assert not window.reload_action.isEnabled()
+    assert not window.controls.reload_action.isEnabled()
     window.open_model(in_front)
-    assert window.reload_action.isEnabled()
+    assert window.controls.reload_action.isEnabled()
+
+
+def test_from_model_shows_a_model_as_if_opened_from_a_file(qtbot, tmp_path):
+    v, e = centred_cube()
+    path = write_tagged(tmp_path / "c.durer", v, e, name="centred")
+    opened = MainWindow(persist=False)
+    qtbot.addWidget(opened)
+    assert opened.open_model(path)
+    w = MainWindow.from_model(dc.load_model(path))
+    qtbot.addWidget(w)
+    assert max_diff(w.current_drawing(), opened.current_drawing()) == 0.0    # placed
+    assert w.status.placement.text() == opened.status.placement.text()
+    assert w.windowTitle() == "centred (no file) — Dürer"
+    d = w.current_drawing()
+    assert w.paper.item_tooltip_at(QPointF(*d.dots[0])) == \
+        opened.paper.item_tooltip_at(QPointF(*d.dots[0]))
+    assert w.rotate_step(+1)
+    expected = dc.render(opened.displayed_model().rotated("xy", 0.05))
+    assert max_diff(w.current_drawing(), expected) <= 1e-12
+    assert not w.controls.reload_action.isEnabled()

@@ -19,7 +19,7 @@ from app import cli, paper as paper_mod, statusbar, style
 from app import graphpaper as gp
 from app.dialogs import ViewDialog
 from app.export import export_picture
-from app.state import Scene, step_rotation
+from app.controller import Controller
 from app.window import SAVE_FILTER, MainWindow
 
 from .conftest import centred_cube, max_diff, write_tagged
@@ -27,8 +27,8 @@ from .conftest import centred_cube, max_diff, write_tagged
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def make(qtbot, scene=None):
-    w = MainWindow(scene, persist=False)
+def make(qtbot, model=None):
+    w = MainWindow(persist=False) if model is None else MainWindow.from_model(model)
     qtbot.addWidget(w)
     w.show()
     qtbot.waitExposed(w)
@@ -36,42 +36,42 @@ def make(qtbot, scene=None):
 
 
 def checked(w):
-    return [p for p, a in w.precision_actions.items() if a.isChecked()]
+    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
 
 
 # -- 1. the Precision menu ticks exactly the scene's precision ----------------------
 def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxes):
     huge = dc.Model([(0, 0, 2), (1e299, 0, 1e299)], [(0, 1)], name="huge")
-    w = make(qtbot, Scene(loaded=huge))
+    w = make(qtbot, huge)
     for _ in range(2):                                  # refused twice, both times clean
-        w.precision_actions["float32"].trigger()
-        assert w.scene.precision == "float64"
+        w.controls.precision_actions["float32"].trigger()
+        assert w.controller.state.precision == "float64"
         assert checked(w) == ["float64"]
-        assert w.precision_actions["float32"].actionGroup().checkedAction() \
-            is w.precision_actions["float64"]
+        assert w.controls.precision_actions["float32"].actionGroup().checkedAction() \
+            is w.controls.precision_actions["float64"]
     assert len(boxes) == 2                              # the second try was not ignored
     w.set_view(dc.View())                               # any other change...
-    w._adopt(Scene())                                   # ...then a model float32 can draw
-    w.precision_actions["float32"].trigger()
-    assert w.scene.precision == "float32" and checked(w) == ["float32"]
+    w.controller.show_model(dc.cube())                  # ...then a model float32 can draw
+    w.controls.precision_actions["float32"].trigger()
+    assert w.controller.state.precision == "float32" and checked(w) == ["float32"]
 
 
 # -- 2. Rotate uses the angle the step box shows ------------------------------------
 def test_rotate_uses_a_typed_step_without_enter(qtbot):
     w = make(qtbot)
-    le = w.step_box.lineEdit()
-    w.step_box.setFocus()
+    le = w.controls.step_box.lineEdit()
+    w.controls.step_box.setFocus()
     le.selectAll()
     qtbot.keyClicks(le, "0.2")                          # no Enter
-    button = w.toolbar.widgetForAction(w.rotate_plus_action)
+    button = w.controls.toolbar.widgetForAction(w.controls.rotate_plus_action)
     qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
-    assert w.scene.rotation.total("xy") == pytest.approx(0.2)
+    assert w.controller.state.rotation.total("xy") == pytest.approx(0.2)
     assert max_diff(w.current_drawing(), dc.render(dc.cube().rotated("xy", 0.2))) <= 1e-12
 
 
 def test_a_comma_in_the_step_is_a_decimal_point_not_a_thousands_separator(qtbot):
     w = make(qtbot)
-    le = w.step_box.lineEdit()
+    le = w.controls.step_box.lineEdit()
     le.selectAll()
     qtbot.keyClicks(le, "0,3")
     qtbot.keyClick(le, Qt.Key.Key_Return)
@@ -136,10 +136,10 @@ def test_an_unnamed_model_is_called_after_its_file(qtbot, tmp_path, monkeypatch)
     path.write_text("v 0 0 2\nv 1 0 2\nv 0 1 2\nl 1 2\nl 2 3\n", encoding="utf-8")
     w = make(qtbot)
     assert w.open_model(str(path))
-    assert w.scene.name == "house"
+    assert w.controller.state.name == "house"
     assert w.windowTitle().startswith("house (house.obj)")
     seen = []
-    monkeypatch.setattr("app.files_ui.QFileDialog.getSaveFileName",
+    monkeypatch.setattr("app.dialogs.QFileDialog.getSaveFileName",
                         lambda parent, title, start, filters: (seen.append(start), ("", ""))[1])
     w.save_dialog()
     w.export_dialog()
@@ -169,9 +169,9 @@ def test_the_timing_field_names_the_precision_in_use(qtbot, precision):
 
 
 def test_play_stops_with_a_message_when_a_frame_is_too_slow(qtbot, monkeypatch):
-    monkeypatch.setattr("app.window.PLAY_MAX_FRAME_S", 0.0)
+    monkeypatch.setattr("app.play.PLAY_MAX_FRAME_S", 0.0)
     w = make(qtbot)
-    w.play_action.trigger()
+    w.controls.play_action.trigger()
     qtbot.waitUntil(lambda: not w.is_playing(), timeout=3000)
     assert "Play stopped" in w.statusBar().currentMessage()
 
@@ -179,11 +179,11 @@ def test_play_stops_with_a_message_when_a_frame_is_too_slow(qtbot, monkeypatch):
 def test_exact_renders_show_a_busy_cursor(qtbot, monkeypatch):
     w = make(qtbot)
     calls = []
-    monkeypatch.setattr("app.window.QApplication.setOverrideCursor",
+    monkeypatch.setattr("app.play.QApplication.setOverrideCursor",
                         lambda c: calls.append(c.shape()))
-    monkeypatch.setattr("app.window.QApplication.restoreOverrideCursor",
+    monkeypatch.setattr("app.play.QApplication.restoreOverrideCursor",
                         lambda: calls.append("restore"))
-    w.precision_actions["exact"].trigger()
+    w.controls.precision_actions["exact"].trigger()
     assert calls == [Qt.CursorShape.WaitCursor]           # until the slow paint is done
     qtbot.waitUntil(lambda: calls == [Qt.CursorShape.WaitCursor, "restore"], timeout=3000)
 
@@ -191,17 +191,17 @@ def test_exact_renders_show_a_busy_cursor(qtbot, monkeypatch):
 def test_draw_time_includes_painting_the_canvas(qtbot):
     w = make(qtbot)
     w.rotate_step(+1)
-    render_s, update_s = w._pending_cost           # what the click measured, whatever
+    render_s, update_s = w.clock.pending           # what the click measured, whatever
     w.paper.painted.emit(0.25)                     # as the view's next repaint reports
     assert w.status.timing.text() == (f"float64: render {statusbar.format_ms(render_s)}"
                                       f" · draw {statusbar.format_ms(update_s + 0.25)}")
-    assert w._last_cost_s == render_s + update_s + 0.25
-    assert w._pending_cost is None                 # one repaint is counted once
+    assert w.clock.last_s == render_s + update_s + 0.25
+    assert w.clock.pending is None                 # one repaint is counted once
 
 
 def test_play_stops_when_painting_a_frame_is_too_slow(qtbot):
     w = make(qtbot)
-    w.play_action.trigger()
+    w.controls.play_action.trigger()
     w.rotate_step(+1)
     w.paper.painted.emit(0.8)                      # a 28 000-edge model's repaint
     assert not w.is_playing()
@@ -219,7 +219,7 @@ def test_rotation_field_names_the_right_menu_and_shows_the_whole_text(qtbot):
     w.resize(480, 320)
     qtbot.waitUntil(lambda: w.width() <= 600)
     QApplication.processEvents()
-    full = "rotation: " + w.scene.rotation.describe()
+    full = "rotation: " + w.controller.state.rotation.describe()
     assert w.status.rotation.text() == full
     if w.status.rotation.is_elided():
         assert w.status.rotation.toolTip().startswith(full)
@@ -256,7 +256,7 @@ def QLabel_text(lab):
 def test_zooming_by_keys_blanks_a_cursor_position_that_is_no_longer_true(qtbot):
     w = make(qtbot)
     w.status.update_cursor(731.11, -460.0)
-    w.zoom_in_action.trigger()                      # the mouse is not over the paper
+    w.controls.zoom_in_action.trigger()                      # the mouse is not over the paper
     assert "—" in w.status.cursor.text()
 
 
@@ -264,9 +264,7 @@ def test_zooming_by_keys_blanks_a_cursor_position_that_is_no_longer_true(qtbot):
 def test_tooltip_of_a_placed_model_gives_the_file_coordinates(qtbot):
     v, e = centred_cube(1.0)
     w = make(qtbot)
-    scene = Scene(loaded=dc.Model(v, e, name="centred"))
-    scene.place()
-    assert w._adopt(scene)
+    assert w.controller.show_model(dc.Model(v, e, name="centred"))     # placed
     d = w.current_drawing()
     i = int(d.dot_vertices[0])
     tip = w.paper.item_tooltip_at(QPointF(*d.dots[0]))
@@ -275,7 +273,7 @@ def test_tooltip_of_a_placed_model_gives_the_file_coordinates(qtbot):
     assert f"(file: {file})" in tip
     assert f"{shown[2]:g}" in tip                     # the moved z comes first
     # the cube, not moved, has no "file:" part
-    assert w._adopt(Scene())
+    assert w.controller.show_model(dc.cube())
     assert "file:" not in w.paper.item_tooltip_at(QPointF(*w.current_drawing().dots[0]))
 
 
@@ -283,9 +281,8 @@ def test_tooltip_of_a_placed_model_gives_the_file_coordinates(qtbot):
 def test_an_empty_picture_says_so_with_a_hint(qtbot):
     v, e = centred_cube(1.0)
     w = make(qtbot)
-    scene = Scene(loaded=dc.Model(v, e))
-    scene.place(keep_file_coordinates=True)
-    assert w._adopt(scene)
+    w.controller.set_keep_file_coordinates(True)
+    assert w.controller.show_model(dc.Model(v, e))
     assert "nothing in view" in w.status.counts.text()
     assert "Frame model (Ctrl+F)" in w.status.counts.text()
     w.frame_model()
@@ -296,9 +293,7 @@ def test_a_tiny_model_placement_does_not_claim_80_percent(qtbot):
     s = 1e-9
     v = [(-s, -s, -s), (s, -s, -s), (s, s, s), (-s, s, s)]
     w = make(qtbot)
-    scene = Scene(loaded=dc.Model(v, [(0, 1), (1, 2), (2, 3)]))
-    scene.place()
-    assert w._adopt(scene)
+    assert w.controller.show_model(dc.Model(v, [(0, 1), (1, 2), (2, 3)]))     # placed
     tip = w.status.placement.toolTip()
     assert "80 %" not in tip and "less than 1 %" in tip
 
@@ -310,7 +305,7 @@ def test_a_model_too_big_to_place_opens_in_file_coordinates(qtbot, tmp_path, box
     w = make(qtbot)
     assert w.open_model(path)
     assert not boxes
-    assert not np.any(w.scene.offset)
+    assert not np.any(w.controller.state.offset)
     assert "file coordinates" in w.statusBar().currentMessage()
     assert "cannot be placed" in w.status.placement.text()
     assert not w.frame_model() and not boxes          # on demand: a message, no box
@@ -319,12 +314,12 @@ def test_a_model_too_big_to_place_opens_in_file_coordinates(qtbot, tmp_path, box
 
 def test_a_rotation_past_the_coordinate_limit_is_refused_in_the_status_bar(qtbot, boxes):
     big = dc.Model([(-1e300, -1e300, 1.0), (1e300, 1e300, 2.0)], [(0, 1)])
-    w = make(qtbot, Scene(loaded=big))
+    w = make(qtbot, big)
     before = w.current_drawing()
     assert not w.rotate_step(+1, count=16)              # 0.8 rad: the corner passes 1e300
     assert not boxes
     assert w.statusBar().currentMessage().startswith("Cannot rotate further")
-    assert w.current_drawing() is before and w.scene.rotation.is_identity()
+    assert w.current_drawing() is before and w.controller.state.rotation.is_identity()
 
 
 def test_cli_rotation_past_the_limit_is_one_line_exit_2(tmp_path, capsys):
@@ -343,16 +338,17 @@ def test_rotate_count_is_bounded(capsys):
 
 
 def test_many_steps_are_exactly_the_clicks_and_one_turn_by_the_total():
-    r = dc.Rotation()
-    step_rotation(r, "xz", 0.05, -100_000)
-    assert r.total("xz") == pytest.approx(-5_000.0)
-    got = dc.render(r.apply(dc.cube()))
-    assert max_diff(got, dc.render(dc.cube().rotated("xz", -5_000.0))) <= 1e-9
-    a, b = dc.Rotation(), dc.Rotation()
-    step_rotation(a, "xy", 0.05, 2000)
+    c = Controller()                     # what --rotate -100000 --plane xz drives
+    c.set_plane("xz")
+    assert c.rotate(+1, count=-100_000)
+    assert c.state.rotation.total("xz") == pytest.approx(-5_000.0)
+    assert max_diff(c.drawing, dc.render(dc.cube().rotated("xz", -5_000.0))) <= 1e-9
+    a, b = Controller(), Controller()
+    a.rotate(+1, count=2000)
     for _ in range(2000):
-        b.step("xy", 0.05)
-    assert np.array_equal(a.matrix, b.matrix)
+        b.rotate(+1)
+    assert np.array_equal(a.state.rotation.matrix, b.state.rotation.matrix)
+    assert max_diff(a.drawing, b.drawing) == 0.0
 
 
 # -- 14. Save model as / the View dialog's numbers -----------------------------------
@@ -368,7 +364,7 @@ def test_save_offers_and_writes_only_the_tagged_format(qtbot, tmp_path, boxes):
 
 def test_a_no_suffix_name_from_the_dialog_gets_durer(qtbot, tmp_path, monkeypatch):
     w = make(qtbot)
-    monkeypatch.setattr("app.files_ui.QFileDialog.getSaveFileName",
+    monkeypatch.setattr("app.dialogs.QFileDialog.getSaveFileName",
                         lambda *a: (str(tmp_path / "mine"), "Dürer models (*.durer *.txt)"))
     w.save_dialog()
     assert (tmp_path / "mine.durer").exists()
@@ -395,7 +391,7 @@ def test_view_dialog_note_has_normal_contrast(qtbot):
 def test_ctrl_equals_zooms_in(qtbot):
     w = make(qtbot)
     keys = [k.toString(QKeySequence.SequenceFormat.PortableText)
-            for k in w.zoom_in_action.shortcuts()]
+            for k in w.controls.zoom_in_action.shortcuts()]
     assert "Ctrl+=" in keys and "Ctrl++" in keys
 
 

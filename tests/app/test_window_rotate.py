@@ -9,21 +9,20 @@ from PySide6.QtCore import Qt
 from PySide6.QtGui import QKeySequence
 
 import durer_core as dc
-from app.state import Scene
 from app.window import MainWindow
 
 from .conftest import max_diff
 
 
 def click(qtbot, window, action):
-    button = window.toolbar.widgetForAction(action)
+    button = window.controls.toolbar.widgetForAction(action)
     assert button is not None and button.isVisible()
     qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
 
 
 def test_rotate_button_draws_the_core_rotation_by_one_step(qtbot, window):
     before = window.current_drawing()
-    click(qtbot, window, window.rotate_plus_action)
+    click(qtbot, window, window.controls.rotate_plus_action)
     expected = dc.render(dc.cube().rotated("xy", 0.05))
     assert max_diff(window.current_drawing(), expected) <= 1e-12
     assert max_diff(window.current_drawing(), before) > 1.0       # it did move
@@ -31,26 +30,26 @@ def test_rotate_button_draws_the_core_rotation_by_one_step(qtbot, window):
 
 
 def test_minus_step_in_another_plane_with_another_step(qtbot, window):
-    window.plane_box.setCurrentText("yz")
-    window.step_box.setValue(0.1)
+    window.controls.plane_box.setCurrentText("yz")
+    window.controls.step_box.setValue(0.1)
     assert window.plane() == "yz" and window.step() == pytest.approx(0.1)
-    click(qtbot, window, window.rotate_minus_action)
-    click(qtbot, window, window.rotate_minus_action)
+    click(qtbot, window, window.controls.rotate_minus_action)
+    click(qtbot, window, window.controls.rotate_minus_action)
     expected = dc.render(dc.cube().rotated("yz", -0.2))
     assert max_diff(window.current_drawing(), expected) <= 1e-12
     assert "yz -0.200 rad" in window.status.rotation.text()
 
 
 def test_clicks_in_two_planes_premultiply_about_the_loaded_centre(qtbot, window):
-    click(qtbot, window, window.rotate_plus_action)                # xy
+    click(qtbot, window, window.controls.rotate_plus_action)                # xy
     window.set_plane("xz")
-    click(qtbot, window, window.rotate_plus_action)
+    click(qtbot, window, window.controls.rotate_plus_action)
     r = dc.plane_rotation("xz", 0.05) @ dc.plane_rotation("xy", 0.05)
     expected = dc.render(dc.cube().transformed(r, dc.cube().bounding_box_center()))
     assert max_diff(window.current_drawing(), expected) <= 1e-12
     # the per-plane sums, and (the core's describe) the net turn they make
     text = window.status.rotation.text()
-    assert text == "rotation: " + window.scene.rotation.describe()
+    assert text == "rotation: " + window.controller.state.rotation.describe()
     assert "xy +0.050" in text and "xz +0.050" in text
 
 
@@ -64,12 +63,12 @@ def test_plus_step_in_xy_turns_the_picture_clockwise_as_the_tooltip_says(window)
     window.rotate_step(+1)
     turn = np.angle(np.exp(1j * (angles(window.current_drawing()) - a0)))
     assert np.allclose(turn, -0.05, atol=1e-12)
-    tip = window.rotate_plus_action.toolTip()
+    tip = window.controls.rotate_plus_action.toolTip()
     assert "clockwise" in tip and "counter" not in tip
-    assert "counter-clockwise" in window.rotate_minus_action.toolTip()
+    assert "counter-clockwise" in window.controls.rotate_minus_action.toolTip()
     window.set_plane("yz")
-    assert "xy" not in window.rotate_plus_action.toolTip()
-    assert "away" in window.rotate_plus_action.toolTip()
+    assert "xy" not in window.controls.rotate_plus_action.toolTip()
+    assert "away" in window.controls.rotate_plus_action.toolTip()
 
 
 def test_plus_step_in_yz_raises_the_front_face(window):
@@ -83,40 +82,39 @@ def test_plus_step_in_yz_raises_the_front_face(window):
 def test_shortcuts_are_the_documented_ones(window):
     def keys(a):
         return a.shortcut().toString(QKeySequence.SequenceFormat.PortableText)
-    assert keys(window.rotate_plus_action) == "R"
-    assert keys(window.rotate_minus_action) == "Shift+R"
-    assert keys(window.play_action) == "Space"
-    assert keys(window.reload_action) == "F5"
-    assert keys(window.open_action) == "Ctrl+O"
-    assert keys(window.fit_action) == "Ctrl+0"
-    assert keys(window.true_scale_action) == "Ctrl+1"
+    assert keys(window.controls.rotate_plus_action) == "R"
+    assert keys(window.controls.rotate_minus_action) == "Shift+R"
+    assert keys(window.controls.play_action) == "Space"
+    assert keys(window.controls.reload_action) == "F5"
+    assert keys(window.controls.open_action) == "Ctrl+O"
+    assert keys(window.controls.fit_action) == "Ctrl+0"
+    assert keys(window.controls.true_scale_action) == "Ctrl+1"
 
 
 def test_typing_r_rotates(qtbot, window):
     window.activateWindow()
     window.paper.setFocus()
     qtbot.keyClick(window.paper, Qt.Key.Key_R)
-    qtbot.waitUntil(lambda: not window.scene.rotation.is_identity(), timeout=2000)
-    assert window.scene.rotation.total("xy") == pytest.approx(0.05)
+    qtbot.waitUntil(lambda: not window.controller.state.rotation.is_identity(), timeout=2000)
+    assert window.controller.state.rotation.total("xy") == pytest.approx(0.05)
 
 
 def test_100000_clicks_equal_one_rotation_by_the_total_angle(window):
-    for _ in range(100_000):                   # the click's state path, without repaints
-        window.rotate_step(+1, render=False)
-    assert window.render_now()
+    # count=N is N clicks to the bit (tests/app/test_controller.py), one render
+    assert window.rotate_step(+1, count=100_000)
     expected = dc.render(dc.cube().rotated("xy", 100_000 * 0.05))
     assert max_diff(window.current_drawing(), expected) <= 1e-9
-    assert window.scene.rotation.total("xy") == pytest.approx(5000.0, abs=1e-9)
+    assert window.controller.state.rotation.total("xy") == pytest.approx(5000.0, abs=1e-9)
 
 
 def test_play_ticks_through_the_button_path_and_pause_stops_it(qtbot, window):
     first = window.current_drawing()
-    window.play_action.trigger()
-    assert window.is_playing() and window.play_action.text() == "Pause"
-    qtbot.waitUntil(lambda: window.scene.rotation.total("xy") >= 0.15 - 1e-12, timeout=3000)
-    window.play_action.trigger()
-    assert not window.is_playing() and window.play_action.text() == "Play"
-    steps = round(window.scene.rotation.total("xy") / 0.05)
+    window.controls.play_action.trigger()
+    assert window.is_playing() and window.controls.play_action.text() == "Pause"
+    qtbot.waitUntil(lambda: window.controller.state.rotation.total("xy") >= 0.15 - 1e-12, timeout=3000)
+    window.controls.play_action.trigger()
+    assert not window.is_playing() and window.controls.play_action.text() == "Play"
+    steps = round(window.controller.state.rotation.total("xy") / 0.05)
     assert steps >= 3
     assert max_diff(window.current_drawing(), first) > 0.5
     expected = dc.render(dc.cube().rotated("xy", steps * 0.05))
@@ -129,8 +127,8 @@ def test_play_ticks_through_the_button_path_and_pause_stops_it(qtbot, window):
 def test_reset_rotation_returns_to_the_loaded_pose(qtbot, window):
     original = window.current_drawing()
     for _ in range(7):
-        click(qtbot, window, window.rotate_plus_action)
-    window.reset_rotation_action.trigger()
+        click(qtbot, window, window.controls.rotate_plus_action)
+    window.controls.reset_rotation_action.trigger()
     assert max_diff(window.current_drawing(), original) == 0.0
     assert window.status.rotation.text() == "rotation: none"
 
@@ -142,13 +140,13 @@ def test_a_refused_render_changes_nothing(qtbot, monkeypatch):
     monkeypatch.setattr("app.window.QMessageBox.critical",
                         lambda parent, title, text: shown.append(text))
     big = dc.Model([(0, 0, 2), (1e39, 0, 1e39)], [(0, 1)], name="huge")
-    w = MainWindow(Scene(loaded=big))
+    w = MainWindow.from_model(big)
     qtbot.addWidget(w)
     before = w.current_drawing()
-    w.precision_actions["float32"].trigger()
+    w.controls.precision_actions["float32"].trigger()
     assert len(shown) == 1 and "float32" in shown[0]
-    assert w.scene.precision == "float64"
-    assert w.precision_actions["float64"].isChecked()
+    assert w.controller.state.precision == "float64"
+    assert w.controls.precision_actions["float64"].isChecked()
     assert w.current_drawing() is before
     assert "float32" in w.statusBar().currentMessage()
 
@@ -159,4 +157,4 @@ def test_step_must_be_a_positive_angle(window):
     with pytest.raises(ValueError):
         window.set_step(math.nan)
     window.set_step(0.25)
-    assert window.step_box.value() == pytest.approx(0.25)
+    assert window.controls.step_box.value() == pytest.approx(0.25)

@@ -55,25 +55,25 @@ def test_show_dots_and_segments_toggles(window):
     d = window.current_drawing()
     dot = QPointF(*d.dots[0])
     mid = QPointF(*d.segments[0].mean(axis=0))
-    window.dots_action.trigger()                        # off
-    assert not window.dots_action.isChecked()
+    window.controls.dots_action.trigger()                        # off
+    assert not window.controls.dots_action.isChecked()
     tip = window.paper.item_tooltip_at(dot)
     assert tip is None or not tip.startswith("vertex")
-    window.segments_action.trigger()                    # off
+    window.controls.segments_action.trigger()                    # off
     assert window.paper.item_tooltip_at(mid) is None
-    window.dots_action.trigger()
-    window.segments_action.trigger()
+    window.controls.dots_action.trigger()
+    window.controls.segments_action.trigger()
     assert window.paper.item_tooltip_at(dot).startswith("vertex")
     assert window.paper.item_tooltip_at(mid).startswith("edge")
 
 
 def test_fit_and_true_scale(window):
     window.paper.zoom_by(3.0)
-    window.fit_action.trigger()
+    window.controls.fit_action.trigger()
     r, vp = window.paper.picture_rect(), window.paper.viewport().rect()
     assert window.paper.px_per_mm() == pytest.approx(
         min(vp.width() / r.width(), vp.height() / r.height()))
-    window.true_scale_action.trigger()
+    window.controls.true_scale_action.trigger()
     s = window.paper.screen()
     assert window.paper.px_per_mm() == pytest.approx(
         sane_dpi(s.physicalDotsPerInch(), s.devicePixelRatio()) / 25.4)
@@ -111,10 +111,10 @@ def test_view_dialog_changes_the_window(qtbot, window, monkeypatch):
              scale="120")
         dialog.accept()
         return dialog.result() == 1
-    monkeypatch.setattr(window, "_exec_dialog", edit)
-    window.view_action.trigger()
+    monkeypatch.setattr("app.dialogs.run", edit)
+    window.controls.view_action.trigger()
     view = dc.View(-0.25, 0.25, -0.25, 0.25, far=3.0, scale=120.0)
-    assert window.scene.view == view
+    assert window.controller.state.view == view
     expected = dc.render(dc.cube(), view)
     assert max_diff(window.current_drawing(), expected) == 0.0
     assert expected.n_clipped > 0
@@ -124,9 +124,9 @@ def test_view_dialog_changes_the_window(qtbot, window, monkeypatch):
 
 def test_a_cancelled_view_dialog_changes_nothing(window, monkeypatch):
     before = window.current_drawing()
-    monkeypatch.setattr(window, "_exec_dialog", lambda dialog: False)
-    window.view_action.trigger()
-    assert window.scene.view == dc.View() and window.current_drawing() is before
+    monkeypatch.setattr("app.dialogs.run", lambda dialog: False)
+    window.controls.view_action.trigger()
+    assert window.controller.state.view == dc.View() and window.current_drawing() is before
 
 
 # -- export -----------------------------------------------------------------------------
@@ -151,8 +151,8 @@ def test_export_dialog_adds_the_chosen_suffix(window, tmp_path, monkeypatch):
     def ask(parent, title, start, filters):
         seen.update(title=title, start=start, filters=filters)
         return str(tmp_path / "picture"), "SVG drawing (*.svg)"
-    monkeypatch.setattr("app.files_ui.QFileDialog.getSaveFileName", ask)
-    window.export_action.trigger()
+    monkeypatch.setattr("app.dialogs.QFileDialog.getSaveFileName", ask)
+    window.controls.export_action.trigger()
     assert (tmp_path / "picture.svg").stat().st_size > 1000
     assert "*.png" in seen["filters"] and "*.pdf" in seen["filters"]
     assert seen["start"].endswith("cube.png")

@@ -1,6 +1,6 @@
-"""What the window shows, without Qt: the loaded model, where it is placed, how it is
-turned, the view and the precision.  The window and `--export-json` share it, so the
-JSON a script writes is the drawing the window would show.
+"""The pose and framing of what is shown, without Qt: the loaded model, where it is
+placed, how it is turned, the view and the precision.  The controller (app/controller.py)
+holds one and replaces it only by a copy the core could draw.
 
 The displayed model is always `rotation.apply(loaded.translated(offset))`: every pose
 is computed from the loaded model, never by rotating rotated coordinates.  Nothing
@@ -18,9 +18,6 @@ import numpy as np
 
 import durer_core as dc
 
-#: The formats the core reads, for file dialogs and drops.
-MODEL_SUFFIXES = (".durer", ".txt", ".obj", ".off", ".ply")
-
 #: Exercise 3.7's step, and the default of the step spin box.
 DEFAULT_STEP = 0.05
 
@@ -30,7 +27,7 @@ LOAD_ERRORS: tuple[type[BaseException], ...] = (dc.ModelFormatError, OSError, Va
 
 
 @dataclass
-class Scene:
+class ViewState:
     """loaded   : the model as read from the file (or dc.cube())
     path      : the file it came from, None for the built-in cube
     offset    : (3,) float64, the placement translation (zeros: file coordinates)
@@ -50,21 +47,21 @@ class Scene:
 
     @property
     def name(self) -> str:
-        """What to call the model: its own name, else its file's stem ("house" for
-        house.ply), else "cube" for the built-in one."""
+        """What to call the model: its own name ("cube" for dc.cube()), else its file's
+        stem ("house" for house.ply), else "untitled"."""
         if self.loaded.name.strip():
             return self.loaded.name
         if self.path:
             stem = os.path.splitext(os.path.basename(self.path))[0]
             if stem:
                 return stem
-        return "cube" if self.path is None else "untitled"
+        return "untitled"
 
     def is_moved(self) -> bool:
         """True when the shown coordinates differ from the file's (placed or turned)."""
         return bool(np.any(self.offset)) or not self.rotation.is_identity()
 
-    def copy(self) -> "Scene":
+    def copy(self) -> "ViewState":
         """A copy whose rotation can be stepped without touching this one (models and
         views are immutable and shared)."""
         c = copy.copy(self)
@@ -119,14 +116,6 @@ class Scene:
                 # the core promises finite output; never let a NaN reach the screen
                 raise ValueError("the renderer produced a non-finite coordinate")
         return d, shown, time.perf_counter() - t0
-
-
-def step_rotation(rotation: dc.Rotation, plane: str, step: float, count: int) -> None:
-    """`count` steps of `step` rad in `plane` (negative: back), exactly as `count`
-    clicks: each one through dc.Rotation.step, so the pose is bit for bit the one the
-    clicks give (about 4 microseconds a step)."""
-    if count:
-        rotation.step(plane, step, int(count))
 
 
 def drawing_to_json(model_name: str, view: dc.View, d: dc.Drawing) -> dict:

@@ -1,0 +1,324 @@
+"""The controller: everything the window shows, and every command that changes it.
+No Qt here (--export-json runs this without loading Qt, and the tests drive it with
+no window).
+
+It owns the ViewState (loaded model, file, placement, rotation, view, precision), the
+Rotate plane and step, the display options and the Picture on screen.  A command
+works on a copy of the state, renders it, and adopts it only if the core accepts it;
+then it announces, to every subscribed callback, one of:
+
+    Rendering(precision)   a render is about to start (the window may show a busy cursor)
+    Picture                the new picture, adopted
+    Refusal                nothing changed, and why (for a message box or the status bar)
+    Note                   a message that changes nothing (Saved ..., no file to reload)
+    Changed(what)          a setting that needs no render: plane, step, options, keep
+
+Announcements arrive before the command returns, so a caller that checks the return
+value sees a window that already shows the result.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import dataclass
+from typing import Callable
+
+import durer_core as dc
+
+from .messages import describe_file_error, format_offset
+from .viewstate import DEFAULT_STEP, LOAD_ERRORS, ViewState
+
+#: The display options set_option takes, and their defaults.
+OPTIONS = {"dots": True, "segments": True}
+
+
+@dataclass(frozen=True)
+class Rendering:
+    precision: str
+
+
+@dataclass(frozen=True)
+class Picture:
+    """drawing  : the dc.Drawing to draw
+    model      : the displayed dc.Model (placed and turned), for tooltips and Save
+    source     : the loaded dc.Model when its coordinates differ from `model`'s (the
+                 tooltips then give the file's too), else None
+    state      : the ViewState it was drawn from (read it, do not change it)
+    render_s   : seconds the core took
+    message    : what to say in the status bar ("" for nothing), for timeout_ms
+    """
+    drawing: dc.Drawing
+    model: dc.Model
+    source: dc.Model | None
+    state: ViewState
+    render_s: float
+    message: str = ""
+    timeout_ms: int = 0
+
+
+@dataclass(frozen=True)
+class Refusal:
+    """title      : a message box's title, with `text` in it; None when the status bar
+                    is enough (a refused rotation, an unframeable model)
+    status       : the status bar's message, for timeout_ms
+    render_failed: the core refused to draw (Play stops on it)"""
+    title: str | None
+    text: str
+    status: str
+    timeout_ms: int
+    render_failed: bool = False
+
+
+@dataclass(frozen=True)
+class Note:
+    text: str
+    timeout_ms: int
+
+
+@dataclass(frozen=True)
+class Changed:
+    what: str          # "plane", "step", "options" or "keep_file_coordinates"
+
+
+Event = Rendering | Picture | Refusal | Note | Changed
+
+
+class Controller:
+    """model : the dc.Model to show first (the book's cube by default), from `path`
+    (None: no file).  It is placed as Open would place it.  Raises the core's
+    ValueError when it cannot be drawn in `precision`."""
+
+    def __init__(self, model: dc.Model | None = None, path: str | None = None, *,
+                 keep_file_coordinates: bool = False, precision: str = "float64"):
+        self._listeners: list[Callable[[Event], None]] = []
+        self.keep_file_coordinates = bool(keep_file_coordinates)
+        self.plane = "xy"
+        self.step = DEFAULT_STEP
+        self.options = dict(OPTIONS)
+        state = ViewState(loaded=dc.cube() if model is None else model,
+                          path=None if path is None else os.path.abspath(path),
+                          precision=_checked_precision(precision))
+        state.place(self.keep_file_coordinates)
+        d, shown, render_s = state.render()
+        self.state = state
+        self.picture = _picture(state, d, shown, render_s)
+
+    # -- listening ------------------------------------------------------------------
+    def subscribe(self, listener: Callable[[Event], None]) -> None:
+        self._listeners.append(listener)
+
+    def _announce(self, event: Event) -> None:
+        for listener in list(self._listeners):
+            listener(event)
+
+    @property
+    def drawing(self) -> dc.Drawing:
+        return self.picture.drawing
+
+    @property
+    def shown(self) -> dc.Model:
+        return self.picture.model
+
+    def origin(self) -> str:
+        """Where the model came from, for the title: its file's name, "built in" for
+        the book's cube, else "no file"."""
+        if self.state.path:
+            return os.path.basename(self.state.path)
+        return "built in" if self.state.loaded == dc.cube() else "no file"
+
+    # -- models in and out ------------------------------------------------------------
+    def open(self, path: str) -> bool:
+        """Load `path` and show it, placed, unrotated, in the view and precision in use.
+        A file that cannot be read changes nothing."""
+        path = os.path.abspath(path)
+        try:
+            model = dc.load_model(path)
+        except LOAD_ERRORS as e:
+            self._announce(Refusal("Cannot open model", describe_file_error(path, e),
+                                   f"Could not open {os.path.basename(path)}", 10000))
+            return False
+        return self.show_model(model, path)
+
+    def show_model(self, model: dc.Model, path: str | None = None) -> bool:
+        """Show `model` exactly as if it had been opened from `path` (None: no file)."""
+        state = ViewState(loaded=model, path=None if path is None else os.path.abspath(path),
+                          view=self.state.view, precision=self.state.precision)
+        state.place(self.keep_file_coordinates)
+        what = f"Opened {os.path.basename(path)}" if path else f"Showing {state.name}"
+        return self._adopt(state, *self._placement_message(state, what))
+
+    def reload(self) -> bool:
+        """Read the current file again, keeping the rotation (students edit the file
+        in another window and press F5)."""
+        path = self.state.path
+        if not path:
+            who = "The built-in cube" if self.origin() == "built in" else self.state.name
+            self._announce(Note(f"{who} has no file to reload", 5000))
+            return False
+        try:
+            model = dc.load_model(path)
+        except LOAD_ERRORS as e:
+            # replaces an older "Reloaded ..." that would now say the opposite
+            self._announce(Refusal("Cannot reload model", describe_file_error(path, e),
+                                   f"Reload failed: {os.path.basename(path)} is "
+                                   "unchanged on screen", 10000))
+            return False
+        state = self.state.copy()
+        state.loaded = model
+        if state.placed_by == "frame":
+            try:
+                state.frame()
+            except ValueError:       # the edited model cannot be moved: as Open would
+                state.place(self.keep_file_coordinates)
+        else:
+            state.place(self.keep_file_coordinates)
+        return self._adopt(state, *self._placement_message(
+            state, f"Reloaded {os.path.basename(path)}"))
+
+    def save(self, path: str) -> bool:
+        """Write the displayed (placed and turned) model in the tagged format: a name
+        without a suffix gets .durer, any other suffix is refused (the core writes only
+        the tagged format, whatever the name says)."""
+        suffix = os.path.splitext(path)[1]
+        if not suffix:
+            path += dc.SAVE_SUFFIXES[0]
+        elif suffix.lower() not in dc.SAVE_SUFFIXES:
+            self._announce(Refusal(
+                "Cannot save model",
+                f"{os.path.basename(path)}: models are saved in the book's tagged format, "
+                f"as .durer (or .txt). Dürer reads {suffix} files but does not write "
+                f"them; choose a name ending in .durer.", "Not saved", 5000))
+            return False
+        try:
+            dc.save_model(self.shown, path)
+        except (OSError, ValueError) as e:
+            self._announce(Refusal("Cannot save model", describe_file_error(path, e),
+                                   "Not saved", 5000))
+            return False
+        self._announce(Note(f"Saved {path}", 5000))
+        return True
+
+    # -- placement, view, precision -------------------------------------------------------
+    def frame(self) -> bool:
+        """View > Frame model: centre the model in the window at ~80 % fill, keeping
+        the rotation."""
+        state = self.state.copy()
+        try:
+            state.frame()
+        except ValueError as e:
+            self._announce(Refusal(None, str(e), f"Cannot frame the model: {e}", 15000))
+            return False
+        state.place_error = ""
+        return self._adopt(state, f"Framed: moved by {format_offset(state.offset)} "
+                                  "(the file is unchanged)", 10000)
+
+    def set_keep_file_coordinates(self, keep: bool) -> bool:
+        """Draw models where their files put them (True) or place them (False)."""
+        self.keep_file_coordinates = bool(keep)
+        self._announce(Changed("keep_file_coordinates"))
+        state = self.state.copy()
+        state.place(self.keep_file_coordinates)
+        return self._adopt(state, *self._placement_message(
+            state, "File coordinates" if keep else "Automatic placement"))
+
+    def set_view(self, view: dc.View) -> bool:
+        """Use `view`; the model stays where it is in the room."""
+        state = self.state.copy()
+        state.view = view
+        return self._adopt(state)
+
+    def set_precision(self, precision: str) -> bool:
+        """Render in `precision`; a precision the model cannot be drawn in is refused
+        with the core's message and the old one stays."""
+        precision = _checked_precision(precision)
+        if precision == self.state.precision:
+            return True
+        state = self.state.copy()
+        state.precision = precision
+        return self._adopt(state)
+
+    def set_option(self, name: str, on: bool) -> None:
+        """A display option (OPTIONS): what the canvas shows of the same Drawing."""
+        if name not in self.options:
+            raise ValueError(f"option must be one of {', '.join(self.options)}, got {name!r}")
+        if self.options[name] != bool(on):
+            self.options[name] = bool(on)
+            self._announce(Changed("options"))
+
+    # -- rotation (Exercise 3.7) ---------------------------------------------------------
+    def set_plane(self, plane: str) -> None:
+        if plane not in dc.PLANES:
+            raise ValueError(f"plane must be one of {', '.join(dc.PLANES)}, got {plane!r}")
+        if plane != self.plane:
+            self.plane = plane
+            self._announce(Changed("plane"))
+
+    def set_step(self, radians: float) -> None:
+        radians = float(radians)
+        if not (math.isfinite(radians) and radians > 0):
+            raise ValueError(f"the step must be a positive angle, got {radians!r}")
+        if radians != self.step:
+            self.step = radians
+            self._announce(Changed("step"))
+
+    def rotate(self, sign: int = +1, count: int = 1) -> bool:
+        """What `count` Rotate clicks do (sign < 0: -step): R = plane_rotation(plane,
+        ±step) @ R each time, bit for bit as the clicks, then one render.  A pose that
+        would carry a vertex past the coordinate limit is refused and the old one stays."""
+        n = int(count) * (1 if sign >= 0 else -1)
+        state = self.state.copy()
+        if n:
+            state.rotation.step(self.plane, self.step, n)
+        return self._adopt(state, refused="Cannot rotate further")
+
+    def reset(self) -> bool:
+        """Back to the loaded pose (placement stays)."""
+        state = self.state.copy()
+        state.rotation.reset()
+        return self._adopt(state)
+
+    # -- adopting -------------------------------------------------------------------------
+    def _adopt(self, state: ViewState, message: str = "", timeout_ms: int = 0,
+               refused: str | None = None) -> bool:
+        """Render `state`; adopt and announce it if the core accepts it.  A refusal
+        goes to a message box, or, with `refused` ("Cannot rotate further"), to the
+        status bar only."""
+        self._announce(Rendering(state.precision))
+        try:
+            d, shown, render_s = state.render()
+        except ValueError as e:
+            if refused is None:
+                self._announce(Refusal("Cannot draw this", str(e), f"Not drawn: {e}",
+                                       10000, render_failed=True))
+            else:
+                self._announce(Refusal(None, str(e), f"{refused}: {e}", 15000,
+                                       render_failed=True))
+            return False
+        self.state = state
+        self.picture = _picture(state, d, shown, render_s, message, timeout_ms)
+        self._announce(self.picture)
+        return True
+
+    @staticmethod
+    def _placement_message(state: ViewState, what: str) -> tuple[str, int]:
+        if state.place_error:
+            return (f"{what}: shown in file coordinates, it could not be moved in front "
+                    f"of the eye: {state.place_error}", 20000)
+        if state.placed_by == "auto":
+            return (f"{what}: moved by {format_offset(state.offset)} to be in front of "
+                    "the eye (the file is unchanged)", 15000)
+        return what, 5000
+
+
+def _picture(state: ViewState, d: dc.Drawing, shown: dc.Model, render_s: float,
+             message: str = "", timeout_ms: int = 0) -> Picture:
+    return Picture(d, shown, state.loaded if state.is_moved() else None, state, render_s,
+                   message, timeout_ms)
+
+
+def _checked_precision(precision: str) -> str:
+    if precision not in dc.PRECISIONS:
+        raise ValueError(f"precision must be one of {', '.join(dc.PRECISIONS)}, "
+                         f"got {precision!r}")
+    return precision
