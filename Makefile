@@ -5,7 +5,7 @@ PYTHON ?= python3
 VENV := .venv
 PY := $(VENV)/bin/python
 
-.PHONY: run test bench clean
+.PHONY: run lint test bench clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -22,7 +22,12 @@ $(VENV)/.stamp-test: pyproject.toml | $(PY)
 run: $(VENV)/.stamp-run
 	$(PY) main.py $(ARGS)
 
-test: $(VENV)/.stamp-test
+# ruff (pinned in the test extra, configured in pyproject.toml) over the whole tree
+lint: $(VENV)/.stamp-test
+	$(VENV)/bin/ruff check .
+
+# lint first: CI runs `make test`, so it checks the style too
+test: lint
 	QT_QPA_PLATFORM=offscreen $(PY) -m pytest $(PYTEST_ARGS)
 
 bench: $(VENV)/.stamp-test

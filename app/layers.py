@@ -19,12 +19,16 @@ the window.
 from __future__ import annotations
 
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtWidgets import (QGraphicsEllipseItem, QGraphicsItem, QGraphicsLineItem,
-                               QGraphicsRectItem, QGraphicsScene)
+from PySide6.QtWidgets import (
+    QGraphicsEllipseItem,
+    QGraphicsItem,
+    QGraphicsLineItem,
+    QGraphicsRectItem,
+    QGraphicsScene,
+)
 
 from . import style
 from .tooltips import edge_tooltip, vertex_tooltip
-
 
 # Plain Qt items, not Python subclasses: a subclass makes Qt ask Python for every
 # paint() and boundingRect(), which costs about 20 us per item per repaint.  Each
@@ -92,12 +96,12 @@ class ItemLayer:
         dots = drawing.dots
         _resize(self._dots, len(dots), lambda i: _new_dot(self._dot_parent, i, ink),
                 self._scene)
-        for item, p in zip(self._dots, dots.tolist()):
+        for item, p in zip(self._dots, dots.tolist(), strict=True):
             item.setPos(p[0], p[1])
         segs = drawing.segments
         _resize(self._segments, len(segs),
                 lambda i: _new_segment(self._segment_parent, i, ink), self._scene)
-        for item, s in zip(self._segments, segs.tolist()):
+        for item, s in zip(self._segments, segs.tolist(), strict=True):
             item.setLine(QLineF(s[0][0], s[0][1], s[1][0], s[1][1]))
 
     def set_dots_visible(self, on: bool) -> None:

@@ -82,7 +82,7 @@ def _is_multiple(k: int, step: float, coarser: float) -> bool:
 
 def _mix(a: QColor, b: QColor, t: float) -> QColor:
     t = min(1.0, max(0.0, t))
-    return QColor.fromRgbF(*(x + (y - x) * t for x, y in zip(a.getRgbF(), b.getRgbF())))
+    return QColor.fromRgbF(*(x + (y - x) * t for x, y in zip(a.getRgbF(), b.getRgbF(), strict=True)))
 
 
 def _family_color(level: float) -> QColor:
@@ -122,11 +122,11 @@ def _grid(painter: QPainter, rect: QRectF, ppm: float, look: PaperLook) -> None:
     painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)
     fades = [_family_fade(step, ppm, look) for step in _STEPS]
     level = 0.0
-    for n, (step, fade) in enumerate(zip(_STEPS, fades)):
+    for n, (step, fade) in enumerate(zip(_STEPS, fades, strict=True)):
         if fade <= 0.0:
             continue
         # Each line is drawn once, by the coarsest family it belongs to.
-        coarser = [s for s, f in zip(_STEPS[n + 1:], fades[n + 1:]) if f > 0.0]
+        coarser = [s for s, f in zip(_STEPS[n + 1:], fades[n + 1:], strict=True) if f > 0.0]
         color = _family_color(level)
         color.setAlphaF(color.alphaF() * fade)
         level += fade

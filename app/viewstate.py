@@ -124,10 +124,10 @@ def drawing_to_json(model_name: str, view: dc.View, d: dc.Drawing) -> dict:
         "model": model_name,
         "view": view.as_dict(),
         "dots": [{"vertex": int(i), "mm": [float(x), float(y)]}
-                 for i, (x, y) in zip(d.dot_vertices.tolist(), d.dots.tolist())],
+                 for i, (x, y) in zip(d.dot_vertices.tolist(), d.dots.tolist(), strict=True)],
         "segments": [{"edge": int(j), "mm": [[float(a), float(b)] for a, b in s],
                       "clipped": [bool(c0), bool(c1)]}
                      for j, s, (c0, c1) in zip(d.segment_edges.tolist(),
                                                d.segments.tolist(),
-                                               d.segment_clipped.tolist())],
+                                               d.segment_clipped.tolist(), strict=True)],
     }

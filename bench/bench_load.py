@@ -48,7 +48,7 @@ def write_obj_lines(path, rng):
     with open(path, "w") as f:
         f.write("# wireframe\no bench\n")
         f.writelines(f"v {x!r} {y!r} {z!r}\n" for x, y, z in v.tolist())
-        f.writelines(f"l {i + 1} {j + 1}\n" for i, j in zip(a.tolist(), b.tolist()))
+        f.writelines(f"l {i + 1} {j + 1}\n" for i, j in zip(a.tolist(), b.tolist(), strict=True))
 
 
 def write_obj_quads(path, rng):
@@ -56,7 +56,7 @@ def write_obj_quads(path, rng):
     xs, ys = np.meshgrid(np.linspace(-1, 1, k), np.linspace(-1, 1, k))
     with open(path, "w") as f:
         f.write("# Blender 4.1\nmtllib grid.mtl\no Grid\n")
-        f.writelines(f"v {x:.6f} {y:.6f} 3.000000\n" for x, y in zip(xs.ravel(), ys.ravel()))
+        f.writelines(f"v {x:.6f} {y:.6f} 3.000000\n" for x, y in zip(xs.ravel(), ys.ravel(), strict=True))
         f.write("vn -0.0000 -0.0000 1.0000\nvt 0.5 0.5\ns 0\nusemtl Material\n")
         for r in range(k - 1):
             base = r * k
@@ -84,8 +84,8 @@ def main():
             writer(path, rng)
             size = os.path.getsize(path)
             data = open(path, "rb").read()
-            parse_t, parsed = best_of(lambda: READERS[ext](data, path))
-            total_t, m = best_of(lambda: dc.load_model(path))
+            parse_t, parsed = best_of(lambda data=data, ext=ext, path=path: READERS[ext](data, path))
+            total_t, m = best_of(lambda path=path: dc.load_model(path))
             rows.append((label, size / 1e6, len(m.vertices), len(m.edges), len(m.faces),
                          parse_t, total_t))
     print(f"{os.cpu_count()} CPUs, numpy {np.__version__}, Python {sys.version.split()[0]}")

@@ -21,9 +21,10 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-import durer_core as dc  # noqa: E402
 from baseline import baseline  # noqa: E402
 from scenes import inside_scene, random_scene, straddle_scene  # noqa: E402
+
+import durer_core as dc  # noqa: E402
 
 
 def best_time(fn, repeat: int) -> float:
@@ -44,8 +45,8 @@ def targets(m: int, repeat: int) -> None:
         v, e = make(m)
         model = dc.Model(v, e)
         with np.errstate(divide="ignore", invalid="ignore"):
-            tb = best_time(lambda: baseline(model.vertices, model.edges), repeat)
-        tr = best_time(lambda: dc.render(model), repeat)
+            tb = best_time(lambda model=model: baseline(model.vertices, model.edges), repeat)
+        tr = best_time(lambda model=model: dc.render(model), repeat)
         ok = "met" if tr / tb <= target else "MISSED"
         print(f"| {name} | {tb * 1e3:.1f} | {tr * 1e3:.1f} | {tr / tb:.2f}x | "
               f"<= {target:g}x {ok} |")
@@ -58,8 +59,8 @@ def errors(model: dc.Model, d: dc.Drawing, sample: np.ndarray):
     (allowed only within rounding of a plane)."""
     sub = dc.Model(model.vertices, model.edges[sample])
     ex = dc.render(sub, precision="exact")
-    got = dict(zip(d.segment_edges.tolist(), d.segments))
-    want = {int(sample[j]): s for j, s in zip(ex.segment_edges.tolist(), ex.segments)}
+    got = dict(zip(d.segment_edges.tolist(), d.segments, strict=True))
+    want = {int(sample[j]): s for j, s in zip(ex.segment_edges.tolist(), ex.segments, strict=True)}
     errs = [np.abs(got[e] - s).max() for e, s in want.items() if e in got]
     in_sample = set(sample.tolist())
     disagree = len(set(want) ^ (set(got) & in_sample))
@@ -83,8 +84,8 @@ def table(sizes, repeat: int, exact_limit: int) -> None:
                 if precision == "exact" and m > exact_limit:
                     continue
                 reps = 1 if precision == "exact" else repeat
-                t = best_time(lambda: dc.render(model, precision=precision,
-                                                strategy=strategy), reps)
+                t = best_time(lambda model=model, precision=precision, strategy=strategy:
+                              dc.render(model, precision=precision, strategy=strategy), reps)
                 if precision == "exact":         # the reference itself: time only
                     print(f"| {m:,} | {strategy} | {precision} | {t * 1e3:.1f} | "
                           f"(reference) | (reference) | |")

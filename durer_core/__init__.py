@@ -7,8 +7,15 @@ Everything the app uses is named here; app/ never imports a submodule (a test ch
 """
 
 from .drawing import Drawing
-from .files import (MODEL_SUFFIXES, SAVE_SUFFIXES, ModelFormatError, load_model,
-                    parse_decimal, replacing, save_model)
+from .files import (
+                    MODEL_SUFFIXES,
+                    SAVE_SUFFIXES,
+                    ModelFormatError,
+                    load_model,
+                    parse_decimal,
+                    replacing,
+                    save_model,
+)
 from .model import MAX_COORDINATE, PLANES, Model, cube, plane_rotation
 from .placement import frame_model, frame_offset, needs_framing
 from .render import PRECISIONS, STRATEGIES, render

@@ -130,7 +130,7 @@ class Frame:
             else:                                 # unmoved ends come from pv
                 still = np.flatnonzero(~moved)
                 ends[still, k] = pv.take(a.take(still), axis=0)
-                sel, pick = rows, (lambda arr: arr.take(rows))
+                sel, pick = rows, (lambda arr, rows=rows: arr.take(rows))
             u, v = self._clipped_end(x, y, z, pick(a), pick(b), pick(t), pick(p))
             ends[sel, k, 0] = np.multiply(u, scale, dtype=np.float64)
             ends[sel, k, 1] = np.multiply(v, scale, dtype=np.float64)
@@ -209,13 +209,13 @@ class Frame:
             da = self.distances(*a)[plane, rows]
             db = self.distances(*b)[plane, rows]
             t = da / (da - db)               # da < 0 <= db, as in _entering
-        q = [np.subtract(cb, ca) for ca, cb in zip(a, b)]
+        q = [np.subtract(cb, ca) for ca, cb in zip(a, b, strict=True)]
         span = None
         if want_span:
             span = np.abs(q[0])
             for dk in q[1:]:
                 np.maximum(span, np.abs(dk), out=span)
-        for ca, dk in zip(a, q):             # a + t (b - a), in place
+        for ca, dk in zip(a, q, strict=True):             # a + t (b - a), in place
             dk *= t
             dk += ca
         qx, qy, qz = q

@@ -40,7 +40,7 @@ class ExactFrame:
         if a == b:
             return None
         t0, t1 = Fraction(0), Fraction(1)
-        for da, db in zip(self.distances(a), self.distances(b)):
+        for da, db in zip(self.distances(a), self.distances(b), strict=True):
             if da < 0 and db < 0:
                 return None
             if da < 0:
@@ -63,8 +63,8 @@ def render_exact(vertices: np.ndarray, edges: np.ndarray, view):
         if r is None:
             continue
         t0, t1 = r
-        pa = tuple(ca + t0 * (cb - ca) for ca, cb in zip(a, b))
-        pb = tuple(ca + t1 * (cb - ca) for ca, cb in zip(a, b))
+        pa = tuple(ca + t0 * (cb - ca) for ca, cb in zip(a, b, strict=True))
+        pb = tuple(ca + t1 * (cb - ca) for ca, cb in zip(a, b, strict=True))
         segs.append((f.picture(pa), f.picture(pb)))
         seg_e.append(j)
         seg_c.append((t0 > 0, t1 < 1))

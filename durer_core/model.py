@@ -96,7 +96,7 @@ class Model:
                 and np.array_equal(self.vertices, other.vertices)
                 and np.array_equal(self.edges, other.edges)
                 and len(self.faces) == len(other.faces)
-                and all(np.array_equal(a, b) for a, b in zip(self.faces, other.faces)))
+                and all(np.array_equal(a, b) for a, b in zip(self.faces, other.faces, strict=True)))
 
     __hash__ = None
 
@@ -220,7 +220,7 @@ def _faces(faces, n: int) -> tuple:
     flat = _readonly(flat)
     # plain slices: np.split costs several microseconds a piece
     bounds = ends.tolist()
-    return tuple(flat[a:b] for a, b in zip([0] + bounds[:-1], bounds))
+    return tuple(flat[a:b] for a, b in zip([0] + bounds[:-1], bounds, strict=True))
 
 
 def _as_coordinates(a) -> np.ndarray:

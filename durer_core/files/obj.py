@@ -166,7 +166,7 @@ def _slow(text: bytes, path):
                 raise ModelFormatError(path, lineno, f"'v' has {len(toks) - 1} values "
                                                      f"(expected x y z, optionally followed by w or r g b)")
             xyz = []
-            for axis, tok in zip("xyz", toks[1:4]):
+            for axis, tok in zip("xyz", toks[1:4], strict=True):
                 x, err = c.float_field(tok, f"vertex {len(vertices) + 1}: {axis}")
                 if err:
                     raise ModelFormatError(path, lineno, err)
@@ -182,9 +182,9 @@ def _slow(text: bytes, path):
             if kw == b"f":
                 flat.extend(refs)
                 counts.append(len(refs))
-                pairs.extend(zip(refs, refs[1:] + refs[:1]))
+                pairs.extend(zip(refs, refs[1:] + refs[:1], strict=True))
             else:
-                pairs.extend(zip(refs, refs[1:]))
+                pairs.extend(zip(refs, refs[1:], strict=False))   # a polyline: one pair fewer
     return (np.array(vertices, dtype=np.float64).reshape(-1, 3),
             np.array(pairs, dtype=np.int64).reshape(-1, 2),
             np.array(flat, dtype=np.int64), np.array(counts, dtype=np.int64))

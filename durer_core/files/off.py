@@ -135,7 +135,7 @@ def _slow(lines, body, nv, nf, counts_line, path):
             raise ModelFormatError(path, k + 1, f"vertex {i} has {len(toks)} values (expected x y z, "
                                                 f"optionally followed by normals, colours, ...)")
         xyz = []
-        for axis, tok in zip("xyz", toks):
+        for axis, tok in zip("xyz", toks[:3], strict=True):
             x, err = c.float_field(tok, f"vertex {i}: {axis}")
             if err:
                 raise ModelFormatError(path, k + 1, err)

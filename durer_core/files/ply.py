@@ -83,7 +83,7 @@ def _header(data: bytes, path):
         toks = raw.split()
         if not toks or toks[0] in (b"comment", b"obj_info"):
             continue
-        def fail(what):
+        def fail(what, k=k):
             raise ModelFormatError(path, k, what)
         word = toks[0]
         if word == b"format":
@@ -450,7 +450,7 @@ class _AsciiBody:
     def edges(self, el, n):
         ix = [el.prop("vertex1")[0], el.prop("vertex2")[0]]
         got, lines = self._rows(el, ix, self._int)
-        pairs = list(zip(got[ix[0]], got[ix[1]]))
+        pairs = list(zip(got[ix[0]], got[ix[1]], strict=True))
         self._in_range(pairs, lines, n, "edge")
         return _edges_out(np.array(pairs, np.int64).reshape(-1, 2), n, el, self._fail_row(lines))
 

@@ -70,7 +70,7 @@ def parse(data: bytes, path) -> tuple:
     line, pos = 1, 0
     bounds = [m.start() for m in matches[1:]] + [len(text)]
     _blank_or_fail(text[:matches[0].start() if matches else len(text)], 1, path)
-    for m, end in zip(matches, bounds):
+    for m, end in zip(matches, bounds, strict=False):   # no tags: nothing to walk
         line += text.count(b"\n", pos, m.start())
         pos = m.start()
         tag = m.group(1).decode("ascii")
@@ -181,8 +181,9 @@ def _index(tok: bytes, expected: int, lineno: int, path, table: str) -> None:
         raise ModelFormatError(path, lineno, f"the {table} row index {c.show(tok)} is not a whole "
                                              f"number (expected {expected})")
     if i != expected:
-        raise ModelFormatError(path, lineno, f"the {table} row index {i} is out of order "
-                                             f"(expected {expected}: rows are numbered 0, 1, 2, ... in order)")
+        raise ModelFormatError(path, lineno,
+                               f"the {table} row index {i} is out of order "
+                               f"(expected {expected}: rows are numbered 0, 1, 2, ... in order)")
 
 
 def _vertex_ref(tok: bytes, n: int, lineno: int, path, what: str) -> int:
@@ -226,7 +227,7 @@ def _vertices(body, first_line, tag_line, _n, path) -> _Table:
                                                  f"(expected 4: index x y z)")
         _index(toks[0], len(rows), lineno, path, "vertTable")
         xyz = []
-        for axis, tok in zip("xyz", toks[1:]):
+        for axis, tok in zip("xyz", toks[1:], strict=True):
             x, err = c.float_field(tok, f"vertex {len(rows)}: {axis}")
             if err:
                 raise ModelFormatError(path, lineno, err)

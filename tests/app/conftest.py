@@ -27,6 +27,7 @@ import numpy as np  # noqa: E402
 
 import durer_core as dc  # noqa: E402
 
+
 def write_tagged(path, vertices, edges, name="test model"):
     """Write a model in the book's tagged format (by hand, so a test of the window does
     not depend on dc.save_model)."""

@@ -50,7 +50,8 @@ def read_json(tmp_path, *args):
     return json.loads(out.read_text(encoding="utf-8"))
 
 
-def check_json(doc, expected: dc.Drawing, view=dc.View()):
+def check_json(doc, expected: dc.Drawing, view: dc.View | None = None):
+    view = dc.View() if view is None else view
     assert doc["view"] == view.as_dict()
     assert [d["vertex"] for d in doc["dots"]] == expected.dot_vertices.tolist()
     assert [d["mm"] for d in doc["dots"]] == expected.dots.tolist()      # exactly
@@ -181,7 +182,7 @@ def test_snapshot_svg_and_pdf(qtbot, tmp_path):
 
 
 def close(c: QColor, ref: QColor, tol=40) -> bool:
-    return all(abs(a - b) <= tol for a, b in zip(c.getRgb()[:3], ref.getRgb()[:3]))
+    return all(abs(a - b) <= tol for a, b in zip(c.getRgb()[:3], ref.getRgb()[:3], strict=True))
 
 
 def test_snapshot_pixels_show_the_cubes_edges_where_the_core_put_them(qtbot, tmp_path):

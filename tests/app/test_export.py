@@ -6,12 +6,12 @@ import re
 import zlib
 from xml.etree import ElementTree
 
-import durer_core as dc
 import pytest
 from PySide6.QtCore import QRectF
 from PySide6.QtGui import QColor, QImage, QPainter
 from PySide6.QtSvg import QSvgRenderer
 
+import durer_core as dc
 from app import export as export_module
 from app import style
 from app.export import export_picture

@@ -3,12 +3,12 @@ says the cube's edges are."""
 
 import math
 
-import durer_core as dc
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
 from PySide6.QtGui import QColor, QHelpEvent, QMouseEvent, QWheelEvent
 from PySide6.QtWidgets import QApplication, QToolTip
 
+import durer_core as dc
 from app import graphpaper as gp_module
 from app import style
 from app.graphpaper import FALLBACK_DPI, PX_PER_MM, GraphPaper, sane_dpi

@@ -1,11 +1,11 @@
 """ItemLayer: one scene item per dot and per segment, reused across drawings."""
 
-import durer_core as dc
 import numpy as np
 import pytest
 from PySide6.QtCore import QPointF
 from PySide6.QtWidgets import QGraphicsScene
 
+import durer_core as dc
 from app.layers import ItemLayer
 
 

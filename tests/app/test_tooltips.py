@@ -2,11 +2,10 @@
 
 import math
 
-import durer_core as dc
 import pytest
 
-from app.tooltips import (edge_tooltip, format_coord, format_mm, format_point3,
-                          vertex_tooltip)
+import durer_core as dc
+from app.tooltips import edge_tooltip, format_coord, format_mm, format_point3, vertex_tooltip
 
 
 @pytest.mark.parametrize("x, text", [

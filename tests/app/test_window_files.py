@@ -59,9 +59,9 @@ def test_a_bad_file_changes_nothing(window, monkeypatch, boxes, tmp_path):
     placement = window.status.placement.text()
     window.rotate_step(+1)
     window.rotate_step(+1)
-    before = (window.controller.state.loaded, window.controller.state.rotation.matrix.copy(),
-              window.controller.state.offset.copy(), window.current_drawing(), window.windowTitle(),
-              prefs.recent_files())
+    s = window.controller.state
+    before = (s.loaded, s.rotation.matrix.copy(), s.offset.copy(), window.current_drawing(),
+              window.windowTitle(), prefs.recent_files())
     bad = tmp_path / "bad.durer"
     bad.write_text("name: bad\nvertTable:\n0 0 0 1\n1 0 0 2\n2 0 zero 3\n", encoding="utf-8")
     choose(monkeypatch, str(bad))
@@ -69,8 +69,9 @@ def test_a_bad_file_changes_nothing(window, monkeypatch, boxes, tmp_path):
     assert len(boxes) == 1
     title, text = boxes[0]
     assert f"{bad}:5:" in text                           # the loader's file and line
-    after = (window.controller.state.loaded, window.controller.state.rotation.matrix, window.controller.state.offset,
-             window.current_drawing(), window.windowTitle(), prefs.recent_files())
+    s = window.controller.state
+    after = (s.loaded, s.rotation.matrix, s.offset, window.current_drawing(), window.windowTitle(),
+             prefs.recent_files())
     assert after[0] is before[0] and after[3] is before[3]
     assert np.array_equal(after[1], before[1]) and np.array_equal(after[2], before[2])
     assert after[4:] == before[4:]

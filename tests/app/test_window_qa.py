@@ -2,10 +2,7 @@
 would have caught the problem the tester found."""
 
 import json
-import math
 import os
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -15,11 +12,12 @@ from PySide6.QtGui import QImage, QKeySequence
 from PySide6.QtWidgets import QApplication
 
 import durer_core as dc
-from app import cli, paper as paper_mod, statusbar, style
+from app import cli, statusbar, style
 from app import graphpaper as gp
+from app import paper as paper_mod
+from app.controller import Controller
 from app.dialogs import ViewDialog
 from app.export import export_picture
-from app.controller import Controller
 from app.window import SAVE_FILTER, MainWindow
 
 from .conftest import centred_cube, max_diff, write_tagged

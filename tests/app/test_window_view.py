@@ -30,12 +30,12 @@ def test_title_and_status_bar_describe_the_cube(window):
 
 def test_tooltips_name_every_dot_and_segment(window):
     d, model = window.current_drawing(), window.displayed_model()
-    for i, (x, y) in zip(d.dot_vertices, d.dots):
+    for i, (x, y) in zip(d.dot_vertices, d.dots, strict=True):
         tip = window.paper.item_tooltip_at(QPointF(x, y))
         assert tip is not None and tip.startswith(f"vertex {i} ")
         assert f"({x:.2f}, {y:.2f}) mm" in tip
         assert "(" + ", ".join(f"{c:g}" for c in model.vertices[i]) + ")" in tip
-    for j, seg in zip(d.segment_edges, d.segments):
+    for j, seg in zip(d.segment_edges, d.segments, strict=True):
         mid = seg.mean(axis=0)
         tip = window.paper.item_tooltip_at(QPointF(*mid))
         a, b = model.edges[j]
@@ -190,8 +190,9 @@ def _raise_and_hook(hook):
 
 
 def test_excepthook_on_a_screen_shows_one_message_box(capsys, monkeypatch, boxes):
-    from app.window import last_resort_hook
     from PySide6.QtWidgets import QApplication
+
+    from app.window import last_resort_hook
     monkeypatch.delenv("DURER_DEBUG", raising=False)
     monkeypatch.setattr(QApplication, "platformName", lambda: "xcb")   # a real screen
     _raise_and_hook(last_resort_hook)

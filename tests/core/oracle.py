@@ -53,7 +53,7 @@ def interval(view, a, b):
 
 
 def point(a, b, t):
-    return tuple(ca + t * (cb - ca) for ca, cb in zip(a, b))
+    return tuple(ca + t * (cb - ca) for ca, cb in zip(a, b, strict=True))
 
 
 def exact_scene(vertices):
@@ -88,7 +88,7 @@ def compare(model, view, drawing, precision, factor=1.0):
         return float(min_plane_distance(view, p)) <= NEAR_PLANE[precision] * size
 
     worst, checked = 0.0, 0
-    dots = dict(zip(drawing.dot_vertices.tolist(), drawing.dots.tolist()))
+    dots = dict(zip(drawing.dot_vertices.tolist(), drawing.dots.tolist(), strict=True))
     for i, p in enumerate(pts):
         if near_plane(p):
             continue
@@ -104,7 +104,7 @@ def compare(model, view, drawing, precision, factor=1.0):
 
     segs = {j: (s, c) for j, s, c in zip(drawing.segment_edges.tolist(),
                                           drawing.segments.tolist(),
-                                          drawing.segment_clipped.tolist())}
+                                          drawing.segment_clipped.tolist(), strict=True)}
     for j, (i0, i1) in enumerate(model.edges.tolist()):
         a, b = pts[i0], pts[i1]
         if near_plane(a) or near_plane(b):

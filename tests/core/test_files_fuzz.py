@@ -7,7 +7,8 @@ from contextlib import ExitStack
 from pathlib import Path
 from unittest import mock
 
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 import durer_core as dc
 from durer_core.files import common, obj, off, parse_bytes, ply

@@ -2,7 +2,6 @@
 
 from pathlib import Path
 
-import numpy as np
 import pytest
 
 import durer_core as dc
@@ -64,7 +63,8 @@ def test_continuation_lines(tmp_path):
 
 
 def test_unknown_statements_crlf_tabs_bom(tmp_path):
-    data = b"\xef\xbb\xbfcall other.obj\r\nmaplib x\r\nv\t0 0 1\r\nv 1\t0 1\r\nv 0 1 1\r\n\tf 1 2 3\r\nfo 1 2 3\r\n"
+    data = (b"\xef\xbb\xbfcall other.obj\r\nmaplib x\r\nv\t0 0 1\r\nv 1\t0 1\r\nv 0 1 1\r\n"
+            b"\tf 1 2 3\r\nfo 1 2 3\r\n")
     m = load(tmp_path, data)
     assert len(m.vertices) == 3 and [f.tolist() for f in m.faces] == [[0, 1, 2]]
 

@@ -106,7 +106,8 @@ def test_vertex_index_name_and_crlf_header(tmp_path):
 
 
 def test_vertices_only(tmp_path):
-    text = "ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 1\n1 1 1\n"
+    text = ("ply\nformat ascii 1.0\nelement vertex 2\nproperty float x\nproperty float y\n"
+            "property float z\nend_header\n0 0 1\n1 1 1\n")
     assert load(tmp_path, text).edges.shape == (0, 2)
 
 

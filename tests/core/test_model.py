@@ -33,7 +33,7 @@ def test_cube_faces_wind_counter_clockwise_seen_from_outside():
     # every face edge is a cube edge
     edges = {frozenset(e) for e in CUBE_E}
     for f in m.faces:
-        for a, b in zip(f, np.roll(f, -1)):
+        for a, b in zip(f, np.roll(f, -1), strict=True):
             assert frozenset((int(a), int(b))) in edges
 
 

@@ -36,7 +36,7 @@ def test_cube_segments_join_the_dots(precision):
     assert d.segment_edges.tolist() == list(range(12))
     assert not d.segment_clipped.any()
     assert d.segments.shape == (12, 2, 2)
-    for (a, b), seg in zip(m.edges, d.segments):
+    for (a, b), seg in zip(m.edges, d.segments, strict=True):
         assert seg[0].tolist() == d.dots[a].tolist()        # [0] toward the first vertex
         assert seg[1].tolist() == d.dots[b].tolist()
 

@@ -75,7 +75,7 @@ def test_edge_through_the_eye_is_cut_at_near(precision, strategy):
     d = render_checked(m, precision=precision, strategy=strategy)
     # each projects to one point (its ray), whatever is kept lies on it
     tol = 1e-2 if precision == "float32" else 1e-9   # near z = 0.001, 1/z magnifies
-    for j, seg in zip(d.segment_edges, d.segments):
+    for j, seg in zip(d.segment_edges, d.segments, strict=True):
         want = [[40, 60], [65, 60]][j]
         assert np.abs(seg - want).max() < tol
 

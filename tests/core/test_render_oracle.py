@@ -54,7 +54,7 @@ def test_exact_is_correctly_rounded(view):
         pts = oracle.exact_scene(m.vertices)
         want_dots = [i for i, p in enumerate(pts) if oracle.inside(view, p)]
         assert d.dot_vertices.tolist() == want_dots
-        for i, dot in zip(want_dots, d.dots.tolist()):
+        for i, dot in zip(want_dots, d.dots.tolist(), strict=True):
             assert dot == [float(c) for c in oracle.picture(view, pts[i])]
         want = []
         for j, (i0, i1) in enumerate(m.edges.tolist()):

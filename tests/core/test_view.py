@@ -1,5 +1,6 @@
 """View: defaults and refusals."""
 
+import dataclasses
 import math
 
 import pytest
@@ -42,7 +43,7 @@ def test_square_tolerance_is_relative_1e_9():
 
 def test_view_is_frozen():
     v = dc.View()
-    with pytest.raises(Exception):
+    with pytest.raises(dataclasses.FrozenInstanceError):
         v.xmin = 0
 
 
