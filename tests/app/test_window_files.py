@@ -4,8 +4,8 @@ import os
 from pathlib import Path
 
 import numpy as np
-import pytest
 import PySide6
+import pytest
 from PySide6.QtCore import QMimeData, QPoint, QPointF, Qt, QUrl
 from PySide6.QtGui import QDragEnterEvent, QDropEvent
 from PySide6.QtWidgets import QApplication
