@@ -4,7 +4,7 @@ suite is offscreen).
 
     python tests/app/x11_driver.py      # with DISPLAY set and QT_QPA_PLATFORM=xcb
 
-It opens the window as a user gets it, then moves and clicks the X pointer with
+It starts the app as `python main.py` does, then moves and clicks the X pointer with
 xdotool, so the events come from the X server, not from Qt's own test helpers: it
 clicks Rotate +step on the toolbar, rests the pointer on a dot until Qt shows the
 tooltip, and quits through the File menu.  It prints one JSON report on stdout and
@@ -29,6 +29,7 @@ from PySide6.QtCore import QEventLoop, QPoint, QPointF, QTimer  # noqa: E402
 from PySide6.QtWidgets import QApplication, QMenu, QToolBar, QToolTip  # noqa: E402
 
 import durer_core as dc  # noqa: E402
+from app import cli  # noqa: E402
 from app.window import MainWindow  # noqa: E402
 
 #: How long one step may take to show its effect (a tooltip waits ~700 ms by itself).
@@ -105,21 +106,30 @@ def drive(app: QApplication, window: MainWindow, report: dict) -> None:
 
 
 def main() -> int:
-    app = QApplication(sys.argv[:1])
-    report: dict = {"platform": app.platformName()}
-    window = MainWindow(persist=False)
-    window.show()
-    # a watchdog: whatever goes wrong, the process ends and still reports
-    QTimer.singleShot(int(6 * STEP_TIMEOUT_S * 1000), lambda: app.exit(3))
+    """`python main.py` as a user starts it (cli.main: platform fallback, preferences,
+    the window, the event loop), with the steps above scheduled once the window is
+    built."""
+    report: dict = {}
+    open_window = cli.open_window
 
-    def run() -> None:
-        try:
-            drive(app, window, report)
-        except Exception as e:          # noqa: BLE001 - reported, then the loop ends
-            report["error"] = f"{type(e).__name__}: {e}"
-            app.exit(4)
-    QTimer.singleShot(0, run)
-    status = app.exec()          # File > Quit closes the last window, which ends it
+    def open_and_drive(args):
+        window = open_window(args)
+        app = QApplication.instance()
+        report["platform"] = app.platformName()
+        # a watchdog: whatever goes wrong, the loop ends and the report is printed
+        QTimer.singleShot(int(6 * STEP_TIMEOUT_S * 1000), lambda: app.exit(3))
+
+        def steps() -> None:
+            try:
+                drive(app, window, report)
+            except Exception as e:      # noqa: BLE001 - reported, then the loop ends
+                report["error"] = f"{type(e).__name__}: {e}"
+                app.exit(4)
+        QTimer.singleShot(0, steps)
+        return window
+
+    cli.open_window = open_and_drive
+    status = cli.main([])     # File > Quit closes the last window, which ends the loop
     report["exit_status"] = status
     print(json.dumps(report))
     return status
