@@ -16,10 +16,10 @@ import sys
 
 import durer_core as dc
 
-from .controller import Controller, Refusal
+from .controller import Controller
 from .formats import PICTURE_SUFFIXES, suffix_list
 from .messages import describe_file_error
-from .viewstate import DEFAULT_STEP, LOAD_ERRORS, drawing_to_json
+from .viewstate import DEFAULT_STEP, LOAD_ERRORS, ViewState, drawing_to_json
 
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
@@ -85,32 +85,32 @@ def parse_args(argv) -> argparse.Namespace:
 
 def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
     """What the window would start with: the model (or the cube), placed, turned by
-    --rotate in --plane, in --precision, rendered.  A model the core cannot draw fails
-    here, before any window."""
+    --rotate in --plane (as that many clicks), in --precision, rendered once.  A model
+    the core cannot draw fails here, before any window."""
     who = args.model or "cube"
-    model = path = None
+    state = ViewState(precision=args.precision)
     if args.model:
         try:
-            model = dc.load_model(args.model)
+            state.loaded = dc.load_model(args.model)
         except LOAD_ERRORS as e:
             raise Failure(describe_file_error(args.model, e)) from None
-        path = args.model
+        state.path = os.path.abspath(args.model)
+    state.place(keep_file_coordinates)
+    if state.place_error:
+        print(f"{PROG}: note: {state.name} is drawn in its file's coordinates: "
+              f"{state.place_error}", file=sys.stderr)
+    if args.rotate:
+        state.rotation.step(args.plane, DEFAULT_STEP, args.rotate)
+        try:
+            state.displayed()
+        except ValueError as e:      # the core refuses to carry a vertex past 1e300
+            raise Failure(f"{who}: --rotate {args.rotate}: cannot rotate it that far: "
+                          f"{e}") from None
     try:
-        c = Controller(model, path, keep_file_coordinates=keep_file_coordinates,
-                       precision=args.precision)
+        return Controller.from_state(state, keep_file_coordinates=keep_file_coordinates,
+                                     plane=args.plane)
     except ValueError as e:
         raise Failure(f"{who}: cannot draw it: {e}") from None
-    if c.state.place_error:
-        print(f"{PROG}: note: {c.state.name} is drawn in its file's coordinates: "
-              f"{c.state.place_error}", file=sys.stderr)
-    c.set_plane(args.plane)
-    if args.rotate:
-        refusals: list[Refusal] = []
-        c.subscribe(lambda event: isinstance(event, Refusal) and refusals.append(event))
-        if not c.rotate(+1, args.rotate):       # the core refuses to pass 1e300
-            raise Failure(f"{who}: --rotate {args.rotate}: cannot rotate it that far: "
-                          f"{refusals[-1].text}")
-    return c
 
 
 def write_json(controller: Controller, path: str) -> None:
@@ -240,7 +240,7 @@ def open_window(args):
     from . import settings as prefs
     from .window import MainWindow, install_excepthook
     controller = build_controller(
-        args, keep_file_coordinates=prefs.get_bool("keep_file_coordinates"))
+        args, keep_file_coordinates=prefs.keep_file_coordinates())
     install_excepthook()
     window = MainWindow(controller)
     path = controller.state.path

@@ -91,15 +91,29 @@ class Controller:
 
     def __init__(self, model: dc.Model | None = None, path: str | None = None, *,
                  keep_file_coordinates: bool = False, precision: str = "float64"):
-        self._listeners: list[Callable[[Event], None]] = []
-        self.keep_file_coordinates = bool(keep_file_coordinates)
-        self.plane = "xy"
-        self.step = DEFAULT_STEP
-        self.options = dict(OPTIONS)
         state = ViewState(loaded=dc.cube() if model is None else model,
                           path=None if path is None else os.path.abspath(path),
                           precision=_checked_precision(precision))
-        state.place(self.keep_file_coordinates)
+        state.place(keep_file_coordinates)
+        self._start(state, keep_file_coordinates)
+
+    @classmethod
+    def from_state(cls, state: ViewState, *, keep_file_coordinates: bool = False,
+                   plane: str = "xy") -> "Controller":
+        """A controller showing `state` as it is (placed and turned already: the
+        command line's --rotate), rendered once.  Raises the core's ValueError."""
+        c = cls.__new__(cls)
+        c._start(state, keep_file_coordinates, plane)
+        return c
+
+    def _start(self, state: ViewState, keep_file_coordinates: bool, plane: str = "xy"):
+        _checked_precision(state.precision)
+        self._listeners: list[Callable[[Event], None]] = []
+        self.keep_file_coordinates = bool(keep_file_coordinates)
+        self.plane = "xy"
+        self.set_plane(plane)
+        self.step = DEFAULT_STEP
+        self.options = dict(OPTIONS)
         d, shown, render_s = state.render()
         self.state = state
         self.picture = _picture(state, d, shown, render_s)

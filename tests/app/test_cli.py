@@ -332,3 +332,17 @@ def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
     w2 = cli.open_window(cli.parse_args([path]))
     qtbot.addWidget(w2)
     assert not np.any(w2.controller.state.offset) and w2.controls.keep_coords_action.isChecked()
+
+
+def test_rotate_draws_only_the_turned_pose(tmp_path):
+    """--rotate is N clicks and then one render: a model whose file pose overflows
+    float32 but whose turned pose does not is drawn (nothing renders the file pose)."""
+    path = write_tagged(tmp_path / "wide.durer", [(-3.5e38, 0, 1), (3.5e38, 0, 2)], [(0, 1)])
+    r = run_main(path, "--precision", "float32", "--export-json", "-")
+    assert r.returncode == 2 and "overflow float32" in one_line_error(r.stderr)
+    r = run_main(path, "--precision", "float32", "--rotate", "16", "--export-json", "-")
+    assert r.returncode == 0, r.stderr
+    rotation = dc.Rotation()
+    rotation.step("xy", 0.05, 16)
+    want = dc.render(rotation.apply(dc.load_model(path)), precision="float32")
+    assert [s["mm"] for s in json.loads(r.stdout)["segments"]] == want.segments.tolist()
