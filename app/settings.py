@@ -61,5 +61,10 @@ def get_bool(key: str, default: bool = False) -> bool:
     return bool(v)
 
 
+def keep_file_coordinates() -> bool:
+    """View > Keep file coordinates, as the user left it."""
+    return get_bool("keep_file_coordinates")
+
+
 def set_bool(key: str, value: bool) -> None:
     settings().setValue(key, bool(value))

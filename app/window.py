@@ -50,7 +50,8 @@ class MainWindow(QMainWindow):
         super().__init__(parent)
         self._persist = persist
         if controller is None:
-            controller = Controller(keep_file_coordinates=self._keep_preference())
+            controller = Controller(keep_file_coordinates=persist
+                                    and prefs.keep_file_coordinates())
         self.controller = controller
         self.clock = FrameClock()
         self.player = Player(self, self._tick, self._show_controls)
@@ -95,11 +96,8 @@ class MainWindow(QMainWindow):
     def from_model(cls, model: dc.Model, persist: bool = False) -> "MainWindow":
         """A window showing `model` exactly as if it had been opened from a file
         (placed unless Keep file coordinates is on, unrotated, float64)."""
-        keep = persist and prefs.get_bool("keep_file_coordinates")
+        keep = persist and prefs.keep_file_coordinates()
         return cls(Controller(model, keep_file_coordinates=keep), persist=persist)
-
-    def _keep_preference(self) -> bool:
-        return self._persist and prefs.get_bool("keep_file_coordinates")
 
     # -- what the controller announces ---------------------------------------------------
     def _show_picture(self, p: Picture) -> None:
