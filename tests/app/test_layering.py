@@ -10,14 +10,37 @@ APP = Path(__file__).resolve().parents[2] / "app"
 MODULES = sorted(APP.glob("*.py"))
 
 
+CORE = APP.parent / "durer_core"
+#: the core's submodules and subpackages: names app/ must not reach for
+SUBMODULES = {p.stem for p in CORE.glob("*.py") if p.stem != "__init__"} | {
+    p.name for p in CORE.iterdir() if (p / "__init__.py").exists()}
+
+
 def imports(path: Path) -> set[str]:
-    """Every module `path` imports (absolute names; relative ones as ".name")."""
+    """Every module `path` imports or reaches (absolute names; relative ones as
+    ".name"): `import durer_core.x`, `from durer_core.x import y`,
+    `from durer_core import x` and an attribute `dc.x` all count as durer_core.x when
+    x is one of the core's submodules and not one of its public names."""
+    import durer_core
+    public = set(durer_core.__all__)
     names = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    core_aliases = {"durer_core"}
+    for node in ast.walk(tree):
         if isinstance(node, ast.Import):
             names.update(a.name for a in node.names)
+            core_aliases.update(a.asname for a in node.names
+                                if a.name == "durer_core" and a.asname)
         elif isinstance(node, ast.ImportFrom):
             names.add("." * node.level + (node.module or ""))
+            if node.level == 0 and node.module == "durer_core":
+                names.update(f"durer_core.{a.name}" for a in node.names
+                             if a.name in SUBMODULES and a.name not in public)
+    for node in ast.walk(tree):
+        if (isinstance(node, ast.Attribute) and isinstance(node.value, ast.Name)
+                and node.value.id in core_aliases and node.attr in SUBMODULES
+                and node.attr not in public):
+            names.add(f"durer_core.{node.attr}")
     return names
 
 
@@ -27,10 +50,23 @@ def test_app_uses_only_the_cores_public_names(path):
     assert not inner, f"{path.name} imports {inner}: export it from durer_core instead"
 
 
-def test_the_rule_sees_both_import_forms(tmp_path):
+@pytest.mark.parametrize("code, reached", [
+    ("import durer_core.model\n", "durer_core.model"),
+    ("from durer_core.files import atomic\n", "durer_core.files"),
+    ("from durer_core import files\n", "durer_core.files"),
+    ("import durer_core as dc\nx = dc.files.atomic\n", "durer_core.files"),
+    ("import durer_core as dc\nx = dc.clip.LIMIT\n", "durer_core.clip"),
+])
+def test_the_rule_sees_every_way_in(tmp_path, code, reached):
     f = tmp_path / "m.py"
-    f.write_text("import durer_core.model\nfrom durer_core.files import atomic\n")
-    assert {"durer_core.model", "durer_core.files"} <= imports(f)
+    f.write_text(code)
+    assert reached in imports(f)
+
+
+def test_public_names_that_share_a_submodules_name_are_allowed(tmp_path):
+    f = tmp_path / "m.py"
+    f.write_text("import durer_core as dc\nfrom durer_core import render\nd = dc.render\n")
+    assert not {n for n in imports(f) if n.startswith("durer_core.")}
 
 
 @pytest.mark.parametrize("name", ["controller", "viewstate", "formats", "messages",

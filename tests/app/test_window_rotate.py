@@ -100,8 +100,13 @@ def test_typing_r_rotates(qtbot, window):
 
 
 def test_100000_clicks_equal_one_rotation_by_the_total_angle(window):
-    # count=N is N clicks to the bit (tests/app/test_controller.py), one render
+    # what one click does to the rotation, 100 000 times (without 100 000 repaints) ...
+    clicks = dc.Rotation()
+    for _ in range(100_000):
+        clicks.step("xy", window.controller.step)
+    # ... is what count=100 000 does, to the bit, in one render
     assert window.rotate_step(+1, count=100_000)
+    assert np.array_equal(window.controller.state.rotation.matrix, clicks.matrix)
     expected = dc.render(dc.cube().rotated("xy", 100_000 * 0.05))
     assert max_diff(window.current_drawing(), expected) <= 1e-9
     assert window.controller.state.rotation.total("xy") == pytest.approx(5000.0, abs=1e-9)
