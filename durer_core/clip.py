@@ -9,6 +9,10 @@ A point's outcode has bit p set when it is outside plane p.  An edge whose ends 
 both inside is drawn as it is; one whose ends are both outside the same plane is
 dropped; the rest are clipped as in Mesa's do_clip_line: a parameter only for planes
 where the two ends' signs differ, each new end interpolated from its own original end.
+A clipped end whose float64 error could pass REFINE_ABOVE of the picture (near the
+eye, where 1/z magnifies it, or on an edge nearly in its plane, where the parameter is
+ill-conditioned) is computed again from the original coordinates in double-double
+(ddouble.py): the same bits on every platform, with no extended type.
 
 Points are held as three (n,) coordinate arrays (x, y, z), and the distances of each
 point to each plane are computed once and shared by the outcodes and the clipping.
@@ -20,11 +24,18 @@ import math
 
 import numpy as np
 
+from . import ddouble as dd
+
 NEAR, LEFT, RIGHT, BOTTOM, TOP, FAR = range(6)
 
 #: the largest magnitude (of a coordinate times the window's extent) that the
-#: clipping arithmetic may meet; past it render() rescales the scene by a power of two
-LIMIT = {"float64": 2.0 ** 1000, "float32": 2.0 ** 100}
+#: clipping arithmetic may meet; past it render() rescales the scene by a power of two.
+#: float64's leaves room for the double-double refinement's splitting (2**995).
+LIMIT = {"float64": 2.0 ** 990, "float32": 2.0 ** 100}
+
+#: A clipped end is computed again in double-double where the estimated error of its
+#: float64 picture position (as a fraction of the picture) could pass this.
+REFINE_ABOVE = 1e-13
 
 # per outcode: the plane of its lowest set bit, and whether it has more than one
 _LOWEST_PLANE = np.array([(c & -c).bit_length() - 1 if c else 0 for c in range(256)],
@@ -60,11 +71,9 @@ class Frame:
         self.width = self.xmax - self.xmin
         self.height = self.ymax - self.ymin
         self.nplanes = 5 if self.far is None else 6
-        # Clipped ends are computed in a finer type where the platform has one
-        # (x87 extended on x86-64): near the eye a clipped end's error is magnified
-        # by 1/z, and float64 alone would miss the 1e-9 mm contract there.
-        fine = np.longdouble if self.dtype == np.float64 else self.dtype
-        self.fine = self if fine == self.dtype else Frame(view, fine, exponent)
+        # how far from the axis the window reaches: x/z and y/z of a point in view
+        self.reach = max(abs(float(self.xmin)), abs(float(self.xmax)),
+                         abs(float(self.ymin)), abs(float(self.ymax)))
 
     def distances(self, x, y, z) -> np.ndarray:
         """(planes, n): signed distances of points (x, y, z : (n,)) to each plane."""
@@ -90,8 +99,8 @@ class Frame:
     def normalize(self, xp, yp) -> tuple[np.ndarray, np.ndarray]:
         """Listing 3.5 without the scale: picture fractions in [0, 1] from x/z, y/z."""
         # xp, yp are fresh temporaries of ours: work in place
-        np.minimum(np.maximum(xp, self.xmin, out=xp), self.xmax, out=xp)
-        np.minimum(np.maximum(yp, self.ymin, out=yp), self.ymax, out=yp)
+        np.clip(xp, self.xmin, self.xmax, out=xp)        # one pass, not two
+        np.clip(yp, self.ymin, self.ymax, out=yp)
         xp -= self.xmin
         xp /= self.width
         np.subtract(1, xp, out=xp)
@@ -112,14 +121,16 @@ class Frame:
         Returns (visible : (m,) bool, ends : (k, 2, 2) mm, clipped : (k, 2) bool) for
         the k visible edges; ends[:, 0] lies toward ea.
         """
-        t0, p0 = self._entering(dist, ea, eb, ca)
-        t1, p1 = self._entering(dist, eb, ea, cb)
+        t0, p0, g0 = self._entering(dist, ea, eb, ca)
+        t1, p1, g1 = self._entering(dist, eb, ea, cb)
         visible = t0 + t1 < 1
         if not visible.all():
             ea, eb = ea[visible], eb[visible]
             t0, t1, p0, p1 = t0[visible], t1[visible], p0[visible], p1[visible]
+            g0, g1, ca, cb = g0[visible], g1[visible], ca[visible], cb[visible]
         ends = np.empty((len(ea), 2, 2), dtype=np.float64)
-        for k, (a, b, t, p) in enumerate(((ea, eb, t0, p0), (eb, ea, t1, p1))):
+        for k, (a, b, t, p, g, c) in enumerate(((ea, eb, t0, p0, g0, ca),
+                                                (eb, ea, t1, p1, g1, cb))):
             moved = p >= 0
             rows = np.flatnonzero(moved)
             if len(rows) == 0:
@@ -131,19 +142,28 @@ class Frame:
                 still = np.flatnonzero(~moved)
                 ends[still, k] = pv.take(a.take(still), axis=0)
                 sel, pick = rows, (lambda arr, rows=rows: arr.take(rows))
-            u, v = self._clipped_end(x, y, z, pick(a), pick(b), pick(t), pick(p))
-            ends[sel, k, 0] = np.multiply(u, scale, dtype=np.float64)
-            ends[sel, k, 1] = np.multiply(v, scale, dtype=np.float64)
+            u, v = self._clipped_end(x, y, z, pick(a), pick(b), pick(t), pick(p), pick(g),
+                                     pick(c))
+            if isinstance(sel, slice):            # straight into place
+                np.multiply(u, scale, out=ends[:, k, 0], dtype=np.float64)
+                np.multiply(v, scale, out=ends[:, k, 1], dtype=np.float64)
+            else:
+                ends[sel, k, 0] = np.multiply(u, scale, dtype=np.float64)
+                ends[sel, k, 1] = np.multiply(v, scale, dtype=np.float64)
         return visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1)
 
     def _entering(self, dist, ea, eb, code):
         """For each edge a -> b, the largest parameter (from a) at which it enters a
-        plane that a is outside of, and that plane (-1 where a is inside all)."""
-        t = np.zeros(len(ea), dtype=self.dtype)
-        plane = np.full(len(ea), -1, dtype=np.int8)
+        plane that a is outside of, that plane (-1 where a is inside all), and
+        da - db < 0, the ends' distances to it apart, negated (-1 where a is inside
+        all): the clip's conditioning, for _clipped_end."""
         rows = np.flatnonzero(code)
-        if rows.size == 0:
-            return t, plane
+        if rows.size < len(code):             # some ends are inside every plane
+            t = np.zeros(len(ea), dtype=self.dtype)
+            plane = np.full(len(ea), -1, dtype=np.int8)
+            gap = np.full(len(ea), -1.0, dtype=self.dtype)
+            if rows.size == 0:
+                return t, plane, gap
         n = dist.shape[1]
         flat = dist.reshape(-1)
         if rows.size == len(code):            # every end is outside: no gathers
@@ -156,7 +176,8 @@ class Frame:
         ib = ia + rb
         ia += ra
         da = flat.take(ia)
-        tp = da / (da - flat.take(ib))      # da < 0 <= db: in [0, 1], never 0/0
+        gp = np.subtract(da, flat.take(ib))   # da < 0 <= db: da - db < 0, kept as is
+        tp = np.divide(da, gp, out=da)        # in [0, 1], never 0/0
         # the few outside several planes (near a corner of the volume) take the latest
         many = np.flatnonzero(_MANY_PLANES.take(c))
         if many.size:
@@ -167,54 +188,99 @@ class Frame:
                     continue
                 dq = dist[q]
                 qa = dq.take(ma.take(k))
-                tq = qa / (qa - dq.take(mb.take(k)))
+                gq = qa - dq.take(mb.take(k))
+                tq = qa / gq
                 later = tq > tp.take(many.take(k))
                 k = many.take(k[later])
                 tp[k] = tq[later]
+                gp[k] = gq[later]
                 p[k] = q
         if rows.size == len(code):
-            return tp, p.astype(np.int8)
+            return tp, p.astype(np.int8), gp
         t[rows] = tp
         plane[rows] = p
-        return t, plane
+        gap[rows] = gp
+        return t, plane, gap
 
-    def _clipped_end(self, x, y, z, ea, eb, t, plane):
+    def _clipped_end(self, x, y, z, ea, eb, t, plane, gap, code):
         """Picture fractions (u, v) of the point a + t (b - a) where edge a -> b
-        enters `plane`.  Where float64's error could reach ~1e-13 of the picture
-        (long edges cut close to the eye, where 1/z magnifies it), the point is
-        computed again in the fine type."""
+        (indices ea, eb : (k,) into the points) enters `plane`, with `gap` = da - db < 0
+        (as _entering gives it) and a outside the planes of `code`.  Where the float64
+        result could be off by more than REFINE_ABOVE of the picture, the point is
+        computed again in double-double."""
         a = [c.take(ea) for c in (x, y, z)]
         b = [c.take(eb) for c in (x, y, z)]
-        fine = self.fine is not self
-        xp, yp, qz, span = self._interpolate(a, b, t, plane, want_span=fine)
-        if fine:
-            # the error is about 16 eps |b - a| / (z w) of the picture
-            qz *= self.width * 1e-13 / (16 * np.finfo(self.dtype).eps)
-            rows = np.flatnonzero(span > qz)
+        xp, yp, qz, span = self._interpolate(a, b, t, plane)
+        if self.dtype == np.float64:
+            # a cheap bound for every end, the tighter one for the few it flags
+            rows = np.flatnonzero(self._error_bound(gap, qz, span) > REFINE_ABOVE)
             if rows.size:
-                ft = self.fine.dtype.type
-                fa = [c.take(rows).astype(ft) for c in a]
-                fb = [c.take(rows).astype(ft) for c in b]
-                fx, fy, _, _ = self.fine._interpolate(fa, fb, None, plane.take(rows))
-                xp[rows], yp[rows] = fx, fy       # already clamped to the window
+                sub = [[c.take(rows) for c in p] for p in (a, b)]
+                est = self._error_estimate(*sub, plane.take(rows), gap.take(rows),
+                                           qz.take(rows), span.take(rows))
+                rows = rows[est > REFINE_ABOVE]
+            if rows.size:
+                fx, fy = self._refine([c.take(rows) for c in a], [c.take(rows) for c in b],
+                                      code.take(rows))
+                xp[rows], yp[rows] = fx, fy
         return self.normalize(xp, yp)
 
-    def _interpolate(self, a, b, t, plane, want_span=False):
+    def _error_estimate(self, a, b, plane, gap, qz, span):
+        """(k,): a bound, to first order, on the float64 error of clipped ends' x/z and
+        y/z over the window's width: 8 u span (1 + T / G) (1 + R) / (z w), u = 2**-53.
+
+        a, b are the ends' coordinates (lists of three (k,) arrays), gap = da - db < 0
+        (G = |gap|: their distances to `plane` apart), qz the clipped end's depth and
+        span max |b - a|.
+        The parameter t = da / (da - db) inherits the rounding of the distances, at most
+        2 u of the terms that make them (T: |x| + |xmin z| at both ends, say), not of
+        the distances, so t is off by up to 2 u (1 + T / G): T / G magnifies it
+        when the edge nearly lies in the plane.  Moving the point along the edge by dt
+        moves x/z by at most dt span (1 + R) / z, R the window's reach: 1/z magnifies
+        it near the eye.  8 u is four times the first-order constant, for safety."""
+        xs = (plane == LEFT) | (plane == RIGHT)
+        ys = (plane == BOTTOM) | (plane == TOP)
+        absz = np.abs(a[2]) + np.abs(b[2])
+        coord = np.where(xs, np.abs(a[0]) + np.abs(b[0]),
+                         np.where(ys, np.abs(a[1]) + np.abs(b[1]), absz))
+        bound = np.array([0.0, abs(self.xmin), abs(self.xmax), abs(self.ymin),
+                          abs(self.ymax), 0.0])
+        const = np.array([2 * self.near, 0, 0, 0, 0, 2 * (self.far or 0)])
+        terms = coord + bound.take(plane) * absz + const.take(plane)
+        # an estimate that overflows (a subnormal gap or near plane) just says "refine"
+        with np.errstate(over="ignore", divide="ignore"):
+            return self._magnified(1 - terms / gap, qz, span)      # gap < 0
+
+    def _error_bound(self, gap, qz, span):
+        """(k,): _error_estimate or more, from what every end has at hand: for every
+        plane T <= G + 2 R (|za| + |zb|) + 4 max(near, far) (since |x| <= |d| + |xmin z|,
+        and alike), and |za| + |zb| <= 2 (qz + span) (qz lies between za and zb, or
+        is near when rounding put it a hair in front), so
+        2 + (4 R (qz + span) + 4 max(near, far)) / G bounds 1 + T / G."""
+        with np.errstate(over="ignore", divide="ignore"):
+            cond = qz + span
+            cond *= 4 * self.reach
+            cond += 4 * max(float(self.near), float(self.far or 0))
+            cond /= gap
+            np.subtract(2, cond, out=cond)                          # gap < 0
+            return self._magnified(cond, qz, span)
+
+    def _magnified(self, cond, qz, span):
+        """8 u span cond (1 + R) / (z w), in place in cond."""
+        with np.errstate(over="ignore"):
+            cond *= span
+            cond *= 8 * 2.0 ** -53 * (1 + self.reach) / float(self.width)
+            cond /= qz
+        return cond
+
+    def _interpolate(self, a, b, t, plane):
         """(x/z, y/z, z, span) of the point a + t (b - a), in this frame's type, with
-        a, b lists of the (k,) coordinate arrays of the ends; t None computes the
-        parameter here from the ends' distances to `plane`.  span is
-        max |b - a| over the coordinates when asked for, else None."""
-        if t is None:                        # each end's distance to its own plane
-            rows = np.arange(len(plane))
-            da = self.distances(*a)[plane, rows]
-            db = self.distances(*b)[plane, rows]
-            t = da / (da - db)               # da < 0 <= db, as in _entering
+        a, b lists of the (k,) coordinate arrays of the ends; span is max |b - a|
+        over the coordinates."""
         q = [np.subtract(cb, ca) for ca, cb in zip(a, b, strict=True)]
-        span = None
-        if want_span:
-            span = np.abs(q[0])
-            for dk in q[1:]:
-                np.maximum(span, np.abs(dk), out=span)
+        span = np.abs(q[0])
+        for dk in q[1:]:
+            np.maximum(span, np.abs(dk), out=span)
         for ca, dk in zip(a, q, strict=True):             # a + t (b - a), in place
             dk *= t
             dk += ca
@@ -225,14 +291,73 @@ class Frame:
         # rounding may leave a point a hair on the eye's side of near
         np.maximum(qz, self.near, out=qz)
         # z >= near > 0 here; a quotient overflows only for a point that rounding
-        # pushed far outside, and the clamp below brings it back.
+        # pushed far outside, and normalize's clamp brings it back.
         with np.errstate(over="ignore", under="ignore"):
             xp = np.divide(qx, qz, out=qx)
             yp = np.divide(qy, qz, out=qy)
+        self._snap(xp, yp, plane)
+        return xp, yp, qz, span
+
+    def _snap(self, xp, yp, plane) -> None:
+        """Put each end exactly on the side plane it was clipped at.  (normalize then
+        clamps every end into the window, which brings back one that rounding pushed
+        out, or whose quotient overflowed to inf.)"""
         xp[plane == LEFT] = self.xmin
         xp[plane == RIGHT] = self.xmax
         yp[plane == BOTTOM] = self.ymin
         yp[plane == TOP] = self.ymax
-        np.minimum(np.maximum(xp, self.xmin, out=xp), self.xmax, out=xp)
-        np.minimum(np.maximum(yp, self.ymin, out=yp), self.ymax, out=yp)
-        return xp, yp, qz, span
+
+    # -- the double-double refinement -----------------------------------------------
+    def _dd_distance(self, plane: int, p):
+        """The signed distance of points p (three (k,) arrays) to `plane`, in
+        double-double: exact products and sums, so only the final rounding (about
+        2**-104 of the terms) is left."""
+        x, y, z = (dd.from_float(c) for c in p)
+        if plane == NEAR:
+            return dd.sub(z, dd.from_float(self.near))
+        if plane == FAR:
+            return dd.sub(dd.from_float(self.far), z)
+        coord, bound = {LEFT: (x, self.xmin), RIGHT: (x, self.xmax),
+                        BOTTOM: (y, self.ymin), TOP: (y, self.ymax)}[plane]
+        bz = dd.two_prod(np.float64(bound), p[2])
+        return dd.sub(coord, bz) if plane in (LEFT, BOTTOM) else dd.sub(bz, coord)
+
+    def _refine(self, a, b, code):
+        """(x/z, y/z) of the ends where edges a -> b enter the volume, in double-double
+        from the original coordinates: t is the latest entry over the planes a is
+        outside of (code : (k,) uint8), as in _entering, and the end is snapped onto
+        its plane and into the window as in _interpolate."""
+        k = len(code)
+        t = dd.from_float(np.zeros(k))
+        plane = np.zeros(k, dtype=np.int64)
+        for q in range(self.nplanes):
+            rows = np.flatnonzero((code >> q) & 1)
+            if rows.size == 0:
+                continue
+            ra, rb = [c.take(rows) for c in a], [c.take(rows) for c in b]
+            da, db = self._dd_distance(q, ra), self._dd_distance(q, rb)
+            tq = dd.div(da, dd.sub(da, db))      # da < 0 <= db: in [0, 1]
+            later = dd.greater(tq, dd.take(t, rows))
+            r = rows[later]
+            t[0][r], t[1][r] = tq[0][later], tq[1][later]
+            plane[r] = q
+        p = [dd.add(dd.from_float(ca), dd.mul(t, dd.two_sum(cb, -ca)))
+             for ca, cb in zip(a, b, strict=True)]
+        qz = p[2]
+        at_near = plane == NEAR
+        if self.far is not None:
+            at_far = plane == FAR
+            qz = dd.where(at_far, dd.from_float(np.full(k, self.far)), qz)
+        qz = dd.where(at_near | (qz[0] < self.near), dd.from_float(np.full(k, self.near)),
+                      qz)
+        with np.errstate(over="ignore", under="ignore", invalid="ignore"):
+            xp = dd.div(p[0], qz)[0]
+            yp = dd.div(p[1], qz)[0]
+            # a quotient that overflows (a point rounding pushed far out, by a tiny
+            # near plane) is inf in float64, which normalize's clamp brings back
+            for c, num in ((xp, p[0][0]), (yp, p[1][0])):
+                bad = ~np.isfinite(c)
+                if bad.any():
+                    c[bad] = num[bad] / qz[0][bad]
+        self._snap(xp, yp, plane)
+        return xp, yp

@@ -71,21 +71,44 @@ NEAR_PLANE = {"float64": 2.0 ** -40, "float32": 2.0 ** -14}
 
 
 def bound(view, precision, max_p, depth):
-    """The accuracy contract: 16 eps scale max|P| / (z w), with z the output depth."""
+    """The accuracy contract for one output point, in mm, with max_p the largest
+    |coordinate| of its vertex or edge and depth the z of the point.
+
+    float64: scale (1e-13 + 8 u (1 + R / w) + 64 u^2 max|P| / (z w)), u = 2**-53, R the
+    window's largest |bound| and w its width.  Clipped ends are refined in
+    double-double wherever float64 could pass 1e-13 of the picture; the second term is
+    the rounding of x/z and of Listing 3.5, the third what double-double leaves.
+    float32 (never refined): 16 eps scale max|P| / (z w)."""
     w = F(view.xmax) - F(view.xmin)
     # max|P| / (z w) in Fractions first: for tiny scenes the product would underflow
-    return 16 * EPS[precision] * view.scale * float(F(max_p) / (depth * w))
+    magnified = float(F(max_p) / (depth * w))
+    u = EPS[precision]
+    if precision == "float64":
+        reach = max(abs(F(view.xmin)), abs(F(view.xmax)), abs(F(view.ymin)), abs(F(view.ymax)))
+        return view.scale * (1e-13 + 8 * u * float(1 + reach / w) + 64 * u * u * magnified)
+    return 16 * u * view.scale * magnified
 
 
-def compare(model, view, drawing, precision, factor=1.0):
+def decision_bound(view, precision, max_p, depth):
+    """How long (mm) a sliver may be that float64 or float32 drops or adds by deciding
+    "visible" from rounded parameters: 16 eps scale max|P| (1 + R) / (z w).  (A point
+    moving along an edge by dt moves x/z by up to dt |b - a| (1 + R) / z.)"""
+    w = F(view.xmax) - F(view.xmin)
+    reach = max(abs(F(view.xmin)), abs(F(view.xmax)), abs(F(view.ymin)), abs(F(view.ymax)))
+    return 16 * EPS[precision] * view.scale * float(F(max_p) * (1 + reach) / (depth * w))
+
+
+def compare(model, view, drawing, precision, factor=1.0, skip_within=None):
     """Check a float drawing against the exact oracle.  Items within rounding of a
-    plane are skipped.  Returns (worst error in mm, items checked)."""
+    plane (skip_within times their size; NEAR_PLANE by default) are skipped, since
+    their decisions may go either way.  Returns (worst error in mm, items checked)."""
     pts = exact_scene(model.vertices)
     w = max(1.0, abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
 
     def near_plane(p):
         size = max(float(abs(c)) for c in p) * (1 + w) + view.near
-        return float(min_plane_distance(view, p)) <= NEAR_PLANE[precision] * size
+        tol = NEAR_PLANE[precision] if skip_within is None else skip_within
+        return float(min_plane_distance(view, p)) <= tol * size
 
     worst, checked = 0.0, 0
     dots = dict(zip(drawing.dot_vertices.tolist(), drawing.dots.tolist(), strict=True))
@@ -115,14 +138,14 @@ def compare(model, view, drawing, precision, factor=1.0):
             if j in segs:                    # may be kept only if it has ~zero length
                 (p0, p1), _ = segs[j]
                 length = float(np.hypot(p1[0] - p0[0], p1[1] - p0[1]))
-                lim = bound(view, precision, max_p, F(view.near)) * factor
+                lim = decision_bound(view, precision, max_p, F(view.near)) * factor
                 assert length <= lim, f"edge {j}: drawn ({length:g} mm) but invisible"
             continue
         ends = [point(a, b, t) for t in r]
         ex = [picture(view, q) for q in ends]
         if j not in segs:
             length = float(max(abs(ex[0][0] - ex[1][0]), abs(ex[0][1] - ex[1][1])))
-            lim = bound(view, precision, max_p, min(q[2] for q in ends)) * factor
+            lim = decision_bound(view, precision, max_p, min(q[2] for q in ends)) * factor
             assert length <= lim, f"edge {j}: visible ({length:g} mm) but not drawn"
             continue
         got, clipped = segs[j]

@@ -68,8 +68,6 @@ def test_exact_is_correctly_rounded(view):
         assert F(0) <= min(F(x) for x in d.segments.ravel().tolist() or [0])
 
 
-@pytest.mark.skipif(np.finfo(np.longdouble).eps >= np.finfo(np.float64).eps,
-                    reason="numpy.longdouble is float64 here: only the general bound holds")
 def test_near_aperture_edges_float64():
     """Long edges (coordinates within 10) that cross the near plane inside the
     window's aperture: the hardest case for the 1e-9 mm contract."""
