@@ -45,17 +45,7 @@ class Model:
             v = v.reshape(0, 3)
         if v.ndim != 2 or v.shape[1] != 3:
             raise ValueError(f"vertices must have shape (n, 3), got {v.shape}")
-        bad = ~np.isfinite(v).all(axis=1)
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
-            raise ValueError(f"vertex {i} has a non-finite coordinate {tuple(v[i].tolist())}")
-        max_abs = max(float(v.max()), -float(v.min())) if v.size else 0.0
-        big = (np.abs(v) > MAX_COORDINATE).any(axis=1) if max_abs > MAX_COORDINATE else None
-        if big is not None:
-            i = int(np.flatnonzero(big)[0])
-            raise ValueError(
-                f"vertex {i} has a coordinate beyond {MAX_COORDINATE:g} in magnitude "
-                f"{tuple(v[i].tolist())}")
+        max_abs = _checked_coordinates(v)
         n = len(v)
         e = _as_index_array(edges, "edges")
         if e.shape in ((0,), (0, 0)):
@@ -123,7 +113,7 @@ class Model:
         if c.shape != (3,) or not np.isfinite(c).all():
             raise ValueError(f"center must be 3 finite numbers, got {c!r}")
         v = (self.vertices - c) @ m.T + c
-        return Model(v, self.edges, self.faces, self.name)
+        return self._moved(v)
 
     def rotated(self, plane: str, angle: float, center=None) -> "Model":
         """A new Model rotated by `angle` radians in `plane` ("xy", "yz" or "xz"),
@@ -136,7 +126,20 @@ class Model:
         o = np.asarray(offset, dtype=np.float64)
         if o.shape != (3,) or not np.isfinite(o).all():
             raise ValueError(f"offset must be 3 finite numbers, got {o!r}")
-        return Model(self.vertices + o, self.edges, self.faces, self.name)
+        return self._moved(self.vertices + o)
+
+    def _moved(self, v: np.ndarray) -> "Model":
+        """This model with the coordinates v : (n, 3) float64 instead: only they are
+        checked; the edges and faces, validated already and read-only, are shared (a
+        rotate click must not pay for the topology again: 0.3 s for 5e5 faces)."""
+        max_abs = _checked_coordinates(v)
+        m = object.__new__(Model)
+        object.__setattr__(m, "vertices", _readonly(v))
+        object.__setattr__(m, "edges", self.edges)
+        object.__setattr__(m, "faces", self.faces)
+        object.__setattr__(m, "name", self.name)
+        object.__setattr__(m, "_max_abs", max_abs)
+        return m
 
 
 def plane_rotation(plane: str, angle: float) -> np.ndarray:
@@ -221,6 +224,22 @@ def _faces(faces, n: int) -> tuple:
     # plain slices: np.split costs several microseconds a piece
     bounds = ends.tolist()
     return tuple(flat[a:b] for a, b in zip([0] + bounds[:-1], bounds, strict=True))
+
+
+def _checked_coordinates(v: np.ndarray) -> float:
+    """The largest |coordinate| of v : (n, 3) float64, after refusing a non-finite
+    coordinate or one beyond MAX_COORDINATE with a ValueError naming the vertex."""
+    bad = ~np.isfinite(v).all(axis=1)
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise ValueError(f"vertex {i} has a non-finite coordinate {tuple(v[i].tolist())}")
+    max_abs = max(float(v.max()), -float(v.min())) if v.size else 0.0
+    if max_abs > MAX_COORDINATE:
+        i = int(np.flatnonzero((np.abs(v) > MAX_COORDINATE).any(axis=1))[0])
+        raise ValueError(
+            f"vertex {i} has a coordinate beyond {MAX_COORDINATE:g} in magnitude "
+            f"{tuple(v[i].tolist())}")
+    return max_abs
 
 
 def _as_coordinates(a) -> np.ndarray:

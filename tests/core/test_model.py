@@ -227,3 +227,17 @@ def test_faces_may_come_from_a_generator():
     v = [[0, 0, 1], [1, 0, 1], [1, 1, 1]]
     m = dc.Model(v, [], (f for f in [[0, 1, 2], [2, 1, 0]]))
     assert [f.tolist() for f in m.faces] == [[0, 1, 2], [2, 1, 0]]
+
+
+def test_a_moved_model_shares_the_validated_topology():
+    """Rotating, transforming or translating checks the new coordinates only: the edges
+    and faces are the source's own read-only arrays, not copies validated again."""
+    m = dc.cube()
+    for moved in (m.rotated("xy", 0.3), m.translated([1, 2, 3]),
+                  m.transformed(np.diag([2.0, 1.0, 0.5]))):
+        assert moved.edges is m.edges and moved.faces is m.faces
+        assert moved.name == m.name and not moved.vertices.flags.writeable
+        assert moved == dc.Model(moved.vertices, m.edges, m.faces, m.name)
+        assert moved.max_abs == float(np.abs(moved.vertices).max())
+    with pytest.raises(ValueError, match="beyond 1e\\+300"):
+        dc.Model([[1e300, 0, 1], [0, 0, 1]], [[0, 1]]).translated([1e300, 0, 0])
