@@ -19,7 +19,7 @@ from PySide6.QtWidgets import QComboBox, QLabel, QMainWindow, QMenu, QStyle, QTo
 
 import durer_core as dc
 
-from .controller import Controller
+from .controller import STYLE_NAMES, STYLES, Controller
 from .icons import standard_icon, turn_icon
 from .stepbox import StepBox
 
@@ -55,6 +55,7 @@ class Intents(Protocol):
     def true_scale(self) -> None: ...
     def zoom_by(self, factor: float) -> None: ...
     def set_option(self, name: str, on: bool) -> None: ...
+    def set_style(self, name: str) -> None: ...
     def frame_model(self) -> bool: ...
     def set_keep_file_coordinates(self, keep: bool) -> bool: ...
     def view_dialog(self) -> None: ...
@@ -141,6 +142,13 @@ class Controls:
                                         "Ctrl+Shift+W",
                                         "Edit the window, the near and far planes and the "
                                         "picture's size")
+        self.style_actions: dict[str, QAction] = {}
+        group = QActionGroup(self._window)
+        for name in STYLES:
+            a = QAction(STYLE_NAMES[name], self._window, checkable=True)
+            a.triggered.connect(lambda _on=False, name=name: i.set_style(name))
+            group.addAction(a)
+            self.style_actions[name] = a
         self.precision_actions: dict[str, QAction] = {}
         group = QActionGroup(self._window)
         for p in dc.PRECISIONS:
@@ -188,6 +196,9 @@ class Controls:
         m.addSeparator()
         m.addAction(self.dots_action)
         m.addAction(self.segments_action)
+        sm = m.addMenu("Drawing s&tyle")
+        for a in self.style_actions.values():
+            sm.addAction(a)
         m.addSeparator()
         m.addAction(self.frame_action)
         m.addAction(self.keep_coords_action)
@@ -261,6 +272,7 @@ class Controls:
         _set_checked(self.keep_coords_action, controller.keep_file_coordinates)
         _set_checked(self.dots_action, controller.options["dots"])
         _set_checked(self.segments_action, controller.options["segments"])
+        _tick_one(self.style_actions, controller.style)
         if self.plane_box.currentText() != controller.plane:
             self.plane_box.blockSignals(True)
             self.plane_box.setCurrentText(controller.plane)

@@ -32,6 +32,12 @@ from .viewstate import DEFAULT_STEP, LOAD_ERRORS, ViewState
 #: The display options set_option takes, and their defaults.
 OPTIONS = {"dots": True, "segments": True}
 
+#: How the canvas draws (app/layers.py): "auto" picks the book's look for small
+#: pictures and a light one (1 px lines, small dots) for big ones.
+STYLES = ("auto", "book", "light")
+STYLE_NAMES = {"auto": "Automatic (by size)", "book": "The book's (round dots, thick lines)",
+               "light": "Light (1 px lines, every dot)"}
+
 
 @dataclass(frozen=True)
 class Rendering:
@@ -78,7 +84,7 @@ class Note:
 
 @dataclass(frozen=True)
 class Changed:
-    what: str          # "plane", "step", "options" or "keep_file_coordinates"
+    what: str          # "plane", "step", "options" (and style) or "keep_file_coordinates"
 
 
 Event = Rendering | Picture | Refusal | Note | Changed
@@ -114,6 +120,7 @@ class Controller:
         self.set_plane(plane)
         self.step = DEFAULT_STEP
         self.options = dict(OPTIONS)
+        self.style = "auto"
         d, shown, render_s = state.render()
         self.state = state
         self.picture = _picture(state, d, shown, render_s)
@@ -258,6 +265,14 @@ class Controller:
             raise ValueError(f"option must be one of {', '.join(self.options)}, got {name!r}")
         if self.options[name] != bool(on):
             self.options[name] = bool(on)
+            self._announce(Changed("options"))
+
+    def set_style(self, name: str) -> None:
+        """How the canvas draws the same Drawing (STYLES)."""
+        if name not in STYLES:
+            raise ValueError(f"style must be one of {', '.join(STYLES)}, got {name!r}")
+        if name != self.style:
+            self.style = name
             self._announce(Changed("options"))
 
     # -- rotation (Exercise 3.7) ---------------------------------------------------------

@@ -18,7 +18,7 @@ from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QCursor, QPainter, QTransform
 from PySide6.QtWidgets import QFrame, QGraphicsScene, QGraphicsView, QToolTip
 
-from .layers import ItemLayer
+from .layers import ArrayLayer
 from .paper import margin_mm, paint_paper, paint_rulers
 
 #: Pixels per mm at zoom 1, as the book's GraphPaper (WPF units are 1/96 inch).
@@ -84,7 +84,7 @@ class GraphPaper(QGraphicsView):
         # time for nothing.
         self._scene.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
         self.setScene(self._scene)
-        self._layer = ItemLayer(self._scene)
+        self._layer = ArrayLayer(self._scene)
         self._scale = 100.0          # the picture square's side (drawing.scale)
         self.setFrameShape(QFrame.Shape.NoFrame)
         self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
@@ -131,6 +131,10 @@ class GraphPaper(QGraphicsView):
 
     def set_segments_visible(self, on: bool) -> None:
         self._layer.set_segments_visible(on)
+
+    def set_style(self, name: str) -> None:
+        """The drawing style: "auto", "book" or "light" (app/layers.py)."""
+        self._layer.set_style(name)
 
     def picture_rect(self) -> QRectF:
         """The picture square 0..scale plus m = margin_mm(scale) on every side (room for

@@ -1,158 +1,222 @@
-"""How the canvas draws a Drawing's dots and segments, behind one small interface.
+"""How the canvas draws a Drawing's dots and segments, at any size.
 
-A layer owns the scene items for one Drawing.  GraphPaper only calls:
+GraphPaper only calls:
 
     set_drawing(drawing, model, source=None)
                                     show this Drawing (model: the displayed dc.Model;
                                     source: the loaded one when they differ, for the
                                     tooltips' "file:" coordinates)
-    set_dots_visible(on) / set_segments_visible(on)
+    set_dots_visible(on) / set_segments_visible(on) / set_style(name)
     tooltip_at(scene_pos, tolerance=0.0) -> str | None
     clear()
 
-ItemLayer makes one QGraphicsItem per dot and per segment: simple, and quick enough
-up to about 1e4 items.  A batched layer (one item painting every segment straight from
-the Drawing's arrays, with a vectorized hover lookup) can replace it without touching
-the window.
+ArrayLayer paints straight from the Drawing's arrays: two scene items (segments, and
+dots above them), each painting everything in one call (`QPainter.drawLines` over the
+Drawing's own float64 buffer, handed to Qt without a copy), so a rotate click costs
+what the core and Qt's rasterizer cost, not a Python step per item.  Hover goes
+through a grid index (hitindex.py), built on the first hover after a new drawing.
+
+Two looks: the book's (0.6 mm green segments with round caps, 1.5 mm plum dots) while
+the picture is small, and a light one (1 px lines, 3 px square dots; on export 0.1 mm
+and 0.3 mm, one pixel at the PNG's 254 dpi) when it is big.  STYLES: "auto" picks by
+count (LIGHT_ABOVE), "book" and "light" force one.  The automatic light look hides
+dots past DOTS_HIDDEN_ABOVE (a million dots are a grey blob); choosing "light"
+draws them all.
 """
 
 from __future__ import annotations
 
+import numpy as np
+import shiboken6
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtWidgets import (
-    QGraphicsEllipseItem,
-    QGraphicsItem,
-    QGraphicsLineItem,
-    QGraphicsRectItem,
-    QGraphicsScene,
-)
+from PySide6.QtGui import QPen
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem
 
 from . import style
+from .controller import STYLES
+from .hitindex import HitIndex
 from .tooltips import edge_tooltip, vertex_tooltip
 
-# Plain Qt items, not Python subclasses: a subclass makes Qt ask Python for every
-# paint() and boundingRect(), which costs about 20 us per item per repaint.  Each
-# item's row in the Drawing is its place in the layer's list, kept in data(ROW).
-ROW = 0
+#: "auto" draws in the light style past this many dots and segments together.
+LIGHT_ABOVE = 5_000
+#: The automatic light style leaves out the dots past this many.
+DOTS_HIDDEN_ABOVE = 50_000
+#: Light-style sizes on screen (px) and on paper (mm).
+LIGHT_LINE_PX, LIGHT_DOT_PX = 1.0, 3.0
+LIGHT_LINE_MM, LIGHT_DOT_MM = 0.1, 0.3
 
 
-def _dot_rect(ink: float) -> QRectF:
-    r = style.DOT_RADIUS_MM * ink
-    return QRectF(-r, -r, 2 * r, 2 * r)
+class _ArrayItem(QGraphicsItem):
+    """One scene item that paints a whole array of dots or of segments."""
+
+    def __init__(self, paint):
+        super().__init__()
+        self._paint = paint
+        self._rect = QRectF()
+        # the exposed rectangle, to skip what is off screen when zoomed in
+        self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemUsesExtendedStyleOption, True)
+
+    def set_rect(self, rect: QRectF) -> None:
+        if rect != self._rect:
+            self.prepareGeometryChange()
+            self._rect = QRectF(rect)
+        self.update()
+
+    def boundingRect(self) -> QRectF:
+        return self._rect
+
+    def paint(self, painter, option: QStyleOptionGraphicsItem, widget=None) -> None:
+        # widget is the view's viewport on screen, None for scene.render() (export)
+        self._paint(painter, option.exposedRect, widget is not None)
 
 
-def _new_dot(parent: QGraphicsItem, row: int, ink: float = 1.0) -> QGraphicsEllipseItem:
-    item = QGraphicsEllipseItem(_dot_rect(ink), parent)
-    item.setPen(style.dot_pen())
-    item.setBrush(style.dot_brush())
-    item.setData(ROW, row)
-    return item
-
-
-def _new_segment(parent: QGraphicsItem, row: int, ink: float = 1.0) -> QGraphicsLineItem:
-    item = QGraphicsLineItem(parent)
-    item.setPen(style.segment_pen(ink))
-    item.setData(ROW, row)
-    return item
-
-
-def _container(scene: QGraphicsScene, z: float) -> QGraphicsRectItem:
-    # An invisible parent: its z-value stacks all its children at once, and hiding
-    # it hides them all, including children added later.
-    item = QGraphicsRectItem()
-    item.setFlag(QGraphicsItem.GraphicsItemFlag.ItemHasNoContents, True)
-    item.setZValue(z)
-    scene.addItem(item)
-    return item
-
-
-class ItemLayer:
-    """One QGraphicsItem per dot and per segment, reused from one Drawing to the next
-    (a rotate click moves the items instead of making new ones)."""
-
+class ArrayLayer:
     def __init__(self, scene: QGraphicsScene):
         self._scene = scene
-        self._segment_parent = _container(scene, style.SEGMENT_Z)
-        self._dot_parent = _container(scene, style.DOT_Z)
-        self._dots: list[QGraphicsEllipseItem] = []
-        self._segments: list[QGraphicsLineItem] = []
-        self._drawing = None
-        self._model = None
-        self._source = None
-        self._ink = 1.0
+        self._segment_item = _ArrayItem(self._paint_segments)
+        self._segment_item.setZValue(style.SEGMENT_Z)
+        self._dot_item = _ArrayItem(self._paint_dots)
+        self._dot_item.setZValue(style.DOT_Z)
+        scene.addItem(self._segment_item)
+        scene.addItem(self._dot_item)
+        self._style = "auto"
+        self.clear()
 
     # -- the interface ------------------------------------------------------------
     def set_drawing(self, drawing, model, source=None) -> None:
         self._drawing, self._model, self._source = drawing, model, source
-        ink = style.ink_scale(drawing.scale)
-        if ink != self._ink:
-            # a bigger picture: dots and segments grow with it (style.ink_scale)
-            self._ink = ink
-            rect, pen = _dot_rect(ink), style.segment_pen(ink)
-            for item in self._dots:
-                item.setRect(rect)
-            for item in self._segments:
-                item.setPen(pen)
-        dots = drawing.dots
-        _resize(self._dots, len(dots), lambda i: _new_dot(self._dot_parent, i, ink),
-                self._scene)
-        for item, p in zip(self._dots, dots.tolist(), strict=True):
-            item.setPos(p[0], p[1])
-        segs = drawing.segments
-        _resize(self._segments, len(segs),
-                lambda i: _new_segment(self._segment_parent, i, ink), self._scene)
-        for item, s in zip(self._segments, segs.tolist(), strict=True):
-            item.setLine(QLineF(s[0][0], s[0][1], s[1][0], s[1][1]))
+        self._ink = style.ink_scale(drawing.scale)
+        # contiguous float64 views of the Drawing's own arrays: what Qt reads in place
+        self._lines = np.ascontiguousarray(drawing.segments, dtype=np.float64)
+        self._points = np.ascontiguousarray(drawing.dots, dtype=np.float64)
+        self._bounds = None
+        self._index = None
+        pad = 2 * style.DOT_RADIUS_MM * self._ink
+        rect = QRectF(-pad, -pad, drawing.scale + 2 * pad, drawing.scale + 2 * pad)
+        self._segment_item.set_rect(rect)
+        self._dot_item.set_rect(rect)
 
     def set_dots_visible(self, on: bool) -> None:
-        self._dot_parent.setVisible(bool(on))
+        self._dot_item.setVisible(bool(on))
 
     def set_segments_visible(self, on: bool) -> None:
-        self._segment_parent.setVisible(bool(on))
+        self._segment_item.setVisible(bool(on))
+
+    def set_style(self, name: str) -> None:
+        if name not in STYLES:
+            raise ValueError(f"style must be one of {', '.join(STYLES)}, got {name!r}")
+        if name != self._style:
+            self._style = name
+            self._segment_item.update()
+            self._dot_item.update()
 
     def clear(self) -> None:
-        _resize(self._dots, 0, None, self._scene)
-        _resize(self._segments, 0, None, self._scene)
         self._drawing = self._model = self._source = None
+        self._lines = np.zeros((0, 2, 2))
+        self._points = np.zeros((0, 2))
+        self._bounds = self._index = None
+        self._ink = 1.0
+        self._segment_item.set_rect(QRectF())
+        self._dot_item.set_rect(QRectF())
 
+    @property
+    def look(self) -> str:
+        """The style in use: "book" or "light"."""
+        if self._style != "auto":
+            return self._style
+        return "light" if len(self._points) + len(self._lines) > LIGHT_ABOVE else "book"
+
+    def dots_drawn(self) -> bool:
+        """Whether the dots are painted (not hidden by the user or by the automatic
+        light style)."""
+        return self._dot_item.isVisible() and not self._dots_left_out()
+
+    def _dots_left_out(self) -> bool:
+        return (self._style == "auto" and self.look == "light"
+                and len(self._points) > DOTS_HIDDEN_ABOVE)
+
+    @property
+    def n_dots(self) -> int:
+        return len(self._points)
+
+    @property
+    def n_segments(self) -> int:
+        return len(self._lines)
+
+    # -- painting -----------------------------------------------------------------
+    def _paint_segments(self, painter, exposed: QRectF, on_screen: bool) -> None:
+        lines = self._lines
+        if len(lines) == 0:
+            return
+        if self.look == "book":
+            painter.setPen(style.segment_pen(self._ink))
+        else:
+            painter.setPen(_light_pen(style.SEGMENT_LIGHT, LIGHT_LINE_PX, LIGHT_LINE_MM,
+                                      on_screen, Qt.PenCapStyle.FlatCap))
+        lines = self._lines_in(exposed)
+        if len(lines):
+            # Qt reads the (n, 2, 2) float64 buffer as n QLineF, without a copy
+            painter.drawLines(shiboken6.wrapInstance(lines.ctypes.data, QLineF), len(lines))
+
+    def _lines_in(self, exposed: QRectF) -> np.ndarray:
+        """The segments whose bounding boxes meet `exposed` (all of them when it holds
+        the whole picture): painting the rest would be wasted when zoomed in."""
+        lines = self._lines
+        if self._bounds is None:
+            self._bounds = (np.minimum(lines[:, 0], lines[:, 1]),
+                            np.maximum(lines[:, 0], lines[:, 1]))
+        lo, hi = self._bounds
+        if (exposed.left() <= lo[:, 0].min() and exposed.right() >= hi[:, 0].max()
+                and exposed.top() <= lo[:, 1].min() and exposed.bottom() >= hi[:, 1].max()):
+            return lines
+        pad = 2 * style.SEGMENT_WIDTH_MM * self._ink      # the pen's reach past the line
+        keep = ((hi[:, 0] >= exposed.left() - pad) & (lo[:, 0] <= exposed.right() + pad)
+                & (hi[:, 1] >= exposed.top() - pad) & (lo[:, 1] <= exposed.bottom() + pad))
+        return np.ascontiguousarray(lines[keep])
+
+    def _paint_dots(self, painter, exposed: QRectF, on_screen: bool) -> None:
+        points = self._points
+        if len(points) == 0 or self._dots_left_out():
+            return
+        if self.look == "book":
+            painter.setPen(style.dot_pen())
+            painter.setBrush(style.dot_brush())
+            r = style.DOT_RADIUS_MM * self._ink
+            for x, y in points.tolist():
+                painter.drawEllipse(QPointF(x, y), r, r)
+            return
+        painter.setPen(_light_pen(style.DOT_OUTLINE, LIGHT_DOT_PX, LIGHT_DOT_MM, on_screen,
+                                  Qt.PenCapStyle.SquareCap))
+        painter.drawPoints(shiboken6.wrapInstance(points.ctypes.data, QPointF), len(points))
+
+    # -- hover --------------------------------------------------------------------
     def tooltip_at(self, scene_pos: QPointF, tolerance: float = 0.0) -> str | None:
         """The tooltip of the visible dot or segment under scene_pos, or else the
         nearest one within `tolerance` mm.  Dots win over segments, as they are drawn
         above them."""
         if self._drawing is None:
             return None
-        pos = QPointF(scene_pos)
-        t = float(tolerance)
-        # Widen the probe in steps so that a near item wins over a farther one.
+        x, y, t = float(scene_pos.x()), float(scene_pos.y()), float(tolerance)
+        if self._index is None:
+            self._index = HitIndex(self._points, self._lines, self._drawing.scale)
+        dots = self.dots_drawn()
+        segments = self._segment_item.isVisible()
+        # what a dot and a segment cover beyond their centre point and line
+        if self.look == "book":
+            dot_r, half_w = style.DOT_RADIUS_MM * self._ink, style.SEGMENT_WIDTH_MM * self._ink / 2
+        else:       # a few pixels: the tolerance is PICK_PX pixels
+            dot_r, half_w = t * LIGHT_DOT_PX / 8, t * LIGHT_LINE_PX / 8
+        # widen the probe in steps so that a near item wins over a farther one
         for probe in [1e-6] + ([t / 4, t / 2, t] if t > 0 else []):
-            hit = self._hit(pos, probe)
-            if hit is not None:
-                return hit
+            if dots:
+                i = self._index.nearest_dot(x, y, dot_r + probe)
+                if i is not None:
+                    return self._dot_text(i)
+            if segments:
+                j = self._index.nearest_segment(x, y, half_w + probe)
+                if j is not None:
+                    return self._segment_text(j)
         return None
-
-    def _hit(self, pos: QPointF, t: float) -> str | None:
-        probe = QRectF(pos.x() - t, pos.y() - t, 2 * t, 2 * t)
-        dots, segment = [], None
-        for item in self._scene.items(probe, Qt.ItemSelectionMode.IntersectsItemShape,
-                                      Qt.SortOrder.DescendingOrder):
-            if not item.isVisible():
-                continue
-            parent = item.parentItem()
-            if parent is self._dot_parent:
-                d = item.pos() - pos
-                dots.append((d.x() * d.x() + d.y() * d.y(), item.data(ROW)))
-            elif parent is self._segment_parent and segment is None:
-                segment = item.data(ROW)
-        if dots:
-            return self._dot_text(min(dots)[1])
-        if segment is not None:
-            return self._segment_text(segment)
-        return None
-
-    # -- for tests and the status bar ---------------------------------------------
-    @property
-    def n_items(self) -> int:
-        return len(self._dots) + len(self._segments)
 
     def _dot_text(self, i: int) -> str:
         d = self._drawing
@@ -169,10 +233,9 @@ class ItemLayer:
                             sources=self._model.vertices[ends], files=files)
 
 
-def _resize(items: list, n: int, make, scene: QGraphicsScene) -> None:
-    """Grow or shrink `items` to n, making item i with make(i) and taking surplus
-    ones out of the scene (their Python references go with them)."""
-    while len(items) < n:
-        items.append(make(len(items)))
-    while len(items) > n:
-        scene.removeItem(items.pop())
+def _light_pen(color, px: float, mm: float, on_screen: bool, cap) -> QPen:
+    """px pixels wide on screen (cosmetic: the same at any zoom), mm on paper."""
+    pen = QPen(color, px if on_screen else mm)
+    pen.setCosmetic(on_screen)
+    pen.setCapStyle(cap)
+    return pen

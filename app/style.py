@@ -14,6 +14,8 @@ DOT_OUTLINE = QColor("darkmagenta")
 DOT_OUTLINE_PX = 1.3
 SEGMENT_COLOR = QColor("darkseagreen")
 SEGMENT_WIDTH_MM = 0.6
+# The light look of big pictures (app/layers.py): 1 px lines need a darker green.
+SEGMENT_LIGHT = QColor("seagreen")
 
 # Stacking: the paper is the background; segments above it, dots above segments
 # (Exercise 3.2: the book's dots were hidden behind the edges).

@@ -136,6 +136,7 @@ class MainWindow(QMainWindow):
         if c.what == "options":
             self.paper.set_dots_visible(self.controller.options["dots"])
             self.paper.set_segments_visible(self.controller.options["segments"])
+            self.paper.set_style(self.controller.style)
         elif c.what == "keep_file_coordinates" and self._persist:
             prefs.set_bool("keep_file_coordinates", self.controller.keep_file_coordinates)
         self._show_controls()
@@ -249,6 +250,9 @@ class MainWindow(QMainWindow):
 
     def set_option(self, name: str, on: bool) -> None:
         self.controller.set_option(name, on)
+
+    def set_style(self, name: str) -> None:
+        self.controller.set_style(name)
 
     def frame_model(self) -> bool:
         return self.controller.frame()

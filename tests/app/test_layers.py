@@ -1,4 +1,5 @@
-"""ItemLayer: one scene item per dot and per segment, reused across drawings."""
+"""ArrayLayer: every dot and segment painted from the Drawing's arrays, hovered through
+a grid index, in the book's look or the light one."""
 
 import numpy as np
 import pytest
@@ -6,7 +7,7 @@ from PySide6.QtCore import QPointF
 from PySide6.QtWidgets import QGraphicsScene
 
 import durer_core as dc
-from app.layers import ItemLayer
+from app.layers import ArrayLayer
 
 
 @pytest.fixture
@@ -21,60 +22,33 @@ def _cube():
     return dc.render(m, dc.View()), m
 
 
-def test_one_item_per_dot_and_segment(scene):
-    layer = ItemLayer(scene)
-    d, m = _cube()
-    layer.set_drawing(d, m)
-    assert layer.n_items == len(d.dots) + len(d.segments) == 8 + 12
-
-
-def test_a_second_drawing_moves_the_items_instead_of_making_new_ones(scene):
-    layer = ItemLayer(scene)
-    d, m = _cube()
-    layer.set_drawing(d, m)
-    before = list(scene.items())
-    m2 = m.rotated("xy", 0.05)
-    d2 = dc.render(m2, dc.View())
-    for _ in range(5):
-        layer.set_drawing(d2, m2)
-    after = list(scene.items())
-    assert len(after) == len(before)
-    assert set(map(id, after)) == set(map(id, before))
-    # ... and they are where the new drawing says.
-    x, y = d2.dots[0]
-    assert f"({x:.2f}, {y:.2f}) mm" in layer.tooltip_at(QPointF(x, y))
-
-
-def test_fewer_and_more_items(scene):
-    layer = ItemLayer(scene)
-    d, m = _cube()
-    layer.set_drawing(d, m)
+def test_two_items_paint_every_dot_and_segment(scene):
     n_scene = len(scene.items())
-    # Only the front face: 4 dots, 4 segments.
-    front = dc.Model(m.vertices[:4], m.edges[:4], name="front")
-    df = dc.render(front, dc.View())
-    layer.set_drawing(df, front)
-    assert layer.n_items == 8
-    assert len(scene.items()) == n_scene - 12
+    layer = ArrayLayer(scene)
+    d, m = _cube()
     layer.set_drawing(d, m)
-    assert len(scene.items()) == n_scene
+    assert layer.n_dots == 8 and layer.n_segments == 12
+    assert len(scene.items()) == n_scene + 2              # one for segments, one for dots
+    # a new drawing reuses them, and the same buffers are what Qt reads
+    m2 = m.rotated("xy", 0.05)
+    layer.set_drawing(dc.render(m2, dc.View()), m2)
+    assert len(scene.items()) == n_scene + 2
     layer.clear()
-    assert layer.n_items == 0 and len(scene.items()) == n_scene - 20
+    assert layer.n_dots == layer.n_segments == 0
     assert layer.tooltip_at(QPointF(70, 30), 1.0) is None
 
 
 def test_dots_are_stacked_above_segments(scene):
-    layer = ItemLayer(scene)
+    layer = ArrayLayer(scene)
     d, m = _cube()
     layer.set_drawing(d, m)
-    # Vertex 0 at (70, 30) is where edges 0, 3 and 4 start: a dot and three segments.
-    under = [type(i).__name__ for i in scene.items(QPointF(70, 30)) if i.isVisible()]
-    assert under[0] == "QGraphicsEllipseItem"
-    assert under.count("QGraphicsLineItem") == 3
+    # Vertex 0 at (70, 30) is where edges 0, 3 and 4 start: the dot answers.
+    assert layer.tooltip_at(QPointF(70, 30)).startswith("vertex 0 ")
+    assert layer._dot_item.zValue() > layer._segment_item.zValue()
 
 
 def test_tooltip_of_a_dot_and_of_a_segment(scene):
-    layer = ItemLayer(scene)
+    layer = ArrayLayer(scene)
     d, m = _cube()
     layer.set_drawing(d, m)
     text = layer.tooltip_at(QPointF(30.4, 30.3))
@@ -89,7 +63,7 @@ def test_tooltip_of_a_dot_and_of_a_segment(scene):
 
 
 def test_with_a_tolerance_the_nearest_dot_wins(scene):
-    layer = ItemLayer(scene)
+    layer = ArrayLayer(scene)
     d, m = _cube()
     layer.set_drawing(d, m)
     # Between vertex 4 (64.29, 35.71) and vertex 0 (70, 30), off edge 4 which joins
@@ -99,7 +73,7 @@ def test_with_a_tolerance_the_nearest_dot_wins(scene):
 
 
 def test_hidden_items_tell_nothing(scene):
-    layer = ItemLayer(scene)
+    layer = ArrayLayer(scene)
     d, m = _cube()
     layer.set_drawing(d, m)
     layer.set_dots_visible(False)
@@ -115,8 +89,70 @@ def test_hidden_items_tell_nothing(scene):
 
 
 def test_clipped_segment_tooltip(scene):
-    layer = ItemLayer(scene)
+    layer = ArrayLayer(scene)
     m = dc.Model([(0, 0, 2), (2, 0, 2)], [(0, 1)])
     layer.set_drawing(dc.render(m, dc.View()), m)
     text = layer.tooltip_at(QPointF(25, 50))
     assert text.startswith("edge 0: 0–1") and "clipped" in text and "vertex 1" in text
+
+
+def grid_model(n: int) -> dc.Model:
+    """An n x n wavy grid in front of the eye, in grid order: 2 n (n - 1) edges."""
+    u, v = np.meshgrid(np.linspace(-0.4, 0.4, n), np.linspace(-0.4, 0.4, n), indexing="ij")
+    z = 2.0 + 0.1 * np.sin(6 * u) * np.cos(6 * v)
+    verts = np.stack([u * z, v * z, z], axis=-1).reshape(-1, 3)
+    idx = np.arange(n * n).reshape(n, n)
+    edges = np.concatenate([np.stack([idx[:-1].ravel(), idx[1:].ravel()], 1),
+                            np.stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()], 1)])
+    return dc.Model(verts, edges)
+
+
+def test_big_pictures_draw_light_and_small_ones_like_the_book(scene):
+    layer = ArrayLayer(scene)
+    d, m = _cube()
+    layer.set_drawing(d, m)
+    assert layer.look == "book" and layer.dots_drawn()
+    big = grid_model(60)                                   # 3600 dots, 7080 segments
+    db = dc.render(big, dc.View())
+    layer.set_drawing(db, big)
+    assert layer.look == "light" and layer.dots_drawn()
+    layer.set_style("book")
+    assert layer.look == "book"
+    layer.set_style("auto")
+    huge = grid_model(230)                                 # 52 900 dots: left out
+    dh = dc.render(huge, dc.View())
+    layer.set_drawing(dh, huge)
+    assert layer.look == "light" and not layer.dots_drawn()
+    # dots left out tell nothing: hovering a vertex gives one of its edges
+    x, y = dh.dots[1000]
+    assert layer.tooltip_at(QPointF(x, y), 0.2).startswith("edge ")
+    layer.set_style("light")                               # asked for: every dot
+    assert layer.dots_drawn()
+    assert layer.tooltip_at(QPointF(x, y), 0.2).startswith(f"vertex {dh.dot_vertices[1000]} ")
+    with pytest.raises(ValueError, match="style must be one of"):
+        layer.set_style("fancy")
+
+
+@pytest.mark.parametrize("look", ["book", "light"])
+def test_hit_testing_in_both_looks(scene, look):
+    layer = ArrayLayer(scene)
+    m = grid_model(40)
+    d = dc.render(m, dc.View())
+    layer.set_drawing(d, m)
+    layer.set_style(look)
+    rng = np.random.default_rng(0)
+    for k in rng.integers(0, len(d.dots), 20):
+        x, y = d.dots[k]
+        assert layer.tooltip_at(QPointF(x, y), 0.1).startswith(f"vertex {d.dot_vertices[k]} ")
+    for j in rng.integers(0, len(d.segments), 20):
+        (x0, y0), (x1, y1) = d.segments[j]
+        mid = QPointF((x0 + x1) / 2, (y0 + y1) / 2)
+        layer.set_dots_visible(False)
+        text = layer.tooltip_at(mid, 0.01)
+        e = int(d.segment_edges[j])
+        a, b = m.edges[e]
+        # crossing segments may share the midpoint: the one answering runs through it
+        assert text.startswith("edge ")
+        layer.set_dots_visible(True)
+        if text.startswith(f"edge {e}: "):
+            assert f"{a}–{b}" in text

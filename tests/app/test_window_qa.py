@@ -93,8 +93,10 @@ def test_big_pictures_fit_and_the_paper_reaches_past_them(qtbot, scale):
     assert w.paper.px_per_mm() == pytest.approx(
         min(vp.width(), vp.height()) / r.width(), rel=1e-6)
     # dots and segments grow with the picture: a dot is 1.5 % of the side, as in the book
-    item = w.paper.layer._dots[0]
-    assert item.rect().width() == pytest.approx(2 * 1.5 * scale / 100)
+    r = 1.5 * scale / 100
+    x, y = w.current_drawing().dots[0]
+    assert w.paper.layer.tooltip_at(QPointF(x + 0.9 * r, y)).startswith("vertex ")
+    assert not (w.paper.layer.tooltip_at(QPointF(x + 1.1 * r, y)) or "").startswith("vertex ")
 
 
 def test_margin_keeps_its_minimum_for_small_pictures():

@@ -1,0 +1,119 @@
+"""Which dot or segment is under the pointer, at any size: a uniform grid over the
+picture, searched with numpy.  No Qt (the canvas asks it in mm).
+
+Dots go in the cell of their position.  A segment goes in the cell of its midpoint
+when it is no longer than a cell (the usual case in a mesh); the few longer ones are
+kept apart and always tested.  A query looks at the cells that can hold an item
+within the tolerance and measures exact distances there.  The index is built on the
+first query after a new drawing, so a rotate click does not pay for it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Cells per picture side, at most; fewer when there are few items.
+MAX_CELLS = 512
+
+
+class _Grid:
+    """Items keyed by a cell (ix, iy) of side `cell` mm from `origin`, sorted by key."""
+
+    def __init__(self, keys_xy: np.ndarray, origin: np.ndarray, cell: float, n: int):
+        self.origin, self.cell, self.n = origin, cell, n
+        ij = np.floor((keys_xy - origin) / cell).astype(np.int64)
+        np.clip(ij, 0, n - 1, out=ij)
+        key = ij[:, 0] * n + ij[:, 1]
+        self.order = np.argsort(key, kind="stable")
+        self.sorted_keys = key[self.order]
+
+    def near(self, x: float, y: float, reach: float) -> np.ndarray:
+        """Rows of the items whose key point may lie within `reach` of (x, y)."""
+        lo = np.floor((np.array([x, y]) - reach - self.origin) / self.cell).astype(np.int64)
+        hi = np.floor((np.array([x, y]) + reach - self.origin) / self.cell).astype(np.int64)
+        lo = np.clip(lo, 0, self.n - 1)
+        hi = np.clip(hi, 0, self.n - 1)
+        if (hi < lo).any():
+            return np.zeros(0, dtype=np.int64)
+        parts = []
+        for ix in range(int(lo[0]), int(hi[0]) + 1):
+            a, b = ix * self.n + lo[1], ix * self.n + hi[1]
+            i0, i1 = np.searchsorted(self.sorted_keys, [a, b + 1])
+            parts.append(self.order[i0:i1])
+        return np.concatenate(parts) if parts else np.zeros(0, dtype=np.int64)
+
+
+class HitIndex:
+    """dots : (K, 2) mm; segments : (M, 2, 2) mm; `scale` the picture's side (the items
+    lie in [0, scale]^2, as every Drawing's do)."""
+
+    def __init__(self, dots: np.ndarray, segments: np.ndarray, scale: float):
+        self.dots = np.asarray(dots, dtype=np.float64).reshape(-1, 2)
+        self.segments = np.asarray(segments, dtype=np.float64).reshape(-1, 2, 2)
+        self.scale = float(scale)
+        self._dot_grid = self._seg_grid = None
+        self._long = None
+
+    def _build(self) -> None:
+        origin = np.zeros(2)
+        n_items = max(len(self.dots), len(self.segments), 1)
+        # about a handful of items per cell, never cells finer than the picture needs
+        n = int(min(MAX_CELLS, max(1, np.sqrt(n_items / 4))))
+        cell = self.scale / n
+        self._dot_grid = _Grid(self.dots, origin, cell, n)
+        s = self.segments
+        if len(s):
+            d = s[:, 1] - s[:, 0]
+            short = np.maximum(np.abs(d[:, 0]), np.abs(d[:, 1])) <= cell
+            self._short = np.flatnonzero(short)
+            self._long = np.flatnonzero(~short)
+            mid = (s[self._short, 0] + s[self._short, 1]) / 2
+            self._seg_grid = _Grid(mid, origin, cell, n)
+        else:
+            self._short = self._long = np.zeros(0, dtype=np.int64)
+            self._seg_grid = _Grid(np.zeros((0, 2)), origin, cell, n)
+
+    def nearest_dot(self, x: float, y: float, tolerance: float) -> int | None:
+        """The row of the dot nearest (x, y) within `tolerance` mm, or None."""
+        if len(self.dots) == 0:
+            return None
+        if self._dot_grid is None:
+            self._build()
+        rows = self._dot_grid.near(x, y, tolerance)
+        if rows.size == 0:
+            return None
+        p = self.dots[rows]
+        d2 = (p[:, 0] - x) ** 2 + (p[:, 1] - y) ** 2
+        k = int(np.argmin(d2))
+        return int(rows[k]) if d2[k] <= tolerance * tolerance else None
+
+    def nearest_segment(self, x: float, y: float, tolerance: float) -> int | None:
+        """The row of the segment nearest (x, y) within `tolerance` mm (the topmost,
+        i.e. the last drawn, of equally near ones), or None."""
+        if len(self.segments) == 0:
+            return None
+        if self._seg_grid is None:
+            self._build()
+        # a short segment lies within half a cell of its midpoint, each way
+        rows = self._short[self._seg_grid.near(x, y, tolerance + self._seg_grid.cell / 2)]
+        rows = np.concatenate([rows, self._long])
+        if rows.size == 0:
+            return None
+        d2 = _distance2(self.segments[rows], x, y)
+        best = d2.min()
+        if best > tolerance * tolerance:
+            return None
+        return int(rows[d2 == best].max())
+
+
+def _distance2(s: np.ndarray, x: float, y: float) -> np.ndarray:
+    """Squared distance from (x, y) to each segment of s : (k, 2, 2)."""
+    a = s[:, 0]
+    d = s[:, 1] - a
+    px, py = x - a[:, 0], y - a[:, 1]
+    length2 = d[:, 0] ** 2 + d[:, 1] ** 2
+    with np.errstate(invalid="ignore", divide="ignore"):
+        t = np.where(length2 > 0, (px * d[:, 0] + py * d[:, 1]) / length2, 0.0)
+    np.clip(t, 0.0, 1.0, out=t)
+    ex, ey = px - t * d[:, 0], py - t * d[:, 1]
+    return ex * ex + ey * ey
