@@ -59,12 +59,17 @@ class HitIndex:
         n_items = max(len(self.dots), len(self.segments), 1)
         # about a handful of items per cell, never cells finer than the picture needs
         n = int(min(MAX_CELLS, max(1, np.sqrt(n_items / 4))))
-        cell = self.scale / n
-        self._dot_grid = _Grid(self.dots, origin, cell, n)
         s = self.segments
+        extent = None
         if len(s):
             d = s[:, 1] - s[:, 0]
-            short = np.maximum(np.abs(d[:, 0]), np.abs(d[:, 1])) <= cell
+            extent = np.maximum(np.abs(d[:, 0]), np.abs(d[:, 1]))
+            # cells no smaller than most segments, so that few need testing every time
+            n = int(min(n, max(1, self.scale / max(float(np.quantile(extent, 0.95)), 1e-300))))
+        cell = self.scale / n
+        self._dot_grid = _Grid(self.dots, origin, cell, n)
+        if len(s):
+            short = extent <= cell
             self._short = np.flatnonzero(short)
             self._long = np.flatnonzero(~short)
             mid = (s[self._short, 0] + s[self._short, 1]) / 2

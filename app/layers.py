@@ -162,14 +162,15 @@ class ArrayLayer:
         """The segments whose bounding boxes meet `exposed` (all of them when it holds
         the whole picture): painting the rest would be wasted when zoomed in."""
         lines = self._lines
+        pad = 2 * style.SEGMENT_WIDTH_MM * self._ink      # the pen's reach past the line
+        s = self._drawing.scale                            # every segment is in [0, s]^2
+        if (exposed.left() <= -pad and exposed.top() <= -pad
+                and exposed.right() >= s + pad and exposed.bottom() >= s + pad):
+            return lines
         if self._bounds is None:
             self._bounds = (np.minimum(lines[:, 0], lines[:, 1]),
                             np.maximum(lines[:, 0], lines[:, 1]))
         lo, hi = self._bounds
-        if (exposed.left() <= lo[:, 0].min() and exposed.right() >= hi[:, 0].max()
-                and exposed.top() <= lo[:, 1].min() and exposed.bottom() >= hi[:, 1].max()):
-            return lines
-        pad = 2 * style.SEGMENT_WIDTH_MM * self._ink      # the pen's reach past the line
         keep = ((hi[:, 0] >= exposed.left() - pad) & (lo[:, 0] <= exposed.right() + pad)
                 & (hi[:, 1] >= exposed.top() - pad) & (lo[:, 1] <= exposed.bottom() + pad))
         return np.ascontiguousarray(lines[keep])

@@ -111,10 +111,10 @@ class ViewState:
         t0 = time.perf_counter()
         shown = self.displayed()
         d = dc.render(shown, self.view, precision=self.precision)
-        for a in (d.dots, d.segments):
-            if not np.isfinite(a).all():
-                # the core promises finite output; never let a NaN reach the screen
-                raise ValueError("the renderer produced a non-finite coordinate")
+        b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
+        if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
+            # the core promises finite output; never let a NaN reach the screen
+            raise ValueError("the renderer produced a non-finite coordinate")
         return d, shown, time.perf_counter() - t0
 
 

@@ -43,14 +43,28 @@ class Drawing:
                 and len(self.segments) == len(self.segment_edges) == len(self.segment_clipped)):
             raise ValueError("Drawing arrays disagree in length")
 
+    def bounds(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(lo, hi), each (2,) mm: the box around everything drawn, or None when
+        nothing is.  Computed once (the window asks on every new picture)."""
+        try:
+            return self._bounds
+        except AttributeError:
+            pass
+        parts = [a.reshape(-1, 2) for a in (self.dots, self.segments) if a.size]
+        b = None
+        if parts:
+            b = (np.min([p.min(axis=0) for p in parts], axis=0),
+                 np.max([p.max(axis=0) for p in parts], axis=0))
+        object.__setattr__(self, "_bounds", b)
+        return b
+
     def fill(self) -> float:
         """How much of the picture square's side the drawing spans (0..1): the larger
         of the width and height of what is drawn, over scale; 0 when nothing is."""
-        pts = [a.reshape(-1, 2) for a in (self.dots, self.segments) if a.size]
-        if not pts:
+        b = self.bounds()
+        if b is None:
             return 0.0
-        p = np.concatenate(pts)
-        return float((p.max(axis=0) - p.min(axis=0)).max() / self.scale)
+        return float((b[1] - b[0]).max() / self.scale)
 
     @property
     def n_clipped(self) -> int:

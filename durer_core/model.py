@@ -37,7 +37,7 @@ class Model:
     name     : str
     """
 
-    __slots__ = ("vertices", "edges", "faces", "name", "_max_abs")
+    __slots__ = ("vertices", "edges", "faces", "name", "_max_abs", "_center")
 
     def __init__(self, vertices, edges, faces=None, name: str = ""):
         v = _as_coordinates(vertices)
@@ -97,7 +97,13 @@ class Model:
         points where they are).  (0, 0, 0) for an empty model."""
         if len(self.vertices) == 0:
             return np.zeros(3)
-        return (self.vertices.min(axis=0) + self.vertices.max(axis=0)) / 2
+        try:
+            c = self._center
+        except AttributeError:            # once per model: every rotate click asks
+            c = (self.vertices.min(axis=0) + self.vertices.max(axis=0)) / 2
+            c.setflags(write=False)
+            object.__setattr__(self, "_center", c)
+        return c.copy()
 
     def transformed(self, matrix, center=None) -> "Model":
         """A new Model with every vertex mapped to C + M (P - C).
@@ -229,11 +235,16 @@ def _faces(faces, n: int) -> tuple:
 def _checked_coordinates(v: np.ndarray) -> float:
     """The largest |coordinate| of v : (n, 3) float64, after refusing a non-finite
     coordinate or one beyond MAX_COORDINATE with a ValueError naming the vertex."""
+    if not v.size:
+        return 0.0
+    # two reductions answer for the usual, valid case: NaN and inf show in them too
+    max_abs = max(float(v.max()), -float(v.min()))
+    if max_abs <= MAX_COORDINATE:
+        return max_abs
     bad = ~np.isfinite(v).all(axis=1)
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
         raise ValueError(f"vertex {i} has a non-finite coordinate {tuple(v[i].tolist())}")
-    max_abs = max(float(v.max()), -float(v.min())) if v.size else 0.0
     if max_abs > MAX_COORDINATE:
         i = int(np.flatnonzero((np.abs(v) > MAX_COORDINATE).any(axis=1))[0])
         raise ValueError(

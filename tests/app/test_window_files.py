@@ -278,7 +278,8 @@ def test_save_errors_go_to_a_message_box(window, boxes, tmp_path):
     assert len(boxes) == 1 and "x.durer" in boxes[0][1]
 
 
-@pytest.mark.parametrize("name", sorted(p.name for p in MODELS.iterdir()))
+@pytest.mark.parametrize("name", sorted(p.name for p in MODELS.iterdir()
+                                         if p.suffix.lower() in dc.MODEL_SUFFIXES))
 def test_every_shipped_model_opens_and_rotates(window, boxes, name):
     assert window.open_model(str(MODELS / name)), boxes
     d = window.current_drawing()

@@ -167,7 +167,7 @@ def test_save_into_a_missing_directory_is_an_os_error(tmp_path):
 
 
 # -- the shipped models ------------------------------------------------------------
-SHIPPED = sorted((ROOT / "models").iterdir())
+SHIPPED = sorted(p for p in (ROOT / "models").iterdir() if p.suffix.lower() in dc.MODEL_SUFFIXES)
 
 
 def test_models_directory_has_the_exercise_models():

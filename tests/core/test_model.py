@@ -241,3 +241,22 @@ def test_a_moved_model_shares_the_validated_topology():
         assert moved.max_abs == float(np.abs(moved.vertices).max())
     with pytest.raises(ValueError, match="beyond 1e\\+300"):
         dc.Model([[1e300, 0, 1], [0, 0, 1]], [[0, 1]]).translated([1e300, 0, 0])
+
+
+def test_the_box_centre_is_computed_once_and_handed_out_as_a_copy():
+    m = dc.cube().translated([1, 2, 3])
+    c = m.bounding_box_center()
+    assert np.array_equal(c, (m.vertices.min(axis=0) + m.vertices.max(axis=0)) / 2)
+    c[:] = 99                                     # the caller's copy, not the model's
+    assert np.array_equal(m.bounding_box_center(), [1, 2, 6])
+
+
+def test_a_drawings_bounds_hold_everything_drawn():
+    m = dc.cube()
+    d = dc.render(m.rotated("yz", 0.4))
+    lo, hi = d.bounds()
+    pts = np.concatenate([d.dots, d.segments.reshape(-1, 2)])
+    assert np.array_equal(lo, pts.min(axis=0)) and np.array_equal(hi, pts.max(axis=0))
+    assert d.bounds() is d.bounds()
+    assert d.fill() == float((hi - lo).max() / d.scale)
+    assert dc.render(m.translated([0, 0, -10])).bounds() is None
