@@ -50,11 +50,16 @@ class Drawing:
             return self._bounds
         except AttributeError:
             pass
-        parts = [a.reshape(-1, 2) for a in (self.dots, self.segments) if a.size]
+        # x and y as strided 1-D views: a reduction along axis 0 of an (n, 2) array
+        # runs an inner loop of length 2, about ten times slower
+        flat = [a.reshape(-1) for a in (self.dots, self.segments) if a.size]
         b = None
-        if parts:
-            b = (np.min([p.min(axis=0) for p in parts], axis=0),
-                 np.max([p.max(axis=0) for p in parts], axis=0))
+        if flat:
+            xs = [f[0::2] for f in flat]
+            ys = [f[1::2] for f in flat]
+            # np.min/np.max of the parts' extremes, so that a NaN anywhere stays NaN
+            b = (np.array([np.min([x.min() for x in xs]), np.min([y.min() for y in ys])]),
+                 np.array([np.max([x.max() for x in xs]), np.max([y.max() for y in ys])]))
         object.__setattr__(self, "_bounds", b)
         return b
 

@@ -260,3 +260,14 @@ def test_a_drawings_bounds_hold_everything_drawn():
     assert d.bounds() is d.bounds()
     assert d.fill() == float((hi - lo).max() / d.scale)
     assert dc.render(m.translated([0, 0, -10])).bounds() is None
+
+
+def test_a_nan_anywhere_shows_in_the_bounds():
+    for where in ("dots", "segments"):
+        arrays = dict(dots=np.zeros((3, 2)), dot_vertices=np.arange(3),
+                      segments=np.ones((2, 2, 2)), segment_edges=np.arange(2),
+                      segment_clipped=np.zeros((2, 2), bool))
+        arrays[where] = arrays[where].copy()
+        arrays[where].reshape(-1)[-1] = np.nan      # the last y of the last one
+        lo, hi = dc.Drawing(**arrays).bounds()
+        assert np.isnan(lo[1]) and np.isnan(hi[1])
