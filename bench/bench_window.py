@@ -1,0 +1,168 @@
+"""The window at 1e3 ... 1e6 edges: open, a rotate click, a hover, a repaint, peak RSS.
+
+    .venv/bin/python bench/bench_window.py [--sizes 1000,10000,100000,1000000]
+
+Each cell runs in a process of its own (offscreen, a 1200 x 900 window at Fit), so one
+cell's memory cannot leak into the next; a cell that takes longer than 60 s is killed
+and reported as skipped.  Scenes come from models/generate.py: the wavy grid (mesh
+order) and the bowl of spaghetti.  Beside each click, the floor in the same process:
+the same model turned by 0.05 rad (Model.rotated), dc.render, and one drawLines of the
+segments with a 1 px antialiased cosmetic pen into a white image of the viewport's
+size.  `old` is the per-item canvas of revision ad98457 (one QGraphicsItem per dot and
+segment), taken from git, as an anchor.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+TIMEOUT_S = 60
+OLD_REV = "ad98457"
+
+
+def cell(kind: str, edges: int, layer: str) -> dict:
+    """Run in the cell's own process: returns the measurements."""
+    import resource
+    import time
+
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    sys.path.insert(0, ROOT)
+    sys.path.insert(0, os.path.join(ROOT, "models"))
+    import generate
+    import numpy as np
+    import shiboken6
+    from PySide6.QtCore import QLineF, QPointF
+    from PySide6.QtGui import QColor, QImage, QPainter, QPen, QTransform
+    from PySide6.QtWidgets import QApplication
+
+    import durer_core as dc
+    from app import graphpaper
+    from app.window import MainWindow
+
+    app = QApplication.instance() or QApplication([])
+    m = getattr(generate, kind)(edges)
+    if layer == "old":
+        graphpaper.ArrayLayer = _old_layer_class()
+    t = time.perf_counter()
+    w = MainWindow.from_model(m)
+    w.resize(1200, 900)
+    w.show()
+    app.processEvents()
+    w.paper.fit_picture()
+    w.paper.viewport().repaint()
+    opened = time.perf_counter() - t
+
+    clicks, floors = [], []
+    vp = w.paper.viewport().size()
+    transform = w.paper.viewportTransform()
+    pen = QPen(QColor("seagreen"), 1.0)
+    pen.setCosmetic(True)
+    shown = w.controller.shown
+    for _ in range(10):
+        t = time.perf_counter()
+        w.rotate_step(+1)
+        w.paper.viewport().repaint()
+        clicks.append(time.perf_counter() - t)
+        t = time.perf_counter()
+        shown = shown.rotated("xy", 0.05)
+        d = dc.render(shown)
+        img = QImage(vp, QImage.Format.Format_ARGB32_Premultiplied)
+        img.fill(0xFFFFFFFF)
+        p = QPainter(img)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+        p.setTransform(QTransform(transform))
+        p.setPen(pen)
+        lines = np.ascontiguousarray(d.segments)
+        if len(lines):
+            p.drawLines(shiboken6.wrapInstance(lines.ctypes.data, QLineF), len(lines))
+        p.end()
+        floors.append(time.perf_counter() - t)
+    d = w.current_drawing()
+    rng = np.random.default_rng(0)
+    hovers = []
+    for k in rng.integers(0, max(1, len(d.segments)), 20):
+        q = QPointF(*d.segments[k].mean(axis=0)) if len(d.segments) else QPointF(50, 50)
+        t = time.perf_counter()
+        w.paper.item_tooltip_at(q)
+        hovers.append(time.perf_counter() - t)
+    t = time.perf_counter()
+    w.paper.viewport().repaint()
+    repaint = time.perf_counter() - t
+    return {"edges": len(m.edges), "open_s": opened,
+            "click_ms": 1e3 * float(np.median(clicks)), "floor_ms": 1e3 * float(np.median(floors)),
+            "hover_ms": 1e3 * float(np.median(hovers)), "first_hover_ms": 1e3 * hovers[0],
+            "repaint_ms": 1e3 * repaint,
+            "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+
+
+def _old_layer_class():
+    """The per-item ItemLayer of OLD_REV, with its style and tooltips, from git."""
+    import importlib
+    import tempfile
+    folder = tempfile.mkdtemp()
+    pkg = os.path.join(folder, "old_app")
+    os.makedirs(pkg)
+    open(os.path.join(pkg, "__init__.py"), "w").close()
+    for name in ("layers", "style", "tooltips"):
+        src = subprocess.run(["git", "-C", ROOT, "show", f"{OLD_REV}:app/{name}.py"],
+                             check=True, capture_output=True, text=True).stdout
+        with open(os.path.join(pkg, f"{name}.py"), "w", encoding="utf-8") as f:
+            f.write(src)
+    sys.path.insert(0, folder)
+    layers = importlib.import_module("old_app.layers")
+
+    class OldLayer(layers.ItemLayer):
+        def set_style(self, name):            # the old layer had one look
+            pass
+
+        def dots_drawn(self):
+            return self._dot_parent.isVisible()
+    return OldLayer
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--sizes", default="1000,10000,100000,1000000")
+    ap.add_argument("--cell", nargs=3, metavar=("KIND", "EDGES", "LAYER"), help=argparse.SUPPRESS)
+    args = ap.parse_args()
+    if args.cell:
+        kind, edges, layer = args.cell
+        print(json.dumps(cell(kind, int(edges), layer)))
+        return 0
+    sizes = [int(s) for s in args.sizes.split(",")]
+    print("## The window, offscreen, 1200 x 900 at Fit (medians; each cell its own process)\n")
+    print("| scene | canvas | edges | open + first paint | rotate click | floor | click / floor "
+          "| hover (first) | repaint | peak RSS |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for kind in ("grid", "bowl"):
+        for n in sizes:
+            for layer in ("new", "old"):
+                cmd = [sys.executable, os.path.abspath(__file__), "--cell", kind, str(n), layer]
+                try:
+                    out = subprocess.run(cmd, capture_output=True, text=True,
+                                         timeout=TIMEOUT_S, check=True).stdout
+                    r = json.loads(out.strip().splitlines()[-1])
+                except subprocess.TimeoutExpired:
+                    print(f"| {kind} | {layer} | {n:,} | skipped: over {TIMEOUT_S} s | | | | | | |",
+                          flush=True)
+                    continue
+                except subprocess.CalledProcessError as e:
+                    print(f"| {kind} | {layer} | {n:,} | failed: {e.stderr.strip()[-80:]} "
+                          "| | | | | | |", flush=True)
+                    continue
+                print(f"| {kind} | {layer} | {r['edges']:,} | {r['open_s']:.2f} s | "
+                      f"{r['click_ms']:.0f} ms | {r['floor_ms']:.0f} ms | "
+                      f"{r['click_ms'] / r['floor_ms']:.1f}x | {r['hover_ms']:.1f} ms "
+                      f"({r['first_hover_ms']:.0f}) | {r['repaint_ms']:.0f} ms | "
+                      f"{r['rss_mb']:.0f} MB |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
