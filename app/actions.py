@@ -9,7 +9,6 @@ toolbars are hidden.
 
 from __future__ import annotations
 
-import math
 import os
 from typing import Protocol
 
@@ -21,7 +20,7 @@ import durer_core as dc
 
 from .controller import Controller
 from .icons import standard_icon, turn_icon
-from .stepbox import StepBox
+from .stepbox import MIN_STEP, StepBox
 
 #: The plane selector's tooltips, for the toolbar box and the Rotate menu.
 PLANE_TIPS = {
@@ -39,6 +38,30 @@ TURN = {
     "xz": ("swings the front to the left (the left side goes back)",
            "swings the front to the right (the right side goes back)"),
 }
+
+
+#: Help > Keyboard shortcuts: the README's table (section "Keyboard"), row by row;
+#: tests/app/test_window_issue10.py checks the two say the same.
+KEYBOARD = (
+    ("Ctrl+O", "Open model…", "R / Shift+R", "Rotate +step / −step"),
+    ("F5", "Reload", "Space", "Play / Pause"),
+    ("Ctrl+Shift+S", "Save model as…", "Ctrl+R", "Reset rotation"),
+    ("Ctrl+E", "Export picture…", "Ctrl+F", "Frame model"),
+    ("Ctrl+0", "Fit", "Ctrl+Shift+W", "Window and planes…"),
+    ("Ctrl+1", "True scale", "D / S", "Show dots / Show segments"),
+    ("Ctrl++ (or Ctrl+=) / Ctrl+−", "Zoom in / out", "Ctrl+Q", "Quit"),
+)
+
+
+def keyboard_html() -> str:
+    """KEYBOARD as an HTML table, keys in bold."""
+    rows = "".join(
+        "<tr>" + "".join(f"<td><b>{k}</b></td><td>{c}</td><td>&nbsp;&nbsp;</td>"
+                         for k, c in ((r[0], r[1]), (r[2], r[3]))) + "</tr>"
+        for r in KEYBOARD)
+    return (f"<table cellspacing='4'>{rows}</table><p>Keys work wherever the focus is, "
+            "except while you type in a text box; in the step box, Return gives the "
+            "keyboard back to the paper.</p>")
 
 
 class Intents(Protocol):
@@ -65,6 +88,9 @@ class Intents(Protocol):
     def set_plane(self, plane: str) -> None: ...
     def set_step(self, radians: float) -> None: ...
     def about(self) -> None: ...
+    def shortcuts_help(self) -> None: ...
+    def say(self, message: str) -> None: ...
+    def focus_paper(self) -> None: ...
 
 
 class Controls:
@@ -167,6 +193,8 @@ class Controls:
         self.reset_rotation_action = self._action("Reset rotation", i.reset_rotation,
                                                   "Ctrl+R", "Return to the loaded pose")
         self.about_action = self._action("&About Dürer", i.about)
+        self.shortcuts_action = self._action("&Keyboard shortcuts", i.shortcuts_help,
+                                             tip="The keys of every command")
 
     def _make_menus(self) -> None:
         mb = self._window.menuBar()
@@ -212,7 +240,14 @@ class Controls:
             self.plane_menu_actions[p] = a
 
         m = mb.addMenu("&Help")
+        m.addAction(self.shortcuts_action)
         m.addAction(self.about_action)
+
+        # right-click on the paper
+        self.paper_menu = QMenu(self._window)
+        for a in (self.fit_action, self.true_scale_action, self.frame_action,
+                  self.export_action):
+            self.paper_menu.addAction(a)
 
     def _make_toolbar(self) -> None:
         tb = QToolBar("Main", self._window)
@@ -226,14 +261,13 @@ class Controls:
         tb.addAction(self.rotate_plus_action)
         tb.addWidget(QLabel(" step "))
         self.step_box = StepBox(self._window)
-        self.step_box.setDecimals(4)
-        self.step_box.setRange(0.0001, math.pi)
         self.step_box.setSingleStep(0.01)
-        self.step_box.setSuffix(" rad")
-        self.step_box.setToolTip("The angle of one Rotate click, in radians "
-                                 "(Exercise 3.7 suggests 0.05)")
-        self.step_box.setKeyboardTracking(False)
+        self.step_box.setToolTip(f"The angle of one Rotate click, in radians, from "
+                                 f"{MIN_STEP:g} to 2π (Exercise 3.7 suggests 0.05); "
+                                 "Return gives the keyboard back to the paper")
         self.step_box.valueChanged.connect(self._intents.set_step)
+        self.step_box.refused.connect(self._intents.say)
+        self.step_box.returned.connect(self._intents.focus_paper)
         tb.addWidget(self.step_box)
         tb.addWidget(QLabel("  plane "))
         self.plane_box = QComboBox(self._window)
@@ -285,7 +319,7 @@ class Controls:
     def commit_step(self) -> None:
         """Use the angle the box shows, even if the user typed it without Enter (a
         toolbar click takes no focus, so the box would not commit it by itself)."""
-        self.step_box.interpretText()     # emits valueChanged -> set_step, if changed
+        self.step_box.commit()     # emits valueChanged -> set_step, if changed
 
     def show_recent(self, files: list[str]) -> None:
         """File > Open Recent: `files`, newest first; those gone since are greyed out."""

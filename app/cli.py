@@ -54,7 +54,8 @@ def build_parser() -> argparse.ArgumentParser:
                             "MODEL it shows the book's cube.")
     p.add_argument("model", nargs="?", metavar="MODEL",
                    help="a model file (.durer, .txt, .obj, .off, .ply)")
-    p.add_argument("--plane", choices=dc.PLANES, default="xy",
+    # None, not "xy": the window then keeps the plane the user left it in
+    p.add_argument("--plane", choices=dc.PLANES, default=None,
                    help="the plane --rotate and the Rotate buttons turn in (default xy)")
     p.add_argument("--rotate", type=int, default=0, metavar="N",
                    help=f"apply N steps of {DEFAULT_STEP} rad (negative turns back), "
@@ -100,7 +101,7 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
         print(f"{PROG}: note: {state.name} is drawn in its file's coordinates: "
               f"{state.place_error}", file=sys.stderr)
     if args.rotate:
-        state.rotation.step(args.plane, DEFAULT_STEP, args.rotate)
+        state.rotation.step(args.plane or "xy", DEFAULT_STEP, args.rotate)
         try:
             state.displayed()
         except ValueError as e:      # the core refuses to carry a vertex past 1e300
@@ -108,7 +109,7 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
                           f"{e}") from None
     try:
         return Controller.from_state(state, keep_file_coordinates=keep_file_coordinates,
-                                     plane=args.plane)
+                                     plane=args.plane or "xy")
     except ValueError as e:
         raise Failure(f"{who}: cannot draw it: {e}") from None
 
@@ -242,7 +243,9 @@ def open_window(args):
     controller = build_controller(
         args, keep_file_coordinates=prefs.keep_file_coordinates())
     install_excepthook()
-    window = MainWindow(controller)
+    window = MainWindow(controller)          # the remembered plane, step and toggles...
+    if args.plane:
+        window.set_plane(args.plane)         # ...but a --plane given now wins
     path = controller.state.path
     if path:
         prefs.add_recent_file(path)

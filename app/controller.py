@@ -19,7 +19,6 @@ value sees a window that already shows the result.
 
 from __future__ import annotations
 
-import math
 import os
 from dataclasses import dataclass
 from typing import Callable
@@ -27,7 +26,7 @@ from typing import Callable
 import durer_core as dc
 
 from .messages import describe_file_error, format_offset
-from .viewstate import DEFAULT_STEP, LOAD_ERRORS, ViewState
+from .viewstate import DEFAULT_STEP, LOAD_ERRORS, MAX_STEP, MIN_STEP, ViewState
 
 #: The display options set_option takes, and their defaults.
 OPTIONS = {"dots": True, "segments": True}
@@ -270,8 +269,9 @@ class Controller:
 
     def set_step(self, radians: float) -> None:
         radians = float(radians)
-        if not (math.isfinite(radians) and radians > 0):
-            raise ValueError(f"the step must be a positive angle, got {radians!r}")
+        if not (MIN_STEP <= radians <= MAX_STEP):      # also false for NaN
+            raise ValueError(f"the step must be an angle from {MIN_STEP} to 2π rad, "
+                             f"got {radians!r}")
         if radians != self.step:
             self.step = radians
             self._announce(Changed("step"))

@@ -78,6 +78,12 @@ class ViewDialog(QDialog):
         buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok
                                    | QDialogButtonBox.StandardButton.Cancel
                                    | QDialogButtonBox.StandardButton.RestoreDefaults)
+        # Return presses OK, also after Restore Defaults took the focus: no button but
+        # OK may become the default by being clicked
+        for b in buttons.buttons():
+            b.setAutoDefault(False)
+        ok = buttons.button(QDialogButtonBox.StandardButton.Ok)
+        ok.setDefault(True)
         buttons.accepted.connect(self.accept)
         buttons.rejected.connect(self.reject)
         buttons.button(QDialogButtonBox.StandardButton.RestoreDefaults).clicked.connect(
@@ -97,6 +103,7 @@ class ViewDialog(QDialog):
         for key, e in self.edits.items():
             e.setText(_fmt(getattr(d, key)))
         self.error_label.clear()
+        self.edits["xmin"].setFocus()      # the keyboard back in the form: Return is OK
 
     def view(self) -> dc.View:
         """The edited view; raises ValueError with a message for people."""
@@ -139,7 +146,7 @@ def ask_save_path(parent: QWidget, title: str, folder: str, stem: str, filters: 
                   default_suffix: str) -> str:
     """The file the user picked to write, or "".  A name typed without a suffix gets
     the one of the filter they picked (else `default_suffix`)."""
-    stem = "".join(c if c.isalnum() or c in "-_. " else "_" for c in stem).strip() or "durer"
+    stem = _safe_stem(stem)
     path, chosen = QFileDialog.getSaveFileName(
         parent, title, os.path.join(folder, stem + default_suffix), filters)
     if path and not os.path.splitext(path)[1]:
@@ -151,3 +158,22 @@ def ask_save_path(parent: QWidget, title: str, folder: str, stem: str, filters: 
         else:
             path += default_suffix
     return path
+
+
+def suggested_stem(state, folder: str, suffix: str) -> str:
+    """A name for Save model as that does not overwrite anything in `folder`: the
+    model's name, "-rotated" or "-placed" when what is shown differs from its file,
+    and "-2", "-3"... when that file exists already (never the shipped cube.durer)."""
+    stem = _safe_stem(state.name)
+    if not state.rotation.is_identity():
+        stem += "-rotated"
+    elif state.is_moved():
+        stem += "-placed"
+    candidate, n = stem, 2
+    while os.path.exists(os.path.join(folder, candidate + suffix)):
+        candidate, n = f"{stem}-{n}", n + 1
+    return candidate
+
+
+def _safe_stem(stem: str) -> str:
+    return "".join(c if c.isalnum() or c in "-_. " else "_" for c in stem).strip() or "durer"

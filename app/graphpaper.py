@@ -85,6 +85,7 @@ class GraphPaper(QGraphicsView):
         self._scene.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
         self.setScene(self._scene)
         self._layer = ItemLayer(self._scene)
+        self._tip_shown = False      # the tooltip on screen is one of ours
         self._scale = 100.0          # the picture square's side (drawing.scale)
         self.setFrameShape(QFrame.Shape.NoFrame)
         self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
@@ -121,6 +122,23 @@ class GraphPaper(QGraphicsView):
             self.resetCachedContent()                    # the paper shows the scale
             self.viewport().update()
         self._layer.set_drawing(drawing, model, source)
+        self._refresh_tooltip()
+
+    def _refresh_tooltip(self) -> None:
+        """A new drawing moves the items under a tooltip the paper showed: say what is
+        under the mouse now, or hide it (a stale one would give old coordinates)."""
+        if not (self._tip_shown and QToolTip.isVisible()):
+            return
+        vp = self.viewport()
+        pos = vp.mapFromGlobal(QCursor.pos())
+        text = self.item_tooltip_at(self.scene_at(QPointF(pos))) \
+            if vp.rect().contains(pos) else None
+        if text:
+            if text != QToolTip.text():
+                QToolTip.showText(QCursor.pos(), text, vp)
+        else:
+            QToolTip.hideText()
+            self._tip_shown = False
 
     def _set_extent(self, scale: float) -> None:
         e = extent_mm(scale)
@@ -258,6 +276,7 @@ class GraphPaper(QGraphicsView):
             return done
         if event.type() == QEvent.Type.ToolTip:
             text = self.item_tooltip_at(self.scene_at(QPointF(event.pos())))
+            self._tip_shown = bool(text)
             if text:
                 QToolTip.showText(event.globalPos(), text, self.viewport())
             else:

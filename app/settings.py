@@ -68,3 +68,35 @@ def keep_file_coordinates() -> bool:
 
 def set_bool(key: str, value: bool) -> None:
     settings().setValue(key, bool(value))
+
+
+def folder(key: str) -> str:
+    """A remembered folder ("export_folder", "save_folder"), else the last folder."""
+    value = settings().value(key, "")
+    return value if isinstance(value, str) and os.path.isdir(value) else last_folder()
+
+
+def set_folder(key: str, path: str) -> None:
+    settings().setValue(key, os.path.dirname(os.path.abspath(path)))
+
+
+def rotate_settings() -> tuple[str | None, float | None, dict[str, bool]]:
+    """The Rotate plane and step and the display toggles as the user left them (None,
+    or missing from the dict, for what was never saved or cannot be read)."""
+    s = settings()
+    plane = s.value("plane")
+    try:
+        step = float(s.value("step"))
+    except (TypeError, ValueError):
+        step = None
+    options = {k[len("show_"):]: get_bool(k) for k in ("show_dots", "show_segments")
+               if s.contains(k)}
+    return (plane if isinstance(plane, str) else None), step, options
+
+
+def set_rotate_settings(plane: str, step: float, options: dict[str, bool]) -> None:
+    s = settings()
+    s.setValue("plane", plane)
+    s.setValue("step", repr(float(step)))
+    for name, on in options.items():
+        s.setValue(f"show_{name}", bool(on))

@@ -10,6 +10,7 @@ here does geometry of its own; it only composes core calls.
 from __future__ import annotations
 
 import copy
+import math
 import os
 import time
 from dataclasses import dataclass, field
@@ -20,6 +21,10 @@ import durer_core as dc
 
 #: Exercise 3.7's step, and the default of the step spin box.
 DEFAULT_STEP = 0.05
+#: The Rotate step's range (the step box's, and the controller's): a millionth of a
+#: radian to a whole turn.
+MIN_STEP = 1e-6
+MAX_STEP = 2 * math.pi
 
 #: The exceptions dc.load_model raises for a file it cannot read; all of them mean "bad
 #: file" (ModelFormatError is a ValueError, and listed for the reader).

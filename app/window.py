@@ -16,15 +16,15 @@ from __future__ import annotations
 import os
 import time
 
-from PySide6.QtCore import QEvent, QTimer
+from PySide6.QtCore import QEvent, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QCloseEvent
 from PySide6.QtWidgets import QMainWindow, QMessageBox
 
 import durer_core as dc
 
-from . import dialogs
+from . import dialogs, version
 from . import settings as prefs
-from .actions import Controls
+from .actions import Controls, keyboard_html
 from .adapter import ControllerSignals
 from .controller import Changed, Controller, Note, Picture, Refusal
 from .dialogs import ViewDialog
@@ -33,10 +33,32 @@ from .formats import EXPORT_FILTER, MODEL_FILTER, SAVE_FILTER
 from .graphpaper import GraphPaper
 from .play import FrameClock, Player
 from .statusbar import StatusBar, StatusFields
+from .stepbox import parse_step
 
 __all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER"]
 
 APP_NAME = "Dürer"
+#: The first window's size, when the screen has room for it.
+DEFAULT_SIZE = QSize(1100, 820)
+#: Room left for the window manager's frame and title bar, which Qt only knows once
+#: the window is shown (showEvent then corrects what was too much).
+FRAME_ALLOWANCE = QSize(16, 48)
+
+
+def fit_size(want: QSize, available: QSize, frame: QSize = FRAME_ALLOWANCE) -> QSize:
+    """`want`, made smaller where it and `frame` would not fit in `available`."""
+    return QSize(max(1, min(want.width(), available.width() - frame.width())),
+                 max(1, min(want.height(), available.height() - frame.height())))
+
+
+def fit_rect(frame: QRect, available: QRect) -> QRect:
+    """Where a window whose frame is `frame` goes so that all of it is in `available`:
+    moved in, and shrunk only when it is bigger."""
+    w = min(frame.width(), available.width())
+    h = min(frame.height(), available.height())
+    x = min(max(frame.x(), available.x()), available.right() + 1 - w)
+    y = min(max(frame.y(), available.y()), available.bottom() + 1 - h)
+    return QRect(x, y, w, h)
 
 
 class MainWindow(QMainWindow):
@@ -83,14 +105,40 @@ class MainWindow(QMainWindow):
         # An explicit minimum keeps the layout from re-imposing its own on every status
         # text change (and lets a small screen shrink the window below the toolbar).
         self.setMinimumSize(480, 320)
-        self.resize(1100, 820)
+        self.resize(self._first_size())
         if persist:
             geometry = prefs.settings().value("geometry")
             if geometry is not None:
                 self.restoreGeometry(geometry)
+            self._restore_rotate_settings()
+        self.paper.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
+        self.paper.customContextMenuRequested.connect(
+            lambda pos: self.controls.paper_menu.popup(self.paper.viewport().mapToGlobal(pos)))
         self._show_picture(controller.picture)
         self._show_change(Changed("options"))
         self.paper.setFocus()
+
+    def _first_size(self) -> QSize:
+        """DEFAULT_SIZE, or less so that the window with its frame fits the screen's
+        available geometry (a 1366 x 768 laptop, or a large QT_SCALE_FACTOR)."""
+        screen = self.screen()
+        if screen is None:
+            return DEFAULT_SIZE
+        return fit_size(DEFAULT_SIZE, screen.availableGeometry().size(), FRAME_ALLOWANCE)
+
+    def _restore_rotate_settings(self) -> None:
+        plane, step, options = prefs.rotate_settings()
+        if plane in dc.PLANES:
+            self.controller.set_plane(plane)
+        if step is not None and parse_step(repr(step)) is not None:
+            self.controller.set_step(step)
+        for name, on in options.items():
+            self.controller.set_option(name, on)
+
+    def _save_rotate_settings(self) -> None:
+        if self._persist:
+            c = self.controller
+            prefs.set_rotate_settings(c.plane, c.step, c.options)
 
     @classmethod
     def from_model(cls, model: dc.Model, persist: bool = False) -> "MainWindow":
@@ -138,6 +186,8 @@ class MainWindow(QMainWindow):
             self.paper.set_segments_visible(self.controller.options["segments"])
         elif c.what == "keep_file_coordinates" and self._persist:
             prefs.set_bool("keep_file_coordinates", self.controller.keep_file_coordinates)
+        if c.what in ("plane", "step", "options"):
+            self._save_rotate_settings()
         self._show_controls()
 
     def _show_controls(self) -> None:
@@ -184,7 +234,10 @@ class MainWindow(QMainWindow):
         start = prefs.last_folder() if self._persist else os.getcwd()
         path = dialogs.ask_open_path(self, start, MODEL_FILTER)
         if path:
-            self.open_model(path)
+            if not self.open_model(path) and self._persist:
+                # the next Open starts where the user was looking, even if that file
+                # could not be read (they will want its neighbour)
+                prefs.set_last_folder(path)
 
     def open_model(self, path: str) -> bool:
         """Load `path` and show it; on failure a message box, and nothing changes
@@ -212,9 +265,24 @@ class MainWindow(QMainWindow):
         return self.controller.save(path)
 
     def save_dialog(self) -> None:
-        path = self._ask_save_path("Save model as", SAVE_FILTER, dc.SAVE_SUFFIXES[0])
-        if path:
-            self.save_model_as(path)
+        """Ask for a name, suggesting a new one (cube-rotated.durer) in the last save
+        folder; a name with a suffix that is not saved (.obj) is refused with a message
+        and the dialog comes back."""
+        folder = prefs.folder("save_folder") if self._persist else os.getcwd()
+        while True:
+            stem = dialogs.suggested_stem(self.controller.state, folder,
+                                          dc.SAVE_SUFFIXES[0])
+            path = dialogs.ask_save_path(self, "Save model as", folder, stem, SAVE_FILTER,
+                                         dc.SAVE_SUFFIXES[0])
+            if not path:
+                return
+            folder = os.path.dirname(os.path.abspath(path))
+            if self.save_model_as(path):
+                if self._persist:
+                    prefs.set_folder("save_folder", path)
+                return
+            if os.path.splitext(path)[1].lower() in dc.SAVE_SUFFIXES:
+                return        # refused for another reason (a folder, a full disk...)
 
     def export(self, path: str) -> bool:
         """Export the picture square (app/export.py): .png, .svg or .pdf."""
@@ -229,14 +297,11 @@ class MainWindow(QMainWindow):
         return True
 
     def export_dialog(self) -> None:
-        path = self._ask_save_path("Export picture", EXPORT_FILTER, ".png")
-        if path:
-            self.export(path)
-
-    def _ask_save_path(self, title: str, filters: str, default_suffix: str) -> str:
-        folder = prefs.last_folder() if self._persist else os.getcwd()
-        return dialogs.ask_save_path(self, title, folder, self.controller.state.name,
-                                     filters, default_suffix)
+        folder = prefs.folder("export_folder") if self._persist else os.getcwd()
+        path = dialogs.ask_save_path(self, "Export picture", folder,
+                                     self.controller.state.name, EXPORT_FILTER, ".png")
+        if path and self.export(path) and self._persist:
+            prefs.set_folder("export_folder", path)
 
     def fit(self) -> None:
         self.paper.fit_picture()
@@ -298,10 +363,25 @@ class MainWindow(QMainWindow):
         if self.rotate_step(+1):
             self._check_play_speed()         # and again once the repaint is timed
 
+    def say(self, message: str) -> None:
+        """A message in the status bar (a refused step)."""
+        self.statusBar().showMessage(message, 10000)
+
+    def focus_paper(self) -> None:
+        self.paper.setFocus(Qt.FocusReason.OtherFocusReason)
+
+    def shortcuts_help(self) -> None:
+        """Help > Keyboard shortcuts: the README's table."""
+        box = QMessageBox(QMessageBox.Icon.NoIcon, f"{APP_NAME} keyboard shortcuts",
+                          keyboard_html(), QMessageBox.StandardButton.Close, self)
+        box.setTextFormat(Qt.TextFormat.RichText)
+        box.open()                        # not modal for the window: keep it beside it
+        self._shortcuts_box = box
+
     def about(self) -> None:
         QMessageBox.about(
             self, f"About {APP_NAME}",
-            "<p><b>Dürer</b>: the test bed of the Dürer renderer of <i>Computer Graphics: "
+            f"<p><b>Dürer</b> {version()}: the test bed of the Dürer renderer of <i>Computer Graphics: "
             "Principles and Practice</i> (3rd ed.), chapter 3.</p>"
             "<p>Every dot and segment is what <tt>durer_core.render()</tt> returned; "
             "hover one to see where it came from.</p>")
@@ -331,7 +411,24 @@ class MainWindow(QMainWindow):
         super().showEvent(event)
         if not self._fitted:
             self._fitted = True
+            QTimer.singleShot(0, self._fit_to_screen)      # once the frame is known
             QTimer.singleShot(0, self.paper.fit_picture)   # once the layout has a size
+
+    def _fit_to_screen(self) -> None:
+        """Keep the whole frame, status bar included, on the screen's available area
+        (a remembered geometry from a bigger screen, or a frame taller than allowed)."""
+        screen = self.screen()
+        if screen is None or self.isMaximized() or self.isFullScreen():
+            return
+        frame, avail = self.frameGeometry(), screen.availableGeometry()
+        want = fit_rect(frame, avail)
+        if want == frame:
+            return
+        extra = frame.size() - self.geometry().size()        # the decorations
+        self.resize(max(self.minimumWidth(), want.width() - extra.width()),
+                    max(self.minimumHeight(), want.height() - extra.height()))
+        self.move(want.topLeft())
+        QTimer.singleShot(0, self.paper.fit_picture)
 
     def closeEvent(self, event: QCloseEvent) -> None:
         self.stop_play()

@@ -1,0 +1,312 @@
+"""Issue 10: the window as a user meets it (one section per item of the issue)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QEvent, QPointF, QRect, QSize, Qt, QTimer
+from PySide6.QtGui import QContextMenuEvent, QKeyEvent
+from PySide6.QtWidgets import QApplication, QDialogButtonBox, QMenu, QToolTip
+
+import durer_core as dc
+from app import actions, dialogs, stepbox, version
+from app import settings as prefs
+from app.dialogs import ViewDialog
+from app.window import DEFAULT_SIZE, MainWindow, fit_rect, fit_size
+
+from .conftest import max_diff
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def make(qtbot, persist=False):
+    w = MainWindow(persist=persist)
+    qtbot.addWidget(w)
+    w.show()
+    qtbot.waitExposed(w)
+    return w
+
+
+# -- the first window fits the screen ---------------------------------------------------
+def test_the_first_size_leaves_room_for_the_frame_on_small_screens():
+    assert fit_size(DEFAULT_SIZE, QSize(1920, 1080)) == DEFAULT_SIZE
+    small = fit_size(DEFAULT_SIZE, QSize(1366, 768 - 27))          # minus a panel
+    assert small.width() == 1100 and small.height() <= 768 - 27 - 40
+    # 1600 x 1000 at QT_SCALE_FACTOR=1.5 is a 1067 x 667 logical screen
+    scaled = fit_size(DEFAULT_SIZE, QSize(1067, 667))
+    assert scaled.width() <= 1067 - 16 and scaled.height() <= 667 - 48
+
+
+def test_a_frame_off_the_screen_is_moved_in_and_shrunk_only_when_too_big():
+    avail = QRect(0, 27, 1366, 741)
+    assert fit_rect(QRect(10, 40, 800, 600), avail) == QRect(10, 40, 800, 600)
+    assert fit_rect(QRect(900, 500, 800, 600), avail) == QRect(566, 168, 800, 600)
+    assert fit_rect(QRect(0, 0, 1116, 868), avail) == QRect(0, 27, 1116, 741)
+
+
+def test_the_window_fits_the_available_geometry(qtbot):
+    w = make(qtbot)
+    avail = w.screen().availableGeometry()
+    assert avail.contains(w.frameGeometry())
+    assert w.statusBar().isVisible()
+    assert w.rect().contains(w.statusBar().geometry())
+
+
+# -- the step box -----------------------------------------------------------------------
+@pytest.mark.parametrize("text, value", [
+    ("0.2", 0.2), ("0,3", 0.3), ("1e-3", 1e-3), ("2.5E-2", 0.025), ("0.000001", 1e-6),
+    ("6.283185", 6.283185), ("0.00001", 1e-5), ("  0.4 rad ", 0.4), ("1", 1.0)])
+def test_the_step_box_takes_decimals_commas_and_exponents(text, value):
+    assert stepbox.parse_step(text) == value
+
+
+@pytest.mark.parametrize("text", ["100", "-0.3", "0.0000001", "0", "1e-7", "6.2832",
+                                  "abc", "", "1,000.5", "nan", "inf", "0x10", "1_0"])
+def test_the_step_box_refuses_the_rest(text):
+    assert stepbox.parse_step(text) is None
+
+
+def type_step(qtbot, w, text):
+    box = w.controls.step_box
+    box.setFocus()
+    box.lineEdit().selectAll()
+    qtbot.keyClicks(box.lineEdit(), text)
+    qtbot.keyClick(box.lineEdit(), Qt.Key.Key_Return)
+
+
+@pytest.mark.parametrize("text", ["100", "-0.3", "0.0000001", "1e-3x"])
+def test_a_refused_step_says_why_and_the_box_shows_the_step_in_use(qtbot, text):
+    w = make(qtbot)
+    type_step(qtbot, w, "0.2")
+    assert w.step() == 0.2
+    type_step(qtbot, w, text)
+    assert w.step() == 0.2
+    assert w.statusBar().currentMessage() == \
+        "step must be a number between 0.000001 and 6.283185 rad"
+    assert w.controls.step_box.lineEdit().text() == "0.2 rad"
+
+
+def test_exponents_and_tiny_steps_are_used_as_typed(qtbot):
+    w = make(qtbot)
+    type_step(qtbot, w, "1e-3")
+    assert w.step() == 1e-3 and w.controls.step_box.lineEdit().text() == "0.001 rad"
+    type_step(qtbot, w, "0.000001")
+    assert w.step() == 1e-6
+    assert w.rotate_step(-1)
+    assert w.controller.state.rotation.total("xy") == -1e-6      # -step turns back
+
+
+def test_the_controller_refuses_a_step_out_of_range(qtbot):
+    w = make(qtbot)
+    for bad in (-0.3, 0.0, 1e-7, 7.0, math.inf):
+        with pytest.raises(ValueError):
+            w.set_step(bad)
+    assert w.step() == 0.05
+
+
+# -- keys with the step box focused ----------------------------------------------------
+def shortcut_override_taken(box, key, text, modifiers=Qt.KeyboardModifier.NoModifier):
+    """Whether the box claims the key (accepts the ShortcutOverride), keeping it from
+    the window's shortcuts."""
+    ev = QKeyEvent(QEvent.Type.ShortcutOverride, key, modifiers, text)
+    ev.ignore()
+    QApplication.sendEvent(box, ev)
+    return ev.isAccepted()
+
+
+def test_the_step_box_leaves_r_shift_r_space_d_s_to_the_shortcuts(qtbot):
+    # offscreen Qt sends no ShortcutOverride of its own (no active window): the real
+    # keys are pressed in the X11 test (test_x11_smoke.py)
+    box = make(qtbot).controls.step_box
+    shift = Qt.KeyboardModifier.ShiftModifier
+    for key, text, mods in ((Qt.Key.Key_R, "r", Qt.KeyboardModifier.NoModifier),
+                            (Qt.Key.Key_R, "R", shift), (Qt.Key.Key_Space, " ", 0),
+                            (Qt.Key.Key_D, "d", 0), (Qt.Key.Key_S, "s", 0)):
+        assert not shortcut_override_taken(box, key, text, Qt.KeyboardModifier(mods))
+    for key, text in ((Qt.Key.Key_1, "1"), (Qt.Key.Key_Period, "."),
+                      (Qt.Key.Key_Comma, ","), (Qt.Key.Key_E, "e"),
+                      (Qt.Key.Key_Minus, "-")):
+        assert shortcut_override_taken(box, key, text)
+
+
+def test_digits_are_still_typed_and_return_gives_focus_to_the_paper(qtbot):
+    w = make(qtbot)
+    type_step(qtbot, w, "0.25")
+    assert w.step() == 0.25
+    assert w.paper.hasFocus() or QApplication.platformName() == "offscreen"   # see X11
+    # not Qt's select-all, which let the next key replace the number
+    assert not w.controls.step_box.lineEdit().hasSelectedText()
+    assert w.controls.step_box.lineEdit().text() == "0.25 rad"
+
+
+# -- a stale tooltip --------------------------------------------------------------------
+@pytest.mark.qt_log_ignore("This plugin does not support raise")
+def test_a_new_drawing_refreshes_or_hides_the_papers_tooltip(qtbot, monkeypatch):
+    w = make(qtbot)
+    paper = w.paper
+    dot = QPointF(*w.current_drawing().dots[0])
+    where = paper.viewport().mapToGlobal(paper.mapFromScene(dot))
+    monkeypatch.setattr("app.graphpaper.QCursor.pos", staticmethod(lambda: where))
+    from PySide6.QtGui import QHelpEvent
+    QApplication.sendEvent(paper.viewport(), QHelpEvent(
+        QEvent.Type.ToolTip, paper.viewport().mapFromGlobal(where), where))
+    first = paper.item_tooltip_at(dot)
+    assert QToolTip.isVisible() and QToolTip.text() == first
+    w.rotate_step(+1)                          # the dot moves away from the mouse
+    now = paper.item_tooltip_at(paper.scene_at(QPointF(paper.viewport().mapFromGlobal(where))))
+    if now is None:
+        assert not QToolTip.isVisible() or QToolTip.text() != first
+    else:
+        assert QToolTip.text() == now != first
+
+
+# -- dialogs ----------------------------------------------------------------------------
+def test_return_after_restore_defaults_presses_ok(qtbot):
+    d = ViewDialog(dc.View(scale=200.0))
+    qtbot.addWidget(d)
+    d.show()
+    qtbot.waitExposed(d)
+    restore = d.findChild(QDialogButtonBox).button(
+        QDialogButtonBox.StandardButton.RestoreDefaults)
+    qtbot.mouseClick(restore, Qt.MouseButton.LeftButton)
+    assert d.edits["scale"].text() == "100"
+    qtbot.keyClick(QApplication.focusWidget() or d, Qt.Key.Key_Return)
+    assert d.result() == d.DialogCode.Accepted
+    assert d.result_view() == dc.View()
+
+
+def test_save_suggests_a_new_name_in_the_last_save_folder(qtbot, tmp_path, monkeypatch):
+    (tmp_path / "cube-rotated.durer").write_text("x")
+    w = make(qtbot, persist=True)
+    prefs.set_folder("save_folder", str(tmp_path / "anything.durer"))
+    w.rotate_step(+1)
+    asked = []
+
+    def ask(parent, title, folder, stem, filters, suffix):
+        asked.append((folder, stem))
+        return ""
+    monkeypatch.setattr(dialogs, "ask_save_path", ask)
+    w.save_dialog()
+    assert asked == [(str(tmp_path), "cube-rotated-2")]
+
+
+def test_the_save_dialog_comes_back_after_an_obj_name(qtbot, tmp_path, monkeypatch, boxes):
+    w = make(qtbot)
+    answers = [str(tmp_path / "m.obj"), str(tmp_path / "m.durer")]
+    monkeypatch.setattr(dialogs, "ask_save_path", lambda *a: answers.pop(0))
+    w.save_dialog()
+    assert answers == [] and (tmp_path / "m.durer").exists()
+    assert len(boxes) == 1 and ".obj" in boxes[0][1]
+
+
+def test_export_starts_in_the_last_export_folder(qtbot, tmp_path, monkeypatch):
+    w = make(qtbot, persist=True)
+    out = tmp_path / "pics"
+    out.mkdir()
+    folders = []
+
+    def ask(parent, title, folder, stem, filters, suffix):
+        folders.append(folder)
+        return str(out / "a.png") if len(folders) == 1 else ""
+    monkeypatch.setattr(dialogs, "ask_save_path", ask)
+    w.export_dialog()
+    w.export_dialog()
+    assert folders[1] == str(out) and (out / "a.png").exists()
+
+
+def test_after_a_failed_open_the_next_starts_in_that_folder(qtbot, tmp_path, monkeypatch,
+                                                             boxes):
+    w = make(qtbot, persist=True)
+    bad = tmp_path / "broken.durer"
+    bad.write_text("nonsense\n")
+    starts = []
+
+    def ask(parent, start, filters):
+        starts.append(start)
+        return str(bad) if len(starts) == 1 else ""
+    monkeypatch.setattr(dialogs, "ask_open_path", ask)
+    w.open_dialog()
+    w.open_dialog()
+    assert len(boxes) == 1 and starts[1] == str(tmp_path)
+
+
+# -- Help, the context menu, remembered settings ----------------------------------------
+def readme_keyboard_rows():
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text.split("### Keyboard", 1)[1].split("###", 1)[0]
+    rows = [line for line in section.splitlines() if line.startswith("|")][2:]
+    return [tuple(c.strip() for c in r.strip("|").split("|")) for r in rows]
+
+
+@pytest.mark.qt_log_ignore("This plugin does not support propagateSizeHints")
+def test_help_keyboard_shortcuts_is_the_readmes_table(qtbot):
+    assert readme_keyboard_rows() == list(actions.KEYBOARD)
+    w = make(qtbot)
+    assert "Keyboard shortcuts" in [a.text().replace("&", "") for a in
+                                    w.menuBar().actions()[-1].menu().actions()]
+    w.controls.shortcuts_action.trigger()
+    box = w._shortcuts_box
+    assert box.isVisible() and "Ctrl+Shift+W" in box.text()
+    box.close()
+    # and the table tells the truth about the actions' keys
+    c = w.controls
+    for action, keys in ((c.open_action, "Ctrl+O"), (c.reload_action, "F5"),
+                         (c.save_action, "Ctrl+Shift+S"), (c.export_action, "Ctrl+E"),
+                         (c.fit_action, "Ctrl+0"), (c.true_scale_action, "Ctrl+1"),
+                         (c.rotate_plus_action, "R"), (c.rotate_minus_action, "Shift+R"),
+                         (c.play_action, "Space"), (c.reset_rotation_action, "Ctrl+R"),
+                         (c.frame_action, "Ctrl+F"), (c.view_action, "Ctrl+Shift+W"),
+                         (c.dots_action, "D"), (c.segments_action, "S"),
+                         (c.quit_action, "Ctrl+Q")):
+        assert action.shortcut().toString() == keys
+
+
+def test_about_names_the_version(qtbot, monkeypatch):
+    import tomllib
+    want = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    assert version() == want
+    shown = []
+    monkeypatch.setattr("app.window.QMessageBox.about",
+                        lambda parent, title, text: shown.append(text))
+    make(qtbot).about()
+    assert f"Dürer</b> {want}" in shown[0]
+
+
+@pytest.mark.qt_log_ignore("This plugin does not support (raise|grabbing)")
+def test_right_click_on_the_paper_offers_fit_true_scale_frame_and_export(qtbot):
+    w = make(qtbot)
+    menu = w.controls.paper_menu
+    assert [a.text().replace("&", "") for a in menu.actions()] == \
+        ["Fit", "True scale", "Frame model", "Export picture…"]
+    shown = []
+
+    def close_it():
+        shown.append(QApplication.activePopupWidget())
+        menu.close()
+    QTimer.singleShot(100, close_it)
+    pos = w.paper.viewport().rect().center()
+    QApplication.sendEvent(w.paper.viewport(), QContextMenuEvent(
+        QContextMenuEvent.Reason.Mouse, pos, w.paper.viewport().mapToGlobal(pos)))
+    qtbot.waitUntil(lambda: bool(shown))
+    assert shown[0] is menu and isinstance(shown[0], QMenu)
+
+
+def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
+    w = make(qtbot, persist=True)
+    w.set_plane("yz")
+    type_step(qtbot, w, "0,125")
+    w.controls.dots_action.trigger()
+    w.close()
+    again = make(qtbot, persist=True)
+    assert (again.plane(), again.step()) == ("yz", 0.125)
+    assert again.controller.options == {"dots": False, "segments": True}
+    assert not again.controls.dots_action.isChecked()
+    assert again.controls.plane_box.currentText() == "yz"
+    assert again.controls.step_box.lineEdit().text() == "0.125 rad"
+    # a window that does not persist (--snapshot) ignores them
+    fresh = make(qtbot, persist=False)
+    assert (fresh.plane(), fresh.step(), fresh.controller.options["dots"]) == \
+        ("xy", 0.05, True)
+    assert max_diff(fresh.current_drawing(), dc.render(dc.cube())) == 0
