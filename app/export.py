@@ -9,7 +9,9 @@ default scale of 100 mm that is 128 x 128 mm; for 1000 mm, 1280 x 1280 mm.
 Pan and zoom do not matter: the export is always that rectangle.
 
 - SVG: true scale, width and height in mm, 10 user units per mm (254 dpi), so the
-  size is exact to 0.1 mm.
+  size is exact to 0.1 mm.  Every stroke has its real width (no
+  vector-effect="non-scaling-stroke", which librsvg and ImageMagick ignore), so it
+  looks the same in Qt, librsvg and a browser.
 - PDF: true scale, one page the size of the rectangle with no margins (PDF page
   sizes are in points, 1/72 inch, so it is within 0.2 mm).
 - PNG: 10 px per mm (254 dpi, recorded in the file), 1280 x 1280 px for the default
@@ -24,7 +26,9 @@ it is the book's figure enlarged, not a huge sheet of tiny print.
 
 from __future__ import annotations
 
+import math
 import os
+import re
 
 from PySide6.QtCore import QMarginsF, QRectF, QSize, QSizeF
 from PySide6.QtGui import QImage, QPageLayout, QPageSize, QPainter, QPdfWriter, QTransform
@@ -136,6 +140,43 @@ def _write_svg(paper, path: str) -> None:
         _paint(paper, painter, PX_PER_MM)
     finally:
         painter.end()
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(real_stroke_widths(text))
+
+
+_GROUP = re.compile(r"<g\b[^>]*>")
+_MATRIX = re.compile(r'transform="matrix\(([^)]*)\)"')
+_WIDTH = re.compile(r'stroke-width="([^"]*)"')
+_NON_SCALING = ' vector-effect="non-scaling-stroke"'
+
+
+def real_stroke_widths(svg: str) -> str:
+    """QSvgGenerator's SVG with every cosmetic stroke made a real one of the same
+    width on the page: librsvg and ImageMagick ignore vector-effect="non-scaling-stroke"
+    and scale a 1.2 px hairline by the group's 10 px-per-mm matrix.
+
+    QSvgGenerator writes one <g> per pen and transform, so every child of a group
+    shares its pen: a group whose children are non-scaling gets its stroke-width
+    divided by the matrix's scale, and the children lose the attribute."""
+    out, pos = [], 0
+    groups = list(_GROUP.finditer(svg))
+    for n, g in enumerate(groups):
+        end = groups[n + 1].start() if n + 1 < len(groups) else len(svg)
+        head, body = g.group(0), svg[g.end():end]
+        if _NON_SCALING in body:
+            m, w = _MATRIX.search(head), _WIDTH.search(head)
+            if m and w:
+                a, b, c, d = (float(v) for v in m.group(1).split(",")[:4])
+                k = math.sqrt(abs(a * d - b * c)) or 1.0
+                head = (head[:w.start(1)] + f"{float(w.group(1)) / k:.6g}"
+                        + head[w.end(1):])
+            body = body.replace(_NON_SCALING, "")
+        out += [svg[pos:g.start()], head, body]
+        pos = end
+    out.append(svg[pos:])
+    return "".join(out)
 
 
 def _write_pdf(paper, path: str) -> None:

@@ -3,9 +3,12 @@
 import math
 import os
 import re
+import shutil
+import subprocess
 import zlib
 from xml.etree import ElementTree
 
+import numpy as np
 import pytest
 from PySide6.QtCore import QRectF
 from PySide6.QtGui import QColor, QImage, QPainter
@@ -209,3 +212,56 @@ def test_painting_that_raises_leaves_the_old_file(paper, tmp_path, monkeypatch):
 def test_a_missing_folder_is_an_oserror(paper, tmp_path):
     with pytest.raises(OSError):
         export_picture(paper, str(tmp_path / "no" / "such" / "dir" / "a.png"))
+
+
+# -- issue 10: the SVG looks the same outside Qt ------------------------------------------
+def _pixels(path) -> np.ndarray:
+    img = QImage(str(path)).convertToFormat(QImage.Format.Format_RGB888)
+    rows = [np.frombuffer(img.constScanLine(y), np.uint8, img.width() * 3)
+            for y in range(img.height())]
+    return np.array(rows, dtype=float).reshape(img.height(), img.width(), 3)
+
+
+def test_svg_strokes_have_real_widths_not_non_scaling_ones(paper, tmp_path):
+    out = tmp_path / "p.svg"
+    export_picture(paper, str(out))
+    text = out.read_text(encoding="utf-8")
+    assert "non-scaling-stroke" not in text
+    # the grid's 0.12 mm hairlines: 0.12 units in a group drawn at 10 units per mm
+    widths = set(re.findall(r'stroke="#78a5cd"[^>]*stroke-width="([^"]*)"[^>]*'
+                            r'transform="matrix\(10,0,0,-10,', text))
+    assert widths == {"0.12"}
+
+
+def test_real_stroke_widths_leaves_scaling_strokes_alone():
+    svg = ('<g stroke-width="1.2" transform="matrix(10,0,0,-10,1,2)">\n'
+           '<polyline vector-effect="non-scaling-stroke" points="0,0 1,1"/>\n</g>\n'
+           '<g stroke-width="0.6" transform="matrix(10,0,0,-10,1,2)">\n'
+           '<polyline vector-effect="none" points="0,0 1,1"/>\n</g>\n')
+    out = export_module.real_stroke_widths(svg)
+    assert 'stroke-width="0.12"' in out and 'stroke-width="0.6"' in out
+    assert "non-scaling" not in out and 'vector-effect="none"' in out
+
+
+def test_svg_rendered_by_librsvg_looks_like_the_png_export(paper, tmp_path):
+    rsvg = shutil.which("rsvg-convert")
+    if rsvg is None:
+        why = "rsvg-convert not installed (apt-get install librsvg2-bin)"
+        if os.environ.get("CI"):
+            pytest.fail(f"{why}; CI must compare the SVG with librsvg")
+        pytest.skip(why)
+    export_picture(paper, str(tmp_path / "p.svg"))
+    export_picture(paper, str(tmp_path / "p.png"))
+    subprocess.run([rsvg, "--dpi-x", "254", "--dpi-y", "254", "--background-color",
+                    "white", "-o", str(tmp_path / "r.png"), str(tmp_path / "p.svg")],
+                   check=True, timeout=60)
+    png, svg = _pixels(tmp_path / "p.png"), _pixels(tmp_path / "r.png")
+    assert svg.shape == png.shape == (1280, 1280, 3)             # 128 mm at 10 px per mm
+    # the same picture: hairlines were ~10x too thick and dots dark rings before
+    assert np.abs(svg - png).mean() / 255 < 0.03
+    # a dot's centre is plum in both, not the outline's dark magenta
+    x, y = dc.render(dc.cube(), dc.View()).dots[0]
+    px = (round((x + 14) * 10), round((114 - y) * 10))
+    for img in (png, svg):
+        r, g, b = img[px[1], px[0]]
+        assert abs(r - style.DOT_FILL.red()) < 30 and abs(b - style.DOT_FILL.blue()) < 30
