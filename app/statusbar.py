@@ -1,9 +1,10 @@
 """The status bar's permanent fields: what was drawn, how it is turned and placed, how
 long it took, and where the mouse is (in picture millimetres).
 
-Every field, and the bar's temporary message, elides ("…") when the window is too
-narrow for it, and its tooltip then gives the whole text: nothing is cut off
-mid-word without a way to read the rest.
+The counts (with the "nothing in view" hint), the timing and the cursor keep their
+whole text while there is room for it; the rotation and placement fields, and the
+bar's temporary message, elide ("…") first, and a tooltip then gives the whole text:
+nothing is cut off mid-word without a way to read the rest.
 """
 
 from __future__ import annotations
@@ -27,10 +28,13 @@ class ElidedLabel(QLabel):
     than the text needs; text() is always the whole text, and the tooltip then starts
     with it.  Its size hint asks for the whole text, its minimum for a few characters."""
 
-    def __init__(self, tip: str = ""):
+    def __init__(self, tip: str = "", elide: bool = True):
         super().__init__()
         self._full = ""
         self._tip = tip
+        # elide=False: a field that matters most (counts, timing) asks for its whole
+        # text as its minimum, so the others give up their room first
+        self._elide = elide
         self.setToolTip(tip)
 
     # -- the text --------------------------------------------------------------------
@@ -63,6 +67,8 @@ class ElidedLabel(QLabel):
                      h.height())
 
     def minimumSizeHint(self) -> QSize:                        # noqa: N802
+        if not self._elide:
+            return self.sizeHint()
         h = super().minimumSizeHint()
         return QSize(self.fontMetrics().horizontalAdvance("x" * MIN_FIELD_CHARS)
                      + self._extra(), h.height())
@@ -143,7 +149,7 @@ class StatusFields:
     def __init__(self, bar: QStatusBar):
         self.counts = ElidedLabel("Vertices and edges in the model; dots and segments "
                                   "drawn (a segment is clipped when the view volume cut "
-                                  "an end)")
+                                  "an end)", elide=False)
         self.rotation = ElidedLabel("The accumulated rotation since the model was loaded: "
                                     "per plane, and the net turn when several planes "
                                     "were used (Rotate ▸ Reset rotation, Ctrl+R, returns "
@@ -151,24 +157,34 @@ class StatusFields:
         self.placement = ElidedLabel("")
         self.timing = ElidedLabel("The renderer's arithmetic (View ▸ Precision) and how long "
                                   "the last render took: the core's projection and "
-                                  "clipping (render), then updating the canvas (draw)")
-        self.cursor = ElidedLabel("The mouse position in picture millimetres (y up)")
+                                  "clipping (render), then updating the canvas (draw)",
+                                  elide=False)
+        self.cursor = ElidedLabel("The mouse position in picture millimetres (y up)",
+                                  elide=False)
         # The counts are a "normal" widget: a temporary message (Opened..., moved by...)
         # takes their place for a few seconds instead of being squeezed to nothing.
         self.counts.setStyleSheet("QLabel { padding: 0 8px; }")
         bar.addWidget(self.counts, 1)
-        for w in (self.rotation, self.placement, self.timing, self.cursor):
+        # What matters first, next to the counts: the timing; rotation and placement
+        # elide when the bar is short of room (their tooltips give the whole text).
+        for w in (self.timing, self.rotation, self.placement, self.cursor):
             # a thin rule between fields: the default style draws none
             w.setStyleSheet("QLabel { padding: 0 8px; border-left: 1px solid palette(mid); }")
             w.permanent = True
             bar.addPermanentWidget(w)
         self.update_cursor(None, None)
 
-    def update_drawing(self, model: dc.Model, d: dc.Drawing) -> None:
+    def update_drawing(self, model: dc.Model, d: dc.Drawing, dots_shown: bool = True,
+                       segments_shown: bool = True) -> None:
+        """The counts; what View ▸ Show dots / Show segments hides is called hidden."""
+        dots = f"{len(d.dots)} dots" + ("" if dots_shown else " hidden")
+        segments = f"{len(d.segments)} segments" + ("" if segments_shown else " hidden")
         text = (f"{len(model.vertices)} vertices · {len(model.edges)} edges   "
-                f"{len(d.dots)} dots · {len(d.segments)} segments / {d.n_clipped} clipped")
+                f"{dots} · {segments} / {d.n_clipped} clipped")
         if len(model.vertices) and not len(d.dots) and not len(d.segments):
-            text += f" — {NOTHING_IN_VIEW}"
+            # the zero counts say nothing the hint does not: room for the hint
+            text = (f"{len(model.vertices)} vertices · {len(model.edges)} edges — "
+                    f"{NOTHING_IN_VIEW}")
         self.counts.setText(text)
 
     def update_rotation(self, rotation: dc.Rotation) -> None:

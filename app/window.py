@@ -157,7 +157,7 @@ class MainWindow(QMainWindow):
             self.clock.end_busy()         # no repaint will come to end it
         self.clock.drawn(p.render_s, update_s)
         s = p.state
-        self.status.update_drawing(p.model, p.drawing)
+        self._show_counts()
         self.status.update_rotation(s.rotation)
         self.status.update_placement(s.placed_by, s.offset, p.drawing.fill(), s.place_error)
         self.status.update_timing(p.render_s, update_s, s.precision)
@@ -184,11 +184,16 @@ class MainWindow(QMainWindow):
         if c.what == "options":
             self.paper.set_dots_visible(self.controller.options["dots"])
             self.paper.set_segments_visible(self.controller.options["segments"])
+            self._show_counts()
         elif c.what == "keep_file_coordinates" and self._persist:
             prefs.set_bool("keep_file_coordinates", self.controller.keep_file_coordinates)
         if c.what in ("plane", "step", "options"):
             self._save_rotate_settings()
         self._show_controls()
+
+    def _show_counts(self) -> None:
+        p, o = self.controller.picture, self.controller.options
+        self.status.update_drawing(p.model, p.drawing, o["dots"], o["segments"])
 
     def _show_controls(self) -> None:
         self.controls.show(self.controller, self.is_playing())

@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 from PySide6.QtCore import QEvent, QPointF, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QContextMenuEvent, QKeyEvent
-from PySide6.QtWidgets import QApplication, QDialogButtonBox, QMenu, QToolTip
+from PySide6.QtWidgets import QApplication, QDialogButtonBox, QLabel, QMenu, QToolTip
 
 import durer_core as dc
 from app import actions, dialogs, stepbox, version
@@ -310,3 +310,43 @@ def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
     assert (fresh.plane(), fresh.step(), fresh.controller.options["dots"]) == \
         ("xy", 0.05, True)
     assert max_diff(fresh.current_drawing(), dc.render(dc.cube())) == 0
+
+
+# -- the status bar ---------------------------------------------------------------------
+def test_counts_hint_and_timing_stay_readable_at_the_default_width(qtbot):
+    w = make(qtbot)
+    w.resize(DEFAULT_SIZE)
+    far = dc.Model([(0, 0, -5), (1, 0, -5), (0, 1, -5)], [(0, 1), (1, 2)], name="behind")
+    w.set_keep_file_coordinates(True)
+    w.controller.show_model(far)
+    for plane in ("xy", "yz", "xz"):                  # more than half a turn, 3 planes
+        w.set_plane(plane)
+        w.rotate_step(+1, count=25)
+    w.statusBar().clearMessage()          # a message takes the counts' place for a while
+    QApplication.processEvents()          # the repaint that completes the timing...
+    w.status.update_timing(0.0123, 7.24)  # ...then a slow one, as a 28 000-edge model
+    assert "nothing in view" in w.status.counts.text()
+    fields = (w.status.counts, w.status.timing, w.status.cursor)
+    # the layout runs once the bar has processed the shown counts' LayoutRequest
+    qtbot.waitUntil(lambda: not any(f.is_elided() for f in fields), timeout=2000)
+    assert "draw 7.24 s" in QLabel.text(w.status.timing)
+    # what gave way is a less important field, with its whole text in the tooltip
+    elided = [f for f in (w.status.rotation, w.status.placement) if f.is_elided()]
+    for f in elided:
+        assert f.toolTip().startswith(f.text())
+    bar = w.statusBar()
+    for f in (w.status.counts, w.status.timing, w.status.cursor):
+        assert bar.rect().contains(f.geometry())              # not cut at the edge
+
+
+def test_hidden_dots_and_segments_say_so(qtbot):
+    w = make(qtbot)
+    assert "8 dots · 12 segments" in w.status.counts.text()
+    w.controls.dots_action.trigger()
+    assert "8 dots hidden · 12 segments /" in w.status.counts.text()
+    w.controls.segments_action.trigger()
+    assert "8 dots hidden · 12 segments hidden" in w.status.counts.text()
+    w.rotate_step(+1)                                       # and it stays said
+    assert "8 dots hidden" in w.status.counts.text()
+    w.controls.dots_action.trigger()
+    assert "8 dots · 12 segments hidden" in w.status.counts.text()
