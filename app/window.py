@@ -111,6 +111,8 @@ class MainWindow(QMainWindow):
             if geometry is not None:
                 self.restoreGeometry(geometry)
             self._restore_rotate_settings()
+        # the size chosen here: one set from outside (--snapshot's) is left alone
+        self._chosen_size = self.size()
         self.paper.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
         self.paper.customContextMenuRequested.connect(
             lambda pos: self.controls.paper_menu.popup(self.paper.viewport().mapToGlobal(pos)))
@@ -423,7 +425,8 @@ class MainWindow(QMainWindow):
         """Keep the whole frame, status bar included, on the screen's available area
         (a remembered geometry from a bigger screen, or a frame taller than allowed)."""
         screen = self.screen()
-        if screen is None or self.isMaximized() or self.isFullScreen():
+        if (screen is None or self.isMaximized() or self.isFullScreen()
+                or self.size() != self._chosen_size):
             return
         frame, avail = self.frameGeometry(), screen.availableGeometry()
         want = fit_rect(frame, avail)

@@ -26,6 +26,8 @@ import durer_core as dc
 
 DRIVER = Path(__file__).with_name("x11_driver.py")
 SCREEN = "1280x1024x24"
+#: A common laptop screen, smaller than the window's default size (issue 10).
+SMALL_SCREEN = "1366x768x24"
 
 
 def _missing_tools() -> list[str]:
@@ -34,6 +36,15 @@ def _missing_tools() -> list[str]:
 
 @pytest.fixture
 def x_display():
+    yield from _xvfb(SCREEN)
+
+
+@pytest.fixture
+def small_x_display():
+    yield from _xvfb(SMALL_SCREEN)
+
+
+def _xvfb(screen: str):
     """A private Xvfb: its display name (":N", chosen by Xvfb itself)."""
     missing = _missing_tools()
     if missing:
@@ -44,7 +55,7 @@ def x_display():
         pytest.skip(why)
     read, write = os.pipe()
     xvfb = subprocess.Popen(
-        ["Xvfb", "-displayfd", str(write), "-screen", "0", SCREEN, "-nolisten", "tcp"],
+        ["Xvfb", "-displayfd", str(write), "-screen", "0", screen, "-nolisten", "tcp"],
         pass_fds=(write,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     os.close(write)
     try:
@@ -64,13 +75,14 @@ def x_display():
         xvfb.stderr.close()
 
 
-def _run_driver(display: str, tmp_path: Path) -> tuple[dict, subprocess.CompletedProcess]:
+def _run_driver(display: str, tmp_path: Path, *args: str, **extra_env: str
+                ) -> tuple[dict, subprocess.CompletedProcess]:
     env = dict(os.environ, DISPLAY=display, QT_QPA_PLATFORM="xcb",
-               XDG_CONFIG_HOME=str(tmp_path), XDG_RUNTIME_DIR=str(tmp_path))
+               XDG_CONFIG_HOME=str(tmp_path), XDG_RUNTIME_DIR=str(tmp_path), **extra_env)
     env.pop("WAYLAND_DISPLAY", None)
     os.chmod(tmp_path, 0o700)        # Qt wants a private runtime dir
-    done = subprocess.run([sys.executable, str(DRIVER)], env=env, capture_output=True,
-                          text=True, timeout=120)
+    done = subprocess.run([sys.executable, str(DRIVER), *args], env=env,
+                          capture_output=True, text=True, timeout=120)
     lines = done.stdout.strip().splitlines()
     assert lines, f"the driver printed nothing (status {done.returncode}):\n{done.stderr}"
     return json.loads(lines[-1]), done
@@ -108,4 +120,33 @@ def test_rotate_hover_and_quit_in_a_real_x_window(x_display, tmp_path):
     assert report["file_menu_opened"], context
     assert report["closed"], context
     assert report["exit_status"] == 0 and done.returncode == 0, context
+    assert done.stderr.strip() == "", context
+
+
+def test_on_a_1366x768_screen_the_window_fits_and_keys_pass_the_step_box(small_x_display,
+                                                                         tmp_path):
+    """Issue 10: the first window fits the screen's available geometry, status bar
+    included; with the keyboard in the step box R, Shift+R and Space are the window's
+    shortcuts, and Return commits the typed step and gives the keyboard back."""
+    report, done = _run_driver(small_x_display, tmp_path, "small-screen")
+    context = f"report {report}\nstderr:\n{done.stderr}"
+    assert "error" not in report, context
+    sx, sy, sw, sh = report["screen"]
+    fx, fy, fw, fh = report["frame"]
+    assert (sw, sh) == (1366, 768), context
+    assert sx <= fx and sy <= fy and fx + fw <= sx + sw and fy + fh <= sy + sh, context
+    bx, by, bw, bh = report["status_bar"]
+    assert report["status_bar_visible"] and fy + by + bh <= sy + sh, context
+
+    assert report["step_box_focused"], context
+    assert report["after_r"] == 0.05 and report["after_shift_r"] == 0.0, context
+    assert report["space_plays"] and report["space_pauses"], context
+    assert report["step_text_kept"] == "0.05 rad", context
+    assert report["still_in_step_box"], context
+
+    assert report["step"] == 0.2 and report["step_text"] == "0.2 rad", context
+    assert report["paper_focused"], context
+    assert report["space_after_return_plays"], context
+    assert report["step_text_after_space"] == "0.2 rad", context
+    assert report["closed"] and done.returncode == 0, context
     assert done.stderr.strip() == "", context

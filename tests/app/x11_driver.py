@@ -2,13 +2,15 @@
 in a process of its own (Qt's platform is chosen once per process, and the rest of the
 suite is offscreen).
 
-    python tests/app/x11_driver.py      # with DISPLAY set and QT_QPA_PLATFORM=xcb
+    python tests/app/x11_driver.py [small-screen]   # DISPLAY set, QT_QPA_PLATFORM=xcb
 
 It starts the app as `python main.py` does, then moves and clicks the X pointer with
 xdotool, so the events come from the X server, not from Qt's own test helpers: it
 clicks Rotate +step on the toolbar, rests the pointer on a dot until Qt shows the
-tooltip, and quits through the File menu.  It prints one JSON report on stdout and
-exits with the status of the application's event loop.
+tooltip, and quits through the File menu.  In the small-screen mode (a 1366 x 768
+Xvfb) it reports where the first window is, then presses R, Shift+R and Space with
+the keyboard in the step box, types a step with Return and quits with Ctrl+Q.
+It prints one JSON report on stdout and exits with the status of the application's event loop.
 
 Widgets are found the way a user finds them, by their visible text, so the driver
 does not depend on how the window names its attributes.
@@ -25,7 +27,7 @@ import time
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.dirname(
     os.path.abspath(__file__)))))
 
-from PySide6.QtCore import QEventLoop, QPoint, QPointF, QTimer  # noqa: E402
+from PySide6.QtCore import QEventLoop, QPoint, QPointF, QRect, QTimer  # noqa: E402
 from PySide6.QtWidgets import QApplication, QMenu, QToolBar, QToolTip  # noqa: E402
 
 import durer_core as dc  # noqa: E402
@@ -105,11 +107,63 @@ def drive(app: QApplication, window: MainWindow, report: dict) -> None:
     report["closed"] = wait_for(app, lambda: not window.isVisible())
 
 
+def drive_small_screen(app: QApplication, window: MainWindow, report: dict) -> None:
+    """Issue 10 on a 1366 x 768 screen: the first window fits it, and the window's keys
+    work with the keyboard in the step box (typed by the X server, not by Qt)."""
+    report["exposed"] = wait_for(app, lambda: window.isVisible()
+                                 and window.windowHandle().isExposed())
+    wait_for(app, lambda: False, 0.5)              # let the first layout settle
+    report["screen"] = list(window.screen().availableGeometry().getRect())
+    report["frame"] = list(window.frameGeometry().getRect())
+    bar = window.statusBar()
+    report["status_bar"] = list(QRect(bar.mapTo(window, QPoint(0, 0)),
+                                      bar.size()).getRect())
+    report["status_bar_visible"] = bar.isVisible()
+
+    box = window.controls.step_box
+    edit = box.lineEdit()
+    move_and_click(edit.mapToGlobal(edit.rect().center()))
+    report["step_box_focused"] = wait_for(app, edit.hasFocus)
+    rotation = window.controller.state.rotation
+    xdotool("key", "r")
+    wait_for(app, lambda: abs(window.controller.state.rotation.total("xy") - 0.05) < 1e-12)
+    report["after_r"] = window.controller.state.rotation.total("xy")
+    xdotool("key", "shift+r")
+    wait_for(app, lambda: abs(window.controller.state.rotation.total("xy")) < 1e-12)
+    report["after_shift_r"] = window.controller.state.rotation.total("xy")
+    xdotool("key", "space")
+    report["space_plays"] = wait_for(app, window.is_playing)
+    xdotool("key", "space")
+    report["space_pauses"] = wait_for(app, lambda: not window.is_playing())
+    report["step_text_kept"] = edit.text()
+    report["still_in_step_box"] = edit.hasFocus()
+    del rotation
+
+    # type a step and press Return: it is used, and the keyboard goes back to the paper
+    xdotool("key", "ctrl+a")
+    xdotool("type", "0,2")
+    xdotool("key", "Return")
+    report["paper_focused"] = wait_for(app, window.paper.hasFocus)
+    report["step"] = window.step()
+    report["step_text"] = edit.text()
+    xdotool("key", "space")                         # Play, not a blanked number
+    report["space_after_return_plays"] = wait_for(app, window.is_playing)
+    window.stop_play()
+    report["step_text_after_space"] = edit.text()
+
+    shot = os.environ.get("DURER_X11_SCREENSHOT")
+    if shot:
+        subprocess.run(["import", "-window", "root", shot], check=True, timeout=30)
+    xdotool("key", "ctrl+q")
+    report["closed"] = wait_for(app, lambda: not window.isVisible())
+
+
 def main() -> int:
     """`python main.py` as a user starts it (cli.main: platform fallback, preferences,
     the window, the event loop), with the steps above scheduled once the window is
     built."""
     report: dict = {}
+    mode = sys.argv[1] if len(sys.argv) > 1 else "smoke"
     open_window = cli.open_window
 
     def open_and_drive(args):
@@ -121,7 +175,8 @@ def main() -> int:
 
         def steps() -> None:
             try:
-                drive(app, window, report)
+                (drive_small_screen if mode == "small-screen" else drive)(app, window,
+                                                                             report)
             except Exception as e:      # noqa: BLE001 - reported, then the loop ends
                 report["error"] = f"{type(e).__name__}: {e}"
                 app.exit(4)
