@@ -223,7 +223,7 @@ def _label_step(ppm: float, font_px: float, widest: float = 0.0) -> float:
     between the labels, coarser when it does not (`widest`: the widest label, px),
     finer when 10 mm labels would be so far apart that few or none show."""
     need = max(3.5 * font_px, widest + 1.5 * font_px)   # room for "-1000" and more
-    if 10 * ppm >= 8 * need:
+    if 10 * ppm >= 7 * need:        # from about 27 px per mm at the screen's 11 px font
         for s in _FINE_LABEL_STEPS:
             if s * ppm >= 2 * need:
                 return s

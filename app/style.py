@@ -22,7 +22,8 @@ DOT_Z = 2.0
 
 # Graph paper.
 PAPER = QColor(252, 251, 245)
-GRID_1MM = QColor(120, 165, 205, 45)
+# 1 mm lines strong enough to be seen on the paper at ~30 px per mm (45 was not)
+GRID_1MM = QColor(120, 165, 205, 80)
 GRID_5MM = QColor(105, 148, 195, 100)
 GRID_10MM = QColor(90, 130, 180, 170)
 AXIS = QColor(55, 62, 80)

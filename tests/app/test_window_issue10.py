@@ -362,3 +362,19 @@ def test_a_size_set_from_outside_is_kept_even_beyond_the_screen(qtbot):
     qtbot.waitExposed(w)
     qtbot.wait(50)
     assert w.size() == QSize(1200, 900)
+
+
+# -- the paper at about 30 px per mm ------------------------------------------------------
+def test_numbers_every_5_mm_from_about_30_px_per_mm():
+    from app import paper
+    assert paper._label_step(25.0, paper.SCREEN.font_px) == 10.0
+    assert paper._label_step(30.0, paper.SCREEN.font_px) == 5.0
+
+
+def test_the_1_mm_lines_stand_out_from_the_paper():
+    from app import style
+    c, p = style.GRID_1MM, style.PAPER
+    a = c.alphaF()
+    seen = [a * x + (1 - a) * y for x, y in ((c.red(), p.red()), (c.green(), p.green()),
+                                              (c.blue(), p.blue()))]
+    assert max(abs(s - y) for s, y in zip(seen, (p.red(), p.green(), p.blue()), strict=True)) >= 30
