@@ -129,9 +129,10 @@ class ArrayLayer:
     def dots_drawn(self) -> bool:
         """Whether the dots are painted (not hidden by the user or by the automatic
         light style)."""
-        return self._dot_item.isVisible() and not self._dots_left_out()
+        return self._dot_item.isVisible() and not self.dots_left_out()
 
-    def _dots_left_out(self) -> bool:
+    def dots_left_out(self) -> bool:
+        """Whether the automatic light style leaves the dots out (too many to see)."""
         return (self._style == "auto" and self.look == "light"
                 and len(self._points) > DOTS_HIDDEN_ABOVE)
 
@@ -177,7 +178,7 @@ class ArrayLayer:
 
     def _paint_dots(self, painter, exposed: QRectF, on_screen: bool) -> None:
         points = self._points
-        if len(points) == 0 or self._dots_left_out():
+        if len(points) == 0 or self.dots_left_out():
             return
         if self.look == "book":
             painter.setPen(style.dot_pen())
