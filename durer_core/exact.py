@@ -7,6 +7,11 @@ from fractions import Fraction
 
 import numpy as np
 
+from .progress import report
+
+#: Edges between two progress reports (about 15 ms of exact arithmetic).
+BATCH = 256
+
 
 class ExactFrame:
     def __init__(self, view):
@@ -50,14 +55,27 @@ class ExactFrame:
         return (t0, t1) if t0 < t1 else None
 
 
-def render_exact(vertices: np.ndarray, edges: np.ndarray, view):
-    """Returns (dots, dot_vertices, segments, segment_edges, segment_clipped) arrays."""
+def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
+    """Returns (dots, dot_vertices, segments, segment_edges, segment_clipped) arrays.
+
+    progress(done, total), if given, hears of the vertices and then the edges done,
+    every BATCH of them (total = vertices + edges); returning False stops the render
+    with durer_core.Cancelled."""
     f = ExactFrame(view)
+    total = len(vertices) + len(edges)
+    report(progress, 0, total)
     pts = [tuple(Fraction(c) for c in row) for row in vertices.tolist()]
-    dot_v = [i for i, p in enumerate(pts) if f.inside(p)]
+    dot_v = []
+    for i, p in enumerate(pts):
+        if i % BATCH == 0 and i:
+            report(progress, i, total)
+        if f.inside(p):
+            dot_v.append(i)
     dots = [f.picture(pts[i]) for i in dot_v]
     segs, seg_e, seg_c = [], [], []
     for j, (i0, i1) in enumerate(edges.tolist()):
+        if j % BATCH == 0:
+            report(progress, len(pts) + j, total)
         a, b = pts[i0], pts[i1]
         r = f.clip(a, b)
         if r is None:
@@ -68,6 +86,7 @@ def render_exact(vertices: np.ndarray, edges: np.ndarray, view):
         segs.append((f.picture(pa), f.picture(pb)))
         seg_e.append(j)
         seg_c.append((t0 > 0, t1 < 1))
+    report(progress, total, total)
     return (np.array(dots, dtype=np.float64).reshape(-1, 2), np.array(dot_v, dtype=np.int64),
             np.array(segs, dtype=np.float64).reshape(-1, 2, 2), np.array(seg_e, dtype=np.int64),
             np.array(seg_c, dtype=bool).reshape(-1, 2))

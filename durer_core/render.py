@@ -16,6 +16,7 @@ from .clip import LIMIT, Frame
 from .drawing import Drawing
 from .exact import render_exact
 from .model import Model
+from .progress import report
 from .view import View
 
 PRECISIONS = ("float32", "float64", "exact")
@@ -24,11 +25,14 @@ STRATEGIES = ("vertex", "edge")
 
 
 def render(model: Model, view: View | None = None, *, precision: str = "float64",
-           strategy: str = "vertex") -> Drawing:
+           strategy: str = "vertex", progress=None) -> Drawing:
     """Project and clip `model` through `view` (default View()).
 
     precision : "float32", "float64" or "exact" (fractions.Fraction, correctly rounded)
     strategy  : "vertex" (project each vertex once) or "edge" (both ends of every edge)
+    progress  : None, or progress(done, total) -> bool | None, called as the render
+                goes (every few hundred edges in exact precision, at the start and the
+                end otherwise); returning False stops it with durer_core.Cancelled
     Outputs are float64 in every precision.
     """
     if precision not in PRECISIONS:
@@ -39,9 +43,12 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
         raise TypeError(f"render() needs a Model, got {type(model).__name__}")
     view = View() if view is None else view
     if precision == "exact":
-        parts = render_exact(model.vertices, model.edges, view)
+        parts = render_exact(model.vertices, model.edges, view, progress)
     else:
+        total = len(model.vertices) + len(model.edges)
+        report(progress, 0, total)
         parts = _render_float(model, view, precision, strategy)
+        report(progress, total, total)
     dots, dot_v, segs, seg_e, seg_c = parts
     return Drawing(dots, dot_v, segs, seg_e, seg_c, scale=view.scale)
 

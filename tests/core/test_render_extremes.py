@@ -274,3 +274,24 @@ def test_subnormal_near_with_an_edge_through_the_eye(width):
     v = dc.View(xmin=-width / 2, xmax=width / 2, ymin=-width / 2, ymax=width / 2, near=5e-324)
     d = render_checked(m, v)
     assert d.segments.tolist() in ([], [[[50.0, 50.0], [50.0, 50.0]]])
+
+
+@pytest.mark.parametrize("precision", ["float64", "float32", "exact"])
+def test_render_reports_progress_and_can_be_cancelled(precision):
+    from durer_core.progress import Cancelled
+    rng = np.random.default_rng(2)
+    e = rng.integers(0, 300, (600, 2))
+    m = dc.Model(rng.uniform(-1, 1, (300, 3)) + [0, 0, 3], e[e[:, 0] != e[:, 1]])
+    calls = []
+    d = dc.render(m, precision=precision, progress=lambda done, total: calls.append((done, total)))
+    total = len(m.vertices) + len(m.edges)
+    assert calls[0] == (0, total) and calls[-1] == (total, total)
+    assert all(a <= b for (a, _), (b, _) in zip(calls, calls[1:], strict=False))
+    if precision == "exact":
+        assert len(calls) > 3                       # batches, not only start and end
+    ref = dc.render(m, precision=precision)
+    assert np.array_equal(d.segments, ref.segments)
+    stop_at = calls[len(calls) // 2][0]
+    with pytest.raises(Cancelled):
+        dc.render(m, precision=precision,
+                  progress=lambda done, total: False if done >= stop_at else None)
