@@ -91,16 +91,29 @@ def _render_float(model, view, precision, strategy):
     dist = f.distances(x, y, z)
     code = f.outcodes(dist)
     inside = np.flatnonzero(code == 0)
-    dots = _project_mm(f, x, y, z, inside, view.scale)
 
     if strategy == "vertex":
         # project each vertex once (the dots), then gather per edge
-        pv = np.zeros((len(x), 2), dtype=np.float64)
-        pv[inside] = dots
+        if len(inside) == len(x):
+            # every vertex is in view, so every edge is as it is: the baseline's work
+            pv = _project_every(f, x, y, z, view.scale)
+            return (pv, inside.astype(np.int64), pv.take(edges, axis=0),
+                    np.arange(len(edges), dtype=np.int64), np.zeros((len(edges), 2), bool))
+        if 10 * len(inside) >= 9 * len(x):
+            # nearly all in view: projecting every vertex costs less than gathering
+            # the inside ones and scattering them back; the rows of the others are
+            # never read (their edges are clipped or dropped)
+            pv = _project_every(f, x, y, z, view.scale)
+            dots = pv.take(inside, axis=0)
+        else:
+            dots = _project_mm(f, x, y, z, inside, view.scale)
+            pv = np.zeros((len(x), 2), dtype=np.float64)
+            pv[inside] = dots
         ea, eb = edges[:, 0], edges[:, 1]
         codes = code.take(edges)
         pairs = edges
     else:
+        dots = _project_mm(f, x, y, z, inside, view.scale)
         # project both ends of every edge: the edge list's ends become the points
         flat = edges.ravel()
         x, y, z = x.take(flat), y.take(flat), z.take(flat)
@@ -116,6 +129,15 @@ def _render_float(model, view, precision, strategy):
     segs, seg_edges, clipped = _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes,
                                          view.scale)
     return dots, inside.astype(np.int64), segs, seg_edges, clipped
+
+
+def _project_every(f, x, y, z, scale) -> np.ndarray:
+    """(n, 2) mm of every point, with the same arithmetic as _project_mm: exact for
+    the points inside the volume, meaningless (never read) for the others, whose z
+    may be 0 or negative."""
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        u, v = f.project(x, y, z)
+        return _to_mm(u, v, scale)
 
 
 def _project_mm(f, x, y, z, rows, scale) -> np.ndarray:
@@ -158,7 +180,7 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
         segs = pv.take(pairs, axis=0) if pairs is not None else pv.reshape(-1, 2, 2)
         segs[cvis] = seg_c
         if len(seg_edges) < m:
-            segs = segs[keep]
+            segs = segs.take(seg_edges, axis=0)      # 5x faster than segs[keep]
             r = np.searchsorted(seg_edges, cvis)
         else:
             r = cvis
