@@ -164,24 +164,38 @@ def _axes(painter: QPainter, frame: QRectF, ppm: float, scale: float,
     painter.drawLine(QLineF(start, 0.0, end, 0.0))
     painter.drawLine(QLineF(0.0, start, 0.0, end))
     t = painter.worldTransform()
-    u = look.px_per_ui
-    tip_x = t.map(QPointF(end, 0.0))
-    tip_y = t.map(QPointF(0.0, end))
     painter.save()
     painter.resetTransform()
     painter.setPen(Qt.PenStyle.NoPen)
     painter.setBrush(style.AXIS)
-    length, half = 10 * u, 3.5 * u
-    # Directions on the device: +x is right, +y (scene) is up on the device.
-    painter.drawPolygon(QPolygonF([tip_x, tip_x + QPointF(-length, -half),
-                                   tip_x + QPointF(-length, half)]))
-    painter.drawPolygon(QPolygonF([tip_y, tip_y + QPointF(-half, length),
-                                   tip_y + QPointF(half, length)]))
+    for head in _arrowheads(t, scale, look):
+        painter.drawPolygon(head)
     painter.setFont(_letter_font(look))
     painter.setPen(style.AXIS)
     for (origin, letter) in _letters(t, scale, look):
         painter.drawText(origin, letter)
     painter.restore()
+
+
+def _arrow_size(look: PaperLook) -> tuple[float, float]:
+    """(length, half width) of an arrowhead, in device pixels."""
+    return 10 * look.px_per_ui, 3.5 * look.px_per_ui
+
+
+def _arrowheads(t: QTransform, scale: float, look: PaperLook) -> list[QPolygonF]:
+    """The x and y axes' arrowheads on the device (t maps scene mm to the device)."""
+    end = scale + axis_overshoot_mm(scale)
+    tip_x, tip_y = t.map(QPointF(end, 0.0)), t.map(QPointF(0.0, end))
+    length, half = _arrow_size(look)
+    # Directions on the device: +x is right, +y (scene) is up on the device.
+    return [QPolygonF([tip_x, tip_x + QPointF(-length, -half), tip_x + QPointF(-length, half)]),
+            QPolygonF([tip_y, tip_y + QPointF(-half, length), tip_y + QPointF(half, length)])]
+
+
+def _label_gap(look: PaperLook) -> float:
+    """From an axis to its numbers, device px: past half an arrowhead (3.5 px) with
+    room to spare, so a number beside the arrow's shaft is not under its head."""
+    return _arrow_size(look)[1] + 2 * look.px_per_ui
 
 
 def _letter_font(look: PaperLook) -> QFont:
@@ -202,13 +216,17 @@ def _letters(t: QTransform, scale: float, look: PaperLook):
             (tip_y + QPointF(-fm.horizontalAdvance("Y") / 2, -4 * u), "Y")]
 
 
-def _letter_boxes(t: QTransform, scale: float, look: PaperLook) -> list[QRectF]:
-    """Where "X" and "Y" are on the device, with a little room around them."""
+def _mark_boxes(t: QTransform, scale: float, look: PaperLook) -> list[QRectF]:
+    """Where the arrowheads and "X" and "Y" are on the device, with a little room
+    around them: no number may sit there."""
     fm = QFontMetricsF(_letter_font(look))
     pad = 3 * look.px_per_ui
-    return [QRectF(o.x() - pad, o.y() - fm.ascent() - pad,
-                   fm.horizontalAdvance(c) + 2 * pad, fm.height() + 2 * pad)
-            for o, c in _letters(t, scale, look)]
+    boxes = [QRectF(o.x() - pad, o.y() - fm.ascent() - pad,
+                    fm.horizontalAdvance(c) + 2 * pad, fm.height() + 2 * pad)
+             for o, c in _letters(t, scale, look)]
+    boxes += [head.boundingRect().adjusted(-pad, -pad, pad, pad)
+              for head in _arrowheads(t, scale, look)]
+    return boxes
 
 
 def _label_text(v: float, step: float) -> str:
@@ -241,7 +259,6 @@ def _label_rows(painter: QPainter, frame: QRectF, ppm: float, scale: float,
     the y axis.  When an axis is panned out of `frame`, its numbers stick to the
     frame's edge instead (sticky=True) so the coordinates stay readable."""
     t = painter.worldTransform()
-    u = look.px_per_ui
     fm = QFontMetricsF(_label_font(look))
     far = max(abs(frame.left()), abs(frame.right()), abs(frame.top()), abs(frame.bottom()))
     widest = fm.horizontalAdvance(_label_text(-far, 10.0)) if far >= 1e4 else 0.0
@@ -249,13 +266,14 @@ def _label_rows(painter: QPainter, frame: QRectF, ppm: float, scale: float,
     top_left = t.map(QPointF(frame.left(), frame.bottom()))
     bottom_right = t.map(QPointF(frame.right(), frame.top()))
     origin = t.map(QPointF(0.0, 0.0))
-    gap = 3 * u
-    # Leave out a number that would sit on the "X" or the "Y".
-    letters = _letter_boxes(t, scale, look)
+    gap = _label_gap(look)
+    # Leave out a number that would sit on an arrowhead, the "X" or the "Y" (at any
+    # zoom: at about 30 px per mm "110" used to hide under them).
+    marks = _mark_boxes(t, scale, look)
 
-    def clear_of_letters(x, baseline, w):
+    def clear_of_marks(x, baseline, w):
         box = QRectF(x, baseline - fm.ascent(), w, fm.height())
-        return not any(box.intersects(b) for b in letters)
+        return not any(box.intersects(b) for b in marks)
 
     natural = origin.y() + gap + fm.ascent()
     base = min(max(natural, top_left.y() + gap + fm.ascent()),
@@ -265,7 +283,7 @@ def _label_rows(painter: QPainter, frame: QRectF, ppm: float, scale: float,
         text = _label_text(v, step)
         w = fm.horizontalAdvance(text)
         x = t.map(QPointF(v, 0.0)).x() - w / 2
-        if k != 0 and clear_of_letters(x, base, w):
+        if k != 0 and clear_of_marks(x, base, w):
             yield base != natural, x, base, text
 
     natural = origin.x() - gap
@@ -275,7 +293,7 @@ def _label_rows(painter: QPainter, frame: QRectF, ppm: float, scale: float,
         w = fm.horizontalAdvance(text)
         right = min(max(natural, top_left.x() + gap + w), bottom_right.x() - gap)
         y = t.map(QPointF(0.0, v)).y() + fm.capHeight() / 2
-        if k != 0 and clear_of_letters(right - w, y, w):
+        if k != 0 and clear_of_marks(right - w, y, w):
             yield right != natural, right - w, y, text
 
     yield (False, origin.x() - gap - fm.horizontalAdvance("0"),

@@ -378,3 +378,48 @@ def test_the_1_mm_lines_stand_out_from_the_paper():
     seen = [a * x + (1 - a) * y for x, y in ((c.red(), p.red()), (c.green(), p.green()),
                                               (c.blue(), p.blue()))]
     assert max(abs(s - y) for s, y in zip(seen, (p.red(), p.green(), p.blue()), strict=True)) >= 30
+
+
+def _paper_marks_and_labels(ppm, centre, size=(400, 300), scale=100.0):
+    """The label boxes and the arrowheads' and letters' boxes (device px) of the paper
+    at `ppm` px per mm, the viewport of `size` centred on `centre` (scene mm)."""
+    from PySide6.QtCore import QRectF
+    from PySide6.QtGui import QFontMetricsF, QImage, QPainter, QTransform
+
+    from app import paper
+    w, h = size
+    frame = QRectF(centre[0] - w / 2 / ppm, centre[1] - h / 2 / ppm, w / ppm, h / ppm)
+    t = QTransform(ppm, 0, 0, -ppm, -frame.left() * ppm, frame.bottom() * ppm)
+    img = QImage(w, h, QImage.Format.Format_ARGB32)
+    p = QPainter(img)
+    p.setWorldTransform(t)
+    look = paper.SCREEN
+    fm = QFontMetricsF(paper._label_font(look))
+    labels = [(text, QRectF(x, y - fm.ascent(), fm.horizontalAdvance(text), fm.height()))
+              for _, x, y, text in paper._label_rows(p, frame, ppm, scale, look)]
+    p.end()
+    lfm = QFontMetricsF(paper._letter_font(look))
+    marks = [a.boundingRect() for a in paper._arrowheads(t, scale, look)]
+    marks += [QRectF(o.x(), o.y() - lfm.ascent(), lfm.horizontalAdvance(c), lfm.height())
+              for o, c in paper._letters(t, scale, look)]
+    return labels, marks
+
+
+@pytest.mark.parametrize("ppm", [1.5, 2.0, 2.5, 3.0, 4.0, 6.5, 9.0, 12.0, 15.0, 20.0, 27.0, 30.0, 33.0,
+                                 45.0, 60.0, 100.0, 250.0])
+@pytest.mark.parametrize("centre", [(108, 0), (110, 0), (0, 108), (0, 110), (100, 100),
+                                    (50, 50)])
+def test_numbers_stay_clear_of_the_arrowheads_and_letters(qapp, ppm, centre):
+    # the issue: at about 30 px per mm "110" hid under the arrows and the X/Y letters
+    labels, marks = _paper_marks_and_labels(ppm, centre)
+    assert len(marks) == 4
+    for text, box in labels:
+        hit = [m for m in marks if box.intersects(m)]
+        assert not hit, (text, box, hit)
+
+
+def test_numbers_beside_the_axes_clear_half_an_arrowhead():
+    # below the x axis and left of the y axis, a number starts beyond the arrowhead's
+    # half width, so one beside the arrow's shaft is never under the arrowhead
+    from app import paper
+    assert paper._label_gap(paper.SCREEN) > paper._arrow_size(paper.SCREEN)[1]
