@@ -23,6 +23,8 @@ from PySide6.QtWidgets import (
 
 import durer_core as dc
 
+from . import wrapping
+
 _FIELDS = (
     ("xmin", "x min", "left edge of the window, at z = 1"),
     ("xmax", "x max", "right edge of the window, at z = 1"),
@@ -122,7 +124,8 @@ class ViewDialog(QDialog):
         try:
             self._view = self.view()
         except ValueError as e:
-            self.error_label.setText(str(e))
+            # breaks at spaces only: not inside "1-3" or a number typed
+            self.error_label.setText(wrapping.keep_words_whole(str(e)))
             return
         self.error_label.clear()
         super().accept()

@@ -7,7 +7,9 @@ import os
 import sys
 import traceback
 
-from PySide6.QtWidgets import QApplication, QMessageBox
+from PySide6.QtWidgets import QApplication
+
+from . import wrapping
 
 
 def last_resort_hook(kind, value, tb) -> None:
@@ -25,7 +27,7 @@ def last_resort_hook(kind, value, tb) -> None:
     if app is None or QApplication.platformName() in ("offscreen", "minimal"):
         return
     try:
-        QMessageBox.critical(app.activeWindow(), "Unexpected error",
+        wrapping.show_error(app.activeWindow(), "Unexpected error",
                              f"Something went wrong that should not have:\n\n{line}\n\n"
                              "The window is still usable; please report this.")
     except Exception:       # noqa: BLE001 - the hook must never raise

@@ -12,12 +12,13 @@ from __future__ import annotations
 import math
 
 from PySide6.QtCore import QRect, QSize, Qt
-from PySide6.QtGui import QPainter
+from PySide6.QtGui import QFontMetricsF, QPainter
 from PySide6.QtWidgets import QLabel, QStatusBar, QStyle, QStyleOption
 
 import durer_core as dc
 
 from .messages import format_offset
+from .wrapping import elide_line
 
 #: A field is never squeezed narrower than this many "x" widths (it elides first).
 MIN_FIELD_CHARS = 5
@@ -110,7 +111,7 @@ class StatusBar(QStatusBar):
 
     def _message_changed(self, text: str) -> None:
         r = self._message_rect()
-        elided = self.fontMetrics().elidedText(text, Qt.TextElideMode.ElideRight, r.width())
+        elided = elide_line(text, QFontMetricsF(self.font()), r.width())
         self.setToolTip(text if text and elided != text else "")
 
     def resizeEvent(self, event) -> None:                      # noqa: N802
@@ -128,7 +129,8 @@ class StatusBar(QStatusBar):
         self.style().drawPrimitive(QStyle.PrimitiveElement.PE_PanelStatusBar, opt, p, self)
         r = self._message_rect()
         p.setPen(self.palette().windowText().color())
-        text = self.fontMetrics().elidedText(message, Qt.TextElideMode.ElideRight, r.width())
+        # a path loses its middle first, so the file name stays readable
+        text = elide_line(message, QFontMetricsF(self.font()), r.width())
         p.drawText(r, int(Qt.AlignmentFlag.AlignLeading | Qt.AlignmentFlag.AlignVCenter
                           | Qt.TextFlag.TextSingleLine), text)
         p.end()

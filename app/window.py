@@ -22,7 +22,7 @@ from PySide6.QtWidgets import QMainWindow, QMessageBox
 
 import durer_core as dc
 
-from . import dialogs, version
+from . import dialogs, version, wrapping
 from . import settings as prefs
 from .actions import Controls, keyboard_html
 from .adapter import ControllerSignals
@@ -399,7 +399,8 @@ class MainWindow(QMainWindow):
             "hover one to see where it came from.</p>")
 
     def _error(self, title: str, text: str) -> None:
-        QMessageBox.critical(self, title, text)
+        # breaks at spaces only, long paths elided in the middle (app/wrapping.py)
+        wrapping.show_error(self, title, text)
 
     # -- Qt overrides ---------------------------------------------------------------------
     def dragEnterEvent(self, event) -> None:

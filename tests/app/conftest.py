@@ -49,9 +49,10 @@ def centred_cube(side=2.0):
 @pytest.fixture
 def boxes(monkeypatch):
     """Record message boxes (title, text) instead of showing them."""
-    from PySide6.QtWidgets import QMessageBox
+    from app import wrapping
     shown = []
-    monkeypatch.setattr(QMessageBox, "critical",
+    # every refusal box of the window goes through wrapping.show_error
+    monkeypatch.setattr(wrapping, "show_error",
                         lambda parent, title, text: shown.append((title, text)))
     return shown
 

@@ -142,7 +142,7 @@ def test_a_refused_render_changes_nothing(qtbot, monkeypatch):
     # 1e39 is fine in float64 but overflows float32: the core says so, the window
     # shows it in a message box, and keeps float64 and the picture it had
     shown = []
-    monkeypatch.setattr("app.window.QMessageBox.critical",
+    monkeypatch.setattr("app.wrapping.show_error",
                         lambda parent, title, text: shown.append(text))
     big = dc.Model([(0, 0, 2), (1e39, 0, 1e39)], [(0, 1)], name="huge")
     w = MainWindow.from_model(big)

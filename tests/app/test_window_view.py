@@ -160,7 +160,7 @@ def test_export_dialog_adds_the_chosen_suffix(window, tmp_path, monkeypatch):
 
 def test_export_errors_go_to_a_message_box(window, tmp_path, monkeypatch):
     shown = []
-    monkeypatch.setattr("app.window.QMessageBox.critical",
+    monkeypatch.setattr("app.wrapping.show_error",
                         lambda parent, title, text: shown.append(text))
     assert not window.export(str(tmp_path / "p.gif"))
     assert not window.export(str(tmp_path / "missing" / "p.png"))
