@@ -378,3 +378,130 @@ def test_the_1_mm_lines_stand_out_from_the_paper():
     seen = [a * x + (1 - a) * y for x, y in ((c.red(), p.red()), (c.green(), p.green()),
                                               (c.blue(), p.blue()))]
     assert max(abs(s - y) for s, y in zip(seen, (p.red(), p.green(), p.blue()), strict=True)) >= 30
+
+
+def _paper_marks_and_labels(ppm, centre, size=(400, 300), scale=100.0):
+    """The label boxes and the arrowheads' and letters' boxes (device px) of the paper
+    at `ppm` px per mm, the viewport of `size` centred on `centre` (scene mm)."""
+    from PySide6.QtCore import QRectF
+    from PySide6.QtGui import QFontMetricsF, QImage, QPainter, QTransform
+
+    from app import paper
+    w, h = size
+    frame = QRectF(centre[0] - w / 2 / ppm, centre[1] - h / 2 / ppm, w / ppm, h / ppm)
+    t = QTransform(ppm, 0, 0, -ppm, -frame.left() * ppm, frame.bottom() * ppm)
+    img = QImage(w, h, QImage.Format.Format_ARGB32)
+    p = QPainter(img)
+    p.setWorldTransform(t)
+    look = paper.SCREEN
+    fm = QFontMetricsF(paper._label_font(look))
+    labels = [(text, QRectF(x, y - fm.ascent(), fm.horizontalAdvance(text), fm.height()))
+              for _, x, y, text in paper._label_rows(p, frame, ppm, scale, look)]
+    p.end()
+    lfm = QFontMetricsF(paper._letter_font(look))
+    marks = [a.boundingRect() for a in paper._arrowheads(t, scale, look)]
+    marks += [QRectF(o.x(), o.y() - lfm.ascent(), lfm.horizontalAdvance(c), lfm.height())
+              for o, c in paper._letters(t, scale, look)]
+    return labels, marks
+
+
+@pytest.mark.parametrize("ppm", [1.5, 2.0, 2.5, 3.0, 4.0, 6.5, 9.0, 12.0, 15.0, 20.0, 27.0, 30.0, 33.0,
+                                 45.0, 60.0, 100.0, 250.0])
+@pytest.mark.parametrize("centre", [(108, 0), (110, 0), (0, 108), (0, 110), (100, 100),
+                                    (50, 50)])
+def test_numbers_stay_clear_of_the_arrowheads_and_letters(qapp, ppm, centre):
+    # the issue: at about 30 px per mm "110" hid under the arrows and the X/Y letters
+    labels, marks = _paper_marks_and_labels(ppm, centre)
+    assert len(marks) == 4
+    for text, box in labels:
+        hit = [m for m in marks if box.intersects(m)]
+        assert not hit, (text, box, hit)
+
+
+def test_numbers_beside_the_axes_clear_half_an_arrowhead():
+    # below the x axis and left of the y axis, a number starts beyond the arrowhead's
+    # half width, so one beside the arrow's shaft is never under the arrowhead
+    from app import paper
+    assert paper._label_gap(paper.SCREEN) > paper._arrow_size(paper.SCREEN)[1]
+
+
+# -- messages wrap at spaces only --------------------------------------------------------
+LONG = ("Cannot open /home/user/models/book-sample-as-printed.durer: line 4: edge "
+        "1–3 or / -1–-3 must name two vertices")
+
+
+def _line_texts(text, font, width):
+    """The lines of `text` laid out as a word-wrapped label of `width` px lays it out."""
+    from PySide6.QtGui import QTextLayout, QTextOption
+    layout = QTextLayout(text, font)
+    layout.setTextOption(QTextOption(Qt.AlignmentFlag.AlignLeft))
+    opt = layout.textOption()
+    opt.setWrapMode(QTextOption.WrapMode.WordWrap)
+    layout.setTextOption(opt)
+    layout.beginLayout()
+    lines = []
+    while (line := layout.createLine()).isValid():
+        line.setLineWidth(width)
+        lines.append(text[line.textStart():line.textStart() + line.textLength()])
+    layout.endLayout()
+    return lines
+
+
+def _breaks_at_spaces_only(lines):
+    return all(a.endswith(" ") or not b for a, b in zip(lines, lines[1:], strict=False))
+
+
+def test_a_refusal_box_breaks_its_text_at_spaces_only(qtbot):
+    from PySide6.QtGui import QFontMetricsF
+
+    from app import wrapping
+    box = wrapping.message_box(None, "Cannot open model", LONG)
+    qtbot.addWidget(box)
+    label = next(lb for lb in box.findChildren(QLabel) if wrapping.plain(lb.text()) == LONG)
+    fm = QFontMetricsF(label.font())
+    widest = max(fm.horizontalAdvance(w) for w in LONG.split(" "))
+    # the plain text would break inside the path and the ranges at these widths ...
+    plain_lines = [_line_texts(LONG, label.font(), widest + extra) for extra in (5, 40, 90)]
+    assert not all(_breaks_at_spaces_only(ls) for ls in plain_lines)
+    # ... the box's text breaks only at spaces, and reads as the message
+    for extra in (5, 40, 90):
+        lines = _line_texts(label.text(), label.font(), widest + extra)
+        assert len(lines) > 1 and _breaks_at_spaces_only(lines), lines
+        assert wrapping.plain("".join(lines)) == LONG
+    assert box.detailedText() == ""        # nothing was elided
+
+
+def test_a_path_too_long_for_a_box_loses_its_middle_and_details_give_it_whole(qtbot):
+    from app import wrapping
+    path = "/home/user/" + "very-long-folder-name/" * 8 + "book-sample-as-printed.durer"
+    box = wrapping.message_box(None, "Cannot open model", f"{path}: No such file or directory")
+    qtbot.addWidget(box)
+    shown = wrapping.plain(box.text())
+    assert shown.startswith("/home/user/") and "…" in shown
+    assert shown.endswith("printed.durer: No such file or directory")
+    assert box.detailedText() == f"{path}: No such file or directory"
+
+
+def test_the_status_bar_elides_a_path_in_the_middle(qtbot):
+    from PySide6.QtGui import QFontMetricsF
+
+    from app import wrapping
+    w = make(qtbot)
+    fm = QFontMetricsF(w.statusBar().font())
+    path = "/home/user/" + "folder/" * 30 + "cube-rotated.png"
+    text = wrapping.elide_line(f"Exported {path}", fm, 300)
+    assert text.startswith("Exported /home/") and text.endswith("cube-rotated.png")
+    assert fm.horizontalAdvance(text) <= 300
+    w.statusBar().showMessage(f"Exported {path}", 5000)
+    assert w.statusBar().toolTip() == f"Exported {path}"    # the whole of it
+
+
+def test_the_view_dialogs_message_breaks_at_spaces_only(qtbot):
+    from app import wrapping
+    d = ViewDialog(dc.View())
+    qtbot.addWidget(d)
+    d.edits["near"].setText("1-3")
+    d.accept()
+    text = d.error_label.text()
+    assert wrapping.plain(text) == "near must be a number, got '1-3'"
+    assert text != wrapping.plain(text)              # "'1-3'" is kept in one piece
