@@ -17,8 +17,8 @@ what the core and Qt's rasterizer cost, not a Python step per item.  Hover goes
 through a grid index (hitindex.py), built on the first hover after a new drawing.
 
 Two looks: the book's (0.6 mm green segments with round caps, 1.5 mm plum dots) while
-the picture is small, and a light one (1 px lines, 3 px square dots; on export 0.1 mm
-and 0.3 mm, one pixel at the PNG's 254 dpi) when it is big.  STYLES: "auto" picks by
+the picture is small, and a light one (1 px lines, 2 px square see-through dots; on
+export 0.1 mm and 0.2 mm, one and two pixels at the PNG's 254 dpi) when it is big.  STYLES: "auto" picks by
 count (LIGHT_ABOVE), "book" and "light" force one.  The automatic light look hides
 dots past DOTS_HIDDEN_ABOVE (a million dots are a grey blob); choosing "light"
 draws them all.
@@ -42,8 +42,8 @@ LIGHT_ABOVE = 5_000
 #: The automatic light style leaves out the dots past this many.
 DOTS_HIDDEN_ABOVE = 50_000
 #: Light-style sizes on screen (px) and on paper (mm).
-LIGHT_LINE_PX, LIGHT_DOT_PX = 1.0, 3.0
-LIGHT_LINE_MM, LIGHT_DOT_MM = 0.1, 0.3
+LIGHT_LINE_PX, LIGHT_DOT_PX = 1.0, 2.0
+LIGHT_LINE_MM, LIGHT_DOT_MM = 0.1, 0.2
 
 
 class _ArrayItem(QGraphicsItem):
@@ -187,7 +187,7 @@ class ArrayLayer:
             for x, y in points.tolist():
                 painter.drawEllipse(QPointF(x, y), r, r)
             return
-        painter.setPen(_light_pen(style.DOT_OUTLINE, LIGHT_DOT_PX, LIGHT_DOT_MM, on_screen,
+        painter.setPen(_light_pen(style.DOT_LIGHT, LIGHT_DOT_PX, LIGHT_DOT_MM, on_screen,
                                   Qt.PenCapStyle.SquareCap))
         painter.drawPoints(shiboken6.wrapInstance(points.ctypes.data, QPointF), len(points))
 

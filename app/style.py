@@ -16,6 +16,8 @@ SEGMENT_COLOR = QColor("darkseagreen")
 SEGMENT_WIDTH_MM = 0.6
 # The light look of big pictures (app/layers.py): 1 px lines need a darker green.
 SEGMENT_LIGHT = QColor("seagreen")
+# ... and its dots, see-through so that dense dots do not bury the lines
+DOT_LIGHT = QColor(139, 0, 139, 150)
 
 # Stacking: the paper is the background; segments above it, dots above segments
 # (Exercise 3.2: the book's dots were hidden behind the edges).

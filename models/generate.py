@@ -38,7 +38,9 @@ def grid(edges: int, seed: int = 0) -> dc.Model:
     rng = np.random.default_rng(seed)
     phase = rng.uniform(0, 2 * np.pi, 2)
     h = 0.15 * np.sin(5 * u + phase[0]) * np.cos(4 * v + phase[1])
-    verts = np.stack([u, h - 0.2, v + DEPTH], axis=-1).reshape(-1, 3)
+    # a sheet of ground tilted toward the eye (0.6 rad), so that its waves show
+    c, s = np.cos(0.6), np.sin(0.6)
+    verts = np.stack([u, c * h - s * v, s * h + c * v + DEPTH], axis=-1).reshape(-1, 3)
     idx = np.arange(n * n).reshape(n, n)
     across = np.stack([idx[:, :-1].ravel(), idx[:, 1:].ravel()], axis=1)
     down = np.stack([idx[:-1].ravel(), idx[1:].ravel()], axis=1)

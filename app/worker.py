@@ -1,0 +1,93 @@
+"""Long work off the GUI thread: loading a file, rendering in exact precision.
+
+The controller runs the slow part of a command through a runner, runner(job, title),
+where job(progress) does the work and returns its result.  Without a window the
+runner just calls the job.  The window's runner, QtRunner, runs it on a worker
+thread and meanwhile keeps the window alive (it repaints, the clock ticks); after
+about 0.3 s a progress dialog shows how far the job is and offers Cancel, which makes
+the job's progress callback return False, so the core raises durer_core.Cancelled.
+The command then goes on with the result (or the exception) exactly as if the job had
+run in place: the old model stays on screen until the new one is adopted, and a
+failed or cancelled job changes nothing.
+"""
+
+from __future__ import annotations
+
+import threading
+from concurrent.futures import Future, ThreadPoolExecutor
+
+from PySide6.QtCore import QEventLoop, QObject, Qt, QTimer, Signal
+from PySide6.QtWidgets import QProgressDialog, QWidget
+
+#: The progress dialog appears only for jobs longer than this (ms).
+SHOW_AFTER_MS = 300
+#: How often the dialog reads the job's progress (ms).
+POLL_MS = 50
+
+
+class Busy(RuntimeError):
+    """A job was asked for while another one runs (a key pressed during a load)."""
+
+
+class _Done(QObject):
+    finished = Signal()
+
+
+class QtRunner:
+    def __init__(self, parent: QWidget):
+        self._parent = parent
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="durer-job")
+        self._running = False
+        self.dialog: QProgressDialog | None = None     # the last one, for tests
+
+    @property
+    def running(self) -> bool:
+        return self._running
+
+    def __call__(self, job, title: str = "Working…"):
+        if self._running:
+            raise Busy("another job is running")
+        self._running = True
+        state = {"done": 0, "total": 0}
+        cancel = threading.Event()
+
+        def progress(done, total):
+            state["done"], state["total"] = done, total
+            return False if cancel.is_set() else None
+
+        done = _Done()
+        loop = QEventLoop()
+        done.finished.connect(loop.quit, Qt.ConnectionType.QueuedConnection)
+        dialog = QProgressDialog(title, "Cancel", 0, 0, self._parent)
+        dialog.setWindowTitle("Dürer")
+        dialog.setWindowModality(Qt.WindowModality.WindowModal)
+        dialog.setMinimumDuration(SHOW_AFTER_MS)
+        dialog.setAutoClose(False)
+        dialog.setAutoReset(False)
+        dialog.canceled.connect(cancel.set)
+        self.dialog = dialog
+
+        def poll() -> None:
+            if state["total"]:
+                # QProgressDialog counts in int: per mille of the job
+                dialog.setMaximum(1000)
+                dialog.setValue(int(1000 * state["done"] / state["total"]))
+        timer = QTimer()
+        timer.setInterval(POLL_MS)
+        timer.timeout.connect(poll)
+
+        future: Future = self._pool.submit(job, progress)
+        future.add_done_callback(lambda _f: done.finished.emit())
+        try:
+            timer.start()
+            if not future.done():
+                loop.exec()
+        finally:
+            timer.stop()
+            dialog.close()
+            dialog.deleteLater()
+            self._running = False
+        return future.result()        # the job's result, or its exception raised here
+
+    def shutdown(self) -> None:
+        self._pool.shutdown(wait=True, cancel_futures=True)
