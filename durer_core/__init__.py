@@ -10,19 +10,23 @@ from .drawing import Drawing
 from .files import (
                     MODEL_SUFFIXES,
                     SAVE_SUFFIXES,
+                    FileNote,
                     ModelFormatError,
                     load_model,
+                    load_model_with_notes,
                     parse_decimal,
                     replacing,
                     save_model,
 )
 from .model import MAX_COORDINATE, PLANES, Model, cube, plane_rotation
 from .placement import frame_model, frame_offset, needs_framing
+from .progress import Cancelled
 from .render import PRECISIONS, STRATEGIES, render
 from .rotation import Rotation
 from .view import View
 
-__all__ = ["Drawing", "MAX_COORDINATE", "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
+__all__ = ["Cancelled", "Drawing", "FileNote", "MAX_COORDINATE",
+           "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
            "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "cube", "frame_model",
            "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render",
-           "ModelFormatError", "load_model", "replacing", "save_model"]
+           "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model"]

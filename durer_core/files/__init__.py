@@ -1,6 +1,8 @@
-"""Model files: load_model, save_model and ModelFormatError.
+"""Model files: load_model, load_model_with_notes, save_model, ModelFormatError
+and FileNote.
 
     m = load_model("models/cube.durer")     # .durer/.txt (tagged), .obj, .off, .ply
+    m, notes = load_model_with_notes("x.ply")   # and what was tolerated, as FileNotes
     save_model(m, "copy.durer")             # the tagged format, written atomically
 
 Each reader turns bytes into plain arrays and checks them line by line; only then
@@ -14,38 +16,62 @@ import os
 
 from . import obj, off, ply, tagged
 from .atomic import replacing
-from .common import make_model, parse_decimal
-from .errors import ModelFormatError
+from .common import Reading, make_model, parse_decimal
+from .errors import FileNote, ModelFormatError
 
-#: extension -> parse(data: bytes, path) -> (vertices, edges, faces, name)
+#: extension -> parse(data: bytes, path, reading=None) -> (vertices, edges, faces, name),
+#: with the notes and progress calls going to `reading` (a common.Reading)
 READERS = {".durer": tagged.parse, ".txt": tagged.parse, ".obj": obj.parse,
            ".off": off.parse, ".ply": ply.parse}
 #: What load_model reads (any case) and what save_model writes (the tagged format).
 MODEL_SUFFIXES = tuple(READERS)
 SAVE_SUFFIXES = (".durer", ".txt")
 
-__all__ = ["MODEL_SUFFIXES", "SAVE_SUFFIXES", "ModelFormatError", "load_model",
-           "parse_bytes", "parse_decimal", "replacing", "save_model"]
+__all__ = ["MODEL_SUFFIXES", "SAVE_SUFFIXES", "FileNote", "ModelFormatError", "Reading",
+           "load_model", "load_model_with_notes", "parse_bytes", "parse_decimal", "replacing", "save_model"]
 
 
 def _extension(path) -> str:
     return os.path.splitext(os.fspath(path))[1].lower()
 
 
-def parse_bytes(data: bytes, ext: str, path="<bytes>"):
+def parse_bytes(data: bytes, ext: str, path="<bytes>", reading: Reading | None = None):
     """The Model that a file with extension `ext` (".obj", ...) and content `data`
-    holds; `path` is only used in messages."""
+    holds; `path` is only used in messages.  Notes and progress calls go to
+    `reading` when one is given."""
     reader = READERS.get(ext.lower())
     if reader is None:
         known = ", ".join(READERS)
         raise ModelFormatError(path, None, f"unknown model file extension {ext or '(none)'!r} "
                                            f"(expected one of {known})")
-    if ext.lower() != ".ply" and (data[:2] in (b"\xff\xfe", b"\xfe\xff") or _utf16_text(data)):
-        # what Notepad's "Unicode" saves: every other byte is NUL
-        raise ModelFormatError(path, 1, "the file is UTF-16 text (expected UTF-8 or ASCII: "
-                                        "save it again as UTF-8)")
-    vertices, edges, faces, name = reader(data, path)
-    return make_model(path, vertices, edges, faces, name)
+    if reading is None:
+        reading = Reading(path, len(data))
+    reading.step(0)
+    data = _utf8(data, ext.lower(), path, reading)
+    vertices, edges, faces, name = reader(data, path, reading)
+    model = make_model(path, vertices, edges, faces, name)
+    reading.step(reading.total)
+    return model
+
+
+def _utf8(data: bytes, ext: str, path, reading: Reading) -> bytes:
+    """UTF-16 text with a byte-order mark (what Notepad's "Unicode" saves) as UTF-8,
+    with a note; UTF-16 without a mark cannot be told from binary, and is refused."""
+    if data[:2] in (b"\xff\xfe", b"\xfe\xff"):
+        try:
+            text = data.decode("utf-16")
+        except UnicodeDecodeError as e:
+            raise ModelFormatError(path, 1, f"the file starts with a UTF-16 byte-order mark but "
+                                            f"is not UTF-16 text ({e.reason}; expected UTF-8 "
+                                            f"or ASCII: save it again as UTF-8)") from None
+        reading.note(None, "the file is UTF-16 text (it starts with a byte-order mark): "
+                           "decoded as such; most other programs want it saved as UTF-8")
+        return text.encode("utf-8", "surrogatepass")
+    if ext != ".ply" and _utf16_text(data):
+        # every other byte is NUL
+        raise ModelFormatError(path, 1, "the file is UTF-16 text without a byte-order mark "
+                                        "(expected UTF-8 or ASCII: save it again as UTF-8)")
+    return data
 
 
 def _utf16_text(data: bytes) -> bool:
@@ -56,12 +82,21 @@ def _utf16_text(data: bytes) -> bool:
     return nul in ([False, True, False, True], [True, False, True, False])
 
 
-def load_model(path):
+def load_model(path, progress=None):
     """Read a Model from `path`; the format is chosen by the extension.
 
     Malformed content raises ModelFormatError (a ValueError) naming the line;
     a missing file, a directory or no permission raise the usual OSError.
+    progress(done, total), if given, is called now and then with the bytes read so
+    far; when it returns False, loading stops with durer_core.Cancelled.
     """
+    return load_model_with_notes(path, progress)[0]
+
+
+def load_model_with_notes(path, progress=None) -> tuple:
+    """(Model, notes) for `path`, as load_model reads it; notes is a list of FileNote,
+    one for each kind of thing the file holds that was tolerated (a two-vertex OBJ
+    face, rows beyond the PLY header's counts, UTF-16 text, ...), in file order."""
     path_s = os.fspath(path)
     if isinstance(path_s, bytes):
         path_s = os.fsdecode(path_s)
@@ -74,7 +109,9 @@ def load_model(path):
         parse_bytes(b"", ext, path_s)          # raises, naming the known extensions
     with open(path_s, "rb") as f:
         data = f.read()
-    return parse_bytes(data, ext, path_s)
+    reading = Reading(path_s, len(data), progress)
+    model = parse_bytes(data, ext, path_s, reading)
+    return model, sorted(reading.notes, key=lambda n: (n.line is not None, n.line or 0))
 
 
 def save_model(model, path) -> None:

@@ -20,7 +20,8 @@ import re
 import numpy as np
 
 from ..model import MAX_COORDINATE, FaceRuns, Model
-from .errors import ModelFormatError
+from ..progress import report
+from .errors import FileNote, ModelFormatError
 
 BOM = b"\xef\xbb\xbf"
 #: bytes.split() splits on exactly these; the fast paths must agree with it.
@@ -43,6 +44,37 @@ _INT_SENTINEL = np.iinfo(np.int64).min
 _INT_MAX = np.iinfo(np.int64).max
 
 
+#: Row loops report progress (and may be cancelled) once per this many rows.
+BATCH = 1 << 16
+
+
+class Reading:
+    """What one load gathers besides the model: the notes on what was tolerated, and
+    the progress calls (done and total in bytes of the file; a reader that cannot
+    tell how far it is repeats the last offset it knew)."""
+
+    def __init__(self, path, total: int = 0, progress=None):
+        self.path = str(path)
+        self.total = total
+        self.progress = progress
+        self.done = 0
+        self.notes: list[FileNote] = []
+
+    def note(self, line: int | None, message: str) -> None:
+        self.notes.append(FileNote(self.path, line, message))
+
+    def step(self, done: int | None = None) -> None:
+        """Report `done` bytes read (None: no further than before); raises Cancelled."""
+        if done is not None:
+            self.done = max(self.done, min(int(done), self.total))
+        report(self.progress, self.done, self.total)
+
+    def row(self, r: int) -> None:
+        """Called for row r of a loop: a progress call once every BATCH rows."""
+        if r and not r % BATCH:
+            self.step()
+
+
 # -- words ------------------------------------------------------------------------
 _SINGULAR = {"vertices": "vertex", "faces": "face", "edges": "edge", "lines": "line",
              "fields": "field", "rows": "row"}
@@ -61,6 +93,16 @@ def vertex_span(n: int) -> str:
 
 
 # -- text -------------------------------------------------------------------------
+def as_text(data: bytes) -> bytes:
+    """The text without a UTF-8 BOM and with every line ending in "\n": CRLF and a
+    bare CR (classic Mac OS, Rhino) each end one line."""
+    if data.startswith(BOM):
+        data = data[len(BOM):]
+    if b"\r" in data:
+        data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
+    return data
+
+
 def strip_comments(data: bytes) -> bytes:
     """Blank out '#' to the end of each line, keeping the line count, so that any
     bytes (Latin-1, NUL, ...) are allowed inside comments."""

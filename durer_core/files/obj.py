@@ -27,19 +27,18 @@ _SEPARATORS = [bytes([b]) for b in c.WHITESPACE]
 _SLASHES = re.compile(rb"/[^ \t\r\x0b\x0c\n]*")
 
 
-def parse(data: bytes, path) -> tuple:
-    """(vertices (n, 3) float64, edges (m, 2) int64, faces list of (k,) int64, name).
+def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
+    """(vertices (n, 3) float64, edges (m, 2) int64, faces FaceRuns, name).
 
-    edges: the `l` segments and the sides of the faces, each unordered pair once,
-    in order of first appearance and oriented as first seen."""
-    if data.startswith(c.BOM):
-        data = data[len(c.BOM):]
-    text = c.strip_comments(data)
+    edges: the `l` segments, two-vertex `f` statements and the sides of the faces,
+    each unordered pair once, in order of first appearance and oriented as first seen."""
+    reading = reading or c.Reading(path, len(data))
+    text = c.strip_comments(c.as_text(data))
     m = _NAME.search(b"\n" + text)
     name = m.group(1).strip(c.WHITESPACE).decode("utf-8", "replace") if m else ""
-    got = _fast(text) if b"\\" not in text else None
+    got = _fast(text, reading) if b"\\" not in text else None
     if got is None:
-        got = _slow(text, path)
+        got = _slow(text, path, reading)
     vertices, pairs, face_flat, face_counts = got
     if len(vertices) == 0:
         raise ModelFormatError(path, c.last_line(text), "no vertices (expected 'v x y z' lines)")
@@ -48,33 +47,21 @@ def parse(data: bytes, path) -> tuple:
 
 
 # -- the fast path: all v, f and l statements at once -------------------------------
-def _fast(text: bytes):
+def _fast(text: bytes, reading: c.Reading):
+    """(vertices, pairs (m, 2) in statement order, face indices, face sizes) as _slow
+    gives them, or None when anything is irregular (then _slow decides)."""
     t = b"\n" + text
-    first = _FL.search(t)
-    rest = {k: _STMT[k].findall(t) for k in (b"v", b"f", b"l")}
-    if first is None or not (rest[b"f"] and rest[b"l"]) and not _STMT[b"v"].search(t, first.start()):
-        # The usual file: every v before the first f or l, and faces or polylines
-        # but not both, so statement order needs no bookkeeping.
-        kinds = np.frombuffer(b"v" * len(rest[b"v"]) + b"f" * len(rest[b"f"]) + b"l" * len(rest[b"l"]),
-                              dtype=np.uint8)
-    else:
-        found = _ANY.findall(t)
-        kinds = np.frombuffer(b"".join(k for k, _ in found), dtype=np.uint8)
-    rest = {k: b"\n".join(r) for k, r in rest.items()}
+    bodies = {k: _STMT[k].findall(t) for k in (b"v", b"f", b"l")}
+    kinds = _statement_kinds(t, bodies)
+    bodies = {k: b"\n".join(r) for k, r in bodies.items()}
     is_v = kinds == ord("v")
-    nv = int(is_v.sum())
-    if nv == 0:
+    if not is_v.any():
         return None
-    parsed = c.fast_float_rows(rest[b"v"])
-    if parsed is None:
+    vertices = _fast_vertices(bodies[b"v"])
+    if vertices is None:
         return None
-    vals, counts = parsed
-    if (counts < 3).any():
-        return None
-    idx = c.row_starts(counts)[:, None] + np.arange(3)
-    vertices = vals[idx]
-    if not (np.isfinite(vertices).all() and (np.abs(vertices) <= c.MAX_COORDINATE).all()):
-        return None
+    done = len(bodies[b"v"])                    # about the bytes read so far
+    reading.step(done)
     seen_before = np.cumsum(is_v)               # v statements up to each statement
     order = np.arange(len(kinds))
     pairs, keys = [], []
@@ -83,39 +70,84 @@ def _fast(text: bytes):
         sel = kinds == ord(kw)
         if not sel.any():
             continue
-        refs_text = rest[kw]
-        if b"/" in refs_text:
-            # A token with no index ("/2") would vanish: leave it to the slow path.
-            if refs_text.startswith(b"/") or any(w + b"/" in refs_text for w in _SEPARATORS):
-                return None
-            refs_text = _SLASHES.sub(b"", refs_text)
-        parsed = c.fast_int_rows(refs_text)
-        if parsed is None:
+        got = _fast_refs(bodies[kw], least, seen_before[sel])
+        if got is None:
             return None
-        refs, rc = parsed
-        if (rc < least).any() or (refs == 0).any():
-            return None
-        have = np.repeat(seen_before[sel], rc)
-        resolved = np.where(refs > 0, refs - 1, have + refs)
-        if ((resolved < 0) | (resolved >= have)).any():
-            return None
+        done += len(bodies[kw])
+        reading.step(done)
+        resolved, rc = got
         seq = np.repeat(order[sel], rc)
         if kw == b"f":
             face_flat, face_counts = resolved, rc
             pairs.append(c.boundary_pairs(resolved, rc))
             keys.append(seq)
         else:
-            last = c.row_starts(rc) + rc - 1     # no segment from a polyline's end onward
-            ok = np.ones(len(resolved), dtype=bool)
-            ok[last] = False
-            pairs.append(np.stack([resolved[:-1], resolved[1:]], axis=1)[ok[:-1]])
-            keys.append(seq[ok])
-    if pairs:
-        allp, allk = np.concatenate(pairs), np.concatenate(keys)
-        allp = allp[np.argsort(allk, kind="stable")]
-    else:
-        allp = np.zeros((0, 2), np.int64)
-    return vertices, allp, face_flat, face_counts
+            p, k = _polyline_pairs(resolved, rc, seq)
+            pairs.append(p)
+            keys.append(k)
+    return vertices, _in_statement_order(pairs, keys), face_flat, face_counts
+
+
+def _statement_kinds(t: bytes, bodies: dict) -> np.ndarray:
+    """(s,) uint8: b"v", b"f" or b"l" for each statement, in file order."""
+    first = _FL.search(t)
+    if first is None or not (bodies[b"f"] and bodies[b"l"]) \
+            and not _STMT[b"v"].search(t, first.start()):
+        # The usual file: every v before the first f or l, and faces or polylines
+        # but not both, so statement order needs no bookkeeping.
+        return np.frombuffer(b"v" * len(bodies[b"v"]) + b"f" * len(bodies[b"f"])
+                             + b"l" * len(bodies[b"l"]), dtype=np.uint8)
+    return np.frombuffer(b"".join(k for k, _ in _ANY.findall(t)), dtype=np.uint8)
+
+
+def _fast_vertices(v_text: bytes):
+    """(n, 3) float64 from the bodies of the v statements, or None."""
+    parsed = c.fast_float_rows(v_text)
+    if parsed is None:
+        return None
+    vals, counts = parsed
+    if (counts < 3).any():
+        return None
+    vertices = vals[c.row_starts(counts)[:, None] + np.arange(3)]
+    if not (np.isfinite(vertices).all() and (np.abs(vertices) <= c.MAX_COORDINATE).all()):
+        return None
+    return vertices
+
+
+def _fast_refs(refs_text: bytes, least: int, have: np.ndarray):
+    """(indices from 0 (t,), size of each statement (s,)) for the bodies of the f or l
+    statements, each of which has `have` vertices above it; or None."""
+    if b"/" in refs_text:
+        # A token with no index ("/2") would vanish: leave it to the slow path.
+        if refs_text.startswith(b"/") or any(w + b"/" in refs_text for w in _SEPARATORS):
+            return None
+        refs_text = _SLASHES.sub(b"", refs_text)
+    parsed = c.fast_int_rows(refs_text)
+    if parsed is None:
+        return None
+    refs, rc = parsed
+    if (rc < least).any() or (refs == 0).any():
+        return None
+    have = np.repeat(have, rc)
+    resolved = np.where(refs > 0, refs - 1, have + refs)
+    if ((resolved < 0) | (resolved >= have)).any():
+        return None
+    return resolved, rc
+
+
+def _polyline_pairs(resolved, rc, seq):
+    """The segments of `l` polylines and the statement number of each."""
+    last = c.row_starts(rc) + rc - 1     # no segment from a polyline's end onward
+    ok = np.ones(len(resolved), dtype=bool)
+    ok[last] = False
+    return np.stack([resolved[:-1], resolved[1:]], axis=1)[ok[:-1]], seq[ok]
+
+
+def _in_statement_order(pairs, keys) -> np.ndarray:
+    if not pairs:
+        return np.zeros((0, 2), np.int64)
+    allp, allk = np.concatenate(pairs), np.concatenate(keys)
+    return allp[np.argsort(allk, kind="stable")]
 
 
 # -- the slow path: line by line; it defines what is accepted ----------------------
@@ -154,9 +186,12 @@ def _ref(tok: bytes, have: int, lineno: int, path, kw: str) -> int:
     return j
 
 
-def _slow(text: bytes, path):
+def _slow(text: bytes, path, reading: c.Reading):
+    """(vertices (n, 3), pairs (m, 2), face indices (t,), face sizes (f,)), line by line."""
     vertices, pairs, flat, counts = [], [], [], []
+    as_edges = []                                # lines of two-vertex f statements
     for lineno, line in _logical_lines(text):
+        reading.row(lineno)
         toks = line.split()
         if not toks:
             continue
@@ -175,7 +210,11 @@ def _slow(text: bytes, path):
         elif kw in (b"f", b"l"):
             k = kw.decode()
             least = 3 if kw == b"f" else 2
-            if len(toks) - 1 < least:
+            if kw == b"f" and len(toks) == 3:
+                # exporters write an edge this way; most readers take it as one
+                as_edges.append(lineno)
+                kw = b"l"
+            elif len(toks) - 1 < least:
                 raise ModelFormatError(path, lineno, f"'{k}' lists {c.count(len(toks) - 1, 'vertices')} "
                                                      f"(expected at least {least})")
             refs = [_ref(t, len(vertices), lineno, path, k) for t in toks[1:]]
@@ -185,6 +224,12 @@ def _slow(text: bytes, path):
                 pairs.extend(zip(refs, refs[1:] + refs[:1], strict=True))
             else:
                 pairs.extend(zip(refs, refs[1:], strict=False))   # a polyline: one pair fewer
+    if as_edges:
+        more = len(as_edges) - 1
+        also = f", here and on {more} more {'line' if more == 1 else 'lines'}" if more else ""
+        each = "each " if more else ""
+        reading.note(as_edges[0], f"'f' lists only 2 vertices{also}: {each}read as an edge, "
+                                  f"as 'l' would be")
     return (np.array(vertices, dtype=np.float64).reshape(-1, 3),
             np.array(pairs, dtype=np.int64).reshape(-1, 2),
             np.array(flat, dtype=np.int64), np.array(counts, dtype=np.int64))

@@ -21,15 +21,15 @@ from .errors import ModelFormatError
 _HEADER = re.compile(rb"(ST)?(C)?(N)?(4)?(n)?OFF")
 
 
-def parse(data: bytes, path) -> tuple:
-    """(vertices (n, 3) float64, edges (m, 2) int64, faces list of (k,) int64, "")."""
-    if data.startswith(c.BOM):
-        data = data[len(c.BOM):]
-    lines = c.strip_comments(data).split(b"\n")
+def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
+    """(vertices (n, 3) float64, edges (m, 2) int64, faces FaceRuns, "")."""
+    reading = reading or c.Reading(path, len(data))
+    lines = c.strip_comments(c.as_text(data)).split(b"\n")
     nv, nf, body, counts_line = _header(lines, path)
+    reading.step()
     got = _fast(lines, body, nv, nf)
     if got is None:
-        got = _slow(lines, body, nv, nf, counts_line, path)
+        got = _slow(lines, body, nv, nf, counts_line, path, reading)
     vertices, flat, sizes = got
     pairs = c.boundary_pairs(flat, sizes)
     return vertices, c.union_edges(pairs, nv), c.split_faces(flat, sizes), ""
@@ -122,10 +122,12 @@ def _fast(lines, body, nv, nf):
     return vertices, flat, sizes
 
 
-def _slow(lines, body, nv, nf, counts_line, path):
+def _slow(lines, body, nv, nf, counts_line, path, reading):
+    """(vertices (n, 3), face indices (t,), face sizes (f,)), row by row."""
     vertices, flat, sizes = [], [], []
     rows = _nonblank(lines, body)
     for i in range(nv):
+        reading.row(i)
         row = next(rows, None)
         if row is None:
             raise ModelFormatError(path, _eof(lines), f"the file ends after {i} of the {nv} vertices "
@@ -142,6 +144,7 @@ def _slow(lines, body, nv, nf, counts_line, path):
             xyz.append(x)
         vertices.append(xyz)
     for j in range(nf):
+        reading.row(j)
         row = next(rows, None)
         if row is None:
             raise ModelFormatError(path, _eof(lines), f"the file ends after {j} of the {nf} faces "

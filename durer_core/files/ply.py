@@ -9,166 +9,66 @@ stepped over without being interpreted, so an odd value there is harmless.
 
 from __future__ import annotations
 
-import re
 import struct
 
 import numpy as np
 
 from . import common as c
 from .errors import ModelFormatError
-
-_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1",
-          "short": "i2", "int16": "i2", "ushort": "u2", "uint16": "u2",
-          "int": "i4", "int32": "i4", "uint": "u4", "uint32": "u4",
-          "float": "f4", "float32": "f4", "double": "f8", "float64": "f8"}
-_FORMATS = {b"ascii": None, b"binary_little_endian": "<", b"binary_big_endian": ">"}
-_END = re.compile(rb"(?m)^end_header[ \t]*\r?(?:\n|\Z)")
-_FACE_LISTS = ("vertex_indices", "vertex_index")
+from .plyheader import FACE_LISTS as _FACE_LISTS
+from .plyheader import check_counts, read_header
 
 
-class _Prop:
-    def __init__(self, name, code, count_code=None):
-        self.name, self.code, self.count_code = name, code, count_code   # count_code: lists only
+def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
+    """(vertices (n, 3) float64, edges (m, 2) int64, faces FaceRuns, "").
 
-
-class _Element:
-    def __init__(self, name, count, line):
-        self.name, self.count, self.line, self.props = name, count, line, []
-
-    def prop(self, *names):
-        for i, p in enumerate(self.props):
-            if p.name in names:
-                return i, p
-        return None, None
-
-
-def parse(data: bytes, path) -> tuple:
-    """(vertices (n, 3) float64, edges (m, 2) int64, faces list of (k,) int64, "")."""
+    Elements come in any order: faces and edges are checked against the vertices once
+    every element has been read."""
+    reading = reading or c.Reading(path, len(data))
     if data.startswith(c.BOM):
         data = data[len(c.BOM):]
-    endian, elements, body, header_lines = _header(data, path)
-    reader = _AsciiBody(data, body, header_lines, path) if endian is None else \
-        _BinaryBody(data, body, endian, path)
-    vertices, pairs, flat, sizes = None, [], [], []
-    for el in elements:
+    head = read_header(data, path)
+    if head.endian is None:
+        reader = _AsciiBody(c.as_text(data[head.body:]), head.body, head.lines, path, reading)
+        check_counts(reader.room(), "lines", None, head.elements, path)
+    else:
+        reader = _BinaryBody(data, head.body, head.endian, path, reading)
+        check_counts(len(data) - head.body, "bytes", head.endian, head.elements, path)
+    for line, note in head.skipped:
+        reading.note(line, note)
+    vertices, faces, edges = None, [], []
+    for el in head.elements:
+        reading.step(reader.offset())
         if el.name == "vertex":
             vertices = reader.vertices(el)
         elif el.name == "face":
-            f, s = reader.faces(el, len(vertices) if vertices is not None else 0)
-            flat.append(f)
-            sizes.append(s)
-            pairs.append(c.boundary_pairs(f, s))
+            faces.append(reader.faces(el))
         elif el.name == "edge":
-            pairs.append(reader.edges(el, len(vertices) if vertices is not None else 0))
+            edges.append(reader.edges(el))
         else:
             reader.skip(el)
     reader.finish()
+    return _resolved(vertices, faces, edges, [el.name for el in head.elements])
+
+
+def _resolved(vertices, faces, edges, order) -> tuple:
+    """The model's arrays once every element is read: `faces` and `edges` hold, per
+    element, a function of the vertex count that checks and returns its indices."""
+    n = len(vertices)
+    flat, sizes, pairs = [], [], []
+    faces, edges = iter(faces), iter(edges)
+    for name in order:                      # edges in the order of their elements
+        if name == "face":
+            f, s = next(faces)(n)
+            flat.append(f)
+            sizes.append(s)
+            pairs.append(c.boundary_pairs(f, s))
+        elif name == "edge":
+            pairs.append(next(edges)(n))
     flat = np.concatenate(flat) if flat else np.zeros(0, np.int64)
     sizes = np.concatenate(sizes) if sizes else np.zeros(0, np.int64)
     allp = np.concatenate(pairs) if pairs else np.zeros((0, 2), np.int64)
-    return vertices, c.union_edges(allp, len(vertices)), c.split_faces(flat, sizes), ""
-
-
-# -- header -----------------------------------------------------------------------
-def _header(data: bytes, path):
-    """(endian: None for ASCII or '<' / '>', elements, body offset, header line count)."""
-    if not (data.startswith(b"ply\n") or data.startswith(b"ply\r\n")):
-        raise ModelFormatError(path, 1, "the file does not start with 'ply' (expected a PLY header)")
-    end = _END.search(data)
-    if end is None:
-        raise ModelFormatError(path, None, "the header has no 'end_header' line")
-    head = data[:end.start()].split(b"\n")
-    endian, fmt_seen, elements = None, False, []
-    for k, raw in enumerate(head[1:], start=2):
-        toks = raw.split()
-        if not toks or toks[0] in (b"comment", b"obj_info"):
-            continue
-        def fail(what, k=k):
-            raise ModelFormatError(path, k, what)
-        word = toks[0]
-        if word == b"format":
-            if len(toks) != 3 or toks[1] not in _FORMATS:
-                fail("bad format line (expected 'format ascii 1.0', 'format binary_little_endian "
-                     "1.0' or 'format binary_big_endian 1.0')")
-            endian, fmt_seen = _FORMATS[toks[1]], True
-        elif word == b"element":
-            n = c.parse_int(toks[2]) if len(toks) == 3 else None
-            if n is None or n < 0:
-                fail("bad element line (expected 'element <name> <count>')")
-            name = toks[1].decode("utf-8", "replace")
-            if any(e.name == name for e in elements):
-                fail(f"a second element '{name}' (expected each element once)")
-            elements.append(_Element(name, n, k))
-        elif word == b"property":
-            if not elements:
-                fail("a property before any element (expected 'element <name> <count>' first)")
-            if len(toks) == 5 and toks[1] == b"list":
-                cnt, item = _TYPES.get(toks[2].decode("ascii", "replace")), \
-                    _TYPES.get(toks[3].decode("ascii", "replace"))
-                if cnt is None or item is None or cnt[0] == "f":
-                    fail(f"bad list property (expected 'property list <integer type> <type> <name>' "
-                         f"with types from {', '.join(_TYPES)})")
-                elements[-1].props.append(_Prop(toks[4].decode("utf-8", "replace"), item, cnt))
-            elif len(toks) == 3 and toks[1].decode("ascii", "replace") in _TYPES:
-                elements[-1].props.append(_Prop(toks[2].decode("utf-8", "replace"),
-                                                _TYPES[toks[1].decode("ascii")]))
-            else:
-                fail(f"bad property line (expected 'property <type> <name>' with a type from "
-                     f"{', '.join(_TYPES)}, or 'property list ...')")
-        else:
-            fail(f"unknown header line {c.show(raw.strip())} (expected format, element, "
-                 f"property, comment or end_header)")
-    end_line = len(head)             # head ends with the (empty) start of that line
-    if not fmt_seen:
-        raise ModelFormatError(path, end_line, "the header has no 'format' line")
-    vertex = next((e for e in elements if e.name == "vertex"), None)
-    if vertex is None or vertex.count == 0:
-        raise ModelFormatError(path, vertex.line if vertex else end_line,
-                               "no vertices (expected 'element vertex <count>' with a count above 0)")
-    if elements.index(vertex) > min((elements.index(e) for e in elements
-                                     if e.name in ("face", "edge")), default=len(elements)):
-        raise ModelFormatError(path, vertex.line, "the vertex element comes after the faces or "
-                                                  "edges that name its vertices (expected it first)")
-    for axis in "xyz":
-        i, p = vertex.prop(axis)
-        if p is None or p.count_code:
-            raise ModelFormatError(path, vertex.line, f"the vertex element has no scalar '{axis}' "
-                                                      f"property (expected x, y and z)")
-    for e in elements:
-        if e.name == "face":
-            i, p = e.prop(*_FACE_LISTS)
-            if p is None or not p.count_code:
-                raise ModelFormatError(path, e.line, "the face element has no list property "
-                                                     "'vertex_indices' (or 'vertex_index')")
-        elif e.name == "edge":
-            for n in ("vertex1", "vertex2"):
-                i, p = e.prop(n)
-                if p is None or p.count_code:
-                    raise ModelFormatError(path, e.line, f"the edge element has no scalar "
-                                                         f"property '{n}'")
-    body = end.end()
-    _check_counts(data, body, endian, elements, path)
-    return endian, elements, body, data.count(b"\n", 0, body)
-
-
-def _check_counts(data, body, endian, elements, path):
-    """Refuse, before reading anything, counts that the rest of the file cannot hold:
-    a binary row needs at least its scalars and list lengths, an ASCII row a line."""
-    if endian is None:
-        room, unit = data.count(b"\n", body) + 1, "lines"
-    else:
-        room, unit = len(data) - body, "bytes"
-    need = 0
-    for e in elements:
-        if not e.props:
-            raise ModelFormatError(path, e.line, f"element {e.name} has no properties "
-                                                 f"(expected 'property ...' lines after it)")
-        per_row = 1 if endian is None else sum(
-            np.dtype(p.count_code or p.code).itemsize for p in e.props)
-        need += e.count * per_row
-        if need > room:
-            raise ModelFormatError(path, e.line, f"element {e.name} {e.count} claims more rows than "
-                                                 f"the file can hold ({room} {unit} after the header)")
+    return vertices, c.union_edges(allp, n), c.split_faces(flat, sizes), ""
 
 
 def _check_xyz(xyz: np.ndarray, fail_row):
@@ -191,8 +91,14 @@ def _check_refs(flat, sizes, n, el, fail_row):
 
 # -- binary -----------------------------------------------------------------------
 class _BinaryBody:
-    def __init__(self, data, offset, endian, path):
+    """The elements' rows packed one after the other, in the header's byte order."""
+
+    def __init__(self, data, offset, endian, path, reading):
         self.data, self.off, self.e, self.path = data, offset, endian, path
+        self.reading = reading
+
+    def offset(self) -> int:
+        return self.off
 
     def fail(self, what):
         raise ModelFormatError(self.path, None, what)
@@ -258,6 +164,7 @@ class _BinaryBody:
         vals = {i: [] for i in wanted}
         sizes = {i: [] for i in wanted}
         for r in range(el.count):
+            self.reading.row(r)
             for i, p in enumerate(el.props):
                 if p.count_code:
                     fmt = self.e + _sc(p.count_code)
@@ -301,16 +208,18 @@ class _BinaryBody:
         _check_xyz(xyz, self._fail_row(el))
         return xyz
 
-    def faces(self, el, n):
+    def faces(self, el):
+        """A function of the vertex count: the checked (indices (t,), sizes (f,))."""
         i, _ = el.prop(*_FACE_LISTS)
         flat, sizes = self._rows(el, [i])[i]
-        return _faces_out(flat, sizes, n, el, self._fail_row(el))
+        return _faces_out(flat, sizes, el, self._fail_row(el))
 
-    def edges(self, el, n):
+    def edges(self, el):
+        """A function of the vertex count: the checked (m, 2) vertex pairs."""
         ix = [el.prop("vertex1")[0], el.prop("vertex2")[0]]
         got = self._rows(el, ix)
         e = np.stack([np.asarray(got[i]) for i in ix], axis=1)
-        return _edges_out(e, n, el, self._fail_row(el))
+        return _edges_out(e, el, self._fail_row(el))
 
     def skip(self, el):
         self._rows(el, [])
@@ -324,21 +233,28 @@ def _sc(code: str) -> str:
     return {"i1": "b", "u1": "B", "i2": "h", "u2": "H", "i4": "i", "u4": "I"}[code]
 
 
-def _faces_out(flat, sizes, n, el, fail_row):
+def _faces_out(flat, sizes, el, fail_row):
+    """Faces checked for what needs no vertex count; the rest when it is known."""
     sizes = np.asarray(sizes, np.int64)
     small = sizes < 3
     if small.any():
         r = int(np.flatnonzero(small)[0])
         fail_row(r, f"face {r} has {int(sizes[r])} vertices (expected at least 3)")
     flat = _as_int(flat, el, fail_row)
-    _check_refs(flat, sizes, n, "face", fail_row)
-    return flat, sizes
+
+    def resolve(n):
+        _check_refs(flat, sizes, n, "face", fail_row)
+        return flat, sizes
+    return resolve
 
 
-def _edges_out(e, n, el, fail_row):
+def _edges_out(e, el, fail_row):
     e = _as_int(e, el, fail_row).reshape(-1, 2)
-    _check_refs(e.reshape(-1), np.full(len(e), 2), n, "edge", fail_row)
-    return e
+
+    def resolve(n):
+        _check_refs(e.reshape(-1), np.full(len(e), 2), n, "edge", fail_row)
+        return e
+    return resolve
 
 
 def _as_int(a, el, fail_row):
@@ -355,11 +271,20 @@ def _as_int(a, el, fail_row):
 class _AsciiBody:
     """One element row per line, as every PLY writer puts them."""
 
-    def __init__(self, data, offset, header_lines, path):
-        self.lines = data[offset:].split(b"\n")
+    def __init__(self, text, offset, header_lines, path, reading):
+        self.lines = text.split(b"\n")
         self.k = 0                      # next line to read
         self.first = header_lines + 1   # line number of self.lines[0]
-        self.path = path
+        self.path, self.reading = path, reading
+        self.start, self.size = offset, len(text)
+        self.extra: list[int] = []      # index of each row with values beyond its properties
+
+    def room(self) -> int:
+        return len(self.lines)
+
+    def offset(self) -> int:
+        """About where in the file the next row is."""
+        return self.start + self.size * self.k // max(len(self.lines), 1)
 
     def fail(self, k, what):
         raise ModelFormatError(self.path, self.first + k, what)
@@ -379,6 +304,7 @@ class _AsciiBody:
         out = {i: [] for i in wanted}
         lines = []
         for r in range(el.count):
+            self.reading.row(r)
             k, toks = self._next(el, r)
             lines.append(k)
             t = 0
@@ -404,8 +330,7 @@ class _AsciiBody:
                         out[i].append(convert(toks[t], k, r, el, p.name))
                     t += 1
             if t != len(toks):
-                self.fail(k, f"{el.name} {r} has {len(toks)} values, more than its properties "
-                             f"declare ({t})")
+                self.extra.append(k)    # VCG and MeshLab write such rows
         return out, lines
 
     def _float(self, tok, k, r, el, axis="x"):
@@ -438,21 +363,32 @@ class _AsciiBody:
         got, _ = self._rows(el, ix, self._float)
         return np.array([got[i] for i in ix], dtype=np.float64).T.reshape(-1, 3)
 
-    def faces(self, el, n):
+    def faces(self, el):
+        """A function of the vertex count: the checked (indices (t,), sizes (f,))."""
         i, _ = el.prop(*_FACE_LISTS)
         got, lines = self._rows(el, [i], self._int)
         rows = got[i]
-        self._in_range(rows, lines, n, "face")
-        flat = np.array([v for r in rows for v in r], np.int64)
-        sizes = np.array([len(r) for r in rows], np.int64)
-        return _faces_out(flat, sizes, n, el, self._fail_row(lines))
+        small = next((r for r, row in enumerate(rows) if len(row) < 3), None)
+        if small is not None:
+            self.fail(lines[small], f"face {small} has {len(rows[small])} vertices "
+                                    f"(expected at least 3)")
 
-    def edges(self, el, n):
+        def resolve(n):
+            self._in_range(rows, lines, n, "face")
+            return (np.array([v for r in rows for v in r], np.int64),
+                    np.array([len(r) for r in rows], np.int64))
+        return resolve
+
+    def edges(self, el):
+        """A function of the vertex count: the checked (m, 2) vertex pairs."""
         ix = [el.prop("vertex1")[0], el.prop("vertex2")[0]]
         got, lines = self._rows(el, ix, self._int)
         pairs = list(zip(got[ix[0]], got[ix[1]], strict=True))
-        self._in_range(pairs, lines, n, "edge")
-        return _edges_out(np.array(pairs, np.int64).reshape(-1, 2), n, el, self._fail_row(lines))
+
+        def resolve(n):
+            self._in_range(pairs, lines, n, "edge")
+            return np.array(pairs, np.int64).reshape(-1, 2)
+        return resolve
 
     def _in_range(self, rows, lines, n, what):
         """Checked on Python ints first, so that a huge index is reported as written."""
@@ -466,7 +402,17 @@ class _AsciiBody:
         self._rows(el, [], None)
 
     def finish(self):
-        for k in range(self.k, len(self.lines)):
-            if self.lines[k].split():
-                self.fail(k, "a line after the last element row (expected the element "
-                             "counts in the header to match the file)")
+        """Notes, once each, for the extra values and the rows past the counts."""
+        if self.extra:
+            n = len(self.extra)
+            rows = "this row holds" if n == 1 else f"{n} rows, from this one on, hold"
+            self.reading.note(self.first + self.extra[0],
+                              f"{rows} more values than the header declares for the element: "
+                              f"the extra values are ignored")
+        past = [k for k in range(self.k, len(self.lines)) if self.lines[k].split()]
+        if past:
+            n = len(past)
+            lines = "a line" if n == 1 else f"{n} lines, from this one on,"
+            self.reading.note(self.first + past[0],
+                              f"{lines} after the last row the header counts "
+                              f"{'is' if n == 1 else 'are'} ignored")

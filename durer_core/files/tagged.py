@@ -49,73 +49,98 @@ class _Table:
         return f"lines {self.lines[0]}\u2013{self.lines[-1]}"
 
 
-def parse(data: bytes, path) -> tuple:
-    """(vertices (n, 3) float64, edges (m, 2) int64, faces list of (k,) int64, name)."""
-    if data.startswith(c.BOM):
-        data = data[len(c.BOM):]
-    text = c.strip_comments(data)
-    total_lines = c.last_line(text)
-    tables: dict[str, _Table] = {}
-    counts: dict[str, tuple[int, int]] = {}     # tag -> (value, line)
-    name = ""
-    seen: dict[str, int] = {}
-    n_vertices = None
+def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
+    """(vertices (n, 3) float64, edges (m, 2) int64, faces FaceRuns or a list of (k,)
+    int64 arrays, name): the tables exactly as the file gives them."""
+    reading = reading or c.Reading(path, len(data))
+    text = c.strip_comments(c.as_text(data))
+    book = _Book(path, c.last_line(text), reading)
+    sections = _sections(text)
+    _blank_or_fail(text[:sections[0][3] if sections else len(text)], 1, path)
+    for line, tag, value, start, body in sections:
+        reading.step(start)
+        book.take(line, tag, value, body)
+    return book.result()
 
-    def fail(line, reason):
-        raise ModelFormatError(path, line, reason)
 
+def _sections(text: bytes) -> list[tuple[int, str, bytes, int, bytes]]:
+    """(line, tag, value after the colon, offset of the line, body up to the next tag)
+    for each tag line, in order."""
     # Offsets in b"\n" + text are one more than in text: a match's start is the
     # offset in text of its line, its end that of the newline ending it.
     matches = list(_TAG_LINE.finditer(b"\n" + text))
-    line, pos = 1, 0
-    bounds = [m.start() for m in matches[1:]] + [len(text)]
-    _blank_or_fail(text[:matches[0].start() if matches else len(text)], 1, path)
-    for m, end in zip(matches, bounds, strict=False):   # no tags: nothing to walk
+    bounds = [m.start() for m in matches[1:]] + [len(text)] if matches else []
+    out, line, pos = [], 1, 0
+    for m, end in zip(matches, bounds, strict=True):
         line += text.count(b"\n", pos, m.start())
         pos = m.start()
-        tag = m.group(1).decode("ascii")
-        value = m.group(2).strip(c.WHITESPACE)
-        body_start = m.end()
-        body = text[body_start:end] if body_start <= end else b""
-        if tag not in TAGS:
-            fail(line, _unknown_tag(tag))
-        if tag in seen:
-            fail(line, f"a second '{tag}:' (the first is on line {seen[tag]}; expected each tag once)")
-        seen[tag] = line
-        if tag == "name":
-            name = _name(value, path, line)
-            _blank_or_fail(body, line + 1, path)
-        elif tag in COUNTS:
-            counts[tag] = (_count(tag, value, total_lines, path, line), line)
-            _blank_or_fail(body, line + 1, path)
-        else:
-            if value:
-                fail(line, f"unexpected {c.show(value)} after '{tag}:' "
-                           f"(expected the rows to start on the next line)")
-            if tag != "vertTable" and n_vertices is None:
-                fail(line, f"'{tag}:' comes before the vertTable: (expected the vertices "
-                           f"first, so that the {TABLES[tag]} can name them)")
-            reader = {"vertTable": _vertices, "edgeTable": _edges, "faceTable": _faces}[tag]
-            tables[tag] = reader(body, line + 1, line, n_vertices, path)
-            if tag == "vertTable":
-                n_vertices = len(tables[tag].rows)
-                if n_vertices == 0:
-                    fail(line, "the vertTable is empty: no vertices "
-                               "(expected rows 'index x y z' below it)")
+        body = text[m.end():end] if m.end() <= end else b""
+        out.append((line, m.group(1).decode("ascii"), m.group(2).strip(c.WHITESPACE),
+                    m.start(), body))
+    return out
 
-    if "vertTable" not in tables:
-        fail(total_lines, "the file has no vertTable: (expected a line 'vertTable:' "
-                          "followed by rows 'index x y z')")
-    for tag, (value, line) in counts.items():
-        table = tables.get(COUNTS[tag])
-        have = 0 if table is None else len(table.rows)
-        if value != have:
-            where = (f"there is no {COUNTS[tag]}:" if table is None
-                     else f"the {COUNTS[tag]} ({table.span()}) has {have} rows")
-            fail(line, f"{tag}: {value}, but {where} (expected the two to agree)")
-    edges = tables["edgeTable"].rows if "edgeTable" in tables else np.zeros((0, 2), np.int64)
-    faces = tables["faceTable"].rows if "faceTable" in tables else []
-    return tables["vertTable"].rows, edges, faces, name
+
+class _Book:
+    """The tags read so far, each checked as it comes; result() checks the whole."""
+
+    def __init__(self, path, total_lines: int, reading: c.Reading):
+        self.path, self.total_lines, self.reading = path, total_lines, reading
+        self.tables: dict[str, _Table] = {}
+        self.counts: dict[str, tuple[int, int]] = {}     # tag -> (value, line)
+        self.seen: dict[str, int] = {}
+        self.name = ""
+        self.n_vertices: int | None = None
+
+    def fail(self, line, reason):
+        raise ModelFormatError(self.path, line, reason)
+
+    def take(self, line: int, tag: str, value: bytes, body: bytes) -> None:
+        if tag not in TAGS:
+            self.fail(line, _unknown_tag(tag))
+        if tag in self.seen:
+            self.fail(line, f"a second '{tag}:' (the first is on line {self.seen[tag]}; "
+                            f"expected each tag once)")
+        self.seen[tag] = line
+        if tag == "name":
+            self.name = _name(value, self.path, line)
+            _blank_or_fail(body, line + 1, self.path)
+        elif tag in COUNTS:
+            self.counts[tag] = (_count(tag, value, self.total_lines, self.path, line), line)
+            _blank_or_fail(body, line + 1, self.path)
+        else:
+            self._table(line, tag, value, body)
+
+    def _table(self, line: int, tag: str, value: bytes, body: bytes) -> None:
+        if value:
+            self.fail(line, f"unexpected {c.show(value)} after '{tag}:' "
+                            f"(expected the rows to start on the next line)")
+        if tag != "vertTable" and self.n_vertices is None:
+            self.fail(line, f"'{tag}:' comes before the vertTable: (expected the vertices "
+                            f"first, so that the {TABLES[tag]} can name them)")
+        reader = {"vertTable": _vertices, "edgeTable": _edges, "faceTable": _faces}[tag]
+        self.tables[tag] = reader(body, line + 1, line, self.n_vertices, self.path,
+                                   self.reading)
+        if tag == "vertTable":
+            self.n_vertices = len(self.tables[tag].rows)
+            if self.n_vertices == 0:
+                self.fail(line, "the vertTable is empty: no vertices "
+                                "(expected rows 'index x y z' below it)")
+
+    def result(self) -> tuple:
+        if "vertTable" not in self.tables:
+            self.fail(self.total_lines, "the file has no vertTable: (expected a line "
+                                        "'vertTable:' followed by rows 'index x y z')")
+        for tag, (value, line) in self.counts.items():
+            table = self.tables.get(COUNTS[tag])
+            have = 0 if table is None else len(table.rows)
+            if value != have:
+                where = (f"there is no {COUNTS[tag]}:" if table is None
+                         else f"the {COUNTS[tag]} ({table.span()}) has {have} rows")
+                self.fail(line, f"{tag}: {value}, but {where} (expected the two to agree)")
+        t = self.tables
+        edges = t["edgeTable"].rows if "edgeTable" in t else np.zeros((0, 2), np.int64)
+        faces = t["faceTable"].rows if "faceTable" in t else []
+        return t["vertTable"].rows, edges, faces, self.name
 
 
 # -- tags ---------------------------------------------------------------------------
@@ -198,7 +223,7 @@ def _vertex_ref(tok: bytes, n: int, lineno: int, path, what: str) -> int:
 
 
 # -- tables: a fast path over regular rows, then the line-by-line definition -------
-def _rows(body: bytes, first_line: int, path, table: str):
+def _rows(body: bytes, first_line: int, path, table: str, reading: c.Reading):
     """(line number, tokens) of each non-blank row of a table's body, after checking
     it does not start with a word (a tag without its colon, or stray text)."""
     j = 0
@@ -208,9 +233,10 @@ def _rows(body: bytes, first_line: int, path, table: str):
             _word_check(toks, first_line + k, path, table, j)
             yield first_line + k, toks
             j += 1
+            reading.row(j)
 
 
-def _vertices(body, first_line, tag_line, _n, path) -> _Table:
+def _vertices(body, first_line, tag_line, _n, path, reading) -> _Table:
     fast = c.fast_float_rows(body)
     if fast is not None and not _INDEX_NOT_DIGITS.search(b"\n" + body):
         vals, counts = fast
@@ -221,7 +247,7 @@ def _vertices(body, first_line, tag_line, _n, path) -> _Table:
                     and np.isfinite(xyz).all() and (np.abs(xyz) <= c.MAX_COORDINATE).all()):
                 return _Table(np.ascontiguousarray(xyz), first_line + np.flatnonzero(counts), tag_line)
     rows, lines = [], []
-    for lineno, toks in _rows(body, first_line, path, "vertTable"):
+    for lineno, toks in _rows(body, first_line, path, "vertTable", reading):
         if len(toks) != 4:
             raise ModelFormatError(path, lineno, f"a vertTable row has {c.count(len(toks), 'fields')} "
                                                  f"(expected 4: index x y z)")
@@ -237,7 +263,7 @@ def _vertices(body, first_line, tag_line, _n, path) -> _Table:
     return _Table(np.array(rows, dtype=np.float64).reshape(-1, 3), lines, tag_line)
 
 
-def _edges(body, first_line, tag_line, n, path) -> _Table:
+def _edges(body, first_line, tag_line, n, path, reading) -> _Table:
     fast = c.fast_int_rows(body)
     if fast is not None:
         vals, counts = fast
@@ -248,7 +274,7 @@ def _edges(body, first_line, tag_line, n, path) -> _Table:
                     and ((e >= 0) & (e < n)).all() and (e[:, 0] != e[:, 1]).all()):
                 return _Table(np.ascontiguousarray(e), first_line + np.flatnonzero(counts), tag_line)
     rows, lines = [], []
-    for lineno, toks in _rows(body, first_line, path, "edgeTable"):
+    for lineno, toks in _rows(body, first_line, path, "edgeTable", reading):
         if len(toks) != 3:
             raise ModelFormatError(path, lineno, f"an edgeTable row has {c.count(len(toks), 'fields')} "
                                                  f"(expected 3: index vertex vertex)")
@@ -264,7 +290,7 @@ def _edges(body, first_line, tag_line, n, path) -> _Table:
     return _Table(np.array(rows, dtype=np.int64).reshape(-1, 2), lines, tag_line)
 
 
-def _faces(body, first_line, tag_line, n, path) -> _Table:
+def _faces(body, first_line, tag_line, n, path, reading) -> _Table:
     fast = c.fast_int_rows(body)
     if fast is not None:
         vals, counts = fast
@@ -279,7 +305,7 @@ def _faces(body, first_line, tag_line, n, path) -> _Table:
                 return _Table(c.split_faces(refs, used - 1), first_line + np.flatnonzero(counts),
                               tag_line)
     rows, lines = [], []
-    for lineno, toks in _rows(body, first_line, path, "faceTable"):
+    for lineno, toks in _rows(body, first_line, path, "faceTable", reading):
         j = len(rows)
         _index(toks[0], j, lineno, path, "faceTable")
         if len(toks) < 4:

@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import durer_core as dc
-from durer_core.files import common, obj, off, parse_bytes, ply
+from durer_core.files import Reading, common, obj, off, parse_bytes, ply
 
 ROOT = Path(__file__).resolve().parents[2]
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
@@ -76,10 +76,13 @@ def mutated(draw):
 
 
 def outcome(ext, data):
-    """("model", Model) or ("error", message); anything else escapes and fails."""
+    """("model", Model, notes) or ("error", message); anything else escapes and fails."""
     path = "fuzz" + ext
+    # CRLF, LF and a bare CR each end a line
+    lines = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n").count(b"\n") + 1
+    reading = Reading(path, len(data))
     try:
-        m = parse_bytes(data, ext, path)
+        m = parse_bytes(data, ext, path, reading)
     except dc.ModelFormatError as e:
         assert e.path == path
         # Only binary PLY data (and a PLY header with no end) has no line to name.
@@ -87,12 +90,14 @@ def outcome(ext, data):
         if e.line is None:
             assert str(e) == f"{path}: {e.reason}"
         else:
-            assert 1 <= e.line <= data.count(b"\n") + 1, (e.line, str(e))
+            assert 1 <= e.line <= lines, (e.line, str(e))
             assert str(e) == f"{path}:{e.line}: {e.reason}"
         return "error", str(e)
     assert isinstance(m, dc.Model)
     assert len(m.vertices) > 0
-    return "model", m
+    for note in reading.notes:
+        assert note.path == path and (note.line is None or 1 <= note.line <= lines), str(note)
+    return "model", m, [str(n) for n in reading.notes]
 
 
 def slow_only(ext, data):
@@ -100,7 +105,7 @@ def slow_only(ext, data):
     with ExitStack() as stack:
         for target in (mock.patch.object(common, "fast_float_rows", lambda text: None),
                        mock.patch.object(common, "fast_int_rows", lambda text: None),
-                       mock.patch.object(obj, "_fast", lambda text: None),
+                       mock.patch.object(obj, "_fast", lambda *a: None),
                        mock.patch.object(off, "_fast", lambda *a: None),
                        mock.patch.object(ply._BinaryBody, "_uniform", lambda *a: None)):
             stack.enter_context(target)
@@ -109,9 +114,10 @@ def slow_only(ext, data):
 
 def test_seeds_are_valid_except_the_book_as_printed():
     for k, (ext, data) in enumerate(SEEDS):
-        kind, what = outcome(ext, data)
-        assert kind == ("error" if k == 2 else "model"), what
-        assert slow_only(ext, data) == (kind, what)
+        got = outcome(ext, data)
+        assert got[0] == ("error" if k == 2 else "model"), got[1]
+        assert got[2:] in ((), ([],))           # the seeds need no tolerance
+        assert slow_only(ext, data) == got
 
 
 @settings(max_examples=2500, deadline=None, suppress_health_check=[HealthCheck.too_slow])

@@ -13,12 +13,11 @@ def error(data: bytes, ext: str) -> dc.ModelFormatError:
 
 
 @pytest.mark.parametrize("data, ext", [
-    ("v 0 0 1\nv 1 0 1\n".encode("utf-16"), ".obj"),            # with a BOM
-    ("v 0 0 1\n".encode("utf-16-le"), ".obj"),                   # without one
-    ("OFF\n1 0 0\n0 0 1\n".encode("utf-16-be"), ".off"),
-    ("vertTable:\n0 0 0 1\n".encode("utf-16"), ".durer"),
+    ("v 0 0 1\n".encode("utf-16-le"), ".obj"),                   # without a BOM (with one
+    ("OFF\n1 0 0\n0 0 1\n".encode("utf-16-be"), ".off"),        # it is read: see
+    ("vertTable:\n0 0 0 1\n".encode("utf-16-le"), ".durer"),     # test_files_tolerated.py)
 ])
-def test_utf16_files_are_named_as_such(data, ext):
+def test_utf16_files_without_a_bom_are_named_as_such(data, ext):
     e = error(data, ext)
     assert e.line == 1 and "UTF-16" in str(e) and "UTF-8" in str(e)
 

@@ -121,8 +121,8 @@ def test_non_finite_or_huge_coordinate(tmp_path, token):
 
 def test_too_few_values(tmp_path):
     assert error(tmp_path, "v 0 0 1\nv 1 0\n").line == 2
-    e = error(tmp_path, QUAD + "f 1 2\n")
-    assert (e.line, e.reason) == (5, "'f' lists 2 vertices (expected at least 3)")
+    e = error(tmp_path, QUAD + "f 1\n")     # two are an edge (test_files_tolerated.py)
+    assert (e.line, e.reason) == (5, "'f' lists 1 vertex (expected at least 3)")
     assert error(tmp_path, QUAD + "l 1\n").line == 5
 
 
