@@ -91,10 +91,12 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
     state = ViewState(precision=args.precision)
     if args.model:
         try:
-            state.loaded = dc.load_model(args.model)
+            state.loaded, notes = dc.load_model_with_notes(args.model)
         except LOAD_ERRORS as e:
             raise Failure(describe_file_error(args.model, e)) from None
-        state.path = os.path.abspath(args.model)
+        state.path, state.notes = os.path.abspath(args.model), tuple(notes)
+        for note in notes:
+            print(f"{PROG}: note: {note}", file=sys.stderr)
     state.place(keep_file_coordinates)
     if state.place_error:
         print(f"{PROG}: note: {state.name} is drawn in its file's coordinates: "

@@ -47,6 +47,7 @@ class Picture:
     state      : the ViewState it was drawn from (read it, do not change it)
     render_s   : seconds the core took
     message    : what to say in the status bar ("" for nothing), for timeout_ms
+    notes      : the dc.FileNotes from reading the shown file (what it tolerated)
     """
     drawing: dc.Drawing
     model: dc.Model
@@ -55,6 +56,7 @@ class Picture:
     render_s: float
     message: str = ""
     timeout_ms: int = 0
+    notes: tuple = ()
 
 
 @dataclass(frozen=True)
@@ -147,17 +149,19 @@ class Controller:
         A file that cannot be read changes nothing."""
         path = os.path.abspath(path)
         try:
-            model = dc.load_model(path)
+            model, notes = dc.load_model_with_notes(path)
         except LOAD_ERRORS as e:
             self._announce(Refusal("Cannot open model", describe_file_error(path, e),
                                    f"Could not open {os.path.basename(path)}", 10000))
             return False
-        return self.show_model(model, path)
+        return self.show_model(model, path, notes)
 
-    def show_model(self, model: dc.Model, path: str | None = None) -> bool:
-        """Show `model` exactly as if it had been opened from `path` (None: no file)."""
+    def show_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
+        """Show `model` exactly as if it had been opened from `path` (None: no file),
+        with the dc.FileNotes that reading it gave."""
         state = ViewState(loaded=model, path=None if path is None else os.path.abspath(path),
-                          view=self.state.view, precision=self.state.precision)
+                          view=self.state.view, precision=self.state.precision,
+                          notes=tuple(notes))
         state.place(self.keep_file_coordinates)
         what = f"Opened {os.path.basename(path)}" if path else f"Showing {state.name}"
         return self._adopt(state, *self._placement_message(state, what))
@@ -171,7 +175,7 @@ class Controller:
             self._announce(Note(f"{who} has no file to reload", 5000))
             return False
         try:
-            model = dc.load_model(path)
+            model, notes = dc.load_model_with_notes(path)
         except LOAD_ERRORS as e:
             # replaces an older "Reloaded ..." that would now say the opposite
             self._announce(Refusal("Cannot reload model", describe_file_error(path, e),
@@ -179,7 +183,7 @@ class Controller:
                                    "unchanged on screen", 10000))
             return False
         state = self.state.copy()
-        state.loaded = model
+        state.loaded, state.notes = model, tuple(notes)
         if state.placed_by == "frame":
             try:
                 state.frame()
@@ -328,7 +332,7 @@ class Controller:
 def _picture(state: ViewState, d: dc.Drawing, shown: dc.Model, render_s: float,
              message: str = "", timeout_ms: int = 0) -> Picture:
     return Picture(d, shown, state.loaded if state.is_moved() else None, state, render_s,
-                   message, timeout_ms)
+                   message, timeout_ms, state.notes)
 
 
 def _checked_precision(precision: str) -> str:

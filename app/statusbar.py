@@ -153,16 +153,27 @@ class StatusFields:
                                   "the last render took: the core's projection and "
                                   "clipping (render), then updating the canvas (draw)")
         self.cursor = ElidedLabel("The mouse position in picture millimetres (y up)")
+        # shown only for a file that needed some tolerance, with what it was in the tip
+        self.notes = ElidedLabel("")
         # The counts are a "normal" widget: a temporary message (Opened..., moved by...)
         # takes their place for a few seconds instead of being squeezed to nothing.
         self.counts.setStyleSheet("QLabel { padding: 0 8px; }")
         bar.addWidget(self.counts, 1)
-        for w in (self.rotation, self.placement, self.timing, self.cursor):
+        for w in (self.notes, self.rotation, self.placement, self.timing, self.cursor):
             # a thin rule between fields: the default style draws none
             w.setStyleSheet("QLabel { padding: 0 8px; border-left: 1px solid palette(mid); }")
             w.permanent = True
             bar.addPermanentWidget(w)
         self.update_cursor(None, None)
+        self.update_notes(())
+
+    def update_notes(self, notes) -> None:
+        """"read with 2 notes", the notes (dc.FileNote) in the tooltip; hidden for none."""
+        n = len(notes)
+        self.notes.setText(f"read with {n} {'note' if n == 1 else 'notes'}" if n else "")
+        self.notes.set_tip("Reading the file tolerated what a strict reader would "
+                           "refuse:\n" + "\n".join(str(note) for note in notes) if n else "")
+        self.notes.setVisible(bool(n))
 
     def update_drawing(self, model: dc.Model, d: dc.Drawing) -> None:
         text = (f"{len(model.vertices)} vertices · {len(model.edges)} edges   "

@@ -44,6 +44,8 @@ class ViewState:
     precision: str = "float64"
     #: why the last automatic placement could not move the model ("" when it could)
     place_error: str = ""
+    #: what reading `path` tolerated (dc.FileNote each), for the status bar
+    notes: tuple = ()
 
     @property
     def name(self) -> str:

@@ -113,6 +113,7 @@ class MainWindow(QMainWindow):
         self.status.update_rotation(s.rotation)
         self.status.update_placement(s.placed_by, s.offset, p.drawing.fill(), s.place_error)
         self.status.update_timing(p.render_s, update_s, s.precision)
+        self.status.update_notes(p.notes)
         if scale_changed:
             self.paper.fit_picture()
         self._show_title()

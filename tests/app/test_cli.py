@@ -346,3 +346,15 @@ def test_rotate_draws_only_the_turned_pose(tmp_path):
     rotation.step("xy", 0.05, 16)
     want = dc.render(rotation.apply(dc.load_model(path)), precision="float32")
     assert [s["mm"] for s in json.loads(r.stdout)["segments"]] == want.segments.tolist()
+
+
+def test_notes_go_to_stderr_and_the_exit_is_still_0(tmp_path, capsys):
+    model = Path(__file__).resolve().parents[1] / "core" / "fixtures" / "tolerated" / \
+        "vcg-extra-values.ply"
+    assert cli.main([str(model), "--export-json", str(tmp_path / "d.json")]) == 0
+    assert capsys.readouterr().err.splitlines() == [
+        f"durer: note: {model}:11: 4 rows, from this one on, hold more values than the "
+        f"header declares for the element: the extra values are ignored",
+        f"durer: note: {model}:17: 2 lines, from this one on, after the last row the header "
+        f"counts are ignored"]
+    assert json.loads((tmp_path / "d.json").read_text())["model"] == "vcg-extra-values"

@@ -203,3 +203,25 @@ def test_settings_announce_a_change_once_and_refuse_nonsense():
         with pytest.raises(ValueError):
             bad()
     assert len(events) == 3
+
+
+# -- notes on what a file needed tolerated (issue 12) -----------------------------------
+TOLERATED = ROOT / "tests" / "core" / "fixtures" / "tolerated"
+
+
+def test_open_and_reload_carry_the_files_notes_in_the_picture(tmp_path):
+    c = Controller()
+    events = listen(c)
+    path = tmp_path / "wire.obj"
+    path.write_bytes((TOLERATED / "two-vertex-face.obj").read_bytes())
+    assert c.open(str(path))
+    picture = [e for e in events if isinstance(e, Picture)][-1]
+    assert [str(n) for n in picture.notes] == [
+        f"{path}:8: 'f' lists only 2 vertices, here and on 1 more line: each read as an "
+        f"edge, as 'l' would be"]
+    assert c.rotate(+1) and len(c.picture.notes) == 1          # still the same file
+    path.write_text("v 0 0 1\nv 1 0 1\nl 1 2\n")
+    assert c.reload() and c.picture.notes == ()
+    path.write_bytes((TOLERATED / "two-vertex-face.obj").read_bytes())
+    assert c.reload() and len(c.picture.notes) == 1
+    assert c.open(str(ROOT / "models" / "cube.durer")) and c.picture.notes == ()

@@ -313,3 +313,28 @@ def test_from_model_shows_a_model_as_if_opened_from_a_file(qtbot, tmp_path):
     expected = dc.render(opened.displayed_model().rotated("xy", 0.05))
     assert max_diff(w.current_drawing(), expected) <= 1e-12
     assert not w.controls.reload_action.isEnabled()
+
+
+def test_the_status_bar_says_what_reading_a_file_tolerated(window, boxes, tmp_path):
+    fixture = Path(__file__).resolve().parents[1] / "core" / "fixtures" / "tolerated"
+    assert window.status.notes.isHidden()
+    path = tmp_path / "vcg.ply"
+    path.write_bytes((fixture / "vcg-extra-values.ply").read_bytes())
+    enter, drop, _mime = drag_events(str(path))       # a drop opens it as Open does
+    window.dragEnterEvent(enter)
+    window.dropEvent(drop)
+    assert window.status.notes.text() == "read with 2 notes"
+    assert not window.status.notes.isHidden()
+    tip = window.status.notes.toolTip().splitlines()
+    assert tip[1:] == [f"{path}:11: 4 rows, from this one on, hold more values than the "
+                       f"header declares for the element: the extra values are ignored",
+                       f"{path}:17: 2 lines, from this one on, after the last row the "
+                       f"header counts are ignored"]
+    wire = tmp_path / "wire.obj"
+    wire.write_bytes((fixture / "two-vertex-face.obj").read_bytes().replace(b"f 4 1\n", b""))
+    assert window.open_model(str(wire))
+    assert window.status.notes.text() == "read with 1 note"
+    assert not window.open_model(str(tmp_path / "missing.obj"))
+    assert window.status.notes.text() == "read with 1 note" and len(boxes) == 1
+    assert window.open_model(str(MODELS / "cube.durer"))
+    assert window.status.notes.isHidden() and window.status.notes.text() == ""
