@@ -163,18 +163,30 @@ class StatusFields:
                                   elide=False)
         self.cursor = ElidedLabel("The mouse position in picture millimetres (y up)",
                                   elide=False)
+        # shown only for a file that needed some tolerance, with what it was in the tip
+        self.notes = ElidedLabel("", elide=False)
         # The counts are a "normal" widget: a temporary message (Opened..., moved by...)
         # takes their place for a few seconds instead of being squeezed to nothing.
         self.counts.setStyleSheet("QLabel { padding: 0 8px; }")
         bar.addWidget(self.counts, 1)
-        # What matters first, next to the counts: the timing; rotation and placement
-        # elide when the bar is short of room (their tooltips give the whole text).
-        for w in (self.timing, self.rotation, self.placement, self.cursor):
+        # What matters first, next to the counts: the timing and the file's notes;
+        # rotation and placement elide when the bar is short of room (their tooltips
+        # give the whole text).
+        for w in (self.timing, self.notes, self.rotation, self.placement, self.cursor):
             # a thin rule between fields: the default style draws none
             w.setStyleSheet("QLabel { padding: 0 8px; border-left: 1px solid palette(mid); }")
             w.permanent = True
             bar.addPermanentWidget(w)
         self.update_cursor(None, None)
+        self.update_notes(())
+
+    def update_notes(self, notes) -> None:
+        """"read with 2 notes", the notes (dc.FileNote) in the tooltip; hidden for none."""
+        n = len(notes)
+        self.notes.setText(f"read with {n} {'note' if n == 1 else 'notes'}" if n else "")
+        self.notes.set_tip("Reading the file tolerated what a strict reader would "
+                           "refuse:\n" + "\n".join(str(note) for note in notes) if n else "")
+        self.notes.setVisible(bool(n))
 
     def update_drawing(self, model: dc.Model, d: dc.Drawing, dots_shown: bool = True,
                        segments_shown: bool = True, dots_left_out: bool = False) -> None:
