@@ -28,6 +28,20 @@ import durer_core as dc
 from .messages import describe_file_error, format_offset
 from .viewstate import DEFAULT_STEP, LOAD_ERRORS, MAX_STEP, MIN_STEP, ViewState
 
+#: A render of more edges than this, or any in exact precision, goes through the
+#: runner (the window's runs it on a worker thread, with a progress bar after 0.3 s).
+SLOW_EDGES = 200_000
+
+
+class Busy(RuntimeError):
+    """The runner is still busy with another job (a key pressed during a load)."""
+
+
+def run_here(job, title: str = ""):
+    """The runner without a window: the job, in place, with no progress to show."""
+    return job(None)
+
+
 #: The display options set_option takes, and their defaults.
 OPTIONS = {"dots": True, "segments": True}
 
@@ -122,6 +136,9 @@ class Controller:
         self.step = DEFAULT_STEP
         self.options = dict(OPTIONS)
         self.style = "auto"
+        #: runner(job, title) -> job(progress)'s result (or its exception, raised);
+        #: the window installs one that keeps itself alive meanwhile (app/worker.py)
+        self.runner = run_here
         d, shown, render_s = state.render()
         self.state = state
         self.picture = _picture(state, d, shown, render_s)
@@ -155,12 +172,19 @@ class Controller:
         A file that cannot be read changes nothing."""
         path = os.path.abspath(path)
         try:
-            model, notes = dc.load_model_with_notes(path)
+            model, notes = self._load(path, "Opening")
         except LOAD_ERRORS as e:
             self._announce(Refusal("Cannot open model", describe_file_error(path, e),
                                    f"Could not open {os.path.basename(path)}", 10000))
             return False
+        except (dc.Cancelled, Busy) as e:
+            self._announce(Note(_stopped("Open", e), 5000))
+            return False
         return self.show_model(model, path, notes)
+
+    def _load(self, path: str, verb: str):
+        return self.runner(lambda progress: dc.load_model_with_notes(path, progress),
+                           f"{verb} {os.path.basename(path)}…")
 
     def show_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
         """Show `model` exactly as if it had been opened from `path` (None: no file),
@@ -181,12 +205,15 @@ class Controller:
             self._announce(Note(f"{who} has no file to reload", 5000))
             return False
         try:
-            model, notes = dc.load_model_with_notes(path)
+            model, notes = self._load(path, "Reloading")
         except LOAD_ERRORS as e:
             # replaces an older "Reloaded ..." that would now say the opposite
             self._announce(Refusal("Cannot reload model", describe_file_error(path, e),
                                    f"Reload failed: {os.path.basename(path)} is "
                                    "unchanged on screen", 10000))
+            return False
+        except (dc.Cancelled, Busy) as e:
+            self._announce(Note(_stopped("Reload", e), 5000))
             return False
         state = self.state.copy()
         state.loaded, state.notes = model, tuple(notes)
@@ -319,7 +346,14 @@ class Controller:
         status bar only."""
         self._announce(Rendering(state.precision))
         try:
-            d, shown, render_s = state.render()
+            if state.precision == "exact" or len(state.loaded.edges) > SLOW_EDGES:
+                d, shown, render_s = self.runner(state.render,
+                                                 f"Rendering in {state.precision}…")
+            else:                       # quick: no thread, no nested event loop
+                d, shown, render_s = state.render()
+        except (dc.Cancelled, Busy) as e:
+            self._announce(Note(_stopped("Drawing", e), 5000))
+            return False
         except ValueError as e:
             if refused is None:
                 self._announce(Refusal("Cannot draw this", str(e), f"Not drawn: {e}",
@@ -348,6 +382,13 @@ def _picture(state: ViewState, d: dc.Drawing, shown: dc.Model, render_s: float,
              message: str = "", timeout_ms: int = 0) -> Picture:
     return Picture(d, shown, state.loaded if state.is_moved() else None, state, render_s,
                    message, timeout_ms, state.notes)
+
+
+def _stopped(what: str, e: BaseException) -> str:
+    """The status bar's word for a job that did not finish: nothing changed."""
+    if isinstance(e, Busy):
+        return f"{what} not started: still busy with the last one; nothing changed"
+    return f"{what} cancelled: nothing changed"
 
 
 def _checked_precision(precision: str) -> str:

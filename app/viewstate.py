@@ -113,11 +113,12 @@ class ViewState:
     def displayed(self) -> dc.Model:
         return self.rotation.apply(self.placed())
 
-    def render(self) -> tuple[dc.Drawing, dc.Model, float]:
-        """(drawing, displayed model, seconds).  Raises the core's ValueError."""
+    def render(self, progress=None) -> tuple[dc.Drawing, dc.Model, float]:
+        """(drawing, displayed model, seconds).  Raises the core's ValueError, and
+        dc.Cancelled when progress(done, total) returns False."""
         t0 = time.perf_counter()
         shown = self.displayed()
-        d = dc.render(shown, self.view, precision=self.precision)
+        d = dc.render(shown, self.view, precision=self.precision, progress=progress)
         b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
         if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
             # the core promises finite output; never let a NaN reach the screen

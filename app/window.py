@@ -34,6 +34,7 @@ from .graphpaper import GraphPaper
 from .play import FrameClock, Player
 from .statusbar import StatusBar, StatusFields
 from .stepbox import parse_step
+from .worker import QtRunner
 
 __all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER"]
 
@@ -75,6 +76,9 @@ class MainWindow(QMainWindow):
             controller = Controller(keep_file_coordinates=persist
                                     and prefs.keep_file_coordinates())
         self.controller = controller
+        # loading and slow renders run on a worker, the window alive meanwhile
+        self.runner = QtRunner(self)
+        controller.runner = self.runner
         self.clock = FrameClock()
         self.player = Player(self, self._tick, self._show_controls)
         self._fitted = False
@@ -372,6 +376,9 @@ class MainWindow(QMainWindow):
         return self.player.is_playing()
 
     def _tick(self) -> None:
+        # a frame still on its way is not joined by another: this tick is skipped
+        if self.runner.running:
+            return
         # the same path as the button; a refusal stops the animation (_show_refusal)
         if self.rotate_step(+1):
             self._check_play_speed()         # and again once the repaint is timed

@@ -19,14 +19,12 @@ from concurrent.futures import Future, ThreadPoolExecutor
 from PySide6.QtCore import QEventLoop, QObject, Qt, QTimer, Signal
 from PySide6.QtWidgets import QProgressDialog, QWidget
 
+from .controller import Busy
+
 #: The progress dialog appears only for jobs longer than this (ms).
 SHOW_AFTER_MS = 300
 #: How often the dialog reads the job's progress (ms).
 POLL_MS = 50
-
-
-class Busy(RuntimeError):
-    """A job was asked for while another one runs (a key pressed during a load)."""
 
 
 class _Done(QObject):
@@ -68,6 +66,8 @@ class QtRunner:
         self.dialog = dialog
 
         def poll() -> None:
+            if dialog.wasCanceled():        # the button, Escape, or cancel() itself
+                cancel.set()
             if state["total"]:
                 # QProgressDialog counts in int: per mille of the job
                 dialog.setMaximum(1000)

@@ -225,3 +225,29 @@ def test_open_and_reload_carry_the_files_notes_in_the_picture(tmp_path):
     path.write_bytes((TOLERATED / "two-vertex-face.obj").read_bytes())
     assert c.reload() and len(c.picture.notes) == 1
     assert c.open(str(ROOT / "models" / "cube.durer")) and c.picture.notes == ()
+
+
+def test_slow_work_goes_through_the_runner_and_a_stop_changes_nothing(tmp_path):
+    c = Controller()
+    events = listen(c)
+    jobs = []
+
+    def recording(job, title):
+        jobs.append(title)
+        return job(None)
+    c.runner = recording
+    path = write_tagged(tmp_path / "m.durer", *centred_cube())
+    assert c.open(path)
+    assert jobs == ["Opening m.durer…"]            # a quick float64 render runs in place
+    assert c.set_precision("exact")
+    assert jobs[-1] == "Rendering in exact…"
+    before = c.picture
+
+    def stopping(job, title):
+        raise dc.Cancelled("the user said stop")
+    c.runner = stopping
+    events.clear()
+    assert not c.reload() and not c.rotate(+1)
+    assert c.picture is before
+    assert [e.text for e in events if isinstance(e, Note)] == [
+        "Reload cancelled: nothing changed", "Drawing cancelled: nothing changed"]

@@ -1,0 +1,123 @@
+"""Long work off the GUI thread (app/worker.py): the window stays alive, a progress
+dialog comes after 0.3 s with a Cancel that works, and a cancelled or failed job
+changes nothing."""
+
+import threading
+import time
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QTimer
+from PySide6.QtWidgets import QPushButton
+
+import durer_core as dc
+from app import worker
+from app.controller import Busy
+from app.window import MainWindow
+
+
+@pytest.fixture
+def win(qtbot):
+    w = MainWindow.from_model(dc.cube())
+    qtbot.addWidget(w)
+    w.show()
+    qtbot.waitExposed(w)
+    yield w
+    w.stop_play()
+
+
+def slow_job(seconds: float, log: list):
+    """A job that reports progress for `seconds` unless told to stop."""
+    def job(progress):
+        log.append(threading.current_thread().name)
+        steps = 100
+        for i in range(steps + 1):
+            if progress is not None and progress(i, steps) is False:
+                raise dc.Cancelled("stopped")
+            time.sleep(seconds / steps)
+        return "done"
+    return job
+
+
+def test_a_job_runs_on_a_worker_while_the_window_keeps_ticking(win):
+    ticks, log = [], []
+    timer = QTimer()
+    timer.timeout.connect(lambda: ticks.append(1))
+    timer.start(20)
+    assert win.runner(slow_job(0.5, log), "Working") == "done"
+    timer.stop()
+    assert log and log[0].startswith("durer-job")          # not the GUI thread
+    assert len(ticks) >= 10                                 # the event loop ran meanwhile
+    assert not win.runner.running
+
+
+def test_the_progress_dialog_comes_after_a_while_and_cancel_stops_the_job(win):
+    seen = {}
+
+    def press_cancel():
+        d = win.runner.dialog
+        seen["visible"], seen["value"], seen["max"] = d.isVisible(), d.value(), d.maximum()
+        d.findChild(QPushButton).click()                   # as the user does
+    QTimer.singleShot(700, press_cancel)
+    with pytest.raises(dc.Cancelled):
+        win.runner(slow_job(5.0, []), "Working")
+    assert seen["visible"] and seen["max"] == 1000 and 0 < seen["value"] < 1000
+    assert not win.runner.running
+
+
+def test_a_quick_job_shows_no_dialog(win):
+    assert win.runner(lambda progress: 42, "Quick") == 42
+    assert not win.runner.dialog.isVisible()
+
+
+def test_a_second_job_while_one_runs_is_refused_not_queued(win):
+    refused = []
+    QTimer.singleShot(100, lambda: refused.append(
+        pytest.raises(Busy, win.runner, lambda p: 1, "Second")))
+    assert win.runner(slow_job(0.4, []), "First") == "done"
+    assert len(refused) == 1
+
+
+def test_a_cancelled_exact_render_changes_nothing(win, monkeypatch):
+    rng = np.random.default_rng(0)
+    e = rng.integers(0, 2000, (40_000, 2))
+    m = dc.Model(rng.uniform(-1, 1, (2000, 3)) + [0, 0, 4], e[e[:, 0] != e[:, 1]])
+    assert win.controller.show_model(m)
+    before = win.current_drawing()
+    monkeypatch.setattr(worker, "SHOW_AFTER_MS", 0)
+    QTimer.singleShot(300, lambda: win.runner.dialog.findChild(QPushButton).click())
+    assert not win.set_precision("exact")
+    assert win.current_drawing() is before
+    assert win.controller.state.precision == "float64"
+    assert "cancelled: nothing changed" in win.statusBar().currentMessage()
+
+
+def test_play_skips_a_tick_while_a_job_runs(win, monkeypatch):
+    monkeypatch.setattr(type(win.runner), "running", property(lambda self: True))
+    before = win.current_drawing()
+    win._tick()
+    assert win.current_drawing() is before
+
+
+def test_open_reads_the_file_on_the_worker_and_a_cancel_keeps_the_old_model(win, tmp_path,
+                                                                           monkeypatch):
+    path = tmp_path / "m.durer"
+    dc.save_model(dc.cube().translated([0, 0, 1]), str(path))
+    threads = []
+    real = dc.load_model_with_notes
+
+    def spying(p, progress=None):
+        threads.append(threading.current_thread().name)
+        return real(p, progress)
+    monkeypatch.setattr(dc, "load_model_with_notes", spying)
+    assert win.open_model(str(path))
+    assert threads[-1].startswith("durer-job")
+    # a load the user cancels leaves the model on screen as it was
+    before = win.current_drawing()
+
+    def cancelled(p, progress=None):
+        raise dc.Cancelled("stopped")
+    monkeypatch.setattr(dc, "load_model_with_notes", cancelled)
+    assert not win.open_model(str(path))
+    assert win.current_drawing() is before
+    assert "Open cancelled: nothing changed" in win.statusBar().currentMessage()
