@@ -35,8 +35,12 @@ lint: $(VENV)/.stamp-test
 test: lint
 	QT_QPA_PLATFORM=offscreen $(PY) -m pytest $(PYTEST_ARGS)
 
-bench: $(VENV)/.stamp-test
-	$(PY) bench/run.py
+$(VENV)/.stamp-bench: pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e '.[test,bench]' $(QT_PIN)
+	touch $@
+
+bench: $(VENV)/.stamp-bench
+	$(PY) bench/run.py $(ARGS)
 
 clean:
 	rm -rf .venv .venv-* .pytest_cache .hypothesis

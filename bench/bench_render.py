@@ -53,12 +53,12 @@ def targets(m: int, repeat: int) -> None:
     print()
 
 
-def errors(model: dc.Model, d: dc.Drawing, sample: np.ndarray):
+def errors(model: dc.Model, d: dc.Drawing, sample: np.ndarray, view: dc.View | None = None):
     """(max, median end error in mm, disagreements) of `d` against exact over the
     edges `sample`; a disagreement is an edge one side draws and the other does not
     (allowed only within rounding of a plane)."""
     sub = dc.Model(model.vertices, model.edges[sample])
-    ex = dc.render(sub, precision="exact")
+    ex = dc.render(sub, view, precision="exact")
     got = dict(zip(d.segment_edges.tolist(), d.segments, strict=True))
     want = {int(sample[j]): s for j, s in zip(ex.segment_edges.tolist(), ex.segments, strict=True)}
     errs = [np.abs(got[e] - s).max() for e, s in want.items() if e in got]

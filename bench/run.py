@@ -1,16 +1,22 @@
-"""All benchmarks (`make bench`): rendering, then loading files."""
+"""All benchmarks (`make bench`): rendering, loading files, the window, and the
+speed/accuracy trade with its plot (docs/bench-trade.png).  `--quick` makes the render
+and trade benchmarks small."""
 
 import os
 import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+PLOT = os.path.join(os.path.dirname(HERE), "docs", "bench-trade.png")
 
 if __name__ == "__main__":
+    quick = sys.argv[1:2] == ["--quick"]
+    runs = [["bench_render.py"] + (["--quick"] if quick else []),
+            ["bench_load.py"],
+            ["bench_window.py"] + (["--sizes", "1000,10000"] if quick else []),
+            ["bench_trade.py", "--plot", PLOT] + (["--quick"] if quick else [])]
     rc = 0
-    for script in ("bench_render.py", "bench_load.py"):
+    for script, *args in runs:
         print(f"# {script}\n", flush=True)
-        rc |= subprocess.call([sys.executable, os.path.join(HERE, script), *sys.argv[1:2]]
-                              if script == "bench_render.py" else
-                              [sys.executable, os.path.join(HERE, script)])
+        rc |= subprocess.call([sys.executable, os.path.join(HERE, script), *args])
     sys.exit(rc)
