@@ -143,7 +143,7 @@ def _ms(s: float) -> str:
 def accuracy_scenes():
     """(name, model, view) of scenes that push a precision to its limits."""
     import numpy as np
-    from scenes import random_scene
+    from scenes import near_aperture_scene, random_scene
 
     import durer_core as dc
     rng = np.random.default_rng(9)
@@ -160,17 +160,8 @@ def accuracy_scenes():
                     * near * 2, near * rng.uniform(0.5, 2.0, 5000)], axis=1)
     yield "hugging the near plane (z from near/2 to 2 near)", dc.Model(hug, fe), dc.View(near=near)
     view = dc.View(xmin=0.95, xmax=1.05, ymin=-0.05, ymax=0.05, near=1e-3)
-    rows = []
-    while len(rows) < 4000:
-        q = np.array([rng.uniform(0.95, 1.05) * 1e-3, rng.uniform(-0.05, 0.05) * 1e-3, 1e-3])
-        d = rng.normal(size=3)
-        d[2] = abs(d[2]) + 0.2
-        a, b = q - d * rng.uniform(0.5, 4), q + d * rng.uniform(0.5, 4)
-        if np.abs(np.r_[a, b]).max() <= 10:
-            rows += [a, b]
-    lv = np.array(rows)
-    yield ("long edges clipped at the near plane, 0.1-wide window", dc.Model(
-        lv, np.arange(len(lv)).reshape(-1, 2)), view)
+    lv, le = near_aperture_scene(2000, seed=9)
+    yield "long edges clipped at the near plane, 0.1-wide window", dc.Model(lv, le), view
     big = rng.uniform(-1, 1, (5000, 3)) * 1e200 + [0, 0, 3e200]
     yield "coordinates near 1e200", dc.Model(big, fe), dc.View()
 

@@ -48,3 +48,21 @@ def random_scene(m: int, seed: int = 0):
     a = rng.integers(0, n, m)
     b = (a + rng.integers(1, n, m)) % n
     return v, np.stack([a, b], axis=1)
+
+
+def near_aperture_scene(pairs: int, seed: int = 7, view_x=(0.95, 1.05), view_y=(-0.05, 0.05),
+                        near: float = 0.001):
+    """(vertices (2 pairs, 3), edges (pairs, 2)): long edges (coordinates within 10)
+    that cross the near plane inside the window's aperture, the hardest case of
+    float64's 1e-9 mm contract."""
+    rng = np.random.default_rng(seed)
+    rows = []
+    while len(rows) < 2 * pairs:
+        q = np.array([rng.uniform(*view_x) * near, rng.uniform(*view_y) * near, near])
+        d = rng.normal(size=3)
+        d[2] = abs(d[2]) + 0.2
+        a, b = q - d * rng.uniform(0.5, 4), q + d * rng.uniform(0.5, 4)
+        if np.abs(np.r_[a, b]).max() <= 10:
+            rows += [a, b]
+    v = np.array(rows)
+    return v, np.arange(len(v)).reshape(-1, 2)

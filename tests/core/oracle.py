@@ -159,4 +159,18 @@ def compare(model, view, drawing, precision, factor=1.0, skip_within=None):
     return worst, checked
 
 
+def check_float64_contract(model, view, min_checked=50, **compare_args):
+    """Both strategies' float64 drawings of `model` within 1e-9 mm of the oracle, over
+    at least min_checked items each; returns the drawings."""
+    import durer_core as dc
+    drawings = []
+    for strategy in dc.STRATEGIES:
+        d = dc.render(model, view, strategy=strategy)
+        worst, checked = compare(model, view, d, "float64", **compare_args)
+        assert checked >= min_checked
+        assert worst <= 1e-9, worst
+        drawings.append(d)
+    return drawings
+
+
 import numpy as np  # noqa: E402  (used by compare only)

@@ -1,12 +1,18 @@
 """Every precision and both strategies against the exact Fraction oracle, on random
 scenes that cross every plane and reach behind the eye."""
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 
 import durer_core as dc
 
 from . import oracle
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
+from scenes import near_aperture_scene  # noqa: E402
 
 VIEWS = {
     "book": dc.View(),
@@ -72,22 +78,7 @@ def test_near_aperture_edges_float64():
     """Long edges (coordinates within 10) that cross the near plane inside the
     window's aperture: the hardest case for the 1e-9 mm contract."""
     view = dc.View(xmin=0.95, xmax=1.05, ymin=-0.05, ymax=0.05, near=0.001)
-    rng = np.random.default_rng(7)
-    rows = []
-    while len(rows) < 150:
-        q = np.array([rng.uniform(0.95, 1.05) * 0.001, rng.uniform(-0.05, 0.05) * 0.001, 0.001])
-        d = rng.normal(size=3)
-        d[2] = abs(d[2]) + 0.2
-        a, b = q - d * rng.uniform(0.5, 4), q + d * rng.uniform(0.5, 4)
-        if np.abs(np.r_[a, b]).max() <= 10:
-            rows += [a, b]
-    v = np.array(rows)
-    m = dc.Model(v, np.arange(len(v)).reshape(-1, 2))
-    for strategy in dc.STRATEGIES:
-        d = dc.render(m, view, strategy=strategy)
-        worst, checked = oracle.compare(m, view, d, "float64")
-        assert checked >= 50
-        assert worst <= 1e-9, worst
+    oracle.check_float64_contract(dc.Model(*near_aperture_scene(75)), view)
 
 
 @pytest.mark.parametrize("k", [-1000, -1030, -1040])

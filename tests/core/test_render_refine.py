@@ -78,12 +78,7 @@ def test_edges_from_far_corners_through_the_aperture(view):
                 b = q + (q - a) * rng.uniform(0.01, 0.1)     # just behind the eye
                 rows += [a, b]
     v = np.array(rows)
-    m = dc.Model(v, np.arange(len(v)).reshape(-1, 2))
-    for strategy in dc.STRATEGIES:
-        d = dc.render(m, view, strategy=strategy)
-        worst, checked = oracle.compare(m, view, d, "float64")
-        assert checked >= 50
-        assert worst <= 1e-9, worst
+    for d in oracle.check_float64_contract(dc.Model(v, np.arange(len(v)).reshape(-1, 2)), view):
         assert d.segment_clipped[:, 1].all()          # every edge cut at the near plane
 
 
