@@ -101,6 +101,78 @@ def cell(kind: str, edges: int, layer: str) -> dict:
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
 
 
+def file_cell(path: str) -> dict:
+    """In the cell's own process: the whole app's sequence start -> open the file (on
+    the worker, as File > Open does) -> 10 rotate clicks -> 20 hovers, and its peak RSS."""
+    import resource
+    import time
+
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    sys.path.insert(0, ROOT)
+    import numpy as np
+    from PySide6.QtCore import QPointF
+    from PySide6.QtWidgets import QApplication
+
+    from app.window import MainWindow
+    app = QApplication.instance() or QApplication([])
+    w = MainWindow(persist=False)
+    w.resize(1200, 900)
+    w.show()
+    app.processEvents()
+    t = time.perf_counter()
+    assert w.open_model(path)
+    w.paper.viewport().repaint()
+    opened = time.perf_counter() - t
+    clicks = []
+    for _ in range(10):
+        t = time.perf_counter()
+        w.rotate_step(+1)
+        w.paper.viewport().repaint()
+        clicks.append(time.perf_counter() - t)
+    d = w.current_drawing()
+    hovers = []
+    for k in np.random.default_rng(0).integers(0, len(d.segments), 20):
+        t = time.perf_counter()
+        w.paper.item_tooltip_at(QPointF(*d.segments[k].mean(axis=0)))
+        hovers.append(time.perf_counter() - t)
+    return {"edges": len(w.controller.shown.edges), "faces": len(w.controller.shown.faces),
+            "open_s": opened, "click_ms": 1e3 * float(np.median(clicks)),
+            "hover_ms": 1e3 * float(np.median(hovers)), "first_hover_ms": 1e3 * hovers[0],
+            "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+
+
+def files_table() -> None:
+    """The 1e6-edge grid as a tagged file, and bench_load's Blender-style quad OBJ."""
+    import tempfile
+
+    import numpy as np
+    sys.path.insert(0, os.path.join(ROOT, "models"))
+    import bench_load
+    import generate
+
+    import durer_core as dc
+    print("\n## The whole app on a 1e6-edge file: open, 10 rotate clicks, 20 hovers\n")
+    print("| file | edges | faces | open (worker) | rotate click | hover (first) | peak RSS |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    with tempfile.TemporaryDirectory() as folder:
+        grid = os.path.join(folder, "grid.durer")
+        dc.save_model(generate.grid(1_000_000), grid)
+        quads = os.path.join(folder, "quads.obj")
+        bench_load.write_obj_quads(quads, np.random.default_rng(0))
+        for name, path in (("wavy grid, tagged", grid), ("quad grid OBJ, Blender style", quads)):
+            try:
+                out = subprocess.run([sys.executable, os.path.abspath(__file__), "--file", path],
+                                     capture_output=True, text=True, timeout=TIMEOUT_S,
+                                     check=True).stdout
+            except subprocess.TimeoutExpired:
+                print(f"| {name} | | | skipped: over {TIMEOUT_S} s | | | |", flush=True)
+                continue
+            r = json.loads(out.strip().splitlines()[-1])
+            print(f"| {name} | {r['edges']:,} | {r['faces']:,} | {r['open_s']:.2f} s | "
+                  f"{r['click_ms']:.0f} ms | {r['hover_ms']:.1f} ms ({r['first_hover_ms']:.0f}) "
+                  f"| {r['rss_mb']:.0f} MB |", flush=True)
+
+
 def _old_layer_class():
     """The per-item ItemLayer of OLD_REV, with its style and tooltips, from git."""
     import importlib
@@ -130,7 +202,11 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="1000,10000,100000,1000000")
     ap.add_argument("--cell", nargs=3, metavar=("KIND", "EDGES", "LAYER"), help=argparse.SUPPRESS)
+    ap.add_argument("--file", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.file:
+        print(json.dumps(file_cell(args.file)))
+        return 0
     if args.cell:
         kind, edges, layer = args.cell
         print(json.dumps(cell(kind, int(edges), layer)))
@@ -161,6 +237,8 @@ def main() -> int:
                       f"{r['click_ms'] / r['floor_ms']:.1f}x | {r['hover_ms']:.1f} ms "
                       f"({r['first_hover_ms']:.0f}) | {r['repaint_ms']:.0f} ms | "
                       f"{r['rss_mb']:.0f} MB |", flush=True)
+    if 1_000_000 in sizes:
+        files_table()
     return 0
 
 
