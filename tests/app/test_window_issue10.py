@@ -244,8 +244,9 @@ def readme_keyboard_rows():
 def test_help_keyboard_shortcuts_is_the_readmes_table(qtbot):
     assert readme_keyboard_rows() == list(actions.KEYBOARD)
     w = make(qtbot)
-    assert "Keyboard shortcuts" in [a.text().replace("&", "") for a in
-                                    w.menuBar().actions()[-1].menu().actions()]
+    # found by title: PySide6 6.8's QAction.menu() hands back a wrapper already deleted
+    help_menu = next(m for m in w.findChildren(QMenu) if m.title().replace("&", "") == "Help")
+    assert "Keyboard shortcuts" in [a.text().replace("&", "") for a in help_menu.actions()]
     w.controls.shortcuts_action.trigger()
     box = w._shortcuts_box
     assert box.isVisible() and "Ctrl+Shift+W" in box.text()
