@@ -22,7 +22,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 from baseline import baseline  # noqa: E402
-from scenes import inside_scene, random_scene, straddle_scene  # noqa: E402
+from scenes import grid_scene, inside_scene, random_scene, straddle_scene  # noqa: E402
 
 import durer_core as dc  # noqa: E402
 
@@ -41,6 +41,7 @@ def targets(m: int, repeat: int) -> None:
     print("| scene | baseline ms | render ms | ratio | target |")
     print("|---|---:|---:|---:|---:|")
     for name, make, target in (("mostly inside", inside_scene, 2.0),
+                               ("a mesh in mesh order (the wavy grid)", grid_scene, 2.0),
                                ("every edge straddles a plane", straddle_scene, 5.0)):
         v, e = make(m)
         model = dc.Model(v, e)

@@ -19,6 +19,18 @@ def inside_scene(m: int, seed: int = 0):
     return v, np.stack([a, b], axis=1)
 
 
+def grid_scene(m: int, seed: int = 0):
+    """(vertices, edges): models/generate.py's wavy grid, in mesh order (each edge joins
+    neighbours, so the gathers run through memory in order), wholly in view."""
+    import os
+    import sys
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(
+        __file__))), "models"))
+    import generate
+    g = generate.grid(m, seed)
+    return np.array(g.vertices), np.array(g.edges)
+
+
 def straddle_scene(m: int, seed: int = 0):
     """(vertices (2m, 3), edges (m, 2)): every edge has one end inside the view
     volume and the other outside one of its planes (the sides, the near plane)."""
