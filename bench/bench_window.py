@@ -26,6 +26,31 @@ TIMEOUT_S = 60
 OLD_REV = "ad98457"
 
 
+def timed_click(w) -> float:
+    """Seconds from a Rotate click to the painted frame."""
+    import time
+    t = time.perf_counter()
+    w.rotate_step(+1)
+    w.paper.viewport().repaint()
+    return time.perf_counter() - t
+
+
+def timed_hovers(w, n: int = 20) -> list[float]:
+    """Seconds of n hovers at segments' midpoints (the first builds the index)."""
+    import time
+
+    import numpy as np
+    from PySide6.QtCore import QPointF
+    d = w.current_drawing()
+    times = []
+    for k in np.random.default_rng(0).integers(0, max(1, len(d.segments)), n):
+        q = QPointF(*d.segments[k].mean(axis=0)) if len(d.segments) else QPointF(50, 50)
+        t = time.perf_counter()
+        w.paper.item_tooltip_at(q)
+        times.append(time.perf_counter() - t)
+    return times
+
+
 def cell(kind: str, edges: int, layer: str) -> dict:
     """Run in the cell's own process: returns the measurements."""
     import resource
@@ -37,7 +62,7 @@ def cell(kind: str, edges: int, layer: str) -> dict:
     import generate
     import numpy as np
     import shiboken6
-    from PySide6.QtCore import QLineF, QPointF
+    from PySide6.QtCore import QLineF
     from PySide6.QtGui import QColor, QImage, QPainter, QPen, QTransform
     from PySide6.QtWidgets import QApplication
 
@@ -65,10 +90,7 @@ def cell(kind: str, edges: int, layer: str) -> dict:
     pen.setCosmetic(True)
     shown = w.controller.shown
     for _ in range(10):
-        t = time.perf_counter()
-        w.rotate_step(+1)
-        w.paper.viewport().repaint()
-        clicks.append(time.perf_counter() - t)
+        clicks.append(timed_click(w))
         t = time.perf_counter()
         shown = shown.rotated("xy", 0.05)
         d = dc.render(shown)
@@ -83,14 +105,7 @@ def cell(kind: str, edges: int, layer: str) -> dict:
             p.drawLines(shiboken6.wrapInstance(lines.ctypes.data, QLineF), len(lines))
         p.end()
         floors.append(time.perf_counter() - t)
-    d = w.current_drawing()
-    rng = np.random.default_rng(0)
-    hovers = []
-    for k in rng.integers(0, max(1, len(d.segments)), 20):
-        q = QPointF(*d.segments[k].mean(axis=0)) if len(d.segments) else QPointF(50, 50)
-        t = time.perf_counter()
-        w.paper.item_tooltip_at(q)
-        hovers.append(time.perf_counter() - t)
+    hovers = timed_hovers(w)
     t = time.perf_counter()
     w.paper.viewport().repaint()
     repaint = time.perf_counter() - t
@@ -110,7 +125,6 @@ def file_cell(path: str) -> dict:
     os.environ["QT_QPA_PLATFORM"] = "offscreen"
     sys.path.insert(0, ROOT)
     import numpy as np
-    from PySide6.QtCore import QPointF
     from PySide6.QtWidgets import QApplication
 
     from app.window import MainWindow
@@ -123,18 +137,8 @@ def file_cell(path: str) -> dict:
     assert w.open_model(path)
     w.paper.viewport().repaint()
     opened = time.perf_counter() - t
-    clicks = []
-    for _ in range(10):
-        t = time.perf_counter()
-        w.rotate_step(+1)
-        w.paper.viewport().repaint()
-        clicks.append(time.perf_counter() - t)
-    d = w.current_drawing()
-    hovers = []
-    for k in np.random.default_rng(0).integers(0, len(d.segments), 20):
-        t = time.perf_counter()
-        w.paper.item_tooltip_at(QPointF(*d.segments[k].mean(axis=0)))
-        hovers.append(time.perf_counter() - t)
+    clicks = [timed_click(w) for _ in range(10)]
+    hovers = timed_hovers(w)
     return {"edges": len(w.controller.shown.edges), "faces": len(w.controller.shown.faces),
             "open_s": opened, "click_ms": 1e3 * float(np.median(clicks)),
             "hover_ms": 1e3 * float(np.median(hovers)), "first_hover_ms": 1e3 * hovers[0],
@@ -195,6 +199,9 @@ def _old_layer_class():
 
         def dots_drawn(self):
             return self._dot_parent.isVisible()
+
+        def dots_left_out(self):
+            return False
     return OldLayer
 
 
