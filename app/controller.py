@@ -139,6 +139,7 @@ class Controller:
         #: runner(job, title) -> job(progress)'s result (or its exception, raised);
         #: the window installs one that keeps itself alive meanwhile (app/worker.py)
         self.runner = run_here
+        self._adopted = 0              # how many states have been adopted, to spot a race
         d, shown, render_s = state.render()
         self.state = state
         self.picture = _picture(state, d, shown, render_s)
@@ -345,6 +346,7 @@ class Controller:
         goes to a message box, or, with `refused` ("Cannot rotate further"), to the
         status bar only."""
         self._announce(Rendering(state.precision))
+        adopted = self._adopted
         try:
             if state.precision == "exact" or len(state.loaded.edges) > SLOW_EDGES:
                 d, shown, render_s = self.runner(state.render,
@@ -362,7 +364,13 @@ class Controller:
                 self._announce(Refusal(None, str(e), f"{refused}: {e}", 15000,
                                        render_failed=True))
             return False
+        if self._adopted != adopted:
+            # a quicker command was adopted while this render ran: it is the user's
+            # latest word, and this older state must not undo it
+            self._announce(Note("A later change came first: this one was not shown", 5000))
+            return False
         self.state = state
+        self._adopted += 1
         self.picture = _picture(state, d, shown, render_s, message, timeout_ms)
         self._announce(self.picture)
         return True

@@ -29,12 +29,15 @@ class _Grid:
 
     def near(self, x: float, y: float, reach: float) -> np.ndarray:
         """Rows of the items whose key point may lie within `reach` of (x, y)."""
-        lo = np.floor((np.array([x, y]) - reach - self.origin) / self.cell).astype(np.int64)
-        hi = np.floor((np.array([x, y]) + reach - self.origin) / self.cell).astype(np.int64)
+        # clipped as floats first: a huge reach must not overflow the cast to int
+        lo = np.clip(np.floor((np.array([x, y]) - reach - self.origin) / self.cell),
+                     -1, self.n).astype(np.int64)
+        hi = np.clip(np.floor((np.array([x, y]) + reach - self.origin) / self.cell),
+                     -1, self.n).astype(np.int64)
+        if (hi < 0).any() or (lo > self.n - 1).any():
+            return np.zeros(0, dtype=np.int64)
         lo = np.clip(lo, 0, self.n - 1)
         hi = np.clip(hi, 0, self.n - 1)
-        if (hi < lo).any():
-            return np.zeros(0, dtype=np.int64)
         parts = []
         for ix in range(int(lo[0]), int(hi[0]) + 1):
             a, b = ix * self.n + lo[1], ix * self.n + hi[1]
@@ -78,9 +81,15 @@ class HitIndex:
             self._short = self._long = np.zeros(0, dtype=np.int64)
             self._seg_grid = _Grid(np.zeros((0, 2)), origin, cell, n)
 
+    def _outside(self, x: float, y: float, tolerance: float) -> bool:
+        """(x, y) is farther than `tolerance` from the picture square, where every
+        item lies (and far-off numbers would overflow the distances)."""
+        return not (-tolerance <= x <= self.scale + tolerance
+                    and -tolerance <= y <= self.scale + tolerance)
+
     def nearest_dot(self, x: float, y: float, tolerance: float) -> int | None:
         """The row of the dot nearest (x, y) within `tolerance` mm, or None."""
-        if len(self.dots) == 0:
+        if len(self.dots) == 0 or self._outside(x, y, tolerance):
             return None
         if self._dot_grid is None:
             self._build()
@@ -90,12 +99,12 @@ class HitIndex:
         p = self.dots[rows]
         d2 = (p[:, 0] - x) ** 2 + (p[:, 1] - y) ** 2
         k = int(np.argmin(d2))
-        return int(rows[k]) if d2[k] <= tolerance * tolerance else None
+        return int(rows[k]) if d2[k] <= _squared(tolerance) else None
 
     def nearest_segment(self, x: float, y: float, tolerance: float) -> int | None:
         """The row of the segment nearest (x, y) within `tolerance` mm (the topmost,
         i.e. the last drawn, of equally near ones), or None."""
-        if len(self.segments) == 0:
+        if len(self.segments) == 0 or self._outside(x, y, tolerance):
             return None
         if self._seg_grid is None:
             self._build()
@@ -106,9 +115,14 @@ class HitIndex:
             return None
         d2 = _distance2(self.segments[rows], x, y)
         best = d2.min()
-        if best > tolerance * tolerance:
+        if best > _squared(tolerance):
             return None
         return int(rows[d2 == best].max())
+
+
+def _squared(t: float) -> float:
+    """t * t, without overflowing for an absurd tolerance (no picture is 1e150 mm)."""
+    return min(float(t), 1e150) ** 2
 
 
 def _distance2(s: np.ndarray, x: float, y: float) -> np.ndarray:

@@ -453,6 +453,7 @@ class MainWindow(QMainWindow):
         QTimer.singleShot(0, self.paper.fit_picture)
 
     def closeEvent(self, event: QCloseEvent) -> None:
+        self.runner.cancel()        # a job left running would outlive the window
         self.stop_play()
         self.clock.end_busy()
         if self._persist:

@@ -36,6 +36,7 @@ class QtRunner:
         self._parent = parent
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="durer-job")
         self._running = False
+        self._cancel = threading.Event()
         self.dialog: QProgressDialog | None = None     # the last one, for tests
 
     @property
@@ -47,7 +48,7 @@ class QtRunner:
             raise Busy("another job is running")
         self._running = True
         state = {"done": 0, "total": 0}
-        cancel = threading.Event()
+        cancel = self._cancel = threading.Event()
 
         def progress(done, total):
             state["done"], state["total"] = done, total
@@ -89,5 +90,8 @@ class QtRunner:
             self._running = False
         return future.result()        # the job's result, or its exception raised here
 
-    def shutdown(self) -> None:
-        self._pool.shutdown(wait=True, cancel_futures=True)
+    def cancel(self) -> None:
+        """Stop the running job, if any, as its Cancel button would (the window
+        closing): the job raises Cancelled at its next progress report."""
+        if self._running:
+            self._cancel.set()

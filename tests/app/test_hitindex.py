@@ -66,3 +66,12 @@ def test_the_index_is_built_on_the_first_query_only():
     grid = index._dot_grid
     index.nearest_dot(50, 50, 1.0)
     assert index._dot_grid is grid is not None
+
+
+def test_a_huge_reach_or_a_far_query_is_no_error():
+    dots, segs = scene(0, 100, 100, 5)
+    index = HitIndex(dots, segs, 100.0)
+    with np.errstate(all="raise"):
+        assert index.nearest_dot(50, 50, 1e300) is not None
+        assert index.nearest_dot(-1e300, 50, 1.0) is None
+        assert index.nearest_segment(1e300, 1e300, 1.0) is None

@@ -121,3 +121,28 @@ def test_open_reads_the_file_on_the_worker_and_a_cancel_keeps_the_old_model(win,
     assert not win.open_model(str(path))
     assert win.current_drawing() is before
     assert "Open cancelled: nothing changed" in win.statusBar().currentMessage()
+
+
+def _busy_model():
+    rng = np.random.default_rng(0)
+    e = rng.integers(0, 2000, (40_000, 2))
+    return dc.Model(rng.uniform(-1, 1, (2000, 3)) + [0, 0, 4], e[e[:, 0] != e[:, 1]])
+
+
+def test_a_quick_change_made_during_a_slow_render_is_not_undone_by_it(win):
+    assert win.controller.show_model(_busy_model())
+    # while the exact render runs, the user picks float32 (a quick render, no worker)
+    QTimer.singleShot(150, lambda: win.set_precision("float32"))
+    assert not win.set_precision("exact")
+    assert win.controller.state.precision == "float32"
+    assert win.controls.precision_actions["float32"].isChecked()
+    assert "A later change came first" in win.statusBar().currentMessage()
+
+
+def test_closing_the_window_stops_its_job(win):
+    assert win.controller.show_model(_busy_model())
+    t = time.perf_counter()
+    QTimer.singleShot(150, win.close)
+    assert not win.set_precision("exact")
+    assert time.perf_counter() - t < 1.0          # the exact render takes seconds
+    assert not win.runner.running
