@@ -13,6 +13,8 @@ from hypothesis import strategies as st
 import durer_core as dc
 from durer_core.files import tagged
 
+from .solids import closed_parts
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -185,12 +187,12 @@ def test_every_shipped_model_loads_and_sits_in_front_of_the_eye(path):
         assert m.vertices[:, 2].min() < 0 < m.vertices[:, 2].max()    # eye-centred, as printed
     else:
         assert m.vertices[:, 2].min() > 0
-    # Closed solids: faces wind counter-clockwise seen from outside, i.e. each
-    # face normal points away from the centroid.
-    centre = m.vertices.mean(axis=0)
-    for f in m.faces:
-        p0, p1, p2 = m.vertices[f[:3]]
-        assert np.dot(np.cross(p1 - p0, p2 - p0), p0 - centre) > 0, (path.name, f.tolist())
+    # Faces wind counter-clockwise seen from outside: every face-bearing part is
+    # closed, each edge once each way, and encloses a positive volume (shapes that
+    # are not convex, like the lute, are why a centroid test would not do)
+    for part in closed_parts(m):
+        assert part.unpaired == [], (path.name, part.unpaired[:3])
+        assert part.volume > 0, (path.name, part.volume)
 
 
 def test_box_is_1_by_2_by_3():
