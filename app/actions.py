@@ -210,6 +210,9 @@ class Controls:
         m.addAction(self.open_action)
         self.recent_menu = QMenu("Open &Recent", self._window)
         m.addMenu(self.recent_menu)
+        self.models_menu = QMenu("&Models", self._window)
+        self.models_menu.setToolTipsVisible(True)
+        m.addMenu(self.models_menu)
         m.addAction(self.reload_action)
         m.addSeparator()
         m.addAction(self.save_action)
@@ -352,6 +355,20 @@ class Controls:
         clear = m.addAction("Clear list")
         clear.setEnabled(bool(files))
         clear.triggered.connect(self._intents.clear_recent)
+
+
+    def show_models(self, entries: list[tuple[str, str]]) -> None:
+        """File > Models: the shelf, as (label, path); each opens like a recent file."""
+        m = self.models_menu
+        m.clear()
+        for label, path in entries:
+            a = m.addAction(label)
+            a.setToolTip(path)
+            a.setStatusTip(path)
+            a.setData(path)
+            a.triggered.connect(lambda _=False, p=path: self._intents.open_model(p))
+        if not entries:
+            m.addAction("(no models found)").setEnabled(False)
 
 
 def _tick_one(actions: dict[str, QAction], key: str) -> None:

@@ -22,7 +22,7 @@ from PySide6.QtWidgets import QMainWindow, QMessageBox
 
 import durer_core as dc
 
-from . import dialogs, version, wrapping
+from . import dialogs, shelf, version, wrapping
 from . import settings as prefs
 from .actions import Controls, keyboard_html
 from .adapter import ControllerSignals
@@ -98,6 +98,7 @@ class MainWindow(QMainWindow):
         self.controls = Controls(self, self)
         self.controls.recent_menu.aboutToShow.connect(self.rebuild_recent_menu)
         self.rebuild_recent_menu()
+        self.controls.show_models(shelf.shelf())
 
         self.signals = ControllerSignals(controller, self)
         self.signals.rendering.connect(lambda r: self.clock.before_render(r.precision))
