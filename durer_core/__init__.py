@@ -7,6 +7,7 @@ Everything the app uses is named here; app/ never imports a submodule (a test ch
 """
 
 from .drawing import Drawing
+from .faces import feature_edge_indices, feature_edges
 from .files import (
                     MODEL_SUFFIXES,
                     SAVE_SUFFIXES,
@@ -27,6 +28,7 @@ from .view import View
 
 __all__ = ["Cancelled", "Drawing", "FileNote", "MAX_COORDINATE",
            "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
-           "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "cube", "frame_model",
+           "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "cube",
+           "feature_edge_indices", "feature_edges", "frame_model",
            "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render",
            "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model"]

@@ -134,6 +134,28 @@ class Model:
             raise ValueError(f"offset must be 3 finite numbers, got {o!r}")
         return self._moved(self.vertices + o)
 
+    def with_edges(self, edges) -> "Model":
+        """This model with `edges` : (m, 2) instead of its own; the vertices and the
+        faces, validated already, are shared (feature edges of 1e6 faces must not
+        pay for checking the faces again)."""
+        e = _as_index_array(edges, "edges")
+        if e.shape in ((0,), (0, 0)):
+            e = e.reshape(0, 2)
+        if e.ndim != 2 or e.shape[1] != 2:
+            raise ValueError(f"edges must have shape (m, 2), got {e.shape}")
+        _check_indices(e, len(self.vertices), "edge")
+        loops = e[:, 0] == e[:, 1]
+        if loops.any():
+            j = int(np.flatnonzero(loops)[0])
+            raise ValueError(f"edge {j} joins vertex {int(e[j, 0])} to itself")
+        m = object.__new__(Model)
+        object.__setattr__(m, "vertices", self.vertices)
+        object.__setattr__(m, "edges", _readonly(e))
+        object.__setattr__(m, "faces", self.faces)
+        object.__setattr__(m, "name", self.name)
+        object.__setattr__(m, "_max_abs", self._max_abs)
+        return m
+
     def _moved(self, v: np.ndarray) -> "Model":
         """This model with the coordinates v : (n, 3) float64 instead: only they are
         checked; the edges and faces, validated already and read-only, are shared (a

@@ -15,6 +15,7 @@ import numpy as np
 from .clip import LIMIT, Frame
 from .drawing import Drawing
 from .exact import render_exact
+from .faces import culled
 from .model import Model
 from .progress import report
 from .view import View
@@ -25,7 +26,8 @@ STRATEGIES = ("vertex", "edge")
 
 
 def render(model: Model, view: View | None = None, *, precision: str = "float64",
-           strategy: str = "vertex", progress=None) -> Drawing:
+           strategy: str = "vertex", progress=None,
+           cull_back_faces: bool = False) -> Drawing:
     """Project and clip `model` through `view` (default View()).
 
     precision : "float32", "float64" or "exact" (fractions.Fraction, correctly rounded)
@@ -33,6 +35,13 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
     progress  : None, or progress(done, total) -> bool | None, called as the render
                 goes (every few hundred edges in exact precision, at the start and the
                 end otherwise); returning False stops it with durer_core.Cancelled
+    cull_back_faces : draw only what faces the eye (Exercise 3.3): a face is visible
+                when (P0 - E) . n < 0, E the eye at the origin and n = (P1 - P0) x
+                (P2 - P0) (its Newell normal when P0, P1, P2 are collinear), decided
+                in `precision` (with Fractions in "exact"); edge-on is not visible.
+                An edge is drawn when one of its faces is visible or it belongs to
+                none; a vertex gets a dot when it belongs to a visible face, to a
+                face-less edge or to no edge.  A model with no faces is unaffected.
     Outputs are float64 in every precision.
     """
     if precision not in PRECISIONS:
@@ -42,14 +51,24 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
     if not isinstance(model, Model):
         raise TypeError(f"render() needs a Model, got {type(model).__name__}")
     view = View() if view is None else view
+    edges, kept, dotted = model.edges, None, None
+    if cull_back_faces and model.faces:
+        kept, dotted = culled(model, precision)
+        edges = edges.take(kept, axis=0)
     if precision == "exact":
-        parts = render_exact(model.vertices, model.edges, view, progress)
+        parts = render_exact(model.vertices, edges, view, progress)
     else:
-        total = len(model.vertices) + len(model.edges)
+        total = len(model.vertices) + len(edges)
         report(progress, 0, total)
-        parts = _render_float(model, view, precision, strategy)
+        parts = _render_float(model, edges, view, precision, strategy)
         report(progress, total, total)
     dots, dot_v, segs, seg_e, seg_c = parts
+    if kept is not None:
+        # the culled render numbered the kept edges 0, 1, ...: give back the model's
+        # own numbers (still ascending), and drop the dots of hidden vertices
+        seg_e = kept.take(seg_e)
+        show = dotted.take(dot_v)
+        dots, dot_v = dots[show], dot_v[show]
     return Drawing(dots, dot_v, segs, seg_e, seg_c, scale=view.scale)
 
 
@@ -79,8 +98,8 @@ def _scene_exponent(model: Model, view: View, precision: str) -> int:
     return 0
 
 
-def _render_float(model, view, precision, strategy):
-    vertices, edges = model.vertices, model.edges
+def _render_float(model, edges, view, precision, strategy):
+    vertices = model.vertices
     dtype = np.float32 if precision == "float32" else np.float64
     k = _scene_exponent(model, view, precision)
     f = Frame(view, dtype, k)

@@ -1,0 +1,180 @@
+"""Faces: which ones face the eye (Exercise 3.3) and which edges are worth drawing
+(section 3.3.1's "outlines and sharp edges").
+
+Faces are ragged, so everything here works on one flat layout: `flat` (every face's
+vertex indices, one face after another), `starts` (where each face begins) and
+`counts`; a face's side i runs from flat[i] to nxt[i], the next vertex of the same
+face.  Edges meet faces through their unordered vertex pair, as one int64 key
+lo * n + hi.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+from .model import Model
+
+
+class _Runs:
+    """The flat layout of model.faces."""
+
+    def __init__(self, model: Model):
+        faces = model.faces
+        self.n = len(model.vertices)
+        self.counts = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
+        self.flat = np.concatenate(faces) if faces else np.zeros(0, np.int64)
+        ends = np.cumsum(self.counts)
+        self.starts = ends - self.counts
+        self.face_of = np.repeat(np.arange(len(faces), dtype=np.int64), self.counts)
+        self.nxt = np.arange(1, len(self.flat) + 1, dtype=np.int64)
+        self.nxt[ends - 1] = self.starts              # the last vertex closes the face
+        a, b = self.flat, self.flat.take(self.nxt)
+        self.side_keys = np.minimum(a, b) * self.n + np.maximum(a, b)
+
+
+def _edge_keys(edges: np.ndarray, n: int) -> np.ndarray:
+    return edges.min(axis=1) * n + edges.max(axis=1)
+
+
+def _scaled(vertices: np.ndarray, dtype) -> np.ndarray:
+    """The vertices times a power of two that brings the largest to [0.5, 1): the
+    signs and directions of the cross and dot products below do not change (barring
+    underflow), and products of three coordinates cannot overflow near 1e300."""
+    m = float(np.abs(vertices).max()) if vertices.size else 0.0
+    k = -math.frexp(m)[1] if m > 0 else 0
+    return np.ldexp(vertices, k).astype(dtype)
+
+
+def _newell(p: np.ndarray, r: _Runs) -> np.ndarray:
+    """(f, 3) Newell normals: the sum over each face of (Pi - P0) x (Pi+1 - P0),
+    which is twice the polygon's vector area (taken about P0 to lose less to
+    rounding than about the origin)."""
+    if not len(r.flat):
+        return np.zeros((0, 3), p.dtype)
+    p0 = p.take(r.flat.take(r.starts.take(r.face_of)), axis=0)
+    a = p.take(r.flat, axis=0) - p0
+    b = p.take(r.flat.take(r.nxt), axis=0) - p0
+    return np.add.reduceat(np.cross(a, b), r.starts, axis=0)
+
+
+def _visible_faces_float(model: Model, r: _Runs, dtype) -> np.ndarray:
+    """(f,) bool: (P0 - E) . n < 0 with E = 0 and n = (P1 - P0) x (P2 - P0), or the
+    Newell normal where the first three vertices are collinear (n = 0)."""
+    p = _scaled(model.vertices, dtype)
+    p0 = p.take(r.flat.take(r.starts), axis=0)
+    n = np.cross(p.take(r.flat.take(r.starts + 1), axis=0) - p0,
+                 p.take(r.flat.take(r.starts + 2), axis=0) - p0)
+    flat0 = ~n.any(axis=1)
+    if flat0.any():
+        n[flat0] = _newell(p, r)[flat0]
+    return np.einsum("ij,ij->i", p0, n) < 0
+
+
+def _visible_faces_exact(model: Model) -> np.ndarray:
+    """The same rule decided with Fractions (a loop per face: the exact oracle)."""
+    pts = model.vertices.tolist()
+    out = np.zeros(len(model.faces), dtype=bool)
+    for k, face in enumerate(model.faces):
+        q = [tuple(Fraction(c) for c in pts[i]) for i in face.tolist()]
+        p0 = q[0]
+        n = _cross(_sub(q[1], p0), _sub(q[2], p0))
+        if not any(n):
+            n = (Fraction(0),) * 3
+            for a, b in zip(q[1:], q[2:], strict=False):
+                n = tuple(x + y for x, y in zip(n, _cross(_sub(a, p0), _sub(b, p0)),
+                                                 strict=True))
+        out[k] = sum(x * y for x, y in zip(p0, n, strict=True)) < 0
+    return out
+
+
+def _sub(a, b):
+    return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
+
+
+def _cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def culled(model: Model, precision: str) -> tuple[np.ndarray, np.ndarray]:
+    """(edges kept : ascending int64 indices, vertices that may get a dot : (n,) bool)
+    under back-face culling.  The caller handles a model with no faces."""
+    r = _Runs(model)
+    if precision == "exact":
+        vis = _visible_faces_exact(model)
+    else:
+        vis = _visible_faces_float(model, r,
+                                   np.float32 if precision == "float32" else np.float64)
+    keys = _edge_keys(model.edges, r.n)
+    side_vis = vis.take(r.face_of)
+    shown_keys = np.unique(r.side_keys[side_vis])
+    all_keys = np.unique(r.side_keys)
+    faceless = ~_member(keys, all_keys)
+    keep = faceless | _member(keys, shown_keys)
+    dot = np.zeros(r.n, dtype=bool)
+    dot[r.flat[side_vis]] = True
+    dot[model.edges[faceless].ravel()] = True
+    on_edge = np.zeros(r.n, dtype=bool)
+    on_edge[model.edges.ravel()] = True
+    dot |= ~on_edge
+    return np.flatnonzero(keep), dot
+
+
+def _member(keys: np.ndarray, sorted_unique: np.ndarray) -> np.ndarray:
+    """keys in sorted_unique, by binary search."""
+    if not len(sorted_unique):
+        return np.zeros(len(keys), dtype=bool)
+    pos = np.minimum(np.searchsorted(sorted_unique, keys), len(sorted_unique) - 1)
+    return sorted_unique.take(pos) == keys
+
+
+def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
+    """Ascending indices of the edges feature_edges keeps (see there)."""
+    try:
+        a = float(angle)
+    except (TypeError, ValueError):
+        raise ValueError(f"the feature angle must be a number of degrees, got {angle!r}") \
+            from None
+    if not (math.isfinite(a) and 0 <= a < 180):
+        raise ValueError(f"the feature angle must be at least 0 and less than 180 "
+                         f"degrees, got {angle!r}")
+    m = len(model.edges)
+    if not model.faces or not m:
+        return np.arange(m, dtype=np.int64)
+    r = _Runs(model)
+    order = np.argsort(r.side_keys, kind="stable")
+    skeys = r.side_keys.take(order)
+    uniq, first, count = np.unique(skeys, return_index=True, return_counts=True)
+    keys = _edge_keys(model.edges, r.n)
+    pos = np.minimum(np.searchsorted(uniq, keys), len(uniq) - 1)
+    found = uniq.take(pos) == keys
+    two = found & (count.take(pos) == 2)
+    # every edge is kept except one shared by exactly two faces that lie in one plane
+    keep = ~two
+    j = np.flatnonzero(two)
+    f1 = r.face_of.take(order.take(first.take(pos.take(j))))
+    f2 = r.face_of.take(order.take(first.take(pos.take(j)) + 1))
+    normals = _newell(_scaled(model.vertices, np.float64), r)
+    n1, n2 = normals.take(f1, axis=0), normals.take(f2, axis=0)
+    # the angle between the normals' lines (|cos|, so the winding does not matter),
+    # as atan2(|n1 x n2|, |n1 . n2|): unlike acos it is accurate near 0
+    cross = np.linalg.norm(np.cross(n1, n2), axis=1)
+    dot = np.abs(np.einsum("ij,ij->i", n1, n2))
+    theta = np.degrees(np.arctan2(cross, dot))
+    # a face with no area has no plane to compare; the same face twice is not a fold
+    flat = (theta <= a) & (f1 != f2) & n1.any(axis=1) & n2.any(axis=1)
+    keep[j] = ~flat
+    return np.flatnonzero(keep)
+
+
+def feature_edges(model: Model, angle: float = 1.0) -> Model:
+    """A new Model with only the edges worth drawing: every edge except those shared
+    by exactly two faces whose planes meet at `angle` degrees or less (a
+    triangulation's diagonals, for the default 1).  Boundary edges (one face), edges
+    of three or more faces and edges of no face stay; vertices and faces are kept.
+    The normals are compared without their sign, so a mesh wound inconsistently
+    gives the same answer.  angle outside [0, 180), or not finite: ValueError."""
+    keep = feature_edge_indices(model, angle)
+    return model.with_edges(model.edges.take(keep, axis=0))
