@@ -13,6 +13,7 @@ if __name__ == "__main__":
     quick = sys.argv[1:2] == ["--quick"]
     runs = [["bench_render.py"] + (["--quick"] if quick else []),
             ["bench_load.py"],
+            ["bench_faces.py"],
             ["bench_window.py"] + (["--sizes", "1000,10000"] if quick else []),
             ["bench_trade.py", "--plot", PLOT] + (["--quick"] if quick else [])]
     rc = 0

@@ -54,10 +54,25 @@ def _newell(p: np.ndarray, r: _Runs) -> np.ndarray:
     rounding than about the origin)."""
     if not len(r.flat):
         return np.zeros((0, 3), p.dtype)
+    if (r.counts == 3).all():            # a triangle's is its one cross product
+        t = r.flat.reshape(-1, 3)
+        p0 = p.take(t[:, 0], axis=0)
+        return _cross_rows(p.take(t[:, 1], axis=0) - p0, p.take(t[:, 2], axis=0) - p0)
     p0 = p.take(r.flat.take(r.starts.take(r.face_of)), axis=0)
     a = p.take(r.flat, axis=0) - p0
     b = p.take(r.flat.take(r.nxt), axis=0) - p0
-    return np.add.reduceat(np.cross(a, b), r.starts, axis=0)
+    return np.add.reduceat(_cross_rows(a, b), r.starts, axis=0)
+
+
+def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(k, 3) row-wise a x b, by columns (np.cross is several times slower)."""
+    ax, ay, az = a.T
+    bx, by, bz = b.T
+    out = np.empty_like(a)
+    np.subtract(ay * bz, az * by, out=out[:, 0])
+    np.subtract(az * bx, ax * bz, out=out[:, 1])
+    np.subtract(ax * by, ay * bx, out=out[:, 2])
+    return out
 
 
 def _visible_faces_float(model: Model, r: _Runs, dtype) -> np.ndarray:
@@ -65,8 +80,8 @@ def _visible_faces_float(model: Model, r: _Runs, dtype) -> np.ndarray:
     Newell normal where the first three vertices are collinear (n = 0)."""
     p = _scaled(model.vertices, dtype)
     p0 = p.take(r.flat.take(r.starts), axis=0)
-    n = np.cross(p.take(r.flat.take(r.starts + 1), axis=0) - p0,
-                 p.take(r.flat.take(r.starts + 2), axis=0) - p0)
+    n = _cross_rows(p.take(r.flat.take(r.starts + 1), axis=0) - p0,
+                    p.take(r.flat.take(r.starts + 2), axis=0) - p0)
     flat0 = ~n.any(axis=1)
     if flat0.any():
         n[flat0] = _newell(p, r)[flat0]
@@ -107,12 +122,14 @@ def culled(model: Model, precision: str) -> tuple[np.ndarray, np.ndarray]:
     else:
         vis = _visible_faces_float(model, r,
                                    np.float32 if precision == "float32" else np.float64)
-    keys = _edge_keys(model.edges, r.n)
     side_vis = vis.take(r.face_of)
-    shown_keys = np.unique(r.side_keys[side_vis])
-    all_keys = np.unique(r.side_keys)
-    faceless = ~_member(keys, all_keys)
-    keep = faceless | _member(keys, shown_keys)
+    order, first, count, pos, found = _sides_of_edges(model, r)
+    # how many visible sides each run of equal keys holds, from one cumulative sum
+    seen = np.concatenate(([0], np.cumsum(side_vis.take(order))))
+    start = first.take(pos)
+    shown = found & (seen.take(start + count.take(pos)) > seen.take(start))
+    faceless = ~found
+    keep = faceless | shown
     dot = np.zeros(r.n, dtype=bool)
     dot[r.flat[side_vis]] = True
     dot[model.edges[faceless].ravel()] = True
@@ -122,12 +139,18 @@ def culled(model: Model, precision: str) -> tuple[np.ndarray, np.ndarray]:
     return np.flatnonzero(keep), dot
 
 
-def _member(keys: np.ndarray, sorted_unique: np.ndarray) -> np.ndarray:
-    """keys in sorted_unique, by binary search."""
-    if not len(sorted_unique):
-        return np.zeros(len(keys), dtype=bool)
-    pos = np.minimum(np.searchsorted(sorted_unique, keys), len(sorted_unique) - 1)
-    return sorted_unique.take(pos) == keys
+def _sides_of_edges(model: Model, r: _Runs):
+    """Which faces' sides each edge is, by one sort of the sides' keys: (order of the
+    sides, start of each run of one key in that order, the run's length, for each
+    edge the run it looks up, whether that run is its key)."""
+    order = np.argsort(r.side_keys)
+    skeys = r.side_keys.take(order)
+    first = np.flatnonzero(np.concatenate(([True], skeys[1:] != skeys[:-1])))
+    uniq = skeys.take(first)
+    count = np.diff(np.append(first, len(skeys)))
+    keys = _edge_keys(model.edges, r.n)
+    pos = np.minimum(np.searchsorted(uniq, keys), len(uniq) - 1)
+    return order, first, count, pos, uniq.take(pos) == keys
 
 
 def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
@@ -144,12 +167,7 @@ def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
     if not model.faces or not m:
         return np.arange(m, dtype=np.int64)
     r = _Runs(model)
-    order = np.argsort(r.side_keys, kind="stable")
-    skeys = r.side_keys.take(order)
-    uniq, first, count = np.unique(skeys, return_index=True, return_counts=True)
-    keys = _edge_keys(model.edges, r.n)
-    pos = np.minimum(np.searchsorted(uniq, keys), len(uniq) - 1)
-    found = uniq.take(pos) == keys
+    order, first, count, pos, found = _sides_of_edges(model, r)
     two = found & (count.take(pos) == 2)
     # every edge is kept except one shared by exactly two faces that lie in one plane
     keep = ~two
@@ -160,7 +178,7 @@ def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
     n1, n2 = normals.take(f1, axis=0), normals.take(f2, axis=0)
     # the angle between the normals' lines (|cos|, so the winding does not matter),
     # as atan2(|n1 x n2|, |n1 . n2|): unlike acos it is accurate near 0
-    cross = np.linalg.norm(np.cross(n1, n2), axis=1)
+    cross = np.sqrt(np.square(_cross_rows(n1, n2)).sum(axis=1))
     dot = np.abs(np.einsum("ij,ij->i", n1, n2))
     theta = np.degrees(np.arctan2(cross, dot))
     # a face with no area has no plane to compare; the same face twice is not a fold

@@ -1,0 +1,76 @@
+"""How long the face features take on 1e6 faces (run: .venv/bin/python bench/bench_faces.py).
+
+Two meshes of 1e6 faces each, made afresh:
+  grid-tri   a flat 500 x 1000 grid of squares split in triangles (every diagonal and
+             every inner edge coplanar: only the boundary is a feature edge)
+  sphere-q   a UV sphere of 1000 x 1000 quads, open at the poles (every fold under
+             0.4 degrees: only the two rims remain)
+and prints the best of three times of dc.feature_edges (angle 1) and of
+dc.render(..., cull_back_faces=True) beside a plain render.  The target is 2 s for
+feature_edges.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import time
+
+import numpy as np
+
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+import durer_core as dc  # noqa: E402
+from durer_core.model import FaceRuns  # noqa: E402
+
+
+def _edges_of(flat, k):
+    f = flat.reshape(-1, k)
+    sides = np.stack([f, np.roll(f, -1, axis=1)], axis=2).reshape(-1, 2)
+    return np.unique(np.sort(sides, axis=1), axis=0)
+
+
+def grid_tri(nx=500, ny=1000):
+    x, y = np.meshgrid(np.linspace(-0.4, 0.4, nx + 1), np.linspace(-0.4, 0.4, ny + 1),
+                       indexing="ij")
+    v = np.column_stack([x.ravel(), y.ravel(), np.full(x.size, 3.0)])
+    idx = np.arange(x.size).reshape(nx + 1, ny + 1)
+    a, b = idx[:-1, :-1].ravel(), idx[1:, :-1].ravel()
+    c, d = idx[1:, 1:].ravel(), idx[:-1, 1:].ravel()
+    flat = np.stack([np.column_stack([a, c, b]), np.column_stack([a, d, c])], 1).ravel()
+    return dc.Model(v, _edges_of(flat, 3), FaceRuns(flat, np.full(len(flat) // 3, 3)))
+
+
+def sphere_quads(nu=1000, nv=1000):
+    u = np.linspace(0, 2 * np.pi, nu, endpoint=False)
+    t = np.linspace(0.01, np.pi - 0.01, nv + 1)
+    uu, tt = np.meshgrid(u, t, indexing="ij")
+    v = np.column_stack([np.sin(tt).ravel() * np.cos(uu).ravel(),
+                         np.sin(tt).ravel() * np.sin(uu).ravel(),
+                         np.cos(tt).ravel() + 3.0])
+    idx = np.arange(v.shape[0]).reshape(nu, nv + 1)
+    nxt = np.roll(idx, -1, axis=0)
+    flat = np.column_stack([idx[:, :-1].ravel(), idx[:, 1:].ravel(),
+                            nxt[:, 1:].ravel(), nxt[:, :-1].ravel()]).ravel()
+    return dc.Model(v, _edges_of(flat, 4), FaceRuns(flat, np.full(len(flat) // 4, 4)))
+
+
+def best(f, n=3):
+    out = []
+    for _ in range(n):
+        t0 = time.perf_counter()
+        f()
+        out.append(time.perf_counter() - t0)
+    return min(out)
+
+
+if __name__ == "__main__":
+    print(f"{'mesh':<10} {'faces':>9} {'edges':>9} {'feature_edges':>14} "
+          f"{'kept':>9} {'render':>8} {'culled':>8}")
+    for name, make in (("grid-tri", grid_tri), ("sphere-q", sphere_quads)):
+        m = make()
+        kept = len(dc.feature_edges(m).edges)
+        tf = best(lambda m=m: dc.feature_edges(m))
+        tr = best(lambda m=m: dc.render(m))
+        tc = best(lambda m=m: dc.render(m, cull_back_faces=True))
+        print(f"{name:<10} {len(m.faces):>9,} {len(m.edges):>9,} {tf:>13.2f}s "
+              f"{kept:>9,} {tr:>7.2f}s {tc:>7.2f}s", flush=True)
