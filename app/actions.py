@@ -79,6 +79,7 @@ class Intents(Protocol):
     def zoom_by(self, factor: float) -> None: ...
     def set_option(self, name: str, on: bool) -> None: ...
     def set_style(self, name: str) -> None: ...
+    def feature_angle_dialog(self) -> None: ...
     def frame_model(self) -> bool: ...
     def set_keep_file_coordinates(self, keep: bool) -> bool: ...
     def view_dialog(self) -> None: ...
@@ -157,6 +158,17 @@ class Controls:
         self.segments_action = self._action("Show &segments",
                                             lambda on: i.set_option("segments", on), "S",
                                             "Show the projected edges", checkable=True)
+        self.cull_action = self._action("&Cull back faces",
+                                        lambda on: i.set_option("cull", on), None,
+                                        "Draw only the faces that face the eye "
+                                        "(Exercise 3.3)", checkable=True)
+        self.features_action = self._action("&Feature edges only",
+                                            lambda on: i.set_option("features", on), None,
+                                            "Hide the edges between two coplanar faces "
+                                            "(a triangulation's diagonals)", checkable=True)
+        self.feature_angle_action = self._action("Feature &angle…", i.feature_angle_dialog,
+                                                 None, "How far from flat two faces may "
+                                                 "be and still count as one plane")
         self.frame_action = self._action("F&rame model", i.frame_model, "Ctrl+F",
                                          "Move the model (translate only) so that it sits "
                                          "in front of the eye and fills ~80 % of the window")
@@ -224,6 +236,9 @@ class Controls:
         m.addSeparator()
         m.addAction(self.dots_action)
         m.addAction(self.segments_action)
+        m.addAction(self.cull_action)
+        m.addAction(self.features_action)
+        m.addAction(self.feature_angle_action)
         sm = m.addMenu("Drawing s&tyle")
         for a in self.style_actions.values():
             sm.addAction(a)
@@ -306,6 +321,8 @@ class Controls:
         _set_checked(self.keep_coords_action, controller.keep_file_coordinates)
         _set_checked(self.dots_action, controller.options["dots"])
         _set_checked(self.segments_action, controller.options["segments"])
+        _set_checked(self.cull_action, controller.options["cull"])
+        _set_checked(self.features_action, controller.options["features"])
         _tick_one(self.style_actions, controller.style)
         if self.plane_box.currentText() != controller.plane:
             self.plane_box.blockSignals(True)

@@ -16,7 +16,7 @@ import sys
 
 import durer_core as dc
 
-from .controller import Controller
+from .controller import NO_FACES, Controller
 from .formats import PICTURE_SUFFIXES, suffix_list
 from .messages import describe_file_error
 from .viewstate import DEFAULT_STEP, LOAD_ERRORS, ViewState, drawing_to_json
@@ -62,6 +62,14 @@ def build_parser() -> argparse.ArgumentParser:
                         "exactly as N clicks of Rotate would")
     p.add_argument("--precision", choices=dc.PRECISIONS, default="float64",
                    help="the renderer's arithmetic (default float64)")
+    p.add_argument("--cull-back-faces", action="store_true",
+                   help="draw only the faces that face the eye (Exercise 3.3)")
+    p.add_argument("--feature-edges", action="store_true",
+                   help="hide the edges between two faces coplanar within the feature "
+                        "angle")
+    p.add_argument("--feature-angle", type=float, default=None, metavar="DEG",
+                   help="the feature angle in degrees, 0 <= DEG < 180 (default 1); "
+                        "implies --feature-edges")
     out = p.add_mutually_exclusive_group()
     out.add_argument("--snapshot", metavar="FILE",
                      help="render the window (1200x900 px, fitted) offscreen to FILE "
@@ -79,6 +87,11 @@ def parse_args(argv) -> argparse.Namespace:
         if suffix not in PICTURE_SUFFIXES:
             raise UsageError(f"--snapshot {args.snapshot}: the file must end in "
                              f"{suffix_list()}")
+    if args.feature_angle is not None:
+        try:
+            dc.feature_edge_indices(dc.cube(), args.feature_angle)   # the core's check
+        except ValueError as e:
+            raise UsageError(f"--feature-angle {args.feature_angle:g}: {e}") from None
     if abs(args.rotate) > MAX_ROTATE:
         raise UsageError(f"--rotate {args.rotate}: at most {MAX_ROTATE:,} steps either way")
     return args
@@ -89,7 +102,10 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
     --rotate in --plane (as that many clicks), in --precision, rendered once.  A model
     the core cannot draw fails here, before any window."""
     who = args.model or "cube"
-    state = ViewState(precision=args.precision)
+    angle = args.feature_angle
+    state = ViewState(precision=args.precision, cull=args.cull_back_faces,
+                      features=args.feature_edges or angle is not None,
+                      feature_angle=1.0 if angle is None else angle)
     if args.model:
         try:
             state.loaded, notes = dc.load_model_with_notes(args.model)
@@ -98,6 +114,8 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
         state.path, state.notes = os.path.abspath(args.model), tuple(notes)
         for note in notes:
             print(f"{PROG}: note: {note}", file=sys.stderr)
+    if state.cull and not state.loaded.faces:
+        print(f"{PROG}: note: {state.name}: {NO_FACES}", file=sys.stderr)
     state.place(keep_file_coordinates)
     if state.place_error:
         print(f"{PROG}: note: {state.name} is drawn in its file's coordinates: "
@@ -248,6 +266,13 @@ def open_window(args):
     window = MainWindow(controller)          # the remembered plane, step and toggles...
     if args.plane:
         window.set_plane(args.plane)         # ...but a --plane given now wins
+    c = window.controller                    # and so do the face options given now
+    if args.feature_angle is not None:
+        c.set_feature_angle(args.feature_angle)
+    if args.feature_edges or args.feature_angle is not None:
+        c.set_option("features", True)
+    if args.cull_back_faces:
+        c.set_option("cull", True)
     path = controller.state.path
     if path:
         prefs.add_recent_file(path)

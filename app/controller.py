@@ -42,8 +42,13 @@ def run_here(job, title: str = ""):
     return job(None)
 
 
-#: The display options set_option takes, and their defaults.
-OPTIONS = {"dots": True, "segments": True}
+#: The display options set_option takes, and their defaults.  "cull" (Cull back
+#: faces) and "features" (Feature edges only) change the Drawing, so they re-render.
+OPTIONS = {"dots": True, "segments": True, "cull": False, "features": False}
+#: The options that are the ViewState's (rendered), not only the canvas's.
+RENDERED_OPTIONS = ("cull", "features")
+#: What culling says of a model without faces (status bar; stderr on the CLI).
+NO_FACES = "this model has no faces: culling changes nothing"
 
 #: How the canvas draws (app/layers.py): "auto" picks the book's look for small
 #: pictures and a light one (1 px lines, small dots) for big ones.
@@ -135,6 +140,7 @@ class Controller:
         self.set_plane(plane)
         self.step = DEFAULT_STEP
         self.options = dict(OPTIONS)
+        self.options.update(cull=state.cull, features=state.features)
         self.style = "auto"
         #: runner(job, title) -> job(progress)'s result (or its exception, raised);
         #: the window installs one that keeps itself alive meanwhile (app/worker.py)
@@ -289,13 +295,52 @@ class Controller:
         state.precision = precision
         return self._adopt(state)
 
-    def set_option(self, name: str, on: bool) -> None:
-        """A display option (OPTIONS): what the canvas shows of the same Drawing."""
+    def set_option(self, name: str, on: bool) -> bool:
+        """A display option (OPTIONS): dots and segments are what the canvas shows of
+        the same Drawing; cull and features render a new one, adopted only if the
+        core accepts it.  False when refused."""
         if name not in self.options:
             raise ValueError(f"option must be one of {', '.join(self.options)}, got {name!r}")
+        if name in RENDERED_OPTIONS:
+            if getattr(self.state, name) == bool(on):
+                return True
+            state = self.state.copy()
+            setattr(state, name, bool(on))
+            message = ""
+            if name == "cull" and on and not state.loaded.faces:
+                message = NO_FACES
+            if not self._adopt(state, message, 10000 if message else 0):
+                self._announce(Changed("options"))       # the tick goes back
+                return False
+            self.options[name] = bool(on)
+            self._announce(Changed("options"))
+            return True
         if self.options[name] != bool(on):
             self.options[name] = bool(on)
             self._announce(Changed("options"))
+        return True
+
+    @property
+    def feature_angle(self) -> float:
+        return self.state.feature_angle
+
+    def set_feature_angle(self, degrees: float) -> bool:
+        """Feature edges only hides an edge whose two faces are coplanar within
+        `degrees` (0 <= degrees < 180, the core's rule); refused (False) otherwise."""
+        try:
+            degrees = float(degrees)
+            dc.feature_edge_indices(dc.cube(), degrees)         # the core's check
+        except (TypeError, ValueError) as e:
+            self._announce(Refusal(None, str(e), f"Feature angle not changed: {e}", 10000))
+            return False
+        if degrees == self.state.feature_angle:
+            return True
+        state = self.state.copy()
+        state.feature_angle = degrees
+        if not self._adopt(state, f"Feature angle {degrees:g}°", 5000):
+            return False
+        self._announce(Changed("options"))
+        return True
 
     def set_style(self, name: str) -> None:
         """How the canvas draws the same Drawing (STYLES)."""

@@ -89,7 +89,8 @@ def rotate_settings() -> tuple[str | None, float | None, dict[str, bool]]:
         step = float(s.value("step"))
     except (TypeError, ValueError):
         step = None
-    options = {k[len("show_"):]: get_bool(k) for k in ("show_dots", "show_segments")
+    options = {k[len("show_"):]: get_bool(k)
+               for k in ("show_dots", "show_segments", "show_cull", "show_features")
                if s.contains(k)}
     return (plane if isinstance(plane, str) else None), step, options
 
@@ -100,3 +101,15 @@ def set_rotate_settings(plane: str, step: float, options: dict[str, bool]) -> No
     s.setValue("step", repr(float(step)))
     for name, on in options.items():
         s.setValue(f"show_{name}", bool(on))
+
+
+def feature_angle() -> float | None:
+    """View > Feature angle as the user left it (None: never set, or unreadable)."""
+    try:
+        return float(settings().value("feature_angle"))
+    except (TypeError, ValueError):
+        return None
+
+
+def set_feature_angle(degrees: float) -> None:
+    settings().setValue("feature_angle", repr(float(degrees)))

@@ -51,6 +51,13 @@ class ViewState:
     place_error: str = ""
     #: what reading `path` tolerated (dc.FileNote each), for the status bar
     notes: tuple = ()
+    #: View > Cull back faces (Exercise 3.3) and Feature edges only, with its angle
+    cull: bool = False
+    features: bool = False
+    feature_angle: float = 1.0
+    #: (loaded model, angle, kept edge indices): the feature edges are the loaded
+    #: shape's, found once, not again on every rotate click (copies share it)
+    feature_cache: tuple | None = None
 
     @property
     def name(self) -> str:
@@ -113,12 +120,30 @@ class ViewState:
     def displayed(self) -> dc.Model:
         return self.rotation.apply(self.placed())
 
+    def feature_edges(self):
+        """The indices of the loaded model's feature edges at feature_angle (raises
+        the core's ValueError for a bad angle)."""
+        c = self.feature_cache
+        if c is None or c[0] is not self.loaded or c[1] != self.feature_angle:
+            kept = dc.feature_edge_indices(self.loaded, self.feature_angle)
+            self.feature_cache = c = (self.loaded, self.feature_angle, kept)
+        return c[2]
+
     def render(self, progress=None) -> tuple[dc.Drawing, dc.Model, float]:
         """(drawing, displayed model, seconds).  Raises the core's ValueError, and
         dc.Cancelled when progress(done, total) returns False."""
         t0 = time.perf_counter()
         shown = self.displayed()
-        d = dc.render(shown, self.view, precision=self.precision, progress=progress)
+        drawn, kept = shown, None
+        if self.features:
+            kept = self.feature_edges()
+            drawn = shown.with_edges(shown.edges.take(kept, axis=0))
+        d = dc.render(drawn, self.view, precision=self.precision, progress=progress,
+                      cull_back_faces=self.cull)
+        if kept is not None:
+            # number the segments as the shown model's edges, for tooltips and Save
+            d = dc.Drawing(d.dots, d.dot_vertices, d.segments,
+                           kept.take(d.segment_edges), d.segment_clipped, d.scale)
         b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
         if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
             # the core promises finite output; never let a NaN reach the screen

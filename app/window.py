@@ -18,7 +18,7 @@ import time
 
 from PySide6.QtCore import QEvent, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QCloseEvent
-from PySide6.QtWidgets import QMainWindow, QMessageBox
+from PySide6.QtWidgets import QInputDialog, QMainWindow, QMessageBox
 
 import durer_core as dc
 
@@ -138,6 +138,9 @@ class MainWindow(QMainWindow):
             self.controller.set_plane(plane)
         if step is not None and parse_step(repr(step)) is not None:
             self.controller.set_step(step)
+        angle = prefs.feature_angle()
+        if angle is not None and angle != self.controller.feature_angle:
+            self.controller.set_feature_angle(angle)
         for name, on in options.items():
             self.controller.set_option(name, on)
 
@@ -145,6 +148,7 @@ class MainWindow(QMainWindow):
         if self._persist:
             c = self.controller
             prefs.set_rotate_settings(c.plane, c.step, c.options)
+            prefs.set_feature_angle(c.feature_angle)
 
     @classmethod
     def from_model(cls, model: dc.Model, persist: bool = False) -> "MainWindow":
@@ -331,6 +335,14 @@ class MainWindow(QMainWindow):
 
     def set_style(self, name: str) -> None:
         self.controller.set_style(name)
+
+    def feature_angle_dialog(self) -> None:
+        """View > Feature angle…: the angle below which two faces count as one plane."""
+        degrees, ok = QInputDialog.getDouble(
+            self, "Feature angle", "Hide an edge whose two faces are coplanar within "
+            "(degrees):", self.controller.feature_angle, 0.0, 179.99, 2)
+        if ok:
+            self.controller.set_feature_angle(degrees)
 
     def frame_model(self) -> bool:
         return self.controller.frame()
