@@ -16,7 +16,7 @@ import sys
 
 import durer_core as dc
 
-from .controller import NO_FACES, Controller
+from .controller import NO_FACES, STYLES, Controller
 from .formats import PICTURE_SUFFIXES, suffix_list
 from .messages import describe_file_error
 from .viewstate import DEFAULT_STEP, LOAD_ERRORS, ViewState, drawing_to_json
@@ -70,6 +70,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--feature-angle", type=float, default=None, metavar="DEG",
                    help="the feature angle in degrees, 0 <= DEG < 180 (default 1); "
                         "implies --feature-edges")
+    p.add_argument("--style", choices=STYLES, default="auto",
+                   help="how dots and segments are drawn: the book's look, the light one "
+                        "of big models, or auto (by size; the default)")
     out = p.add_mutually_exclusive_group()
     out.add_argument("--snapshot", metavar="FILE",
                      help="render the window (1200x900 px, fitted) offscreen to FILE "
@@ -128,10 +131,12 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
             raise Failure(f"{who}: --rotate {args.rotate}: cannot rotate it that far: "
                           f"{e}") from None
     try:
-        return Controller.from_state(state, keep_file_coordinates=keep_file_coordinates,
-                                     plane=args.plane or "xy")
+        c = Controller.from_state(state, keep_file_coordinates=keep_file_coordinates,
+                                  plane=args.plane or "xy")
     except ValueError as e:
         raise Failure(f"{who}: cannot draw it: {e}") from None
+    c.set_style(args.style)
+    return c
 
 
 def write_json(controller: Controller, path: str) -> None:

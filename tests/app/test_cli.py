@@ -358,3 +358,20 @@ def test_notes_go_to_stderr_and_the_exit_is_still_0(tmp_path, capsys):
         f"durer: note: {model}:17: 2 lines, from this one on, after the last row the header "
         f"counts are ignored"]
     assert json.loads((tmp_path / "d.json").read_text())["model"] == "vcg-extra-values"
+
+
+def test_style_draws_the_snapshot_in_the_look_asked_for(tmp_path):
+    shots = {}
+    for look in ("book", "light"):
+        out = tmp_path / f"{look}.png"
+        r = run_main("--style", look, "--snapshot", str(out),
+                     env=headless_env(QT_QPA_PLATFORM="offscreen"))
+        assert r.returncode == 0, r.stderr
+        shots[look] = QImage(str(out))
+    # the book's plum dots are in the one and not in the other
+    def plum(img):
+        return sum(img.pixelColor(x, y) == QColor("plum")
+                   for x in range(0, img.width(), 2) for y in range(0, img.height(), 2))
+    assert plum(shots["book"]) > 100 and plum(shots["light"]) == 0
+    r = run_main("--style", "fancy", "--export-json", "-")
+    assert r.returncode == 2 and "--style" in one_line_error(r.stderr)
