@@ -183,8 +183,9 @@ def test_models_directory_has_the_exercise_models():
 def test_every_shipped_model_loads_and_sits_in_front_of_the_eye(path):
     m = dc.load_model(path)
     assert len(m.vertices) and len(m.edges)
-    if path.name == "book-sample.durer":
-        assert m.vertices[:, 2].min() < 0 < m.vertices[:, 2].max()    # eye-centred, as printed
+    if path.name in ("book-sample.durer", "spot.obj"):
+        # eye-centred, as printed or as distributed: the window places them
+        assert m.vertices[:, 2].min() < 0 < m.vertices[:, 2].max()
     else:
         assert m.vertices[:, 2].min() > 0
     # Faces wind counter-clockwise seen from outside: every face-bearing part is
