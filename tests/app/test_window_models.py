@@ -3,6 +3,7 @@
 from pathlib import Path
 
 import pytest
+from PySide6.QtWidgets import QMenu
 
 import durer_core as dc
 from app import shelf
@@ -24,7 +25,9 @@ def test_the_menu_lists_every_shipped_model_by_name_sorted(window):
     assert ("lute", str(MODELS / "lute.durer")) in listed
     # the book's sample file has no name: its stem stands in
     assert ("book-sample", str(MODELS / "book-sample.durer")) in listed
-    file_menu = window.menuBar().actions()[0].menu()
+    # found by title: PySide6 6.8's QAction.menu() hands back a wrapper already deleted
+    file_menu = next(m for m in window.findChildren(QMenu)
+                     if m.title().replace("&", "") == "File")
     assert window.controls.models_menu.menuAction() in file_menu.actions()
 
 
