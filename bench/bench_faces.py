@@ -14,13 +14,15 @@ from __future__ import annotations
 
 import os
 import sys
-import time
 
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
 import durer_core as dc  # noqa: E402
 from durer_core.model import FaceRuns  # noqa: E402
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from bench_render import best_time  # noqa: E402
 
 
 def _edges_of(flat, k):
@@ -54,23 +56,14 @@ def sphere_quads(nu=1000, nv=1000):
     return dc.Model(v, _edges_of(flat, 4), FaceRuns(flat, np.full(len(flat) // 4, 4)))
 
 
-def best(f, n=3):
-    out = []
-    for _ in range(n):
-        t0 = time.perf_counter()
-        f()
-        out.append(time.perf_counter() - t0)
-    return min(out)
-
-
 if __name__ == "__main__":
     print(f"{'mesh':<10} {'faces':>9} {'edges':>9} {'feature_edges':>14} "
           f"{'kept':>9} {'render':>8} {'culled':>8}")
     for name, make in (("grid-tri", grid_tri), ("sphere-q", sphere_quads)):
         m = make()
         kept = len(dc.feature_edges(m).edges)
-        tf = best(lambda m=m: dc.feature_edges(m))
-        tr = best(lambda m=m: dc.render(m))
-        tc = best(lambda m=m: dc.render(m, cull_back_faces=True))
+        tf = best_time(lambda m=m: dc.feature_edges(m), 3)
+        tr = best_time(lambda m=m: dc.render(m), 3)
+        tc = best_time(lambda m=m: dc.render(m, cull_back_faces=True), 3)
         print(f"{name:<10} {len(m.faces):>9,} {len(m.edges):>9,} {tf:>13.2f}s "
               f"{kept:>9,} {tr:>7.2f}s {tc:>7.2f}s", flush=True)
