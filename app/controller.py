@@ -139,8 +139,8 @@ class Controller:
         self.plane = "xy"
         self.set_plane(plane)
         self.step = DEFAULT_STEP
-        self.options = dict(OPTIONS)
-        self.options.update(cull=state.cull, features=state.features)
+        # the canvas-only options; cull and features live in the ViewState they render
+        self._shown_options = {k: v for k, v in OPTIONS.items() if k not in RENDERED_OPTIONS}
         self.style = "auto"
         #: runner(job, title) -> job(progress)'s result (or its exception, raised);
         #: the window installs one that keeps itself alive meanwhile (app/worker.py)
@@ -196,9 +196,11 @@ class Controller:
     def show_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
         """Show `model` exactly as if it had been opened from `path` (None: no file),
         with the dc.FileNotes that reading it gave."""
+        # the view, the precision and the drawing options stay as the user set them
+        s = self.state
         state = ViewState(loaded=model, path=None if path is None else os.path.abspath(path),
-                          view=self.state.view, precision=self.state.precision,
-                          notes=tuple(notes))
+                          view=s.view, precision=s.precision, notes=tuple(notes),
+                          cull=s.cull, features=s.features, feature_angle=s.feature_angle)
         state.place(self.keep_file_coordinates)
         what = f"Opened {os.path.basename(path)}" if path else f"Showing {state.name}"
         return self._adopt(state, *self._placement_message(state, what))
@@ -296,6 +298,12 @@ class Controller:
         state.precision = precision
         return self._adopt(state)
 
+    @property
+    def options(self) -> dict[str, bool]:
+        """Every display option (OPTIONS) as it stands: a copy, set them with set_option."""
+        return {**self._shown_options, "cull": self.state.cull,
+                "features": self.state.features}
+
     def set_option(self, name: str, on: bool) -> bool:
         """A display option (OPTIONS): dots and segments are what the canvas shows of
         the same Drawing; cull and features render a new one, adopted only if the
@@ -313,11 +321,10 @@ class Controller:
             if not self._adopt(state, message, 10000 if message else 0):
                 self._announce(Changed("options"))       # the tick goes back
                 return False
-            self.options[name] = bool(on)
             self._announce(Changed("options"))
             return True
-        if self.options[name] != bool(on):
-            self.options[name] = bool(on)
+        if self._shown_options[name] != bool(on):
+            self._shown_options[name] = bool(on)
             self._announce(Changed("options"))
         return True
 

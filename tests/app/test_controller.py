@@ -252,3 +252,16 @@ def test_slow_work_goes_through_the_runner_and_a_stop_changes_nothing(tmp_path):
     assert c.picture is before
     assert [e.text for e in events if isinstance(e, Note)] == [
         "Reload cancelled: nothing changed", "Drawing cancelled: nothing changed"]
+
+
+def test_culling_and_feature_edges_stay_on_for_the_next_model(tmp_path):
+    c = Controller()
+    assert c.set_option("cull", True) and c.set_option("features", True)
+    assert c.set_feature_angle(15)
+    culled_cube = c.drawing
+    assert len(culled_cube.segments) == 4                 # the front face only
+    path = tmp_path / "cube.durer"
+    dc.save_model(dc.cube(), str(path))
+    assert c.open(str(path))
+    assert c.options["cull"] and c.options["features"] and c.feature_angle == 15
+    assert c.drawing.segment_edges.tolist() == culled_cube.segment_edges.tolist()
