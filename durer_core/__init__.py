@@ -6,7 +6,7 @@
 Everything the app uses is named here; app/ never imports a submodule (a test checks).
 """
 
-from .drawing import Drawing
+from .drawing import Drawing, composite
 from .faces import feature_edge_indices, feature_edges
 from .files import (
                     MODEL_SUFFIXES,
@@ -19,7 +19,7 @@ from .files import (
                     replacing,
                     save_model,
 )
-from .model import MAX_COORDINATE, PLANES, Model, cube, plane_rotation
+from .model import MAX_COORDINATE, PLANES, Model, concatenate, cube, plane_rotation, scene_center
 from .placement import frame_model, frame_offset, needs_framing
 from .progress import Cancelled
 from .render import PRECISIONS, STRATEGIES, render
@@ -28,7 +28,7 @@ from .view import View
 
 __all__ = ["Cancelled", "Drawing", "FileNote", "MAX_COORDINATE",
            "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
-           "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "cube",
+           "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "composite", "concatenate", "cube",
            "feature_edge_indices", "feature_edges", "frame_model",
-           "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render",
+           "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render", "scene_center",
            "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model"]

@@ -118,8 +118,10 @@ class Frame:
         pv : (n, 2) mm) with outcodes ca, cb : (m,) not both 0 and sharing no bit:
         where one end is outside a plane the other is inside it, so no parameter is 0/0.
 
-        Returns (visible : (m,) bool, ends : (k, 2, 2) mm, clipped : (k, 2) bool) for
-        the k visible edges; ends[:, 0] lies toward ea.
+        Returns (visible : (m,) bool, ends : (k, 2, 2) mm, clipped : (k, 2) bool,
+        t : (k, 2)) for the k visible edges; ends[:, 0] lies toward ea, and t[:, 0] is
+        where that end lies along the edge, measured from ea (t[:, 1] from eb), 0 where
+        it did not move: what the depths of the clipped ends are computed from.
         """
         t0, p0, g0 = self._entering(dist, ea, eb, ca)
         t1, p1, g1 = self._entering(dist, eb, ea, cb)
@@ -150,7 +152,7 @@ class Frame:
             else:
                 ends[sel, k, 0] = np.multiply(u, scale, dtype=np.float64)
                 ends[sel, k, 1] = np.multiply(v, scale, dtype=np.float64)
-        return visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1)
+        return visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1), np.stack([t0, t1], axis=1)
 
     def _entering(self, dist, ea, eb, code):
         """For each edge a -> b, the largest parameter (from a) at which it enters a

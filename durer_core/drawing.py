@@ -2,7 +2,8 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -24,6 +25,15 @@ class Drawing:
     segment_edges   : (M,) int64, which edge each segment is
     segment_clipped : (M, 2) bool, whether clipping moved that end
     scale           : the picture square's side in mm
+    dot_sources     : (K,) int64, which model of the scene each dot came from (all 0
+                      for a drawing of one model; composite() numbers them)
+    segment_sources : (M,) int64, the same for the segments
+    depths          : the distances from the eye (depths.py): None (unknown: NaN),
+                      a (dot (K,), segment (M, 2), midpoint (M,)) triple, or a function
+                      of no arguments returning one, called when first asked for
+
+    dot_depths, segment_depths and segment_midpoint_depths read them (float64, in
+    the model's units).
     """
 
     dots: np.ndarray
@@ -32,6 +42,9 @@ class Drawing:
     segment_edges: np.ndarray
     segment_clipped: np.ndarray
     scale: float = 100.0
+    dot_sources: np.ndarray | None = None
+    segment_sources: np.ndarray | None = None
+    depths: Any = field(default=None, repr=False)
 
     def __post_init__(self):
         object.__setattr__(self, "dots", _frozen(self.dots, np.float64, (2,)))
@@ -39,9 +52,56 @@ class Drawing:
         object.__setattr__(self, "segments", _frozen(self.segments, np.float64, (2, 2)))
         object.__setattr__(self, "segment_edges", _frozen(self.segment_edges, np.int64, ()))
         object.__setattr__(self, "segment_clipped", _frozen(self.segment_clipped, bool, (2,)))
-        if not (len(self.dots) == len(self.dot_vertices)
-                and len(self.segments) == len(self.segment_edges) == len(self.segment_clipped)):
+        for name, n in (("dot_sources", len(self.dots)),
+                        ("segment_sources", len(self.segments))):
+            a = getattr(self, name)
+            object.__setattr__(self, name, _frozen(np.zeros(n, np.int64) if a is None else a,
+                                                   np.int64, ()))
+        if not (len(self.dots) == len(self.dot_vertices) == len(self.dot_sources)
+                and len(self.segments) == len(self.segment_edges) == len(self.segment_clipped)
+                == len(self.segment_sources)):
             raise ValueError("Drawing arrays disagree in length")
+
+    # -- distances from the eye (Exercise 3.1) ---------------------------------------
+    def _depths(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        try:
+            return self._depth_arrays
+        except AttributeError:
+            pass
+        d = self.depths
+        if callable(d):
+            d = d()
+        if d is None:
+            d = (np.full(len(self.dots), np.nan), np.full((len(self.segments), 2), np.nan),
+                 np.full(len(self.segments), np.nan))
+        d = (_frozen(d[0], np.float64, ()), _frozen(d[1], np.float64, (2,)),
+             _frozen(d[2], np.float64, ()))
+        if not (len(d[0]) == len(self.dots) and len(d[1]) == len(d[2]) == len(self.segments)):
+            raise ValueError("Drawing depths disagree in length with its items")
+        object.__setattr__(self, "_depth_arrays", d)
+        return d
+
+    @property
+    def dot_depths(self) -> np.ndarray:
+        """(K,) float64: each dot's vertex's distance from the eye (NaN if unknown)."""
+        return self._depths()[0]
+
+    @property
+    def segment_depths(self) -> np.ndarray:
+        """(M, 2) float64: the distances from the eye of each segment's two drawn (clipped)
+        3D ends, [:, 0] toward its edge's first vertex."""
+        return self._depths()[1]
+
+    @property
+    def segment_midpoint_depths(self) -> np.ndarray:
+        """(M,) float64: the distance from the eye of the 3D point halfway between each
+        segment's drawn ends."""
+        return self._depths()[2]
+
+    @property
+    def has_depths(self) -> bool:
+        """Whether the depths are known (a Drawing built by hand may have none)."""
+        return self.depths is not None
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray] | None:
         """(lo, hi), each (2,) mm: the box around everything drawn, or None when
@@ -75,3 +135,42 @@ class Drawing:
     def n_clipped(self) -> int:
         """How many segments had at least one end moved by clipping."""
         return int(self.segment_clipped.any(axis=1).sum())
+
+
+def composite(drawings) -> Drawing:
+    """One Drawing of several made apart (Exercise 3.1(a)): the items of drawings[0],
+    then those of drawings[1], ..., in order, with dot_sources (K,) and
+    segment_sources (M,) saying which input each came from; dot_vertices and
+    segment_edges stay indices into each input's own model, and the depths are carried
+    over (computed when first asked for, from those of the inputs).  The inputs must
+    share one scale."""
+    drawings = list(drawings)
+    if not drawings:
+        raise ValueError("composite() needs at least one drawing")
+    for k, d in enumerate(drawings):
+        if not isinstance(d, Drawing):
+            raise TypeError(f"composite() takes Drawings; item {k} is {type(d).__name__}")
+    scale = drawings[0].scale
+    if any(d.scale != scale for d in drawings):
+        raise ValueError("composite() needs drawings of one scale, got "
+                         + ", ".join(f"{d.scale:g}" for d in drawings))
+    if len(drawings) == 1:
+        return drawings[0]
+
+    def cat(name, empty_tail, dtype):
+        parts = [getattr(d, name) for d in drawings]
+        return np.concatenate(parts) if parts else np.zeros((0,) + empty_tail, dtype)
+
+    def tags(counts):
+        return np.repeat(np.arange(len(drawings), dtype=np.int64), counts)
+
+    def depths():
+        return tuple(np.concatenate([d._depths()[i] for d in drawings]) for i in range(3))
+
+    known = all(d.has_depths for d in drawings)
+    return Drawing(cat("dots", (2,), np.float64), cat("dot_vertices", (), np.int64),
+                   cat("segments", (2, 2), np.float64), cat("segment_edges", (), np.int64),
+                   cat("segment_clipped", (2,), bool), scale=scale,
+                   dot_sources=tags([len(d.dots) for d in drawings]),
+                   segment_sources=tags([len(d.segments) for d in drawings]),
+                   depths=depths if known else None)

@@ -7,6 +7,7 @@ from fractions import Fraction
 
 import numpy as np
 
+from .depths import exact_distance
 from .progress import report
 
 #: Edges between two progress reports (about 15 ms of exact arithmetic).
@@ -56,7 +57,9 @@ class ExactFrame:
 
 
 def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
-    """Returns (dots, dot_vertices, segments, segment_edges, segment_clipped) arrays.
+    """Returns (dots, dot_vertices, segments, segment_edges, segment_clipped, depths),
+    depths being (dot depths (K,), segment depths (M, 2), midpoint depths (M,)), each
+    the correctly rounded distance of the exact point from the eye.
 
     progress(done, total), if given, hears of the vertices and then the edges done,
     every BATCH of them (total = vertices + edges); returning False stops the render
@@ -72,7 +75,8 @@ def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
         if f.inside(p):
             dot_v.append(i)
     dots = [f.picture(pts[i]) for i in dot_v]
-    segs, seg_e, seg_c = [], [], []
+    dot_d = [exact_distance(pts[i]) for i in dot_v]
+    segs, seg_e, seg_c, seg_d, mid_d = [], [], [], [], []
     for j, (i0, i1) in enumerate(edges.tolist()):
         if j % BATCH == 0:
             report(progress, len(pts) + j, total)
@@ -86,7 +90,11 @@ def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
         segs.append((f.picture(pa), f.picture(pb)))
         seg_e.append(j)
         seg_c.append((t0 > 0, t1 < 1))
+        seg_d.append((exact_distance(pa), exact_distance(pb)))
+        mid_d.append(exact_distance([(ca + cb) / 2 for ca, cb in zip(pa, pb, strict=True)]))
     report(progress, total, total)
+    depths = (np.array(dot_d, dtype=np.float64), np.array(seg_d, dtype=np.float64).reshape(-1, 2),
+              np.array(mid_d, dtype=np.float64))
     return (np.array(dots, dtype=np.float64).reshape(-1, 2), np.array(dot_v, dtype=np.int64),
             np.array(segs, dtype=np.float64).reshape(-1, 2, 2), np.array(seg_e, dtype=np.int64),
-            np.array(seg_c, dtype=bool).reshape(-1, 2))
+            np.array(seg_c, dtype=bool).reshape(-1, 2), depths)

@@ -97,13 +97,26 @@ class Model:
         points where they are).  (0, 0, 0) for an empty model."""
         if len(self.vertices) == 0:
             return np.zeros(3)
+        return self._box()[2].copy()
+
+    def bounding_box(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """(lo, hi), each (3,) float64: the corners of the bounding box; None for an
+        empty model."""
+        if len(self.vertices) == 0:
+            return None
+        lo, hi, _ = self._box()
+        return lo.copy(), hi.copy()
+
+    def _box(self):
         try:
-            c = self._center
+            return self._center
         except AttributeError:            # once per model: every rotate click asks
-            c = (self.vertices.min(axis=0) + self.vertices.max(axis=0)) / 2
-            c.setflags(write=False)
-            object.__setattr__(self, "_center", c)
-        return c.copy()
+            lo, hi = self.vertices.min(axis=0), self.vertices.max(axis=0)
+            box = (lo, hi, (lo + hi) / 2)
+            for a in box:
+                a.setflags(write=False)
+            object.__setattr__(self, "_center", box)
+            return box
 
     def transformed(self, matrix, center=None) -> "Model":
         """A new Model with every vertex mapped to C + M (P - C).
@@ -168,6 +181,40 @@ class Model:
         object.__setattr__(m, "name", self.name)
         object.__setattr__(m, "_max_abs", max_abs)
         return m
+
+
+def concatenate(models, name: str | None = None) -> Model:
+    """One Model of several: their vertices in order, each one's edges and faces
+    renumbered past the vertices before it.  name: default the models' names joined
+    with " + " ("lute + candlestick")."""
+    models = list(models)
+    for k, m in enumerate(models):
+        if not isinstance(m, Model):
+            raise TypeError(f"concatenate() takes Models; item {k} is {type(m).__name__}")
+    if name is None:
+        name = " + ".join(m.name for m in models if m.name)
+    if len(models) == 1:
+        m = models[0]
+        return m if m.name == name else Model(m.vertices, m.edges, m.faces, name=name)
+    starts = np.cumsum([0] + [len(m.vertices) for m in models])
+    v = np.concatenate([m.vertices for m in models] or [np.zeros((0, 3))])
+    e = np.concatenate([m.edges + s for m, s in zip(models, starts, strict=False)]
+                       or [np.zeros((0, 2), np.int64)])
+    counts = [len(f) for m in models for f in m.faces]
+    flat = [np.concatenate(m.faces) + s for m, s in zip(models, starts, strict=False) if m.faces]
+    faces = FaceRuns(np.concatenate(flat), counts) if flat else None
+    return Model(v, e, faces, name=name)
+
+
+def scene_center(models) -> np.ndarray:
+    """(3,) float64: the centre of the bounding box of several models together (what
+    the scene turns about); (0, 0, 0) when they have no vertices."""
+    boxes = [b for b in (m.bounding_box() for m in models) if b is not None]
+    if not boxes:
+        return np.zeros(3)
+    lo = np.min([b[0] for b in boxes], axis=0)
+    hi = np.max([b[1] for b in boxes], axis=0)
+    return (lo + hi) / 2
 
 
 def plane_rotation(plane: str, angle: float) -> np.ndarray:

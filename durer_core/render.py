@@ -9,10 +9,12 @@ numbers, so they agree to the bit.
 from __future__ import annotations
 
 import math
+from functools import partial
 
 import numpy as np
 
 from .clip import LIMIT, Frame
+from .depths import float_depths
 from .drawing import Drawing
 from .exact import render_exact
 from .faces import culled
@@ -22,8 +24,8 @@ from .view import View
 
 PRECISIONS = ("float32", "float64", "exact")
 STRATEGIES = ("vertex", "edge")
-
-
+#: (rows, t) of a render in which clipping moved no end
+_NOTHING_CLIPPED = (np.zeros(0, np.int64), np.zeros((0, 2)))
 
 def render(model: Model, view: View | None = None, *, precision: str = "float64",
            strategy: str = "vertex", progress=None,
@@ -56,20 +58,28 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
         kept, dotted = culled(model, precision)
         edges = edges.take(kept, axis=0)
     if precision == "exact":
-        parts = render_exact(model.vertices, edges, view, progress)
+        dots, dot_v, segs, seg_e, seg_c, exact = render_exact(model.vertices, edges, view,
+                                                              progress)
     else:
         total = len(model.vertices) + len(edges)
         report(progress, 0, total)
-        parts = _render_float(model, edges, view, precision, strategy)
+        dots, dot_v, segs, seg_e, seg_c, moved = _render_float(model, edges, view, precision,
+                                                               strategy)
         report(progress, total, total)
-    dots, dot_v, segs, seg_e, seg_c = parts
     if kept is not None:
         # the culled render numbered the kept edges 0, 1, ...: give back the model's
         # own numbers (still ascending), and drop the dots of hidden vertices
         seg_e = kept.take(seg_e)
         show = dotted.take(dot_v)
         dots, dot_v = dots[show], dot_v[show]
-    return Drawing(dots, dot_v, segs, seg_e, seg_c, scale=view.scale)
+        if precision == "exact":
+            exact = (exact[0][show], exact[1], exact[2])
+    if precision == "exact":
+        depths = exact
+    else:
+        # computed when first asked for (hover, haloed lines, JSON), not on every click
+        depths = partial(float_depths, model.vertices, model.edges, dot_v, seg_e, *moved)
+    return Drawing(dots, dot_v, segs, seg_e, seg_c, scale=view.scale, depths=depths)
 
 
 def _scene_exponent(model: Model, view: View, precision: str) -> int:
@@ -117,7 +127,8 @@ def _render_float(model, edges, view, precision, strategy):
             # every vertex is in view, so every edge is as it is: the baseline's work
             pv = _project_every(f, x, y, z, view.scale)
             return (pv, inside.astype(np.int64), pv.take(edges, axis=0),
-                    np.arange(len(edges), dtype=np.int64), np.zeros((len(edges), 2), bool))
+                    np.arange(len(edges), dtype=np.int64), np.zeros((len(edges), 2), bool),
+                    _NOTHING_CLIPPED)
         if 10 * len(inside) >= 9 * len(x):
             # nearly all in view: projecting every vertex costs less than gathering
             # the inside ones and scattering them back; the rows of the others are
@@ -145,9 +156,9 @@ def _render_float(model, edges, view, precision, strategy):
         eb = ea + 1
         codes = code.reshape(-1, 2)
         pairs = None
-    segs, seg_edges, clipped = _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes,
-                                         view.scale)
-    return dots, inside.astype(np.int64), segs, seg_edges, clipped
+    segs, seg_edges, clipped, rows, t = _segments(f, x, y, z, dist, pv, pairs, ea, eb,
+                                                  codes, view.scale)
+    return dots, inside.astype(np.int64), segs, seg_edges, clipped, (rows, t)
 
 
 def _project_every(f, x, y, z, scale) -> np.ndarray:
@@ -172,6 +183,9 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
     pairs : (m, 2) the edges as indices into the points, or None when edge i is
             the points 2i, 2i + 1 (so pv.reshape(m, 2, 2) is already per edge)
     codes : (m, 2) uint8, C-contiguous: the outcodes of the edges' two ends
+
+    Returns (segments (M, 2, 2), segment edges (M,), clipped (M, 2), rows (c,), t (c, 2)):
+    rows are the segments that clipping touched and t their ends' parameters (Frame.clip).
     """
     m = len(codes)
     # both ends' codes at once, as one 16-bit word per edge
@@ -180,15 +194,15 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
     cmask = ~accept & ((pair & (pair >> 8) & 0xFF) == 0)
     cand = np.flatnonzero(cmask)
     if len(cand) == m:                   # every edge needs clipping: no gathers
-        vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea, eb, codes[:, 0], codes[:, 1],
-                                   scale)
+        vis, seg_c, cclip, ct = f.clip(x, y, z, dist, pv, ea, eb, codes[:, 0], codes[:, 1],
+                                       scale)
     else:
         cc = codes.take(cand, axis=0)
-        vis, seg_c, cclip = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
-                                   cc[:, 0], cc[:, 1], scale)
+        vis, seg_c, cclip, ct = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
+                                       cc[:, 0], cc[:, 1], scale)
     cvis = cand[vis]
     if len(cvis) == m:                   # everything was clipped and is visible
-        return seg_c, cvis, cclip
+        return seg_c, cvis, cclip, np.arange(m), ct
     n_acc = int(np.count_nonzero(accept))
     keep = accept.copy()
     keep[cvis] = True
@@ -204,7 +218,7 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
         else:
             r = cvis
         clipped[r] = cclip
-        return segs, seg_edges, clipped
+        return segs, seg_edges, clipped, r, ct
     # mostly clipped or dropped: gather only the accepted edges
     rank = np.cumsum(keep) - 1
     acc = np.flatnonzero(accept)
@@ -216,7 +230,7 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
     r = rank.take(cvis)
     segs[r] = seg_c
     clipped[r] = cclip
-    return segs, seg_edges, clipped
+    return segs, seg_edges, clipped, r, ct
 
 
 def _to_mm(u, v, scale: float) -> np.ndarray:

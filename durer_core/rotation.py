@@ -76,11 +76,13 @@ class Rotation:
         ax = ", ".join(f"{a:.2f}" for a in axis + 0.0)
         return f"{sums}; net {angle:.3f} rad about ({ax})"
 
-    def apply(self, model: Model) -> Model:
-        """The model rotated about its own bounding-box centre, in the room's axes."""
+    def apply(self, model: Model, center=None) -> Model:
+        """The model rotated about `center` : (3,) (default: its own bounding-box
+        centre; a scene of several models turns about theirs together), in the room's
+        axes."""
         if self.is_identity():
             return model
-        return model.transformed(self.matrix)
+        return model.transformed(self.matrix, center)
 
 
 def _orthonormalize(m: np.ndarray) -> np.ndarray:

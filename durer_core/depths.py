@@ -1,0 +1,74 @@
+"""How far the strings run: distances from the eye (at the origin) of what a Drawing
+shows (Exercise 3.1's "drawing-with-distances").
+
+A dot's depth is its vertex's distance; a segment's two depths are those of its two
+drawn ends, which clipping may have moved along the edge; its midpoint depth is that
+of the 3D point halfway between those ends (the haloed lines' sort key).  In float
+precisions they are computed in float64 from the model's own coordinates, with
+hypot (no overflow for coordinates up to 1e300, no underflow for tiny ones); in exact
+precision they are the correctly rounded square roots of the exact squared distances.
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import numpy as np
+
+
+def norms(p: np.ndarray) -> np.ndarray:
+    """(n,) float64 Euclidean lengths of p : (n, 3), without overflow or underflow."""
+    p = np.asarray(p, dtype=np.float64)
+    return np.hypot(np.hypot(p[:, 0], p[:, 1]), p[:, 2])
+
+
+def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t):
+    """(dot depths (K,), segment depths (M, 2), midpoint depths (M,)), float64.
+
+    vertices : (n, 3), edges : (m, 2) the rendered model's; dot_vertices (K,) and
+    segment_edges (M,) the Drawing's; rows (c,) the segments whose ends clipping
+    moved, with t (c, 2) where each end lies along its edge, from its own vertex
+    (t[:, 0] from the first vertex, t[:, 1] from the second; 0 where it did not move).
+    """
+    dot = norms(vertices.take(dot_vertices, axis=0))
+    ends = edges.take(segment_edges, axis=0)
+    a = vertices.take(ends[:, 0], axis=0)
+    b = vertices.take(ends[:, 1], axis=0)
+    if len(rows):
+        t = np.asarray(t, dtype=np.float64)
+        ar, br = a[rows], b[rows]
+        # each end from its own vertex, so an end that did not move is that vertex exactly
+        a[rows] = ar + t[:, :1] * (br - ar)
+        b[rows] = br + t[:, 1:] * (ar - br)
+    seg = np.stack([norms(a), norms(b)], axis=1)
+    # coordinates are at most 1e300, so the sum cannot overflow
+    mid = norms((a + b) * 0.5)
+    return dot, seg, mid
+
+
+def exact_distance(p) -> float:
+    """The correctly rounded float64 of |p|, p three Fractions (or ints)."""
+    return sqrt_fraction(sum((Fraction(c) ** 2 for c in p), Fraction(0)))
+
+
+def sqrt_fraction(q: Fraction) -> float:
+    """The float64 nearest to sqrt(q) (ties to even), q >= 0 rational.
+
+    With r = floor(sqrt(q) 2**k) holding at least 60 bits, sqrt(q) lies in
+    [r, r + 1) 2**-k, an interval no rounding boundary of float64 (a midpoint between
+    neighbours, 54 bits) falls strictly inside; (2r + 1) 2**-(k+1) stands for an
+    inexact root there, and Python's int / int division rounds it correctly."""
+    q = Fraction(q)
+    if q < 0:
+        raise ValueError("the square root of a negative number")
+    if q == 0:
+        return 0.0
+    n, d = q.numerator, q.denominator
+    # sqrt(q) is about 2**((bits(n) - bits(d)) / 2): aim r at 64 bits or more
+    k = max(0, 64 - (n.bit_length() - d.bit_length()) // 2)
+    num = n << (2 * k)
+    r = math.isqrt(num // d)
+    if r * r * d == num:
+        return r / (1 << k)
+    return (2 * r + 1) / (1 << (k + 1))
