@@ -19,7 +19,7 @@ import durer_core as dc
 from .controller import NO_FACES, STYLES, Controller
 from .formats import PICTURE_SUFFIXES, suffix_list
 from .messages import describe_file_error
-from .viewstate import DEFAULT_STEP, LOAD_ERRORS, ViewState, drawing_to_json
+from .viewstate import DEFAULT_STEP, LOAD_ERRORS, Entry, ViewState, drawing_to_json
 
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
@@ -70,6 +70,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--feature-angle", type=float, default=None, metavar="DEG",
                    help="the feature angle in degrees, 0 <= DEG < 180 (default 1); "
                         "implies --feature-edges")
+    p.add_argument("--add", action="append", default=[], metavar="MODEL",
+                   help="add another model file to the scene (repeatable), moved like the "
+                        "first so that the files' relative positions hold")
+    p.add_argument("--halo", action="store_true",
+                   help="haloed lines: nearer segments hide the farther ones they cross "
+                        "(Exercise 3.4)")
     p.add_argument("--style", choices=STYLES, default="auto",
                    help="how dots and segments are drawn: the book's look, the light one "
                         "of big models, or auto (by size; the default)")
@@ -117,7 +123,17 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
         state.path, state.notes = os.path.abspath(args.model), tuple(notes)
         for note in notes:
             print(f"{PROG}: note: {note}", file=sys.stderr)
-    if state.cull and not state.loaded.faces:
+    added = []
+    for path in args.add:
+        try:
+            model, notes = dc.load_model_with_notes(path)
+        except LOAD_ERRORS as e:
+            raise Failure(describe_file_error(path, e)) from None
+        added.append(Entry(model, os.path.abspath(path), tuple(notes)))
+        for note in notes:
+            print(f"{PROG}: note: {note}", file=sys.stderr)
+    state.added = tuple(added)
+    if state.cull and not state.has_faces():
         print(f"{PROG}: note: {state.name}: {NO_FACES}", file=sys.stderr)
     state.place(keep_file_coordinates)
     if state.place_error:
@@ -136,12 +152,14 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
     except ValueError as e:
         raise Failure(f"{who}: cannot draw it: {e}") from None
     c.set_style(args.style)
+    if args.halo:
+        c.set_option("halo", True)
     return c
 
 
 def write_json(controller: Controller, path: str) -> None:
     s = controller.state
-    doc = drawing_to_json(s.name, s.view, controller.drawing)
+    doc = drawing_to_json(s.names, s.view, controller.drawing)
     text = json.dumps(doc, indent=1, allow_nan=False) + "\n"
     if path == "-":
         sys.stdout.write(text)
@@ -278,6 +296,8 @@ def open_window(args):
         c.set_option("features", True)
     if args.cull_back_faces:
         c.set_option("cull", True)
+    if args.halo:
+        c.set_option("halo", True)
     path = controller.state.path
     if path:
         prefs.add_recent_file(path)

@@ -26,7 +26,7 @@ from typing import Callable
 import durer_core as dc
 
 from .messages import describe_file_error, format_offset
-from .viewstate import DEFAULT_STEP, LOAD_ERRORS, MAX_STEP, MIN_STEP, ViewState
+from .viewstate import DEFAULT_STEP, LOAD_ERRORS, MAX_STEP, MIN_STEP, Entry, ViewState
 
 #: A render of more edges than this, or any in exact precision, goes through the
 #: runner (the window's runs it on a worker thread, with a progress bar after 0.3 s).
@@ -43,8 +43,9 @@ def run_here(job, title: str = ""):
 
 
 #: The display options set_option takes, and their defaults.  "cull" (Cull back
-#: faces) and "features" (Feature edges only) change the Drawing, so they re-render.
-OPTIONS = {"dots": True, "segments": True, "cull": False, "features": False}
+#: faces) and "features" (Feature edges only) change the Drawing, so they re-render;
+#: "halo" (Haloed lines, Exercise 3.4) is how the canvas draws the same one.
+OPTIONS = {"dots": True, "segments": True, "cull": False, "features": False, "halo": False}
 #: The options that are the ViewState's (rendered), not only the canvas's.
 RENDERED_OPTIONS = ("cull", "features")
 #: What culling says of a model without faces (status bar; stderr on the CLI).
@@ -64,23 +65,34 @@ class Rendering:
 
 @dataclass(frozen=True)
 class Picture:
-    """drawing  : the dc.Drawing to draw
-    model      : the displayed dc.Model (placed and turned), for tooltips and Save
-    source     : the loaded dc.Model when its coordinates differ from `model`'s (the
-                 tooltips then give the file's too), else None
+    """drawing  : the dc.Drawing to draw, the scene's models' drawings composited (its
+                 dot_sources and segment_sources index `models`)
+    models     : the displayed dc.Models (placed and turned), for tooltips
+    sources    : per model, the loaded dc.Model when its coordinates differ from the
+                 displayed one's (the tooltips then give the file's too), else None
+    names      : what to call each model ("lute", "candlestick")
     state      : the ViewState it was drawn from (read it, do not change it)
     render_s   : seconds the core took
     message    : what to say in the status bar ("" for nothing), for timeout_ms
-    notes      : the dc.FileNotes from reading the shown file (what it tolerated)
+    notes      : the dc.FileNotes from reading the shown files (what they tolerated)
     """
     drawing: dc.Drawing
-    model: dc.Model
-    source: dc.Model | None
+    models: tuple
+    sources: tuple
+    names: tuple
     state: ViewState
     render_s: float
     message: str = ""
     timeout_ms: int = 0
     notes: tuple = ()
+
+    @property
+    def model(self) -> dc.Model:
+        """The displayed scene as one dc.Model (what Save writes): the lone model
+        itself, or the models concatenated, named "lute + candlestick"."""
+        if len(self.models) == 1:
+            return self.models[0]
+        return dc.concatenate(self.models, name=" + ".join(self.names))
 
 
 @dataclass(frozen=True)
@@ -169,6 +181,9 @@ class Controller:
     def origin(self) -> str:
         """Where the model came from, for the title: its file's name, "built in" for
         the book's cube, else "no file"."""
+        if self.state.added:
+            return " + ".join(os.path.basename(e.path) if e.path else e.name
+                              for e in self.state.entries())
         if self.state.path:
             return os.path.basename(self.state.path)
         return "built in" if self.state.loaded == dc.cube() else "no file"
@@ -205,27 +220,83 @@ class Controller:
         what = f"Opened {os.path.basename(path)}" if path else f"Showing {state.name}"
         return self._adopt(state, *self._placement_message(state, what))
 
+    # -- several models (Exercise 3.1(a)) --------------------------------------------
+    @property
+    def models(self) -> list[str]:
+        """The scene's models' names, in order."""
+        return self.state.names
+
+    def add(self, path: str) -> bool:
+        """File > Add model: read `path` and add it to the scene, moved by the same
+        offset as the first model (none with Keep file coordinates), so that the
+        files' relative positions hold.  A file that cannot be read changes nothing."""
+        path = os.path.abspath(path)
+        try:
+            model, notes = self._load(path, "Adding")
+        except LOAD_ERRORS as e:
+            self._announce(Refusal("Cannot add model", describe_file_error(path, e),
+                                   f"Could not add {os.path.basename(path)}", 10000))
+            return False
+        except (dc.Cancelled, Busy) as e:
+            self._announce(Note(_stopped("Add", e), 5000))
+            return False
+        return self.add_model(model, path, notes)
+
+    def add_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
+        """Add `model` (from `path`, None: no file) to the scene, as add() would."""
+        state = self.state.copy()
+        entry = Entry(model, None if path is None else os.path.abspath(path), tuple(notes))
+        state.added = state.added + (entry,)
+        what = f"Added {os.path.basename(path) if path else entry.name}"
+        if state.placed_by and any(state.offset):
+            what += f", moved by {format_offset(state.offset)} like the first model"
+        return self._adopt(state, what, 8000)
+
+    def remove(self, index: int) -> bool:
+        """File > Remove model: take the scene's model `index` out (the last one
+        cannot go: there is always something to draw).  The others stay where they
+        are."""
+        entries = self.state.entries()
+        if not 0 <= index < len(entries):
+            raise IndexError(f"there is no model {index} (the scene has {len(entries)})")
+        if len(entries) == 1:
+            self._announce(Note(f"{entries[0].name} is the only model: open another "
+                                "instead of removing it", 5000))
+            return False
+        state = self.state.copy()
+        gone = entries.pop(index)
+        state.set_entries(entries)
+        return self._adopt(state, f"Removed {gone.name}", 5000)
+
     def reload(self) -> bool:
-        """Read the current file again, keeping the rotation (students edit the file
-        in another window and press F5)."""
-        path = self.state.path
-        if not path:
+        """Read the scene's files again, keeping the rotation (students edit a file in
+        another window and press F5).  If any of them cannot be read, nothing changes."""
+        entries = self.state.entries()
+        if not any(e.path for e in entries):
             who = "The built-in cube" if self.origin() == "built in" else self.state.name
             self._announce(Note(f"{who} has no file to reload", 5000))
             return False
-        try:
-            model, notes = self._load(path, "Reloading")
-        except LOAD_ERRORS as e:
-            # replaces an older "Reloaded ..." that would now say the opposite
-            self._announce(Refusal("Cannot reload model", describe_file_error(path, e),
-                                   f"Reload failed: {os.path.basename(path)} is "
-                                   "unchanged on screen", 10000))
-            return False
-        except (dc.Cancelled, Busy) as e:
-            self._announce(Note(_stopped("Reload", e), 5000))
-            return False
+        fresh = []
+        for e in entries:
+            if not e.path:
+                fresh.append(e)
+                continue
+            path = e.path
+            try:
+                model, notes = self._load(path, "Reloading")
+            except LOAD_ERRORS as err:
+                # replaces an older "Reloaded ..." that would now say the opposite
+                self._announce(Refusal("Cannot reload model", describe_file_error(path, err),
+                                       f"Reload failed: {os.path.basename(path)} is "
+                                       "unchanged on screen", 10000))
+                return False
+            except (dc.Cancelled, Busy) as err:
+                self._announce(Note(_stopped("Reload", err), 5000))
+                return False
+            fresh.append(Entry(model, path, tuple(notes)))
         state = self.state.copy()
-        state.loaded, state.notes = model, tuple(notes)
+        state.set_entries(fresh)
+        path = state.path or next(e.path for e in entries if e.path)
         if state.placed_by == "frame":
             try:
                 state.frame()
@@ -233,8 +304,8 @@ class Controller:
                 state.place(self.keep_file_coordinates)
         else:
             state.place(self.keep_file_coordinates)
-        return self._adopt(state, *self._placement_message(
-            state, f"Reloaded {os.path.basename(path)}"))
+        label = os.path.basename(path) if len(entries) == 1 else f"{len(entries)} models"
+        return self._adopt(state, *self._placement_message(state, f"Reloaded {label}"))
 
     def save(self, path: str) -> bool:
         """Write the displayed (placed and turned) model in the tagged format: a name
@@ -316,7 +387,7 @@ class Controller:
             state = self.state.copy()
             setattr(state, name, bool(on))
             message = ""
-            if name == "cull" and on and not state.loaded.faces:
+            if name == "cull" and on and not state.has_faces():
                 message = NO_FACES
             if not self._adopt(state, message, 10000 if message else 0):
                 self._announce(Changed("options"))       # the tick goes back
@@ -400,7 +471,7 @@ class Controller:
         self._announce(Rendering(state.precision))
         adopted = self._adopted
         try:
-            if state.precision == "exact" or len(state.loaded.edges) > SLOW_EDGES:
+            if state.precision == "exact" or state.edge_count() > SLOW_EDGES:
                 d, shown, render_s = self.runner(state.render,
                                                  f"Rendering in {state.precision}…")
             else:                       # quick: no thread, no nested event loop
@@ -438,10 +509,14 @@ class Controller:
         return what, 5000
 
 
-def _picture(state: ViewState, d: dc.Drawing, shown: dc.Model, render_s: float,
+def _picture(state: ViewState, d: dc.Drawing, shown: list, render_s: float,
              message: str = "", timeout_ms: int = 0) -> Picture:
-    return Picture(d, shown, state.loaded if state.is_moved() else None, state, render_s,
-                   message, timeout_ms, state.notes)
+    moved = state.is_moved()
+    entries = state.entries()
+    notes = tuple(n for e in entries for n in e.notes)
+    return Picture(d, tuple(shown), tuple(e.model if moved else None for e in entries),
+                   tuple(e.name for e in entries), state, render_s, message, timeout_ms,
+                   notes)
 
 
 def _stopped(what: str, e: BaseException) -> str:

@@ -108,12 +108,13 @@ class GraphPaper(QGraphicsView):
         self.centerOn(self.picture_rect().center())
 
     # -- what is shown ------------------------------------------------------------
-    def show_drawing(self, drawing, model, source=None) -> None:
-        """Show a dc.Drawing; `model` is the displayed dc.Model (for tooltips' 3D source),
-        `source` the loaded one when it differs (placed or rotated: the tooltips then
-        give the file's coordinates too).  Replaces what was shown, reusing items where
-        it can (a rotate click calls this 30 times a second: don't rebuild the scene or
-        the background)."""
+    def show_drawing(self, drawing, model, source=None, names=None) -> None:
+        """Show a dc.Drawing; `model` is the displayed dc.Model, or one per model of the
+        scene (for tooltips' 3D source), `source` the loaded one(s) when they differ
+        (placed or rotated: the tooltips then give the file's coordinates too), `names`
+        the models' names (tooltips name the model when there are several).  Replaces
+        what was shown, reusing items where it can (a rotate click calls this 30 times
+        a second: don't rebuild the scene or the background)."""
         scale = float(drawing.scale)
         if scale != self._scale:
             self._scale = scale
@@ -121,7 +122,7 @@ class GraphPaper(QGraphicsView):
             self._set_px_per_mm(self.px_per_mm())        # within the new limits
             self.resetCachedContent()                    # the paper shows the scale
             self.viewport().update()
-        self._layer.set_drawing(drawing, model, source)
+        self._layer.set_drawing(drawing, model, source, names)
         self._refresh_tooltip()
 
     def _refresh_tooltip(self) -> None:

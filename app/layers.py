@@ -2,10 +2,13 @@
 
 GraphPaper only calls:
 
-    set_drawing(drawing, model, source=None)
-                                    show this Drawing (model: the displayed dc.Model;
-                                    source: the loaded one when they differ, for the
-                                    tooltips' "file:" coordinates)
+    set_drawing(drawing, model, source=None, names=None)
+                                    show this Drawing (model: the displayed dc.Model,
+                                    or one per model of the scene, as the Drawing's
+                                    sources number them; source: the loaded one(s)
+                                    when they differ, for the tooltips' "file:"
+                                    coordinates; names: the models', for tooltips
+                                    when there are several)
     set_dots_visible(on) / set_segments_visible(on) / set_style(name)
     tooltip_at(scene_pos, tolerance=0.0) -> str | None
     clear()
@@ -31,6 +34,8 @@ import shiboken6
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QPen
 from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem
+
+import durer_core as dc
 
 from . import style
 from .controller import STYLES
@@ -83,8 +88,12 @@ class ArrayLayer:
         self.clear()
 
     # -- the interface ------------------------------------------------------------
-    def set_drawing(self, drawing, model, source=None) -> None:
-        self._drawing, self._model, self._source = drawing, model, source
+    def set_drawing(self, drawing, model, source=None, names=None) -> None:
+        self._drawing = drawing
+        self._models = [model] if isinstance(model, dc.Model) else list(model)
+        self._sources = (list(source) if isinstance(source, (list, tuple))
+                         else [source] * len(self._models))
+        self._names = list(names) if names is not None else [m.name for m in self._models]
         self._ink = style.ink_scale(drawing.scale)
         # contiguous float64 views of the Drawing's own arrays: what Qt reads in place
         self._lines = np.ascontiguousarray(drawing.segments, dtype=np.float64)
@@ -111,7 +120,8 @@ class ArrayLayer:
             self._dot_item.update()
 
     def clear(self) -> None:
-        self._drawing = self._model = self._source = None
+        self._drawing = None
+        self._models, self._sources, self._names = [], [], []
         self._lines = np.zeros((0, 2, 2))
         self._points = np.zeros((0, 2))
         self._bounds = self._index = None
@@ -220,19 +230,27 @@ class ArrayLayer:
                     return self._segment_text(j)
         return None
 
+    def _named(self, k: int, text: str) -> str:
+        """ "lute: vertex 3 …" when the scene has several models."""
+        return f"{self._names[k] or 'untitled'}: {text}" if len(self._models) > 1 else text
+
     def _dot_text(self, i: int) -> str:
         d = self._drawing
-        v = int(d.dot_vertices[i])
-        file = None if self._source is None else self._source.vertices[v]
-        return vertex_tooltip(v, self._model.vertices[v], d.dots[i], file=file)
+        v, k = int(d.dot_vertices[i]), int(d.dot_sources[i])
+        model, source = self._models[k], self._sources[k]
+        file = None if source is None else source.vertices[v]
+        return self._named(k, vertex_tooltip(v, model.vertices[v], d.dots[i], file=file,
+                                             depth=d.dot_depths[i]))
 
     def _segment_text(self, i: int) -> str:
         d = self._drawing
-        e = int(d.segment_edges[i])
-        ends = self._model.edges[e]
-        files = None if self._source is None else self._source.vertices[ends]
-        return edge_tooltip(e, ends, d.segments[i], d.segment_clipped[i],
-                            sources=self._model.vertices[ends], files=files)
+        e, k = int(d.segment_edges[i]), int(d.segment_sources[i])
+        model, source = self._models[k], self._sources[k]
+        ends = model.edges[e]
+        files = None if source is None else source.vertices[ends]
+        return self._named(k, edge_tooltip(e, ends, d.segments[i], d.segment_clipped[i],
+                                           sources=model.vertices[ends], files=files,
+                                           depths=d.segment_depths[i]))
 
 
 def _light_pen(color, px: float, mm: float, on_screen: bool, cap) -> QPen:

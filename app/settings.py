@@ -90,7 +90,7 @@ def rotate_settings() -> tuple[str | None, float | None, dict[str, bool]]:
     except (TypeError, ValueError):
         step = None
     options = {k[len("show_"):]: get_bool(k)
-               for k in ("show_dots", "show_segments", "show_cull", "show_features")
+               for k in ("show_dots", "show_segments", "show_cull", "show_features", "show_halo")
                if s.contains(k)}
     return (plane if isinstance(plane, str) else None), step, options
 

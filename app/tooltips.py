@@ -1,9 +1,12 @@
 """What hovering a dot or a segment says, as plain text (no Qt, so it is easy to test).
 
-    vertex_tooltip(3, (0.5, -0.5, 2.5), (30, 30))
-    -> "vertex 3  (0.5, -0.5, 2.5) → (30.00, 30.00) mm"
-    edge_tooltip(2, (2, 3), ((30, 70), (30, 30)))
-    -> "edge 2: 2–3  (30.00, 70.00) → (30.00, 30.00) mm"
+    vertex_tooltip(3, (0.5, -0.5, 2.5), (30, 30), depth=2.598)
+    -> "vertex 3  (0.5, -0.5, 2.5) → (30.00, 30.00) mm, 2.60 from the eye"
+    edge_tooltip(2, (2, 3), ((30, 70), (30, 30)), depths=(2.598, 2.598))
+    -> "edge 2: 2–3  (30.00, 70.00) → (30.00, 30.00) mm, 2.60 → 2.60 from the eye"
+
+The depth (Exercise 3.1's distance) is the string's length from the eye, in the
+model's units; an unknown one (NaN, or None) is left out.
 
 When the model shown was placed or rotated, its coordinates are not the file's: the
 tooltip then adds the file's own, "(file: -0.5, -0.5, -0.5)".
@@ -54,25 +57,46 @@ def format_point_mm(p) -> str:
     return f"({format_mm(p[0])}, {format_mm(p[1])})"
 
 
-def vertex_tooltip(vertex: int, source, mm, file=None) -> str:
+def format_depth(d) -> str:
+    """A distance from the eye: two decimals ("2.60"), as the picture's mm are, or in
+    exponent notation when very large or very small; "" when unknown."""
+    if d is None or not math.isfinite(float(d)):
+        return ""
+    d = float(d)
+    if d == 0.0 or 0.01 <= d < 1e7:
+        return f"{d:.2f}"
+    return f"{d:.3g}"
+
+
+def _known(*depths) -> bool:
+    return all(format_depth(d) for d in depths)
+
+
+def vertex_tooltip(vertex: int, source, mm, file=None, depth=None) -> str:
     """vertex : the vertex's index in the model;  source : (3,) its coordinates in the
     displayed model;  mm : (2,) where its dot is in the picture;  file : optional (3,)
-    the same vertex as the file has it, when the model shown was placed or rotated."""
+    the same vertex as the file has it, when the model shown was placed or rotated;
+    depth : optional, its distance from the eye."""
     text = f"vertex {int(vertex)}  {format_point3(source)} {ARROW} {format_point_mm(mm)} mm"
+    if depth is not None and _known(depth):
+        text += f", {format_depth(depth)} from the eye"
     if file is not None:
         text += f"  (file: {format_point3(file)[1:-1]})"
     return text
 
 
 def edge_tooltip(edge: int, ends, mm, clipped=(False, False), sources=None,
-                 files=None) -> str:
+                 files=None, depths=None) -> str:
     """edge : the edge's index;  ends : (2,) its vertex indices;  mm : (2, 2) the drawn
     segment, mm[0] toward ends[0];  clipped : (2,) whether clipping moved that end;
     sources : optional (2, 3) displayed coordinates of the two vertices (a second
-    line);  files : optional (2, 3) the same vertices as the file has them."""
+    line);  files : optional (2, 3) the same vertices as the file has them;
+    depths : optional (2,), the drawn ends' distances from the eye."""
     a, b = int(ends[0]), int(ends[1])
     text = (f"edge {int(edge)}: {a}{DASH}{b}  "
             f"{format_point_mm(mm[0])} {ARROW} {format_point_mm(mm[1])} mm")
+    if depths is not None and _known(*depths):
+        text += f", {format_depth(depths[0])} {ARROW} {format_depth(depths[1])} from the eye"
     c0, c1 = bool(clipped[0]), bool(clipped[1])
     if c0 and c1:
         text += ", clipped at both ends"

@@ -1,10 +1,16 @@
-"""The pose and framing of what is shown, without Qt: the loaded model, where it is
-placed, how it is turned, the view and the precision.  The controller (app/controller.py)
-holds one and replaces it only by a copy the core could draw.
+"""The pose and framing of what is shown, without Qt: the scene's models as loaded,
+where they are placed, how they are turned, the view and the precision.  The
+controller (app/controller.py) holds one and replaces it only by a copy the core
+could draw.
 
-The displayed model is always `rotation.apply(loaded.translated(offset))`: every pose
-is computed from the loaded model, never by rotating rotated coordinates.  Nothing
-here does geometry of its own; it only composes core calls.
+A scene is a list of models (Exercise 3.1(a)): the first one, `loaded`, is placed as
+a lone model would be, and every added one gets the same offset, so that the files'
+relative positions hold.  Each displayed model is always
+`rotation.apply(loaded.translated(offset), center)`, the centre being that of all the
+placed models together: every pose is computed from the loaded models, never by
+rotating rotated coordinates.  Each model is rendered apart and the drawings are
+composited (dc.composite); a model whose pose, view and options did not change keeps
+its drawing.  Nothing here does geometry of its own; it only composes core calls.
 """
 
 from __future__ import annotations
@@ -13,7 +19,7 @@ import copy
 import math
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import numpy as np
 
@@ -31,13 +37,36 @@ MAX_STEP = 2 * math.pi
 LOAD_ERRORS: tuple[type[BaseException], ...] = (dc.ModelFormatError, OSError, ValueError)
 
 
+@dataclass(frozen=True)
+class Entry:
+    """One model of the scene: as read from `path` (None: no file), with the
+    dc.FileNotes reading it gave."""
+    model: dc.Model
+    path: str | None = None
+    notes: tuple = ()
+
+    @property
+    def name(self) -> str:
+        """What to call it: its own name ("cube" for dc.cube()), else its file's stem
+        ("house" for house.ply), else "untitled"."""
+        if self.model.name.strip():
+            return self.model.name
+        if self.path:
+            stem = os.path.splitext(os.path.basename(self.path))[0]
+            if stem:
+                return stem
+        return "untitled"
+
+
 @dataclass
 class ViewState:
-    """loaded   : the model as read from the file (or dc.cube())
+    """loaded   : the (first) model as read from the file (or dc.cube())
     path      : the file it came from, None for the built-in cube
-    offset    : (3,) float64, the placement translation (zeros: file coordinates)
+    added     : the scene's other models, Entry each, in the order they were added
+    offset    : (3,) float64, the placement translation of every model (zeros: file
+                coordinates)
     placed_by : "" when not moved, else why ("auto", "frame")
-    rotation  : the accumulated dc.Rotation, about the placed model's box centre
+    rotation  : the accumulated dc.Rotation, about the placed models' box centre
     """
 
     loaded: dc.Model = field(default_factory=dc.cube)
@@ -58,18 +87,41 @@ class ViewState:
     #: (loaded model, angle, kept edge indices): the feature edges are the loaded
     #: shape's, found once, not again on every rotate click (copies share it)
     feature_cache: tuple | None = None
+    added: tuple = ()
+    #: the last render's per-model (key, loaded model, Drawing): a model whose key is
+    #: the same is not rendered again (copies share it; render() replaces, never
+    #: mutates, it)
+    drawn: tuple = ()
+
+    # -- the scene ----------------------------------------------------------------
+    def entries(self) -> list[Entry]:
+        """Every model of the scene, the first one first."""
+        return [Entry(self.loaded, self.path, self.notes), *self.added]
+
+    def set_entries(self, entries) -> None:
+        """Make `entries` (at least one) the scene; the first becomes `loaded`."""
+        entries = list(entries)
+        if not entries:
+            raise ValueError("a scene needs at least one model")
+        first = entries[0]
+        self.loaded, self.path, self.notes = first.model, first.path, tuple(first.notes)
+        self.added = tuple(entries[1:])
+
+    @property
+    def names(self) -> list[str]:
+        return [e.name for e in self.entries()]
 
     @property
     def name(self) -> str:
-        """What to call the model: its own name ("cube" for dc.cube()), else its file's
-        stem ("house" for house.ply), else "untitled"."""
-        if self.loaded.name.strip():
-            return self.loaded.name
-        if self.path:
-            stem = os.path.splitext(os.path.basename(self.path))[0]
-            if stem:
-                return stem
-        return "untitled"
+        """What to call what is shown: the model's name (Entry.name), or the scene's
+        models' names joined: "lute + candlestick"."""
+        return " + ".join(self.names)
+
+    def edge_count(self) -> int:
+        return sum(len(e.model.edges) for e in self.entries())
+
+    def has_faces(self) -> bool:
+        return any(e.model.faces for e in self.entries())
 
     def is_moved(self) -> bool:
         """True when the shown coordinates differ from the file's (placed or turned)."""
@@ -106,61 +158,126 @@ class ViewState:
             self.placed_by = ""
 
     def frame(self) -> None:
-        """View > Frame model: centre the model in the window at ~80 % fill.  Raises
+        """View > Frame model: centre the scene in the window at ~80 % fill.  Raises
         the core's ValueError (and changes nothing) when it cannot be moved."""
-        self.offset = np.asarray(dc.frame_offset(self.loaded, self.view), np.float64)
+        whole = self.loaded if not self.added else dc.concatenate(
+            [e.model for e in self.entries()])
+        self.offset = np.asarray(dc.frame_offset(whole, self.view), np.float64)
         self.placed_by = "frame" if np.any(self.offset) else ""
 
     # -- what is shown ------------------------------------------------------------
     def placed(self) -> dc.Model:
+        return self._placed(self.loaded)
+
+    def _placed(self, model: dc.Model) -> dc.Model:
         if not np.any(self.offset):
-            return self.loaded
-        return self.loaded.translated(self.offset)
+            return model
+        return model.translated(self.offset)
+
+    def center(self) -> np.ndarray | None:
+        """What the rotation turns about: None (the model's own box centre) for a lone
+        model, else the centre of all the placed models together."""
+        if not self.added:
+            return None
+        return dc.scene_center([e.model for e in self.entries()]) + self.offset
 
     def displayed(self) -> dc.Model:
-        return self.rotation.apply(self.placed())
+        """The first model, placed and turned."""
+        return self.rotation.apply(self.placed(), self.center())
 
-    def feature_edges(self):
-        """The indices of the loaded model's feature edges at feature_angle (raises
-        the core's ValueError for a bad angle)."""
-        c = self.feature_cache
-        if c is None or c[0] is not self.loaded or c[1] != self.feature_angle:
-            kept = dc.feature_edge_indices(self.loaded, self.feature_angle)
-            self.feature_cache = c = (self.loaded, self.feature_angle, kept)
-        return c[2]
+    def displayed_models(self) -> list[dc.Model]:
+        c = self.center()
+        return [self.rotation.apply(self._placed(e.model), c) for e in self.entries()]
 
-    def render(self, progress=None) -> tuple[dc.Drawing, dc.Model, float]:
-        """(drawing, displayed model, seconds).  Raises the core's ValueError, and
-        dc.Cancelled when progress(done, total) returns False."""
+    def feature_edges(self, model: dc.Model | None = None):
+        """The indices of a loaded model's (default: the first's) feature edges at
+        feature_angle (raises the core's ValueError for a bad angle)."""
+        model = self.loaded if model is None else model
+        cache = dict(self.feature_cache or ())
+        hit = cache.get(id(model))
+        if hit is None or hit[0] is not model or hit[1] != self.feature_angle:
+            hit = (model, self.feature_angle, dc.feature_edge_indices(model, self.feature_angle))
+            # only the scene's own models: a long session must not keep old ones alive
+            keep = {id(e.model) for e in self.entries()}
+            cache = {k: v for k, v in cache.items() if k in keep}
+            cache[id(model)] = hit
+            self.feature_cache = tuple(cache.items())
+        return hit[2]
+
+    def _key(self, entry: Entry, center) -> tuple:
+        """What a model's drawing depends on: the same key, the same drawing."""
+        return (id(entry.model), self.offset.tobytes(), self.rotation.matrix.tobytes(),
+                None if center is None else np.asarray(center).tobytes(), self.view,
+                self.precision, self.cull, self.features,
+                self.feature_angle if self.features else None)
+
+    def render(self, progress=None) -> tuple[dc.Drawing, list[dc.Model], float]:
+        """(drawing, displayed models, seconds): each model rendered apart (or its last
+        drawing kept, when nothing it depends on changed) and the drawings composited.
+        Raises the core's ValueError, and dc.Cancelled when progress(done, total)
+        returns False."""
         t0 = time.perf_counter()
-        shown = self.displayed()
-        drawn, kept = shown, None
-        if self.features:
-            kept = self.feature_edges()
-            drawn = shown.with_edges(shown.edges.take(kept, axis=0))
-        d = dc.render(drawn, self.view, precision=self.precision, progress=progress,
-                      cull_back_faces=self.cull)
-        if kept is not None:
-            # number the segments as the shown model's edges, for tooltips and Save
-            d = dc.Drawing(d.dots, d.dot_vertices, d.segments,
-                           kept.take(d.segment_edges), d.segment_clipped, d.scale)
+        entries = self.entries()
+        center = self.center()
+        old = {key: (model, d) for key, model, d in self.drawn}
+        shown, parts, drawn = [], [], []
+        sizes = [len(e.model.vertices) + len(e.model.edges) for e in entries]
+        total, done = sum(sizes), 0
+        for entry, size in zip(entries, sizes, strict=True):
+            model = self.rotation.apply(self._placed(entry.model), center)
+            key = self._key(entry, center)
+            hit = old.get(key)
+            if hit is not None and hit[0] is entry.model:      # not a new one at an old id
+                d = hit[1]
+            else:
+                d = self._render_one(entry.model, model, _shifted(progress, done, total))
+            shown.append(model)
+            parts.append(d)
+            drawn.append((key, entry.model, d))
+            done += size
+        self.drawn = tuple(drawn)
+        d = dc.composite(parts)
         b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
         if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
             # the core promises finite output; never let a NaN reach the screen
             raise ValueError("the renderer produced a non-finite coordinate")
         return d, shown, time.perf_counter() - t0
 
+    def _render_one(self, loaded: dc.Model, shown: dc.Model, progress) -> dc.Drawing:
+        drawn, kept = shown, None
+        if self.features:
+            kept = self.feature_edges(loaded)
+            drawn = shown.with_edges(shown.edges.take(kept, axis=0))
+        d = dc.render(drawn, self.view, precision=self.precision, progress=progress,
+                      cull_back_faces=self.cull)
+        if kept is not None:
+            # number the segments as the shown model's edges, for tooltips and Save
+            d = replace(d, segment_edges=kept.take(d.segment_edges))
+        return d
 
-def drawing_to_json(model_name: str, view: dc.View, d: dc.Drawing) -> dict:
-    """The --export-json document (plain floats, so json writes them round-trip)."""
+
+def _shifted(progress, done: int, total: int):
+    """progress for one model of several: its (done, of) counted into the scene's."""
+    if progress is None:
+        return None
+    return lambda k, n: progress(done + k, total)
+
+
+def drawing_to_json(model_names, view: dc.View, d: dc.Drawing) -> dict:
+    """The --export-json document (plain floats, so json writes them round-trip).
+    model_names : the scene's models' names, in order (one str for a lone model)."""
+    names = [model_names] if isinstance(model_names, str) else list(model_names)
+    dots = zip(d.dot_vertices.tolist(), d.dots.tolist(), d.dot_sources.tolist(),
+               d.dot_depths.tolist(), strict=True)
+    segs = zip(d.segment_edges.tolist(), d.segments.tolist(), d.segment_clipped.tolist(),
+               d.segment_sources.tolist(), d.segment_depths.tolist(), strict=True)
     return {
-        "model": model_name,
+        "models": names,
         "view": view.as_dict(),
-        "dots": [{"vertex": int(i), "mm": [float(x), float(y)]}
-                 for i, (x, y) in zip(d.dot_vertices.tolist(), d.dots.tolist(), strict=True)],
-        "segments": [{"edge": int(j), "mm": [[float(a), float(b)] for a, b in s],
-                      "clipped": [bool(c0), bool(c1)]}
-                     for j, s, (c0, c1) in zip(d.segment_edges.tolist(),
-                                               d.segments.tolist(),
-                                               d.segment_clipped.tolist(), strict=True)],
+        "dots": [{"vertex": int(i), "model": int(k), "mm": [float(x), float(y)],
+                  "depth": float(dep)}
+                 for i, (x, y), k, dep in dots],
+        "segments": [{"edge": int(j), "model": int(k), "mm": [[float(a), float(b)] for a, b in s],
+                      "clipped": [bool(c0), bool(c1)], "depths": [float(d0), float(d1)]}
+                     for j, s, (c0, c1), k, (d0, d1) in segs],
     }

@@ -162,7 +162,7 @@ class MainWindow(QMainWindow):
     def _show_picture(self, p: Picture) -> None:
         scale_changed = self.paper.picture_scale != p.drawing.scale
         t0 = time.perf_counter()
-        self.paper.show_drawing(p.drawing, p.model, p.source)
+        self.paper.show_drawing(p.drawing, p.models, p.sources, p.names)
         update_s = time.perf_counter() - t0
         if not self.isVisible():
             self.clock.end_busy()         # no repaint will come to end it

@@ -59,12 +59,20 @@ def check_json(doc, expected: dc.Drawing, view: dc.View | None = None):
     assert [s["edge"] for s in doc["segments"]] == expected.segment_edges.tolist()
     assert [s["mm"] for s in doc["segments"]] == expected.segments.tolist()
     assert [s["clipped"] for s in doc["segments"]] == expected.segment_clipped.tolist()
+    # the distances from the eye (Exercise 3.1), read back bit for bit
+    assert [d["depth"] for d in doc["dots"]] == expected.dot_depths.tolist()
+    assert [s["depths"] for s in doc["segments"]] == expected.segment_depths.tolist()
+    assert [d["model"] for d in doc["dots"]] == expected.dot_sources.tolist()
+    assert [s["model"] for s in doc["segments"]] == expected.segment_sources.tolist()
 
 
 def test_export_json_is_the_cores_drawing_of_the_cube(tmp_path):
     doc = read_json(tmp_path)
-    assert doc["model"] == "cube"
-    assert set(doc) == {"model", "view", "dots", "segments"}
+    assert doc["models"] == ["cube"]
+    assert set(doc) == {"models", "view", "dots", "segments"}
+    assert set(doc["dots"][0]) == {"vertex", "model", "mm", "depth"}
+    assert set(doc["segments"][0]) == {"edge", "model", "mm", "clipped", "depths"}
+    assert doc["dots"][3]["depth"] == pytest.approx(2.598, abs=1e-3)
     check_json(doc, dc.render(dc.cube()))
     assert doc["view"]["far"] is None
     assert doc["dots"][3]["vertex"] == 3
@@ -91,7 +99,7 @@ def test_export_json_rotate_is_n_clicks(tmp_path, qtbot):
 
 def test_export_json_to_stdout(capsys):
     assert cli.main(["--export-json", "-"]) == 0
-    assert json.loads(capsys.readouterr().out)["model"] == "cube"
+    assert json.loads(capsys.readouterr().out)["models"] == ["cube"]
 
 
 def test_export_json_places_an_origin_centred_model(tmp_path):
@@ -101,7 +109,7 @@ def test_export_json_places_an_origin_centred_model(tmp_path):
     loaded = dc.load_model(path)
     assert dc.needs_framing(loaded, dc.View())
     check_json(doc, dc.render(dc.frame_model(loaded, dc.View())))
-    assert doc["model"] == "centred" and len(doc["dots"]) == 8
+    assert doc["models"] == ["centred"] and len(doc["dots"]) == 8
 
 
 def test_export_json_creates_no_qapplication(tmp_path):
@@ -111,7 +119,7 @@ def test_export_json_creates_no_qapplication(tmp_path):
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                        text=True, timeout=60)
     assert r.stdout.split() == ["0", "False"], r.stderr
-    assert json.loads(out.read_text())["model"] == "cube"
+    assert json.loads(out.read_text())["models"] == ["cube"]
 
 
 # -- exit codes -----------------------------------------------------------------------
@@ -357,7 +365,7 @@ def test_notes_go_to_stderr_and_the_exit_is_still_0(tmp_path, capsys):
         f"header declares for the element: the extra values are ignored",
         f"durer: note: {model}:17: 2 lines, from this one on, after the last row the header "
         f"counts are ignored"]
-    assert json.loads((tmp_path / "d.json").read_text())["model"] == "vcg-extra-values"
+    assert json.loads((tmp_path / "d.json").read_text())["models"] == ["vcg-extra-values"]
 
 
 def test_style_draws_the_snapshot_in_the_look_asked_for(tmp_path):

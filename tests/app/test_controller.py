@@ -34,10 +34,10 @@ def test_the_controller_and_the_cli_load_no_qt():
 def test_it_starts_with_the_books_cube_unmoved():
     c = Controller()
     assert max_diff(c.drawing, dc.render(dc.cube())) == 0.0
-    assert c.picture.source is None and not np.any(c.state.offset)
+    assert c.picture.sources == (None,) and not np.any(c.state.offset)
     assert c.state.name == "cube" and c.origin() == "built in"
     assert (c.plane, c.step, c.options) == ("xy", 0.05, {"dots": True, "segments": True,
-                                                         "cull": False, "features": False})
+                                                         "cull": False, "features": False, "halo": False})
 
 
 def test_open_places_an_origin_centred_model_and_announces_it(tmp_path):
@@ -49,7 +49,7 @@ def test_open_places_an_origin_centred_model_and_announces_it(tmp_path):
     assert [type(x) for x in events] == [Rendering, Picture]
     p = events[-1]
     loaded = dc.load_model(path)
-    assert p is c.picture and p.source == loaded
+    assert p is c.picture and p.sources[0] == loaded
     assert np.array_equal(c.state.offset, dc.frame_offset(loaded, dc.View()))
     assert max_diff(p.drawing, dc.render(dc.frame_model(loaded, dc.View()))) == 0.0
     assert p.message.startswith("Opened c.durer: moved by (") and p.timeout_ms > 0
@@ -198,7 +198,7 @@ def test_settings_announce_a_change_once_and_refuse_nonsense():
     c.set_option("dots", False)
     c.set_option("dots", False)
     assert events == [Changed("plane"), Changed("step"), Changed("options")]
-    assert c.options == {"dots": False, "segments": True, "cull": False, "features": False}
+    assert c.options == {"dots": False, "segments": True, "cull": False, "features": False, "halo": False}
     for bad in (lambda: c.set_plane("zz"), lambda: c.set_step(0.0),
                 lambda: c.set_step(float("nan")), lambda: c.set_option("haloes", True)):
         with pytest.raises(ValueError):

@@ -146,7 +146,7 @@ def test_an_unnamed_model_is_called_after_its_file(qtbot, tmp_path, monkeypatch)
     assert [os.path.basename(s) for s in seen] == ["house.durer", "house.png"]
     out = tmp_path / "d.json"
     assert cli.main([str(path), "--export-json", str(out)]) == 0
-    assert json.loads(out.read_text())["model"] == "house"
+    assert json.loads(out.read_text())["models"] == ["house"]
 
 
 # -- 6. timing, busy cursor, Play that cannot keep up --------------------------------
