@@ -45,6 +45,7 @@ TURN = {
 KEYBOARD = (
     ("Ctrl+O", "Open model…", "R / Shift+R", "Rotate +step / −step"),
     ("F5", "Reload", "Space", "Play / Pause"),
+    ("Ctrl+Shift+O", "Add model…", "H", "Haloed lines"),
     ("Ctrl+Shift+S", "Save model as…", "Ctrl+R", "Reset rotation"),
     ("Ctrl+E", "Export picture…", "Ctrl+F", "Frame model"),
     ("Ctrl+0", "Fit", "Ctrl+Shift+W", "Window and planes…"),
@@ -71,6 +72,8 @@ class Intents(Protocol):
     def open_model(self, path: str) -> bool: ...
     def clear_recent(self) -> None: ...
     def reload(self) -> bool: ...
+    def add_dialog(self) -> None: ...
+    def remove_model(self, index: int) -> bool: ...
     def save_dialog(self) -> None: ...
     def export_dialog(self) -> None: ...
     def close(self) -> bool: ...
@@ -128,8 +131,12 @@ class Controls:
                                         QKeySequence.StandardKey.Open,
                                         f"Open a model file ({suffixes})",
                                         sp.SP_DialogOpenButton)
+        self.add_action = self._action("&Add model…", i.add_dialog, "Ctrl+Shift+O",
+                                       "Add another model file to the scene, moved like "
+                                       "the first so that the files' positions hold "
+                                       "(Exercise 3.1(a))")
         self.reload_action = self._action("&Reload", i.reload, "F5",
-                                          "Read the current file again (after editing it)",
+                                          "Read the scene's files again (after editing them)",
                                           sp.SP_BrowserReload)
         self.save_action = self._action("&Save model as…", i.save_dialog,
                                         QKeySequence.StandardKey.SaveAs,
@@ -166,6 +173,10 @@ class Controls:
                                             lambda on: i.set_option("features", on), None,
                                             "Hide the edges between two coplanar faces "
                                             "(a triangulation's diagonals)", checkable=True)
+        self.halo_action = self._action("&Haloed lines", lambda on: i.set_option("halo", on),
+                                        "H", "Draw far to near, each segment with a halo "
+                                        "of paper, so nearer lines hide farther ones "
+                                        "(Exercise 3.4)", checkable=True)
         self.feature_angle_action = self._action("Feature &angle…", i.feature_angle_dialog,
                                                  None, "How far from flat two faces may "
                                                  "be and still count as one plane")
@@ -225,6 +236,9 @@ class Controls:
         self.models_menu = QMenu("&Models", self._window)
         self.models_menu.setToolTipsVisible(True)
         m.addMenu(self.models_menu)
+        m.addAction(self.add_action)
+        self.remove_menu = QMenu("Re&move model", self._window)
+        m.addMenu(self.remove_menu)
         m.addAction(self.reload_action)
         m.addSeparator()
         m.addAction(self.save_action)
@@ -242,6 +256,7 @@ class Controls:
         m.addAction(self.cull_action)
         m.addAction(self.features_action)
         m.addAction(self.feature_angle_action)
+        m.addAction(self.halo_action)
         sm = m.addMenu("Drawing s&tyle")
         for a in self.style_actions.values():
             sm.addAction(a)
@@ -326,6 +341,8 @@ class Controls:
         _set_checked(self.segments_action, controller.options["segments"])
         _set_checked(self.cull_action, controller.options["cull"])
         _set_checked(self.features_action, controller.options["features"])
+        _set_checked(self.halo_action, controller.options["halo"])
+        self._show_scene(controller.state.names)
         _tick_one(self.style_actions, controller.style)
         if self.plane_box.currentText() != controller.plane:
             self.plane_box.blockSignals(True)
@@ -342,11 +359,26 @@ class Controls:
             f"Rotate by −step in {controller.plane} (Shift+R): {minus}")
         for a in (self.rotate_plus_action, self.rotate_minus_action):
             a.setStatusTip(a.toolTip())
-        self.reload_action.setEnabled(bool(controller.state.path))   # the cube has no file
+        # the cube has no file
+        self.reload_action.setEnabled(any(e.path for e in controller.state.entries()))
         self.play_action.setText("Pause" if playing else "Play")
         self.play_action.setIcon(standard_icon(
             QStyle.StandardPixmap.SP_MediaPause if playing
             else QStyle.StandardPixmap.SP_MediaPlay))
+
+    def _show_scene(self, names: list[str]) -> None:
+        """File > Remove model: one entry per model of the scene (greyed out when it
+        is the only one: there is always something to draw)."""
+        if getattr(self, "_scene_names", None) == names:
+            return
+        self._scene_names = list(names)
+        m = self.remove_menu
+        m.clear()
+        for k, name in enumerate(names):
+            a = m.addAction(f"&{k + 1}  {name}" if k < 9 else name)
+            a.setEnabled(len(names) > 1)
+            a.triggered.connect(lambda _=False, k=k: self._intents.remove_model(k))
+        m.setEnabled(len(names) > 1)
 
     def commit_step(self) -> None:
         """Use the angle the box shows, even if the user typed it without Enter (a

@@ -139,9 +139,9 @@ def run(dialog: QDialog) -> bool:
     return dialog.exec() == QDialog.DialogCode.Accepted
 
 
-def ask_open_path(parent: QWidget, start: str, filters: str) -> str:
+def ask_open_path(parent: QWidget, start: str, filters: str, title: str = "Open model") -> str:
     """The file the user picked to open, or "" when they cancelled."""
-    path, _ = QFileDialog.getOpenFileName(parent, "Open model", start, filters)
+    path, _ = QFileDialog.getOpenFileName(parent, title, start, filters)
     return path
 
 

@@ -151,6 +151,10 @@ class GraphPaper(QGraphicsView):
     def set_segments_visible(self, on: bool) -> None:
         self._layer.set_segments_visible(on)
 
+    def set_halo(self, on: bool) -> None:
+        """Haloed lines (Exercise 3.4): nearer segments cut gaps into farther ones."""
+        self._layer.set_halo(on)
+
     def set_style(self, name: str) -> None:
         """The drawing style: "auto", "book" or "light" (app/layers.py)."""
         self._layer.set_style(name)

@@ -9,7 +9,7 @@ GraphPaper only calls:
                                     when they differ, for the tooltips' "file:"
                                     coordinates; names: the models', for tooltips
                                     when there are several)
-    set_dots_visible(on) / set_segments_visible(on) / set_style(name)
+    set_dots_visible(on) / set_segments_visible(on) / set_style(name) / set_halo(on)
     tooltip_at(scene_pos, tolerance=0.0) -> str | None
     clear()
 
@@ -18,6 +18,13 @@ dots above them), each painting everything in one call (`QPainter.drawLines` ove
 Drawing's own float64 buffer, handed to Qt without a copy), so a rotate click costs
 what the core and Qt's rasterizer cost, not a Python step per item.  Hover goes
 through a grid index (hitindex.py), built on the first hover after a new drawing.
+
+Haloed lines (Exercise 3.4, dc.Halo): the segments farthest first, each as a wide
+flat-capped stroke in the paper's colour, shortened where it shares an end, then as
+itself.  Up to HALO_EXACT_UPTO segments, segment by segment; past it in that many
+depth slices (halos then lines, slice by slice): within a slice, lines of about the
+same depth do not cut each other, which keeps a frame of 1e6 segments to a few
+thousand paint calls.
 
 Two looks: the book's (0.6 mm green segments with round caps, 1.5 mm plum dots) while
 the picture is small, and a light one (1 px lines, 2 px square see-through dots; on
@@ -28,6 +35,8 @@ draws them all.
 """
 
 from __future__ import annotations
+
+import math
 
 import numpy as np
 import shiboken6
@@ -49,6 +58,12 @@ DOTS_HIDDEN_ABOVE = 50_000
 #: Light-style sizes on screen (px) and on paper (mm).
 LIGHT_LINE_PX, LIGHT_DOT_PX = 1.0, 2.0
 LIGHT_LINE_MM, LIGHT_DOT_MM = 0.1, 0.2
+#: A halo clears this many line widths of paper on each side of its line.
+HALO_GAP = 1.5
+#: Past this many segments, haloed lines are drawn in this many depth slices.
+HALO_EXACT_UPTO = 2_000
+#: What a halo keeps clear of the lines sharing its ends, for antialiasing (px).
+HALO_MARGIN_PX = 1.5
 
 
 class _ArrayItem(QGraphicsItem):
@@ -85,6 +100,7 @@ class ArrayLayer:
         scene.addItem(self._segment_item)
         scene.addItem(self._dot_item)
         self._style = "auto"
+        self._halo_on = False
         self.clear()
 
     # -- the interface ------------------------------------------------------------
@@ -100,6 +116,7 @@ class ArrayLayer:
         self._points = np.ascontiguousarray(drawing.dots, dtype=np.float64)
         self._bounds = None
         self._index = None
+        self._halo = self._halo_cache = None
         pad = 2 * style.DOT_RADIUS_MM * self._ink
         rect = QRectF(-pad, -pad, drawing.scale + 2 * pad, drawing.scale + 2 * pad)
         self._segment_item.set_rect(rect)
@@ -119,12 +136,23 @@ class ArrayLayer:
             self._segment_item.update()
             self._dot_item.update()
 
+    def set_halo(self, on: bool) -> None:
+        """Haloed lines (Exercise 3.4) on or off."""
+        if bool(on) != self._halo_on:
+            self._halo_on = bool(on)
+            self._segment_item.update()
+
+    @property
+    def halo(self) -> bool:
+        return self._halo_on
+
     def clear(self) -> None:
         self._drawing = None
         self._models, self._sources, self._names = [], [], []
         self._lines = np.zeros((0, 2, 2))
         self._points = np.zeros((0, 2))
         self._bounds = self._index = None
+        self._halo = self._halo_cache = None
         self._ink = 1.0
         self._segment_item.set_rect(QRectF())
         self._dot_item.set_rect(QRectF())
@@ -160,14 +188,59 @@ class ArrayLayer:
         if len(lines) == 0:
             return
         if self.look == "book":
-            painter.setPen(style.segment_pen(self._ink))
+            pen = style.segment_pen(self._ink)
         else:
-            painter.setPen(_light_pen(style.SEGMENT_LIGHT, LIGHT_LINE_PX, LIGHT_LINE_MM,
-                                      on_screen, Qt.PenCapStyle.FlatCap))
+            pen = _light_pen(style.SEGMENT_LIGHT, LIGHT_LINE_PX, LIGHT_LINE_MM, on_screen,
+                             Qt.PenCapStyle.FlatCap)
+        if self._halo_on:
+            self._paint_haloed(painter, pen, exposed, on_screen)
+            return
+        painter.setPen(pen)
         lines = self._lines_in(exposed)
         if len(lines):
             # Qt reads the (n, 2, 2) float64 buffer as n QLineF, without a copy
             painter.drawLines(shiboken6.wrapInstance(lines.ctypes.data, QLineF), len(lines))
+
+    def _paint_haloed(self, painter, pen: QPen, exposed: QRectF, on_screen: bool) -> None:
+        if self._halo is None:
+            self._halo = dc.Halo(self._drawing)
+        # the pens' widths in mm: a cosmetic pen's are pixels at the painter's scale
+        t = painter.worldTransform()
+        px = 1.0 / max(math.hypot(t.m11(), t.m12()), 1e-12)       # mm per pixel
+        width = pen.widthF() * (px if pen.isCosmetic() else 1.0)
+        gap = HALO_GAP * width
+        margin = HALO_MARGIN_PX * (px if on_screen else 25.4 / 254)
+        key = (width, gap, margin)
+        if self._halo_cache is None or self._halo_cache[0] != key:
+            halos = self._halo.segments(width / 2 + gap, width / 2, margin)
+            self._halo_cache = (key, halos, self._halo.lines())
+        _, halos, lines = self._halo_cache
+        keep = self._exposed_rows(lines, exposed)
+        if keep is not None:
+            halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
+        halo_pen = QPen(style.PAPER, width + 2 * gap)
+        halo_pen.setCosmetic(False)
+        halo_pen.setCapStyle(Qt.PenCapStyle.FlatCap)
+        n = len(lines)
+        step = 1 if n <= HALO_EXACT_UPTO else -(-n // HALO_EXACT_UPTO)
+        hp, lp, size = halos.ctypes.data, lines.ctypes.data, 32     # one QLineF: 4 doubles
+        for i in range(0, n, step):
+            k = min(step, n - i)
+            painter.setPen(halo_pen)
+            painter.drawLines(shiboken6.wrapInstance(hp + i * size, QLineF), k)
+            painter.setPen(pen)
+            painter.drawLines(shiboken6.wrapInstance(lp + i * size, QLineF), k)
+
+    def _exposed_rows(self, lines: np.ndarray, exposed: QRectF):
+        """None when `exposed` holds the whole picture, else which of `lines` meet it."""
+        pad = 2 * style.SEGMENT_WIDTH_MM * self._ink * (1 + 2 * HALO_GAP)
+        s = self._drawing.scale
+        if (exposed.left() <= -pad and exposed.top() <= -pad
+                and exposed.right() >= s + pad and exposed.bottom() >= s + pad):
+            return None
+        lo, hi = np.minimum(lines[:, 0], lines[:, 1]), np.maximum(lines[:, 0], lines[:, 1])
+        return ((hi[:, 0] >= exposed.left() - pad) & (lo[:, 0] <= exposed.right() + pad)
+                & (hi[:, 1] >= exposed.top() - pad) & (lo[:, 1] <= exposed.bottom() + pad))
 
     def _lines_in(self, exposed: QRectF) -> np.ndarray:
         """The segments whose bounding boxes meet `exposed` (all of them when it holds

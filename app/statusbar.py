@@ -188,10 +188,13 @@ class StatusFields:
                            "refuse:\n" + "\n".join(str(note) for note in notes) if n else "")
         self.notes.setVisible(bool(n))
 
-    def update_drawing(self, model: dc.Model, d: dc.Drawing, dots_shown: bool = True,
+    def update_drawing(self, model, d: dc.Drawing, dots_shown: bool = True,
                        segments_shown: bool = True, dots_left_out: bool = False) -> None:
         """The counts; what View ▸ Show dots / Show segments hides is called hidden,
-        dots the automatic light look leaves out (too many to see) "not drawn"."""
+        dots the automatic light look leaves out (too many to see) "not drawn".
+        model: the dc.Model shown, or the scene's models (a sequence of them)."""
+        if not isinstance(model, dc.Model):
+            model = _Counts(model)
         dots = f"{len(d.dots)} dots" + ("" if dots_shown else " hidden")
         if dots_shown and dots_left_out:
             dots += " not drawn"
@@ -247,3 +250,11 @@ class StatusFields:
             self.cursor.setText("x —  y — mm")
         else:
             self.cursor.setText(f"x {x:7.2f}  y {y:7.2f} mm")
+
+
+class _Counts:
+    """The vertices and edges of several models, counted (as a Model would give them)."""
+
+    def __init__(self, models):
+        self.vertices = range(sum(len(m.vertices) for m in models))
+        self.edges = range(sum(len(m.edges) for m in models))

@@ -197,6 +197,7 @@ class MainWindow(QMainWindow):
             self.paper.set_dots_visible(self.controller.options["dots"])
             self.paper.set_segments_visible(self.controller.options["segments"])
             self.paper.set_style(self.controller.style)
+            self.paper.set_halo(self.controller.options["halo"])
             self._show_counts()
         elif c.what == "keep_file_coordinates" and self._persist:
             prefs.set_bool("keep_file_coordinates", self.controller.keep_file_coordinates)
@@ -206,7 +207,7 @@ class MainWindow(QMainWindow):
 
     def _show_counts(self) -> None:
         p, o = self.controller.picture, self.controller.options
-        self.status.update_drawing(p.model, p.drawing, o["dots"], o["segments"],
+        self.status.update_drawing(p.models, p.drawing, o["dots"], o["segments"],
                                    self.paper.layer.dots_left_out())
 
     def _show_controls(self) -> None:
@@ -272,6 +273,26 @@ class MainWindow(QMainWindow):
 
     def reload(self) -> bool:
         return self.controller.reload()
+
+    def add_dialog(self) -> None:
+        """File > Add model…: a file joins the scene (Exercise 3.1(a))."""
+        start = prefs.last_folder() if self._persist else os.getcwd()
+        path = dialogs.ask_open_path(self, start, MODEL_FILTER, "Add model")
+        if path:
+            self.add_model(path)
+
+    def add_model(self, path: str) -> bool:
+        """Add `path` to the scene; on failure a message box, and nothing changes."""
+        if not self.controller.add(path):
+            return False
+        if self._persist:
+            prefs.add_recent_file(os.path.abspath(path))
+            prefs.set_last_folder(os.path.abspath(path))
+        self.rebuild_recent_menu()
+        return True
+
+    def remove_model(self, index: int) -> bool:
+        return self.controller.remove(index)
 
     def rebuild_recent_menu(self) -> None:
         self.controls.show_recent(prefs.recent_files() if self._persist else [])

@@ -19,6 +19,7 @@ from .files import (
                     replacing,
                     save_model,
 )
+from .halo import Halo
 from .model import MAX_COORDINATE, PLANES, Model, concatenate, cube, plane_rotation, scene_center
 from .placement import frame_model, frame_offset, needs_framing
 from .progress import Cancelled
@@ -26,7 +27,7 @@ from .render import PRECISIONS, STRATEGIES, render
 from .rotation import Rotation
 from .view import View
 
-__all__ = ["Cancelled", "Drawing", "FileNote", "MAX_COORDINATE",
+__all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
            "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "composite", "concatenate", "cube",
            "feature_edge_indices", "feature_edges", "frame_model",

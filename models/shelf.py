@@ -254,10 +254,10 @@ def sphere(meridians: int = 16, parallels: int = 12, radius: float = 0.8) -> dc.
     return p.model(f"UV sphere {meridians}x{parallels}", offset=(0.0, 0.0, 3.0))
 
 
-def candlestick(segments: int = 24) -> dc.Model:
+def candlestick(segments: int = 24, offset=(0.0, -0.56, 3.0)) -> dc.Model:
     """A turned brass candlestick with its candle, one closed surface of revolution
     (base, knop, stem, drip pan, candle), and the wick as a face-less edge; standing
-    upright at depth 3, for compositing with the lute."""
+    upright at depth 3 (its base's centre at `offset`), for compositing with the lute."""
     p = Parts()
     prof = [(0.0, 0.0), (0.30, 0.0), (0.30, 0.04), (0.22, 0.07), (0.08, 0.12),
             (0.06, 0.30), (0.10, 0.34), (0.06, 0.38), (0.05, 0.52), (0.18, 0.55),
@@ -265,7 +265,13 @@ def candlestick(segments: int = 24) -> dc.Model:
     rows = revolve(p, prof, segments)
     wick = p.add_vertices([(0.0, 1.12, 0.0)])
     p.add_line(rows[-1][0], wick[0])
-    return p.model("candlestick", offset=(0.0, -0.56, 3.0))
+    return p.model("candlestick", offset=offset)
+
+
+def candlestick_front() -> dc.Model:
+    """The candlestick standing in front of the lute (which lies from depth 1.5 to
+    2.7), to its left as the eye sees it: Exercise 3.1(a)'s two drawings combined."""
+    return candlestick(offset=(0.25, -0.5, 1.45))
 
 
 def nonconvex() -> dc.Model:
@@ -302,6 +308,10 @@ SHELF = {
     "candlestick.durer": (candlestick, [
         "A turned candlestick with its candle (one closed surface of revolution) and a",
         "wick (a face-less edge); made by models/shelf.py."]),
+    "candlestick-front.durer": (candlestick_front, [
+        "The candlestick again, standing in front of the lute (at depth 1.45, to the",
+        "left): add it to lute.durer to composite the two by depth (Exercise 3.1(a));",
+        "made by models/shelf.py."]),
     "sphere.durer": (sphere, [
         "A faceted sphere (CGPP 3e section 3.3): a UV sphere of radius 0.8 at depth 3,",
         "16 meridians by 12 bands, quads and polar triangles; made by models/shelf.py."]),
