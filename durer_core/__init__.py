@@ -19,16 +19,18 @@ from .files import (
                     replacing,
                     save_model,
 )
+from .lookat import look_at
 from .model import MAX_COORDINATE, PLANES, Model, concatenate, cube, plane_rotation, scene_center
 from .placement import frame_model, frame_offset, needs_framing
 from .progress import Cancelled
 from .render import PRECISIONS, STRATEGIES, render
 from .rotation import Rotation
-from .view import View
+from .view import View, picture_to_plane
 
 __all__ = ["Cancelled", "Drawing", "FileNote", "MAX_COORDINATE",
            "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
            "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "composite", "concatenate", "cube",
            "feature_edge_indices", "feature_edges", "frame_model",
            "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render", "scene_center",
-           "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model"]
+           "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model",
+           "look_at", "picture_to_plane"]

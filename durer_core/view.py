@@ -6,6 +6,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 #: Relative tolerance for "the window is square" (the book requires width = height
 #: so that nothing is distorted).
 SQUARE_TOLERANCE = 1e-9
@@ -75,3 +77,21 @@ def _set_float(view: View, name: str) -> None:
     if not math.isfinite(f):
         raise ValueError(f"{name} must be finite, got {value!r}")
     object.__setattr__(view, name, f)
+
+
+def picture_to_plane(view: View, xy) -> np.ndarray:
+    """The inverse of Listing 3.5: picture points xy : (k, 2) mm (or one (2,) point)
+    -> (k, 3) float64 points (x, y, 1) on the frame's plane z = 1, the points the
+    strings pass through.  X is mirrored as in the forward formula:
+        x = xmin + (1 - X/scale) * (xmax - xmin),  y = ymin + (Y/scale) * (ymax - ymin)
+    Written as the forward formula undone step by step so that a round trip through
+    render() comes back to a few ulps of the window's extent."""
+    p = np.asarray(xy, dtype=np.float64)
+    if p.shape == (2,):
+        p = p.reshape(1, 2)
+    if p.ndim != 2 or p.shape[1] != 2:
+        raise ValueError(f"picture points must have shape (k, 2), got {p.shape}")
+    out = np.ones((len(p), 3), dtype=np.float64)
+    out[:, 0] = view.xmin + (1.0 - p[:, 0] / view.scale) * (view.xmax - view.xmin)
+    out[:, 1] = view.ymin + (p[:, 1] / view.scale) * (view.ymax - view.ymin)
+    return out
