@@ -24,6 +24,7 @@ from .model import MAX_COORDINATE, PLANES, Model, concatenate, cube, plane_rotat
 from .placement import frame_model, frame_offset, needs_framing
 from .progress import Cancelled
 from .render import PRECISIONS, STRATEGIES, render
+from .room import ROOM_PARTS, Room, default_strings, room, strings_for
 from .rotation import Rotation
 from .view import View, picture_to_plane
 
@@ -33,4 +34,5 @@ __all__ = ["Cancelled", "Drawing", "FileNote", "MAX_COORDINATE",
            "feature_edge_indices", "feature_edges", "frame_model",
            "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render", "scene_center",
            "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model",
-           "look_at", "picture_to_plane"]
+           "look_at", "picture_to_plane", "ROOM_PARTS", "Room", "room", "default_strings",
+           "strings_for"]

@@ -1,0 +1,350 @@
+"""The room: Figures 3.3, 3.6 and 3.7(a) as one Model, the apparatus seen from outside.
+
+room(view, drawing, models) puts into one wireframe, in the eye's coordinates (the
+coordinates the scene was rendered in): the wall z = 0 around the eye E, a mark for
+E, the frame (the window on z = 1), the view volume's edges from E through the
+frame's corners, the near plane's rectangle, the picture put back on the frame (the
+inverse of Listing 3.5), the strings from E to chosen vertices, and the models.
+Every edge says which part it belongs to and where it came from, so a picture of the
+room (observer.render_room) can be told apart and hovered without any geometry.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .drawing import Drawing
+from .model import MAX_COORDINATE, FaceRuns, Model
+from .view import View, picture_to_plane
+
+#: The parts of a room, in the order its edges are stored.
+ROOM_PARTS = ("wall", "eye", "frame", "volume", "near", "picture", "string", "model")
+WALL, EYE, FRAME, VOLUME, NEAR, PICTURE, STRING, MODEL = range(len(ROOM_PARTS))
+
+#: Default strings: at most this many, spread along the hull of the picture's dots.
+MAX_STRINGS = 32
+
+#: Without a far plane the volume is drawn to this many times the models' depth (and
+#: never shorter than MIN_DEPTH): far enough to pass them, not so far that the frame
+#: becomes a speck.
+PASS_FACTOR = 1.1
+MIN_DEPTH = 2.0
+
+
+def _ro(a, dtype) -> np.ndarray:
+    a = np.array(a, dtype=dtype)
+    a.setflags(write=False)
+    return a
+
+
+@dataclass(frozen=True, eq=False)
+class Room:
+    """The apparatus as one wireframe in the eye's coordinates.
+
+    model               : Model, n vertices and m edges (the models' faces too, renumbered,
+                          so a culled render of the room culls only the models)
+    part                : (m,) int64, each edge's part, an index into ROOM_PARTS
+    source              : (m,) int64, the model's edge index for "model" edges, the
+                          vertex index for "string" edges, the drawing's segment index
+                          for "picture" edges, -1 otherwise
+    source_model        : (m,) int64, which model of the list ("model", "string" and
+                          "picture" edges), -1 where none
+    vertex_part         : (n,) int64, each vertex's part (E is "eye")
+    vertex_source       : (n,) int64, the model's vertex index for "model" vertices, the
+                          drawing's dot index for the marks on the frame ("picture"
+                          vertices that are not segment ends), -1 otherwise
+    vertex_source_model : (n,) int64, which model, -1 where none
+    strings             : (s, 2) int64, (model, vertex) of each string, in edge order
+    view                : the View the drawing was rendered with
+    eye                 : the vertex index of E (0)
+    """
+
+    model: Model
+    part: np.ndarray
+    source: np.ndarray
+    source_model: np.ndarray
+    vertex_part: np.ndarray
+    vertex_source: np.ndarray
+    vertex_source_model: np.ndarray
+    strings: np.ndarray
+    view: View
+    eye: int = 0
+
+    def edges_of(self, part: str) -> np.ndarray:
+        """(k,) int64: the indices of the edges of one part, ascending."""
+        return np.flatnonzero(self.part == ROOM_PARTS.index(part))
+
+
+def _as_models(models) -> list[Model]:
+    if isinstance(models, Model):
+        return [models]
+    models = list(models)
+    for k, m in enumerate(models):
+        if not isinstance(m, Model):
+            raise TypeError(f"models[{k}] must be a Model, got {type(m).__name__}")
+    return models
+
+
+def item_sources(drawing: Drawing, models: list[Model]) -> tuple[np.ndarray, np.ndarray]:
+    """(dot_sources (K,), segment_sources (M,)) int64: which model each dot and segment
+    came from; all 0 for a drawing of one model (one without those arrays).  Raises
+    ValueError when an item names a model or a vertex or edge the list does not have."""
+    ds = getattr(drawing, "dot_sources", None)
+    ss = getattr(drawing, "segment_sources", None)
+    ds = np.zeros(len(drawing.dots), np.int64) if ds is None else np.asarray(ds, np.int64)
+    ss = np.zeros(len(drawing.segments), np.int64) if ss is None else np.asarray(ss, np.int64)
+    if (ds.size or ss.size) and not models:
+        raise ValueError("the drawing has items but the list of models is empty")
+    for what, src, idx, count in (("dot", ds, drawing.dot_vertices, lambda m: len(m.vertices)),
+                                  ("segment", ss, drawing.segment_edges, lambda m: len(m.edges))):
+        if src.size and (src.min() < 0 or src.max() >= len(models)):
+            raise ValueError(f"a {what} names model {int(src.max())}, but there are {len(models)}")
+        sizes = np.array([count(m) for m in models], np.int64)
+        if idx.size and ((idx < 0) | (idx >= sizes.take(src))).any():
+            i = int(np.flatnonzero((idx < 0) | (idx >= sizes.take(src)))[0])
+            raise ValueError(f"{what} {i} names item {int(idx[i])} of model {int(src[i])}, "
+                             "which it does not have: was the drawing made from these models?")
+    return ds, ss
+
+
+def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
+    """(h,) int64: indices into dots : (K, 2) of the corners of their convex hull,
+    counter-clockwise, without points on a hull edge (collinear points are not
+    corners: the book's cube would get more than its four near corners) and one
+    index per position.  At most `limit`, chosen evenly by arc length along the hull."""
+    if len(dots) == 0:
+        return np.zeros(0, np.int64)
+    pts = np.asarray(dots, np.float64)
+    _, first = np.unique(pts, axis=0, return_index=True)   # sorted by x, then y
+    order = first[np.lexsort((pts[first, 1], pts[first, 0]))]
+    if len(order) <= 2:
+        return np.sort(order).astype(np.int64)
+    span = float(np.abs(pts[order] - pts[order].mean(axis=0)).max())
+    # a turn below this (relative to the picture's extent) counts as straight
+    eps = 1e-12 * span * span
+
+    def chain(idx):
+        out: list[int] = []
+        for i in idx:
+            while len(out) >= 2:
+                o, a = pts[out[-2]], pts[out[-1]]
+                b = pts[i]
+                if (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]) > eps:
+                    break
+                out.pop()
+            out.append(int(i))
+        return out
+
+    lower, upper = chain(order), chain(order[::-1])
+    hull = np.array(lower[:-1] + upper[:-1], np.int64)
+    if len(hull) <= limit:
+        return hull
+    # evenly by arc length: the hull corner nearest to each of `limit` equal steps
+    p = pts[hull]
+    seg = np.hypot(*(np.roll(p, -1, axis=0) - p).T)
+    at = np.concatenate([[0.0], np.cumsum(seg)[:-1]])
+    steps = np.arange(limit) * (seg.sum() / limit)
+    pick = np.clip(np.searchsorted(at, steps), 1, len(at) - 1)
+    pick = np.where(steps - at[pick - 1] <= at[pick] - steps, pick - 1, pick)
+    return hull[np.unique(pick)]
+
+
+def default_strings(drawing: Drawing, models) -> np.ndarray:
+    """(s, 2) int64 (model, vertex): the vertices whose dots are corners of the convex
+    hull of the picture's dots, at most MAX_STRINGS (Figure 3.7(a): for the book's
+    cube in the default View, its four near corners, vertices 0 to 3)."""
+    models = _as_models(models)
+    ds, _ = item_sources(drawing, models)
+    h = hull_dots(drawing.dots)
+    pairs = np.stack([ds.take(h), drawing.dot_vertices.take(h)], axis=1)
+    return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].reshape(-1, 2)
+
+
+def _string_pairs(strings, models: list[Model]) -> np.ndarray:
+    try:
+        pairs = np.asarray(list(strings), dtype=np.int64).reshape(-1, 2)
+    except (TypeError, ValueError):
+        raise ValueError("strings must be (model, vertex) pairs of integers") from None
+    for k, v in pairs.tolist():
+        if not 0 <= k < len(models):
+            raise ValueError(f"string to model {k}: there are {len(models)} models")
+        if not 0 <= v < len(models[k].vertices):
+            raise ValueError(f"string to vertex {v} of model {k}, which has "
+                             f"{len(models[k].vertices)} vertices")
+    return pairs
+
+
+def volume_depth(view: View, models: list[Model]) -> tuple[float, bool]:
+    """(z, closed): how deep the volume's edges are drawn, and whether they end at the
+    far plane (which then gets its rectangle).  Far enough to pass the models (and
+    the near plane); the far plane where it comes first."""
+    zmax = max((float(m.vertices[:, 2].max()) for m in models if len(m.vertices)), default=0.0)
+    depth = max(MIN_DEPTH, PASS_FACTOR * zmax, PASS_FACTOR * view.near)
+    if view.far is not None and view.far <= depth:
+        return view.far, True
+    # the volume's far corners are depth times the window's bounds
+    reach = max(1.0, abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
+    return min(depth, MAX_COORDINATE / reach), False
+
+
+def _rectangle(x0, x1, y0, y1, z) -> np.ndarray:
+    """(4, 3): the corners counter-clockwise from (x0, y0), all at depth z."""
+    return np.array([(x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z)], np.float64)
+
+
+_LOOP = np.array([(0, 1), (1, 2), (2, 3), (3, 0)], np.int64)
+
+
+def room(view: View, drawing: Drawing, models, strings=None) -> Room:
+    """The room of a scene rendered as drawing = render(models, view) (each model in
+    the eye's coordinates, as rendered).
+
+    view    : the View the drawing was rendered with
+    drawing : its Drawing; dot_vertices and segment_edges index each item's own model
+              (dot_sources / segment_sources say which; a drawing without them is of
+              models[0])
+    models  : a Model or a sequence of Models
+    strings : None for default_strings(drawing, models), or a sequence of
+              (model, vertex) pairs; each string is one edge from E to that vertex, so
+              it crosses z = 1 at the vertex's mark when the vertex is in view
+
+    Raises ValueError when the drawing names items the models do not have.
+    """
+    models = _as_models(models)
+    ds, ss = item_sources(drawing, models)
+    pairs = default_strings(drawing, models) if strings is None else _string_pairs(strings, models)
+
+    reach = max(abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
+    w = view.width
+    c = 0.06 * w                                    # the eye mark's half size
+    a = 1.5 * reach                                 # the wall's half size, around E
+    depth, closed = volume_depth(view, models)
+    x0, x1, y0, y1 = view.xmin, view.xmax, view.ymin, view.ymax
+
+    # vertices: E first (index 0, where the strings and the volume start), then each
+    # part's own; edges: part by part in ROOM_PARTS order
+    verts: list[np.ndarray] = []
+    vinfo: list[tuple] = []                     # (part, source, source_model) arrays
+
+    def vertices(part, v, src=None, sm=None) -> int:
+        v = np.asarray(v, np.float64).reshape(-1, 3)
+        first = sum(len(b) for b in verts)
+        verts.append(v)
+        none = np.full(len(v), -1, np.int64)
+        vinfo.append((np.full(len(v), part, np.int64),
+                      none if src is None else src, none if sm is None else sm))
+        return first
+
+    edges: dict[int, list[tuple]] = {p: [] for p in range(len(ROOM_PARTS))}
+
+    def join(part, e, src=None, sm=None) -> None:
+        e = np.asarray(e, np.int64).reshape(-1, 2)
+        none = np.full(len(e), -1, np.int64)
+        edges[part].append((e, np.full(len(e), part, np.int64),
+                            none if src is None else src, none if sm is None else sm))
+
+    eye = vertices(EYE, [(0, 0, 0), (-c, 0, 0), (c, 0, 0), (0, -c, 0), (0, c, 0),
+                         (0, 0, -c), (0, 0, c)])
+    join(EYE, np.array([(1, 2), (3, 4), (5, 6)]) + eye)
+    join(WALL, _LOOP + vertices(WALL, _rectangle(-a, a, -a, a, 0.0)))
+    join(FRAME, _LOOP + vertices(FRAME, _rectangle(x0, x1, y0, y1, 1.0)))
+    far = vertices(VOLUME, _rectangle(x0 * depth, x1 * depth, y0 * depth, y1 * depth, depth))
+    join(VOLUME, [(eye, far + i) for i in range(4)])
+    if closed:
+        join(VOLUME, _LOOP + far)
+    nr = view.near
+    join(NEAR, _LOOP + vertices(NEAR, _rectangle(x0 * nr, x1 * nr, y0 * nr, y1 * nr, nr)))
+
+    marks = picture_to_plane(view, drawing.dots)
+    seg_ends = picture_to_plane(view, drawing.segments.reshape(-1, 2))
+    K, M = len(marks), len(drawing.segments)
+    pic = vertices(PICTURE, np.concatenate([marks, seg_ends]),
+                   np.concatenate([np.arange(K, dtype=np.int64), np.full(2 * M, -1, np.int64)]),
+                   np.concatenate([ds, np.repeat(ss, 2)]))
+    join(PICTURE, pic + K + np.arange(2 * M, dtype=np.int64).reshape(-1, 2),
+         np.arange(M, dtype=np.int64), ss)
+
+    offsets = []
+    faces_flat, faces_counts = [], []
+    for k, m in enumerate(models):
+        nv, ne = len(m.vertices), len(m.edges)
+        first = vertices(MODEL, m.vertices, np.arange(nv, dtype=np.int64), np.full(nv, k, np.int64))
+        offsets.append(first)
+        join(MODEL, m.edges + first, np.arange(ne, dtype=np.int64), np.full(ne, k, np.int64))
+        if m.faces:
+            faces_flat.append(np.concatenate(m.faces) + first)
+            faces_counts.append([len(f) for f in m.faces])
+    # the strings end at the models' own vertices: each is one straight edge from E
+    if len(pairs):
+        ends = np.asarray(offsets, np.int64).take(pairs[:, 0]) + pairs[:, 1]
+        join(STRING, np.stack([np.full(len(pairs), eye, np.int64), ends], axis=1),
+             pairs[:, 1].copy(), pairs[:, 0].copy())
+
+    blocks = [b for p in range(len(ROOM_PARTS)) for b in edges[p]]
+    faces = None
+    if faces_flat:
+        faces = FaceRuns(np.concatenate(faces_flat), np.concatenate(faces_counts))
+    name = "room of " + ", ".join(m.name or "a model" for m in models) if models else "room"
+    rm = Model(np.concatenate(verts), np.concatenate([b[0] for b in blocks]), faces, name=name)
+
+    def cat(parts, i):
+        return _ro(np.concatenate([b[i] for b in parts]), np.int64)
+
+    return Room(rm, cat(blocks, 1), cat(blocks, 2), cat(blocks, 3),
+                cat(vinfo, 0), cat(vinfo, 1), cat(vinfo, 2),
+                _ro(pairs, np.int64).reshape(-1, 2), view, eye)
+
+
+def strings_for(view: View, drawing: Drawing, models, *, vertex=None, edge=None) -> np.ndarray:
+    """(k, 2, 3) float64: the strings of one picture item, each from E = (0, 0, 0)
+    ([:, 0]) to a point of the scene ([:, 1]), in the eye's coordinates; what the
+    room shows while that item is hovered.
+
+    vertex : (model, vertex) -> one string, to the vertex (in view or not: one out of
+             view shows why it gets no mark, passing outside the frame)
+    edge   : (model, edge) -> two strings, in the order of the edge's ends: to the
+             ends of its segment, which are the edge's vertices where not clipped and
+             where clipped the points where the edge meets the side of the volume
+             (the 3D end whose mark is the segment's end); to its two vertices when
+             the edge is not drawn at all
+    Give exactly one of them.
+    """
+    models = _as_models(models)
+    if (vertex is None) == (edge is None):
+        raise ValueError("give exactly one of vertex= and edge=")
+    ds, ss = item_sources(drawing, models)
+    k, i = (int(x) for x in (vertex if vertex is not None else edge))
+    if not 0 <= k < len(models):
+        raise ValueError(f"model {k}: there are {len(models)} models")
+    m = models[k]
+    out = np.zeros((1 if vertex is not None else 2, 2, 3))
+    if vertex is not None:
+        if not 0 <= i < len(m.vertices):
+            raise ValueError(f"vertex {i} of model {k}, which has {len(m.vertices)} vertices")
+        out[0, 1] = m.vertices[i]
+        return out
+    if not 0 <= i < len(m.edges):
+        raise ValueError(f"edge {i} of model {k}, which has {len(m.edges)} edges")
+    a, b = m.vertices[m.edges[i]]
+    out[:, 1] = a, b
+    row = np.flatnonzero((ss == k) & (drawing.segment_edges == i))
+    if len(row):
+        r = int(row[0])
+        for j in np.flatnonzero(drawing.segment_clipped[r]):
+            out[j, 1] = _on_edge(a, b, picture_to_plane(view, drawing.segments[r, j])[0])
+    return out
+
+
+def _on_edge(a: np.ndarray, b: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """(3,): the point of the edge a -> b on the ray from E through p (least squares:
+    the s minimising |(a + s (b - a)) x p|, kept on the edge).  p where the edge runs
+    along the ray (an edge through the eye), which has no single such point."""
+    d = b - a
+    dp = np.cross(d, p)
+    den = dp @ dp
+    if not den > 1e-30 * (d @ d) * (p @ p):
+        return p
+    s = -(np.cross(a, p) @ dp) / den
+    return a + min(max(s, 0.0), 1.0) * d
