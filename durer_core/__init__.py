@@ -21,6 +21,7 @@ from .files import (
 )
 from .lookat import look_at
 from .model import MAX_COORDINATE, PLANES, Model, concatenate, cube, plane_rotation, scene_center
+from .moving import MarkCount, mark_count, move_step
 from .observer import Observer, RoomDrawing, render_room, render_strings
 from .placement import frame_model, frame_offset, needs_framing
 from .progress import Cancelled
@@ -36,4 +37,5 @@ __all__ = ["Cancelled", "Drawing", "FileNote", "MAX_COORDINATE",
            "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render", "scene_center",
            "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model",
            "look_at", "picture_to_plane", "ROOM_PARTS", "Room", "room", "default_strings",
-           "strings_for", "Observer", "RoomDrawing", "render_room", "render_strings"]
+           "strings_for", "Observer", "RoomDrawing", "render_room", "render_strings",
+           "MarkCount", "mark_count", "move_step"]

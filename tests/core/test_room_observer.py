@@ -170,3 +170,32 @@ def test_hovered_strings_are_drawn_where_the_room_draws_them():
     string_rows = rd.segments_of("string")
     to_2 = string_rows[rd.segment_source[string_rows] == 2]
     np.testing.assert_allclose(hover.segments[0], rd.drawing.segments[to_2[0]], rtol=0, atol=1e-9)
+
+
+def test_move_step_is_a_twentieth_of_the_scenes_diagonal():
+    c = dc.cube()
+    assert dc.move_step([c]) == pytest.approx(math.sqrt(3) / 20, rel=1e-15)
+    assert dc.move_step([c], fine=True) == pytest.approx(math.sqrt(3) / 200, rel=1e-15)
+    two = [c, c.translated((3, 0, 0))]                  # the box of both: 4 x 1 x 1
+    assert dc.move_step(two) == pytest.approx(math.sqrt(18) / 20, rel=1e-15)
+    assert dc.move_step([dc.Model([(1, 2, 3)], [])]) == pytest.approx(1 / 20)
+    assert dc.move_step([]) == pytest.approx(1 / 20)
+    assert dc.move_step([dc.Model([(-1e300, 0, 0), (1e300, 0, 0)], [])]) == pytest.approx(1e299)
+
+
+def test_mark_count_tells_exercise_3_1a_from_3_1b():
+    c = dc.cube()
+    every = dc.mark_count(dc.render(c), [c])
+    assert (every.marked, every.total, every.every, every.none) == (8, 8, True, False)
+    aside = c.translated((0, 0, -10))                      # behind the eye: every string hits the frame
+    none = dc.mark_count(dc.render(aside), [aside])
+    assert (none.marked, none.none, none.every) == (0, True, False)
+    half = c.translated((0.9, 0.3, 0))
+    some = dc.mark_count(dc.render(half), [half])
+    assert 0 < some.marked < 8 and not some.none and not some.every
+    # moving step by step to the left brings the cube out of the frame (3.1a)
+    step = dc.move_step([c])
+    moved, n = c, 0
+    while not dc.mark_count(dc.render(moved), [moved]).none:
+        moved, n = moved.translated((step, 0, 0)), n + 1
+    assert 10 < n < 40

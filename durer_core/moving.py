@@ -1,0 +1,63 @@
+"""Inline Exercise 3.1: moving the models so that every point, or none, gets a mark.
+
+The book asks how to move the lute so that "touches boundary of frame" is true for
+every point (a) or for none (b).  These helpers give the size of one move and say,
+for a drawing, which of the two cases it is in.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .drawing import Drawing
+from .model import Model
+
+#: One move is this fraction of the scene's bounding-box diagonal; a fine one FINE.
+STEP = 1 / 20
+FINE = 1 / 200
+
+
+def move_step(models, fine: bool = False) -> float:
+    """How far one arrow-key press moves the models: 1/20 of the diagonal of the
+    bounding box of all their vertices (1/200 when fine).  A scene of one point (or
+    none) has no diagonal; then the unit, the distance from E to the frame, stands in."""
+    models = [models] if isinstance(models, Model) else list(models)
+    vs = [m.vertices for m in models if len(m.vertices)]
+    diag = 0.0
+    if vs:
+        lo = np.min([v.min(axis=0) for v in vs], axis=0)
+        hi = np.max([v.max(axis=0) for v in vs], axis=0)
+        # halves, scaled by the largest: hi - lo and its square overflow near MAX_COORDINATE
+        half = hi / 2 - lo / 2
+        big = float(np.abs(half).max())
+        diag = 2.0 * big * float(np.sqrt(((half / big) ** 2).sum())) if big > 0 else 0.0
+    if not diag > 0:
+        diag = 1.0
+    return diag * (FINE if fine else STEP)
+
+
+@dataclass(frozen=True)
+class MarkCount:
+    """marked : vertices that got a mark (a dot); total : vertices of the scene."""
+
+    marked: int
+    total: int
+
+    @property
+    def none(self) -> bool:
+        """Inline Exercise 3.1(a): no vertex gets a mark, every string touches the frame."""
+        return self.marked == 0
+
+    @property
+    def every(self) -> bool:
+        """Inline Exercise 3.1(b): every vertex gets a mark (and there is one)."""
+        return self.total > 0 and self.marked == self.total
+
+
+def mark_count(drawing: Drawing, models) -> MarkCount:
+    """How many of the models' vertices got a mark in `drawing` (one dot per vertex
+    in view; with back faces culled, hidden vertices get none either)."""
+    models = [models] if isinstance(models, Model) else list(models)
+    return MarkCount(len(drawing.dots), sum(len(m.vertices) for m in models))
