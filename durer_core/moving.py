@@ -24,11 +24,11 @@ def move_step(models, fine: bool = False) -> float:
     bounding box of all their vertices (1/200 when fine).  A scene of one point (or
     none) has no diagonal; then the unit, the distance from E to the frame, stands in."""
     models = [models] if isinstance(models, Model) else list(models)
-    vs = [m.vertices for m in models if len(m.vertices)]
+    boxes = [b for b in (m.bounding_box() for m in models) if b is not None]
     diag = 0.0
-    if vs:
-        lo = np.min([v.min(axis=0) for v in vs], axis=0)
-        hi = np.max([v.max(axis=0) for v in vs], axis=0)
+    if boxes:
+        lo = np.min([b[0] for b in boxes], axis=0)
+        hi = np.max([b[1] for b in boxes], axis=0)
         # halves, scaled by the largest: hi - lo and its square overflow near MAX_COORDINATE
         half = hi / 2 - lo / 2
         big = float(np.abs(half).max())

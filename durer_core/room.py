@@ -88,13 +88,10 @@ def _as_models(models) -> list[Model]:
 
 
 def item_sources(drawing: Drawing, models: list[Model]) -> tuple[np.ndarray, np.ndarray]:
-    """(dot_sources (K,), segment_sources (M,)) int64: which model each dot and segment
-    came from; all 0 for a drawing of one model (one without those arrays).  Raises
-    ValueError when an item names a model or a vertex or edge the list does not have."""
-    ds = getattr(drawing, "dot_sources", None)
-    ss = getattr(drawing, "segment_sources", None)
-    ds = np.zeros(len(drawing.dots), np.int64) if ds is None else np.asarray(ds, np.int64)
-    ss = np.zeros(len(drawing.segments), np.int64) if ss is None else np.asarray(ss, np.int64)
+    """(drawing.dot_sources (K,), drawing.segment_sources (M,)), after checking that
+    every item names a model of the list and a vertex or edge that model has (a
+    drawing of other models would string to the wrong points); ValueError if not."""
+    ds, ss = drawing.dot_sources, drawing.segment_sources
     if (ds.size or ss.size) and not models:
         raise ValueError("the drawing has items but the list of models is empty")
     for what, src, idx, count in (("dot", ds, drawing.dot_vertices, lambda m: len(m.vertices)),
@@ -202,9 +199,9 @@ def room(view: View, drawing: Drawing, models, strings=None) -> Room:
     the eye's coordinates, as rendered).
 
     view    : the View the drawing was rendered with
-    drawing : its Drawing; dot_vertices and segment_edges index each item's own model
-              (dot_sources / segment_sources say which; a drawing without them is of
-              models[0])
+    drawing : its Drawing (dc.composite of one per model); dot_vertices and
+              segment_edges index each item's own model, dot_sources and
+              segment_sources say which
     models  : a Model or a sequence of Models
     strings : None for default_strings(drawing, models), or a sequence of
               (model, vertex) pairs; each string is one edge from E to that vertex, so

@@ -17,17 +17,7 @@ def lute():
 
 
 def composite(models, view):
-    """What issue 14's dc.composite will make: one Drawing of several models whose
-    indices stay each model's own, with dot_sources / segment_sources saying which."""
-    ds = [dc.render(m, view) for m in models]
-    d = dc.Drawing(np.concatenate([x.dots for x in ds]), np.concatenate([x.dot_vertices for x in ds]),
-                   np.concatenate([x.segments for x in ds]),
-                   np.concatenate([x.segment_edges for x in ds]),
-                   np.concatenate([x.segment_clipped for x in ds]), scale=view.scale)
-    object.__setattr__(d, "dot_sources", np.repeat(np.arange(len(ds)), [len(x.dots) for x in ds]))
-    object.__setattr__(d, "segment_sources",
-                       np.repeat(np.arange(len(ds)), [len(x.segments) for x in ds]))
-    return d
+    return dc.composite([dc.render(m, view) for m in models])
 
 
 def scenes():
@@ -42,11 +32,6 @@ def scenes():
 
 SCENES = scenes()
 IDS = [s[0] for s in SCENES]
-
-
-def sources(drawing):
-    ds = getattr(drawing, "dot_sources", None)
-    return np.zeros(len(drawing.dots), int) if ds is None else ds
 
 
 def test_the_books_cube_gets_exactly_the_four_near_corners_as_in_figure_3_7a():
@@ -84,7 +69,7 @@ def test_at_most_32_strings_spread_along_the_hull():
 def test_every_string_runs_from_e_to_its_vertex_through_its_mark(name, view, models, drawing):
     r = dc.room(view, drawing, models)
     assert len(r.strings) >= 3
-    ds = sources(drawing)
+    ds = drawing.dot_sources
     e = r.model.edges[r.edges_of("string")]
     np.testing.assert_array_equal(r.model.vertices[e[:, 0]], 0.0)
     reach = max(abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
@@ -142,7 +127,7 @@ def test_part_source_and_source_model_agree(name, view, models, drawing):
         k, s = r.source_model[e], r.source[e]
         np.testing.assert_array_equal(r.model.vertices[r.model.edges[e, 1]], models[k].vertices[s])
     # the picture names its segment and its model
-    ss = getattr(drawing, "segment_sources", np.zeros(len(drawing.segments), int))
+    ss = drawing.segment_sources
     pic = r.edges_of("picture")
     assert r.source[pic].tolist() == list(range(len(drawing.segments)))
     assert r.source_model[pic].tolist() == list(ss)
@@ -283,3 +268,21 @@ def test_two_models_string_to_their_own_vertices():
     assert set(r.strings[:, 0].tolist()) == {0, 1}
     s = dc.strings_for(v, d, [a, b], vertex=(1, 0))
     np.testing.assert_array_equal(s[0, 1], b.vertices[0])
+
+
+def test_a_clipped_edge_of_the_second_model_strings_to_that_model():
+    v = dc.View()
+    a, b = dc.cube(), dc.cube().translated((0.9, 0.3, 0))
+    d = composite([a, b], v)
+    rows = np.flatnonzero((d.segment_sources == 1) & d.segment_clipped.any(axis=1))
+    assert len(rows)
+    row = int(rows[0])
+    e = int(d.segment_edges[row])
+    s = dc.strings_for(v, d, [a, b], edge=(1, e))
+    p, q = b.vertices[b.edges[e]]
+    for j in range(2):
+        end = s[j, 1]
+        # on model 1's edge, not on model 0's edge of the same number
+        assert np.linalg.norm(np.cross(end - p, q - p)) < 1e-12
+        mark = dc.picture_to_plane(v, d.segments[row, j])[0]
+        np.testing.assert_allclose(end / end[2], mark, rtol=0, atol=1e-12)
