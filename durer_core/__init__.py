@@ -20,16 +20,23 @@ from .files import (
                     save_model,
 )
 from .halo import Halo
+from .lookat import look_at
 from .model import MAX_COORDINATE, PLANES, Model, concatenate, cube, plane_rotation, scene_center
+from .moving import MarkCount, mark_count, move_step
+from .observer import Observer, RoomDrawing, render_room, render_strings
 from .placement import frame_model, frame_offset, needs_framing
 from .progress import Cancelled
 from .render import PRECISIONS, STRATEGIES, render
+from .room import ROOM_PARTS, Room, default_strings, room, strings_for
 from .rotation import Rotation
-from .view import View
+from .view import View, picture_to_plane
 
 __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
            "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "composite", "concatenate", "cube",
            "feature_edge_indices", "feature_edges", "frame_model",
            "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render", "scene_center",
-           "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model"]
+           "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model",
+           "look_at", "picture_to_plane", "ROOM_PARTS", "Room", "room", "default_strings",
+           "strings_for", "Observer", "RoomDrawing", "render_room", "render_strings",
+           "MarkCount", "mark_count", "move_step"]
