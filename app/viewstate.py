@@ -206,8 +206,12 @@ class ViewState:
 
     def _key(self, entry: Entry, center) -> tuple:
         """What a model's drawing depends on: the same key, the same drawing."""
+        # the centre matters only to a turn: adding a model to an unturned scene
+        # keeps the others' drawings
+        turned = not self.rotation.is_identity()
         return (id(entry.model), self.offset.tobytes(), self.rotation.matrix.tobytes(),
-                None if center is None else np.asarray(center).tobytes(), self.view,
+                np.asarray(center).tobytes() if turned and center is not None else None,
+                self.view,
                 self.precision, self.cull, self.features,
                 self.feature_angle if self.features else None)
 

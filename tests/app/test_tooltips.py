@@ -68,3 +68,20 @@ def test_both_ends_clipped():
 
 def test_a_point_with_three_coordinates():
     assert format_point3((1, -0.0, 1 / 7)) == "(1, 0, 0.1429)"
+
+
+def test_the_book_examples_with_depths():
+    assert vertex_tooltip(3, (0.5, -0.5, 2.5), (30, 30), depth=2.598) == \
+        "vertex 3  (0.5, -0.5, 2.5) → (30.00, 30.00) mm, 2.60 from the eye"
+    assert edge_tooltip(2, (2, 3), ((30, 70), (30, 30)), depths=(2.598, 2.598)) == \
+        "edge 2: 2–3  (30.00, 70.00) → (30.00, 30.00) mm, 2.60 → 2.60 from the eye"
+
+
+def test_unknown_depths_are_left_out_and_extremes_use_exponents():
+    from app.tooltips import format_depth
+    assert vertex_tooltip(0, (0, 0, 1), (50, 50), depth=float("nan")) == \
+        "vertex 0  (0, 0, 1) → (50.00, 50.00) mm"
+    assert "from the eye" not in edge_tooltip(0, (0, 1), ((0, 0), (1, 1)),
+                                              depths=(1.0, float("nan")))
+    assert [format_depth(d) for d in (0.0, 0.004, 2.598, 1e300, None)] == \
+        ["0.00", "0.004", "2.60", "1e+300", ""]
