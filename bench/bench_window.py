@@ -9,7 +9,9 @@ order) and the bowl of spaghetti.  Beside each click, the floor in the same proc
 the same model turned by 0.05 rad (Model.rotated), dc.render, and one drawLines of the
 segments with a 1 px antialiased cosmetic pen into a white image of the viewport's
 size.  `old` is the per-item canvas of revision ad98457 (one QGraphicsItem per dot and
-segment), taken from git, as an anchor.
+segment), taken from git, as an anchor; `halo` is the array layer with View > Haloed
+lines on (Exercise 3.4): each click also sorts the segments by depth and paints halo
+and line slice by slice.
 """
 
 from __future__ import annotations
@@ -79,6 +81,8 @@ def cell(kind: str, edges: int, layer: str) -> dict:
     w.resize(1200, 900)
     w.show()
     app.processEvents()
+    if layer == "halo":
+        w.controller.set_option("halo", True)
     w.paper.fit_picture()
     w.paper.viewport().repaint()
     opened = time.perf_counter() - t
@@ -225,7 +229,7 @@ def main() -> int:
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for kind in ("grid", "bowl"):
         for n in sizes:
-            for layer in ("new", "old"):
+            for layer in ("new", "halo", "old"):
                 cmd = [sys.executable, os.path.abspath(__file__), "--cell", kind, str(n), layer]
                 try:
                     out = subprocess.run(cmd, capture_output=True, text=True,

@@ -20,7 +20,15 @@ import numpy as np
 def norms(p: np.ndarray) -> np.ndarray:
     """(n,) float64 Euclidean lengths of p : (n, 3), without overflow or underflow."""
     p = np.asarray(p, dtype=np.float64)
-    return np.hypot(np.hypot(p[:, 0], p[:, 1]), p[:, 2])
+    # sqrt(x^2 + y^2 + z^2) is three times faster than two hypots, and right wherever
+    # the squares neither overflow nor underflow; hypot redoes the rest
+    with np.errstate(over="ignore", under="ignore"):
+        n = np.sqrt(np.einsum("ij,ij->i", p, p))
+    bad = np.flatnonzero(~(n >= 1e-140) | (n > 1e140))
+    if bad.size:
+        q = p[bad]
+        n[bad] = np.hypot(np.hypot(q[:, 0], q[:, 1]), q[:, 2])
+    return n
 
 
 def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t):

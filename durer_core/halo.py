@@ -52,8 +52,10 @@ class Halo:
         hi = np.where(flip[:, None], seg[:, 0], seg[:, 1])
         order = np.argsort(key, kind="stable")
         ks = key.take(order)
-        if len(ks) > 1 and np.any(ks[1:] == ks[:-1]):      # ties: break them by place
-            order = np.lexsort((hi[:, 1], hi[:, 0], lo[:, 1], lo[:, 0], key))
+        if len(ks) > 1 and np.any(ks[1:] == ks[:-1]):
+            # ties: break them by place (a hash of the canonical ends; two different
+            # segments of one depth and one hash keep the Drawing's order)
+            order = np.lexsort((_hash(np.concatenate([lo, hi], axis=1)), key))
         self.order = order
         self.cot = _shared_end_cot(seg, drawing.segment_clipped)
         d = seg[:, 1] - seg[:, 0]
@@ -100,13 +102,21 @@ def _shared_end_cot(seg: np.ndarray, clipped: np.ndarray) -> np.ndarray:
     ok = np.flatnonzero(~clipped.reshape(-1) & np.any(away != 0, axis=1))
     if len(ok) < 2:
         return out
-    # group ends by their picture point, and within a group by direction
-    x, y, a = p[ok, 0], p[ok, 1], phi[ok]
-    s = np.lexsort((a, y, x))
-    x, y, a, ends = x[s], y[s], a[s], ok[s]
+    # group ends by their picture point (through a hash: one integer sort, not a
+    # lexsort of two float keys), then within a group by direction
+    pts = p[ok]
+    s = np.argsort(_hash(pts))
+    x, y, ends = pts[s, 0], pts[s, 1], ok[s]
     new = np.ones(len(s), bool)
     new[1:] = (x[1:] != x[:-1]) | (y[1:] != y[:-1])
-    start = np.flatnonzero(new)
+    group = np.cumsum(new) - 1
+    # one float key: the group, plus the direction as a fraction below 1 (2**-31 of a
+    # turn apart at 2e6 groups: far finer than any halo can tell)
+    turn = (phi[ends] + np.pi) / (2 * np.pi) * (1 - 2.0 ** -40)
+    s2 = np.argsort(group + turn)
+    x, y, ends, group = x[s2], y[s2], ends[s2], group[s2]
+    a = phi[ends]
+    start = np.flatnonzero(np.diff(group, prepend=-1) != 0)
     size = np.diff(np.append(start, len(s)))
     group = np.repeat(np.arange(len(start)), size)
     first, count = start[group], size[group]
@@ -124,3 +134,14 @@ def _shared_end_cot(seg: np.ndarray, clipped: np.ndarray) -> np.ndarray:
     flat = out.reshape(-1)
     flat[ends[many]] = cot[many]
     return out
+
+
+def _hash(rows: np.ndarray) -> np.ndarray:
+    """(n,) uint64 of float rows (n, k): equal rows, equal hashes (-0.0 as 0.0)."""
+    bits = np.ascontiguousarray(rows + 0.0).view(np.uint64)      # + 0.0: -0.0 -> 0.0
+    h = np.zeros(len(rows), np.uint64)
+    with np.errstate(over="ignore"):
+        for k in range(bits.shape[1]):
+            h ^= bits[:, k] * np.uint64(0x9E3779B97F4A7C15 + 2 * k)
+            h = (h << np.uint64(29)) | (h >> np.uint64(35))
+    return h
