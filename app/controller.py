@@ -23,6 +23,8 @@ import os
 from dataclasses import dataclass
 from typing import Callable
 
+import numpy as np
+
 import durer_core as dc
 
 from .messages import describe_file_error, format_offset
@@ -461,6 +463,37 @@ class Controller:
         state = self.state.copy()
         state.rotation.reset()
         return self._adopt(state)
+
+    # -- moving (Inline Exercise 3.1) ---------------------------------------------------
+    #: The arrow keys' axes: what a move along each does, for the status bar.
+    AXES = "xyz"
+
+    def move_step(self, fine: bool = False) -> float:
+        """One arrow-key press: dc.move_step of the scene's models as loaded (so that
+        the step is the same whatever the pose and however far they were moved)."""
+        return dc.move_step([e.model for e in self.state.entries()], fine)
+
+    def move(self, axis: int, sign: int = +1, fine: bool = False) -> bool:
+        """Move every model of the scene by one step (move_step, 1/20 of the scene's
+        diagonal; fine: 1/200) along the eye's axis x, y or z (0, 1, 2), `sign` < 0
+        backwards.  The move joins ViewState.moved and the pose is drawn again from the
+        loaded models; a move past the coordinate limit is refused."""
+        if axis not in (0, 1, 2):
+            raise ValueError(f"axis must be 0, 1 or 2 (x, y, z), got {axis!r}")
+        state = self.state.copy()
+        step = self.move_step(fine)
+        state.moved[axis] += step if sign >= 0 else -step
+        return self._adopt(state, f"Moved {'+' if sign >= 0 else '−'}{step:.4g} in "
+                                  f"{self.AXES[axis]}: {format_offset(state.moved)} in all",
+                           3000, refused="Cannot move further")
+
+    def reset_position(self) -> bool:
+        """View > Reset position: undo the arrow keys' moves (placement and rotation stay)."""
+        if not self.state.moved.any():
+            return True
+        state = self.state.copy()
+        state.moved = np.zeros(3)
+        return self._adopt(state, "Position reset: the moves are undone", 3000)
 
     # -- adopting -------------------------------------------------------------------------
     def _adopt(self, state: ViewState, message: str = "", timeout_ms: int = 0,

@@ -67,6 +67,9 @@ class ViewState:
                 coordinates)
     placed_by : "" when not moved, else why ("auto", "frame")
     rotation  : the accumulated dc.Rotation, about the placed models' box centre
+    moved     : (3,) float64, Inline Exercise 3.1's moves (the room's arrow keys), in
+                the eye's coordinates, added to the offset of every model; kept apart
+                from the offset so that Reset position undoes exactly the moves
     """
 
     loaded: dc.Model = field(default_factory=dc.cube)
@@ -88,6 +91,7 @@ class ViewState:
     #: shape's, found once, not again on every rotate click (copies share it)
     feature_cache: tuple | None = None
     added: tuple = ()
+    moved: np.ndarray = field(default_factory=lambda: np.zeros(3))
     #: the last render's per-model (key, loaded model, Drawing): a model whose key is
     #: the same is not rendered again (copies share it; render() replaces, never
     #: mutates, it)
@@ -125,7 +129,8 @@ class ViewState:
 
     def is_moved(self) -> bool:
         """True when the shown coordinates differ from the file's (placed or turned)."""
-        return bool(np.any(self.offset)) or not self.rotation.is_identity()
+        return (bool(np.any(self.offset)) or bool(np.any(self.moved))
+                or not self.rotation.is_identity())
 
     def copy(self) -> "ViewState":
         """A copy whose rotation can be stepped without touching this one (models and
@@ -133,6 +138,7 @@ class ViewState:
         c = copy.copy(self)
         c.rotation = copy.deepcopy(self.rotation)
         c.offset = np.array(self.offset, dtype=np.float64)
+        c.moved = np.array(self.moved, dtype=np.float64)
         return c
 
     # -- placement ----------------------------------------------------------------
@@ -164,22 +170,31 @@ class ViewState:
             [e.model for e in self.entries()])
         self.offset = np.asarray(dc.frame_offset(whole, self.view), np.float64)
         self.placed_by = "frame" if np.any(self.offset) else ""
+        # framing says where the scene goes: the arrow keys' moves start again from it
+        self.moved = np.zeros(3)
 
     # -- what is shown ------------------------------------------------------------
     def placed(self) -> dc.Model:
         return self._placed(self.loaded)
 
+    def shift(self) -> np.ndarray:
+        """(3,): what every loaded model is translated by before it is turned: the
+        placement offset plus the arrow keys' moves."""
+        return self.offset + self.moved if np.any(self.moved) else self.offset
+
     def _placed(self, model: dc.Model) -> dc.Model:
-        if not np.any(self.offset):
+        shift = self.shift()
+        if not np.any(shift):
             return model
-        return model.translated(self.offset)
+        return model.translated(shift)
 
     def center(self) -> np.ndarray | None:
         """What the rotation turns about: None (the model's own box centre) for a lone
-        model, else the centre of all the placed models together."""
+        model, else the centre of all the placed models together.  It moves with
+        them, so a move is a translation of the turned scene, whatever its pose."""
         if not self.added:
             return None
-        return dc.scene_center([e.model for e in self.entries()]) + self.offset
+        return dc.scene_center([e.model for e in self.entries()]) + self.shift()
 
     def displayed(self) -> dc.Model:
         """The first model, placed and turned."""
@@ -206,7 +221,7 @@ class ViewState:
 
     def _key(self, entry: Entry, center) -> tuple:
         """What a model's drawing depends on: the same key, the same drawing."""
-        return (id(entry.model), self.offset.tobytes(), self.rotation.matrix.tobytes(),
+        return (id(entry.model), self.shift().tobytes(), self.rotation.matrix.tobytes(),
                 None if center is None else np.asarray(center).tobytes(), self.view,
                 self.precision, self.cull, self.features,
                 self.feature_angle if self.features else None)
