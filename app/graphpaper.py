@@ -75,6 +75,9 @@ class GraphPaper(QGraphicsView):
 
     cursor_moved = Signal(float, float)      # scene position in mm (y up) under the mouse
     painted = Signal(float)                  # seconds the last repaint of the view took
+    #: ("dot" | "segment", row of the Drawing) under the mouse, or None; only while
+    #: report_items is on (the room is shown), and only when it changes
+    item_hovered = Signal(object)
 
     def __init__(self, parent=None):
         super().__init__(parent)
@@ -86,6 +89,8 @@ class GraphPaper(QGraphicsView):
         self.setScene(self._scene)
         self._layer = ArrayLayer(self._scene)
         self._tip_shown = False      # the tooltip on screen is one of ours
+        self.report_items = False    # emit item_hovered (a hit test per mouse move)
+        self._hovered = None
         self._scale = 100.0          # the picture square's side (drawing.scale)
         self.setFrameShape(QFrame.Shape.NoFrame)
         self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
@@ -123,6 +128,7 @@ class GraphPaper(QGraphicsView):
             self.resetCachedContent()                    # the paper shows the scale
             self.viewport().update()
         self._layer.set_drawing(drawing, model, source, names)
+        self._hovered = None          # the rows name the old drawing's items
         self._refresh_tooltip()
 
     def _refresh_tooltip(self) -> None:
@@ -275,7 +281,24 @@ class GraphPaper(QGraphicsView):
     def mouseMoveEvent(self, event) -> None:
         p = self.scene_at(event.position())
         self.cursor_moved.emit(p.x(), p.y())
+        if self.report_items and event.buttons() == Qt.MouseButton.NoButton:
+            self.hover_at(p)
         super().mouseMoveEvent(event)
+
+    def hover_at(self, scene_pos: QPointF) -> None:
+        """Say (item_hovered) which dot or segment is at scene_pos (mm, y up), when
+        that changed: what the mouse does, for the room's strings."""
+        self._set_hovered(self._layer.item_at(QPointF(scene_pos), PICK_PX / self.px_per_mm()))
+
+    def _set_hovered(self, hit) -> None:
+        if hit != self._hovered:
+            self._hovered = hit
+            self.item_hovered.emit(hit)
+
+    def leaveEvent(self, event) -> None:
+        if self.report_items:
+            self._set_hovered(None)
+        super().leaveEvent(event)
 
     def viewportEvent(self, event) -> bool:
         if event.type() == QEvent.Type.Paint:

@@ -11,7 +11,16 @@ GraphPaper only calls:
                                     when there are several)
     set_dots_visible(on) / set_segments_visible(on) / set_style(name) / set_halo(on)
     tooltip_at(scene_pos, tolerance=0.0) -> str | None
+    item_at(scene_pos, tolerance=0.0) -> ("dot" | "segment", row) | None
+    set_highlight(dot_rows, segment_rows, lines=None)
+                                    the hovered item (rows of the Drawing), and lines
+                                    (k, 2, 2) mm to draw over it (the room's strings)
     clear()
+
+The room (app/roomview.py) gives set_drawing a Parts too: then every segment and dot
+has a part of the apparatus, painted in that part's pen (style.ROOM_PENS), one
+drawLines per part, back to front (style.ROOM_ORDER); only the dots Parts keeps get a
+mark, hover finds only the items Parts names, and its text() gives their tooltips.
 
 ArrayLayer paints straight from the Drawing's arrays: two scene items (segments, and
 dots above them), each painting everything in one call (`QPainter.drawLines` over the
@@ -37,6 +46,8 @@ draws them all.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 import shiboken6
@@ -49,7 +60,7 @@ import durer_core as dc
 from . import style
 from .controller import STYLES
 from .hitindex import HitIndex
-from .tooltips import edge_tooltip, vertex_tooltip
+from .tooltips import edge_tooltip, undrawn_edge_tooltip, unmarked_vertex_tooltip, vertex_tooltip
 
 #: "auto" draws in the light style past this many dots and segments together.
 LIGHT_ABOVE = 5_000
@@ -64,6 +75,31 @@ HALO_GAP = 1.5
 HALO_EXACT_UPTO = 2_000
 #: What a halo keeps clear of the lines sharing its ends, for antialiasing (px).
 HALO_MARGIN_PX = 1.5
+
+
+@dataclass(frozen=True, eq=False)
+class Parts:
+    """A Drawing told apart by part (the room's, dc.ROOM_PARTS).
+
+    segment_part : (M,) int, each segment's part, an index into dc.ROOM_PARTS
+    dot_part     : (K,) int, each dot's
+    dots_shown   : (K,) bool, the dots that get a mark
+    segment_pick : (M,) bool, the segments hover finds
+    dot_pick     : (K,) bool, the dots hover finds (among those shown)
+    text         : text(kind, row) -> the tooltip of the Drawing's dot or segment `row`
+                   (kind "dot" or "segment"), or None
+    """
+    segment_part: np.ndarray
+    dot_part: np.ndarray
+    dots_shown: np.ndarray
+    segment_pick: np.ndarray
+    dot_pick: np.ndarray
+    text: Callable[[str, int], str | None]
+
+
+def _bounds(sorted_parts: np.ndarray) -> np.ndarray:
+    """(P + 1,): where each part's run starts in an array sorted by part."""
+    return np.searchsorted(sorted_parts, np.arange(len(dc.ROOM_PARTS) + 1))
 
 
 class _ArrayItem(QGraphicsItem):
@@ -97,30 +133,74 @@ class ArrayLayer:
         self._segment_item.setZValue(style.SEGMENT_Z)
         self._dot_item = _ArrayItem(self._paint_dots)
         self._dot_item.setZValue(style.DOT_Z)
+        # the hovered item, drawn over everything
+        self._highlight_item = _ArrayItem(self._paint_highlight)
+        self._highlight_item.setZValue(style.HIGHLIGHT_Z)
         scene.addItem(self._segment_item)
         scene.addItem(self._dot_item)
+        scene.addItem(self._highlight_item)
         self._style = "auto"
         self._halo_on = False
+        self._hidden_parts: frozenset = frozenset()
         self.clear()
 
     # -- the interface ------------------------------------------------------------
-    def set_drawing(self, drawing, model, source=None, names=None) -> None:
+    def set_drawing(self, drawing, model, source=None, names=None, parts: Parts | None = None) -> None:
         self._drawing = drawing
         self._models = [model] if isinstance(model, dc.Model) else list(model)
         self._sources = (list(source) if isinstance(source, (list, tuple))
                          else [source] * len(self._models))
         self._names = list(names) if names is not None else [m.name for m in self._models]
         self._ink = style.ink_scale(drawing.scale)
-        # contiguous float64 views of the Drawing's own arrays: what Qt reads in place
-        self._lines = np.ascontiguousarray(drawing.segments, dtype=np.float64)
-        self._points = np.ascontiguousarray(drawing.dots, dtype=np.float64)
+        self._parts = parts
+        if parts is None:
+            # contiguous float64 views of the Drawing's own arrays: what Qt reads in place
+            self._lines = np.ascontiguousarray(drawing.segments, dtype=np.float64)
+            self._points = np.ascontiguousarray(drawing.dots, dtype=np.float64)
+            self._hit_dot_rows = self._hit_segment_rows = None
+        else:
+            # sorted by part, so that each part is one run and one drawLines call
+            order = np.argsort(parts.segment_part, kind="stable")
+            self._lines = np.ascontiguousarray(drawing.segments[order], dtype=np.float64)
+            self._segment_bounds = _bounds(parts.segment_part[order])
+            kept = np.flatnonzero(parts.dots_shown)
+            kept = kept[np.argsort(parts.dot_part[kept], kind="stable")]
+            self._points = np.ascontiguousarray(drawing.dots[kept], dtype=np.float64)
+            self._dot_bounds = _bounds(parts.dot_part[kept])
+            self._hit_dot_rows = np.flatnonzero(parts.dot_pick & parts.dots_shown)
+            self._hit_segment_rows = np.flatnonzero(parts.segment_pick)
         self._bounds = None
         self._index = None
         self._halo = self._halo_cache = None
+        self._hl_points = np.zeros((0, 2))
+        self._hl_lines = np.zeros((0, 2, 2))
+        self._hl_strings = np.zeros((0, 2, 2))
         pad = 2 * style.DOT_RADIUS_MM * self._ink
         rect = QRectF(-pad, -pad, drawing.scale + 2 * pad, drawing.scale + 2 * pad)
         self._segment_item.set_rect(rect)
         self._dot_item.set_rect(rect)
+        self._highlight_item.set_rect(rect)
+
+    def set_hidden_parts(self, names) -> None:
+        """Leave these parts (dc.ROOM_PARTS names) out of the painting: the room's
+        default strings while a hovered item's own are shown."""
+        hidden = frozenset(dc.ROOM_PARTS.index(n) for n in names)
+        if hidden != self._hidden_parts:
+            self._hidden_parts = hidden
+            self._segment_item.update()
+
+    def set_highlight(self, dot_rows=(), segment_rows=(), lines=None) -> None:
+        """Draw the Drawing's dots and segments of these rows in the highlight colour
+        (the hovered item), and `lines` (k, 2, 2) mm thin in it (the hovered item's
+        strings in the room)."""
+        if self._drawing is None:
+            return
+        d = self._drawing
+        self._hl_points = np.ascontiguousarray(d.dots[np.asarray(dot_rows, np.int64)])
+        self._hl_lines = np.ascontiguousarray(d.segments[np.asarray(segment_rows, np.int64)])
+        self._hl_strings = np.ascontiguousarray(
+            np.zeros((0, 2, 2)) if lines is None else np.asarray(lines, np.float64).reshape(-1, 2, 2))
+        self._highlight_item.update()
 
     def set_dots_visible(self, on: bool) -> None:
         self._dot_item.setVisible(bool(on))
@@ -143,19 +223,39 @@ class ArrayLayer:
             self._segment_item.update()
 
     @property
+    def drawing(self):
+        """The dc.Drawing shown (None when cleared)."""
+        return self._drawing
+
+    @property
+    def highlight(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(dots (k, 2), segments (m, 2, 2), strings (s, 2, 2)) in mm: what is drawn
+        in the highlight colour now."""
+        return self._hl_points, self._hl_lines, self._hl_strings
+
+    @property
+    def hidden_parts(self) -> frozenset:
+        return frozenset(dc.ROOM_PARTS[p] for p in self._hidden_parts)
+
+    @property
     def halo(self) -> bool:
         return self._halo_on
 
     def clear(self) -> None:
         self._drawing = None
+        self._parts = None
+        self._hit_dot_rows = self._hit_segment_rows = None
         self._models, self._sources, self._names = [], [], []
         self._lines = np.zeros((0, 2, 2))
         self._points = np.zeros((0, 2))
+        self._hl_points = np.zeros((0, 2))
+        self._hl_lines = self._hl_strings = np.zeros((0, 2, 2))
         self._bounds = self._index = None
         self._halo = self._halo_cache = None
         self._ink = 1.0
         self._segment_item.set_rect(QRectF())
         self._dot_item.set_rect(QRectF())
+        self._highlight_item.set_rect(QRectF())
 
     @property
     def look(self) -> str:
@@ -186,6 +286,9 @@ class ArrayLayer:
     def _paint_segments(self, painter, exposed: QRectF, on_screen: bool) -> None:
         lines = self._lines
         if len(lines) == 0:
+            return
+        if self._parts is not None:
+            self._paint_parts(painter)
             return
         if self.look == "book":
             pen = style.segment_pen(self._ink)
@@ -259,9 +362,76 @@ class ArrayLayer:
                 & (hi[:, 1] >= exposed.top() - pad) & (lo[:, 1] <= exposed.bottom() + pad))
         return np.ascontiguousarray(lines[keep])
 
+    def _paint_parts(self, painter) -> None:
+        """The room: one drawLines per part, back to front, each in its own pen
+        (cosmetic: pixels, whatever the view's scale)."""
+        b, data = self._segment_bounds, self._lines.ctypes.data
+        for name in style.ROOM_ORDER:
+            p = dc.ROOM_PARTS.index(name)
+            n = int(b[p + 1] - b[p])
+            if n == 0 or p in self._hidden_parts:
+                continue
+            color, px = style.ROOM_PENS[name]
+            pen = QPen(color, px)
+            pen.setCosmetic(True)
+            pen.setCapStyle(Qt.PenCapStyle.RoundCap)
+            painter.setPen(pen)
+            painter.drawLines(shiboken6.wrapInstance(data + int(b[p]) * 32, QLineF), n)
+
+    def _paint_part_dots(self, painter) -> None:
+        b, data = self._dot_bounds, self._points.ctypes.data
+        mm = _mm_per_px(painter)
+        for name, px in style.ROOM_DOT_PX.items():
+            p = dc.ROOM_PARTS.index(name)
+            lo, n = int(b[p]), int(b[p + 1] - b[p])
+            if n == 0:
+                continue
+            fill = style.AXIS if name == "eye" else style.DOT_FILL
+            if n > style.ROOM_POINTS_ABOVE:
+                pen = QPen(style.DOT_LIGHT, 2 * px)
+                pen.setCosmetic(True)
+                painter.setPen(pen)
+                painter.drawPoints(shiboken6.wrapInstance(data + lo * 16, QPointF), n)
+                continue
+            pen = QPen(style.AXIS if name == "eye" else style.DOT_OUTLINE, 1.0)
+            pen.setCosmetic(True)
+            painter.setPen(pen)
+            painter.setBrush(fill)
+            r = px * mm
+            for x, y in self._points[lo:lo + n].tolist():
+                painter.drawEllipse(QPointF(x, y), r, r)
+
+    def _paint_highlight(self, painter, exposed: QRectF, on_screen: bool) -> None:
+        mm = _mm_per_px(painter)
+        if len(self._hl_strings):
+            pen = QPen(style.HIGHLIGHT, style.HIGHLIGHT_STRING_PX)
+            pen.setCosmetic(True)
+            painter.setPen(pen)
+            painter.drawLines(shiboken6.wrapInstance(self._hl_strings.ctypes.data, QLineF),
+                              len(self._hl_strings))
+        pen = QPen(style.HIGHLIGHT, style.HIGHLIGHT_PX)
+        pen.setCosmetic(True)
+        pen.setCapStyle(Qt.PenCapStyle.RoundCap)
+        painter.setPen(pen)
+        if len(self._hl_lines):
+            painter.drawLines(shiboken6.wrapInstance(self._hl_lines.ctypes.data, QLineF),
+                              len(self._hl_lines))
+        if len(self._hl_points):
+            # a ring around the dot, whatever its look: the dot stays readable inside
+            if self._parts is None and self.look == "book":
+                r = style.DOT_RADIUS_MM * self._ink + 2 * mm
+            else:
+                r = (max(style.ROOM_DOT_PX.values()) + 2) * mm
+            painter.setBrush(Qt.BrushStyle.NoBrush)
+            for x, y in self._hl_points.tolist():
+                painter.drawEllipse(QPointF(x, y), r, r)
+
     def _paint_dots(self, painter, exposed: QRectF, on_screen: bool) -> None:
         points = self._points
         if len(points) == 0 or self.dots_left_out():
+            return
+        if self._parts is not None:
+            self._paint_part_dots(painter)
             return
         if self.look == "book":
             painter.setPen(style.dot_pen())
@@ -279,15 +449,31 @@ class ArrayLayer:
         """The tooltip of the visible dot or segment under scene_pos, or else the
         nearest one within `tolerance` mm.  Dots win over segments, as they are drawn
         above them."""
+        hit = self.item_at(scene_pos, tolerance)
+        if hit is None:
+            return None
+        kind, row = hit
+        if self._parts is not None:
+            return self._parts.text(kind, row)
+        return self._dot_text(row) if kind == "dot" else self._segment_text(row)
+
+    def item_at(self, scene_pos: QPointF, tolerance: float = 0.0):
+        """("dot" | "segment", row of the Drawing) of what tooltip_at would describe,
+        or None."""
         if self._drawing is None:
             return None
         x, y, t = float(scene_pos.x()), float(scene_pos.y()), float(tolerance)
         if self._index is None:
-            self._index = HitIndex(self._points, self._lines, self._drawing.scale)
+            if self._parts is None:
+                self._index = HitIndex(self._points, self._lines, self._drawing.scale)
+            else:
+                d = self._drawing
+                self._index = HitIndex(d.dots[self._hit_dot_rows],
+                                       d.segments[self._hit_segment_rows], d.scale)
         dots = self.dots_drawn()
         segments = self._segment_item.isVisible()
         # what a dot and a segment cover beyond their centre point and line
-        if self.look == "book":
+        if self.look == "book" and self._parts is None:
             dot_r, half_w = style.DOT_RADIUS_MM * self._ink, style.SEGMENT_WIDTH_MM * self._ink / 2
         else:       # a few pixels: the tolerance is PICK_PX pixels
             dot_r, half_w = t * LIGHT_DOT_PX / 8, t * LIGHT_LINE_PX / 8
@@ -296,12 +482,37 @@ class ArrayLayer:
             if dots:
                 i = self._index.nearest_dot(x, y, dot_r + probe)
                 if i is not None:
-                    return self._dot_text(i)
+                    return "dot", self._row(self._hit_dot_rows, i)
             if segments:
                 j = self._index.nearest_segment(x, y, half_w + probe)
                 if j is not None:
-                    return self._segment_text(j)
+                    return "segment", self._row(self._hit_segment_rows, j)
         return None
+
+    @staticmethod
+    def _row(rows, i: int) -> int:
+        return int(i) if rows is None else int(rows[i])
+
+    def vertex_text(self, k: int, v: int) -> str:
+        """The tooltip of model k's vertex v: its dot's, or, when it got no mark,
+        where it is and that it is out of view (the room shows such vertices too)."""
+        d = self._drawing
+        rows = np.flatnonzero((d.dot_sources == k) & (d.dot_vertices == v))
+        if len(rows):
+            return self._dot_text(int(rows[0]))
+        source = self._sources[k]
+        return self._named(k, unmarked_vertex_tooltip(
+            v, self._models[k].vertices[v], file=None if source is None else source.vertices[v]))
+
+    def edge_text(self, k: int, e: int) -> str:
+        """The tooltip of model k's edge e: its segment's, or that it is not drawn."""
+        d = self._drawing
+        rows = np.flatnonzero((d.segment_sources == k) & (d.segment_edges == e))
+        if len(rows):
+            return self._segment_text(int(rows[0]))
+        model = self._models[k]
+        ends = model.edges[e]
+        return self._named(k, undrawn_edge_tooltip(e, ends, model.vertices[ends]))
 
     def _named(self, k: int, text: str) -> str:
         """ "lute: vertex 3 …" when the scene has several models."""
@@ -324,6 +535,12 @@ class ArrayLayer:
         return self._named(k, edge_tooltip(e, ends, d.segments[i], d.segment_clipped[i],
                                            sources=model.vertices[ends], files=files,
                                            depths=d.segment_depths[i]))
+
+
+def _mm_per_px(painter) -> float:
+    """Scene mm per device pixel at the painter's scale (a cosmetic size in mm)."""
+    t = painter.worldTransform()
+    return 1.0 / max(math.hypot(t.m11(), t.m12()), 1e-12)
 
 
 def _light_pen(color, px: float, mm: float, on_screen: bool, cap) -> QPen:

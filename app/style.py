@@ -66,3 +66,34 @@ def segment_pen(ink: float = 1.0) -> QPen:
     pen.setCapStyle(Qt.PenCapStyle.RoundCap)
     pen.setCosmetic(False)
     return pen
+
+
+# The room (issue 15, app/roomview.py): each part of the apparatus in a pen of its
+# own.  Sizes are screen pixels: the room view always shows the whole room fitted to
+# it, so nothing there is measured in mm, and a 1 px string stays a string at any size.
+# part -> (colour, width px); the frame and the picture in the paper's colours (the
+# red picture square, the green segments), strings thin and light like twine, the
+# volume, near plane and wall light grey, the models as in the picture.
+ROOM_PENS = {
+    "wall": (QColor(185, 185, 185), 1.0),
+    "volume": (QColor(170, 170, 170), 1.0),
+    "near": (QColor(170, 170, 170), 1.0),
+    "frame": (SQUARE, 1.5),
+    "picture": (SEGMENT_COLOR, 1.5),
+    "string": (QColor(196, 150, 92), 1.0),
+    "model": (SEGMENT_LIGHT, 1.4),
+    "eye": (AXIS, 1.5),
+}
+#: Back to front: the models and E above the apparatus, the strings above the models
+#: they run to, so that each string is seen to end at its vertex.
+ROOM_ORDER = ("wall", "volume", "near", "frame", "picture", "model", "string", "eye")
+#: The dots' radii (px): the models' vertices, the marks on the frame, E.
+ROOM_DOT_PX = {"model": 2.2, "picture": 1.6, "eye": 3.2}
+#: Past this many dots in one part, square points instead of round dots (speed).
+ROOM_POINTS_ABOVE = 5_000
+
+# What hover points at, in both views, and the hovered item's strings in the room.
+HIGHLIGHT = QColor(230, 70, 20)
+HIGHLIGHT_PX = 3.0
+HIGHLIGHT_STRING_PX = 1.6
+HIGHLIGHT_Z = 3.0

@@ -108,3 +108,20 @@ def edge_tooltip(edge: int, ends, mm, clipped=(False, False), sources=None,
         text += (f"\n(file: from {format_point3(files[0])} "
                  f"to {format_point3(files[1])})")
     return text
+
+
+def unmarked_vertex_tooltip(vertex: int, source, file=None) -> str:
+    """A vertex that got no mark (outside the view volume, or culled): what the room
+    says of it, where it can still be hovered."""
+    text = f"vertex {int(vertex)}  {format_point3(source)}: no mark (not in the picture)"
+    if file is not None:
+        text += f"  (file: {format_point3(file)[1:-1]})"
+    return text
+
+
+def undrawn_edge_tooltip(edge: int, ends, sources) -> str:
+    """An edge the picture does not show (wholly outside the view volume, culled or
+    not a feature edge), as the room names it."""
+    a, b = int(ends[0]), int(ends[1])
+    return (f"edge {int(edge)}: {a}{DASH}{b}  not drawn in the picture"
+            f"\nfrom {format_point3(sources[0])} to {format_point3(sources[1])}")

@@ -28,11 +28,12 @@ def test_two_items_paint_every_dot_and_segment(scene):
     d, m = _cube()
     layer.set_drawing(d, m)
     assert layer.n_dots == 8 and layer.n_segments == 12
-    assert len(scene.items()) == n_scene + 2              # one for segments, one for dots
+    # one for segments, one for dots, one for the hovered item (issue 15's highlight)
+    assert len(scene.items()) == n_scene + 3
     # a new drawing reuses them, and the same buffers are what Qt reads
     m2 = m.rotated("xy", 0.05)
     layer.set_drawing(dc.render(m2, dc.View()), m2)
-    assert len(scene.items()) == n_scene + 2
+    assert len(scene.items()) == n_scene + 3
     layer.clear()
     assert layer.n_dots == layer.n_segments == 0
     assert layer.tooltip_at(QPointF(70, 30), 1.0) is None
