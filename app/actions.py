@@ -94,6 +94,9 @@ class Intents(Protocol):
     def set_step(self, radians: float) -> None: ...
     def about(self) -> None: ...
     def shortcuts_help(self) -> None: ...
+    def set_room_shown(self, on: bool) -> None: ...
+    def reset_observer(self) -> None: ...
+    def reset_position(self) -> bool: ...
     def say(self, message: str) -> None: ...
     def focus_paper(self) -> None: ...
 
@@ -223,6 +226,16 @@ class Controls:
                                         sp.SP_MediaPlay)
         self.reset_rotation_action = self._action("Reset rotation", i.reset_rotation,
                                                   "Ctrl+R", "Return to the loaded pose")
+        self.room_action = self._action("Show the &room", i.set_room_shown, None,
+                                        "Beside the picture, the apparatus seen from "
+                                        "outside: the eye, the frame, the models and the "
+                                        "strings (Figures 3.3, 3.7(a))", checkable=True)
+        self.reset_observer_action = self._action("Reset &observer", i.reset_observer, None,
+                                                  "Look at the room from Figure 3.7(a)'s "
+                                                  "pose again")
+        self.reset_position_action = self._action("Reset &position", i.reset_position, None,
+                                                  "Undo the moves made with the arrow keys "
+                                                  "in the room (Inline Exercise 3.1)")
         self.about_action = self._action("&About Dürer", i.about)
         self.shortcuts_action = self._action("&Keyboard shortcuts", i.shortcuts_help,
                                              tip="The keys of every command")
@@ -267,6 +280,10 @@ class Controls:
         pm = m.addMenu("&Precision")
         for a in self.precision_actions.values():
             pm.addAction(a)
+        m.addSeparator()
+        m.addAction(self.room_action)
+        m.addAction(self.reset_observer_action)
+        m.addAction(self.reset_position_action)
 
         m = mb.addMenu("&Rotate")
         for a in (self.rotate_plus_action, self.rotate_minus_action, self.play_action,
@@ -331,9 +348,13 @@ class Controls:
         self.toolbar = tb
 
     # -- reflecting the controller ------------------------------------------------------
-    def show(self, controller: Controller, playing: bool) -> None:
-        """Make every control say what `controller` holds.  Signals are blocked while
-        a box or a tick is set, so nothing is asked of the controller again."""
+    def show(self, controller: Controller, playing: bool, room_shown: bool = False) -> None:
+        """Make every control say what `controller` holds (and whether the window shows
+        the room).  Signals are blocked while a box or a tick is set, so nothing is
+        asked of the controller again."""
+        _set_checked(self.room_action, room_shown)
+        self.reset_observer_action.setEnabled(room_shown)
+        self.reset_position_action.setEnabled(bool(controller.state.moved.any()))
         _tick_one(self.precision_actions, controller.state.precision)
         _tick_one(self.plane_menu_actions, controller.plane)
         _set_checked(self.keep_coords_action, controller.keep_file_coordinates)

@@ -145,6 +145,11 @@ def format_ms(seconds: float) -> str:
 NOTHING_IN_VIEW = "nothing in view — View ▸ Frame model (Ctrl+F)"
 
 
+#: What the counts add when every vertex gets a mark, or none does (Inline Exercise 3.1).
+MARKED_EVERY = "every vertex marked (3.1b)"
+MARKED_NONE = "no vertex marked (3.1a)"
+
+
 class StatusFields:
     """Owns the labels; the window calls update_* after each change."""
 
@@ -193,6 +198,7 @@ class StatusFields:
         """The counts; what View ▸ Show dots / Show segments hides is called hidden,
         dots the automatic light look leaves out (too many to see) "not drawn".
         model: the dc.Model shown, or the scene's models (a sequence of them)."""
+        marks = dc.mark_count(d, model)
         if not isinstance(model, dc.Model):
             model = _Counts(model)
         dots = f"{len(d.dots)} dots" + ("" if dots_shown else " hidden")
@@ -201,6 +207,11 @@ class StatusFields:
         segments = f"{len(d.segments)} segments" + ("" if segments_shown else " hidden")
         text = (f"{len(model.vertices)} vertices · {len(model.edges)} edges   "
                 f"{dots} · {segments} / {d.n_clipped} clipped")
+        # Inline Exercise 3.1: the two cases the book asks the student to bring about
+        if marks.every:
+            text += f"   {MARKED_EVERY}"
+        elif marks.none and len(d.segments):
+            text += f"   {MARKED_NONE}"
         if len(model.vertices) and not len(d.dots) and not len(d.segments):
             # the zero counts say nothing the hint does not: room for the hint
             text = (f"{len(model.vertices)} vertices · {len(model.edges)} edges — "

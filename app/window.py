@@ -18,7 +18,7 @@ import time
 
 from PySide6.QtCore import QEvent, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QCloseEvent
-from PySide6.QtWidgets import QInputDialog, QMainWindow, QMessageBox
+from PySide6.QtWidgets import QInputDialog, QMainWindow, QMessageBox, QSplitter
 
 import durer_core as dc
 
@@ -31,7 +31,10 @@ from .dialogs import ViewDialog
 from .excepthook import install_excepthook, last_resort_hook
 from .formats import EXPORT_FILTER, MODEL_FILTER, SAVE_FILTER
 from .graphpaper import GraphPaper
+from .layers import Parts
 from .play import FrameClock, Player
+from .roomstate import RoomState
+from .roomview import RoomView
 from .statusbar import StatusBar, StatusFields
 from .stepbox import parse_step
 from .worker import QtRunner
@@ -88,7 +91,24 @@ class MainWindow(QMainWindow):
         self.paper.setAcceptDrops(False)
         self.paper.viewport().setAcceptDrops(False)
         self.setAcceptDrops(True)
-        self.setCentralWidget(self.paper)
+        # View > Show the room: the picture and, beside it, the apparatus (issue 15);
+        # the room's state is the Qt-free RoomState, the view only shows it
+        self.room = RoomState()
+        self.room_view = RoomView(self)
+        self.room_view.setAcceptDrops(False)
+        self.room_view.hide()
+        self.splitter = QSplitter(Qt.Orientation.Horizontal, self)
+        self.splitter.addWidget(self.paper)
+        self.splitter.addWidget(self.room_view)
+        self.splitter.setChildrenCollapsible(False)
+        self.splitter.setStretchFactor(0, 1)     # resizing keeps the halves
+        self.splitter.setStretchFactor(1, 1)
+        self.setCentralWidget(self.splitter)
+        self.paper.item_hovered.connect(self._picture_hovered)
+        self.room_view.item_hovered.connect(self._room_hovered)
+        self.room_view.orbit_dragged.connect(self.orbit)
+        self.room_view.zoomed.connect(self.zoom_observer)
+        self.room_view.move_requested.connect(self.move_models)
         self.setStatusBar(StatusBar(self))         # elides a long message
         self.status = StatusFields(self.statusBar())
         self.paper.cursor_moved.connect(self.status.update_cursor)
@@ -123,6 +143,8 @@ class MainWindow(QMainWindow):
             lambda pos: self.controls.paper_menu.popup(self.paper.viewport().mapToGlobal(pos)))
         self._show_picture(controller.picture)
         self._show_change(Changed("options"))
+        if persist and prefs.get_bool("show_room"):
+            self.set_room_shown(True)
         self.paper.setFocus()
 
     def _first_size(self) -> QSize:
@@ -175,6 +197,9 @@ class MainWindow(QMainWindow):
         self.status.update_notes(p.notes)
         if scale_changed:
             self.paper.fit_picture()
+        if self.room_shown():
+            self.room.show(p)
+            self._show_room()
         self._show_title()
         self._show_controls()
         if p.message:
@@ -211,7 +236,101 @@ class MainWindow(QMainWindow):
                                    self.paper.layer.dots_left_out())
 
     def _show_controls(self) -> None:
-        self.controls.show(self.controller, self.is_playing())
+        self.controls.show(self.controller, self.is_playing(), self.room_shown())
+
+    # -- the room (issue 15) --------------------------------------------------------------
+    def room_shown(self) -> bool:
+        """View > Show the room is on (the room view is part of the window)."""
+        return not self.room_view.isHidden()
+
+    def set_room_shown(self, on: bool) -> None:
+        """View > Show the room: split the window, the picture and the room beside it
+        (remembered)."""
+        on = bool(on)
+        if on != self.room_shown():
+            if on:
+                self.room.show(self.controller.picture)
+            self.room_view.setVisible(on)
+            self.paper.report_items = on
+            if on:
+                self._show_room()
+                # proportions, not pixels: the splitter may not be laid out yet
+                self.splitter.setSizes([10_000, 10_000])
+            else:
+                self.room.hover(None)
+                self.paper.layer.set_highlight()
+            QTimer.singleShot(0, self.paper.fit_picture)    # once the split is laid out
+        if self._persist:
+            prefs.set_bool("show_room", on)
+        self._show_controls()
+
+    def _show_room(self) -> None:
+        """Show what RoomState holds: the room, then the hover (strings, highlights)."""
+        r = self.room
+        dots, segs = r.room_pickable()
+        rd = r.drawing
+        parts = Parts(rd.segment_part, rd.dot_part, r.room_dots_shown(), segs, dots,
+                      self._room_text)
+        eye = rd.drawing.dots[rd.drawing.dot_vertices == r.room.eye]
+        self.room_view.show_room(rd, parts, eye[0] if len(eye) else None)
+        self._show_hover()
+
+    def _show_hover(self) -> None:
+        r = self.room
+        self.paper.layer.set_highlight(*r.picture_rows(r.hovered))
+        dots, segs = r.room_rows(r.hovered)
+        self.room_view.layer.set_highlight(
+            dots, segs, None if r.overlay is None else r.overlay.segments)
+        # a hovered item's own strings take the place of the default ones
+        self.room_view.layer.set_hidden_parts(["string"] if r.hovered is not None else [])
+
+    def _room_text(self, kind: str, row: int) -> str | None:
+        """A room item's tooltip: the picture's for the same vertex or edge."""
+        item = self.room.room_item(kind, row)
+        if item is None:
+            return None
+        what, k, i = item
+        layer = self.paper.layer
+        return layer.vertex_text(k, i) if what == "vertex" else layer.edge_text(k, i)
+
+    def _picture_hovered(self, hit) -> None:
+        if self.room_shown():
+            self.hover(None if hit is None else self.room.picture_item(*hit))
+
+    def _room_hovered(self, hit) -> None:
+        if self.room_shown():
+            self.hover(None if hit is None else self.room.room_item(*hit))
+
+    def hover(self, item) -> None:
+        """Show the strings of a picture item (("vertex" | "edge", model, index)), or
+        the default ones (None), and highlight it in both views."""
+        if self.room.hover(item):
+            self._show_hover()
+
+    def orbit(self, dx: float, dy: float) -> None:
+        """A drag in the room (pixels): the observer orbits; nothing else changes."""
+        self.room.orbit(dx, dy)
+        self._show_room()
+
+    def zoom_observer(self, notches: float) -> None:
+        self.room.zoom(notches)
+        self._show_room()
+
+    def reset_observer(self) -> None:
+        """View > Reset observer: back to Figure 3.7(a)'s pose."""
+        if self.room.room is not None:
+            self.room.reset()
+            if self.room_shown():
+                self._show_room()
+
+    def move_models(self, axis: int, sign: int, fine: bool = False) -> bool:
+        """The room's arrow keys (Inline Exercise 3.1): every model one step along x,
+        y or z; the controller renders and the new Picture updates both views."""
+        return self.controller.move(axis, sign, fine)
+
+    def reset_position(self) -> bool:
+        """View > Reset position: undo the moves."""
+        return self.controller.reset_position()
 
     def _show_title(self) -> None:
         s = self.controller.state
