@@ -1,5 +1,5 @@
 """The command line: durer (or python main.py) [MODEL] [--plane P] [--rotate N]
-[--precision P] [--snapshot FILE] [--export-json FILE].
+[--precision P] [--snapshot FILE [--room]] [--export-json FILE].
 
 Exit status 0 on success; 2 for a bad model file, a missing or unreadable file, an
 unwritable output or bad arguments, each with one line on stderr and no traceback.
@@ -79,6 +79,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--style", choices=STYLES, default="auto",
                    help="how dots and segments are drawn: the book's look, the light one "
                         "of big models, or auto (by size; the default)")
+    p.add_argument("--room", action="store_true",
+                   help="with --snapshot: show the room beside the picture (the apparatus "
+                        "seen from outside, from the default observer)")
     out = p.add_mutually_exclusive_group()
     out.add_argument("--snapshot", metavar="FILE",
                      help="render the window (1200x900 px, fitted) offscreen to FILE "
@@ -96,6 +99,10 @@ def parse_args(argv) -> argparse.Namespace:
         if suffix not in PICTURE_SUFFIXES:
             raise UsageError(f"--snapshot {args.snapshot}: the file must end in "
                              f"{suffix_list()}")
+    if args.room and args.snapshot is None:
+        # the window has View > Show the room; on the command line it only says how
+        # the snapshot looks
+        raise UsageError("--room needs --snapshot FILE (in the window: View ▸ Show the room)")
     if args.feature_angle is not None:
         try:
             dc.feature_edge_indices(dc.cube(), args.feature_angle)   # the core's check
@@ -228,10 +235,12 @@ def _qt_app():
     return app
 
 
-def _snapshot(controller: Controller, path: str) -> None:
+def _snapshot(controller: Controller, path: str, room: bool = False) -> None:
     from .snapshot import snapshot
     from .window import MainWindow
     window = MainWindow(controller, persist=False)
+    if room:
+        window.set_room_shown(True)
     try:
         snapshot(window, path)
     except OSError as e:
@@ -249,7 +258,7 @@ def run(args) -> int:
         controller = build_controller(args)
         _prepare_platform(offscreen=True)
         _qt_app()
-        _snapshot(controller, args.snapshot)
+        _snapshot(controller, args.snapshot, room=args.room)
         return 0
 
     reason = headless_reason()
