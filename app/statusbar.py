@@ -222,7 +222,15 @@ class StatusFields:
         self.rotation.setText(f"rotation: {rotation.describe()}")
 
     def update_placement(self, placed_by: str, offset, fill: float | None = None,
-                         place_error: str = "") -> None:
+                         place_error: str = "", moved=None) -> None:
+        """Where the models were put; `moved` (3,), the room's arrow-key moves, is
+        said after it when there are any (View ▸ Reset position undoes them)."""
+        self._placement(placed_by, offset, fill, place_error)
+        if moved is not None and any(moved):
+            self.placement.setText(f"{self.placement.text()} · keys: {format_offset(moved)}")
+
+    def _placement(self, placed_by: str, offset, fill: float | None = None,
+                   place_error: str = "") -> None:
         if not placed_by:
             if place_error:
                 self.placement.setText("not moved (cannot be placed)")

@@ -192,7 +192,8 @@ class MainWindow(QMainWindow):
         s = p.state
         self._show_counts()
         self.status.update_rotation(s.rotation)
-        self.status.update_placement(s.placed_by, s.offset, p.drawing.fill(), s.place_error)
+        self.status.update_placement(s.placed_by, s.offset, p.drawing.fill(), s.place_error,
+                                     s.moved)
         self.status.update_timing(p.render_s, update_s, s.precision)
         self.status.update_notes(p.notes)
         if scale_changed:

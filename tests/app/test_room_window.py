@@ -258,6 +258,7 @@ def test_an_arrow_key_in_the_room_moves_every_model_by_one_step(qtbot, room_wind
     assert np.array_equal(w.controller.state.moved, [-step, fine, 0.0])
     qtbot.keyClick(w.room_view, Qt.Key.Key_PageUp)
     assert np.array_equal(w.controller.state.moved, [-step, fine, step])
+    assert "keys: " in w.status.placement.text()
     # both views show the moved scene
     assert same_drawing(w.room_view.layer.drawing, expected_room(w)[1].drawing)
     assert w.controls.reset_position_action.isEnabled()
@@ -287,6 +288,7 @@ def test_reset_position_restores_the_drawing_bit_for_bit(qtbot, room_window):
     assert not np.array_equal(w.controller.drawing.dots, snap["dots"])
     w.controls.reset_position_action.trigger()
     assert not w.controller.state.moved.any()
+    assert "keys: " not in w.status.placement.text()
     assert_unchanged(w.controller.drawing, snap)
     assert not w.controls.reset_position_action.isEnabled()
 
