@@ -62,7 +62,9 @@ def keyboard_html() -> str:
         for r in KEYBOARD)
     return (f"<table cellspacing='4'>{rows}</table><p>Keys work wherever the focus is, "
             "except while you type in a text box; in the step box, Return gives the "
-            "keyboard back to the paper.</p>")
+            "keyboard back to the paper.</p><p>In the room (View ▸ Show the room; click "
+            "it first), <b>arrows</b> and <b>Page Up/Down</b> move the models in x, y "
+            "and z, with <b>Shift</b> finely.</p>")
 
 
 class Intents(Protocol):

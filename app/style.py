@@ -80,7 +80,7 @@ ROOM_PENS = {
     "near": (QColor(170, 170, 170), 1.0),
     "frame": (SQUARE, 1.5),
     "picture": (SEGMENT_COLOR, 1.5),
-    "string": (QColor(196, 150, 92), 1.0),
+    "string": (QColor(184, 128, 62), 1.2),
     "model": (SEGMENT_LIGHT, 1.4),
     "eye": (AXIS, 1.5),
 }
@@ -88,7 +88,7 @@ ROOM_PENS = {
 #: they run to, so that each string is seen to end at its vertex.
 ROOM_ORDER = ("wall", "volume", "near", "frame", "picture", "model", "string", "eye")
 #: The dots' radii (px): the models' vertices, the marks on the frame, E.
-ROOM_DOT_PX = {"model": 2.2, "picture": 1.6, "eye": 3.2}
+ROOM_DOT_PX = {"model": 1.8, "picture": 1.5, "eye": 3.2}
 #: Past this many dots in one part, square points instead of round dots (speed).
 ROOM_POINTS_ABOVE = 5_000
 
