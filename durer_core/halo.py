@@ -35,7 +35,9 @@ class Halo:
             way round cannot change a pixel (8-bit blending of two antialiased strokes
             rounds differently in either order)
     cot   : (M, 2) float64, for each segment end the cotangent of the smallest angle
-            to another segment sharing that end; -inf where none does
+            to another segment sharing that end; -inf where none does (the halo's
+            pull-back looks at the NEIGHBOURS nearest in direction on each side, and
+            their lengths)
     """
 
     def __init__(self, drawing: Drawing):
@@ -57,7 +59,8 @@ class Halo:
             # segments of one depth and one hash keep the Drawing's order)
             order = np.lexsort((_hash(np.concatenate([lo, hi], axis=1)), key))
         self.order = order
-        self.cot = _shared_end_cot(seg, drawing.segment_clipped)
+        self._cot, self._reach = _neighbours(seg, drawing.segment_clipped)
+        self.cot = self._cot.max(axis=2)
         d = seg[:, 1] - seg[:, 0]
         self._length = np.hypot(d[:, 0], d[:, 1])
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -69,13 +72,16 @@ class Halo:
         at its segment's midpoint (a flat-capped stroke of length 0 paints nothing).
         Widths are in the drawing's mm."""
         h, w, m = float(halo_half), float(line_half), float(margin)
-        cot = np.maximum(self.cot, 0.0)
-        shared = self.cot > -np.inf
         seg, u, n = self.drawing.segments, self._unit, self._length
         out = np.empty_like(seg)
-        # a segment that doubles another (theta = 0) pulls back by inf: it has no halo
         with np.errstate(invalid="ignore", over="ignore"):
-            pull = np.where(shared, (w + m) + (h + w + m) * cot, 0.0)
+            # clear of each neighbour: by the angle, but never past its far end (a short
+            # stub along a long segment must not take the long one's whole halo)
+            each = np.minimum((w + m) + (h + w + m) * np.maximum(self._cot, 0.0),
+                              self._reach + (w + m))
+            each = np.where(self._cot > -np.inf, each, 0.0)
+            shared = (self._cot > -np.inf).any(axis=2)
+            pull = np.where(shared, np.maximum(each.max(axis=2), w + m), 0.0)
             gone = pull[:, 0] + pull[:, 1] >= n
             out[:, 0] = seg[:, 0] + u * pull[:, :1]
             out[:, 1] = seg[:, 1] - u * pull[:, 1:]
@@ -89,19 +95,27 @@ class Halo:
         return np.ascontiguousarray(self.drawing.segments.take(self.order, axis=0))
 
 
-def _shared_end_cot(seg: np.ndarray, clipped: np.ndarray) -> np.ndarray:
-    """(M, 2): cot of the smallest angle between each end's segment and another one
-    leaving the same picture point; -inf where no other does (or clipping moved it)."""
+#: How many neighbours on each side, in order of direction, each shared end looks at.
+NEIGHBOURS = 2
+
+
+def _neighbours(seg: np.ndarray, clipped: np.ndarray, k: int = NEIGHBOURS):
+    """For each segment end, up to 2k other segments leaving the same picture point,
+    the k nearest in direction on either side: (cot, reach), each (M, 2, 2k) float64,
+    cot the cotangent of the angle to that neighbour (-inf where there is none) and
+    reach that neighbour's length.  Ends that clipping moved share nothing."""
     m = len(seg)
-    out = np.full((m, 2), -np.inf)
+    cot = np.full((m, 2, 2 * k), -np.inf)
+    reach = np.zeros((m, 2, 2 * k))
     if m < 2:
-        return out
+        return cot, reach
     p = seg.reshape(-1, 2)                              # end k of segment i at 2i + k
     away = (seg[:, ::-1] - seg).reshape(-1, 2)          # from that end along the segment
     phi = np.arctan2(away[:, 1], away[:, 0])
-    ok = np.flatnonzero(~clipped.reshape(-1) & np.any(away != 0, axis=1))
+    length = np.repeat(np.hypot(away[0::2, 0], away[0::2, 1]), 2)
+    ok = np.flatnonzero(~clipped.reshape(-1) & (length > 0))
     if len(ok) < 2:
-        return out
+        return cot, reach
     # group ends by their picture point (through a hash: one integer sort, not a
     # lexsort of two float keys), then within a group by direction
     pts = p[ok]
@@ -110,30 +124,37 @@ def _shared_end_cot(seg: np.ndarray, clipped: np.ndarray) -> np.ndarray:
     new = np.ones(len(s), bool)
     new[1:] = (x[1:] != x[:-1]) | (y[1:] != y[:-1])
     group = np.cumsum(new) - 1
-    # one float key: the group, plus the direction as a fraction below 1 (2**-31 of a
-    # turn apart at 2e6 groups: far finer than any halo can tell)
+    # the direction as a fraction of a turn below 1: group + turn sorts by both (two
+    # directions closer than the key can tell may swap: every gap is measured both
+    # ways round below, so that cannot matter)
     turn = (phi[ends] + np.pi) / (2 * np.pi) * (1 - 2.0 ** -40)
     s2 = np.argsort(group + turn)
-    x, y, ends, group = x[s2], y[s2], ends[s2], group[s2]
+    ends, group = ends[s2], group[s2]
     a = phi[ends]
     start = np.flatnonzero(np.diff(group, prepend=-1) != 0)
-    size = np.diff(np.append(start, len(s)))
-    group = np.repeat(np.arange(len(start)), size)
-    first, count = start[group], size[group]
-    pos = np.arange(len(s)) - first
-    nxt = first + (pos + 1) % count
-    prv = first + (pos - 1) % count
-    two_pi = 2 * np.pi
-    gap_next = np.mod(a[nxt] - a, two_pi)
-    gap_prev = np.mod(a - a[prv], two_pi)
-    theta = np.minimum(gap_next, gap_prev)
-    theta = np.minimum(theta, two_pi - theta)
-    many = count > 1
-    with np.errstate(divide="ignore"):
-        cot = np.where(theta > 0, np.cos(theta) / np.sin(np.maximum(theta, 1e-300)), np.inf)
-    flat = out.reshape(-1)
-    flat[ends[many]] = cot[many]
-    return out
+    size = np.diff(np.append(start, len(ends)))
+    g = np.repeat(np.arange(len(start)), size)
+    first, count = start[g], size[g]
+    pos = np.arange(len(ends)) - first
+    flat_cot, flat_reach = cot.reshape(-1, 2 * k), reach.reshape(-1, 2 * k)
+    col = 0
+    for step in range(1, k + 1):
+        for sign in (1, -1):
+            # the neighbour `step` places round in direction, when the group has that
+            # many others (in a small group one may be met from both sides: the
+            # pull-back takes a maximum, so twice is harmless)
+            has = count - 1 >= step
+            nb = first + (pos + sign * step) % count
+            gap = np.abs(a[nb] - a)
+            theta = np.minimum(gap, 2 * np.pi - gap)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                c = np.where(theta > 0, np.cos(theta) / np.sin(np.maximum(theta, 1e-300)),
+                             np.inf)
+            rows = ends[has]
+            flat_cot[rows, col] = c[has]
+            flat_reach[rows, col] = length[ends[nb]][has]
+            col += 1
+    return cot, reach
 
 
 def _hash(rows: np.ndarray) -> np.ndarray:

@@ -116,3 +116,24 @@ def test_the_order_of_two_segments_meeting_at_a_vertex_changes_no_pixel(paper, d
     two, _ = grab(paper, star([b, a], list(depths[::-1])))
     assert one == two
 
+
+
+def test_a_short_stub_along_a_segment_leaves_it_its_halo(paper):
+    # the near vertical segment, and a 3 mm stub from its top end back along it (an
+    # edge seen end-on next to it): the far horizontal one must still be cut
+    seg = CROSS + [[[50, 70], [50, 67]]]
+    img, at = grab(paper, drawing(seg, [5.0, 2.0, 1.0]))
+    assert is_paper(colour_at(img, at(49.2, 50))) and is_paper(colour_at(img, at(50.8, 50)))
+
+
+@pytest.mark.parametrize("a, b", [(10, 40), (10, 170), (5, 20), (0, 90)])
+def test_which_of_two_segments_at_a_vertex_is_drawn_first_changes_at_most_one_level(paper, a, b):
+    # their halos never reach each other's lines; only where the two antialiased inks
+    # overlap at the vertex can 8-bit blending round one level differently
+    one, _ = grab(paper, star([a, b], [2.0, 4.0]))
+    two, _ = grab(paper, star([a, b], [4.0, 2.0]))
+
+    def arr(img):
+        return np.frombuffer(img.constBits(), np.uint8).reshape(
+            img.height(), img.width(), 4)[:, :, :3].astype(int)
+    assert np.abs(arr(one) - arr(two)).max() <= 1
