@@ -24,6 +24,7 @@ from .placement import frame_model, frame_offset, needs_framing
 from .progress import Cancelled
 from .render import PRECISIONS, STRATEGIES, render
 from .rotation import Rotation
+from .squares import MAX_SQUARES, NO_FACES_MESSAGE, Squares, render_squares
 from .view import View
 
 __all__ = ["Cancelled", "Drawing", "FileNote", "MAX_COORDINATE",
@@ -31,4 +32,5 @@ __all__ = ["Cancelled", "Drawing", "FileNote", "MAX_COORDINATE",
            "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "cube",
            "feature_edge_indices", "feature_edges", "frame_model",
            "frame_offset", "needs_framing", "parse_decimal", "plane_rotation", "render",
-           "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model"]
+           "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model",
+           "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares"]

@@ -1,0 +1,185 @@
+"""Dürer's second method, the graph-paper renderer (CGPP 3e section 3.2, Figure 3.2):
+for each square of the picture, the string from the eye through the square's centre
+touches the first face in its way, and the square is shaded by how bright that
+point looks.
+
+    sq = dc.render_squares([lute, table], dc.View(), n=200)
+    sq.grey          # (200, 200) in [0, 1], 1 white paper; row 0 at the bottom
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model import Model
+from .progress import report
+from .raycast import Rays, cast
+from .triangulate import FaceTable, newell, triangulate
+from .view import View
+
+#: What to tell someone who asks for squares of a scene without faces.
+NO_FACES_MESSAGE = "the graph-paper method needs faces; this model has none"
+#: The most squares along a side (2000 x 2000 rays; the window offers up to 1000).
+MAX_SQUARES = 2000
+#: The default lamp, in the eye's coordinates: above the eye and behind it.
+DEFAULT_LIGHT = (0.3, 0.6, -1.0)
+
+
+@dataclass(frozen=True, eq=False)
+class Squares:
+    """The graph paper filled in: n x n squares, square [i, j] centred at picture
+    position ((j + 0.5) scale / n, (i + 0.5) scale / n) mm, so rows count up like Y.
+
+    grey  : (n, n) float64 in [0, 1], 1 white paper (ink is 1 - grey)
+    face  : (n, n) int64, the index in its model's faces of the face the ray touches
+            first, -1 where it touches nothing
+    model : (n, n) int64, which model of the scene that face belongs to, or -1
+    point : (n, n, 3) float64, the touched point in the eye's coordinates, NaN where
+            nothing is touched
+    depth : (n, n) float64, that point's distance from the eye, inf where nothing
+    has_faces : whether the scene had any face at all (when not, every square is
+            white and NO_FACES_MESSAGE says why)
+    """
+
+    grey: np.ndarray
+    face: np.ndarray
+    model: np.ndarray
+    point: np.ndarray
+    depth: np.ndarray
+    n: int
+    scale: float
+    has_faces: bool
+
+
+def render_squares(models, view: View | None = None, n: int = 100, light=DEFAULT_LIGHT,
+                   ambient: float = 0.2, progress=None, *, accelerate: bool = True) -> Squares:
+    """Cast one ray from the eye through the centre of each of n x n squares and
+    shade each square by the first face it meets.
+
+    models  : a Model, or a sequence of Models (the scene); faces are polygons of
+              any size, triangulated (a fan when convex, ear clipping otherwise)
+    view    : the View (default View()); a hit counts only in the view volume's depth
+              range, near <= z (and z <= far)
+    n       : squares along each side, an integer from 1 to MAX_SQUARES
+    light   : (3,) the direction toward the lamp, in the eye's coordinates (finite,
+              not zero)
+    ambient : in [0, 1]; grey = ambient + (1 - ambient) max(0, n . l), n the face's
+              unit (Newell) normal turned toward the eye, l = light / |light|
+    progress : None, or progress(done, total) -> bool | None, called as the rays are
+              cast; returning False stops it with durer_core.Cancelled
+    accelerate : bin the triangles by their picture-space bounds (True) or test every
+              square against every triangle (False); the hits are the same
+
+    The ray-triangle test is watertight (a ray through a shared side or vertex hits
+    every face that has it), and of hits at the same float64 depth the one with the
+    lowest (model index, face index) wins.
+    """
+    n = _squares(n)
+    lamp = _light(light)
+    ambient = _ambient(ambient)
+    scene = [models] if isinstance(models, Model) else list(models)
+    for k, m in enumerate(scene):
+        if not isinstance(m, Model):
+            raise TypeError(f"render_squares() needs Models, got {type(m).__name__} at {k}")
+    view = View() if view is None else view
+    report(progress, 0, 1)
+    tables = [FaceTable(m) for m in scene]
+    parts = [triangulate(m, t) for m, t in zip(scene, tables, strict=True)]
+    n_faces = [len(m.faces) for m in scene]
+    has_faces = sum(n_faces) > 0
+    # one power of two for the whole scene so that no product of two coordinates
+    # overflows (nor, for tiny scenes, underflows); it changes no hit and no tie
+    big = max((m.max_abs for m, f in zip(scene, n_faces, strict=True) if f), default=0.0)
+    k = -math.frexp(big)[1] if big > 0 else 0
+    verts = [np.ldexp(m.vertices, k) for m in scene]
+    corners = np.concatenate([verts[i][t] for i, (t, _) in enumerate(parts)] + [np.zeros((0, 3, 3))])
+    model_of = np.concatenate([np.full(len(t), i, np.int64) for i, (t, _) in enumerate(parts)]
+                              + [np.zeros(0, np.int64)])
+    face_of = np.concatenate([f for _, f in parts] + [np.zeros(0, np.int64)])
+    first_face = np.cumsum([0] + n_faces)[:-1]
+    rank = np.asarray(first_face, np.int64)[model_of] + face_of      # (model, face) order
+    j = np.arange(n)
+    xs = view.xmin + view.width * (1 - (j + 0.5) / n)
+    ys = view.ymin + (view.ymax - view.ymin) * ((j + 0.5) / n)
+    with np.errstate(over="ignore", under="ignore"):
+        near = float(np.ldexp(view.near, k))
+        far = None if view.far is None else float(np.ldexp(view.far, k))
+    with np.errstate(all="ignore"):        # rays far off the scale give no hit, not NaN
+        t, tri = cast(corners, rank, Rays(xs, ys, near, far), accelerate, progress)
+    return _fill(scene, tables, verts, corners, model_of, face_of, t, tri, xs, ys, k, n,
+                 lamp, ambient, view.scale, has_faces)
+
+
+def _fill(scene, tables, verts, corners, model_of, face_of, t, tri, xs, ys, k, n, lamp, ambient,
+          scale, has_faces) -> Squares:
+    """The Squares from each square's nearest z (scaled by 2**k) and triangle."""
+    hit = np.flatnonzero(tri >= 0)
+    d = np.stack([xs[hit % n], ys[hit // n], np.ones(len(hit))], axis=1)
+    ps = t[hit, None] * d                                  # scaled: for the normal's side
+    h_tri = tri[hit]
+    h_model, h_face = model_of[h_tri], face_of[h_tri]
+    normal = np.zeros((len(hit), 3))
+    for i in np.unique(h_model).tolist():
+        sel = np.flatnonzero(h_model == i)
+        faces, inv = np.unique(h_face[sel], return_inverse=True)
+        normal[sel] = newell(verts[i], tables[i], faces)[inv]
+    # a face whose outline cancels its own area (a bow tie) has no Newell normal:
+    # the hit triangle's own then
+    flat = ~normal.any(axis=1)
+    if flat.any():
+        c = corners[h_tri[flat]]
+        normal[flat] = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
+    normal /= np.maximum(np.abs(normal).max(axis=1, keepdims=True), 1e-300)
+    normal /= np.linalg.norm(normal, axis=1, keepdims=True)
+    normal[np.einsum("ij,ij->i", normal, ps) > 0] *= -1       # toward the eye
+    shade = ambient + (1 - ambient) * np.maximum(0.0, normal @ lamp)
+    grey = np.ones(n * n)
+    grey[hit] = np.clip(shade, 0.0, 1.0)
+    face = np.full(n * n, -1, np.int64)
+    model = np.full(n * n, -1, np.int64)
+    face[hit], model[hit] = h_face, h_model
+    point = np.full((n * n, 3), np.nan)
+    depth = np.full(n * n, np.inf)
+    with np.errstate(over="ignore"):
+        z = np.ldexp(t[hit], -k)
+        point[hit] = z[:, None] * d
+        depth[hit] = z * np.sqrt(np.einsum("ij,ij->i", d, d))
+    arrays = [a.reshape((n, n) + a.shape[1:]) for a in (grey, face, model, point, depth)]
+    for a in arrays:
+        a.setflags(write=False)
+    return Squares(*arrays, n=n, scale=float(scale), has_faces=has_faces)
+
+
+def _squares(n) -> int:
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, numbers.Integral) \
+            or not 1 <= int(n) <= MAX_SQUARES:
+        raise ValueError(f"the number of squares must be a whole number from 1 to "
+                         f"{MAX_SQUARES}, got {n!r}")
+    return int(n)
+
+
+def _light(light) -> np.ndarray:
+    try:
+        a = np.asarray(light, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"the light must be 3 numbers, got {light!r}") from None
+    if a.shape != (3,) or not np.isfinite(a).all():
+        raise ValueError(f"the light must be 3 finite numbers, got {light!r}")
+    if not a.any():
+        raise ValueError("the light must not be (0, 0, 0): it gives no direction")
+    a = a / np.abs(a).max()                    # no overflow in the norm
+    return a / np.linalg.norm(a)
+
+
+def _ambient(ambient) -> float:
+    try:
+        a = float(ambient)
+    except (TypeError, ValueError):
+        raise ValueError(f"ambient must be a number from 0 to 1, got {ambient!r}") from None
+    if not (math.isfinite(a) and 0 <= a <= 1):
+        raise ValueError(f"ambient must be a number from 0 to 1, got {ambient!r}")
+    return a
