@@ -26,6 +26,9 @@ from .progress import report
 #: some 60 MB at a time whatever the scene.
 CHUNK = 1 << 19
 _U = 2.0 ** -53
+#: A box of this many centres or more, over two rows or more, is bounded row by row:
+#: a row costs about what testing one pair does.
+TALL = 12
 
 
 class Rays:
@@ -58,10 +61,15 @@ def cast(corners: np.ndarray, rank: np.ndarray, rays: Rays, accelerate: bool = T
     ends = np.cumsum(count)
     total = int(ends[-1]) if len(ends) else 0
     report(progress, 1, total + 1)
+    starts = ends - count
     for lo in range(0, total, CHUNK):
-        p = np.arange(lo, min(lo + CHUNK, total), dtype=np.int64)
-        k = np.searchsorted(ends, p, side="right")             # which triangle's run
-        local = p - (ends[k] - count[k])
+        hi = min(lo + CHUNK, total)
+        # the triangles whose runs of pairs meet [lo, hi), each clipped to it
+        k0, k1 = np.searchsorted(ends, [lo, hi - 1], side="right")
+        ks = np.arange(k0, k1 + 1)
+        take = np.minimum(ends[ks], hi) - np.maximum(starts[ks], lo)
+        k = np.repeat(ks, take)
+        local = np.arange(lo, hi, dtype=np.int64) - starts[k]
         if accelerate:
             ncol = nc[k]
             rows, cols = r0[k] + local // ncol, c0[k] + local % ncol
@@ -71,7 +79,7 @@ def cast(corners: np.ndarray, rank: np.ndarray, rays: Rays, accelerate: bool = T
         t, hit = hits(corners[t_k], rays.xs[cols], rays.ys[rows], rays.near, rays.far)
         _keep_nearest(best_t, best_r, best_tri, (rows * rays.n + cols)[hit], t[hit], rank[t_k[hit]],
                       t_k[hit])
-        report(progress, 1 + int(p[-1]) + 1, total + 1)
+        report(progress, 1 + hi, total + 1)
     return best_t, best_tri
 
 
@@ -150,8 +158,52 @@ def _bins(c: np.ndarray, rays: Rays):
     r0 = np.searchsorted(rays.ys, ylo, side="left")
     r1 = np.searchsorted(rays.ys, yhi, side="right") - 1
     good = (c_last >= c_first) & (r1 >= r0)
-    return (idx[good], r0[good], c_first[good], (r1 - r0 + 1)[good],
-            (c_last - c_first + 1)[good])
+    boxes = [a[good] for a in (idx, r0, c_first, r1 - r0 + 1, c_last - c_first + 1, pad)]
+    # a triangle in front over several rows and columns (a thin one lying
+    # diagonally, say) covers far fewer centres than its box: bound it row by row
+    tall = (boxes[3] > 1) & (boxes[3] * boxes[4] >= TALL) & front[boxes[0]]
+    rest = [a[~tall] for a in boxes[:5]]
+    rowed = _row_spans(c, rays, *(a[tall] for a in (boxes[0], boxes[1], boxes[3], boxes[5])))
+    return tuple(np.concatenate([a, b]) for a, b in zip(rest, rowed, strict=True))
+
+
+def _row_spans(c, rays: Rays, tri, r0, nr, pad):
+    """(triangle, row, first column, 1, columns) for each row of each triangle listed
+    (wholly in front of the near plane): the columns whose centres lie within pad of
+    where the projected triangle crosses the band y' = ys[row] +- pad."""
+    k = np.repeat(np.arange(len(tri)), nr)
+    row = np.repeat(r0, nr) + np.arange(len(k)) - np.repeat(np.cumsum(nr) - nr, nr)
+    y = rays.ys[row]
+    p = pad[k]
+    ylo, yhi = y - p, y + p
+    cc = c[tri]
+    px = [(cc[:, a, 0] / cc[:, a, 2])[k] for a in range(3)]
+    py = [(cc[:, a, 1] / cc[:, a, 2])[k] for a in range(3)]
+    xlo = np.full(len(k), np.inf)
+    xhi = np.full(len(k), -np.inf)
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        # the part of side a-b inside the band, by its ends' y clamped to the band
+        ya, yb, xa, xb = py[a], py[b], px[a], px[b]
+        lo = np.maximum(ylo, np.minimum(ya, yb))
+        hi = np.minimum(yhi, np.maximum(ya, yb))
+        ok = lo <= hi
+        dy = yb - ya
+        flat = dy == 0                    # then the whole side is in the band
+        safe = np.where(flat, 1.0, dy)
+        s0 = np.where(flat, 0.0, np.minimum(np.maximum((lo - ya) / safe, 0.0), 1.0))
+        s1 = np.where(flat, 1.0, np.minimum(np.maximum((hi - ya) / safe, 0.0), 1.0))
+        dx = xb - xa
+        x0, x1 = xa + s0 * dx, xa + s1 * dx
+        np.minimum(xlo, np.where(ok, np.minimum(x0, x1), np.inf), out=xlo)
+        np.maximum(xhi, np.where(ok, np.maximum(x0, x1), -np.inf), out=xhi)
+    xlo, xhi = xlo - p, xhi + p
+    n = rays.n
+    xs_up = rays.xs[::-1]
+    c_first = n - np.searchsorted(xs_up, xhi, side="right")
+    c_last = n - 1 - np.searchsorted(xs_up, xlo, side="left")
+    good = c_last >= c_first
+    ones = np.ones(int(good.sum()), np.int64)
+    return tri[k][good], row[good], c_first[good], ones, (c_last - c_first + 1)[good]
 
 
 def _front_bounds(c: np.ndarray):
