@@ -97,8 +97,11 @@ def hits(c: np.ndarray, dx: np.ndarray, dy: np.ndarray, near: float, far) -> tup
     inside = ((u >= 0) & (v >= 0) & (w >= 0)) | ((u <= 0) & (v <= 0) & (w <= 0))
     det = u + v + w
     inside &= det != 0                        # seen edge-on: no area to hit
+    # z as A's plus the other corners' pull: exact for a face parallel to the
+    # picture (a wall, the cube's front), so a hit there is at z = far, not an ulp
+    # beyond; within 3 units of max |z| otherwise
     with np.errstate(divide="ignore", invalid="ignore"):
-        t = (u * az + v * bz + w * cz) / np.where(inside, det, 1.0)
+        t = az + (v * (bz - az) + w * (cz - az)) / np.where(inside, det, 1.0)
     inside &= (t >= near) & (t > 0)
     if far is not None:
         inside &= t <= far
@@ -126,16 +129,18 @@ def _bins(c: np.ndarray, rays: Rays):
     triangles whose padded picture-space bounds hold at least one square's centre.
 
     A triangle wholly nearer than the near plane or farther than the far plane cannot
-    be hit (a hit's z is a convex combination of the corners' z, within 6 rounding
-    units); one that crosses the near plane is bounded by what lies in front of it."""
+    be hit (a hit's z lies between the corners' z, give or take 3 rounding units of
+    the largest |z|); one that crosses the near plane is bounded by what lies in
+    front of it."""
     # a hair nearer than the near plane: the float test may put a hit there at near
     near = rays.near * (1 - 1e-12)
     z0, z1, z2 = c[:, 0, 2], c[:, 1, 2], c[:, 2, 2]
     zmin = np.minimum(np.minimum(z0, z1), z2)
     zmax = np.maximum(np.maximum(z0, z1), z2)
-    keep = zmax * (1 + 1e-12) >= near
+    slack = 8 * _U * np.maximum(np.abs(zmin), np.abs(zmax))
+    keep = zmax + slack >= near
     if rays.far is not None:
-        keep &= zmin * (1 - 1e-12) <= rays.far
+        keep &= zmin - slack <= rays.far
     front = keep & (zmin >= near)
     idx = [np.flatnonzero(front), np.flatnonzero(keep & ~front)]
     boxes = [_front_bounds(c[idx[0]]), _crossing_bounds(c[idx[1]], near)]

@@ -100,7 +100,7 @@ def ear_clip(points: np.ndarray) -> np.ndarray:
     k = len(points)
     n = np.cross(points - points[0], np.roll(points, -1, axis=0) - points[0]).sum(axis=0)
     drop = int(np.argmax(np.abs(n)))
-    u, v = [a for a in range(3) if a != drop]
+    u, v = (drop + 1) % 3, (drop + 2) % 3          # right-handed about the dropped axis
     if n[drop] < 0:                        # look from the side the normal points to
         u, v = v, u
     xy = points[:, [u, v]].tolist()
