@@ -1,6 +1,6 @@
 """The generated models of the shelf, and the script that writes them:
 
-    python models/shelf.py            # rewrites lute, candlestick, sphere, nonconvex
+    python models/shelf.py            # rewrites lute, candlestick, sphere, nonconvex, room
 
 Each function returns a dc.Model whose faces wind counter-clockwise seen from outside
 and whose face-bearing parts are closed (every edge in exactly two faces, once each
@@ -242,6 +242,49 @@ def _stitch(p: Parts, a_idx, a_pts, b_idx, b_pts, centre) -> None:
         p.add_face(*tri[::-1])
 
 
+# -- the woodcut's room -----------------------------------------------------------------
+#: The table: half its width, its near and far edges (z), and its thickness; its top
+#: is where the lute's lowest point lies.  The wall: a slab behind it (a wall has a
+#: back too, so it is a closed solid like the rest), larger than the view there.
+#: Both are turned ROOM_TURN degrees about the vertical through (0, 0, ROOM_PIVOT),
+#: so the wall recedes to one side, away from the lamp, and the lit soundboard
+#: stands out against it.
+TABLE_HALF_WIDTH, TABLE_Z, TABLE_THICKNESS = 2.5, (0.6, 3.9), 0.08
+WALL_HALF, WALL_Z = 7.0, (4.0, 4.15)
+ROOM_TURN, ROOM_PIVOT = 30.0, 2.4
+
+
+def room() -> dc.Model:
+    """The woodcut's room (Dürer, 'Man drawing a lute', 1525, as the chapter tells
+    it): the lute lying on a table in front of a wall, so that the string from the
+    eye through any square of the default view touches the lute, the table or the
+    wall.  The lute comes first, with its own vertex and face numbers."""
+    lu = lute()
+    p = Parts()
+    p.add_vertices(lu.vertices)
+    for f in lu.faces:
+        p.add_face(*f)
+    sides = {frozenset(e) for f in lu.faces for e in zip(f.tolist(), np.roll(f, -1).tolist(),
+                                                          strict=True)}
+    for a, b in lu.edges.tolist():
+        if frozenset((a, b)) not in sides:           # the strings and pegs
+            p.add_line(a, b)
+    turn = _rotation("y", ROOM_TURN)
+    pivot = np.array([0.0, 0.0, ROOM_PIVOT])
+
+    def slab(origin, size):
+        o, (sx, sy, sz) = np.asarray(origin, np.float64), size
+        corners = [o + (a * sx, b * sy, c * sz) for c in (0, 1) for b in (0, 1) for a in (0, 1)]
+        hexahedron(p, [pivot + turn @ (q - pivot) for q in corners])
+
+    top = float(lu.vertices[:, 1].min())             # the lute rests on the table
+    z0, z1 = TABLE_Z
+    slab((-TABLE_HALF_WIDTH, top - TABLE_THICKNESS, z0), (2 * TABLE_HALF_WIDTH, TABLE_THICKNESS, z1 - z0))
+    w0, w1 = WALL_Z
+    slab((-WALL_HALF, -WALL_HALF, w0), (2 * WALL_HALF, 2 * WALL_HALF, w1 - w0))
+    return p.model("the woodcut's room")
+
+
 # -- the others -------------------------------------------------------------------------
 def sphere(meridians: int = 16, parallels: int = 12, radius: float = 0.8) -> dc.Model:
     """A UV sphere (the book's faceted sphere): `parallels` bands from pole to pole,
@@ -299,6 +342,11 @@ SHELF = {
         f"{RIBS} ribs, a soundboard with a sunken rosette and a bridge, a neck, a pegbox",
         f"bent back {PEGBOX_BEND:g} degrees with pegs, and {STRINGS} strings (face-less edges).",
         "Closed parts wound counter-clockwise from outside; made by models/shelf.py."]),
+    "room.durer": (room, [
+        "The woodcut's room: Duerer's lute (as in lute.durer, its faces first) lying on a",
+        "table in front of a wall, so that every square of the default view touches the",
+        "lute, the table or the wall, as the chapter's graph-paper method has it.  The",
+        "table and the wall are closed boxes; made by models/shelf.py."]),
     "candlestick.durer": (candlestick, [
         "A turned candlestick with its candle (one closed surface of revolution) and a",
         "wick (a face-less edge); made by models/shelf.py."]),

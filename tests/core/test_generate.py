@@ -50,3 +50,29 @@ def test_the_command_line_writes_a_file_that_loads_back(tmp_path, capsys):
     assert dc.load_model(str(out)) == generate.bowl(3000, seed=3)
     with pytest.raises(SystemExit):
         generate.main(["grid", "0", str(out)])
+
+
+@pytest.mark.parametrize("faces", [100, 5_000, 40_000])
+def test_the_tubes_and_the_sphere_are_closed_wound_outward_and_in_view(faces):
+    from .solids import closed_parts
+    for m in (generate.tubes(faces), generate.sphere(faces)):
+        assert 0.4 * faces <= len(m.faces) <= 1.05 * faces, (m.name, len(m.faces))
+        parts = closed_parts(m)
+        assert all(p.unpaired == [] and p.volume > 0 for p in parts), m.name
+        # every side of every face is an edge, once
+        assert len(m.edges) == len({tuple(sorted(e)) for e in m.edges.tolist()})
+        assert len(m.edges) == sum(len(f) for f in m.faces) // 2
+        assert len(dc.render(m).dots) == len(m.vertices)          # wholly in view
+    t = generate.tubes(faces)
+    strands = int(t.name.split("(")[1].split()[0])
+    assert len(parts) >= 1 and len(closed_parts(t)) == strands
+
+
+def test_the_tubes_follow_the_bowls_strands():
+    # thin: every tube vertex lies within the radius of its strand's polyline
+    t = generate.tubes(20_000, seed=4, sides=5, radius=0.01)
+    rings = t.vertices.reshape(-1, 5, 3)
+    centre = rings.mean(axis=1, keepdims=True)
+    assert np.allclose(np.linalg.norm(rings - centre, axis=2), 0.01, rtol=1e-9)
+    r = np.linalg.norm(centre.reshape(-1, 3) - [0, 0, generate.DEPTH], axis=1)
+    assert (r <= 0.95 + 1e-9).all()

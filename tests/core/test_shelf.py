@@ -78,3 +78,22 @@ def test_every_tagged_model_but_the_books_has_a_name_and_says_what_it_is():
             continue
         text = path.read_text()
         assert text.startswith("#") and dc.load_model(path).name, path.name
+
+
+def test_the_room_puts_the_lute_on_a_table_before_a_wall_in_every_square():
+    room = dc.load_model(MODELS / "room.durer")
+    lute = dc.load_model(MODELS / "lute.durer")
+    k = len(lute.faces)
+    # the lute comes first, numbered as in its own file
+    assert np.array_equal(room.vertices[:len(lute.vertices)], lute.vertices)
+    assert all(np.array_equal(a, b) for a, b in zip(room.faces[:k], lute.faces, strict=False))
+    parts = closed_parts(room)
+    assert len(parts) == 6                       # the lute's four, the table, the wall
+    table, wall = (p for p in parts if min(p.faces) >= k)
+    top = max(room.vertices[room.faces[f]][:, 1].max() for f in table.faces)
+    assert top == lute.vertices[:, 1].min()      # lying on it
+    for n in (40, 150):
+        sq = dc.render_squares(room, n=n)
+        assert (sq.face >= 0).all(), f"{(sq.face < 0).sum()} squares touch nothing"
+        share = [np.isin(sq.face, f).mean() for f in (np.arange(k), table.faces, wall.faces)]
+        assert min(share) > 0.1, share
