@@ -175,7 +175,18 @@ def _bins(c: np.ndarray, rays: Rays):
 def _row_spans(c, rays: Rays, tri, r0, nr, pad):
     """(triangle, row, first column, 1, columns) for each row of each triangle listed
     (wholly in front of the near plane): the columns whose centres lie within pad of
-    where the projected triangle crosses the band y' = ys[row] +- pad."""
+    where the projected triangle crosses the band y' = ys[row] +- pad.  In groups of
+    about CHUNK rows, so that memory stays bounded."""
+    ends = np.cumsum(nr)
+    cuts = np.searchsorted(ends, np.arange(CHUNK, int(ends[-1]) if len(ends) else 0, CHUNK))
+    parts = [_row_spans_of(c, rays, tri[a:b], r0[a:b], nr[a:b], pad[a:b])
+             for a, b in zip(np.r_[0, cuts], np.r_[cuts, len(tri)], strict=True) if b > a]
+    if not parts:
+        return tuple(np.zeros(0, np.int64) for _ in range(5))
+    return tuple(np.concatenate(a) for a in zip(*parts, strict=True))
+
+
+def _row_spans_of(c, rays: Rays, tri, r0, nr, pad):
     k = np.repeat(np.arange(len(tri)), nr)
     row = np.repeat(r0, nr) + np.arange(len(k)) - np.repeat(np.cumsum(nr) - nr, nr)
     y = rays.ys[row]
