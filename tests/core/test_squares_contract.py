@@ -229,19 +229,23 @@ coordinate = st.floats(-3, 3, allow_nan=False).map(lambda x: round(x * 8) / 8)
 @settings(max_examples=60, deadline=None)
 @given(st.integers(1, 6).flatmap(lambda k: st.tuples(st.just(k), st.lists(coordinate, min_size=9 * k,
                                                                            max_size=9 * k))),
-       st.sampled_from([5, 8, 16, 23]),
+       st.sampled_from([4, 5, 8, 16, 23]),
        st.sampled_from([dc.View(), dc.View(near=0.75), dc.View(near=0.5, far=2.0),
                         dc.View(xmin=-2, xmax=2, ymin=-1, ymax=3)]))
 def test_bins_change_no_hit_and_agree_with_the_oracle(tri, n, view):
     # coarse dyadic coordinates, crossing the eye and the near plane, rays often
-    # exactly through corners and sides
+    # exactly through corners and sides.  With n a power of two every ray is dyadic
+    # too and the float arithmetic exact, so the oracle must agree in every square;
+    # with n = 5 or 23 a ray like x' = 0.8 is rounded, and where the exact one runs
+    # through a side the rounded one may fall either way: bins against brute force only
     k, values = tri
     m = soup(values, k)
     fast = dc.render_squares(m, view, n=n)
     slow = dc.render_squares(m, view, n=n, accelerate=False)
     for name in ("face", "model", "depth", "grey"):
         assert np.array_equal(getattr(fast, name), getattr(slow, name)), name
-    oracle.check([m], view, n, fast)
+    if n in (4, 8, 16):
+        oracle.check([m], view, n, fast)
 
 
 @settings(max_examples=30, deadline=None)
