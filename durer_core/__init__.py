@@ -29,6 +29,7 @@ from .progress import Cancelled
 from .render import PRECISIONS, STRATEGIES, render
 from .room import ROOM_PARTS, Room, default_strings, room, strings_for
 from .rotation import Rotation
+from .squares import MAX_SQUARES, NO_FACES_MESSAGE, Squares, render_squares
 from .view import View, picture_to_plane
 
 __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
@@ -39,4 +40,5 @@ __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "ModelFormatError", "load_model", "load_model_with_notes", "replacing", "save_model",
            "look_at", "picture_to_plane", "ROOM_PARTS", "Room", "room", "default_strings",
            "strings_for", "Observer", "RoomDrawing", "render_room", "render_strings",
-           "MarkCount", "mark_count", "move_step"]
+           "MarkCount", "mark_count", "move_step",
+           "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares"]
