@@ -46,6 +46,7 @@ KEYBOARD = (
     ("Ctrl+O", "Open model…", "R / Shift+R", "Rotate +step / −step"),
     ("F5", "Reload", "Space", "Play / Pause"),
     ("Ctrl+Shift+O", "Add model…", "H", "Haloed lines"),
+    ("", "", "G", "Graph-paper method"),
     ("Ctrl+Shift+S", "Save model as…", "Ctrl+R", "Reset rotation"),
     ("Ctrl+E", "Export picture…", "Ctrl+F", "Frame model"),
     ("Ctrl+0", "Fit", "Ctrl+Shift+W", "Window and planes…"),
@@ -85,6 +86,7 @@ class Intents(Protocol):
     def set_option(self, name: str, on: bool) -> None: ...
     def set_style(self, name: str) -> None: ...
     def feature_angle_dialog(self) -> None: ...
+    def squares_dialog(self) -> None: ...
     def frame_model(self) -> bool: ...
     def set_keep_file_coordinates(self, keep: bool) -> bool: ...
     def view_dialog(self) -> None: ...
@@ -182,6 +184,15 @@ class Controls:
                                         "H", "Draw far to near, each segment with a halo "
                                         "of paper, so nearer lines hide farther ones "
                                         "(Exercise 3.4)", checkable=True)
+        self.squares_action = self._action("&Graph-paper method",
+                                           lambda on: i.set_option("squares", on), "G",
+                                           "Dürer's second method: a string from the eye "
+                                           "through each square's centre, and the square "
+                                           "shaded as bright as what it touches looks",
+                                           checkable=True)
+        self.squares_n_action = self._action("Graph-paper s&quares…", i.squares_dialog, None,
+                                             "How many squares along the picture's side "
+                                             "the graph-paper method fills")
         self.feature_angle_action = self._action("Feature &angle…", i.feature_angle_dialog,
                                                  None, "How far from flat two faces may "
                                                  "be and still count as one plane")
@@ -272,6 +283,8 @@ class Controls:
         m.addAction(self.features_action)
         m.addAction(self.feature_angle_action)
         m.addAction(self.halo_action)
+        m.addAction(self.squares_action)
+        m.addAction(self.squares_n_action)
         sm = m.addMenu("Drawing s&tyle")
         for a in self.style_actions.values():
             sm.addAction(a)
@@ -365,6 +378,7 @@ class Controls:
         _set_checked(self.cull_action, controller.options["cull"])
         _set_checked(self.features_action, controller.options["features"])
         _set_checked(self.halo_action, controller.options["halo"])
+        _set_checked(self.squares_action, controller.options["squares"])
         self._show_scene(controller.state.names)
         _tick_one(self.style_actions, controller.style)
         if self.plane_box.currentText() != controller.plane:

@@ -79,6 +79,16 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--style", choices=STYLES, default="auto",
                    help="how dots and segments are drawn: the book's look, the light one "
                         "of big models, or auto (by size; the default)")
+    p.add_argument("--squares", type=int, default=None, metavar="N",
+                   help="Dürer's second method: fill N x N squares of the picture, each as "
+                        "bright as what the string through its centre touches (needs "
+                        "faces); with --snapshot, --export-json or in the window")
+    p.add_argument("--light", default=None, metavar="X,Y,Z",
+                   help="the graph-paper method's lamp: the direction toward it in the "
+                        "eye's coordinates (default 0.3,0.6,-1: above and behind the eye)")
+    p.add_argument("--hide", action="append", default=[], choices=("dots", "segments"),
+                   help="leave the dots or the segments out of the picture (View ▸ Show "
+                        "dots / Show segments; repeatable), e.g. to see the squares alone")
     p.add_argument("--room", action="store_true",
                    help="with --snapshot: show the room beside the picture (the apparatus "
                         "seen from outside, from the default observer)")
@@ -99,6 +109,18 @@ def parse_args(argv) -> argparse.Namespace:
         if suffix not in PICTURE_SUFFIXES:
             raise UsageError(f"--snapshot {args.snapshot}: the file must end in "
                              f"{suffix_list()}")
+    if args.squares is not None and not 1 <= args.squares <= dc.MAX_SQUARES:
+        raise UsageError(f"--squares {args.squares}: the number of squares along a side must "
+                         f"be from 1 to {dc.MAX_SQUARES}")
+    if args.light is not None:
+        try:
+            light = tuple(float(c) for c in args.light.split(","))
+            if len(light) != 3:
+                raise ValueError(f"three numbers X,Y,Z, got {len(light)}")
+            dc.render_squares(dc.Model([], []), n=1, light=light)     # the core's check
+        except ValueError as e:
+            raise UsageError(f"--light {args.light}: {e}") from None
+        args.light = light
     if args.room and args.snapshot is None:
         # the window has View > Show the room; on the command line it only says how
         # the snapshot looks
@@ -140,6 +162,12 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
         for note in notes:
             print(f"{PROG}: note: {note}", file=sys.stderr)
     state.added = tuple(added)
+    if args.squares is not None:
+        if not state.has_faces():
+            raise Failure(f"{state.name}: --squares: {dc.NO_FACES_MESSAGE}")
+        state.squares, state.squares_n = True, args.squares
+    if args.light is not None:
+        state.light = args.light
     if state.cull and not state.has_faces():
         print(f"{PROG}: note: {state.name}: {NO_FACES}", file=sys.stderr)
     state.place(keep_file_coordinates)
@@ -148,11 +176,14 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
               f"{state.place_error}", file=sys.stderr)
     if args.rotate:
         state.rotation.step(args.plane or "xy", DEFAULT_STEP, args.rotate)
-        try:
-            state.displayed()
-        except ValueError as e:      # the core refuses to carry a vertex past 1e300
-            raise Failure(f"{who}: --rotate {args.rotate}: cannot rotate it that far: "
-                          f"{e}") from None
+        center = state.center()
+        for entry in state.entries():
+            try:
+                state.rotation.apply(state.placed_model(entry.model), center)
+            except ValueError as e:  # the core refuses to carry a vertex past 1e300
+                name = entry.path or entry.name
+                raise Failure(f"{name}: --rotate {args.rotate}: cannot rotate it that far: "
+                              f"{e}") from None
     try:
         c = Controller.from_state(state, keep_file_coordinates=keep_file_coordinates,
                                   plane=args.plane or "xy")
@@ -161,12 +192,14 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
     c.set_style(args.style)
     if args.halo:
         c.set_option("halo", True)
+    for name in args.hide:
+        c.set_option(name, False)
     return c
 
 
 def write_json(controller: Controller, path: str) -> None:
     s = controller.state
-    doc = drawing_to_json(s.names, s.view, controller.drawing)
+    doc = drawing_to_json(s.names, s.view, controller.drawing, controller.picture.squares)
     text = json.dumps(doc, indent=1, allow_nan=False) + "\n"
     if path == "-":
         sys.stdout.write(text)
@@ -307,6 +340,10 @@ def open_window(args):
         c.set_option("cull", True)
     if args.halo:
         c.set_option("halo", True)
+    if args.squares is not None:         # the remembered number of squares gives way
+        c.set_squares_n(args.squares)
+    for name in args.hide:
+        c.set_option(name, False)
     path = controller.state.path
     if path:
         prefs.add_recent_file(path)

@@ -47,9 +47,13 @@ def run_here(job, title: str = ""):
 #: The display options set_option takes, and their defaults.  "cull" (Cull back
 #: faces) and "features" (Feature edges only) change the Drawing, so they re-render;
 #: "halo" (Haloed lines, Exercise 3.4) is how the canvas draws the same one.
-OPTIONS = {"dots": True, "segments": True, "cull": False, "features": False, "halo": False}
+OPTIONS = {"dots": True, "segments": True, "cull": False, "features": False, "halo": False,
+           "squares": False}
 #: The options that are the ViewState's (rendered), not only the canvas's.
-RENDERED_OPTIONS = ("cull", "features")
+RENDERED_OPTIONS = ("cull", "features", "squares")
+#: The graph-paper method casts rays for every face: past this many faces, on the
+#: runner (a worker with a progress dialog).
+SLOW_FACES = 100_000
 #: What culling says of a model without faces (status bar; stderr on the CLI).
 NO_FACES = "this model has no faces: culling changes nothing"
 
@@ -87,6 +91,11 @@ class Picture:
     message: str = ""
     timeout_ms: int = 0
     notes: tuple = ()
+
+    @property
+    def squares(self):
+        """The graph-paper method's dc.Squares (View > Graph-paper method), or None."""
+        return self.state.squares_result()
 
     @property
     def model(self) -> dc.Model:
@@ -217,7 +226,8 @@ class Controller:
         s = self.state
         state = ViewState(loaded=model, path=None if path is None else os.path.abspath(path),
                           view=s.view, precision=s.precision, notes=tuple(notes),
-                          cull=s.cull, features=s.features, feature_angle=s.feature_angle)
+                          cull=s.cull, features=s.features, feature_angle=s.feature_angle,
+                          squares=s.squares, squares_n=s.squares_n, light=s.light)
         state.place(self.keep_file_coordinates)
         what = f"Opened {os.path.basename(path)}" if path else f"Showing {state.name}"
         return self._adopt(state, *self._placement_message(state, what))
@@ -247,6 +257,7 @@ class Controller:
     def add_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
         """Add `model` (from `path`, None: no file) to the scene, as add() would."""
         state = self.state.copy()
+        state.keep_pivot()
         entry = Entry(model, None if path is None else os.path.abspath(path), tuple(notes))
         state.added = state.added + (entry,)
         what = f"Added {os.path.basename(path) if path else entry.name}"
@@ -266,6 +277,7 @@ class Controller:
                                 "instead of removing it", 5000))
             return False
         state = self.state.copy()
+        state.keep_pivot()
         gone = entries.pop(index)
         state.set_entries(entries)
         return self._adopt(state, f"Removed {gone.name}", 5000)
@@ -295,7 +307,8 @@ class Controller:
             except (dc.Cancelled, Busy) as err:
                 self._announce(Note(_stopped("Reload", err), 5000))
                 return False
-            fresh.append(Entry(model, path, tuple(notes)))
+            # an unchanged file keeps its model (and so its drawing: nothing to render)
+            fresh.append(Entry(e.model if model == e.model else model, path, tuple(notes)))
         state = self.state.copy()
         state.set_entries(fresh)
         path = state.path or next(e.path for e in entries if e.path)
@@ -306,7 +319,8 @@ class Controller:
                 state.place(self.keep_file_coordinates)
         else:
             state.place(self.keep_file_coordinates)
-        label = os.path.basename(path) if len(entries) == 1 else f"{len(entries)} models"
+        n_files = sum(1 for e in entries if e.path)
+        label = os.path.basename(path) if n_files == 1 else f"{n_files} files"
         return self._adopt(state, *self._placement_message(state, f"Reloaded {label}"))
 
     def save(self, path: str) -> bool:
@@ -375,7 +389,7 @@ class Controller:
     def options(self) -> dict[str, bool]:
         """Every display option (OPTIONS) as it stands: a copy, set them with set_option."""
         return {**self._shown_options, "cull": self.state.cull,
-                "features": self.state.features}
+                "features": self.state.features, "squares": self.state.squares}
 
     def set_option(self, name: str, on: bool) -> bool:
         """A display option (OPTIONS): dots and segments are what the canvas shows of
@@ -391,6 +405,12 @@ class Controller:
             message = ""
             if name == "cull" and on and not state.has_faces():
                 message = NO_FACES
+            if name == "squares" and on and not state.has_faces():
+                # there is nothing for a string to touch: say so and leave it off
+                self._announce(Refusal(None, dc.NO_FACES_MESSAGE,
+                                       f"Graph-paper method: {dc.NO_FACES_MESSAGE}", 10000))
+                self._announce(Changed("options"))
+                return False
             if not self._adopt(state, message, 10000 if message else 0):
                 self._announce(Changed("options"))       # the tick goes back
                 return False
@@ -400,6 +420,43 @@ class Controller:
             self._shown_options[name] = bool(on)
             self._announce(Changed("options"))
         return True
+
+    @property
+    def squares_n(self) -> int:
+        return self.state.squares_n
+
+    def set_squares_n(self, n) -> bool:
+        """How many squares along a side the graph-paper method fills (1 to
+        dc.MAX_SQUARES, as the core takes; the window's dialog offers SQUARES_RANGE; the
+        default makes 1 mm squares on the book's 100 mm picture).  False, with the
+        reason, when refused."""
+        lo, hi = 1, dc.MAX_SQUARES
+        if isinstance(n, bool) or not isinstance(n, int) or not lo <= n <= hi:
+            text = f"the number of squares must be a whole number from {lo} to {hi}, got {n!r}"
+            self._announce(Refusal(None, text, f"Squares not changed: {text}", 10000))
+            return False
+        if n == self.state.squares_n:
+            return True
+        state = self.state.copy()
+        state.squares_n = n
+        if not self._adopt(state, f"{n} × {n} squares" if state.squares else "", 5000):
+            return False
+        self._announce(Changed("options"))
+        return True
+
+    def set_light(self, light) -> bool:
+        """The graph-paper method's lamp, (x, y, z) toward it in the eye's coordinates
+        (finite, not zero: the core's check).  False when refused."""
+        try:
+            light = tuple(float(c) for c in light)
+            dc.render_squares(dc.Model(np.zeros((0, 3)), np.zeros((0, 2), int)), n=1,
+                              light=light)
+        except (TypeError, ValueError) as e:
+            self._announce(Refusal(None, str(e), f"Lamp not changed: {e}", 10000))
+            return False
+        state = self.state.copy()
+        state.light = light
+        return self._adopt(state)
 
     @property
     def feature_angle(self) -> float:
@@ -462,6 +519,7 @@ class Controller:
         """Back to the loaded pose (placement stays)."""
         state = self.state.copy()
         state.rotation.reset()
+        state.pivot = None
         return self._adopt(state)
 
     # -- moving (Inline Exercise 3.1) ---------------------------------------------------
@@ -501,10 +559,15 @@ class Controller:
         """Render `state`; adopt and announce it if the core accepts it.  A refusal
         goes to a message box, or, with `refused` ("Cannot rotate further"), to the
         status bar only."""
+        if state.squares and not state.has_faces():
+            note = f"Graph-paper method: {dc.NO_FACES_MESSAGE}"
+            message = f"{message}. {note}" if message else note
+            timeout_ms = max(timeout_ms, 10000)
         self._announce(Rendering(state.precision))
         adopted = self._adopted
         try:
-            if state.precision == "exact" or state.edge_count() > SLOW_EDGES:
+            if (state.precision == "exact" or state.edge_count() > SLOW_EDGES
+                    or (state.squares and state.face_count() > SLOW_FACES)):
                 d, shown, render_s = self.runner(state.render,
                                                  f"Rendering in {state.precision}…")
             else:                       # quick: no thread, no nested event loop

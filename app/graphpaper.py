@@ -20,6 +20,7 @@ from PySide6.QtWidgets import QFrame, QGraphicsScene, QGraphicsView, QToolTip
 
 from .layers import ArrayLayer
 from .paper import margin_mm, paint_paper, paint_rulers
+from .squareslayer import SquaresItem, square_tooltip
 
 #: Pixels per mm at zoom 1, as the book's GraphPaper (WPF units are 1/96 inch).
 PX_PER_MM = 96 / 25.4
@@ -88,6 +89,9 @@ class GraphPaper(QGraphicsView):
         self._scene.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
         self.setScene(self._scene)
         self._layer = ArrayLayer(self._scene)
+        self._squares = SquaresItem()           # the scene owns it; we keep the reference
+        self._scene.addItem(self._squares)
+        self._square_names: list[str] = []
         self._tip_shown = False      # the tooltip on screen is one of ours
         self.report_items = False    # emit item_hovered (a hit test per mouse move)
         self._hovered = None
@@ -173,8 +177,24 @@ class GraphPaper(QGraphicsView):
 
     def item_tooltip_at(self, scene_pos: QPointF) -> str | None:
         """What hovering at scene_pos (mm, y up) shows: the topmost visible dot or
-        segment within a few screen pixels, or None."""
-        return self._layer.tooltip_at(QPointF(scene_pos), PICK_PX / self.px_per_mm())
+        segment within a few screen pixels, else the graph-paper method's square
+        there, or None."""
+        text = self._layer.tooltip_at(QPointF(scene_pos), PICK_PX / self.px_per_mm())
+        if text is None:
+            ij = self._squares.square_at(scene_pos.x(), scene_pos.y())
+            if ij is not None:
+                text = square_tooltip(self._squares.squares, *ij, self._square_names)
+        return text
+
+    def show_squares(self, squares, names=()) -> None:
+        """The graph-paper method's dc.Squares under the drawing (None: none); `names`
+        are the scene's models', for the squares' tooltips."""
+        self._squares.set_squares(squares)
+        self._square_names = list(names)
+
+    @property
+    def squares_item(self) -> SquaresItem:
+        return self._squares
 
     @property
     def layer(self):
@@ -288,7 +308,11 @@ class GraphPaper(QGraphicsView):
     def hover_at(self, scene_pos: QPointF) -> None:
         """Say (item_hovered) which dot or segment is at scene_pos (mm, y up), when
         that changed: what the mouse does, for the room's strings."""
-        self._set_hovered(self._layer.item_at(QPointF(scene_pos), PICK_PX / self.px_per_mm()))
+        hit = self._layer.item_at(QPointF(scene_pos), PICK_PX / self.px_per_mm())
+        if hit is None:
+            ij = self._squares.square_at(scene_pos.x(), scene_pos.y())
+            hit = None if ij is None else ("square", *ij)
+        self._set_hovered(hit)
 
     def _set_hovered(self, hit) -> None:
         if hit != self._hovered:

@@ -77,12 +77,24 @@ class RoomState:
             return
         kind, k, i = self.hovered
         p = self.picture
+        if kind == "square":
+            # the graph-paper method's string through that square's centre
+            sq = p.squares
+            if sq is None or not (0 <= k < sq.n and 0 <= i < sq.n):
+                self.strings = self.overlay = None
+                return
+            self.strings = dc.square_ray(sq, p.state.view, k, i)[None]
+            self.overlay = dc.render_strings(self.strings, self.observer)
+            return
         self.strings = dc.strings_for(p.state.view, p.drawing, list(p.models),
                                       **{kind: (k, i)})
         self.overlay = dc.render_strings(self.strings, self.observer)
 
     def _exists(self, item) -> bool:
         kind, k, i = item
+        if kind == "square":
+            sq = self.picture.squares
+            return sq is not None and 0 <= k < sq.n and 0 <= i < sq.n
         models = self.picture.models
         if not 0 <= k < len(models):
             return False
@@ -94,8 +106,8 @@ class RoomState:
         the default strings).  True when that changed what is shown."""
         if item is not None:
             kind, k, i = item
-            if kind not in ("vertex", "edge"):
-                raise ValueError(f"an item is a vertex or an edge, got {kind!r}")
+            if kind not in ("vertex", "edge", "square"):
+                raise ValueError(f"an item is a vertex, an edge or a square, got {kind!r}")
             item = (kind, int(k), int(i))
         if item == self.hovered:
             return False
@@ -155,7 +167,7 @@ class RoomState:
     def picture_rows(self, item) -> tuple[np.ndarray, np.ndarray]:
         """(dot rows, segment rows) of the picture's Drawing that show `item`."""
         d = self.picture.drawing
-        if item is None:
+        if item is None or item[0] == "square":
             return np.zeros(0, np.int64), np.zeros(0, np.int64)
         kind, k, i = item
         if kind == "vertex":
@@ -168,7 +180,7 @@ class RoomState:
         """(dot rows, segment rows) of the room drawing that show `item`: the model's
         vertex or edge itself and its mark or segment on the frame."""
         rd = self.drawing
-        if item is None:
+        if item is None or item[0] == "square":
             return np.zeros(0, np.int64), np.zeros(0, np.int64)
         kind, k, i = item
         pd, ps = self.picture_rows(item)

@@ -113,3 +113,15 @@ def feature_angle() -> float | None:
 
 def set_feature_angle(degrees: float) -> None:
     settings().setValue("feature_angle", repr(float(degrees)))
+
+
+def squares_n() -> int | None:
+    """View > Graph-paper squares as the user left it (None: never set, or unreadable)."""
+    try:
+        return int(settings().value("squares_n"))
+    except (TypeError, ValueError):
+        return None
+
+
+def set_squares_n(n: int) -> None:
+    settings().setValue("squares_n", int(n))

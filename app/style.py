@@ -23,6 +23,9 @@ DOT_LIGHT = QColor(139, 0, 139, 150)
 # (Exercise 3.2: the book's dots were hidden behind the edges).
 SEGMENT_Z = 1.0
 DOT_Z = 2.0
+# The graph-paper method's squares lie on the paper, under everything drawn.
+SQUARES_Z = 0.5
+SQUARES_INK = QColor(38, 38, 46)
 
 # Graph paper.
 PAPER = QColor(252, 251, 245)

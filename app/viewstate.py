@@ -32,6 +32,13 @@ DEFAULT_STEP = 0.05
 MIN_STEP = 1e-6
 MAX_STEP = 2 * math.pi
 
+#: View > Graph-paper method's default: 1 mm squares on the book's 100 mm picture,
+#: and the range the window offers (the core takes 1 to dc.MAX_SQUARES).
+DEFAULT_SQUARES = 100
+SQUARES_RANGE = (10, 1000)
+#: The default lamp (above and behind the eye), as the core has it.
+DEFAULT_LIGHT = tuple(dc.DEFAULT_LIGHT)
+
 #: The exceptions dc.load_model raises for a file it cannot read; all of them mean "bad
 #: file" (ModelFormatError is a ValueError, and listed for the reader).
 LOAD_ERRORS: tuple[type[BaseException], ...] = (dc.ModelFormatError, OSError, ValueError)
@@ -96,6 +103,15 @@ class ViewState:
     #: the same is not rendered again (copies share it; render() replaces, never
     #: mutates, it)
     drawn: tuple = ()
+    #: View > Graph-paper method (Dürer's second method, dc.render_squares): on, how
+    #: many squares along a side, the lamp; and the last (key, dc.Squares) made
+    #: the loaded models' point the rotation turns about, once models joined or left
+    #: a turned scene (None: the centre of the scene's bounding box)
+    pivot: np.ndarray | None = None
+    squares: bool = False
+    squares_n: int = DEFAULT_SQUARES
+    light: tuple = DEFAULT_LIGHT
+    squares_made: tuple = ()
 
     # -- the scene ----------------------------------------------------------------
     def entries(self) -> list[Entry]:
@@ -182,6 +198,10 @@ class ViewState:
         placement offset plus the arrow keys' moves."""
         return self.offset + self.moved if np.any(self.moved) else self.offset
 
+    def placed_model(self, model: dc.Model) -> dc.Model:
+        """`model` (one of the scene's, as loaded) placed and moved, not turned."""
+        return self._placed(model)
+
     def _placed(self, model: dc.Model) -> dc.Model:
         shift = self.shift()
         if not np.any(shift):
@@ -192,9 +212,20 @@ class ViewState:
         """What the rotation turns about: None (the model's own box centre) for a lone
         model, else the centre of all the placed models together.  It moves with
         them, so a move is a translation of the turned scene, whatever its pose."""
+        if self.pivot is not None:
+            return self.pivot + self.shift()
         if not self.added:
             return None
         return dc.scene_center([e.model for e in self.entries()]) + self.shift()
+
+    def keep_pivot(self) -> None:
+        """Before models join or leave a turned scene: go on turning about the centre
+        the scene had, so that the models that stay do not move (until Reset
+        rotation)."""
+        if self.pivot is None and not self.rotation.is_identity():
+            c = self.center()
+            self.pivot = (self.loaded.bounding_box_center() if c is None
+                          else c - self.shift())
 
     def displayed(self) -> dc.Model:
         """The first model, placed and turned."""
@@ -255,12 +286,36 @@ class ViewState:
             drawn.append((key, entry.model, d))
             done += size
         self.drawn = tuple(drawn)
+        if self.squares:
+            self._make_squares(shown, progress)
         d = dc.composite(parts)
         b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
         if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
             # the core promises finite output; never let a NaN reach the screen
             raise ValueError("the renderer produced a non-finite coordinate")
         return d, shown, time.perf_counter() - t0
+
+    def squares_result(self):
+        """The dc.Squares of the last render with the graph-paper method on, else None."""
+        return self.squares_made[1] if self.squares and self.squares_made else None
+
+    def face_count(self) -> int:
+        return sum(len(e.model.faces) for e in self.entries())
+
+    def _make_squares(self, shown: list, progress) -> None:
+        """Dürer's second method for the displayed models; a pose, view, n and lamp it
+        has seen already keep their squares (a Play tick of another option, Show dots,
+        does not cast 1e4 rays again)."""
+        key = (tuple(id(e.model) for e in self.entries()), self.shift().tobytes(),
+               self.rotation.matrix.tobytes(), self.view, int(self.squares_n),
+               tuple(self.light))
+        if self.squares_made and self.squares_made[0] == key and all(
+                a is b for a, b in zip(self.squares_made[2], (e.model for e in self.entries()),
+                                       strict=False)):
+            return
+        sq = dc.render_squares(shown, self.view, n=int(self.squares_n), light=self.light,
+                               progress=progress)
+        self.squares_made = (key, sq, tuple(e.model for e in self.entries()))
 
     def _render_one(self, loaded: dc.Model, shown: dc.Model, progress) -> dc.Drawing:
         drawn, kept = shown, None
@@ -282,9 +337,17 @@ def _shifted(progress, done: int, total: int):
     return lambda k, n: progress(done + k, total)
 
 
-def drawing_to_json(model_names, view: dc.View, d: dc.Drawing) -> dict:
+def squares_to_json(sq) -> dict:
+    """The JSON's "squares": n and, row by row from the bottom (row i is Y from
+    i scale / n to (i + 1) scale / n), each square's grey, face and model."""
+    return {"n": int(sq.n), "grey": sq.grey.tolist(), "face": sq.face.tolist(),
+            "model": sq.model.tolist()}
+
+
+def drawing_to_json(model_names, view: dc.View, d: dc.Drawing, squares=None) -> dict:
     """The --export-json document (plain floats, so json writes them round-trip).
-    model_names : the scene's models' names, in order (one str for a lone model)."""
+    model_names : the scene's models' names, in order (one str for a lone model);
+    squares : a dc.Squares, written as "squares" (squares_to_json), or None."""
     names = [model_names] if isinstance(model_names, str) else list(model_names)
     dots = zip(d.dot_vertices.tolist(), d.dots.tolist(), d.dot_sources.tolist(),
                d.dot_depths.tolist(), strict=True)
@@ -299,4 +362,4 @@ def drawing_to_json(model_names, view: dc.View, d: dc.Drawing) -> dict:
         "segments": [{"edge": int(j), "model": int(k), "mm": [[float(a), float(b)] for a, b in s],
                       "clipped": [bool(c0), bool(c1)], "depths": [float(d0), float(d1)]}
                      for j, s, (c0, c1), k, (d0, d1) in segs],
-    }
+    } | ({} if squares is None else {"squares": squares_to_json(squares)})

@@ -37,6 +37,7 @@ from .roomstate import RoomState
 from .roomview import RoomView
 from .statusbar import StatusBar, StatusFields
 from .stepbox import parse_step
+from .viewstate import DEFAULT_SQUARES, SQUARES_RANGE
 from .worker import QtRunner
 
 __all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER"]
@@ -166,6 +167,9 @@ class MainWindow(QMainWindow):
             self.controller.set_feature_angle(angle)
         for name, on in options.items():
             self.controller.set_option(name, on)
+        n = prefs.squares_n()
+        if n is not None:
+            self.controller.set_squares_n(n)
 
     def _save_rotate_settings(self) -> None:
         if self._persist:
@@ -185,6 +189,7 @@ class MainWindow(QMainWindow):
         scale_changed = self.paper.picture_scale != p.drawing.scale
         t0 = time.perf_counter()
         self.paper.show_drawing(p.drawing, p.models, p.sources, p.names)
+        self.paper.show_squares(p.squares, p.names)
         update_s = time.perf_counter() - t0
         if not self.isVisible():
             self.clock.end_busy()         # no repaint will come to end it
@@ -296,7 +301,10 @@ class MainWindow(QMainWindow):
 
     def _picture_hovered(self, hit) -> None:
         if self.room_shown():
-            self.hover(None if hit is None else self.room.picture_item(*hit))
+            if hit is not None and hit[0] == "square":
+                self.hover(hit)             # its ray, from the eye to what it touches
+            else:
+                self.hover(None if hit is None else self.room.picture_item(*hit))
 
     def _room_hovered(self, hit) -> None:
         if self.room_shown():
@@ -485,6 +493,16 @@ class MainWindow(QMainWindow):
             "(degrees):", self.controller.feature_angle, 0.0, 179.99, 2)
         if ok:
             self.controller.set_feature_angle(degrees)
+
+    def squares_dialog(self) -> None:
+        """View > Graph-paper squares…: how many squares along a side (10 to 1000)."""
+        lo, hi = SQUARES_RANGE
+        n, ok = QInputDialog.getInt(
+            self, "Graph-paper squares", f"Squares along the picture's side ({lo}–{hi}; "
+            f"{DEFAULT_SQUARES} makes 1 mm squares on the book's 100 mm picture):",
+            self.controller.squares_n, lo, hi, 10)
+        if ok and self.controller.set_squares_n(n) and self._persist:
+            prefs.set_squares_n(n)
 
     def frame_model(self) -> bool:
         return self.controller.frame()

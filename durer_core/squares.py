@@ -183,3 +183,20 @@ def _ambient(ambient) -> float:
     if not (math.isfinite(a) and 0 <= a <= 1):
         raise ValueError(f"ambient must be a number from 0 to 1, got {ambient!r}")
     return a
+
+
+def square_ray(squares: Squares, view: View, i: int, j: int, reach: float | None = None):
+    """(2, 3) float64: the graph-paper method's string for square [i, j], from the eye
+    (the origin) to the point it touches, or, where it touches nothing, along the ray
+    through the square's centre to depth `reach` (default: the far plane, else 10).
+    The ray's direction is (x', y', 1) with x', y' the centre's Listing 3.5 inverse."""
+    n = int(squares.n)
+    if not (0 <= i < n and 0 <= j < n):
+        raise IndexError(f"square ({i}, {j}) is outside the {n} x {n} squares")
+    p = squares.point[i, j]
+    if np.isfinite(p).all():
+        return np.array([np.zeros(3), p], dtype=np.float64)
+    xp = view.xmin + view.width * (1 - (j + 0.5) / n)
+    yp = view.ymin + (view.ymax - view.ymin) * ((i + 0.5) / n)
+    z = float(reach) if reach is not None else (view.far if view.far is not None else 10.0)
+    return np.array([np.zeros(3), [xp * z, yp * z, z]], dtype=np.float64)

@@ -37,7 +37,8 @@ def test_it_starts_with_the_books_cube_unmoved():
     assert c.picture.sources == (None,) and not np.any(c.state.offset)
     assert c.state.name == "cube" and c.origin() == "built in"
     assert (c.plane, c.step, c.options) == ("xy", 0.05, {"dots": True, "segments": True,
-                                                         "cull": False, "features": False, "halo": False})
+                                                         "cull": False, "features": False,
+                                                         "halo": False, "squares": False})
 
 
 def test_open_places_an_origin_centred_model_and_announces_it(tmp_path):
@@ -198,7 +199,8 @@ def test_settings_announce_a_change_once_and_refuse_nonsense():
     c.set_option("dots", False)
     c.set_option("dots", False)
     assert events == [Changed("plane"), Changed("step"), Changed("options")]
-    assert c.options == {"dots": False, "segments": True, "cull": False, "features": False, "halo": False}
+    assert c.options == {"dots": False, "segments": True, "cull": False, "features": False,
+                         "halo": False, "squares": False}
     for bad in (lambda: c.set_plane("zz"), lambda: c.set_step(0.0),
                 lambda: c.set_step(float("nan")), lambda: c.set_option("haloes", True)):
         with pytest.raises(ValueError):

@@ -234,7 +234,58 @@ def test_cli_add_of_a_missing_or_bad_file_is_exit_2(tmp_path, capsys):
     assert len(err) == 1 and "bad.obj" in err[0] and "bad.obj:1:" in err[0]
 
 
-def test_cli_halo_snapshot(tmp_path):
-    out = tmp_path / "h.png"
-    assert cli.main([LUTE, "--add", FRONT, "--halo", "--snapshot", str(out)]) == 0
-    assert out.stat().st_size > 10_000
+def test_cli_halo_snapshot_differs_from_the_plain_one_only_near_the_lines(tmp_path):
+    from PySide6.QtGui import QImage
+    halo, plain = tmp_path / "h.png", tmp_path / "p.png"
+    assert cli.main([LUTE, "--add", FRONT, "--halo", "--style", "light",
+                     "--snapshot", str(halo)]) == 0
+    assert cli.main([LUTE, "--add", FRONT, "--style", "light", "--snapshot", str(plain)]) == 0
+
+    def pixels(path):
+        img = QImage(str(path)).convertToFormat(QImage.Format.Format_RGB32)
+        return np.frombuffer(img.constBits(), np.uint8).reshape(
+            img.height(), img.width(), 4)[:, :, :3].astype(int)
+    a, b = pixels(halo), pixels(plain)
+    changed = np.abs(a - b).max(axis=2) > 8
+    # the halos cut lines and clear the graph paper beside them: many pixels of the
+    # paper, none of the menus and the toolbar (the status bar's timings may differ)
+    assert changed[60:-30].sum() > 2000
+    assert not changed[:60].any()
+
+
+def test_models_joining_or_leaving_a_turned_scene_do_not_move_the_others():
+    c = Controller(dc.load_model(LUTE), LUTE)
+    c.add(FRONT)
+    c.rotate(+1, 10)
+    lute_before = c.picture.models[0].vertices.copy()
+    assert c.remove(1)
+    assert np.array_equal(c.picture.models[0].vertices, lute_before)
+    assert c.add(FRONT)
+    assert np.array_equal(c.picture.models[0].vertices, lute_before)
+    c.rotate(+1)                        # and it goes on turning about that same point
+    r = dc.Rotation()
+    r.step("xy", 0.05, 11)
+    centre = dc.scene_center([dc.load_model(LUTE), dc.load_model(FRONT)])
+    np.testing.assert_allclose(c.picture.models[0].vertices,
+                               r.apply(dc.load_model(LUTE), centre).vertices, atol=1e-12)
+    c.reset()
+    assert np.array_equal(c.picture.models[0].vertices, dc.load_model(LUTE).vertices)
+
+
+def test_reload_of_unchanged_files_renders_nothing_again(monkeypatch):
+    c = Controller(dc.load_model(LUTE), LUTE)
+    c.add(FRONT)
+    calls = []
+    real = dc.render
+    monkeypatch.setattr(dc, "render", lambda m, *a, **k: calls.append(m.name) or real(m, *a, **k))
+    assert c.reload()
+    assert calls == []
+
+
+def test_cli_rotate_names_the_model_that_cannot_turn_so_far(tmp_path, capsys):
+    far = write_tagged(tmp_path / "far.durer", [(0, 0, 9e299), (0, 9e299, 9e299)], [(0, 1)],
+                       name="far")
+    assert cli.main([str(MODELS / "cube.durer"), "--add", far, "--rotate", "20", "--plane", "yz",
+                     "--export-json", "-"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "far.durer" in err and "cannot rotate it that far" in err
