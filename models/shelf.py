@@ -248,8 +248,9 @@ def _stitch(p: Parts, a_idx, a_pts, b_idx, b_pts, centre) -> None:
 #: back too, so it is a closed solid like the rest), larger than the view there.
 #: Both are turned ROOM_TURN degrees about the vertical through (0, 0, ROOM_PIVOT),
 #: so the wall recedes to one side, away from the lamp, and the lit soundboard
-#: stands out against it.
-TABLE_HALF_WIDTH, TABLE_Z, TABLE_THICKNESS = 2.5, (0.6, 3.9), 0.08
+#: stands out against it; every corner stays in front of the eye (z > 0.1), so the
+#: window shows the room where it is instead of framing it.
+TABLE_HALF_WIDTH, TABLE_Z, TABLE_THICKNESS = 2.5, (1.2, 3.9), 0.08
 WALL_HALF, WALL_Z = 7.0, (4.0, 4.15)
 ROOM_TURN, ROOM_PIVOT = 30.0, 2.4
 
