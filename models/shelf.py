@@ -248,8 +248,9 @@ def _stitch(p: Parts, a_idx, a_pts, b_idx, b_pts, centre) -> None:
 #: back too, so it is a closed solid like the rest), larger than the view there.
 #: Both are turned ROOM_TURN degrees about the vertical through (0, 0, ROOM_PIVOT),
 #: so the wall recedes to one side, away from the lamp, and the lit soundboard
-#: stands out against it.
-TABLE_HALF_WIDTH, TABLE_Z, TABLE_THICKNESS = 1.8, (0.9, 3.9), 0.08
+#: stands out against it; every corner stays in front of the eye (z > 0.1), so the
+#: window shows the room where it is instead of framing it.
+TABLE_HALF_WIDTH, TABLE_Z, TABLE_THICKNESS = 2.5, (1.2, 3.9), 0.08
 WALL_HALF, WALL_Z = 7.0, (4.0, 4.15)
 ROOM_TURN, ROOM_PIVOT = 30.0, 2.4
 
@@ -297,10 +298,10 @@ def sphere(meridians: int = 16, parallels: int = 12, radius: float = 0.8) -> dc.
     return p.model(f"UV sphere {meridians}x{parallels}", offset=(0.0, 0.0, 3.0))
 
 
-def candlestick(segments: int = 24, offset=(0.0, -0.56, 3.0)) -> dc.Model:
+def candlestick(segments: int = 24) -> dc.Model:
     """A turned brass candlestick with its candle, one closed surface of revolution
     (base, knop, stem, drip pan, candle), and the wick as a face-less edge; standing
-    upright at depth 3 (its base's centre at `offset`), for compositing with the lute."""
+    upright at depth 3, for compositing with the lute."""
     p = Parts()
     prof = [(0.0, 0.0), (0.30, 0.0), (0.30, 0.04), (0.22, 0.07), (0.08, 0.12),
             (0.06, 0.30), (0.10, 0.34), (0.06, 0.38), (0.05, 0.52), (0.18, 0.55),
@@ -308,13 +309,7 @@ def candlestick(segments: int = 24, offset=(0.0, -0.56, 3.0)) -> dc.Model:
     rows = revolve(p, prof, segments)
     wick = p.add_vertices([(0.0, 1.12, 0.0)])
     p.add_line(rows[-1][0], wick[0])
-    return p.model("candlestick", offset=offset)
-
-
-def candlestick_front() -> dc.Model:
-    """The candlestick standing in front of the lute (which lies from depth 1.5 to
-    2.7), to its left as the eye sees it: Exercise 3.1(a)'s two drawings combined."""
-    return candlestick(offset=(0.25, -0.5, 1.45))
+    return p.model("candlestick", offset=(0.0, -0.56, 3.0))
 
 
 def nonconvex() -> dc.Model:
@@ -356,10 +351,6 @@ SHELF = {
     "candlestick.durer": (candlestick, [
         "A turned candlestick with its candle (one closed surface of revolution) and a",
         "wick (a face-less edge); made by models/shelf.py."]),
-    "candlestick-front.durer": (candlestick_front, [
-        "The candlestick again, standing in front of the lute (at depth 1.45, to the",
-        "left): add it to lute.durer to composite the two by depth (Exercise 3.1(a));",
-        "made by models/shelf.py."]),
     "sphere.durer": (sphere, [
         "A faceted sphere (CGPP 3e section 3.3): a UV sphere of radius 0.8 at depth 3,",
         "16 meridians by 12 bands, quads and polar triangles; made by models/shelf.py."]),
