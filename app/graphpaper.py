@@ -16,8 +16,9 @@ import time
 
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QCursor, QPainter, QTransform
-from PySide6.QtWidgets import QFrame, QGraphicsScene, QGraphicsView, QToolTip
+from PySide6.QtWidgets import QGraphicsScene, QGraphicsView, QToolTip
 
+from . import style
 from .layers import ArrayLayer
 from .paper import margin_mm, paint_paper, paint_rulers
 from .squareslayer import SquaresItem, square_tooltip
@@ -96,23 +97,16 @@ class GraphPaper(QGraphicsView):
         self.report_items = False    # emit item_hovered (a hit test per mouse move)
         self._hovered = None
         self._scale = 100.0          # the picture square's side (drawing.scale)
-        self.setFrameShape(QFrame.Shape.NoFrame)
-        self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        self.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
-        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
-        self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        # zooming is done by hand (zoom_by / wheelEvent keep their own anchor); the
+        # labels stay on screen when the axes are panned away, so every repaint
+        # redraws the whole background rather than scrolling the old pixels
+        style.set_up_canvas(self)
         self.setDragMode(QGraphicsView.DragMode.ScrollHandDrag)
-        # Zooming is done by hand (zoom_by / wheelEvent keep their own anchor).
-        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
         self.setResizeAnchor(QGraphicsView.ViewportAnchor.AnchorViewCenter)
-        # The labels stay on screen when the axes are panned away, so every repaint
-        # redraws the whole background rather than scrolling the old pixels.
-        self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
         # Painting the graph paper is most of a repaint (~70 ms at 1200 x 900): keep
         # it as a pixmap, so that a rotate click only repaints the dots and segments.
         # Zooming and resizing drop the cache by themselves; panning does below.
         self.setCacheMode(QGraphicsView.CacheModeFlag.CacheBackground)
-        self.setMouseTracking(True)
         self._set_px_per_mm(PX_PER_MM)
         self.centerOn(self.picture_rect().center())
 

@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QPainter, QPen, QTransform
-from PySide6.QtWidgets import QFrame, QGraphicsScene, QGraphicsView, QToolTip
+from PySide6.QtWidgets import QGraphicsScene, QGraphicsView, QToolTip
 
 from . import style
 from .layers import ArrayLayer, Parts
@@ -57,15 +57,8 @@ class RoomView(QGraphicsView):
         self._hovered = None
         self._drag_from: QPointF | None = None
         self._eye: QPointF | None = None           # where E is, for its label
-        self.setFrameShape(QFrame.Shape.NoFrame)
-        self.setRenderHint(QPainter.RenderHint.Antialiasing, True)
-        self.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
-        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
-        self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
-        self.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
-        self.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
+        style.set_up_canvas(self)
         self.setFocusPolicy(Qt.FocusPolicy.StrongFocus)     # the arrow keys come here
-        self.setMouseTracking(True)
         self.setMinimumSize(200, 200)
         self.setToolTip("")
         self._fit()

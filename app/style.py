@@ -5,7 +5,8 @@ sizes named *_PX are in screen pixels (they stay the same under zoom).
 """
 
 from PySide6.QtCore import Qt
-from PySide6.QtGui import QBrush, QColor, QPen
+from PySide6.QtGui import QBrush, QColor, QPainter, QPen
+from PySide6.QtWidgets import QFrame, QGraphicsView
 
 # The book's Dot and Segment (Listing 3.6 / Figure 3.8), named by their WPF colours.
 DOT_RADIUS_MM = 1.5
@@ -100,3 +101,17 @@ HIGHLIGHT = QColor(230, 70, 20)
 HIGHLIGHT_PX = 3.0
 HIGHLIGHT_STRING_PX = 1.6
 HIGHLIGHT_Z = 3.0
+
+
+def set_up_canvas(view: QGraphicsView) -> None:
+    """What the paper and the room's view share: no frame, antialiased lines and text,
+    no scroll bars (both pan or orbit by hand), zoom anchored by hand, every repaint of
+    the whole viewport (labels stick to its edges), and hover without a button."""
+    view.setFrameShape(QFrame.Shape.NoFrame)
+    view.setRenderHint(QPainter.RenderHint.Antialiasing, True)
+    view.setRenderHint(QPainter.RenderHint.TextAntialiasing, True)
+    view.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+    view.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+    view.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
+    view.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
+    view.setMouseTracking(True)

@@ -29,7 +29,10 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
+sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(ROOT, "models"))
+
+import plotting  # noqa: E402
 
 TIMEOUT_S = 60
 SIZES = (100, 1_000, 10_000, 100_000, 1_000_000)
@@ -172,10 +175,7 @@ def _s(s: float) -> str:
 
 
 def plot(results: dict, sizes, squares, path: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.8), sharey=True)
+    fig, axes = plotting.figure(2, (12, 4.8))
     styles = {"render": ("k", "-"), "squares": (None, "-"), "squares brute": (None, ":")}
     colours = dict(zip(squares, ("tab:blue", "tab:orange", "tab:green"), strict=False))
     for ax, scene in zip(axes, ("sphere", "tubes"), strict=True):
@@ -197,15 +197,8 @@ def plot(results: dict, sizes, squares, path: str) -> None:
                 if r:
                     ax.loglog([r["faces"]], [r["s"]], mark, color=colour, mfc="none")
         ax.set_title(f"{scene} (□ cube, △ lute)")
-        ax.set_xlabel("faces")
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("seconds (best run)")
-    axes[1].legend(fontsize=7)
-    fig.suptitle(f"Dürer's two methods: time against faces ({platform.machine()}, "
-                 f"{os.cpu_count()} cores, Python {platform.python_version()}; cells over 60 s left out)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    print(f"plot: {path}\n")
+    plotting.finish(fig, axes, "faces", "Dürer's two methods: time against faces, cells over "
+                    "60 s left out", path, legend_size=7)
 
 
 def main() -> int:

@@ -31,6 +31,8 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "models"))
 
+import plotting  # noqa: E402
+
 TIMEOUT_S = 60
 METHODS = ("listing 3.6", "baseline", "vertex float32", "vertex float64", "vertex exact",
            "edge float32", "edge float64", "edge exact")
@@ -194,10 +196,7 @@ def accuracy_table() -> None:
 
 
 def plot(results: dict, sizes, path: str) -> None:
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, axes = plt.subplots(1, len(SCENES), figsize=(13, 4.6), sharey=True)
+    fig, axes = plotting.figure(len(SCENES), (13, 4.6))
     for ax, scene in zip(axes, SCENES, strict=True):
         for method in METHODS:
             pts = [(m, results[(scene, method, m)]["s"]) for m in sizes
@@ -206,15 +205,7 @@ def plot(results: dict, sizes, path: str) -> None:
                 xs, ys = zip(*pts, strict=True)
                 ax.loglog(xs, ys, marker="o", label=method)
         ax.set_title(scene)
-        ax.set_xlabel("edges")
-        ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("seconds (best run)")
-    axes[-1].legend(fontsize=8)
-    fig.suptitle(f"Dürer renderer: time per method ({platform.machine()}, {os.cpu_count()} "
-                 f"cores, Python {platform.python_version()})")
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    print(f"plot: {path}\n")
+    plotting.finish(fig, axes, "edges", "Dürer renderer: time per method", path)
 
 
 def main() -> int:

@@ -105,12 +105,20 @@ def test_the_image_puts_row_0_at_the_bottom_and_leaves_untouched_squares_clear()
             assert (a == 255) == (sq.face[i, j] >= 0)
 
 
-def test_the_squares_lie_where_their_centres_are_on_the_paper(window):
+@pytest.fixture
+def room_in_squares(window):
+    """The window showing the woodcut's room in squares alone (no dots, no segments)."""
     c = window.controller
     c.open(ROOM)
     c.set_option("squares", True)
     c.set_option("dots", False)
     c.set_option("segments", False)
+    return window
+
+
+def test_the_squares_lie_where_their_centres_are_on_the_paper(room_in_squares):
+    window = room_in_squares
+    c = window.controller
     sq = c.picture.squares
     window.paper.fit_picture()
     window.paper.viewport().repaint()
@@ -127,12 +135,9 @@ def test_the_squares_lie_where_their_centres_are_on_the_paper(window):
     assert all(values[order[k]] <= values[order[k + 1]] + 2 for k in range(len(order) - 1))
 
 
-def test_hovering_a_square_says_what_the_string_touched(window):
+def test_hovering_a_square_says_what_the_string_touched(room_in_squares):
+    window = room_in_squares
     c = window.controller
-    c.open(ROOM)
-    c.set_option("squares", True)
-    c.set_option("dots", False)
-    c.set_option("segments", False)
     sq = c.picture.squares
     i, j = 70, 30
     s, n = sq.scale, sq.n
