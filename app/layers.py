@@ -52,8 +52,8 @@ from typing import Callable
 import numpy as np
 import shiboken6
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QPen
-from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem
+from PySide6.QtGui import QColor, QImage, QPainter, QPen, QPixmap
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem, QWidget
 
 import durer_core as dc
 
@@ -69,8 +69,8 @@ DOTS_HIDDEN_ABOVE = 50_000
 #: Light-style sizes on screen (px) and on paper (mm).
 LIGHT_LINE_PX, LIGHT_DOT_PX = 1.0, 2.0
 LIGHT_LINE_MM, LIGHT_DOT_MM = 0.1, 0.2
-#: A halo clears this many line widths of paper on each side of its line.
-HALO_GAP = 1.5
+#: A halo clears this many line widths on each side of its line.
+HALO_GAP = 1.0
 #: Past this many segments, haloed lines are drawn in this many depth slices.
 HALO_EXACT_UPTO = 2_000
 #: What a halo keeps clear of the lines sharing its ends, for antialiasing (px).
@@ -321,16 +321,46 @@ class ArrayLayer:
         keep = self._exposed_rows(lines, exposed)
         if keep is not None:
             halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
-        halo_pen = QPen(style.PAPER, width + 2 * gap)
+        device = painter.device()
+        if isinstance(device, (QImage, QPixmap, QWidget)):
+            # on pixels: the segments on a layer of their own, where a halo erases the
+            # ink drawn before it and nothing else (the paper, its grid, the picture's
+            # square and the squares show through the gaps)
+            dpr = device.devicePixelRatioF()
+            layer = QImage(max(1, round(device.width() * dpr)), max(1, round(device.height() * dpr)),
+                           QImage.Format.Format_ARGB32_Premultiplied)
+            layer.setDevicePixelRatio(dpr)
+            layer.fill(Qt.GlobalColor.transparent)
+            lp = QPainter(layer)
+            lp.setRenderHints(painter.renderHints())
+            lp.setWorldTransform(painter.worldTransform())
+            self._draw_haloed(lp, pen, QPen(QColor(0, 0, 0), width + 2 * gap), halos, lines,
+                              QPainter.CompositionMode.CompositionMode_DestinationOut)
+            lp.end()
+            painter.save()
+            painter.resetTransform()
+            painter.drawImage(QPointF(0, 0), layer)
+            painter.restore()
+            return
+        # on paper that is not pixels (SVG, PDF): halos in the paper's colour
+        self._draw_haloed(painter, pen, QPen(style.PAPER, width + 2 * gap), halos, lines,
+                          QPainter.CompositionMode.CompositionMode_SourceOver)
+
+    @staticmethod
+    def _draw_haloed(painter, pen, halo_pen, halos, lines, halo_mode) -> None:
+        """Halo, then line, farthest first, slice by slice (HALO_EXACT_UPTO)."""
         halo_pen.setCosmetic(False)
         halo_pen.setCapStyle(Qt.PenCapStyle.FlatCap)
         n = len(lines)
         step = 1 if n <= HALO_EXACT_UPTO else -(-n // HALO_EXACT_UPTO)
         hp, lp, size = halos.ctypes.data, lines.ctypes.data, 32     # one QLineF: 4 doubles
+        over = QPainter.CompositionMode.CompositionMode_SourceOver
         for i in range(0, n, step):
             k = min(step, n - i)
+            painter.setCompositionMode(halo_mode)
             painter.setPen(halo_pen)
             painter.drawLines(shiboken6.wrapInstance(hp + i * size, QLineF), k)
+            painter.setCompositionMode(over)
             painter.setPen(pen)
             painter.drawLines(shiboken6.wrapInstance(lp + i * size, QLineF), k)
 

@@ -58,35 +58,56 @@ def is_ink(c: QColor) -> bool:
                abs(c.blue() - ink.blue())) <= 30
 
 
-def is_paper(c: QColor) -> bool:
-    p = style.PAPER
+def blank(paper):
+    """The paper with nothing on it: what a halo's gap must show (grid lines too)."""
+    img, at = grab(paper, drawing(np.zeros((0, 2, 2)), np.zeros(0)))
+    return lambda x, y: colour_at(img, at(x, y))
+
+
+def same(c: QColor, p: QColor, tol: int = 6) -> bool:
     return max(abs(c.red() - p.red()), abs(c.green() - p.green()),
-               abs(c.blue() - p.blue())) <= 6
+               abs(c.blue() - p.blue())) <= tol
 
 
-CROSS = [[[30, 50], [70, 50]], [[50, 30], [50, 70]]]          # horizontal, vertical
+# off the 1 mm grid, so that a gap shows plain paper as well as a grid line would
+X0, Y0 = 47.3, 52.7
+CROSS = [[[30.3, Y0], [70.3, Y0]], [[X0, 30.3], [X0, 70.3]]]          # horizontal, vertical
 
 
 @pytest.mark.parametrize("near", [0, 1])
 def test_the_nearer_of_two_crossing_segments_cuts_the_farther(paper, near):
+    background = blank(paper)
     depths = [5.0, 5.0]
     depths[near] = 2.0
     img, at = grab(paper, drawing(CROSS, depths))
-    assert is_ink(colour_at(img, at(50, 50)))                 # the crossing: the nearer's ink
-    # 0.8 mm from the crossing, inside the nearer's halo (1.2 mm) and outside its line
-    along = {0: [(49.2, 50), (50.8, 50)], 1: [(50, 49.2), (50, 50.8)]}
+    assert is_ink(colour_at(img, at(X0, Y0)))                 # the crossing: the nearer's ink
+    # 0.7 mm from the crossing, inside the nearer's halo (0.9 mm) and outside its line
+    along = {0: [(X0 - 0.7, Y0), (X0 + 0.7, Y0)], 1: [(X0, Y0 - 0.7), (X0, Y0 + 0.7)]}
     for x, y in along[near]:
         assert is_ink(colour_at(img, at(x, y))), "the nearer segment is whole"
     for x, y in along[1 - near]:
-        assert is_paper(colour_at(img, at(x, y))), "the farther one is cut"
+        # the farther one is cut, and the paper shows through, as it was
+        assert same(colour_at(img, at(x, y)), background(x, y)), "the farther one is cut"
     # far from the crossing both are whole
-    assert is_ink(colour_at(img, at(35, 50))) and is_ink(colour_at(img, at(50, 35)))
+    assert is_ink(colour_at(img, at(35.3, Y0))) and is_ink(colour_at(img, at(X0, 35.3)))
+
+
+def test_a_halo_cuts_segments_only_never_the_paper_or_the_picture_square(paper):
+    # a near segment along the picture square's bottom edge and over grid lines: its
+    # halo must leave the paper exactly as it was, only the line itself is new
+    paper.centerOn(QPointF(50, 5))
+    background = blank(paper)
+    seg = [[[20.0, 0.0], [80.0, 0.0]], [[20.0, 10.0], [80.0, 10.0]]]
+    img, at = grab(paper, drawing(seg, [2.0, 2.0]))
+    for x in (30.0, 50.5, 70.0):
+        for y in (0.7, -0.7, 10.7, 9.3):      # inside the halos (0.9 mm), outside the lines
+            assert same(colour_at(img, at(x, y)), background(x, y), tol=2), (x, y)
 
 
 def test_without_halos_both_crossing_segments_are_whole(paper):
     paper.set_halo(False)
     img, at = grab(paper, drawing(CROSS, [5.0, 2.0]))
-    for x, y in [(49.2, 50), (50.8, 50), (50, 49.2), (50, 50.8)]:
+    for x, y in [(X0 - 0.7, Y0), (X0 + 0.7, Y0), (X0, Y0 - 0.7), (X0, Y0 + 0.7)]:
         assert is_ink(colour_at(img, at(x, y)))
 
 
@@ -121,9 +142,11 @@ def test_the_order_of_two_segments_meeting_at_a_vertex_changes_no_pixel(paper, d
 def test_a_short_stub_along_a_segment_leaves_it_its_halo(paper):
     # the near vertical segment, and a 3 mm stub from its top end back along it (an
     # edge seen end-on next to it): the far horizontal one must still be cut
-    seg = CROSS + [[[50, 70], [50, 67]]]
+    background = blank(paper)
+    seg = CROSS + [[[X0, 70.3], [X0, 67.3]]]
     img, at = grab(paper, drawing(seg, [5.0, 2.0, 1.0]))
-    assert is_paper(colour_at(img, at(49.2, 50))) and is_paper(colour_at(img, at(50.8, 50)))
+    for x in (X0 - 0.7, X0 + 0.7):
+        assert same(colour_at(img, at(x, Y0)), background(x, Y0))
 
 
 @pytest.mark.parametrize("a, b", [(10, 40), (10, 170), (5, 20), (0, 90)])
