@@ -18,7 +18,7 @@ controller commands:
 from __future__ import annotations
 
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QColor, QPainter, QPen, QTransform
+from PySide6.QtGui import QColor, QCursor, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QGraphicsScene, QGraphicsView, QToolTip
 
 from . import style
@@ -74,10 +74,22 @@ class RoomView(QGraphicsView):
         d = room_drawing.drawing
         self._layer.set_drawing(d, [], parts=parts)
         self._eye = None if eye is None else QPointF(float(eye[0]), float(eye[1]))
-        self._hovered = None
         if float(d.scale) != self._scale:
             self._scale = float(d.scale)
             self._fit()
+        self._reprobe()
+
+    def _reprobe(self) -> None:
+        """A new room drawing (an orbit, a zoom, a new picture) moves its items under a
+        resting mouse, and its rows mean other items: say what is under the mouse now
+        (nothing, when it is elsewhere), or the old highlight would stay forever."""
+        had, self._hovered = self._hovered, None
+        vp = self.viewport()
+        pos = vp.mapFromGlobal(QCursor.pos())
+        hit = self.item_at(QPointF(pos)) if self.underMouse() and vp.rect().contains(pos) else None
+        if had is not None or hit is not None:
+            self._hovered = hit
+            self.item_hovered.emit(hit)
         self.viewport().update()
 
     def _fit(self) -> None:

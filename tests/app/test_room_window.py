@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
-from PySide6.QtGui import QImage, QMouseEvent
+from PySide6.QtGui import QCursor, QImage, QMouseEvent
 from PySide6.QtWidgets import QApplication
 
 import durer_core as dc
@@ -328,3 +328,18 @@ def test_room_snapshot_shows_the_room_beside_the_picture(qtbot, tmp_path):
     red = style.SQUARE.rgb()
     right = sum(img.pixel(x, y) == red for x in range(620, 1200, 2) for y in range(60, 880, 2))
     assert right > 20
+
+
+def test_a_highlight_from_the_room_goes_when_the_room_moves_away_from_the_mouse(qtbot, room_window):
+    # a user rested the mouse on a string, rolled the wheel (the string slid away) and
+    # moved on: the orange highlight stayed for the rest of the session
+    w = room_window
+    rd = w.room.drawing
+    rows = np.flatnonzero(rd.dot_part == dc.ROOM_PARTS.index("model"))
+    pos = w.room_view.mapFromScene(QPointF(*rd.drawing.dots[rows[0]]))
+    qtbot.mouseMove(w.room_view.viewport(), pos)
+    assert w.room.hovered is not None
+    # the mouse leaves the room (onto the paper) without a leave event reaching it
+    QCursor.setPos(w.paper.viewport().mapToGlobal(QPoint(5, 5)))
+    w.zoom_observer(3)                   # the room is drawn again under the mouse
+    assert w.room.hovered is None
