@@ -407,8 +407,8 @@ class Controller:
                 message = NO_FACES
             if name == "squares" and on and not state.has_faces():
                 # there is nothing for a string to touch: say so and leave it off
-                self._announce(Refusal(None, dc.NO_FACES_MESSAGE,
-                                       f"Graph-paper method: {dc.NO_FACES_MESSAGE}", 10000))
+                self._announce(Refusal(None, dc.NO_FACES_MESSAGE, _sentence(dc.NO_FACES_MESSAGE),
+                                       10000))
                 self._announce(Changed("options"))
                 return False
             if not self._adopt(state, message, 10000 if message else 0):
@@ -541,6 +541,8 @@ class Controller:
         state = self.state.copy()
         step = self.move_step(fine)
         state.moved[axis] += step if sign >= 0 else -step
+        # three steps out and three back come to 0, not to 2.8e-17 of rounding
+        state.moved[np.abs(state.moved) <= 1e-9 * step] = 0.0
         return self._adopt(state, f"Moved {'+' if sign >= 0 else '−'}{step:.4g} in "
                                   f"{self.AXES[axis]}: {format_offset(state.moved)} in all",
                            3000, refused="Cannot move further")
@@ -560,9 +562,10 @@ class Controller:
         goes to a message box, or, with `refused` ("Cannot rotate further"), to the
         status bar only."""
         if state.squares and not state.has_faces():
-            note = f"Graph-paper method: {dc.NO_FACES_MESSAGE}"
-            message = f"{message}. {note}" if message else note
-            timeout_ms = max(timeout_ms, 10000)
+            # first: a long "Opened ..." message is elided at its end
+            note = _sentence(dc.NO_FACES_MESSAGE)
+            message = f"{note}. {message}" if message else note
+            timeout_ms = max(timeout_ms, 15000)
         self._announce(Rendering(state.precision))
         adopted = self._adopted
         try:
@@ -613,6 +616,11 @@ def _picture(state: ViewState, d: dc.Drawing, shown: list, render_s: float,
     return Picture(d, tuple(shown), tuple(e.model if moved else None for e in entries),
                    tuple(e.name for e in entries), state, render_s, message, timeout_ms,
                    notes)
+
+
+def _sentence(text: str) -> str:
+    """The core's message as the status bar says it: "The graph-paper method needs..."."""
+    return text[:1].upper() + text[1:]
 
 
 def _stopped(what: str, e: BaseException) -> str:

@@ -167,7 +167,8 @@ def suggested_stem(state, folder: str, suffix: str) -> str:
     """A name for Save model as that does not overwrite anything in `folder`: the
     model's name, "-rotated" or "-placed" when what is shown differs from its file,
     and "-2", "-3"... when that file exists already (never the shipped cube.durer)."""
-    stem = _safe_stem(state.name)
+    # a scene of several models: their names joined, "lute+candlestick"
+    stem = "+".join(_safe_stem(name) for name in state.names)
     if not state.rotation.is_identity():
         stem += "-rotated"
     elif state.is_moved():

@@ -55,6 +55,9 @@ def zoom_limits(scale: float) -> tuple[float, float]:
     lo = min(MIN_PX_PER_MM, 100.0 / side)
     hi = min(MAX_PX_PER_MM, MAX_SCENE_PX / (2 * extent_mm(scale)))
     return lo, max(hi, 10 * lo)
+#: The keys QGraphicsView would scroll the paper with.
+_VIEW_KEYS = (Qt.Key.Key_Left, Qt.Key.Key_Right, Qt.Key.Key_Up, Qt.Key.Key_Down,
+              Qt.Key.Key_PageUp, Qt.Key.Key_PageDown, Qt.Key.Key_Home, Qt.Key.Key_End)
 #: Hover tolerance in screen pixels: a 0.6 mm segment is hard to hit when zoomed out.
 PICK_PX = 4.0
 
@@ -282,6 +285,15 @@ class GraphPaper(QGraphicsView):
         """The scene rect (mm, y up) that the viewport shows."""
         inv, _ = self.viewportTransform().inverted()
         return inv.mapRect(QRectF(self.viewport().rect()))
+
+    def keyPressEvent(self, event) -> None:
+        # QGraphicsView scrolls with the arrows and jumps a page with Page Up/Down, to
+        # blank paper far away; in the room the same keys move the models, so here they
+        # do nothing rather than something else (drag to pan, Fit to come back)
+        if event.key() in _VIEW_KEYS:
+            event.ignore()
+            return
+        super().keyPressEvent(event)
 
     def wheelEvent(self, event) -> None:
         delta = event.angleDelta().y() or event.angleDelta().x()

@@ -13,7 +13,8 @@ FOLDER = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))
 def shelf(folder: str = FOLDER) -> list[tuple[str, str]]:
     """(label, path) for every file in `folder` with a model suffix, sorted by label:
     the model's name, or the file's stem for a file with none (or one that does not
-    load; opening it then says why, as for any file)."""
+    load; opening it then says why, as for any file), with the file's name after it
+    when two files have the same."""
     try:
         names = os.listdir(folder)
     except OSError:
@@ -28,4 +29,11 @@ def shelf(folder: str = FOLDER) -> list[tuple[str, str]]:
         except (OSError, ValueError):
             label = ""
         out.append((label or os.path.splitext(n)[0], path))
+    # two files of one name (the candlestick, and the one standing in front of the
+    # lute) are told apart by their files
+    seen: dict[str, int] = {}
+    for label, _ in out:
+        seen[label] = seen.get(label, 0) + 1
+    out = [(f"{label} ({os.path.basename(path)})" if seen[label] > 1 else label, path)
+           for label, path in out]
     return sorted(out, key=lambda e: (e[0].casefold(), e[1]))

@@ -194,11 +194,14 @@ class StatusFields:
         self.notes.setVisible(bool(n))
 
     def update_drawing(self, model, d: dc.Drawing, dots_shown: bool = True,
-                       segments_shown: bool = True, dots_left_out: bool = False) -> None:
+                       segments_shown: bool = True, dots_left_out: bool = False,
+                       marks: bool = True) -> None:
         """The counts; what View ▸ Show dots / Show segments hides is called hidden,
         dots the automatic light look leaves out (too many to see) "not drawn".
-        model: the dc.Model shown, or the scene's models (a sequence of them)."""
-        marks = dc.mark_count(d, model)
+        model: the dc.Model shown, or the scene's models (a sequence of them);
+        marks: say when every vertex, or none, gets a mark (Inline Exercise 3.1: the
+        window asks for it while the room is shown, where the models are moved)."""
+        marks = dc.mark_count(d, model) if marks else None
         if not isinstance(model, dc.Model):
             model = _Counts(model)
         dots = f"{len(d.dots)} dots" + ("" if dots_shown else " hidden")
@@ -208,9 +211,9 @@ class StatusFields:
         text = (f"{len(model.vertices)} vertices · {len(model.edges)} edges   "
                 f"{dots} · {segments} / {d.n_clipped} clipped")
         # Inline Exercise 3.1: the two cases the book asks the student to bring about
-        if marks.every:
+        if marks is not None and marks.every:
             text += f"   {MARKED_EVERY}"
-        elif marks.none and len(d.segments):
+        elif marks is not None and marks.none and len(d.segments):
             text += f"   {MARKED_NONE}"
         if len(model.vertices) and not len(d.dots) and not len(d.segments):
             # the zero counts say nothing the hint does not: room for the hint
@@ -227,7 +230,11 @@ class StatusFields:
         said after it when there are any (View ▸ Reset position undoes them)."""
         self._placement(placed_by, offset, fill, place_error)
         if moved is not None and any(moved):
-            self.placement.setText(f"{self.placement.text()} · keys: {format_offset(moved)}")
+            if not placed_by and not place_error:
+                # "not moved" would contradict the keys' move
+                self.placement.setText(f"moved by keys {format_offset(moved)}")
+            else:
+                self.placement.setText(f"{self.placement.text()} · keys: {format_offset(moved)}")
 
     def _placement(self, placed_by: str, offset, fill: float | None = None,
                    place_error: str = "") -> None:

@@ -239,7 +239,7 @@ class MainWindow(QMainWindow):
     def _show_counts(self) -> None:
         p, o = self.controller.picture, self.controller.options
         self.status.update_drawing(p.models, p.drawing, o["dots"], o["segments"],
-                                   self.paper.layer.dots_left_out())
+                                   self.paper.layer.dots_left_out(), marks=self.room_shown())
 
     def _show_controls(self) -> None:
         self.controls.show(self.controller, self.is_playing(), self.room_shown())
@@ -266,6 +266,7 @@ class MainWindow(QMainWindow):
                 self.room.hover(None)
                 self.paper.layer.set_highlight()
             QTimer.singleShot(0, self.paper.fit_picture)    # once the split is laid out
+            self._show_counts()                 # the 3.1 marks are said with the room
         if self._persist:
             prefs.set_bool("show_room", on)
         self._show_controls()

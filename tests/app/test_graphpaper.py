@@ -324,3 +324,17 @@ def test_a_rotate_click_reuses_the_cached_paper(qtbot, paper, monkeypatch):
     paper.show_drawing(dc.render(m, dc.View()), m)
     _image(paper)
     assert calls == []
+
+
+@pytest.mark.parametrize("key", [Qt.Key.Key_Down, Qt.Key.Key_PageDown, Qt.Key.Key_Right])
+def test_the_arrows_and_page_keys_do_not_scroll_the_paper_away(qtbot, key):
+    # in the room they move the models: on the paper they must not jump to blank paper
+    p = GraphPaper()
+    qtbot.addWidget(p)
+    p.resize(500, 400)
+    p.show()
+    qtbot.waitExposed(p)
+    p.fit_picture()
+    before = p.scene_at(QPointF(250, 200))
+    qtbot.keyClick(p, key)
+    assert p.scene_at(QPointF(250, 200)) == before

@@ -13,6 +13,7 @@ from PySide6.QtWidgets import QApplication
 import durer_core as dc
 from app import cli, statusbar, style
 from app import settings as prefs
+from app.messages import format_offset
 from app.window import MainWindow
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -258,7 +259,7 @@ def test_an_arrow_key_in_the_room_moves_every_model_by_one_step(qtbot, room_wind
     assert np.array_equal(w.controller.state.moved, [-step, fine, 0.0])
     qtbot.keyClick(w.room_view, Qt.Key.Key_PageUp)
     assert np.array_equal(w.controller.state.moved, [-step, fine, step])
-    assert "keys: " in w.status.placement.text()
+    assert w.status.placement.text() == "moved by keys " + format_offset(w.controller.state.moved)
     # both views show the moved scene
     assert same_drawing(w.room_view.layer.drawing, expected_room(w)[1].drawing)
     assert w.controls.reset_position_action.isEnabled()
@@ -296,6 +297,9 @@ def test_reset_position_restores_the_drawing_bit_for_bit(qtbot, room_window):
 def test_the_status_bar_says_when_every_or_no_vertex_gets_a_mark(qtbot, window):
     c, text = window.controller, window.status.counts.text
     assert dc.mark_count(c.drawing, c.picture.models).every
+    # only while the room is shown, where the models are moved (else it is noise)
+    assert statusbar.MARKED_EVERY not in text()
+    window.set_room_shown(True)
     assert statusbar.MARKED_EVERY in text()
     n = 0
     while dc.mark_count(c.drawing, c.picture.models).every:
@@ -306,6 +310,7 @@ def test_the_status_bar_says_when_every_or_no_vertex_gets_a_mark(qtbot, window):
     # a long edge across the view whose ends are both outside it: no vertex is marked
     w = MainWindow.from_model(dc.Model([(-3.0, 0.1, 1.5), (3.0, 0.1, 1.5)], [(0, 1)]))
     qtbot.addWidget(w)
+    w.set_room_shown(True)
     d = w.controller.drawing
     assert len(d.segments) == 1 and dc.mark_count(d, w.controller.picture.models).none
     assert statusbar.MARKED_NONE in w.status.counts.text()
@@ -343,3 +348,12 @@ def test_a_highlight_from_the_room_goes_when_the_room_moves_away_from_the_mouse(
     QCursor.setPos(w.paper.viewport().mapToGlobal(QPoint(5, 5)))
     w.zoom_observer(3)                   # the room is drawn again under the mouse
     assert w.room.hovered is None
+
+
+def test_moves_out_and_back_come_to_exactly_nothing(room_window):
+    c = room_window.controller
+    before = c.drawing
+    for sign in (-1, -1, -1, +1, +1, +1):
+        assert c.move(0, sign)
+    assert not c.state.moved.any()
+    assert np.array_equal(c.drawing.segments, before.segments)

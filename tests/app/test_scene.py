@@ -289,3 +289,13 @@ def test_cli_rotate_names_the_model_that_cannot_turn_so_far(tmp_path, capsys):
                      "--export-json", "-"]) == 2
     err = capsys.readouterr().err.strip()
     assert "far.durer" in err and "cannot rotate it that far" in err
+
+
+def test_save_suggests_the_scenes_names_joined(tmp_path):
+    from app import dialogs
+    c = Controller(dc.load_model(LUTE), LUTE)
+    c.add(FRONT)
+    assert dialogs.suggested_stem(c.state, str(tmp_path), ".durer") == "lute+candlestick"
+    c.rotate()
+    assert dialogs.suggested_stem(c.state, str(tmp_path), ".durer") == \
+        "lute+candlestick-rotated"

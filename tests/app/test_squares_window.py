@@ -61,7 +61,7 @@ def test_a_scene_without_faces_is_refused_with_the_cores_message(tmp_path):
     assert not c.set_option("squares", True)
     refusals = [e for e in events if isinstance(e, Refusal)]
     assert refusals and refusals[0].text == dc.NO_FACES_MESSAGE
-    assert "the graph-paper method needs faces; this model has none" in refusals[0].status
+    assert refusals[0].status == "The graph-paper method needs faces; this model has none"
     assert not c.options["squares"]
 
 
@@ -73,7 +73,8 @@ def test_opening_a_faceless_model_with_squares_on_says_so(tmp_path):
     events = listen(c)
     assert c.open(str(wire))
     p = [e for e in events if isinstance(e, Picture)][-1]
-    assert dc.NO_FACES_MESSAGE in p.message
+    # said first: the end of a long message is elided in the status bar
+    assert p.message.startswith("The graph-paper method needs faces; this model has none")
     assert (p.squares.face == -1).all()
 
 

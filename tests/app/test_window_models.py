@@ -19,8 +19,12 @@ def entries(window):
 def test_the_menu_lists_every_shipped_model_by_name_sorted(window):
     listed = entries(window)
     assert sorted(Path(p) for _, p in listed) == SHIPPED
-    for label, path in listed:
-        assert label == (dc.load_model(path).name or Path(path).stem)
+    names = [dc.load_model(p).name or Path(p).stem for _, p in listed]
+    for (label, path), name in zip(listed, names, strict=True):
+        # a name two files share is told apart by the file
+        want = name if names.count(name) == 1 else f"{name} ({Path(path).name})"
+        assert label == want
+    assert len({t for t, _ in listed}) == len(listed)
     assert [t for t, _ in listed] == sorted((t for t, _ in listed), key=str.casefold)
     assert ("lute", str(MODELS / "lute.durer")) in listed
     # the book's sample file has no name: its stem stands in

@@ -19,8 +19,7 @@ from .conftest import max_diff
 def test_title_and_status_bar_describe_the_cube(window):
     assert window.windowTitle() == "cube (built in) — Dürer"
     assert window.status.counts.text() == ("8 vertices · 12 edges   "
-                                           "8 dots · 12 segments / 0 clipped   "
-                                           "every vertex marked (3.1b)")
+                                           "8 dots · 12 segments / 0 clipped")
     assert window.status.rotation.text() == "rotation: none"
     assert window.status.placement.text() == "not moved"
     # both costs: the core's render and the canvas update
