@@ -52,7 +52,7 @@ from typing import Callable
 import numpy as np
 import shiboken6
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QImage, QPainter, QPen, QPixmap
+from PySide6.QtGui import QImage, QPainter, QPen, QPixmap
 from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem, QWidget
 
 import durer_core as dc
@@ -323,9 +323,12 @@ class ArrayLayer:
             halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
         device = painter.device()
         if isinstance(device, (QImage, QPixmap, QWidget)):
-            # on pixels: the segments on a layer of their own, where a halo erases the
-            # ink drawn before it and nothing else (the paper, its grid, the picture's
-            # square and the squares show through the gaps)
+            # on pixels: the segments on a layer of their own, the halos on it in the
+            # paper's colour without antialiasing, so that afterwards exactly their
+            # pixels can be made clear again: a halo then erases the ink drawn before it
+            # and nothing else (the paper, its grid, the picture's square and the
+            # squares show through).  An erasing composition mode would do the same at
+            # six times the cost: Qt has no fast path for it.
             dpr = device.devicePixelRatioF()
             layer = QImage(max(1, round(device.width() * dpr)), max(1, round(device.height() * dpr)),
                            QImage.Format.Format_ARGB32_Premultiplied)
@@ -334,33 +337,35 @@ class ArrayLayer:
             lp = QPainter(layer)
             lp.setRenderHints(painter.renderHints())
             lp.setWorldTransform(painter.worldTransform())
-            self._draw_haloed(lp, pen, QPen(QColor(0, 0, 0), width + 2 * gap), halos, lines,
-                              QPainter.CompositionMode.CompositionMode_DestinationOut)
+            self._draw_haloed(lp, pen, QPen(style.PAPER, width + 2 * gap), halos, lines,
+                              antialiased_halos=False)
             lp.end()
+            px = np.frombuffer(layer.bits(), np.uint32, count=layer.width() * layer.height())
+            px[px == np.uint32(style.PAPER.rgba())] = 0
             painter.save()
             painter.resetTransform()
             painter.drawImage(QPointF(0, 0), layer)
             painter.restore()
             return
         # on paper that is not pixels (SVG, PDF): halos in the paper's colour
-        self._draw_haloed(painter, pen, QPen(style.PAPER, width + 2 * gap), halos, lines,
-                          QPainter.CompositionMode.CompositionMode_SourceOver)
+        self._draw_haloed(painter, pen, QPen(style.PAPER, width + 2 * gap), halos, lines)
 
     @staticmethod
-    def _draw_haloed(painter, pen, halo_pen, halos, lines, halo_mode) -> None:
+    def _draw_haloed(painter, pen, halo_pen, halos, lines, antialiased_halos=True) -> None:
         """Halo, then line, farthest first, slice by slice (HALO_EXACT_UPTO)."""
         halo_pen.setCosmetic(False)
         halo_pen.setCapStyle(Qt.PenCapStyle.FlatCap)
         n = len(lines)
         step = 1 if n <= HALO_EXACT_UPTO else -(-n // HALO_EXACT_UPTO)
         hp, lp, size = halos.ctypes.data, lines.ctypes.data, 32     # one QLineF: 4 doubles
-        over = QPainter.CompositionMode.CompositionMode_SourceOver
+        aa = QPainter.RenderHint.Antialiasing
+        lines_aa = painter.testRenderHint(aa)
         for i in range(0, n, step):
             k = min(step, n - i)
-            painter.setCompositionMode(halo_mode)
+            painter.setRenderHint(aa, lines_aa and antialiased_halos)
             painter.setPen(halo_pen)
             painter.drawLines(shiboken6.wrapInstance(hp + i * size, QLineF), k)
-            painter.setCompositionMode(over)
+            painter.setRenderHint(aa, lines_aa)
             painter.setPen(pen)
             painter.drawLines(shiboken6.wrapInstance(lp + i * size, QLineF), k)
 
