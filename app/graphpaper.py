@@ -339,10 +339,5 @@ class GraphPaper(QGraphicsView):
         if event.type() == QEvent.Type.ToolTip:
             text = self.item_tooltip_at(self.scene_at(QPointF(event.pos())))
             self._tip_shown = bool(text)
-            if text:
-                QToolTip.showText(event.globalPos(), text, self.viewport())
-            else:
-                QToolTip.hideText()
-                event.ignore()
-            return True
+            return style.answer_tooltip(self, event, text)
         return super().viewportEvent(event)

@@ -6,7 +6,7 @@ sizes named *_PX are in screen pixels (they stay the same under zoom).
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QBrush, QColor, QPainter, QPen
-from PySide6.QtWidgets import QFrame, QGraphicsView
+from PySide6.QtWidgets import QFrame, QGraphicsView, QToolTip
 
 # The book's Dot and Segment (Listing 3.6 / Figure 3.8), named by their WPF colours.
 DOT_RADIUS_MM = 1.5
@@ -115,3 +115,14 @@ def set_up_canvas(view: QGraphicsView) -> None:
     view.setTransformationAnchor(QGraphicsView.ViewportAnchor.NoAnchor)
     view.setViewportUpdateMode(QGraphicsView.ViewportUpdateMode.FullViewportUpdate)
     view.setMouseTracking(True)
+
+
+def answer_tooltip(view: QGraphicsView, event, text: str | None) -> bool:
+    """A ToolTip event over a canvas: show `text` at the mouse, or hide a stale tip and
+    let the event go (nothing is under the mouse).  True: the event was handled."""
+    if text:
+        QToolTip.showText(event.globalPos(), text, view.viewport())
+    else:
+        QToolTip.hideText()
+        event.ignore()
+    return True
