@@ -60,6 +60,25 @@ def exact_distance(p) -> float:
     return sqrt_fraction(sum((Fraction(c) ** 2 for c in p), Fraction(0)))
 
 
+def float_point_distance(p, q=None) -> float:
+    """The correctly rounded float64 of |p| (or of |(p + q) / 2|, the midpoint), p and q
+    three floats each: in integers, since a float is n / 2**k exactly (Fraction would
+    spend most of its time on gcds the powers of two make needless)."""
+    coords = []
+    for k in range(3):
+        n, d = float(p[k]).as_integer_ratio()
+        e = d.bit_length() - 1
+        if q is not None:
+            n2, d2 = float(q[k]).as_integer_ratio()
+            e2 = d2.bit_length() - 1
+            top = max(e, e2)
+            n, e = (n << (top - e)) + (n2 << (top - e2)), top + 1      # (p + q) / 2
+        coords.append((n, e))
+    top = max(e for _, e in coords)
+    total = sum((n << (top - e)) ** 2 for n, e in coords)
+    return sqrt_ratio(total, 1 << (2 * top))
+
+
 def sqrt_fraction(q: Fraction) -> float:
     """The float64 nearest to sqrt(q) (ties to even), q >= 0 rational.
 
@@ -68,11 +87,15 @@ def sqrt_fraction(q: Fraction) -> float:
     neighbours, 54 bits) falls strictly inside; (2r + 1) 2**-(k+1) stands for an
     inexact root there, and Python's int / int division rounds it correctly."""
     q = Fraction(q)
-    if q < 0:
+    return sqrt_ratio(q.numerator, q.denominator)
+
+
+def sqrt_ratio(n: int, d: int) -> float:
+    """sqrt_fraction of n / d, d > 0, without making a Fraction of it."""
+    if n < 0:
         raise ValueError("the square root of a negative number")
-    if q == 0:
+    if n == 0:
         return 0.0
-    n, d = q.numerator, q.denominator
     # sqrt(q) is about 2**((bits(n) - bits(d)) / 2): aim r at 64 bits or more
     k = max(0, 64 - (n.bit_length() - d.bit_length()) // 2)
     num = n << (2 * k)

@@ -7,7 +7,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from .depths import exact_distance
+from .depths import exact_distance, float_point_distance
 from .progress import report
 
 #: Edges between two progress reports (about 15 ms of exact arithmetic).
@@ -75,7 +75,15 @@ def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
         if f.inside(p):
             dot_v.append(i)
     dots = [f.picture(pts[i]) for i in dot_v]
-    dot_d = [exact_distance(pts[i]) for i in dot_v]
+    rows = vertices.tolist()
+    far: dict[int, float] = {}          # each vertex's distance, found once
+
+    def vertex_depth(i: int) -> float:
+        d = far.get(i)
+        if d is None:
+            d = far[i] = float_point_distance(rows[i])
+        return d
+    dot_d = [vertex_depth(i) for i in dot_v]
     segs, seg_e, seg_c, seg_d, mid_d = [], [], [], [], []
     for j, (i0, i1) in enumerate(edges.tolist()):
         if j % BATCH == 0:
@@ -90,8 +98,12 @@ def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
         segs.append((f.picture(pa), f.picture(pb)))
         seg_e.append(j)
         seg_c.append((t0 > 0, t1 < 1))
-        seg_d.append((exact_distance(pa), exact_distance(pb)))
-        mid_d.append(exact_distance([(ca + cb) / 2 for ca, cb in zip(pa, pb, strict=True)]))
+        # an end clipping did not move is its vertex: the distance of floats, in
+        # integers; only a moved end needs the Fractions of the clip
+        seg_d.append((vertex_depth(i0) if t0 == 0 else exact_distance(pa),
+                      vertex_depth(i1) if t1 == 1 else exact_distance(pb)))
+        mid_d.append(float_point_distance(rows[i0], rows[i1]) if t0 == 0 and t1 == 1 else
+                     exact_distance([(ca + cb) / 2 for ca, cb in zip(pa, pb, strict=True)]))
     report(progress, total, total)
     depths = (np.array(dot_d, dtype=np.float64), np.array(seg_d, dtype=np.float64).reshape(-1, 2),
               np.array(mid_d, dtype=np.float64))

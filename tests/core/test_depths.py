@@ -272,3 +272,12 @@ def test_scene_center_is_the_centre_of_all_models_together():
     b = a.translated((0, 0, 4))                      # z from 6.5 to 7.5
     assert dc.scene_center([a, b]).tolist() == [0.0, 0.0, 5.0]
     assert dc.scene_center([]).tolist() == [0.0, 0.0, 0.0]
+
+
+@given(hnp.arrays(np.float64, 3, elements=st.floats(-1e300, 1e300, allow_nan=False)),
+       hnp.arrays(np.float64, 3, elements=st.floats(-1e300, 1e300, allow_nan=False)))
+def test_the_integer_path_for_floats_agrees_with_fractions(p, q):
+    from durer_core.depths import exact_distance, float_point_distance
+    assert float_point_distance(p) == exact_distance([F(c) for c in p])
+    mid = [(F(a) + F(b)) / 2 for a, b in zip(p, q, strict=True)]
+    assert float_point_distance(p, q) == exact_distance(mid)
