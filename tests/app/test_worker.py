@@ -144,5 +144,8 @@ def test_closing_the_window_stops_its_job(win):
     t = time.perf_counter()
     QTimer.singleShot(150, win.close)
     assert not win.set_precision("exact")
-    assert time.perf_counter() - t < 1.0          # the exact render takes seconds
+    # the whole exact render takes about 6 s; a cancelled one ends within a batch of
+    # edges and a paint (0.3 s alone, up to 1.1 s late in a loaded suite: 3 s is
+    # far from both)
+    assert time.perf_counter() - t < 3.0
     assert not win.runner.running
