@@ -46,11 +46,12 @@ def run_here(job, title: str = ""):
 
 #: The display options set_option takes, and their defaults.  "cull" (Cull back
 #: faces) and "features" (Feature edges only) change the Drawing, so they re-render;
-#: "halo" (Haloed lines, Exercise 3.4) is how the canvas draws the same one.
+#: "halo" (Haloed lines, Exercise 3.4) draws the same one otherwise, but its order is
+#: made with the render (seconds at 1e6 segments: on the worker, not in a paint).
 OPTIONS = {"dots": True, "segments": True, "cull": False, "features": False, "halo": False,
            "squares": False}
 #: The options that are the ViewState's (rendered), not only the canvas's.
-RENDERED_OPTIONS = ("cull", "features", "squares")
+RENDERED_OPTIONS = ("cull", "features", "squares", "halo")
 #: The graph-paper method casts rays for every face: past this many faces, on the
 #: runner (a worker with a progress dialog).
 SLOW_FACES = 100_000
@@ -96,6 +97,11 @@ class Picture:
     def squares(self):
         """The graph-paper method's dc.Squares (View > Graph-paper method), or None."""
         return self.state.squares_result()
+
+    @property
+    def halo(self):
+        """The dc.Halo of `drawing` (View > Haloed lines), or None."""
+        return self.state.halo_plan(self.drawing)
 
     @property
     def model(self) -> dc.Model:
@@ -227,7 +233,8 @@ class Controller:
         state = ViewState(loaded=model, path=None if path is None else os.path.abspath(path),
                           view=s.view, precision=s.precision, notes=tuple(notes),
                           cull=s.cull, features=s.features, feature_angle=s.feature_angle,
-                          squares=s.squares, squares_n=s.squares_n, light=s.light)
+                          squares=s.squares, squares_n=s.squares_n, light=s.light,
+                          halo=s.halo)
         state.place(self.keep_file_coordinates)
         what = f"Opened {os.path.basename(path)}" if path else f"Showing {state.name}"
         return self._adopt(state, *self._placement_message(state, what))
@@ -389,7 +396,8 @@ class Controller:
     def options(self) -> dict[str, bool]:
         """Every display option (OPTIONS) as it stands: a copy, set them with set_option."""
         return {**self._shown_options, "cull": self.state.cull,
-                "features": self.state.features, "squares": self.state.squares}
+                "features": self.state.features, "squares": self.state.squares,
+                "halo": self.state.halo}
 
     def set_option(self, name: str, on: bool) -> bool:
         """A display option (OPTIONS): dots and segments are what the canvas shows of

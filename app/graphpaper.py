@@ -158,9 +158,10 @@ class GraphPaper(QGraphicsView):
     def set_segments_visible(self, on: bool) -> None:
         self._layer.set_segments_visible(on)
 
-    def set_halo(self, on: bool) -> None:
-        """Haloed lines (Exercise 3.4): nearer segments cut gaps into farther ones."""
-        self._layer.set_halo(on)
+    def set_halo(self, on: bool, plan=None) -> None:
+        """Haloed lines (Exercise 3.4): nearer segments cut gaps into farther ones;
+        plan: the drawing's dc.Halo, made with the render."""
+        self._layer.set_halo(on, plan)
 
     def set_style(self, name: str) -> None:
         """The drawing style: "auto", "book" or "light" (app/layers.py)."""

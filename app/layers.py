@@ -216,8 +216,11 @@ class ArrayLayer:
             self._segment_item.update()
             self._dot_item.update()
 
-    def set_halo(self, on: bool) -> None:
-        """Haloed lines (Exercise 3.4) on or off."""
+    def set_halo(self, on: bool, plan=None) -> None:
+        """Haloed lines (Exercise 3.4) on or off; plan: the drawing's dc.Halo when it
+        was made already (else it is made at the first haloed paint)."""
+        if plan is not None and plan is not self._halo and plan.drawing is self._drawing:
+            self._halo, self._halo_cache = plan, None
         if bool(on) != self._halo_on:
             self._halo_on = bool(on)
             self._segment_item.update()

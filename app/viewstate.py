@@ -108,6 +108,11 @@ class ViewState:
     #: the loaded models' point the rotation turns about, once models joined or left
     #: a turned scene (None: the centre of the scene's bounding box)
     pivot: np.ndarray | None = None
+    #: View > Haloed lines, and the (Drawing, dc.Halo) plan made for it: the sorts
+    #: take seconds at 1e6 segments, so they are made with the render (on the worker
+    #: for big scenes), not in the paint
+    halo: bool = False
+    halo_made: tuple = ()
     squares: bool = False
     squares_n: int = DEFAULT_SQUARES
     light: tuple = DEFAULT_LIGHT
@@ -289,11 +294,20 @@ class ViewState:
         if self.squares:
             self._make_squares(shown, progress)
         d = dc.composite(parts)
+        if self.halo:
+            made = self.halo_made
+            self.halo_made = made if made and made[0] is d else (d, dc.Halo(d))
         b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
         if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
             # the core promises finite output; never let a NaN reach the screen
             raise ValueError("the renderer produced a non-finite coordinate")
         return d, shown, time.perf_counter() - t0
+
+    def halo_plan(self, drawing):
+        """The dc.Halo of `drawing` made by the last render with Haloed lines on, else
+        None (the canvas then makes one itself)."""
+        made = self.halo_made
+        return made[1] if self.halo and made and made[0] is drawing else None
 
     def squares_result(self):
         """The dc.Squares of the last render with the graph-paper method on, else None."""

@@ -189,6 +189,7 @@ class MainWindow(QMainWindow):
         scale_changed = self.paper.picture_scale != p.drawing.scale
         t0 = time.perf_counter()
         self.paper.show_drawing(p.drawing, p.models, p.sources, p.names)
+        self.paper.set_halo(p.state.halo, p.halo)
         self.paper.show_squares(p.squares, p.names)
         update_s = time.perf_counter() - t0
         if not self.isVisible():
@@ -228,7 +229,7 @@ class MainWindow(QMainWindow):
             self.paper.set_dots_visible(self.controller.options["dots"])
             self.paper.set_segments_visible(self.controller.options["segments"])
             self.paper.set_style(self.controller.style)
-            self.paper.set_halo(self.controller.options["halo"])
+            self.paper.set_halo(self.controller.options["halo"], self.controller.picture.halo)
             self._show_counts()
         elif c.what == "keep_file_coordinates" and self._persist:
             prefs.set_bool("keep_file_coordinates", self.controller.keep_file_coordinates)

@@ -299,3 +299,19 @@ def test_save_suggests_the_scenes_names_joined(tmp_path):
     c.rotate()
     assert dialogs.suggested_stem(c.state, str(tmp_path), ".durer") == \
         "lute+candlestick-rotated"
+
+
+def test_the_halo_plan_is_made_with_the_render_not_in_the_paint(monkeypatch):
+    c = Controller(dc.load_model(LUTE), LUTE)
+    assert c.picture.halo is None
+    calls = []
+    real = dc.render
+    monkeypatch.setattr(dc, "render", lambda m, *a, **k: calls.append(1) or real(m, *a, **k))
+    assert c.set_option("halo", True)
+    assert calls == []                          # the kept drawing, only the plan is new
+    plan = c.picture.halo
+    assert isinstance(plan, dc.Halo) and plan.drawing is c.drawing
+    assert np.array_equal(plan.order, dc.Halo(c.drawing).order)
+    c.rotate()
+    assert c.picture.halo.drawing is c.drawing and c.picture.halo is not plan
+    assert c.set_option("halo", False) and c.picture.halo is None
