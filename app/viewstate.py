@@ -160,6 +160,9 @@ class ViewState:
         c.rotation = copy.deepcopy(self.rotation)
         c.offset = np.array(self.offset, dtype=np.float64)
         c.moved = np.array(self.moved, dtype=np.float64)
+        # a halo plan is for its own drawing, which the copy will not draw again; at
+        # 1e6 segments it is 100 MB the old picture keeps anyway
+        c.halo_made = ()
         return c
 
     # -- placement ----------------------------------------------------------------

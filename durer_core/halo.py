@@ -60,7 +60,7 @@ class Halo:
             order = np.lexsort((_hash(np.concatenate([lo, hi], axis=1)), key))
         self.order = order
         self._cot, self._reach = _neighbours(seg, drawing.segment_clipped)
-        self.cot = self._cot.max(axis=2)
+        self.cot = self._cot.max(axis=2).astype(np.float64)
         d = seg[:, 1] - seg[:, 0]
         self._length = np.hypot(d[:, 0], d[:, 1])
         with np.errstate(invalid="ignore", divide="ignore"):
@@ -101,12 +101,14 @@ NEIGHBOURS = 2
 
 def _neighbours(seg: np.ndarray, clipped: np.ndarray, k: int = NEIGHBOURS):
     """For each segment end, up to 2k other segments leaving the same picture point,
-    the k nearest in direction on either side: (cot, reach), each (M, 2, 2k) float64,
+    the k nearest in direction on either side: (cot, reach), each (M, 2, 2k) float32,
     cot the cotangent of the angle to that neighbour (-inf where there is none) and
     reach that neighbour's length.  Ends that clipping moved share nothing."""
     m = len(seg)
-    cot = np.full((m, 2, 2 * k), -np.inf)
-    reach = np.zeros((m, 2, 2 * k))
+    # float32: 2 x 2k numbers per segment end (64 MB at 1e6 segments, not 128); a
+    # pull-back off by 1e-7 of itself is far below a pixel
+    cot = np.full((m, 2, 2 * k), -np.inf, dtype=np.float32)
+    reach = np.zeros((m, 2, 2 * k), dtype=np.float32)
     if m < 2:
         return cot, reach
     p = seg.reshape(-1, 2)                              # end k of segment i at 2i + k

@@ -97,7 +97,7 @@ def test_a_halo_is_within_its_segment_and_never_reaches_a_shared_end(raw, h, w):
             assert -1e-9 <= np.dot(x - a, b - a) <= n * n * (1 + 1e-9)
         for end, x, c in ((a, p, cot[0]), (b, q, cot[1])):
             if c > -np.inf and not np.array_equal(p, q):
-                assert np.hypot(*(x - end)) >= w - 1e-9
+                assert np.hypot(*(x - end)) >= w * (1 - 1e-6)    # float32 pull-backs
 
 
 def test_halo_refuses_what_is_not_a_drawing():
