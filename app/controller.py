@@ -210,20 +210,24 @@ class Controller:
         """Load `path` and show it, placed, unrotated, in the view and precision in use.
         A file that cannot be read changes nothing."""
         path = os.path.abspath(path)
-        try:
-            model, notes = self._load(path, "Opening")
-        except LOAD_ERRORS as e:
-            self._announce(Refusal("Cannot open model", describe_file_error(path, e),
-                                   f"Could not open {os.path.basename(path)}", 10000))
-            return False
-        except (dc.Cancelled, Busy) as e:
-            self._announce(Note(_stopped("Open", e), 5000))
-            return False
-        return self.show_model(model, path, notes)
+        read = self._read(path, "Opening", "open")
+        return read is not None and self.show_model(read[0], path, read[1])
 
     def _load(self, path: str, verb: str):
         return self.runner(lambda progress: dc.load_model_with_notes(path, progress),
                            f"{verb} {os.path.basename(path)}…")
+
+    def _read(self, path: str, verb: str, action: str):
+        """(model, notes) of `path`, or None when it cannot be read (said as a refusal
+        to `action` it: "Cannot open model") or the read was cancelled."""
+        try:
+            return self._load(path, verb)
+        except LOAD_ERRORS as e:
+            self._announce(Refusal(f"Cannot {action} model", describe_file_error(path, e),
+                                   f"Could not {action} {os.path.basename(path)}", 10000))
+        except (dc.Cancelled, Busy) as e:
+            self._announce(Note(_stopped(action.capitalize(), e), 5000))
+        return None
 
     def show_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
         """Show `model` exactly as if it had been opened from `path` (None: no file),
@@ -250,16 +254,8 @@ class Controller:
         offset as the first model (none with Keep file coordinates), so that the
         files' relative positions hold.  A file that cannot be read changes nothing."""
         path = os.path.abspath(path)
-        try:
-            model, notes = self._load(path, "Adding")
-        except LOAD_ERRORS as e:
-            self._announce(Refusal("Cannot add model", describe_file_error(path, e),
-                                   f"Could not add {os.path.basename(path)}", 10000))
-            return False
-        except (dc.Cancelled, Busy) as e:
-            self._announce(Note(_stopped("Add", e), 5000))
-            return False
-        return self.add_model(model, path, notes)
+        read = self._read(path, "Adding", "add")
+        return read is not None and self.add_model(read[0], path, read[1])
 
     def add_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
         """Add `model` (from `path`, None: no file) to the scene, as add() would."""
