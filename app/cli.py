@@ -179,7 +179,7 @@ def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
         center = state.center()
         for entry in state.entries():
             try:
-                state.rotation.apply(state.placed_model(entry.model), center)
+                state.shown(entry.model, center)
             except ValueError as e:  # the core refuses to carry a vertex past 1e300
                 name = entry.path or entry.name
                 raise Failure(f"{name}: --rotate {args.rotate}: cannot rotate it that far: "

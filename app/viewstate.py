@@ -206,10 +206,6 @@ class ViewState:
         placement offset plus the arrow keys' moves."""
         return self.offset + self.moved if np.any(self.moved) else self.offset
 
-    def placed_model(self, model: dc.Model) -> dc.Model:
-        """`model` (one of the scene's, as loaded) placed and moved, not turned."""
-        return self._placed(model)
-
     def _placed(self, model: dc.Model) -> dc.Model:
         shift = self.shift()
         if not np.any(shift):
@@ -235,13 +231,10 @@ class ViewState:
             self.pivot = (self.loaded.bounding_box_center() if c is None
                           else c - self.shift())
 
-    def displayed(self) -> dc.Model:
-        """The first model, placed and turned."""
-        return self.rotation.apply(self.placed(), self.center())
-
-    def displayed_models(self) -> list[dc.Model]:
-        c = self.center()
-        return [self.rotation.apply(self._placed(e.model), c) for e in self.entries()]
+    def shown(self, model: dc.Model, center=None) -> dc.Model:
+        """One of the scene's models (as loaded) placed, moved and turned about
+        `center` (this state's center())."""
+        return self.rotation.apply(self._placed(model), center)
 
     def feature_edges(self, model: dc.Model | None = None):
         """The indices of a loaded model's (default: the first's) feature edges at
@@ -282,7 +275,7 @@ class ViewState:
         sizes = [len(e.model.vertices) + len(e.model.edges) for e in entries]
         total, done = sum(sizes), 0
         for entry, size in zip(entries, sizes, strict=True):
-            model = self.rotation.apply(self._placed(entry.model), center)
+            model = self.shown(entry.model, center)
             key = self._key(entry, center)
             hit = old.get(key)
             if hit is not None and hit[0] is entry.model:      # not a new one at an old id
