@@ -117,7 +117,7 @@ def parse_args(argv) -> argparse.Namespace:
             light = tuple(float(c) for c in args.light.split(","))
             if len(light) != 3:
                 raise ValueError(f"three numbers X,Y,Z, got {len(light)}")
-            dc.render_squares(dc.Model([], []), n=1, light=light)     # the core's check
+            dc.lamp_direction(light)                     # the core's check
         except ValueError as e:
             raise UsageError(f"--light {args.light}: {e}") from None
         args.light = light

@@ -453,8 +453,7 @@ class Controller:
         (finite, not zero: the core's check).  False when refused."""
         try:
             light = tuple(float(c) for c in light)
-            dc.render_squares(dc.Model(np.zeros((0, 3)), np.zeros((0, 2), int)), n=1,
-                              light=light)
+            dc.lamp_direction(light)                 # the core's check
         except (TypeError, ValueError) as e:
             self._announce(Refusal(None, str(e), f"Lamp not changed: {e}", 10000))
             return False

@@ -290,9 +290,8 @@ class ViewState:
         if self.squares:
             self._make_squares(shown, progress)
         d = dc.composite(parts)
-        if self.halo:
-            made = self.halo_made
-            self.halo_made = made if made and made[0] is d else (d, dc.Halo(d))
+        if self.halo:       # a copy starts without a plan: it is for this drawing
+            self.halo_made = (d, dc.Halo(d))
         b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
         if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
             # the core promises finite output; never let a NaN reach the screen

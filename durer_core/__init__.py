@@ -29,7 +29,15 @@ from .progress import Cancelled
 from .render import PRECISIONS, STRATEGIES, render
 from .room import ROOM_PARTS, Room, default_strings, room, strings_for
 from .rotation import Rotation
-from .squares import DEFAULT_LIGHT, MAX_SQUARES, NO_FACES_MESSAGE, Squares, render_squares, square_ray
+from .squares import (
+                    DEFAULT_LIGHT,
+                    MAX_SQUARES,
+                    NO_FACES_MESSAGE,
+                    Squares,
+                    lamp_direction,
+                    render_squares,
+                    square_ray,
+)
 from .view import View, picture_to_plane
 
 __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
@@ -41,5 +49,5 @@ __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "look_at", "picture_to_plane", "ROOM_PARTS", "Room", "room", "default_strings",
            "strings_for", "Observer", "RoomDrawing", "render_room", "render_strings",
            "MarkCount", "mark_count", "move_step",
-           "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares", "square_ray",
+           "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares", "square_ray", "lamp_direction",
            "DEFAULT_LIGHT"]

@@ -79,7 +79,7 @@ def render_squares(models, view: View | None = None, n: int = 100, light=DEFAULT
     lowest (model index, face index) wins.
     """
     n = _squares(n)
-    lamp = _light(light)
+    lamp = lamp_direction(light)
     ambient = _ambient(ambient)
     scene = [models] if isinstance(models, Model) else list(models)
     for k, m in enumerate(scene):
@@ -162,7 +162,9 @@ def _squares(n) -> int:
     return int(n)
 
 
-def _light(light) -> np.ndarray:
+def lamp_direction(light) -> np.ndarray:
+    """(3,) float64: the unit vector toward the lamp `light` (3 finite numbers, not
+    all 0); a ValueError that says what is wrong otherwise."""
     try:
         a = np.asarray(light, dtype=np.float64)
     except (TypeError, ValueError):
