@@ -58,6 +58,7 @@ class FrameClock:
         self.last_s = 0.0
         self.pending: tuple[float, float] | None = None
         self._busy = False
+        self._drawn_since_busy = False
 
     def before_render(self, precision: str) -> None:
         """A render starts: slow ones (as the last was, or exact) get the busy cursor."""
@@ -68,11 +69,15 @@ class FrameClock:
         """The canvas holds the new drawing; its repaint comes later (painted)."""
         self.last_s = render_s + update_s
         self.pending = (render_s, update_s)
+        self._drawn_since_busy = True
 
     def painted(self, paint_s: float) -> tuple[float, float] | None:
         """The first repaint after a change: (render_s, update_s + paint_s), the whole
-        cost, once; None for any other repaint."""
-        self.end_busy()
+        cost, once; None for any other repaint.  The busy cursor ends at the first
+        repaint after the slow change is drawn, not at one of the old frame (the
+        worker's progress loop repaints while the render runs)."""
+        if self._drawn_since_busy:
+            self.end_busy()
         if self.pending is None:
             return None
         render_s, update_s = self.pending
@@ -86,6 +91,7 @@ class FrameClock:
     def _begin_busy(self) -> None:
         if not self._busy:
             self._busy = True
+            self._drawn_since_busy = False
             QApplication.setOverrideCursor(QCursor(Qt.CursorShape.WaitCursor))
             QTimer.singleShot(BUSY_TIMEOUT_MS, self.end_busy)
 

@@ -188,6 +188,21 @@ def test_exact_renders_show_a_busy_cursor(qtbot, monkeypatch):
     qtbot.waitUntil(lambda: calls == [Qt.CursorShape.WaitCursor, "restore"], timeout=3000)
 
 
+def test_a_repaint_of_the_old_frame_does_not_end_the_busy_cursor(qtbot, monkeypatch):
+    # the worker's progress loop repaints the old picture while the exact render runs:
+    # under load that repaint came first and took the cursor away (a flaky test above)
+    w = make(qtbot)
+    calls = []
+    monkeypatch.setattr("app.play.QApplication.setOverrideCursor",
+                        lambda c: calls.append(c.shape()))
+    monkeypatch.setattr("app.play.QApplication.restoreOverrideCursor",
+                        lambda: calls.append("restore"))
+    w.signals.rendering.connect(lambda r: w.paper.painted.emit(0.01))
+    w.controls.precision_actions["exact"].trigger()
+    assert calls == [Qt.CursorShape.WaitCursor]
+    qtbot.waitUntil(lambda: calls == [Qt.CursorShape.WaitCursor, "restore"], timeout=3000)
+
+
 def test_draw_time_includes_painting_the_canvas(qtbot):
     w = make(qtbot)
     w.rotate_step(+1)
