@@ -31,13 +31,13 @@ from .room import ROOM_PARTS, Room, default_strings, room, strings_for
 from .rotation import Rotation
 from .squares import (
                     DEFAULT_LIGHT,
-                    MAX_SQUARES,
                     NO_FACES_MESSAGE,
                     Squares,
                     lamp_direction,
                     render_squares,
                     square_ray,
 )
+from .validate import MAX_SQUARES, validate_feature_angle, validate_light, validate_square_count
 from .view import View, picture_to_plane
 
 __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
@@ -50,4 +50,4 @@ __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "strings_for", "Observer", "RoomDrawing", "render_room", "render_strings",
            "MarkCount", "mark_count", "move_step",
            "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares", "square_ray", "lamp_direction",
-           "DEFAULT_LIGHT"]
+           "DEFAULT_LIGHT", "validate_feature_angle", "validate_light", "validate_square_count"]

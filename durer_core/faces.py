@@ -16,6 +16,7 @@ from fractions import Fraction
 import numpy as np
 
 from .model import Model
+from .validate import validate_feature_angle
 
 
 class _Runs:
@@ -155,14 +156,7 @@ def _sides_of_edges(model: Model, r: _Runs):
 
 def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
     """Ascending indices of the edges feature_edges keeps (see there)."""
-    try:
-        a = float(angle)
-    except (TypeError, ValueError):
-        raise ValueError(f"the feature angle must be a number of degrees, got {angle!r}") \
-            from None
-    if not (math.isfinite(a) and 0 <= a < 180):
-        raise ValueError(f"the feature angle must be at least 0 and less than 180 "
-                         f"degrees, got {angle!r}")
+    a = validate_feature_angle(angle)
     m = len(model.edges)
     if not model.faces or not m:
         return np.arange(m, dtype=np.int64)

@@ -37,6 +37,19 @@ class Rotation:
         key = (plane, float(angle))
         self._counts[key] = self._counts.get(key, 0) + count
 
+    def steps(self) -> tuple:
+        """The steps taken, ((plane, angle), count) each, as from_steps takes them."""
+        return tuple(self._counts.items())
+
+    @classmethod
+    def from_steps(cls, matrix, steps=()) -> "Rotation":
+        """A Rotation whose matrix is `matrix` (3, 3) and whose steps are `steps`
+        (as steps() gives them): a snapshot made live again."""
+        r = cls()
+        r.matrix = np.array(matrix, dtype=np.float64)
+        r._counts = {(str(p), float(a)): int(n) for (p, a), n in steps}
+        return r
+
     def total(self, plane: str) -> float:
         """The sum of the angles stepped in `plane`, in radians."""
         return float(sum(a * n for (p, a), n in self._counts.items() if p == plane))

@@ -10,7 +10,6 @@ point looks.
 from __future__ import annotations
 
 import math
-import numbers
 from dataclasses import dataclass
 
 import numpy as np
@@ -19,12 +18,11 @@ from .model import Model
 from .progress import report
 from .raycast import Rays, cast
 from .triangulate import FaceTable, newell, triangulate
+from .validate import validate_light, validate_square_count
 from .view import View
 
 #: What to tell someone who asks for squares of a scene without faces.
 NO_FACES_MESSAGE = "the graph-paper method needs faces; this model has none"
-#: The most squares along a side (2000 x 2000 rays; the window offers up to 1000).
-MAX_SQUARES = 2000
 #: The default lamp, in the eye's coordinates: above the eye and behind it.
 DEFAULT_LIGHT = (0.3, 0.6, -1.0)
 
@@ -78,7 +76,7 @@ def render_squares(models, view: View | None = None, n: int = 100, light=DEFAULT
     every face that has it), and of hits at the same float64 depth the one with the
     lowest (model index, face index) wins.
     """
-    n = _squares(n)
+    n = validate_square_count(n)
     lamp = lamp_direction(light)
     ambient = _ambient(ambient)
     scene = [models] if isinstance(models, Model) else list(models)
@@ -154,25 +152,10 @@ def _fill(scene, tables, verts, corners, model_of, face_of, t, tri, xs, ys, k, n
     return Squares(*arrays, n=n, scale=float(scale), has_faces=has_faces)
 
 
-def _squares(n) -> int:
-    if isinstance(n, (bool, np.bool_)) or not isinstance(n, numbers.Integral) \
-            or not 1 <= int(n) <= MAX_SQUARES:
-        raise ValueError(f"the number of squares must be a whole number from 1 to "
-                         f"{MAX_SQUARES}, got {n!r}")
-    return int(n)
-
-
 def lamp_direction(light) -> np.ndarray:
     """(3,) float64: the unit vector toward the lamp `light` (3 finite numbers, not
-    all 0); a ValueError that says what is wrong otherwise."""
-    try:
-        a = np.asarray(light, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise ValueError(f"the light must be 3 numbers, got {light!r}") from None
-    if a.shape != (3,) or not np.isfinite(a).all():
-        raise ValueError(f"the light must be 3 finite numbers, got {light!r}")
-    if not a.any():
-        raise ValueError("the light must not be (0, 0, 0): it gives no direction")
+    all 0, as validate_light checks); a ValueError that says what is wrong otherwise."""
+    a = validate_light(light)
     a = a / np.abs(a).max()                    # no overflow in the norm
     return a / np.linalg.norm(a)
 

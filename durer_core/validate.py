@@ -1,0 +1,52 @@
+"""The checks of what a user gives the core: a feature angle, a lamp, a number of
+squares.  Each returns the value as the core uses it or raises a ValueError that says
+what is wrong; the core's own functions (feature_edges, render_squares) call them, and
+so do the app's controller, dialogs and command line, so that one rule is said one way.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+
+import numpy as np
+
+#: The most squares along a side (2000 x 2000 rays; the window offers up to 1000).
+MAX_SQUARES = 2000
+
+
+def validate_feature_angle(angle) -> float:
+    """The feature angle in degrees as a float: a finite number, 0 <= angle < 180."""
+    try:
+        a = float(angle)
+    except (TypeError, ValueError):
+        raise ValueError(f"the feature angle must be a number of degrees, got {angle!r}") \
+            from None
+    if not (math.isfinite(a) and 0 <= a < 180):
+        raise ValueError(f"the feature angle must be at least 0 and less than 180 "
+                         f"degrees, got {angle!r}")
+    return a
+
+
+def validate_light(light) -> np.ndarray:
+    """(3,) float64: `light`, the direction toward the lamp, checked: 3 finite
+    numbers, not all 0 (its length does not matter)."""
+    try:
+        a = np.array(light, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise ValueError(f"the light must be 3 numbers, got {light!r}") from None
+    if a.shape != (3,) or not np.isfinite(a).all():
+        raise ValueError(f"the light must be 3 finite numbers, got {light!r}")
+    if not a.any():
+        raise ValueError("the light must not be (0, 0, 0): it gives no direction")
+    return a
+
+
+def validate_square_count(n) -> int:
+    """n, the squares along a side, as an int: a whole number (not a bool, not a
+    float) from 1 to MAX_SQUARES."""
+    if isinstance(n, (bool, np.bool_)) or not isinstance(n, numbers.Integral) \
+            or not 1 <= int(n) <= MAX_SQUARES:
+        raise ValueError(f"the number of squares must be a whole number from 1 to "
+                         f"{MAX_SQUARES}, got {n!r}")
+    return int(n)
