@@ -18,7 +18,8 @@ from PySide6.QtWidgets import QComboBox, QLabel, QMainWindow, QMenu, QStyle, QTo
 
 import durer_core as dc
 
-from .controller import STYLE_NAMES, STYLES, Controller
+from . import options as opts
+from .controller import Controller
 from .icons import standard_icon, turn_icon
 from .stepbox import MIN_STEP, StepBox
 
@@ -41,18 +42,33 @@ TURN = {
 
 
 #: Help > Keyboard shortcuts: the README's table (section "Keyboard"), row by row;
-#: tests/app/test_window_issue10.py checks the two say the same.
-KEYBOARD = (
-    ("Ctrl+O", "Open model…", "R / Shift+R", "Rotate +step / −step"),
-    ("F5", "Reload", "Space", "Play / Pause"),
-    ("Ctrl+Shift+O", "Add model…", "H", "Haloed lines"),
-    ("", "", "G", "Graph-paper method"),
-    ("Ctrl+Shift+S", "Save model as…", "Ctrl+R", "Reset rotation"),
-    ("Ctrl+E", "Export picture…", "Ctrl+F", "Frame model"),
-    ("Ctrl+0", "Fit", "Ctrl+Shift+W", "Window and planes…"),
-    ("Ctrl+1", "True scale", "D / S", "Show dots / Show segments"),
-    ("Ctrl++ (or Ctrl+=) / Ctrl+−", "Zoom in / out", "Ctrl+Q", "Quit"),
+#: tests/app/test_window_issue10.py checks the two say the same.  The options' keys
+#: and names come from their rows (app/options.py); a row with a shortcut that is not
+#: placed here gets a line of its own at the end.
+_LAYOUT = (
+    (("Ctrl+O", "Open model…"), ("R / Shift+R", "Rotate +step / −step")),
+    (("F5", "Reload"), ("Space", "Play / Pause")),
+    (("Ctrl+Shift+O", "Add model…"), ("halo",)),
+    (("", ""), ("squares",)),
+    (("Ctrl+Shift+S", "Save model as…"), ("Ctrl+R", "Reset rotation")),
+    (("Ctrl+E", "Export picture…"), ("Ctrl+F", "Frame model")),
+    (("Ctrl+0", "Fit"), ("Ctrl+Shift+W", "Window and planes…")),
+    (("Ctrl+1", "True scale"), ("dots", "segments")),
+    (("Ctrl++ (or Ctrl+=) / Ctrl+−", "Zoom in / out"), ("Ctrl+Q", "Quit")),
 )
+
+
+def _keyboard() -> tuple:
+    def cell(c):
+        return opts.keyboard_cell(*c) if c[0] in opts.BY_KEY else c
+    rows = [(*cell(left), *cell(right)) for left, right in _LAYOUT]
+    placed = {k for row in _LAYOUT for c in row for k in c if k in opts.BY_KEY}
+    rest = [o.key for o in opts.OPTIONS if o.shortcut and o.key not in placed]
+    rows += [("", "", *opts.keyboard_cell(k)) for k in rest]
+    return tuple(rows)
+
+
+KEYBOARD = _keyboard()
 
 
 def keyboard_html() -> str:
@@ -83,14 +99,12 @@ class Intents(Protocol):
     def fit(self) -> None: ...
     def true_scale(self) -> None: ...
     def zoom_by(self, factor: float) -> None: ...
-    def set_option(self, name: str, on: bool) -> None: ...
-    def set_style(self, name: str) -> None: ...
+    def set_option(self, name: str, value) -> None: ...
     def feature_angle_dialog(self) -> None: ...
     def squares_dialog(self) -> None: ...
     def frame_model(self) -> bool: ...
     def set_keep_file_coordinates(self, keep: bool) -> bool: ...
     def view_dialog(self) -> None: ...
-    def set_precision(self, precision: str) -> bool: ...
     def rotate_step(self, sign: int = +1, count: int = 1) -> bool: ...
     def toggle_play(self) -> None: ...
     def reset_rotation(self) -> bool: ...
@@ -98,7 +112,6 @@ class Intents(Protocol):
     def set_step(self, radians: float) -> None: ...
     def about(self) -> None: ...
     def shortcuts_help(self) -> None: ...
-    def set_room_shown(self, on: bool) -> None: ...
     def reset_observer(self) -> None: ...
     def reset_position(self) -> bool: ...
     def say(self, message: str) -> None: ...
@@ -167,29 +180,7 @@ class Controls:
             + [QKeySequence("Ctrl+=")])
         self.zoom_out_action = self._action("Zoom &out", lambda: i.zoom_by(0.8),
                                             QKeySequence.StandardKey.ZoomOut)
-        self.dots_action = self._action("Show &dots", lambda on: i.set_option("dots", on),
-                                        "D", "Show the projected vertices", checkable=True)
-        self.segments_action = self._action("Show &segments",
-                                            lambda on: i.set_option("segments", on), "S",
-                                            "Show the projected edges", checkable=True)
-        self.cull_action = self._action("&Cull back faces",
-                                        lambda on: i.set_option("cull", on), None,
-                                        "Draw only the faces that face the eye "
-                                        "(Exercise 3.3)", checkable=True)
-        self.features_action = self._action("&Feature edges only",
-                                            lambda on: i.set_option("features", on), None,
-                                            "Hide the edges between two coplanar faces "
-                                            "(a triangulation's diagonals)", checkable=True)
-        self.halo_action = self._action("&Haloed lines", lambda on: i.set_option("halo", on),
-                                        "H", "Draw far to near, each segment with a halo "
-                                        "of paper, so nearer lines hide farther ones "
-                                        "(Exercise 3.4)", checkable=True)
-        self.squares_action = self._action("&Graph-paper method",
-                                           lambda on: i.set_option("squares", on), "G",
-                                           "Dürer's second method: a string from the eye "
-                                           "through each square's centre, and the square "
-                                           "shaded as bright as what it touches looks",
-                                           checkable=True)
+        self._make_option_actions()
         self.squares_n_action = self._action("Graph-paper s&quares…", i.squares_dialog, None,
                                              "How many squares along the picture's side "
                                              "the graph-paper method fills")
@@ -207,26 +198,6 @@ class Controls:
                                         "Ctrl+Shift+W",
                                         "Edit the window, the near and far planes and the "
                                         "picture's size")
-        self.style_actions: dict[str, QAction] = {}
-        group = QActionGroup(self._window)
-        for name in STYLES:
-            a = QAction(STYLE_NAMES[name], self._window, checkable=True)
-            a.triggered.connect(lambda _on=False, name=name: i.set_style(name))
-            group.addAction(a)
-            self.style_actions[name] = a
-        self.precision_actions: dict[str, QAction] = {}
-        group = QActionGroup(self._window)
-        for p in dc.PRECISIONS:
-            # triggered, not toggled: it comes once the group has moved the tick, so
-            # a refusal can put the tick back (show) cleanly
-            a = QAction(p, self._window, checkable=True)
-            a.setToolTip(f"Render in {p}")
-            a.setStatusTip(a.toolTip())
-            a.triggered.connect(lambda _on=False, p=p: i.set_precision(p))
-            self._window.addAction(a)
-            group.addAction(a)
-            self.precision_actions[p] = a
-
         self.rotate_plus_action = self._action("Rotate +step", lambda: i.rotate_step(+1),
                                                "R")
         self.rotate_minus_action = self._action("Rotate −step", lambda: i.rotate_step(-1),
@@ -239,10 +210,6 @@ class Controls:
                                         sp.SP_MediaPlay)
         self.reset_rotation_action = self._action("Reset rotation", i.reset_rotation,
                                                   "Ctrl+R", "Return to the loaded pose")
-        self.room_action = self._action("Show the &room", i.set_room_shown, None,
-                                        "Beside the picture, the apparatus seen from "
-                                        "outside: the eye, the frame, the models and the "
-                                        "strings (Figures 3.3, 3.7(a))", checkable=True)
         self.reset_observer_action = self._action("Reset &observer", i.reset_observer, None,
                                                   "Look at the room from Figure 3.7(a)'s "
                                                   "pose again")
@@ -252,6 +219,52 @@ class Controls:
         self.about_action = self._action("&About Dürer", i.about)
         self.shortcuts_action = self._action("&Keyboard shortcuts", i.shortcuts_help,
                                              tip="The keys of every command")
+
+    def _make_option_actions(self) -> None:
+        """One action per toggle of the table (self.KEY_action, checkable) and one
+        group per choice (self.KEY_actions, value -> action), each wired to
+        intents.set_option(key, value)."""
+        self.option_actions: dict[str, QAction] = {}
+        self.choice_actions: dict[str, dict[str, QAction]] = {}
+        for row in opts.OPTIONS:
+            if not row.is_choice:
+                a = self._action(row.text, lambda on, k=row.key: self._intents.set_option(k, on),
+                                 row.shortcut, row.tip, checkable=True)
+                self.option_actions[row.key] = a
+                setattr(self, f"{row.key}_action", a)
+                continue
+            group = QActionGroup(self._window)
+            actions: dict[str, QAction] = {}
+            tips = row.value_tips or ("",) * len(row.values)
+            for value, name, tip in zip(row.values, row.menu_names(), tips, strict=True):
+                # triggered, not toggled: it comes once the group has moved the tick,
+                # so a refusal can put the tick back (show) cleanly
+                a = QAction(name, self._window, checkable=True)
+                if tip:
+                    a.setToolTip(tip)
+                    a.setStatusTip(tip)
+                a.triggered.connect(
+                    lambda _on=False, k=row.key, v=value: self._intents.set_option(k, v))
+                self._window.addAction(a)
+                group.addAction(a)
+                actions[value] = a
+            self.choice_actions[row.key] = actions
+            setattr(self, f"{row.key}_actions", actions)
+
+    def _add_options(self, menu: QMenu, section: str, after: dict) -> None:
+        """The table's rows of `section`, in its order: a toggle's action, a choice's
+        submenu; `after[key]`: the actions that follow a row (Feature angle…)."""
+        for row in opts.OPTIONS:
+            if row.section != section:
+                continue
+            if row.is_choice:
+                sub = menu.addMenu(row.text)
+                for a in self.choice_actions[row.key].values():
+                    sub.addAction(a)
+            else:
+                menu.addAction(self.option_actions[row.key])
+            for a in after.get(row.key, ()):
+                menu.addAction(a)
 
     def _make_menus(self) -> None:
         mb = self._window.menuBar()
@@ -276,29 +289,17 @@ class Controls:
         for a in (self.fit_action, self.true_scale_action, self.zoom_in_action,
                   self.zoom_out_action):
             m.addAction(a)
+        after = {"features": [self.feature_angle_action], "squares": [self.squares_n_action],
+                 "room": [self.reset_observer_action, self.reset_position_action]}
         m.addSeparator()
-        m.addAction(self.dots_action)
-        m.addAction(self.segments_action)
-        m.addAction(self.cull_action)
-        m.addAction(self.features_action)
-        m.addAction(self.feature_angle_action)
-        m.addAction(self.halo_action)
-        m.addAction(self.squares_action)
-        m.addAction(self.squares_n_action)
-        sm = m.addMenu("Drawing s&tyle")
-        for a in self.style_actions.values():
-            sm.addAction(a)
+        self._add_options(m, "look", after)
         m.addSeparator()
         m.addAction(self.frame_action)
         m.addAction(self.keep_coords_action)
         m.addAction(self.view_action)
-        pm = m.addMenu("&Precision")
-        for a in self.precision_actions.values():
-            pm.addAction(a)
+        self._add_options(m, "view", after)
         m.addSeparator()
-        m.addAction(self.room_action)
-        m.addAction(self.reset_observer_action)
-        m.addAction(self.reset_position_action)
+        self._add_options(m, "room", after)
 
         m = mb.addMenu("&Rotate")
         for a in (self.rotate_plus_action, self.rotate_minus_action, self.play_action,
@@ -367,20 +368,16 @@ class Controls:
         """Make every control say what `controller` holds (and whether the window shows
         the room).  Signals are blocked while a box or a tick is set, so nothing is
         asked of the controller again."""
-        _set_checked(self.room_action, room_shown)
+        options = controller.options
+        for key, a in self.option_actions.items():
+            _set_checked(a, options[key])
+        for key, actions in self.choice_actions.items():
+            _tick_one(actions, options[key])
         self.reset_observer_action.setEnabled(room_shown)
         self.reset_position_action.setEnabled(bool(controller.state.moved.any()))
-        _tick_one(self.precision_actions, controller.state.precision)
         _tick_one(self.plane_menu_actions, controller.plane)
         _set_checked(self.keep_coords_action, controller.keep_file_coordinates)
-        _set_checked(self.dots_action, controller.options["dots"])
-        _set_checked(self.segments_action, controller.options["segments"])
-        _set_checked(self.cull_action, controller.options["cull"])
-        _set_checked(self.features_action, controller.options["features"])
-        _set_checked(self.halo_action, controller.options["halo"])
-        _set_checked(self.squares_action, controller.options["squares"])
         self._show_scene(controller.state.names)
-        _tick_one(self.style_actions, controller.style)
         if self.plane_box.currentText() != controller.plane:
             self.plane_box.blockSignals(True)
             self.plane_box.setCurrentText(controller.plane)

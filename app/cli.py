@@ -1,10 +1,13 @@
 """The command line: durer (or python main.py) [MODEL] [--plane P] [--rotate N]
 [--precision P] [--snapshot FILE [--room]] [--export-json FILE].
 
-Exit status 0 on success; 2 for a bad model file, a missing or unreadable file, an
-unwritable output or bad arguments, each with one line on stderr and no traceback.
-Qt is imported only when a window or a snapshot is needed: --export-json is the
-core alone and never creates a QApplication.
+The display options' flags come from their rows (app/options.py).  Everything goes
+through the controller, as the window's commands do: open, add, set_option, ...,
+applied once in one batch (Controller.batch: one render); a refusal is one line on
+stderr.  Exit status 0 on success; 2 for a bad model file, a missing or unreadable
+file, an unwritable output or bad arguments, each with one line on stderr and no
+traceback.  Qt is imported only when a window or a snapshot is needed: --export-json
+is the core alone and never creates a QApplication.
 """
 
 from __future__ import annotations
@@ -16,10 +19,10 @@ import sys
 
 import durer_core as dc
 
-from .controller import NO_FACES, STYLES, Controller
+from . import options as opts
+from .controller import NO_FACES, Controller, Refusal
 from .formats import PICTURE_SUFFIXES, suffix_list
-from .messages import describe_file_error
-from .viewstate import DEFAULT_STEP, LOAD_ERRORS, Entry, ViewState, drawing_to_json
+from .viewstate import DEFAULT_STEP, drawing_to_json
 
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
@@ -48,10 +51,17 @@ def invoked_as() -> str:
     return "python main.py" if not name or name.endswith(".py") or name == "-c" else name
 
 
+#: The rows (app/options.py) shown as `--hide KEY`: the toggles on by default.
+HIDE = tuple(o.key for o in opts.OPTIONS if o.flag == "--hide")
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = _Parser(prog=invoked_as(),
                 description="The Dürer renderer's test bed (CGPP 3e, chapter 3). With no "
-                            "MODEL it shows the book's cube.")
+                            "MODEL it shows the book's cube.",
+                epilog="In the window, the options given here win over your saved "
+                       "preferences for this run and are not saved; --snapshot and "
+                       "--export-json ignore the saved preferences.")
     p.add_argument("model", nargs="?", metavar="MODEL",
                    help="a model file (.durer, .txt, .obj, .off, .ply)")
     # None, not "xy": the window then keeps the plane the user left it in
@@ -60,38 +70,24 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--rotate", type=int, default=0, metavar="N",
                    help=f"apply N steps of {DEFAULT_STEP} rad (negative turns back), "
                         "exactly as N clicks of Rotate would")
-    p.add_argument("--precision", choices=dc.PRECISIONS, default="float64",
-                   help="the renderer's arithmetic (default float64)")
-    p.add_argument("--cull-back-faces", action="store_true",
-                   help="draw only the faces that face the eye (Exercise 3.3)")
-    p.add_argument("--feature-edges", action="store_true",
-                   help="hide the edges between two faces coplanar within the feature "
-                        "angle")
-    p.add_argument("--feature-angle", type=float, default=None, metavar="DEG",
-                   help="the feature angle in degrees, 0 <= DEG < 180 (default 1); "
-                        "implies --feature-edges")
     p.add_argument("--add", action="append", default=[], metavar="MODEL",
                    help="add another model file to the scene (repeatable), moved like the "
                         "first so that the files' relative positions hold")
-    p.add_argument("--halo", action="store_true",
-                   help="haloed lines: nearer segments hide the farther ones they cross "
-                        "(Exercise 3.4)")
-    p.add_argument("--style", choices=STYLES, default="auto",
-                   help="how dots and segments are drawn: the book's look, the light one "
-                        "of big models, or auto (by size; the default)")
-    p.add_argument("--squares", type=int, default=None, metavar="N",
-                   help="Dürer's second method: fill N x N squares of the picture, each as "
-                        "bright as what the string through its centre touches (needs "
-                        "faces); with --snapshot, --export-json or in the window")
-    p.add_argument("--light", default=None, metavar="X,Y,Z",
-                   help="the graph-paper method's lamp: the direction toward it in the "
-                        "eye's coordinates (default 0.3,0.6,-1: above and behind the eye)")
-    p.add_argument("--hide", action="append", default=[], choices=("dots", "segments"),
-                   help="leave the dots or the segments out of the picture (View ▸ Show "
-                        "dots / Show segments; repeatable), e.g. to see the squares alone")
-    p.add_argument("--room", action="store_true",
-                   help="with --snapshot: show the room beside the picture (the apparatus "
-                        "seen from outside, from the default observer)")
+    # the table's flags: None when not given (the saved preference or the default then)
+    for row in opts.OPTIONS:
+        if row.flag is None or row.flag == "--hide":
+            continue
+        if row.is_choice:
+            p.add_argument(row.flag, choices=row.values, default=None, help=row.help)
+        else:
+            p.add_argument(row.flag, action="store_true", default=None, help=row.help)
+    labels = " / ".join(opts.BY_KEY[k].label for k in HIDE)
+    p.add_argument("--hide", action="append", default=[], choices=HIDE,
+                   help=f"leave the {' or the '.join(HIDE)} out of the picture (View ▸ "
+                        f"{labels}; repeatable), e.g. to see the squares alone")
+    for setting in opts.SETTINGS:
+        p.add_argument(setting.flag, default=None, metavar=setting.metavar,
+                       help=setting.help)
     out = p.add_mutually_exclusive_group()
     out.add_argument("--snapshot", metavar="FILE",
                      help="render the window (1200x900 px, fitted) offscreen to FILE "
@@ -102,98 +98,104 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+def _dest(flag: str) -> str:
+    return flag.lstrip("-").replace("-", "_")
+
+
 def parse_args(argv) -> argparse.Namespace:
+    """The arguments, each checked as the controller would (the table's rows, the
+    core's dc.validate_*): a settings' value is replaced by what it means."""
     args = build_parser().parse_args(argv)
     if args.snapshot is not None:
         suffix = os.path.splitext(args.snapshot)[1].lower()
         if suffix not in PICTURE_SUFFIXES:
             raise UsageError(f"--snapshot {args.snapshot}: the file must end in "
                              f"{suffix_list()}")
-    if args.squares is not None and not 1 <= args.squares <= dc.MAX_SQUARES:
-        raise UsageError(f"--squares {args.squares}: the number of squares along a side must "
-                         f"be from 1 to {dc.MAX_SQUARES}")
-    if args.light is not None:
-        try:
-            light = tuple(float(c) for c in args.light.split(","))
-            if len(light) != 3:
-                raise ValueError(f"three numbers X,Y,Z, got {len(light)}")
-            dc.lamp_direction(light)                     # the core's check
-        except ValueError as e:
-            raise UsageError(f"--light {args.light}: {e}") from None
-        args.light = light
+    for setting in opts.SETTINGS:
+        text = getattr(args, _dest(setting.flag))
+        if text is not None:
+            try:
+                setattr(args, _dest(setting.flag), setting.parse(text))
+            except ValueError as e:
+                raise UsageError(f"{setting.flag} {text}: {e}") from None
     if args.room and args.snapshot is None:
         # the window has View > Show the room; on the command line it only says how
         # the snapshot looks
         raise UsageError("--room needs --snapshot FILE (in the window: View ▸ Show the room)")
-    if args.feature_angle is not None:
-        try:
-            dc.feature_edge_indices(dc.cube(), args.feature_angle)   # the core's check
-        except ValueError as e:
-            raise UsageError(f"--feature-angle {args.feature_angle:g}: {e}") from None
     if abs(args.rotate) > MAX_ROTATE:
         raise UsageError(f"--rotate {args.rotate}: at most {MAX_ROTATE:,} steps either way")
     return args
 
 
-def build_controller(args, keep_file_coordinates: bool = False) -> Controller:
-    """What the window would start with: the model (or the cube), placed, turned by
-    --rotate in --plane (as that many clicks), in --precision, rendered once.  A model
-    the core cannot draw fails here, before any window."""
-    who = args.model or "cube"
-    angle = args.feature_angle
-    state = ViewState(precision=args.precision, cull=args.cull_back_faces,
-                      features=args.feature_edges or angle is not None,
-                      feature_angle=1.0 if angle is None else angle)
-    if args.model:
-        try:
-            state.loaded, notes = dc.load_model_with_notes(args.model)
-        except LOAD_ERRORS as e:
-            raise Failure(describe_file_error(args.model, e)) from None
-        state.path, state.notes = os.path.abspath(args.model), tuple(notes)
-        for note in notes:
+def given_options(args) -> dict:
+    """{key: value} of the table's options and numbers the arguments set (a number's
+    flag also turns its option on: --squares N is the graph-paper method)."""
+    given = {}
+    for setting in opts.SETTINGS:
+        value = getattr(args, _dest(setting.flag))
+        if value is not None:
+            given[setting.key] = value
+    for row in opts.OPTIONS:
+        if row.flag == "--hide":
+            if row.key in args.hide:
+                given[row.key] = False
+        elif row.flag is not None and getattr(args, _dest(row.flag)) is not None:
+            given[row.key] = getattr(args, _dest(row.flag))
+    for setting in opts.SETTINGS:
+        if setting.key in given and setting.implies:
+            given[setting.implies] = True
+    return given
+
+
+def build_controller(args, keep_file_coordinates: bool = False, choices=None,
+                     plane: str = "xy", step: float = DEFAULT_STEP) -> Controller:
+    """What the window would start with: `choices` (default: every option's default),
+    then the arguments as the window's commands, applied once with one render: the
+    model (or the cube) opened, --add's models added, the options set, turned by
+    --rotate in --plane (as that many clicks of DEFAULT_STEP).  A file that cannot be
+    read or a scene the core cannot draw fails here, before any window."""
+    c = Controller(keep_file_coordinates=keep_file_coordinates, choices=choices,
+                   plane=plane)
+    c.set_step(step)
+    refusals = []
+    c.subscribe(lambda e: isinstance(e, Refusal) and refusals.append(e))
+
+    def check(ok: bool, say) -> None:
+        if not ok:
+            raise Failure(say(refusals[-1].text))
+
+    with c.batch():
+        if args.model:
+            check(c.open(args.model), str)
+        for path in args.add:
+            check(c.add(path), str)
+        for key, value in given_options(args).items():
+            if key in opts.BY_KEY:
+                check(c.set_option(key, value),
+                      lambda t, k=key: f"{c.state.name}: --{k}: {t}")
+            else:
+                check(getattr(c, f"set_{key}")(value), str)
+        if args.plane:
+            c.set_plane(args.plane)
+        if args.rotate:
+            c.set_step(DEFAULT_STEP)
+            c.rotate(+1, args.rotate)
+            c.set_step(step)
+    if refusals and refusals[-1].render_failed:
+        r, who = refusals[-1], args.model or "cube"
+        if r.pose:
+            raise Failure(f"{who}: --rotate {args.rotate}: cannot rotate it that far: "
+                          f"{r.text}")
+        raise Failure(f"{who}: cannot draw it: {r.text}")
+    state = c.state
+    for entry in state.entries():
+        for note in entry.notes:
             print(f"{PROG}: note: {note}", file=sys.stderr)
-    added = []
-    for path in args.add:
-        try:
-            model, notes = dc.load_model_with_notes(path)
-        except LOAD_ERRORS as e:
-            raise Failure(describe_file_error(path, e)) from None
-        added.append(Entry(model, os.path.abspath(path), tuple(notes)))
-        for note in notes:
-            print(f"{PROG}: note: {note}", file=sys.stderr)
-    state.added = tuple(added)
-    if args.squares is not None:
-        if not state.has_faces():
-            raise Failure(f"{state.name}: --squares: {dc.NO_FACES_MESSAGE}")
-        state.squares, state.squares_n = True, args.squares
-    if args.light is not None:
-        state.light = args.light
-    if state.cull and not state.has_faces():
+    if c.choices.cull and not state.has_faces():
         print(f"{PROG}: note: {state.name}: {NO_FACES}", file=sys.stderr)
-    state.place(keep_file_coordinates)
     if state.place_error:
         print(f"{PROG}: note: {state.name} is drawn in its file's coordinates: "
               f"{state.place_error}", file=sys.stderr)
-    if args.rotate:
-        state.rotation.step(args.plane or "xy", DEFAULT_STEP, args.rotate)
-        center = state.center()
-        for entry in state.entries():
-            try:
-                state.shown(entry.model, center)
-            except ValueError as e:  # the core refuses to carry a vertex past 1e300
-                name = entry.path or entry.name
-                raise Failure(f"{name}: --rotate {args.rotate}: cannot rotate it that far: "
-                              f"{e}") from None
-    try:
-        c = Controller.from_state(state, keep_file_coordinates=keep_file_coordinates,
-                                  plane=args.plane or "xy")
-    except ValueError as e:
-        raise Failure(f"{who}: cannot draw it: {e}") from None
-    c.set_style(args.style)
-    if args.halo:
-        c.set_option("halo", True)
-    for name in args.hide:
-        c.set_option(name, False)
     return c
 
 
@@ -321,29 +323,16 @@ def run(args) -> int:
 
 def open_window(args):
     """The interactive window for `args` (a QApplication must exist): the user's
-    preferences apply, the model joins the recent files, and an exception nobody
-    caught becomes a message box."""
+    preferences, then the arguments (which win for this run and are not saved); the
+    model joins the recent files, and an exception nobody caught becomes a message
+    box."""
     from . import settings as prefs
     from .window import MainWindow, install_excepthook
-    controller = build_controller(
-        args, keep_file_coordinates=prefs.keep_file_coordinates())
+    start = prefs.read_start()
+    controller = build_controller(args, start.keep_file_coordinates, start.choices,
+                                  start.plane, start.step)
     install_excepthook()
-    window = MainWindow(controller)          # the remembered plane, step and toggles...
-    if args.plane:
-        window.set_plane(args.plane)         # ...but a --plane given now wins
-    c = window.controller                    # and so do the face options given now
-    if args.feature_angle is not None:
-        c.set_feature_angle(args.feature_angle)
-    if args.feature_edges or args.feature_angle is not None:
-        c.set_option("features", True)
-    if args.cull_back_faces:
-        c.set_option("cull", True)
-    if args.halo:
-        c.set_option("halo", True)
-    if args.squares is not None:         # the remembered number of squares gives way
-        c.set_squares_n(args.squares)
-    for name in args.hide:
-        c.set_option(name, False)
+    window = MainWindow(controller, restore=False, reset=start.reset)
     path = controller.state.path
     if path:
         prefs.add_recent_file(path)

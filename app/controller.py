@@ -2,10 +2,11 @@
 No Qt here (--export-json runs this without loading Qt, and the tests drive it with
 no window).
 
-It owns the ViewState (loaded model, file, placement, rotation, view, precision), the
-Rotate plane and step, the display options and the Picture on screen.  A command
-works on a copy of the state, renders it, and adopts it only if the core accepts it;
-then it announces, to every subscribed callback, one of:
+It owns the ViewState (loaded model, file, placement, rotation, view), the user's
+Choices (every display option and its numbers, app/options.py), the caches of the
+renders (app/rendering.py), the Rotate plane and step and the Picture on screen.  A
+command works on a copy of the state (or new Choices), renders it, and adopts it only
+if the core accepts it; then it announces, to every subscribed callback, one of:
 
     Rendering(precision)   a render is about to start (the window may show a busy cursor)
     Picture                the new picture, adopted
@@ -20,15 +21,17 @@ value sees a window that already shows the result.
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
+from contextlib import contextmanager
+from dataclasses import dataclass, replace
 from typing import Callable
-
-import numpy as np
 
 import durer_core as dc
 
+from . import options as opts
 from .messages import describe_file_error, format_offset
-from .viewstate import DEFAULT_STEP, LOAD_ERRORS, MAX_STEP, MIN_STEP, Entry, ViewState
+from .options import STYLES, Choices
+from .rendering import PoseError, render
+from .viewstate import DEFAULT_STEP, LOAD_ERRORS, MAX_STEP, MIN_STEP, Entry, Pose, ViewState
 
 #: A render of more edges than this, or any in exact precision, goes through the
 #: runner (the window's runs it on a worker thread, with a progress bar after 0.3 s).
@@ -44,25 +47,18 @@ def run_here(job, title: str = ""):
     return job(None)
 
 
-#: The display options set_option takes, and their defaults.  "cull" (Cull back
-#: faces) and "features" (Feature edges only) change the Drawing, so they re-render;
-#: "halo" (Haloed lines, Exercise 3.4) draws the same one otherwise, but its order is
-#: made with the render (seconds at 1e6 segments: on the worker, not in a paint).
-OPTIONS = {"dots": True, "segments": True, "cull": False, "features": False, "halo": False,
-           "squares": False}
-#: The options that are the ViewState's (rendered), not only the canvas's.
-RENDERED_OPTIONS = ("cull", "features", "squares", "halo")
+#: The display toggles and their defaults, and the ones that re-render (a view of
+#: app/options.py's table, which says what each one is).
+OPTIONS = {o.key: o.default for o in opts.OPTIONS if not o.is_choice}
+RENDERED_OPTIONS = tuple(o.key for o in opts.OPTIONS if o.renders and not o.is_choice)
 #: The graph-paper method casts rays for every face: past this many faces, on the
 #: runner (a worker with a progress dialog).
 SLOW_FACES = 100_000
 #: What culling says of a model without faces (status bar; stderr on the CLI).
 NO_FACES = "this model has no faces: culling changes nothing"
 
-#: How the canvas draws (app/layers.py): "auto" picks the book's look for small
-#: pictures and a light one (1 px lines, small dots) for big ones.
-STYLES = ("auto", "book", "light")
-STYLE_NAMES = {"auto": "Automatic (by size)", "book": "The book's (round dots, thick lines)",
-               "light": "Light (1 px lines, every dot)"}
+#: How the canvas draws (app/layers.py), the table's "style" row.
+STYLE_NAMES = dict(zip(STYLES, opts.BY_KEY["style"].menu_names(), strict=True))
 
 
 @dataclass(frozen=True)
@@ -92,16 +88,9 @@ class Picture:
     message: str = ""
     timeout_ms: int = 0
     notes: tuple = ()
-
-    @property
-    def squares(self):
-        """The graph-paper method's dc.Squares (View > Graph-paper method), or None."""
-        return self.state.squares_result()
-
-    @property
-    def halo(self):
-        """The dc.Halo of `drawing` (View > Haloed lines), or None."""
-        return self.state.halo_plan(self.drawing)
+    choices: Choices = Choices()
+    squares: object = None
+    halo: object = None
 
     @property
     def model(self) -> dc.Model:
@@ -117,12 +106,14 @@ class Refusal:
     """title      : a message box's title, with `text` in it; None when the status bar
                     is enough (a refused rotation, an unframeable model)
     status       : the status bar's message, for timeout_ms
-    render_failed: the core refused to draw (Play stops on it)"""
+    render_failed: the core refused to draw (Play stops on it)
+    pose         : what it refused is a pose past the coordinate limit"""
     title: str | None
     text: str
     status: str
     timeout_ms: int
     render_failed: bool = False
+    pose: bool = False
 
 
 @dataclass(frozen=True)
@@ -141,43 +132,33 @@ Event = Rendering | Picture | Refusal | Note | Changed
 
 class Controller:
     """model : the dc.Model to show first (the book's cube by default), from `path`
-    (None: no file).  It is placed as Open would place it.  Raises the core's
-    ValueError when it cannot be drawn in `precision`."""
+    (None: no file).  It is placed as Open would place it, and drawn with `choices`
+    (default: every option's default; `precision` overrides theirs).  Raises the
+    core's ValueError when it cannot be drawn."""
 
     def __init__(self, model: dc.Model | None = None, path: str | None = None, *,
-                 keep_file_coordinates: bool = False, precision: str = "float64"):
+                 keep_file_coordinates: bool = False, precision: str | None = None,
+                 choices: Choices | None = None, plane: str = "xy"):
+        choices = Choices() if choices is None else choices
+        if precision is not None:
+            choices = replace(choices, precision=_checked_precision(precision))
+        _checked_precision(choices.precision)
         state = ViewState(loaded=dc.cube() if model is None else model,
-                          path=None if path is None else os.path.abspath(path),
-                          precision=_checked_precision(precision))
+                          path=None if path is None else os.path.abspath(path))
         state.place(keep_file_coordinates)
-        self._start(state, keep_file_coordinates)
-
-    @classmethod
-    def from_state(cls, state: ViewState, *, keep_file_coordinates: bool = False,
-                   plane: str = "xy") -> "Controller":
-        """A controller showing `state` as it is (placed and turned already: the
-        command line's --rotate), rendered once.  Raises the core's ValueError."""
-        c = cls.__new__(cls)
-        c._start(state, keep_file_coordinates, plane)
-        return c
-
-    def _start(self, state: ViewState, keep_file_coordinates: bool, plane: str = "xy"):
-        _checked_precision(state.precision)
         self._listeners: list[Callable[[Event], None]] = []
         self.keep_file_coordinates = bool(keep_file_coordinates)
         self.plane = "xy"
         self.set_plane(plane)
         self.step = DEFAULT_STEP
-        # the canvas-only options; cull and features live in the ViewState they render
-        self._shown_options = {k: v for k, v in OPTIONS.items() if k not in RENDERED_OPTIONS}
-        self.style = "auto"
         #: runner(job, title) -> job(progress)'s result (or its exception, raised);
         #: the window installs one that keeps itself alive meanwhile (app/worker.py)
         self.runner = run_here
         self._adopted = 0              # how many states have been adopted, to spot a race
-        d, shown, render_s = state.render()
-        self.state = state
-        self.picture = _picture(state, d, shown, render_s)
+        self._batch: list | None = None
+        r = render(state, choices)
+        self.state, self.choices, self.caches = state, choices, r.caches
+        self.picture = _picture(state, choices, r)
 
     # -- listening ------------------------------------------------------------------
     def subscribe(self, listener: Callable[[Event], None]) -> None:
@@ -209,9 +190,8 @@ class Controller:
     def open(self, path: str) -> bool:
         """Load `path` and show it, placed, unrotated, in the view and precision in use.
         A file that cannot be read changes nothing."""
-        path = os.path.abspath(path)
-        read = self._read(path, "Opening", "open")
-        return read is not None and self.show_model(read[0], path, read[1])
+        read = self._read(path, "Opening", "open")      # said with the path as given
+        return read is not None and self.show_model(read[0], os.path.abspath(path), read[1])
 
     def _load(self, path: str, verb: str):
         return self.runner(lambda progress: dc.load_model_with_notes(path, progress),
@@ -232,13 +212,9 @@ class Controller:
     def show_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
         """Show `model` exactly as if it had been opened from `path` (None: no file),
         with the dc.FileNotes that reading it gave."""
-        # the view, the precision and the drawing options stay as the user set them
-        s = self.state
+        # the view stays as the user set it, and so do the Choices (not the state's)
         state = ViewState(loaded=model, path=None if path is None else os.path.abspath(path),
-                          view=s.view, precision=s.precision, notes=tuple(notes),
-                          cull=s.cull, features=s.features, feature_angle=s.feature_angle,
-                          squares=s.squares, squares_n=s.squares_n, light=s.light,
-                          halo=s.halo)
+                          view=self.state.view, notes=tuple(notes))
         state.place(self.keep_file_coordinates)
         what = f"Opened {os.path.basename(path)}" if path else f"Showing {state.name}"
         return self._adopt(state, *self._placement_message(state, what))
@@ -253,9 +229,8 @@ class Controller:
         """File > Add model: read `path` and add it to the scene, moved by the same
         offset as the first model (none with Keep file coordinates), so that the
         files' relative positions hold.  A file that cannot be read changes nothing."""
-        path = os.path.abspath(path)
         read = self._read(path, "Adding", "add")
-        return read is not None and self.add_model(read[0], path, read[1])
+        return read is not None and self.add_model(read[0], os.path.abspath(path), read[1])
 
     def add_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
         """Add `model` (from `path`, None: no file) to the scene, as add() would."""
@@ -381,115 +356,111 @@ class Controller:
     def set_precision(self, precision: str) -> bool:
         """Render in `precision`; a precision the model cannot be drawn in is refused
         with the core's message and the old one stays."""
-        precision = _checked_precision(precision)
-        if precision == self.state.precision:
-            return True
-        state = self.state.copy()
-        state.precision = precision
-        return self._adopt(state)
+        return self.set_option("precision", _checked_precision(precision))
 
     @property
-    def options(self) -> dict[str, bool]:
-        """Every display option (OPTIONS) as it stands: a copy, set them with set_option."""
-        return {**self._shown_options, "cull": self.state.cull,
-                "features": self.state.features, "squares": self.state.squares,
-                "halo": self.state.halo}
+    def options(self) -> dict:
+        """Every display option of the table (app/options.py) as it stands, a copy:
+        set them with set_option."""
+        return {o.key: getattr(self.choices, o.key) for o in opts.OPTIONS}
 
-    def set_option(self, name: str, on: bool) -> bool:
-        """A display option (OPTIONS): dots and segments are what the canvas shows of
-        the same Drawing; cull and features render a new one, adopted only if the
-        core accepts it.  False when refused."""
-        if name not in self.options:
-            raise ValueError(f"option must be one of {', '.join(self.options)}, got {name!r}")
-        if name in RENDERED_OPTIONS:
-            if getattr(self.state, name) == bool(on):
-                return True
-            state = self.state.copy()
-            setattr(state, name, bool(on))
-            message = ""
-            if name == "cull" and on and not state.has_faces():
-                message = NO_FACES
-            if name == "squares" and on and not state.has_faces():
-                # there is nothing for a string to touch: say so and leave it off
-                self._announce(Refusal(None, dc.NO_FACES_MESSAGE, _sentence(dc.NO_FACES_MESSAGE),
-                                       10000))
-                self._announce(Changed("options"))
-                return False
-            if not self._adopt(state, message, 10000 if message else 0):
-                self._announce(Changed("options"))       # the tick goes back
-                return False
+    @property
+    def style(self) -> str:
+        return self.choices.style
+
+    def set_option(self, name: str, value) -> bool:
+        """A display option of the table (app/options.py): a toggle (True/False) or a
+        choice (one of its values).  One that only the paint shows changes the
+        Choices and announces Changed("options"); one that changes the render (its
+        row's `renders`) is drawn and adopted only if the core accepts it.  False when
+        refused; ValueError for a name or value the table does not have."""
+        row = opts.BY_KEY.get(name)
+        if row is None:
+            raise ValueError(f"option must be one of {', '.join(opts.BY_KEY)}, got {name!r}")
+        value = row.check(bool(value) if not row.is_choice else value)
+        if getattr(self.choices, name) == value:
+            return True
+        choices = replace(self.choices, **{name: value})
+        if not row.renders:
+            self.choices = choices
             self._announce(Changed("options"))
             return True
-        if self._shown_options[name] != bool(on):
-            self._shown_options[name] = bool(on)
+        state = self.state.copy()
+        message = ""
+        if name == "cull" and value and not state.has_faces():
+            message = NO_FACES
+        if name == "squares" and value and not state.has_faces():
+            # there is nothing for a string to touch: say so and leave it off
+            self._announce(Refusal(None, dc.NO_FACES_MESSAGE, _sentence(dc.NO_FACES_MESSAGE),
+                                   10000))
             self._announce(Changed("options"))
+            return False
+        ok = self._adopt(state, message, 10000 if message else 0, choices=choices)
+        if ok or not row.is_choice:
+            self._announce(Changed("options"))       # a refusal puts the tick back
+        return ok
+
+    def set_choices(self, choices: Choices) -> bool:
+        """Every choice at once (the preferences at a start): one render, adopted only
+        if the core accepts it.  False when refused."""
+        if choices == self.choices:
+            return True
+        if choices.squares and not self.state.has_faces():
+            choices = replace(choices, squares=False)
+        ok = self._adopt(self.state.copy(), choices=choices)
+        self._announce(Changed("options"))
+        return ok
+
+    def _set_number(self, key: str, value, what: str, message: str) -> bool:
+        """A Setting of the table (feature angle, squares, lamp), checked by the core's
+        rule; `message` is said when the option it goes with is on."""
+        row = opts.SETTING_BY_KEY[key]
+        try:
+            value = row.check(value)
+        except (TypeError, ValueError) as e:
+            self._announce(Refusal(None, str(e), f"{what} not changed: {e}", 10000))
+            return False
+        if value == getattr(self.choices, key):
+            return True
+        shown = row.implies is None or getattr(self.choices, row.implies)
+        if not self._adopt(self.state.copy(), message.format(value) if shown else "", 5000,
+                           choices=replace(self.choices, **{key: value})):
+            return False
+        self._announce(Changed("options"))
         return True
 
     @property
     def squares_n(self) -> int:
-        return self.state.squares_n
+        return self.choices.squares_n
 
     def set_squares_n(self, n) -> bool:
         """How many squares along a side the graph-paper method fills (1 to
-        dc.MAX_SQUARES, as the core takes; the window's dialog offers SQUARES_RANGE; the
-        default makes 1 mm squares on the book's 100 mm picture).  False, with the
-        reason, when refused."""
-        lo, hi = 1, dc.MAX_SQUARES
-        if isinstance(n, bool) or not isinstance(n, int) or not lo <= n <= hi:
-            text = f"the number of squares must be a whole number from {lo} to {hi}, got {n!r}"
-            self._announce(Refusal(None, text, f"Squares not changed: {text}", 10000))
-            return False
-        if n == self.state.squares_n:
-            return True
-        state = self.state.copy()
-        state.squares_n = n
-        if not self._adopt(state, f"{n} × {n} squares" if state.squares else "", 5000):
-            return False
-        self._announce(Changed("options"))
-        return True
+        dc.MAX_SQUARES, dc.validate_square_count; the window's dialog offers
+        SQUARES_RANGE; the default makes 1 mm squares on the book's 100 mm picture).
+        False, with the reason, when refused."""
+        return self._set_number("squares_n", n, "Squares", "{0} × {0} squares")
 
     def set_light(self, light) -> bool:
         """The graph-paper method's lamp, (x, y, z) toward it in the eye's coordinates
-        (finite, not zero: the core's check).  False when refused."""
-        try:
-            light = tuple(float(c) for c in light)
-            dc.lamp_direction(light)                 # the core's check
-        except (TypeError, ValueError) as e:
-            self._announce(Refusal(None, str(e), f"Lamp not changed: {e}", 10000))
-            return False
-        state = self.state.copy()
-        state.light = light
-        return self._adopt(state)
+        (finite, not zero: dc.validate_light).  False when refused."""
+        return self._set_number("light", light, "Lamp", "")
 
     @property
     def feature_angle(self) -> float:
-        return self.state.feature_angle
+        return self.choices.feature_angle
 
     def set_feature_angle(self, degrees: float) -> bool:
         """Feature edges only hides an edge whose two faces are coplanar within
-        `degrees` (0 <= degrees < 180, the core's rule); refused (False) otherwise."""
-        try:
-            degrees = float(degrees)
-            dc.feature_edge_indices(dc.cube(), degrees)         # the core's check
-        except (TypeError, ValueError) as e:
-            self._announce(Refusal(None, str(e), f"Feature angle not changed: {e}", 10000))
-            return False
-        if degrees == self.state.feature_angle:
-            return True
-        state = self.state.copy()
-        state.feature_angle = degrees
-        if not self._adopt(state, f"Feature angle {degrees:g}°", 5000):
-            return False
-        self._announce(Changed("options"))
-        return True
+        `degrees` (dc.validate_feature_angle, the core's rule); refused (False)
+        otherwise."""
+        return self._set_number("feature_angle", degrees, "Feature angle",
+                                "Feature angle {0:g}°")
 
     def set_style(self, name: str) -> None:
         """How the canvas draws the same Drawing (STYLES)."""
         if name not in STYLES:
             raise ValueError(f"style must be one of {', '.join(STYLES)}, got {name!r}")
-        if name != self.style:
-            self.style = name
-            self._announce(Changed("options"))
+        self.set_option("style", name)
 
     # -- rotation (Exercise 3.7) ---------------------------------------------------------
     def set_plane(self, plane: str) -> None:
@@ -515,13 +486,13 @@ class Controller:
         n = int(count) * (1 if sign >= 0 else -1)
         state = self.state.copy()
         if n:
-            state.rotation.step(self.plane, self.step, n)
+            state.rotation = state.rotation.step(self.plane, self.step, n)
         return self._adopt(state, refused="Cannot rotate further")
 
     def reset(self) -> bool:
         """Back to the loaded pose (placement stays)."""
         state = self.state.copy()
-        state.rotation.reset()
+        state.rotation = Pose()
         state.pivot = None
         return self._adopt(state)
 
@@ -543,9 +514,7 @@ class Controller:
             raise ValueError(f"axis must be 0, 1 or 2 (x, y, z), got {axis!r}")
         state = self.state.copy()
         step = self.move_step(fine)
-        state.moved[axis] += step if sign >= 0 else -step
-        # three steps out and three back come to 0, not to 2.8e-17 of rounding
-        state.moved[np.abs(state.moved) <= 1e-9 * step] = 0.0
+        state.move(axis, step if sign >= 0 else -step)
         return self._adopt(state, f"Moved {'+' if sign >= 0 else '−'}{step:.4g} in "
                                   f"{self.AXES[axis]}: {format_offset(state.moved)} in all",
                            3000, refused="Cannot move further")
@@ -555,48 +524,80 @@ class Controller:
         if not self.state.moved.any():
             return True
         state = self.state.copy()
-        state.moved = np.zeros(3)
+        state.unmove()
         return self._adopt(state, "Position reset: the moves are undone", 3000)
 
     # -- adopting -------------------------------------------------------------------------
+    @contextmanager
+    def batch(self):
+        """Commands inside change the state and the choices without drawing them;
+        leaving draws everything once, adopted only if the core accepts it (refused:
+        all of it goes back as it was, said as the last command would say it).  The
+        command line's way: its flags are the window's commands, with one render.  An
+        exception inside drops the changes."""
+        before = (self.state, self.choices, self.keep_file_coordinates)
+        self._batch = []
+        try:
+            yield self
+        except BaseException:
+            self._batch = None
+            self.state, self.choices, self.keep_file_coordinates = before
+            raise
+        pending, self._batch = self._batch, None
+        if not pending:
+            return
+        state, choices = self.state, self.choices
+        self.state, self.choices = before[:2]
+        message, timeout_ms, refused = pending[-1]
+        self._adopt(state, message, timeout_ms, refused, choices=choices)
+
     def _adopt(self, state: ViewState, message: str = "", timeout_ms: int = 0,
-               refused: str | None = None) -> bool:
-        """Render `state`; adopt and announce it if the core accepts it.  A refusal
-        goes to a message box, or, with `refused` ("Cannot rotate further"), to the
-        status bar only."""
-        if state.squares and not state.has_faces():
+               refused: str | None = None, choices: Choices | None = None) -> bool:
+        """Render `state` with `choices` (default: the ones in use); adopt and announce
+        both if the core accepts them.  A refusal goes to a message box, or, with
+        `refused` ("Cannot rotate further"), to the status bar only."""
+        choices = self.choices if choices is None else choices
+        if self._batch is not None:
+            self.state, self.choices = state, choices
+            self._batch.append((message, timeout_ms, refused))
+            return True
+        if choices.squares and not state.has_faces():
             # first: a long "Opened ..." message is elided at its end
             note = _sentence(dc.NO_FACES_MESSAGE)
             message = f"{note}. {message}" if message else note
             timeout_ms = max(timeout_ms, 15000)
-        self._announce(Rendering(state.precision))
+        self._announce(Rendering(choices.precision))
         adopted = self._adopted
+        caches = self.caches
+
+        def job(progress):
+            return render(state, choices, caches, progress)
         try:
-            if (state.precision == "exact" or state.edge_count() > SLOW_EDGES
-                    or (state.squares and state.face_count() > SLOW_FACES)):
-                d, shown, render_s = self.runner(state.render,
-                                                 f"Rendering in {state.precision}…")
+            if (choices.precision == "exact" or state.edge_count() > SLOW_EDGES
+                    or (choices.squares and state.face_count() > SLOW_FACES)):
+                r = self.runner(job, f"Rendering in {choices.precision}…")
             else:                       # quick: no thread, no nested event loop
-                d, shown, render_s = state.render()
+                r = job(None)
         except (dc.Cancelled, Busy) as e:
             self._announce(Note(_stopped("Drawing", e), 5000))
             return False
         except ValueError as e:
+            pose = isinstance(e, PoseError)
             if refused is None:
                 self._announce(Refusal("Cannot draw this", str(e), f"Not drawn: {e}",
-                                       10000, render_failed=True))
+                                       10000, render_failed=True, pose=pose))
             else:
                 self._announce(Refusal(None, str(e), f"{refused}: {e}", 15000,
-                                       render_failed=True))
+                                       render_failed=True, pose=pose))
             return False
         if self._adopted != adopted:
             # a quicker command was adopted while this render ran: it is the user's
             # latest word, and this older state must not undo it
             self._announce(Note("A later change came first: this one was not shown", 5000))
             return False
-        self.state = state
+        self.state, self.choices, self.caches = state, choices, r.caches
         self._adopted += 1
-        self.picture = _picture(state, d, shown, render_s, message, timeout_ms)
+        self.picture = _picture(state, choices, r, message, timeout_ms)
         self._announce(self.picture)
         return True
 
@@ -611,14 +612,14 @@ class Controller:
         return what, 5000
 
 
-def _picture(state: ViewState, d: dc.Drawing, shown: list, render_s: float,
-             message: str = "", timeout_ms: int = 0) -> Picture:
+def _picture(state: ViewState, choices: Choices, r, message: str = "",
+             timeout_ms: int = 0) -> Picture:
     moved = state.is_moved()
     entries = state.entries()
     notes = tuple(n for e in entries for n in e.notes)
-    return Picture(d, tuple(shown), tuple(e.model if moved else None for e in entries),
-                   tuple(e.name for e in entries), state, render_s, message, timeout_ms,
-                   notes)
+    return Picture(r.drawing, r.shown, tuple(e.model if moved else None for e in entries),
+                   tuple(e.name for e in entries), state, r.render_s, message, timeout_ms,
+                   notes, choices, r.squares, r.halo)
 
 
 def _sentence(text: str) -> str:

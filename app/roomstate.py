@@ -69,7 +69,7 @@ class RoomState:
         # float64 whatever the picture's precision: the room is an illustration, and
         # exact arithmetic would make every rotate click wait for it
         self.drawing = dc.render_room(self.room, self.observer,
-                                      cull_back_faces=self.picture.state.cull)
+                                      cull_back_faces=self.picture.choices.cull)
 
     def _render_strings(self) -> None:
         if self.hovered is None:

@@ -2,13 +2,27 @@
 
 An explicit IniFormat (rather than the platform's native store) lets tests move the
 whole store to a temporary folder with QSettings.setPath(IniFormat, UserScope, dir).
+
+Every display option and its numbers are saved under their rows' preference keys
+(app/options.py); the others are the recent files, the folders, Keep file
+coordinates, the Rotate plane and step and the window's geometry.  Every one is
+checked when read: a value that is not one (`show_dots=maybe`, `plane=up`,
+`geometry=hello`) gives its default, read_start() lists its key, and repair() takes it
+out of the file, so a bad file never stops a start.
 """
 
 from __future__ import annotations
 
+import math
 import os
+from dataclasses import dataclass, replace
 
 from PySide6.QtCore import QSettings
+
+import durer_core as dc
+
+from . import options as opts
+from .viewstate import DEFAULT_STEP, MAX_STEP, MIN_STEP
 
 ORGANIZATION = "durer"
 APPLICATION = "durer"
@@ -29,8 +43,24 @@ def _str_list(value) -> list[str]:
     return [str(v) for v in value if v]
 
 
+def _recent(value) -> list[str]:
+    """The recent files' list as saved, or ValueError when it is not one: absolute
+    paths, at most MAX_RECENT of them."""
+    if value is not None and not isinstance(value, (str, list, tuple)):
+        raise ValueError(f"not a list of files: {value!r}")
+    if isinstance(value, (list, tuple)) and not all(isinstance(v, str) for v in value):
+        raise ValueError(f"not a list of files: {value!r}")
+    files = _str_list(value)
+    if len(files) > MAX_RECENT or not all(os.path.isabs(f) for f in files):
+        raise ValueError(f"not a list of at most {MAX_RECENT} files: {value!r}")
+    return files
+
+
 def recent_files() -> list[str]:
-    return _str_list(settings().value("recent"))[:MAX_RECENT]
+    try:
+        return _recent(settings().value("recent"))
+    except ValueError:
+        return []
 
 
 def add_recent_file(path: str) -> list[str]:
@@ -50,15 +80,25 @@ def last_folder() -> str:
     return folder if isinstance(folder, str) and os.path.isdir(folder) else os.getcwd()
 
 
+def _folder(value) -> str:
+    """A folder as saved (one that is gone since is not an error: Open starts in the
+    current folder then), or ValueError when it is not a path at all."""
+    if not isinstance(value, str):
+        raise ValueError(f"not a folder: {value!r}")
+    return value
+
+
 def set_last_folder(path: str) -> None:
     settings().setValue("last_folder", os.path.dirname(os.path.abspath(path)))
 
 
 def get_bool(key: str, default: bool = False) -> bool:
-    v = settings().value(key, default)
-    if isinstance(v, str):       # INI stores booleans as "true"/"false"
-        return v.lower() in ("1", "true", "yes")
-    return bool(v)
+    """A saved on/off preference ("true"/"false" in the INI file); `default` when it
+    is missing or not one."""
+    try:
+        return opts.parse_bool(settings().value(key, default))
+    except ValueError:
+        return default
 
 
 def keep_file_coordinates() -> bool:
@@ -80,48 +120,80 @@ def set_folder(key: str, path: str) -> None:
     settings().setValue(key, os.path.dirname(os.path.abspath(path)))
 
 
-def rotate_settings() -> tuple[str | None, float | None, dict[str, bool]]:
-    """The Rotate plane and step and the display toggles as the user left them (None,
-    or missing from the dict, for what was never saved or cannot be read)."""
-    s = settings()
-    plane = s.value("plane")
+def _plane(value) -> str:
+    if value not in dc.PLANES:
+        raise ValueError(f"not a plane: {value!r}")
+    return value
+
+
+def _step(value) -> float:
     try:
-        step = float(s.value("step"))
+        step = float(value)
     except (TypeError, ValueError):
-        step = None
-    options = {k[len("show_"):]: get_bool(k)
-               for k in ("show_dots", "show_segments", "show_cull", "show_features", "show_halo")
-               if s.contains(k)}
-    return (plane if isinstance(plane, str) else None), step, options
+        raise ValueError(f"not a step: {value!r}") from None
+    if not (math.isfinite(step) and MIN_STEP <= step <= MAX_STEP):
+        raise ValueError(f"not a step from {MIN_STEP} to 2π: {value!r}")
+    return step
 
 
-def set_rotate_settings(plane: str, step: float, options: dict[str, bool]) -> None:
+#: The preferences outside the table: key -> the check of what is read.
+OTHERS = {"keep_file_coordinates": opts.parse_bool, "plane": _plane, "step": _step,
+          "recent": _recent, "last_folder": _folder, "save_folder": _folder,
+          "export_folder": _folder}
+
+
+@dataclass(frozen=True)
+class Start:
+    """What a window starts with: the Choices, Keep file coordinates, the Rotate plane
+    and step as saved, and the preference keys that were not readable (given their
+    defaults here), in the file's order."""
+    choices: opts.Choices
+    keep_file_coordinates: bool = False
+    plane: str = "xy"
+    step: float = DEFAULT_STEP
+    reset: tuple = ()
+
+
+def read_start() -> Start:
+    """Every preference checked (see the module's docstring); never raises."""
+    s = settings()
+    reset = []
+
+    def read(key, check, default):
+        if not s.contains(key):
+            return default
+        try:
+            return check(s.value(key))
+        except (TypeError, ValueError):
+            reset.append(key)
+            return default
+
+    values = {}
+    for row in (*opts.OPTIONS, *opts.SETTINGS):
+        if row.pref_key:
+            values[row.key] = read(row.pref_key, row.parse, row.default)
+    others = {key: read(key, check, None) for key, check in OTHERS.items()}
+    return Start(replace(opts.Choices(), **values),
+                 bool(others["keep_file_coordinates"]), others["plane"] or "xy",
+                 DEFAULT_STEP if others["step"] is None else others["step"], tuple(reset))
+
+
+def repair(keys) -> None:
+    """Take the unreadable preferences `keys` out of the file: their defaults then."""
+    s = settings()
+    for key in keys:
+        s.remove(key)
+
+
+def write_choice(key: str, value) -> None:
+    """Save one option or number of the table (app/options.py) under its row's key;
+    one without a preference key (the lamp) is not saved."""
+    row = opts.BY_KEY.get(key) or opts.SETTING_BY_KEY[key]
+    if row.pref_key:
+        settings().setValue(row.pref_key, row.write(value))
+
+
+def set_rotate_settings(plane: str, step: float) -> None:
     s = settings()
     s.setValue("plane", plane)
     s.setValue("step", repr(float(step)))
-    for name, on in options.items():
-        s.setValue(f"show_{name}", bool(on))
-
-
-def feature_angle() -> float | None:
-    """View > Feature angle as the user left it (None: never set, or unreadable)."""
-    try:
-        return float(settings().value("feature_angle"))
-    except (TypeError, ValueError):
-        return None
-
-
-def set_feature_angle(degrees: float) -> None:
-    settings().setValue("feature_angle", repr(float(degrees)))
-
-
-def squares_n() -> int | None:
-    """View > Graph-paper squares as the user left it (None: never set, or unreadable)."""
-    try:
-        return int(settings().value("squares_n"))
-    except (TypeError, ValueError):
-        return None
-
-
-def set_squares_n(n: int) -> None:
-    settings().setValue("squares_n", int(n))

@@ -1,7 +1,8 @@
 """The pose and framing of what is shown, without Qt: the scene's models as loaded,
-where they are placed, how they are turned, the view and the precision.  The
-controller (app/controller.py) holds one and replaces it only by a copy the core
-could draw.
+where they are placed, how they are turned and the view.  The controller
+(app/controller.py) holds one and replaces it only by a copy the core could draw;
+what the user chose about the drawing is apart (app/options.py's Choices), and so is
+what renders computed (app/rendering.py's Caches).
 
 A scene is a list of models (Exercise 3.1(a)): the first one, `loaded`, is placed as
 a lone model would be, and every added one gets the same offset, so that the files'
@@ -11,14 +12,14 @@ placed models together: every pose is computed from the loaded models, never by
 rotating rotated coordinates.  Each model is rendered apart and the drawings are
 composited (dc.composite); a model whose pose, view and options did not change keeps
 its drawing.  Nothing here does geometry of its own; it only composes core calls.
+Every value a ViewState holds is immutable (models, views, the Pose, read-only
+arrays), so a copy is a shallow one.
 """
 
 from __future__ import annotations
 
-import copy
 import math
 import os
-import time
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -32,9 +33,8 @@ DEFAULT_STEP = 0.05
 MIN_STEP = 1e-6
 MAX_STEP = 2 * math.pi
 
-#: View > Graph-paper method's default: 1 mm squares on the book's 100 mm picture,
-#: and the range the window offers (the core takes 1 to dc.MAX_SQUARES).
-DEFAULT_SQUARES = 100
+#: The range of graph-paper squares the window offers (the core takes 1 to
+#: dc.MAX_SQUARES; the default is options.DEFAULT_SQUARES).
 SQUARES_RANGE = (10, 1000)
 #: The default lamp (above and behind the eye), as the core has it.
 DEFAULT_LIGHT = tuple(dc.DEFAULT_LIGHT)
@@ -65,6 +65,54 @@ class Entry:
         return "untitled"
 
 
+def _frozen(a) -> np.ndarray:
+    """A read-only float64 copy: a state's arrays are replaced, never changed."""
+    a = np.array(a, dtype=np.float64)
+    a.setflags(write=False)
+    return a
+
+
+def _zeros() -> np.ndarray:
+    return _frozen(np.zeros(3))
+
+
+@dataclass(frozen=True, eq=False)
+class Pose:
+    """The accumulated rotation as a value: a snapshot of a dc.Rotation (its matrix,
+    (3, 3) float64, read-only, and the steps taken), stepped into a new Pose.  The
+    arithmetic is the core's Rotation's, bit for bit."""
+    matrix: np.ndarray = field(default_factory=lambda: _frozen(np.eye(3)))
+    steps: tuple = ()
+
+    @classmethod
+    def of(cls, rotation: dc.Rotation) -> "Pose":
+        return cls(_frozen(rotation.matrix), rotation.steps())
+
+    def rotation(self) -> dc.Rotation:
+        """A live dc.Rotation of this pose (changing it changes no Pose)."""
+        return dc.Rotation.from_steps(self.matrix, self.steps)
+
+    def step(self, plane: str, angle: float, count: int = 1) -> "Pose":
+        r = self.rotation()
+        r.step(plane, angle, count)
+        return Pose.of(r)
+
+    def total(self, plane: str) -> float:
+        return self.rotation().total(plane)
+
+    def is_identity(self) -> bool:
+        return bool(np.array_equal(self.matrix, np.eye(3)))
+
+    def describe(self) -> str:
+        return self.rotation().describe()
+
+    def net(self):
+        return self.rotation().net()
+
+    def apply(self, model: dc.Model, center=None) -> dc.Model:
+        return model if self.is_identity() else self.rotation().apply(model, center)
+
+
 @dataclass
 class ViewState:
     """loaded   : the (first) model as read from the file (or dc.cube())
@@ -73,7 +121,7 @@ class ViewState:
     offset    : (3,) float64, the placement translation of every model (zeros: file
                 coordinates)
     placed_by : "" when not moved, else why ("auto", "frame")
-    rotation  : the accumulated dc.Rotation, about the placed models' box centre
+    rotation  : the accumulated rotation, a Pose, about the placed models' box centre
     moved     : (3,) float64, Inline Exercise 3.1's moves (the room's arrow keys), in
                 the eye's coordinates, added to the offset of every model; kept apart
                 from the offset so that Reset position undoes exactly the moves
@@ -81,42 +129,19 @@ class ViewState:
 
     loaded: dc.Model = field(default_factory=dc.cube)
     path: str | None = None
-    offset: np.ndarray = field(default_factory=lambda: np.zeros(3))
+    offset: np.ndarray = field(default_factory=_zeros)
     placed_by: str = ""
-    rotation: dc.Rotation = field(default_factory=dc.Rotation)
+    rotation: Pose = field(default_factory=Pose)
     view: dc.View = field(default_factory=dc.View)
-    precision: str = "float64"
     #: why the last automatic placement could not move the model ("" when it could)
     place_error: str = ""
     #: what reading `path` tolerated (dc.FileNote each), for the status bar
     notes: tuple = ()
-    #: View > Cull back faces (Exercise 3.3) and Feature edges only, with its angle
-    cull: bool = False
-    features: bool = False
-    feature_angle: float = 1.0
-    #: (loaded model, angle, kept edge indices): the feature edges are the loaded
-    #: shape's, found once, not again on every rotate click (copies share it)
-    feature_cache: tuple | None = None
     added: tuple = ()
-    moved: np.ndarray = field(default_factory=lambda: np.zeros(3))
-    #: the last render's per-model (key, loaded model, Drawing): a model whose key is
-    #: the same is not rendered again (copies share it; render() replaces, never
-    #: mutates, it)
-    drawn: tuple = ()
-    #: View > Graph-paper method (Dürer's second method, dc.render_squares): on, how
-    #: many squares along a side, the lamp; and the last (key, dc.Squares) made
+    moved: np.ndarray = field(default_factory=_zeros)
     #: the loaded models' point the rotation turns about, once models joined or left
     #: a turned scene (None: the centre of the scene's bounding box)
     pivot: np.ndarray | None = None
-    #: View > Haloed lines, and the (Drawing, dc.Halo) plan made for it: the sorts
-    #: take seconds at 1e6 segments, so they are made with the render (on the worker
-    #: for big scenes), not in the paint
-    halo: bool = False
-    halo_made: tuple = ()
-    squares: bool = False
-    squares_n: int = DEFAULT_SQUARES
-    light: tuple = DEFAULT_LIGHT
-    squares_made: tuple = ()
 
     # -- the scene ----------------------------------------------------------------
     def entries(self) -> list[Entry]:
@@ -145,6 +170,9 @@ class ViewState:
     def edge_count(self) -> int:
         return sum(len(e.model.edges) for e in self.entries())
 
+    def face_count(self) -> int:
+        return sum(len(e.model.faces) for e in self.entries())
+
     def has_faces(self) -> bool:
         return any(e.model.faces for e in self.entries())
 
@@ -154,16 +182,8 @@ class ViewState:
                 or not self.rotation.is_identity())
 
     def copy(self) -> "ViewState":
-        """A copy whose rotation can be stepped without touching this one (models and
-        views are immutable and shared)."""
-        c = copy.copy(self)
-        c.rotation = copy.deepcopy(self.rotation)
-        c.offset = np.array(self.offset, dtype=np.float64)
-        c.moved = np.array(self.moved, dtype=np.float64)
-        # a halo plan is for its own drawing, which the copy will not draw again; at
-        # 1e6 segments it is 100 MB the old picture keeps anyway
-        c.halo_made = ()
-        return c
+        """A copy to change (every value in it is immutable and shared)."""
+        return replace(self)
 
     # -- placement ----------------------------------------------------------------
     def place(self, keep_file_coordinates: bool = False) -> None:
@@ -177,14 +197,14 @@ class ViewState:
             except ValueError as e:
                 # too large to move without passing the coordinate limit: show it
                 # where the file puts it, and say why (the window's status bar)
-                self.offset = np.zeros(3)
+                self.offset = _zeros()
                 self.placed_by = ""
                 self.place_error = str(e)
                 return
-            self.offset = np.asarray(offset, np.float64)
+            self.offset = _frozen(offset)
             self.placed_by = "auto"
         else:
-            self.offset = np.zeros(3)
+            self.offset = _zeros()
             self.placed_by = ""
 
     def frame(self) -> None:
@@ -192,10 +212,22 @@ class ViewState:
         the core's ValueError (and changes nothing) when it cannot be moved."""
         whole = self.loaded if not self.added else dc.concatenate(
             [e.model for e in self.entries()])
-        self.offset = np.asarray(dc.frame_offset(whole, self.view), np.float64)
+        self.offset = _frozen(dc.frame_offset(whole, self.view))
         self.placed_by = "frame" if np.any(self.offset) else ""
         # framing says where the scene goes: the arrow keys' moves start again from it
-        self.moved = np.zeros(3)
+        self.moved = _zeros()
+
+    def move(self, axis: int, step: float) -> None:
+        """Add `step` to the moves along `axis` (0, 1, 2); three steps out and three
+        back come to 0, not to 2.8e-17 of rounding."""
+        moved = np.array(self.moved)
+        moved[axis] += step
+        moved[np.abs(moved) <= 1e-9 * abs(step)] = 0.0
+        self.moved = _frozen(moved)
+
+    def unmove(self) -> None:
+        """Undo the arrow keys' moves."""
+        self.moved = _zeros()
 
     # -- what is shown ------------------------------------------------------------
     def placed(self) -> dc.Model:
@@ -228,122 +260,13 @@ class ViewState:
         rotation)."""
         if self.pivot is None and not self.rotation.is_identity():
             c = self.center()
-            self.pivot = (self.loaded.bounding_box_center() if c is None
-                          else c - self.shift())
+            self.pivot = _frozen(self.loaded.bounding_box_center() if c is None
+                                 else c - self.shift())
 
     def shown(self, model: dc.Model, center=None) -> dc.Model:
         """One of the scene's models (as loaded) placed, moved and turned about
         `center` (this state's center())."""
         return self.rotation.apply(self._placed(model), center)
-
-    def feature_edges(self, model: dc.Model | None = None):
-        """The indices of a loaded model's (default: the first's) feature edges at
-        feature_angle (raises the core's ValueError for a bad angle)."""
-        model = self.loaded if model is None else model
-        cache = dict(self.feature_cache or ())
-        hit = cache.get(id(model))
-        if hit is None or hit[0] is not model or hit[1] != self.feature_angle:
-            hit = (model, self.feature_angle, dc.feature_edge_indices(model, self.feature_angle))
-            # only the scene's own models: a long session must not keep old ones alive
-            keep = {id(e.model) for e in self.entries()}
-            cache = {k: v for k, v in cache.items() if k in keep}
-            cache[id(model)] = hit
-            self.feature_cache = tuple(cache.items())
-        return hit[2]
-
-    def _key(self, entry: Entry, center) -> tuple:
-        """What a model's drawing depends on: the same key, the same drawing."""
-        # the centre matters only to a turn: adding a model to an unturned scene
-        # keeps the others' drawings
-        turned = not self.rotation.is_identity()
-        return (id(entry.model), self.shift().tobytes(), self.rotation.matrix.tobytes(),
-                np.asarray(center).tobytes() if turned and center is not None else None,
-                self.view,
-                self.precision, self.cull, self.features,
-                self.feature_angle if self.features else None)
-
-    def render(self, progress=None) -> tuple[dc.Drawing, list[dc.Model], float]:
-        """(drawing, displayed models, seconds): each model rendered apart (or its last
-        drawing kept, when nothing it depends on changed) and the drawings composited.
-        Raises the core's ValueError, and dc.Cancelled when progress(done, total)
-        returns False."""
-        t0 = time.perf_counter()
-        entries = self.entries()
-        center = self.center()
-        old = {key: (model, d) for key, model, d in self.drawn}
-        shown, parts, drawn = [], [], []
-        sizes = [len(e.model.vertices) + len(e.model.edges) for e in entries]
-        total, done = sum(sizes), 0
-        for entry, size in zip(entries, sizes, strict=True):
-            model = self.shown(entry.model, center)
-            key = self._key(entry, center)
-            hit = old.get(key)
-            if hit is not None and hit[0] is entry.model:      # not a new one at an old id
-                d = hit[1]
-            else:
-                d = self._render_one(entry.model, model, _shifted(progress, done, total))
-            shown.append(model)
-            parts.append(d)
-            drawn.append((key, entry.model, d))
-            done += size
-        self.drawn = tuple(drawn)
-        if self.squares:
-            self._make_squares(shown, progress)
-        d = dc.composite(parts)
-        if self.halo:       # a copy starts without a plan: it is for this drawing
-            self.halo_made = (d, dc.Halo(d))
-        b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
-        if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
-            # the core promises finite output; never let a NaN reach the screen
-            raise ValueError("the renderer produced a non-finite coordinate")
-        return d, shown, time.perf_counter() - t0
-
-    def halo_plan(self, drawing):
-        """The dc.Halo of `drawing` made by the last render with Haloed lines on, else
-        None (the canvas then makes one itself)."""
-        made = self.halo_made
-        return made[1] if self.halo and made and made[0] is drawing else None
-
-    def squares_result(self):
-        """The dc.Squares of the last render with the graph-paper method on, else None."""
-        return self.squares_made[1] if self.squares and self.squares_made else None
-
-    def face_count(self) -> int:
-        return sum(len(e.model.faces) for e in self.entries())
-
-    def _make_squares(self, shown: list, progress) -> None:
-        """Dürer's second method for the displayed models; a pose, view, n and lamp it
-        has seen already keep their squares (a Play tick of another option, Show dots,
-        does not cast 1e4 rays again)."""
-        key = (tuple(id(e.model) for e in self.entries()), self.shift().tobytes(),
-               self.rotation.matrix.tobytes(), self.view, int(self.squares_n),
-               tuple(self.light))
-        if self.squares_made and self.squares_made[0] == key and all(
-                a is b for a, b in zip(self.squares_made[2], (e.model for e in self.entries()),
-                                       strict=False)):
-            return
-        sq = dc.render_squares(shown, self.view, n=int(self.squares_n), light=self.light,
-                               progress=progress)
-        self.squares_made = (key, sq, tuple(e.model for e in self.entries()))
-
-    def _render_one(self, loaded: dc.Model, shown: dc.Model, progress) -> dc.Drawing:
-        drawn, kept = shown, None
-        if self.features:
-            kept = self.feature_edges(loaded)
-            drawn = shown.with_edges(shown.edges.take(kept, axis=0))
-        d = dc.render(drawn, self.view, precision=self.precision, progress=progress,
-                      cull_back_faces=self.cull)
-        if kept is not None:
-            # number the segments as the shown model's edges, for tooltips and Save
-            d = replace(d, segment_edges=kept.take(d.segment_edges))
-        return d
-
-
-def _shifted(progress, done: int, total: int):
-    """progress for one model of several: its (done, of) counted into the scene's."""
-    if progress is None:
-        return None
-    return lambda k, n: progress(done + k, total)
 
 
 def squares_to_json(sq) -> dict:

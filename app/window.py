@@ -16,13 +16,14 @@ from __future__ import annotations
 import os
 import time
 
-from PySide6.QtCore import QEvent, QRect, QSize, Qt, QTimer
+from PySide6.QtCore import QByteArray, QEvent, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QCloseEvent
 from PySide6.QtWidgets import QInputDialog, QMainWindow, QMessageBox, QSplitter
 
 import durer_core as dc
 
 from . import dialogs, shelf, version, wrapping
+from . import options as opts
 from . import settings as prefs
 from .actions import Controls, keyboard_html
 from .adapter import ControllerSignals
@@ -32,15 +33,16 @@ from .excepthook import install_excepthook, last_resort_hook
 from .formats import EXPORT_FILTER, MODEL_FILTER, SAVE_FILTER
 from .graphpaper import GraphPaper
 from .layers import Parts
+from .options import DEFAULT_SQUARES
 from .play import FrameClock, Player
 from .roomstate import RoomState
 from .roomview import RoomView
 from .statusbar import StatusBar, StatusFields
-from .stepbox import parse_step
-from .viewstate import DEFAULT_SQUARES, SQUARES_RANGE
+from .viewstate import SQUARES_RANGE
 from .worker import QtRunner
 
-__all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER"]
+__all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER",
+           "restore_preferences"]
 
 APP_NAME = "Dürer"
 #: The first window's size, when the screen has room for it.
@@ -66,20 +68,44 @@ def fit_rect(frame: QRect, available: QRect) -> QRect:
     return QRect(x, y, w, h)
 
 
+def restore_preferences(controller: Controller) -> tuple:
+    """Give `controller` the user's saved choices, Keep file coordinates, Rotate plane
+    and step (app/settings.py, each checked), drawn once; the keys of the preferences
+    that could not be read (their defaults are used)."""
+    start = prefs.read_start()
+    if start.keep_file_coordinates != controller.keep_file_coordinates:
+        controller.set_keep_file_coordinates(start.keep_file_coordinates)
+    controller.set_choices(start.choices)
+    controller.set_plane(start.plane)
+    controller.set_step(start.step)
+    return start.reset
+
+
 class MainWindow(QMainWindow):
     """controller : what to show (default: the book's cube, unmoved)
     persist       : read and write the user's settings (recent files, last folder,
-                    "Keep file coordinates", window geometry); off for --snapshot
+                    the display options, the Rotate plane and step, window geometry);
+                    off for --snapshot
+    restore       : with persist, give the controller the saved options first
+                    (restore_preferences()); the command line does it itself, then applies its
+                    flags, which are not saved
+    reset         : preference keys found unreadable already (said in the status bar)
     """
 
     def __init__(self, controller: Controller | None = None, *, persist: bool = True,
-                 parent=None):
+                 restore: bool = True, reset=(), parent=None):
         super().__init__(parent)
         self._persist = persist
         if controller is None:
-            controller = Controller(keep_file_coordinates=persist
-                                    and prefs.keep_file_coordinates())
+            controller = Controller()
+        reset = list(reset)
+        if persist and restore:
+            reset += restore_preferences(controller)
         self.controller = controller
+        #: the choices as saved or as the command line gave them: only what changes
+        #: from here on is written (a flag wins for this run and is not saved)
+        self._seen = controller.choices
+        self._seen_turn = (controller.plane, controller.step)
         # loading and slow renders run on a worker, the window alive meanwhile
         self.runner = QtRunner(self)
         controller.runner = self.runner
@@ -134,9 +160,9 @@ class MainWindow(QMainWindow):
         self.resize(self._first_size())
         if persist:
             geometry = prefs.settings().value("geometry")
-            if geometry is not None:
-                self.restoreGeometry(geometry)
-            self._restore_rotate_settings()
+            if geometry is not None and not (isinstance(geometry, (QByteArray, bytes))
+                                             and self.restoreGeometry(geometry)):
+                reset.append("geometry")
         # the size chosen here: one set from outside (--snapshot's) is left alone
         self._chosen_size = self.size()
         self.paper.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
@@ -144,8 +170,11 @@ class MainWindow(QMainWindow):
             lambda pos: self.controls.paper_menu.popup(self.paper.viewport().mapToGlobal(pos)))
         self._show_picture(controller.picture)
         self._show_change(Changed("options"))
-        if persist and prefs.get_bool("show_room"):
-            self.set_room_shown(True)
+        if persist and reset:
+            prefs.repair(reset)         # the file holds their defaults again
+            self.statusBar().showMessage(
+                "Preferences that could not be read were reset to their defaults: "
+                + ", ".join(reset), 20000)
         self.paper.setFocus()
 
     def _first_size(self) -> QSize:
@@ -156,26 +185,21 @@ class MainWindow(QMainWindow):
             return DEFAULT_SIZE
         return fit_size(DEFAULT_SIZE, screen.availableGeometry().size(), FRAME_ALLOWANCE)
 
-    def _restore_rotate_settings(self) -> None:
-        plane, step, options = prefs.rotate_settings()
-        if plane in dc.PLANES:
-            self.controller.set_plane(plane)
-        if step is not None and parse_step(repr(step)) is not None:
-            self.controller.set_step(step)
-        angle = prefs.feature_angle()
-        if angle is not None and angle != self.controller.feature_angle:
-            self.controller.set_feature_angle(angle)
-        for name, on in options.items():
-            self.controller.set_option(name, on)
-        n = prefs.squares_n()
-        if n is not None:
-            self.controller.set_squares_n(n)
-
-    def _save_rotate_settings(self) -> None:
-        if self._persist:
-            c = self.controller
-            prefs.set_rotate_settings(c.plane, c.step, c.options)
-            prefs.set_feature_angle(c.feature_angle)
+    def _save_settings(self) -> None:
+        """The Rotate plane and step and the choices, those that changed since the
+        window started or last saved them (a command-line flag is not saved)."""
+        if not self._persist:
+            return
+        c = self.controller
+        (plane, step), self._seen_turn = self._seen_turn, (c.plane, c.step)
+        if c.plane != plane:
+            prefs.settings().setValue("plane", c.plane)
+        if c.step != step:
+            prefs.settings().setValue("step", repr(float(c.step)))
+        seen, self._seen = self._seen, c.choices
+        for key, value in opts.as_dict(c.choices).items():
+            if value != getattr(seen, key):
+                prefs.write_choice(key, value)
 
     @classmethod
     def from_model(cls, model: dc.Model, persist: bool = False) -> "MainWindow":
@@ -189,7 +213,7 @@ class MainWindow(QMainWindow):
         scale_changed = self.paper.picture_scale != p.drawing.scale
         t0 = time.perf_counter()
         self.paper.show_drawing(p.drawing, p.models, p.sources, p.names)
-        self.paper.set_halo(p.state.halo, p.halo)
+        self.paper.set_halo(p.choices.halo, p.halo)
         self.paper.show_squares(p.squares, p.names)
         update_s = time.perf_counter() - t0
         if not self.isVisible():
@@ -200,7 +224,7 @@ class MainWindow(QMainWindow):
         self.status.update_rotation(s.rotation)
         self.status.update_placement(s.placed_by, s.offset, p.drawing.fill(), s.place_error,
                                      s.moved)
-        self.status.update_timing(p.render_s, update_s, s.precision)
+        self.status.update_timing(p.render_s, update_s, p.choices.precision)
         self.status.update_notes(p.notes)
         if scale_changed:
             self.paper.fit_picture()
@@ -230,11 +254,12 @@ class MainWindow(QMainWindow):
             self.paper.set_segments_visible(self.controller.options["segments"])
             self.paper.set_style(self.controller.style)
             self.paper.set_halo(self.controller.options["halo"], self.controller.picture.halo)
+            self._show_room_choice()
             self._show_counts()
         elif c.what == "keep_file_coordinates" and self._persist:
             prefs.set_bool("keep_file_coordinates", self.controller.keep_file_coordinates)
         if c.what in ("plane", "step", "options"):
-            self._save_rotate_settings()
+            self._save_settings()
         self._show_controls()
 
     def _show_counts(self) -> None:
@@ -247,30 +272,32 @@ class MainWindow(QMainWindow):
 
     # -- the room (issue 15) --------------------------------------------------------------
     def room_shown(self) -> bool:
-        """View > Show the room is on (the room view is part of the window)."""
-        return not self.room_view.isHidden()
+        """View > Show the room is on (the controller's choice; the room view is then
+        part of the window)."""
+        return bool(self.controller.options["room"])
 
     def set_room_shown(self, on: bool) -> None:
         """View > Show the room: split the window, the picture and the room beside it
         (remembered)."""
-        on = bool(on)
-        if on != self.room_shown():
-            if on:
-                self.room.show(self.controller.picture)
-            self.room_view.setVisible(on)
-            self.paper.report_items = on
-            if on:
-                self._show_room()
-                # proportions, not pixels: the splitter may not be laid out yet
-                self.splitter.setSizes([10_000, 10_000])
-            else:
-                self.room.hover(None)
-                self.paper.layer.set_highlight()
-            QTimer.singleShot(0, self.paper.fit_picture)    # once the split is laid out
-            self._show_counts()                 # the 3.1 marks are said with the room
-        if self._persist:
-            prefs.set_bool("show_room", on)
-        self._show_controls()
+        self.controller.set_option("room", bool(on))
+
+    def _show_room_choice(self) -> None:
+        """Show or hide the room view as the controller's choice says."""
+        on = self.room_shown()
+        if on == (not self.room_view.isHidden()):
+            return
+        if on:
+            self.room.show(self.controller.picture)
+        self.room_view.setVisible(on)
+        self.paper.report_items = on
+        if on:
+            self._show_room()
+            # proportions, not pixels: the splitter may not be laid out yet
+            self.splitter.setSizes([10_000, 10_000])
+        else:
+            self.room.hover(None)
+            self.paper.layer.set_highlight()
+        QTimer.singleShot(0, self.paper.fit_picture)    # once the split is laid out
 
     def _show_room(self) -> None:
         """Show what RoomState holds: the room, then the hover (strings, highlights)."""
@@ -354,13 +381,13 @@ class MainWindow(QMainWindow):
         canvas update plus painting it; for big models painting is the real cost)."""
         cost = self.clock.painted(paint_s)
         if cost is not None:
-            self.status.update_timing(*cost, self.controller.state.precision)
+            self.status.update_timing(*cost, self.controller.choices.precision)
             self._check_play_speed()
 
     def _check_play_speed(self) -> None:
         if self.is_playing() and self.clock.too_slow_to_play():
             self.stop_play()
-            exact = self.controller.state.precision == "exact"
+            exact = self.controller.choices.precision == "exact"
             self.statusBar().showMessage(
                 f"Play stopped: one frame took {self.clock.last_s:.1f} s "
                 f"(render and draw) — too slow to animate"
@@ -482,8 +509,10 @@ class MainWindow(QMainWindow):
     def zoom_by(self, factor: float) -> None:
         self.paper.zoom_by(factor)
 
-    def set_option(self, name: str, on: bool) -> None:
-        self.controller.set_option(name, on)
+    def set_option(self, name: str, value) -> None:
+        """A row of the options' table (app/options.py): a toggle or a choice."""
+        self.controller.set_option(name, value)
+        self._show_controls()          # a choice's group moved the tick before asking
 
     def set_style(self, name: str) -> None:
         self.controller.set_style(name)
@@ -503,8 +532,8 @@ class MainWindow(QMainWindow):
             self, "Graph-paper squares", f"Squares along the picture's side ({lo}–{hi}; "
             f"{DEFAULT_SQUARES} makes 1 mm squares on the book's 100 mm picture):",
             self.controller.squares_n, lo, hi, 10)
-        if ok and self.controller.set_squares_n(n) and self._persist:
-            prefs.set_squares_n(n)
+        if ok:
+            self.controller.set_squares_n(n)
 
     def frame_model(self) -> bool:
         return self.controller.frame()

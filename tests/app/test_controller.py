@@ -38,7 +38,10 @@ def test_it_starts_with_the_books_cube_unmoved():
     assert c.state.name == "cube" and c.origin() == "built in"
     assert (c.plane, c.step, c.options) == ("xy", 0.05, {"dots": True, "segments": True,
                                                          "cull": False, "features": False,
-                                                         "halo": False, "squares": False})
+                                                         "halo": False, "squares": False,
+                                                         "style": "auto",
+                                                         "precision": "float64",
+                                                         "room": False})
 
 
 def test_open_places_an_origin_centred_model_and_announces_it(tmp_path):
@@ -108,9 +111,9 @@ def test_a_refused_precision_keeps_the_old_one():
     c = Controller(dc.Model([(0, 0, 2), (1e39, 0, 1e39)], [(0, 1)], name="huge"))
     events = listen(c)
     assert not c.set_precision("float32")
-    assert c.state.precision == "float64"
+    assert c.choices.precision == "float64"
     assert events[-1].title == "Cannot draw this" and "float32" in events[-1].text
-    assert c.set_precision("exact") and c.state.precision == "exact"
+    assert c.set_precision("exact") and c.choices.precision == "exact"
     with pytest.raises(ValueError):
         c.set_precision("float16")
 
@@ -200,7 +203,8 @@ def test_settings_announce_a_change_once_and_refuse_nonsense():
     c.set_option("dots", False)
     assert events == [Changed("plane"), Changed("step"), Changed("options")]
     assert c.options == {"dots": False, "segments": True, "cull": False, "features": False,
-                         "halo": False, "squares": False}
+                         "halo": False, "squares": False, "style": "auto",
+                         "precision": "float64", "room": False}
     for bad in (lambda: c.set_plane("zz"), lambda: c.set_step(0.0),
                 lambda: c.set_step(float("nan")), lambda: c.set_option("haloes", True)):
         with pytest.raises(ValueError):

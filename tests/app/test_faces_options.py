@@ -24,7 +24,7 @@ def test_cull_renders_a_copy_and_adopts_it():
     c.subscribe(events.append)
     assert c.set_option("cull", True)
     assert [type(e) for e in events][-2:] == [Picture, Changed]
-    assert c.options["cull"] and c.state.cull
+    assert c.options["cull"] and c.choices.cull
     assert c.drawing.segment_edges.tolist() == [0, 1, 2, 3]
     assert c.set_option("cull", False)
     assert len(c.drawing.segment_edges) == 12

@@ -70,7 +70,7 @@ def test_public_names_that_share_a_submodules_name_are_allowed(tmp_path):
 
 
 @pytest.mark.parametrize("name", ["controller", "viewstate", "formats", "messages",
-                                  "tooltips", "cli"])
+                                  "tooltips", "cli", "options", "rendering", "roomstate"])
 def test_the_qt_free_modules_import_no_qt_at_the_top(name):
     # cli imports Qt lazily, inside the functions that open a window or a snapshot
     tree = ast.parse((APP / f"{name}.py").read_text(encoding="utf-8"))

@@ -32,7 +32,7 @@ def expected_room(w):
     observer."""
     p = w.controller.picture
     r = dc.room(p.state.view, p.drawing, list(p.models))
-    return r, dc.render_room(r, w.room.observer, cull_back_faces=p.state.cull)
+    return r, dc.render_room(r, w.room.observer, cull_back_faces=p.choices.cull)
 
 
 def same_drawing(a, b) -> bool:

@@ -85,13 +85,13 @@ def test_rotation_turns_the_whole_scene_about_its_common_centre():
 
 def test_a_model_that_did_not_change_is_not_rendered_again(monkeypatch):
     c = Controller(dc.load_model(LUTE), LUTE)
-    first = c.state.drawn[0][2]
+    first = c.caches.drawn[0][2]
     calls = []
     real = dc.render
     monkeypatch.setattr(dc, "render", lambda m, *a, **k: calls.append(m.name) or real(m, *a, **k))
     c.add(FRONT)
     assert calls == ["candlestick"]                 # the lute's drawing was kept
-    assert c.state.drawn[0][2] is first
+    assert c.caches.drawn[0][2] is first
     calls.clear()
     c.rotate()                                      # a turn changes both
     assert sorted(calls) == ["candlestick", "lute"]

@@ -43,7 +43,7 @@ def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxe
     w = make(qtbot, huge)
     for _ in range(2):                                  # refused twice, both times clean
         w.controls.precision_actions["float32"].trigger()
-        assert w.controller.state.precision == "float64"
+        assert w.controller.choices.precision == "float64"
         assert checked(w) == ["float64"]
         assert w.controls.precision_actions["float32"].actionGroup().checkedAction() \
             is w.controls.precision_actions["float64"]
@@ -51,7 +51,7 @@ def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxe
     w.set_view(dc.View())                               # any other change...
     w.controller.show_model(dc.cube())                  # ...then a model float32 can draw
     w.controls.precision_actions["float32"].trigger()
-    assert w.controller.state.precision == "float32" and checked(w) == ["float32"]
+    assert w.controller.choices.precision == "float32" and checked(w) == ["float32"]
 
 
 # -- 2. Rotate uses the angle the step box shows ------------------------------------

@@ -150,7 +150,7 @@ def test_a_refused_render_changes_nothing(qtbot, monkeypatch):
     before = w.current_drawing()
     w.controls.precision_actions["float32"].trigger()
     assert len(shown) == 1 and "float32" in shown[0]
-    assert w.controller.state.precision == "float64"
+    assert w.controller.choices.precision == "float64"
     assert w.controls.precision_actions["float64"].isChecked()
     assert w.current_drawing() is before
     assert "float32" in w.statusBar().currentMessage()

@@ -88,7 +88,7 @@ def test_a_cancelled_exact_render_changes_nothing(win, monkeypatch):
     QTimer.singleShot(300, lambda: win.runner.dialog.findChild(QPushButton).click())
     assert not win.set_precision("exact")
     assert win.current_drawing() is before
-    assert win.controller.state.precision == "float64"
+    assert win.controller.choices.precision == "float64"
     assert "cancelled: nothing changed" in win.statusBar().currentMessage()
 
 
@@ -134,7 +134,7 @@ def test_a_quick_change_made_during_a_slow_render_is_not_undone_by_it(win):
     # while the exact render runs, the user picks float32 (a quick render, no worker)
     QTimer.singleShot(150, lambda: win.set_precision("float32"))
     assert not win.set_precision("exact")
-    assert win.controller.state.precision == "float32"
+    assert win.controller.choices.precision == "float32"
     assert win.controls.precision_actions["float32"].isChecked()
     assert "A later change came first" in win.statusBar().currentMessage()
 

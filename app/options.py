@@ -1,0 +1,265 @@
+"""The table of display options, and the user's choices as one frozen value (no Qt).
+
+Each row of OPTIONS is a toggle (View ▸ Show dots) or a choice of one value among
+several (View ▸ Precision): its key (the controller's `set_option(key, value)`), its
+menu text, shortcut and tip, whether it changes the render or only the paint, its
+preference key and default, and its command-line flag and help.  The controller, the
+menus and toolbar (and their ticks), the preferences, the command line and Help ▸
+Keyboard shortcuts all read it.  SETTINGS are the numbers that go with some options
+(the feature angle, the number of squares, the lamp): a preference, a flag and the
+core's check each.
+
+`Choices` is made from both tables: one frozen dataclass with a field per row, changed
+with dataclasses.replace (`replace(choices, halo=True)`), so Open and Add keep every
+choice without a hand-made list.  See the README (The app, from file to pixels) for
+how to add a row.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, fields, make_dataclass
+from typing import Any, Callable
+
+import durer_core as dc
+
+#: The View menu's groups, in order; a row says in which one its action goes.
+SECTIONS = ("look", "view", "room")
+
+#: How the canvas draws (app/layers.py): "auto" picks the book's look for small
+#: pictures and a light one (1 px lines, small dots) for big ones.
+STYLES = ("auto", "book", "light")
+
+
+@dataclass(frozen=True)
+class Option:
+    """key      : the controller's name for it (set_option(key, value), Choices.key)
+    text        : the menu's text, & before the mnemonic
+    tip         : the action's tooltip and status tip
+    default     : a toggle's (bool) or a choice's (one of `values`)
+    renders     : True when it changes what the core draws (a new render, on the worker
+                  for big scenes), False when only the paint changes
+    shortcut    : its key (QKeySequence text), or None
+    values      : a choice's values, () for a toggle
+    names       : a choice's menu texts, one per value (default: the values)
+    value_tips  : a choice's tips, one per value, or ()
+    flag        : the command-line flag: a toggle's switch ("--halo"; "--hide" for a
+                  toggle that is on by default: `--hide KEY`), a choice's option taking
+                  one of `values`; None for none
+    help        : the flag's --help text
+    pref        : the preference key (default: "show_KEY" for a toggle, KEY for a choice)
+    section     : where in the View menu (SECTIONS)
+    """
+    key: str
+    text: str
+    tip: str
+    default: Any
+    renders: bool
+    shortcut: str | None = None
+    values: tuple = ()
+    names: tuple = ()
+    value_tips: tuple = ()
+    flag: str | None = None
+    help: str = ""
+    pref: str = ""
+    section: str = "look"
+
+    @property
+    def is_choice(self) -> bool:
+        return bool(self.values)
+
+    @property
+    def label(self) -> str:
+        """The menu's text as people read it: "Show dots"."""
+        return self.text.replace("&", "")
+
+    @property
+    def pref_key(self) -> str:
+        return self.pref or (self.key if self.is_choice else f"show_{self.key}")
+
+    def menu_names(self) -> tuple:
+        return self.names or self.values
+
+    def check(self, value):
+        """`value` as Choices holds it (a bool, or one of `values`); ValueError else."""
+        if not self.is_choice:
+            if not isinstance(value, bool):
+                raise ValueError(f"{self.key} is on or off (True or False), got {value!r}")
+            return value
+        if value not in self.values:
+            raise ValueError(f"{self.key} must be one of {', '.join(self.values)}, "
+                             f"got {value!r}")
+        return value
+
+    def parse(self, text):
+        """A value read from the preferences (the INI file gives strings): the value,
+        or ValueError when it is not one (`show_dots=maybe`)."""
+        if not self.is_choice and isinstance(text, str):
+            return parse_bool(text)
+        return self.check(text)
+
+    def write(self, value) -> str:
+        return ("true" if value else "false") if not self.is_choice else str(value)
+
+
+def parse_bool(text) -> bool:
+    """An on/off preference as the INI file writes it ("true", "false"; "1", "yes",
+    "0", "no" too); ValueError for anything else (`show_dots=maybe`)."""
+    if isinstance(text, bool):
+        return text
+    words = {"true": True, "1": True, "yes": True, "false": False, "0": False, "no": False}
+    key = text.strip().lower() if isinstance(text, str) else None
+    if key not in words:
+        raise ValueError(f"on or off (true or false), got {text!r}")
+    return words[key]
+
+
+@dataclass(frozen=True)
+class Setting:
+    """A number that goes with an option: key (Choices.key), default, the core's
+    check (value -> the value as kept, or ValueError), its preference key ("" for
+    none), its flag with metavar and help, the toggle its flag turns on, and how a
+    text (the INI file's, the flag's) becomes a value (default: check)."""
+    key: str
+    default: Any
+    check: Callable
+    pref: str = ""
+    flag: str | None = None
+    metavar: str = ""
+    help: str = ""
+    implies: str | None = None
+    text: Callable | None = None
+
+    @property
+    def pref_key(self) -> str:
+        return self.pref
+
+    def parse(self, text):
+        """A preference's or a flag's text as the value: ValueError when it is not one."""
+        return (self.text or self.check)(text)
+
+    def write(self, value) -> str:
+        return repr(value)
+
+
+def _feature_angle(value) -> float:
+    return dc.validate_feature_angle(value)
+
+
+def _square_count(value) -> int:
+    return dc.validate_square_count(value)
+
+
+def _square_count_text(text) -> int:
+    """The INI file's "100"."""
+    try:
+        value = int(str(text).strip())
+    except ValueError:
+        value = text
+    return dc.validate_square_count(value)
+
+
+def _light(value) -> tuple:
+    return tuple(float(c) for c in dc.validate_light(value))
+
+
+def _light_text(text) -> tuple:
+    """The command line's "0.3,0.6,-1"."""
+    parts = str(text).split(",")
+    if len(parts) != 3:
+        raise ValueError(f"three numbers X,Y,Z, got {len(parts)}")
+    try:
+        value = [float(c) for c in parts]
+    except ValueError:
+        raise ValueError(f"the light must be 3 numbers, got {text!r}") from None
+    return _light(value)
+
+
+#: Every display toggle and choice.  Adding one is a row here plus what it does
+#: (where the render or the paint reads Choices.KEY).
+OPTIONS: tuple[Option, ...] = (
+    Option("dots", "Show &dots", "Show the projected vertices", True, False, "D",
+           flag="--hide"),
+    Option("segments", "Show &segments", "Show the projected edges", True, False, "S",
+           flag="--hide"),
+    Option("cull", "&Cull back faces", "Draw only the faces that face the eye "
+           "(Exercise 3.3)", False, True, flag="--cull-back-faces",
+           help="draw only the faces that face the eye (Exercise 3.3)"),
+    Option("features", "&Feature edges only", "Hide the edges between two coplanar faces "
+           "(a triangulation's diagonals)", False, True, flag="--feature-edges",
+           help="hide the edges between two faces coplanar within the feature angle"),
+    Option("halo", "&Haloed lines", "Draw far to near, each segment with a halo of paper, "
+           "so nearer lines hide farther ones (Exercise 3.4)", False, True, "H",
+           flag="--halo", help="haloed lines: nearer segments hide the farther ones they "
+           "cross (Exercise 3.4)"),
+    Option("squares", "&Graph-paper method", "Dürer's second method: a string from the eye "
+           "through each square's centre, and the square shaded as bright as what it "
+           "touches looks", False, True, "G"),
+    Option("style", "Drawing s&tyle", "How dots and segments are drawn", "auto", False,
+           values=STYLES,
+           names=("Automatic (by size)", "The book's (round dots, thick lines)",
+                  "Light (1 px lines, every dot)"),
+           flag="--style", help="how dots and segments are drawn: the book's look, the "
+           "light one of big models, or auto (by size; the default)"),
+    Option("precision", "&Precision", "The renderer's arithmetic", "float64", True,
+           values=tuple(dc.PRECISIONS), value_tips=tuple(f"Render in {p}"
+                                                         for p in dc.PRECISIONS),
+           flag="--precision", help="the renderer's arithmetic (default float64)",
+           section="view"),
+    Option("room", "Show the &room", "Beside the picture, the apparatus seen from outside: "
+           "the eye, the frame, the models and the strings (Figures 3.3, 3.7(a))", False,
+           False, flag="--room", help="with --snapshot: show the room beside the picture "
+           "(the apparatus seen from outside, from the default observer)",
+           section="room"),
+)
+
+#: View > Graph-paper method's default: 1 mm squares on the book's 100 mm picture.
+DEFAULT_SQUARES = 100
+
+SETTINGS: tuple[Setting, ...] = (
+    Setting("feature_angle", 1.0, _feature_angle, "feature_angle", "--feature-angle", "DEG",
+            "the feature angle in degrees, 0 <= DEG < 180 (default 1); implies "
+            "--feature-edges", implies="features"),
+    Setting("squares_n", DEFAULT_SQUARES, _square_count, "squares_n", "--squares", "N",
+            "Dürer's second method: fill N x N squares of the picture, each as bright as "
+            "what the string through its centre touches (needs faces); with --snapshot, "
+            "--export-json or in the window", implies="squares", text=_square_count_text),
+    Setting("light", tuple(dc.DEFAULT_LIGHT), _light, "", "--light", "X,Y,Z",
+            "the graph-paper method's lamp: the direction toward it in the eye's "
+            "coordinates (default 0.3,0.6,-1: above and behind the eye)", text=_light_text),
+)
+
+BY_KEY: dict[str, Option] = {o.key: o for o in OPTIONS}
+SETTING_BY_KEY: dict[str, Setting] = {s.key: s for s in SETTINGS}
+TOGGLES = tuple(o.key for o in OPTIONS if not o.is_choice)
+#: The rows whose change needs a new render.
+RENDERED = frozenset(o.key for o in OPTIONS if o.renders)
+
+Choices = make_dataclass(
+    "Choices", [(row.key, type(row.default), field(default=row.default))
+                for row in (*OPTIONS, *SETTINGS)], frozen=True)
+Choices.__doc__ = ("What the user chose: one field per row of OPTIONS and SETTINGS, "
+                   "with its default; change it with dataclasses.replace.")
+Choices.__module__ = __name__
+
+
+def choices_of(values: dict) -> Choices:
+    """Choices with `values` ({key: value}) checked by their rows; ValueError names
+    the first that is not one."""
+    checked = {}
+    for key, value in values.items():
+        row = BY_KEY.get(key) or SETTING_BY_KEY.get(key)
+        if row is None:
+            raise ValueError(f"there is no option {key!r}")
+        checked[key] = row.check(value)
+    return Choices(**checked)
+
+
+def as_dict(choices) -> dict:
+    return {f.name: getattr(choices, f.name) for f in fields(choices)}
+
+
+def keyboard_cell(*keys: str) -> tuple[str, str]:
+    """(keys, commands) of Help ▸ Keyboard shortcuts for options: ("D / S",
+    "Show dots / Show segments")."""
+    rows = [BY_KEY[k] for k in keys]
+    return " / ".join(r.shortcut for r in rows), " / ".join(r.label for r in rows)

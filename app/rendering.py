@@ -1,0 +1,170 @@
+"""What a render computes from a ViewState and the user's Choices, and the caches
+that let the next render skip what did not change (no Qt).
+
+    render(state, choices, caches, progress) -> Rendered
+
+Each model is rendered apart and the drawings composited (dc.composite); a model whose
+key (pose, view, precision, culling, feature edges) did not change keeps its drawing.
+The caches are a frozen value the controller owns: a render returns new ones holding
+only what it used, so whatever an input no longer needs is dropped with it, and a
+refused render leaves the controller's as they were.  Nothing here does geometry of
+its own; it only composes core calls.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+import durer_core as dc
+
+from .viewstate import Entry, ViewState
+
+
+class PoseError(ValueError):
+    """A pose the core refuses: a turned or moved model would pass the coordinate
+    limit (the command line says "cannot rotate it that far")."""
+
+
+@dataclass(frozen=True)
+class Caches:
+    """drawn    : per model of the last render, (key, loaded model, dc.Drawing)
+    features : per model, (loaded model, feature angle, kept edge indices): found once
+               for the loaded shape, not again on every rotate click
+    squares  : (key, dc.Squares, loaded models) of the last graph-paper render, or ()
+    halo     : (dc.Drawing, dc.Halo) for the last haloed picture, or ()
+    """
+    drawn: tuple = ()
+    features: tuple = ()
+    squares: tuple = ()
+    halo: tuple = ()
+
+
+@dataclass(frozen=True)
+class Rendered:
+    """drawing : the composited dc.Drawing;  shown : the displayed dc.Models;
+    render_s : seconds;  squares : dc.Squares or None;  halo : dc.Halo or None;
+    caches : what the next render may reuse."""
+    drawing: dc.Drawing
+    shown: tuple
+    render_s: float
+    squares: object
+    halo: object
+    caches: Caches
+
+
+def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) -> Rendered:
+    """Draw `state` with `choices` (app/options.py).  Raises the core's ValueError
+    (PoseError for a pose past the coordinate limit), and dc.Cancelled when
+    progress(done, total) returns False."""
+    t0 = time.perf_counter()
+    entries = state.entries()
+    center = state.center()
+    old = {key: (model, d) for key, model, d in caches.drawn}
+    features = _features_of(caches.features, entries)
+    shown, parts, drawn = [], [], []
+    sizes = [len(e.model.vertices) + len(e.model.edges) for e in entries]
+    total, done = sum(sizes), 0
+    for entry, size in zip(entries, sizes, strict=True):
+        model = _shown(state, entry, center, len(entries))
+        key = _key(state, choices, entry, center)
+        hit = old.get(key)
+        if hit is not None and hit[0] is entry.model:      # not a new one at an old id
+            d = hit[1]
+        else:
+            d, features = _render_one(state.view, choices, entry.model, model, features,
+                                      _shifted(progress, done, total))
+        shown.append(model)
+        parts.append(d)
+        drawn.append((key, entry.model, d))
+        done += size
+    squares = _squares(state, choices, shown, caches.squares, progress) if choices.squares \
+        else ()
+    d = dc.composite(parts)
+    halo = ()
+    if choices.halo:
+        halo = caches.halo if caches.halo and caches.halo[0] is d else (d, dc.Halo(d))
+    b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
+    if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
+        # the core promises finite output; never let a NaN reach the screen
+        raise ValueError("the renderer produced a non-finite coordinate")
+    kept = Caches(tuple(drawn), tuple(features), squares, halo)
+    return Rendered(d, tuple(shown), time.perf_counter() - t0,
+                    squares[1] if squares else None, halo[1] if halo else None, kept)
+
+
+def _shown(state: ViewState, entry: Entry, center, n_models: int) -> dc.Model:
+    try:
+        return state.shown(entry.model, center)
+    except ValueError as e:
+        # of several models, say which one cannot go so far
+        who = f"{entry.path or entry.name}: " if n_models > 1 else ""
+        raise PoseError(f"{who}{e}") from None
+
+
+def _key(state: ViewState, choices, entry: Entry, center) -> tuple:
+    """What a model's drawing depends on: the same key, the same drawing."""
+    # the centre matters only to a turn: adding a model to an unturned scene
+    # keeps the others' drawings
+    turned = not state.rotation.is_identity()
+    return (id(entry.model), state.shift().tobytes(), state.rotation.matrix.tobytes(),
+            np.asarray(center).tobytes() if turned and center is not None else None,
+            state.view, choices.precision, choices.cull, choices.features,
+            choices.feature_angle if choices.features else None)
+
+
+def _features_of(cache: tuple, entries) -> list:
+    """The feature-edge cache's entries for the scene's own models only: a long
+    session must not keep old ones alive."""
+    models = [e.model for e in entries]
+    return [hit for hit in cache if any(hit[0] is m for m in models)]
+
+
+def _feature_edges(features: list, model: dc.Model, angle: float):
+    """(indices, features): a loaded model's feature edges at `angle`, from the cache
+    when it has them."""
+    for hit in features:
+        if hit[0] is model and hit[1] == angle:
+            return hit[2], features
+    kept = dc.feature_edge_indices(model, angle)
+    return kept, [h for h in features if h[0] is not model] + [(model, angle, kept)]
+
+
+def _render_one(view: dc.View, choices, loaded: dc.Model, shown: dc.Model, features: list,
+                progress):
+    """(drawing, features): one model drawn, with only its feature edges when asked."""
+    drawn, kept = shown, None
+    if choices.features:
+        kept, features = _feature_edges(features, loaded, choices.feature_angle)
+        drawn = shown.with_edges(shown.edges.take(kept, axis=0))
+    d = dc.render(drawn, view, precision=choices.precision, progress=progress,
+                  cull_back_faces=choices.cull)
+    if kept is not None:
+        # number the segments as the shown model's edges, for tooltips and Save
+        d = replace(d, segment_edges=kept.take(d.segment_edges))
+    return d, features
+
+
+def _squares(state: ViewState, choices, shown: list, made: tuple, progress) -> tuple:
+    """Dürer's second method for the displayed models; a pose, view, n and lamp it
+    has seen already keep their squares (a Play tick of another option, Show dots,
+    does not cast 1e4 rays again)."""
+    models = tuple(e.model for e in state.entries())
+    key = (tuple(id(m) for m in models), state.shift().tobytes(),
+           state.rotation.matrix.tobytes(), state.view, int(choices.squares_n),
+           tuple(choices.light))
+    if made and made[0] == key and all(a is b for a, b in zip(made[2], models, strict=False)):
+        return made
+    sq = dc.render_squares(shown, state.view, n=int(choices.squares_n), light=choices.light,
+                           progress=progress)
+    return (key, sq, models)
+
+
+def _shifted(progress, done: int, total: int):
+    """progress for one model of several: its (done, of) counted into the scene's."""
+    if progress is None:
+        return None
+    return lambda k, n: progress(done + k, total)
+

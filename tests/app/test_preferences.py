@@ -1,0 +1,77 @@
+"""Issue 21: every preference is checked when read; a bad one gets its default, the
+status bar says once which were reset, and the next start finds the file repaired."""
+
+import os
+
+import pytest
+
+from app import cli
+from app import settings as prefs
+from app.window import MainWindow
+
+BAD = {"show_dots": "maybe", "show_squares": "sometimes", "plane": "up", "step": "100",
+       "geometry": "hello", "squares_n": "0", "precision": "float16", "style": "fancy",
+       "feature_angle": "flat", "show_room": "2", "recent": "relative/file.durer",
+       "keep_file_coordinates": "perhaps"}
+
+
+def write_ini(values: dict) -> str:
+    """The INI file as a user's editor would leave it (not through QSettings)."""
+    path = prefs.settings().fileName()
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    with open(path, "w", encoding="utf-8") as f:
+        f.write("[General]\n" + "".join(f"{k}={v}\n" for k, v in values.items()))
+    return path
+
+
+@pytest.mark.parametrize("key", sorted(BAD))
+def test_one_bad_preference_falls_back_to_its_default(key):
+    write_ini({key: BAD[key]})
+    start = prefs.read_start()
+    if key != "geometry":                        # the window checks its own
+        assert start.reset == (key,)
+    assert start.choices == prefs.read_start().choices
+    assert (start.plane, start.step, start.keep_file_coordinates) == ("xy", 0.05, False)
+    assert prefs.recent_files() == []
+
+
+def test_geometry_hello_does_not_stop_a_start_and_every_bad_one_is_reset_once(qtbot):
+    path = write_ini(BAD | {"show_halo": "true"})        # and a good one stays
+    w = MainWindow()
+    qtbot.addWidget(w)
+    message = w.statusBar().currentMessage()
+    assert message.startswith("Preferences that could not be read were reset to their "
+                              "defaults: ")
+    assert sorted(message.split(": ", 1)[1].split(", ")) == sorted(BAD)
+    c = w.controller
+    assert c.options["dots"] and not c.options["squares"] and c.choices.halo
+    assert (c.plane, c.step, c.choices.precision, c.style) == ("xy", 0.05, "float64", "auto")
+    assert not w.room_shown()
+    w.close()
+    prefs.settings().sync()
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    for key, value in BAD.items():
+        assert f"{key}={value}\n" not in text         # repaired
+    again = MainWindow()
+    qtbot.addWidget(again)
+    assert "could not be read" not in again.statusBar().currentMessage()
+    assert again.controller.choices.halo
+
+
+def test_the_command_line_window_says_so_too(qtbot):
+    write_ini({"step": "-1", "plane": "up"})
+    w = cli.open_window(cli.parse_args([]))
+    qtbot.addWidget(w)
+    assert w.statusBar().currentMessage().endswith("defaults: plane, step")
+    assert (w.plane(), w.step()) == ("xy", 0.05)
+
+
+def test_an_absurd_recent_files_list_is_reset(qtbot, tmp_path):
+    files = [str(tmp_path / f"m{i}.durer") for i in range(prefs.MAX_RECENT + 5)]
+    write_ini({"recent": ", ".join(files)})
+    assert prefs.read_start().reset == ("recent",)
+    assert prefs.recent_files() == []
+    write_ini({"recent": ", ".join(files[:3])})
+    assert prefs.read_start().reset == ()
+    assert prefs.recent_files() == files[:3]
