@@ -156,6 +156,11 @@ class Controller:
         self.runner = run_here
         self._adopted = 0              # how many states have been adopted, to spot a race
         self._batch: list | None = None
+        #: the window's last line of defence: an exception other than ValueError from
+        #: the core during a command becomes a refusal (the picture is unchanged)
+        #: instead of reaching the last-resort hook; off, it propagates (the command
+        #: line reports it as an internal error, exit 1)
+        self.last_resort = False
         r = render(state, choices)
         self.state, self.choices, self.caches = state, choices, r.caches
         self.picture = _picture(state, choices, r)
@@ -207,6 +212,12 @@ class Controller:
                                    f"Could not {action} {os.path.basename(path)}", 10000))
         except (dc.Cancelled, Busy) as e:
             self._announce(Note(_stopped(action.capitalize(), e), 5000))
+        except Exception as e:              # noqa: BLE001 - a bug; see last_resort
+            if not self.last_resort:
+                raise
+            text = f"reading it failed: {_failure(e)}; nothing changed"
+            self._announce(Refusal(f"Cannot {action} model", f"{path}: {text}",
+                                   f"Could not {action} {os.path.basename(path)}", 10000))
         return None
 
     def show_model(self, model: dc.Model, path: str | None = None, notes=()) -> bool:
@@ -590,6 +601,13 @@ class Controller:
                 self._announce(Refusal(None, str(e), f"{refused}: {e}", 15000,
                                        render_failed=True, pose=pose))
             return False
+        except Exception as e:              # noqa: BLE001 - a bug; see last_resort
+            if not self.last_resort:
+                raise
+            text = f"the renderer failed: {_failure(e)}; the picture is unchanged"
+            self._announce(Refusal("Cannot draw this", text, f"Not drawn: {text}", 15000,
+                                   render_failed=True))
+            return False
         if self._adopted != adopted:
             # a quicker command was adopted while this render ran: it is the user's
             # latest word, and this older state must not undo it
@@ -620,6 +638,12 @@ def _picture(state: ViewState, choices: Choices, r, message: str = "",
     return Picture(r.drawing, r.shown, tuple(e.model if moved else None for e in entries),
                    tuple(e.name for e in entries), state, r.render_s, message, timeout_ms,
                    notes, choices, r.squares, r.halo)
+
+
+def _failure(e: BaseException) -> str:
+    """An unexpected exception in one line: "RecursionError: maximum recursion..."."""
+    text = " ".join(str(e).split())
+    return f"{type(e).__name__}: {text}" if text else type(e).__name__
 
 
 def _sentence(text: str) -> str:

@@ -17,6 +17,7 @@ from PySide6.QtWidgets import (
     QFormLayout,
     QLabel,
     QLineEdit,
+    QMessageBox,
     QVBoxLayout,
     QWidget,
 )
@@ -148,11 +149,14 @@ def ask_open_path(parent: QWidget, start: str, filters: str, title: str = "Open 
 def ask_save_path(parent: QWidget, title: str, folder: str, stem: str, filters: str,
                   default_suffix: str) -> str:
     """The file the user picked to write, or "".  A name typed without a suffix gets
-    the one of the filter they picked (else `default_suffix`)."""
-    stem = _safe_stem(stem)
-    path, chosen = QFileDialog.getSaveFileName(
-        parent, title, os.path.join(folder, stem + default_suffix), filters)
-    if path and not os.path.splitext(path)[1]:
+    the one of the filter they picked (else `default_suffix`); the dialog asked about
+    replacing the name as typed, so a final name that exists is asked about here, in
+    the same words (No: back to the dialog)."""
+    start = os.path.join(folder, _safe_stem(stem) + default_suffix)
+    while True:
+        path, chosen = QFileDialog.getSaveFileName(parent, title, start, filters)
+        if not path or os.path.splitext(path)[1]:
+            return path
         star = chosen.find("*.")
         if star >= 0:
             end = min(i for i in (chosen.find(" ", star), chosen.find(")", star),
@@ -160,7 +164,18 @@ def ask_save_path(parent: QWidget, title: str, folder: str, stem: str, filters: 
             path += chosen[star + 1:end]
         else:
             path += default_suffix
-    return path
+        if not os.path.exists(path) or confirm_replace(parent, title, path):
+            return path
+        start = path
+
+
+def confirm_replace(parent: QWidget, title: str, path: str) -> bool:
+    """Qt's own question for a name that exists: True to replace it."""
+    answer = QMessageBox.question(
+        parent, title, f"{os.path.basename(path)} already exists.\nDo you want to replace it?",
+        QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
+        QMessageBox.StandardButton.No)
+    return answer == QMessageBox.StandardButton.Yes
 
 
 def suggested_stem(state, folder: str, suffix: str) -> str:

@@ -109,6 +109,7 @@ class MainWindow(QMainWindow):
         # loading and slow renders run on a worker, the window alive meanwhile
         self.runner = QtRunner(self)
         controller.runner = self.runner
+        controller.last_resort = True          # a bug in the core is a refusal here
         self.clock = FrameClock()
         self.player = Player(self, self._tick, self._show_controls)
         self._fitted = False
@@ -237,13 +238,16 @@ class MainWindow(QMainWindow):
             self.statusBar().showMessage(p.message, p.timeout_ms)
 
     def _show_refusal(self, r: Refusal) -> None:
-        self.clock.end_busy()
-        if r.render_failed:
-            self.stop_play()
-        self.statusBar().showMessage(r.status, r.timeout_ms)
-        if r.title is not None:
-            self._error(r.title, r.text)
-        self._show_controls()              # a refused precision puts the old tick back
+        self.clock.end_busy()              # before a message box waits for the user
+        try:
+            if r.render_failed:
+                self.stop_play()
+            self.statusBar().showMessage(r.status, r.timeout_ms)
+            if r.title is not None:
+                self._error(r.title, r.text)
+            self._show_controls()          # a refused precision puts the old tick back
+        finally:
+            self.clock.end_busy()          # and again, whatever showing it did
 
     def _show_note(self, n: Note) -> None:
         self.statusBar().showMessage(n.text, n.timeout_ms)
