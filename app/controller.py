@@ -91,6 +91,7 @@ class Picture:
     choices: Choices = Choices()
     squares: object = None
     halo: object = None
+    room: object = None
 
     @property
     def model(self) -> dc.Model:
@@ -467,6 +468,14 @@ class Controller:
         return self._set_number("feature_angle", degrees, "Feature angle",
                                 "Feature angle {0:g}°")
 
+    def set_room_observer(self, observer) -> None:
+        """Where the room is seen from after a drag or the wheel (a dc.Observer): the
+        next renders keep it while the same models are shown in the same view.  No
+        render: the room view draws its own picture from there."""
+        if self.caches.observer:
+            models, view, _ = self.caches.observer
+            self.caches = replace(self.caches, observer=(models, view, observer))
+
     def set_style(self, name: str) -> None:
         """How the canvas draws the same Drawing (STYLES)."""
         if name not in STYLES:
@@ -637,7 +646,7 @@ def _picture(state: ViewState, choices: Choices, r, message: str = "",
     notes = tuple(n for e in entries for n in e.notes)
     return Picture(r.drawing, r.shown, tuple(e.model if moved else None for e in entries),
                    tuple(e.name for e in entries), state, r.render_s, message, timeout_ms,
-                   notes, choices, r.squares, r.halo)
+                   notes, choices, r.squares, r.halo, r.room)
 
 
 def _failure(e: BaseException) -> str:

@@ -205,9 +205,10 @@ OPTIONS: tuple[Option, ...] = (
                                                          for p in dc.PRECISIONS),
            flag="--precision", help="the renderer's arithmetic (default float64)",
            section="view"),
+    # its pictures are made with the render (on the worker for big scenes)
     Option("room", "Show the &room", "Beside the picture, the apparatus seen from outside: "
            "the eye, the frame, the models and the strings (Figures 3.3, 3.7(a))", False,
-           False, flag="--room", help="with --snapshot: show the room beside the picture "
+           True, flag="--room", help="with --snapshot: show the room beside the picture "
            "(the apparatus seen from outside, from the default observer)",
            section="room"),
 )

@@ -35,24 +35,42 @@ class Caches:
                for the loaded shape, not again on every rotate click
     squares  : (key, dc.Squares, loaded models) of the last graph-paper render, or ()
     halo     : (dc.Drawing, dc.Halo) for the last haloed picture, or ()
+    observer : (loaded models, view, dc.Observer) of the room: the observer stays
+               where the user put it while the same models are shown in the same view
+    composite: (the models' drawings, their dc.composite): the same drawings give the
+               same picture, so its halo plan is kept too (a toggle of the room)
     """
     drawn: tuple = ()
     features: tuple = ()
     squares: tuple = ()
     halo: tuple = ()
+    observer: tuple = ()
+    composite: tuple = ()
+
+
+@dataclass(frozen=True, eq=False)
+class RoomPicture:
+    """View > Show the room's pictures, made with the render: room (dc.Room of the
+    picture and the displayed models), observer (dc.Observer), drawing
+    (dc.RoomDrawing, the room as the observer sees it)."""
+    room: object
+    observer: object
+    drawing: object
 
 
 @dataclass(frozen=True)
 class Rendered:
     """drawing : the composited dc.Drawing;  shown : the displayed dc.Models;
-    render_s : seconds;  squares : dc.Squares or None;  halo : dc.Halo or None;
-    caches : what the next render may reuse."""
+    render_s : seconds (the room's pictures included);  squares : dc.Squares or None;
+    halo : dc.Halo or None;  room : a RoomPicture or None;  caches : what the next
+    render may reuse."""
     drawing: dc.Drawing
     shown: tuple
     render_s: float
     squares: object
     halo: object
     caches: Caches
+    room: RoomPicture | None = None
 
 
 def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) -> Rendered:
@@ -82,7 +100,10 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) 
         done += size
     squares = _squares(state, choices, shown, caches.squares, progress) if choices.squares \
         else ()
-    d = dc.composite(parts)
+    was = caches.composite
+    same = bool(was) and len(was[0]) == len(parts) and all(
+        a is b for a, b in zip(was[0], parts, strict=True))
+    d = was[1] if same else dc.composite(parts)
     halo = ()
     if choices.halo:
         halo = caches.halo if caches.halo and caches.halo[0] is d else (d, dc.Halo(d))
@@ -90,9 +111,26 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) 
     if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
         # the core promises finite output; never let a NaN reach the screen
         raise ValueError("the renderer produced a non-finite coordinate")
-    kept = Caches(tuple(drawn), tuple(features), squares, halo)
+    room, observer = None, ()
+    if choices.room:
+        room = _room(state, choices, d, shown, caches.observer)
+        observer = (tuple(e.model for e in entries), state.view, room.observer)
+    kept = Caches(tuple(drawn), tuple(features), squares, halo, observer, (tuple(parts), d))
     return Rendered(d, tuple(shown), time.perf_counter() - t0,
-                    squares[1] if squares else None, halo[1] if halo else None, kept)
+                    squares[1] if squares else None, halo[1] if halo else None, kept, room)
+
+
+def _room(state: ViewState, choices, d: dc.Drawing, shown: list, kept: tuple) -> RoomPicture:
+    """The room of this picture (dc.room) and its picture (dc.render_room, in float64
+    whatever the picture's precision: the room is an illustration, and exact
+    arithmetic would make every rotate click wait for it)."""
+    room = dc.room(state.view, d, list(shown))
+    models = [e.model for e in state.entries()]
+    same = (bool(kept) and kept[1] == state.view and len(kept[0]) == len(models)
+            and all(a is b for a, b in zip(kept[0], models, strict=True)))
+    observer = kept[2] if same else dc.Observer.default(room)
+    return RoomPicture(room, observer,
+                       dc.render_room(room, observer, cull_back_faces=choices.cull))
 
 
 def _shown(state: ViewState, entry: Entry, center, n_models: int) -> dc.Model:

@@ -52,7 +52,18 @@ class RoomState:
 
     # -- what is shown ----------------------------------------------------------------
     def show(self, picture) -> None:
-        """The room of a new Picture (any change: open, add, rotate, move, view...)."""
+        """The room of a new Picture (any change: open, add, rotate, move, view...):
+        the one the controller made with the render when the Picture has it (on the
+        worker for big scenes), else made here."""
+        if picture.room is not None:
+            self.picture, self.room = picture, picture.room.room
+            self.observer, self.drawing = picture.room.observer, picture.room.drawing
+            self._scene_key = (tuple(id(e.model) for e in picture.state.entries()),
+                               picture.state.view)
+            if self.hovered is not None and not self._exists(self.hovered):
+                self.hovered = None
+            self._render_strings()
+            return
         view = picture.state.view
         room = dc.room(view, picture.drawing, list(picture.models))
         key = (tuple(id(e.model) for e in picture.state.entries()), view)

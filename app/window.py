@@ -290,12 +290,12 @@ class MainWindow(QMainWindow):
         on = self.room_shown()
         if on == (not self.room_view.isHidden()):
             return
-        if on:
-            self.room.show(self.controller.picture)
         self.room_view.setVisible(on)
         self.paper.report_items = on
         if on:
-            self._show_room()
+            if self.room.picture is not self.controller.picture:
+                self.room.show(self.controller.picture)     # else shown with it already
+                self._show_room()
             # proportions, not pixels: the splitter may not be laid out yet
             self.splitter.setSizes([10_000, 10_000])
         else:
@@ -352,16 +352,19 @@ class MainWindow(QMainWindow):
     def orbit(self, dx: float, dy: float) -> None:
         """A drag in the room (pixels): the observer orbits; nothing else changes."""
         self.room.orbit(dx, dy)
+        self.controller.set_room_observer(self.room.observer)
         self._show_room()
 
     def zoom_observer(self, notches: float) -> None:
         self.room.zoom(notches)
+        self.controller.set_room_observer(self.room.observer)
         self._show_room()
 
     def reset_observer(self) -> None:
         """View > Reset observer: back to Figure 3.7(a)'s pose."""
         if self.room.room is not None:
             self.room.reset()
+            self.controller.set_room_observer(self.room.observer)
             if self.room_shown():
                 self._show_room()
 
