@@ -48,14 +48,49 @@ class Caches:
     composite: tuple = ()
 
 
+#: The room is a small view: past this many edges in the scene it draws a reduced
+#: copy of each model and of the picture on the frame (issue 23).
+ROOM_EDGES = 50_000
+
+
+@dataclass(frozen=True, eq=False)
+class Reduction:
+    """What a reduced room kept, to name true items: per model, the true vertex of
+    each kept vertex and the true edge of each kept edge ((n,) and (m,) int64), and
+    the true picture rows of the kept dots and segments."""
+    vertices: tuple
+    edges: tuple
+    dot_rows: np.ndarray
+    segment_rows: np.ndarray
+    kept: int
+    total: int
+
+    @property
+    def note(self) -> str:
+        return f"room: {self.kept:,} of {self.total:,} edges"
+
+
 @dataclass(frozen=True, eq=False)
 class RoomPicture:
     """View > Show the room's pictures, made with the render: room (dc.Room of the
-    picture and the displayed models), observer (dc.Observer), drawing
-    (dc.RoomDrawing, the room as the observer sees it)."""
+    picture and the displayed models, or of a reduced copy of both past ROOM_EDGES),
+    observer (dc.Observer), drawing (dc.RoomDrawing, the room as the observer sees it,
+    its sources naming true vertices, edges and picture rows), reduction (a Reduction,
+    None when nothing was left out), cull (the render culled back faces)."""
     room: object
     observer: object
     drawing: object
+    reduction: Reduction | None = None
+    cull: bool = False
+
+    @property
+    def note(self) -> str:
+        return "" if self.reduction is None else self.reduction.note
+
+    def render(self, observer):
+        """The room from another observer (a drag, the wheel), sources named truly."""
+        return true_sources(dc.render_room(self.room, observer,
+                                           cull_back_faces=self.cull), self.reduction)
 
 
 @dataclass(frozen=True)
@@ -113,24 +148,115 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) 
         raise ValueError("the renderer produced a non-finite coordinate")
     room, observer = None, ()
     if choices.room:
-        room = _room(state, choices, d, shown, caches.observer)
+        room, features = _room(state, choices, d, shown, caches.observer, features)
         observer = (tuple(e.model for e in entries), state.view, room.observer)
     kept = Caches(tuple(drawn), tuple(features), squares, halo, observer, (tuple(parts), d))
     return Rendered(d, tuple(shown), time.perf_counter() - t0,
                     squares[1] if squares else None, halo[1] if halo else None, kept, room)
 
 
-def _room(state: ViewState, choices, d: dc.Drawing, shown: list, kept: tuple) -> RoomPicture:
-    """The room of this picture (dc.room) and its picture (dc.render_room, in float64
+def _room(state: ViewState, choices, d: dc.Drawing, shown: list, kept: tuple,
+          features: list) -> tuple[RoomPicture, list]:
+    """(the room of this picture, features): dc.room and dc.render_room (in float64
     whatever the picture's precision: the room is an illustration, and exact
-    arithmetic would make every rotate click wait for it)."""
-    room = dc.room(state.view, d, list(shown))
+    arithmetic would make every rotate click wait for it); past ROOM_EDGES, of a
+    reduced copy (reduce)."""
+    reduction = None
+    models_in, d_in = list(shown), d
+    if sum(len(m.edges) for m in shown) > ROOM_EDGES:
+        models_in, d_in, reduction, features = reduce(state, choices, d, shown, features)
+    room = dc.room(state.view, d_in, models_in)
     models = [e.model for e in state.entries()]
     same = (bool(kept) and kept[1] == state.view and len(kept[0]) == len(models)
             and all(a is b for a, b in zip(kept[0], models, strict=True)))
     observer = kept[2] if same else dc.Observer.default(room)
-    return RoomPicture(room, observer,
-                       dc.render_room(room, observer, cull_back_faces=choices.cull))
+    rd = true_sources(dc.render_room(room, observer, cull_back_faces=choices.cull), reduction)
+    return RoomPicture(room, observer, rd, reduction, choices.cull), features
+
+
+def _spread(n: int, k: int) -> np.ndarray:
+    """(min(n, k),) ascending distinct indices spread evenly over range(n)."""
+    if k >= n:
+        return np.arange(n, dtype=np.int64)
+    return (np.arange(k, dtype=np.int64) * n) // k
+
+
+def reduce(state: ViewState, choices, d: dc.Drawing, shown: list, features: list):
+    """(models, drawing, Reduction, features): about ROOM_EDGES of the scene's edges,
+    shared among the models by their sizes, each model's feature edges first (at the
+    feature angle in use) and then an even spread of the others, with the vertices
+    they use and the picture's dots and segments of those; the room draws them without
+    faces.  Picture rows keep their order, so the drawing stays one."""
+    total = sum(len(m.edges) for m in shown)
+    models, vmaps, emaps, dot_rows, seg_rows = [], [], [], [], []
+    dot_v, seg_e = [], []
+    for k, (entry, m) in enumerate(zip(state.entries(), shown, strict=True)):
+        budget = max(1, ROOM_EDGES * len(m.edges) // total)
+        feat, features = _feature_edges(features, entry.model, choices.feature_angle)
+        if len(feat) >= budget:
+            keep = feat.take(_spread(len(feat), budget))
+        else:
+            rest = np.setdiff1d(np.arange(len(m.edges), dtype=np.int64), feat,
+                                assume_unique=True)
+            keep = np.union1d(feat, rest.take(_spread(len(rest), budget - len(feat))))
+        used = np.unique(m.edges.take(keep, axis=0))
+        models.append(dc.Model(m.vertices.take(used, axis=0),
+                               np.searchsorted(used, m.edges.take(keep, axis=0)), name=m.name))
+        vmaps.append(used)
+        emaps.append(keep)
+        rows = np.flatnonzero(d.dot_sources == k)
+        v = d.dot_vertices.take(rows)
+        at = np.minimum(np.searchsorted(used, v), max(len(used) - 1, 0))
+        ok = used.take(at) == v if len(used) else np.zeros(len(v), bool)
+        dot_rows.append(rows[ok])
+        dot_v.append(at[ok])
+        rows = np.flatnonzero(d.segment_sources == k)
+        e = d.segment_edges.take(rows)
+        at = np.minimum(np.searchsorted(keep, e), len(keep) - 1)
+        ok = keep.take(at) == e
+        seg_rows.append(rows[ok])
+        seg_e.append(at[ok])
+    dr = np.concatenate(dot_rows)
+    sr = np.concatenate(seg_rows)
+    reduced = dc.Drawing(d.dots.take(dr, axis=0), np.concatenate(dot_v),
+                         d.segments.take(sr, axis=0), np.concatenate(seg_e),
+                         d.segment_clipped.take(sr, axis=0), d.scale,
+                         d.dot_sources.take(dr), d.segment_sources.take(sr))
+    kept = sum(len(e) for e in emaps)
+    return models, reduced, Reduction(tuple(vmaps), tuple(emaps), dr, sr, kept, total), \
+        features
+
+
+def true_sources(rd, reduction: Reduction | None):
+    """The dc.RoomDrawing `rd` of a reduced room with its sources naming the true
+    models' vertices and edges and the true picture's rows (as an unreduced room's
+    do); `rd` itself when nothing was reduced."""
+    if reduction is None:
+        return rd
+    parts = dc.ROOM_PARTS
+    model, string, picture = (parts.index(p) for p in ("model", "string", "picture"))
+
+    def translate(part, source, source_model, rules):
+        out = np.array(source)
+        for which, maps in rules:
+            sel = part == which
+            if maps is None:
+                continue
+            if isinstance(maps, np.ndarray):       # picture rows
+                mine = sel & (source >= 0)
+                out[mine] = maps.take(source[mine])
+                continue
+            for k, m in enumerate(maps):
+                mine = sel & (source_model == k) & (source >= 0)
+                out[mine] = m.take(source[mine])
+        return out
+
+    seg = translate(rd.segment_part, rd.segment_source, rd.segment_source_model,
+                    ((model, reduction.edges), (string, reduction.vertices),
+                     (picture, reduction.segment_rows)))
+    dot = translate(rd.dot_part, rd.dot_source, rd.dot_source_model,
+                    ((model, reduction.vertices), (picture, reduction.dot_rows)))
+    return replace(rd, segment_source=seg, dot_source=dot)
 
 
 def _shown(state: ViewState, entry: Entry, center, n_models: int) -> dc.Model:

@@ -77,6 +77,9 @@ class RoomState:
         self._render_strings()
 
     def _render(self) -> None:
+        if self.picture.room is not None:       # the controller's room, maybe reduced
+            self.drawing = self.picture.room.render(self.observer)
+            return
         # float64 whatever the picture's precision: the room is an illustration, and
         # exact arithmetic would make every rotate click wait for it
         self.drawing = dc.render_room(self.room, self.observer,

@@ -134,6 +134,14 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
             out.append(int(i))
         return out
 
+    # a point well inside the polygon of the extreme points is no corner: leave it out
+    # before the walk, which is a Python loop (at 1e6 dots it took most of a minute)
+    along = pts[order] @ np.array([(1, 0), (0, 1), (1, 1), (1, -1)], np.float64).T
+    ext = order[np.unique(np.concatenate([along.argmin(axis=0), along.argmax(axis=0)]))]
+    ext = ext[np.lexsort((pts[ext, 1], pts[ext, 0]))]
+    poly = chain(ext)[:-1] + chain(ext[::-1])[:-1]
+    if len(poly) >= 3:
+        order = order[~_well_inside(pts[order], pts[poly], eps)]
     lower, upper = chain(order), chain(order[::-1])
     hull = np.array(lower[:-1] + upper[:-1], np.int64)
     if len(hull) <= limit:
@@ -146,6 +154,15 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
     pick = np.clip(np.searchsorted(at, steps), 1, len(at) - 1)
     pick = np.where(steps - at[pick - 1] <= at[pick] - steps, pick - 1, pick)
     return hull[np.unique(pick)]
+
+
+def _well_inside(p: np.ndarray, poly: np.ndarray, eps: float) -> np.ndarray:
+    """(n,) bool: the points p : (n, 2) on the inner side of every edge of the
+    counter-clockwise polygon poly : (k, 2) by more than eps (the walk's own test)."""
+    inside = np.ones(len(p), bool)
+    for o, a in zip(poly, np.roll(poly, -1, axis=0), strict=True):
+        inside &= (a[0] - o[0]) * (p[:, 1] - o[1]) - (a[1] - o[1]) * (p[:, 0] - o[0]) > eps
+    return inside
 
 
 def default_strings(drawing: Drawing, models) -> np.ndarray:

@@ -73,3 +73,84 @@ def test_a_room_toggle_keeps_the_pictures_drawing_and_its_halo_plan():
     d, halo = c.drawing, c.picture.halo
     c.set_option("room", True)
     assert c.drawing is d and c.picture.halo is halo
+
+
+# -- item 2: a reduced room past ROOM_EDGES ------------------------------------------------
+def grid(n: int, z: float = 3.0) -> dc.Model:
+    """An n x n grid of flat triangulated squares at depth z: its feature edges are
+    its boundary, the diagonals and inner lines are not."""
+    xs = np.linspace(-1, 1, n + 1)
+    v = np.array([(x, y, z) for y in xs for x in xs])
+    idx = np.arange((n + 1) ** 2).reshape(n + 1, n + 1)
+    faces = []
+    for i in range(n):
+        for j in range(n):
+            a, b, c, d = idx[i, j], idx[i, j + 1], idx[i + 1, j + 1], idx[i + 1, j]
+            faces += [(a, b, c), (a, c, d)]
+    edges = sorted({tuple(sorted((f[k], f[(k + 1) % 3]))) for f in faces for k in range(3)})
+    return dc.Model(v, edges, faces, name="grid")
+
+
+def reduced_controller(monkeypatch, limit=60, n=10):
+    from app import rendering
+    monkeypatch.setattr(rendering, "ROOM_EDGES", limit)
+    c = Controller(grid(n))
+    c.set_option("room", True)
+    return c
+
+
+def test_a_big_scene_has_a_reduced_room_that_says_so(monkeypatch):
+    c = reduced_controller(monkeypatch)
+    r = c.picture.room
+    total = len(c.picture.models[0].edges)
+    assert r.reduction is not None and r.reduction.kept == 60
+    assert f"room: 60 of {total:,} edges" in c.picture.message
+    room = r.room
+    assert (room.part == dc.ROOM_PARTS.index("model")).sum() == 60
+    # the boundary (the grid's feature edges) is all there: the shape still reads
+    boundary = dc.feature_edge_indices(c.state.loaded, 1.0)
+    assert len(boundary) == 40 and set(boundary) <= set(r.reduction.edges[0].tolist())
+
+
+def test_a_reduced_room_names_true_vertices_edges_and_picture_rows(monkeypatch):
+    c = reduced_controller(monkeypatch)
+    r, shown, d = c.picture.room, c.picture.models[0], c.drawing
+    rd, room = r.drawing, r.room
+    model, picture = dc.ROOM_PARTS.index("model"), dc.ROOM_PARTS.index("picture")
+    rows = np.flatnonzero(rd.segment_part == model)
+    assert len(rows)
+    for row in rows:
+        ends = room.model.vertices[room.model.edges[rd.drawing.segment_edges[row]]]
+        true = shown.vertices[shown.edges[rd.segment_source[row]]]
+        assert np.array_equal(ends, true)
+    rows = np.flatnonzero(rd.dot_part == model)
+    for row in rows:
+        assert np.array_equal(room.model.vertices[rd.drawing.dot_vertices[row]],
+                              shown.vertices[rd.dot_source[row]])
+    rows = np.flatnonzero(rd.segment_part == picture)
+    assert len(rows)
+    for row in rows:
+        ends = room.model.vertices[room.model.edges[rd.drawing.segment_edges[row]]]
+        assert np.allclose(ends, dc.picture_to_plane(dc.View(), d.segments[rd.segment_source[row]]))
+
+
+def test_hovering_the_reduced_room_says_what_the_picture_says(qtbot, monkeypatch):
+    from app import rendering
+    monkeypatch.setattr(rendering, "ROOM_EDGES", 60)
+    w = MainWindow.from_model(grid(10))
+    qtbot.addWidget(w)
+    w.set_room_shown(True)
+    rd = w.room.drawing
+    model = dc.ROOM_PARTS.index("model")
+    row = int(np.flatnonzero(rd.segment_part == model)[-1])
+    item = w.room.room_item("segment", row)
+    assert item == ("edge", 0, int(rd.segment_source[row]))
+    assert w._room_text("segment", row) == w.paper.layer.edge_text(0, item[2])
+    w.orbit(30, 5)                                   # a new picture of the same room
+    assert w.room.drawing.segment_source.max() < len(w.controller.picture.models[0].edges)
+    assert (w.room.drawing.segment_part == model).sum() <= 60
+
+
+def test_below_the_limit_the_room_is_not_reduced(monkeypatch):
+    c = reduced_controller(monkeypatch, limit=10_000)
+    assert c.picture.room.reduction is None and "room:" not in c.picture.message
