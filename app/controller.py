@@ -297,6 +297,14 @@ class Controller:
             except (dc.Cancelled, Busy) as err:
                 self._announce(Note(_stopped("Reload", err), 5000))
                 return False
+            except Exception as err:        # noqa: BLE001 - a bug; see last_resort
+                if not self.last_resort:
+                    raise
+                self._announce(Refusal("Cannot reload model",
+                                       f"{path}: reading it failed: {_failure(err)}; "
+                                       "nothing changed", "Reload failed: nothing changed",
+                                       10000))
+                return False
             # an unchanged file keeps its model (and so its drawing: nothing to render)
             fresh.append(Entry(e.model if model == e.model else model, path, tuple(notes)))
         state = self.state.copy()

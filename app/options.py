@@ -145,6 +145,15 @@ def _feature_angle(value) -> float:
     return dc.validate_feature_angle(value)
 
 
+def _feature_angle_text(text) -> float:
+    """The command line's or the INI file's "12.5" (a number, said as one if refused)."""
+    try:
+        text = float(text)
+    except (TypeError, ValueError):
+        pass                    # the core says what is wrong with it
+    return dc.validate_feature_angle(text)
+
+
 def _square_count(value) -> int:
     return dc.validate_square_count(value)
 
@@ -219,7 +228,7 @@ DEFAULT_SQUARES = 100
 SETTINGS: tuple[Setting, ...] = (
     Setting("feature_angle", 1.0, _feature_angle, "feature_angle", "--feature-angle", "DEG",
             "the feature angle in degrees, 0 <= DEG < 180 (default 1); implies "
-            "--feature-edges", implies="features"),
+            "--feature-edges", implies="features", text=_feature_angle_text),
     Setting("squares_n", DEFAULT_SQUARES, _square_count, "squares_n", "--squares", "N",
             "Dürer's second method: fill N x N squares of the picture, each as bright as "
             "what the string through its centre touches (needs faces); with --snapshot, "

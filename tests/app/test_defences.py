@@ -135,3 +135,15 @@ def test_without_the_window_a_bug_still_propagates(monkeypatch):
     with pytest.raises(ZeroDivisionError):
         c.rotate(+1)
     assert not any(isinstance(e, Refusal) for e in events)
+
+
+def test_a_bug_in_a_reader_on_reload_is_a_refusal(win, monkeypatch, boxes):
+    from pathlib import Path
+    path = str(Path(__file__).resolve().parents[2] / "models" / "cube.durer")
+    assert win.open_model(path)
+    before = win.current_drawing()
+    monkeypatch.setattr(dc, "load_model_with_notes",
+                        lambda *a: (_ for _ in ()).throw(MemoryError()))
+    assert not win.reload()
+    assert boxes[-1][0] == "Cannot reload model" and "MemoryError" in boxes[-1][1]
+    assert win.current_drawing() is before
