@@ -192,14 +192,8 @@ def reduce(state: ViewState, choices, d: dc.Drawing, shown: list, features: list
     dot_v, seg_e = [], []
     for k, (entry, m) in enumerate(zip(state.entries(), shown, strict=True)):
         budget = max(1, ROOM_EDGES * len(m.edges) // total)
-        feat, features = _feature_edges(features, entry.model, choices.feature_angle)
-        if len(feat) >= budget:
-            keep = feat.take(_spread(len(feat), budget))
-        else:
-            rest = np.setdiff1d(np.arange(len(m.edges), dtype=np.int64), feat,
-                                assume_unique=True)
-            keep = np.union1d(feat, rest.take(_spread(len(rest), budget - len(feat))))
-        used = np.unique(m.edges.take(keep, axis=0))
+        (keep, used), features = _selection(features, entry.model, budget,
+                                            choices.feature_angle)
         models.append(dc.Model(m.vertices.take(used, axis=0),
                                np.searchsorted(used, m.edges.take(keep, axis=0)), name=m.name))
         vmaps.append(used)
@@ -225,6 +219,25 @@ def reduce(state: ViewState, choices, d: dc.Drawing, shown: list, features: list
     kept = sum(len(e) for e in emaps)
     return models, reduced, Reduction(tuple(vmaps), tuple(emaps), dr, sr, kept, total), \
         features
+
+
+def _selection(features: list, model: dc.Model, budget: int, angle: float):
+    """((kept edges, the vertices they use), features): which of a loaded model's
+    edges its reduced copy keeps; found once per model, budget and angle and kept
+    with the feature edges it starts from (a rotate click does not choose again)."""
+    key = ("room", budget, angle)
+    for hit in features:
+        if hit[0] is model and hit[1] == key:
+            return hit[2], features
+    feat, features = _feature_edges(features, model, angle)
+    if len(feat) >= budget:
+        keep = feat.take(_spread(len(feat), budget))
+    else:
+        rest = np.setdiff1d(np.arange(len(model.edges), dtype=np.int64), feat,
+                            assume_unique=True)
+        keep = np.union1d(feat, rest.take(_spread(len(rest), budget - len(feat))))
+    chosen = (keep, np.unique(model.edges.take(keep, axis=0)))
+    return chosen, features + [(model, key, chosen)]
 
 
 def true_sources(rd, reduction: Reduction | None):

@@ -11,7 +11,8 @@ segments with a 1 px antialiased cosmetic pen into a white image of the viewport
 size.  `old` is the per-item canvas of revision ad98457 (one QGraphicsItem per dot and
 segment), taken from git, as an anchor; `halo` is the array layer with View > Haloed
 lines on (Exercise 3.4): each click also sorts the segments by depth and paints halo
-and line slice by slice.
+and line slice by slice; `room` shows the room beside the picture (each click also
+makes the room's pictures and repaints the room view).
 """
 
 from __future__ import annotations
@@ -34,6 +35,8 @@ def timed_click(w) -> float:
     t = time.perf_counter()
     w.rotate_step(+1)
     w.paper.viewport().repaint()
+    if w.room_shown():
+        w.room_view.viewport().repaint()
     return time.perf_counter() - t
 
 
@@ -83,6 +86,9 @@ def cell(kind: str, edges: int, layer: str) -> dict:
     app.processEvents()
     if layer == "halo":
         w.controller.set_option("halo", True)
+    if layer == "room":                 # View > Show the room beside the picture
+        w.set_room_shown(True)
+        app.processEvents()
     w.paper.fit_picture()
     w.paper.viewport().repaint()
     opened = time.perf_counter() - t
@@ -229,7 +235,7 @@ def main() -> int:
     print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for kind in ("grid", "bowl"):
         for n in sizes:
-            for layer in ("new", "halo", "old"):
+            for layer in ("new", "halo", "room", "old"):
                 cmd = [sys.executable, os.path.abspath(__file__), "--cell", kind, str(n), layer]
                 try:
                     out = subprocess.run(cmd, capture_output=True, text=True,
