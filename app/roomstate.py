@@ -52,7 +52,18 @@ class RoomState:
 
     # -- what is shown ----------------------------------------------------------------
     def show(self, picture) -> None:
-        """The room of a new Picture (any change: open, add, rotate, move, view...)."""
+        """The room of a new Picture (any change: open, add, rotate, move, view...):
+        the one the controller made with the render when the Picture has it (on the
+        worker for big scenes), else made here."""
+        if picture.room is not None:
+            self.picture, self.room = picture, picture.room.room
+            self.observer, self.drawing = picture.room.observer, picture.room.drawing
+            self._scene_key = (tuple(id(e.model) for e in picture.state.entries()),
+                               picture.state.view)
+            if self.hovered is not None and not self._exists(self.hovered):
+                self.hovered = None
+            self._render_strings()
+            return
         view = picture.state.view
         room = dc.room(view, picture.drawing, list(picture.models))
         key = (tuple(id(e.model) for e in picture.state.entries()), view)
@@ -66,10 +77,13 @@ class RoomState:
         self._render_strings()
 
     def _render(self) -> None:
+        if self.picture.room is not None:       # the controller's room, maybe reduced
+            self.drawing = self.picture.room.render(self.observer)
+            return
         # float64 whatever the picture's precision: the room is an illustration, and
         # exact arithmetic would make every rotate click wait for it
         self.drawing = dc.render_room(self.room, self.observer,
-                                      cull_back_faces=self.picture.state.cull)
+                                      cull_back_faces=self.picture.choices.cull)
 
     def _render_strings(self) -> None:
         if self.hovered is None:

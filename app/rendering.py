@@ -1,0 +1,347 @@
+"""What a render computes from a ViewState and the user's Choices, and the caches
+that let the next render skip what did not change (no Qt).
+
+    render(state, choices, caches, progress) -> Rendered
+
+Each model is rendered apart and the drawings composited (dc.composite); a model whose
+key (pose, view, precision, culling, feature edges) did not change keeps its drawing.
+The caches are a frozen value the controller owns: a render returns new ones holding
+only what it used, so whatever an input no longer needs is dropped with it, and a
+refused render leaves the controller's as they were.  Nothing here does geometry of
+its own; it only composes core calls.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+import durer_core as dc
+
+from .viewstate import Entry, ViewState
+
+
+class PoseError(ValueError):
+    """A pose the core refuses: a turned or moved model would pass the coordinate
+    limit (the command line says "cannot rotate it that far")."""
+
+
+@dataclass(frozen=True)
+class Caches:
+    """drawn    : per model of the last render, (key, loaded model, dc.Drawing)
+    features : per model, (loaded model, feature angle, kept edge indices): found once
+               for the loaded shape, not again on every rotate click
+    squares  : (key, dc.Squares, loaded models) of the last graph-paper render, or ()
+    halo     : (dc.Drawing, dc.Halo) for the last haloed picture, or ()
+    observer : (loaded models, view, dc.Observer) of the room: the observer stays
+               where the user put it while the same models are shown in the same view
+    composite: (the models' drawings, their dc.composite): the same drawings give the
+               same picture, so its halo plan is kept too (a toggle of the room)
+    """
+    drawn: tuple = ()
+    features: tuple = ()
+    squares: tuple = ()
+    halo: tuple = ()
+    observer: tuple = ()
+    composite: tuple = ()
+
+
+#: The room is a small view: past this many edges in the scene it draws a reduced
+#: copy of each model and of the picture on the frame (issue 23).
+ROOM_EDGES = 50_000
+
+
+@dataclass(frozen=True, eq=False)
+class Reduction:
+    """What a reduced room kept, to name true items: per model, the true vertex of
+    each kept vertex and the true edge of each kept edge ((n,) and (m,) int64), and
+    the true picture rows of the kept dots and segments."""
+    vertices: tuple
+    edges: tuple
+    dot_rows: np.ndarray
+    segment_rows: np.ndarray
+    kept: int
+    total: int
+
+    @property
+    def note(self) -> str:
+        return f"room: {self.kept:,} of {self.total:,} edges"
+
+
+@dataclass(frozen=True, eq=False)
+class RoomPicture:
+    """View > Show the room's pictures, made with the render: room (dc.Room of the
+    picture and the displayed models, or of a reduced copy of both past ROOM_EDGES),
+    observer (dc.Observer), drawing (dc.RoomDrawing, the room as the observer sees it,
+    its sources naming true vertices, edges and picture rows), reduction (a Reduction,
+    None when nothing was left out), cull (the render culled back faces)."""
+    room: object
+    observer: object
+    drawing: object
+    reduction: Reduction | None = None
+    cull: bool = False
+
+    @property
+    def note(self) -> str:
+        return "" if self.reduction is None else self.reduction.note
+
+    def render(self, observer):
+        """The room from another observer (a drag, the wheel), sources named truly."""
+        return true_sources(dc.render_room(self.room, observer,
+                                           cull_back_faces=self.cull), self.reduction)
+
+
+@dataclass(frozen=True)
+class Rendered:
+    """drawing : the composited dc.Drawing;  shown : the displayed dc.Models;
+    render_s : seconds (the room's pictures included);  squares : dc.Squares or None;
+    halo : dc.Halo or None;  room : a RoomPicture or None;  caches : what the next
+    render may reuse."""
+    drawing: dc.Drawing
+    shown: tuple
+    render_s: float
+    squares: object
+    halo: object
+    caches: Caches
+    room: RoomPicture | None = None
+
+
+def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) -> Rendered:
+    """Draw `state` with `choices` (app/options.py).  Raises the core's ValueError
+    (PoseError for a pose past the coordinate limit), and dc.Cancelled when
+    progress(done, total) returns False."""
+    t0 = time.perf_counter()
+    entries = state.entries()
+    center = state.center()
+    old = {key: (model, d) for key, model, d in caches.drawn}
+    features = _features_of(caches.features, entries)
+    shown, parts, drawn = [], [], []
+    sizes = [len(e.model.vertices) + len(e.model.edges) for e in entries]
+    total, done = sum(sizes), 0
+    for entry, size in zip(entries, sizes, strict=True):
+        model = _shown(state, entry, center, len(entries))
+        key = _key(state, choices, entry, center)
+        hit = old.get(key)
+        if hit is not None and hit[0] is entry.model:      # not a new one at an old id
+            d = hit[1]
+        else:
+            d, features = _render_one(state.view, choices, entry.model, model, features,
+                                      _shifted(progress, done, total))
+        shown.append(model)
+        parts.append(d)
+        drawn.append((key, entry.model, d))
+        done += size
+    squares = _squares(state, choices, shown, caches.squares, progress) if choices.squares \
+        else ()
+    was = caches.composite
+    same = bool(was) and len(was[0]) == len(parts) and all(
+        a is b for a, b in zip(was[0], parts, strict=True))
+    d = was[1] if same else dc.composite(parts)
+    halo = ()
+    if choices.halo:
+        halo = caches.halo if caches.halo and caches.halo[0] is d else (d, dc.Halo(d))
+    b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
+    if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
+        # the core promises finite output; never let a NaN reach the screen
+        raise ValueError("the renderer produced a non-finite coordinate")
+    room, observer = None, ()
+    if choices.room:
+        room, features = _room(state, choices, d, shown, caches.observer, features)
+        observer = (tuple(e.model for e in entries), state.view, room.observer)
+    kept = Caches(tuple(drawn), tuple(features), squares, halo, observer, (tuple(parts), d))
+    return Rendered(d, tuple(shown), time.perf_counter() - t0,
+                    squares[1] if squares else None, halo[1] if halo else None, kept, room)
+
+
+def _room(state: ViewState, choices, d: dc.Drawing, shown: list, kept: tuple,
+          features: list) -> tuple[RoomPicture, list]:
+    """(the room of this picture, features): dc.room and dc.render_room (in float64
+    whatever the picture's precision: the room is an illustration, and exact
+    arithmetic would make every rotate click wait for it); past ROOM_EDGES, of a
+    reduced copy (reduce)."""
+    reduction = None
+    models_in, d_in = list(shown), d
+    if sum(len(m.edges) for m in shown) > ROOM_EDGES:
+        models_in, d_in, reduction, features = reduce(state, choices, d, shown, features)
+    room = dc.room(state.view, d_in, models_in)
+    models = [e.model for e in state.entries()]
+    same = (bool(kept) and kept[1] == state.view and len(kept[0]) == len(models)
+            and all(a is b for a, b in zip(kept[0], models, strict=True)))
+    observer = kept[2] if same else dc.Observer.default(room)
+    rd = true_sources(dc.render_room(room, observer, cull_back_faces=choices.cull), reduction)
+    return RoomPicture(room, observer, rd, reduction, choices.cull), features
+
+
+def _spread(n: int, k: int) -> np.ndarray:
+    """(min(n, k),) ascending distinct indices spread evenly over range(n)."""
+    if k >= n:
+        return np.arange(n, dtype=np.int64)
+    return (np.arange(k, dtype=np.int64) * n) // k
+
+
+def reduce(state: ViewState, choices, d: dc.Drawing, shown: list, features: list):
+    """(models, drawing, Reduction, features): about ROOM_EDGES of the scene's edges,
+    shared among the models by their sizes, each model's feature edges first (at the
+    feature angle in use) and then an even spread of the others, with the vertices
+    they use and the picture's dots and segments of those; the room draws them without
+    faces.  Picture rows keep their order, so the drawing stays one."""
+    total = sum(len(m.edges) for m in shown)
+    models, vmaps, emaps, dot_rows, seg_rows = [], [], [], [], []
+    dot_v, seg_e = [], []
+    for k, (entry, m) in enumerate(zip(state.entries(), shown, strict=True)):
+        budget = max(1, ROOM_EDGES * len(m.edges) // total)
+        (keep, used), features = _selection(features, entry.model, budget,
+                                            choices.feature_angle)
+        models.append(dc.Model(m.vertices.take(used, axis=0),
+                               np.searchsorted(used, m.edges.take(keep, axis=0)), name=m.name))
+        vmaps.append(used)
+        emaps.append(keep)
+        rows = np.flatnonzero(d.dot_sources == k)
+        v = d.dot_vertices.take(rows)
+        at = np.minimum(np.searchsorted(used, v), max(len(used) - 1, 0))
+        ok = used.take(at) == v if len(used) else np.zeros(len(v), bool)
+        dot_rows.append(rows[ok])
+        dot_v.append(at[ok])
+        rows = np.flatnonzero(d.segment_sources == k)
+        e = d.segment_edges.take(rows)
+        at = np.minimum(np.searchsorted(keep, e), len(keep) - 1)
+        ok = keep.take(at) == e
+        seg_rows.append(rows[ok])
+        seg_e.append(at[ok])
+    dr = np.concatenate(dot_rows)
+    sr = np.concatenate(seg_rows)
+    reduced = dc.Drawing(d.dots.take(dr, axis=0), np.concatenate(dot_v),
+                         d.segments.take(sr, axis=0), np.concatenate(seg_e),
+                         d.segment_clipped.take(sr, axis=0), d.scale,
+                         d.dot_sources.take(dr), d.segment_sources.take(sr))
+    kept = sum(len(e) for e in emaps)
+    return models, reduced, Reduction(tuple(vmaps), tuple(emaps), dr, sr, kept, total), \
+        features
+
+
+def _selection(features: list, model: dc.Model, budget: int, angle: float):
+    """((kept edges, the vertices they use), features): which of a loaded model's
+    edges its reduced copy keeps; found once per model, budget and angle and kept
+    with the feature edges it starts from (a rotate click does not choose again)."""
+    key = ("room", budget, angle)
+    for hit in features:
+        if hit[0] is model and hit[1] == key:
+            return hit[2], features
+    feat, features = _feature_edges(features, model, angle)
+    if len(feat) >= budget:
+        keep = feat.take(_spread(len(feat), budget))
+    else:
+        rest = np.setdiff1d(np.arange(len(model.edges), dtype=np.int64), feat,
+                            assume_unique=True)
+        keep = np.union1d(feat, rest.take(_spread(len(rest), budget - len(feat))))
+    chosen = (keep, np.unique(model.edges.take(keep, axis=0)))
+    return chosen, features + [(model, key, chosen)]
+
+
+def true_sources(rd, reduction: Reduction | None):
+    """The dc.RoomDrawing `rd` of a reduced room with its sources naming the true
+    models' vertices and edges and the true picture's rows (as an unreduced room's
+    do); `rd` itself when nothing was reduced."""
+    if reduction is None:
+        return rd
+    parts = dc.ROOM_PARTS
+    model, string, picture = (parts.index(p) for p in ("model", "string", "picture"))
+
+    def translate(part, source, source_model, rules):
+        out = np.array(source)
+        for which, maps in rules:
+            sel = part == which
+            if maps is None:
+                continue
+            if isinstance(maps, np.ndarray):       # picture rows
+                mine = sel & (source >= 0)
+                out[mine] = maps.take(source[mine])
+                continue
+            for k, m in enumerate(maps):
+                mine = sel & (source_model == k) & (source >= 0)
+                out[mine] = m.take(source[mine])
+        return out
+
+    seg = translate(rd.segment_part, rd.segment_source, rd.segment_source_model,
+                    ((model, reduction.edges), (string, reduction.vertices),
+                     (picture, reduction.segment_rows)))
+    dot = translate(rd.dot_part, rd.dot_source, rd.dot_source_model,
+                    ((model, reduction.vertices), (picture, reduction.dot_rows)))
+    return replace(rd, segment_source=seg, dot_source=dot)
+
+
+def _shown(state: ViewState, entry: Entry, center, n_models: int) -> dc.Model:
+    try:
+        return state.shown(entry.model, center)
+    except ValueError as e:
+        # of several models, say which one cannot go so far
+        who = f"{entry.path or entry.name}: " if n_models > 1 else ""
+        raise PoseError(f"{who}{e}") from None
+
+
+def _key(state: ViewState, choices, entry: Entry, center) -> tuple:
+    """What a model's drawing depends on: the same key, the same drawing."""
+    # the centre matters only to a turn: adding a model to an unturned scene
+    # keeps the others' drawings
+    turned = not state.rotation.is_identity()
+    return (id(entry.model), state.shift().tobytes(), state.rotation.matrix.tobytes(),
+            np.asarray(center).tobytes() if turned and center is not None else None,
+            state.view, choices.precision, choices.cull, choices.features,
+            choices.feature_angle if choices.features else None)
+
+
+def _features_of(cache: tuple, entries) -> list:
+    """The feature-edge cache's entries for the scene's own models only: a long
+    session must not keep old ones alive."""
+    models = [e.model for e in entries]
+    return [hit for hit in cache if any(hit[0] is m for m in models)]
+
+
+def _feature_edges(features: list, model: dc.Model, angle: float):
+    """(indices, features): a loaded model's feature edges at `angle`, from the cache
+    when it has them."""
+    for hit in features:
+        if hit[0] is model and hit[1] == angle:
+            return hit[2], features
+    kept = dc.feature_edge_indices(model, angle)
+    return kept, [h for h in features if h[0] is not model] + [(model, angle, kept)]
+
+
+def _render_one(view: dc.View, choices, loaded: dc.Model, shown: dc.Model, features: list,
+                progress):
+    """(drawing, features): one model drawn, with only its feature edges when asked."""
+    drawn, kept = shown, None
+    if choices.features:
+        kept, features = _feature_edges(features, loaded, choices.feature_angle)
+        drawn = shown.with_edges(shown.edges.take(kept, axis=0))
+    d = dc.render(drawn, view, precision=choices.precision, progress=progress,
+                  cull_back_faces=choices.cull)
+    if kept is not None:
+        # number the segments as the shown model's edges, for tooltips and Save
+        d = replace(d, segment_edges=kept.take(d.segment_edges))
+    return d, features
+
+
+def _squares(state: ViewState, choices, shown: list, made: tuple, progress) -> tuple:
+    """Dürer's second method for the displayed models; a pose, view, n and lamp it
+    has seen already keep their squares (a Play tick of another option, Show dots,
+    does not cast 1e4 rays again)."""
+    models = tuple(e.model for e in state.entries())
+    key = (tuple(id(m) for m in models), state.shift().tobytes(),
+           state.rotation.matrix.tobytes(), state.view, int(choices.squares_n),
+           tuple(choices.light))
+    if made and made[0] == key and all(a is b for a, b in zip(made[2], models, strict=False)):
+        return made
+    sq = dc.render_squares(shown, state.view, n=int(choices.squares_n), light=choices.light,
+                           progress=progress)
+    return (key, sq, models)
+
+
+def _shifted(progress, done: int, total: int):
+    """progress for one model of several: its (done, of) counted into the scene's."""
+    if progress is None:
+        return None
+    return lambda k, n: progress(done + k, total)
+
