@@ -6,6 +6,7 @@
 Everything the app uses is named here; app/ never imports a submodule (a test checks).
 """
 
+from .checkrenderer import CheckReport, check_renderer
 from .drawing import Drawing, composite
 from .faces import feature_edge_indices, feature_edges
 from .files import (
@@ -50,4 +51,4 @@ __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "strings_for", "Observer", "RoomDrawing", "render_room", "render_strings",
            "MarkCount", "mark_count", "move_step",
            "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares", "square_ray", "lamp_direction",
-           "DEFAULT_LIGHT"]
+           "DEFAULT_LIGHT", "CheckReport", "check_renderer"]
