@@ -16,6 +16,7 @@ import sys
 
 import durer_core as dc
 
+from . import checkcli
 from .controller import NO_FACES, STYLES, Controller
 from .formats import PICTURE_SUFFIXES, suffix_list
 from .messages import describe_file_error
@@ -99,6 +100,7 @@ def build_parser() -> argparse.ArgumentParser:
     out.add_argument("--export-json", metavar="FILE",
                      help="write the drawing as JSON to FILE ('-' for stdout) and exit; "
                           "no window")
+    checkcli.add_arguments(p)          # --check, --tolerance, --json
     return p
 
 
@@ -132,6 +134,10 @@ def parse_args(argv) -> argparse.Namespace:
             raise UsageError(f"--feature-angle {args.feature_angle:g}: {e}") from None
     if abs(args.rotate) > MAX_ROTATE:
         raise UsageError(f"--rotate {args.rotate}: at most {MAX_ROTATE:,} steps either way")
+    try:
+        checkcli.validate(args)
+    except ValueError as e:
+        raise UsageError(str(e)) from None
     return args
 
 
@@ -284,6 +290,8 @@ def _snapshot(controller: Controller, path: str, room: bool = False) -> None:
 
 
 def run(args) -> int:
+    if args.check is not None:         # exit 0, 1, 2 or 3: see app/checkcli.py
+        return checkcli.run(args, PROG, UsageError, Failure)
     if args.export_json is not None:
         write_json(build_controller(args), args.export_json)
         return 0

@@ -98,13 +98,14 @@ def _near_plane() -> Case:
     on = _in_view(rng, 60, np.full(60, near), reach=0.4)      # exactly on z = near
     far = _in_view(rng, 40, rng.uniform(0.5, 3.0, 40))
     front = _in_view(rng, 40, rng.uniform(0.1, 0.9, 40) * near)   # between eye and near
-    p = np.concatenate([on, far, front])
-    e = ([(2 * i, 2 * i + 1) for i in range(20)]                  # lying in the near plane
-         + [(40 + i, 60 + i) for i in range(20)]                  # ending on it
-         + [(100 + i, 60 + 20 + i) for i in range(40)])           # crossing it near the eye
+    p = np.concatenate([on, far, front])                  # rows 0.., 60.., 100..
+    e = ([(2 * i, 2 * i + 1) for i in range(20)]          # lying in the near plane
+         + [(40 + i, 60 + i) for i in range(20)]          # from it to far beyond it
+         + [(100 + i, 80 + i) for i in range(20)]         # from in front of it, through it
+         + [(120 + 2 * i, 121 + 2 * i) for i in range(10)])    # wholly in front of it
     return Case("on the near plane", "edges lying in the near plane z = 0.001, ending on "
-                "it, and crossing it from between the eye and it", p,
-                np.array(e, dtype=np.int64), view)
+                "it, crossing it from between the eye and it, and wholly between the eye "
+                "and it (nothing of those is visible)", p, np.array(e, dtype=np.int64), view)
 
 
 def _side_plane() -> Case:
