@@ -544,7 +544,11 @@ def _to_segment(p, s):
     with np.errstate(divide="ignore", invalid="ignore"):
         t = np.where(den > 0, np.einsum("ij,ij->i", p - a, ab) / den, 0.0)
     t = np.clip(np.nan_to_num(t), 0.0, 1.0)
-    return np.hypot(*(p - (a + t[:, None] * ab)).T)
+    foot = np.hypot(*(p - (a + t[:, None] * ab)).T)
+    # the nearer end too, exactly: a point drawn right on an end is 0 away, not a
+    # rounding of the foot's parameter away
+    ends = np.minimum(np.hypot(*(p - a).T), np.hypot(*(p - b).T))
+    return np.minimum(foot, ends)
 
 
 # -- text -----------------------------------------------------------------------------
