@@ -38,6 +38,8 @@ from .render import render as dc_render
 
 #: a renderer's call is repeated (for its time) until it has run this long, or 5 times
 _TIMED_S = 0.02
+#: ... and at least twice when the first call took less than this
+_WARM_S = 0.5
 
 
 @dataclass(frozen=True)
@@ -383,7 +385,9 @@ def _timed(call, caught: list | None = None):
     recorded in `caught`, not raised (they are symptoms; what they cause is graded)."""
     best, result = math.inf, None
     total, runs = 0.0, 0
-    while runs < 5 and (runs == 0 or total < _TIMED_S):
+    # twice at least when it is quick, so that a first call's warming up (numpy's
+    # first use of a function, the caches) is not what is timed
+    while runs < 5 and (runs == 0 or total < _TIMED_S or runs == 1 and total < _WARM_S):
         with warnings.catch_warnings(record=True) as seen:
             warnings.simplefilter("always")
             try:

@@ -323,3 +323,21 @@ def _hausdorff(s, t):
         u = np.clip(np.dot(p - a, ab) / np.dot(ab, ab), 0, 1) if np.dot(ab, ab) else 0.0
         return np.hypot(*(p - (a + u * ab)))
     return max(max(to_segment(p, t) for p in s), max(to_segment(p, s) for p in t))
+
+
+def test_the_readme_shows_the_card_listing_3_6_gets(listing):
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
+    section = readme.split("## Your renderer, checked (for students)")[1].split("\n## ")[0]
+    fences = section.split("```\n")
+    table, blocks = fences[1], fences[3]
+    assert table.splitlines()[0] == ("Checking examples/listing_3_6.py:render against the "
+                                     "exact renderer, tolerance 1e-09 mm")
+
+    def cells(text):                     # every column but the time, which varies
+        import re
+        rows = [re.split(r"\s{2,}", line.strip()) for line in text.splitlines()
+                if set(line) != {"-"}]
+        return [r[:6] + r[7:] if len(r) >= 7 else r for r in rows]
+    assert cells("\n".join(table.splitlines()[2:])) == cells(listing.table())
+    assert listing.card().startswith(blocks.rstrip("\n"))
+    assert blocks.count(": FAIL\n") == 3
