@@ -240,7 +240,14 @@ def _random() -> Case:
                 "-10 .. 10 crossing every plane and the eye", p, e, View(), sample)
 
 
-#: the cases in the order they are run and reported
+#: the cases' names, in the order they are run and reported (written out, so that
+#: importing the core builds no case)
+CASE_NAMES = ("the book's cube", "behind the eye", "crossing z = 0", "through the eye",
+              "on the near plane", "an edge in a side plane", "nearly in a side plane",
+              "far, z = 1e7", "huge, 1e200", "tiny, 1e-200", "an off-centre window",
+              "long edges clipped at the near plane, 0.1-wide window", "a zero-length edge",
+              "an empty model", "1e5 random edges, for time")
+
 MAKERS = (_book_cube, _behind, _crossing, _through_eye, _near_plane, _side_plane,
           _nearly_side_plane, _far, _huge, _tiny, _off_centre, _near_aperture, _zero_length,
           _empty, _random)
@@ -255,7 +262,7 @@ def cases() -> tuple[Case, ...]:
         v.setflags(write=False)
         e.setflags(write=False)
         out.append(Case(c.name, c.about, v, e, c.view, c.sample))
+    if tuple(c.name for c in out) != CASE_NAMES:
+        raise RuntimeError("checkcases: CASE_NAMES and the cases disagree")
     return tuple(out)
 
-
-CASE_NAMES = tuple(c.name for c in cases())

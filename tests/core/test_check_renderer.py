@@ -55,7 +55,7 @@ def failed(report):
 
 
 def test_the_cases_are_the_issues_fifteen():
-    assert CASE_NAMES == (
+    assert tuple(c.name for c in cases()) == CASE_NAMES == (
         "the book's cube", "behind the eye", "crossing z = 0", "through the eye",
         "on the near plane", "an edge in a side plane", "nearly in a side plane",
         "far, z = 1e7", "huge, 1e200", "tiny, 1e-200", "an off-centre window",
