@@ -92,7 +92,7 @@ def _load_file(path: str):
     sys.path.insert(0, folder)
     try:
         spec.loader.exec_module(module)
-    except Exception as e:             # noqa: BLE001 - their code: say what it raised
+    except (Exception, SystemExit) as e:    # noqa: BLE001 - their code: say what it raised
         raise ValueError(f"{path}: cannot load it: {_reason(e)}") from None
     finally:
         if sys.path and sys.path[0] == folder:
@@ -111,7 +111,7 @@ def _load_module(name: str):
         if e.name and name.startswith(e.name):
             raise ValueError(f"{name}: no such module (nor a file of that name)") from None
         raise ValueError(f"{name}: cannot load it: {_reason(e)}") from None
-    except Exception as e:             # noqa: BLE001 - their code: say what it raised
+    except (Exception, SystemExit) as e:    # noqa: BLE001 - their code: say what it raised
         raise ValueError(f"{name}: cannot load it: {_reason(e)}") from None
     finally:
         if added and cwd in sys.path:

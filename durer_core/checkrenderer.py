@@ -342,9 +342,12 @@ def _run_case(render, case: Case, ref: _Reference, tolerance: float) -> CaseResu
                 f"exact, on {len(ref.checked):,} edges sampled from {len(case.edges):,}",
                 render_seconds=ref.render_seconds)
     caught: list[str] = []
+    # copies of their own, read-only: whatever the renderer does to them (even making
+    # them writeable again) cannot reach the cases the next renderer gets
+    vertices, edges = _read_only(case.vertices), _read_only(case.edges)
     try:
-        answer, seconds = _timed(lambda: render(case.vertices, case.edges, case.view), caught)
-    except Exception as e:             # noqa: BLE001 - the renderer's own bug: that case fails
+        answer, seconds = _timed(lambda: render(vertices, edges, case.view), caught)
+    except (Exception, SystemExit) as e:    # noqa: BLE001 - the renderer's own bug: it fails
         return _broken(base, _describe(e), None, caught)
     try:
         segs, seg_e = _answer(answer, len(case.edges))
@@ -403,10 +406,20 @@ def _timed(call, caught: list | None = None):
     return result, best
 
 
+def _read_only(a: np.ndarray) -> np.ndarray:
+    a = a.copy()
+    a.setflags(write=False)
+    return a
+
+
 def _describe(e: BaseException) -> str:
-    """"Type: message (file:line)", the line being the last one of the traceback."""
+    """"Type: message (file:line)", the line being the deepest of the traceback that is
+    neither numpy's nor this file's: the renderer's own, or what it called."""
     where = ""
+    numpy_dir = os.path.dirname(np.__file__)
     frames = traceback.extract_tb(e.__traceback__)
+    frames = [f for f in frames if not f.filename.startswith(numpy_dir)
+              and os.path.abspath(f.filename) != os.path.abspath(__file__)] or frames
     if frames:
         f = frames[-1]
         path = f.filename

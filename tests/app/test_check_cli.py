@@ -104,6 +104,8 @@ def test_a_file_beside_which_it_imports(tmp_path, capsys):
      "--check: {d}/s.py: cannot load it: SyntaxError: expected ':' (line 1)"),
     ({"s.py": "raise RuntimeError('not today')\n"}, ["--check", "{d}/s.py:render"],
      "--check: {d}/s.py: cannot load it: RuntimeError: not today"),
+    ({"s.py": "import sys\nsys.exit(0)\n"}, ["--check", "{d}/s.py:render"],
+     "--check: {d}/s.py: cannot load it: SystemExit: 0"),
 ])
 def test_usage_errors_exit_2_with_one_line(tmp_path, capsys, files, argv, message):
     for name, text in files.items():

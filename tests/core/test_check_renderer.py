@@ -341,3 +341,28 @@ def test_the_readme_shows_the_card_listing_3_6_gets(listing):
     assert cells("\n".join(table.splitlines()[2:])) == cells(listing.table())
     assert listing.card().startswith(blocks.rstrip("\n"))
     assert blocks.count(": FAIL\n") == 3
+
+
+def test_a_renderer_cannot_spoil_the_cases_or_end_the_run():
+    import sys
+
+    def vandal(vertices, edges, view):
+        vertices.setflags(write=True)           # a copy of its own: allowed, and harmless
+        vertices[:] = 0.0
+        if len(edges) == 0:
+            sys.exit(0)                          # not a pass: that case's failure
+        return example("clip_then_divide")(vertices, edges, view)
+    r = dc.check_renderer(vandal, only=["the book's cube", "an empty model"])
+    assert r.case("an empty model").exception.startswith("SystemExit: 0 (at ")
+    assert not r.case("the book's cube").passed              # it drew the zeros
+    # the next renderer gets the cases untouched
+    assert dc.check_renderer(example("clip_then_divide"), only=["the book's cube"]).passed
+
+
+def test_an_exception_deep_in_numpy_points_at_the_renderers_line():
+    def reduces_nothing(vertices, edges, view):
+        return np.max(vertices[:, 2]), None      # an empty array has no max
+    c = dc.check_renderer(reduces_nothing, only=["an empty model"]).cases[0]
+    assert c.exception.startswith("ValueError: zero-size array to reduction operation maximum")
+    assert c.exception.endswith(f"(at {Path(__file__).relative_to(Path.cwd())}:"
+                                f"{reduces_nothing.__code__.co_firstlineno + 1})")
