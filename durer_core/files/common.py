@@ -29,11 +29,14 @@ WHITESPACE = b" \t\n\r\x0b\x0c"
 
 #: A plain decimal number, as people and exporters write one: "-0.5", ".5", "2.5e3".
 #: Stricter than float(), which also takes "1_000", "inf", "nan" and non-ASCII digits.
-DECIMAL = r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?"
+#: Each run of digits can be split only one way, and the quantifiers are possessive
+#: (never give back what they took), so a match fails in time linear in the token:
+#: the old "[0-9]+\.?[0-9]*" tried every split of a run of digits, quadratic in it.
+DECIMAL = r"[+-]?+(?:[0-9]++(?:\.[0-9]*+)?+|\.[0-9]++)(?:[eE][+-]?+[0-9]++)?+"
 _DECIMAL_TEXT = re.compile(DECIMAL)
 # in files, nan and inf are read too, so that the caller can say "not finite"
 _FLOAT = re.compile(DECIMAL.encode() + rb"|[+-]?(?:inf|infinity|nan)", re.IGNORECASE)
-_INT = re.compile(rb"[+-]?[0-9]+")
+_INT = re.compile(rb"[+-]?+[0-9]++")
 _COMMENT = re.compile(rb"#[^\n]*")
 _FLOAT_CHARS = b"0123456789+-.eE" + WHITESPACE
 _INT_CHARS = b"0123456789+-" + WHITESPACE
@@ -123,7 +126,9 @@ def last_line(data: bytes) -> int:
 def show(token: bytes, limit: int = 40) -> str:
     """A token quoted for a message: undecodable bytes and control characters as
     \\xNN escapes, long tokens shortened."""
-    s = token.decode("utf-8", "backslashreplace")
+    # Only the start is decoded: a character takes at most 4 bytes, so the first
+    # limit + 1 characters of the whole come from its first 4 * (limit + 1) bytes.
+    s = token[:4 * (limit + 1)].decode("utf-8", "backslashreplace")
     s = "".join(c if c.isprintable() else f"\\x{ord(c):02x}" for c in s)
     if len(s) > limit:
         s = s[:limit - 3] + "..."
@@ -145,9 +150,41 @@ def parse_decimal(text: str) -> float:
     return float(text)
 
 
+#: More significant digits than any count or index can have (int64 has 19), and far
+#: fewer than Python's limit on int(text) (4300 by default; never below 640).
+LONG_DIGITS = 40
+
+
+class LongInt(int):
+    """An integer written with more than LONG_DIGITS significant digits.  Its value
+    is ±10**LONG_DIGITS, beyond every range a reader checks, so that it is refused
+    like any number out of range; str() gives its first digits and how many there
+    are, since the whole would neither fit a message nor convert in linear time."""
+
+    def __new__(cls, sign: str, digits: bytes):
+        self = super().__new__(cls, int(sign + "1" + "0" * LONG_DIGITS))
+        self.text = f"{sign}{digits[:20].decode()}... ({len(digits)} digits)"
+        return self
+
+    def __str__(self) -> str:
+        return self.text
+
+    __repr__ = __str__
+
+    def __format__(self, spec: str) -> str:
+        return self.text if not spec else super().__format__(spec)
+
+
 def parse_int(token: bytes) -> int | None:
-    """A decimal integer of any size (the caller checks the range), or None."""
-    return int(token) if _INT.fullmatch(token) else None
+    """A decimal integer of any size (the caller checks the range; beyond LONG_DIGITS
+    significant digits, a LongInt), or None."""
+    if not _INT.fullmatch(token):
+        return None
+    sign = "-" if token[:1] == b"-" else ""
+    digits = token.lstrip(b"+-").lstrip(b"0")
+    if len(digits) > LONG_DIGITS:
+        return LongInt(sign, digits)
+    return int(sign + (digits.decode() or "0"))
 
 
 def coordinate_problem(x: float, token: bytes = b"") -> str | None:

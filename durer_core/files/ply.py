@@ -135,13 +135,17 @@ class _BinaryBody:
                 if off + size > len(self.data):
                     return None
                 n = struct.unpack_from(self.e + _sc(p.count_code), self.data, off)[0]
-                if n < 0:
+                # A length past the end (0xFFFFFFFF, say) is left to _row_by_row, which
+                # names the row; numpy would refuse so large a field with a ValueError.
+                if n < 0 or off + size + n * np.dtype(p.code).itemsize > len(self.data):
                     return None
                 fields += [(f"n{i}", self.e + p.count_code), (f"p{i}", self.e + p.code, (n,))]
                 off += size + n * np.dtype(p.code).itemsize
             else:
                 fields.append((f"p{i}", self.e + p.code))
                 off += np.dtype(p.code).itemsize
+        if off - self.off >= _MAX_ROW:
+            return None
         dt = np.dtype(fields)
         if self.off + el.count * dt.itemsize > len(self.data):
             return None
@@ -204,7 +208,10 @@ class _BinaryBody:
     def vertices(self, el):
         ix = [el.prop(a)[0] for a in "xyz"]
         got = self._rows(el, ix)
-        xyz = np.stack([np.asarray(got[i], np.float64) for i in ix], axis=1)
+        with np.errstate(invalid="ignore"):
+            # a signalling NaN among float32 bits warns as it becomes a float64 NaN,
+            # which _check_xyz then refuses
+            xyz = np.stack([np.asarray(got[i], np.float64) for i in ix], axis=1)
         _check_xyz(xyz, self._fail_row(el))
         return xyz
 
@@ -226,6 +233,10 @@ class _BinaryBody:
 
     def finish(self):
         pass        # bytes after the last element are padding some writers add
+
+
+#: numpy refuses a structured type of this many bytes or more (its size is a C int).
+_MAX_ROW = 1 << 31
 
 
 def _sc(code: str) -> str:
@@ -260,8 +271,8 @@ def _edges_out(e, el, fail_row):
 def _as_int(a, el, fail_row):
     a = np.asarray(a)
     if a.dtype.kind == "f":
-        bad = ~np.isfinite(a) | (a != np.round(a)) if a.size else np.zeros(0, bool)
-        if bad.any():
+        # np.round only once all are finite: on a signalling NaN it warns
+        if not np.isfinite(a).all() or (a != np.round(a)).any():
             fail_row(0, f"the {el.name} element holds a vertex index that is not a whole number")
         a = np.clip(a, -1, 2 ** 62)
     return a.astype(np.int64)

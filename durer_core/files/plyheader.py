@@ -91,6 +91,7 @@ class _Lines:
         self.path = path
         self.endian, self.fmt_seen = None, False
         self.elements: list[Element] = []
+        self.names: set[str] = set()      # of the elements, so a second is found at once
         self.skipped: list[tuple[int, str]] = []
         self.unknown: list[tuple[int, str]] = []                # (line, error) of each
         self.unknown_before: tuple[int, str] | None = None   # since the last keyword line
@@ -99,7 +100,9 @@ class _Lines:
         raise ModelFormatError(self.path, k, what)
 
     def line(self, k: int, raw: bytes) -> None:
-        toks = raw.split()
+        # No keyword takes more than 5 words: a sixth piece (the rest of the line,
+        # unsplit) is enough to refuse a line, and a long comment is never split up.
+        toks = raw.split(None, 5)
         if not toks:
             return
         handler = HANDLERS.get(toks[0])
@@ -123,8 +126,9 @@ class _Lines:
         if n is None or n < 0:
             self.fail(k, "bad element line (expected 'element <name> <count>')")
         name = toks[1].decode("utf-8", "replace")
-        if any(e.name == name for e in self.elements):
+        if name in self.names:
             self.fail(k, f"a second element '{name}' (expected each element once)")
+        self.names.add(name)
         self.elements.append(Element(name, n, k))
         self.unknown_before = None
 
