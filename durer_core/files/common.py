@@ -49,6 +49,12 @@ _INT_MAX = np.iinfo(np.int64).max
 
 #: Row loops report progress (and may be cancelled) once per this many rows.
 BATCH = 1 << 16
+#: A line longer than this is never split into a list of all its tokens (a 100 MB
+#: face would take 1.4 GB as bytes objects) but read as a LongRow, PIECE bytes at
+#: a time, with a progress call after each piece.  The bulk paths leave files with
+#: such lines to the line-by-line paths, which read them piece by piece.
+LONG_LINE = 1 << 20
+PIECE = 1 << 18
 
 
 class Reading:
@@ -214,11 +220,12 @@ def fast_float_rows(text: bytes):
 
     Returns (values (t,) float64, counts (L,) int64) where L is the number of lines
     (text.split(b"\\n")) and counts[i] the number of values on line i, or None when
-    the text holds anything but plain decimals (then use the slow path).
+    the text holds anything but plain decimals, or a line longer than LONG_LINE (then
+    use the slow path).
     """
     # Anything but digits, signs, points, exponents and spaces (nan, inf, 1_0, 0x1)
     # is left to the slow path.  A lone sign fails fromstring for floats.
-    if text.translate(None, _FLOAT_CHARS):
+    if has_long_line(text) or text.translate(None, _FLOAT_CHARS):
         return None
     nlines = text.count(b"\n") + 1
     # A nan after each line marks where it ends; the text itself has no 'n'.
@@ -238,7 +245,7 @@ def fast_int_rows(text: bytes):
     """As fast_float_rows for decimal integers: (values (t,) int64, counts (L,)) or
     None.  Integers beyond int64 also give None (the slow path reports them)."""
     # fromstring reads a lone "-" or "+" as 0: leave those to the slow path.
-    if text.translate(None, _INT_CHARS) or (
+    if has_long_line(text) or text.translate(None, _INT_CHARS) or (
             (b"-" in text or b"+" in text) and _LONE_SIGN.search(text)):
         return None
     nlines = text.count(b"\n") + 1
@@ -254,6 +261,24 @@ def fast_int_rows(text: bytes):
         return None
     counts = np.diff(ends, prepend=-1) - 1
     return vals[~is_end], counts
+
+
+def has_long_line(text: bytes) -> bool:
+    """Whether some line of `text` is longer than LONG_LINE bytes."""
+    limit = LONG_LINE
+    if len(text) <= limit:
+        return False
+    a = np.frombuffer(text, np.uint8)
+    last, step = -1, 1 << 20        # the newline before the current line; 1 MB at a time
+    for start in range(0, len(a), step):
+        nl = np.flatnonzero(a[start:start + step] == 10) + start
+        if len(nl):
+            if nl[0] - last - 1 > limit or (np.diff(nl) > limit + 1).any():
+                return True
+            last = int(nl[-1])
+        elif min(start + step, len(a)) - last - 1 > limit:
+            return True
+    return len(a) - last - 1 > limit
 
 
 def row_starts(counts: np.ndarray) -> np.ndarray:
@@ -302,3 +327,117 @@ def make_model(path, vertices, edges, faces, name: str) -> Model:
         return Model(vertices, edges, faces, name)
     except ValueError as e:
         raise ModelFormatError(path, None, str(e)) from None
+
+
+# -- long lines -------------------------------------------------------------------
+_WS_BYTE = np.zeros(256, dtype=bool)
+_WS_BYTE[list(WHITESPACE)] = True
+_TOKEN = re.compile(rb"[ \t\n\r\x0b\x0c]*+([^ \t\n\r\x0b\x0c]++)")
+_SPACE = re.compile(rb"[ \t\n\r\x0b\x0c]")
+
+
+def _token_bounds(piece: bytes) -> tuple[np.ndarray, np.ndarray]:
+    """(starts, ends): the offsets where each token of `piece` starts and ends."""
+    ws = _WS_BYTE[np.frombuffer(piece, np.uint8)]
+    if not len(ws):
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    # tokens start and end where whitespace stops and resumes, so these alternate
+    change = np.flatnonzero(ws[1:] != ws[:-1]) + 1
+    change = np.concatenate(([0] if not ws[0] else [], change, [len(ws)] if not ws[-1] else []))
+    change = change.astype(np.int64)
+    return change[0::2], change[1::2]
+
+
+def index_dtype(n: int):
+    """The narrowest unsigned type that holds 0..n-1: a long row's indices are kept
+    in it while the row is read, so that they take no more room than its text (a
+    token of an index below 256 takes at least 2 bytes, below 65 536 at least 2, ...)."""
+    for t in (np.uint8, np.uint16, np.uint32):
+        if n <= np.iinfo(t).max + 1:
+            return t
+    return np.int64
+
+
+def first_token(line: bytes) -> bytes | None:
+    """The line's first token (None for a blank line), without splitting the rest."""
+    m = _TOKEN.match(line)
+    return m.group(1) if m else None
+
+
+class LongRow:
+    """The tokens of one long line (longer than LONG_LINE), taken from the front:
+    one at a time, or many at once in pieces of about PIECE bytes with a progress
+    call after each, so that no list of all its tokens is ever made."""
+
+    def __init__(self, line: bytes, reading: Reading):
+        self.line, self.pos, self.reading = line, 0, reading
+        self.base = reading.done      # about where the line starts in the file
+
+    def next(self) -> bytes | None:
+        """The next token, or None at the end of the line."""
+        m = _TOKEN.match(self.line, self.pos)
+        if m is None:
+            self.pos = len(self.line)
+            return None
+        self.pos = m.end()
+        return m.group(1)
+
+    def _pieces(self, n: int | None):
+        """The text of the next n tokens (all that are left when n is None), a piece
+        at a time; pos moves past each piece as it is given."""
+        line, left = self.line, n
+        while self.pos < len(line) and (left is None or left > 0):
+            end = len(line)
+            if self.pos + PIECE < end:
+                m = _SPACE.search(line, self.pos + PIECE)     # a token is never cut
+                end = m.start() if m else end
+            piece = line[self.pos:end]
+            if left is not None:
+                starts, ends = _token_bounds(piece)
+                if len(starts) > left:
+                    end = self.pos + int(ends[left - 1])
+                    piece = piece[:int(ends[left - 1])]
+                left -= min(len(starts), left)
+            self.pos = end
+            yield piece
+            self.reading.step(self.base + end)
+
+    def count(self, n: int | None = None) -> int:
+        """How many tokens follow (at most n), without taking them."""
+        pos, got = self.pos, 0
+        for piece in self._pieces(n):
+            got += len(_token_bounds(piece)[0])
+        self.pos = pos
+        return got
+
+    def skip(self, n: int) -> int:
+        """Take the next n tokens unread; returns how many there were (n or fewer)."""
+        return sum(len(_token_bounds(piece)[0]) for piece in self._pieces(n))
+
+    def ints(self, n: int | None, check, bulk, prepare=None, dtype=np.int64) -> np.ndarray:
+        """The next n tokens (all that are left when n is None) as check(token) -> int
+        reads each one, raising for a bad one: check is the definition.
+
+        Each piece is first parsed in bulk: bulk(values (k,) int64) gives (what check
+        would give for each, (k,) bool: which check would accept), and the first that
+        check would refuse is handed to it.  prepare(text), if given, rewrites a piece
+        for the bulk parse (None: do not try).  Where the bulk parse declines (a
+        letter, a lone sign, a number beyond int64), the piece goes token by token."""
+        out = []
+        for piece in self._pieces(n):
+            text = piece if prepare is None else prepare(piece)
+            parsed = None if text is None else fast_int_rows(text)
+            vals = None
+            if parsed is not None:
+                vals, ok = bulk(parsed[0])
+                if not ok.all():
+                    check(piece.split()[int(np.argmin(ok))])    # raises, as a rule
+                    vals = None
+            if vals is None:
+                vals = [check(tok) for tok in piece.split()]
+            out.append(np.asarray(vals, dtype=dtype))
+        return np.concatenate(out) if out else np.zeros(0, dtype)
+
+    def blank(self) -> bool:
+        """Whether nothing but whitespace is left."""
+        return _TOKEN.match(self.line, self.pos) is None

@@ -36,9 +36,10 @@ def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
     text = c.strip_comments(c.as_text(data))
     m = _NAME.search(b"\n" + text)
     name = m.group(1).strip(c.WHITESPACE).decode("utf-8", "replace") if m else ""
-    got = _fast(text, reading) if b"\\" not in text else None
+    joined, runs = join_continuations(text)
+    got = _fast(joined, reading)
     if got is None:
-        got = _slow(text, path, reading)
+        got = _slow(joined, runs, path, reading)
     vertices, pairs, face_flat, face_counts = got
     if len(vertices) == 0:
         raise ModelFormatError(path, c.last_line(text), "no vertices (expected 'v x y z' lines)")
@@ -50,6 +51,8 @@ def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
 def _fast(text: bytes, reading: c.Reading):
     """(vertices, pairs (m, 2) in statement order, face indices, face sizes) as _slow
     gives them, or None when anything is irregular (then _slow decides)."""
+    if c.has_long_line(text):
+        return None                 # before any copy: _slow reads it piece by piece
     t = b"\n" + text
     bodies = {k: _STMT[k].findall(t) for k in (b"v", b"f", b"l")}
     kinds = _statement_kinds(t, bodies)
@@ -117,12 +120,8 @@ def _fast_vertices(v_text: bytes):
 def _fast_refs(refs_text: bytes, least: int, have: np.ndarray):
     """(indices from 0 (t,), size of each statement (s,)) for the bodies of the f or l
     statements, each of which has `have` vertices above it; or None."""
-    if b"/" in refs_text:
-        # A token with no index ("/2") would vanish: leave it to the slow path.
-        if refs_text.startswith(b"/") or any(w + b"/" in refs_text for w in _SEPARATORS):
-            return None
-        refs_text = _SLASHES.sub(b"", refs_text)
-    parsed = c.fast_int_rows(refs_text)
+    refs_text = _indices_only(refs_text)
+    parsed = None if refs_text is None else c.fast_int_rows(refs_text)
     if parsed is None:
         return None
     refs, rc = parsed
@@ -133,6 +132,16 @@ def _fast_refs(refs_text: bytes, least: int, have: np.ndarray):
     if ((resolved < 0) | (resolved >= have)).any():
         return None
     return resolved, rc
+
+
+def _indices_only(refs_text: bytes) -> bytes | None:
+    """The text with each "/t/n" after a vertex index removed, or None when a token
+    has no index ("/2"), which would vanish: the slow path names it."""
+    if b"/" in refs_text:
+        if refs_text.startswith(b"/") or any(w + b"/" in refs_text for w in _SEPARATORS):
+            return None
+        refs_text = _SLASHES.sub(b"", refs_text)
+    return refs_text
 
 
 def _polyline_pairs(resolved, rc, seq):
@@ -150,26 +159,80 @@ def _in_statement_order(pairs, keys) -> np.ndarray:
     return allp[np.argsort(allk, kind="stable")]
 
 
+# -- backslash continuations --------------------------------------------------------
+_HSPACE = np.zeros(256, dtype=bool)
+_HSPACE[list(b" \t\r\x0b\x0c")] = True
+_SOLID = re.compile(rb"[^ \t\r\x0b\x0c]")
+_STEP = 1 << 18
+
+
+def join_continuations(text: bytes) -> tuple[bytes, tuple[list, list]]:
+    """(the text with each backslash continuation joined, runs).
+
+    A line whose last byte but spaces is a backslash goes on in the next: the
+    backslash, the spaces and the newline become one space.  runs = (lines, counts):
+    joined line lines[i] (from 0) holds counts[i] newlines that were removed, so that
+    messages can name physical lines.  numpy, 256 KB at a time: 20 million
+    continuations take neither a Python step nor an object each."""
+    if b"\\" not in text:
+        return text, ([], [])
+    a, n = np.frombuffer(text, np.uint8), len(text)
+    out, lines, counts = [], [], []
+    drop_until = newlines = removed = 0
+    for s in range(0, n, _STEP):
+        e = min(s + _STEP, n)
+        sub = a[s:e]
+        bs = np.flatnonzero(sub == 92) + s
+        solid = np.flatnonzero(~_HSPACE[sub]) + s
+        k = np.searchsorted(solid, bs + 1)
+        after = solid[np.minimum(k, len(solid) - 1)]        # next byte but spaces
+        if len(bs) and k[-1] == len(solid):    # only the last backslash can see past e
+            m = _SOLID.search(text, e)
+            after[-1] = m.start() if m else n
+        at_nl = after < n
+        at_nl[at_nl] = a[after[at_nl]] == 10
+        cont = at_nl | (after == n)
+        b, end, at_nl = bs[cont], np.where(at_nl[cont], after[cont] + 1, n), at_nl[cont]
+        # drop (b, end) of each, and what an earlier chunk's continuation left
+        delta = np.zeros(e - s + 1, np.int8)
+        if drop_until > s:
+            delta[0] += 1
+            delta[min(drop_until, e) - s] -= 1
+        delta[b + 1 - s] += 1
+        delta[np.minimum(end, e) - s] -= 1
+        keep = np.cumsum(delta[:-1], dtype=np.int8) == 0
+        piece = sub.copy()
+        piece[b - s] = 32
+        out.append(piece[keep].tobytes())
+        if len(end):
+            drop_until = max(drop_until, int(end[-1]))
+        # the joined line of each removed newline: newlines before it, less those removed
+        nl = np.flatnonzero(sub == 10) + s
+        rank = newlines + np.searchsorted(nl, b[at_nl])
+        at = rank - (removed + np.arange(len(rank)))
+        if len(at):
+            u, cnt = np.unique(at, return_counts=True)
+            lines += u.tolist()
+            counts += cnt.tolist()
+        newlines += len(nl)
+        removed += len(rank)
+    return b"".join(out), (lines, counts)
+
+
 # -- the slow path: line by line; it defines what is accepted ----------------------
-def _logical_lines(text: bytes):
-    """(first physical line, content) with backslash continuations joined."""
-    buf, start = [], None
-    for k, raw in enumerate(text.split(b"\n"), start=1):
-        stripped = raw.rstrip(b" \t\r\x0b\x0c")
-        if start is None:
-            start = k
-        if stripped.endswith(b"\\"):
-            buf.append(stripped[:-1] + b" ")
-            continue
-        buf.append(raw)
-        yield start, b"".join(buf)
-        buf, start = [], None
-    if buf:
-        yield start, b"".join(buf)
+def _logical_lines(text: bytes, runs):
+    """(first physical line, content) of each line of the joined text."""
+    lines, counts = runs
+    i = before = 0
+    for j, line in enumerate(text.split(b"\n")):
+        while i < len(lines) and lines[i] < j:
+            before += counts[i]
+            i += 1
+        yield j + 1 + before, line
 
 
 def _ref(tok: bytes, have: int, lineno: int, path, kw: str) -> int:
-    head = tok.split(b"/", 1)[0]
+    head = tok.split(b"/", 1)[0] if b"/" in tok else tok
     i = c.parse_int(head)
     if i is None:
         raise ModelFormatError(path, lineno, f"'{kw}' names vertex {c.show(tok)}, which is not a "
@@ -186,17 +249,35 @@ def _ref(tok: bytes, have: int, lineno: int, path, kw: str) -> int:
     return j
 
 
-def _slow(text: bytes, path, reading: c.Reading):
+def _slow(text: bytes, runs, path, reading: c.Reading):
     """(vertices (n, 3), pairs (m, 2), face indices (t,), face sizes (f,)), line by line."""
     vertices, pairs, flat, counts = [], [], [], []
+    done_pairs, done_flat = [], []               # arrays, before pairs and flat
     as_edges = []                                # lines of two-vertex f statements
-    for lineno, line in _logical_lines(text):
+    for lineno, line in _logical_lines(text, runs):
         reading.row(lineno)
-        toks = line.split()
+        long = len(line) > c.LONG_LINE
+        if long:
+            # split no further than a v needs; an f or l is read as a LongRow
+            first = c.first_token(line)
+            toks = line.split(None, 4) if first == b"v" else [first] if first else []
+        else:
+            toks = line.split()
         if not toks:
             continue
         kw = toks[0]
-        if kw == b"v":
+        if long and kw in (b"f", b"l"):
+            done_pairs.append(np.array(pairs, dtype=np.int64).reshape(-1, 2))
+            done_flat.append(np.array(flat, dtype=np.int64))
+            pairs, flat = [], []
+            refs, kw = _long_refs(line, kw, len(vertices), lineno, path, reading, as_edges)
+            if kw == b"f":
+                done_flat.append(refs)
+                counts.append(len(refs))
+                done_pairs.append(c.boundary_pairs(refs, [len(refs)]))
+            else:
+                done_pairs.append(np.stack([refs[:-1], refs[1:]], axis=1).astype(np.int64))
+        elif kw == b"v":
             if len(toks) < 4:
                 raise ModelFormatError(path, lineno, f"'v' has {len(toks) - 1} values "
                                                      f"(expected x y z, optionally followed by w or r g b)")
@@ -230,6 +311,28 @@ def _slow(text: bytes, path, reading: c.Reading):
         each = "each " if more else ""
         reading.note(as_edges[0], f"'f' lists only 2 vertices{also}: {each}read as an edge, "
                                   f"as 'l' would be")
-    return (np.array(vertices, dtype=np.float64).reshape(-1, 3),
-            np.array(pairs, dtype=np.int64).reshape(-1, 2),
-            np.array(flat, dtype=np.int64), np.array(counts, dtype=np.int64))
+    done_pairs.append(np.array(pairs, dtype=np.int64).reshape(-1, 2))
+    done_flat.append(np.array(flat, dtype=np.int64))
+    return (np.array(vertices, dtype=np.float64).reshape(-1, 3), np.concatenate(done_pairs),
+            np.concatenate(done_flat).astype(np.int64), np.array(counts, dtype=np.int64))
+
+
+def _long_refs(line: bytes, kw: bytes, have: int, lineno: int, path, reading, as_edges):
+    """(indices from 0 (k,), the statement read as) for an f or l statement on a line
+    longer than LONG_LINE, checked in the order and with the messages of _slow."""
+    row = c.LongRow(line, reading)
+    row.next()                                  # the keyword
+    n, k = row.count(), kw.decode()
+    least = 3 if kw == b"f" else 2
+    if kw == b"f" and n == 2:
+        as_edges.append(lineno)
+        kw = b"l"
+    elif n < least:
+        raise ModelFormatError(path, lineno, f"'{k}' lists {c.count(n, 'vertices')} "
+                                             f"(expected at least {least})")
+
+    def bulk(v):
+        return np.where(v > 0, v - 1, have + v), (v != 0) & (v >= -have) & (v <= have)
+    refs = row.ints(None, lambda tok: _ref(tok, have, lineno, path, k), bulk, _indices_only,
+                    c.index_dtype(have))
+    return refs, kw

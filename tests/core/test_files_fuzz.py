@@ -155,3 +155,25 @@ def test_bulk_obj_statements_read_exactly_as_the_slow_path(rows, kw):
     head = "v 0 0 1\nv 1 0 1\nv 0 1 1\nv 1 1 1\n" if kw != "v" else ""
     data = (head + "\n".join(f"{kw} " + " ".join(r) for r in rows) + "\n").encode()
     assert outcome(".obj", data) == slow_only(".obj", data)
+
+
+def long_lines(ext, data, fast=True):
+    """The outcome with every line longer than 8 bytes read as a long line (a
+    common.LongRow, 4 bytes at a time; OBJ continuations joined 4 bytes at a time),
+    and with the bulk parse of its pieces switched off when not `fast`."""
+    with ExitStack() as stack:
+        for target in (mock.patch.object(common, "LONG_LINE", 8), mock.patch.object(common, "PIECE", 4),
+                       mock.patch.object(obj, "_STEP", 4)):
+            stack.enter_context(target)
+        return outcome(ext, data) if fast else slow_only(ext, data)
+
+
+@settings(max_examples=1500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mutated())
+def test_long_lines_read_piece_by_piece_as_short_ones_are_read(case):
+    """Issue 20: lines past common.LONG_LINE are never split whole but read in pieces,
+    in bulk where the pieces allow; they give the same model or the same message."""
+    ext, data = case
+    expected = outcome(ext, data)
+    assert long_lines(ext, data) == expected
+    assert long_lines(ext, data, fast=False) == expected
