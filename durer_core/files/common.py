@@ -358,6 +358,14 @@ def index_dtype(n: int):
     return np.int64
 
 
+def narrow(values: np.ndarray) -> np.ndarray:
+    """Integers none of which is negative in the narrowest unsigned type that holds
+    them (as index_dtype); others (negative, or beyond int64: objects) as they are."""
+    if values.dtype.kind not in "iu" or not len(values) or values.min() < 0:
+        return values
+    return values.astype(index_dtype(int(values.max()) + 1))
+
+
 def first_token(line: bytes) -> bytes | None:
     """The line's first token (None for a blank line), without splitting the rest."""
     m = _TOKEN.match(line)
@@ -435,8 +443,8 @@ class LongRow:
                     vals = None
             if vals is None:
                 vals = [check(tok) for tok in piece.split()]
-            out.append(np.asarray(vals, dtype=dtype))
-        return np.concatenate(out) if out else np.zeros(0, dtype)
+            out.append(np.asarray(vals, dtype=dtype) if dtype is not None else narrow(np.asarray(vals)))
+        return np.concatenate(out) if out else np.zeros(0, dtype or np.uint8)
 
     def blank(self) -> bool:
         """Whether nothing but whitespace is left."""

@@ -36,11 +36,10 @@ def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
 
 
 def _nonblank(lines, start):
-    """(index, tokens) of each non-blank line from lines[start] on."""
+    """(index, line) of each non-blank line from lines[start] on."""
     for k in range(start, len(lines)):
-        toks = lines[k].split()
-        if toks:
-            yield k, toks
+        if lines[k] and not lines[k].isspace():
+            yield k, lines[k]
 
 
 def _eof(lines) -> int:
@@ -54,7 +53,8 @@ def _header(lines, path):
     first = next(rows, None)
     if first is None:
         raise ModelFormatError(path, 1, "the file is empty (expected 'OFF' and then the counts)")
-    k, toks = first
+    k, line = first
+    toks = line.split(None, 4)          # no more than the header and counts need
     m = _HEADER.fullmatch(toks[0])
     if not m:
         raise ModelFormatError(path, k + 1, f"{c.show(toks[0])} is not an OFF header "
@@ -70,11 +70,13 @@ def _header(lines, path):
         if nxt is None:
             raise ModelFormatError(path, k + 1, "the file ends after the header "
                                                 "(expected the counts: vertices faces edges)")
-        k, rest = nxt
+        k, rest = nxt[0], nxt[1].split(None, 3)
     line = k + 1
     nums = [c.parse_int(t) for t in rest[:3]]
     if len(rest) not in (2, 3) or any(n is None or n < 0 for n in nums):
         shown = " ".join(t.decode("utf-8", "backslashreplace") for t in rest)
+        if len(shown) > 60:
+            shown = shown[:57] + "..."
         raise ModelFormatError(path, line, f"the counts '{shown}' are not 'vertices faces edges' "
                                            f"(expected two or three whole numbers like 8 6 12)")
     nv, nf = nums[0], nums[1]
@@ -94,10 +96,13 @@ def _header(lines, path):
 
 def _fast(lines, body, nv, nf):
     """The same as _slow for files with no blank lines inside the tables, or None."""
+    if max(map(len, lines[body:]), default=0) > c.LONG_LINE:
+        return None                 # before any copy: _slow reads it piece by piece
     vparsed = c.fast_float_rows(b"\n".join(lines[body:body + nv]))
     fparsed = c.fast_int_rows(b"\n".join(lines[body + nv:body + nv + nf])) if nf else \
         (np.zeros(0, np.int64), np.zeros(0, np.int64))
-    if vparsed is None or fparsed is None or b"".join(lines[body + nv + nf:]).split():
+    tail = b"".join(lines[body + nv + nf:])
+    if vparsed is None or fparsed is None or (tail and not tail.isspace()):
         return None
     vals, counts = vparsed
     if len(counts) != nv or (counts < 3).any():
@@ -125,6 +130,7 @@ def _fast(lines, body, nv, nf):
 def _slow(lines, body, nv, nf, counts_line, path, reading):
     """(vertices (n, 3), face indices (t,), face sizes (f,)), row by row."""
     vertices, flat, sizes = [], [], []
+    done_flat = []                              # arrays, before flat
     rows = _nonblank(lines, body)
     for i in range(nv):
         reading.row(i)
@@ -132,7 +138,8 @@ def _slow(lines, body, nv, nf, counts_line, path, reading):
         if row is None:
             raise ModelFormatError(path, _eof(lines), f"the file ends after {i} of the {nv} vertices "
                                                      f"announced on line {counts_line}")
-        k, toks = row
+        k, line = row
+        toks = line.split(None, 3)              # x, y and z; the rest is not read
         if len(toks) < 3:
             raise ModelFormatError(path, k + 1, f"vertex {i} has {len(toks)} values (expected x y z, "
                                                 f"optionally followed by normals, colours, ...)")
@@ -149,7 +156,13 @@ def _slow(lines, body, nv, nf, counts_line, path, reading):
         if row is None:
             raise ModelFormatError(path, _eof(lines), f"the file ends after {j} of the {nf} faces "
                                                      f"announced on line {counts_line}")
-        k, toks = row
+        k, line = row
+        if len(line) > c.LONG_LINE:
+            done_flat += [np.array(flat, dtype=np.int64), _long_face(line, j, nv, k, path, reading)]
+            flat = []
+            sizes.append(len(done_flat[-1]))
+            continue
+        toks = line.split()
         size = c.parse_int(toks[0])
         if size is None or size < 3:
             raise ModelFormatError(path, k + 1, f"face {j} starts with {c.show(toks[0])} (expected "
@@ -170,5 +183,30 @@ def _slow(lines, body, nv, nf, counts_line, path, reading):
         raise ModelFormatError(path, extra[0] + 1, f"a line after the last of the {nf} faces "
                                                    f"announced on line {counts_line} (expected the "
                                                    f"counts to match the file)")
+    done_flat.append(np.array(flat, dtype=np.int64))
     return (np.array(vertices, dtype=np.float64).reshape(-1, 3),
-            np.array(flat, dtype=np.int64), np.array(sizes, dtype=np.int64))
+            np.concatenate(done_flat).astype(np.int64), np.array(sizes, dtype=np.int64))
+
+
+def _long_face(line: bytes, j: int, nv: int, k: int, path, reading) -> np.ndarray:
+    """Face j's (size,) indices from a line longer than LONG_LINE, checked in the
+    order and with the messages of _slow; what follows them is not read."""
+    row = c.LongRow(line, reading)
+    first = row.next()
+    size = c.parse_int(first)
+    if size is None or size < 3:
+        raise ModelFormatError(path, k + 1, f"face {j} starts with {c.show(first)} (expected "
+                                            f"its number of vertices, 3 or more)")
+    listed = row.count(size)
+    if listed < size:
+        raise ModelFormatError(path, k + 1, f"face {j} says {size} vertices but lists "
+                                            f"{listed} (expected {size} indices)")
+
+    def check(tok):
+        v = c.parse_int(tok)
+        if v is None or not 0 <= v < nv:
+            what = c.show(tok) if v is None else str(v)
+            raise ModelFormatError(path, k + 1, f"face {j} names vertex {what}, but there are "
+                                                f"{c.vertex_span(nv)}")
+        return v
+    return row.ints(size, check, lambda v: (v, (v >= 0) & (v < nv)), dtype=c.index_dtype(nv))

@@ -239,6 +239,20 @@ class _BinaryBody:
 _MAX_ROW = 1 << 31
 
 
+def _flat(rows) -> np.ndarray:
+    """(t,) int64: the rows' items one after the other; rows are lists of ints, or
+    arrays for long rows."""
+    parts, run = [], []
+    for row in rows:
+        if isinstance(row, np.ndarray):
+            parts += [np.array(run, np.int64), row.astype(np.int64)]
+            run = []
+        else:
+            run += row
+    parts.append(np.array(run, np.int64))
+    return np.concatenate(parts)
+
+
 def _sc(code: str) -> str:
     """struct format character for a numpy type code such as 'u1'."""
     return {"i1": "b", "u1": "B", "i2": "h", "u2": "H", "i4": "i", "u4": "I"}[code]
@@ -301,9 +315,15 @@ class _AsciiBody:
         raise ModelFormatError(self.path, self.first + k, what)
 
     def _next(self, el, r):
+        """(index, tokens) of the next non-blank line; a LongRow for a long line."""
         while self.k < len(self.lines):
-            toks = self.lines[self.k].split()
+            line = self.lines[self.k]
             self.k += 1
+            if len(line) > c.LONG_LINE:
+                if not line.isspace():
+                    return self.k - 1, c.LongRow(line, self.reading)
+                continue
+            toks = line.split()
             if toks:
                 return self.k - 1, toks
         last = len(self.lines) - (1 if len(self.lines) > 1 and not self.lines[-1] else 0)
@@ -318,6 +338,9 @@ class _AsciiBody:
             self.reading.row(r)
             k, toks = self._next(el, r)
             lines.append(k)
+            if isinstance(toks, c.LongRow):
+                self._long(toks, el, r, k, wanted, convert, out)
+                continue
             t = 0
             for i, p in enumerate(el.props):
                 if t >= len(toks):
@@ -344,6 +367,37 @@ class _AsciiBody:
                 self.extra.append(k)    # VCG and MeshLab write such rows
         return out, lines
 
+    def _long(self, row, el, r, k, wanted, convert, out):
+        """_rows for one row on a line longer than LONG_LINE: the same checks in the
+        same order, with a list's items read piece by piece (in bulk where they are
+        plain integers) and kept in the narrowest type that holds them."""
+        t = 0
+        for i, p in enumerate(el.props):
+            tok = row.next()
+            if tok is None:
+                self.fail(k, f"{el.name} {r} ends after {t} values, before its "
+                             f"property '{p.name}' (expected a value for each of its "
+                             f"{len(el.props)} properties)")
+            if p.count_code:
+                n = c.parse_int(tok)
+                if n is None or n < 0:
+                    self.fail(k, f"{el.name} {r}: the list length {c.show(tok)} is not "
+                                 f"a count (expected 0 or more)")
+                have = row.count(n) if i in wanted else row.skip(n)
+                if have < n:
+                    self.fail(k, f"{el.name} {r} says its list has {n} items but only "
+                                 f"{have} follow (expected {n})")
+                if i in wanted:
+                    out[i].append(row.ints(n, lambda x: convert(x, k, r, el),
+                                           lambda v: (v, np.ones(len(v), bool)), dtype=None))
+                t += 1 + n
+            else:
+                if i in wanted:
+                    out[i].append(convert(tok, k, r, el, p.name))
+                t += 1
+        if not row.blank():
+            self.extra.append(k)
+
     def _float(self, tok, k, r, el, axis="x"):
         x, err = c.float_field(tok, f"vertex {r}: {axis}")
         if err:
@@ -362,7 +416,9 @@ class _AsciiBody:
     def vertices(self, el):
         ix = [el.prop(a)[0] for a in "xyz"]
         start = self.k
-        fast = c.fast_float_rows(b"\n".join(self.lines[start:start + el.count]))
+        rows = self.lines[start:start + el.count]
+        fast = None if max(map(len, rows), default=0) > c.LONG_LINE else \
+            c.fast_float_rows(b"\n".join(rows))
         if fast is not None:
             vals, counts = fast
             if len(counts) == el.count and (counts == len(el.props)).all() \
@@ -386,8 +442,7 @@ class _AsciiBody:
 
         def resolve(n):
             self._in_range(rows, lines, n, "face")
-            return (np.array([v for r in rows for v in r], np.int64),
-                    np.array([len(r) for r in rows], np.int64))
+            return _flat(rows), np.array([len(r) for r in rows], np.int64)
         return resolve
 
     def edges(self, el):
@@ -404,6 +459,9 @@ class _AsciiBody:
     def _in_range(self, rows, lines, n, what):
         """Checked on Python ints first, so that a huge index is reported as written."""
         for r, row in enumerate(rows):
+            if isinstance(row, np.ndarray):         # a long row's items
+                bad = np.flatnonzero((row < 0) | (row >= n))
+                row = row[bad[:1]].tolist()
             for v in row:
                 if not 0 <= v < n:
                     self.fail(lines[r], f"{what} {r} names vertex {v}, but the vertex element "
@@ -420,7 +478,8 @@ class _AsciiBody:
             self.reading.note(self.first + self.extra[0],
                               f"{rows} more values than the header declares for the element: "
                               f"the extra values are ignored")
-        past = [k for k in range(self.k, len(self.lines)) if self.lines[k].split()]
+        past = [k for k in range(self.k, len(self.lines))
+                if self.lines[k] and not self.lines[k].isspace()]
         if past:
             n = len(past)
             lines = "a line" if n == 1 else f"{n} lines, from this one on,"

@@ -145,6 +145,8 @@ class _Book:
 
 # -- tags ---------------------------------------------------------------------------
 def _unknown_tag(tag: str) -> str:
+    if len(tag) > 40:               # difflib takes time in the length; no tag is so long
+        return f"unknown tag '{tag[:37]}...:' (tags are case-sensitive: {', '.join(t + ':' for t in TAGS)})"
     close = difflib.get_close_matches(tag, TAGS, n=1)
     if not close:
         close = [t for t in TAGS if t.lower() == tag.lower()]
@@ -181,7 +183,7 @@ def _blank_or_fail(body: bytes, first_line: int, path) -> None:
         return
     line = first_line + body.count(b"\n", 0, len(body) - len(stripped))
     row = stripped.split(b"\n", 1)[0].strip(c.WHITESPACE)
-    word = row.split()[0].decode("utf-8", "replace")
+    word = c.first_token(row).decode("utf-8", "replace")
     if word in TAGS:
         raise ModelFormatError(path, line, f"'{word}' needs a colon (expected '{word}:')")
     raise ModelFormatError(path, line, f"the row {c.show(row)} is outside any table "
@@ -224,16 +226,37 @@ def _vertex_ref(tok: bytes, n: int, lineno: int, path, what: str) -> int:
 
 # -- tables: a fast path over regular rows, then the line-by-line definition -------
 def _rows(body: bytes, first_line: int, path, table: str, reading: c.Reading):
-    """(line number, tokens) of each non-blank row of a table's body, after checking
-    it does not start with a word (a tag without its colon, or stray text)."""
+    """(line number, tokens, long row) of each non-blank row of a table's body, after
+    checking it does not start with a word (a tag without its colon, or stray text).
+    A row longer than LONG_LINE comes as a LongRow past its first token, which is
+    then the only one in tokens; other rows come with None."""
     j = 0
     for k, raw in enumerate(body.split(b"\n")):
-        toks = raw.split()
+        long = len(raw) > c.LONG_LINE
+        if long:
+            first = c.first_token(raw)
+            toks = [first] if first else []
+        else:
+            toks = raw.split()
         if toks:
             _word_check(toks, first_line + k, path, table, j)
-            yield first_line + k, toks
+            row = None
+            if long:
+                row = c.LongRow(raw, reading)
+                row.next()
+            yield first_line + k, toks, row
             j += 1
             reading.row(j)
+
+
+def _all_tokens(toks, row, expected: int):
+    """The row's tokens, when it has `expected` of them; else just their number."""
+    if row is None:
+        return toks, len(toks)
+    n = 1 + row.count(expected)          # a longer row needs no exact count: it is wrong
+    if n == expected:
+        return toks + row.line[row.pos:].split(), n
+    return None, n if n < expected else 1 + row.count()
 
 
 def _vertices(body, first_line, tag_line, _n, path, reading) -> _Table:
@@ -247,9 +270,10 @@ def _vertices(body, first_line, tag_line, _n, path, reading) -> _Table:
                     and np.isfinite(xyz).all() and (np.abs(xyz) <= c.MAX_COORDINATE).all()):
                 return _Table(np.ascontiguousarray(xyz), first_line + np.flatnonzero(counts), tag_line)
     rows, lines = [], []
-    for lineno, toks in _rows(body, first_line, path, "vertTable", reading):
-        if len(toks) != 4:
-            raise ModelFormatError(path, lineno, f"a vertTable row has {c.count(len(toks), 'fields')} "
+    for lineno, toks, long in _rows(body, first_line, path, "vertTable", reading):
+        toks, fields = _all_tokens(toks, long, 4)
+        if fields != 4:
+            raise ModelFormatError(path, lineno, f"a vertTable row has {c.count(fields, 'fields')} "
                                                  f"(expected 4: index x y z)")
         _index(toks[0], len(rows), lineno, path, "vertTable")
         xyz = []
@@ -274,9 +298,10 @@ def _edges(body, first_line, tag_line, n, path, reading) -> _Table:
                     and ((e >= 0) & (e < n)).all() and (e[:, 0] != e[:, 1]).all()):
                 return _Table(np.ascontiguousarray(e), first_line + np.flatnonzero(counts), tag_line)
     rows, lines = [], []
-    for lineno, toks in _rows(body, first_line, path, "edgeTable", reading):
-        if len(toks) != 3:
-            raise ModelFormatError(path, lineno, f"an edgeTable row has {c.count(len(toks), 'fields')} "
+    for lineno, toks, long in _rows(body, first_line, path, "edgeTable", reading):
+        toks, fields = _all_tokens(toks, long, 3)
+        if fields != 3:
+            raise ModelFormatError(path, lineno, f"an edgeTable row has {c.count(fields, 'fields')} "
                                                  f"(expected 3: index vertex vertex)")
         j = len(rows)
         _index(toks[0], j, lineno, path, "edgeTable")
@@ -305,14 +330,20 @@ def _faces(body, first_line, tag_line, n, path, reading) -> _Table:
                 return _Table(c.split_faces(refs, used - 1), first_line + np.flatnonzero(counts),
                               tag_line)
     rows, lines = [], []
-    for lineno, toks in _rows(body, first_line, path, "faceTable", reading):
+    for lineno, toks, long in _rows(body, first_line, path, "faceTable", reading):
         j = len(rows)
         _index(toks[0], j, lineno, path, "faceTable")
-        if len(toks) < 4:
-            raise ModelFormatError(path, lineno, f"face {j} lists {c.count(len(toks) - 1, 'vertices')} "
+        listed = len(toks) - 1 if long is None else long.count(3)
+        if listed < 3:
+            raise ModelFormatError(path, lineno, f"face {j} lists {c.count(listed, 'vertices')} "
                                                  f"(expected at least 3 after the index)")
-        rows.append(np.array([_vertex_ref(t, n, lineno, path, f"face {j}") for t in toks[1:]],
-                             dtype=np.int64))
+        if long is None:
+            rows.append(np.array([_vertex_ref(t, n, lineno, path, f"face {j}") for t in toks[1:]],
+                                 dtype=np.int64))
+        else:
+            refs = long.ints(None, lambda t, j=j, lineno=lineno: _vertex_ref(t, n, lineno, path, f"face {j}"),
+                             lambda v: (v, (v >= 0) & (v < n)), dtype=c.index_dtype(n))
+            rows.append(refs.astype(np.int64))
         lines.append(lineno)
     return _Table(rows, lines, tag_line)
 
