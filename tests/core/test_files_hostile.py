@@ -6,11 +6,12 @@ time linear in the file's size."""
 
 import struct
 import time
+import tracemalloc
 
 import pytest
 
 import durer_core as dc
-from durer_core.files import common, parse_bytes
+from durer_core.files import Reading, common, parse_bytes
 
 # -- adversarial numbers: time linear in the size ------------------------------------
 #: Each family: its name and a token of about n bytes that a number parser may chew on.
@@ -199,3 +200,74 @@ def test_a_signalling_nan_vertex_index_is_a_clean_error():
         parse_bytes(data, ".ply", "h.ply")
     assert info.value.reason == ("the face element holds a vertex index that is not a whole number "
                                  "(in the binary face data)")
+
+
+# -- very long lines -----------------------------------------------------------------
+MB = 1 << 20
+LINE = 16 * MB
+TRI_OBJ = b"v 0 0 1\nv 1 0 1\nv 0 1 1\n"
+TRI_OFF = b"OFF\n3 1 0\n0 0 1\n1 0 1\n0 1 1\n"
+PLY_HEAD = (b"ply\nformat ascii 1.0\n%belement vertex 3\nproperty float x\nproperty float y\n"
+            b"property float z\nelement face 1\nproperty list uint int vertex_indices\nend_header\n"
+            b"0 0 1\n1 0 1\n0 1 1\n")
+
+
+def _indices(n_bytes: int) -> bytes:
+    """" 0 1 2 0 1 2 ..." of about n_bytes: the worst case for memory, 2 bytes an index."""
+    return b" 0 1 2" * (n_bytes // 6)
+
+
+#: A 16 MB line of each kind the issue names, and what reading the file gives.
+N_FACE = 3 * (LINE // 6) + 1                 # the indices of _indices(LINE), and one more
+LONG_LINES = {
+    "obj f, refused at its end": (
+        ".obj", TRI_OBJ + b"f" + _indices(LINE).replace(b"0", b"3") + b" 4\n",
+        "h.obj:4: 'f' names vertex 4, but only 3 vertices are defined above this line"),
+    "obj continuations": (
+        ".obj", TRI_OBJ + b"f 1 2 3" + b" \\\n" * (LINE // 3) + b"\n", "model"),
+    "tagged face row, refused at its end": (
+        ".durer", b"vertTable:\n0 0 0 1\n1 1 0 1\n2 0 1 1\nfaceTable:\n0" + _indices(LINE) + b" 3\n",
+        "h.durer:6: face 0 names vertex 3, but the vertTable has 3 vertices (0\u20132)"),
+    "tagged vertTable row": (
+        ".durer", b"vertTable:\n0 0 0 1" + b" 1" * (LINE // 2) + b"\n",
+        f"h.durer:2: a vertTable row has {4 + LINE // 2} fields (expected 4: index x y z)"),
+    "off face, refused at its end": (
+        ".off", TRI_OFF + b"%d" % N_FACE + _indices(LINE) + b" 3\n",
+        "h.off:6: face 0 names vertex 3, but there are 3 vertices (0\u20132)"),
+    "ply comment": (
+        ".ply", PLY_HEAD % (b"comment" + b" a" * (LINE // 2) + b"\n") + b"3 0 1 2\n", "model"),
+    "ply face, refused at its end": (
+        ".ply", PLY_HEAD % b"" + b"%d" % N_FACE + _indices(LINE) + b" 3\n",
+        "h.ply:13: face 0 names vertex 3, but the vertex element has 3 vertices (0\u20132)"),
+}
+
+
+@pytest.mark.parametrize("kind", LONG_LINES)
+def test_a_16_mb_line_reports_progress_can_be_cancelled_and_takes_little_memory(kind):
+    """At least one progress call per 8 MB, Cancel honoured inside the line, and a
+    traced peak of at most 4 times the line (a 100 MB OFF face took 1.4 GB)."""
+    ext, data, expected = LONG_LINES[kind]
+    calls = []
+    reading = Reading("h" + ext, len(data), lambda done, total: calls.append(done))
+    tracemalloc.start()
+    try:
+        try:
+            parse_bytes(data, ext, "h" + ext, reading)
+            got = "model"
+        except dc.ModelFormatError as e:
+            got = str(e)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert got == expected
+    assert peak <= 4 * LINE, peak / LINE
+    assert len(calls) >= 2 + len(data) // (8 * MB), calls
+    # the second call cancels, and it comes while the line is being read
+    stops = []
+
+    def stop(done, total):
+        stops.append(done)
+        return len(stops) < 2
+    with pytest.raises(dc.Cancelled):
+        parse_bytes(data, ext, "h" + ext, Reading("h" + ext, len(data), stop))
+    assert len(stops) == 2 and stops[1] < len(data)
