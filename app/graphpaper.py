@@ -7,6 +7,11 @@ segment shows its tooltip (from the layer, so a batched layer can answer too), a
 every mouse move reports the position in mm through cursor_moved.  The paper is
 drawn in drawBackground (only the exposed part, cosmetic lines); numbers of an axis
 that is panned out of sight stick to the view's edge, drawn in drawForeground.
+
+Fit is a mode, as in image viewers: fit_picture() enters it (a new paper starts in
+it), and while it holds every resize (a smaller window, maximize, the room shown
+beside it) fits the picture again; zooming (wheel, Zoom in/out, True scale) or panning
+by a drag leaves it.
 """
 
 from __future__ import annotations
@@ -86,6 +91,9 @@ class GraphPaper(QGraphicsView):
 
     def __init__(self, parent=None):
         super().__init__(parent)
+        # the Fit mode: a new paper shows the whole picture at whatever size it gets
+        self._fitting = True
+        self._dragging = False       # the left button is down: a drag pans
         self._scene = QGraphicsScene(self)
         self._set_extent(100.0)
         # Every item moves on every rotate click: a BSP index would be rebuilt each
@@ -208,7 +216,16 @@ class GraphPaper(QGraphicsView):
         return self.transform().m11()
 
     def fit_picture(self) -> None:
-        """Zoom and centre so that picture_rect() fills the view."""
+        """Zoom and centre so that picture_rect() fills the view, and stay so (the Fit
+        mode) across resizes until the user zooms or pans."""
+        self._fitting = True
+        self._fit()
+
+    def is_fitting(self) -> bool:
+        """Whether the Fit mode holds: a resize fits the picture again."""
+        return self._fitting
+
+    def _fit(self) -> None:
         r = self.picture_rect()
         vp = self.viewport().rect()
         if vp.width() < 2 or vp.height() < 2:
@@ -260,14 +277,17 @@ class GraphPaper(QGraphicsView):
     def scrollContentsBy(self, dx: int, dy: int) -> None:
         # the paper's numbers depend on what is visible: draw it afresh, not scrolled
         self.resetCachedContent()
+        if self._dragging and (dx or dy):
+            self._fitting = False           # the user panned: the picture stays put
         super().scrollContentsBy(dx, dy)
         self._report_cursor()
 
     def _zoom_to(self, k: float, anchor: QPointF) -> None:
         """Set the scale to k px/mm keeping the scene point under `anchor` (viewport
-        pixels) where it is."""
+        pixels) where it is.  The user's zoom: it ends the Fit mode."""
         if not (k > 0):
             return
+        self._fitting = False
         fixed = self.scene_at(anchor)
         self._set_px_per_mm(k)
         moved = self.viewportTransform().map(fixed) - anchor
@@ -276,6 +296,21 @@ class GraphPaper(QGraphicsView):
         v.setValue(v.value() + round(moved.y()))
 
     # -- Qt overrides -------------------------------------------------------------
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        if self._fitting:
+            # here, not on a timer: no frame is ever painted with the old fit
+            self._fit()
+
+    def mousePressEvent(self, event) -> None:
+        self._dragging = event.button() == Qt.MouseButton.LeftButton
+        super().mousePressEvent(event)
+
+    def mouseReleaseEvent(self, event) -> None:
+        if event.button() == Qt.MouseButton.LeftButton:
+            self._dragging = False
+        super().mouseReleaseEvent(event)
+
     def drawBackground(self, painter: QPainter, rect: QRectF) -> None:
         paint_paper(painter, rect, self._visible_rect(), self.px_per_mm(), self._scale)
 

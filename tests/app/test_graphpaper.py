@@ -84,6 +84,70 @@ def test_fit_follows_the_drawings_scale(paper):
     assert paper.px_per_mm() == pytest.approx(paper.viewport().height() / 256)
 
 
+def _fitted(paper) -> bool:
+    """The picture square with its margin fills the viewport the narrow way, centred."""
+    r, vp = paper.picture_rect(), paper.viewport().rect()
+    k = min(vp.width() / r.width(), vp.height() / r.height())
+    c = _vp(paper, r.center().x(), r.center().y())
+    return (paper.px_per_mm() == pytest.approx(k)
+            and abs(c.x() - vp.width() / 2) <= 1 and abs(c.y() - vp.height() / 2) <= 1)
+
+
+def test_fit_is_a_mode_that_holds_across_resizes(paper, qtbot):
+    """Issue 25: after Fit a smaller window (700 x 480) or a bigger one (maximize)
+    still shows the whole picture, re-fitted in the resize event itself."""
+    assert paper.is_fitting() and _fitted(paper)
+    for w, h in ((700, 480), (300, 260), (1300, 900)):
+        paper.resize(w, h)
+        qtbot.waitUntil(lambda w=w: paper.width() == w)
+        assert paper.is_fitting() and _fitted(paper), (w, h)
+
+
+def test_a_new_paper_starts_in_the_fit_mode(qtbot):
+    p = GraphPaper()
+    qtbot.addWidget(p)
+    p.resize(500, 400)
+    p.show()
+    qtbot.waitExposed(p)
+    assert p.is_fitting() and _fitted(p)
+
+
+@pytest.mark.parametrize("how", ["zoom_by", "true_scale", "wheel", "drag"])
+def test_zooming_or_panning_leaves_the_fit_mode_and_fit_returns_to_it(paper, qtbot, how):
+    if how == "zoom_by":
+        paper.zoom_by(1.25)
+    elif how == "true_scale":
+        paper.true_scale()
+    elif how == "wheel":
+        _wheel(paper, QPointF(151.0, 97.0), 120)
+    else:
+        left = Qt.MouseButton.LeftButton
+        _mouse(paper, QEvent.Type.MouseButtonPress, QPointF(300, 200), left)
+        _mouse(paper, QEvent.Type.MouseMove, QPointF(340, 180), left)
+        _mouse(paper, QEvent.Type.MouseButtonRelease, QPointF(340, 180),
+               Qt.MouseButton.NoButton)
+    assert not paper.is_fitting()
+    k, centre = paper.px_per_mm(), paper.scene_at(QPointF(paper.viewport().rect().center()))
+    paper.resize(700, 480)
+    qtbot.waitUntil(lambda: paper.width() == 700)
+    # the user's zoom is kept; the resize anchor keeps the middle of the view
+    assert paper.px_per_mm() == pytest.approx(k) and not _fitted(paper)
+    assert paper.scene_at(QPointF(paper.viewport().rect().center())).x() == \
+        pytest.approx(centre.x(), abs=2 / k)
+    paper.fit_picture()
+    assert paper.is_fitting() and _fitted(paper)
+    paper.resize(640, 520)
+    qtbot.waitUntil(lambda: paper.width() == 640)
+    assert _fitted(paper)
+
+
+def test_a_click_without_a_drag_keeps_the_fit_mode(paper):
+    left = Qt.MouseButton.LeftButton
+    _mouse(paper, QEvent.Type.MouseButtonPress, QPointF(300, 200), left)
+    _mouse(paper, QEvent.Type.MouseButtonRelease, QPointF(300, 200), Qt.MouseButton.NoButton)
+    assert paper.is_fitting()
+
+
 def test_true_scale_10_mm_measure_10_mm(paper):
     screen = paper.screen()
     dpi = sane_dpi(screen.physicalDotsPerInch(), screen.devicePixelRatio())
