@@ -367,6 +367,10 @@ class GraphPaper(QGraphicsView):
         super().leaveEvent(event)
 
     def viewportEvent(self, event) -> bool:
+        if event.type() in (QEvent.Type.Leave, QEvent.Type.ContextMenu):
+            # the mouse left the paper, or a menu now covers it (no Leave comes for
+            # a popup): the last position is no longer where the mouse is
+            self.cursor_moved.emit(math.nan, math.nan)
         if event.type() == QEvent.Type.Paint:
             t0 = time.perf_counter()
             done = super().viewportEvent(event)

@@ -1,41 +1,41 @@
-"""The status bar's permanent fields: what was drawn, how it is turned and placed, how
-long it took, and where the mouse is (in picture millimetres).
+"""The status bar: what was drawn, what it cost, the messages, how the models are turned
+and placed, and where the mouse is (in picture millimetres), in two rows:
 
-The counts (with the "nothing in view" hint), the timing and the cursor keep their
-whole text while there is room for it; the rotation and placement fields, and the
-bar's temporary message, elide ("…") first, and a tooltip then gives the whole text:
-nothing is cut off mid-word without a way to read the rest.
+    8 vertices · 12 edges → 8 dots · 12 segments · 0 clipped   | float64: render … · draw …
+    Opened models/lute.durer              | rotation: none | not moved | x 12.35  y 6.70 mm
+
+Messages (showMessage, the menus' status tips) have a place of their own, bottom
+left, and never cover or hide a field.  Each field's width comes from the bar's width
+and a template of what it can say (ROW_TEMPLATES), never from what it says now, so no
+field moves while the texts change; a text too long for its field ends in "…" and its
+tooltip gives the whole text, a message loses the middle of a path first.  Counts use
+thousands separators ("1,001,112 edges"), so a 1e6-edge model's counts, rotation and
+placement are whole from 1024 px wide.
 """
 
 from __future__ import annotations
 
 import math
 
-from PySide6.QtCore import QRect, QSize, Qt
+from PySide6.QtCore import QSize, Qt
 from PySide6.QtGui import QFontMetricsF, QPainter
-from PySide6.QtWidgets import QLabel, QStatusBar, QStyle, QStyleOption
+from PySide6.QtWidgets import QLabel, QStatusBar, QStyle, QStyleOption, QWidget
 
 import durer_core as dc
 
 from .messages import format_offset
 from .wrapping import elide_line
 
-#: A field is never squeezed narrower than this many "x" widths (it elides first).
-MIN_FIELD_CHARS = 5
-
 
 class ElidedLabel(QLabel):
     """A one-line label that elides its text on the right when it is given less room
     than the text needs; text() is always the whole text, and the tooltip then starts
-    with it.  Its size hint asks for the whole text, its minimum for a few characters."""
+    with it.  The bar gives it its width (_Rows); it never asks for more."""
 
-    def __init__(self, tip: str = "", elide: bool = True):
+    def __init__(self, tip: str = ""):
         super().__init__()
         self._full = ""
         self._tip = tip
-        # elide=False: a field that matters most (counts, timing) asks for its whole
-        # text as its minimum, so the others give up their room first
-        self._elide = elide
         self.setToolTip(tip)
 
     # -- the text --------------------------------------------------------------------
@@ -44,7 +44,6 @@ class ElidedLabel(QLabel):
         if text == self._full and super().text():
             return
         self._full = text
-        self.updateGeometry()
         self._refresh()
 
     def text(self) -> str:
@@ -58,22 +57,6 @@ class ElidedLabel(QLabel):
         return super().text() != self._full
 
     # -- layout ----------------------------------------------------------------------
-    def _extra(self) -> int:
-        """Width the label needs beyond its text (padding, border, margins)."""
-        return (self.width() - self.contentsRect().width()) + 2
-
-    def sizeHint(self) -> QSize:                               # noqa: N802
-        h = super().sizeHint()
-        return QSize(self.fontMetrics().horizontalAdvance(self._full) + self._extra(),
-                     h.height())
-
-    def minimumSizeHint(self) -> QSize:                        # noqa: N802
-        if not self._elide:
-            return self.sizeHint()
-        h = super().minimumSizeHint()
-        return QSize(self.fontMetrics().horizontalAdvance("x" * MIN_FIELD_CHARS)
-                     + self._extra(), h.height())
-
     def resizeEvent(self, event) -> None:                      # noqa: N802
         super().resizeEvent(event)
         self._refresh()
@@ -93,46 +76,152 @@ class ElidedLabel(QLabel):
             self.setToolTip(tip)
 
 
-class StatusBar(QStatusBar):
-    """A QStatusBar whose temporary message elides when the permanent fields leave it
-    too little room, with the whole message in the bar's tooltip."""
+#: The two rows of the bar, each field with the text it is sized for (its digits at
+#: their widest), the share of the row it may take beyond that, and whether it gives
+#: way first in a narrow window (it elides; its tooltip has the whole text); the
+#: one without a template (the counts, the message) takes what is left.  Nothing here
+#: depends on what a field says now, so no field moves when a text or a message comes
+#: or goes.
+ROW_TEMPLATES = {
+    "timing": ("float64: render 888.8 ms · draw 888.8 ms", 0.0, False),
+    "notes": ("read with 88 notes", 0.0, False),
+    "rotation": ("rotation: xy +8.888 rad", 0.2, True),
+    "placement": ("auto-placed: moved (+8.88, +8.88, +8.88)", 0.22, True),
+    "cursor": ("x -88888.88  y -88888.88 mm", 0.0, False),
+}
+#: The counts and the message keep at least this much of the row (px, and a share of
+#: the row's width) before the others shrink...
+MIN_REST_PX, MIN_REST_SHARE = 120, 0.3
+#: ... and the fields that give way first keep this share of what they want.
+ELASTIC_FLOOR = 0.4
 
-    def __init__(self, parent=None):
-        super().__init__(parent)
-        self.messageChanged.connect(self._message_changed)
 
-    def _message_rect(self) -> QRect:
-        # as QStatusBarPrivate::messageRect: from the left to the first permanent field
-        left, right = 6, self.width() - 12
-        for w in self.findChildren(QLabel):
-            if w.parent() is not None and w.isVisible() and getattr(w, "permanent", False):
-                right = min(right, w.x() - 2)
-        return QRect(left, 0, max(0, right - left), self.height())
+def row_widths(width: int, wants: list[int | None], elastic: list[bool] | None = None,
+               min_rest: int | None = None) -> list[int]:
+    """Widths for the fields of one row `width` px wide: each fixed field what it
+    wants (wants[i], px) and the one None field the rest.  When that leaves the rest
+    less than `min_rest` (default: MIN_REST_PX or MIN_REST_SHARE of the row), the
+    `elastic` fields shrink first, down to ELASTIC_FLOOR of their want, then all the
+    fixed ones in proportion (they elide), so that nothing runs off the edge."""
+    elastic = elastic or [False] * len(wants)
+    if min_rest is None:
+        min_rest = max(MIN_REST_PX, int(MIN_REST_SHARE * width))
+    room = max(0, width - min(min_rest, width))        # what the fixed fields may have
+    out = [float(w) if w is not None else None for w in wants]
+    fixed = sum(w for w in out if w is not None)
+    if fixed > room:
+        give = sum(w * (1 - ELASTIC_FLOOR) for w, e in zip(out, elastic, strict=True)
+                   if w is not None and e)
+        k = min(1.0, (fixed - room) / give) if give else 0.0
+        out = [w if w is None or not e else w * (1 - k * (1 - ELASTIC_FLOOR))
+               for w, e in zip(out, elastic, strict=True)]
+        fixed = sum(w for w in out if w is not None)
+        if fixed > room:
+            out = [w if w is None else w * room / fixed for w in out]
+    ints = [None if w is None else int(w) for w in out]
+    left = max(0, width - sum(w for w in ints if w is not None))
+    return [left if w is None else w for w in ints]
 
-    def _message_changed(self, text: str) -> None:
-        r = self._message_rect()
-        elided = elide_line(text, QFontMetricsF(self.font()), r.width())
-        self.setToolTip(text if text and elided != text else "")
+
+class _Rows(QWidget):
+    """The bar's two rows, laid out by hand (row_widths): the counts, the notes and the
+    timing above; the message, the rotation, the placement and the cursor below."""
+
+    def __init__(self, rows):
+        super().__init__()
+        # rows: [[(widget, template, share, elastic) ...], ...]; template None: the rest
+        self._rows = rows
+        for row in rows:
+            for w, *_ in row:
+                w.setParent(self)
+
+    def _line_height(self) -> int:
+        # a little air between the rows: two lines of text are not one block
+        return max(w.sizeHint().height() for row in self._rows for w, *_ in row) + 4
+
+    def sizeHint(self) -> QSize:                               # noqa: N802 - Qt's name
+        width = max(sum(self._want(w, t, f, 0) or MIN_REST_PX for w, t, f, _ in row)
+                    for row in self._rows)
+        return QSize(width, len(self._rows) * self._line_height())
+
+    def minimumSizeHint(self) -> QSize:                        # noqa: N802
+        return QSize(MIN_REST_PX, len(self._rows) * self._line_height())
+
+    def _want(self, w: QWidget, template: str | None, share: float, width: int):
+        if template is None:
+            return None
+        pad = w.width() - w.contentsRect().width() if w.width() else 16
+        return max(w.fontMetrics().horizontalAdvance(template) + pad + 2,
+                   int(share * width))
 
     def resizeEvent(self, event) -> None:                      # noqa: N802
         super().resizeEvent(event)
-        self._message_changed(self.currentMessage())
+        self.place()
+
+    def place(self) -> None:
+        h = self.height() // len(self._rows)
+        for n, row in enumerate(self._rows):
+            shown = [item for item in row if not item[0].isHidden()]
+            widths = row_widths(self.width(),
+                                [self._want(w, t, f, self.width()) for w, t, f, _ in shown],
+                                [e for *_, e in shown])
+            x = 0
+            for (w, *_), width in zip(shown, widths, strict=True):
+                w.setGeometry(x, n * h, width, h)
+                x += width
+
+
+class MessageLabel(QLabel):
+    """The bar's one place for messages: a long one loses the middle of a path first
+    (the file name stays), then its end; the bar's tooltip then has all of it."""
+
+    def __init__(self, bar: QStatusBar):
+        super().__init__()
+        self._bar = bar
+        self._full = ""
+
+    def set_message(self, text: str) -> None:
+        self._full = text
+        self._refresh()
+
+    def message(self) -> str:
+        return self._full
+
+    def resizeEvent(self, event) -> None:                      # noqa: N802
+        super().resizeEvent(event)
+        self._refresh()
+
+    def _refresh(self) -> None:
+        width = self.contentsRect().width()
+        shown = elide_line(self._full, QFontMetricsF(self.font()), width) if self._full else ""
+        if shown != QLabel.text(self):
+            super().setText(shown)
+        self._bar.setToolTip(self._full if self._full and shown != self._full else "")
+
+
+class StatusBar(QStatusBar):
+    """A QStatusBar that shows its temporary message (showMessage, and the menus'
+    status tips) in a place of its own, the message field, never over another field,
+    and never hides a field for it."""
+
+    def __init__(self, parent=None):
+        super().__init__(parent)
+        self.message = MessageLabel(self)
+        self.message.setStyleSheet("QLabel { padding: 0 8px; }")
+        self.messageChanged.connect(self.message.set_message)
+
+    def set_rows(self, rows) -> None:
+        """Put the fields in: rows of (widget, template, share), see _Rows."""
+        self.rows = _Rows(rows)
+        # permanent, so that QStatusBar never hides it for a message; stretch: all of it
+        self.addPermanentWidget(self.rows, 1)
 
     def paintEvent(self, event) -> None:                       # noqa: N802
-        message = self.currentMessage()
-        if not message:
-            super().paintEvent(event)
-            return
+        # the panel only: the message is the message field's, not painted over the rest
         p = QPainter(self)
         opt = QStyleOption()
         opt.initFrom(self)
         self.style().drawPrimitive(QStyle.PrimitiveElement.PE_PanelStatusBar, opt, p, self)
-        r = self._message_rect()
-        p.setPen(self.palette().windowText().color())
-        # a path loses its middle first, so the file name stays readable
-        text = elide_line(message, QFontMetricsF(self.font()), r.width())
-        p.drawText(r, int(Qt.AlignmentFlag.AlignLeading | Qt.AlignmentFlag.AlignVCenter
-                          | Qt.TextFlag.TextSingleLine), text)
         p.end()
 
 
@@ -153,10 +242,10 @@ MARKED_NONE = "no vertex marked (3.1a)"
 class StatusFields:
     """Owns the labels; the window calls update_* after each change."""
 
-    def __init__(self, bar: QStatusBar):
+    def __init__(self, bar: StatusBar):
         self.counts = ElidedLabel("Vertices and edges in the model; dots and segments "
                                   "drawn (a segment is clipped when the view volume cut "
-                                  "an end)", elide=False)
+                                  "an end)")
         self.rotation = ElidedLabel("The accumulated rotation since the model was loaded: "
                                     "per plane, and the net turn when several planes "
                                     "were used (Rotate ▸ Reset rotation, Ctrl+R, returns "
@@ -164,24 +253,26 @@ class StatusFields:
         self.placement = ElidedLabel("")
         self.timing = ElidedLabel("The renderer's arithmetic (View ▸ Precision) and how long "
                                   "the last render took: the core's projection and "
-                                  "clipping (render), then updating the canvas (draw)",
-                                  elide=False)
-        self.cursor = ElidedLabel("The mouse position in picture millimetres (y up)",
-                                  elide=False)
+                                  "clipping (render), then updating the canvas (draw)")
+        self.cursor = ElidedLabel("The mouse position in picture millimetres (y up)")
         # shown only for a file that needed some tolerance, with what it was in the tip
-        self.notes = ElidedLabel("", elide=False)
-        # The counts are a "normal" widget: a temporary message (Opened..., moved by...)
-        # takes their place for a few seconds instead of being squeezed to nothing.
-        self.counts.setStyleSheet("QLabel { padding: 0 8px; }")
-        bar.addWidget(self.counts, 1)
-        # What matters first, next to the counts: the timing and the file's notes;
-        # rotation and placement elide when the bar is short of room (their tooltips
-        # give the whole text).
+        self.notes = ElidedLabel("")
+        self.message = bar.message
+        for w in (self.counts, self.message):
+            w.setStyleSheet("QLabel { padding: 0 8px; }")
         for w in (self.timing, self.notes, self.rotation, self.placement, self.cursor):
-            # a thin rule between fields: the default style draws none
-            w.setStyleSheet("QLabel { padding: 0 8px; border-left: 1px solid palette(mid); }")
-            w.permanent = True
-            bar.addPermanentWidget(w)
+            # a thin rule between fields (the default style draws none; a border-left
+            # alone is not drawn: "border: none" first gives it a style)
+            w.setStyleSheet("QLabel { padding: 0 8px; border: none; border-left: 1px solid palette(mid); }")
+        t = ROW_TEMPLATES
+        # what was drawn and what it cost above; the message, the pose and the mouse
+        # below: the counts and the message have the room that is left
+        bar.set_rows([
+            [(self.counts, None, 0.0, False), (self.notes, *t["notes"]),
+             (self.timing, *t["timing"])],
+            [(self.message, None, 0.0, False), (self.rotation, *t["rotation"]),
+             (self.placement, *t["placement"]), (self.cursor, *t["cursor"])],
+        ])
         self.update_cursor(None, None)
         self.update_notes(())
 
@@ -191,7 +282,9 @@ class StatusFields:
         self.notes.setText(f"read with {n} {'note' if n == 1 else 'notes'}" if n else "")
         self.notes.set_tip("Reading the file tolerated what a strict reader would "
                            "refuse:\n" + "\n".join(str(note) for note in notes) if n else "")
-        self.notes.setVisible(bool(n))
+        if self.notes.isHidden() == bool(n):
+            self.notes.setVisible(bool(n))
+            self.notes.parentWidget().place()        # the counts give it room
 
     def update_drawing(self, model, d: dc.Drawing, dots_shown: bool = True,
                        segments_shown: bool = True, dots_left_out: bool = False,
@@ -204,21 +297,20 @@ class StatusFields:
         marks = dc.mark_count(d, model) if marks else None
         if not isinstance(model, dc.Model):
             model = _Counts(model)
-        dots = f"{len(d.dots)} dots" + ("" if dots_shown else " hidden")
+        dots = f"{len(d.dots):,} dots" + ("" if dots_shown else " hidden")
         if dots_shown and dots_left_out:
             dots += " not drawn"
-        segments = f"{len(d.segments)} segments" + ("" if segments_shown else " hidden")
-        text = (f"{len(model.vertices)} vertices · {len(model.edges)} edges   "
-                f"{dots} · {segments} / {d.n_clipped} clipped")
+        segments = f"{len(d.segments):,} segments" + ("" if segments_shown else " hidden")
+        model_counts = f"{len(model.vertices):,} vertices · {len(model.edges):,} edges"
+        text = f"{model_counts} → {dots} · {segments} · {d.n_clipped:,} clipped"
         # Inline Exercise 3.1: the two cases the book asks the student to bring about
         if marks is not None and marks.every:
-            text += f"   {MARKED_EVERY}"
+            text += f" · {MARKED_EVERY}"
         elif marks is not None and marks.none and len(d.segments):
-            text += f"   {MARKED_NONE}"
+            text += f" · {MARKED_NONE}"
         if len(model.vertices) and not len(d.dots) and not len(d.segments):
             # the zero counts say nothing the hint does not: room for the hint
-            text = (f"{len(model.vertices)} vertices · {len(model.edges)} edges — "
-                    f"{NOTHING_IN_VIEW}")
+            text = f"{model_counts} — {NOTHING_IN_VIEW}"
         self.counts.setText(text)
 
     def update_rotation(self, rotation: dc.Rotation) -> None:

@@ -85,9 +85,9 @@ def test_the_status_bar_says_when_the_light_look_leaves_the_dots_out(qtbot):
     from app.window import MainWindow
     w = MainWindow.from_model(grid_model(230))              # 52 900 dots
     qtbot.addWidget(w)
-    assert "52900 dots not drawn" in w.status.counts.text()
+    assert "52,900 dots not drawn" in w.status.counts.text()
     w.controls.style_actions["light"].trigger()             # asked for: all of them
     assert w.paper.layer.dots_drawn()
-    assert "52900 dots ·" in w.status.counts.text()
+    assert "52,900 dots ·" in w.status.counts.text()
     w.controls.style_actions["auto"].trigger()
-    assert "52900 dots not drawn" in w.status.counts.text()
+    assert "52,900 dots not drawn" in w.status.counts.text()

@@ -116,19 +116,24 @@ def shortcut_override_taken(box, key, text, modifiers=Qt.KeyboardModifier.NoModi
     return ev.isAccepted()
 
 
-def test_the_step_box_leaves_r_shift_r_space_d_s_to_the_shortcuts(qtbot):
-    # offscreen Qt sends no ShortcutOverride of its own (no active window): the real
-    # keys are pressed in the X11 test (test_x11_smoke.py)
+def test_the_step_box_takes_every_printable_key_from_the_shortcuts(qtbot):
+    """Issue 25 reverses issue 10's rule: while the box has the keyboard, R, Shift+R,
+    Space, D and S are typed into it ("0.3 rad"), not obeyed.  Offscreen Qt sends no
+    ShortcutOverride of its own (no active window): the real keys are pressed in the
+    X11 test (test_x11_smoke.py)."""
     box = make(qtbot).controls.step_box
-    shift = Qt.KeyboardModifier.ShiftModifier
-    for key, text, mods in ((Qt.Key.Key_R, "r", Qt.KeyboardModifier.NoModifier),
-                            (Qt.Key.Key_R, "R", shift), (Qt.Key.Key_Space, " ", 0),
-                            (Qt.Key.Key_D, "d", 0), (Qt.Key.Key_S, "s", 0)):
-        assert not shortcut_override_taken(box, key, text, Qt.KeyboardModifier(mods))
-    for key, text in ((Qt.Key.Key_1, "1"), (Qt.Key.Key_Period, "."),
-                      (Qt.Key.Key_Comma, ","), (Qt.Key.Key_E, "e"),
-                      (Qt.Key.Key_Minus, "-")):
-        assert shortcut_override_taken(box, key, text)
+    shift, none = Qt.KeyboardModifier.ShiftModifier, Qt.KeyboardModifier.NoModifier
+    for key, text, mods in ((Qt.Key.Key_R, "r", none), (Qt.Key.Key_R, "R", shift),
+                            (Qt.Key.Key_Space, " ", none), (Qt.Key.Key_D, "d", none),
+                            (Qt.Key.Key_S, "s", none), (Qt.Key.Key_A, "a", none),
+                            (Qt.Key.Key_1, "1", none), (Qt.Key.Key_Period, ".", none),
+                            (Qt.Key.Key_Comma, ",", none), (Qt.Key.Key_Minus, "-", none),
+                            (Qt.Key.Key_Escape, "\x1b", none)):
+        assert shortcut_override_taken(box, key, text, mods), text
+    # keys with Ctrl stay the window's (Ctrl+Q, Ctrl+0, Ctrl+R)
+    ctrl = Qt.KeyboardModifier.ControlModifier
+    for key, text in ((Qt.Key.Key_Q, "\x11"), (Qt.Key.Key_0, "0"), (Qt.Key.Key_R, "\x12")):
+        assert not shortcut_override_taken(box, key, text, ctrl), text
 
 
 def test_digits_are_still_typed_and_return_gives_focus_to_the_paper(qtbot):
@@ -324,7 +329,7 @@ def test_counts_hint_and_timing_stay_readable_at_the_default_width(qtbot):
     for plane in ("xy", "yz", "xz"):                  # more than half a turn, 3 planes
         w.set_plane(plane)
         w.rotate_step(+1, count=25)
-    w.statusBar().clearMessage()          # a message takes the counts' place for a while
+    w.statusBar().clearMessage()
     QApplication.processEvents()          # the repaint that completes the timing...
     w.status.update_timing(0.0123, 7.24)  # ...then a slow one, as a 28 000-edge model
     assert "nothing in view" in w.status.counts.text()
@@ -345,7 +350,7 @@ def test_hidden_dots_and_segments_say_so(qtbot):
     w = make(qtbot)
     assert "8 dots · 12 segments" in w.status.counts.text()
     w.controls.dots_action.trigger()
-    assert "8 dots hidden · 12 segments /" in w.status.counts.text()
+    assert "8 dots hidden · 12 segments ·" in w.status.counts.text()
     w.controls.segments_action.trigger()
     assert "8 dots hidden · 12 segments hidden" in w.status.counts.text()
     w.rotate_step(+1)                                       # and it stays said

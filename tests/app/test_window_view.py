@@ -18,8 +18,8 @@ from .conftest import max_diff
 
 def test_title_and_status_bar_describe_the_cube(window):
     assert window.windowTitle() == "cube (built in) — Dürer"
-    assert window.status.counts.text() == ("8 vertices · 12 edges   "
-                                           "8 dots · 12 segments / 0 clipped")
+    assert window.status.counts.text() == ("8 vertices · 12 edges → "
+                                           "8 dots · 12 segments · 0 clipped")
     assert window.status.rotation.text() == "rotation: none"
     assert window.status.placement.text() == "not moved"
     # both costs: the core's render and the canvas update
@@ -118,7 +118,7 @@ def test_view_dialog_changes_the_window(qtbot, window, monkeypatch):
     expected = dc.render(dc.cube(), view)
     assert max_diff(window.current_drawing(), expected) == 0.0
     assert expected.n_clipped > 0
-    assert f"/ {expected.n_clipped} clipped" in window.status.counts.text()
+    assert f"· {expected.n_clipped:,} clipped" in window.status.counts.text()
     assert window.paper.picture_rect().width() == pytest.approx(120 * 1.28)   # 14 % margins
 
 
