@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QCursor, QPainter, QPen, QTransform
-from PySide6.QtWidgets import QGraphicsScene, QGraphicsView
+from PySide6.QtWidgets import QGraphicsScene, QGraphicsView, QSplitter, QWidget
 
 from . import style
 from .layers import ArrayLayer, Parts
@@ -152,6 +152,27 @@ class RoomView(QGraphicsView):
     def focusInEvent(self, event) -> None:
         super().focusInEvent(event)
         self.viewport().update()
+
+    def hideEvent(self, event) -> None:
+        # Qt would pass the keyboard on to the next widget in the Tab chain (the step
+        # box, its text selected for the next key to replace): the picture beside the
+        # room, where the user was before, has it instead
+        had_keyboard = self.hasFocus()
+        super().hideEvent(event)
+        beside = self._beside() if had_keyboard else None
+        if beside is not None:
+            beside.setFocus(Qt.FocusReason.OtherFocusReason)
+
+    def _beside(self) -> QWidget | None:
+        """The other view of the split the room is in (the picture), if any."""
+        split = self.parentWidget()
+        if not isinstance(split, QSplitter):
+            return None
+        for i in range(split.count()):
+            w = split.widget(i)
+            if w is not self and not w.isHidden() and w.focusPolicy() != Qt.FocusPolicy.NoFocus:
+                return w
+        return None
 
     def focusOutEvent(self, event) -> None:
         super().focusOutEvent(event)

@@ -240,3 +240,26 @@ def test_the_step_box_is_as_wide_as_a_step_people_type(qtbot):
     # Qt sized it for "6.283185307180 rad", 12 decimals that nobody types
     assert box.sizeHint().width() < fm.horizontalAdvance("6.283185307180 rad")
     assert box.width() >= fm.horizontalAdvance("0.000001 rad")
+
+
+# -- 4. focus ----------------------------------------------------------------------------
+def _active(qtbot, w):
+    w.activateWindow()
+    qtbot.waitUntil(lambda: QApplication.activeWindow() is w)
+
+
+def test_hiding_the_room_while_it_has_the_keyboard_gives_it_to_the_paper(qtbot):
+    w = make(qtbot)
+    _active(qtbot, w)
+    w.set_room_shown(True)
+    w.room_view.setFocus()
+    qtbot.waitUntil(w.room_view.hasFocus)
+    w.set_room_shown(False)
+    assert QApplication.focusWidget() is w.paper
+    assert not w.controls.step_box.lineEdit().hasSelectedText()
+    # with the keyboard elsewhere, hiding the room leaves it there
+    w.set_room_shown(True)
+    w.controls.plane_box.setFocus()
+    qtbot.waitUntil(w.controls.plane_box.hasFocus)
+    w.set_room_shown(False)
+    assert QApplication.focusWidget() is w.controls.plane_box

@@ -123,11 +123,14 @@ def test_rotate_hover_and_quit_in_a_real_x_window(x_display, tmp_path):
     assert done.stderr.strip() == "", context
 
 
-def test_on_a_1366x768_screen_the_window_fits_and_keys_pass_the_step_box(small_x_display,
-                                                                         tmp_path):
+def test_on_a_1366x768_screen_the_window_fits_and_the_step_box_takes_what_is_typed(
+        small_x_display, tmp_path):
     """Issue 10: the first window fits the screen's available geometry, status bar
-    included; with the keyboard in the step box R, Shift+R and Space are the window's
-    shortcuts, and Return commits the typed step and gives the keyboard back."""
+    included.  Issue 25: with the keyboard in the step box every printable key is
+    typed ("0.3 rad": no rotate, no hidden dots or segments, no Play); Return commits
+    the step and gives the keyboard back to the paper, where R, Shift+R and Space
+    work; Escape reverts and gives it back too; Tab reaches the step box and the plane
+    box; a resize keeps the picture fitted."""
     report, done = _run_driver(small_x_display, tmp_path, "small-screen")
     context = f"report {report}\nstderr:\n{done.stderr}"
     assert "error" not in report, context
@@ -139,14 +142,20 @@ def test_on_a_1366x768_screen_the_window_fits_and_keys_pass_the_step_box(small_x
     assert report["status_bar_visible"] and fy + by + bh <= sy + sh, context
 
     assert report["step_box_focused"], context
-    assert report["after_r"] == 0.05 and report["after_shift_r"] == 0.0, context
-    assert report["space_plays"] and report["space_pauses"], context
-    assert report["step_text_kept"] == "0.05 rad", context
+    assert report["typed_text"] == "0.3 rad rad", context     # the box keeps its unit
+    assert report["typed_rotation"] == 0.0, context
+    assert report["typed_options"] == [True, True] and not report["typed_playing"], context
     assert report["still_in_step_box"], context
 
-    assert report["step"] == 0.2 and report["step_text"] == "0.2 rad", context
+    assert report["step"] == 0.3 and report["step_text"] == "0.3 rad", context
     assert report["paper_focused"], context
-    assert report["space_after_return_plays"], context
-    assert report["step_text_after_space"] == "0.2 rad", context
+    assert report["after_r"] == 0.3 and report["after_shift_r"] == 0.0, context
+    assert report["space_plays"] and report["space_pauses"], context
+    assert report["step_text_after_space"] == "0.3 rad", context
+
+    assert report["escape_paper_focused"], context
+    assert report["escape_step"] == 0.3 and report["escape_text"] == "0.3 rad", context
+    assert "step" in report["tab_order"] and "plane" in report["tab_order"], context
+    assert report["resized"] and report["fitted_after_resize"], context
     assert report["closed"] and done.returncode == 0, context
     assert done.stderr.strip() == "", context

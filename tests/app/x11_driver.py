@@ -8,8 +8,10 @@ It starts the app as `python main.py` does, then moves and clicks the X pointer 
 xdotool, so the events come from the X server, not from Qt's own test helpers: it
 clicks Rotate +step on the toolbar, rests the pointer on a dot until Qt shows the
 tooltip, and quits through the File menu.  In the small-screen mode (a 1366 x 768
-Xvfb) it reports where the first window is, then presses R, Shift+R and Space with
-the keyboard in the step box, types a step with Return and quits with Ctrl+Q.
+Xvfb) it reports where the first window is, types "0.3 rad" in the step box (whose
+r, d, s and space must be typed, not obeyed), commits it with Return, presses R,
+Shift+R and Space on the paper, reverts a typed step with Escape, walks the controls
+with Tab, resizes the window and quits with Ctrl+Q.
 It prints one JSON report on stdout and exits with the status of the application's event loop.
 
 Widgets are found the way a user finds them, by their visible text, so the driver
@@ -122,11 +124,30 @@ def drive_small_screen(app: QApplication, window: MainWindow, report: dict) -> N
 
     box = window.controls.step_box
     edit = box.lineEdit()
+    state = window.controller.state
     move_and_click(edit.mapToGlobal(edit.rect().center()))
     report["step_box_focused"] = wait_for(app, edit.hasFocus)
-    rotation = window.controller.state.rotation
+
+    # issue 25: while the box has the keyboard every printable key is typed into it;
+    # r, d, s and the space do not rotate, hide the dots or segments, or Play
+    xdotool("key", "ctrl+a")                        # the number, not the box's unit
+    xdotool("type", "0.3 rad")
+    wait_for(app, lambda: False, 0.5)               # time for a shortcut to misfire
+    report["typed_text"] = edit.text()
+    report["typed_rotation"] = window.controller.state.rotation.total("xy")
+    report["typed_options"] = [window.controller.options[k] for k in ("dots", "segments")]
+    report["typed_playing"] = window.is_playing()
+    report["still_in_step_box"] = edit.hasFocus()
+    del state
+
+    # Return commits it and gives the keyboard back to the paper...
+    xdotool("key", "Return")
+    report["paper_focused"] = wait_for(app, window.paper.hasFocus)
+    report["step"] = window.step()
+    report["step_text"] = edit.text()
+    # ... where the single letters work again
     xdotool("key", "r")
-    wait_for(app, lambda: abs(window.controller.state.rotation.total("xy") - 0.05) < 1e-12)
+    wait_for(app, lambda: abs(window.controller.state.rotation.total("xy") - 0.3) < 1e-12)
     report["after_r"] = window.controller.state.rotation.total("xy")
     xdotool("key", "shift+r")
     wait_for(app, lambda: abs(window.controller.state.rotation.total("xy")) < 1e-12)
@@ -135,21 +156,39 @@ def drive_small_screen(app: QApplication, window: MainWindow, report: dict) -> N
     report["space_plays"] = wait_for(app, window.is_playing)
     xdotool("key", "space")
     report["space_pauses"] = wait_for(app, lambda: not window.is_playing())
-    report["step_text_kept"] = edit.text()
-    report["still_in_step_box"] = edit.hasFocus()
-    del rotation
-
-    # type a step and press Return: it is used, and the keyboard goes back to the paper
-    xdotool("key", "ctrl+a")
-    xdotool("type", "0,2")
-    xdotool("key", "Return")
-    report["paper_focused"] = wait_for(app, window.paper.hasFocus)
-    report["step"] = window.step()
-    report["step_text"] = edit.text()
-    xdotool("key", "space")                         # Play, not a blanked number
-    report["space_after_return_plays"] = wait_for(app, window.is_playing)
-    window.stop_play()
     report["step_text_after_space"] = edit.text()
+
+    # Escape drops what was typed and gives the keyboard back too (the pointer moves
+    # a little: xdotool's --sync waits for a move that would not come)
+    move_and_click(edit.mapToGlobal(edit.rect().center() + QPoint(6, 0)))
+    wait_for(app, edit.hasFocus)
+    xdotool("key", "ctrl+a")
+    xdotool("type", "0.9")
+    xdotool("key", "Escape")
+    report["escape_paper_focused"] = wait_for(app, window.paper.hasFocus)
+    report["escape_step"] = window.step()
+    report["escape_text"] = edit.text()
+
+    # Tab walks the window's controls: the step box and the plane box are on the way
+    seen = []
+    for _ in range(4):
+        xdotool("key", "Tab")
+        wait_for(app, lambda: False, 0.2)
+        w = app.focusWidget()
+        seen.append("step" if w is box or w is edit else "plane"
+                    if w is window.controls.plane_box else "paper"
+                    if w is window.paper else type(w).__name__)
+    report["tab_order"] = seen
+
+    # a resize keeps the picture fitted (Fit is a mode)
+    handle = int(window.winId())
+    xdotool("windowsize", str(handle), "700", "480")
+    report["resized"] = wait_for(app, lambda: window.width() == 700)
+    wait_for(app, lambda: False, 0.3)
+    paper = window.paper
+    r, vp = paper.picture_rect(), paper.viewport().rect()
+    want = min(vp.width() / r.width(), vp.height() / r.height())
+    report["fitted_after_resize"] = abs(paper.px_per_mm() - want) < 1e-9 * want
 
     shot = os.environ.get("DURER_X11_SCREENSHOT")
     if shot:
