@@ -326,6 +326,7 @@ class Controls:
             self.paper_menu.addAction(a)
 
     def _make_toolbar(self) -> None:
+        from .style import keep_width
         tb = QToolBar("Main", self._window)
         tb.setObjectName("main-toolbar")
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
@@ -355,6 +356,7 @@ class Controls:
         tb.addWidget(self.plane_box)
         tb.addSeparator()
         tb.addAction(self.play_action)
+        keep_width(tb.widgetForAction(self.play_action), ("Play", "Pause"))   # no shift
         tb.addAction(self.reset_rotation_action)
         tb.addSeparator()
         tb.addAction(self.fit_action)

@@ -6,7 +6,7 @@ sizes named *_PX are in screen pixels (they stay the same under zoom).
 
 from PySide6.QtCore import Qt
 from PySide6.QtGui import QBrush, QColor, QPainter, QPen
-from PySide6.QtWidgets import QFrame, QGraphicsView, QToolTip
+from PySide6.QtWidgets import QAbstractButton, QFrame, QGraphicsView, QToolTip
 
 # The book's Dot and Segment (Listing 3.6 / Figure 3.8), named by their WPF colours.
 DOT_RADIUS_MM = 1.5
@@ -126,3 +126,14 @@ def answer_tooltip(view: QGraphicsView, event, text: str | None) -> bool:
         QToolTip.hideText()
         event.ignore()
     return True
+
+
+def keep_width(button: QAbstractButton, texts) -> None:
+    """Make `button` as wide as it is with the widest of `texts`, so that the buttons
+    after it do not shift when its text changes (Play becomes Pause)."""
+    now, widest = button.text(), 0
+    for text in texts:
+        button.setText(text)
+        widest = max(widest, button.sizeHint().width())
+    button.setText(now)
+    button.setMinimumWidth(widest)

@@ -263,3 +263,18 @@ def test_hiding_the_room_while_it_has_the_keyboard_gives_it_to_the_paper(qtbot):
     qtbot.waitUntil(w.controls.plane_box.hasFocus)
     w.set_room_shown(False)
     assert QApplication.focusWidget() is w.controls.plane_box
+
+
+def test_play_and_pause_keep_one_width_so_the_toolbar_does_not_shift(qtbot):
+    w = make(qtbot, 1300)
+    tb = w.controls.toolbar
+    button = tb.widgetForAction(w.controls.play_action)
+    after = tb.widgetForAction(w.controls.reset_rotation_action)
+    before = (button.width(), after.x())
+    w.toggle_play()
+    QApplication.processEvents()
+    assert w.controls.play_action.text() == "Pause"
+    assert (button.width(), after.x()) == before
+    w.stop_play()
+    QApplication.processEvents()
+    assert (button.width(), after.x()) == before
