@@ -55,15 +55,19 @@ KEYBOARD = (
 )
 
 
+_NOWRAP = "style='white-space:nowrap'"      # no key or command breaks over two lines
+
+
 def keyboard_html() -> str:
     """KEYBOARD as an HTML table, keys in bold."""
     rows = "".join(
-        "<tr>" + "".join(f"<td><b>{k}</b></td><td>{c}</td><td>&nbsp;&nbsp;</td>"
+        "<tr>" + "".join(f"<td {_NOWRAP}><b>{k}</b></td><td {_NOWRAP}>{c}</td><td>&nbsp;&nbsp;</td>"
                          for k, c in ((r[0], r[1]), (r[2], r[3]))) + "</tr>"
         for r in KEYBOARD)
     return (f"<table cellspacing='4'>{rows}</table><p>Keys work wherever the focus is, "
-            "except while you type in a text box; in the step box, Return gives the "
-            "keyboard back to the paper.</p><p>In the room (View ▸ Show the room; click "
+            "except while you type in a text box; in the step box, Return (or Escape, "
+            "which drops what you typed) gives the keyboard back to the paper.</p>"
+            "<p>In the room (View ▸ Show the room; click "
             "it first), <b>arrows</b> and <b>Page Up/Down</b> move the models in x, y "
             "and z, with <b>Shift</b> finely.</p>")
 

@@ -1,5 +1,6 @@
 """The window's dialogs: View > Window and planes… (the View, validated by the core's
-own View), and the file dialogs of Open, Save model as and Export.
+own View), View > Feature angle… (its range said and checked), and the file dialogs
+of Open, Save model as and Export.
 
 The window opens every dialog through run(), ask_open_path() and ask_save_path(), so a
 test replaces one function instead of a window's private method.
@@ -25,11 +26,13 @@ import durer_core as dc
 
 from . import wrapping
 
+# Each field is labelled with the name its messages use (the core's View says "xmax
+# must be greater than xmin"; the command line's --window says XMIN,XMAX,YMIN,YMAX).
 _FIELDS = (
-    ("xmin", "x min", "left edge of the window, at z = 1"),
-    ("xmax", "x max", "right edge of the window, at z = 1"),
-    ("ymin", "y min", "bottom edge of the window, at z = 1"),
-    ("ymax", "y max", "top edge of the window, at z = 1"),
+    ("xmin", "xmin", "left edge of the window, at z = 1"),
+    ("xmax", "xmax", "right edge of the window, at z = 1"),
+    ("ymin", "ymin", "bottom edge of the window, at z = 1"),
+    ("ymax", "ymax", "top edge of the window, at z = 1"),
     ("near", "near", "nothing nearer than this is drawn (> 0: the eye is at z = 0)"),
     ("far", "far", "nothing farther than this is drawn; empty for no far plane"),
     ("scale", "scale (mm)", "the picture square's side, in millimetres"),
@@ -71,7 +74,7 @@ class ViewDialog(QDialog):
             e.textEdited.connect(lambda _t: self.error_label.clear())
             self.edits[key] = e
             form.addRow(label, e)
-        note = QLabel("The window must be square (x max − x min = y max − y min).")
+        note = QLabel("The window must be square (xmax − xmin = ymax − ymin).")
         note.setWordWrap(True)          # normal text colour: it must be readable
         self.error_label = QLabel()
         self.error_label.setWordWrap(True)
@@ -132,6 +135,74 @@ class ViewDialog(QDialog):
 
     def result_view(self) -> dc.View:
         return self._view
+
+
+#: The feature angle's range in degrees, both ends included: the one place the dialog
+#: reads it from (its prompt, its check and its message).  The core's feature_edges
+#: accepts 0 to 180 (issue 26.2) and refuses the rest again.
+FEATURE_ANGLE_RANGE = (0.0, 180.0)
+FEATURE_ANGLE_PROMPT = ("Hide an edge whose two faces' normals are at most this far "
+                        "apart, in degrees from {lo:g} to {hi:g} (0 flat, 90 a cube's "
+                        "edge, 180 folded back):")
+
+
+def parse_feature_angle(text: str) -> float:
+    """The angle typed (a decimal point or a comma), in FEATURE_ANGLE_RANGE; a
+    ValueError that says the range otherwise (200 is refused, not made 20)."""
+    lo, hi = FEATURE_ANGLE_RANGE
+    rule = f"the feature angle must be a number of degrees from {lo:g} to {hi:g}"
+    try:
+        v = dc.parse_decimal(text.strip().removesuffix("°").strip().replace(",", "."))
+    except ValueError:
+        raise ValueError(f"{rule}, got {text.strip()!r}") from None
+    if not lo <= v <= hi:
+        raise ValueError(f"{rule}, got {_fmt(v)}")
+    return v
+
+
+class FeatureAngleDialog(QDialog):
+    """View > Feature angle…: one number, its range said in the prompt; OK with a
+    number outside it shows why and the dialog stays open."""
+
+    def __init__(self, degrees: float, parent=None):
+        super().__init__(parent)
+        self.setWindowTitle("Feature angle")
+        lo, hi = FEATURE_ANGLE_RANGE
+        prompt = QLabel(FEATURE_ANGLE_PROMPT.format(lo=lo, hi=hi))
+        prompt.setWordWrap(True)
+        self.edit = QLineEdit(_fmt(degrees))
+        self.edit.selectAll()
+        self.edit.textEdited.connect(lambda _t: self.error_label.clear())
+        self.error_label = QLabel()
+        self.error_label.setWordWrap(True)
+        self.error_label.setStyleSheet("color: #b00020;")
+        self.error_label.setMinimumHeight(2 * self.fontMetrics().lineSpacing() + 4)
+        buttons = QDialogButtonBox(QDialogButtonBox.StandardButton.Ok
+                                   | QDialogButtonBox.StandardButton.Cancel)
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        lay = QVBoxLayout(self)
+        for w in (prompt, self.edit, self.error_label, buttons):
+            lay.addWidget(w)
+        self._degrees = float(degrees)
+        self.setMinimumWidth(380)
+
+    def accept(self) -> None:
+        try:
+            self._degrees = parse_feature_angle(self.edit.text())
+        except ValueError as e:
+            self.error_label.setText(wrapping.keep_words_whole(str(e)))
+            return
+        super().accept()
+
+    def degrees(self) -> float:
+        return self._degrees
+
+
+def ask_feature_angle(parent: QWidget, degrees: float) -> float | None:
+    """The feature angle the user chose, or None when they cancelled."""
+    dialog = FeatureAngleDialog(degrees, parent)
+    return dialog.degrees() if run(dialog) else None
 
 
 def run(dialog: QDialog) -> bool:

@@ -490,10 +490,8 @@ class MainWindow(QMainWindow):
 
     def feature_angle_dialog(self) -> None:
         """View > Feature angle…: the angle below which two faces count as one plane."""
-        degrees, ok = QInputDialog.getDouble(
-            self, "Feature angle", "Hide an edge whose two faces are coplanar within "
-            "(degrees):", self.controller.feature_angle, 0.0, 179.99, 2)
-        if ok:
+        degrees = dialogs.ask_feature_angle(self, self.controller.feature_angle)
+        if degrees is not None:
             self.controller.set_feature_angle(degrees)
 
     def squares_dialog(self) -> None:

@@ -278,3 +278,61 @@ def test_play_and_pause_keep_one_width_so_the_toolbar_does_not_shift(qtbot):
     w.stop_play()
     QApplication.processEvents()
     assert (button.width(), after.x()) == before
+
+
+# -- 5. dialogs --------------------------------------------------------------------------
+@pytest.mark.qt_log_ignore("This plugin does not support propagateSizeHints")
+def test_the_feature_angle_dialog_says_its_range_and_refuses_what_is_outside(qtbot):
+    from app.dialogs import FEATURE_ANGLE_RANGE, FeatureAngleDialog, parse_feature_angle
+    lo, hi = FEATURE_ANGLE_RANGE
+    d = FeatureAngleDialog(20.0)
+    qtbot.addWidget(d)
+    d.show()
+    assert f"from {lo:g} to {hi:g}" in "".join(lab.text() for lab in d.findChildren(QLabel))
+    d.edit.setText("200")                       # was made 20 without a word
+    d.accept()
+    assert d.result() != d.DialogCode.Accepted and d.isVisible()
+    from app import wrapping
+    assert wrapping.plain(d.error_label.text()) == (
+        "the feature angle must be a number of degrees from 0 to 180, got 200")
+    d.edit.setText("abc")
+    d.accept()
+    assert "got 'abc'" in wrapping.plain(d.error_label.text())
+    d.edit.setText("12,5")
+    d.accept()
+    assert d.result() == d.DialogCode.Accepted and d.degrees() == 12.5
+    assert parse_feature_angle(f"{hi:g}") == hi and parse_feature_angle("0") == lo
+    for bad in ("-1", "180.5", "inf", "nan", ""):
+        with pytest.raises(ValueError, match="from 0 to 180"):
+            parse_feature_angle(bad)
+
+
+def test_the_window_asks_the_feature_angle_through_the_dialog(qtbot, monkeypatch):
+    from app import dialogs
+    w = make(qtbot)
+    asked = []
+    monkeypatch.setattr(dialogs, "run", lambda d: asked.append(d) or (d.edit.setText("30")
+                                                                     or d.accept() or True))
+    w.feature_angle_dialog()
+    assert isinstance(asked[0], dialogs.FeatureAngleDialog)
+    assert w.controller.feature_angle == 30.0
+
+
+def test_the_window_and_planes_error_names_a_field_as_its_label_does(qtbot):
+    from PySide6.QtWidgets import QFormLayout
+
+    from app import wrapping
+    from app.dialogs import ViewDialog
+    d = ViewDialog(dc.View())
+    qtbot.addWidget(d)
+    form = d.findChild(QFormLayout)
+    labels = {form.labelForField(e).text(): key for key, e in d.edits.items()}
+    d.edits["xmax"].setText("abc")
+    d.accept()
+    message = wrapping.plain(d.error_label.text())
+    assert message.startswith("xmax must be a number") and "xmax" in labels
+    d.edits["xmax"].setText("-2")                          # the core's own message
+    d.accept()
+    message = wrapping.plain(d.error_label.text())
+    assert "xmax" in message and "xmin" in message
+    assert all(name in labels for name in ("xmin", "xmax", "ymin", "ymax"))
