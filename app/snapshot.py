@@ -2,21 +2,25 @@
 
 Unlike File > Export (app/export.py, the picture square alone at true scale) this is
 a picture of the window as a user sees it: for the README and for checking the app
-without a screen.  Files are written to a temporary name and renamed, so a failed
-snapshot never leaves half a file behind.
+without a screen.  An SVG is written the way Export writes one: the paper in vectors
+and every stroke at its real width, so librsvg shows what the PNG shows.  Files are
+written to a temporary name and renamed, so a failed snapshot never leaves half a file
+behind.
 """
 
 from __future__ import annotations
 
 import os
+from contextlib import contextmanager
 
 from PySide6.QtCore import QMarginsF, QPoint, QRect, QSize, QSizeF
 from PySide6.QtGui import QColor, QImage, QPageLayout, QPageSize, QPainter, QPdfWriter
 from PySide6.QtSvg import QSvgGenerator
-from PySide6.QtWidgets import QApplication, QWidget
+from PySide6.QtWidgets import QApplication, QGraphicsView, QWidget
 
 import durer_core as dc
 
+from .export import real_stroke_widths
 from .formats import PICTURE_SUFFIXES, suffix_list
 
 SNAPSHOT_SIZE = QSize(1200, 900)
@@ -70,7 +74,36 @@ def _png(window: QWidget, path: str, size: QSize) -> None:
         raise OSError(f"{path}: could not write the PNG")
 
 
+@contextmanager
+def _vector_paper(window: QWidget):
+    """The canvases paint their paper afresh, in lines, rather than the bitmap they
+    cache it in for the screen (a vector file would embed it, blurred)."""
+    views = [v for v in window.findChildren(QGraphicsView)
+             if v.cacheMode() != QGraphicsView.CacheModeFlag.CacheNone]
+    for v in views:
+        v.setCacheMode(QGraphicsView.CacheModeFlag.CacheNone)
+    try:
+        yield
+    finally:
+        for v in views:
+            v.setCacheMode(QGraphicsView.CacheModeFlag.CacheBackground)
+            v.resetCachedContent()
+
+
 def _svg(window: QWidget, path: str, size: QSize) -> None:
+    """As File > Export writes SVG: the paper in vectors, and every stroke at its real
+    width (export.real_stroke_widths: librsvg ignores
+    vector-effect="non-scaling-stroke" and drew the dots' hairline outlines as thick
+    dark rings)."""
+    with _vector_paper(window):
+        _svg_painted(window, path, size)
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    with open(path, "w", encoding="utf-8") as f:
+        f.write(real_stroke_widths(text))
+
+
+def _svg_painted(window: QWidget, path: str, size: QSize) -> None:
     gen = QSvgGenerator()
     gen.setFileName(path)
     gen.setSize(size)
@@ -92,4 +125,5 @@ def _pdf(window: QWidget, path: str, size: QSize) -> None:
     writer.setPageLayout(QPageLayout(page, QPageLayout.Orientation.Portrait,
                                      QMarginsF(0, 0, 0, 0)))
     writer.setTitle(window.windowTitle())
-    _paint(window, writer, writer.width() / size.width())
+    with _vector_paper(window):
+        _paint(window, writer, writer.width() / size.width())
