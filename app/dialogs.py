@@ -24,7 +24,7 @@ from PySide6.QtWidgets import (
 
 import durer_core as dc
 
-from . import wrapping
+from . import shelf, wrapping
 
 # Each field is labelled with the name its messages use (the core's View says "xmax
 # must be greater than xmin"; the command line's --window says XMIN,XMAX,YMIN,YMAX).
@@ -234,10 +234,25 @@ def ask_save_path(parent: QWidget, title: str, folder: str, stem: str, filters: 
     return path
 
 
+def output_folder(*folders) -> str:
+    """Where Save model as and Export start: the first of `folders` (the one that
+    dialog last wrote to, the other's, then Open's) that exists and is not the shelf
+    beside the app (models/ holds the app's models, not the user's pictures), else
+    the current folder."""
+    shelf_folder = os.path.realpath(shelf.FOLDER)
+    for folder in folders:
+        if isinstance(folder, str) and folder and os.path.isdir(folder) \
+                and os.path.realpath(folder) != shelf_folder:
+            return folder
+    return os.getcwd()
+
+
 def suggested_stem(state, folder: str, suffix: str) -> str:
-    """A name for Save model as that does not overwrite anything in `folder`: the
-    model's name, "-rotated" or "-placed" when what is shown differs from its file,
-    and "-2", "-3"... when that file exists already (never the shipped cube.durer)."""
+    """A name for Save model as and Export that does not overwrite anything in
+    `folder` (one rule for both): the models' names joined by "+"
+    ("lute+candlestick"), "-rotated" or "-placed" when what is shown differs from its
+    file, and "-2", "-3"... when that file exists already (never the shipped
+    cube.durer)."""
     # a scene of several models: their names joined, "lute+candlestick"
     stem = "+".join(_safe_stem(name) for name in state.names)
     if not state.rotation.is_identity():

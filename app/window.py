@@ -438,7 +438,7 @@ class MainWindow(QMainWindow):
         """Ask for a name, suggesting a new one (cube-rotated.durer) in the last save
         folder; a name with a suffix that is not saved (.obj) is refused with a message
         and the dialog comes back."""
-        folder = prefs.folder("save_folder") if self._persist else os.getcwd()
+        folder = self._output_folder("save_folder", "export_folder")
         while True:
             stem = dialogs.suggested_stem(self.controller.state, folder,
                                           dc.SAVE_SUFFIXES[0])
@@ -467,11 +467,19 @@ class MainWindow(QMainWindow):
         return True
 
     def export_dialog(self) -> None:
-        folder = prefs.folder("export_folder") if self._persist else os.getcwd()
-        path = dialogs.ask_save_path(self, "Export picture", folder,
-                                     self.controller.state.name, EXPORT_FILTER, ".png")
+        folder = self._output_folder("export_folder", "save_folder")
+        stem = dialogs.suggested_stem(self.controller.state, folder, ".png")
+        path = dialogs.ask_save_path(self, "Export picture", folder, stem, EXPORT_FILTER,
+                                     ".png")
         if path and self.export(path) and self._persist:
             prefs.set_folder("export_folder", path)
+
+    def _output_folder(self, own: str, other: str) -> str:
+        """The last folder this dialog (or else the other) wrote to, not models/."""
+        if not self._persist:
+            return os.getcwd()
+        s = prefs.settings()
+        return dialogs.output_folder(s.value(own, ""), s.value(other, ""), prefs.last_folder())
 
     def fit(self) -> None:
         self.paper.fit_picture()

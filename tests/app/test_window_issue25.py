@@ -400,3 +400,58 @@ def test_a_pdf_snapshot_has_the_paper_in_lines_too(qtbot, tmp_path):
     data = (tmp_path / "s.pdf").read_bytes()
     images = [(int(a), int(b)) for a, b in re.findall(rb"/Width (\d+)\s*/Height (\d+)", data)]
     assert images and max(a * b for a, b in images) <= 1200 * 30, images   # icons only
+
+
+# -- 8. small things ---------------------------------------------------------------------
+def test_the_shelf_names_are_lower_case_like_the_files_say(qtbot):
+    from app import shelf
+    labels = [label for label, _ in shelf.shelf()]
+    assert "octahedron" in labels
+    # a capital only for an acronym ("UV sphere 16x12")
+    assert all(not la[0].isupper() or la.split()[0].isupper() for la in labels), labels
+
+
+def test_export_and_save_suggest_a_name_by_one_rule_in_the_last_folder_used(
+        qtbot, tmp_path, monkeypatch):
+    import os
+
+    from app import dialogs, shelf
+    from app import settings as prefs
+    w = MainWindow(persist=True)
+    qtbot.addWidget(w)
+    asked = []
+
+    def ask(parent, title, folder, stem, filters, suffix):
+        asked.append((title, folder, stem))
+        return ""
+    monkeypatch.setattr(dialogs, "ask_save_path", ask)
+    monkeypatch.chdir(tmp_path)
+    assert w.open_model(os.path.join(shelf.FOLDER, "lute.durer"))       # File > Models
+    assert w.add_model(os.path.join(shelf.FOLDER, "candlestick-front.durer"))
+    assert prefs.last_folder() == shelf.FOLDER
+    w.export_dialog()
+    w.save_dialog()
+    # not "lute _ candlestick", and not the repository's models/ folder
+    assert asked == [("Export picture", str(tmp_path), "lute+candlestick"),
+                     ("Save model as", str(tmp_path), "lute+candlestick")]
+    # the folder Save wrote to is where Export starts next (and the other way)
+    out = tmp_path / "out"
+    out.mkdir()
+    prefs.set_folder("save_folder", str(out / "x.durer"))
+    w.rotate_step(+1)
+    asked.clear()
+    w.export_dialog()
+    assert asked == [("Export picture", str(out), "lute+candlestick-rotated")]
+    (out / "lute+candlestick-rotated.png").write_bytes(b"")
+    asked.clear()
+    w.export_dialog()
+    assert asked[0][2] == "lute+candlestick-rotated-2"        # nothing is overwritten
+
+
+def test_output_folder_skips_the_shelf_and_what_is_gone(tmp_path, monkeypatch):
+    from app import dialogs, shelf
+    monkeypatch.chdir(tmp_path)
+    assert dialogs.output_folder(shelf.FOLDER, "", None) == str(tmp_path)
+    assert dialogs.output_folder(str(tmp_path / "gone"), shelf.FOLDER) == str(tmp_path)
+    (tmp_path / "a").mkdir()
+    assert dialogs.output_folder("", str(tmp_path / "a"), shelf.FOLDER) == str(tmp_path / "a")

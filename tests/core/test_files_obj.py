@@ -82,7 +82,7 @@ def test_degenerate_face_side_is_not_an_edge(tmp_path):
 def test_shipped_octahedron():
     m = dc.load_model(ROOT / "models" / "octahedron.obj")
     assert (len(m.vertices), len(m.edges), len(m.faces)) == (6, 12, 8)
-    assert m.name == "Octahedron"
+    assert m.name == "octahedron"
 
 
 def test_mtllib_is_never_opened(tmp_path):
