@@ -36,9 +36,11 @@ same depth do not cut each other, which keeps a frame of 1e6 segments to a few
 thousand paint calls.
 
 Two looks: the book's (0.6 mm green segments with round caps, 1.5 mm plum dots) while
-the picture is small, and a light one (1 px lines, 2 px square see-through dots; on
-export 0.1 mm and 0.2 mm, one and two pixels at the PNG's 254 dpi) when it is big.  STYLES: "auto" picks by
-count (LIGHT_ABOVE), "book" and "light" force one.  The automatic light look hides
+the picture is roomy, and a light one (1 px lines, 2 px square see-through dots; on
+export 0.1 mm and 0.2 mm, one and two pixels at the PNG's 254 dpi) when it is crowded
+or big.  STYLES: "auto" picks by how crowded the picture is (crowded(): the segments'
+mean length against the book's dot) and by count (LIGHT_ABOVE), "book" and "light"
+force one.  The automatic light look hides
 dots past DOTS_HIDDEN_ABOVE (a million dots are a grey blob); choosing "light"
 draws them all.
 """
@@ -62,8 +64,13 @@ from .controller import STYLES
 from .hitindex import HitIndex
 from .tooltips import edge_tooltip, undrawn_edge_tooltip, unmarked_vertex_tooltip, vertex_tooltip
 
-#: "auto" draws in the light style past this many dots and segments together.
+#: "auto" draws in the light style past this many dots and segments together (the
+#: book's round dots and capped lines cost more to paint) ...
 LIGHT_ABOVE = 5_000
+#: ... and when the picture is crowded: its segments are on average shorter than this
+#: many of the book's dots side by side (the lute's 6 mm segments under 3 mm dots are
+#: hidden by them; the cube's 26 mm ones are not).
+CROWDED_DOTS = 4.0
 #: The automatic light style leaves out the dots past this many.
 DOTS_HIDDEN_ABOVE = 50_000
 #: Light-style sizes on screen (px) and on paper (mm).
@@ -95,6 +102,23 @@ class Parts:
     segment_pick: np.ndarray
     dot_pick: np.ndarray
     text: Callable[[str, int], str | None]
+
+
+def crowded(segments: np.ndarray, dots: np.ndarray, scale: float,
+            dot_diameter: float) -> bool:
+    """Whether the book's dots (`dot_diameter` mm) would bury the picture: the mean
+    length of the `segments` (m, 2, 2) mm is under CROWDED_DOTS dot diameters, or,
+    with no segments, the picture's side shared among the `dots` (n, 2) is.  Both
+    lengths grow with the picture as its ink does, so a picture enlarged is as
+    crowded as the book's."""
+    if len(segments):
+        d = segments[:, 1] - segments[:, 0]
+        spacing = float(np.mean(np.hypot(d[:, 0], d[:, 1])))
+    elif len(dots):
+        spacing = float(scale) / math.sqrt(len(dots))
+    else:
+        return False
+    return spacing < CROWDED_DOTS * dot_diameter
 
 
 def _bounds(sorted_parts: np.ndarray) -> np.ndarray:
@@ -171,6 +195,10 @@ class ArrayLayer:
             self._hit_segment_rows = np.flatnonzero(parts.segment_pick)
         self._bounds = None
         self._index = None
+        # counted once per drawing, not per paint; a big one is light by its count
+        self._crowded = (len(self._points) + len(self._lines) <= LIGHT_ABOVE
+                         and crowded(self._lines, self._points, drawing.scale,
+                                     2 * style.DOT_RADIUS_MM * self._ink))
         self._halo = self._halo_cache = None
         self._hl_points = np.zeros((0, 2))
         self._hl_lines = np.zeros((0, 2, 2))
@@ -256,6 +284,7 @@ class ArrayLayer:
         self._bounds = self._index = None
         self._halo = self._halo_cache = None
         self._ink = 1.0
+        self._crowded = False
         self._segment_item.set_rect(QRectF())
         self._dot_item.set_rect(QRectF())
         self._highlight_item.set_rect(QRectF())
@@ -265,7 +294,8 @@ class ArrayLayer:
         """The style in use: "book" or "light"."""
         if self._style != "auto":
             return self._style
-        return "light" if len(self._points) + len(self._lines) > LIGHT_ABOVE else "book"
+        big = len(self._points) + len(self._lines) > LIGHT_ABOVE
+        return "light" if big or self._crowded else "book"
 
     def dots_drawn(self) -> bool:
         """Whether the dots are painted (not hidden by the user or by the automatic

@@ -1,6 +1,8 @@
 """ArrayLayer: every dot and segment painted from the Drawing's arrays, hovered through
 a grid index, in the book's look or the light one."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from PySide6.QtCore import QPointF
@@ -8,6 +10,8 @@ from PySide6.QtWidgets import QGraphicsScene
 
 import durer_core as dc
 from app.layers import ArrayLayer
+
+ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture
@@ -157,3 +161,32 @@ def test_hit_testing_in_both_looks(scene, look):
         layer.set_dots_visible(True)
         if text.startswith(f"edge {e}: "):
             assert f"{a}–{b}" in text
+
+
+def test_auto_picks_the_light_look_by_how_crowded_the_picture_is(scene):
+    """Issue 25: the lute's 639 dots and segments got the book's 3 mm dots, which hide
+    its 6 mm segments; the count alone (under 5000) said "book"."""
+    from app.controller import Controller
+    from app.layers import CROWDED_DOTS, crowded
+    layer = ArrayLayer(scene)
+    for name, look in (("lute.durer", "light"), ("sphere.durer", "light"),
+                       ("cube.durer", "book"), ("icosahedron.off", "book"),
+                       ("tetrahedron.durer", "book")):
+        c = Controller(dc.load_model(ROOT / "models" / name))
+        layer.set_drawing(c.drawing, c.shown)
+        assert layer.look == look, name
+        assert len(c.drawing.dots) + len(c.drawing.segments) < 5000
+    # the rule: mean segment length against CROWDED_DOTS dot diameters, in mm
+    seg = np.array([[[0, 0], [11.9, 0]], [[0, 0], [0, 12.1]]])       # mean 12.0 mm
+    assert not crowded(seg, np.zeros((0, 2)), 100, 12.0 / CROWDED_DOTS)
+    assert crowded(seg, np.zeros((0, 2)), 100, 12.01 / CROWDED_DOTS)
+    # dots alone: the picture's side shared among them
+    assert crowded(np.zeros((0, 2, 2)), np.zeros((400, 2)), 100, 3.0)      # 5 mm apart
+    assert not crowded(np.zeros((0, 2, 2)), np.zeros((25, 2)), 100, 3.0)   # 20 mm
+    assert not crowded(np.zeros((0, 2, 2)), np.zeros((0, 2)), 100, 3.0)
+    # a picture enlarged is as crowded as the book's: the ink grows with it
+    lute = dc.load_model(ROOT / "models" / "lute.durer")
+    big = Controller(lute)
+    big.set_view(dc.View(scale=1000.0))
+    layer.set_drawing(big.drawing, big.shown)
+    assert layer.look == "light"
