@@ -234,19 +234,6 @@ def ask_save_path(parent: QWidget, title: str, folder: str, stem: str, filters: 
     return path
 
 
-def output_folder(*folders) -> str:
-    """Where Save model as and Export start: the first of `folders` (the one that
-    dialog last wrote to, the other's, then Open's) that exists and is not the shelf
-    beside the app (models/ holds the app's models, not the user's pictures), else
-    the current folder."""
-    shelf_folder = os.path.realpath(shelf.FOLDER)
-    for folder in folders:
-        if isinstance(folder, str) and folder and os.path.isdir(folder) \
-                and os.path.realpath(folder) != shelf_folder:
-            return folder
-    return os.getcwd()
-
-
 def suggested_stem(state, folder: str, suffix: str) -> str:
     """A name for Save model as and Export that does not overwrite anything in
     `folder` (one rule for both): the models' names joined by "+"
@@ -267,3 +254,16 @@ def suggested_stem(state, folder: str, suffix: str) -> str:
 
 def _safe_stem(stem: str) -> str:
     return "".join(c if c.isalnum() or c in "-_. " else "_" for c in stem).strip() or "durer"
+
+
+def output_folder(*folders) -> str:
+    """Where Save model as and Export start: the first of `folders` (the one that
+    dialog last wrote to, the other's, then Open's) that exists and is not the shelf
+    beside the app (models/ holds the app's models, not the user's pictures), else
+    the current folder."""
+    shelf_folder = os.path.realpath(shelf.FOLDER)
+    for folder in folders:
+        if isinstance(folder, str) and folder and os.path.isdir(folder) \
+                and os.path.realpath(folder) != shelf_folder:
+            return folder
+    return os.getcwd()
