@@ -55,13 +55,11 @@ KEYBOARD = (
 )
 
 
-_NOWRAP = "style='white-space:nowrap'"      # no key or command breaks over two lines
-
-
 def keyboard_html() -> str:
     """KEYBOARD as an HTML table, keys in bold."""
+    nowrap = "style='white-space:nowrap'"      # no key or command breaks over two lines
     rows = "".join(
-        "<tr>" + "".join(f"<td {_NOWRAP}><b>{k}</b></td><td {_NOWRAP}>{c}</td><td>&nbsp;&nbsp;</td>"
+        "<tr>" + "".join(f"<td {nowrap}><b>{k}</b></td><td {nowrap}>{c}</td><td>&nbsp;&nbsp;</td>"
                          for k, c in ((r[0], r[1]), (r[2], r[3]))) + "</tr>"
         for r in KEYBOARD)
     return (f"<table cellspacing='4'>{rows}</table><p>Keys work wherever the focus is, "
