@@ -73,13 +73,15 @@ KEYBOARD = _keyboard()
 
 def keyboard_html() -> str:
     """KEYBOARD as an HTML table, keys in bold."""
+    nowrap = "style='white-space:nowrap'"      # no key or command breaks over two lines
     rows = "".join(
-        "<tr>" + "".join(f"<td><b>{k}</b></td><td>{c}</td><td>&nbsp;&nbsp;</td>"
+        "<tr>" + "".join(f"<td {nowrap}><b>{k}</b></td><td {nowrap}>{c}</td><td>&nbsp;&nbsp;</td>"
                          for k, c in ((r[0], r[1]), (r[2], r[3]))) + "</tr>"
         for r in KEYBOARD)
     return (f"<table cellspacing='4'>{rows}</table><p>Keys work wherever the focus is, "
-            "except while you type in a text box; in the step box, Return gives the "
-            "keyboard back to the paper.</p><p>In the room (View ▸ Show the room; click "
+            "except while you type in a text box; in the step box, Return (or Escape, "
+            "which drops what you typed) gives the keyboard back to the paper.</p>"
+            "<p>In the room (View ▸ Show the room; click "
             "it first), <b>arrows</b> and <b>Page Up/Down</b> move the models in x, y "
             "and z, with <b>Shift</b> finely.</p>")
 
@@ -327,6 +329,7 @@ class Controls:
             self.paper_menu.addAction(a)
 
     def _make_toolbar(self) -> None:
+        from .style import keep_width
         tb = QToolBar("Main", self._window)
         tb.setObjectName("main-toolbar")
         tb.setToolButtonStyle(Qt.ToolButtonStyle.ToolButtonTextBesideIcon)
@@ -356,6 +359,7 @@ class Controls:
         tb.addWidget(self.plane_box)
         tb.addSeparator()
         tb.addAction(self.play_action)
+        keep_width(tb.widgetForAction(self.play_action), ("Play", "Pause"))   # no shift
         tb.addAction(self.reset_rotation_action)
         tb.addSeparator()
         tb.addAction(self.fit_action)
