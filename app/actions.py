@@ -48,8 +48,7 @@ TURN = {
 _LAYOUT = (
     (("Ctrl+O", "Open model…"), ("R / Shift+R", "Rotate +step / −step")),
     (("F5", "Reload"), ("Space", "Play / Pause")),
-    (("Ctrl+Shift+O", "Add model…"), ("halo",)),
-    (("", ""), ("squares",)),
+    (("Ctrl+Shift+O", "Add model…"), ("halo", "squares")),
     (("Ctrl+Shift+S", "Save model as…"), ("Ctrl+R", "Reset rotation")),
     (("Ctrl+E", "Export picture…"), ("Ctrl+F", "Frame model")),
     (("Ctrl+0", "Fit"), ("Ctrl+Shift+W", "Window and planes…")),

@@ -128,7 +128,9 @@ def test_help_says_flags_are_not_saved(capsys):
 
 
 def test_the_keyboard_table_takes_the_options_keys_from_their_rows(monkeypatch):
-    assert ("Ctrl+Shift+O", "Add model…", "H", "Haloed lines") in actions.KEYBOARD
+    assert ("Ctrl+Shift+O", "Add model…", "H / G", "Haloed lines / Graph-paper method") \
+        in actions.KEYBOARD
+    assert all(cell for row in actions.KEYBOARD for cell in row)     # no empty cell
     assert ("Ctrl+1", "True scale", "D / S", "Show dots / Show segments") in actions.KEYBOARD
     row = opts.Option("fast", "&Fast look while moving", "tip", False, False, "F")
     monkeypatch.setattr(opts, "OPTIONS", (*opts.OPTIONS, row))

@@ -1,4 +1,5 @@
-"""Issue 25: the window as a user meets it, second pass (one section per item)."""
+"""The window as a user meets it: Fit across resizes, the status bar's fields, typing in
+the step box, focus, the dialogs' ranges and names, SVG and PDF snapshots, suggested names."""
 
 from __future__ import annotations
 
