@@ -104,6 +104,9 @@ def build_parser() -> argparse.ArgumentParser:
 
 def parse_args(argv) -> argparse.Namespace:
     args = build_parser().parse_args(argv)
+    if args.snapshot == "-":                  # a picture is no stream: PDF and PNG need a file
+        raise UsageError("--snapshot -: a snapshot is written to a file, not to stdout; "
+                         f"give a name ending in {suffix_list()}")
     if args.snapshot is not None:
         suffix = os.path.splitext(args.snapshot)[1].lower()
         if suffix not in PICTURE_SUFFIXES:
