@@ -48,26 +48,28 @@ def replacing(path, suffix: str = ""):
     umask), not mkstemp's private 0o600; a replaced one keeps its own.
     """
     path = os.fsdecode(os.fspath(path))
-    target = _final_target(path)
     try:
-        mode = os.stat(target).st_mode
+        st = os.stat(path)                # through every link; a loop raises ELOOP
     except FileNotFoundError:
-        mode = None
-    if mode is None or stat.S_ISREG(mode):
-        writer = _replace(target, suffix, None if mode is None else mode & 0o777)
-    else:
-        writer = _in_place(target, suffix)
-    with writer as tmp:
+        st = None                         # missing, or a dangling link
+    writer = None
+    if st is None or stat.S_ISREG(st.st_mode):
+        target = _final_target(path)
+        try:
+            same = st is not None and os.path.samestat(st, os.stat(target))
+        except OSError:
+            same = False
+        if st is None or same:
+            writer = _replace(target, suffix, None if st is None else st.st_mode & 0o777)
+    # a FIFO, a device...; or a link that names its file only to the kernel
+    # (/proc/self/fd/N of a deleted file): through the links, as open() goes
+    with writer or _in_place(path, suffix) as tmp:
         yield tmp
 
 
 def _final_target(path: str) -> str:
     """`path` with the symbolic links of its last component followed to what they name
     (which may not exist yet).  A loop raises the system's ELOOP error."""
-    try:
-        os.stat(path)             # the system's own check for a loop, and its message
-    except FileNotFoundError:
-        pass                      # missing, or a dangling link: followed below
     hops = 0
     while True:
         try:
@@ -158,10 +160,14 @@ def _claim(folder: str, head: str, suffix: str) -> str:
                     os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
                 except FileExistsError:
                     # our pid, yet not ours now: left by a dead process with our pid
-                    os.unlink(tmp)
-                    continue
-                _claimed.add(tmp)
-                return tmp
+                    try:
+                        os.unlink(tmp)
+                        continue
+                    except OSError:
+                        pass              # (not ours to remove after all): the next name
+                else:
+                    _claimed.add(tmp)
+                    return tmp
         n += 1
 
 

@@ -16,7 +16,7 @@ from app import cli
 from app.export import export_picture
 from app.graphpaper import GraphPaper
 
-from .test_cli import one_line_error
+from .test_cli import one_line_error, run_main
 
 
 def _read_in_background(fifo, got):
@@ -44,6 +44,13 @@ def test_export_json_into_a_fifo_reaches_its_reader(tmp_path, capsys):
         _release(reader, fifo)
     assert json.loads(got[0])["models"] == ["cube"]
     assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/stdout"), reason="no /dev/stdout")
+def test_export_json_to_dev_stdout_reaches_the_pipe():
+    r = run_main("--export-json", "/dev/stdout")
+    assert r.returncode == 0, r.stderr
+    assert json.loads(r.stdout)["models"] == ["cube"]
 
 
 def test_export_json_through_a_symlink_keeps_the_link(tmp_path):

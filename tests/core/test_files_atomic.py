@@ -326,3 +326,30 @@ def test_a_bytes_path_is_written_like_a_str(tmp_path):
     p = os.fsencode(str(tmp_path / "b.json"))
     _write(p, b"x", ".json")
     assert (tmp_path / "b.json").read_bytes() == b"x"
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/fd"), reason="no /proc/self/fd")
+def test_a_proc_fd_link_to_a_pipe_is_written_through(tmp_path):
+    """/dev/stdout and /proc/self/fd/N are links whose text ("pipe:[1234]") is no
+    path: they are written through, as open() goes, not resolved by hand."""
+    r, w = os.pipe()
+    try:
+        _write(f"/proc/self/fd/{w}", b"down the pipe")
+        os.close(w)
+        w = None
+        assert os.read(r, 100) == b"down the pipe"
+    finally:
+        os.close(r)
+        if w is not None:
+            os.close(w)
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/fd"), reason="no /proc/self/fd")
+def test_a_proc_fd_link_to_a_deleted_file_writes_into_that_file(tmp_path):
+    p = tmp_path / "gone.txt"
+    with open(p, "w+b") as f:
+        p.unlink()
+        _write(f"/proc/self/fd/{f.fileno()}", b"still there")
+        f.seek(0)
+        assert f.read() == b"still there"
+    assert os.listdir(tmp_path) == []
