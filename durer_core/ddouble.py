@@ -6,10 +6,12 @@ TwoSum, Dekker's TwoProduct with Veltkamp's splitting; Dekker 1971, and the "acc
 addition of Hida, Li and Bailey's QD library), so it needs no extended type and gives
 bit-identical results wherever numpy's float64 is IEEE binary64 with round to nearest.
 
-Inputs must be finite.  Splitting multiplies by 2**27 + 1, so numbers above 2**995
-are split in halves scaled by 2**-28 (exactly), and products must stay below about
-2**1020.  Errors are not error-free where a term would be subnormal; the renderer
-scales scenes so that does not happen for the numbers that matter.
+Inputs should be finite (a non-finite one gives a non-finite result, never a hang:
+`split` passes it through, `div` returns float64's quotient where that overflows).
+Splitting multiplies by 2**27 + 1, so numbers above 2**995 are split in halves scaled
+by 2**-28 (exactly), and products must stay below about 2**1020.  Errors are not
+error-free where a term would be subnormal; the renderer scales scenes so that does
+not happen for the numbers that matter.
 """
 
 from __future__ import annotations
@@ -35,13 +37,22 @@ def _fast_two_sum(a, b):
 
 
 def split(a):
-    """(hi, lo) with hi + lo = a exactly and each of hi, lo fitting in 26 bits."""
+    """(hi, lo) with hi + lo = a exactly and each of hi, lo fitting in 26 bits; a
+    non-finite a gives (a, 0), so that it reaches the result rather than looping."""
     a = np.asarray(a, dtype=np.float64)
+    finite = np.isfinite(a)
+    if not finite.all():
+        hi, lo = split(np.where(finite, a, 0.0))        # finite: splits in one pass
+        return np.where(finite, hi, a), lo
     big = np.abs(a) > _SPLIT_MAX
     if big.any():
-        a = np.where(big, a * _DOWN, a)
-        hi, lo = split(a)
+        # a * 2**-28 <= 2**996 is below the limit: one level of scaling is enough
+        hi, lo = _split_finite(np.where(big, a * _DOWN, a))
         return np.where(big, hi * _UP, hi), np.where(big, lo * _UP, lo)
+    return _split_finite(a)
+
+
+def _split_finite(a):
     c = _SPLITTER * a
     hi = c - (c - a)
     return hi, a - hi
@@ -92,8 +103,14 @@ def mul_float(a, f):
 
 
 def div(a, b):
-    """a / b (b nonzero), by three rounds of long division."""
+    """a / b (b nonzero), by three rounds of long division.  Where the quotient
+    overflows (or an input is not finite) the result is float64's a / b, with lo 0."""
     q1 = a[0] / b[0]
+    done = ~np.isfinite(q1)
+    if done.any():
+        q = div((np.where(done, 0.0, a[0]), np.where(done, 0.0, a[1])),
+                (np.where(done, 1.0, b[0]), np.where(done, 0.0, b[1])))
+        return np.where(done, q1, q[0]), np.where(done, 0.0, q[1])
     r = sub(a, mul_float(b, q1))
     q2 = r[0] / b[0]
     r = sub(r, mul_float(b, q2))

@@ -88,16 +88,17 @@ def _scene_exponent(model: Model, view: View, precision: str) -> int:
     when |P| * max(1, |window|) could pass the type's limit, up when the whole scene
     is so small that its numbers would be subnormal (or zero, in float32)."""
     m = model.max_abs
-    if m == 0:
-        return 0
     info = np.finfo(np.float32 if precision == "float32" else np.float64)
     if precision == "float32":
         if m > float(info.max):
             raise ValueError(f"coordinates up to {m:g} overflow float32; use float64")
+        # before the empty scene's early return: the Frame casts the window even then
         wmax = max(abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
         if wmax > LIMIT["float32"]:
             raise ValueError(f"window bounds up to {wmax:g} are beyond what float32 can "
                              "clip with; use float64")
+    if m == 0:
+        return 0
     w = max(1.0, abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
     limit = LIMIT[precision]
     if m > limit / w:

@@ -119,6 +119,12 @@ def _fill(scene, tables, verts, corners, model_of, face_of, t, tri, xs, ys, k, n
     """The Squares from each square's nearest z (scaled by 2**k) and triangle."""
     hit = np.flatnonzero(tri >= 0)
     d = np.stack([xs[hit % n], ys[hit // n], np.ones(len(hit))], axis=1)
+    at, dist = _hit_points(t[hit], d, k)
+    # a true hit lies on a face, within the 1e300 limit: one whose point overflows
+    # came from rounding past the arithmetic's range (windows beyond about 1e150)
+    good = np.isfinite(at).all(axis=1) & np.isfinite(dist)
+    if not good.all():
+        hit, d, at, dist = hit[good], d[good], at[good], dist[good]
     ps = t[hit, None] * d                                  # scaled: for the normal's side
     h_tri = tri[hit]
     h_model, h_face = model_of[h_tri], face_of[h_tri]
@@ -132,8 +138,12 @@ def _fill(scene, tables, verts, corners, model_of, face_of, t, tri, xs, ys, k, n
     flat = ~normal.any(axis=1)
     if flat.any():
         c = corners[h_tri[flat]]
-        normal[flat] = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
-    normal /= np.maximum(np.abs(normal).max(axis=1, keepdims=True), 1e-300)
+        normal[flat] = np.cross(_up_to_one(c[:, 1] - c[:, 0]), _up_to_one(c[:, 2] - c[:, 0]))
+    # corners in a line have no normal at all, yet rounding in the ray test can still
+    # hit them: lit as if they faced the eye
+    none = ~normal.any(axis=1)
+    normal[none] = -d[none]
+    normal = _up_to_one(normal)
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
     normal[np.einsum("ij,ij->i", normal, ps) > 0] *= -1       # toward the eye
     shade = ambient + (1 - ambient) * np.maximum(0.0, normal @ lamp)
@@ -144,14 +154,31 @@ def _fill(scene, tables, verts, corners, model_of, face_of, t, tri, xs, ys, k, n
     face[hit], model[hit] = h_face, h_model
     point = np.full((n * n, 3), np.nan)
     depth = np.full(n * n, np.inf)
-    with np.errstate(over="ignore"):
-        z = np.ldexp(t[hit], -k)
-        point[hit] = z[:, None] * d
-        depth[hit] = z * np.sqrt(np.einsum("ij,ij->i", d, d))
+    point[hit], depth[hit] = at, dist
     arrays = [a.reshape((n, n) + a.shape[1:]) for a in (grey, face, model, point, depth)]
     for a in arrays:
         a.setflags(write=False)
     return Squares(*arrays, n=n, scale=float(scale), has_faces=has_faces)
+
+
+def _hit_points(t, d, k):
+    """(point (h, 3), depth (h,)) of hits at scaled depth t (h,) along rays d (h, 3),
+    d_z = 1: inf where a number overflows (the caller drops those).  |d| is taken as
+    max|d| >= 1 times the length of d / max|d|, which cannot overflow."""
+    with np.errstate(over="ignore"):       # checked: an overflow is inf, and dropped
+        z = np.ldexp(t, -k)
+        point = z[:, None] * d
+        s = np.abs(d).max(axis=1)
+        u = d / s[:, None]
+        depth = (z * s) * np.sqrt(np.einsum("ij,ij->i", u, u))
+    return point, depth
+
+
+def _up_to_one(v: np.ndarray) -> np.ndarray:
+    """v (m, 3) with each nonzero row scaled by a power of two to a largest |entry|
+    in [0.5, 1): the direction kept exactly, and products neither over- nor underflow."""
+    _, e = np.frexp(np.abs(v).max(axis=1, keepdims=True))
+    return np.ldexp(v, -e)
 
 
 def _squares(n) -> int:

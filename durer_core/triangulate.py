@@ -7,6 +7,8 @@ remembers the face it came from, so the caller reports the polygon's own index.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .model import Model
@@ -98,6 +100,11 @@ def ear_clip(points: np.ndarray) -> np.ndarray:
     Newell normal is closest to; when rounding or a self-touching outline leaves no
     clean ear, the corner that turns most convexly is cut anyway, so it always ends."""
     k = len(points)
+    # by a power of two (exact, barring coordinates below 2**-1022 of the largest: no
+    # decision changes), so that the products below cannot overflow up to 1e300
+    top = float(np.abs(points).max())
+    if top > 0:
+        points = np.ldexp(points, -math.frexp(top)[1])
     n = np.cross(points - points[0], np.roll(points, -1, axis=0) - points[0]).sum(axis=0)
     drop = int(np.argmax(np.abs(n)))
     u, v = (drop + 1) % 3, (drop + 2) % 3          # right-handed about the dropped axis
