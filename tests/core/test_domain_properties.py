@@ -244,14 +244,22 @@ def eye_crossings(draw):
                        centre[1] + w / 2, near=near)
     except ValueError:
         assume(False)
-    return dc.Model(v, edges), view
+    return dc.Model(v, edges, [list(range(n))] if n >= 3 else None), view
 
 
 @SLOW
-@given(scene=eye_crossings(), strategy=st.sampled_from(dc.STRATEGIES))
-def test_edges_through_the_eye_with_vast_windows_and_tiny_near_planes(scene, strategy):
+@given(scene=eye_crossings(), strategy=st.sampled_from(dc.STRATEGIES), cull=st.booleans())
+def test_edges_through_the_eye_with_vast_windows_and_tiny_near_planes(scene, strategy, cull):
     m, v = scene
-    _checked_render(m, v, precision="float64", strategy=strategy)
+    _checked_render(m, v, precision="float64", strategy=strategy, cull_back_faces=cull)
+
+
+@SLOW
+@given(scene=eye_crossings(), n=st.integers(1, 4))
+def test_faces_through_the_eye_in_vast_windows_give_finite_hits_or_none(scene, n):
+    """(Before issue 21: overflow in ear_clip, and hits with an infinite point.)"""
+    m, v = scene
+    _checked_squares(m, v, n)
 
 
 @SLOW
