@@ -39,6 +39,7 @@ from .squares import (
                     square_ray,
 )
 from .view import View, picture_to_plane
+from .visibility import VisibleLines, visible_lines
 
 __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
@@ -50,4 +51,4 @@ __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "strings_for", "Observer", "RoomDrawing", "render_room", "render_strings",
            "MarkCount", "mark_count", "move_step",
            "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares", "square_ray", "lamp_direction",
-           "DEFAULT_LIGHT"]
+           "DEFAULT_LIGHT", "VisibleLines", "visible_lines"]

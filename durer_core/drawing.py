@@ -20,8 +20,10 @@ class Drawing:
 
     dots            : (K, 2) float64, one row per visible vertex, ascending vertex order
     dot_vertices    : (K,) int64, which vertex each dot is
-    segments        : (M, 2, 2) float64, one row per visible edge, ascending edge order;
-                      segments[i, 0] lies toward the edge's first vertex
+    segments        : (M, 2, 2) float64, ascending edge order; segments[i, 0] lies
+                      toward the edge's first vertex.  render() gives one row per
+                      drawn edge; visible_lines() gives each edge's visible (or
+                      hidden) pieces, several rows of one edge in order along it
     segment_edges   : (M,) int64, which edge each segment is
     segment_clipped : (M, 2) bool, whether clipping moved that end
     scale           : the picture square's side in mm
@@ -31,6 +33,12 @@ class Drawing:
     depths          : the distances from the eye (depths.py): None (unknown: NaN),
                       a (dot (K,), segment (M, 2), midpoint (M,)) triple, or a function
                       of no arguments returning one, called when first asked for
+    params          : where along its edge each segment's two ends lie: None (0 and 1,
+                      NaN at an end clipping moved: unknown), an (M, 2) array, or a
+                      function of no arguments returning one; segment_params reads it
+    segment_cut     : (M, 2) bool, whether hidden-line removal (visible_lines) made
+                      that end, where the piece meets a face in front of it (never
+                      also clipped); None means no end was (all False)
 
     dot_depths, segment_depths and segment_midpoint_depths read them (float64, in
     the model's units).
@@ -45,6 +53,8 @@ class Drawing:
     dot_sources: np.ndarray | None = None
     segment_sources: np.ndarray | None = None
     depths: Any = field(default=None, repr=False)
+    params: Any = field(default=None, repr=False)
+    segment_cut: np.ndarray | None = None
 
     def __post_init__(self):
         object.__setattr__(self, "dots", _frozen(self.dots, np.float64, (2,)))
@@ -57,9 +67,12 @@ class Drawing:
             a = getattr(self, name)
             object.__setattr__(self, name, _frozen(np.zeros(n, np.int64) if a is None else a,
                                                    np.int64, ()))
+        cut = self.segment_cut
+        object.__setattr__(self, "segment_cut", _frozen(
+            np.zeros((len(self.segments), 2), bool) if cut is None else cut, bool, (2,)))
         if not (len(self.dots) == len(self.dot_vertices) == len(self.dot_sources)
                 and len(self.segments) == len(self.segment_edges) == len(self.segment_clipped)
-                == len(self.segment_sources)):
+                == len(self.segment_sources) == len(self.segment_cut)):
             raise ValueError("Drawing arrays disagree in length")
 
     # -- distances from the eye (Exercise 3.1) ---------------------------------------
@@ -80,6 +93,28 @@ class Drawing:
             raise ValueError("Drawing depths disagree in length with its items")
         object.__setattr__(self, "_depth_arrays", d)
         return d
+
+    @property
+    def segment_params(self) -> np.ndarray:
+        """(M, 2) float64: where each segment's two ends lie along its edge, 0 at the
+        edge's first vertex (edges[e][0]) and 1 at its second; [:, 0] <= [:, 1].
+        NaN where a Drawing built by hand without them has an end clipping moved."""
+        try:
+            return self._params
+        except AttributeError:
+            pass
+        p = self.params
+        if callable(p):
+            p = p()
+        if p is None:
+            p = np.zeros((len(self.segments), 2))
+            p[:, 1] = 1.0
+            p[self.segment_clipped] = np.nan
+        p = _frozen(p, np.float64, (2,))
+        if len(p) != len(self.segments):
+            raise ValueError("Drawing params disagree in length with its segments")
+        object.__setattr__(self, "_params", p)
+        return p
 
     @property
     def dot_depths(self) -> np.ndarray:
@@ -141,8 +176,9 @@ def composite(drawings) -> Drawing:
     """One Drawing of several made apart (Exercise 3.1(a)): the items of drawings[0],
     then those of drawings[1], ..., in order, with dot_sources (K,) and
     segment_sources (M,) saying which input each came from; dot_vertices and
-    segment_edges stay indices into each input's own model, and the depths are carried
-    over (computed when first asked for, from those of the inputs).  The inputs must
+    segment_edges stay indices into each input's own model, and the depths and params
+    are carried over (computed when first asked for, from those of the inputs), as
+    is segment_cut.  The inputs must
     share one scale."""
     drawings = list(drawings)
     if not drawings:
@@ -167,10 +203,14 @@ def composite(drawings) -> Drawing:
     def depths():
         return tuple(np.concatenate([d._depths()[i] for d in drawings]) for i in range(3))
 
+    def params():
+        return np.concatenate([d.segment_params for d in drawings])
+
     known = all(d.has_depths for d in drawings)
     return Drawing(cat("dots", (2,), np.float64), cat("dot_vertices", (), np.int64),
                    cat("segments", (2, 2), np.float64), cat("segment_edges", (), np.int64),
                    cat("segment_clipped", (2,), bool), scale=scale,
                    dot_sources=tags([len(d.dots) for d in drawings]),
                    segment_sources=tags([len(d.segments) for d in drawings]),
-                   depths=depths if known else None)
+                   depths=depths if known else None, params=params,
+                   segment_cut=cat("segment_cut", (2,), bool))

@@ -57,9 +57,10 @@ class ExactFrame:
 
 
 def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
-    """Returns (dots, dot_vertices, segments, segment_edges, segment_clipped, depths),
-    depths being (dot depths (K,), segment depths (M, 2), midpoint depths (M,)), each
-    the correctly rounded distance of the exact point from the eye.
+    """Returns (dots, dot_vertices, segments, segment_edges, segment_clipped, depths,
+    params), depths being (dot depths (K,), segment depths (M, 2), midpoint depths
+    (M,)), each the correctly rounded distance of the exact point from the eye, and
+    params (M, 2) the correctly rounded clip parameters of each segment's ends.
 
     progress(done, total), if given, hears of the vertices and then the edges done,
     every BATCH of them (total = vertices + edges); returning False stops the render
@@ -84,7 +85,7 @@ def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
             d = far[i] = float_point_distance(rows[i])
         return d
     dot_d = [vertex_depth(i) for i in dot_v]
-    segs, seg_e, seg_c, seg_d, mid_d = [], [], [], [], []
+    segs, seg_e, seg_c, seg_d, mid_d, seg_t = [], [], [], [], [], []
     for j, (i0, i1) in enumerate(edges.tolist()):
         if j % BATCH == 0:
             report(progress, len(pts) + j, total)
@@ -98,6 +99,7 @@ def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
         segs.append((f.picture(pa), f.picture(pb)))
         seg_e.append(j)
         seg_c.append((t0 > 0, t1 < 1))
+        seg_t.append((float(t0), float(t1)))
         # an end clipping did not move is its vertex: the distance of floats, in
         # integers; only a moved end needs the Fractions of the clip
         seg_d.append((vertex_depth(i0) if t0 == 0 else exact_distance(pa),
@@ -109,4 +111,5 @@ def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
               np.array(mid_d, dtype=np.float64))
     return (np.array(dots, dtype=np.float64).reshape(-1, 2), np.array(dot_v, dtype=np.int64),
             np.array(segs, dtype=np.float64).reshape(-1, 2, 2), np.array(seg_e, dtype=np.int64),
-            np.array(seg_c, dtype=bool).reshape(-1, 2), depths)
+            np.array(seg_c, dtype=bool).reshape(-1, 2), depths,
+            np.array(seg_t, dtype=np.float64).reshape(-1, 2))

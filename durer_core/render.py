@@ -58,8 +58,8 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
         kept, dotted = culled(model, precision)
         edges = edges.take(kept, axis=0)
     if precision == "exact":
-        dots, dot_v, segs, seg_e, seg_c, exact = render_exact(model.vertices, edges, view,
-                                                              progress)
+        dots, dot_v, segs, seg_e, seg_c, exact, params = render_exact(model.vertices, edges,
+                                                                      view, progress)
     else:
         total = len(model.vertices) + len(edges)
         report(progress, 0, total)
@@ -79,7 +79,21 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
     else:
         # computed when first asked for (hover, haloed lines, JSON), not on every click
         depths = partial(float_depths, model.vertices, model.edges, dot_v, seg_e, *moved)
-    return Drawing(dots, dot_v, segs, seg_e, seg_c, scale=view.scale, depths=depths)
+        params = partial(_float_params, len(segs), *moved)
+    return Drawing(dots, dot_v, segs, seg_e, seg_c, scale=view.scale, depths=depths,
+                   params=params)
+
+
+def _float_params(m: int, rows: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """(m, 2): each segment's ends along its edge, from the first vertex, given the
+    rows clipping moved and their t (t[:, 1] measured from the second vertex)."""
+    p = np.zeros((m, 2))
+    p[:, 1] = 1.0
+    if len(rows):
+        t = np.asarray(t, dtype=np.float64)
+        p[rows, 0] = t[:, 0]
+        p[rows, 1] = 1.0 - t[:, 1]
+    return p
 
 
 def _scene_exponent(model: Model, view: View, precision: str) -> int:

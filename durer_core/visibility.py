@@ -1,0 +1,568 @@
+"""visible_lines(models, view): the pieces of every drawn edge that the eye sees and
+those that faces hide -- the line drawing Duerer's woodcut shows (CGPP 3e section
+3.2 leaves visibility aside).
+
+    vl = dc.visible_lines([lute, candlestick], dc.View())
+    vl.visible, vl.hidden          # two Drawings: pieces of edges, and dots
+    vl.visible.segment_params      # (M, 2): where along its edge each piece lies
+
+The rule.  A point P of an edge is hidden when the open segment from the eye (the
+origin) to P passes through the inside of a face's triangle (faces triangulated as
+render_squares does) at a point X with z >= near: strictly between the eye and P,
+and inside the view volume's depth range, as the squares count their hits.  A point
+exactly on a triangle's outline is not hidden by it (ties favour visibility), and a
+point in the triangle's plane is not either (X would be P itself), so a face never
+hides its own sides nor an edge that lies in its plane; a face never hides an edge
+that is one of its sides even when its triangles are not coplanar.  Edges of no
+face are hidden and hide nothing.
+
+The arithmetic.  For the triangle V0 V1 V2, with sigma the sign of D = det(V0, V1, V2)
+(zero: seen edge-on, it hides nothing), P is hidden exactly when
+
+    e_k(P) = sigma P . (V_i x V_j) > 0   for the sides (1, 2), (2, 0), (0, 1),
+    g(P)   = sigma (n . P) - |D| > 0,    n = (V1 - V0) x (V2 - V0), and
+    h(P)   = |D| z_P - near sigma (n . P) >= 0:
+
+P projects inside the triangle, lies beyond its plane, and the crossing X = P |D| /
+sigma (n . P) is not nearer than the near plane.  Along the clipped edge
+P(s) = A + s (B - A), 0 <= s <= 1, each of these is linear in s, so the part a
+triangle hides is an open interval of s: an intersection of half-lines, each from
+one root f(A) / (f(A) - f(B)).  No division by z, none by anything that can be 0.
+The hidden part of the edge is the union of those intervals over the triangles
+whose picture-space bounds it crosses (visgrid.py finds them).
+
+float64: the pairs are done vectorized.  A side's e_k is computed from its two
+corners only (P . (V_i x V_j), and V_j x V_i is exactly -(V_i x V_j) in floating
+point), so the two triangles sharing a side cut an edge at the same bits and a
+closed mesh hides without pinholes.  The depth test g is made certain: the edge
+counts as behind the plane only where g exceeds a bound on its rounding (so an edge
+in a face's plane, whose g is 0 up to rounding, is never hidden by it).  Hidden
+intervals closer than TOL (in s) are joined, and pieces shorter than TOL are dropped.
+exact: the same functions in Fractions, no bound needed (visexact.py).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import visgrid
+from .depths import norms
+from .drawing import Drawing
+from .model import Model
+from .progress import report
+from .raycast import _crossing_bounds, _front_bounds
+from .render import PRECISIONS, render
+from .triangulate import FaceTable, triangulate
+from .view import View
+
+_U = 2.0 ** -53
+#: Hidden intervals of one segment closer than this (a fraction of the clipped
+#: segment) are one, and pieces shorter than this are not drawn (float64 only).
+TOL = 2.0 ** -36
+#: Units of progress(done, total): the render is the first tenth.
+PROGRESS_TOTAL = 1000
+
+
+@dataclass(frozen=True, eq=False)
+class VisibleLines:
+    """What visible_lines() returns.
+
+    visible, hidden : Drawings of the scene (segment_sources, dot_sources: which
+            model), their segments the pieces of each drawn edge that are visible or
+            hidden, in order of (model, edge, position along the edge); their dots
+            the visible and hidden vertices
+    hidden_model, hidden_face : (M_hidden,) int64, a face (the index in its model's
+            faces) that hides each hidden piece, the one hiding most of it
+    hidden_dot_model, hidden_dot_face : (K_hidden,) int64, the same for hidden dots
+    """
+
+    visible: Drawing
+    hidden: Drawing
+    hidden_model: np.ndarray
+    hidden_face: np.ndarray
+    hidden_dot_model: np.ndarray
+    hidden_dot_face: np.ndarray
+
+
+def visible_lines(models, view: View | None = None, precision: str = "float64",
+                  progress=None, *, cull_back_faces: bool = False) -> VisibleLines:
+    """The visible and hidden pieces of the scene's drawn edges (see the module).
+
+    models    : a Model or a sequence of Models (the scene), as render_squares takes
+    view      : the View (default View())
+    precision : "float64"; "exact" (Fractions: every piece end the exact parameter,
+                correctly rounded); "float32" clips in float32 as render() does and
+                decides visibility in float64
+    progress  : None, or progress(done, total) -> bool | None; returning False stops
+                it with durer_core.Cancelled
+    cull_back_faces : draw only the edges render(cull_back_faces=True) draws; every
+                face still hides (a back face of a closed mesh hides nothing a front
+                face does not)
+    Edges are drawn as render() draws them (one model with feature edges: pass
+    dc.feature_edges(model), whose faces are all still there to hide).
+    """
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}, got {precision!r}")
+    scene = [models] if isinstance(models, Model) else list(models)
+    for k, m in enumerate(scene):
+        if not isinstance(m, Model):
+            raise TypeError(f"visible_lines() needs Models, got {type(m).__name__} at {k}")
+    view = View() if view is None else view
+    report(progress, 0, PROGRESS_TOTAL)
+    drawings = [render(m, view, precision=precision, cull_back_faces=cull_back_faces)
+                for m in scene]
+    report(progress, PROGRESS_TOTAL // 10, PROGRESS_TOTAL)
+    s = Scene(scene, drawings, view)
+    if precision == "exact":
+        from .visexact import exact_visible_lines
+        return exact_visible_lines(s, _pair_chunks(s, exact=True), _ticker(progress))
+    covered = _float_intervals(s, _pair_chunks(s, exact=False), _ticker(progress))
+    out = _assemble(s, covered)
+    report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
+    return out
+
+
+def _ticker(progress):
+    """progress for the pairs: their share (done, total) mapped onto the last 9/10."""
+    if progress is None:
+        return None
+    first = PROGRESS_TOTAL // 10
+
+    def tick(done, total):
+        report(progress, first + (PROGRESS_TOTAL - first) * done // max(total, 1),
+               PROGRESS_TOTAL)
+    return tick
+
+
+class Scene:
+    """The scene's items (its drawn segments, then its dots) and its triangles, in
+    the eye's coordinates times 2**k (k: the largest coordinate to [0.5, 1), so that
+    no product of three coordinates overflows or underflows).
+
+    Items: ends (N, 2, 2) mm as render() drew them, A and B (N, 3) their clipped 3D
+    ends (unscaled; a dot's A = B = its vertex), model (N,), edge (N,) the model's
+    edge (-1 for a dot), vertex (N,) the dot's vertex (-1 for a segment), and, for
+    the segments, clipped (n_seg, 2) and params (n_seg, 2) from the render.
+    Triangles: corners (T, 3, 3) scaled, tri_model, tri_face (T,), tri_vertices
+    (T, 3).  incidence: sorted keys edge_gid * F + face_gid of every (edge, face)
+    whose face has that edge as a side."""
+
+    def __init__(self, models, drawings, view: View):
+        self.models, self.drawings, self.view = models, drawings, view
+        self.scale = float(view.scale)
+        big = max((m.max_abs for m in models), default=0.0)
+        self.k = -math.frexp(big)[1] if big > 0 else 0
+        ends, a, b, model, edge, vertex, clipped, params = [], [], [], [], [], [], [], []
+        for i, (m, d) in enumerate(zip(models, drawings, strict=True)):
+            e = m.edges.take(d.segment_edges, axis=0)
+            va, vb = m.vertices.take(e[:, 0], axis=0), m.vertices.take(e[:, 1], axis=0)
+            p = d.segment_params
+            c = d.segment_clipped
+            # each clipped end from its own vertex, as the depths are
+            aa = np.where(c[:, :1], va + p[:, :1] * (vb - va), va)
+            bb = np.where(c[:, 1:], vb + (1 - p[:, 1:]) * (va - vb), vb)
+            ends.append(d.segments)
+            a.append(aa)
+            b.append(bb)
+            model.append(np.full(len(e), i, np.int64))
+            edge.append(d.segment_edges)
+            vertex.append(np.full(len(e), -1, np.int64))
+            clipped.append(c)
+            params.append(p)
+        self.n_seg = sum(len(x) for x in edge)
+        for i, (m, d) in enumerate(zip(models, drawings, strict=True)):
+            v = m.vertices.take(d.dot_vertices, axis=0)
+            ends.append(np.repeat(d.dots[:, None, :], 2, axis=1))
+            a.append(v)
+            b.append(v)
+            model.append(np.full(len(v), i, np.int64))
+            edge.append(np.full(len(v), -1, np.int64))
+            vertex.append(d.dot_vertices)
+        cat = _cat
+        self.ends = cat(ends, (2, 2), np.float64)
+        self.A, self.B = cat(a, (3,), np.float64), cat(b, (3,), np.float64)
+        self.model, self.edge = cat(model, (), np.int64), cat(edge, (), np.int64)
+        self.vertex = cat(vertex, (), np.int64)
+        self.clipped = cat(clipped, (2,), bool)
+        self.params = cat(params, (2,), np.float64)
+        self._triangles()
+
+    def _triangles(self) -> None:
+        corners, tm, tf, tv, tc, inc = [], [], [], [], [], []
+        self.edge_offset = np.cumsum([0] + [len(m.edges) for m in self.models])
+        self.face_offset = np.cumsum([0] + [len(m.faces) for m in self.models])
+        self.n_faces = int(self.face_offset[-1])
+        for i, m in enumerate(self.models):
+            if not m.faces:
+                continue
+            table = FaceTable(m)
+            tris, face_of = triangulate(m, table)
+            corners.append(np.ldexp(m.vertices, self.k)[tris])
+            tm.append(np.full(len(tris), i, np.int64))
+            tf.append(face_of)
+            tv.append(tris)
+            tc.append(_diagonals(m, table, tris, face_of))
+            inc.append(_incidence(m, table, self.edge_offset[i], self.face_offset[i],
+                                  self.n_faces))
+        self.corners = _cat(corners, (3, 3), np.float64)
+        self.tri_model, self.tri_face = _cat(tm, (), np.int64), _cat(tf, (), np.int64)
+        self.tri_vertices = _cat(tv, (3,), np.int64)
+        self.tri_inner = _cat(tc, (3,), bool)
+        self.incidence = np.sort(_cat(inc, (), np.int64))
+
+    def edge_gid(self, items: np.ndarray) -> np.ndarray:
+        """(k,) the items' edges numbered over the scene (-1 for dots)."""
+        e = self.edge[items]
+        return np.where(e >= 0, self.edge_offset[self.model[items]] + e, -1)
+
+    def own(self, items: np.ndarray, tris: np.ndarray) -> np.ndarray:
+        """(k,) bool: the item is a side of the triangle's face, or a dot of one of
+        its corners: pairs that never hide."""
+        key = self.edge_gid(items) * max(self.n_faces, 1) + (
+            self.face_offset[self.tri_model[tris]] + self.tri_face[tris])
+        inc = self.incidence
+        pos = np.minimum(np.searchsorted(inc, key), max(len(inc) - 1, 0))
+        side = (inc[pos] == key) & (self.edge[items] >= 0) if len(inc) else \
+            np.zeros(len(items), bool)
+        same = self.model[items] == self.tri_model[tris]
+        v = self.vertex[items][:, None]
+        corner = same & (v >= 0)[:, 0] & (self.tri_vertices[tris] == v).any(axis=1)
+        return side | corner
+
+
+def _cat(parts, tail, dtype) -> np.ndarray:
+    parts = [np.asarray(p, dtype=dtype).reshape((-1,) + tail) for p in parts]
+    return np.concatenate(parts) if parts else np.zeros((0,) + tail, dtype)
+
+
+def _diagonals(m: Model, table: FaceTable, tris: np.ndarray, face_of: np.ndarray) -> np.ndarray:
+    """(t, 3) bool: whether each triangle's side opposite corner k (sides 1-2, 2-0,
+    0-1) is a diagonal inside its face rather than a side of the polygon: a point
+    seen exactly through it is inside the face, not on its outline."""
+    out = np.zeros((len(tris), 3), bool)
+    if (table.counts == 3).all():
+        return out
+    n = len(m.vertices)
+    flat, starts, counts = table.flat, table.starts, table.counts
+    nxt = np.arange(1, len(flat) + 1, dtype=np.int64)
+    nxt[starts + counts - 1] = starts
+    a, b = flat, flat.take(nxt)
+    face = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
+    key = face * n + np.minimum(a, b)
+    other = np.maximum(a, b)
+    order = np.lexsort((other, key))
+    key, other = key[order], other[order]
+    for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
+        p, q = tris[:, i], tris[:, j]
+        tk = face_of * n + np.minimum(p, q)
+        th = np.maximum(p, q)
+        lo = np.searchsorted(key, tk, "left")
+        hi = np.searchsorted(key, tk, "right")
+        side = np.zeros(len(tris), bool)
+        for step in range(int((hi - lo).max()) if len(tris) else 0):
+            at = np.minimum(lo + step, len(key) - 1)
+            side |= (lo + step < hi) & (other[at] == th)
+        out[:, k] = ~side
+    return out
+
+
+def _incidence(m: Model, table: FaceTable, e0: int, f0: int, n_faces: int) -> np.ndarray:
+    """Keys (edge + e0) * n_faces + (face + f0) of every edge that is a side of a face."""
+    n = len(m.vertices)
+    counts, flat, starts = table.counts, table.flat, table.starts
+    nxt = np.arange(1, len(flat) + 1, dtype=np.int64)
+    nxt[starts + counts - 1] = starts
+    a, b = flat, flat.take(nxt)
+    side = np.minimum(a, b) * n + np.maximum(a, b)
+    face = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
+    order = np.argsort(side, kind="stable")
+    side, face = side[order], face[order]
+    ekey = m.edges.min(axis=1) * n + m.edges.max(axis=1)
+    lo, hi = np.searchsorted(side, ekey, "left"), np.searchsorted(side, ekey, "right")
+    edge, pos = visgrid._expand(hi - lo)
+    return (edge + e0) * n_faces + (face[lo[edge] + pos] + f0)
+
+
+# -- the pairs -----------------------------------------------------------------------
+def _pair_chunks(s: Scene, exact: bool):
+    """(pairs total, generator of (items, triangles) chunks): the pairs whose
+    picture-space bounds share a cell and which could hide (the triangle not all
+    beyond the item, not its own face)."""
+    view, scale = s.view, s.scale
+    c = s.corners
+    near = float(np.ldexp(view.near, s.k)) * (1 - 1e-12)
+    far = None if view.far is None else float(np.ldexp(view.far, s.k))
+    z = c[:, :, 2]
+    zmin, zmax = z.min(axis=1), z.max(axis=1)
+    slack = 8 * _U * np.maximum(np.abs(zmin), np.abs(zmax))
+    keep = zmax + slack >= near
+    if far is not None:
+        keep &= zmin - slack <= far
+    idx = np.flatnonzero(keep)
+    front = zmin[idx] >= near
+    boxes = np.zeros((len(idx), 4))
+    with np.errstate(all="ignore"):
+        for sel, fn in ((front, lambda q: _front_bounds(q)),
+                        (~front, lambda q: _crossing_bounds(q, near))):
+            if sel.any():
+                xlo, xhi, ylo, yhi, bigp = fn(c[idx[sel]])
+                w, h = view.width, view.ymax - view.ymin
+                pad = scale * (64 * _U * (bigp + _reach(view)) / w) + 1e-9 * scale
+                if exact:
+                    pad = pad * 1e3 + 1e-7 * scale
+                bx = np.stack([scale * (1 - (xhi - view.xmin) / w) - pad,
+                               scale * (1 - (xlo - view.xmin) / w) + pad,
+                               scale * (ylo - view.ymin) / h - pad,
+                               scale * (yhi - view.ymin) / h + pad], axis=1)
+                boxes[sel] = bx
+        boxes = np.nan_to_num(boxes, nan=0.0, posinf=2 * scale, neginf=-scale)
+    # only what overlaps the picture square can hide what is drawn in it
+    onscreen = ((boxes[:, 1] >= 0) & (boxes[:, 0] <= scale) & (boxes[:, 3] >= 0)
+                & (boxes[:, 2] <= scale))
+    idx, boxes = idx[onscreen], np.clip(boxes[onscreen], 0.0, scale)
+    pad_items = 1e-9 * scale * (1e3 if exact else 1)
+    g = visgrid.grid_size(boxes, len(s.ends), scale)
+    items = visgrid.ItemCells(s.ends, g, scale, pad_items)
+    cells = visgrid.TriangleCells(boxes, g, scale)
+    per_entry = visgrid.count_pairs(items, cells)
+    total = int(per_entry.sum())
+    # the item's farthest point: a triangle wholly beyond it cannot hide it
+    az = np.ldexp(np.maximum(s.A[:, 2], s.B[:, 2]), s.k)
+    tz = zmin[idx] - slack[idx]
+    lo_x, hi_x = np.minimum(s.ends[:, 0, 0], s.ends[:, 1, 0]), np.maximum(s.ends[:, 0, 0],
+                                                                         s.ends[:, 1, 0])
+    lo_y, hi_y = np.minimum(s.ends[:, 0, 1], s.ends[:, 1, 1]), np.maximum(s.ends[:, 0, 1],
+                                                                         s.ends[:, 1, 1])
+
+    def chunks():
+        for it, t, looked in visgrid.pairs(items, cells, per_entry):
+            ok = tz[t] < az[it] * (1 + 1e-9 if exact else 1 + 8 * _U)
+            ok &= (boxes[t, 0] <= hi_x[it] + pad_items) & (boxes[t, 1] >= lo_x[it] - pad_items)
+            ok &= (boxes[t, 2] <= hi_y[it] + pad_items) & (boxes[t, 3] >= lo_y[it] - pad_items)
+            it, t = it[ok], idx[t[ok]]
+            mine = s.own(it, t)
+            yield it[~mine], t[~mine], looked
+    return total, chunks()
+
+
+def _reach(view: View) -> float:
+    return max(abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
+
+
+# -- float64 -------------------------------------------------------------------------
+class _Triangles:
+    """Per triangle, sigma-signed: the side vectors C0, C1, C2 (T, 3), the normal N,
+    its rounding's weights W (|a| x |b| + |n|, componentwise), |D| and its error
+    bound ED, and whether it reaches nearer than the near plane."""
+
+    def __init__(self, corners: np.ndarray, near: float):
+        v0, v1, v2 = corners[:, 0], corners[:, 1], corners[:, 2]
+        a, b = v1 - v0, v2 - v0
+        n = np.cross(a, b)
+        w = np.abs(n) + _abs_cross(a, b)
+        d = _dot(n, v0)
+        self.ED = 8 * _U * _dot(np.abs(v0), w)
+        sigma = np.sign(d)
+        sigma[np.abs(d) <= self.ED] = 0              # edge-on: hides nothing
+        sg = sigma[:, None]
+        self.C = [sg * np.cross(v1, v2), sg * np.cross(v2, v0), sg * np.cross(v0, v1)]
+        self.N = sg * n
+        self.W = w
+        self.D = np.abs(d)
+        self.live = sigma != 0
+        self.crossing = corners[:, :, 2].min(axis=1) < near
+
+
+def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(k, 3): |a_y b_z| + |a_z b_y|, ...: the terms of a x b, summed in magnitude."""
+    aa, bb = np.abs(a), np.abs(b)
+    return np.stack([aa[:, 1] * bb[:, 2] + aa[:, 2] * bb[:, 1],
+                     aa[:, 2] * bb[:, 0] + aa[:, 0] * bb[:, 2],
+                     aa[:, 0] * bb[:, 1] + aa[:, 1] * bb[:, 0]], axis=1)
+
+
+def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(k,) row-wise a . b, always summed x + y + z in that order (so that the two
+    triangles sharing a side get exactly opposite e_k)."""
+    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
+
+
+def _float_intervals(s: Scene, chunked, tick):
+    """(item, lo, hi, triangle) of every nonempty interval of s that a triangle
+    hides, in float64."""
+    total, chunks = chunked
+    near = float(np.ldexp(s.view.near, s.k))
+    tri = _Triangles(s.corners, near)
+    A, B = np.ldexp(s.A, s.k), np.ldexp(s.B, s.k)
+    out = [[], [], [], []]
+    done = 0
+    for it, t, looked in chunks:
+        live = tri.live[t]
+        it, t = it[live], t[live]
+        a, b = A[it], B[it]
+        lo, hi = np.zeros(len(it)), np.ones(len(it))
+        alive = np.ones(len(it), bool)
+        inner = s.tri_inner[t]
+        for k, c in enumerate(tri.C):
+            cs = c[t]
+            lo, hi = _cut(_dot(a, cs), _dot(b, cs), lo, hi, alive, inner[:, k])
+        alive &= lo < hi
+        rows = np.flatnonzero(alive)
+        it, t, a, b, lo, hi = it[rows], t[rows], a[rows], b[rows], lo[rows], hi[rows]
+        alive = np.ones(len(it), bool)
+        n, w, d, ed = tri.N[t], tri.W[t], tri.D[t], tri.ED[t]
+        na, nb = _dot(a, n), _dot(b, n)
+        ga = na - d - (8 * _U * _dot(np.abs(a), w) + ed)
+        gb = nb - d - (8 * _U * _dot(np.abs(b), w) + ed)
+        lo, hi = _cut(ga, gb, lo, hi, alive)
+        cross = tri.crossing[t]
+        if cross.any():
+            ha = np.where(cross, d * a[:, 2] - near * na, 1.0)
+            hb = np.where(cross, d * b[:, 2] - near * nb, 1.0)
+            lo, hi = _cut(ha, hb, lo, hi, alive, closed=True)
+        alive &= lo < hi
+        for lst, arr in zip(out, (it, lo, hi, t), strict=True):
+            lst.append(arr[alive])
+        done += looked
+        if tick is not None:
+            tick(done, total)
+    return [np.concatenate(x) if x else np.zeros(0) for x in out]
+
+
+def _cut(fa, fb, lo, hi, alive, closed=False):
+    """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
+    bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
+    the empty ones."""
+    pa = np.where(closed, fa >= 0, fa > 0)
+    pb = np.where(closed, fb >= 0, fb > 0)
+    rise, fall = ~pa & pb, pa & ~pb
+    alive &= pa | pb
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r = fa / np.where(rise | fall, fa - fb, 1.0)
+    return np.maximum(lo, np.where(rise, r, 0.0)), np.minimum(hi, np.where(fall, r, 1.0))
+
+
+def _runs(item, lo, hi, tri, tol):
+    """Join each item's intervals into runs: (item, lo, hi, the triangle hiding the
+    longest part) per run, sorted by item then lo; intervals closer than tol join."""
+    if not len(item):
+        z = np.zeros(0)
+        return item.astype(np.int64), z, z, item.astype(np.int64)
+    order = np.lexsort((lo, item))
+    item, lo, hi, tri = item[order].astype(np.int64), lo[order], hi[order], tri[order]
+    # a running maximum of hi within each item, on integers: item in the high bits,
+    # hi in 2**-40 steps below (tol is coarser, so the rounding cannot matter)
+    q = np.floor(hi * 2.0 ** 40).astype(np.int64) + (item << 41)
+    run_max = np.maximum.accumulate(q)
+    prev = np.empty_like(run_max)
+    prev[0] = -1
+    prev[1:] = run_max[:-1]
+    start = np.ones(len(item), bool)
+    start[1:] = (item[1:] != item[:-1]) | (
+        lo[1:] > (prev[1:] - (item[1:] << 41)) * 2.0 ** -40 + tol)
+    first = np.flatnonzero(start)
+    r_hi = np.maximum.reduceat(hi, first)
+    run = np.cumsum(start) - 1
+    # the triangle hiding the longest interval of each run
+    best = np.lexsort((-(hi - lo), run))
+    head = np.ones(len(best), bool)
+    head[1:] = run[best][1:] != run[best][:-1]
+    return item[first], lo[first], r_hi, tri[best[head]]
+
+
+def _assemble(s: Scene, covered) -> VisibleLines:
+    item, lo, hi, tri = covered
+    is_dot = item >= s.n_seg
+    d_item, d_tri = item[is_dot], tri[is_dot]
+    item, lo, hi, tri = item[~is_dot], lo[~is_dot], hi[~is_dot], tri[~is_dot]
+    ritem, rlo, rhi, rtri = _runs(item, lo, hi, tri, TOL)
+    rlo = np.where(rlo <= TOL, 0.0, rlo)
+    rhi = np.where(rhi >= 1 - TOL, 1.0, rhi)
+    keep = rhi - rlo > TOL
+    ritem, rlo, rhi, rtri = ritem[keep], rlo[keep], rhi[keep], rtri[keep]
+    # visible pieces: before each run (from the previous run's end or 0), and after
+    # the last run of each item; items with no run are visible whole
+    first = np.ones(len(ritem), bool)
+    first[1:] = ritem[1:] != ritem[:-1]
+    last = np.ones(len(ritem), bool)
+    last[:-1] = ritem[1:] != ritem[:-1]
+    prev_hi = np.where(first, 0.0, np.roll(rhi, 1))
+    whole = np.setdiff1d(np.arange(s.n_seg), ritem)
+    v_item = np.concatenate([ritem, ritem[last], whole])
+    v0 = np.concatenate([prev_hi, rhi[last], np.zeros(len(whole))])
+    v1 = np.concatenate([rlo, np.ones(int(last.sum())), np.ones(len(whole))])
+    ok = v1 - v0 > TOL
+    v_item, v0, v1 = v_item[ok], v0[ok], v1[ok]
+    order = np.lexsort((v0, v_item))
+    visible = _pieces(s, v_item[order], v0[order], v1[order])
+    hidden = _pieces(s, ritem, rlo, rhi)
+    # dots
+    n_dot = len(s.ends) - s.n_seg
+    dot_hidden = np.zeros(n_dot, bool)
+    dot_hidden[d_item - s.n_seg] = True
+    face_of = np.full(n_dot, -1, np.int64)
+    face_of[d_item - s.n_seg] = d_tri
+    vis_d, hid_d = np.flatnonzero(~dot_hidden), np.flatnonzero(dot_hidden)
+    vis = _drawing(s, visible, vis_d)
+    hid = _drawing(s, hidden, hid_d)
+    ht = face_of[hid_d]
+    return VisibleLines(vis, hid, s.tri_model[rtri], s.tri_face[rtri], s.tri_model[ht],
+                        s.tri_face[ht])
+
+
+def _pieces(s: Scene, item, s0, s1):
+    """The pieces item[i] from s0[i] to s1[i] (along the clipped segment): (item,
+    ends (P, 2, 2) mm, clipped (P, 2), cut (P, 2), params (P, 2), points (P, 2, 3))."""
+    ends = s.ends[item].copy()
+    clipped = s.clipped[item].copy()
+    p = s.params[item]
+    A, B = s.A[item], s.B[item]
+    pts = np.stack([A, B], axis=1)
+    params = p.copy()
+    cut = np.zeros((len(item), 2), bool)
+    for k, sv in enumerate((s0, s1)):
+        inner = np.flatnonzero((sv > 0) & (sv < 1))
+        if not len(inner):
+            continue
+        t = sv[inner]
+        q = A[inner] + t[:, None] * (B[inner] - A[inner])
+        pts[inner, k] = q
+        ends[inner, k] = _project(s.view, q)
+        clipped[inner, k] = False
+        cut[inner, k] = True
+        pi = p[inner]
+        params[inner, k] = pi[:, 0] + t * (pi[:, 1] - pi[:, 0])
+    return item, ends, clipped, cut, params, pts
+
+
+def _project(view: View, q: np.ndarray) -> np.ndarray:
+    """(k, 2) mm of points q (k, 3) on clipped segments (z >= near, up to rounding)."""
+    z = np.maximum(q[:, 2], view.near)
+    with np.errstate(over="ignore", under="ignore"):
+        xp, yp = q[:, 0] / z, q[:, 1] / z
+    xp = np.clip(xp, view.xmin, view.xmax)
+    yp = np.clip(yp, view.ymin, view.ymax)
+    out = np.empty((len(q), 2))
+    out[:, 0] = view.scale * (1 - (xp - view.xmin) / view.width)
+    out[:, 1] = view.scale * (yp - view.ymin) / (view.ymax - view.ymin)
+    return np.clip(out, 0.0, view.scale)
+
+
+def _drawing(s: Scene, pieces, dot_rows) -> Drawing:
+    item, ends, clipped, cut, params, pts = pieces
+    d_items = dot_rows + s.n_seg
+    dots = s.ends[d_items, 0]
+    dot_pts = s.A[d_items]
+
+    def depths():
+        with np.errstate(over="ignore"):
+            mid = norms((pts[:, 0] + pts[:, 1]) * 0.5)
+        return (norms(dot_pts), np.stack([norms(pts[:, 0]), norms(pts[:, 1])], axis=1)
+                if len(pts) else np.zeros((0, 2)), mid)
+
+    return Drawing(dots, s.vertex[d_items], ends, s.edge[item], clipped, scale=s.scale,
+                   dot_sources=s.model[d_items], segment_sources=s.model[item],
+                   depths=depths, params=params, segment_cut=cut)
