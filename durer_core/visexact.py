@@ -97,6 +97,8 @@ def exact_visible_lines(s, chunked, tick):
     total, chunks = chunked
     done = 0
     for it, tr, looked in chunks:
+        mine = s.own(it, tr)
+        it, tr = it[~mine], tr[~mine]
         for i, t in zip(it.tolist(), tr.tolist(), strict=True):
             tri = tris.get(t)
             if tri is None:
@@ -120,8 +122,7 @@ def exact_visible_lines(s, chunked, tick):
             pos = hi
         if pos < 1:
             vis.append((i, pos, Fraction(1)))
-    dots_hidden = {i - s.n_seg: max(v, key=lambda r: r[1] - r[0])[2]
-                   for i, v in found.items() if i >= s.n_seg}
+    dots_hidden = {i - s.n_seg: min(v)[2] for i, v in found.items() if i >= s.n_seg}
     n_dot = len(s.ends) - s.n_seg
     vis_d = [k for k in range(n_dot) if k not in dots_hidden]
     hid_d = [k for k in range(n_dot) if k in dots_hidden]
@@ -132,17 +133,15 @@ def exact_visible_lines(s, chunked, tick):
 
 
 def _runs(intervals):
-    """The union of open intervals, as (lo, hi, the triangle of the longest) runs in
-    order; intervals that touch are one run (the point between is a single point)."""
+    """The union of open intervals, as (lo, hi, the triangle hiding its start) runs
+    in order; intervals that touch are one run (the point between is a single point)."""
     out = []
     for lo, hi, t in sorted(intervals):
         if out and lo <= out[-1][1]:
-            r = out[-1]
-            best = r[3] if r[4] >= hi - lo else t
-            out[-1] = [r[0], max(r[1], hi), None, best, max(r[4], hi - lo)]
+            out[-1][1] = max(out[-1][1], hi)
         else:
-            out.append([lo, hi, None, t, hi - lo])
-    return [(r[0], r[1], r[3]) for r in out]
+            out.append([lo, hi, t])
+    return [tuple(r) for r in out]
 
 
 def _drawing(s, f: ExactFrame, pieces, dot_rows, ends3, ts) -> Drawing:

@@ -16,24 +16,26 @@ import numpy as np
 #: Pairs handed out at once: about 30 float64 temporaries each, some 60 MB at a time.
 CHUNK = 1 << 18
 #: At most this many cells along a side.
-MAX_CELLS = 1024
+MAX_CELLS = 4096
+#: A cell's side, in typical triangle boxes.
+CELL = 0.5
 
 
 def grid_size(boxes: np.ndarray, n_items: int, scale: float) -> int:
-    """G: cells about twice as wide as a typical triangle's box (boxes (T, 4) mm:
+    """G: cells about as wide as a typical triangle's box (boxes (T, 4) mm:
     xlo, xhi, ylo, yhi), no finer than the items need, and coarse enough that the
     triangles' cells stay within a few times their number."""
     if not len(boxes):
         return 1
     ext = np.maximum(boxes[:, 1] - boxes[:, 0], boxes[:, 3] - boxes[:, 2])
     typical = float(np.median(ext))
-    g = int(scale / max(2.0 * typical, scale / MAX_CELLS))
-    g = max(1, min(g, MAX_CELLS, int(2 * np.sqrt(len(boxes) + n_items)) + 1))
+    g = int(scale / max(CELL * typical, scale / MAX_CELLS))
+    g = max(1, min(g, MAX_CELLS))
     while g > 1:
         cell = scale / g
         n = ((np.floor(boxes[:, 1] / cell) - np.floor(boxes[:, 0] / cell) + 1)
              * (np.floor(boxes[:, 3] / cell) - np.floor(boxes[:, 2] / cell) + 1)).sum()
-        if n <= 8 * len(boxes) + 100_000:
+        if n <= 24 * len(boxes) + 1_000_000:
             break
         g //= 2
     return g
@@ -53,82 +55,117 @@ def _expand(counts: np.ndarray):
     return owner, pos
 
 
+def _column_spans(x: np.ndarray, y: np.ndarray, c0, c1, cell: float, g: int, pad: float):
+    """Column spans of convex polygons given by their corners x, y (n, c) mm (a
+    segment: c = 2), in columns c0..c1 (n,): (owner, column, first row, last row) per
+    (polygon, column), in order of polygon then column.  The rows are those of the
+    polygon's part over the column (padded by pad), found from its sides clamped to
+    the column."""
+    owner, j = _expand(c1 - c0 + 1)
+    col = c0[owner] + j
+    pad = np.broadcast_to(np.asarray(pad, dtype=np.float64), (len(x),))[owner]
+    xl, xr = col * cell - pad, (col + 1) * cell + pad
+    ylo = np.full(len(owner), np.inf)
+    yhi = np.full(len(owner), -np.inf)
+    xs, ys = x[owner], y[owner]
+    corners = x.shape[1]
+    for a in range(corners if corners > 2 else 1):
+        b = (a + 1) % corners
+        xa, xb, ya, yb = xs[:, a], xs[:, b], ys[:, a], ys[:, b]
+        dx = xb - xa
+        flat = dx == 0
+        safe = np.where(flat, 1.0, dx)
+        s0 = np.where(flat, 0.0, np.clip((xl - xa) / safe, 0.0, 1.0))
+        s1 = np.where(flat, 1.0, np.clip((xr - xa) / safe, 0.0, 1.0))
+        meets = (np.minimum(xa, xb) <= xr) & (np.maximum(xa, xb) >= xl)
+        dy = yb - ya
+        y0, y1 = ya + s0 * dy, ya + s1 * dy
+        np.minimum(ylo, np.where(meets, np.minimum(y0, y1), np.inf), out=ylo)
+        np.maximum(yhi, np.where(meets, np.maximum(y0, y1), -np.inf), out=yhi)
+    empty = ~(ylo <= yhi)
+    ylo[empty], yhi[empty] = 0.0, -2 * cell          # no row: r1 < r0
+    r0, r1 = _cells(ylo - pad, yhi + pad, cell, g)
+    r1[empty] = r0[empty] - 1
+    return owner, col, r0, r1
+
+
+def _entries(owner, col, r0, r1, g: int):
+    """Every (owner, column) span's cells: (owner, key, r0, r1, pr0, pr1) per cell,
+    pr0..pr1 the rows of the owner's previous column (an empty span in its first)."""
+    first = np.ones(len(owner), bool)
+    first[1:] = owner[1:] != owner[:-1]
+    pr0 = np.where(first, g, np.roll(r0, 1))
+    pr1 = np.where(first, -1, np.roll(r1, 1))
+    entry, k = _expand(np.maximum(r1 - r0 + 1, 0))
+    row = r0[entry] + k
+    return owner[entry], col[entry] * g + row, row, r0[entry], r1[entry], pr0[entry], pr1[entry]
+
+
 class ItemCells:
-    """The cells each item passes through: for each occupied cell (entry) the item,
-    its column and row, the rows its column spans (r0, r1), those of the previous
-    column (pr0, pr1; an empty span in its first column) and its first column c0.
+    """The cells each item passes through, one row of `pack` (entries, 6) int32 per
+    occupied cell: the item, the row, the rows its column spans (r0, r1) and those
+    the previous column spans (pr0, pr1); `key` (entries,) the cell, column * G + row.
 
     segs : (M, 2, 2) mm, the items' ends (a dot has both ends at its point)."""
 
     def __init__(self, segs: np.ndarray, g: int, scale: float, pad: float):
         cell = scale / g
-        x0, y0, x1, y1 = segs[:, 0, 0], segs[:, 0, 1], segs[:, 1, 0], segs[:, 1, 1]
-        xa, xb = np.minimum(x0, x1), np.maximum(x0, x1)
-        c0, c1 = _cells(xa - pad, xb + pad, cell, g)
-        item, j = _expand(c1 - c0 + 1)
-        col = c0[item] + j
-        # the part of the segment over this column, by its ends' x clamped to the column
-        dx = (x1 - x0)[item]
-        flat = dx == 0
-        safe = np.where(flat, 1.0, dx)
-        left, right = col * cell, (col + 1) * cell
-        fa = np.where(flat, 0.0, np.clip((left - pad - x0[item]) / safe, 0.0, 1.0))
-        fb = np.where(flat, 1.0, np.clip((right + pad - x0[item]) / safe, 0.0, 1.0))
-        dy = (y1 - y0)[item]
-        ya, yb = y0[item] + fa * dy, y0[item] + fb * dy
-        r0, r1 = _cells(np.minimum(ya, yb) - pad, np.maximum(ya, yb) + pad, cell, g)
-        first = j == 0
-        pr0 = np.where(first, g, np.roll(r0, 1))
-        pr1 = np.where(first, -1, np.roll(r1, 1))
-        entry, k = _expand(r1 - r0 + 1)
-        self.item = item[entry]
-        self.col = col[entry]
-        self.row = r0[entry] + k
-        self.r0, self.r1 = r0[entry], r1[entry]
-        self.pr0, self.pr1 = pr0[entry], pr1[entry]
-        self.c0 = c0[self.item]
-        self.key = self.col * g + self.row
+        x, y = segs[:, :, 0], segs[:, :, 1]
+        c0, c1 = _cells(x.min(axis=1) - pad, x.max(axis=1) + pad, cell, g)
+        item, key, row, r0, r1, pr0, pr1 = _entries(*_column_spans(x, y, c0, c1, cell, g, pad), g)
+        self.pack = np.stack([item, row, r0, r1, pr0, pr1], axis=1).astype(np.int32)
+        self.key = key
 
 
 class TriangleCells:
-    """The cells of each triangle's box: tx0, tx1, ty0, ty1 (T,) the box in cells,
-    and the entries sorted by cell (tri, with start and count per cell key)."""
+    """The cells each triangle covers (column by column where its projected corners
+    are known, pts (T, 3, 2) mm, NaN for one that crosses the near plane: then its
+    box, boxes (T, 4)), sorted by cell: keys, and pack (entries, 5) int32: the
+    triangle, its column's rows (r0, r1) and its previous column's (pr0, pr1)."""
 
-    def __init__(self, boxes: np.ndarray, g: int, scale: float):
+    def __init__(self, boxes: np.ndarray, pts: np.ndarray, g: int, scale: float, pad: float):
         cell = scale / g
-        self.tx0, self.tx1 = _cells(boxes[:, 0], boxes[:, 1], cell, g)
-        self.ty0, self.ty1 = _cells(boxes[:, 2], boxes[:, 3], cell, g)
-        nx, ny = self.tx1 - self.tx0 + 1, self.ty1 - self.ty0 + 1
-        tri, k = _expand(nx * ny)
-        key = (self.tx0[tri] + k // ny[tri]) * g + self.ty0[tri] + k % ny[tri]
+        c0, c1 = _cells(boxes[:, 0], boxes[:, 1], cell, g)
+        known = np.isfinite(pts).all(axis=(1, 2))
+        x = np.where(known[:, None], pts[:, :, 0], boxes[:, [0, 1, 1]])
+        # an unknown triangle: its box as a polygon (two corners repeated)
+        y = np.where(known[:, None], pts[:, :, 1], boxes[:, [2, 2, 3]])
+        x4 = np.concatenate([x, np.where(known, x[:, 0], boxes[:, 0])[:, None]], axis=1)
+        y4 = np.concatenate([y, np.where(known, y[:, 0], boxes[:, 3])[:, None]], axis=1)
+        tri, key, row, r0, r1, pr0, pr1 = _entries(*_column_spans(x4, y4, c0, c1, cell, g,
+                                                                  pad), g)
         order = np.argsort(key, kind="stable")
-        self.tri = tri[order]
-        self.count = np.bincount(key, minlength=g * g)
-        self.start = np.cumsum(self.count) - self.count
+        self.keys = key[order]
+        self.pack = np.stack([tri, r0, r1, pr0, pr1], axis=1).astype(np.int32)[order]
+
+    def find(self, keys: np.ndarray):
+        """(start, count) of each cell key's run of entries."""
+        lo = np.searchsorted(self.keys, keys, "left")
+        return lo, np.searchsorted(self.keys, keys, "right") - lo
 
 
-def count_pairs(items: ItemCells, tris: TriangleCells) -> np.ndarray:
-    """(entries,) int64: the triangles in each item entry's cell (before dedup)."""
-    return tris.count[items.key]
+def count_pairs(items: ItemCells, tris: TriangleCells):
+    """(start, count) (entries,) int64: the run of triangle entries in each item
+    entry's cell (before dedup)."""
+    return tris.find(items.key)
 
 
-def pairs(items: ItemCells, tris: TriangleCells, per_entry: np.ndarray):
+def pairs(items: ItemCells, tris: TriangleCells, found):
     """Yield (item (k,), triangle (k,), pairs looked at) chunk by chunk: every pair
-    sharing a cell, once (in the first cell both occupy)."""
+    sharing a cell, kept in the first common row of a column whose previous column
+    they do not share (so once for convex cell sets, and never not at all)."""
+    start, per_entry = found
     ends = np.cumsum(per_entry)
     lo = 0
     while lo < len(per_entry):
         # entries up to about CHUNK pairs (at least one entry)
         base = int(ends[lo - 1]) if lo else 0
         hi = max(lo + 1, int(np.searchsorted(ends, base + CHUNK, side="right")))
-        e_idx = np.arange(lo, hi)
         entry, pos = _expand(per_entry[lo:hi])
-        entry = e_idx[entry]
-        t = tris.tri[tris.start[items.key[entry]] + pos]
-        row, col = items.row[entry], items.col[entry]
-        ty0, ty1 = tris.ty0[t], tris.ty1[t]
-        keep = row == np.maximum(items.r0[entry], ty0)
-        keep &= ((col == np.maximum(items.c0[entry], tris.tx0[t]))
-                 | (items.pr1[entry] < ty0) | (items.pr0[entry] > ty1))
-        yield items.item[entry[keep]], t[keep], int(ends[hi - 1]) - base
+        entry += lo
+        e = items.pack[entry]
+        r = tris.pack[start[entry] + pos]
+        keep = e[:, 1] == np.maximum(e[:, 2], r[:, 1])
+        keep &= np.maximum(e[:, 4], r[:, 3]) > np.minimum(e[:, 5], r[:, 4])
+        yield e[keep, 0].astype(np.int64), r[keep, 0].astype(np.int64), int(ends[hi - 1]) - base
         lo = hi

@@ -75,7 +75,7 @@ class VisibleLines:
             hidden, in order of (model, edge, position along the edge); their dots
             the visible and hidden vertices
     hidden_model, hidden_face : (M_hidden,) int64, a face (the index in its model's
-            faces) that hides each hidden piece, the one hiding most of it
+            faces) that hides each hidden piece, the one hiding its start
     hidden_dot_model, hidden_dot_face : (K_hidden,) int64, the same for hidden dots
     """
 
@@ -188,6 +188,15 @@ class Scene:
         self.vertex = cat(vertex, (), np.int64)
         self.clipped = cat(clipped, (2,), bool)
         self.params = cat(params, (2,), np.float64)
+        # each segment end's vertex (-1 where clipping moved it), and which dots are
+        # at no such end (only those need testing as items of their own in float64)
+        ev = [np.where(d.segment_clipped, -1, m.edges.take(d.segment_edges, axis=0))
+              for m, d in zip(models, drawings, strict=True)]
+        self.end_vertex = cat(ev, (2,), np.int64)
+        self.n_vertex = max((len(m.vertices) for m in models), default=0) + 1
+        ends_key = np.unique(self.model[:self.n_seg, None] * self.n_vertex + self.end_vertex)
+        self.dot_key = self.model[self.n_seg:] * self.n_vertex + self.vertex[self.n_seg:]
+        self.lonely = ~np.isin(self.dot_key, ends_key)
         self._triangles()
 
     def _triangles(self) -> None:
@@ -288,9 +297,12 @@ def _incidence(m: Model, table: FaceTable, e0: int, f0: int, n_faces: int) -> np
 
 # -- the pairs -----------------------------------------------------------------------
 def _pair_chunks(s: Scene, exact: bool):
-    """(pairs total, generator of (items, triangles) chunks): the pairs whose
-    picture-space bounds share a cell and which could hide (the triangle not all
-    beyond the item, not its own face)."""
+    """(pairs total, generator of (items, triangles, pairs looked at) chunks): the
+    pairs whose picture-space bounds share a cell and which could hide (the triangle
+    not wholly beyond the item).  In float64 only the segments and the lonely dots
+    are items."""
+    used = (np.arange(len(s.ends)) if exact else
+            np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely)]))
     view, scale = s.view, s.scale
     c = s.corners
     near = float(np.ldexp(view.near, s.k)) * (1 - 1e-12)
@@ -304,6 +316,8 @@ def _pair_chunks(s: Scene, exact: bool):
     idx = np.flatnonzero(keep)
     front = zmin[idx] >= near
     boxes = np.zeros((len(idx), 4))
+    pad_tri = np.zeros(len(idx))
+    pts = np.full((len(idx), 3, 2), np.nan)
     with np.errstate(all="ignore"):
         for sel, fn in ((front, lambda q: _front_bounds(q)),
                         (~front, lambda q: _crossing_bounds(q, near))):
@@ -318,33 +332,43 @@ def _pair_chunks(s: Scene, exact: bool):
                                scale * (ylo - view.ymin) / h - pad,
                                scale * (yhi - view.ymin) / h + pad], axis=1)
                 boxes[sel] = bx
+                pad_tri[sel] = pad
+                if sel is front:
+                    q = c[idx[sel]]
+                    xp, yp = q[:, :, 0] / q[:, :, 2], q[:, :, 1] / q[:, :, 2]
+                    pts[sel] = np.stack([scale * (1 - (xp - view.xmin) / w),
+                                         scale * (yp - view.ymin) / h], axis=2)
         boxes = np.nan_to_num(boxes, nan=0.0, posinf=2 * scale, neginf=-scale)
+        # corners far off the picture: the box (clamped) does instead
+        pts[~(np.abs(pts) < 1e6 * scale).all(axis=(1, 2))] = np.nan
     # only what overlaps the picture square can hide what is drawn in it
     onscreen = ((boxes[:, 1] >= 0) & (boxes[:, 0] <= scale) & (boxes[:, 3] >= 0)
                 & (boxes[:, 2] <= scale))
     idx, boxes = idx[onscreen], np.clip(boxes[onscreen], 0.0, scale)
     pad_items = 1e-9 * scale * (1e3 if exact else 1)
-    g = visgrid.grid_size(boxes, len(s.ends), scale)
-    items = visgrid.ItemCells(s.ends, g, scale, pad_items)
-    cells = visgrid.TriangleCells(boxes, g, scale)
-    per_entry = visgrid.count_pairs(items, cells)
-    total = int(per_entry.sum())
-    # the item's farthest point: a triangle wholly beyond it cannot hide it
-    az = np.ldexp(np.maximum(s.A[:, 2], s.B[:, 2]), s.k)
-    tz = zmin[idx] - slack[idx]
-    lo_x, hi_x = np.minimum(s.ends[:, 0, 0], s.ends[:, 1, 0]), np.maximum(s.ends[:, 0, 0],
-                                                                         s.ends[:, 1, 0])
-    lo_y, hi_y = np.minimum(s.ends[:, 0, 1], s.ends[:, 1, 1]), np.maximum(s.ends[:, 0, 1],
-                                                                         s.ends[:, 1, 1])
+    g = visgrid.grid_size(boxes, len(used), scale)
+    items = visgrid.ItemCells(s.ends[used], g, scale, pad_items)
+    cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen])
+    found = visgrid.count_pairs(items, cells)
+    total = int(found[1].sum())
+    # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
+    # wholly beyond the item's farthest point cannot hide it)
+    e = s.ends[used]
+    ibox = np.stack([np.minimum(e[:, 0, 0], e[:, 1, 0]) - pad_items,
+                     np.maximum(e[:, 0, 0], e[:, 1, 0]) + pad_items,
+                     np.minimum(e[:, 0, 1], e[:, 1, 1]) - pad_items,
+                     np.maximum(e[:, 0, 1], e[:, 1, 1]) + pad_items,
+                     np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+                     * (1 + 1e-9 if exact else 1 + 8 * _U)], axis=1)
+    tbox = np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]], axis=1)
 
     def chunks():
-        for it, t, looked in visgrid.pairs(items, cells, per_entry):
-            ok = tz[t] < az[it] * (1 + 1e-9 if exact else 1 + 8 * _U)
-            ok &= (boxes[t, 0] <= hi_x[it] + pad_items) & (boxes[t, 1] >= lo_x[it] - pad_items)
-            ok &= (boxes[t, 2] <= hi_y[it] + pad_items) & (boxes[t, 3] >= lo_y[it] - pad_items)
-            it, t = it[ok], idx[t[ok]]
-            mine = s.own(it, t)
-            yield it[~mine], t[~mine], looked
+        for it, t, looked in visgrid.pairs(items, cells, found):
+            ib, tb = ibox[it], tbox[t]
+            ok = tb[:, 4] < ib[:, 4]
+            ok &= (tb[:, 0] <= ib[:, 1]) & (tb[:, 1] >= ib[:, 0])
+            ok &= (tb[:, 2] <= ib[:, 3]) & (tb[:, 3] >= ib[:, 2])
+            yield used[it[ok]], idx[t[ok]], looked
     return total, chunks()
 
 
@@ -392,44 +416,90 @@ def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _float_intervals(s: Scene, chunked, tick):
     """(item, lo, hi, triangle) of every nonempty interval of s that a triangle
-    hides, in float64."""
+    hides, in float64 (pairs that never hide, own(), dropped)."""
     total, chunks = chunked
     near = float(np.ldexp(s.view.near, s.k))
     tri = _Triangles(s.corners, near)
-    A, B = np.ldexp(s.A, s.k), np.ldexp(s.B, s.k)
+    # per triangle in one row (one gather per pair): C0 C1 C2 N W, |D|, its bound,
+    # whether it crosses the near plane, and which sides are inner diagonals
+    td = np.concatenate([*tri.C, tri.N, tri.W, tri.D[:, None], tri.ED[:, None],
+                         tri.crossing[:, None], s.tri_inner], axis=1)
+    ab = np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k)
     out = [[], [], [], []]
+    ends = [[], []]
     done = 0
     for it, t, looked in chunks:
         live = tri.live[t]
         it, t = it[live], t[live]
-        a, b = A[it], B[it]
+        q, p = ab[it], td[t]
+        a, b = q[:, :3], q[:, 3:]
         lo, hi = np.zeros(len(it)), np.ones(len(it))
         alive = np.ones(len(it), bool)
-        inner = s.tri_inner[t]
-        for k, c in enumerate(tri.C):
-            cs = c[t]
-            lo, hi = _cut(_dot(a, cs), _dot(b, cs), lo, hi, alive, inner[:, k])
+        for k in range(3):
+            cs = p[:, 3 * k:3 * k + 3]
+            lo, hi, _, _ = _cut(_dot(a, cs), _dot(b, cs), lo, hi, alive, p[:, 18 + k] > 0)
         alive &= lo < hi
         rows = np.flatnonzero(alive)
-        it, t, a, b, lo, hi = it[rows], t[rows], a[rows], b[rows], lo[rows], hi[rows]
+        it, t, a, b, p, lo, hi = it[rows], t[rows], a[rows], b[rows], p[rows], lo[rows], hi[rows]
         alive = np.ones(len(it), bool)
-        n, w, d, ed = tri.N[t], tri.W[t], tri.D[t], tri.ED[t]
+        n, w, d, ed = p[:, 9:12], p[:, 12:15], p[:, 15], p[:, 16]
         na, nb = _dot(a, n), _dot(b, n)
         ga = na - d - (8 * _U * _dot(np.abs(a), w) + ed)
         gb = nb - d - (8 * _U * _dot(np.abs(b), w) + ed)
-        lo, hi = _cut(ga, gb, lo, hi, alive)
-        cross = tri.crossing[t]
+        lo, hi, _, _ = _cut(ga, gb, lo, hi, alive)
+        cross = p[:, 17] > 0
         if cross.any():
             ha = np.where(cross, d * a[:, 2] - near * na, 1.0)
             hb = np.where(cross, d * b[:, 2] - near * nb, 1.0)
-            lo, hi = _cut(ha, hb, lo, hi, alive, closed=True)
+            lo, hi, _, _ = _cut(ha, hb, lo, hi, alive, closed=True)
         alive &= lo < hi
+        rows = np.flatnonzero(alive)
+        it, t, lo, hi = it[rows], t[rows], lo[rows], hi[rows]
+        mine = s.own(it, t)
+        it, t, lo, hi = it[~mine], t[~mine], lo[~mine], hi[~mine]
+        # a segment end strictly inside what the triangle hides is a hidden vertex
+        # (the hidden set is open: then the interval reaches the end)
+        for k, at in enumerate((lo == 0, hi == 1)):
+            seg = at & (it < s.n_seg)
+            rows = np.flatnonzero(seg)
+            if len(rows):
+                q = np.ldexp(s.A[it[rows]] if k == 0 else s.B[it[rows]], s.k)
+                strict = _strictly_inside(q, td[t[rows]], near)
+                rows = rows[strict & (s.end_vertex[it[rows], k] >= 0)]
+                ends[0].append(s.model[it[rows]] * s.n_vertex + s.end_vertex[it[rows], k])
+                ends[1].append(t[rows])
         for lst, arr in zip(out, (it, lo, hi, t), strict=True):
-            lst.append(arr[alive])
+            lst.append(arr)
         done += looked
         if tick is not None:
             tick(done, total)
-    return [np.concatenate(x) if x else np.zeros(0) for x in out]
+    out = [np.concatenate(x) if x else np.zeros(0) for x in out]
+    item, lo, hi, t = out
+    # the hidden vertices at segment ends join the lonely dots as dot items
+    key = np.concatenate(ends[0]) if ends[0] else np.zeros(0, np.int64)
+    tt = np.concatenate(ends[1]) if ends[1] else np.zeros(0, np.int64)
+    order = np.argsort(s.dot_key, kind="stable")
+    pos = np.searchsorted(s.dot_key[order], key)
+    pos = np.minimum(pos, max(len(order) - 1, 0))
+    hit = (s.dot_key[order][pos] == key) if len(order) else np.zeros(0, bool)
+    d_item = s.n_seg + order[pos[hit]]
+    return [np.concatenate([item.astype(np.int64), d_item]), np.concatenate([lo, np.zeros(len(d_item))]),
+            np.concatenate([hi, np.ones(len(d_item))]),
+            np.concatenate([t.astype(np.int64), tt[hit]])]
+
+
+def _strictly_inside(q: np.ndarray, p: np.ndarray, near: float) -> np.ndarray:
+    """(k,) bool: the points q (k, 3, scaled) are hidden by the triangles of rows p
+    (the packed table of _float_intervals): every function strictly positive (>= 0
+    across an inner diagonal, and for the near plane)."""
+    ok = np.ones(len(q), bool)
+    for k in range(3):
+        e = _dot(q, p[:, 3 * k:3 * k + 3])
+        ok &= np.where(p[:, 18 + k] > 0, e >= 0, e > 0)
+    na = _dot(q, p[:, 9:12])
+    ok &= na - p[:, 15] - (8 * _U * _dot(np.abs(q), p[:, 12:15]) + p[:, 16]) > 0
+    ok &= (p[:, 17] == 0) | (p[:, 15] * q[:, 2] - near * na >= 0)
+    return ok
 
 
 def _cut(fa, fb, lo, hi, alive, closed=False):
@@ -442,12 +512,13 @@ def _cut(fa, fb, lo, hi, alive, closed=False):
     alive &= pa | pb
     with np.errstate(invalid="ignore", divide="ignore"):
         r = fa / np.where(rise | fall, fa - fb, 1.0)
-    return np.maximum(lo, np.where(rise, r, 0.0)), np.minimum(hi, np.where(fall, r, 1.0))
+    return (np.maximum(lo, np.where(rise, r, 0.0)), np.minimum(hi, np.where(fall, r, 1.0)),
+            pa, pb)
 
 
 def _runs(item, lo, hi, tri, tol):
     """Join each item's intervals into runs: (item, lo, hi, the triangle hiding the
-    longest part) per run, sorted by item then lo; intervals closer than tol join."""
+    run's start) per run, sorted by item then lo; intervals closer than tol join."""
     if not len(item):
         z = np.zeros(0)
         return item.astype(np.int64), z, z, item.astype(np.int64)
@@ -464,13 +535,7 @@ def _runs(item, lo, hi, tri, tol):
     start[1:] = (item[1:] != item[:-1]) | (
         lo[1:] > (prev[1:] - (item[1:] << 41)) * 2.0 ** -40 + tol)
     first = np.flatnonzero(start)
-    r_hi = np.maximum.reduceat(hi, first)
-    run = np.cumsum(start) - 1
-    # the triangle hiding the longest interval of each run
-    best = np.lexsort((-(hi - lo), run))
-    head = np.ones(len(best), bool)
-    head[1:] = run[best][1:] != run[best][:-1]
-    return item[first], lo[first], r_hi, tri[best[head]]
+    return item[first], lo[first], np.maximum.reduceat(hi, first), tri[first]
 
 
 def _assemble(s: Scene, covered) -> VisibleLines:
