@@ -36,9 +36,19 @@ def _frac(row):
 class _Tri:
     """One triangle's sigma-signed side vectors, normal and |D|; sigma 0: edge-on."""
 
-    def __init__(self, corners, inner):
-        self.inner = inner
+    def __init__(self, corners, opposite):
         v0, v1, v2 = (_frac(c) for c in corners)
+        vs = (v0, v1, v2)
+        # a side is crossed (counts as inside) when the other triangle sharing it
+        # lies strictly on the other side of the plane through the eye and the side
+        self.inner = []
+        for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
+            if opposite[k] is None:
+                self.inner.append(False)
+                continue
+            c = _cross(vs[i], vs[j])
+            mine, other = _dot(c, vs[k]), _dot(c, _frac(opposite[k]))
+            self.inner.append(mine * other < 0)
         n = _cross(_sub(v1, v0), _sub(v2, v0))
         d = _dot(n, v0)
         self.sigma = (d > 0) - (d < 0)
@@ -93,6 +103,7 @@ def exact_visible_lines(s, chunked, tick):
             ts.append(None)
     tris: dict[int, _Tri] = {}
     corners = [[np.ldexp(c, -s.k).tolist() for c in tri] for tri in s.corners]
+    verts = np.ldexp(s.all_vertices, -s.k).tolist()
     found: dict[int, list] = {}
     total, chunks = chunked
     done = 0
@@ -102,7 +113,7 @@ def exact_visible_lines(s, chunked, tick):
         for i, t in zip(it.tolist(), tr.tolist(), strict=True):
             tri = tris.get(t)
             if tri is None:
-                tri = tris[t] = _Tri(corners[t], s.tri_inner[t].tolist())
+                tri = tris[t] = _Tri(corners[t], [None if o < 0 else verts[o] for o in s.tri_opp[t].tolist()])
             a, b = ends3[i]
             r = _interval(a, b, tri, near)
             if r is not None:

@@ -213,13 +213,21 @@ class Scene:
             tm.append(np.full(len(tris), i, np.int64))
             tf.append(face_of)
             tv.append(tris)
-            tc.append(_diagonals(m, table, tris, face_of))
+            tc.append(_neighbours(m, tris))
             inc.append(_incidence(m, table, self.edge_offset[i], self.face_offset[i],
                                   self.n_faces))
         self.corners = _cat(corners, (3, 3), np.float64)
         self.tri_model, self.tri_face = _cat(tm, (), np.int64), _cat(tf, (), np.int64)
         self.tri_vertices = _cat(tv, (3,), np.int64)
-        self.tri_inner = _cat(tc, (3,), bool)
+        # per side: the opposite corner of the one other triangle sharing it (-1 if
+        # none, or several), as an index into the scene's stacked vertices
+        opp = _cat(tc, (3,), np.int64)
+        self.vertex_offset = np.cumsum([0] + [len(m.vertices) for m in self.models])
+        base = self.vertex_offset[self.tri_model][:, None]
+        self.tri_opp = np.where(opp >= 0, opp + base, -1)
+        self.all_vertices = np.ldexp(_cat([m.vertices for m in self.models], (3,), np.float64),
+                                     self.k)
+        self.tri_inner = _crossed_sides(self.corners, self.tri_opp, self.all_vertices)
         self.incidence = np.sort(_cat(inc, (), np.int64))
 
     def edge_gid(self, items: np.ndarray) -> np.ndarray:
@@ -247,34 +255,45 @@ def _cat(parts, tail, dtype) -> np.ndarray:
     return np.concatenate(parts) if parts else np.zeros((0,) + tail, dtype)
 
 
-def _diagonals(m: Model, table: FaceTable, tris: np.ndarray, face_of: np.ndarray) -> np.ndarray:
-    """(t, 3) bool: whether each triangle's side opposite corner k (sides 1-2, 2-0,
-    0-1) is a diagonal inside its face rather than a side of the polygon: a point
-    seen exactly through it is inside the face, not on its outline."""
-    out = np.zeros((len(tris), 3), bool)
-    if (table.counts == 3).all():
-        return out
+def _neighbours(m: Model, tris: np.ndarray) -> np.ndarray:
+    """(t, 3) int64: for each triangle's side opposite corner k (sides 1-2, 2-0,
+    0-1), the corner opposite it in the one other triangle of the model that has
+    that side; -1 where no other triangle, or more than one, has it."""
     n = len(m.vertices)
-    flat, starts, counts = table.flat, table.starts, table.counts
-    nxt = np.arange(1, len(flat) + 1, dtype=np.int64)
-    nxt[starts + counts - 1] = starts
-    a, b = flat, flat.take(nxt)
-    face = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
-    key = face * n + np.minimum(a, b)
-    other = np.maximum(a, b)
-    order = np.lexsort((other, key))
-    key, other = key[order], other[order]
+    t = len(tris)
+    sides = [(1, 2), (2, 0), (0, 1)]
+    key = np.concatenate([np.minimum(tris[:, i], tris[:, j]) * n + np.maximum(tris[:, i], tris[:, j])
+                          for i, j in sides])
+    opp = np.concatenate([tris[:, k] for k in range(3)])
+    order = np.argsort(key, kind="stable")
+    ks = key[order]
+    out = np.full(3 * t, -1, np.int64)
+    if len(ks) > 1:
+        same = ks[1:] == ks[:-1]
+        # runs of exactly two: a pair i, i + 1 not joined to i - 1 or i + 2
+        before = np.concatenate([[False], same[:-1]])
+        after = np.concatenate([same[1:], [False]])
+        pair = np.flatnonzero(same & ~before & ~after)
+        a, b = order[pair], order[pair + 1]
+        out[a], out[b] = opp[b], opp[a]
+    return out.reshape(3, t).T.copy()
+
+
+def _crossed_sides(corners: np.ndarray, opp: np.ndarray, verts: np.ndarray) -> np.ndarray:
+    """(T, 3) bool: the sides where the line of sight crosses the surface rather than
+    grazes it: shared with one other triangle whose opposite corner lies strictly on
+    the other side of the plane through the eye and the side.  A point seen exactly
+    through such a side is inside (a closed mesh has no cracks); through any other
+    side, it is on the outline, and visible."""
+    out = np.zeros(opp.shape, bool)
     for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
-        p, q = tris[:, i], tris[:, j]
-        tk = face_of * n + np.minimum(p, q)
-        th = np.maximum(p, q)
-        lo = np.searchsorted(key, tk, "left")
-        hi = np.searchsorted(key, tk, "right")
-        side = np.zeros(len(tris), bool)
-        for step in range(int((hi - lo).max()) if len(tris) else 0):
-            at = np.minimum(lo + step, len(key) - 1)
-            side |= (lo + step < hi) & (other[at] == th)
-        out[:, k] = ~side
+        rows = np.flatnonzero(opp[:, k] >= 0)
+        if not len(rows):
+            continue
+        c = np.cross(corners[rows, i], corners[rows, j])
+        mine = _dot(c, corners[rows, k])
+        other = _dot(c, verts[opp[rows, k]])
+        out[rows, k] = ((mine > 0) & (other < 0)) | ((mine < 0) & (other > 0))
     return out
 
 
