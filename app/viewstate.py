@@ -353,22 +353,35 @@ def squares_to_json(sq) -> dict:
             "model": sq.model.tolist()}
 
 
-def drawing_to_json(model_names, view: dc.View, d: dc.Drawing, squares=None) -> dict:
+def drawing_to_json(model_names, view: dc.View, d: dc.Drawing, squares=None,
+                    hidden: dc.Drawing | None = None) -> dict:
     """The --export-json document (plain floats, so json writes them round-trip).
     model_names : the scene's models' names, in order (one str for a lone model);
-    squares : a dc.Squares, written as "squares" (squares_to_json), or None."""
+    squares : a dc.Squares, written as "squares" (squares_to_json), or None;
+    hidden : with hidden lines dashed or removed, the hidden pieces' Drawing
+    (d then holds the visible ones): written as "hidden", and every segment entry
+    then also has "params", its two ends along its edge."""
     names = [model_names] if isinstance(model_names, str) else list(model_names)
     dots = zip(d.dot_vertices.tolist(), d.dots.tolist(), d.dot_sources.tolist(),
                d.dot_depths.tolist(), strict=True)
-    segs = zip(d.segment_edges.tolist(), d.segments.tolist(), d.segment_clipped.tolist(),
-               d.segment_sources.tolist(), d.segment_depths.tolist(), strict=True)
+    pieces = hidden is not None
     return {
         "models": names,
         "view": view.as_dict(),
         "dots": [{"vertex": int(i), "model": int(k), "mm": [float(x), float(y)],
                   "depth": float(dep)}
                  for i, (x, y), k, dep in dots],
-        "segments": [{"edge": int(j), "model": int(k), "mm": [[float(a), float(b)] for a, b in s],
-                      "clipped": [bool(c0), bool(c1)], "depths": [float(d0), float(d1)]}
-                     for j, s, (c0, c1), k, (d0, d1) in segs],
-    } | ({} if squares is None else {"squares": squares_to_json(squares)})
+        "segments": _segments_json(d, pieces),
+    } | ({} if squares is None else {"squares": squares_to_json(squares)}) \
+        | ({"hidden": _segments_json(hidden, True)} if pieces else {})
+
+
+def _segments_json(d: dc.Drawing, with_params: bool) -> list:
+    segs = zip(d.segment_edges.tolist(), d.segments.tolist(), d.segment_clipped.tolist(),
+               d.segment_sources.tolist(), d.segment_depths.tolist(),
+               d.segment_params.tolist() if with_params else [None] * len(d.segments),
+               strict=True)
+    return [{"edge": int(j), "model": int(k), "mm": [[float(a), float(b)] for a, b in s],
+             "clipped": [bool(c0), bool(c1)], "depths": [float(d0), float(d1)]}
+            | ({"params": [float(p[0]), float(p[1])]} if with_params else {})
+            for j, s, (c0, c1), k, (d0, d1), p in segs]

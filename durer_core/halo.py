@@ -59,7 +59,8 @@ class Halo:
             # segments of one depth and one hash keep the Drawing's order)
             order = np.lexsort((_hash(np.concatenate([lo, hi], axis=1)), key))
         self.order = order
-        self._cot, self._reach = _neighbours(seg, drawing.segment_clipped)
+        # an end that clipping moved or hidden-line removal cut shares nothing
+        self._cot, self._reach = _neighbours(seg, drawing.segment_clipped | drawing.segment_cut)
         self.cot = self._cot.max(axis=2).astype(np.float64)
         d = seg[:, 1] - seg[:, 0]
         self._length = np.hypot(d[:, 0], d[:, 1])
@@ -103,7 +104,8 @@ def _neighbours(seg: np.ndarray, clipped: np.ndarray, k: int = NEIGHBOURS):
     """For each segment end, up to 2k other segments leaving the same picture point,
     the k nearest in direction on either side: (cot, reach), each (M, 2, 2k) float32,
     cot the cotangent of the angle to that neighbour (-inf where there is none) and
-    reach that neighbour's length.  Ends that clipping moved share nothing."""
+    reach that neighbour's length.  Ends in `clipped` (moved by clipping, or cut
+    where a piece of an edge goes behind a face) share nothing."""
     m = len(seg)
     # float32: 2 x 2k numbers per segment end (64 MB at 1e6 segments, not 128); a
     # pull-back off by 1e-7 of itself is far below a pixel
