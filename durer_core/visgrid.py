@@ -163,8 +163,8 @@ def pairs(items: ItemCells, tris: TriangleCells, found):
         hi = max(lo + 1, int(np.searchsorted(ends, base + CHUNK, side="right")))
         entry, pos = _expand(per_entry[lo:hi])
         entry += lo
-        e = items.pack[entry]
-        r = tris.pack[start[entry] + pos]
+        e = items.pack.take(entry, axis=0)
+        r = tris.pack.take(start.take(entry) + pos, axis=0)
         keep = e[:, 1] == np.maximum(e[:, 2], r[:, 1])
         keep &= np.maximum(e[:, 4], r[:, 3]) > np.minimum(e[:, 5], r[:, 4])
         yield e[keep, 0].astype(np.int64), r[keep, 0].astype(np.int64), int(ends[hi - 1]) - base

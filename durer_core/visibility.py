@@ -383,11 +383,11 @@ def _pair_chunks(s: Scene, exact: bool):
 
     def chunks():
         for it, t, looked in visgrid.pairs(items, cells, found):
-            ib, tb = ibox[it], tbox[t]
+            ib, tb = ibox.take(it, axis=0), tbox.take(t, axis=0)
             ok = tb[:, 4] < ib[:, 4]
             ok &= (tb[:, 0] <= ib[:, 1]) & (tb[:, 1] >= ib[:, 0])
             ok &= (tb[:, 2] <= ib[:, 3]) & (tb[:, 3] >= ib[:, 2])
-            yield used[it[ok]], idx[t[ok]], looked
+            yield used.take(it[ok]), idx.take(t[ok]), looked
     return total, chunks()
 
 
@@ -443,30 +443,35 @@ def _float_intervals(s: Scene, chunked, tick):
     # whether it crosses the near plane, and which sides are inner diagonals
     td = np.concatenate([*tri.C, tri.N, tri.W, tri.D[:, None], tri.ED[:, None],
                          tri.crossing[:, None], s.tri_inner], axis=1)
+    # the sides first (for every pair), the rest for the few that pass them
+    tc = np.ascontiguousarray(np.concatenate([*tri.C, s.tri_inner], axis=1))
+    tg = np.ascontiguousarray(td[:, 9:18])
     ab = np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k)
     out = [[], [], [], []]
     ends = [[], []]
     done = 0
     for it, t, looked in chunks:
-        live = tri.live[t]
+        live = tri.live.take(t)
         it, t = it[live], t[live]
-        q, p = ab[it], td[t]
+        q, c = ab.take(it, axis=0), tc.take(t, axis=0)
         a, b = q[:, :3], q[:, 3:]
         lo, hi = np.zeros(len(it)), np.ones(len(it))
         alive = np.ones(len(it), bool)
         for k in range(3):
-            cs = p[:, 3 * k:3 * k + 3]
-            lo, hi, _, _ = _cut(_dot(a, cs), _dot(b, cs), lo, hi, alive, p[:, 18 + k] > 0)
+            cs = c[:, 3 * k:3 * k + 3]
+            lo, hi, _, _ = _cut(_dot(a, cs), _dot(b, cs), lo, hi, alive, c[:, 9 + k] > 0)
         alive &= lo < hi
         rows = np.flatnonzero(alive)
-        it, t, a, b, p, lo, hi = it[rows], t[rows], a[rows], b[rows], p[rows], lo[rows], hi[rows]
+        it, t, lo, hi = it.take(rows), t.take(rows), lo.take(rows), hi.take(rows)
+        a, b = a.take(rows, axis=0), b.take(rows, axis=0)
+        p = tg.take(t, axis=0)
         alive = np.ones(len(it), bool)
-        n, w, d, ed = p[:, 9:12], p[:, 12:15], p[:, 15], p[:, 16]
+        n, w, d, ed = p[:, 0:3], p[:, 3:6], p[:, 6], p[:, 7]
         na, nb = _dot(a, n), _dot(b, n)
         ga = na - d - (8 * _U * _dot(np.abs(a), w) + ed)
         gb = nb - d - (8 * _U * _dot(np.abs(b), w) + ed)
         lo, hi, _, _ = _cut(ga, gb, lo, hi, alive)
-        cross = p[:, 17] > 0
+        cross = p[:, 8] > 0
         if cross.any():
             ha = np.where(cross, d * a[:, 2] - near * na, 1.0)
             hb = np.where(cross, d * b[:, 2] - near * nb, 1.0)
@@ -483,7 +488,7 @@ def _float_intervals(s: Scene, chunked, tick):
             rows = np.flatnonzero(seg)
             if len(rows):
                 q = np.ldexp(s.A[it[rows]] if k == 0 else s.B[it[rows]], s.k)
-                strict = _strictly_inside(q, td[t[rows]], near)
+                strict = _strictly_inside(q, td.take(t[rows], axis=0), near)
                 rows = rows[strict & (s.end_vertex[it[rows], k] >= 0)]
                 ends[0].append(s.model[it[rows]] * s.n_vertex + s.end_vertex[it[rows], k])
                 ends[1].append(t[rows])
