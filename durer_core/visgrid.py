@@ -123,7 +123,8 @@ class TriangleCells:
     box, boxes (T, 4)), sorted by cell: keys, and pack (entries, 5) int32: the
     triangle, its column's rows (r0, r1) and its previous column's (pr0, pr1)."""
 
-    def __init__(self, boxes: np.ndarray, pts: np.ndarray, g: int, scale: float, pad: float):
+    def __init__(self, boxes: np.ndarray, pts: np.ndarray, g: int, scale: float, pad: float,
+                 depth: np.ndarray | None = None):
         cell = scale / g
         c0, c1 = _cells(boxes[:, 0], boxes[:, 1], cell, g)
         known = np.isfinite(pts).all(axis=(1, 2))
@@ -134,20 +135,29 @@ class TriangleCells:
         y4 = np.concatenate([y, np.where(known, y[:, 0], boxes[:, 3])[:, None]], axis=1)
         tri, key, row, r0, r1, pr0, pr1 = _entries(*_column_spans(x4, y4, c0, c1, cell, g,
                                                                   pad), g)
-        order = np.argsort(key, kind="stable")
+        # within a cell, nearest first: an item then meets only the triangles that
+        # reach nearer than its farthest point (depth (T,) in [0, 1), rounded down)
+        self.depth = np.zeros(len(boxes)) if depth is None else depth
+        comp = key + self.depth[tri]
+        order = np.argsort(comp, kind="stable")
         self.keys = key[order]
+        self.comp = comp[order]
         self.pack = np.stack([tri, r0, r1, pr0, pr1], axis=1).astype(np.int32)[order]
 
-    def find(self, keys: np.ndarray):
-        """(start, count) of each cell key's run of entries."""
+    def find(self, keys: np.ndarray, depth: np.ndarray | None = None):
+        """(start, count) of each cell key's run of entries (those nearer than depth,
+        rounded up, if given)."""
         lo = np.searchsorted(self.keys, keys, "left")
-        return lo, np.searchsorted(self.keys, keys, "right") - lo
+        if depth is None:
+            return lo, np.searchsorted(self.keys, keys, "right") - lo
+        return lo, np.searchsorted(self.comp, keys + depth, "right") - lo
 
 
-def count_pairs(items: ItemCells, tris: TriangleCells):
+def count_pairs(items: ItemCells, tris: TriangleCells, depth: np.ndarray | None = None):
     """(start, count) (entries,) int64: the run of triangle entries in each item
-    entry's cell (before dedup)."""
-    return tris.find(items.key)
+    entry's cell (before dedup) nearer than the item's depth (items, in [0, 1),
+    rounded up), if given."""
+    return tris.find(items.key, None if depth is None else depth[items.pack[:, 0]])
 
 
 def pairs(items: ItemCells, tris: TriangleCells, found):

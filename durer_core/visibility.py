@@ -228,6 +228,9 @@ class Scene:
         self.all_vertices = np.ldexp(_cat([m.vertices for m in self.models], (3,), np.float64),
                                      self.k)
         self.tri_inner = _crossed_sides(self.corners, self.tri_opp, self.all_vertices)
+        near = float(np.ldexp(self.view.near, self.k))
+        self.tri_redundant = _redundant(self.corners, self.tri_model, self.tri_vertices,
+                                        self.vertex_offset, near)
         self.incidence = np.sort(_cat(inc, (), np.int64))
 
     def edge_gid(self, items: np.ndarray) -> np.ndarray:
@@ -277,6 +280,65 @@ def _neighbours(m: Model, tris: np.ndarray) -> np.ndarray:
         a, b = order[pair], order[pair + 1]
         out[a], out[b] = opp[b], opp[a]
     return out.reshape(3, t).T.copy()
+
+
+def _redundant(corners, tri_model, tri_vertices, offset, near) -> np.ndarray:
+    """(T,) bool: the back faces that can hide nothing a front face does not, so
+    need not be tested: those of a closed surface wound one way throughout (every
+    side met once in each direction), in front of the near plane all of it (so the
+    eye is outside it and nothing cuts it open).  Along a line of sight from outside,
+    the surface is entered through a front face before it is left through a back one.
+    Each connected part is judged alone, its outside told by its signed volume."""
+    out = np.zeros(len(corners), bool)
+    if not len(corners):
+        return out
+    v = tri_vertices + offset[tri_model][:, None]          # scene-wide vertex numbers
+    n = int(offset[-1])
+    a = v.reshape(-1)
+    b = v[:, [1, 2, 0]].reshape(-1)
+    directed = a * n + b
+    order = np.argsort(directed)
+    sd = directed[order]
+    once = np.ones(len(sd), bool)
+    once[1:] &= sd[1:] != sd[:-1]
+    once[:-1] &= sd[:-1] != sd[1:]
+    ok_dir = np.zeros(len(sd), bool)
+    ok_dir[order] = once
+    rev = b * n + a
+    pos = np.minimum(np.searchsorted(sd, rev), len(sd) - 1)
+    paired = (sd[pos] == rev) & ok_dir & ok_dir[order[pos]]
+    comp = _components(a, b, n)
+    tri_comp = comp[v[:, 0]]
+    k = int(comp.max()) + 1
+    bad = np.bincount(comp[a[~paired]], minlength=k) > 0
+    c = corners
+    vol = np.einsum("ij,ij->i", c[:, 0], np.cross(c[:, 1], c[:, 2]))
+    total = np.bincount(tri_comp, weights=vol, minlength=k)
+    zmin = np.full(k, np.inf)
+    np.minimum.at(zmin, tri_comp, c[:, :, 2].min(axis=1))
+    good = ~bad & (zmin >= near) & (total != 0)
+    d = vol                                            # det(V0, V1, V2) = n . V0
+    outward = np.sign(total)[tri_comp]
+    # front: the outward normal toward the eye, n . V0 < 0 (outward sign applied)
+    return good[tri_comp] & (d * outward > 0)
+
+
+def _components(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
+    """(n,) int64: a label per vertex, equal for vertices joined by the sides a-b
+    (hooking the larger root under the smaller, and pointer jumping)."""
+    parent = np.arange(n, dtype=np.int64)
+    while True:
+        pa, pb = parent[a], parent[b]
+        diff = pa != pb
+        if not diff.any():
+            return parent
+        lo, hi = np.minimum(pa[diff], pb[diff]), np.maximum(pa[diff], pb[diff])
+        parent[hi] = lo
+        while True:
+            nxt = parent[parent]
+            if np.array_equal(nxt, parent):
+                break
+            parent = nxt
 
 
 def _crossed_sides(corners: np.ndarray, opp: np.ndarray, verts: np.ndarray) -> np.ndarray:
@@ -332,6 +394,8 @@ def _pair_chunks(s: Scene, exact: bool):
     keep = zmax + slack >= near
     if far is not None:
         keep &= zmin - slack <= far
+    if not exact:                    # (the exact oracle tests every face, literally)
+        keep &= ~s.tri_redundant
     idx = np.flatnonzero(keep)
     front = zmin[idx] >= near
     boxes = np.zeros((len(idx), 4))
@@ -367,8 +431,20 @@ def _pair_chunks(s: Scene, exact: bool):
     pad_items = 1e-9 * scale * (1e3 if exact else 1)
     g = visgrid.grid_size(boxes, len(used), scale)
     items = visgrid.ItemCells(s.ends[used], g, scale, pad_items)
-    cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen])
-    found = visgrid.count_pairs(items, cells)
+    # depths as fractions below 1/2 of the scene's range, triangles' nearest rounded
+    # down and items' farthest rounded up, so that a cell's triangles sort nearest
+    # first and each item meets only those that reach nearer than it (conservative)
+    tz = zmin[idx] - slack[idx]
+    iz = np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+    lo_z = min(float(tz.min(initial=0.0)), float(iz.min(initial=0.0)))
+    hi_z = max(float(tz.max(initial=1.0)), float(iz.max(initial=1.0)))
+    span = (hi_z - lo_z) or 1.0
+    q = 2.0 ** 26
+    tq = np.clip(np.floor((tz - lo_z) / span * q) - 1, 0, q) / (2 * q + 4)
+    iq = np.clip(np.ceil((iz - lo_z) / span * q) + 1, 0, q) / (2 * q + 4)
+    cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
+                                  tq)
+    found = visgrid.count_pairs(items, cells, iq)
     total = int(found[1].sum())
     # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
     # wholly beyond the item's farthest point cannot hide it)
@@ -492,7 +568,9 @@ def _float_intervals(s: Scene, chunked, tick):
                 rows = rows[strict & (s.end_vertex[it[rows], k] >= 0)]
                 ends[0].append(s.model[it[rows]] * s.n_vertex + s.end_vertex[it[rows], k])
                 ends[1].append(t[rows])
-        for lst, arr in zip(out, (it, lo, hi, t), strict=True):
+        # joined at once: an item's pairs come mostly in one chunk, and a line behind
+        # a crowd of faces would otherwise keep one interval per face
+        for lst, arr in zip(out, _runs(it, lo, hi, t, TOL), strict=True):
             lst.append(arr)
         done += looked
         if tick is not None:

@@ -417,3 +417,20 @@ def test_an_empty_scene_and_one_out_of_view():
     behind = dc.cube().translated((0, 0, -10))
     vl = dc.visible_lines(behind, dc.View())
     assert len(vl.visible.segments) == len(vl.hidden.segments) == 0
+
+
+def test_a_closed_mesh_cut_open_by_the_near_plane_hides_with_its_back_faces():
+    # float64 skips the back faces of closed surfaces wholly beyond the near plane;
+    # one the near plane cuts open shows its inside, whose back faces hide the rest
+    m = dc.load_model(MODELS / "sphere.durer").rotated("yz", 0.3).rotated("xz", 0.25)
+    inside = dc.Model([[-0.05, -0.02, 3.3], [0.06, 0.03, 3.4]], [[0, 1]])
+    for near in (2.6, 2.95):
+        view = dc.View(near=near)
+        vf = dc.visible_lines([m, inside], view)
+        vx = dc.visible_lines([m, inside], view, precision="exact")
+        check_close([m, inside], vf, vx)
+    # at 2.95 the stick is seen through the hole, in front of the back wall
+    assert pieces(vx, 1, 0) == [(0.0, 1.0, False)]
+    # beyond the near plane entirely, the front hides the stick
+    whole = dc.visible_lines([m, inside], dc.View())
+    assert pieces(whole, 1, 0) == [(0.0, 1.0, True)]
