@@ -10,11 +10,14 @@ The rule.  A point P of an edge is hidden when the open segment from the eye (th
 origin) to P passes through the inside of a face's triangle (faces triangulated as
 render_squares does) at a point X with z >= near: strictly between the eye and P,
 and inside the view volume's depth range, as the squares count their hits.  A point
-exactly on a triangle's outline is not hidden by it (ties favour visibility), and a
-point in the triangle's plane is not either (X would be P itself), so a face never
-hides its own sides nor an edge that lies in its plane; a face never hides an edge
-that is one of its sides even when its triangles are not coplanar.  Edges of no
-face are hidden and hide nothing.
+exactly on a triangle's outline is not hidden by it (ties favour visibility),
+except on a side it shares with one other triangle of its model lying on the other
+side of the line of sight (a diagonal of a face, or the side between two faces the
+line crosses rather than grazes): there it is inside, so a closed mesh has no
+cracks.  A point in the triangle's plane is not hidden either (X would be P
+itself), so a face never hides its own sides nor an edge that lies in its plane; a
+face never hides an edge that is one of its sides even when its triangles are not
+coplanar.  Edges of no face are hidden and hide nothing.
 
 The arithmetic.  For the triangle V0 V1 V2, with sigma the sign of D = det(V0, V1, V2)
 (zero: seen edge-on, it hides nothing), P is hidden exactly when
@@ -38,12 +41,14 @@ closed mesh hides without pinholes.  The depth test g is made certain: the edge
 counts as behind the plane only where g exceeds a bound on its rounding (so an edge
 in a face's plane, whose g is 0 up to rounding, is never hidden by it).  Hidden
 intervals closer than TOL (in s) are joined, and pieces shorter than TOL are dropped.
-exact: the same functions in Fractions, no bound needed (visexact.py).
+The back faces of a closed surface wholly beyond the near plane are not tested: the
+eye is outside it, and a line of sight enters it through a front face before it
+leaves through a back one, so they hide nothing more.
+exact: the same functions in Fractions, every face tested (visexact.py).
 """
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -55,8 +60,8 @@ from .model import Model
 from .progress import report
 from .raycast import _crossing_bounds, _front_bounds
 from .render import PRECISIONS, render
-from .triangulate import FaceTable, triangulate
 from .view import View
+from .visscene import Scene, _dot
 
 _U = 2.0 ** -53
 #: Hidden intervals of one segment closer than this (a fraction of the clipped
@@ -135,245 +140,6 @@ def _ticker(progress):
         report(progress, first + (PROGRESS_TOTAL - first) * done // max(total, 1),
                PROGRESS_TOTAL)
     return tick
-
-
-class Scene:
-    """The scene's items (its drawn segments, then its dots) and its triangles, in
-    the eye's coordinates times 2**k (k: the largest coordinate to [0.5, 1), so that
-    no product of three coordinates overflows or underflows).
-
-    Items: ends (N, 2, 2) mm as render() drew them, A and B (N, 3) their clipped 3D
-    ends (unscaled; a dot's A = B = its vertex), model (N,), edge (N,) the model's
-    edge (-1 for a dot), vertex (N,) the dot's vertex (-1 for a segment), and, for
-    the segments, clipped (n_seg, 2) and params (n_seg, 2) from the render.
-    Triangles: corners (T, 3, 3) scaled, tri_model, tri_face (T,), tri_vertices
-    (T, 3).  incidence: sorted keys edge_gid * F + face_gid of every (edge, face)
-    whose face has that edge as a side."""
-
-    def __init__(self, models, drawings, view: View):
-        self.models, self.drawings, self.view = models, drawings, view
-        self.scale = float(view.scale)
-        big = max((m.max_abs for m in models), default=0.0)
-        self.k = -math.frexp(big)[1] if big > 0 else 0
-        ends, a, b, model, edge, vertex, clipped, params = [], [], [], [], [], [], [], []
-        for i, (m, d) in enumerate(zip(models, drawings, strict=True)):
-            e = m.edges.take(d.segment_edges, axis=0)
-            va, vb = m.vertices.take(e[:, 0], axis=0), m.vertices.take(e[:, 1], axis=0)
-            p = d.segment_params
-            c = d.segment_clipped
-            # each clipped end from its own vertex, as the depths are
-            aa = np.where(c[:, :1], va + p[:, :1] * (vb - va), va)
-            bb = np.where(c[:, 1:], vb + (1 - p[:, 1:]) * (va - vb), vb)
-            ends.append(d.segments)
-            a.append(aa)
-            b.append(bb)
-            model.append(np.full(len(e), i, np.int64))
-            edge.append(d.segment_edges)
-            vertex.append(np.full(len(e), -1, np.int64))
-            clipped.append(c)
-            params.append(p)
-        self.n_seg = sum(len(x) for x in edge)
-        for i, (m, d) in enumerate(zip(models, drawings, strict=True)):
-            v = m.vertices.take(d.dot_vertices, axis=0)
-            ends.append(np.repeat(d.dots[:, None, :], 2, axis=1))
-            a.append(v)
-            b.append(v)
-            model.append(np.full(len(v), i, np.int64))
-            edge.append(np.full(len(v), -1, np.int64))
-            vertex.append(d.dot_vertices)
-        cat = _cat
-        self.ends = cat(ends, (2, 2), np.float64)
-        self.A, self.B = cat(a, (3,), np.float64), cat(b, (3,), np.float64)
-        self.model, self.edge = cat(model, (), np.int64), cat(edge, (), np.int64)
-        self.vertex = cat(vertex, (), np.int64)
-        self.clipped = cat(clipped, (2,), bool)
-        self.params = cat(params, (2,), np.float64)
-        # each segment end's vertex (-1 where clipping moved it), and which dots are
-        # at no such end (only those need testing as items of their own in float64)
-        ev = [np.where(d.segment_clipped, -1, m.edges.take(d.segment_edges, axis=0))
-              for m, d in zip(models, drawings, strict=True)]
-        self.end_vertex = cat(ev, (2,), np.int64)
-        self.n_vertex = max((len(m.vertices) for m in models), default=0) + 1
-        ends_key = np.unique(self.model[:self.n_seg, None] * self.n_vertex + self.end_vertex)
-        self.dot_key = self.model[self.n_seg:] * self.n_vertex + self.vertex[self.n_seg:]
-        self.lonely = ~np.isin(self.dot_key, ends_key)
-        self._triangles()
-
-    def _triangles(self) -> None:
-        corners, tm, tf, tv, tc, inc = [], [], [], [], [], []
-        self.edge_offset = np.cumsum([0] + [len(m.edges) for m in self.models])
-        self.face_offset = np.cumsum([0] + [len(m.faces) for m in self.models])
-        self.n_faces = int(self.face_offset[-1])
-        for i, m in enumerate(self.models):
-            if not m.faces:
-                continue
-            table = FaceTable(m)
-            tris, face_of = triangulate(m, table)
-            corners.append(np.ldexp(m.vertices, self.k)[tris])
-            tm.append(np.full(len(tris), i, np.int64))
-            tf.append(face_of)
-            tv.append(tris)
-            tc.append(_neighbours(m, tris))
-            inc.append(_incidence(m, table, self.edge_offset[i], self.face_offset[i],
-                                  self.n_faces))
-        self.corners = _cat(corners, (3, 3), np.float64)
-        self.tri_model, self.tri_face = _cat(tm, (), np.int64), _cat(tf, (), np.int64)
-        self.tri_vertices = _cat(tv, (3,), np.int64)
-        # per side: the opposite corner of the one other triangle sharing it (-1 if
-        # none, or several), as an index into the scene's stacked vertices
-        opp = _cat(tc, (3,), np.int64)
-        self.vertex_offset = np.cumsum([0] + [len(m.vertices) for m in self.models])
-        base = self.vertex_offset[self.tri_model][:, None]
-        self.tri_opp = np.where(opp >= 0, opp + base, -1)
-        self.all_vertices = np.ldexp(_cat([m.vertices for m in self.models], (3,), np.float64),
-                                     self.k)
-        self.tri_inner = _crossed_sides(self.corners, self.tri_opp, self.all_vertices)
-        near = float(np.ldexp(self.view.near, self.k))
-        self.tri_redundant = _redundant(self.corners, self.tri_model, self.tri_vertices,
-                                        self.vertex_offset, near)
-        self.incidence = np.sort(_cat(inc, (), np.int64))
-
-    def edge_gid(self, items: np.ndarray) -> np.ndarray:
-        """(k,) the items' edges numbered over the scene (-1 for dots)."""
-        e = self.edge[items]
-        return np.where(e >= 0, self.edge_offset[self.model[items]] + e, -1)
-
-    def own(self, items: np.ndarray, tris: np.ndarray) -> np.ndarray:
-        """(k,) bool: the item is a side of the triangle's face, or a dot of one of
-        its corners: pairs that never hide."""
-        key = self.edge_gid(items) * max(self.n_faces, 1) + (
-            self.face_offset[self.tri_model[tris]] + self.tri_face[tris])
-        inc = self.incidence
-        pos = np.minimum(np.searchsorted(inc, key), max(len(inc) - 1, 0))
-        side = (inc[pos] == key) & (self.edge[items] >= 0) if len(inc) else \
-            np.zeros(len(items), bool)
-        same = self.model[items] == self.tri_model[tris]
-        v = self.vertex[items][:, None]
-        corner = same & (v >= 0)[:, 0] & (self.tri_vertices[tris] == v).any(axis=1)
-        return side | corner
-
-
-def _cat(parts, tail, dtype) -> np.ndarray:
-    parts = [np.asarray(p, dtype=dtype).reshape((-1,) + tail) for p in parts]
-    return np.concatenate(parts) if parts else np.zeros((0,) + tail, dtype)
-
-
-def _neighbours(m: Model, tris: np.ndarray) -> np.ndarray:
-    """(t, 3) int64: for each triangle's side opposite corner k (sides 1-2, 2-0,
-    0-1), the corner opposite it in the one other triangle of the model that has
-    that side; -1 where no other triangle, or more than one, has it."""
-    n = len(m.vertices)
-    t = len(tris)
-    sides = [(1, 2), (2, 0), (0, 1)]
-    key = np.concatenate([np.minimum(tris[:, i], tris[:, j]) * n + np.maximum(tris[:, i], tris[:, j])
-                          for i, j in sides])
-    opp = np.concatenate([tris[:, k] for k in range(3)])
-    order = np.argsort(key, kind="stable")
-    ks = key[order]
-    out = np.full(3 * t, -1, np.int64)
-    if len(ks) > 1:
-        same = ks[1:] == ks[:-1]
-        # runs of exactly two: a pair i, i + 1 not joined to i - 1 or i + 2
-        before = np.concatenate([[False], same[:-1]])
-        after = np.concatenate([same[1:], [False]])
-        pair = np.flatnonzero(same & ~before & ~after)
-        a, b = order[pair], order[pair + 1]
-        out[a], out[b] = opp[b], opp[a]
-    return out.reshape(3, t).T.copy()
-
-
-def _redundant(corners, tri_model, tri_vertices, offset, near) -> np.ndarray:
-    """(T,) bool: the back faces that can hide nothing a front face does not, so
-    need not be tested: those of a closed surface wound one way throughout (every
-    side met once in each direction), in front of the near plane all of it (so the
-    eye is outside it and nothing cuts it open).  Along a line of sight from outside,
-    the surface is entered through a front face before it is left through a back one.
-    Each connected part is judged alone, its outside told by its signed volume."""
-    out = np.zeros(len(corners), bool)
-    if not len(corners):
-        return out
-    v = tri_vertices + offset[tri_model][:, None]          # scene-wide vertex numbers
-    n = int(offset[-1])
-    a = v.reshape(-1)
-    b = v[:, [1, 2, 0]].reshape(-1)
-    directed = a * n + b
-    order = np.argsort(directed)
-    sd = directed[order]
-    once = np.ones(len(sd), bool)
-    once[1:] &= sd[1:] != sd[:-1]
-    once[:-1] &= sd[:-1] != sd[1:]
-    ok_dir = np.zeros(len(sd), bool)
-    ok_dir[order] = once
-    rev = b * n + a
-    pos = np.minimum(np.searchsorted(sd, rev), len(sd) - 1)
-    paired = (sd[pos] == rev) & ok_dir & ok_dir[order[pos]]
-    comp = _components(a, b, n)
-    tri_comp = comp[v[:, 0]]
-    k = int(comp.max()) + 1
-    bad = np.bincount(comp[a[~paired]], minlength=k) > 0
-    c = corners
-    vol = np.einsum("ij,ij->i", c[:, 0], np.cross(c[:, 1], c[:, 2]))
-    total = np.bincount(tri_comp, weights=vol, minlength=k)
-    zmin = np.full(k, np.inf)
-    np.minimum.at(zmin, tri_comp, c[:, :, 2].min(axis=1))
-    good = ~bad & (zmin >= near) & (total != 0)
-    d = vol                                            # det(V0, V1, V2) = n . V0
-    outward = np.sign(total)[tri_comp]
-    # front: the outward normal toward the eye, n . V0 < 0 (outward sign applied)
-    return good[tri_comp] & (d * outward > 0)
-
-
-def _components(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
-    """(n,) int64: a label per vertex, equal for vertices joined by the sides a-b
-    (hooking the larger root under the smaller, and pointer jumping)."""
-    parent = np.arange(n, dtype=np.int64)
-    while True:
-        pa, pb = parent[a], parent[b]
-        diff = pa != pb
-        if not diff.any():
-            return parent
-        lo, hi = np.minimum(pa[diff], pb[diff]), np.maximum(pa[diff], pb[diff])
-        parent[hi] = lo
-        while True:
-            nxt = parent[parent]
-            if np.array_equal(nxt, parent):
-                break
-            parent = nxt
-
-
-def _crossed_sides(corners: np.ndarray, opp: np.ndarray, verts: np.ndarray) -> np.ndarray:
-    """(T, 3) bool: the sides where the line of sight crosses the surface rather than
-    grazes it: shared with one other triangle whose opposite corner lies strictly on
-    the other side of the plane through the eye and the side.  A point seen exactly
-    through such a side is inside (a closed mesh has no cracks); through any other
-    side, it is on the outline, and visible."""
-    out = np.zeros(opp.shape, bool)
-    for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
-        rows = np.flatnonzero(opp[:, k] >= 0)
-        if not len(rows):
-            continue
-        c = np.cross(corners[rows, i], corners[rows, j])
-        mine = _dot(c, corners[rows, k])
-        other = _dot(c, verts[opp[rows, k]])
-        out[rows, k] = ((mine > 0) & (other < 0)) | ((mine < 0) & (other > 0))
-    return out
-
-
-def _incidence(m: Model, table: FaceTable, e0: int, f0: int, n_faces: int) -> np.ndarray:
-    """Keys (edge + e0) * n_faces + (face + f0) of every edge that is a side of a face."""
-    n = len(m.vertices)
-    counts, flat, starts = table.counts, table.flat, table.starts
-    nxt = np.arange(1, len(flat) + 1, dtype=np.int64)
-    nxt[starts + counts - 1] = starts
-    a, b = flat, flat.take(nxt)
-    side = np.minimum(a, b) * n + np.maximum(a, b)
-    face = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
-    order = np.argsort(side, kind="stable")
-    side, face = side[order], face[order]
-    ekey = m.edges.min(axis=1) * n + m.edges.max(axis=1)
-    lo, hi = np.searchsorted(side, ekey, "left"), np.searchsorted(side, ekey, "right")
-    edge, pos = visgrid._expand(hi - lo)
-    return (edge + e0) * n_faces + (face[lo[edge] + pos] + f0)
 
 
 # -- the pairs -----------------------------------------------------------------------
@@ -501,12 +267,6 @@ def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.stack([aa[:, 1] * bb[:, 2] + aa[:, 2] * bb[:, 1],
                      aa[:, 2] * bb[:, 0] + aa[:, 0] * bb[:, 2],
                      aa[:, 0] * bb[:, 1] + aa[:, 1] * bb[:, 0]], axis=1)
-
-
-def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(k,) row-wise a . b, always summed x + y + z in that order (so that the two
-    triangles sharing a side get exactly opposite e_k)."""
-    return a[:, 0] * b[:, 0] + a[:, 1] * b[:, 1] + a[:, 2] * b[:, 2]
 
 
 def _float_intervals(s: Scene, chunked, tick):
