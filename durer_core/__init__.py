@@ -40,6 +40,7 @@ from .squares import (
 )
 from .validate import MAX_SQUARES, validate_feature_angle, validate_light, validate_square_count
 from .view import View, picture_to_plane
+from .visibility import VisibleLines, visible_lines
 
 __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
@@ -52,4 +53,4 @@ __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "MarkCount", "mark_count", "move_step",
            "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares", "square_ray", "lamp_direction",
            "DEFAULT_LIGHT", "validate_feature_angle", "validate_light", "validate_square_count",
-           "CheckReport", "check_renderer"]
+           "CheckReport", "check_renderer", "VisibleLines", "visible_lines"]

@@ -1,0 +1,495 @@
+"""visible_lines(models, view): the pieces of every drawn edge that the eye sees and
+those that faces hide -- the line drawing Duerer's woodcut shows (CGPP 3e section
+3.2 leaves visibility aside).
+
+    vl = dc.visible_lines([lute, candlestick], dc.View())
+    vl.visible, vl.hidden          # two Drawings: pieces of edges, and dots
+    vl.visible.segment_params      # (M, 2): where along its edge each piece lies
+
+The rule.  A point P of an edge is hidden when the open segment from the eye (the
+origin) to P passes through the inside of a face's triangle (faces triangulated as
+render_squares does) at a point X with z >= near: strictly between the eye and P,
+and inside the view volume's depth range, as the squares count their hits.  A point
+exactly on a triangle's outline is not hidden by it (ties favour visibility),
+except on a side it shares with one other triangle of its model lying on the other
+side of the line of sight (a diagonal of a face, or the side between two faces the
+line crosses rather than grazes): there it is inside, so a closed mesh has no
+cracks.  A point in the triangle's plane is not hidden either (X would be P
+itself), so a face never hides its own sides nor an edge that lies in its plane; a
+face never hides an edge that is one of its sides even when its triangles are not
+coplanar.  Edges of no face are hidden and hide nothing.
+
+The arithmetic.  For the triangle V0 V1 V2, with sigma the sign of D = det(V0, V1, V2)
+(zero: seen edge-on, it hides nothing), P is hidden exactly when
+
+    e_k(P) = sigma P . (V_i x V_j) > 0   for the sides (1, 2), (2, 0), (0, 1),
+    g(P)   = sigma (n . P) - |D| > 0,    n = (V1 - V0) x (V2 - V0), and
+    h(P)   = |D| z_P - near sigma (n . P) >= 0:
+
+P projects inside the triangle, lies beyond its plane, and the crossing X = P |D| /
+sigma (n . P) is not nearer than the near plane.  Along the clipped edge
+P(s) = A + s (B - A), 0 <= s <= 1, each of these is linear in s, so the part a
+triangle hides is an open interval of s: an intersection of half-lines, each from
+one root f(A) / (f(A) - f(B)).  No division by z, none by anything that can be 0.
+The hidden part of the edge is the union of those intervals over the triangles
+whose picture-space bounds it crosses (visgrid.py finds them).
+
+float64: the pairs are done vectorized.  A side's e_k is computed from its two
+corners only (P . (V_i x V_j), and V_j x V_i is exactly -(V_i x V_j) in floating
+point), so the two triangles sharing a side cut an edge at the same bits and a
+closed mesh hides without pinholes.  The depth test g is made certain: the edge
+counts as behind the plane only where g exceeds a bound on its rounding (so an edge
+in a face's plane, whose g is 0 up to rounding, is never hidden by it).  Hidden
+intervals closer than TOL (in s) are joined, and pieces shorter than TOL are dropped.
+The back faces of a closed surface wholly beyond the near plane are not tested: the
+eye is outside it, and a line of sight enters it through a front face before it
+leaves through a back one, so they hide nothing more.
+exact: the same functions in Fractions, every face tested (visexact.py).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import visgrid
+from .depths import norms
+from .drawing import Drawing
+from .model import Model
+from .progress import report
+from .raycast import _crossing_bounds, _front_bounds
+from .render import PRECISIONS, render
+from .view import View
+from .visscene import Scene, _dot
+
+_U = 2.0 ** -53
+#: Hidden intervals of one segment closer than this (a fraction of the clipped
+#: segment) are one, and pieces shorter than this are not drawn (float64 only).
+TOL = 2.0 ** -36
+#: Units of progress(done, total): the render is the first tenth.
+PROGRESS_TOTAL = 1000
+
+
+@dataclass(frozen=True, eq=False)
+class VisibleLines:
+    """What visible_lines() returns.
+
+    visible, hidden : Drawings of the scene (segment_sources, dot_sources: which
+            model), their segments the pieces of each drawn edge that are visible or
+            hidden, in order of (model, edge, position along the edge); their dots
+            the visible and hidden vertices
+    hidden_model, hidden_face : (M_hidden,) int64, a face (the index in its model's
+            faces) that hides each hidden piece, the one hiding its start
+    hidden_dot_model, hidden_dot_face : (K_hidden,) int64, the same for hidden dots
+    """
+
+    visible: Drawing
+    hidden: Drawing
+    hidden_model: np.ndarray
+    hidden_face: np.ndarray
+    hidden_dot_model: np.ndarray
+    hidden_dot_face: np.ndarray
+
+
+def visible_lines(models, view: View | None = None, precision: str = "float64",
+                  progress=None, *, cull_back_faces: bool = False) -> VisibleLines:
+    """The visible and hidden pieces of the scene's drawn edges (see the module).
+
+    models    : a Model or a sequence of Models (the scene), as render_squares takes
+    view      : the View (default View())
+    precision : "float64"; "exact" (Fractions: every piece end the exact parameter,
+                correctly rounded); "float32" clips in float32 as render() does and
+                decides visibility in float64
+    progress  : None, or progress(done, total) -> bool | None; returning False stops
+                it with durer_core.Cancelled
+    cull_back_faces : draw only the edges render(cull_back_faces=True) draws; every
+                face still hides (a back face of a closed mesh hides nothing a front
+                face does not)
+    Edges are drawn as render() draws them (one model with feature edges: pass
+    dc.feature_edges(model), whose faces are all still there to hide).
+    """
+    if precision not in PRECISIONS:
+        raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}, got {precision!r}")
+    scene = [models] if isinstance(models, Model) else list(models)
+    for k, m in enumerate(scene):
+        if not isinstance(m, Model):
+            raise TypeError(f"visible_lines() needs Models, got {type(m).__name__} at {k}")
+    view = View() if view is None else view
+    report(progress, 0, PROGRESS_TOTAL)
+    drawings = [render(m, view, precision=precision, cull_back_faces=cull_back_faces)
+                for m in scene]
+    report(progress, PROGRESS_TOTAL // 10, PROGRESS_TOTAL)
+    s = Scene(scene, drawings, view)
+    if precision == "exact":
+        from .visexact import exact_visible_lines
+        return exact_visible_lines(s, _pair_chunks(s, exact=True), _ticker(progress))
+    covered = _float_intervals(s, _pair_chunks(s, exact=False), _ticker(progress))
+    out = _assemble(s, covered)
+    report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
+    return out
+
+
+def _ticker(progress):
+    """progress for the pairs: their share (done, total) mapped onto the last 9/10."""
+    if progress is None:
+        return None
+    first = PROGRESS_TOTAL // 10
+
+    def tick(done, total):
+        report(progress, first + (PROGRESS_TOTAL - first) * done // max(total, 1),
+               PROGRESS_TOTAL)
+    return tick
+
+
+# -- the pairs -----------------------------------------------------------------------
+def _pair_chunks(s: Scene, exact: bool):
+    """(pairs total, generator of (items, triangles, pairs looked at) chunks): the
+    pairs whose picture-space bounds share a cell and which could hide (the triangle
+    not wholly beyond the item).  In float64 only the segments and the lonely dots
+    are items."""
+    used = (np.arange(len(s.ends)) if exact else
+            np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely)]))
+    view, scale = s.view, s.scale
+    c = s.corners
+    near = float(np.ldexp(view.near, s.k)) * (1 - 1e-12)
+    far = None if view.far is None else float(np.ldexp(view.far, s.k))
+    z = c[:, :, 2]
+    zmin, zmax = z.min(axis=1), z.max(axis=1)
+    slack = 8 * _U * np.maximum(np.abs(zmin), np.abs(zmax))
+    keep = zmax + slack >= near
+    if far is not None:
+        keep &= zmin - slack <= far
+    if not exact:                    # (the exact oracle tests every face, literally)
+        keep &= ~s.tri_redundant
+    idx = np.flatnonzero(keep)
+    front = zmin[idx] >= near
+    boxes = np.zeros((len(idx), 4))
+    pad_tri = np.zeros(len(idx))
+    pts = np.full((len(idx), 3, 2), np.nan)
+    with np.errstate(all="ignore"):
+        for sel, fn in ((front, lambda q: _front_bounds(q)),
+                        (~front, lambda q: _crossing_bounds(q, near))):
+            if sel.any():
+                xlo, xhi, ylo, yhi, bigp = fn(c[idx[sel]])
+                w, h = view.width, view.ymax - view.ymin
+                pad = scale * (64 * _U * (bigp + _reach(view)) / w) + 1e-9 * scale
+                if exact:
+                    pad = pad * 1e3 + 1e-7 * scale
+                bx = np.stack([scale * (1 - (xhi - view.xmin) / w) - pad,
+                               scale * (1 - (xlo - view.xmin) / w) + pad,
+                               scale * (ylo - view.ymin) / h - pad,
+                               scale * (yhi - view.ymin) / h + pad], axis=1)
+                boxes[sel] = bx
+                pad_tri[sel] = pad
+                if sel is front:
+                    q = c[idx[sel]]
+                    xp, yp = q[:, :, 0] / q[:, :, 2], q[:, :, 1] / q[:, :, 2]
+                    pts[sel] = np.stack([scale * (1 - (xp - view.xmin) / w),
+                                         scale * (yp - view.ymin) / h], axis=2)
+        boxes = np.nan_to_num(boxes, nan=0.0, posinf=2 * scale, neginf=-scale)
+        # corners far off the picture: the box (clamped) does instead
+        pts[~(np.abs(pts) < 1e6 * scale).all(axis=(1, 2))] = np.nan
+    # only what overlaps the picture square can hide what is drawn in it
+    onscreen = ((boxes[:, 1] >= 0) & (boxes[:, 0] <= scale) & (boxes[:, 3] >= 0)
+                & (boxes[:, 2] <= scale))
+    idx, boxes = idx[onscreen], np.clip(boxes[onscreen], 0.0, scale)
+    pad_items = 1e-9 * scale * (1e3 if exact else 1)
+    g = visgrid.grid_size(boxes, len(used), scale)
+    items = visgrid.ItemCells(s.ends[used], g, scale, pad_items)
+    # depths as fractions below 1/2 of the scene's range, triangles' nearest rounded
+    # down and items' farthest rounded up, so that a cell's triangles sort nearest
+    # first and each item meets only those that reach nearer than it (conservative)
+    tz = zmin[idx] - slack[idx]
+    iz = np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+    lo_z = min(float(tz.min(initial=0.0)), float(iz.min(initial=0.0)))
+    hi_z = max(float(tz.max(initial=1.0)), float(iz.max(initial=1.0)))
+    span = (hi_z - lo_z) or 1.0
+    q = 2.0 ** 26
+    tq = np.clip(np.floor((tz - lo_z) / span * q) - 1, 0, q) / (2 * q + 4)
+    iq = np.clip(np.ceil((iz - lo_z) / span * q) + 1, 0, q) / (2 * q + 4)
+    cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
+                                  tq)
+    found = visgrid.count_pairs(items, cells, iq)
+    total = int(found[1].sum())
+    # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
+    # wholly beyond the item's farthest point cannot hide it)
+    e = s.ends[used]
+    ibox = np.stack([np.minimum(e[:, 0, 0], e[:, 1, 0]) - pad_items,
+                     np.maximum(e[:, 0, 0], e[:, 1, 0]) + pad_items,
+                     np.minimum(e[:, 0, 1], e[:, 1, 1]) - pad_items,
+                     np.maximum(e[:, 0, 1], e[:, 1, 1]) + pad_items,
+                     np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+                     * (1 + 1e-9 if exact else 1 + 8 * _U)], axis=1)
+    tbox = np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]], axis=1)
+
+    def chunks():
+        for it, t, looked in visgrid.pairs(items, cells, found):
+            ib, tb = ibox.take(it, axis=0), tbox.take(t, axis=0)
+            ok = tb[:, 4] < ib[:, 4]
+            ok &= (tb[:, 0] <= ib[:, 1]) & (tb[:, 1] >= ib[:, 0])
+            ok &= (tb[:, 2] <= ib[:, 3]) & (tb[:, 3] >= ib[:, 2])
+            yield used.take(it[ok]), idx.take(t[ok]), looked
+    return total, chunks()
+
+
+def _reach(view: View) -> float:
+    return max(abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
+
+
+# -- float64 -------------------------------------------------------------------------
+class _Triangles:
+    """Per triangle, sigma-signed: the side vectors C0, C1, C2 (T, 3), the normal N,
+    its rounding's weights W (|a| x |b| + |n|, componentwise), |D| and its error
+    bound ED, and whether it reaches nearer than the near plane."""
+
+    def __init__(self, corners: np.ndarray, near: float):
+        v0, v1, v2 = corners[:, 0], corners[:, 1], corners[:, 2]
+        a, b = v1 - v0, v2 - v0
+        n = np.cross(a, b)
+        w = np.abs(n) + _abs_cross(a, b)
+        d = _dot(n, v0)
+        self.ED = 8 * _U * _dot(np.abs(v0), w)
+        sigma = np.sign(d)
+        sigma[np.abs(d) <= self.ED] = 0              # edge-on: hides nothing
+        sg = sigma[:, None]
+        self.C = [sg * np.cross(v1, v2), sg * np.cross(v2, v0), sg * np.cross(v0, v1)]
+        self.N = sg * n
+        self.W = w
+        self.D = np.abs(d)
+        self.live = sigma != 0
+        self.crossing = corners[:, :, 2].min(axis=1) < near
+
+
+def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(k, 3): |a_y b_z| + |a_z b_y|, ...: the terms of a x b, summed in magnitude."""
+    aa, bb = np.abs(a), np.abs(b)
+    return np.stack([aa[:, 1] * bb[:, 2] + aa[:, 2] * bb[:, 1],
+                     aa[:, 2] * bb[:, 0] + aa[:, 0] * bb[:, 2],
+                     aa[:, 0] * bb[:, 1] + aa[:, 1] * bb[:, 0]], axis=1)
+
+
+def _float_intervals(s: Scene, chunked, tick):
+    """(item, lo, hi, triangle) of every nonempty interval of s that a triangle
+    hides, in float64 (pairs that never hide, own(), dropped)."""
+    total, chunks = chunked
+    near = float(np.ldexp(s.view.near, s.k))
+    tri = _Triangles(s.corners, near)
+    # per triangle in one row (one gather per pair): C0 C1 C2 N W, |D|, its bound,
+    # whether it crosses the near plane, and which sides are inner diagonals
+    td = np.concatenate([*tri.C, tri.N, tri.W, tri.D[:, None], tri.ED[:, None],
+                         tri.crossing[:, None], s.tri_inner], axis=1)
+    # the sides first (for every pair), the rest for the few that pass them
+    tc = np.ascontiguousarray(np.concatenate([*tri.C, s.tri_inner], axis=1))
+    tg = np.ascontiguousarray(td[:, 9:18])
+    ab = np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k)
+    out = [[], [], [], []]
+    ends = [[], []]
+    done = 0
+    for it, t, looked in chunks:
+        live = tri.live.take(t)
+        it, t = it[live], t[live]
+        q, c = ab.take(it, axis=0), tc.take(t, axis=0)
+        a, b = q[:, :3], q[:, 3:]
+        lo, hi = np.zeros(len(it)), np.ones(len(it))
+        alive = np.ones(len(it), bool)
+        for k in range(3):
+            cs = c[:, 3 * k:3 * k + 3]
+            lo, hi, _, _ = _cut(_dot(a, cs), _dot(b, cs), lo, hi, alive, c[:, 9 + k] > 0)
+        alive &= lo < hi
+        rows = np.flatnonzero(alive)
+        it, t, lo, hi = it.take(rows), t.take(rows), lo.take(rows), hi.take(rows)
+        a, b = a.take(rows, axis=0), b.take(rows, axis=0)
+        p = tg.take(t, axis=0)
+        alive = np.ones(len(it), bool)
+        n, w, d, ed = p[:, 0:3], p[:, 3:6], p[:, 6], p[:, 7]
+        na, nb = _dot(a, n), _dot(b, n)
+        ga = na - d - (8 * _U * _dot(np.abs(a), w) + ed)
+        gb = nb - d - (8 * _U * _dot(np.abs(b), w) + ed)
+        lo, hi, _, _ = _cut(ga, gb, lo, hi, alive)
+        cross = p[:, 8] > 0
+        if cross.any():
+            ha = np.where(cross, d * a[:, 2] - near * na, 1.0)
+            hb = np.where(cross, d * b[:, 2] - near * nb, 1.0)
+            lo, hi, _, _ = _cut(ha, hb, lo, hi, alive, closed=True)
+        alive &= lo < hi
+        rows = np.flatnonzero(alive)
+        it, t, lo, hi = it[rows], t[rows], lo[rows], hi[rows]
+        mine = s.own(it, t)
+        it, t, lo, hi = it[~mine], t[~mine], lo[~mine], hi[~mine]
+        # a segment end strictly inside what the triangle hides is a hidden vertex
+        # (the hidden set is open: then the interval reaches the end)
+        for k, at in enumerate((lo == 0, hi == 1)):
+            seg = at & (it < s.n_seg)
+            rows = np.flatnonzero(seg)
+            if len(rows):
+                q = np.ldexp(s.A[it[rows]] if k == 0 else s.B[it[rows]], s.k)
+                strict = _strictly_inside(q, td.take(t[rows], axis=0), near)
+                rows = rows[strict & (s.end_vertex[it[rows], k] >= 0)]
+                ends[0].append(s.model[it[rows]] * s.n_vertex + s.end_vertex[it[rows], k])
+                ends[1].append(t[rows])
+        # joined at once: an item's pairs come mostly in one chunk, and a line behind
+        # a crowd of faces would otherwise keep one interval per face
+        for lst, arr in zip(out, _runs(it, lo, hi, t, TOL), strict=True):
+            lst.append(arr)
+        done += looked
+        if tick is not None:
+            tick(done, total)
+    out = [np.concatenate(x) if x else np.zeros(0) for x in out]
+    item, lo, hi, t = out
+    # the hidden vertices at segment ends join the lonely dots as dot items
+    key = np.concatenate(ends[0]) if ends[0] else np.zeros(0, np.int64)
+    tt = np.concatenate(ends[1]) if ends[1] else np.zeros(0, np.int64)
+    order = np.argsort(s.dot_key, kind="stable")
+    pos = np.searchsorted(s.dot_key[order], key)
+    pos = np.minimum(pos, max(len(order) - 1, 0))
+    hit = (s.dot_key[order][pos] == key) if len(order) else np.zeros(0, bool)
+    d_item = s.n_seg + order[pos[hit]]
+    return [np.concatenate([item.astype(np.int64), d_item]), np.concatenate([lo, np.zeros(len(d_item))]),
+            np.concatenate([hi, np.ones(len(d_item))]),
+            np.concatenate([t.astype(np.int64), tt[hit]])]
+
+
+def _strictly_inside(q: np.ndarray, p: np.ndarray, near: float) -> np.ndarray:
+    """(k,) bool: the points q (k, 3, scaled) are hidden by the triangles of rows p
+    (the packed table of _float_intervals): every function strictly positive (>= 0
+    across an inner diagonal, and for the near plane)."""
+    ok = np.ones(len(q), bool)
+    for k in range(3):
+        e = _dot(q, p[:, 3 * k:3 * k + 3])
+        ok &= np.where(p[:, 18 + k] > 0, e >= 0, e > 0)
+    na = _dot(q, p[:, 9:12])
+    ok &= na - p[:, 15] - (8 * _U * _dot(np.abs(q), p[:, 12:15]) + p[:, 16]) > 0
+    ok &= (p[:, 17] == 0) | (p[:, 15] * q[:, 2] - near * na >= 0)
+    return ok
+
+
+def _cut(fa, fb, lo, hi, alive, closed=False):
+    """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
+    bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
+    the empty ones."""
+    pa = np.where(closed, fa >= 0, fa > 0)
+    pb = np.where(closed, fb >= 0, fb > 0)
+    rise, fall = ~pa & pb, pa & ~pb
+    alive &= pa | pb
+    with np.errstate(invalid="ignore", divide="ignore"):
+        r = fa / np.where(rise | fall, fa - fb, 1.0)
+    return (np.maximum(lo, np.where(rise, r, 0.0)), np.minimum(hi, np.where(fall, r, 1.0)),
+            pa, pb)
+
+
+def _runs(item, lo, hi, tri, tol):
+    """Join each item's intervals into runs: (item, lo, hi, the triangle hiding the
+    run's start) per run, sorted by item then lo; intervals closer than tol join."""
+    if not len(item):
+        z = np.zeros(0)
+        return item.astype(np.int64), z, z, item.astype(np.int64)
+    order = np.lexsort((lo, item))
+    item, lo, hi, tri = item[order].astype(np.int64), lo[order], hi[order], tri[order]
+    # a running maximum of hi within each item, on integers: item in the high bits,
+    # hi in 2**-40 steps below (tol is coarser, so the rounding cannot matter)
+    q = np.floor(hi * 2.0 ** 40).astype(np.int64) + (item << 41)
+    run_max = np.maximum.accumulate(q)
+    prev = np.empty_like(run_max)
+    prev[0] = -1
+    prev[1:] = run_max[:-1]
+    start = np.ones(len(item), bool)
+    start[1:] = (item[1:] != item[:-1]) | (
+        lo[1:] > (prev[1:] - (item[1:] << 41)) * 2.0 ** -40 + tol)
+    first = np.flatnonzero(start)
+    return item[first], lo[first], np.maximum.reduceat(hi, first), tri[first]
+
+
+def _assemble(s: Scene, covered) -> VisibleLines:
+    item, lo, hi, tri = covered
+    is_dot = item >= s.n_seg
+    d_item, d_tri = item[is_dot], tri[is_dot]
+    item, lo, hi, tri = item[~is_dot], lo[~is_dot], hi[~is_dot], tri[~is_dot]
+    ritem, rlo, rhi, rtri = _runs(item, lo, hi, tri, TOL)
+    rlo = np.where(rlo <= TOL, 0.0, rlo)
+    rhi = np.where(rhi >= 1 - TOL, 1.0, rhi)
+    keep = rhi - rlo > TOL
+    ritem, rlo, rhi, rtri = ritem[keep], rlo[keep], rhi[keep], rtri[keep]
+    # visible pieces: before each run (from the previous run's end or 0), and after
+    # the last run of each item; items with no run are visible whole
+    first = np.ones(len(ritem), bool)
+    first[1:] = ritem[1:] != ritem[:-1]
+    last = np.ones(len(ritem), bool)
+    last[:-1] = ritem[1:] != ritem[:-1]
+    prev_hi = np.where(first, 0.0, np.roll(rhi, 1))
+    whole = np.setdiff1d(np.arange(s.n_seg), ritem)
+    v_item = np.concatenate([ritem, ritem[last], whole])
+    v0 = np.concatenate([prev_hi, rhi[last], np.zeros(len(whole))])
+    v1 = np.concatenate([rlo, np.ones(int(last.sum())), np.ones(len(whole))])
+    ok = v1 - v0 > TOL
+    v_item, v0, v1 = v_item[ok], v0[ok], v1[ok]
+    order = np.lexsort((v0, v_item))
+    visible = _pieces(s, v_item[order], v0[order], v1[order])
+    hidden = _pieces(s, ritem, rlo, rhi)
+    # dots
+    n_dot = len(s.ends) - s.n_seg
+    dot_hidden = np.zeros(n_dot, bool)
+    dot_hidden[d_item - s.n_seg] = True
+    face_of = np.full(n_dot, -1, np.int64)
+    face_of[d_item - s.n_seg] = d_tri
+    vis_d, hid_d = np.flatnonzero(~dot_hidden), np.flatnonzero(dot_hidden)
+    vis = _drawing(s, visible, vis_d)
+    hid = _drawing(s, hidden, hid_d)
+    ht = face_of[hid_d]
+    return VisibleLines(vis, hid, s.tri_model[rtri], s.tri_face[rtri], s.tri_model[ht],
+                        s.tri_face[ht])
+
+
+def _pieces(s: Scene, item, s0, s1):
+    """The pieces item[i] from s0[i] to s1[i] (along the clipped segment): (item,
+    ends (P, 2, 2) mm, clipped (P, 2), cut (P, 2), params (P, 2), points (P, 2, 3))."""
+    ends = s.ends[item].copy()
+    clipped = s.clipped[item].copy()
+    p = s.params[item]
+    A, B = s.A[item], s.B[item]
+    pts = np.stack([A, B], axis=1)
+    params = p.copy()
+    cut = np.zeros((len(item), 2), bool)
+    for k, sv in enumerate((s0, s1)):
+        inner = np.flatnonzero((sv > 0) & (sv < 1))
+        if not len(inner):
+            continue
+        t = sv[inner]
+        q = A[inner] + t[:, None] * (B[inner] - A[inner])
+        pts[inner, k] = q
+        ends[inner, k] = _project(s.view, q)
+        clipped[inner, k] = False
+        cut[inner, k] = True
+        pi = p[inner]
+        params[inner, k] = pi[:, 0] + t * (pi[:, 1] - pi[:, 0])
+    return item, ends, clipped, cut, params, pts
+
+
+def _project(view: View, q: np.ndarray) -> np.ndarray:
+    """(k, 2) mm of points q (k, 3) on clipped segments (z >= near, up to rounding)."""
+    z = np.maximum(q[:, 2], view.near)
+    with np.errstate(over="ignore", under="ignore"):
+        xp, yp = q[:, 0] / z, q[:, 1] / z
+    xp = np.clip(xp, view.xmin, view.xmax)
+    yp = np.clip(yp, view.ymin, view.ymax)
+    out = np.empty((len(q), 2))
+    out[:, 0] = view.scale * (1 - (xp - view.xmin) / view.width)
+    out[:, 1] = view.scale * (yp - view.ymin) / (view.ymax - view.ymin)
+    return np.clip(out, 0.0, view.scale)
+
+
+def _drawing(s: Scene, pieces, dot_rows) -> Drawing:
+    item, ends, clipped, cut, params, pts = pieces
+    d_items = dot_rows + s.n_seg
+    dots = s.ends[d_items, 0]
+    dot_pts = s.A[d_items]
+
+    def depths():
+        with np.errstate(over="ignore"):
+            mid = norms((pts[:, 0] + pts[:, 1]) * 0.5)
+        return (norms(dot_pts), np.stack([norms(pts[:, 0]), norms(pts[:, 1])], axis=1)
+                if len(pts) else np.zeros((0, 2)), mid)
+
+    return Drawing(dots, s.vertex[d_items], ends, s.edge[item], clipped, scale=s.scale,
+                   dot_sources=s.model[d_items], segment_sources=s.model[item],
+                   depths=depths, params=params, segment_cut=cut)
