@@ -57,6 +57,8 @@ def test_a_grid_and_a_circle():
     t = np.linspace(0, 2 * np.pi, 500, endpoint=False)
     c = np.stack([np.cos(t), np.sin(t)], axis=1)
     assert hull_dots(c).tolist() == reference(c).tolist()
+    signed = np.array([(0.0, 0.0), (-0.0, 0.0), (1, 0), (0.0, -0.0), (0, 1), (-0.0, -0.0)])
+    assert hull_dots(signed).tolist() == reference(signed).tolist()
     rng = np.random.default_rng(3)
     r = rng.normal(size=(20000, 2))
     assert hull_dots(r).tolist() == reference(r).tolist()
