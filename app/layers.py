@@ -412,7 +412,10 @@ class ArrayLayer:
             color, px = style.ROOM_PENS[name]
             pen = QPen(color, px)
             pen.setCosmetic(True)
-            pen.setCapStyle(Qt.PenCapStyle.RoundCap)
+            # round caps go through Qt's stroker: 50,000 segments of 1.4 px took 1.7 s
+            # antialiased, against 0.13 s flat; past LIGHT_ABOVE no one sees the caps
+            pen.setCapStyle(Qt.PenCapStyle.RoundCap if n <= LIGHT_ABOVE
+                            else Qt.PenCapStyle.FlatCap)
             painter.setPen(pen)
             painter.drawLines(shiboken6.wrapInstance(data + int(b[p]) * 32, QLineF), n)
 
