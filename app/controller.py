@@ -28,13 +28,15 @@ from typing import Callable
 import durer_core as dc
 
 from . import options as opts
+from . import rendering
 from .messages import describe_file_error, format_offset
 from .options import STYLES, Choices
 from .rendering import PoseError, render
 from .viewstate import DEFAULT_STEP, LOAD_ERRORS, MAX_STEP, MIN_STEP, Entry, Pose, ViewState
 
 #: A render of more edges than this, or any in exact precision, goes through the
-#: runner (the window's runs it on a worker thread, with a progress bar after 0.3 s).
+#: runner (the window's runs it on a worker thread, with a progress bar after 0.3 s);
+#: so does one with the room shown past rendering.ROOM_EDGES (its reduced copy).
 SLOW_EDGES = 200_000
 
 
@@ -602,7 +604,8 @@ class Controller:
             return render(state, choices, caches, progress)
         try:
             if (choices.precision == "exact" or state.edge_count() > SLOW_EDGES
-                    or (choices.squares and state.face_count() > SLOW_FACES)):
+                    or (choices.squares and state.face_count() > SLOW_FACES)
+                    or (choices.room and state.edge_count() > rendering.ROOM_EDGES)):
                 r = self.runner(job, f"Rendering in {choices.precision}…")
             else:                       # quick: no thread, no nested event loop
                 r = job(None)

@@ -154,3 +154,16 @@ def test_hovering_the_reduced_room_says_what_the_picture_says(qtbot, monkeypatch
 def test_below_the_limit_the_room_is_not_reduced(monkeypatch):
     c = reduced_controller(monkeypatch, limit=10_000)
     assert c.picture.room.reduction is None and "room:" not in c.picture.message
+
+
+def test_a_reduced_room_is_rendered_through_the_runner(monkeypatch):
+    from app import rendering
+    monkeypatch.setattr(rendering, "ROOM_EDGES", 60)
+    c = Controller(grid(10))
+    titles = []
+    c.runner = lambda job, title: titles.append(title) or job(None)
+    c.rotate(+1)
+    assert titles == []                       # the picture alone: quick, in place
+    c.set_option("room", True)
+    c.rotate(+1)
+    assert titles == ["Rendering in float64…"] * 2
