@@ -158,11 +158,34 @@ def build_controller(args, keep_file_coordinates: bool = False, choices=None,
                    plane=plane)
     c.set_step(step)
     refusals = []
-    c.subscribe(lambda e: isinstance(e, Refusal) and refusals.append(e))
+
+    def listen(event) -> None:
+        if isinstance(event, Refusal):
+            refusals.append(event)
+    c.subscribe(listen)
+    try:
+        _apply(c, args, step, refusals)
+    finally:
+        c.unsubscribe(listen)       # the window's controller lives on without it
+    state = c.state
+    for entry in state.entries():
+        for note in entry.notes:
+            print(f"{PROG}: note: {note}", file=sys.stderr)
+    if c.choices.cull and not state.has_faces():
+        print(f"{PROG}: note: {state.name}: {NO_FACES}", file=sys.stderr)
+    if state.place_error:
+        print(f"{PROG}: note: {state.name} is drawn in its file's coordinates: "
+              f"{state.place_error}", file=sys.stderr)
+    return c
+
+
+def _apply(c: Controller, args, step: float, refusals: list) -> None:
+    """The arguments as the window's commands, in one batch; a refusal (the last of
+    `refusals`) is a Failure."""
 
     def check(ok: bool, say) -> None:
         if not ok:
-            raise Failure(say(refusals[-1].text))
+            raise Failure(say(refusals[-1].text if refusals else "not done"))
 
     with c.batch():
         if args.model:
@@ -187,16 +210,6 @@ def build_controller(args, keep_file_coordinates: bool = False, choices=None,
             raise Failure(f"{who}: --rotate {args.rotate}: cannot rotate it that far: "
                           f"{r.text}")
         raise Failure(f"{who}: cannot draw it: {r.text}")
-    state = c.state
-    for entry in state.entries():
-        for note in entry.notes:
-            print(f"{PROG}: note: {note}", file=sys.stderr)
-    if c.choices.cull and not state.has_faces():
-        print(f"{PROG}: note: {state.name}: {NO_FACES}", file=sys.stderr)
-    if state.place_error:
-        print(f"{PROG}: note: {state.name} is drawn in its file's coordinates: "
-              f"{state.place_error}", file=sys.stderr)
-    return c
 
 
 def write_json(controller: Controller, path: str) -> None:

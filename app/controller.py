@@ -172,6 +172,9 @@ class Controller:
     def subscribe(self, listener: Callable[[Event], None]) -> None:
         self._listeners.append(listener)
 
+    def unsubscribe(self, listener: Callable[[Event], None]) -> None:
+        self._listeners.remove(listener)
+
     def _announce(self, event: Event) -> None:
         for listener in list(self._listeners):
             listener(event)

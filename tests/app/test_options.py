@@ -239,3 +239,8 @@ def test_the_batch_is_one_render_and_a_refusal_undoes_all_of_it():
         big.rotate(+1, 16)
     assert (big.state, big.choices, big.picture) == before
     assert isinstance(events[-1], Refusal) and events[-1].pose
+
+
+def test_the_command_line_leaves_no_listener_on_the_windows_controller(qtbot):
+    c = cli.build_controller(cli.parse_args(["--halo"]))
+    assert c._listeners == []
