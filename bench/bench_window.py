@@ -86,21 +86,26 @@ def cell(kind: str, edges: int, layer: str) -> dict:
     app.processEvents()
     if layer == "halo":
         w.controller.set_option("halo", True)
+    shown_stall = 0.0
     if layer == "room":                 # View > Show the room beside the picture
-        w.set_room_shown(True)
-        app.processEvents()
+        with _Stall() as s:
+            w.set_room_shown(True)
+            app.processEvents()
+        shown_stall = s.longest
     w.paper.fit_picture()
     w.paper.viewport().repaint()
     opened = time.perf_counter() - t
 
     clicks, floors = [], []
+    stall = _Stall()
     vp = w.paper.viewport().size()
     transform = w.paper.viewportTransform()
     pen = QPen(QColor("seagreen"), 1.0)
     pen.setCosmetic(True)
     shown = w.controller.shown
     for _ in range(10):
-        clicks.append(timed_click(w))
+        with stall:
+            clicks.append(timed_click(w))
         t = time.perf_counter()
         shown = shown.rotated("xy", 0.05)
         d = dc.render(shown)
@@ -122,8 +127,39 @@ def cell(kind: str, edges: int, layer: str) -> dict:
     return {"edges": len(m.edges), "open_s": opened,
             "click_ms": 1e3 * float(np.median(clicks)), "floor_ms": 1e3 * float(np.median(floors)),
             "hover_ms": 1e3 * float(np.median(hovers)), "first_hover_ms": 1e3 * hovers[0],
-            "repaint_ms": 1e3 * repaint,
+            "repaint_ms": 1e3 * repaint, "stall_ms": 1e3 * stall.longest,
+            "show_stall_ms": 1e3 * shown_stall,
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+
+
+class _Stall:
+    """The longest stretch the GUI thread went without running its event loop while
+    inside the block (a 1 ms timer's longest gap): what a user waits for a menu."""
+
+    def __init__(self):
+        from PySide6.QtCore import QTimer
+        self.longest, self._last = 0.0, None
+        self._timer = QTimer()
+        self._timer.setInterval(1)
+        self._timer.timeout.connect(self._tick)
+
+    def _tick(self) -> None:
+        import time
+        now = time.perf_counter()
+        if self._last is not None:
+            self.longest = max(self.longest, now - self._last)
+        self._last = now
+
+    def __enter__(self):
+        import time
+        self._last = time.perf_counter()
+        self._timer.start()
+        return self
+
+    def __exit__(self, *exc):
+        self._tick()
+        self._timer.stop()
+        self._last = None
 
 
 def file_cell(path: str) -> dict:
