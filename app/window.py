@@ -87,8 +87,8 @@ class MainWindow(QMainWindow):
                     the display options, the Rotate plane and step, window geometry);
                     off for --snapshot
     restore       : with persist, give the controller the saved options first
-                    (restore_preferences()); the command line does it itself, then applies its
-                    flags, which are not saved
+                    (restore_preferences()); the command line does it itself, then
+                    applies its flags, which are not saved
     reset         : preference keys found unreadable already (said in the status bar)
     """
 
@@ -98,18 +98,18 @@ class MainWindow(QMainWindow):
         self._persist = persist
         if controller is None:
             controller = Controller()
-        reset = list(reset)
-        if persist and restore:
-            reset += restore_preferences(controller)
         self.controller = controller
-        #: the choices as saved or as the command line gave them: only what changes
-        #: from here on is written (a flag wins for this run and is not saved)
-        self._seen = controller.choices
-        self._seen_turn = (controller.plane, controller.step)
         # loading and slow renders run on a worker, the window alive meanwhile
         self.runner = QtRunner(self)
         controller.runner = self.runner
         controller.last_resort = True          # a bug in the core is a refusal here
+        reset = list(reset)
+        if persist and restore:
+            reset += restore_preferences(controller)
+        #: the choices as saved or as the command line gave them: only what changes
+        #: from here on is written (a flag wins for this run and is not saved)
+        self._seen = controller.choices
+        self._seen_turn = (controller.plane, controller.step)
         self.clock = FrameClock()
         self.player = Player(self, self._tick, self._show_controls)
         self._fitted = False
