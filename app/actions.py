@@ -223,10 +223,12 @@ class Controls:
     def _make_option_actions(self) -> None:
         """One action per toggle of the table (self.KEY_action, checkable) and one
         group per choice (self.KEY_actions, value -> action), each wired to
-        intents.set_option(key, value)."""
+        intents.set_option(key, value); none for a row with no menu entry."""
         self.option_actions: dict[str, QAction] = {}
         self.choice_actions: dict[str, dict[str, QAction]] = {}
         for row in opts.OPTIONS:
+            if row.section is None:
+                continue
             if not row.is_choice:
                 a = self._action(row.text, lambda on, k=row.key: self._intents.set_option(k, on),
                                  row.shortcut, row.tip, checkable=True)

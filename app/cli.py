@@ -1,7 +1,10 @@
 """The command line: durer (or python main.py) [MODEL] [--plane P] [--rotate N]
-[--precision P] [--snapshot FILE [--room]] [--export-json FILE].
+[--precision P] [--window XMIN,XMAX,YMIN,YMAX] [--near N] [--far F] [--scale MM]
+[--snapshot FILE [--room]] [--export-json FILE].
 
-The display options' flags come from their rows (app/options.py).  Everything goes
+The display options' flags come from their rows (app/options.py); the window and
+planes are read by the Window and planes dialog's rules (app/viewfields.py).  A value
+may start with a minus sign without "=" (--window -1,1,-1,1).  Everything goes
 through the controller, as the window's commands do: open, add, set_option, ...,
 applied once in one batch (Controller.batch: one render); a refusal is one line on
 stderr.  Exit status 0 on success; 2 for a bad model file, a missing or unreadable
@@ -13,13 +16,15 @@ is the core alone and never creates a QApplication.
 from __future__ import annotations
 
 import argparse
+import errno
 import json
 import os
+import re
 import sys
 
 import durer_core as dc
 
-from . import checkcli
+from . import checkcli, viewfields
 from . import options as opts
 from .controller import NO_FACES, Controller, Refusal
 from .formats import PICTURE_SUFFIXES, suffix_list
@@ -89,6 +94,8 @@ def build_parser() -> argparse.ArgumentParser:
     for setting in opts.SETTINGS:
         p.add_argument(setting.flag, default=None, metavar=setting.metavar,
                        help=setting.help)
+    for flag, metavar, text in VIEW_FLAGS:
+        p.add_argument(flag, default=None, metavar=metavar, help=text)
     out = p.add_mutually_exclusive_group()
     out.add_argument("--snapshot", metavar="FILE",
                      help="render the window (1200x900 px, fitted) offscreen to FILE "
@@ -100,14 +107,85 @@ def build_parser() -> argparse.ArgumentParser:
     return p
 
 
+#: View ▸ Window and planes… on the command line: (flag, metavar, help).  Read by the
+#: dialog's rules (app/viewfields.py) and checked by the core's dc.View as a whole.
+VIEW_FLAGS = (
+    ("--window", "XMIN,XMAX,YMIN,YMAX",
+     "the window in the picture plane z = 1: four numbers, comma-separated, making a "
+     "square (default -0.5,0.5,-0.5,0.5; View ▸ Window and planes…); the models are "
+     "placed for the default window and stay where they are, as after the dialog"),
+    ("--near", "N", "the near plane: nothing nearer than z = N is drawn (N > 0; "
+     "default 0.001)"),
+    ("--far", "F", "the far plane: nothing farther than z = F is drawn (F > near; "
+     "default none: no far plane)"),
+    ("--scale", "MM", "the picture square's side in mm (> 0; default 100)"),
+)
+
+#: A value that starts like a negative number ("-1,1,-1,1", "-.5", "-0.3,0.6,-1"):
+#: argparse would take it for an option.
+_SIGNED = re.compile(r"-\.?[0-9]")
+
+
 def _dest(flag: str) -> str:
     return flag.lstrip("-").replace("-", "_")
 
 
+def join_signed_values(argv, parser: argparse.ArgumentParser) -> list:
+    """`argv` with each value that starts with a minus sign and a digit joined to the
+    option before it when that option takes a value ("--window", "-1,1,-1,1" becomes
+    "--window=-1,1,-1,1"), so argparse does not take it for an option; so is one after
+    an abbreviation argparse accepts ("--win").  Nothing after "--" changes."""
+    options = {o for a in parser._actions for o in a.option_strings}
+    takes_value = {o for a in parser._actions if a.nargs is None for o in a.option_strings}
+
+    def needs_value(arg: str) -> bool:
+        if arg in options:
+            return arg in takes_value
+        named = [o for o in options if o.startswith(arg)] if arg.startswith("--") else []
+        return len(named) == 1 and named[0] in takes_value
+
+    out, rest = [], list(argv)
+    while rest:
+        arg = rest.pop(0)
+        if arg == "--":
+            return out + [arg] + rest
+        if rest and _SIGNED.match(rest[0]) and needs_value(arg):
+            arg = f"{arg}={rest.pop(0)}"
+        out.append(arg)
+    return out
+
+
+def view_values(args) -> dict:
+    """{field: value} of dc.View that --window, --near, --far and --scale give, each
+    read by the dialog's rules and the whole checked by dc.View against the default
+    view; UsageError with the flags and the message otherwise."""
+    values, said = {}, []
+    for flag, _metavar, _help in VIEW_FLAGS:
+        text = getattr(args, _dest(flag))
+        if text is None:
+            continue
+        said.append(f"{flag} {text}")
+        try:
+            if flag == "--window":
+                values.update(viewfields.parse_window(text))
+            else:
+                values[_dest(flag)] = viewfields.parse_field(_dest(flag), text)
+        except ValueError as e:
+            raise UsageError(f"{flag} {text}: {e}") from None
+    if values:
+        try:
+            viewfields.view_with(dc.View(), values)
+        except ValueError as e:
+            raise UsageError(f"{' '.join(said)}: {e}") from None
+    return values
+
+
 def parse_args(argv) -> argparse.Namespace:
     """The arguments, each checked as the controller would (the table's rows, the
-    core's dc.validate_*): a settings' value is replaced by what it means."""
-    args = build_parser().parse_args(argv)
+    core's dc.validate_*, dc.View): a settings' value is replaced by what it means,
+    and `view` is {field: value} of the view's flags."""
+    parser = build_parser()
+    args = parser.parse_args(join_signed_values(argv, parser))
     if args.snapshot is not None:
         suffix = os.path.splitext(args.snapshot)[1].lower()
         if suffix not in PICTURE_SUFFIXES:
@@ -126,6 +204,7 @@ def parse_args(argv) -> argparse.Namespace:
         raise UsageError("--room needs --snapshot FILE (in the window: View ▸ Show the room)")
     if abs(args.rotate) > MAX_ROTATE:
         raise UsageError(f"--rotate {args.rotate}: at most {MAX_ROTATE:,} steps either way")
+    args.view = view_values(args)
     try:
         checkcli.validate(args)
     except ValueError as e:
@@ -157,7 +236,9 @@ def build_controller(args, keep_file_coordinates: bool = False, choices=None,
                      plane: str = "xy", step: float = DEFAULT_STEP) -> Controller:
     """What the window would start with: `choices` (default: every option's default),
     then the arguments as the window's commands, applied once with one render: the
-    model (or the cube) opened, --add's models added, the options set, turned by
+    model (or the cube) opened, --add's models added, the view's flags given to
+    set_view as the dialog would (the models stay where they were placed), the
+    options set, turned by
     --rotate in --plane (as that many clicks of DEFAULT_STEP).  A file that cannot be
     read or a scene the core cannot draw fails here, before any window."""
     c = Controller(keep_file_coordinates=keep_file_coordinates, choices=choices,
@@ -175,6 +256,8 @@ def build_controller(args, keep_file_coordinates: bool = False, choices=None,
             check(c.open(args.model), str)
         for path in args.add:
             check(c.add(path), str)
+        if getattr(args, "view", None):
+            check(c.set_view(viewfields.view_with(c.state.view, args.view)), str)
         for key, value in given_options(args).items():
             if key in opts.BY_KEY:
                 check(c.set_option(key, value),
@@ -217,7 +300,66 @@ def write_json(controller: Controller, path: str) -> None:
             with open(tmp, "w", encoding="utf-8") as f:
                 f.write(text)
     except OSError as e:
-        raise Failure(f"{path}: cannot write: {e.strerror or e}") from None
+        raise Failure(cannot_write(path, e)) from None
+
+
+# -- why an output cannot be written ------------------------------------------------------
+#: File systems whose files are the kernel's own: nothing can be made in them.
+KERNEL_FILE_SYSTEMS = {"proc": "the kernel's process information",
+                       "sysfs": "the kernel's view of the devices"}
+
+
+def cannot_write(path: str, e: OSError) -> str:
+    """"PATH: cannot write it: WHY", WHY from the error the write raised and what is
+    at the path and its folder.  An output is written to a new file in its folder and
+    then put in its place (dc.replacing), so the system's word alone can mislead:
+    "No such file or directory" for /proc/version, which exists."""
+    said = e.strerror or str(e)
+    folder = os.path.dirname(os.path.abspath(path))
+    kernel = KERNEL_FILE_SYSTEMS.get(file_system_of(folder) or "")
+    if os.path.isdir(path):
+        why = "it is a folder"
+    elif not os.path.isdir(folder):
+        why = (f"{folder} is not a folder" if os.path.exists(folder)
+               else f"the folder {folder} does not exist")
+    elif kernel is not None:
+        # the system's word here ("No such file or directory") is beside the point
+        why = f"{folder} holds {kernel}, where no file can be made or replaced"
+    elif e.errno == errno.EROFS:
+        why = f"{folder} is on a read-only file system"
+    elif e.errno in (errno.EACCES, errno.EPERM):
+        why = (f"you may not change it ({said})" if os.path.exists(path)
+               and not os.access(path, os.W_OK)
+               else f"you may not make files in {folder} ({said})")
+    elif e.errno == errno.ENOSPC:
+        why = f"there is no room left on the disk of {folder} ({said})"
+    elif e.errno == errno.ENOENT and os.path.exists(path):
+        why = (f"no new file can be made in {folder} ({said}), and the output is "
+               "written to a new file there before it replaces the old one")
+    else:
+        why = said
+    return f"{path}: cannot write it: {why}"
+
+
+def file_system_of(folder: str) -> str | None:
+    """The type of the file system `folder` is on ("ext4", "proc"), from the
+    kernel's list of mounts; None where there is none (not Linux)."""
+    try:
+        with open("/proc/self/mountinfo", encoding="utf-8", errors="replace") as f:
+            lines = f.read().splitlines()
+    except OSError:
+        return None
+    where = os.path.realpath(folder)
+    best, kind = "", None
+    for line in lines:
+        fields = line.split()
+        if " - " not in line or len(fields) < 5:
+            continue
+        point = re.sub(r"\\([0-7]{3})", lambda m: chr(int(m.group(1), 8)), fields[4])
+        inside = where == point or where.startswith(point.rstrip("/") + "/")
+        if inside and len(point) >= len(best):
+            best, kind = point, line.split(" - ", 1)[1].split()[0]
+    return kind
 
 
 # -- displays ---------------------------------------------------------------------------
@@ -285,7 +427,7 @@ def _snapshot(controller: Controller, path: str, room: bool = False) -> None:
     try:
         snapshot(window, path)
     except OSError as e:
-        raise Failure(f"{path}: cannot write: {e.strerror or e}") from None
+        raise Failure(cannot_write(path, e)) from None
     finally:
         window.close()
         window.deleteLater()

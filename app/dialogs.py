@@ -25,6 +25,7 @@ from PySide6.QtWidgets import (
 import durer_core as dc
 
 from . import wrapping
+from .viewfields import view_of_texts
 
 _FIELDS = (
     ("xmin", "x min", "left edge of the window, at z = 1"),
@@ -35,16 +36,6 @@ _FIELDS = (
     ("far", "far", "nothing farther than this is drawn; empty for no far plane"),
     ("scale", "scale (mm)", "the picture square's side, in millimetres"),
 )
-
-
-def parse_number(key: str, text: str) -> float:
-    """The value typed for `key`, a plain decimal as in model files (dc.parse_decimal:
-    not "1_000", "inf" or "nan"); ValueError with a message for people otherwise."""
-    try:
-        return dc.parse_decimal(text)
-    except ValueError:
-        hint = " (write 1000, not 1_000 or 1,000)" if any(c in text for c in "_,") else ""
-        raise ValueError(f"{key} must be a number, got {text!r}{hint}") from None
 
 
 def _fmt(x: float | None) -> str:
@@ -109,17 +100,9 @@ class ViewDialog(QDialog):
         self.edits["xmin"].setFocus()      # the keyboard back in the form: Return is OK
 
     def view(self) -> dc.View:
-        """The edited view; raises ValueError with a message for people."""
-        values = {}
-        for key, e in self.edits.items():
-            text = e.text().strip()
-            if key == "far" and not text:
-                values[key] = None
-            elif not text:
-                raise ValueError(f"{key} must be a number, got nothing")
-            else:
-                values[key] = parse_number(key, text)   # View checks the values
-        return dc.View(**values)
+        """The edited view; raises ValueError with a message for people (the
+        command line's --window, --near, --far and --scale read by the same rules)."""
+        return view_of_texts({key: e.text() for key, e in self.edits.items()})
 
     def accept(self) -> None:
         try:

@@ -47,7 +47,8 @@ class Option:
                   one of `values`; None for none
     help        : the flag's --help text
     pref        : the preference key (default: "show_KEY" for a toggle, KEY for a choice)
-    section     : where in the View menu (SECTIONS)
+    section     : where in the View menu (SECTIONS), or None for a row with no menu
+                  entry (yet): its flag and its preference only
     """
     key: str
     text: str
@@ -61,7 +62,7 @@ class Option:
     flag: str | None = None
     help: str = ""
     pref: str = ""
-    section: str = "look"
+    section: str | None = "look"
 
     @property
     def is_choice(self) -> bool:
@@ -171,15 +172,24 @@ def _light(value) -> tuple:
     return tuple(float(c) for c in dc.validate_light(value))
 
 
+#: What --light takes, said whenever its text is not that.
+LIGHT_FORM = "three numbers X,Y,Z, comma-separated (such as 0.3,0.6,-1)"
+
+
 def _light_text(text) -> tuple:
-    """The command line's "0.3,0.6,-1"."""
-    parts = str(text).split(",")
+    """The command line's "0.3,0.6,-1": three plain decimals (dc.parse_decimal),
+    then the core's check (not zero, finite)."""
+    parts = [p.strip() for p in str(text).split(",")]
     if len(parts) != 3:
-        raise ValueError(f"three numbers X,Y,Z, got {len(parts)}")
-    try:
-        value = [float(c) for c in parts]
-    except ValueError:
-        raise ValueError(f"the light must be 3 numbers, got {text!r}") from None
+        raise ValueError(f"the lamp's direction is {LIGHT_FORM}, got {len(parts)} "
+                         f"{'value' if len(parts) == 1 else 'values'}")
+    value = []
+    for axis, part in zip("XYZ", parts, strict=True):
+        try:
+            value.append(dc.parse_decimal(part))
+        except ValueError:
+            raise ValueError(f"the lamp's direction is {LIGHT_FORM}; its {axis}, "
+                             f"{part!r}, is not a number") from None
     return _light(value)
 
 
@@ -220,6 +230,15 @@ OPTIONS: tuple[Option, ...] = (
            True, flag="--room", help="with --snapshot: show the room beside the picture "
            "(the apparatus seen from outside, from the default observer)",
            section="room"),
+    # the book's trade-off (section 3.3.1): the same numbers either way, at another
+    # cost; a choice for the command line and the preferences, with no menu yet
+    Option("strategy", "&Strategy", "How the renderer projects", "vertex", True,
+           values=tuple(dc.STRATEGIES),
+           names=("Project each vertex once", "Project both ends of every edge"),
+           flag="--strategy", help="the renderer's strategy: vertex (project each vertex "
+           "once and gather per edge; the default) or edge (both ends of every edge, "
+           "section 3.3.1); the same picture to the bit, at another cost",
+           section=None),
 )
 
 #: View > Graph-paper method's default: 1 mm squares on the book's 100 mm picture.
@@ -235,7 +254,8 @@ SETTINGS: tuple[Setting, ...] = (
             "--export-json or in the window", implies="squares", text=_square_count_text),
     Setting("light", tuple(dc.DEFAULT_LIGHT), _light, "", "--light", "X,Y,Z",
             "the graph-paper method's lamp: the direction toward it in the eye's "
-            "coordinates (default 0.3,0.6,-1: above and behind the eye)", text=_light_text),
+            "coordinates, three numbers, comma-separated (default 0.3,0.6,-1: above and "
+            "behind the eye)", text=_light_text),
 )
 
 BY_KEY: dict[str, Option] = {o.key: o for o in OPTIONS}

@@ -4,7 +4,7 @@ that let the next render skip what did not change (no Qt).
     render(state, choices, caches, progress) -> Rendered
 
 Each model is rendered apart and the drawings composited (dc.composite); a model whose
-key (pose, view, precision, culling, feature edges) did not change keeps its drawing.
+key (pose, view, precision, strategy, culling, feature edges) did not change keeps its drawing.
 The caches are a frozen value the controller owns: a render returns new ones holding
 only what it used, so whatever an input no longer needs is dropped with it, and a
 refused render leaves the controller's as they were.  Nothing here does geometry of
@@ -288,7 +288,7 @@ def _key(state: ViewState, choices, entry: Entry, center) -> tuple:
     turned = not state.rotation.is_identity()
     return (id(entry.model), state.shift().tobytes(), state.rotation.matrix.tobytes(),
             np.asarray(center).tobytes() if turned and center is not None else None,
-            state.view, choices.precision, choices.cull, choices.features,
+            state.view, choices.precision, choices.strategy, choices.cull, choices.features,
             choices.feature_angle if choices.features else None)
 
 
@@ -316,8 +316,8 @@ def _render_one(view: dc.View, choices, loaded: dc.Model, shown: dc.Model, featu
     if choices.features:
         kept, features = _feature_edges(features, loaded, choices.feature_angle)
         drawn = shown.with_edges(shown.edges.take(kept, axis=0))
-    d = dc.render(drawn, view, precision=choices.precision, progress=progress,
-                  cull_back_faces=choices.cull)
+    d = dc.render(drawn, view, precision=choices.precision, strategy=choices.strategy,
+                  progress=progress, cull_back_faces=choices.cull)
     if kept is not None:
         # number the segments as the shown model's edges, for tooltips and Save
         d = replace(d, segment_edges=kept.take(d.segment_edges))
