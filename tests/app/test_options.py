@@ -27,7 +27,7 @@ def test_the_rows_are_one_of_each():
     assert len(set(flags)) == len(flags)
     for row in opts.OPTIONS:
         assert row.check(row.default) == row.default
-        assert row.section in opts.SECTIONS
+        assert row.section in opts.SECTIONS or row.section is None     # None: no menu
         assert row.parse(row.write(row.default)) == row.default
     for s in opts.SETTINGS:
         assert s.check(s.default) == s.default
@@ -50,7 +50,7 @@ def test_choices_are_one_frozen_value_changed_with_replace():
 #: A value other than the default, for each row of the table that is saved.
 OTHER = {"dots": False, "segments": False, "cull": True, "features": True, "halo": True,
          "squares": True, "style": "light", "precision": "float32", "room": True,
-         "feature_angle": 12.5, "squares_n": 40}
+         "strategy": "edge", "feature_angle": 12.5, "squares_n": 40}
 
 
 def test_every_saved_row_has_another_value_here():
@@ -59,7 +59,9 @@ def test_every_saved_row_has_another_value_here():
 
 
 def _set(window, key, value):
-    if key in opts.BY_KEY:
+    if key in opts.BY_KEY and opts.BY_KEY[key].section is None:
+        assert window.controller.set_option(key, value)     # no menu entry (yet)
+    elif key in opts.BY_KEY:
         row = opts.BY_KEY[key]
         # the menu's own action, as a user would click it
         if row.is_choice:

@@ -11,8 +11,8 @@ from app.window import MainWindow
 
 BAD = {"show_dots": "maybe", "show_squares": "sometimes", "plane": "up", "step": "100",
        "geometry": "hello", "squares_n": "0", "precision": "float16", "style": "fancy",
-       "feature_angle": "flat", "show_room": "2", "recent": "relative/file.durer",
-       "keep_file_coordinates": "perhaps"}
+       "feature_angle": "flat", "show_room": "2", "strategy": "diagonal",
+       "recent": "relative/file.durer", "keep_file_coordinates": "perhaps"}
 
 
 def write_ini(values: dict) -> str:
