@@ -256,6 +256,15 @@ def test_a_bad_strategy_is_exit_2(capsys):
     assert "--strategy" in line and "'vertex', 'edge'" in line
 
 
+def test_strategy_in_a_real_process():
+    edge = run_main("--strategy", "edge", "--export-json", "-")
+    vertex = run_main("--export-json", "-")
+    assert edge.returncode == vertex.returncode == 0, edge.stderr
+    assert edge.stdout == vertex.stdout and json.loads(edge.stdout)["models"] == ["cube"]
+    bad = run_main("--strategy", "diagonal", "--export-json", "-")
+    assert bad.returncode == 2 and "--strategy" in one_line_error(bad.stderr)
+
+
 def test_strategy_is_a_row_with_no_menu_entry(qtbot):
     row = opts.BY_KEY["strategy"]
     assert row.is_choice and row.values == dc.STRATEGIES and row.section is None
@@ -347,6 +356,7 @@ def test_a_read_only_file_and_folder_say_permission(capsys, tmp_path):
     (errno.ENOENT, "no new file can be made in {folder} (No such file or directory), and "
                    "the output is written to a new file there before it replaces the old "
                    "one"),
+    (errno.EACCES, "you may not make files in {folder} (Permission denied)"),
     (errno.EIO, "Input/output error"),
 ])
 def test_the_reason_names_what_the_system_said(tmp_path, code, why):
