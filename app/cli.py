@@ -5,7 +5,7 @@
 The display options' flags come from their rows (app/options.py); the window and
 planes are read by the Window and planes dialog's rules (app/viewfields.py).  A value
 may start with a minus sign without "=" (--window -1,1,-1,1).  Everything goes
-through the controller, as the window's commands do: open, add, set_option, ...,
+through the controller, as the window's commands do: open, add, set_view, set_option, ...,
 applied once in one batch (Controller.batch: one render); a refusal is one line on
 stderr.  Exit status 0 on success; 2 for a bad model file, a missing or unreadable
 file, an unwritable output or bad arguments, each with one line on stderr and no
@@ -238,9 +238,9 @@ def build_controller(args, keep_file_coordinates: bool = False, choices=None,
     then the arguments as the window's commands, applied once with one render: the
     model (or the cube) opened, --add's models added, the view's flags given to
     set_view as the dialog would (the models stay where they were placed), the
-    options set, turned by
-    --rotate in --plane (as that many clicks of DEFAULT_STEP).  A file that cannot be
-    read or a scene the core cannot draw fails here, before any window."""
+    options set, turned by --rotate in --plane (as that many clicks of DEFAULT_STEP).
+    A file that cannot be read or a scene the core cannot draw fails here, before any
+    window."""
     c = Controller(keep_file_coordinates=keep_file_coordinates, choices=choices,
                    plane=plane)
     c.set_step(step)
