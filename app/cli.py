@@ -49,6 +49,11 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message):          # argparse would print the usage and exit
         raise UsageError(message)
 
+    def parse_known_args(self, args=None, namespace=None):
+        # "--window -1,1,-1,1": argparse alone would take the value for an option
+        args = sys.argv[1:] if args is None else args
+        return super().parse_known_args(join_signed_values(args, self), namespace)
+
 
 def invoked_as() -> str:
     """How the user started the program, for --help and the hint after a usage error:
@@ -182,10 +187,8 @@ def view_values(args) -> dict:
 
 def parse_args(argv) -> argparse.Namespace:
     """The arguments, each checked as the controller would (the table's rows, the
-    core's dc.validate_*, dc.View): a settings' value is replaced by what it means,
-    and `view` is {field: value} of the view's flags."""
-    parser = build_parser()
-    args = parser.parse_args(join_signed_values(argv, parser))
+    core's dc.validate_*): a settings' value is replaced by what it means."""
+    args = build_parser().parse_args(argv)
     if args.snapshot is not None:
         suffix = os.path.splitext(args.snapshot)[1].lower()
         if suffix not in PICTURE_SUFFIXES:
@@ -204,7 +207,7 @@ def parse_args(argv) -> argparse.Namespace:
         raise UsageError("--room needs --snapshot FILE (in the window: View ▸ Show the room)")
     if abs(args.rotate) > MAX_ROTATE:
         raise UsageError(f"--rotate {args.rotate}: at most {MAX_ROTATE:,} steps either way")
-    args.view = view_values(args)
+    args.view = view_values(args)          # {field: value}, checked by dc.View
     try:
         checkcli.validate(args)
     except ValueError as e:
