@@ -18,7 +18,7 @@ import numpy as np
 from .model import Model
 from .progress import report
 from .raycast import Rays, cast
-from .triangulate import FaceTable, newell, triangulate
+from .triangulate import newell, prepared
 from .view import View
 
 #: What to tell someone who asks for squares of a scene without faces.
@@ -87,52 +87,69 @@ def render_squares(models, view: View | None = None, n: int = 100, light=DEFAULT
             raise TypeError(f"render_squares() needs Models, got {type(m).__name__} at {k}")
     view = View() if view is None else view
     report(progress, 0, 1)
-    tables = [FaceTable(m) for m in scene]
-    parts = [triangulate(m, t) for m, t in zip(scene, tables, strict=True)]
-    n_faces = [len(m.faces) for m in scene]
-    has_faces = sum(n_faces) > 0
+    preps = [prepared(m) for m in scene]
+    n_tris = [len(p.face_of) for p in preps]
+    has_faces = sum(len(m.faces) for m in scene) > 0
     # one power of two for the whole scene so that no product of two coordinates
     # overflows (nor, for tiny scenes, underflows); it changes no hit and no tie
-    big = max((m.max_abs for m, f in zip(scene, n_faces, strict=True) if f), default=0.0)
+    big = max((m.max_abs for m, t in zip(scene, n_tris, strict=True) if t), default=0.0)
     k = -math.frexp(big)[1] if big > 0 else 0
-    verts = [np.ldexp(m.vertices, k) for m in scene]
-    corners = np.concatenate([verts[i][t] for i, (t, _) in enumerate(parts)] + [np.zeros((0, 3, 3))])
-    model_of = np.concatenate([np.full(len(t), i, np.int64) for i, (t, _) in enumerate(parts)]
-                              + [np.zeros(0, np.int64)])
-    face_of = np.concatenate([f for _, f in parts] + [np.zeros(0, np.int64)])
-    first_face = np.cumsum([0] + n_faces)[:-1]
-    rank = np.asarray(first_face, np.int64)[model_of] + face_of      # (model, face) order
+    own = [p.triangles(m.vertices) for m, p in zip(scene, preps, strict=True)]
+    verts, vfirst, tris = _joined(scene, own, n_tris, k)
     j = np.arange(n)
     xs = view.xmin + view.width * (1 - (j + 0.5) / n)
     ys = view.ymin + (view.ymax - view.ymin) * ((j + 0.5) / n)
     with np.errstate(over="ignore", under="ignore"):
         near = float(np.ldexp(view.near, k))
         far = None if view.far is None else float(np.ldexp(view.far, k))
+    rays = Rays(xs, ys, near, far, (view.xmin, view.width, view.ymin, view.ymax - view.ymin))
     with np.errstate(all="ignore"):        # rays far off the scale give no hit, not NaN
-        t, tri = cast(corners, rank, Rays(xs, ys, near, far), accelerate, progress)
-    return _fill(scene, tables, verts, corners, model_of, face_of, t, tri, xs, ys, k, n,
-                 lamp, ambient, view.scale, has_faces)
+        t, tri = cast(verts, tris, rays, accelerate, progress)
+    del rays
+    return _fill(scene, preps, n_tris, verts, vfirst, tris, t, tri, xs, ys, k, n, lamp, ambient, view.scale,
+                 has_faces)
 
 
-def _fill(scene, tables, verts, corners, model_of, face_of, t, tri, xs, ys, k, n, lamp, ambient,
-          scale, has_faces) -> Squares:
+def _joined(scene, own, n_tris, k):
+    """(vertices (V, 3) float64 scaled by 2**k, where each model's start in them,
+    three (T,) intp corners): the scene's models one after another, each one's
+    triangles renumbered past the vertices before it (one model with faces, the
+    common case, is taken as it is)."""
+    used = [i for i, t in enumerate(n_tris) if t]
+    if len(used) == 1:
+        i = used[0]
+        v = scene[i].vertices
+        return (np.ldexp(v, k) if k else v), {i: 0}, own[i]
+    verts = np.concatenate([np.ldexp(m.vertices, k) for m in scene] + [np.zeros((0, 3))])
+    first = np.cumsum([0] + [len(m.vertices) for m in scene])[:-1].tolist()
+    tris = tuple(np.concatenate([c[a] + s for c, s in zip(own, first, strict=True)] + [np.zeros(0, np.intp)])
+                 for a in range(3))
+    return verts, dict(enumerate(first)), tris
+
+
+def _fill(scene, preps, n_tris, verts, vfirst, tris, t, tri, xs, ys, k, n, lamp, ambient, scale,
+          has_faces) -> Squares:
     """The Squares from each square's nearest z (scaled by 2**k) and triangle."""
     hit = np.flatnonzero(tri >= 0)
     d = np.stack([xs[hit % n], ys[hit // n], np.ones(len(hit))], axis=1)
     ps = t[hit, None] * d                                  # scaled: for the normal's side
     h_tri = tri[hit]
-    h_model, h_face = model_of[h_tri], face_of[h_tri]
+    first = np.cumsum([0] + n_tris)
+    h_model = np.searchsorted(first, h_tri, side="right") - 1
+    h_face = np.zeros(len(hit), np.int64)
     normal = np.zeros((len(hit), 3))
     for i in np.unique(h_model).tolist():
         sel = np.flatnonzero(h_model == i)
+        h_face[sel] = preps[i].face_of[h_tri[sel] - first[i]]
         faces, inv = np.unique(h_face[sel], return_inverse=True)
-        normal[sel] = newell(verts[i], tables[i], faces)[inv]
+        own = verts[vfirst[i]:vfirst[i] + len(scene[i].vertices)]
+        normal[sel] = newell(own, preps[i].table, faces)[inv]
     # a face whose outline cancels its own area (a bow tie) has no Newell normal:
     # the hit triangle's own then
     flat = ~normal.any(axis=1)
     if flat.any():
-        c = corners[h_tri[flat]]
-        normal[flat] = np.cross(c[:, 1] - c[:, 0], c[:, 2] - c[:, 0])
+        c = [verts[corner[h_tri[flat]]] for corner in tris]
+        normal[flat] = np.cross(c[1] - c[0], c[2] - c[0])
     normal /= np.maximum(np.abs(normal).max(axis=1, keepdims=True), 1e-300)
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
     normal[np.einsum("ij,ij->i", normal, ps) > 0] *= -1       # toward the eye

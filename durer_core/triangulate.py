@@ -3,13 +3,28 @@
 A convex face becomes a fan from its first vertex; a face with a reflex corner is
 clipped ear by ear in the plane its Newell normal is closest to.  Every triangle
 remembers the face it came from, so the caller reports the polygon's own index.
+
+What does not depend on where the vertices are (the flat face table, the triangles of
+the triangle faces, every bigger face's fan) is made once per set of faces and kept
+(`prepared`): a turned copy (Model.rotated, transformed, translated) shares its
+model's faces, so a rotate click finds it.  Only which bigger faces are convex is asked
+again of each pose, and those that are not are ear-clipped in it, so the triangles are
+exactly those a fresh triangulation of the pose gives.
 """
 
 from __future__ import annotations
 
+import threading
+import weakref
+from collections import OrderedDict
+
 import numpy as np
 
 from .model import Model
+
+#: Sets of faces whose pose-free triangles are kept (the scene's models, and a few
+#: more): each costs about 80 bytes a triangle.
+KEPT = 8
 
 
 class FaceTable:
@@ -23,27 +38,95 @@ class FaceTable:
         self.starts = np.cumsum(self.counts) - self.counts
 
 
-def triangulate(model: Model, table: FaceTable | None = None) -> tuple[np.ndarray, np.ndarray]:
+class Prepared:
+    """The pose-free part of a model's triangulation.
+
+    table   : FaceTable
+    fan     : three (t,) intp, the corners of every face's fan (v0, v_i, v_i+1) in
+              face order (a triangle face is its own), one array per corner; a bigger
+              face's slots are overwritten by its ear clips in a pose where it is not
+              convex
+    face_of : (t,) intp, the face each triangle comes from
+    first   : (f,) intp, the first triangle of each face (its k - 2 follow)
+    big     : (b,) intp, the faces of more than 3 corners
+    """
+
+    def __init__(self, model: Model):
+        r = self.table = FaceTable(model)
+        f = len(r.counts)
+        k = np.maximum(r.counts - 2, 0)
+        self.first = np.cumsum(k) - k
+        self.big = np.flatnonzero(r.counts > 3)
+        if f and not len(self.big):                    # most big meshes: nothing to do
+            fan = r.flat.reshape(-1, 3)
+            self.face_of = np.arange(f, dtype=np.intp)
+        else:
+            fan = _fan(r, np.arange(f))
+            self.face_of = np.repeat(np.arange(f, dtype=np.intp), k)
+        # a column per corner, contiguous: the rays gather one corner at a time
+        self.fan = tuple(np.ascontiguousarray(fan[:, a], dtype=np.intp) for a in range(3))
+        for a in (*self.fan, self.face_of, self.first, self.big):
+            a.setflags(write=False)
+
+    def triangles(self, vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Three (t,) intp, the triangles' corners for the pose `vertices` (n, 3): the
+        fan, with each bigger face that is not convex there ear-clipped instead."""
+        if not len(self.big):
+            return self.fan
+        concave = self.big[~_convex(vertices, self.table, self.big)]
+        if not len(concave):
+            return self.fan
+        tris = np.stack(self.fan, axis=1)
+        r = self.table
+        for f in concave.tolist():
+            idx = r.flat[r.starts[f]:r.starts[f] + r.counts[f]]
+            tris[self.first[f]:self.first[f] + r.counts[f] - 2] = idx[ear_clip(vertices[idx])]
+        return tuple(np.ascontiguousarray(tris[:, a]) for a in range(3))
+
+
+_kept: OrderedDict = OrderedDict()
+_lock = threading.RLock()
+
+
+def prepared(model: Model) -> Prepared:
+    """The model's Prepared, made once for its faces and found again for every model
+    that shares them.  Kept by the identity of the faces' first array, which lives
+    exactly as long as some model holds those faces (then the entry goes too); at
+    most KEPT sets, the least recently used dropped first."""
+    faces = model.faces
+    if not faces:
+        return Prepared(model)
+    key = id(faces[0])
+    with _lock:
+        entry = _kept.get(key)
+        if entry is not None and entry[0]() is faces[0] and entry[1]() is faces[-1] \
+                and entry[2] == len(faces):
+            _kept.move_to_end(key)
+            return entry[3]
+    p = Prepared(model)
+    with _lock:
+        ref = weakref.ref(faces[0], lambda r, key=key: _forget(key, r))
+        _kept[key] = (ref, weakref.ref(faces[-1]), len(faces), p)
+        _kept.move_to_end(key)
+        while len(_kept) > KEPT:
+            _kept.popitem(last=False)
+    return p
+
+
+def _forget(key: int, ref) -> None:
+    with _lock:
+        entry = _kept.get(key)
+        if entry is not None and entry[0] is ref:
+            del _kept[key]
+
+
+def triangulate(model: Model) -> tuple[np.ndarray, np.ndarray]:
     """(triangles (t, 3) int64 vertex indices, face_of (t,) int64), the triangles of
     every face in face order.  A triangle keeps its face's winding."""
-    r = FaceTable(model) if table is None else table
-    if not len(r.counts):
+    p = prepared(model)
+    if not len(p.face_of):
         return np.zeros((0, 3), np.int64), np.zeros(0, np.int64)
-    if (r.counts == 3).all():                       # most big meshes: nothing to do
-        return r.flat.reshape(-1, 3), np.arange(len(r.counts), dtype=np.int64)
-    convex = _convex(model.vertices, r)
-    tris, owner = [_fan(r, np.flatnonzero(convex))], []
-    owner.append(np.repeat(np.flatnonzero(convex), r.counts[convex] - 2))
-    for k in np.flatnonzero(~convex).tolist():
-        idx = r.flat[r.starts[k]:r.starts[k] + r.counts[k]]
-        t = ear_clip(model.vertices[idx])
-        tris.append(idx[t])
-        owner.append(np.full(len(t), k, np.int64))
-    tris, owner = np.concatenate(tris), np.concatenate(owner)
-    # face order, so that the triangles of one face stay together and ties between
-    # triangles are settled by the face index alone
-    order = np.argsort(owner, kind="stable")
-    return tris[order], owner[order]
+    return np.stack(p.triangles(model.vertices), axis=1).astype(np.int64), p.face_of.astype(np.int64)
 
 
 def _fan(r: FaceTable, faces: np.ndarray) -> np.ndarray:
@@ -70,13 +153,12 @@ def newell(vertices: np.ndarray, r: FaceTable, faces: np.ndarray) -> np.ndarray:
     return np.add.reduceat(np.cross(a, b), ends - k, axis=0)
 
 
-def _convex(vertices: np.ndarray, r: FaceTable) -> np.ndarray:
-    """(f,) bool: no corner of the face turns against its Newell normal (triangles
-    always; a corner on a straight line counts as convex, its fan triangle is empty)."""
-    out = r.counts == 3
-    big = np.flatnonzero(~out)
+def _convex(vertices: np.ndarray, r: FaceTable, big: np.ndarray) -> np.ndarray:
+    """(b,) bool for the faces `big` (b,) of more than 3 corners: no corner of the
+    face turns against its Newell normal (a corner on a straight line counts as
+    convex, its fan triangle is empty)."""
     if not len(big):
-        return out
+        return np.zeros(0, bool)
     p = vertices / max(float(np.abs(vertices).max()), 1e-300)       # no overflow near 1e300
     n = newell(p, r, big)
     k = r.counts[big]
@@ -88,8 +170,7 @@ def _convex(vertices: np.ndarray, r: FaceTable) -> np.ndarray:
     prev = p[r.flat[base + (pos - 1) % kk]]
     nxt = p[r.flat[base + (pos + 1) % kk]]
     turn = np.einsum("ij,ij->i", np.cross(cur - prev, nxt - cur), np.repeat(n, k, axis=0))
-    out[big] = np.minimum.reduceat(turn, ends - k) >= 0
-    return out
+    return np.minimum.reduceat(turn, ends - k) >= 0
 
 
 def ear_clip(points: np.ndarray) -> np.ndarray:
