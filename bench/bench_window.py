@@ -8,8 +8,9 @@ and reported as skipped.  Scenes come from models/generate.py: the wavy grid (me
 order) and the bowl of spaghetti.  Beside each click, the floor in the same process:
 the same model turned by 0.05 rad (Model.rotated), dc.render, and one drawLines of the
 segments with a 1 px antialiased cosmetic pen into a white image of the viewport's
-size.  `old` is the per-item canvas of revision ad98457 (one QGraphicsItem per dot and
-segment), taken from git, as an anchor; `halo` is the array layer with View > Haloed
+size.  `old` is the per-item canvas this project had at first (one QGraphicsItem per dot
+and segment, as revision ad98457 drew), rebuilt in bench/item_canvas.py, as an anchor;
+`halo` is the array layer with View > Haloed
 lines on (Exercise 3.4): each click also sorts the segments by depth and paints halo
 and line slice by slice.
 """
@@ -25,7 +26,6 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 TIMEOUT_S = 60
-OLD_REV = "ad98457"
 
 
 def timed_click(w) -> float:
@@ -75,7 +75,9 @@ def cell(kind: str, edges: int, layer: str) -> dict:
     app = QApplication.instance() or QApplication([])
     m = getattr(generate, kind)(edges)
     if layer == "old":
-        graphpaper.ArrayLayer = _old_layer_class()
+        sys.path.insert(0, HERE)
+        import item_canvas
+        graphpaper.ArrayLayer = item_canvas.ItemCanvas
     t = time.perf_counter()
     w = MainWindow.from_model(m)
     w.resize(1200, 900)
@@ -179,34 +181,6 @@ def files_table() -> None:
             print(f"| {name} | {r['edges']:,} | {r['faces']:,} | {r['open_s']:.2f} s | "
                   f"{r['click_ms']:.0f} ms | {r['hover_ms']:.1f} ms ({r['first_hover_ms']:.0f}) "
                   f"| {r['rss_mb']:.0f} MB |", flush=True)
-
-
-def _old_layer_class():
-    """The per-item ItemLayer of OLD_REV, with its style and tooltips, from git."""
-    import importlib
-    import tempfile
-    folder = tempfile.mkdtemp()
-    pkg = os.path.join(folder, "old_app")
-    os.makedirs(pkg)
-    open(os.path.join(pkg, "__init__.py"), "w").close()
-    for name in ("layers", "style", "tooltips"):
-        src = subprocess.run(["git", "-C", ROOT, "show", f"{OLD_REV}:app/{name}.py"],
-                             check=True, capture_output=True, text=True).stdout
-        with open(os.path.join(pkg, f"{name}.py"), "w", encoding="utf-8") as f:
-            f.write(src)
-    sys.path.insert(0, folder)
-    layers = importlib.import_module("old_app.layers")
-
-    class OldLayer(layers.ItemLayer):
-        def set_style(self, name):            # the old layer had one look
-            pass
-
-        def dots_drawn(self):
-            return self._dot_parent.isVisible()
-
-        def dots_left_out(self):
-            return False
-    return OldLayer
 
 
 def main() -> int:
