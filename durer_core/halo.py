@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from .drawing import Drawing
+from .progress import report
 
 
 class Halo:
@@ -40,31 +41,40 @@ class Halo:
             their lengths)
     """
 
-    def __init__(self, drawing: Drawing):
+    def __init__(self, drawing: Drawing, progress=None):
+        """progress: None, or progress(done, total) -> bool | None, called as the
+        plan is made (done counts its STEPS); returning False stops it with
+        durer_core.Cancelled."""
         if not isinstance(drawing, Drawing):
             raise TypeError(f"Halo needs a Drawing, got {type(drawing).__name__}")
+        report(progress, 0, STEPS)
         self.drawing = drawing
         mid = drawing.segment_midpoint_depths
         key = np.where(np.isnan(mid), np.inf, -mid)
         seg = drawing.segments
-        # each segment's ends in a canonical order (the smaller point first)
-        flip = (seg[:, 1, 0] < seg[:, 0, 0]) | ((seg[:, 1, 0] == seg[:, 0, 0])
-                                               & (seg[:, 1, 1] < seg[:, 0, 1]))
-        lo = np.where(flip[:, None], seg[:, 1], seg[:, 0])
-        hi = np.where(flip[:, None], seg[:, 0], seg[:, 1])
         order = np.argsort(key, kind="stable")
         ks = key.take(order)
         if len(ks) > 1 and np.any(ks[1:] == ks[:-1]):
-            # ties: break them by place (a hash of the canonical ends; two different
-            # segments of one depth and one hash keep the Drawing's order)
-            order = np.lexsort((_hash(np.concatenate([lo, hi], axis=1)), key))
+            # ties: break them by place (a hash of the canonical ends, the smaller
+            # point first; two different segments of one depth and one hash keep the
+            # Drawing's order)
+            del order
+            flip = (seg[:, 1, 0] < seg[:, 0, 0]) | ((seg[:, 1, 0] == seg[:, 0, 0])
+                                                   & (seg[:, 1, 1] < seg[:, 0, 1]))
+            ends = np.where(flip[:, None, None], seg[:, ::-1], seg).reshape(-1, 4)
+            del flip
+            order = np.lexsort((_hash(ends), key))
+            del ends
+        del ks, key
         self.order = order
-        self._cot, self._reach = _neighbours(seg, drawing.segment_clipped)
+        report(progress, 1, STEPS)
+        self._cot, self._reach = _neighbours(seg, drawing.segment_clipped, progress=progress)
         self.cot = self._cot.max(axis=2).astype(np.float64)
         d = seg[:, 1] - seg[:, 0]
         self._length = np.hypot(d[:, 0], d[:, 1])
         with np.errstate(invalid="ignore", divide="ignore"):
             self._unit = np.where(self._length[:, None] > 0, d / self._length[:, None], 0.0)
+        report(progress, STEPS, STEPS)
 
     def segments(self, halo_half: float, line_half: float, margin: float = 0.0) -> np.ndarray:
         """(M, 2, 2) float64: the halos, in `order`, each its segment shortened at the
@@ -99,11 +109,20 @@ class Halo:
 NEIGHBOURS = 2
 
 
-def _neighbours(seg: np.ndarray, clipped: np.ndarray, k: int = NEIGHBOURS):
+#: The steps progress counts: the depth order, the ends grouped by point, by
+#: direction, each neighbour step, and the pull-back's lengths.
+STEPS = 4 + NEIGHBOURS
+
+
+def _neighbours(seg: np.ndarray, clipped: np.ndarray, k: int = NEIGHBOURS, progress=None):
     """For each segment end, up to 2k other segments leaving the same picture point,
     the k nearest in direction on either side: (cot, reach), each (M, 2, 2k) float32,
     cot the cotangent of the angle to that neighbour (-inf where there is none) and
-    reach that neighbour's length.  Ends that clipping moved share nothing."""
+    reach that neighbour's length.  Ends that clipping moved share nothing.
+
+    The 2M ends are numbered 2i + e (end e of segment i), in int32 (exact below 2**31
+    ends), and each temporary goes as soon as it is used: at 1e6 segments the sorts
+    hold some 16 MB an array, not 32."""
     m = len(seg)
     # float32: 2 x 2k numbers per segment end (64 MB at 1e6 segments, not 128); a
     # pull-back off by 1e-7 of itself is far below a pixel
@@ -111,51 +130,67 @@ def _neighbours(seg: np.ndarray, clipped: np.ndarray, k: int = NEIGHBOURS):
     reach = np.zeros((m, 2, 2 * k), dtype=np.float32)
     if m < 2:
         return cot, reach
-    p = seg.reshape(-1, 2)                              # end k of segment i at 2i + k
+    idx = np.int32 if 2 * m < 2 ** 31 else np.int64
+    p = seg.reshape(-1, 2)                              # end e of segment i at 2i + e
     away = (seg[:, ::-1] - seg).reshape(-1, 2)          # from that end along the segment
     phi = np.arctan2(away[:, 1], away[:, 0])
-    length = np.repeat(np.hypot(away[0::2, 0], away[0::2, 1]), 2)
-    ok = np.flatnonzero(~clipped.reshape(-1) & (length > 0))
+    length = np.hypot(away[0::2, 0], away[0::2, 1])     # (M,): segment i's, at 2i and 2i + 1
+    del away
+    ok = np.flatnonzero(~clipped.reshape(-1) & np.repeat(length > 0, 2)).astype(idx)
     if len(ok) < 2:
         return cot, reach
     # group ends by their picture point (through a hash: one integer sort, not a
     # lexsort of two float keys), then within a group by direction
-    pts = p[ok]
-    s = np.argsort(_hash(pts))
-    x, y, ends = pts[s, 0], pts[s, 1], ok[s]
-    new = np.ones(len(s), bool)
+    s = np.argsort(_hash(p[ok]))
+    ends = ok.take(s)
+    del ok, s
+    x, y = p[ends, 0], p[ends, 1]
+    new = np.ones(len(ends), bool)
     new[1:] = (x[1:] != x[:-1]) | (y[1:] != y[:-1])
-    group = np.cumsum(new) - 1
+    del x, y
+    group = np.cumsum(new, dtype=idx) - 1
+    del new
+    report(progress, 2, STEPS)
     # the direction as a fraction of a turn below 1: group + turn sorts by both (two
     # directions closer than the key can tell may swap: every gap is measured both
     # ways round below, so that cannot matter)
     turn = (phi[ends] + np.pi) / (2 * np.pi) * (1 - 2.0 ** -40)
     s2 = np.argsort(group + turn)
-    ends, group = ends[s2], group[s2]
+    del turn
+    ends, group = ends.take(s2), group.take(s2)
+    del s2
     a = phi[ends]
-    start = np.flatnonzero(np.diff(group, prepend=-1) != 0)
-    size = np.diff(np.append(start, len(ends)))
-    g = np.repeat(np.arange(len(start)), size)
-    first, count = start[g], size[g]
-    pos = np.arange(len(ends)) - first
+    del phi
+    report(progress, 3, STEPS)
+    start = np.flatnonzero(np.diff(group, prepend=-1) != 0).astype(idx)
+    size = np.diff(np.append(start, len(ends))).astype(idx)
+    del group
+    g = np.repeat(np.arange(len(start), dtype=idx), size)
+    first, count = start.take(g), size.take(g)
+    del g, start, size
+    pos = np.arange(len(ends), dtype=idx) - first
     flat_cot, flat_reach = cot.reshape(-1, 2 * k), reach.reshape(-1, 2 * k)
     col = 0
     for step in range(1, k + 1):
+        # the ends whose group has that many others (in a small group one may be met
+        # from both sides: the pull-back takes a maximum, so twice is harmless)
+        has = np.flatnonzero(count - 1 >= step)
+        rows = ends.take(has)
         for sign in (1, -1):
-            # the neighbour `step` places round in direction, when the group has that
-            # many others (in a small group one may be met from both sides: the
-            # pull-back takes a maximum, so twice is harmless)
-            has = count - 1 >= step
-            nb = first + (pos + sign * step) % count
-            gap = np.abs(a[nb] - a)
+            # the neighbour `step` places round in direction
+            nb = first.take(has) + (pos.take(has) + sign * step) % count.take(has)
+            gap = np.abs(a.take(nb) - a.take(has))
             theta = np.minimum(gap, 2 * np.pi - gap)
+            del gap
             with np.errstate(divide="ignore", invalid="ignore"):
-                c = np.where(theta > 0, np.cos(theta) / np.sin(np.maximum(theta, 1e-300)),
-                             np.inf)
-            rows = ends[has]
-            flat_cot[rows, col] = c[has]
-            flat_reach[rows, col] = length[ends[nb]][has]
+                c = np.where(theta > 0, np.cos(theta) / np.sin(np.maximum(theta, 1e-300)), np.inf)
+            del theta
+            flat_cot[rows, col] = c
+            flat_reach[rows, col] = length.take(ends.take(nb) >> 1)
+            del nb, c
             col += 1
+        del has, rows
+        report(progress, 3 + step, STEPS)
     return cot, reach
 
 

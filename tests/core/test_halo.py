@@ -103,3 +103,16 @@ def test_a_halo_is_within_its_segment_and_never_reaches_a_shared_end(raw, h, w):
 def test_halo_refuses_what_is_not_a_drawing():
     with pytest.raises(TypeError):
         dc.Halo(dc.cube())
+
+
+def test_the_plan_reports_its_progress_and_can_be_cancelled():
+    d = dc.render(dc.cube())
+    calls = []
+    plan = dc.Halo(d, progress=lambda done, total: calls.append((done, total)))
+    assert calls[0] == (0, calls[0][1]) and calls[-1] == (calls[0][1], calls[0][1])
+    done = [c[0] for c in calls]
+    assert done == sorted(done) and len(set(done)) > 3          # steps, in order
+    assert np.array_equal(plan.order, dc.Halo(d).order)
+    for stop_at in (0, 2, 4):
+        with pytest.raises(dc.Cancelled):
+            dc.Halo(d, progress=lambda done, total, s=stop_at: done < s or (done > s and None))
