@@ -57,13 +57,17 @@ def sphere_quads(nu=1000, nv=1000):
 
 
 if __name__ == "__main__":
+    # --quick: 1e5 faces each (a tenth of each side's cells), one timing each
+    quick = sys.argv[1:2] == ["--quick"]
+    shrink, runs = (10, 1) if quick else (1, 3)
     print(f"{'mesh':<10} {'faces':>9} {'edges':>9} {'feature_edges':>14} "
           f"{'kept':>9} {'render':>8} {'culled':>8}")
-    for name, make in (("grid-tri", grid_tri), ("sphere-q", sphere_quads)):
-        m = make()
+    for name, make, size in (("grid-tri", grid_tri, (500 // shrink, 1000)),
+                             ("sphere-q", sphere_quads, (1000 // shrink, 1000))):
+        m = make(*size)
         kept = len(dc.feature_edges(m).edges)
-        tf = best_time(lambda m=m: dc.feature_edges(m), 3)
-        tr = best_time(lambda m=m: dc.render(m), 3)
-        tc = best_time(lambda m=m: dc.render(m, cull_back_faces=True), 3)
+        tf = best_time(lambda m=m: dc.feature_edges(m), runs)
+        tr = best_time(lambda m=m: dc.render(m), runs)
+        tc = best_time(lambda m=m: dc.render(m, cull_back_faces=True), runs)
         print(f"{name:<10} {len(m.faces):>9,} {len(m.edges):>9,} {tf:>13.2f}s "
               f"{kept:>9,} {tr:>7.2f}s {tc:>7.2f}s", flush=True)

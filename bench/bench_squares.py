@@ -12,6 +12,14 @@ is killed after 60 s; a method and n that took too long at one size is not run a
 the larger ones.  Times are the best of 3 runs (one run past 5 s), the model built
 beforehand; render_squares' time includes its triangulation and binning.
 
+Rotate clicks (the graph-paper method made interactive): in one process per scene, a
+turned copy, `dc.render_squares(model.rotated(...), view, n=200)`, timed turn about
+with `dc.render` of the same turned model (the first method); the first call, which
+keeps the model's pose-free triangles, apart; the click's extra peak memory over what
+was allocated before it (tracemalloc); and, where they are installed (optional, not
+in any extra: `pip install open3d embreex`), Open3D's RaycastingScene and Embree
+(embreex) built and cast per click on the same rays and triangles, as anchors.
+
 Convergence (on the lute): the share of the 2n picture's squares whose face differs
 from that of the n picture's square holding their centre.  (The n picture's own
 centres give the same rays at 2n, so comparing there would always agree.)
@@ -91,7 +99,12 @@ def cells(sizes, squares):
             yield scene, f
 
 
-def times_table(sizes, squares) -> dict:
+#: Left out of --quick: (method, faces from) whose cells the full run knows take
+#: 10 s to over the 60 s cut (brute force from 1e4 faces: 10.5-45 s at n = 100-200).
+QUICK_LEAVES_OUT = (("squares brute", 10_000),)
+
+
+def times_table(sizes, squares, quick: bool = False) -> dict:
     results: dict = {}
     print("## render (segments) against render_squares (rays), seconds\n")
     cols = ["render"] + [f"{m} n={n}" for m in METHODS[1:] for n in squares]
@@ -106,6 +119,9 @@ def times_table(sizes, squares) -> dict:
                 if key in too_slow:
                     row.append("skipped")
                     continue
+                if quick and any(method == m and f >= lo for m, lo in QUICK_LEAVES_OUT):
+                    row.append("left out")
+                    continue
                 r = in_a_process(["--cell", method, scene, str(f), str(n)])
                 results[(scene, f, method, n)] = r
                 if r is None:
@@ -119,7 +135,10 @@ def times_table(sizes, squares) -> dict:
         edges = f"{info['edges']:,}" if info else ""
         rss = f"{info['rss_mb']:.0f} MB" if info else ""
         print(f"| {scene} | {faces} | {edges} | " + " | ".join(row) + f" | {rss} |", flush=True)
-    print("\n(skipped: that method and n took over 60 s at a smaller size)\n")
+    print("\n(skipped: that method and n took over 60 s at a smaller size"
+          + ("; left out by --quick: " + ", ".join(f"{m} from {lo:,} faces (10 s to over 60 s a cell "
+                                                  "in the full run)" for m, lo in QUICK_LEAVES_OUT)
+             if quick else "") + ")\n")
     return results
 
 
@@ -139,6 +158,121 @@ def crossover(results: dict, sizes, squares) -> None:
             row.append(hit)
         print(f"| {scene} | " + " | ".join(row) + " |")
     print()
+
+
+CLICKS = 7
+
+
+def click_cell(scene: str, faces: int, n: int) -> dict:
+    """In the cell's own process: medians of CLICKS rotate clicks, turn about."""
+    import time
+    import tracemalloc
+
+    import numpy as np
+
+    import durer_core as dc
+    from durer_core.triangulate import triangulate
+    m = make(scene, faces)
+    view = dc.View()
+    t = time.perf_counter()
+    dc.render_squares(m, view, n=n)
+    first = time.perf_counter() - t
+    anchors = _anchors()
+    tris = triangulate(m)[0] if anchors else None
+    times: dict = {"render": [], "squares": [], **{k: [] for k in anchors}}
+    agree: dict = {k: [] for k in anchors}
+    for k in range(CLICKS):
+        angle = 0.05 * (k + 1)
+        turned = m.rotated("xz", angle)
+        t = time.perf_counter()
+        dc.render(turned, view)
+        times["render"].append(time.perf_counter() - t)
+        t = time.perf_counter()
+        sq = dc.render_squares(m.rotated("xz", angle), view, n=n)
+        times["squares"].append(time.perf_counter() - t)
+        for name, cast in anchors.items():
+            t = time.perf_counter()
+            hit = cast(turned.vertices, tris, _directions(view, n))
+            times[name].append(time.perf_counter() - t)
+            agree[name].append(float(((hit >= 0) == (sq.face.reshape(-1) >= 0)).mean()))
+    tracemalloc.start()
+    before = tracemalloc.get_traced_memory()[0]
+    dc.render_squares(m.rotated("xz", 0.5), view, n=n)
+    extra = (tracemalloc.get_traced_memory()[1] - before) / 2 ** 20
+    tracemalloc.stop()
+    med = {k: float(np.median(v)) for k, v in times.items()}
+    ratio = float(np.median(np.array(times["squares"]) / np.array(times["render"])))
+    return {"faces": len(m.faces), "first_s": first, "extra_mb": extra, "ratio": ratio, "s": med,
+            "agree": {k: float(np.mean(v)) for k, v in agree.items()}}
+
+
+def _directions(view, n: int):
+    """(n*n, 3) float32: the squares' rays (x', y', 1), square [i, j] at i * n + j."""
+    import numpy as np
+    j = np.arange(n)
+    xs = view.xmin + view.width * (1 - (j + 0.5) / n)
+    ys = view.ymin + (view.ymax - view.ymin) * ((j + 0.5) / n)
+    d = np.stack(np.broadcast_arrays(xs[None, :], ys[:, None], 1.0), axis=-1)
+    return np.ascontiguousarray(d.reshape(-1, 3), dtype=np.float32)
+
+
+def _anchors() -> dict:
+    """{name: cast(vertices, triangles, directions) -> (n*n,) hit triangle or -1}
+    for the ray casters installed: each builds its scene and casts, as a click would."""
+    import numpy as np
+    out = {}
+    try:
+        import open3d as o3d
+
+        def open3d_cast(v, t, d):
+            scene = o3d.t.geometry.RaycastingScene()
+            scene.add_triangles(o3d.core.Tensor(v.astype(np.float32)), o3d.core.Tensor(t.astype(np.uint32)))
+            rays = np.concatenate([np.zeros_like(d), d], axis=1)
+            ids = scene.cast_rays(o3d.core.Tensor(rays))["primitive_ids"].numpy()
+            return np.where(ids == np.iinfo(np.uint32).max, -1, ids.astype(np.int64))
+        out["Open3D"] = open3d_cast
+    except Exception:          # not installed, or its libraries missing (libusb)
+        pass
+    try:
+        from embreex import rtcore_scene
+        from embreex.mesh_construction import TriangleMesh
+
+        def embree_cast(v, t, d):
+            scene = rtcore_scene.EmbreeScene()
+            TriangleMesh(scene, v.astype(np.float32), t.astype(np.int32))
+            return scene.run(np.zeros_like(d), d).astype(np.int64)
+        out["Embree"] = embree_cast
+    except Exception:
+        pass
+    return out
+
+
+def clicks_table(sizes, n: int = 200) -> None:
+    print(f"## Rotate clicks of the graph-paper method, n = {n} (medians of {CLICKS}, turn about)\n")
+    names = list(_anchors())
+    print("| scene | faces | dc.render | render_squares click | click / render | first call "
+          "| extra peak | " + " | ".join(names + ["agree"] if names else []) + (" |" if names else "|"))
+    print("|---|---:|---:|---:|---:|---:|---:|" + "---:|" * (len(names) + bool(names)))
+    for scene in ("sphere", "tubes"):
+        for f in sizes:
+            try:
+                out = subprocess.run([sys.executable, os.path.abspath(__file__), "--click", scene, str(f),
+                                      str(n)], capture_output=True, text=True, timeout=4 * TIMEOUT_S,
+                                     check=True)
+            except subprocess.TimeoutExpired:
+                print(f"| {scene} | ~{f:,} | skipped: over {4 * TIMEOUT_S} s |", flush=True)
+                continue
+            r = json.loads(out.stdout.strip().splitlines()[-1])
+            s = r["s"]
+            cells = [_s(s[k]) for k in names]
+            if names:
+                cells.append(", ".join(f"{100 * r['agree'][k]:.2f} %" for k in names))
+            print(f"| {scene} | {r['faces']:,} | {_s(s['render'])} | {_s(s['squares'])} | "
+                  f"{r['ratio']:.1f}x | {_s(r['first_s'])} | {r['extra_mb']:.0f} MB | "
+                  + " | ".join(cells) + (" |" if cells else ""), flush=True)
+    print("\n(agree: the share of squares where the anchor and render_squares agree on hit or"
+          " miss; Open3D and Embree cast in float32)\n" if names else
+          "\n(Open3D and Embree not installed: no anchor rows)\n")
 
 
 def convergence(model, ns=(25, 50, 100, 200, 400)) -> list[tuple[int, float]]:
@@ -206,7 +340,12 @@ def main() -> int:
     ap.add_argument("--quick", action="store_true", help="up to 1e4 faces, n = 100 only")
     ap.add_argument("--plot", metavar="PNG", help="write the log-log plot here")
     ap.add_argument("--cell", nargs=4, help=argparse.SUPPRESS)
+    ap.add_argument("--click", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.click:
+        scene, f, n = args.click
+        print(json.dumps(click_cell(scene, int(f), int(n))))
+        return 0
     if args.cell:
         method, scene, f, n = args.cell
         print(json.dumps(time_cell(method, scene, int(f), int(n))))
@@ -216,7 +355,8 @@ def main() -> int:
           f"{platform.python_version()}, numpy {np.__version__}\n")
     sizes = SIZES[:3] if args.quick else SIZES
     squares = SQUARES[:1] if args.quick else SQUARES
-    results = times_table(sizes, squares)
+    clicks_table([100_000] if args.quick else [100_000, 1_000_000])
+    results = times_table(sizes, squares, args.quick)
     crossover(results, sizes, squares)
     convergence_table()
     if args.plot:
