@@ -179,3 +179,38 @@ def pairs(items: ItemCells, tris: TriangleCells, found):
         keep &= np.maximum(e[:, 4], r[:, 3]) > np.minimum(e[:, 5], r[:, 4])
         yield e[keep, 0].astype(np.int64), r[keep, 0].astype(np.int64), int(ends[hi - 1]) - base
         lo = hi
+
+
+# The picture-space bounds of triangles, as the squares binned them before they moved to
+# grid units (raycast.py): hidden lines pad them by their own rounding bound.
+def front_bounds(c: np.ndarray):
+    """(xlo, xhi, ylo, yhi, |P|/z bound) (m,) of triangles wholly in front of the
+    near plane: the bounds of their corners' projections."""
+    px = [c[:, k, 0] / c[:, k, 2] for k in range(3)]
+    py = [c[:, k, 1] / c[:, k, 2] for k in range(3)]
+    xlo, xhi = np.minimum(np.minimum(px[0], px[1]), px[2]), np.maximum(np.maximum(px[0], px[1]), px[2])
+    ylo, yhi = np.minimum(np.minimum(py[0], py[1]), py[2]), np.maximum(np.maximum(py[0], py[1]), py[2])
+    big = np.maximum(np.maximum(np.abs(xlo), np.abs(xhi)), np.maximum(np.abs(ylo), np.abs(yhi))) + 1
+    return xlo, xhi, ylo, yhi, big
+
+
+def crossing_bounds(c: np.ndarray, near: float):
+    """The same for triangles that cross the near plane: the bounds of the corners in
+    front of it and of the points where the sides cross it (behind the eye too)."""
+    pts = [c[:, k] for k in range(3)]
+    ok = [c[:, k, 2] >= near for k in range(3)]
+    for a, b in ((0, 1), (1, 2), (2, 0)):
+        pa, pb = c[:, a], c[:, b]
+        cross = (pa[:, 2] >= near) != (pb[:, 2] >= near)
+        s = (near - pa[:, 2]) / np.where(cross, pb[:, 2] - pa[:, 2], 1.0)
+        q = pa + s[:, None] * (pb - pa)
+        q[:, 2] = near
+        pts.append(q)
+        ok.append(cross)
+    pts, ok = np.stack(pts, axis=1), np.stack(ok, axis=1)            # (m, 6, 3), (m, 6)
+    zc = np.where(ok, pts[:, :, 2], 1.0)
+    px, py = pts[:, :, 0] / zc, pts[:, :, 1] / zc
+    # the crossing points' rounding is magnified by the corners' size over near
+    big = np.abs(c).max(axis=(1, 2)) / near if len(c) else np.zeros(0)
+    return (np.where(ok, px, np.inf).min(axis=1), np.where(ok, px, -np.inf).max(axis=1),
+            np.where(ok, py, np.inf).min(axis=1), np.where(ok, py, -np.inf).max(axis=1), big)

@@ -58,7 +58,6 @@ from .depths import norms
 from .drawing import Drawing
 from .model import Model
 from .progress import report
-from .raycast import _crossing_bounds, _front_bounds
 from .render import PRECISIONS, render
 from .view import View
 from .visscene import Scene, _dot
@@ -168,8 +167,8 @@ def _pair_chunks(s: Scene, exact: bool):
     pad_tri = np.zeros(len(idx))
     pts = np.full((len(idx), 3, 2), np.nan)
     with np.errstate(all="ignore"):
-        for sel, fn in ((front, lambda q: _front_bounds(q)),
-                        (~front, lambda q: _crossing_bounds(q, near))):
+        for sel, fn in ((front, lambda q: visgrid.front_bounds(q)),
+                        (~front, lambda q: visgrid.crossing_bounds(q, near))):
             if sel.any():
                 xlo, xhi, ylo, yhi, bigp = fn(c[idx[sel]])
                 w, h = view.width, view.ymax - view.ymin

@@ -94,7 +94,7 @@ class Scene:
             if not m.faces:
                 continue
             table = FaceTable(m)
-            tris, face_of = triangulate(m, table)
+            tris, face_of = triangulate(m)
             corners.append(np.ldexp(m.vertices, self.k)[tris])
             tm.append(np.full(len(tris), i, np.int64))
             tf.append(face_of)
