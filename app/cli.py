@@ -350,7 +350,7 @@ def cannot_write(path: str, e: OSError) -> str:
         why = (f"you may not change it ({said})" if os.path.exists(path)
                and not os.access(path, os.W_OK)
                else f"you may not make files in {folder} ({said})")
-    elif e.errno == errno.ENOSPC:
+    elif e.errno == errno.ENOSPC and (os.path.isfile(path) or not os.path.exists(path)):
         why = f"there is no room left on the disk of {folder} ({said})"
     elif e.errno == errno.ENOENT and os.path.exists(path):
         why = (f"no new file can be made in {folder} ({said}), and the output is "

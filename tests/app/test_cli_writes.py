@@ -75,7 +75,7 @@ def test_export_json_to_dev_null_leaves_the_device(capsys):
 def test_export_json_to_dev_full_is_exit_2(capsys):
     assert cli.main(["--export-json", "/dev/full"]) == 2
     line = one_line_error(capsys.readouterr().err)
-    assert line == f"durer: /dev/full: cannot write: {os.strerror(errno.ENOSPC)}"
+    assert line == f"durer: /dev/full: cannot write it: {os.strerror(errno.ENOSPC)}"   # a device: its word
     assert stat.S_ISCHR(os.stat("/dev/full").st_mode)
 
 
@@ -85,7 +85,7 @@ def test_a_link_loop_is_the_systems_message_and_exit_2(tmp_path, capsys, flag):
     loop.symlink_to("loop.png")
     assert cli.main([flag, str(loop)]) == 2
     line = one_line_error(capsys.readouterr().err)
-    assert line == f"durer: {loop}: cannot write: {os.strerror(errno.ELOOP)}"
+    assert line == f"durer: {loop}: cannot write it: {os.strerror(errno.ELOOP)}"
     assert loop.is_symlink() and os.listdir(tmp_path) == ["loop.png"]
 
 
