@@ -210,7 +210,9 @@ def build_controller(args, keep_file_coordinates: bool = False, choices=None,
 
 def write_json(controller: Controller, path: str) -> None:
     s = controller.state
-    doc = drawing_to_json(s.names, s.view, controller.drawing, controller.picture.squares)
+    hidden = controller.picture.hidden      # hidden lines dashed or removed
+    doc = drawing_to_json(s.names, s.view, controller.drawing, controller.picture.squares,
+                          hidden=None if hidden is None else hidden.hidden)
     text = json.dumps(doc, indent=1, allow_nan=False) + "\n"
     if path == "-":
         sys.stdout.write(text)

@@ -92,6 +92,7 @@ class Picture:
     squares: object = None
     halo: object = None
     room: object = None
+    hidden: object = None        # rendering.HiddenLines: hidden lines dashed or removed
 
     @property
     def model(self) -> dc.Model:
@@ -657,7 +658,7 @@ def _picture(state: ViewState, choices: Choices, r, message: str = "",
         message = f"{message} · {r.room.note}" if message else r.room.note
     return Picture(r.drawing, r.shown, tuple(e.model if moved else None for e in entries),
                    tuple(e.name for e in entries), state, r.render_s, message, timeout_ms,
-                   notes, choices, r.squares, r.halo, r.room)
+                   notes, choices, r.squares, r.halo, r.room, r.hidden)
 
 
 def _failure(e: BaseException) -> str:

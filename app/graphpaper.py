@@ -171,6 +171,11 @@ class GraphPaper(QGraphicsView):
         plan: the drawing's dc.Halo, made with the render."""
         self._layer.set_halo(on, plan)
 
+    def set_hidden_lines(self, lines) -> None:
+        """View ▸ Hidden lines: the picture's rendering.HiddenLines (its hidden pieces
+        drawn dashed when its mode is "dashed"), or None."""
+        self._layer.set_hidden_lines(lines)
+
     def set_style(self, name: str) -> None:
         """The drawing style: "auto", "book" or "light" (app/layers.py)."""
         self._layer.set_style(name)

@@ -62,7 +62,13 @@ import durer_core as dc
 from . import style
 from .controller import STYLES
 from .hitindex import HitIndex
-from .tooltips import edge_tooltip, undrawn_edge_tooltip, unmarked_vertex_tooltip, vertex_tooltip
+from .tooltips import (
+    edge_tooltip,
+    hidden_piece_tooltip,
+    undrawn_edge_tooltip,
+    unmarked_vertex_tooltip,
+    vertex_tooltip,
+)
 
 #: "auto" draws in the light style past this many dots and segments together (the
 #: book's round dots and capped lines cost more to paint) ...
@@ -235,6 +241,7 @@ class ArrayLayer:
 
     def set_segments_visible(self, on: bool) -> None:
         self._segment_item.setVisible(bool(on))
+        self._show_hidden_item()
 
     def set_style(self, name: str) -> None:
         if name not in STYLES:
@@ -519,7 +526,7 @@ class ArrayLayer:
         above them."""
         hit = self.item_at(scene_pos, tolerance)
         if hit is None:
-            return None
+            return self.hidden_tooltip_at(scene_pos, tolerance)
         kind, row = hit
         if self._parts is not None:
             return self._parts.text(kind, row)
@@ -603,6 +610,95 @@ class ArrayLayer:
         return self._named(k, edge_tooltip(e, ends, d.segments[i], d.segment_clipped[i],
                                            sources=model.vertices[ends], files=files,
                                            depths=d.segment_depths[i]))
+
+
+    # -- View ▸ Hidden lines ▸ Dashed (kept apart from the layer's own drawing) -------
+    def set_hidden_lines(self, lines) -> None:
+        """View ▸ Hidden lines: the hidden pieces of a picture whose hidden lines are
+        dashed or removed (a rendering.HiddenLines, its `visible` the drawing shown), or
+        None.  Dashed ones are drawn under the visible segments, on an item of their own."""
+        h = getattr(self, "_hidden_pieces", None)
+        if h is None:
+            if lines is None:
+                return
+            h = self._hidden_pieces = _HiddenPieces(self._scene, self._paint_hidden)
+        shown = lines if lines is not None and lines.mode == "dashed" else None
+        d = self._drawing
+        pad = 2 * style.DOT_RADIUS_MM * self._ink
+        rect = (QRectF() if d is None else
+                QRectF(-pad, -pad, d.scale + 2 * pad, d.scale + 2 * pad))
+        h.set(shown, rect)
+        self._show_hidden_item()
+
+    def _paint_hidden(self, painter, exposed: QRectF, on_screen: bool) -> None:
+        """The hidden pieces in a dashed cosmetic pen, thin and pale beside the visible
+        segments (on paper, 0.1 mm dashed: SVG writes a stroke-dasharray)."""
+        h = self._hidden_pieces
+        lines = h.segments
+        if len(lines) == 0:
+            return
+        pen = _light_pen(style.SEGMENT_LIGHT, HIDDEN_LINE_PX, LIGHT_LINE_MM, on_screen,
+                         Qt.PenCapStyle.FlatCap)
+        pen.setDashPattern(HIDDEN_DASHES)
+        painter.setPen(pen)
+        painter.drawLines(shiboken6.wrapInstance(lines.ctypes.data, QLineF), len(lines))
+
+    def hidden_tooltip_at(self, scene_pos: QPointF, tolerance: float):
+        """The tooltip of the dashed hidden piece under scene_pos (or the nearest within
+        `tolerance` mm), or None: its edge, where along it, and the face hiding it."""
+        h = getattr(self, "_hidden_pieces", None)
+        if h is None or h.lines is None or not h.item.isVisible() or not len(h.segments):
+            return None
+        if h.index is None:
+            h.index = HitIndex(np.zeros((0, 2)), h.segments, h.lines.hidden.scale)
+        x, y, t = float(scene_pos.x()), float(scene_pos.y()), float(tolerance)
+        for probe in [1e-6] + ([t / 4, t / 2, t] if t > 0 else []):
+            j = h.index.nearest_segment(x, y, t * HIDDEN_LINE_PX / 8 + probe)
+            if j is not None:
+                break
+        else:
+            return None
+        d, j = h.lines.hidden, int(j)
+        e, k = int(d.segment_edges[j]), int(d.segment_sources[j])
+        m = int(h.lines.hidden_model[j])
+        name = self._names[m] if len(self._models) > 1 and m < len(self._names) else ""
+        text = hidden_piece_tooltip(e, self._models[k].edges[e], d.segments[j],
+                                    d.segment_params[j], int(h.lines.hidden_face[j]), m,
+                                    model_name=name or "", depths=d.segment_depths[j])
+        return self._named(k, text)
+
+    def _show_hidden_item(self) -> None:
+        """The dashed pieces show with the segments (View ▸ Show segments)."""
+        h = getattr(self, "_hidden_pieces", None)
+        if h is not None:
+            h.item.setVisible(h.lines is not None and self._segment_item.isVisible())
+
+
+# -- View ▸ Hidden lines ▸ Dashed: the hidden pieces, a layer of their own -------------
+class _HiddenPieces:
+    """The hidden pieces drawn dashed under the visible segments: their item, the
+    rendering.HiddenLines they come from (None: none drawn) and their hit index."""
+
+    def __init__(self, scene: QGraphicsScene, paint):
+        self.item = _ArrayItem(paint)
+        self.item.setZValue(style.SEGMENT_Z - 0.5)
+        scene.addItem(self.item)
+        self.lines = None
+        self.segments = np.zeros((0, 2, 2))
+        self.index = None
+
+    def set(self, lines, rect: QRectF) -> None:
+        self.lines = lines
+        self.segments = (np.zeros((0, 2, 2)) if lines is None else
+                         np.ascontiguousarray(lines.hidden.segments, dtype=np.float64))
+        self.index = None
+        self.item.set_rect(rect)
+        self.item.update()
+
+
+#: The hidden pieces' pen: px wide on screen, its dashes and gaps in pen widths.
+HIDDEN_LINE_PX = 1.0
+HIDDEN_DASHES = [4.0, 3.0]
 
 
 def _mm_per_px(painter) -> float:

@@ -29,6 +29,10 @@ SECTIONS = ("look", "view", "room")
 #: pictures and a light one (1 px lines, small dots) for big ones.
 STYLES = ("auto", "book", "light")
 
+#: View ▸ Hidden lines: every edge whole (the book's picture), or cut by dc.visible_lines
+#: into visible pieces and hidden ones, drawn dashed or not at all.
+HIDDEN_LINES = ("shown", "dashed", "removed")
+
 
 @dataclass(frozen=True)
 class Option:
@@ -214,6 +218,14 @@ OPTIONS: tuple[Option, ...] = (
                                                          for p in dc.PRECISIONS),
            flag="--precision", help="the renderer's arithmetic (default float64)",
            section="view"),
+    Option("hidden_lines", "&Hidden lines", "The parts of edges that faces hide "
+           "(dc.visible_lines): shown as now, dashed, or removed", "shown", True,
+           values=HIDDEN_LINES, names=("Shown", "Dashed", "Removed"),
+           value_tips=("Draw every edge whole, hidden or not (the book's picture)",
+                       "Draw the hidden parts of edges dashed",
+                       "Leave the hidden parts of edges out: what Dürer drew"),
+           flag="--hidden-lines", help="the parts of edges that faces hide: shown (the "
+           "default), dashed, or removed (exact hidden lines, dc.visible_lines)"),
     # its pictures are made with the render (on the worker for big scenes)
     Option("room", "Show the &room", "Beside the picture, the apparatus seen from outside: "
            "the eye, the frame, the models and the strings (Figures 3.3, 3.7(a))", False,

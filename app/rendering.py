@@ -39,6 +39,8 @@ class Caches:
                where the user put it while the same models are shown in the same view
     composite: (the models' drawings, their dc.composite): the same drawings give the
                same picture, so its halo plan is kept too (a toggle of the room)
+    lines    : (the composite, its key, HiddenLines) of the last picture with hidden
+               lines dashed or removed: Dashed to Removed and back cuts nothing again
     """
     drawn: tuple = ()
     features: tuple = ()
@@ -46,6 +48,7 @@ class Caches:
     halo: tuple = ()
     observer: tuple = ()
     composite: tuple = ()
+    lines: tuple = ()
 
 
 #: The room is a small view: past this many edges in the scene it draws a reduced
@@ -93,12 +96,28 @@ class RoomPicture:
                                            cull_back_faces=self.cull), self.reduction)
 
 
+@dataclass(frozen=True, eq=False)
+class HiddenLines:
+    """View ▸ Hidden lines dashed or removed: mode ("dashed" | "removed"), visible
+    (the dc.Drawing of the visible pieces and dots: the picture), hidden (that of the
+    hidden ones), and per hidden piece the model and face hiding it ((M_hidden,)
+    int64, dc.VisibleLines.hidden_model and hidden_face).  Both Drawings name their
+    pieces' models by their own segment_sources and their edges as the displayed
+    models' edges (feature edges renumbered as render's are)."""
+    mode: str
+    visible: dc.Drawing
+    hidden: dc.Drawing
+    hidden_model: np.ndarray
+    hidden_face: np.ndarray
+
+
 @dataclass(frozen=True)
 class Rendered:
     """drawing : the composited dc.Drawing;  shown : the displayed dc.Models;
     render_s : seconds (the room's pictures included);  squares : dc.Squares or None;
     halo : dc.Halo or None;  room : a RoomPicture or None;  caches : what the next
-    render may reuse."""
+    render may reuse;  hidden : a HiddenLines with hidden lines dashed or removed
+    (drawing is then its visible pieces), else None."""
     drawing: dc.Drawing
     shown: tuple
     render_s: float
@@ -106,6 +125,7 @@ class Rendered:
     halo: object
     caches: Caches
     room: RoomPicture | None = None
+    hidden: HiddenLines | None = None
 
 
 def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) -> Rendered:
@@ -139,6 +159,10 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) 
     same = bool(was) and len(was[0]) == len(parts) and all(
         a is b for a, b in zip(was[0], parts, strict=True))
     d = was[1] if same else dc.composite(parts)
+    whole, lines = d, ()
+    if choices.hidden_lines != "shown":
+        lines = _hidden_lines(state, choices, d, shown, caches.lines, features, progress)
+        d = lines[2].visible
     halo = ()
     if choices.halo:
         halo = caches.halo if caches.halo and caches.halo[0] is d else (d, dc.Halo(d))
@@ -150,9 +174,48 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) 
     if choices.room:
         room, features = _room(state, choices, d, shown, caches.observer, features)
         observer = (tuple(e.model for e in entries), state.view, room.observer)
-    kept = Caches(tuple(drawn), tuple(features), squares, halo, observer, (tuple(parts), d))
+    kept = Caches(tuple(drawn), tuple(features), squares, halo, observer,
+                  (tuple(parts), whole), lines)
     return Rendered(d, tuple(shown), time.perf_counter() - t0,
-                    squares[1] if squares else None, halo[1] if halo else None, kept, room)
+                    squares[1] if squares else None, halo[1] if halo else None, kept, room,
+                    replace(lines[2], mode=choices.hidden_lines) if lines else None)
+
+
+def _hidden_lines(state: ViewState, choices, whole: dc.Drawing, shown: list, made: tuple,
+                  features: list, progress) -> tuple:
+    """(whole, key, HiddenLines): dc.visible_lines of the displayed models, drawing
+    the edges the render drew (culled, or only the feature edges, as chosen; every
+    face still hides).  The same composite under the same choices keeps its pieces."""
+    key = (choices.precision, choices.cull, choices.features,
+           choices.feature_angle if choices.features else None)
+    if made and made[0] is whole and made[1] == key:
+        return made
+    drawn, maps = [], []
+    for entry, m in zip(state.entries(), shown, strict=True):
+        kept = None
+        if choices.features:
+            kept, features = _feature_edges(features, entry.model, choices.feature_angle)
+            m = m.with_edges(m.edges.take(kept, axis=0))
+        drawn.append(m)
+        maps.append(kept)
+    vl = dc.visible_lines(drawn, state.view, precision=choices.precision,
+                          progress=progress, cull_back_faces=choices.cull)
+    lines = HiddenLines(choices.hidden_lines, _edges_renumbered(vl.visible, maps),
+                        _edges_renumbered(vl.hidden, maps), vl.hidden_model, vl.hidden_face)
+    return (whole, key, lines)
+
+
+def _edges_renumbered(d: dc.Drawing, maps: list) -> dc.Drawing:
+    """`d` with each piece's edge named as its displayed model's edge: maps[k] the
+    displayed edge of each drawn edge of model k (feature edges), or None (the same)."""
+    if all(m is None for m in maps):
+        return d
+    edges = np.array(d.segment_edges)
+    for k, m in enumerate(maps):
+        if m is not None:
+            mine = d.segment_sources == k
+            edges[mine] = m.take(edges[mine])
+    return replace(d, segment_edges=edges)
 
 
 def _room(state: ViewState, choices, d: dc.Drawing, shown: list, kept: tuple,

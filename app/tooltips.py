@@ -125,3 +125,23 @@ def undrawn_edge_tooltip(edge: int, ends, sources) -> str:
     a, b = int(ends[0]), int(ends[1])
     return (f"edge {int(edge)}: {a}{DASH}{b}  not drawn in the picture"
             f"\nfrom {format_point3(sources[0])} to {format_point3(sources[1])}")
+
+
+def hidden_piece_tooltip(edge: int, ends, mm, params, face: int, model: int,
+                         model_name: str = "", depths=None) -> str:
+    """A hidden piece of an edge (View ▸ Hidden lines ▸ Dashed): edge : its edge's
+    index;  ends : (2,) its vertex indices;  mm : (2, 2) the piece drawn;  params :
+    (2,) where its ends lie along the edge (0 at ends[0], 1 at ends[1]);  face, model :
+    the face that hides it and the index of that face's model in the scene (named
+    `model_name` when given);  depths : optional (2,), its ends' distances from the eye.
+
+    "edge 2: 2–3 hidden from 0.25 to 1 of it  (30.00, 70.00) → (30.00, 30.00) mm,
+    hidden behind face 4 of model 0" """
+    a, b = int(ends[0]), int(ends[1])
+    text = (f"edge {int(edge)}: {a}{DASH}{b}, hidden from {format_coord(params[0])} to "
+            f"{format_coord(params[1])} of it  "
+            f"{format_point_mm(mm[0])} {ARROW} {format_point_mm(mm[1])} mm")
+    if depths is not None and _known(*depths):
+        text += f", {format_depth(depths[0])} {ARROW} {format_depth(depths[1])} from the eye"
+    who = f" ({model_name})" if model_name else ""
+    return text + f"\nhidden behind face {int(face)} of model {int(model)}{who}"

@@ -215,6 +215,7 @@ class MainWindow(QMainWindow):
         t0 = time.perf_counter()
         self.paper.show_drawing(p.drawing, p.models, p.sources, p.names)
         self.paper.set_halo(p.choices.halo, p.halo)
+        self.paper.set_hidden_lines(p.hidden)
         self.paper.show_squares(p.squares, p.names)
         update_s = time.perf_counter() - t0
         if not self.isVisible():
