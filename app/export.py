@@ -159,7 +159,12 @@ def real_stroke_widths(svg: str) -> str:
 
     QSvgGenerator writes one <g> per pen and transform, so every child of a group
     shares its pen: a group whose children are non-scaling gets its stroke-width
-    divided by the matrix's scale, and the children lose the attribute."""
+    divided by the matrix's scale, and the children lose the attribute.
+
+    A dashed pen's group (the hidden lines) gets its stroke-dasharray in the page's
+    units too: Qt writes the pen's pattern as it holds it, in pen widths, where SVG
+    reads lengths, so the pattern is multiplied by the stroke's width (the dashes are
+    then as long, beside the line's width, as on the screen and in the PNG)."""
     out, pos = [], 0
     groups = list(_GROUP.finditer(svg))
     for n, g in enumerate(groups):
@@ -173,10 +178,29 @@ def real_stroke_widths(svg: str) -> str:
                 head = (head[:w.start(1)] + f"{float(w.group(1)) / k:.6g}"
                         + head[w.end(1):])
             body = body.replace(_NON_SCALING, "")
-        out += [svg[pos:g.start()], head, body]
+        out += [svg[pos:g.start()], _dashes_in_lengths(head), body]
         pos = end
     out.append(svg[pos:])
     return "".join(out)
+
+
+_DASHES = re.compile(r'stroke-dash(array|offset)="([^"]*)"')
+
+
+def _dashes_in_lengths(head: str) -> str:
+    """A group's stroke-dasharray and stroke-dashoffset, which Qt writes in pen widths,
+    multiplied by its stroke-width ("none" kept; a group without a width as it is)."""
+    w = _WIDTH.search(head)
+    if w is None or "stroke-dash" not in head:
+        return head
+    width = float(w.group(1)) or 1.0          # a 0 width is Qt's 1 px cosmetic pen
+
+    def scaled(m):
+        if m.group(2).strip() in ("", "none"):
+            return m.group(0)
+        values = [float(v) * width for v in re.split(r"[ ,]+", m.group(2).strip())]
+        return f'stroke-dash{m.group(1)}="{",".join(f"{v:.6g}" for v in values)}"'
+    return _DASHES.sub(scaled, head)
 
 
 def _write_pdf(paper, path: str) -> None:

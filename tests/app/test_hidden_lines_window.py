@@ -20,6 +20,7 @@ from app import options as opts
 from app import settings as prefs
 from app.controller import Controller
 from app.export import export_picture
+from app.layers import HIDDEN_DASHES
 from app.tooltips import hidden_piece_tooltip
 from app.window import MainWindow
 
@@ -270,10 +271,14 @@ def test_the_svg_export_draws_dashes_as_dashes(cube_window, tmp_path):
     dashed = tmp_path / "dashed.svg"
     export_picture(w.paper, str(dashed))
     text = dashed.read_text(encoding="utf-8")
-    arrays = re.findall(r'stroke-dasharray="([^"]+)"', text)
-    assert arrays, "no dashed stroke in the SVG"
-    numbers = [float(x) for x in re.split(r"[ ,]+", arrays[0].strip())]
-    assert len(numbers) >= 2 and all(x > 0 for x in numbers)
+    groups = re.findall(r'<g\b[^>]*stroke-dasharray="([^"]+)"[^>]*stroke-width="([^"]+)"',
+                        text)
+    assert len(groups) == 1, "one dashed pen: the hidden pieces'"
+    dashes, width = groups[0]
+    # SVG's dashes are lengths: the pen's pattern (in pen widths) times its width,
+    # so they look on the page as on the screen
+    numbers = [float(x) / float(width) for x in re.split(r"[ ,]+", dashes.strip())]
+    assert numbers == pytest.approx(HIDDEN_DASHES, rel=1e-5)
     w.controls.hidden_lines_actions["removed"].trigger()
     removed = tmp_path / "removed.svg"
     export_picture(w.paper, str(removed))
@@ -320,3 +325,15 @@ def test_cli_snapshot_with_hidden_lines(tmp_path):
     out = tmp_path / "nonconvex.png"
     assert cli.main([NONCONVEX, "--hidden-lines", "dashed", "--snapshot", str(out)]) == 0
     assert QImage(str(out)).width() > 0
+
+
+def test_cli_svg_snapshot_dashes_keep_their_length_beside_the_width(tmp_path):
+    out = tmp_path / "cube.svg"
+    assert cli.main(["--rotate", "6", "--hidden-lines", "dashed", "--snapshot", str(out)]) == 0
+    text = out.read_text(encoding="utf-8")
+    groups = re.findall(r'<g\b[^>]*stroke-dasharray="([^"]+)"[^>]*stroke-width="([^"]+)"',
+                        text)
+    assert len(groups) == 1
+    dashes, width = groups[0]
+    numbers = [float(x) / float(width) for x in re.split(r"[ ,]+", dashes.strip())]
+    assert numbers == pytest.approx(HIDDEN_DASHES, rel=1e-4)
