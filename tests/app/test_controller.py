@@ -41,7 +41,8 @@ def test_it_starts_with_the_books_cube_unmoved():
                                                          "halo": False, "squares": False,
                                                          "style": "auto",
                                                          "precision": "float64",
-                                                         "room": False})
+                                                         "room": False,
+                                                         "hidden_lines": "shown"})
 
 
 def test_open_places_an_origin_centred_model_and_announces_it(tmp_path):
@@ -204,7 +205,8 @@ def test_settings_announce_a_change_once_and_refuse_nonsense():
     assert events == [Changed("plane"), Changed("step"), Changed("options")]
     assert c.options == {"dots": False, "segments": True, "cull": False, "features": False,
                          "halo": False, "squares": False, "style": "auto",
-                         "precision": "float64", "room": False}
+                         "precision": "float64", "room": False,
+                         "hidden_lines": "shown"}
     for bad in (lambda: c.set_plane("zz"), lambda: c.set_step(0.0),
                 lambda: c.set_step(float("nan")), lambda: c.set_option("haloes", True)):
         with pytest.raises(ValueError):

@@ -337,3 +337,11 @@ def test_cli_svg_snapshot_dashes_keep_their_length_beside_the_width(tmp_path):
     dashes, width = groups[0]
     numbers = [float(x) / float(width) for x in re.split(r"[ ,]+", dashes.strip())]
     assert numbers == pytest.approx(HIDDEN_DASHES, rel=1e-4)
+
+
+def test_a_bad_preference_falls_back_to_shown():
+    path = prefs.settings().fileName()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text("[General]\nhidden_lines=dotted\n", encoding="utf-8")
+    start = prefs.read_start()
+    assert start.reset == ("hidden_lines",) and start.choices.hidden_lines == "shown"
