@@ -69,7 +69,8 @@ class Rendering:
 @dataclass(frozen=True)
 class Picture:
     """drawing  : the dc.Drawing to draw, the scene's models' drawings composited (its
-                 dot_sources and segment_sources index `models`)
+                 dot_sources and segment_sources index `models`); with hidden lines
+                 dashed or removed, the visible pieces (`hidden` has the others)
     models     : the displayed dc.Models (placed and turned), for tooltips
     sources    : per model, the loaded dc.Model when its coordinates differ from the
                  displayed one's (the tooltips then give the file's too), else None

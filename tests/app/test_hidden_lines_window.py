@@ -87,6 +87,14 @@ def test_dashed_and_removed_draw_the_cores_visible_pieces(mode):
     assert c.picture.hidden is None and len(c.drawing.segments) == 12
 
 
+def test_exact_precision_cuts_in_fractions():
+    c = turned_cube()
+    assert c.set_precision("exact") and c.set_option("hidden_lines", "removed")
+    vl = dc.visible_lines(list(c.picture.models), c.state.view, precision="exact")
+    same_pieces(c.drawing, vl.visible)
+    same_pieces(c.picture.hidden.hidden, vl.hidden)
+
+
 def test_dashed_to_removed_does_not_cut_the_edges_again(monkeypatch):
     c = turned_cube()
     calls = []
