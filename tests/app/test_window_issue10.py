@@ -310,7 +310,7 @@ def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
     assert again.controller.options == {"dots": False, "segments": True, "cull": False,
                                         "features": False, "halo": False, "squares": False,
                                         "style": "auto", "precision": "float64",
-                                        "room": False}
+                                        "room": False, "hidden_lines": "shown"}
     assert not again.controls.dots_action.isChecked()
     assert again.controls.plane_box.currentText() == "yz"
     assert again.controls.step_box.lineEdit().text() == "0.125 rad"
