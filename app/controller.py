@@ -71,7 +71,8 @@ class Rendering:
 @dataclass(frozen=True)
 class Picture:
     """drawing  : the dc.Drawing to draw, the scene's models' drawings composited (its
-                 dot_sources and segment_sources index `models`)
+                 dot_sources and segment_sources index `models`); with hidden lines
+                 dashed or removed, the visible pieces (`hidden` has the others)
     models     : the displayed dc.Models (placed and turned), for tooltips
     sources    : per model, the loaded dc.Model when its coordinates differ from the
                  displayed one's (the tooltips then give the file's too), else None
@@ -94,6 +95,7 @@ class Picture:
     squares: object = None
     halo: object = None
     room: object = None
+    hidden: object = None        # rendering.HiddenLines: hidden lines dashed or removed
 
     @property
     def model(self) -> dc.Model:
@@ -663,7 +665,7 @@ def _picture(state: ViewState, choices: Choices, r, message: str = "",
         message = f"{message} · {r.room.note}" if message else r.room.note
     return Picture(r.drawing, r.shown, tuple(e.model if moved else None for e in entries),
                    tuple(e.name for e in entries), state, r.render_s, message, timeout_ms,
-                   notes, choices, r.squares, r.halo, r.room)
+                   notes, choices, r.squares, r.halo, r.room, r.hidden)
 
 
 def _failure(e: BaseException) -> str:
