@@ -16,6 +16,7 @@ import argparse
 import json
 import os
 import sys
+from dataclasses import replace
 
 import durer_core as dc
 
@@ -340,10 +341,15 @@ def open_window(args):
     from . import settings as prefs
     from .window import MainWindow, install_excepthook
     start = prefs.read_start()
-    controller = build_controller(args, start.keep_file_coordinates, start.choices,
+    # the flags alone before the window; the saved choices are the window's to draw,
+    # with its progress dialog and its message for a refusal: a preference (exact
+    # precision, float32 for a vast model) must not keep the window away or stop it
+    controller = build_controller(args, start.keep_file_coordinates, None,
                                   start.plane, start.step)
+    saved = replace(start.choices, **{key: getattr(controller.choices, key)
+                                      for key in given_options(args)})
     install_excepthook()
-    window = MainWindow(controller, restore=False, reset=start.reset)
+    window = MainWindow(controller, restore=False, reset=start.reset, choices=saved)
     path = controller.state.path
     if path:
         prefs.add_recent_file(path)

@@ -90,10 +90,13 @@ class MainWindow(QMainWindow):
                     (restore_preferences()); the command line does it itself, then applies its
                     flags, which are not saved
     reset         : preference keys found unreadable already (said in the status bar)
+    choices       : the saved choices (with the command line's flags) to draw once the
+                    window can show a progress dialog and a refusal; a refused one
+                    leaves the controller's and the file as they were
     """
 
     def __init__(self, controller: Controller | None = None, *, persist: bool = True,
-                 restore: bool = True, reset=(), parent=None):
+                 restore: bool = True, reset=(), choices=None, parent=None):
         super().__init__(parent)
         self._persist = persist
         if controller is None:
@@ -171,6 +174,13 @@ class MainWindow(QMainWindow):
             lambda pos: self.controls.paper_menu.popup(self.paper.viewport().mapToGlobal(pos)))
         self._show_picture(controller.picture)
         self._show_change(Changed("options"))
+        if choices is not None:
+            self._persist = False          # what is drawn now is already in the file
+            try:
+                controller.set_choices(choices)
+            finally:
+                self._persist = persist
+            self._seen = controller.choices
         if persist and reset:
             prefs.repair(reset)         # the file holds their defaults again
             self.statusBar().showMessage(

@@ -75,3 +75,43 @@ def test_an_absurd_recent_files_list_is_reset(qtbot, tmp_path):
     write_ini({"recent": ", ".join(files[:3])})
     assert prefs.read_start().reset == ()
     assert prefs.recent_files() == files[:3]
+
+
+def test_a_saved_precision_the_model_cannot_take_still_opens_the_window(qtbot, tmp_path,
+                                                                         boxes):
+    """float32 saved, then a model float32 cannot hold: the window opens in float64
+    with the core's reason in a message box (not exit 2 before any window), and the
+    file keeps the user's choices for the next model."""
+    vast = tmp_path / "vast.obj"
+    vast.write_text("v 0 0 1e39\nv 1e39 0 1e39\nv 0 1e39 1e39\nf 1 2 3\n")
+    path = write_ini({"precision": "float32", "show_halo": "true"})
+    w = cli.open_window(cli.parse_args([str(vast)]))
+    qtbot.addWidget(w)
+    c = w.controller
+    assert c.state.path == str(vast)
+    assert c.choices.precision == "float64" and not c.choices.halo
+    assert [t for t, _ in boxes] == ["Cannot draw this"]
+    assert "overflow float32" in boxes[0][1]
+    w.close()
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    assert "precision=float32" in text and "show_halo=true" in text
+
+
+def test_saved_choices_are_drawn_by_the_window_with_its_progress(qtbot, tmp_path,
+                                                                 monkeypatch):
+    """A slow saved choice (exact precision) renders through the window's runner (a
+    progress dialog with Cancel), not before any window with none; a flag still wins."""
+    from app import worker
+    titles = []
+
+    def run(self, job, title="Working…"):
+        titles.append(title)
+        return job(None)
+    monkeypatch.setattr(worker.QtRunner, "__call__", run)
+    write_ini({"precision": "exact", "show_cull": "true"})
+    w = cli.open_window(cli.parse_args(["--style", "light"]))
+    qtbot.addWidget(w)
+    c = w.controller
+    assert (c.choices.precision, c.choices.cull, c.choices.style) == ("exact", True, "light")
+    assert titles == ["Rendering in exact…"]
