@@ -11,12 +11,17 @@ image's first row goes to y = 0.
 from __future__ import annotations
 
 import numpy as np
-from PySide6.QtCore import QRectF
-from PySide6.QtGui import QImage, QPainter
+from PySide6.QtCore import QRectF, Qt
+from PySide6.QtGui import QImage, QPaintEngine, QPainter
 from PySide6.QtWidgets import QGraphicsItem
 
 from . import style
 from .tooltips import format_coord, format_depth
+
+#: In an SVG each square is this many pixels of the image (fewer past SVG_IMAGE_PX a
+#: side): viewers that smooth a stretched image whatever it asks (librsvg, Chrome)
+#: then blur only a thin rim of each square, not all of it.
+SVG_SQUARE_PX, SVG_IMAGE_PX = 32, 2048
 
 
 def squares_image(sq) -> QImage:
@@ -61,7 +66,14 @@ class SquaresItem(QGraphicsItem):
         if self._image is None:
             return
         painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform, False)
-        painter.drawImage(self._rect, self._image)
+        image = self._image
+        engine = painter.paintEngine()
+        if engine is not None and engine.type() == QPaintEngine.Type.SVG:
+            k = max(1, min(SVG_SQUARE_PX, SVG_IMAGE_PX // image.width()))
+            image = image.scaled(image.width() * k, image.height() * k,
+                                 Qt.AspectRatioMode.IgnoreAspectRatio,
+                                 Qt.TransformationMode.FastTransformation)
+        painter.drawImage(self._rect, image)
 
     def square_at(self, x: float, y: float):
         """(i, j) of the square under picture position (x, y) mm, or None."""
