@@ -32,7 +32,8 @@ def validate_light(light) -> np.ndarray:
     """(3,) float64: `light`, the direction toward the lamp, checked: 3 finite
     numbers, not all 0 (its length does not matter)."""
     try:
-        a = np.array(light, dtype=np.float64)
+        # each one through float(): numpy would read None as NaN ("3 finite numbers")
+        a = np.array([float(c) for c in light], dtype=np.float64)
     except (TypeError, ValueError):
         raise ValueError(f"the light must be 3 numbers, got {light!r}") from None
     if a.shape != (3,) or not np.isfinite(a).all():
