@@ -49,18 +49,11 @@ def run_here(job, title: str = ""):
     return job(None)
 
 
-#: The display toggles and their defaults, and the ones that re-render (a view of
-#: app/options.py's table, which says what each one is).
-OPTIONS = {o.key: o.default for o in opts.OPTIONS if not o.is_choice}
-RENDERED_OPTIONS = tuple(o.key for o in opts.OPTIONS if o.renders and not o.is_choice)
 #: The graph-paper method casts rays for every face: past this many faces, on the
 #: runner (a worker with a progress dialog).
 SLOW_FACES = 100_000
 #: What culling says of a model without faces (status bar; stderr on the CLI).
 NO_FACES = "this model has no faces: culling changes nothing"
-
-#: How the canvas draws (app/layers.py), the table's "style" row.
-STYLE_NAMES = dict(zip(STYLES, opts.BY_KEY["style"].menu_names(), strict=True))
 
 
 @dataclass(frozen=True)

@@ -272,9 +272,6 @@ SETTINGS: tuple[Setting, ...] = (
 
 BY_KEY: dict[str, Option] = {o.key: o for o in OPTIONS}
 SETTING_BY_KEY: dict[str, Setting] = {s.key: s for s in SETTINGS}
-TOGGLES = tuple(o.key for o in OPTIONS if not o.is_choice)
-#: The rows whose change needs a new render.
-RENDERED = frozenset(o.key for o in OPTIONS if o.renders)
 
 Choices = make_dataclass(
     "Choices", [(row.key, type(row.default), field(default=row.default))

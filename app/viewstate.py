@@ -36,8 +36,6 @@ MAX_STEP = 2 * math.pi
 #: The range of graph-paper squares the window offers (the core takes 1 to
 #: dc.MAX_SQUARES; the default is options.DEFAULT_SQUARES).
 SQUARES_RANGE = (10, 1000)
-#: The default lamp (above and behind the eye), as the core has it.
-DEFAULT_LIGHT = tuple(dc.DEFAULT_LIGHT)
 
 #: The exceptions dc.load_model raises for a file it cannot read; all of them mean "bad
 #: file" (ModelFormatError is a ValueError, and listed for the reader).
