@@ -10,6 +10,7 @@ GraphPaper only calls:
                                     coordinates; names: the models', for tooltips
                                     when there are several)
     set_dots_visible(on) / set_segments_visible(on) / set_style(name) / set_halo(on)
+    set_fast(on)                    the fast look while the picture moves (below)
     tooltip_at(scene_pos, tolerance=0.0) -> str | None
     item_at(scene_pos, tolerance=0.0) -> ("dot" | "segment", row) | None
     set_highlight(dot_rows, segment_rows, lines=None)
@@ -41,6 +42,13 @@ export 0.1 mm and 0.2 mm, one and two pixels at the PNG's 254 dpi) when it is bi
 count (LIGHT_ABOVE), "book" and "light" force one.  The automatic light look hides
 dots past DOTS_HIDDEN_ABOVE (a million dots are a grey blob); choosing "light"
 draws them all.
+
+The fast look (set_fast, View ▸ Fast look while moving): while the picture moves,
+on screen only, everything is painted without antialiasing and the segments in
+1 px lines (FlatCap, the light look's green), haloed lines with the same halos;
+an antialiased 1e5-strand frame costs several times an aliased one in Qt's
+rasterizer.  Off again, the painting is exactly what it was: the fast look changes
+no state but the flag (no cache, no pen, no array).
 """
 
 from __future__ import annotations
@@ -109,6 +117,7 @@ class _ArrayItem(QGraphicsItem):
         super().__init__()
         self._paint = paint
         self._rect = QRectF()
+        self.fast = False       # ArrayLayer.set_fast
         # the exposed rectangle, to skip what is off screen when zoomed in
         self.setFlag(QGraphicsItem.GraphicsItemFlag.ItemUsesExtendedStyleOption, True)
 
@@ -123,7 +132,16 @@ class _ArrayItem(QGraphicsItem):
 
     def paint(self, painter, option: QStyleOptionGraphicsItem, widget=None) -> None:
         # widget is the view's viewport on screen, None for scene.render() (export)
-        self._paint(painter, option.exposedRect, widget is not None)
+        on_screen = widget is not None
+        if not (on_screen and self.fast):
+            self._paint(painter, option.exposedRect, on_screen)
+            return
+        painter.save()          # the fast look: the same calls, aliased
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)
+        try:
+            self._paint(painter, option.exposedRect, on_screen)
+        finally:
+            painter.restore()
 
 
 class ArrayLayer:
@@ -142,6 +160,7 @@ class ArrayLayer:
         self._style = "auto"
         self._halo_on = False
         self._hidden_parts: frozenset = frozenset()
+        self._fast = False
         self.clear()
 
     # -- the interface ------------------------------------------------------------
@@ -225,6 +244,18 @@ class ArrayLayer:
             self._halo_on = bool(on)
             self._segment_item.update()
 
+    def set_fast(self, on: bool) -> None:
+        """The fast look (no antialiasing, thin lines) on screen, or the full one."""
+        if bool(on) != self._fast:
+            self._fast = bool(on)
+            for item in (self._segment_item, self._dot_item, self._highlight_item):
+                item.fast = self._fast
+                item.update()
+
+    @property
+    def fast(self) -> bool:
+        return self._fast
+
     @property
     def drawing(self):
         """The dc.Drawing shown (None when cleared)."""
@@ -298,16 +329,21 @@ class ArrayLayer:
         else:
             pen = _light_pen(style.SEGMENT_LIGHT, LIGHT_LINE_PX, LIGHT_LINE_MM, on_screen,
                              Qt.PenCapStyle.FlatCap)
+        fast = self._fast and on_screen
         if self._halo_on:
-            self._paint_haloed(painter, pen, exposed, on_screen)
+            self._paint_haloed(painter, pen, exposed, on_screen, fast)
             return
+        if fast:
+            pen = _light_pen(style.SEGMENT_LIGHT, LIGHT_LINE_PX, LIGHT_LINE_MM, True,
+                             Qt.PenCapStyle.FlatCap)
         painter.setPen(pen)
         lines = self._lines_in(exposed)
         if len(lines):
             # Qt reads the (n, 2, 2) float64 buffer as n QLineF, without a copy
             painter.drawLines(shiboken6.wrapInstance(lines.ctypes.data, QLineF), len(lines))
 
-    def _paint_haloed(self, painter, pen: QPen, exposed: QRectF, on_screen: bool) -> None:
+    def _paint_haloed(self, painter, pen: QPen, exposed: QRectF, on_screen: bool,
+                      fast: bool = False) -> None:
         if self._halo is None:
             self._halo = dc.Halo(self._drawing)
         # the pens' widths in mm: a cosmetic pen's are pixels at the painter's scale
@@ -321,6 +357,9 @@ class ArrayLayer:
             halos = self._halo.segments(width / 2 + gap, width / 2, margin)
             self._halo_cache = (key, halos, self._halo.lines())
         _, halos, lines = self._halo_cache
+        if fast:        # the same halos (no new plan while moving), thin lines over them
+            pen = _light_pen(style.SEGMENT_LIGHT, LIGHT_LINE_PX, LIGHT_LINE_MM, True,
+                             Qt.PenCapStyle.FlatCap)
         keep = self._exposed_rows(lines, exposed)
         if keep is not None:
             halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])

@@ -203,6 +203,12 @@ OPTIONS: tuple[Option, ...] = (
     Option("squares", "&Graph-paper method", "Dürer's second method: a string from the eye "
            "through each square's centre, and the square shaded as bright as what it "
            "touches looks", False, True, "G"),
+    # the speed/quality trade made visible (issue 27): while the picture moves (Play, a
+    # held Rotate key, a drag in the room) it is drawn without antialiasing in thin
+    # pens, and in full once it rests; the picture at rest is the same either way
+    Option("fast_look", "Fast &look while moving", "While the picture moves (Play, a held "
+           "Rotate key, dragging the room), draw it without antialiasing in thin lines; "
+           "the full picture once it rests", True, False, pref="fast_while_moving"),
     Option("style", "Drawing s&tyle", "How dots and segments are drawn", "auto", False,
            values=STYLES,
            names=("Automatic (by size)", "The book's (round dots, thick lines)",

@@ -7,6 +7,11 @@ Qt signals of app/adapter.py.  It holds no model, pose or view of its own.
 
     from_model(model)    a window showing a dc.Model as if opened from a file
     rotate_step(sign)    one Rotate click: render and show
+
+While the picture moves (Play's ticks, a held Rotate key's repeats, a drag or the
+wheel in the room) and View ▸ Fast look while moving is on, the canvases paint the
+fast look (app/layers.py); REST_MS after the last such step they paint the full
+picture again.  A single click or step is never moving: it is drawn in full at once.
     current_drawing()    the dc.Drawing on screen
     paper.item_tooltip_at(scene_pos)   what hovering there shows (mm, y up), or None
 """
@@ -16,9 +21,9 @@ from __future__ import annotations
 import os
 import time
 
-from PySide6.QtCore import QByteArray, QEvent, QRect, QSize, Qt, QTimer
+from PySide6.QtCore import QByteArray, QEvent, QObject, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QCloseEvent
-from PySide6.QtWidgets import QInputDialog, QMainWindow, QMessageBox, QSplitter
+from PySide6.QtWidgets import QApplication, QInputDialog, QMainWindow, QMessageBox, QSplitter, QWidget
 
 import durer_core as dc
 
@@ -47,6 +52,9 @@ __all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER"
 APP_NAME = "Dürer"
 #: The first window's size, when the screen has room for it.
 DEFAULT_SIZE = QSize(1100, 820)
+#: The full picture comes back this long after the last moving step (ms): longer
+#: than a held key's auto-repeat interval and than Play's tick.
+REST_MS = 250
 #: Room left for the window manager's frame and title bar, which Qt only knows once
 #: the window is shown (showEvent then corrects what was too much).
 FRAME_ALLOWANCE = QSize(16, 48)
@@ -113,6 +121,12 @@ class MainWindow(QMainWindow):
         self.clock = FrameClock()
         self.player = Player(self, self._tick, self._show_controls)
         self._fitted = False
+        # the fast look while moving: the full picture REST_MS after the last step
+        self._rest = QTimer(self)
+        self._rest.setSingleShot(True)
+        self._rest.setInterval(REST_MS)
+        self._rest.timeout.connect(self._come_to_rest)
+        self._key_repeat = _KeyRepeat(self)
 
         self.paper = GraphPaper(self)
         # drops land on the window, not on the canvas (which has no use for them)
@@ -351,11 +365,13 @@ class MainWindow(QMainWindow):
 
     def orbit(self, dx: float, dy: float) -> None:
         """A drag in the room (pixels): the observer orbits; nothing else changes."""
+        self._moving()
         self.room.orbit(dx, dy)
         self.controller.set_room_observer(self.room.observer)
         self._show_room()
 
     def zoom_observer(self, notches: float) -> None:
+        self._moving()
         self.room.zoom(notches)
         self.controller.set_room_observer(self.room.observer)
         self._show_room()
@@ -371,6 +387,8 @@ class MainWindow(QMainWindow):
     def move_models(self, axis: int, sign: int, fine: bool = False) -> bool:
         """The room's arrow keys (Inline Exercise 3.1): every model one step along x,
         y or z; the controller renders and the new Picture updates both views."""
+        if self._key_repeat.repeating:
+            self._moving()
         return self.controller.move(axis, sign, fine)
 
     def reset_position(self) -> bool:
@@ -569,9 +587,44 @@ class MainWindow(QMainWindow):
 
     def rotate_step(self, sign: int = +1, count: int = 1) -> bool:
         """What a Rotate click does (`count` clicks at once), with the step the box
-        shows: R = plane_rotation(plane, sign * step) @ R, then one render."""
+        shows: R = plane_rotation(plane, sign * step) @ R, then one render.  A step
+        of a held Rotate key after its first (an auto-repeat) is a moving one."""
+        return self._step(sign, count, moving=self._key_repeat.repeating)
+
+    def _step(self, sign: int, count: int, moving: bool) -> bool:
         self.controls.commit_step()
+        if moving:
+            self._moving()
+        else:
+            self._rest_now()
         return self.controller.rotate(sign, count)
+
+    # -- the fast look while moving (issue 27) --------------------------------------
+    def _moving(self) -> None:
+        """The next frames are moving: the fast look, until REST_MS after the last."""
+        if not self.controller.options["fast_look"]:
+            return
+        self.paper.layer.set_fast(True)
+        self.room_view.layer.set_fast(True)
+        self._rest.start()
+
+    def _come_to_rest(self) -> None:
+        if self.is_playing() or self._key_repeat.repeating:
+            self._rest.start()            # still moving: a frame slower than REST_MS
+            return
+        self._rest_now()
+
+    def _rest_now(self) -> None:
+        """The full picture at once (a single step), unless Play is moving it."""
+        if self.is_playing():
+            return
+        self._rest.stop()
+        self.paper.layer.set_fast(False)
+        self.room_view.layer.set_fast(False)
+
+    def moving(self) -> bool:
+        """Whether the canvases paint the fast look now."""
+        return self.paper.layer.fast
 
     def reset_rotation(self) -> bool:
         return self.controller.reset()
@@ -590,7 +643,7 @@ class MainWindow(QMainWindow):
         if self.runner.running:
             return
         # the same path as the button; a refusal stops the animation (_show_refusal)
-        if self.rotate_step(+1):
+        if self._step(+1, 1, moving=True):
             self._check_play_speed()         # and again once the repaint is timed
 
     def say(self, message: str) -> None:
@@ -669,6 +722,28 @@ class MainWindow(QMainWindow):
         if self._persist:
             prefs.settings().setValue("geometry", self.saveGeometry())
         super().closeEvent(event)
+
+
+class _KeyRepeat(QObject):
+    """Whether a key is held down now (its auto-repeats are arriving): watches the
+    application's key events for the window, since a held shortcut's QAction says
+    nothing of it.  Auto-repeat presses set it; a real release clears it."""
+
+    def __init__(self, window: QMainWindow):
+        super().__init__(window)
+        self._window = window
+        self.repeating = False
+        QApplication.instance().installEventFilter(self)
+
+    def eventFilter(self, watched, event) -> bool:
+        kind = event.type()
+        if kind in (QEvent.Type.ShortcutOverride, QEvent.Type.KeyPress, QEvent.Type.KeyRelease) \
+                and isinstance(watched, QWidget) and watched.window() is self._window:
+            if kind != QEvent.Type.KeyRelease:
+                self.repeating = event.isAutoRepeat()
+            elif not event.isAutoRepeat():
+                self.repeating = False
+        return False
 
 
 def _dropped_path(mime) -> str | None:

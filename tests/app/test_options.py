@@ -49,7 +49,7 @@ def test_choices_are_one_frozen_value_changed_with_replace():
 
 #: A value other than the default, for each row of the table that is saved.
 OTHER = {"dots": False, "segments": False, "cull": True, "features": True, "halo": True,
-         "squares": True, "style": "light", "precision": "float32", "room": True,
+         "squares": True, "fast_look": False, "style": "light", "precision": "float32", "room": True,
          "feature_angle": 12.5, "squares_n": 40}
 
 
