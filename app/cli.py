@@ -351,6 +351,8 @@ def open_window(args):
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
+    from .memory import fix_mmap_threshold
+    fix_mmap_threshold()       # before a big file is read (app/memory.py)
     try:
         return run(parse_args(argv))
     except UsageError as e:

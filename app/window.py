@@ -38,6 +38,7 @@ from .excepthook import install_excepthook, last_resort_hook
 from .formats import EXPORT_FILTER, MODEL_FILTER, SAVE_FILTER
 from .graphpaper import GraphPaper
 from .layers import Parts
+from .memory import fix_mmap_threshold
 from .options import DEFAULT_SQUARES
 from .play import FrameClock, Player
 from .roomstate import RoomState
@@ -103,6 +104,7 @@ class MainWindow(QMainWindow):
     def __init__(self, controller: Controller | None = None, *, persist: bool = True,
                  restore: bool = True, reset=(), parent=None):
         super().__init__(parent)
+        fix_mmap_threshold()            # freed pictures go back to the system (memory.py)
         self._persist = persist
         if controller is None:
             controller = Controller()

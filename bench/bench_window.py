@@ -215,12 +215,82 @@ def _old_layer_class():
     return OldLayer
 
 
+def play_cell(kind: str, edges: int) -> dict:
+    """In the cell's own process: Play's frames (a tick: the render and the canvas
+    update, then the repaint), the full picture's and the fast look's (View > Fast look
+    while moving), in turns of 4 frames, 20 of each; medians."""
+    import resource
+    import time
+
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    sys.path.insert(0, ROOT)
+    sys.path.insert(0, os.path.join(ROOT, "models"))
+    import generate
+    import numpy as np
+    from PySide6.QtWidgets import QApplication
+
+    from app.window import MainWindow
+
+    app = QApplication.instance() or QApplication([])
+    w = MainWindow.from_model(getattr(generate, kind)(edges))
+    w.resize(1200, 900)
+    w.show()
+    app.processEvents()
+    w.paper.fit_picture()
+    w.paper.viewport().repaint()
+    frames = {True: [], False: []}
+    for turn in range(10):
+        fast = turn % 2 == 0
+        w.controller.set_option("fast_look", fast)
+        w._rest_now()                  # not playing: the full look until a tick
+        for _ in range(4):
+            t = time.perf_counter()
+            w._tick()
+            w.paper.viewport().repaint()
+            frames[fast].append(time.perf_counter() - t)
+        assert w.moving() == fast
+    full, fast = (1e3 * float(np.median(frames[k])) for k in (False, True))
+    return {"edges": len(w.controller.shown.edges), "full_ms": full, "fast_ms": fast,
+            "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+
+
+def play_table(sizes) -> None:
+    """The speed/quality trade while playing, a row per scene and size."""
+    print("\n## Play: a frame of the full picture against the fast look while moving "
+          "(medians of 20 frames each, taken in turns in one process)\n")
+    print("| scene | edges | full frame | fast frame | full / fast | frames a second "
+          "(full → fast) | peak RSS |")
+    print("|---|---:|---:|---:|---:|---:|---:|")
+    for kind in ("grid", "bowl"):
+        for n in sizes:
+            cmd = [sys.executable, os.path.abspath(__file__), "--play", kind, str(n)]
+            try:
+                out = subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT_S,
+                                     check=True).stdout
+                r = json.loads(out.strip().splitlines()[-1])
+            except subprocess.TimeoutExpired:
+                print(f"| {kind} | {n:,} | skipped: over {TIMEOUT_S} s | | | | |", flush=True)
+                continue
+            except subprocess.CalledProcessError as e:
+                print(f"| {kind} | {n:,} | failed: {e.stderr.strip()[-80:]} | | | | |",
+                      flush=True)
+                continue
+            print(f"| {kind} | {r['edges']:,} | {r['full_ms']:.0f} ms | {r['fast_ms']:.0f} ms | "
+                  f"{r['full_ms'] / r['fast_ms']:.1f}x | {1e3 / r['full_ms']:.0f} → "
+                  f"{1e3 / r['fast_ms']:.0f} | {r['rss_mb']:.0f} MB |", flush=True)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="1000,10000,100000,1000000")
     ap.add_argument("--cell", nargs=3, metavar=("KIND", "EDGES", "LAYER"), help=argparse.SUPPRESS)
     ap.add_argument("--file", help=argparse.SUPPRESS)
+    ap.add_argument("--play", nargs=2, metavar=("KIND", "EDGES"), help=argparse.SUPPRESS)
+    ap.add_argument("--only", choices=("play",), help="run only this table")
     args = ap.parse_args()
+    if args.play:
+        print(json.dumps(play_cell(args.play[0], int(args.play[1]))))
+        return 0
     if args.file:
         print(json.dumps(file_cell(args.file)))
         return 0
@@ -229,6 +299,9 @@ def main() -> int:
         print(json.dumps(cell(kind, int(edges), layer)))
         return 0
     sizes = [int(s) for s in args.sizes.split(",")]
+    if args.only == "play":
+        play_table(sizes)
+        return 0
     print("## The window, offscreen, 1200 x 900 at Fit (medians; each cell its own process)\n")
     print("| scene | canvas | edges | open + first paint | rotate click | floor | click / floor "
           "| hover (first) | repaint | peak RSS |")
@@ -254,6 +327,7 @@ def main() -> int:
                       f"{r['click_ms'] / r['floor_ms']:.1f}x | {r['hover_ms']:.1f} ms "
                       f"({r['first_hover_ms']:.0f}) | {r['repaint_ms']:.0f} ms | "
                       f"{r['rss_mb']:.0f} MB |", flush=True)
+    play_table(sizes)
     if 1_000_000 in sizes:
         files_table()
     return 0
