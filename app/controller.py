@@ -598,8 +598,16 @@ class Controller:
         adopted = self._adopted
         caches = self.caches
 
+        def release():
+            # the old picture's halo plan cannot serve the new one: let it go while the
+            # new one is made (issue 27; a refused render then makes it again, lazily)
+            nonlocal caches
+            caches = replace(caches, halo=())
+            self.caches = replace(self.caches, halo=())
+            self.picture = replace(self.picture, halo=None)
+
         def job(progress):
-            return render(state, choices, caches, progress)
+            return render(state, choices, caches, progress, release)
         try:
             if (choices.precision == "exact" or state.edge_count() > SLOW_EDGES
                     or (choices.squares and state.face_count() > SLOW_FACES)):

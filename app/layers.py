@@ -256,6 +256,11 @@ class ArrayLayer:
     def fast(self) -> bool:
         return self._fast
 
+    def release_halo(self) -> None:
+        """Let the haloed painting's plan and arrays go (a new plan is being made);
+        set_halo gives a plan back, else the next haloed paint makes one."""
+        self._halo = self._halo_cache = None
+
     @property
     def drawing(self):
         """The dc.Drawing shown (None when cleared)."""

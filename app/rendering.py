@@ -108,10 +108,13 @@ class Rendered:
     room: RoomPicture | None = None
 
 
-def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) -> Rendered:
+def render(state: ViewState, choices, caches: Caches = Caches(), progress=None,
+           release=None) -> Rendered:
     """Draw `state` with `choices` (app/options.py).  Raises the core's ValueError
     (PoseError for a pose past the coordinate limit), and dc.Cancelled when
-    progress(done, total) returns False."""
+    progress(done, total) returns False.  release(): called before a new halo plan
+    is made, when the old one (in `caches`) cannot serve: the caller drops its own
+    references to it, so that at 1e6 edges the two plans are not held at once."""
     t0 = time.perf_counter()
     entries = state.entries()
     center = state.center()
@@ -141,7 +144,13 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) 
     d = was[1] if same else dc.composite(parts)
     halo = ()
     if choices.halo:
-        halo = caches.halo if caches.halo and caches.halo[0] is d else (d, dc.Halo(d))
+        if caches.halo and caches.halo[0] is d:
+            halo = caches.halo
+        else:
+            caches = replace(caches, halo=())
+            if release is not None:
+                release()
+            halo = (d, dc.Halo(d))
     b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
     if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
         # the core promises finite output; never let a NaN reach the screen

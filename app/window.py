@@ -118,7 +118,7 @@ class MainWindow(QMainWindow):
         self._seen_turn = (controller.plane, controller.step)
         # loading and slow renders run on a worker, the window alive meanwhile
         self.runner = QtRunner(self)
-        controller.runner = self.runner
+        controller.runner = self._run_job
         controller.last_resort = True          # a bug in the core is a refusal here
         self.clock = FrameClock()
         self.player = Player(self, self._tick, self._show_controls)
@@ -600,6 +600,23 @@ class MainWindow(QMainWindow):
         else:
             self._rest_now()
         return self.controller.rotate(sign, count)
+
+    def _run_job(self, job, title: str = "Working…"):
+        """The controller's runner: the job on the worker (QtRunner).  Meanwhile the
+        canvas is not repainted (its old frame stays on screen: a haloed 1e6-edge
+        frame is not painted twice for one click) and lets its halo plan and arrays
+        go (the new plan is made meanwhile); they come back after, if the picture
+        stays."""
+        viewport = self.paper.viewport()
+        was_enabled = viewport.updatesEnabled()
+        viewport.setUpdatesEnabled(False)
+        self.paper.layer.release_halo()
+        try:
+            return self.runner(job, title)
+        finally:
+            if was_enabled:
+                viewport.setUpdatesEnabled(True)
+            self.paper.set_halo(self.controller.options["halo"], self.controller.picture.halo)
 
     # -- the fast look while moving (issue 27) --------------------------------------
     def _moving(self) -> None:

@@ -38,7 +38,7 @@ def test_it_starts_with_the_books_cube_unmoved():
     assert c.state.name == "cube" and c.origin() == "built in"
     assert (c.plane, c.step, c.options) == ("xy", 0.05, {"dots": True, "segments": True,
                                                          "cull": False, "features": False,
-                                                         "halo": False, "squares": False,
+                                                         "halo": False, "squares": False, "fast_look": True,
                                                          "style": "auto",
                                                          "precision": "float64",
                                                          "room": False})
@@ -203,7 +203,7 @@ def test_settings_announce_a_change_once_and_refuse_nonsense():
     c.set_option("dots", False)
     assert events == [Changed("plane"), Changed("step"), Changed("options")]
     assert c.options == {"dots": False, "segments": True, "cull": False, "features": False,
-                         "halo": False, "squares": False, "style": "auto",
+                         "halo": False, "squares": False, "fast_look": True, "style": "auto",
                          "precision": "float64", "room": False}
     for bad in (lambda: c.set_plane("zz"), lambda: c.set_step(0.0),
                 lambda: c.set_step(float("nan")), lambda: c.set_option("haloes", True)):

@@ -303,7 +303,7 @@ def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
     again = make(qtbot, persist=True)
     assert (again.plane(), again.step()) == ("yz", 0.125)
     assert again.controller.options == {"dots": False, "segments": True, "cull": False,
-                                        "features": False, "halo": False, "squares": False,
+                                        "features": False, "halo": False, "squares": False, "fast_look": True,
                                         "style": "auto", "precision": "float64",
                                         "room": False}
     assert not again.controls.dots_action.isChecked()
