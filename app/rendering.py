@@ -150,7 +150,7 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None,
             caches = replace(caches, halo=())
             if release is not None:
                 release()
-            halo = (d, dc.Halo(d))
+            halo = (d, _halo_plan(d, progress))
     b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
     if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
         # the core promises finite output; never let a NaN reach the screen
@@ -346,6 +346,30 @@ def _squares(state: ViewState, choices, shown: list, made: tuple, progress) -> t
     sq = dc.render_squares(shown, state.view, n=int(choices.squares_n), light=choices.light,
                            progress=progress)
     return (key, sq, models)
+
+
+#: What the progress dialog says while the halo plan is made.
+HALO_STAGE = "Making the halo plan…"
+
+
+def _halo_plan(d: dc.Drawing, progress):
+    """dc.Halo(d), as a stage of its own in a runner's dialog (progress.stage), with
+    its own progress when dc.Halo takes one."""
+    stage = getattr(progress, "stage", None)
+    if stage is None:
+        return dc.Halo(d)
+    stage(HALO_STAGE)
+    if _halo_takes_progress():
+        return dc.Halo(d, progress=progress)
+    return dc.Halo(d)
+
+
+def _halo_takes_progress() -> bool:
+    import inspect
+    try:
+        return "progress" in inspect.signature(dc.Halo).parameters
+    except (TypeError, ValueError):
+        return False
 
 
 def _shifted(progress, done: int, total: int):

@@ -6,6 +6,9 @@ runner just calls the job.  The window's runner, QtRunner, runs it on a worker
 thread and meanwhile keeps the window alive (it repaints, the clock ticks); after
 about 0.3 s a progress dialog shows how far the job is and offers Cancel, which makes
 the job's progress callback return False, so the core raises durer_core.Cancelled.
+A job of several stages says when the next begins with progress.stage(text) (the
+halo plan after the render): the dialog then says `text` and counts from nothing
+again, busy until the stage reports its own progress.
 The command then goes on with the result (or the exception) exactly as if the job had
 run in place: the old model stays on screen until the new one is adopted, and a
 failed or cancelled job changes nothing.
@@ -18,6 +21,8 @@ from concurrent.futures import Future, ThreadPoolExecutor
 
 from PySide6.QtCore import QEventLoop, QObject, Qt, QTimer, Signal
 from PySide6.QtWidgets import QProgressDialog, QWidget
+
+import durer_core as dc
 
 from .controller import Busy
 
@@ -47,12 +52,18 @@ class QtRunner:
         if self._running:
             raise Busy("another job is running")
         self._running = True
-        state = {"done": 0, "total": 0}
+        state = {"done": 0, "total": 0, "label": None}
         cancel = self._cancel = threading.Event()
 
         def progress(done, total):
             state["done"], state["total"] = done, total
             return False if cancel.is_set() else None
+
+        def stage(text: str) -> None:
+            state["done"], state["total"], state["label"] = 0, 0, text
+            if cancel.is_set():
+                raise dc.Cancelled("cancelled")
+        progress.stage = stage
 
         done = _Done()
         loop = QEventLoop()
@@ -69,6 +80,11 @@ class QtRunner:
         def poll() -> None:
             if dialog.wasCanceled():        # the button, Escape, or cancel() itself
                 cancel.set()
+            label = state["label"]
+            if label is not None and label != dialog.labelText():
+                dialog.setLabelText(label)
+                dialog.setMaximum(0)        # busy, until the stage counts
+                dialog.setValue(0)
             if state["total"]:
                 # QProgressDialog counts in int: per mille of the job
                 dialog.setMaximum(1000)

@@ -149,3 +149,39 @@ def test_closing_the_window_stops_its_job(win):
     # far from both)
     assert time.perf_counter() - t < 3.0
     assert not win.runner.running
+
+
+def test_a_stage_of_its_own_says_so_and_counts_afresh(win, qtbot, monkeypatch):
+    """The halo plan after a render (issue 27): the dialog does not sit at 100 %."""
+    monkeypatch.setattr(worker, "SHOW_AFTER_MS", 0)
+    seen = {}
+
+    def job(progress):
+        progress(10, 10)                       # the render, done
+        time.sleep(0.3)
+        progress.stage("Making the halo plan…")
+        time.sleep(0.3)                        # the dialog polls meanwhile
+        d = win.runner.dialog
+        seen["label"], seen["max"] = d.labelText(), d.maximum()
+        return "ok"
+    assert win.runner(job, "Rendering…") == "ok"
+    assert seen == {"label": "Making the halo plan…", "max": 0}
+
+
+def test_a_haloed_render_on_the_runner_makes_its_plan_as_a_stage(win, monkeypatch):
+    from app import controller as controller_module
+    from app import rendering
+    monkeypatch.setattr(controller_module, "SLOW_EDGES", 0)
+    stages = []
+    real = win.runner.__call__
+
+    def watching(job, title="Working…"):
+        def wrapped(progress):
+            stage = progress.stage
+            progress.stage = lambda text: (stages.append(text), stage(text))
+            return job(progress)
+        return real(wrapped, title)
+    monkeypatch.setattr(worker.QtRunner, "__call__",
+                        lambda self, job, title="": watching(job, title))
+    assert win.controller.set_option("halo", True)
+    assert stages == [rendering.HALO_STAGE]
