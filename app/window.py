@@ -399,7 +399,12 @@ class MainWindow(QMainWindow):
 
     def _show_title(self) -> None:
         s = self.controller.state
-        self.setWindowTitle(f"{s.name} ({self.controller.origin()}) — {APP_NAME}")
+        title = f"{s.name} ({self.controller.origin()}) — {APP_NAME}"
+        if title != self.windowTitle() and self.isVisible():
+            # the title names what the canvas shows: paint the new picture first (a
+            # haloed 1e6-edge one takes seconds; the title must not come before it)
+            self.paper.viewport().repaint()
+        self.setWindowTitle(title)
         if s.path:
             self.setWindowFilePath(s.path)
 

@@ -92,3 +92,16 @@ def test_a_refused_render_after_the_release_still_paints_the_old_halos(haloed, m
     assert haloed.current_drawing() is before
     monkeypatch.undo()
     assert np.array_equal(_pixels(haloed), want)          # the plan made again, the same
+
+
+def test_the_title_changes_with_the_picture_not_before(haloed, tmp_path):
+    """Opening another file: by the time the title names it, its picture is painted."""
+    path = tmp_path / "other.durer"
+    dc.save_model(generate.grid(2000), str(path))
+    seen = []
+    haloed.paper.painted.connect(lambda s: seen.append(("paint", haloed.paper.layer.drawing)))
+    haloed.windowTitleChanged.connect(lambda t: seen.append(("title", t)))
+    assert haloed.open_model(str(path))
+    title = next(i for i, (kind, x) in enumerate(seen) if kind == "title" and "other.durer" in x)
+    new = haloed.current_drawing()
+    assert any(kind == "paint" and x is new for kind, x in seen[:title])   # painted first
