@@ -1,6 +1,6 @@
 """The window at 1e3 ... 1e6 edges: open, a rotate click, a hover, a repaint, peak RSS.
 
-    .venv/bin/python bench/bench_window.py [--sizes 1000,10000,100000,1000000]
+    .venv/bin/python bench/bench_window.py [--sizes 1000,10000,100000,1000000] [--only play]
 
 Each cell runs in a process of its own (offscreen, a 1200 x 900 window at Fit), so one
 cell's memory cannot leak into the next; a cell that takes longer than 60 s is killed
@@ -12,7 +12,9 @@ size.  `old` is the per-item canvas of revision ad98457 (one QGraphicsItem per d
 segment), taken from git, as an anchor; `halo` is the array layer with View > Haloed
 lines on (Exercise 3.4): each click also sorts the segments by depth and paints halo
 and line slice by slice; `room` shows the room beside the picture (each click also
-makes the room's pictures and repaints the room view).
+makes the room's pictures and repaints the room view).  Then Play (`--only play` runs
+that table alone): a frame of the full picture and one of the fast look while moving
+(View > Fast look while moving), in turns in one process, a row per scene and size.
 """
 
 from __future__ import annotations
@@ -216,9 +218,9 @@ def _old_layer_class():
 
 
 def play_cell(kind: str, edges: int) -> dict:
-    """In the cell's own process: Play's frames (a tick: the render and the canvas
-    update, then the repaint), the full picture's and the fast look's (View > Fast look
-    while moving), in turns of 4 frames, 20 of each; medians."""
+    """In the cell's own process: Play's frames, each a tick (the render and the canvas
+    update) then the repaint, of the full picture and of the fast look (View > Fast
+    look while moving), in turns of 4 frames, 20 of each; medians of each part."""
     import resource
     import time
 
@@ -238,29 +240,42 @@ def play_cell(kind: str, edges: int) -> dict:
     app.processEvents()
     w.paper.fit_picture()
     w.paper.viewport().repaint()
-    frames = {True: [], False: []}
+    # playing, as far as the window can tell; the bench ticks by hand
+    w.player.toggle()
+    w.player._timer.setInterval(1 << 30)
+    ticks, paints = {True: [], False: []}, {True: [], False: []}
     for turn in range(10):
         fast = turn % 2 == 0
         w.controller.set_option("fast_look", fast)
-        w._rest_now()                  # not playing: the full look until a tick
+        w.paper.layer.set_fast(False)
         for _ in range(4):
             t = time.perf_counter()
             w._tick()
+            t1 = time.perf_counter()
             w.paper.viewport().repaint()
-            frames[fast].append(time.perf_counter() - t)
+            ticks[fast].append(t1 - t)
+            paints[fast].append(time.perf_counter() - t1)
         assert w.moving() == fast
-    full, fast = (1e3 * float(np.median(frames[k])) for k in (False, True))
-    return {"edges": len(w.controller.shown.edges), "full_ms": full, "fast_ms": fast,
+    w.player.stop()
+
+    def ms(xs):
+        return 1e3 * float(np.median(xs))
+    return {"edges": len(w.controller.shown.edges),
+            "tick_ms": ms(ticks[False] + ticks[True]),
+            "full_paint_ms": ms(paints[False]), "fast_paint_ms": ms(paints[True]),
+            "full_ms": ms(np.add(ticks[False], paints[False])),
+            "fast_ms": ms(np.add(ticks[True], paints[True])),
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
 
 
 def play_table(sizes) -> None:
     """The speed/quality trade while playing, a row per scene and size."""
-    print("\n## Play: a frame of the full picture against the fast look while moving "
-          "(medians of 20 frames each, taken in turns in one process)\n")
-    print("| scene | edges | full frame | fast frame | full / fast | frames a second "
-          "(full → fast) | peak RSS |")
-    print("|---|---:|---:|---:|---:|---:|---:|")
+    print("\n## Play: the full picture against the fast look while moving (medians of 20 "
+          "frames each, taken in turns in one process; a frame is the tick, the same "
+          "either way, and the paint)\n")
+    print("| scene | edges | tick | paint: full | paint: fast | full / fast paint "
+          "| frame: full | frame: fast | frames a second (full → fast) | peak RSS |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for kind in ("grid", "bowl"):
         for n in sizes:
             cmd = [sys.executable, os.path.abspath(__file__), "--play", kind, str(n)]
@@ -269,15 +284,18 @@ def play_table(sizes) -> None:
                                      check=True).stdout
                 r = json.loads(out.strip().splitlines()[-1])
             except subprocess.TimeoutExpired:
-                print(f"| {kind} | {n:,} | skipped: over {TIMEOUT_S} s | | | | |", flush=True)
-                continue
-            except subprocess.CalledProcessError as e:
-                print(f"| {kind} | {n:,} | failed: {e.stderr.strip()[-80:]} | | | | |",
+                print(f"| {kind} | {n:,} | skipped: over {TIMEOUT_S} s | | | | | | | |",
                       flush=True)
                 continue
-            print(f"| {kind} | {r['edges']:,} | {r['full_ms']:.0f} ms | {r['fast_ms']:.0f} ms | "
-                  f"{r['full_ms'] / r['fast_ms']:.1f}x | {1e3 / r['full_ms']:.0f} → "
-                  f"{1e3 / r['fast_ms']:.0f} | {r['rss_mb']:.0f} MB |", flush=True)
+            except subprocess.CalledProcessError as e:
+                print(f"| {kind} | {n:,} | failed: {e.stderr.strip()[-80:]} | | | | | | | |",
+                      flush=True)
+                continue
+            print(f"| {kind} | {r['edges']:,} | {r['tick_ms']:.0f} ms | "
+                  f"{r['full_paint_ms']:.0f} ms | {r['fast_paint_ms']:.0f} ms | "
+                  f"{r['full_paint_ms'] / r['fast_paint_ms']:.1f}x | {r['full_ms']:.0f} ms | "
+                  f"{r['fast_ms']:.0f} ms | {1e3 / r['full_ms']:.0f} → {1e3 / r['fast_ms']:.0f} "
+                  f"| {r['rss_mb']:.0f} MB |", flush=True)
 
 
 def main() -> int:
