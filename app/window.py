@@ -633,7 +633,9 @@ class MainWindow(QMainWindow):
         self._rest.start()
 
     def _come_to_rest(self) -> None:
-        if self.is_playing() or self._key_repeat.repeating:
+        # a held key is not asked: its repeats restart the timer, and a release that
+        # went to another window must not leave the fast look on
+        if self.is_playing():
             self._rest.start()            # still moving: a frame slower than REST_MS
             return
         self._rest_now()
