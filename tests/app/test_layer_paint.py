@@ -53,8 +53,11 @@ def test_skipping_what_is_off_screen_changes_no_pixel(big_paper, monkeypatch, zo
 
 
 def _count(img: QImage, color: QColor, tol: int = 40) -> int:
-    a = np.frombuffer(img.convertToFormat(QImage.Format.Format_RGB32).constBits(),
-                      np.uint8).reshape(img.height(), img.width(), 4)[:, :, :3].astype(int)
+    # the converted image must outlive the view of its pixels (constBits does not keep
+    # it alive: once freed memory is unmapped, app/memory.py, the view reads nothing)
+    rgb = img.convertToFormat(QImage.Format.Format_RGB32)
+    a = np.frombuffer(rgb.constBits(), np.uint8).reshape(img.height(), img.width(),
+                                                           4)[:, :, :3].astype(int)
     want = np.array([color.blue(), color.green(), color.red()])
     return int((np.abs(a - want).max(axis=2) <= tol).sum())
 
