@@ -128,10 +128,13 @@ class Rendered:
     hidden: HiddenLines | None = None
 
 
-def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) -> Rendered:
+def render(state: ViewState, choices, caches: Caches = Caches(), progress=None,
+           release=None) -> Rendered:
     """Draw `state` with `choices` (app/options.py).  Raises the core's ValueError
     (PoseError for a pose past the coordinate limit), and dc.Cancelled when
-    progress(done, total) returns False."""
+    progress(done, total) returns False.  release(): called before a new halo plan
+    is made, when the old one (in `caches`) cannot serve: the caller drops its own
+    references to it, so that at 1e6 edges the two plans are not held at once."""
     t0 = time.perf_counter()
     entries = state.entries()
     center = state.center()
@@ -165,7 +168,13 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None) 
         d = lines[2].visible
     halo = ()
     if choices.halo:
-        halo = caches.halo if caches.halo and caches.halo[0] is d else (d, dc.Halo(d))
+        if caches.halo and caches.halo[0] is d:
+            halo = caches.halo
+        else:
+            caches = replace(caches, halo=())
+            if release is not None:
+                release()
+            halo = (d, _halo_plan(d, progress))
     b = d.bounds()          # min and max carry any NaN or inf; the status bar reuses them
     if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
         # the core promises finite output; never let a NaN reach the screen
@@ -400,6 +409,30 @@ def _squares(state: ViewState, choices, shown: list, made: tuple, progress) -> t
     sq = dc.render_squares(shown, state.view, n=int(choices.squares_n), light=choices.light,
                            progress=progress)
     return (key, sq, models)
+
+
+#: What the progress dialog says while the halo plan is made.
+HALO_STAGE = "Making the halo plan…"
+
+
+def _halo_plan(d: dc.Drawing, progress):
+    """dc.Halo(d), as a stage of its own in a runner's dialog (progress.stage), with
+    its own progress when dc.Halo takes one."""
+    stage = getattr(progress, "stage", None)
+    if stage is None:
+        return dc.Halo(d)
+    stage(HALO_STAGE)
+    if _halo_takes_progress():
+        return dc.Halo(d, progress=progress)
+    return dc.Halo(d)
+
+
+def _halo_takes_progress() -> bool:
+    import inspect
+    try:
+        return "progress" in inspect.signature(dc.Halo).parameters
+    except (TypeError, ValueError):
+        return False
 
 
 def _shifted(progress, done: int, total: int):

@@ -1,6 +1,6 @@
 """The window at 1e3 ... 1e6 edges: open, a rotate click, a hover, a repaint, peak RSS.
 
-    .venv/bin/python bench/bench_window.py [--sizes 1000,10000,100000,1000000]
+    .venv/bin/python bench/bench_window.py [--sizes 1000,10000,100000,1000000] [--only play]
 
 Each cell runs in a process of its own (offscreen, a 1200 x 900 window at Fit), so one
 cell's memory cannot leak into the next; a cell that takes longer than 60 s is killed
@@ -13,7 +13,9 @@ and segment, as revision ad98457 drew), rebuilt in bench/item_canvas.py, as an a
 `halo` is the array layer with View > Haloed
 lines on (Exercise 3.4): each click also sorts the segments by depth and paints halo
 and line slice by slice; `room` shows the room beside the picture (each click also
-makes the room's pictures and repaints the room view).
+makes the room's pictures and repaints the room view).  Then Play (`--only play` runs
+that table alone): a frame of the full picture and one of the fast look while moving
+(View > Fast look while moving), in turns in one process, a row per scene and size.
 """
 
 from __future__ import annotations
@@ -225,12 +227,98 @@ def files_table() -> None:
                   f"| {r['rss_mb']:.0f} MB |", flush=True)
 
 
+def play_cell(kind: str, edges: int) -> dict:
+    """In the cell's own process: Play's frames, each a tick (the render and the canvas
+    update) then the repaint, of the full picture and of the fast look (View > Fast
+    look while moving), in turns of 4 frames, 20 of each; medians of each part."""
+    import resource
+    import time
+
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    sys.path.insert(0, ROOT)
+    sys.path.insert(0, os.path.join(ROOT, "models"))
+    import generate
+    import numpy as np
+    from PySide6.QtWidgets import QApplication
+
+    from app.window import MainWindow
+
+    app = QApplication.instance() or QApplication([])
+    w = MainWindow.from_model(getattr(generate, kind)(edges))
+    w.resize(1200, 900)
+    w.show()
+    app.processEvents()
+    w.paper.fit_picture()
+    w.paper.viewport().repaint()
+    # playing, as far as the window can tell; the bench ticks by hand
+    w.player.toggle()
+    w.player._timer.setInterval(1 << 30)
+    ticks, paints = {True: [], False: []}, {True: [], False: []}
+    for turn in range(10):
+        fast = turn % 2 == 0
+        w.controller.set_option("fast_look", fast)
+        w.paper.layer.set_fast(False)
+        for _ in range(4):
+            t = time.perf_counter()
+            w._tick()
+            t1 = time.perf_counter()
+            w.paper.viewport().repaint()
+            ticks[fast].append(t1 - t)
+            paints[fast].append(time.perf_counter() - t1)
+        assert w.moving() == fast
+    w.player.stop()
+
+    def ms(xs):
+        return 1e3 * float(np.median(xs))
+    return {"edges": len(w.controller.shown.edges),
+            "tick_ms": ms(ticks[False] + ticks[True]),
+            "full_paint_ms": ms(paints[False]), "fast_paint_ms": ms(paints[True]),
+            "full_ms": ms(np.add(ticks[False], paints[False])),
+            "fast_ms": ms(np.add(ticks[True], paints[True])),
+            "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+
+
+def play_table(sizes) -> None:
+    """The speed/quality trade while playing, a row per scene and size."""
+    print("\n## Play: the full picture against the fast look while moving (medians of 20 "
+          "frames each, taken in turns in one process; a frame is the tick, the same "
+          "either way, and the paint)\n")
+    print("| scene | edges | tick | paint: full | paint: fast | full / fast paint "
+          "| frame: full | frame: fast | frames a second (full → fast) | peak RSS |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for kind in ("grid", "bowl"):
+        for n in sizes:
+            cmd = [sys.executable, os.path.abspath(__file__), "--play", kind, str(n)]
+            try:
+                out = subprocess.run(cmd, capture_output=True, text=True, timeout=TIMEOUT_S,
+                                     check=True).stdout
+                r = json.loads(out.strip().splitlines()[-1])
+            except subprocess.TimeoutExpired:
+                print(f"| {kind} | {n:,} | skipped: over {TIMEOUT_S} s | | | | | | | |",
+                      flush=True)
+                continue
+            except subprocess.CalledProcessError as e:
+                print(f"| {kind} | {n:,} | failed: {e.stderr.strip()[-80:]} | | | | | | | |",
+                      flush=True)
+                continue
+            print(f"| {kind} | {r['edges']:,} | {r['tick_ms']:.0f} ms | "
+                  f"{r['full_paint_ms']:.0f} ms | {r['fast_paint_ms']:.0f} ms | "
+                  f"{r['full_paint_ms'] / r['fast_paint_ms']:.1f}x | {r['full_ms']:.0f} ms | "
+                  f"{r['fast_ms']:.0f} ms | {1e3 / r['full_ms']:.0f} → {1e3 / r['fast_ms']:.0f} "
+                  f"| {r['rss_mb']:.0f} MB |", flush=True)
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="1000,10000,100000,1000000")
     ap.add_argument("--cell", nargs=3, metavar=("KIND", "EDGES", "LAYER"), help=argparse.SUPPRESS)
     ap.add_argument("--file", help=argparse.SUPPRESS)
+    ap.add_argument("--play", nargs=2, metavar=("KIND", "EDGES"), help=argparse.SUPPRESS)
+    ap.add_argument("--only", choices=("play",), help="run only this table")
     args = ap.parse_args()
+    if args.play:
+        print(json.dumps(play_cell(args.play[0], int(args.play[1]))))
+        return 0
     if args.file:
         print(json.dumps(file_cell(args.file)))
         return 0
@@ -239,6 +327,9 @@ def main() -> int:
         print(json.dumps(cell(kind, int(edges), layer)))
         return 0
     sizes = [int(s) for s in args.sizes.split(",")]
+    if args.only == "play":
+        play_table(sizes)
+        return 0
     print("## The window, offscreen, 1200 x 900 at Fit (medians; each cell its own process)\n")
     print("| scene | canvas | edges | open + first paint | rotate click | floor | click / floor "
           "| hover (first) | repaint | peak RSS |")
@@ -264,6 +355,7 @@ def main() -> int:
                       f"{r['click_ms'] / r['floor_ms']:.1f}x | {r['hover_ms']:.1f} ms "
                       f"({r['first_hover_ms']:.0f}) | {r['repaint_ms']:.0f} ms | "
                       f"{r['rss_mb']:.0f} MB |", flush=True)
+    play_table(sizes)
     if 1_000_000 in sizes:
         files_table()
     return 0
