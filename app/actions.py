@@ -178,8 +178,9 @@ class Controls:
                                         "(Exercise 3.3)", checkable=True)
         self.features_action = self._action("&Feature edges only",
                                             lambda on: i.set_option("features", on), None,
-                                            "Hide the edges between two coplanar faces "
-                                            "(a triangulation's diagonals)", checkable=True)
+                                            "Hide the edges between two faces whose normals "
+                                            "are within the feature angle (a "
+                                            "triangulation's diagonals)", checkable=True)
         self.halo_action = self._action("&Haloed lines", lambda on: i.set_option("halo", on),
                                         "H", "Draw far to near, each segment with a halo "
                                         "of paper, so nearer lines hide farther ones "
@@ -194,8 +195,9 @@ class Controls:
                                              "How many squares along the picture's side "
                                              "the graph-paper method fills")
         self.feature_angle_action = self._action("Feature &angle…", i.feature_angle_dialog,
-                                                 None, "How far from flat two faces may "
-                                                 "be and still count as one plane")
+                                                 None, "The largest angle between two faces' "
+                                                 "normals (0 flat, 90 a cube's edge) at "
+                                                 "which their edge is hidden")
         self.frame_action = self._action("F&rame model", i.frame_model, "Ctrl+F",
                                          "Move the model (translate only) so that it sits "
                                          "in front of the eye and fills ~80 % of the window")

@@ -65,11 +65,13 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--cull-back-faces", action="store_true",
                    help="draw only the faces that face the eye (Exercise 3.3)")
     p.add_argument("--feature-edges", action="store_true",
-                   help="hide the edges between two faces coplanar within the feature "
-                        "angle")
+                   help="hide the edges between two faces whose normals are within the "
+                        "feature angle")
     p.add_argument("--feature-angle", type=float, default=None, metavar="DEG",
-                   help="the feature angle in degrees, 0 <= DEG < 180 (default 1); "
-                        "implies --feature-edges")
+                   help="the feature angle: the largest angle in degrees between two faces' "
+                        "normals (0 flat, 90 a cube's edge, 180 folded back; planes' angle "
+                        "where the faces are wound inconsistently) at which their edge is "
+                        "hidden, 0 <= DEG <= 180 (default 1); implies --feature-edges")
     p.add_argument("--add", action="append", default=[], metavar="MODEL",
                    help="add another model file to the scene (repeatable), moved like the "
                         "first so that the files' relative positions hold")

@@ -466,8 +466,9 @@ class Controller:
         return self.state.feature_angle
 
     def set_feature_angle(self, degrees: float) -> bool:
-        """Feature edges only hides an edge whose two faces are coplanar within
-        `degrees` (0 <= degrees < 180, the core's rule); refused (False) otherwise."""
+        """Feature edges only hides an edge whose two faces' normals are at most
+        `degrees` apart (0 <= degrees <= 180, the core's rule); refused (False)
+        otherwise."""
         try:
             degrees = float(degrees)
             dc.feature_edge_indices(dc.cube(), degrees)         # the core's check

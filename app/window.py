@@ -489,10 +489,12 @@ class MainWindow(QMainWindow):
         self.controller.set_style(name)
 
     def feature_angle_dialog(self) -> None:
-        """View > Feature angle…: the angle below which two faces count as one plane."""
+        """View > Feature angle…: the largest angle between two faces' normals at which
+        their edge is hidden."""
         degrees, ok = QInputDialog.getDouble(
-            self, "Feature angle", "Hide an edge whose two faces are coplanar within "
-            "(degrees):", self.controller.feature_angle, 0.0, 179.99, 2)
+            self, "Feature angle", "Hide an edge whose two faces' normals are at most this "
+            "far apart\n(degrees: 0 flat, 90 a cube's edge, 180 folded back):",
+            self.controller.feature_angle, 0.0, 180.0, 2)
         if ok:
             self.controller.set_feature_angle(degrees)
 

@@ -153,6 +153,11 @@ def _sides_of_edges(model: Model, r: _Runs):
     return order, first, count, pos, uniq.take(pos) == keys
 
 
+def _forward(r: _Runs, sides: np.ndarray) -> np.ndarray:
+    """(k,) bool: whether each side runs from its lower vertex index to its higher."""
+    return r.flat.take(sides) < r.flat.take(r.nxt.take(sides))
+
+
 def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
     """Ascending indices of the edges feature_edges keeps (see there)."""
     try:
@@ -160,8 +165,8 @@ def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
     except (TypeError, ValueError):
         raise ValueError(f"the feature angle must be a number of degrees, got {angle!r}") \
             from None
-    if not (math.isfinite(a) and 0 <= a < 180):
-        raise ValueError(f"the feature angle must be at least 0 and less than 180 "
+    if not (math.isfinite(a) and 0 <= a <= 180):      # the accepted range: [0, 180]
+        raise ValueError(f"the feature angle must be at least 0 and at most 180 "
                          f"degrees, got {angle!r}")
     m = len(model.edges)
     if not model.faces or not m:
@@ -169,18 +174,22 @@ def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
     r = _Runs(model)
     order, first, count, pos, found = _sides_of_edges(model, r)
     two = found & (count.take(pos) == 2)
-    # every edge is kept except one shared by exactly two faces that lie in one plane
+    # every edge is kept except one shared by exactly two faces that meet within `a`
     keep = ~two
     j = np.flatnonzero(two)
-    f1 = r.face_of.take(order.take(first.take(pos.take(j))))
-    f2 = r.face_of.take(order.take(first.take(pos.take(j)) + 1))
+    s1 = order.take(first.take(pos.take(j)))         # the edge's two sides
+    s2 = order.take(first.take(pos.take(j)) + 1)
+    f1, f2 = r.face_of.take(s1), r.face_of.take(s2)
     normals = _newell(_scaled(model.vertices, np.float64), r)
     n1, n2 = normals.take(f1, axis=0), normals.take(f2, axis=0)
-    # the angle between the normals' lines (|cos|, so the winding does not matter),
-    # as atan2(|n1 x n2|, |n1 . n2|): unlike acos it is accurate near 0
+    # atan2(|n1 x n2|, n1 . n2): unlike acos it is accurate near 0 and 180
     cross = np.sqrt(np.square(_cross_rows(n1, n2)).sum(axis=1))
-    dot = np.abs(np.einsum("ij,ij->i", n1, n2))
-    theta = np.degrees(np.arctan2(cross, dot))
+    dot = np.einsum("ij,ij->i", n1, n2)
+    # two faces wound consistently across the edge run along it in opposite
+    # directions: then the angle between their normals (0 flat, 180 folded shut);
+    # otherwise the normals' signs mean nothing and only their lines are compared
+    consistent = _forward(r, s1) != _forward(r, s2)
+    theta = np.degrees(np.arctan2(cross, np.where(consistent, dot, np.abs(dot))))
     # a face with no area has no plane to compare; the same face twice is not a fold
     flat = (theta <= a) & (f1 != f2) & n1.any(axis=1) & n2.any(axis=1)
     keep[j] = ~flat
@@ -189,10 +198,15 @@ def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
 
 def feature_edges(model: Model, angle: float = 1.0) -> Model:
     """A new Model with only the edges worth drawing: every edge except those shared
-    by exactly two faces whose planes meet at `angle` degrees or less (a
-    triangulation's diagonals, for the default 1).  Boundary edges (one face), edges
-    of three or more faces and edges of no face stay; vertices and faces are kept.
-    The normals are compared without their sign, so a mesh wound inconsistently
-    gives the same answer.  angle outside [0, 180), or not finite: ValueError."""
+    by exactly two faces that meet at a feature angle of `angle` degrees or less (a
+    triangulation's diagonals, for the default 1).  The feature angle is the angle
+    between the two faces' normals (0 where they lie flat, 90 at a cube's edge, 180
+    where they fold back onto each other), as Blender's sharp edges and trimesh's
+    face_adjacency_angles measure it, wherever the two faces are wound consistently
+    across the edge (they run along it in opposite directions).  Where they are not
+    (a mesh wound inconsistently) the normals' signs mean nothing, and the angle is
+    the unsigned one between their planes, min(a, 180 - a).  Boundary edges (one
+    face), edges of three or more faces and edges of no face stay; vertices and faces
+    are kept.  angle outside [0, 180], or not finite: ValueError."""
     keep = feature_edge_indices(model, angle)
     return model.with_edges(model.edges.take(keep, axis=0))

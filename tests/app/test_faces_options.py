@@ -48,8 +48,8 @@ def test_a_bad_feature_angle_is_refused_and_changes_nothing():
     c = Controller()
     events = []
     c.subscribe(events.append)
-    assert not c.set_feature_angle(180)
-    assert isinstance(events[-1], Refusal) and "180" in events[-1].status
+    assert not c.set_feature_angle(181)
+    assert isinstance(events[-1], Refusal) and "181" in events[-1].status
     assert c.feature_angle == 1.0
 
 
@@ -116,8 +116,8 @@ def test_cli_options_with_export_json(tmp_path, capsys):
     assert cli.main([str(model), "--feature-angle", "100", "--export-json", str(out)]) == 0
     assert json.loads(out.read_text())["segments"] == []
     capsys.readouterr()
-    assert cli.main(["--feature-angle", "180", "--export-json", str(out)]) == 2
-    assert "less than 180" in capsys.readouterr().err
+    assert cli.main(["--feature-angle", "181", "--export-json", str(out)]) == 2
+    assert "at most 180" in capsys.readouterr().err
 
 
 def test_cli_culling_without_faces_is_one_line_on_stderr(tmp_path, capsys):
