@@ -33,6 +33,18 @@ NEAR, LEFT, RIGHT, BOTTOM, TOP, FAR = range(6)
 #: float64's leaves room for the double-double refinement's splitting (2**995).
 LIMIT = {"float64": 2.0 ** 990, "float32": 2.0 ** 100}
 
+#: A clipped end that lies closer than this (as a fraction of its edge) to the edge's
+#: other vertex is interpolated from that vertex: its error then follows the distance
+#: from there, so a tiny visible piece of a huge edge keeps its precision.  (From its
+#: own vertex, t is off by up to 2**-53 of the edge's length.)
+FLIP_BELOW = 2.0 ** -8
+
+#: Where t0 + t1 (an edge's two clip parameters, each from its own end) lies within this
+#: of 1, the piece's visibility is decided again from its ends measured from the same,
+#: nearer vertex: the sum is off by up to a few units of the type's last place (times
+#: the clip's conditioning), 2**-53 in float64, 2**-24 in float32.
+UNSURE_WITHIN = {np.dtype(np.float64): 2.0 ** -20, np.dtype(np.float32): 2.0 ** -8}
+
 #: A clipped end is computed again in double-double where the estimated error of its
 #: float64 picture position (as a fraction of the picture) could pass this.
 REFINE_ABOVE = 1e-13
@@ -41,6 +53,45 @@ REFINE_ABOVE = 1e-13
 _LOWEST_PLANE = np.array([(c & -c).bit_length() - 1 if c else 0 for c in range(256)],
                          dtype=np.int64)
 _MANY_PLANES = np.array([bin(c).count("1") > 1 for c in range(256)])
+
+
+def _later(t, db, gap, t_was, db_was, gap_was):
+    """Whether parameters t = da / gap (gap = da - db) lie later along their edges
+    than t_was: compared as 1 - t = -db / gap where both are past the middle, where t
+    itself has lost the digits that tell them apart."""
+    both = np.flatnonzero((t > 0.5) & (t_was > 0.5))
+    later = t > t_was
+    if both.size:
+        later[both] = (db.take(both) / gap.take(both)) > (db_was.take(both) /
+                                                           gap_was.take(both))
+    return later
+
+
+def _visible(t0, o0, g0, c0, t1, o1, g1, c1):
+    """(m,) bool: whether the piece of each edge a -> b inside the volume has positive
+    length, from _entering's t, the other end's distance o and the gap g of each end
+    (t0, o0, g0 for a's end, whose outcodes are c0; t1, o1, g1 for b's).
+
+    The piece runs from t0 to 1 - t1 along the edge.  t0 + t1 < 1 decides it wherever
+    the sum is clearly apart from 1; near 1, where the piece is a tiny fraction of its
+    edge, its two ends are compared as measured from the vertex nearer to them, with
+    1 - t computed as such (-o / g), so that the piece keeps its own relative
+    precision: t0 < 1 - t1 from a, or t1 < 1 - t0 from b once t0 >= 1/2."""
+    if not c0.any():                          # t0 = 0: the piece is [0, 1 - t1]
+        return o1 > 0                         # 1 - t1 = -o1 / g1 > 0
+    if not c1.any():
+        return o0 > 0
+    total = t0 + t1
+    visible = total < 1
+    total -= 1
+    np.abs(total, out=total)
+    close = np.flatnonzero(total < UNSURE_WITHIN[total.dtype])
+    if close.size:
+        a0, a1 = t0.take(close), t1.take(close)
+        rest0 = -(o0.take(close) / g0.take(close))
+        rest1 = -(o1.take(close) / g1.take(close))
+        visible[close] = np.where(a0 >= 0.5, a1 < rest0, a0 < rest1)
+    return visible
 
 
 def _scaled(value: float, k: int) -> float:
@@ -57,6 +108,7 @@ class Frame:
     def __init__(self, view, dtype, exponent: int):
         t = np.dtype(dtype).type
         self.dtype = np.dtype(dtype)
+        self.exponent = exponent
         self.xmin, self.xmax = t(view.xmin), t(view.xmax)
         self.ymin, self.ymax = t(view.ymin), t(view.ymax)
         info = np.finfo(self.dtype)
@@ -119,20 +171,29 @@ class Frame:
         where one end is outside a plane the other is inside it, so no parameter is 0/0.
 
         Returns (visible : (m,) bool, ends : (k, 2, 2) mm, clipped : (k, 2) bool,
-        t : (k, 2)) for the k visible edges; ends[:, 0] lies toward ea, and t[:, 0] is
-        where that end lies along the edge, measured from ea (t[:, 1] from eb), 0 where
-        it did not move: what the depths of the clipped ends are computed from.
+        t : (k, 2), flip : (k, 2) bool, refined) for the k visible edges; ends[:, 0]
+        lies toward ea.  Each clipped end is the point at t along the edge from the
+        vertex nearer to it: its own (ea for end 0, eb for end 1) where flip is
+        False, the other where it is True (0 and False where the end did not move).
+        refined = (rows (r,), end (r,), points (r, 3)): the ends recomputed in
+        double-double, as 3D points in the scene's units (before its rescaling).
+        What the depths of the clipped ends are computed from.
         """
-        t0, p0, g0 = self._entering(dist, ea, eb, ca)
-        t1, p1, g1 = self._entering(dist, eb, ea, cb)
-        visible = t0 + t1 < 1
+        t0, o0, p0, g0 = self._entering(dist, ea, eb, ca)
+        t1, o1, p1, g1 = self._entering(dist, eb, ea, cb)
+        visible = _visible(t0, o0, g0, ca, t1, o1, g1, cb)
         if not visible.all():
             ea, eb = ea[visible], eb[visible]
-            t0, t1, p0, p1 = t0[visible], t1[visible], p0[visible], p1[visible]
-            g0, g1, ca, cb = g0[visible], g1[visible], ca[visible], cb[visible]
-        ends = np.empty((len(ea), 2, 2), dtype=np.float64)
-        for k, (a, b, t, p, g, c) in enumerate(((ea, eb, t0, p0, g0, ca),
-                                                (eb, ea, t1, p1, g1, cb))):
+            t0, t1, o0, o1 = t0[visible], t1[visible], o0[visible], o1[visible]
+            p0, p1, g0, g1 = p0[visible], p1[visible], g0[visible], g1[visible]
+            ca, cb = ca[visible], cb[visible]
+        k_ = len(ea)
+        ends = np.empty((k_, 2, 2), dtype=np.float64)
+        par = np.zeros((k_, 2), dtype=self.dtype)
+        flip = np.zeros((k_, 2), dtype=bool)
+        fixed = []
+        for k, (a, b, t, c, p, g, code) in enumerate(((ea, eb, t0, o0, p0, g0, ca),
+                                                      (eb, ea, t1, o1, p1, g1, cb))):
             moved = p >= 0
             rows = np.flatnonzero(moved)
             if len(rows) == 0:
@@ -144,28 +205,41 @@ class Frame:
                 still = np.flatnonzero(~moved)
                 ends[still, k] = pv.take(a.take(still), axis=0)
                 sel, pick = rows, (lambda arr, rows=rows: arr.take(rows))
-            u, v = self._clipped_end(x, y, z, pick(a), pick(b), pick(t), pick(p), pick(g),
-                                     pick(c))
+            u, v, tk, turn, fx = self._clipped_end(x, y, z, pick(a), pick(b), pick(t),
+                                                   pick(c), pick(p), pick(g), pick(code))
+            par[sel, k] = tk
+            if len(turn):
+                flip[turn if isinstance(sel, slice) else rows.take(turn), k] = True
+            if len(fx[0]):
+                fixed.append((fx[0] if isinstance(sel, slice) else rows.take(fx[0]),
+                              np.full(len(fx[0]), k, np.int8), fx[1]))
             if isinstance(sel, slice):            # straight into place
                 np.multiply(u, scale, out=ends[:, k, 0], dtype=np.float64)
                 np.multiply(v, scale, out=ends[:, k, 1], dtype=np.float64)
             else:
                 ends[sel, k, 0] = np.multiply(u, scale, dtype=np.float64)
                 ends[sel, k, 1] = np.multiply(v, scale, dtype=np.float64)
-        return visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1), np.stack([t0, t1], axis=1)
+        if fixed:
+            refined = tuple(np.concatenate(col) for col in zip(*fixed, strict=True))
+        else:
+            refined = (np.zeros(0, np.int64), np.zeros(0, np.int8), np.zeros((0, 3)))
+        return (visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1), par, flip, refined)
 
     def _entering(self, dist, ea, eb, code):
-        """For each edge a -> b, the largest parameter (from a) at which it enters a
-        plane that a is outside of, that plane (-1 where a is inside all), and
-        da - db < 0, the ends' distances to it apart, negated (-1 where a is inside
-        all): the clip's conditioning, for _clipped_end."""
+        """For each edge a -> b, the largest parameter t (from a) at which it enters a
+        plane that a is outside of, db (b's distance to that plane: -db / (da - db) is
+        1 - t with its own relative precision, where t is near 1), that plane (-1
+        where a is inside all; then t = 0 and db = 1), and da - db < 0, the ends'
+        distances to it apart, negated (-1 where a is inside all): the clip's
+        conditioning, for _clipped_end."""
         rows = np.flatnonzero(code)
         if rows.size < len(code):             # some ends are inside every plane
             t = np.zeros(len(ea), dtype=self.dtype)
+            rest = np.ones(len(ea), dtype=self.dtype)
             plane = np.full(len(ea), -1, dtype=np.int8)
             gap = np.full(len(ea), -1.0, dtype=self.dtype)
             if rows.size == 0:
-                return t, plane, gap
+                return t, rest, plane, gap
         n = dist.shape[1]
         flat = dist.reshape(-1)
         if rows.size == len(code):            # every end is outside: no gathers
@@ -178,8 +252,10 @@ class Frame:
         ib = ia + rb
         ia += ra
         da = flat.take(ia)
-        gp = np.subtract(da, flat.take(ib))   # da < 0 <= db: da - db < 0, kept as is
+        db = flat.take(ib)
+        gp = np.subtract(da, db)              # da < 0 <= db: da - db < 0, kept as is
         tp = np.divide(da, gp, out=da)        # in [0, 1], never 0/0
+        op = db
         # the few outside several planes (near a corner of the volume) take the latest
         many = np.flatnonzero(_MANY_PLANES.take(c))
         if many.size:
@@ -190,75 +266,101 @@ class Frame:
                     continue
                 dq = dist[q]
                 qa = dq.take(ma.take(k))
-                gq = qa - dq.take(mb.take(k))
+                qb = dq.take(mb.take(k))
+                gq = qa - qb
                 tq = qa / gq
-                later = tq > tp.take(many.take(k))
-                k = many.take(k[later])
+                mk = many.take(k)
+                later = _later(tq, qb, gq, tp.take(mk), op.take(mk), gp.take(mk))
+                k = mk[later]
                 tp[k] = tq[later]
+                op[k] = qb[later]
                 gp[k] = gq[later]
                 p[k] = q
         if rows.size == len(code):
-            return tp, p.astype(np.int8), gp
+            return tp, op, p.astype(np.int8), gp
         t[rows] = tp
+        rest[rows] = op
         plane[rows] = p
         gap[rows] = gp
-        return t, plane, gap
+        return t, rest, plane, gap
 
-    def _clipped_end(self, x, y, z, ea, eb, t, plane, gap, code):
-        """Picture fractions (u, v) of the point a + t (b - a) where edge a -> b
-        (indices ea, eb : (k,) into the points) enters `plane`, with `gap` = da - db < 0
-        (as _entering gives it) and a outside the planes of `code`.  Where the float64
-        result could be off by more than REFINE_ABOVE of the picture, the point is
-        computed again in double-double."""
+    def _clipped_end(self, x, y, z, ea, eb, t, db, plane, gap, code):
+        """(u, v, s, turn, refined) for the point where edge a -> b (indices ea, eb :
+        (k,) into the points) enters `plane`: at t from a, with db b's distance to the
+        plane and `gap` = da - db < 0 (as _entering gives them) and a outside the
+        planes of `code`.  The point is interpolated from a at s = t, or, where it lies
+        within FLIP_BELOW of b along the edge (the rows `turn`), from b at
+        s = 1 - t = -db / gap: its error then follows its distance from the vertex it
+        is measured from, not the edge's length.  (u, v) are its picture fractions.
+        Where the float64 result could be off by more than REFINE_ABOVE of the
+        picture, the point is computed again in double-double; refined = (rows, points
+        (r, 3)) are those, in the scene's units."""
+        turn = np.flatnonzero(t > 1 - FLIP_BELOW)
+        s = t
+        if turn.size:                         # few, as a rule: swap them in place
+            ea, eb, s = ea.copy(), eb.copy(), t.copy()
+            ea[turn], eb[turn] = eb.take(turn), ea.take(turn)
+            s[turn] = -(db.take(turn) / gap.take(turn))
         a = [c.take(ea) for c in (x, y, z)]
         b = [c.take(eb) for c in (x, y, z)]
-        xp, yp, qz, span = self._interpolate(a, b, t, plane)
+        xp, yp, qz, span = self._interpolate(a, b, s, plane)
+        rows = np.zeros(0, np.int64)
+        points = np.zeros((0, 3))
         if self.dtype == np.float64:
             # a cheap bound for every end, the tighter one for the few it flags
             rows = np.flatnonzero(self._error_bound(gap, qz, span) > REFINE_ABOVE)
             if rows.size:
-                sub = [[c.take(rows) for c in p] for p in (a, b)]
-                est = self._error_estimate(*sub, plane.take(rows), gap.take(rows),
-                                           qz.take(rows), span.take(rows))
+                sub = [[c.take(rows) for c in q] for q in (a, b)]
+                est = self._error_estimate(*sub, s.take(rows), plane.take(rows),
+                                           gap.take(rows), qz.take(rows), span.take(rows))
                 rows = rows[est > REFINE_ABOVE]
             if rows.size:
-                fx, fy = self._refine([c.take(rows) for c in a], [c.take(rows) for c in b],
-                                      code.take(rows))
+                fr = np.isin(rows, turn)            # the ends measured from b
+                ar = [c.take(rows) for c in a]
+                br = [c.take(rows) for c in b]
+                own = [np.where(fr, cb, ca) for ca, cb in zip(ar, br, strict=True)]
+                other = [np.where(fr, ca, cb) for ca, cb in zip(ar, br, strict=True)]
+                fx, fy, points = self._refine(own, other, code.take(rows))
                 xp[rows], yp[rows] = fx, fy
-        return self.normalize(xp, yp)
+                points = np.ldexp(points, -self.exponent) if self.exponent else points
+        u, v = self.normalize(xp, yp)
+        return u, v, s, turn, (rows, points)
 
-    def _error_estimate(self, a, b, plane, gap, qz, span):
+    def _error_estimate(self, a, b, s, plane, gap, qz, span):
         """(k,): a bound, to first order, on the float64 error of clipped ends' x/z and
-        y/z over the window's width: 8 u span (1 + T / G) (1 + R) / (z w), u = 2**-53.
+        y/z over the window's width: 8 u span (s + (Ta + s Tb) / G) (1 + R) / (z w),
+        u = 2**-53.
 
-        a, b are the ends' coordinates (lists of three (k,) arrays), gap = da - db < 0
+        a, b are the coordinates (lists of three (k,) arrays) of the vertex the end is
+        interpolated from and of the other, s its parameter from a, gap = da - db
         (G = |gap|: their distances to `plane` apart), qz the clipped end's depth and
         span max |b - a|.
-        The parameter t = da / (da - db) inherits the rounding of the distances, at most
-        2 u of the terms that make them (T: |x| + |xmin z| at both ends, say), not of
-        the distances, so t is off by up to 2 u (1 + T / G): T / G magnifies it
-        when the edge nearly lies in the plane.  Moving the point along the edge by dt
-        moves x/z by at most dt span (1 + R) / z, R the window's reach: 1/z magnifies
-        it near the eye.  8 u is four times the first-order constant, for safety."""
+        The parameter s = da / (da - db) inherits the rounding of the distances, at most
+        2 u of the terms that make them (Ta, Tb: |x| + |xmin z| at a and at b, say),
+        not of the distances, so s is off by up to 2 u (s + (Ta + s Tb) / G): the
+        terms over G magnify it when the edge nearly lies in the plane.  Moving the
+        point along the edge by ds moves x/z by at most ds span (1 + R) / z, R the
+        window's reach: 1/z magnifies it near the eye.  8 u is four times the
+        first-order constant, for safety."""
         xs = (plane == LEFT) | (plane == RIGHT)
         ys = (plane == BOTTOM) | (plane == TOP)
-        absz = np.abs(a[2]) + np.abs(b[2])
-        coord = np.where(xs, np.abs(a[0]) + np.abs(b[0]),
-                         np.where(ys, np.abs(a[1]) + np.abs(b[1]), absz))
         bound = np.array([0.0, abs(self.xmin), abs(self.xmax), abs(self.ymin),
-                          abs(self.ymax), 0.0])
-        const = np.array([2 * self.near, 0, 0, 0, 0, 2 * (self.far or 0)])
-        terms = coord + bound.take(plane) * absz + const.take(plane)
+                          abs(self.ymax), 0.0]).take(plane)
+        const = np.array([self.near, 0, 0, 0, 0, self.far or 0]).take(plane)
+
+        def terms(q):
+            coord = np.where(xs, np.abs(q[0]), np.where(ys, np.abs(q[1]), np.abs(q[2])))
+            return coord + bound * np.abs(q[2]) + const
         # an estimate that overflows (a subnormal gap or near plane) just says "refine"
         with np.errstate(over="ignore", divide="ignore"):
-            return self._magnified(1 - terms / gap, qz, span)      # gap < 0
+            return self._magnified(s - (terms(a) + s * terms(b)) / gap, qz, span)  # gap < 0
 
     def _error_bound(self, gap, qz, span):
         """(k,): _error_estimate or more, from what every end has at hand: for every
-        plane T <= G + 2 R (|za| + |zb|) + 4 max(near, far) (since |x| <= |d| + |xmin z|,
-        and alike), and |za| + |zb| <= 2 (qz + span) (qz lies between za and zb, or
-        is near when rounding put it a hair in front), so
-        2 + (4 R (qz + span) + 4 max(near, far)) / G bounds 1 + T / G."""
+        plane T <= |d| + 2 R |z| + 2 max(near, far) (since |x| <= |d| + |xmin z|, and
+        alike), s <= 1 and |da| + |db| = G, and |za| + |zb| <= 2 (qz + span) (qz lies
+        between za and zb, or is near when rounding put it a hair in front), so
+        2 + (4 R (qz + span) + 4 max(near, far)) / G bounds s + (Ta + s Tb) / G."""
         with np.errstate(over="ignore", divide="ignore"):
             cond = qz + span
             cond *= 4 * self.reach
@@ -325,12 +427,15 @@ class Frame:
         return dd.sub(coord, bz) if plane in (LEFT, BOTTOM) else dd.sub(bz, coord)
 
     def _refine(self, a, b, code):
-        """(x/z, y/z) of the ends where edges a -> b enter the volume, in double-double
-        from the original coordinates: t is the latest entry over the planes a is
-        outside of (code : (k,) uint8), as in _entering, and the end is snapped onto
-        its plane and into the window as in _interpolate."""
+        """(x/z, y/z, points (k, 3)) of the ends where edges a -> b enter the volume, in
+        double-double from the original coordinates: t is the latest entry over the
+        planes a is outside of (code : (k,) uint8), as in _entering, the point is
+        interpolated from the vertex nearer to it (from b, at 1 - t computed as
+        such, where t > 1/2), and it is snapped onto its plane and into the window as
+        in _interpolate.  points are the 3D points, rounded to float64."""
         k = len(code)
         t = dd.from_float(np.zeros(k))
+        rest = dd.from_float(np.ones(k))
         plane = np.zeros(k, dtype=np.int64)
         for q in range(self.nplanes):
             rows = np.flatnonzero((code >> q) & 1)
@@ -338,13 +443,22 @@ class Frame:
                 continue
             ra, rb = [c.take(rows) for c in a], [c.take(rows) for c in b]
             da, db = self._dd_distance(q, ra), self._dd_distance(q, rb)
-            tq = dd.div(da, dd.sub(da, db))      # da < 0 <= db: in [0, 1]
-            later = dd.greater(tq, dd.take(t, rows))
+            gap = dd.sub(da, db)
+            tq = dd.div(da, gap)                 # da < 0 <= db: in [0, 1]
+            cq = dd.neg(dd.div(db, gap))         # 1 - t, as such
+            tr, cr = dd.take(t, rows), dd.take(rest, rows)
+            later = np.where((tq[0] > 0.5) & (tr[0] > 0.5), dd.greater(cr, cq),
+                             dd.greater(tq, tr))
             r = rows[later]
             t[0][r], t[1][r] = tq[0][later], tq[1][later]
+            rest[0][r], rest[1][r] = cq[0][later], cq[1][later]
             plane[r] = q
-        p = [dd.add(dd.from_float(ca), dd.mul(t, dd.two_sum(cb, -ca)))
-             for ca, cb in zip(a, b, strict=True)]
+        flip = t[0] > 0.5
+        s = dd.where(flip, rest, t)
+        base = [np.where(flip, cb, ca) for ca, cb in zip(a, b, strict=True)]
+        far = [np.where(flip, ca, cb) for ca, cb in zip(a, b, strict=True)]
+        p = [dd.add(dd.from_float(ca), dd.mul(s, dd.two_sum(cb, -ca)))
+             for ca, cb in zip(base, far, strict=True)]
         qz = p[2]
         at_near = plane == NEAR
         if self.far is not None:
@@ -362,4 +476,4 @@ class Frame:
                 if bad.any():
                     c[bad] = num[bad] / qz[0][bad]
         self._snap(xp, yp, plane)
-        return xp, yp
+        return xp, yp, np.stack([p[0][0], p[1][0], qz[0]], axis=1)

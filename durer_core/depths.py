@@ -31,13 +31,17 @@ def norms(p: np.ndarray) -> np.ndarray:
     return n
 
 
-def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t):
+def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip, refined):
     """(dot depths (K,), segment depths (M, 2), midpoint depths (M,)), float64.
 
     vertices : (n, 3), edges : (m, 2) the rendered model's; dot_vertices (K,) and
     segment_edges (M,) the Drawing's; rows (c,) the segments whose ends clipping
-    moved, with t (c, 2) where each end lies along its edge, from its own vertex
-    (t[:, 0] from the first vertex, t[:, 1] from the second; 0 where it did not move).
+    moved, with t (c, 2) where each end lies along its edge, measured from the vertex
+    nearer to it: its own (the edge's first vertex for t[:, 0], the second for
+    t[:, 1]) where flip (c, 2) is False, the other where it is True (0 and False
+    where the end did not move); refined = (segments (r,), end (r,), points (r, 3)),
+    the clipped ends whose picture positions were recomputed in double-double, and
+    the 3D points they were computed at.
     """
     dot = norms(vertices.take(dot_vertices, axis=0))
     ends = edges.take(segment_edges, axis=0)
@@ -46,9 +50,17 @@ def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t):
     if len(rows):
         t = np.asarray(t, dtype=np.float64)
         ar, br = a[rows], b[rows]
-        # each end from its own vertex, so an end that did not move is that vertex exactly
-        a[rows] = ar + t[:, :1] * (br - ar)
-        b[rows] = br + t[:, 1:] * (ar - br)
+        # each end from the vertex it was interpolated from, so an end that did not
+        # move is that vertex exactly
+        for k, (own, other) in enumerate(((ar, br), (br, ar))):
+            f = flip[:, k:k + 1]
+            base = np.where(f, other, own)
+            q = base + t[:, k:k + 1] * (np.where(f, own, other) - base)
+            (a if k == 0 else b)[rows] = q
+        seg, end, points = refined
+        if len(seg):
+            a[seg[end == 0]] = points[end == 0]
+            b[seg[end == 1]] = points[end == 1]
     seg = np.stack([norms(a), norms(b)], axis=1)
     # coordinates are at most 1e300, so the sum cannot overflow
     mid = norms((a + b) * 0.5)

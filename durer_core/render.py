@@ -24,8 +24,9 @@ from .view import View
 
 PRECISIONS = ("float32", "float64", "exact")
 STRATEGIES = ("vertex", "edge")
-#: (rows, t) of a render in which clipping moved no end
-_NOTHING_CLIPPED = (np.zeros(0, np.int64), np.zeros((0, 2)))
+#: (rows, t, flip, refined) of a render in which clipping moved no end
+_NOTHING_CLIPPED = (np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2), bool),
+                    (np.zeros(0, np.int64), np.zeros(0, np.int8), np.zeros((0, 3))))
 
 def render(model: Model, view: View | None = None, *, precision: str = "float64",
            strategy: str = "vertex", progress=None,
@@ -156,9 +157,9 @@ def _render_float(model, edges, view, precision, strategy):
         eb = ea + 1
         codes = code.reshape(-1, 2)
         pairs = None
-    segs, seg_edges, clipped, rows, t = _segments(f, x, y, z, dist, pv, pairs, ea, eb,
-                                                  codes, view.scale)
-    return dots, inside.astype(np.int64), segs, seg_edges, clipped, (rows, t)
+    segs, seg_edges, clipped, moved = _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes,
+                                                view.scale)
+    return dots, inside.astype(np.int64), segs, seg_edges, clipped, moved
 
 
 def _project_every(f, x, y, z, scale) -> np.ndarray:
@@ -184,8 +185,10 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
             the points 2i, 2i + 1 (so pv.reshape(m, 2, 2) is already per edge)
     codes : (m, 2) uint8, C-contiguous: the outcodes of the edges' two ends
 
-    Returns (segments (M, 2, 2), segment edges (M,), clipped (M, 2), rows (c,), t (c, 2)):
-    rows are the segments that clipping touched and t their ends' parameters (Frame.clip).
+    Returns (segments (M, 2, 2), segment edges (M,), clipped (M, 2), moved), moved =
+    (rows (c,), t (c, 2), flip (c, 2), refined): rows are the segments that clipping
+    touched, t and flip where their ends lie along their edges, and refined = (rows
+    (r,), end (r,), points (r, 3)) the ends recomputed in double-double (Frame.clip).
     """
     m = len(codes)
     # both ends' codes at once, as one 16-bit word per edge
@@ -194,15 +197,15 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
     cmask = ~accept & ((pair & (pair >> 8) & 0xFF) == 0)
     cand = np.flatnonzero(cmask)
     if len(cand) == m:                   # every edge needs clipping: no gathers
-        vis, seg_c, cclip, ct = f.clip(x, y, z, dist, pv, ea, eb, codes[:, 0], codes[:, 1],
-                                       scale)
+        vis, seg_c, cclip, *ct = f.clip(x, y, z, dist, pv, ea, eb, codes[:, 0],
+                                        codes[:, 1], scale)
     else:
         cc = codes.take(cand, axis=0)
-        vis, seg_c, cclip, ct = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
-                                       cc[:, 0], cc[:, 1], scale)
+        vis, seg_c, cclip, *ct = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
+                                        cc[:, 0], cc[:, 1], scale)
     cvis = cand[vis]
     if len(cvis) == m:                   # everything was clipped and is visible
-        return seg_c, cvis, cclip, np.arange(m), ct
+        return seg_c, cvis, cclip, _moved(np.arange(m), *ct)
     n_acc = int(np.count_nonzero(accept))
     keep = accept.copy()
     keep[cvis] = True
@@ -218,7 +221,7 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
         else:
             r = cvis
         clipped[r] = cclip
-        return segs, seg_edges, clipped, r, ct
+        return segs, seg_edges, clipped, _moved(r, *ct)
     # mostly clipped or dropped: gather only the accepted edges
     rank = np.cumsum(keep) - 1
     acc = np.flatnonzero(accept)
@@ -230,7 +233,13 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
     r = rank.take(cvis)
     segs[r] = seg_c
     clipped[r] = cclip
-    return segs, seg_edges, clipped, r, ct
+    return segs, seg_edges, clipped, _moved(r, *ct)
+
+
+def _moved(rows, t, flip, refined):
+    """Frame.clip's account of the moved ends, numbered by the drawing's segments
+    (rows: the segment of each clipped edge)."""
+    return rows, t, flip, (rows.take(refined[0]), refined[1], refined[2])
 
 
 def _to_mm(u, v, scale: float) -> np.ndarray:

@@ -281,3 +281,57 @@ def test_the_integer_path_for_floats_agrees_with_fractions(p, q):
     assert float_point_distance(p) == exact_distance([F(c) for c in p])
     mid = [(F(a) + F(b)) / 2 for a, b in zip(p, q, strict=True)]
     assert float_point_distance(p, q) == exact_distance(mid)
+
+
+def _clipped_end_depth_errors(model, view, precision="float64"):
+    """(relative errors of the clipped ends' depths against the exact clipped points,
+    how many)."""
+    d = dc.render(model, view, precision=precision)
+    pts = oracle.exact_scene(model.vertices)
+    errs = []
+    for j, e in enumerate(d.segment_edges.tolist()):
+        a, b = (pts[k] for k in model.edges[e])
+        r = oracle.interval(view, a, b)
+        for k in range(2):
+            if d.segment_clipped[j, k]:
+                want = exact_depth(oracle.point(a, b, r[k]))
+                errs.append(abs(d.segment_depths[j, k] - want) / want)
+    return np.array(errs)
+
+
+def test_refined_ends_are_as_far_as_their_positions_say():
+    """Where the clip's parameter is ill-conditioned (edges nearly in a side plane,
+    long edges cut right at the eye) the picture position is refined in
+    double-double, and the depth with it: it is the distance of the point the position
+    was computed at, within 1e-13 w / (1 + R) relative (what the position's own
+    1e-13 of the picture allows) and a few units in the last place."""
+    import sys
+    from pathlib import Path
+
+    from .test_render_refine import SIDES, VIEWS, nearly_in_plane
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
+    from scenes import near_aperture_scene
+    for view in VIEWS.values():
+        w = view.xmax - view.xmin
+        reach = max(abs(view.xmin), abs(view.xmax), abs(view.ymin), abs(view.ymax))
+        scenes = [nearly_in_plane(view, side, n=40) for side in SIDES]
+        lv, le = near_aperture_scene(100, seed=3, view_x=(view.xmin, view.xmax),
+                                     view_y=(view.ymin, view.ymax), near=view.near)
+        scenes.append(dc.Model(lv, le))
+        errs = np.concatenate([_clipped_end_depth_errors(m, view) for m in scenes])
+        assert len(errs) > 200
+        assert errs.max() <= 1e-13 * w / (1 + reach) + 4e-16, errs.max()
+
+
+def test_float32_clipped_depths_come_from_a_float32_parameter():
+    """float32 clips in float32: its clipped ends' depths are as far off as its picture
+    positions, about 1e-6 relative (the README says so), not float64's 1e-15."""
+    import sys
+    from pathlib import Path
+    sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))
+    from scenes import straddle_scene
+    v, e = straddle_scene(600)
+    m = dc.Model(v, e)
+    errs = _clipped_end_depth_errors(m, dc.View(), "float32")
+    assert len(errs) > 500
+    assert 1e-8 < errs.max() <= 4e-6, errs.max()
