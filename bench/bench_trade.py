@@ -2,6 +2,7 @@
 and a log-log plot of the times.
 
     .venv/bin/python bench/bench_trade.py [--quick] [--plot docs/bench-trade.png]
+    .venv/bin/python bench/bench_trade.py --accuracy      # the error table only
 
 Times: the book's per-vertex loops (Listing 3.6, ported literally to Python), the
 naive numpy baseline (no clipping), and render() with strategy vertex and edge in
@@ -12,7 +13,8 @@ killed after 60 s.  Exact precision runs only up to 1e5 edges (about 60 us an ed
 
 Errors: float32 and float64 against exact, over up to 1000 sampled edges of scenes
 that push each precision: random, a far model, a scene hugging the near plane, long
-edges clipped at the near plane through a 0.1-wide window, and coordinates near 1e200.
+edges clipped at the near plane through a 0.1-wide window, edges from near the eye to
+far away (their visible pieces a tiny fraction of them), and coordinates near 1e200.
 The plot needs matplotlib (`pip install -e '.[bench]'`); the tables do not.
 """
 
@@ -142,6 +144,37 @@ def _ms(s: float) -> str:
 
 
 # -- accuracy -----------------------------------------------------------------------
+def near_and_far_scene(n: int, far_exponent: float, seed: int = 9):
+    """(vertices (2n, 3), edges (n, 2)): each edge has one end within distance 1 of
+    the eye (a third inside the book's view volume, a third anywhere in the unit
+    ball, a third behind the eye) and the other up to 10**far_exponent away (half in
+    any direction, half toward the window), in either order: the visible piece can be
+    far below 2**-53 of its edge."""
+    import numpy as np
+    rng = np.random.default_rng(seed)
+
+    def unit(k):
+        d = rng.normal(size=(k, 3))
+        return d / np.linalg.norm(d, axis=1)[:, None]
+    k = n // 3
+    z = 10.0 ** rng.uniform(-3, 0, k)
+    inside = np.stack([rng.uniform(-0.5, 0.5, k) * z, rng.uniform(-0.5, 0.5, k) * z, z], 1)
+    ball = unit(k) * 10.0 ** rng.uniform(-4, 0, (k, 1))
+    behind = unit(n - 2 * k) * 10.0 ** rng.uniform(-4, 0, (n - 2 * k, 1))
+    behind[:, 2] = -np.abs(behind[:, 2])
+    near = np.concatenate([inside, ball, behind])
+    rng.shuffle(near)
+    h = n // 2
+    toward = np.stack([rng.uniform(-1, 1, n - h), rng.uniform(-1, 1, n - h), np.ones(n - h)], 1)
+    direction = np.concatenate([unit(h), toward / np.linalg.norm(toward, axis=1)[:, None]])
+    far = direction * 10.0 ** rng.uniform(0, far_exponent, (n, 1))
+    swap = rng.random(n) < 0.5
+    v = np.empty((2 * n, 3))
+    v[0::2] = np.where(swap[:, None], far, near)
+    v[1::2] = np.where(swap[:, None], near, far)
+    return v, np.arange(2 * n).reshape(n, 2)
+
+
 def accuracy_scenes():
     """(name, model, view) of scenes that push a precision to its limits."""
     import numpy as np
@@ -164,6 +197,9 @@ def accuracy_scenes():
     view = dc.View(xmin=0.95, xmax=1.05, ymin=-0.05, ymax=0.05, near=1e-3)
     lv, le = near_aperture_scene(2000, seed=9)
     yield "long edges clipped at the near plane, 0.1-wide window", dc.Model(lv, le), view
+    nv, ne = near_and_far_scene(5000, 30)
+    yield ("one end within 1 of the eye, the other out to 1e30", dc.Model(nv, ne),
+           dc.View())
     big = rng.uniform(-1, 1, (5000, 3)) * 1e200 + [0, 0, 3e200]
     yield "coordinates near 1e200", dc.Model(big, fe), dc.View()
 
@@ -212,6 +248,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="1e3 and 1e4 edges only")
     ap.add_argument("--plot", metavar="PNG", help="write the log-log plot here")
+    ap.add_argument("--accuracy", action="store_true", help="the error table only")
     ap.add_argument("--cell", nargs=3, help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.cell:
@@ -221,6 +258,9 @@ def main() -> int:
     import numpy as np
     print(f"machine: {platform.machine()}, {os.cpu_count()} cores, Python "
           f"{platform.python_version()}, numpy {np.__version__}\n")
+    if args.accuracy:
+        accuracy_table()
+        return 0
     sizes = [1_000, 10_000] if args.quick else [1_000, 10_000, 100_000, 1_000_000]
     results = times_table(sizes)
     accuracy_table()

@@ -1,6 +1,7 @@
 """render() of this tree against render() of an earlier revision, in one process.
 
     .venv/bin/python bench/bench_versus.py REV      # e.g. a commit before a change
+    .venv/bin/python bench/bench_versus.py REV --precision float32
 
 The revision's durer_core is taken from git (`git archive`) into a temporary folder
 and imported under another name, so both renderers run side by side, turn about, on
@@ -45,11 +46,12 @@ def main() -> int:
     ap.add_argument("rev", help="the git revision to compare with")
     ap.add_argument("--edges", type=int, default=1_000_000)
     ap.add_argument("--runs", type=int, default=9)
+    ap.add_argument("--precision", choices=("float64", "float32"), default="float64")
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as folder:
         old = load_revision(args.rev, folder)
         print(f"## render() now against {args.rev}, {args.edges:,} edges, "
-              f"{args.runs} runs each, turn about\n")
+              f"{args.precision}, {args.runs} runs each, turn about\n")
         print("| scene | then (best) | now (best) | now / then (median of pairs) |")
         print("|---|---:|---:|---:|")
         for name, make in (("mostly inside", inside_scene),
@@ -62,7 +64,7 @@ def main() -> int:
                 for model, render, times in ((then_model, old.render, then),
                                              (now_model, new.render, now)):
                     t = time.perf_counter()
-                    render(model)
+                    render(model, precision=args.precision)
                     times.append(time.perf_counter() - t)
             ratios = sorted(b / a for a, b in zip(then, now, strict=True))
             print(f"| {name} | {min(then) * 1e3:.0f} ms | {min(now) * 1e3:.0f} ms | "
