@@ -155,12 +155,19 @@ def test_both_strategies_agree_to_the_bit_on_far_ends(families):
             assert np.array_equal(getattr(a, name), getattr(b, name)), name
 
 
+@pytest.mark.parametrize("far_exponent", [15, 30])
 @pytest.mark.parametrize("view_name", VIEWS)
-def test_float32_decides_the_same_pieces_in_its_own_range(families, view_name):
+def test_float32_decides_the_same_pieces_in_its_own_range(families, view_name,
+                                                          far_exponent):
     """float32 (no refinement, its own rounding, coordinates below 3.4e38) draws every
-    piece exact float64 draws longer than its own error, here 1e-3 mm."""
+    piece the exact answer has that is longer than its own error, here 1e-3 mm."""
     drawn = 0
-    m, view, pieces = families[(view_name, 15, 0)]
+    if far_exponent == 15:
+        m, view, pieces = families[(view_name, 15, 0)]
+    else:
+        view = VIEWS[view_name]
+        m = far_family(view, far_exponent, seed=7)
+        pieces = exact_pieces(m, view)
     d = dc.render(m, view, precision="float32")
     segs = dict(zip(d.segment_edges.tolist(), d.segments.tolist(), strict=True))
     for j, piece in enumerate(pieces):
