@@ -55,42 +55,53 @@ _LOWEST_PLANE = np.array([(c & -c).bit_length() - 1 if c else 0 for c in range(2
 _MANY_PLANES = np.array([bin(c).count("1") > 1 for c in range(256)])
 
 
-def _later(t, db, gap, t_was, db_was, gap_was):
-    """Whether parameters t = da / gap (gap = da - db) lie later along their edges
-    than t_was: compared as 1 - t = -db / gap where both are past the middle, where t
-    itself has lost the digits that tell them apart."""
-    both = np.flatnonzero((t > 0.5) & (t_was > 0.5))
+def _later(t, t_was):
+    """(later, close): whether parameters t lie later along their edges than t_was,
+    and the rows where the two are close and past the middle, where t has lost the
+    digits that tell them apart (to be compared as 1 - t = -db / (da - db))."""
     later = t > t_was
-    if both.size:
-        later[both] = (db.take(both) / gap.take(both)) > (db_was.take(both) /
-                                                           gap_was.take(both))
-    return later
+    diff = t - t_was
+    np.abs(diff, out=diff)
+    close = np.flatnonzero(diff < 2.0 ** -20)
+    if close.size:
+        close = close[t.take(close) > 0.5]
+    return later, close
 
 
-def _visible(t0, o0, g0, c0, t1, o1, g1, c1):
-    """(m,) bool: whether the piece of each edge a -> b inside the volume has positive
-    length, from _entering's t, the other end's distance o and the gap g of each end
-    (t0, o0, g0 for a's end, whose outcodes are c0; t1, o1, g1 for b's).
+def _rest(flat, n, plane, other, gap):
+    """1 - t = -d_other / gap for ends clipped at `plane` (int8 (k,), -1 where the end
+    did not move: 1 there), `other` the indices of their edges' other ends: the
+    parameter from the other vertex, read afresh from the distances (flat, n points a
+    plane)."""
+    p = plane.astype(np.int64)
+    moved = p >= 0
+    d = flat.take(np.where(moved, p, 0) * n + other)
+    return np.where(moved, -(d / np.where(moved, gap, -1)), 1).astype(gap.dtype)
+
+
+def _visible(flat, n, ea, eb, t0, p0, g0, t1, p1, g1):
+    """(m,) bool: whether the piece of each edge a -> b (indices ea, eb into the
+    points, whose distances to the planes are flat, n points a plane) inside the
+    volume has positive length, from _entering's t, plane and gap of each end (t0,
+    p0, g0 for a's end, t1, p1, g1 for b's).
 
     The piece runs from t0 to 1 - t1 along the edge.  t0 + t1 < 1 decides it wherever
-    the sum is clearly apart from 1; near 1, where the piece is a tiny fraction of its
-    edge, its two ends are compared as measured from the vertex nearer to them, with
-    1 - t computed as such (-o / g), so that the piece keeps its own relative
-    precision: t0 < 1 - t1 from a, or t1 < 1 - t0 from b once t0 >= 1/2."""
-    if not c0.any():                          # t0 = 0: the piece is [0, 1 - t1]
-        return o1 > 0                         # 1 - t1 = -o1 / g1 > 0
-    if not c1.any():
-        return o0 > 0
+    the sum is clearly apart from 1; near 1, where the piece may be a tiny fraction
+    of its edge, its two ends are compared as measured from the vertex nearer to
+    them, with 1 - t computed as such (-d_other / gap), so that the piece keeps its
+    own relative precision: t0 < 1 - t1 from a, or t1 < 1 - t0 from b once
+    t0 >= 1/2."""
     total = t0 + t1
     visible = total < 1
     total -= 1
     np.abs(total, out=total)
     close = np.flatnonzero(total < UNSURE_WITHIN[total.dtype])
     if close.size:
-        a0, a1 = t0.take(close), t1.take(close)
-        rest0 = -(o0.take(close) / g0.take(close))
-        rest1 = -(o1.take(close) / g1.take(close))
-        visible[close] = np.where(a0 >= 0.5, a1 < rest0, a0 < rest1)
+        a, b = ea.take(close), eb.take(close)
+        q0, q1 = t0.take(close), t1.take(close)
+        rest0 = _rest(flat, n, p0.take(close), b, g0.take(close))
+        rest1 = _rest(flat, n, p1.take(close), a, g1.take(close))
+        visible[close] = np.where(q0 >= 0.5, q1 < rest0, q0 < rest1)
     return visible
 
 
@@ -179,12 +190,12 @@ class Frame:
         double-double, as 3D points in the scene's units (before its rescaling).
         What the depths of the clipped ends are computed from.
         """
-        t0, o0, p0, g0 = self._entering(dist, ea, eb, ca)
-        t1, o1, p1, g1 = self._entering(dist, eb, ea, cb)
-        visible = _visible(t0, o0, g0, ca, t1, o1, g1, cb)
+        t0, p0, g0 = self._entering(dist, ea, eb, ca)
+        t1, p1, g1 = self._entering(dist, eb, ea, cb)
+        visible = _visible(dist.reshape(-1), dist.shape[1], ea, eb, t0, p0, g0, t1, p1, g1)
         if not visible.all():
             ea, eb = ea[visible], eb[visible]
-            t0, t1, o0, o1 = t0[visible], t1[visible], o0[visible], o1[visible]
+            t0, t1 = t0[visible], t1[visible]
             p0, p1, g0, g1 = p0[visible], p1[visible], g0[visible], g1[visible]
             ca, cb = ca[visible], cb[visible]
         k_ = len(ea)
@@ -192,8 +203,8 @@ class Frame:
         par = np.zeros((k_, 2), dtype=self.dtype)
         flip = np.zeros((k_, 2), dtype=bool)
         fixed = []
-        for k, (a, b, t, c, p, g, code) in enumerate(((ea, eb, t0, o0, p0, g0, ca),
-                                                      (eb, ea, t1, o1, p1, g1, cb))):
+        for k, (a, b, t, p, g, code) in enumerate(((ea, eb, t0, p0, g0, ca),
+                                                   (eb, ea, t1, p1, g1, cb))):
             moved = p >= 0
             rows = np.flatnonzero(moved)
             if len(rows) == 0:
@@ -205,8 +216,8 @@ class Frame:
                 still = np.flatnonzero(~moved)
                 ends[still, k] = pv.take(a.take(still), axis=0)
                 sel, pick = rows, (lambda arr, rows=rows: arr.take(rows))
-            u, v, tk, turn, fx = self._clipped_end(x, y, z, pick(a), pick(b), pick(t),
-                                                   pick(c), pick(p), pick(g), pick(code))
+            u, v, tk, turn, fx = self._clipped_end(x, y, z, dist, pick(a), pick(b), pick(t),
+                                                   pick(p), pick(g), pick(code))
             par[sel, k] = tk
             if len(turn):
                 flip[turn if isinstance(sel, slice) else rows.take(turn), k] = True
@@ -227,19 +238,18 @@ class Frame:
 
     def _entering(self, dist, ea, eb, code):
         """For each edge a -> b, the largest parameter t (from a) at which it enters a
-        plane that a is outside of, db (b's distance to that plane: -db / (da - db) is
-        1 - t with its own relative precision, where t is near 1), that plane (-1
-        where a is inside all; then t = 0 and db = 1), and da - db < 0, the ends'
-        distances to it apart, negated (-1 where a is inside all): the clip's
-        conditioning, for _clipped_end."""
+        plane that a is outside of, that plane (-1 where a is inside all), and
+        da - db < 0, the ends' distances to it apart, negated (-1 where a is inside
+        all): the clip's conditioning, for _clipped_end.  Where two planes' t are
+        close and past the middle, the latest is told by 1 - t = -db / (da - db),
+        which keeps the digits t has lost."""
         rows = np.flatnonzero(code)
         if rows.size < len(code):             # some ends are inside every plane
             t = np.zeros(len(ea), dtype=self.dtype)
-            rest = np.ones(len(ea), dtype=self.dtype)
             plane = np.full(len(ea), -1, dtype=np.int8)
             gap = np.full(len(ea), -1.0, dtype=self.dtype)
             if rows.size == 0:
-                return t, rest, plane, gap
+                return t, plane, gap
         n = dist.shape[1]
         flat = dist.reshape(-1)
         if rows.size == len(code):            # every end is outside: no gathers
@@ -252,10 +262,8 @@ class Frame:
         ib = ia + rb
         ia += ra
         da = flat.take(ia)
-        db = flat.take(ib)
-        gp = np.subtract(da, db)              # da < 0 <= db: da - db < 0, kept as is
+        gp = np.subtract(da, flat.take(ib))   # da < 0 <= db: da - db < 0, kept as is
         tp = np.divide(da, gp, out=da)        # in [0, 1], never 0/0
-        op = db
         # the few outside several planes (near a corner of the volume) take the latest
         many = np.flatnonzero(_MANY_PLANES.take(c))
         if many.size:
@@ -270,25 +278,27 @@ class Frame:
                 gq = qa - qb
                 tq = qa / gq
                 mk = many.take(k)
-                later = _later(tq, qb, gq, tp.take(mk), op.take(mk), gp.take(mk))
+                later, close = _later(tq, tp.take(mk))
+                if close.size:                # told apart by 1 - t, from b
+                    r = mk.take(close)
+                    was = flat.take(p.take(r).astype(np.int64) * n + rb.take(r)) / gp.take(r)
+                    later[close] = qb.take(close) / gq.take(close) > was
                 k = mk[later]
                 tp[k] = tq[later]
-                op[k] = qb[later]
                 gp[k] = gq[later]
                 p[k] = q
         if rows.size == len(code):
-            return tp, op, p.astype(np.int8), gp
+            return tp, p.astype(np.int8), gp
         t[rows] = tp
-        rest[rows] = op
         plane[rows] = p
         gap[rows] = gp
-        return t, rest, plane, gap
+        return t, plane, gap
 
-    def _clipped_end(self, x, y, z, ea, eb, t, db, plane, gap, code):
+    def _clipped_end(self, x, y, z, dist, ea, eb, t, plane, gap, code):
         """(u, v, s, turn, refined) for the point where edge a -> b (indices ea, eb :
-        (k,) into the points) enters `plane`: at t from a, with db b's distance to the
-        plane and `gap` = da - db < 0 (as _entering gives them) and a outside the
-        planes of `code`.  The point is interpolated from a at s = t, or, where it lies
+        (k,) into the points, whose distances to the planes are `dist`) enters
+        `plane`: at t from a, with `gap` = da - db < 0 (as _entering gives them) and a
+        outside the planes of `code`.  The point is interpolated from a at s = t, or, where it lies
         within FLIP_BELOW of b along the edge (the rows `turn`), from b at
         s = 1 - t = -db / gap: its error then follows its distance from the vertex it
         is measured from, not the edge's length.  (u, v) are its picture fractions.
@@ -298,9 +308,12 @@ class Frame:
         turn = np.flatnonzero(t > 1 - FLIP_BELOW)
         s = t
         if turn.size:                         # few, as a rule: swap them in place
-            ea, eb, s = ea.copy(), eb.copy(), t.copy()
-            ea[turn], eb[turn] = eb.take(turn), ea.take(turn)
-            s[turn] = -(db.take(turn) / gap.take(turn))
+            own, other = ea.take(turn), eb.take(turn)
+            s = t.copy()
+            s[turn] = _rest(dist.reshape(-1), dist.shape[1], plane.take(turn), other,
+                            gap.take(turn))
+            ea, eb = ea.copy(), eb.copy()
+            ea[turn], eb[turn] = other, own
         a = [c.take(ea) for c in (x, y, z)]
         b = [c.take(eb) for c in (x, y, z)]
         xp, yp, qz, span = self._interpolate(a, b, s, plane)
