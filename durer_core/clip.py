@@ -79,7 +79,7 @@ def _rest(flat, n, plane, other, gap):
     return np.where(moved, -(d / np.where(moved, gap, -1)), 1).astype(gap.dtype)
 
 
-def _visible(flat, n, ea, eb, t0, p0, g0, t1, p1, g1):
+def _visible(flat, n, ea, eb, t0, p0, g0, t1, p1, g1, either):
     """(m,) bool: whether the piece of each edge a -> b (indices ea, eb into the
     points, whose distances to the planes are flat, n points a plane) inside the
     volume has positive length, from _entering's t, plane and gap of each end (t0,
@@ -90,12 +90,18 @@ def _visible(flat, n, ea, eb, t0, p0, g0, t1, p1, g1):
     of its edge, its two ends are compared as measured from the vertex nearer to
     them, with 1 - t computed as such (-d_other / gap), so that the piece keeps its
     own relative precision: t0 < 1 - t1 from a, or t1 < 1 - t0 from b once
-    t0 >= 1/2."""
-    total = t0 + t1
-    visible = total < 1
-    total -= 1
-    np.abs(total, out=total)
-    close = np.flatnonzero(total < UNSURE_WITHIN[total.dtype])
+    t0 >= 1/2.  either (None, or 0 or 1) says that only that end was clipped."""
+    unsure = UNSURE_WITHIN[t0.dtype]
+    if either is None:
+        total = t0 + t1
+        visible = total < 1
+        total -= 1
+        np.abs(total, out=total)
+        close = np.flatnonzero(total < unsure)
+    else:                                     # the other t is 0: no sum, t <= 1
+        total = t1 if either else t0
+        visible = total < 1
+        close = np.flatnonzero(total > 1 - unsure)
     if close.size:
         a, b = ea.take(close), eb.take(close)
         q0, q1 = t0.take(close), t1.take(close)
@@ -192,7 +198,9 @@ class Frame:
         """
         t0, p0, g0 = self._entering(dist, ea, eb, ca)
         t1, p1, g1 = self._entering(dist, eb, ea, cb)
-        visible = _visible(dist.reshape(-1), dist.shape[1], ea, eb, t0, p0, g0, t1, p1, g1)
+        either = 1 if not ca.any() else 0 if not cb.any() else None
+        visible = _visible(dist.reshape(-1), dist.shape[1], ea, eb, t0, p0, g0, t1, p1, g1,
+                           either)
         if not visible.all():
             ea, eb = ea[visible], eb[visible]
             t0, t1 = t0[visible], t1[visible]
