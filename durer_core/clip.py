@@ -8,7 +8,10 @@ Every plane of the volume is written as a signed distance that is >= 0 inside:
 A point's outcode has bit p set when it is outside plane p.  An edge whose ends are
 both inside is drawn as it is; one whose ends are both outside the same plane is
 dropped; the rest are clipped as in Mesa's do_clip_line: a parameter only for planes
-where the two ends' signs differ, each new end interpolated from its own original end.
+where the two ends' signs differ, each new end interpolated from its own original end
+-- or from the other, where it lies within FLIP_BELOW of it: a piece that is a tiny
+fraction of a huge edge is decided and placed from the vertex nearer to it, so its
+error follows the piece, not the edge.
 A clipped end whose float64 error could pass REFINE_ABOVE of the picture (near the
 eye, where 1/z magnifies it, or on an edge nearly in its plane, where the parameter is
 ill-conditioned) is computed again from the original coordinates in double-double
@@ -276,7 +279,8 @@ class Frame:
         many = np.flatnonzero(_MANY_PLANES.take(c))
         if many.size:
             cm, ma, mb = c.take(many), ra.take(many), rb.take(many)
-            for q in range(1, self.nplanes):  # the lowest plane is done already
+            cm &= cm - np.uint8(1)            # the lowest plane is done already
+            for q in range(1, self.nplanes):
                 k = np.flatnonzero((cm >> q) & 1)
                 if k.size == 0:
                     continue
