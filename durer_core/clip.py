@@ -193,8 +193,9 @@ class Frame:
         Returns (visible : (m,) bool, ends : (k, 2, 2) mm, clipped : (k, 2) bool,
         t : (k, 2), flip : (k, 2) bool, refined) for the k visible edges; ends[:, 0]
         lies toward ea.  Each clipped end is the point at t along the edge from the
-        vertex nearer to it: its own (ea for end 0, eb for end 1) where flip is
-        False, the other where it is True (0 and False where the end did not move).
+        vertex it was interpolated from: its own (ea for end 0, eb for end 1) where
+        flip is False, the other (within FLIP_BELOW of it) where flip is True (0 and
+        False where the end did not move).
         refined = (rows (r,), end (r,), points (r, 3)): the ends recomputed in
         double-double, as 3D points in the scene's units (before its rescaling).
         What the depths of the clipped ends are computed from.
