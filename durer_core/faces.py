@@ -33,6 +33,8 @@ class _Runs:
         self.nxt[ends - 1] = self.starts              # the last vertex closes the face
         a, b = self.flat, self.flat.take(self.nxt)
         self.side_keys = np.minimum(a, b) * self.n + np.maximum(a, b)
+        # which way each side runs along its edge (from the lower vertex index?)
+        self.forward = a < b
 
 
 def _edge_keys(edges: np.ndarray, n: int) -> np.ndarray:
@@ -153,11 +155,6 @@ def _sides_of_edges(model: Model, r: _Runs):
     return order, first, count, pos, uniq.take(pos) == keys
 
 
-def _forward(r: _Runs, sides: np.ndarray) -> np.ndarray:
-    """(k,) bool: whether each side runs from its lower vertex index to its higher."""
-    return r.flat.take(sides) < r.flat.take(r.nxt.take(sides))
-
-
 def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
     """Ascending indices of the edges feature_edges keeps (see there)."""
     try:
@@ -188,8 +185,10 @@ def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
     # two faces wound consistently across the edge run along it in opposite
     # directions: then the angle between their normals (0 flat, 180 folded shut);
     # otherwise the normals' signs mean nothing and only their lines are compared
-    consistent = _forward(r, s1) != _forward(r, s2)
-    theta = np.degrees(np.arctan2(cross, np.where(consistent, dot, np.abs(dot))))
+    odd = np.flatnonzero(r.forward.take(s1) == r.forward.take(s2))   # not consistent
+    if odd.size:
+        dot[odd] = np.abs(dot.take(odd))
+    theta = np.degrees(np.arctan2(cross, dot))
     # a face with no area has no plane to compare; the same face twice is not a fold
     flat = (theta <= a) & (f1 != f2) & n1.any(axis=1) & n2.any(axis=1)
     keep[j] = ~flat
