@@ -186,8 +186,9 @@ class Controls:
                                              "How many squares along the picture's side "
                                              "the graph-paper method fills")
         self.feature_angle_action = self._action("Feature &angle…", i.feature_angle_dialog,
-                                                 None, "How far from flat two faces may "
-                                                 "be and still count as one plane")
+                                                 None, "The largest angle between two faces' "
+                                                 "normals (0 flat, 90 a cube's edge) at "
+                                                 "which their edge is hidden")
         self.frame_action = self._action("F&rame model", i.frame_model, "Ctrl+F",
                                          "Move the model (translate only) so that it sits "
                                          "in front of the eye and fills ~80 % of the window")

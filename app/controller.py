@@ -470,9 +470,9 @@ class Controller:
         return self.choices.feature_angle
 
     def set_feature_angle(self, degrees: float) -> bool:
-        """Feature edges only hides an edge whose two faces are coplanar within
-        `degrees` (dc.validate_feature_angle, the core's rule); refused (False)
-        otherwise."""
+        """Feature edges only hides an edge whose two faces' normals are at most
+        `degrees` apart (0 <= degrees <= 180, dc.validate_feature_angle, the core's
+        rule); refused (False) otherwise."""
         return self._set_number("feature_angle", degrees, "Feature angle",
                                 "Feature angle {0:g}°")
 

@@ -207,9 +207,10 @@ OPTIONS: tuple[Option, ...] = (
     Option("cull", "&Cull back faces", "Draw only the faces that face the eye "
            "(Exercise 3.3)", False, True, flag="--cull-back-faces",
            help="draw only the faces that face the eye (Exercise 3.3)"),
-    Option("features", "&Feature edges only", "Hide the edges between two coplanar faces "
-           "(a triangulation's diagonals)", False, True, flag="--feature-edges",
-           help="hide the edges between two faces coplanar within the feature angle"),
+    Option("features", "&Feature edges only", "Hide the edges between two faces whose "
+           "normals are within the feature angle (a triangulation's diagonals)", False, True,
+           flag="--feature-edges",
+           help="hide the edges between two faces whose normals are within the feature angle"),
     Option("halo", "&Haloed lines", "Draw far to near, each segment with a halo of paper, "
            "so nearer lines hide farther ones (Exercise 3.4)", False, True, "H",
            flag="--halo", help="haloed lines: nearer segments hide the farther ones they "
@@ -264,7 +265,10 @@ DEFAULT_SQUARES = 100
 
 SETTINGS: tuple[Setting, ...] = (
     Setting("feature_angle", 1.0, _feature_angle, "feature_angle", "--feature-angle", "DEG",
-            "the feature angle in degrees, 0 <= DEG < 180 (default 1); implies "
+            "the feature angle: the largest angle in degrees between two faces' normals (0 "
+            "flat, 90 a cube's edge, 180 folded back; the planes' angle where the faces are "
+            "wound inconsistently) at which their edge is hidden, 0 <= DEG <= 180 (default "
+            "1); implies "
             "--feature-edges", implies="features", text=_feature_angle_text),
     Setting("squares_n", DEFAULT_SQUARES, _square_count, "squares_n", "--squares", "N",
             "Dürer's second method: fill N x N squares of the picture, each as bright as "

@@ -569,7 +569,8 @@ class MainWindow(QMainWindow):
         self.controller.set_style(name)
 
     def feature_angle_dialog(self) -> None:
-        """View > Feature angle…: the angle below which two faces count as one plane."""
+        """View > Feature angle…: the largest angle between two faces' normals at which
+        their edge is hidden."""
         degrees = dialogs.ask_feature_angle(self, self.controller.feature_angle)
         if degrees is not None:
             self.controller.set_feature_angle(degrees)

@@ -16,14 +16,15 @@ MAX_SQUARES = 2000
 
 
 def validate_feature_angle(angle) -> float:
-    """The feature angle in degrees as a float: a finite number, 0 <= angle < 180."""
+    """The feature angle in degrees as a float: a finite number, 0 <= angle <= 180 (the
+    largest angle between two faces' normals at which their edge is hidden)."""
     try:
         a = float(angle)
     except (TypeError, ValueError):
         raise ValueError(f"the feature angle must be a number of degrees, got {angle!r}") \
             from None
-    if not (math.isfinite(a) and 0 <= a < 180):
-        raise ValueError(f"the feature angle must be at least 0 and less than 180 "
+    if not (math.isfinite(a) and 0 <= a <= 180):      # the accepted range: [0, 180]
+        raise ValueError(f"the feature angle must be at least 0 and at most 180 "
                          f"degrees, got {angle!r}")
     return a
 

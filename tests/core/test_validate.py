@@ -9,16 +9,16 @@ import pytest
 import durer_core as dc
 
 
-@pytest.mark.parametrize("angle, want", [(0, 0.0), ("12.5", 12.5), (179.99, 179.99),
+@pytest.mark.parametrize("angle, want", [(0, 0.0), ("12.5", 12.5), (179.99, 179.99), (180, 180.0),
                                          (np.float32(1), 1.0)])
-def test_a_feature_angle_is_a_float_from_0_to_below_180(angle, want):
+def test_a_feature_angle_is_a_float_from_0_to_180(angle, want):
     got = dc.validate_feature_angle(angle)
     assert type(got) is float and got == want
 
 
 @pytest.mark.parametrize("angle, words", [
-    (180, "less than 180"), (-0.5, "at least 0"), (math.nan, "less than 180"),
-    (math.inf, "less than 180"), ("flat", "a number of degrees"), (None, "a number of degrees"),
+    (180.5, "at most 180"), (-0.5, "at least 0"), (math.nan, "at most 180"),
+    (math.inf, "at most 180"), ("flat", "a number of degrees"), (None, "a number of degrees"),
 ])
 def test_a_bad_feature_angle_says_what_is_wrong_as_feature_edges_does(angle, words):
     with pytest.raises(ValueError, match=words) as mine:
