@@ -124,10 +124,11 @@ def _reason(e: BaseException) -> str:
     return f"{type(e).__name__}: {e}"
 
 
-def run(args, prog: str, usage_error, failure) -> int:
-    """Load, check, print; the exit status.  usage_error and failure are the command
-    line's exceptions for exit status 2 (bad arguments, an output that cannot be
-    written); anything else raised here is a bug of the harness: status 3."""
+def run(args, prog: str, usage_error, write) -> int:
+    """Load, check, print; the exit status.  usage_error is the command line's
+    exception for exit status 2 (bad arguments), write(path, text) its writer of an
+    output ("-" for stdout; an output that cannot be written is exit 2 too); anything
+    else raised here is a bug of the harness: status 3."""
     try:
         fn = load(args.check)
     except ValueError as e:
@@ -146,17 +147,5 @@ def run(args, prog: str, usage_error, failure) -> int:
     # with --json - the report is the output, and the table goes to stderr
     (sys.stderr if args.json == "-" else sys.stdout).write(text)
     if doc is not None:
-        _write(args.json, doc, failure)
+        write(args.json, doc)
     return PASSED if report.passed else FAILED
-
-
-def _write(path: str, text: str, failure) -> None:
-    if path == "-":
-        sys.stdout.write(text)
-        return
-    try:
-        with dc.replacing(path, ".json") as tmp:
-            with open(tmp, "w", encoding="utf-8") as f:
-                f.write(text)
-    except OSError as e:
-        raise failure(f"{path}: cannot write: {e.strerror or e}") from None

@@ -313,7 +313,12 @@ def write_json(controller: Controller, path: str) -> None:
     hidden = controller.picture.hidden      # hidden lines dashed or removed
     doc = drawing_to_json(s.names, s.view, controller.drawing, controller.picture.squares,
                           hidden=None if hidden is None else hidden.hidden)
-    text = json.dumps(doc, indent=1, allow_nan=False) + "\n"
+    write_text(path, json.dumps(doc, indent=1, allow_nan=False) + "\n")
+
+
+def write_text(path: str, text: str) -> None:
+    """`text` to `path` as every output is written (dc.replacing), or to stdout for
+    "-"; Failure (exit 2) that says why when it cannot be written."""
     if path == "-":
         sys.stdout.write(text)
         return
@@ -457,7 +462,7 @@ def _snapshot(controller: Controller, path: str, room: bool = False) -> None:
 
 def run(args) -> int:
     if args.check is not None:         # exit 0, 1, 2 or 3: see app/checkcli.py
-        return checkcli.run(args, PROG, UsageError, Failure)
+        return checkcli.run(args, PROG, UsageError, write_text)
     if args.export_json is not None:
         write_json(build_controller(args), args.export_json)
         return 0

@@ -75,6 +75,14 @@ def test_json_to_stdout_puts_the_table_on_stderr(capsys):
     assert "15 of 15 cases pass." in err
 
 
+def test_a_report_that_cannot_be_written_says_why_as_every_output_does(tmp_path, capsys):
+    spec = str(ROOT / "examples" / "clip_then_divide.py") + ":render"
+    out = tmp_path / "gone" / "r.json"
+    assert cli.main(["--check", spec, "--json", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err == f"durer: {out}: cannot write it: the folder {out.parent} does not exist"
+
+
 def test_a_file_beside_which_it_imports(tmp_path, capsys):
     (tmp_path / "helper.py").write_text(FLOAT32)
     (tmp_path / "student.py").write_text("from helper import render as draw\n")
