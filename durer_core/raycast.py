@@ -371,6 +371,20 @@ def _crossing_boxes(c: np.ndarray, idx, grid: _Grid, near: float, far):
         keep &= zmin - slack <= far
     keep = np.flatnonzero(keep)
     c, idx = c[keep], idx[keep]
+    px, py, ok, big = crossing_points(c, near)
+    X, Y = grid.cols(px), grid.rows(py)
+    xlo, xhi = np.where(ok, X, np.inf).min(axis=1), np.where(ok, X, -np.inf).max(axis=1)
+    ylo, yhi = np.where(ok, Y, np.inf).min(axis=1), np.where(ok, Y, -np.inf).max(axis=1)
+    r0, c0, nr, nc, good = grid.box(xlo, xhi, ylo, yhi, *grid.pads(big))
+    return idx[good].astype(np.int32), r0, c0, nr, nc
+
+
+def crossing_points(c: np.ndarray, near: float):
+    """(px (m, 6), py (m, 6), ok (m, 6), big (m,)) of triangles with corners c
+    (m, 3, 3) that cross the near plane: the projections of the corners in front of
+    it and of the points where the sides cross it (ok says which of the six are
+    those), and a bound on |P|/near, which magnifies the crossing points' rounding.
+    Hidden lines bound their triangles with it too (visgrid.crossing_bounds)."""
     pts = [c[:, k] for k in range(3)]
     ok = [c[:, k, 2] >= near for k in range(3)]
     for a, b in ((0, 1), (1, 2), (2, 0)):
@@ -384,10 +398,5 @@ def _crossing_boxes(c: np.ndarray, idx, grid: _Grid, near: float, far):
     pts, ok = np.stack(pts, axis=1), np.stack(ok, axis=1)            # (m, 6, 3), (m, 6)
     zc = np.where(ok, pts[:, :, 2], 1.0)
     px, py = pts[:, :, 0] / zc, pts[:, :, 1] / zc
-    # the crossing points' rounding is magnified by the corners' size over near
     big = np.abs(c).max(axis=(1, 2)) / near if len(c) else np.zeros(0)
-    X, Y = grid.cols(px), grid.rows(py)
-    xlo, xhi = np.where(ok, X, np.inf).min(axis=1), np.where(ok, X, -np.inf).max(axis=1)
-    ylo, yhi = np.where(ok, Y, np.inf).min(axis=1), np.where(ok, Y, -np.inf).max(axis=1)
-    r0, c0, nr, nc, good = grid.box(xlo, xhi, ylo, yhi, *grid.pads(big))
-    return idx[good].astype(np.int32), r0, c0, nr, nc
+    return px, py, ok, big

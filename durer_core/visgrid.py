@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from .raycast import crossing_points
+
 #: Pairs handed out at once: about 30 float64 temporaries each, some 60 MB at a time.
 CHUNK = 1 << 18
 #: At most this many cells along a side.
@@ -197,20 +199,6 @@ def front_bounds(c: np.ndarray):
 def crossing_bounds(c: np.ndarray, near: float):
     """The same for triangles that cross the near plane: the bounds of the corners in
     front of it and of the points where the sides cross it (behind the eye too)."""
-    pts = [c[:, k] for k in range(3)]
-    ok = [c[:, k, 2] >= near for k in range(3)]
-    for a, b in ((0, 1), (1, 2), (2, 0)):
-        pa, pb = c[:, a], c[:, b]
-        cross = (pa[:, 2] >= near) != (pb[:, 2] >= near)
-        s = (near - pa[:, 2]) / np.where(cross, pb[:, 2] - pa[:, 2], 1.0)
-        q = pa + s[:, None] * (pb - pa)
-        q[:, 2] = near
-        pts.append(q)
-        ok.append(cross)
-    pts, ok = np.stack(pts, axis=1), np.stack(ok, axis=1)            # (m, 6, 3), (m, 6)
-    zc = np.where(ok, pts[:, :, 2], 1.0)
-    px, py = pts[:, :, 0] / zc, pts[:, :, 1] / zc
-    # the crossing points' rounding is magnified by the corners' size over near
-    big = np.abs(c).max(axis=(1, 2)) / near if len(c) else np.zeros(0)
+    px, py, ok, big = crossing_points(c, near)
     return (np.where(ok, px, np.inf).min(axis=1), np.where(ok, px, -np.inf).max(axis=1),
             np.where(ok, py, np.inf).min(axis=1), np.where(ok, py, -np.inf).max(axis=1), big)
