@@ -39,7 +39,7 @@ def test_a_light_is_its_three_floats_unscaled():
 @pytest.mark.parametrize("light, words", [
     ((0, 0, 0), "gives no direction"), ((1, 2), "3 finite numbers"),
     ((1, math.nan, 2), "3 finite numbers"), ("abc", "3 numbers"),
-    ((1, None, 2), "3 finite numbers"), ((1, "x", 2), "3 numbers"),
+    ((1, None, 2), "3 numbers"), ((1, "x", 2), "3 numbers"),     # None is no number
 ])
 def test_a_bad_light_says_what_is_wrong_as_render_squares_does(light, words):
     with pytest.raises(ValueError, match=words) as mine:
