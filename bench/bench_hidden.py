@@ -25,13 +25,15 @@ import argparse
 import json
 import os
 import platform
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
+sys.path.insert(0, HERE)
 sys.path.insert(0, os.path.join(ROOT, "models"))
+
+import fresh  # noqa: E402
 
 TIMEOUT_S = 240
 #: (scene, size asked): the size is faces for the sphere and the tubes.
@@ -172,12 +174,8 @@ def _faces_of_edges(m, edges):
 
 
 def in_a_process(args: list[str]) -> dict | None:
-    try:
-        out = subprocess.run([sys.executable, os.path.abspath(__file__), *args],
-                             capture_output=True, text=True, timeout=TIMEOUT_S, check=True)
-    except subprocess.TimeoutExpired:
-        return None
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    """Run this file with `args` in a fresh interpreter; None when it took too long."""
+    return fresh.in_a_process(os.path.abspath(__file__), args, TIMEOUT_S)
 
 
 def _s(s: float) -> str:

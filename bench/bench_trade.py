@@ -24,7 +24,6 @@ import argparse
 import json
 import os
 import platform
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -33,6 +32,7 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "models"))
 
+import fresh  # noqa: E402
 import plotting  # noqa: E402
 
 TIMEOUT_S = 60
@@ -110,12 +110,7 @@ def time_cell(method: str, scene: str, m: int) -> dict:
 
 def in_a_process(args: list[str]) -> dict | None:
     """Run this file with `args` in a fresh interpreter; None when it took too long."""
-    try:
-        out = subprocess.run([sys.executable, os.path.abspath(__file__), *args],
-                             capture_output=True, text=True, timeout=TIMEOUT_S, check=True)
-    except subprocess.TimeoutExpired:
-        return None
-    return json.loads(out.stdout.strip().splitlines()[-1])
+    return fresh.in_a_process(os.path.abspath(__file__), args, TIMEOUT_S)
 
 
 def times_table(sizes) -> dict:
