@@ -171,6 +171,11 @@ class Drawing:
         """How many segments had at least one end moved by clipping."""
         return int(self.segment_clipped.any(axis=1).sum())
 
+    def _repr_svg_(self) -> str:
+        """The picture on its graph paper, for Jupyter (see `durer_core.picture`)."""
+        from .picture import drawing_svg
+        return drawing_svg(self)
+
 
 def composite(drawings) -> Drawing:
     """One Drawing of several made apart (Exercise 3.1(a)): the items of drawings[0],

@@ -52,6 +52,11 @@ class Squares:
     scale: float
     has_faces: bool
 
+    def _repr_png_(self) -> bytes:
+        """The squares as a greyscale picture, for Jupyter (see `durer_core.picture`)."""
+        from .picture import squares_png
+        return squares_png(self)
+
 
 def render_squares(models, view: View | None = None, n: int = 100, light=DEFAULT_LIGHT,
                    ambient: float = 0.2, progress=None, *, accelerate: bool = True) -> Squares:

@@ -90,6 +90,11 @@ class VisibleLines:
     hidden_dot_model: np.ndarray
     hidden_dot_face: np.ndarray
 
+    def _repr_svg_(self) -> str:
+        """The visible pieces solid over the hidden ones dashed, for Jupyter."""
+        from .picture import drawing_svg
+        return drawing_svg(self.visible, hidden=self.hidden)
+
 
 def visible_lines(models, view: View | None = None, precision: str = "float64",
                   progress=None, *, cull_back_faces: bool = False) -> VisibleLines:
