@@ -16,32 +16,49 @@ def _frozen(a, dtype, shape_tail) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class Drawing:
-    """The 2D result of rendering, in picture coordinates (mm, y up, 0..scale).
+    """What `render` hands the canvas: dots and segments in picture millimetres.
 
-    dots            : (K, 2) float64, one row per visible vertex, ascending vertex order
-    dot_vertices    : (K,) int64, which vertex each dot is
-    segments        : (M, 2, 2) float64, ascending edge order; segments[i, 0] lies
-                      toward the edge's first vertex.  render() gives one row per
-                      drawn edge; visible_lines() gives each edge's visible (or
-                      hidden) pieces, several rows of one edge in order along it
-    segment_edges   : (M,) int64, which edge each segment is
-    segment_clipped : (M, 2) bool, whether clipping moved that end
-    scale           : the picture square's side in mm
-    dot_sources     : (K,) int64, which model of the scene each dot came from (all 0
-                      for a drawing of one model; composite() numbers them)
-    segment_sources : (M,) int64, the same for the segments
-    depths          : the distances from the eye (depths.py): None (unknown: NaN),
-                      a (dot (K,), segment (M, 2), midpoint (M,)) triple, or a function
-                      of no arguments returning one, called when first asked for
-    params          : where along its edge each segment's two ends lie: None (0 and 1,
-                      NaN at an end clipping moved: unknown), an (M, 2) array, or a
-                      function of no arguments returning one; segment_params reads it
-    segment_cut     : (M, 2) bool, whether hidden-line removal (visible_lines) made
-                      that end, where the piece meets a face in front of it (never
-                      also clipped); None means no end was (all False)
+    Picture coordinates are mm, y up, 0..scale.  Immutable: the arrays are read-only.
+    In a notebook a Drawing shows itself as its picture (``_repr_svg_``).
 
-    dot_depths, segment_depths and segment_midpoint_depths read them (float64, in
-    the model's units).
+    Parameters
+    ----------
+    dots : (K, 2) float64
+        One row per visible vertex, in ascending vertex order.
+    dot_vertices : (K,) int64
+        Which vertex each dot is.
+    segments : (M, 2, 2) float64
+        In ascending edge order; ``segments[i, 0]`` lies toward the edge's first
+        vertex.  render() gives one row per drawn edge; visible_lines() each edge's
+        visible (or hidden) pieces, several rows of one edge in order along it.
+    segment_edges : (M,) int64
+        Which edge each segment is.
+    segment_clipped : (M, 2) bool
+        Whether clipping moved that end.
+    scale : float
+        The picture square's side, mm.
+    dot_sources, segment_sources : (K,) and (M,) int64, optional
+        Which model of the scene each item came from (all 0 for one model;
+        `composite` numbers them).
+    depths : optional
+        The distances from the eye: None (unknown: NaN), a (dot (K,), segment
+        (M, 2), midpoint (M,)) triple, or a function of no arguments returning one,
+        called when first asked for.
+    params : optional
+        Where along its edge each segment's two ends lie: None (0 and 1, NaN at an
+        end clipping moved: unknown), an (M, 2) array, or a function returning one.
+    segment_cut : (M, 2) bool, optional
+        Whether hidden-line removal (`visible_lines`) made that end, where the piece
+        meets a face in front of it (never also clipped); None: all False.
+
+    Raises
+    ------
+    ValueError
+        When the arrays disagree in length.
+
+    See Also
+    --------
+    render, composite, visible_lines
     """
 
     dots: np.ndarray
@@ -135,12 +152,17 @@ class Drawing:
 
     @property
     def has_depths(self) -> bool:
-        """Whether the depths are known (a Drawing built by hand may have none)."""
+        """bool: whether the depths are known (a Drawing built by hand may have none)."""
         return self.depths is not None
 
     def bounds(self) -> tuple[np.ndarray, np.ndarray] | None:
-        """(lo, hi), each (2,) mm: the box around everything drawn, or None when
-        nothing is.  Computed once (the window asks on every new picture)."""
+        """The box around everything drawn, computed once.
+
+        Returns
+        -------
+        tuple of two (2,) float64, or None
+            (lo, hi) in mm; None when nothing is drawn.
+        """
         try:
             return self._bounds
         except AttributeError:
@@ -159,8 +181,11 @@ class Drawing:
         return b
 
     def fill(self) -> float:
-        """How much of the picture square's side the drawing spans (0..1): the larger
-        of the width and height of what is drawn, over scale; 0 when nothing is."""
+        """How much of the picture square's side the drawing spans, 0..1.
+
+        The larger of the width and height of what is drawn, over scale; 0 when
+        nothing is.
+        """
         b = self.bounds()
         if b is None:
             return 0.0
@@ -168,7 +193,7 @@ class Drawing:
 
     @property
     def n_clipped(self) -> int:
-        """How many segments had at least one end moved by clipping."""
+        """int: how many segments had at least one end moved by clipping."""
         return int(self.segment_clipped.any(axis=1).sum())
 
     def _repr_svg_(self) -> str:
@@ -178,13 +203,29 @@ class Drawing:
 
 
 def composite(drawings) -> Drawing:
-    """One Drawing of several made apart (Exercise 3.1(a)): the items of drawings[0],
-    then those of drawings[1], ..., in order, with dot_sources (K,) and
-    segment_sources (M,) saying which input each came from; dot_vertices and
-    segment_edges stay indices into each input's own model, and the depths and params
-    are carried over (computed when first asked for, from those of the inputs), as
-    is segment_cut.  The inputs must
-    share one scale."""
+    """One Drawing of several made apart (Exercise 3.1(a)).
+
+    Parameters
+    ----------
+    drawings : iterable of Drawing
+        At least one, all of one scale.
+
+    Returns
+    -------
+    Drawing
+        The items of drawings[0], then those of drawings[1], ..., in order, with
+        dot_sources (K,) and segment_sources (M,) saying which input each came from;
+        dot_vertices and segment_edges stay indices into each input's own model; the
+        depths, params and segment_cut are carried over (depths and params computed
+        when first asked for).
+
+    Raises
+    ------
+    ValueError
+        For no drawings, or drawings of different scales.
+    TypeError
+        When an item is not a Drawing.
+    """
     drawings = list(drawings)
     if not drawings:
         raise ValueError("composite() needs at least one drawing")

@@ -157,7 +157,24 @@ def _sides_of_edges(model: Model, r: _Runs):
 
 
 def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
-    """Ascending indices of the edges feature_edges keeps (see there)."""
+    """The indices of the edges `feature_edges` keeps.
+
+    Parameters
+    ----------
+    model : Model
+    angle : float
+        The feature angle, degrees in [0, 180] (see `feature_edges`).
+
+    Returns
+    -------
+    (k,) int64
+        Ascending indices into ``model.edges``.
+
+    Raises
+    ------
+    ValueError
+        For an angle outside [0, 180] or not finite.
+    """
     a = validate_feature_angle(angle)
     m = len(model.edges)
     if not model.faces or not m:
@@ -190,16 +207,34 @@ def feature_edge_indices(model: Model, angle: float = 1.0) -> np.ndarray:
 
 
 def feature_edges(model: Model, angle: float = 1.0) -> Model:
-    """A new Model with only the edges worth drawing: every edge except those shared
-    by exactly two faces that meet at a feature angle of `angle` degrees or less (a
-    triangulation's diagonals, for the default 1).  The feature angle is the angle
+    """The model with only the edges worth drawing: outlines and sharp edges (§3.3.1).
+
+    Every edge is kept except those shared by exactly two faces that meet at a
+    feature angle of `angle` degrees or less (a triangulation's diagonals, for the
+    default 1).  The feature angle is the angle
     between the two faces' normals (0 where they lie flat, 90 at a cube's edge, 180
     where they fold back onto each other), as Blender's sharp edges and trimesh's
     face_adjacency_angles measure it, wherever the two faces are wound consistently
     across the edge (they run along it in opposite directions).  Where they are not
     (a mesh wound inconsistently) the normals' signs mean nothing, and the angle is
     the unsigned one between their planes, min(a, 180 - a).  Boundary edges (one
-    face), edges of three or more faces and edges of no face stay; vertices and faces
-    are kept.  angle outside [0, 180], or not finite: ValueError."""
+    face), edges of three or more faces and edges of no face stay.
+
+    Parameters
+    ----------
+    model : Model
+    angle : float
+        Degrees, in [0, 180].
+
+    Returns
+    -------
+    Model
+        Its vertices and faces shared with `model`, its edges a subset in order.
+
+    Raises
+    ------
+    ValueError
+        For an angle outside [0, 180] or not finite.
+    """
     keep = feature_edge_indices(model, angle)
     return model.with_edges(model.edges.take(keep, axis=0))

@@ -28,17 +28,32 @@ from .progress import report
 
 
 class Halo:
-    """What haloed drawing needs of a Drawing, found once.
+    """The plan of a haloed drawing (Exercise 3.4), found once per Drawing.
 
-    order : (M,) int64, the segments farthest first (by segment_midpoint_depths;
-            unknown depths last); equal depths are ordered by where the segments
-            lie, never by the Drawing's order, so that listing two segments the other
-            way round cannot change a pixel (8-bit blending of two antialiased strokes
-            rounds differently in either order)
-    cot   : (M, 2) float64, for each segment end the cotangent of the smallest angle
-            to another segment sharing that end; -inf where none does (the halo's
-            pull-back looks at the NEIGHBOURS nearest in direction on each side, and
-            their lengths)
+    Parameters
+    ----------
+    drawing : Drawing
+    progress : callable, optional
+        ``progress(done, total) -> bool | None``, called as the plan is made (done
+        counts its STEPS); returning False stops it with `Cancelled`.
+
+    Attributes
+    ----------
+    order : (M,) int64
+        The segments farthest first (by segment_midpoint_depths; unknown depths
+        last); equal depths are ordered by where the segments lie, never by the
+        Drawing's order, so that listing two segments the other way round cannot
+        change a pixel (8-bit blending of two antialiased strokes rounds
+        differently in either order).
+    cot : (M, 2) float64
+        For each segment end the cotangent of the smallest angle to another segment
+        sharing that end; -inf where none does (the pull-back looks at the
+        NEIGHBOURS nearest in direction on each side, and their lengths).
+
+    Raises
+    ------
+    TypeError
+        When `drawing` is not a Drawing.
     """
 
     def __init__(self, drawing: Drawing, progress=None):
@@ -79,10 +94,21 @@ class Halo:
         report(progress, STEPS, STEPS)
 
     def segments(self, halo_half: float, line_half: float, margin: float = 0.0) -> np.ndarray:
-        """(M, 2, 2) float64: the halos, in `order`, each its segment shortened at the
-        ends it shares as the module says; a halo shortened to nothing has both ends
-        at its segment's midpoint (a flat-capped stroke of length 0 paints nothing).
-        Widths are in the drawing's mm."""
+        """The halos: each segment shortened at the ends it shares, in `order`.
+
+        Parameters
+        ----------
+        halo_half, line_half : float
+            Half the widths of the halo and of the line, mm.
+        margin : float
+            Added room for antialiasing, mm.
+
+        Returns
+        -------
+        (M, 2, 2) float64
+            mm; a halo shortened to nothing has both ends at its segment's midpoint
+            (a flat-capped stroke of length 0 paints nothing).
+        """
         h, w, m = float(halo_half), float(line_half), float(margin)
         seg, u, n = self.drawing.segments, self._unit, self._length
         out = np.empty_like(seg)
@@ -103,7 +129,7 @@ class Halo:
         return np.ascontiguousarray(out.take(self.order, axis=0))
 
     def lines(self) -> np.ndarray:
-        """(M, 2, 2) float64: the segments themselves, in `order`."""
+        """The segments themselves, in `order`: (M, 2, 2) float64, mm."""
         return np.ascontiguousarray(self.drawing.segments.take(self.order, axis=0))
 
 

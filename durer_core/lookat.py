@@ -38,14 +38,28 @@ def _unit(v: np.ndarray) -> np.ndarray:
 
 
 def look_at(eye, target, up=(0, 1, 0)) -> tuple[np.ndarray, np.ndarray]:
-    """(R, t): R (3, 3) float64, a rotation (orthonormal, det +1), and t (3,) float64,
-    such that P -> R @ P + t puts `eye` at the origin, `target` on the +z axis and
-    `up` in the y >= 0 half of the plane x = 0 (toward +y on the picture).  Apply it
-    to a model as model.transformed(R, center=(0, 0, 0)).translated(t).
+    """The rigid motion that puts an observer at the book's eye, looking down +z.
 
-    eye, target, up : 3 finite numbers each.  Raises ValueError when eye == target
-    (no line of sight), when up is zero or parallel to the line of sight (then
-    nothing says which way is up), and for non-finite input.
+    P -> R @ P + t puts `eye` at the origin, `target` on the +z axis and `up` in the
+    y >= 0 half of the plane x = 0 (toward +y on the picture).  Apply it to a model
+    as ``model.transformed(R, center=(0, 0, 0)).translated(t)``.
+
+    Parameters
+    ----------
+    eye, target, up : (3,) array-like
+        Finite, model units (up: a direction).
+
+    Returns
+    -------
+    R : (3, 3) float64
+        A rotation: orthonormal, det +1.
+    t : (3,) float64
+
+    Raises
+    ------
+    ValueError
+        When eye == target (no line of sight), up is zero or parallel to the line of
+        sight (nothing says which way is up), or an input is not finite.
     """
     e, g, u = _point(eye, "eye"), _point(target, "target"), _point(up, "up")
     with np.errstate(over="ignore"):

@@ -29,12 +29,32 @@ def _readonly(a: np.ndarray) -> np.ndarray:
 
 
 class Model:
-    """An immutable wireframe.
+    """An immutable wireframe: vertices, edges and, where a feature needs them, faces.
 
+    Parameters
+    ----------
+    vertices : (n, 3) array-like of real numbers
+        Coordinates in model units, finite and at most MAX_COORDINATE in magnitude.
+    edges : (m, 2) array-like of int
+        Pairs of vertex indices; duplicates are kept as given, a loop is refused.
+    faces : sequence of (k,) int, k >= 3, optional
+        Polygons, counter-clockwise seen from outside.
+    name : str
+        Shown in titles and messages.
+
+    Attributes
+    ----------
     vertices : (n, 3) float64, read-only
-    edges    : (m, 2) int64, read-only; duplicates are kept as given
-    faces    : tuple of (k,) int64 read-only arrays, k >= 3, counter-clockwise from outside
-    name     : str
+    edges : (m, 2) int64, read-only
+    faces : tuple of (k,) int64 read-only arrays
+    name : str
+
+    Raises
+    ------
+    ValueError
+        Naming the item: a wrong shape, a non-finite or too large coordinate, an index
+        out of range or negative, an edge from a vertex to itself, a face of fewer
+        than 3 vertices.
     """
 
     __slots__ = ("vertices", "edges", "faces", "name", "_max_abs", "_center")
@@ -66,7 +86,7 @@ class Model:
 
     @property
     def max_abs(self) -> float:
-        """The largest |coordinate| (0 for an empty model), kept from validation."""
+        """float: the largest |coordinate| (0 for an empty model), kept from validation."""
         return self._max_abs
 
     def __setattr__(self, key, value):
@@ -92,16 +112,28 @@ class Model:
 
     # -- transforms ---------------------------------------------------------------
     def bounding_box_center(self) -> np.ndarray:
-        """(3,) float64: the centre of the bounding box, (lo + hi) / 2, which cannot
-        overflow below MAX_COORDINATE (and, unlike lo/2 + hi/2, keeps subnormal
-        points where they are).  (0, 0, 0) for an empty model."""
+        """The centre of the bounding box, (lo + hi) / 2.
+
+        It cannot overflow below MAX_COORDINATE and, unlike lo/2 + hi/2, keeps
+        subnormal points where they are.
+
+        Returns
+        -------
+        (3,) float64
+            Model units; (0, 0, 0) for an empty model.
+        """
         if len(self.vertices) == 0:
             return np.zeros(3)
         return self._box()[2].copy()
 
     def bounding_box(self) -> tuple[np.ndarray, np.ndarray] | None:
-        """(lo, hi), each (3,) float64: the corners of the bounding box; None for an
-        empty model."""
+        """The corners of the bounding box.
+
+        Returns
+        -------
+        tuple of two (3,) float64, or None
+            (lo, hi) in model units; None for an empty model.
+        """
         if len(self.vertices) == 0:
             return None
         lo, hi, _ = self._box()
@@ -119,9 +151,25 @@ class Model:
             return box
 
     def transformed(self, matrix, center=None) -> "Model":
-        """A new Model with every vertex mapped to C + M (P - C).
+        """A new Model with every vertex P mapped to C + M (P - C).
 
-        matrix : (3, 3) array-like;  center : (3,) or None for the bounding-box centre.
+        Parameters
+        ----------
+        matrix : (3, 3) array-like
+            M, finite.
+        center : (3,) array-like, optional
+            C, finite; default the bounding-box centre.
+
+        Returns
+        -------
+        Model
+            Sharing this model's edges and faces (read-only, validated already).
+
+        Raises
+        ------
+        ValueError
+            For a matrix or centre of the wrong shape or not finite, or a result
+            beyond MAX_COORDINATE.
         """
         m = np.asarray(matrix, dtype=np.float64)
         if m.shape != (3, 3) or not np.isfinite(m).all():
@@ -135,22 +183,55 @@ class Model:
         return self._moved(v)
 
     def rotated(self, plane: str, angle: float, center=None) -> "Model":
-        """A new Model rotated by `angle` radians in `plane` ("xy", "yz" or "xz"),
-        from the first axis toward the second, about `center` (default: the
-        bounding-box centre)."""
+        """A new Model rotated in a plane, from its first axis toward its second.
+
+        Parameters
+        ----------
+        plane : {"xy", "yz", "xz"}
+            "xy" turns x toward y (the book's footnote 6).
+        angle : float
+            Radians, finite.
+        center : (3,) array-like, optional
+            The fixed point; default the bounding-box centre.
+
+        Returns
+        -------
+        Model
+        """
         return self.transformed(plane_rotation(plane, angle), center)
 
     def translated(self, offset) -> "Model":
-        """A new Model moved by offset : (3,)."""
+        """A new Model moved by `offset`.
+
+        Parameters
+        ----------
+        offset : (3,) array-like
+            Finite, model units.
+
+        Returns
+        -------
+        Model
+        """
         o = np.asarray(offset, dtype=np.float64)
         if o.shape != (3,) or not np.isfinite(o).all():
             raise ValueError(f"offset must be 3 finite numbers, got {o!r}")
         return self._moved(self.vertices + o)
 
     def with_edges(self, edges) -> "Model":
-        """This model with `edges` : (m, 2) instead of its own; the vertices and the
-        faces, validated already, are shared (feature edges of 1e6 faces must not
-        pay for checking the faces again)."""
+        """This model with other edges.
+
+        The vertices and the faces, validated already, are shared: feature edges of
+        1e6 faces must not pay for checking the faces again.
+
+        Parameters
+        ----------
+        edges : (m, 2) array-like of int
+            Checked as Model checks its edges.
+
+        Returns
+        -------
+        Model
+        """
         e = _as_index_array(edges, "edges")
         if e.shape in ((0,), (0, 0)):
             e = e.reshape(0, 2)
@@ -184,9 +265,25 @@ class Model:
 
 
 def concatenate(models, name: str | None = None) -> Model:
-    """One Model of several: their vertices in order, each one's edges and faces
-    renumbered past the vertices before it.  name: default the models' names joined
-    with " + " ("lute + candlestick")."""
+    """One Model of several.
+
+    Parameters
+    ----------
+    models : iterable of Model
+    name : str, optional
+        Default the models' names joined with " + " ("lute + candlestick").
+
+    Returns
+    -------
+    Model
+        Their vertices in order, each one's edges and faces renumbered past the
+        vertices before it.
+
+    Raises
+    ------
+    TypeError
+        When an item is not a Model.
+    """
     models = list(models)
     for k, m in enumerate(models):
         if not isinstance(m, Model):
@@ -207,8 +304,17 @@ def concatenate(models, name: str | None = None) -> Model:
 
 
 def scene_center(models) -> np.ndarray:
-    """(3,) float64: the centre of the bounding box of several models together (what
-    the scene turns about); (0, 0, 0) when they have no vertices."""
+    """The centre of the bounding box of several models together: what a scene turns about.
+
+    Parameters
+    ----------
+    models : iterable of Model
+
+    Returns
+    -------
+    (3,) float64
+        Model units; (0, 0, 0) when they have no vertices.
+    """
     boxes = [b for b in (m.bounding_box() for m in models) if b is not None]
     if not boxes:
         return np.zeros(3)
@@ -218,8 +324,24 @@ def scene_center(models) -> np.ndarray:
 
 
 def plane_rotation(plane: str, angle: float) -> np.ndarray:
-    """(3, 3) float64: rotation by `angle` in `plane`, from its first axis toward its
-    second ("xy": x' = x cos t - y sin t, y' = x sin t + y cos t)."""
+    """The matrix of a rotation in a plane, from its first axis toward its second.
+
+    Parameters
+    ----------
+    plane : {"xy", "yz", "xz"}
+        "xy": x' = x cos t - y sin t, y' = x sin t + y cos t.
+    angle : float
+        t, radians, finite.
+
+    Returns
+    -------
+    (3, 3) float64
+
+    Raises
+    ------
+    ValueError
+        For another plane or a non-finite angle.
+    """
     if plane not in _PLANE_AXES:
         raise ValueError(f"plane must be one of {', '.join(PLANES)}, got {plane!r}")
     angle = float(angle)
@@ -371,7 +493,20 @@ def _check_indices(idx: np.ndarray, n: int, what: str, row_label: bool = True) -
 
 
 def cube() -> Model:
-    """The book's cube (CGPP 3e, section 3.3): side 1, front face at z = 2.5."""
+    """The book's cube (CGPP 3e, section 3.3): side 1, front face at z = 2.5.
+
+    Returns
+    -------
+    Model
+        8 vertices, 12 edges and 6 square faces, named "cube".
+
+    Examples
+    --------
+    >>> import durer_core as dc
+    >>> m = dc.cube()
+    >>> m.vertices.shape, m.edges.shape, len(m.faces)
+    ((8, 3), (12, 2), 6)
+    """
     v = [(-.5, -.5, 2.5), (-.5, .5, 2.5), (.5, .5, 2.5), (.5, -.5, 2.5),
          (-.5, -.5, 3.5), (-.5, .5, 3.5), (.5, .5, 3.5), (.5, -.5, 3.5)]
     e = [(0, 1), (1, 2), (2, 3), (3, 0), (0, 4), (1, 5), (2, 6), (3, 7),

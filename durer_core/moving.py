@@ -20,9 +20,21 @@ FINE = 1 / 200
 
 
 def move_step(models, fine: bool = False) -> float:
-    """How far one arrow-key press moves the models: 1/20 of the diagonal of the
-    bounding box of all their vertices (1/200 when fine).  A scene of one point (or
-    none) has no diagonal; then the unit, the distance from E to the frame, stands in."""
+    """How far one arrow-key press moves the models (Inline Exercise 3.1).
+
+    Parameters
+    ----------
+    models : Model or sequence of Model
+    fine : bool
+        A fine step: 1/200 of the diagonal instead of 1/20.
+
+    Returns
+    -------
+    float
+        Model units: 1/20 of the diagonal of the bounding box of all their vertices.
+        A scene of one point (or none) has no diagonal; then the unit, the distance
+        from the eye to the frame, stands in.
+    """
     models = [models] if isinstance(models, Model) else list(models)
     boxes = [b for b in (m.bounding_box() for m in models) if b is not None]
     diag = 0.0
@@ -40,24 +52,43 @@ def move_step(models, fine: bool = False) -> float:
 
 @dataclass(frozen=True)
 class MarkCount:
-    """marked : vertices that got a mark (a dot); total : vertices of the scene."""
+    """How many of a scene's vertices got a mark (Inline Exercise 3.1).
+
+    Attributes
+    ----------
+    marked : int
+        Vertices that got a mark (a dot).
+    total : int
+        Vertices of the scene.
+    """
 
     marked: int
     total: int
 
     @property
     def none(self) -> bool:
-        """Inline Exercise 3.1(a): no vertex gets a mark, every string touches the frame."""
+        """bool: no vertex gets a mark, every string touches the frame (Exercise 3.1(a))."""
         return self.marked == 0
 
     @property
     def every(self) -> bool:
-        """Inline Exercise 3.1(b): every vertex gets a mark (and there is one)."""
+        """bool: every vertex gets a mark, and there is one (Exercise 3.1(b))."""
         return self.total > 0 and self.marked == self.total
 
 
 def mark_count(drawing: Drawing, models) -> MarkCount:
-    """How many of the models' vertices got a mark in `drawing` (one dot per vertex
-    in view; with back faces culled, hidden vertices get none either)."""
+    """How many of the models' vertices got a mark in a drawing.
+
+    Parameters
+    ----------
+    drawing : Drawing
+        One dot per vertex in view; with back faces culled, hidden vertices get none.
+    models : Model or sequence of Model
+        The scene the drawing was made of.
+
+    Returns
+    -------
+    MarkCount
+    """
     models = [models] if isinstance(models, Model) else list(models)
     return MarkCount(len(drawing.dots), sum(len(m.vertices) for m in models))

@@ -38,15 +38,28 @@ NEAR_FRACTION = 1e-3
 
 @dataclass(frozen=True)
 class Observer:
-    """Where the room is seen from.
+    """Where the room is seen from: a point on a sphere about a target, looking at it.
 
-    target     : (x, y, z), the point looked at (the middle of the apparatus)
-    azimuth    : radians, about the vertical through the target, 0 behind the eye
-                 (toward -z), pi/2 on the eye's left (+x)
-    elevation  : radians above the target's horizontal plane, within +-ELEVATION_LIMIT
-    distance   : from the target, > 0
-    half_width : half the side of the observer's square window on its z = 1
-    near       : the observer's near plane
+    Parameters
+    ----------
+    target : (3,) tuple of float
+        The point looked at (the middle of the apparatus), the eye's coordinates.
+    azimuth : float
+        Radians about the vertical through the target: 0 behind the eye (toward -z),
+        pi/2 on the eye's left (+x).
+    elevation : float
+        Radians above the target's horizontal plane, within +-ELEVATION_LIMIT.
+    distance : float
+        From the target, > 0.
+    half_width : float
+        Half the side of the observer's square window on its z = 1.
+    near : float
+        The observer's near plane, > 0.
+
+    Raises
+    ------
+    ValueError
+        For a value that is not finite or out of its range.
     """
 
     target: tuple[float, float, float]
@@ -75,12 +88,24 @@ class Observer:
     @classmethod
     def default(cls, room: Room, azimuth: float = DEFAULT_AZIMUTH,
                 elevation: float = DEFAULT_ELEVATION) -> "Observer":
-        """Figure 3.7(a)'s pose for this room: looking at the centre of the room's
-        bounding box from DEFAULT_DISTANCE times the radius of the sphere about it
-        that holds the whole room, through the smallest square window centred on the
-        target that holds every vertex of the room (2 % to spare), so that nothing
-        of the room is clipped in this pose.  Orbiting keeps the window, and may
-        then clip the room as any picture is clipped."""
+        """Figure 3.7(a)'s pose for a room, with nothing of it clipped.
+
+        It looks at the centre of the room's bounding box from DEFAULT_DISTANCE times
+        the radius of the sphere about it that holds the whole room, through the
+        smallest square window centred on the target that holds every vertex of the
+        room (2 % to spare).  Orbiting keeps the window, and may then clip the room
+        as any picture is clipped.
+
+        Parameters
+        ----------
+        room : Room
+        azimuth, elevation : float
+            Radians.
+
+        Returns
+        -------
+        Observer
+        """
         v = room.model.vertices
         target = (v.min(axis=0) + v.max(axis=0)) / 2
         r = float(np.sqrt(((v - target) ** 2).sum(axis=1).max()))
@@ -98,9 +123,19 @@ class Observer:
         return Observer.default(room)
 
     def orbit(self, d_azimuth: float, d_elevation: float = 0.0) -> "Observer":
-        """Turned about the target: azimuth + d_azimuth (wrapped to [-pi, pi)) and
-        elevation + d_elevation (stopped at +-ELEVATION_LIMIT); radians.  The
-        distance and the window stay."""
+        """The observer turned about the target; the distance and the window stay.
+
+        Parameters
+        ----------
+        d_azimuth : float
+            Radians added to the azimuth (wrapped to [-pi, pi)).
+        d_elevation : float
+            Radians added to the elevation (stopped at +-ELEVATION_LIMIT).
+
+        Returns
+        -------
+        Observer
+        """
         da, de = float(d_azimuth), float(d_elevation)
         if not (math.isfinite(da) and math.isfinite(de)):
             raise ValueError(f"orbit angles must be finite, got {d_azimuth!r}, {d_elevation!r}")
@@ -111,8 +146,15 @@ class Observer:
         return replace(self, azimuth=az, elevation=el)
 
     def zoom(self, factor: float) -> "Observer":
-        """Closer (factor < 1) or farther (factor > 1): distance * factor, never
-        nearer the target than the near plane.  The window stays, so the room grows."""
+        """The observer closer (factor < 1) or farther (factor > 1) from the target.
+
+        The distance becomes distance * factor, never nearer the target than the near
+        plane; the window stays, so the room grows.
+
+        Returns
+        -------
+        Observer
+        """
         f = float(factor)
         if not (math.isfinite(f) and f > 0):
             raise ValueError(f"zoom factor must be a positive number, got {factor!r}")
@@ -127,13 +169,29 @@ class Observer:
         return np.asarray(self.target) + self.distance * offset
 
     def transform(self) -> tuple[np.ndarray, np.ndarray]:
-        """(R (3, 3), t (3,)) from look_at(position, target, up=(0, 1, 0)): the room
-        as the observer sees it is room.model.transformed(R, center=(0, 0, 0)).translated(t)."""
+        """The rigid motion into the observer's coordinates, from `look_at`.
+
+        Returns
+        -------
+        R : (3, 3) float64
+        t : (3,) float64
+            The room as the observer sees it is
+            ``room.model.transformed(R, center=(0, 0, 0)).translated(t)``.
+        """
         return look_at(self.position, self.target, (0.0, 1.0, 0.0))
 
     def view(self, scale: float = 100.0) -> View:
-        """The observer's own View: the square window +-half_width, its near plane,
-        no far plane, a picture `scale` mm wide."""
+        """The observer's own View: the window +-half_width, its near plane, no far plane.
+
+        Parameters
+        ----------
+        scale : float
+            The picture's side, mm.
+
+        Returns
+        -------
+        View
+        """
         h = self.half_width
         return View(-h, h, -h, h, near=self.near, far=None, scale=scale)
 
@@ -142,14 +200,17 @@ class Observer:
 class RoomDrawing:
     """The room's picture and what each item of it is.
 
-    drawing             : Drawing of room.model as the observer sees it; its
-                          dot_vertices and segment_edges index room.model
-    segment_part        : (M,) int64, index into ROOM_PARTS
-    segment_source      : (M,) int64, room.source of each segment's edge
-    segment_source_model: (M,) int64, room.source_model of each segment's edge
-    dot_part            : (K,) int64, room.vertex_part of each dot's vertex
-    dot_source          : (K,) int64, room.vertex_source
-    dot_source_model    : (K,) int64, room.vertex_source_model
+    Attributes
+    ----------
+    drawing : Drawing
+        room.model as the observer sees it; its dot_vertices and segment_edges
+        index room.model.
+    segment_part : (M,) int64
+        Index into ROOM_PARTS.
+    segment_source, segment_source_model : (M,) int64
+        room.source and room.source_model of each segment's edge.
+    dot_part, dot_source, dot_source_model : (K,) int64
+        room.vertex_part, vertex_source and vertex_source_model of each dot's vertex.
     """
 
     drawing: Drawing
@@ -161,7 +222,7 @@ class RoomDrawing:
     dot_source_model: np.ndarray
 
     def segments_of(self, part: str) -> np.ndarray:
-        """(k,) int64: the rows of drawing.segments that belong to one part."""
+        """The rows of drawing.segments that belong to one part of ROOM_PARTS: (k,) int64."""
         return np.flatnonzero(self.segment_part == ROOM_PARTS.index(part))
 
 
@@ -172,9 +233,23 @@ def _seen(model: Model, observer: Observer) -> Model:
 
 def render_room(room: Room, observer: Observer, *, scale: float = 100.0,
                 precision: str = "float64", cull_back_faces: bool = False) -> RoomDrawing:
-    """The room as `observer` sees it, drawn and clipped by render() like any picture.
-    cull_back_faces culls the models' back faces as the observer sees them (the
-    apparatus has no faces, so only the models are affected)."""
+    """The room as an observer sees it, drawn and clipped by `render` like any picture.
+
+    Parameters
+    ----------
+    room : Room
+    observer : Observer
+    scale : float
+        The picture's side, mm.
+    precision : {"float64", "float32", "exact"}
+    cull_back_faces : bool
+        Cull the models' back faces as the observer sees them (the apparatus has no
+        faces, so only the models are affected).
+
+    Returns
+    -------
+    RoomDrawing
+    """
     d = render(_seen(room.model, observer), observer.view(scale), precision=precision,
                cull_back_faces=cull_back_faces)
     e, v = d.segment_edges, d.dot_vertices
@@ -184,9 +259,21 @@ def render_room(room: Room, observer: Observer, *, scale: float = 100.0,
 
 
 def render_strings(strings, observer: Observer, *, scale: float = 100.0) -> Drawing:
-    """strings : (k, 2, 3), e.g. from strings_for(), in the eye's coordinates ->
-    their Drawing as `observer` sees them (segment_edges index the k strings), to
-    overlay on render_room's picture while an item is hovered."""
+    """Strings as an observer sees them, to lay over `render_room`'s picture on hover.
+
+    Parameters
+    ----------
+    strings : (k, 2, 3) array-like
+        From `strings_for`, in the eye's coordinates.
+    observer : Observer
+    scale : float
+        The picture's side, mm.
+
+    Returns
+    -------
+    Drawing
+        Its segment_edges index the k strings.
+    """
     s = np.asarray(strings, np.float64).reshape(-1, 2, 3)
     k = len(s)
     m = Model(s.reshape(-1, 3), np.arange(2 * k, dtype=np.int64).reshape(-1, 2), name="strings")

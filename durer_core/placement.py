@@ -16,21 +16,50 @@ from .view import View
 
 
 def needs_framing(model: Model, view: View) -> bool:
-    """True when the model's bounding box is not wholly in front of the near plane."""
+    """Whether the model's bounding box is not wholly in front of the near plane.
+
+    Parameters
+    ----------
+    model : Model
+    view : View
+
+    Returns
+    -------
+    bool
+        False for an empty model.
+    """
     if len(model.vertices) == 0:
         return False
     return bool(model.vertices[:, 2].min() < view.near)
 
 
 def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
-    """(3,) float64: the translation that puts the model's bounding-box centre on the
-    ray from the eye through the window's centre, at the depth where the projected
-    bounding box just fits the central `fill` of the window.  Zeros for an empty
-    model.  The box's front stays behind the near plane (2 * near where there is
+    """The translation that brings a model into view, filling the window's centre.
+
+    It puts the bounding-box centre on the ray from the eye through the window's
+    centre, at the depth where the projected box just fits the central `fill` of the
+    window.  The box's front stays behind the near plane (2 * near where there is
     room), so a model much smaller than near fills less; with a far plane its back
-    stays in front of far, and a box deeper than the space between near and far is
-    centred in it.  Raises ValueError when the placed model would pass
-    MAX_COORDINATE."""
+    stays in front of far, and a box deeper than the space between them is centred
+    in it.
+
+    Parameters
+    ----------
+    model : Model
+    view : View
+    fill : float
+        In (0, 1]: the share of the window's side the projected box spans.
+
+    Returns
+    -------
+    (3,) float64
+        Model units; zeros for an empty model.
+
+    Raises
+    ------
+    ValueError
+        For `fill` outside (0, 1], or when the placed model would pass MAX_COORDINATE.
+    """
     if not 0 < fill <= 1:
         raise ValueError(f"fill must be in (0, 1], got {fill!r}")
     v = model.vertices
@@ -77,7 +106,12 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
 
 
 def frame_model(model: Model, view: View, fill: float = 0.8) -> Model:
-    """The model translated by frame_offset()."""
+    """The model translated by `frame_offset`: placed in front of the eye, in view.
+
+    Returns
+    -------
+    Model
+    """
     if len(model.vertices) == 0:
         return model
     return model.translated(frame_offset(model, view, fill))

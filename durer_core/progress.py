@@ -10,8 +10,11 @@ from __future__ import annotations
 
 
 class Cancelled(Exception):
-    """The caller's progress callback returned False, so the call stopped early and
-    returned nothing.  Not a ValueError: it says nothing about the input."""
+    """A progress callback returned False, so the call stopped early and returned nothing.
+
+    Every long call of the core takes ``progress(done, total) -> bool | None``; not a
+    ValueError, since it says nothing about the input.
+    """
 
 
 def report(progress, done: int, total: int) -> None:

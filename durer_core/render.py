@@ -22,7 +22,10 @@ from .model import Model
 from .progress import report
 from .view import View
 
+#: The arithmetic render() can do: float32, float64 (with double-double refinement
+#: where clipping needs it) and exact (fractions.Fraction, correctly rounded).
 PRECISIONS = ("float32", "float64", "exact")
+#: Project each vertex once and gather per edge, or both ends of every edge (§3.3.1).
 STRATEGIES = ("vertex", "edge")
 #: (rows, t, flip, refined) of a render in which clipping moved no end
 _NOTHING_CLIPPED = (np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2), bool),
@@ -31,21 +34,56 @@ _NOTHING_CLIPPED = (np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2), bo
 def render(model: Model, view: View | None = None, *, precision: str = "float64",
            strategy: str = "vertex", progress=None,
            cull_back_faces: bool = False) -> Drawing:
-    """Project and clip `model` through `view` (default View()).
+    """Project and clip a model through a view: the Dürer renderer (Listing 3.6).
 
-    precision : "float32", "float64" or "exact" (fractions.Fraction, correctly rounded)
-    strategy  : "vertex" (project each vertex once) or "edge" (both ends of every edge)
-    progress  : None, or progress(done, total) -> bool | None, called as the render
-                goes (every few hundred edges in exact precision, at the start and the
-                end otherwise); returning False stops it with durer_core.Cancelled
-    cull_back_faces : draw only what faces the eye (Exercise 3.3): a face is visible
-                when (P0 - E) . n < 0, E the eye at the origin and n = (P1 - P0) x
-                (P2 - P0) (its Newell normal when P0, P1, P2 are collinear), decided
-                in `precision` (with Fractions in "exact"); edge-on is not visible.
-                An edge is drawn when one of its faces is visible or it belongs to
-                none; a vertex gets a dot when it belongs to a visible face, to a
-                face-less edge or to no edge.  A model with no faces is unaffected.
-    Outputs are float64 in every precision.
+    Edges are clipped in 3D to the view volume before anything is divided, and only
+    what lies in front of the eye is divided.
+
+    Parameters
+    ----------
+    model : Model
+    view : View, optional
+        Default ``View()``.
+    precision : {"float64", "float32", "exact"}
+        The arithmetic; "exact" uses fractions.Fraction and rounds correctly at the end.
+    strategy : {"vertex", "edge"}
+        Project each vertex once and gather per edge, or both ends of every edge;
+        they agree to the bit.
+    progress : callable, optional
+        ``progress(done, total) -> bool | None``, called as the render goes (every few
+        hundred edges in exact precision, at the start and the end otherwise);
+        returning False stops it with `Cancelled`.
+    cull_back_faces : bool
+        Draw only what faces the eye (Exercise 3.3): a face is visible when
+        (P0 - E) . n < 0, E the eye at the origin and n = (P1 - P0) x (P2 - P0) (its
+        Newell normal when P0, P1, P2 are collinear), decided in `precision`;
+        edge-on is not visible.  An edge is drawn when one of its faces is visible
+        or it belongs to none; a vertex gets a dot when it belongs to a visible
+        face, to a face-less edge or to no edge.  A model without faces is unaffected.
+
+    Returns
+    -------
+    Drawing
+        float64 in every precision, mm: one dot per visible vertex, one segment per
+        drawn edge (clipped ends marked).
+
+    Raises
+    ------
+    ValueError
+        For a precision or strategy not listed, or a float32 window too wide for it.
+    TypeError
+        When `model` is not a Model.
+    Cancelled
+        When `progress` returned False.
+
+    Examples
+    --------
+    >>> import durer_core as dc
+    >>> d = dc.render(dc.cube(), dc.View())
+    >>> d.segments.shape, d.dots.shape
+    ((12, 2, 2), (8, 2))
+    >>> d.dots[0].round(3)          # vertex 0, (-0.5, -0.5, 2.5): X = 100 (1 - (-0.2 + 0.5))
+    array([70., 30.])
     """
     if precision not in PRECISIONS:
         raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}, got {precision!r}")

@@ -41,24 +41,34 @@ def _ro(a, dtype) -> np.ndarray:
 
 @dataclass(frozen=True, eq=False)
 class Room:
-    """The apparatus as one wireframe in the eye's coordinates.
+    """The apparatus as one wireframe in the eye's coordinates (made by `room`).
 
-    model               : Model, n vertices and m edges (the models' faces too, renumbered,
-                          so a culled render of the room culls only the models)
-    part                : (m,) int64, each edge's part, an index into ROOM_PARTS
-    source              : (m,) int64, the model's edge index for "model" edges, the
-                          vertex index for "string" edges, the drawing's segment index
-                          for "picture" edges, -1 otherwise
-    source_model        : (m,) int64, which model of the list ("model", "string" and
-                          "picture" edges), -1 where none
-    vertex_part         : (n,) int64, each vertex's part (E is "eye")
-    vertex_source       : (n,) int64, the model's vertex index for "model" vertices, the
-                          drawing's dot index for the marks on the frame ("picture"
-                          vertices that are not segment ends), -1 otherwise
-    vertex_source_model : (n,) int64, which model, -1 where none
-    strings             : (s, 2) int64, (model, vertex) of each string, in edge order
-    view                : the View the drawing was rendered with
-    eye                 : the vertex index of E (0)
+    Attributes
+    ----------
+    model : Model
+        n vertices and m edges; the models' faces too, renumbered, so a culled
+        render of the room culls only the models.
+    part : (m,) int64
+        Each edge's part, an index into ROOM_PARTS.
+    source : (m,) int64
+        The model's edge index for "model" edges, the vertex index for "string"
+        edges, the drawing's segment index for "picture" edges, -1 otherwise.
+    source_model : (m,) int64
+        Which model of the list ("model", "string" and "picture" edges), -1 where none.
+    vertex_part : (n,) int64
+        Each vertex's part (E is "eye").
+    vertex_source : (n,) int64
+        The model's vertex index for "model" vertices, the drawing's dot index for
+        the marks on the frame ("picture" vertices that are not segment ends), -1
+        otherwise.
+    vertex_source_model : (n,) int64
+        Which model, -1 where none.
+    strings : (s, 2) int64
+        (model, vertex) of each string, in edge order.
+    view : View
+        The View the drawing was rendered with.
+    eye : int
+        The vertex index of E (0).
     """
 
     model: Model
@@ -73,7 +83,7 @@ class Room:
     eye: int = 0
 
     def edges_of(self, part: str) -> np.ndarray:
-        """(k,) int64: the indices of the edges of one part, ascending."""
+        """The indices of the edges of one part of ROOM_PARTS, ascending: (k,) int64."""
         return np.flatnonzero(self.part == ROOM_PARTS.index(part))
 
 
@@ -170,9 +180,20 @@ def _well_inside(p: np.ndarray, poly: np.ndarray, eps: float) -> np.ndarray:
 
 
 def default_strings(drawing: Drawing, models) -> np.ndarray:
-    """(s, 2) int64 (model, vertex): the vertices whose dots are corners of the convex
-    hull of the picture's dots, at most MAX_STRINGS (Figure 3.7(a): for the book's
-    cube in the default View, its four near corners, vertices 0 to 3)."""
+    """The vertices the room strings by default: the corners of the picture's outline.
+
+    Parameters
+    ----------
+    drawing : Drawing
+    models : Model or sequence of Model
+
+    Returns
+    -------
+    (s, 2) int64
+        (model, vertex) of each vertex whose dot is a corner of the convex hull of
+        the picture's dots, at most MAX_STRINGS (Figure 3.7(a): for the book's cube
+        in the default View, its four near corners, vertices 0 to 3).
+    """
     models = _as_models(models)
     ds, _ = item_sources(drawing, models)
     h = hull_dots(drawing.dots)
@@ -216,19 +237,36 @@ _LOOP = np.array([(0, 1), (1, 2), (2, 3), (3, 0)], np.int64)
 
 
 def room(view: View, drawing: Drawing, models, strings=None) -> Room:
-    """The room of a scene rendered as drawing = render(models, view) (each model in
-    the eye's coordinates, as rendered).
+    """The room of a rendered scene: Figures 3.3, 3.6 and 3.7(a) as one wireframe.
 
-    view    : the View the drawing was rendered with
-    drawing : its Drawing (dc.composite of one per model); dot_vertices and
-              segment_edges index each item's own model, dot_sources and
-              segment_sources say which
-    models  : a Model or a sequence of Models
-    strings : None for default_strings(drawing, models), or a sequence of
-              (model, vertex) pairs; each string is one edge from E to that vertex, so
-              it crosses z = 1 at the vertex's mark when the vertex is in view
+    The wall z = 0 around the eye E, a mark for E, the frame, the view volume's
+    edges, the near plane, the picture put back on the frame, the strings from E to
+    chosen vertices, and the models, all in the eye's coordinates.
 
-    Raises ValueError when the drawing names items the models do not have.
+    Parameters
+    ----------
+    view : View
+        The View the drawing was rendered with.
+    drawing : Drawing
+        ``render(model, view)``, or `composite` of one per model: dot_vertices and
+        segment_edges index each item's own model, dot_sources and segment_sources
+        say which.
+    models : Model or sequence of Model
+        As rendered (in the eye's coordinates).
+    strings : sequence of (int, int), optional
+        (model, vertex) pairs, each one string from E to that vertex (it crosses
+        z = 1 at the vertex's mark when the vertex is in view); default
+        `default_strings`.
+
+    Returns
+    -------
+    Room
+
+    Raises
+    ------
+    ValueError
+        When the drawing names items the models do not have, or a string names a
+        model or vertex that is not there.
     """
     models = _as_models(models)
     ds, ss = item_sources(drawing, models)
@@ -316,18 +354,33 @@ def room(view: View, drawing: Drawing, models, strings=None) -> Room:
 
 
 def strings_for(view: View, drawing: Drawing, models, *, vertex=None, edge=None) -> np.ndarray:
-    """(k, 2, 3) float64: the strings of one picture item, each from E = (0, 0, 0)
-    ([:, 0]) to a point of the scene ([:, 1]), in the eye's coordinates; what the
-    room shows while that item is hovered.
+    """The strings of one picture item: what the room shows while it is hovered.
 
-    vertex : (model, vertex) -> one string, to the vertex (in view or not: one out of
-             view shows why it gets no mark, passing outside the frame)
-    edge   : (model, edge) -> two strings, in the order of the edge's ends: to the
-             ends of its segment, which are the edge's vertices where not clipped and
-             where clipped the points where the edge meets the side of the volume
-             (the 3D end whose mark is the segment's end); to its two vertices when
-             the edge is not drawn at all
-    Give exactly one of them.
+    Give exactly one of `vertex` and `edge`.
+
+    Parameters
+    ----------
+    view : View
+    drawing : Drawing
+    models : Model or sequence of Model
+    vertex : (int, int), optional
+        (model, vertex): one string, to the vertex (in view or not: one out of view
+        shows why it gets no mark, passing outside the frame).
+    edge : (int, int), optional
+        (model, edge): two strings, in the order of the edge's ends, to the ends of
+        its segment (where clipped, the points where the edge meets the side of the
+        volume); to its two vertices when the edge is not drawn at all.
+
+    Returns
+    -------
+    (k, 2, 3) float64
+        Each from E = (0, 0, 0) (``[:, 0]``) to a point of the scene (``[:, 1]``),
+        in the eye's coordinates.
+
+    Raises
+    ------
+    ValueError
+        For both or neither of vertex and edge, or an item the models do not have.
     """
     models = _as_models(models)
     if (vertex is None) == (edge is None):

@@ -13,19 +13,43 @@ from .model import PLANES, Model, plane_rotation
 
 
 class Rotation:
-    """matrix : (3, 3) float64, orthonormal; the composition of all steps so far."""
+    """The Rotate button's accumulated turn (Exercise 3.7), kept in float64.
+
+    Each step pre-multiplies one matrix, which is re-orthonormalized every time; the
+    pose shown is always ``loaded.transformed(matrix)``, never a rotation of rotated
+    coordinates.
+
+    Attributes
+    ----------
+    matrix : (3, 3) float64
+        Orthonormal: the composition of all steps so far.
+    """
 
     def __init__(self):
         self.reset()
 
     def reset(self) -> None:
+        """Back to no turn at all: the identity, and no steps."""
         self.matrix = np.eye(3)
         # steps taken, per (plane, step): totals stay exact multiples of each step
         self._counts: dict[tuple[str, float], int] = {}
 
     def step(self, plane: str, angle: float, count: int = 1) -> None:
-        """Rotate by `angle` in `plane`, `count` times (a negative count turns back),
-        exactly as `count` clicks would."""
+        """Turn by `angle` in `plane`, `count` times, exactly as `count` clicks would.
+
+        Parameters
+        ----------
+        plane : {"xy", "yz", "xz"}
+        angle : float
+            Radians.
+        count : int
+            A negative count turns back.
+
+        Raises
+        ------
+        ValueError
+            For a count that is not whole, a plane not in PLANES, an angle not finite.
+        """
         if int(count) != count:
             raise ValueError(f"count must be a whole number of steps, got {count!r}")
         count = int(count)
@@ -38,28 +62,52 @@ class Rotation:
         self._counts[key] = self._counts.get(key, 0) + count
 
     def steps(self) -> tuple:
-        """The steps taken, ((plane, angle), count) each, as from_steps takes them."""
+        """The steps taken, as `from_steps` takes them.
+
+        Returns
+        -------
+        tuple of ((str, float), int)
+            ((plane, angle), count) for each distinct step.
+        """
         return tuple(self._counts.items())
 
     @classmethod
     def from_steps(cls, matrix, steps=()) -> "Rotation":
-        """A Rotation whose matrix is `matrix` (3, 3) and whose steps are `steps`
-        (as steps() gives them): a snapshot made live again."""
+        """A snapshot made live again.
+
+        Parameters
+        ----------
+        matrix : (3, 3) array-like
+        steps : iterable of ((str, float), int)
+            As `steps` gives them.
+
+        Returns
+        -------
+        Rotation
+        """
         r = cls()
         r.matrix = np.array(matrix, dtype=np.float64)
         r._counts = {(str(p), float(a)): int(n) for (p, a), n in steps}
         return r
 
     def total(self, plane: str) -> float:
-        """The sum of the angles stepped in `plane`, in radians."""
+        """float: the sum of the angles stepped in `plane`, radians."""
         return float(sum(a * n for (p, a), n in self._counts.items() if p == plane))
 
     def is_identity(self) -> bool:
+        """Whether the matrix is exactly the identity (no step, or none left)."""
         return bool(np.array_equal(self.matrix, np.eye(3)))
 
     def net(self) -> tuple[float, np.ndarray]:
-        """(angle in [0, pi], unit axis (3,)) of the accumulated matrix: the one turn
-        that gives the same pose (axis (0, 0, 1) for the identity)."""
+        """The one turn that gives the same pose.
+
+        Returns
+        -------
+        angle : float
+            Radians, in [0, pi].
+        axis : (3,) float64
+            A unit vector; (0, 0, 1) for the identity.
+        """
         m = self.matrix
         c = float(np.clip((np.trace(m) - 1) / 2, -1.0, 1.0))
         axis = np.array([m[2, 1] - m[1, 2], m[0, 2] - m[2, 0], m[1, 0] - m[0, 1]])
@@ -75,10 +123,12 @@ class Rotation:
         return float(np.pi), b[:, k] / np.linalg.norm(b[:, k])
 
     def describe(self) -> str:
-        """For people: "none", "xy +0.350 rad", or, when the per-plane sums do not
-        tell the pose (turns in several planes do not commute, or more than a full
-        turn), those sums and the net turn: "xy +0.100, yz -0.050 rad; net 0.112 rad
-        about (0.45, -0.89, 0.00)"."""
+        """The turn for people: "none", "xy +0.350 rad", or sums and the net turn.
+
+        When the per-plane sums do not tell the pose (turns in several planes do not
+        commute, or more than a full turn), those sums and the net turn:
+        "xy +0.100, yz -0.050 rad; net 0.112 rad about (0.45, -0.89, 0.00)".
+        """
         used = [p for p in PLANES if any(pp == p and n for (pp, _), n in self._counts.items())]
         if not used:
             return "none"
@@ -90,9 +140,20 @@ class Rotation:
         return f"{sums}; net {angle:.3f} rad about ({ax})"
 
     def apply(self, model: Model, center=None) -> Model:
-        """The model rotated about `center` : (3,) (default: its own bounding-box
-        centre; a scene of several models turns about theirs together), in the room's
-        axes."""
+        """The model turned by the matrix about a centre.
+
+        Parameters
+        ----------
+        model : Model
+        center : (3,) array-like, optional
+            Default the model's own bounding-box centre; a scene of several models
+            turns about theirs together (`scene_center`).
+
+        Returns
+        -------
+        Model
+            `model` itself when the turn is the identity.
+        """
         if self.is_identity():
             return model
         return model.transformed(self.matrix, center)

@@ -29,18 +29,31 @@ DEFAULT_LIGHT = (0.3, 0.6, -1.0)
 
 @dataclass(frozen=True, eq=False)
 class Squares:
-    """The graph paper filled in: n x n squares, square [i, j] centred at picture
-    position ((j + 0.5) scale / n, (i + 0.5) scale / n) mm, so rows count up like Y.
+    """The graph paper filled in by `render_squares`: n x n shaded squares.
 
-    grey  : (n, n) float64 in [0, 1], 1 white paper (ink is 1 - grey)
-    face  : (n, n) int64, the index in its model's faces of the face the ray touches
-            first, -1 where it touches nothing
-    model : (n, n) int64, which model of the scene that face belongs to, or -1
-    point : (n, n, 3) float64, the touched point in the eye's coordinates, NaN where
-            nothing is touched
-    depth : (n, n) float64, that point's distance from the eye, inf where nothing
-    has_faces : whether the scene had any face at all (when not, every square is
-            white and NO_FACES_MESSAGE says why)
+    Square [i, j] is centred at picture position ((j + 0.5) scale / n,
+    (i + 0.5) scale / n) mm, so rows count up like Y.  In a notebook the squares
+    show themselves as a greyscale picture (``_repr_png_``).
+
+    Attributes
+    ----------
+    grey : (n, n) float64
+        In [0, 1], 1 white paper (ink is 1 - grey).
+    face : (n, n) int64
+        The index in its model's faces of the face the ray touches first, -1 where
+        it touches nothing.
+    model : (n, n) int64
+        Which model of the scene that face belongs to, or -1.
+    point : (n, n, 3) float64
+        The touched point in the eye's coordinates, NaN where nothing is touched.
+    depth : (n, n) float64
+        That point's distance from the eye, inf where nothing is touched.
+    n : int
+    scale : float
+        The picture's side, mm.
+    has_faces : bool
+        Whether the scene had any face at all (when not, every square is white and
+        NO_FACES_MESSAGE says why).
     """
 
     grey: np.ndarray
@@ -60,26 +73,56 @@ class Squares:
 
 def render_squares(models, view: View | None = None, n: int = 100, light=DEFAULT_LIGHT,
                    ambient: float = 0.2, progress=None, *, accelerate: bool = True) -> Squares:
-    """Cast one ray from the eye through the centre of each of n x n squares and
-    shade each square by the first face it meets.
-
-    models  : a Model, or a sequence of Models (the scene); faces are polygons of
-              any size, triangulated (a fan when convex, ear clipping otherwise)
-    view    : the View (default View()); a hit counts only in the view volume's depth
-              range, near <= z (and z <= far)
-    n       : squares along each side, an integer from 1 to MAX_SQUARES
-    light   : (3,) the direction toward the lamp, in the eye's coordinates (finite,
-              not zero)
-    ambient : in [0, 1]; grey = ambient + (1 - ambient) max(0, n . l), n the face's
-              unit (Newell) normal turned toward the eye, l = light / |light|
-    progress : None, or progress(done, total) -> bool | None, called as the rays are
-              cast; returning False stops it with durer_core.Cancelled
-    accelerate : bin the triangles by their picture-space bounds (True) or test every
-              square against every triangle (False); the hits are the same
+    """Dürer's second method (§3.2): a ray through each square, shaded by the first face it meets.
 
     The ray-triangle test is watertight (a ray through a shared side or vertex hits
     every face that has it), and of hits at the same float64 depth the one with the
     lowest (model index, face index) wins.
+
+    Parameters
+    ----------
+    models : Model or sequence of Model
+        The scene; faces are polygons of any size, triangulated (a fan when convex,
+        ear clipping otherwise).
+    view : View, optional
+        Default ``View()``; a hit counts only in the view volume's depth range,
+        near <= z (and z <= far).
+    n : int
+        Squares along each side, from 1 to MAX_SQUARES.
+    light : (3,) sequence of float
+        The direction toward the lamp, in the eye's coordinates (finite, not zero).
+    ambient : float
+        In [0, 1]: grey = ambient + (1 - ambient) max(0, n . l), n the face's unit
+        (Newell) normal turned toward the eye, l = light / |light|.
+    progress : callable, optional
+        ``progress(done, total) -> bool | None``, called as the rays are cast;
+        returning False stops it with `Cancelled`.
+    accelerate : bool
+        Bin the triangles by their picture-space bounds (True) or test every square
+        against every triangle (False); the hits are the same.
+
+    Returns
+    -------
+    Squares
+
+    Raises
+    ------
+    ValueError
+        For n, light or ambient out of range.
+    TypeError
+        When an item of the scene is not a Model.
+    Cancelled
+        When `progress` returned False.
+
+    Examples
+    --------
+    >>> import durer_core as dc
+    >>> sq = dc.render_squares(dc.cube(), dc.View(), n=4)
+    >>> sq.face                    # the front face (0) covers the middle four squares
+    array([[-1, -1, -1, -1],
+           [-1,  0,  0, -1],
+           [-1,  0,  0, -1],
+           [-1, -1, -1, -1]])
     """
     n = validate_square_count(n)
     lamp = lamp_direction(light)
@@ -202,8 +245,22 @@ def _up_to_one(v: np.ndarray) -> np.ndarray:
 
 
 def lamp_direction(light) -> np.ndarray:
-    """(3,) float64: the unit vector toward the lamp `light` (3 finite numbers, not
-    all 0, as validate_light checks); a ValueError that says what is wrong otherwise."""
+    """The unit vector toward a lamp.
+
+    Parameters
+    ----------
+    light : sequence of 3 numbers
+        Finite, not all 0, as `validate_light` checks.
+
+    Returns
+    -------
+    (3,) float64
+
+    Raises
+    ------
+    ValueError
+        Saying what is wrong with `light`.
+    """
     a = validate_light(light)
     a = a / np.abs(a).max()                    # no overflow in the norm
     return a / np.linalg.norm(a)
@@ -220,10 +277,32 @@ def _ambient(ambient) -> float:
 
 
 def square_ray(squares: Squares, view: View, i: int, j: int, reach: float | None = None):
-    """(2, 3) float64: the graph-paper method's string for square [i, j], from the eye
-    (the origin) to the point it touches, or, where it touches nothing, along the ray
-    through the square's centre to depth `reach` (default: the far plane, else 10).
-    The ray's direction is (x', y', 1) with x', y' the centre's Listing 3.5 inverse."""
+    """The graph-paper method's string for one square, from the eye to what it touches.
+
+    The ray's direction is (x', y', 1) with x', y' the square centre's Listing 3.5
+    inverse (`picture_to_plane`).
+
+    Parameters
+    ----------
+    squares : Squares
+    view : View
+        The View the squares were made with.
+    i, j : int
+        The square's row (up, like Y) and column.
+    reach : float, optional
+        Where the ray touches nothing, how deep it is drawn: default the far plane,
+        else 10.
+
+    Returns
+    -------
+    (2, 3) float64
+        From the eye (the origin) to the touched point, in the eye's coordinates.
+
+    Raises
+    ------
+    IndexError
+        For a square outside the n x n.
+    """
     n = int(squares.n)
     if not (0 <= i < n and 0 <= j < n):
         raise IndexError(f"square ({i}, {j}) is outside the {n} x {n} squares")

@@ -16,8 +16,23 @@ MAX_SQUARES = 2000
 
 
 def validate_feature_angle(angle) -> float:
-    """The feature angle in degrees as a float: a finite number, 0 <= angle <= 180 (the
-    largest angle between two faces' normals at which their edge is hidden)."""
+    """Check a feature angle: the largest angle between two faces' normals that hides their edge.
+
+    Parameters
+    ----------
+    angle : number
+        Degrees.
+
+    Returns
+    -------
+    float
+        The angle, a finite number with 0 <= angle <= 180.
+
+    Raises
+    ------
+    ValueError
+        Saying what is wrong, for anything else.
+    """
     try:
         a = float(angle)
     except (TypeError, ValueError):
@@ -30,8 +45,22 @@ def validate_feature_angle(angle) -> float:
 
 
 def validate_light(light) -> np.ndarray:
-    """(3,) float64: `light`, the direction toward the lamp, checked: 3 finite
-    numbers, not all 0 (its length does not matter)."""
+    """Check a lamp's direction: 3 finite numbers, not all 0 (its length does not matter).
+
+    Parameters
+    ----------
+    light : sequence of 3 numbers
+        The direction toward the lamp, in the eye's coordinates.
+
+    Returns
+    -------
+    (3,) float64
+
+    Raises
+    ------
+    ValueError
+        Saying what is wrong, for anything else.
+    """
     try:
         # each one through float(): numpy would read None as NaN ("3 finite numbers")
         a = np.array([float(c) for c in light], dtype=np.float64)
@@ -45,8 +74,22 @@ def validate_light(light) -> np.ndarray:
 
 
 def validate_square_count(n) -> int:
-    """n, the squares along a side, as an int: a whole number (not a bool, not a
-    float) from 1 to MAX_SQUARES."""
+    """Check a number of squares along a side: a whole number from 1 to MAX_SQUARES.
+
+    Parameters
+    ----------
+    n : int
+        Not a bool, not a float.
+
+    Returns
+    -------
+    int
+
+    Raises
+    ------
+    ValueError
+        Saying what is wrong, for anything else.
+    """
     if isinstance(n, (bool, np.bool_)) or not isinstance(n, numbers.Integral) \
             or not 1 <= int(n) <= MAX_SQUARES:
         raise ValueError(f"the number of squares must be a whole number from 1 to "

@@ -15,17 +15,45 @@ SQUARE_TOLERANCE = 1e-9
 
 @dataclass(frozen=True)
 class View:
-    """Camera settings.  The view volume is the closed pyramid through the window,
-    cut by the near plane (and the far plane when given):
+    """The camera: a square window on the plane z = 1, near and far planes, a picture size.
+
+    The view volume is the closed pyramid through the window, cut by the near plane
+    (and the far plane when given)::
 
         z >= near,  xmin*z <= x <= xmax*z,  ymin*z <= y <= ymax*z  (z <= far)
 
-    Picture coordinates (mm, y up) follow Listing 3.5 exactly:
+    Picture coordinates (mm, y up) follow Listing 3.5 exactly::
+
         X = scale * (1 - (x/z - xmin) / (xmax - xmin))
         Y = scale * (y/z - ymin) / (ymax - ymin)
+
     so (xmin, ymin, 1) lands at (scale, 0) and (xmax, ymax, 1) at (0, scale).  The
     book's Inline Exercise 3.5 claims (0, 1) and (1, 0); its own formula and shipped
     program say otherwise, and we follow the formula.
+
+    Parameters
+    ----------
+    xmin, xmax, ymin, ymax : float
+        The window on z = 1, in model units; it must be square (relative
+        tolerance 1e-9) so that nothing is distorted.
+    near : float
+        The near plane z = near, > 0 (the eye is at z = 0).
+    far : float, optional
+        The far plane, > near; None for none.
+    scale : float
+        The picture square's side, mm, > 0.
+
+    Raises
+    ------
+    ValueError
+        For a value that is not a finite number, xmax <= xmin, ymax <= ymin, a window
+        that is not square or whose width overflows, near <= 0, far <= near, scale <= 0.
+
+    Examples
+    --------
+    >>> import durer_core as dc
+    >>> dc.View().as_dict()
+    {'xmin': -0.5, 'xmax': 0.5, 'ymin': -0.5, 'ymax': 0.5, 'near': 0.001, 'far': None, 'scale': 100.0}
     """
 
     xmin: float = -0.5
@@ -61,9 +89,11 @@ class View:
 
     @property
     def width(self) -> float:
+        """float: xmax - xmin, the window's side on z = 1."""
         return self.xmax - self.xmin
 
     def as_dict(self) -> dict:
+        """The seven settings by name, as the JSON and the preferences store them."""
         return {"xmin": self.xmin, "xmax": self.xmax, "ymin": self.ymin, "ymax": self.ymax,
                 "near": self.near, "far": self.far, "scale": self.scale}
 
@@ -80,12 +110,31 @@ def _set_float(view: View, name: str) -> None:
 
 
 def picture_to_plane(view: View, xy) -> np.ndarray:
-    """The inverse of Listing 3.5: picture points xy : (k, 2) mm (or one (2,) point)
-    -> (k, 3) float64 points (x, y, 1) on the frame's plane z = 1, the points the
-    strings pass through.  X is mirrored as in the forward formula:
+    """The inverse of Listing 3.5: picture points back onto the frame's plane z = 1.
+
+    X is mirrored as in the forward formula::
+
         x = xmin + (1 - X/scale) * (xmax - xmin),  y = ymin + (Y/scale) * (ymax - ymin)
-    Written as the forward formula undone step by step so that a round trip through
-    render() comes back to a few ulps of the window's extent."""
+
+    written as the forward formula undone step by step, so that a round trip through
+    render() comes back to a few ulps of the window's extent.
+
+    Parameters
+    ----------
+    view : View
+    xy : (k, 2) or (2,) array-like
+        Picture points, mm.
+
+    Returns
+    -------
+    (k, 3) float64
+        Points (x, y, 1), model units: where the strings cross the frame.
+
+    Raises
+    ------
+    ValueError
+        For points of another shape.
+    """
     p = np.asarray(xy, dtype=np.float64)
     if p.shape == (2,):
         p = p.reshape(1, 2)
