@@ -120,7 +120,16 @@ class CaseResult:
 
 @dataclass(frozen=True)
 class CheckReport:
-    """check_renderer's answer: one CaseResult per named case, in order."""
+    """What `check_renderer` answers: one CaseResult per named case, in order.
+
+    Attributes
+    ----------
+    renderer : str
+        The name of the renderer checked.
+    tolerance : float
+        mm.
+    cases : tuple of CaseResult
+    """
 
     renderer: str
     tolerance: float
@@ -128,13 +137,16 @@ class CheckReport:
 
     @property
     def passed(self) -> bool:
+        """bool: whether every case passed."""
         return all(c.passed for c in self.cases)
 
     @property
     def failures(self) -> tuple[CaseResult, ...]:
+        """tuple of CaseResult: the cases that failed, in order."""
         return tuple(c for c in self.cases if not c.passed)
 
     def case(self, name: str) -> CaseResult:
+        """The result of the case called `name`; KeyError, listing the cases, if none is."""
         for c in self.cases:
             if c.name == name:
                 return c
@@ -188,11 +200,13 @@ class CheckReport:
         return "\n\n".join(parts)
 
     def text(self) -> str:
+        """The whole report for people: a heading, the table and the report card."""
         head = (f"Checking {self.renderer} against the exact renderer, tolerance "
                 f"{self.tolerance:g} mm")
         return f"{head}\n\n{self.table()}\n\n{self.card()}\n"
 
     def as_dict(self) -> dict:
+        """The report as JSON-ready data, as ``--check --json`` writes it."""
         return {"renderer": self.renderer, "tolerance_mm": self.tolerance,
                 "passed": self.passed,
                 "cases": [c.as_dict(self.tolerance) for c in self.cases]}
@@ -200,8 +214,42 @@ class CheckReport:
 
 def check_renderer(render, tolerance: float = 1e-9, *, name: str | None = None,
                    only=None) -> CheckReport:
-    """Put render(vertices, edges, view) through every named case (or those named in
-    `only`) and grade it against the exact renderer within `tolerance` mm."""
+    """Grade a renderer someone wrote against the exact one, case by named case.
+
+    Parameters
+    ----------
+    render : callable
+        ``render(vertices, edges, view)`` with read-only (n, 3) float64 and (m, 2)
+        int64 arrays and a View, returning a Drawing or a pair (segments (k, 2, 2)
+        mm, segment_edges (k,)).  Anything else, and any exception, fails that case;
+        the run goes on.
+    tolerance : float
+        mm, finite and >= 0: the largest error (the Hausdorff distance between the
+        drawn and the exact segment) a case may show.
+    name : str, optional
+        How the report names the renderer; default its qualified name.
+    only : iterable of str, optional
+        The cases to run, by name; default all of them.
+
+    Returns
+    -------
+    CheckReport
+
+    Raises
+    ------
+    TypeError
+        When `render` is not callable.
+    ValueError
+        For a bad tolerance or an unknown case name.
+
+    Examples
+    --------
+    >>> import durer_core as dc
+    >>> report = dc.check_renderer(lambda v, e, view: dc.render(dc.Model(v, e), view),
+    ...                            only=["the book's cube"])
+    >>> report.passed
+    True
+    """
     if not callable(render):
         raise TypeError(f"check_renderer() needs a function, got {type(render).__name__}")
     tolerance = float(tolerance)

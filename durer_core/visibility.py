@@ -72,15 +72,23 @@ PROGRESS_TOTAL = 1000
 
 @dataclass(frozen=True, eq=False)
 class VisibleLines:
-    """What visible_lines() returns.
+    """What `visible_lines` answers: the visible and the hidden pieces of every drawn edge.
 
-    visible, hidden : Drawings of the scene (segment_sources, dot_sources: which
-            model), their segments the pieces of each drawn edge that are visible or
-            hidden, in order of (model, edge, position along the edge); their dots
-            the visible and hidden vertices
-    hidden_model, hidden_face : (M_hidden,) int64, a face (the index in its model's
-            faces) that hides each hidden piece, the one hiding its start
-    hidden_dot_model, hidden_dot_face : (K_hidden,) int64, the same for hidden dots
+    In a notebook it shows itself as its picture, the hidden pieces dashed
+    (``_repr_svg_``).
+
+    Attributes
+    ----------
+    visible, hidden : Drawing
+        Drawings of the scene (segment_sources, dot_sources: which model); their
+        segments the pieces of each drawn edge that are visible or hidden, in order
+        of (model, edge, position along the edge), with ``segment_params``; their
+        dots the visible and hidden vertices.
+    hidden_model, hidden_face : (M_hidden,) int64
+        A face (its index in its model's faces) that hides each hidden piece: the
+        one hiding its start.
+    hidden_dot_model, hidden_dot_face : (K_hidden,) int64
+        The same for the hidden dots.
     """
 
     visible: Drawing
@@ -98,20 +106,48 @@ class VisibleLines:
 
 def visible_lines(models, view: View | None = None, precision: str = "float64",
                   progress=None, *, cull_back_faces: bool = False) -> VisibleLines:
-    """The visible and hidden pieces of the scene's drawn edges (see the module).
+    """Hidden lines: the visible and the hidden pieces of the scene's drawn edges.
 
-    models    : a Model or a sequence of Models (the scene), as render_squares takes
-    view      : the View (default View())
-    precision : "float64"; "exact" (Fractions: every piece end the exact parameter,
-                correctly rounded); "float32" clips in float32 as render() does and
-                decides visibility in float64
-    progress  : None, or progress(done, total) -> bool | None; returning False stops
-                it with durer_core.Cancelled
-    cull_back_faces : draw only the edges render(cull_back_faces=True) draws; every
-                face still hides (a back face of a closed mesh hides nothing a front
-                face does not)
-    Edges are drawn as render() draws them (one model with feature edges: pass
-    dc.feature_edges(model), whose faces are all still there to hide).
+    A point of an edge is hidden when a face of any model lies strictly between the
+    eye and the point; ties favour visibility.  Edges are drawn as `render` draws
+    them (one model with feature edges: pass ``dc.feature_edges(model)``, whose
+    faces are all still there to hide).
+
+    Parameters
+    ----------
+    models : Model or sequence of Model
+        The scene, as `render_squares` takes it.
+    view : View, optional
+        Default ``View()``.
+    precision : {"float64", "exact", "float32"}
+        "exact": Fractions, every piece end the exact parameter, correctly rounded;
+        "float32" clips in float32 as render() does and decides visibility in float64.
+    progress : callable, optional
+        ``progress(done, total) -> bool | None``; returning False stops it with
+        `Cancelled`.
+    cull_back_faces : bool
+        Draw only the edges ``render(cull_back_faces=True)`` draws; every face still
+        hides (a back face of a closed mesh hides nothing a front face does not).
+
+    Returns
+    -------
+    VisibleLines
+
+    Raises
+    ------
+    ValueError
+        For a precision not listed.
+    TypeError
+        When an item of the scene is not a Model.
+    Cancelled
+        When `progress` returned False.
+
+    Examples
+    --------
+    >>> import durer_core as dc
+    >>> lines = dc.visible_lines(dc.cube(), dc.View())
+    >>> len(lines.visible.segments), len(lines.hidden.segments)   # head on: the front face
+    (4, 8)
     """
     if precision not in PRECISIONS:
         raise ValueError(f"precision must be one of {', '.join(PRECISIONS)}, got {precision!r}")

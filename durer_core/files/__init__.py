@@ -23,8 +23,9 @@ from .errors import FileNote, ModelFormatError
 #: with the notes and progress calls going to `reading` (a common.Reading)
 READERS = {".durer": tagged.parse, ".txt": tagged.parse, ".obj": obj.parse,
            ".off": off.parse, ".ply": ply.parse}
-#: What load_model reads (any case) and what save_model writes (the tagged format).
+#: What load_model reads (any case): the tagged format, OBJ, OFF and PLY.
 MODEL_SUFFIXES = tuple(READERS)
+#: What save_model writes: the tagged format.
 SAVE_SUFFIXES = (".durer", ".txt")
 
 __all__ = ["MODEL_SUFFIXES", "SAVE_SUFFIXES", "FileNote", "ModelFormatError", "Reading",
@@ -83,20 +84,60 @@ def _utf16_text(data: bytes) -> bool:
 
 
 def load_model(path, progress=None):
-    """Read a Model from `path`; the format is chosen by the extension.
+    """Read a Model from a file; the format is chosen by the extension.
 
-    Malformed content raises ModelFormatError (a ValueError) naming the line;
-    a missing file, a directory or no permission raise the usual OSError.
-    progress(done, total), if given, is called now and then with the bytes read so
-    far; when it returns False, loading stops with durer_core.Cancelled.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        .durer or .txt (the tagged format), .obj, .off or .ply, in any case.
+    progress : callable, optional
+        ``progress(done, total) -> bool | None``, called now and then with the bytes
+        read so far; returning False stops it with `Cancelled`.
+
+    Returns
+    -------
+    Model
+
+    Raises
+    ------
+    ModelFormatError
+        A ValueError naming the file and line, for malformed content.
+    OSError
+        For a missing file, a directory, no permission.
+    Cancelled
+        When `progress` returned False.
+
+    Examples
+    --------
+    >>> import durer_core as dc
+    >>> dc.load_model("models/cube.durer")
+    Model(name='cube', vertices=8, edges=12, faces=6)
     """
     return load_model_with_notes(path, progress)[0]
 
 
 def load_model_with_notes(path, progress=None) -> tuple:
-    """(Model, notes) for `path`, as load_model reads it; notes is a list of FileNote,
-    one for each kind of thing the file holds that was tolerated (a two-vertex OBJ
-    face, rows beyond the PLY header's counts, UTF-16 text, ...), in file order."""
+    """Read a Model as `load_model` does, and say what was tolerated.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    progress : callable, optional
+        As for `load_model`.
+
+    Returns
+    -------
+    model : Model
+    notes : list of FileNote
+        One for each kind of thing the file holds that was tolerated (a two-vertex
+        OBJ face, rows beyond the PLY header's counts, UTF-16 text, ...), in file
+        order.
+
+    Raises
+    ------
+    ModelFormatError, OSError, Cancelled
+        As `load_model`.
+    """
     path_s = os.fspath(path)
     if isinstance(path_s, bytes):
         path_s = os.fsdecode(path_s)
@@ -115,10 +156,25 @@ def load_model_with_notes(path, progress=None) -> tuple:
 
 
 def save_model(model, path) -> None:
-    """Write `model` in the tagged format to `path` (.durer or .txt).
+    """Write a model in the tagged format, atomically.
 
-    The file is written next to its destination and renamed into place, so a save
-    that fails (disk full, a bad name) leaves any old file as it was.
+    The file is written next to its destination and renamed into place (see
+    `replacing`), so a save that fails (disk full, a bad name) leaves any old file
+    as it was.
+
+    Parameters
+    ----------
+    model : Model
+        At least one vertex (load_model would refuse an empty one).
+    path : str or os.PathLike
+        Ending in .durer or .txt.
+
+    Raises
+    ------
+    ValueError
+        For another extension, or a model with no vertices.
+    OSError
+        When the file cannot be written.
     """
     path_s = os.fspath(path)
     if isinstance(path_s, bytes):

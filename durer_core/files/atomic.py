@@ -39,13 +39,30 @@ _claimed_lock = threading.Lock()
 
 @contextlib.contextmanager
 def replacing(path, suffix: str = ""):
-    """Yield a fresh temporary path ending in `suffix` (for writers that choose the
-    format by extension).  When the block succeeds, what it wrote goes to `path` by the
-    rule above; when it raises, the temporary file is removed and `path` is left as it
-    was.  OSError (ELOOP for a link loop, ENOENT for a missing folder...) propagates.
+    """A context manager for writing a file so that a failed write loses nothing.
 
-    A new file gets the permissions a plain open() would give it (0o666 less the
-    umask), not mkstemp's private 0o600; a replaced one keeps its own.
+    It yields a fresh temporary path beside `path`.  When the block succeeds, what
+    it wrote goes to `path` by the module's rule (renamed over a regular file or a
+    symlink's target, copied into a FIFO or device); when it raises, the temporary
+    file is removed and `path` is left as it was.  A new file gets the permissions a
+    plain open() would give it (0o666 less the umask); a replaced one keeps its own.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        Where the file is to end up.
+    suffix : str
+        The temporary path's ending, for writers that choose the format by extension.
+
+    Yields
+    ------
+    str
+        The temporary path to write.
+
+    Raises
+    ------
+    OSError
+        As the file system says: ELOOP for a link loop, ENOENT for a missing folder...
     """
     path = os.fsdecode(os.fspath(path))
     try:

@@ -149,8 +149,28 @@ def parse_float(token: bytes) -> float | None:
 
 
 def parse_decimal(text: str) -> float:
-    """The float a plain decimal number (DECIMAL) names; ValueError for anything
-    else, "1_000", "1,000", "inf" and "nan" included."""
+    """The float a plain decimal number names, as the model files write them.
+
+    Parameters
+    ----------
+    text : str
+        Digits with an optional sign, point and exponent ("-1.5e3").
+
+    Returns
+    -------
+    float
+
+    Raises
+    ------
+    ValueError
+        For anything else, "1_000", "1,000", "inf" and "nan" included.
+
+    Examples
+    --------
+    >>> import durer_core as dc
+    >>> dc.parse_decimal("-1.5e3")
+    -1500.0
+    """
     if not _DECIMAL_TEXT.fullmatch(text):
         raise ValueError(f"not a plain decimal number: {text!r}")
     return float(text)

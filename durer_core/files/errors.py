@@ -11,15 +11,20 @@ def _where(path: str, line: int | None) -> str:
 
 
 class ModelFormatError(ValueError):
-    """A model file's content is malformed.
+    """A model file's content is malformed: what is wrong, and where.
 
-    path   : the file name as given to load_model (str)
-    line   : 1-based line number, or None where no line applies (binary PLY data,
-             an unknown extension, a file that is empty)
-    reason : the message without the "path:line: " prefix
-
-    str(error) reads "path:line: what is wrong (what was expected)", the form that
+    ``str(error)`` reads "path:line: what is wrong (what was expected)", the form
     compilers use, so that editors and terminals can jump to the line.
+
+    Parameters
+    ----------
+    path : str
+        The file name as given to load_model.
+    line : int or None
+        1-based line number, or None where no line applies (binary PLY data, an
+        unknown extension, a file that is empty).
+    reason : str
+        The message without the "path:line: " prefix.
     """
 
     def __init__(self, path, line: int | None, reason: str):
@@ -35,14 +40,19 @@ class ModelFormatError(ValueError):
 
 @dataclass(frozen=True)
 class FileNote:
-    """Something in a file that was read although its format's description, or a
-    strict reader, would not have it (a two-vertex OBJ face, UTF-16 text, ...).
+    """Something a file holds that was read although a strict reader would refuse it.
 
-    path    : the file name as given to load_model_with_notes (str)
-    line    : 1-based line number, or None where no line applies
-    message : what was tolerated and how it was read
+    For example a two-vertex OBJ face, or UTF-16 text.  ``str(note)`` reads
+    "path:line: message", like a ModelFormatError.
 
-    str(note) reads "path:line: message", like a ModelFormatError.
+    Attributes
+    ----------
+    path : str
+        The file name as given to load_model_with_notes.
+    line : int or None
+        1-based line number, or None where no line applies.
+    message : str
+        What was tolerated and how it was read.
     """
     path: str
     line: int | None
