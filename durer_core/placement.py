@@ -108,6 +108,13 @@ def frame_offset(model: Model, view: View, fill: float = 0.8) -> np.ndarray:
 def frame_model(model: Model, view: View, fill: float = 0.8) -> Model:
     """The model translated by `frame_offset`: placed in front of the eye, in view.
 
+    Parameters
+    ----------
+    model : Model
+    view : View
+    fill : float
+        In (0, 1], as for `frame_offset`.
+
     Returns
     -------
     Model
