@@ -438,19 +438,23 @@ class Frame:
         yp[plane == TOP] = self.ymax
 
     # -- the double-double refinement -----------------------------------------------
-    def _dd_distance(self, plane: int, p):
-        """The signed distance of points p (three (k,) arrays) to `plane`, in
-        double-double: exact products and sums, so only the final rounding (about
-        2**-104 of the terms) is left."""
-        x, y, z = (dd.from_float(c) for c in p)
-        if plane == NEAR:
-            return dd.sub(z, dd.from_float(self.near))
-        if plane == FAR:
-            return dd.sub(dd.from_float(self.far), z)
-        coord, bound = {LEFT: (x, self.xmin), RIGHT: (x, self.xmax),
-                        BOTTOM: (y, self.ymin), TOP: (y, self.ymax)}[plane]
-        bz = dd.two_prod(np.float64(bound), p[2])
-        return dd.sub(coord, bz) if plane in (LEFT, BOTTOM) else dd.sub(bz, coord)
+    def _dd_distances(self, planes: np.ndarray, p: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+        """The signed distances of points p (three (k,) arrays) each to its own plane
+        (planes : (k,) int), in double-double: exact products and sums, so only the
+        final rounding (about 2**-104 of the terms) is left.  One batch for every
+        plane: each row does the very operations of its plane's formula (near
+        z - near, left x - xmin z, right xmax z - x, ...), operands in the same order."""
+        x, y, z = p
+        at_x = (planes == LEFT) | (planes == RIGHT)
+        at_y = (planes == BOTTOM) | (planes == TOP)
+        coord = dd.from_float(np.where(at_x, x, np.where(at_y, y, z)))
+        bounds = np.array([0.0, self.xmin, self.xmax, self.ymin, self.ymax, 0.0])
+        consts = np.array([self.near, 0.0, 0.0, 0.0, 0.0, self.far or 0.0])
+        # the side planes' bound times z, exactly; near and far are constants
+        w = dd.where(at_x | at_y, dd.two_prod(bounds.take(planes), z),
+                     dd.from_float(consts.take(planes)))
+        low = (planes == NEAR) | (planes == LEFT) | (planes == BOTTOM)
+        return dd.sub(dd.where(low, coord, w), dd.where(low, w, coord))
 
     def _refine(self, a, b, code):
         """(x/z, y/z, points (k, 3)) of the ends where edges a -> b enter the volume, in
@@ -460,18 +464,31 @@ class Frame:
         such, where t > 1/2), and it is snapped onto its plane and into the window as
         in _interpolate.  points are the 3D points, rounded to float64."""
         k = len(code)
+        # every (end, plane it is outside of) at once, plane by plane: a few rows make
+        # this a fixed cost of the render, paid once rather than once a plane
+        by_plane = [np.flatnonzero((code >> q) & 1) for q in range(self.nplanes)]
+        pairs = np.concatenate(by_plane)
+        n = len(pairs)
+        planes = np.repeat(np.arange(self.nplanes), [len(r) for r in by_plane])
+        # both ends' distances in one batch, then da / gap and db / gap in one division
+        d = self._dd_distances(np.concatenate([planes, planes]),
+                               [np.concatenate([ca.take(pairs), cb.take(pairs)])
+                                for ca, cb in zip(a, b, strict=True)])
+        da, db = (d[0][:n], d[1][:n]), (d[0][n:], d[1][n:])
+        gap = dd.sub(da, db)
+        quot = dd.div(d, (np.tile(gap[0], 2), np.tile(gap[1], 2)))
+        t_all = (quot[0][:n], quot[1][:n])       # da < 0 <= db: in [0, 1]
+        c_all = dd.neg((quot[0][n:], quot[1][n:]))   # 1 - t, as such
         t = dd.from_float(np.zeros(k))
         rest = dd.from_float(np.ones(k))
         plane = np.zeros(k, dtype=np.int64)
-        for q in range(self.nplanes):
-            rows = np.flatnonzero((code >> q) & 1)
+        start = 0
+        for q, rows in enumerate(by_plane):      # in plane order: ties keep the first
             if rows.size == 0:
                 continue
-            ra, rb = [c.take(rows) for c in a], [c.take(rows) for c in b]
-            da, db = self._dd_distance(q, ra), self._dd_distance(q, rb)
-            gap = dd.sub(da, db)
-            tq = dd.div(da, gap)                 # da < 0 <= db: in [0, 1]
-            cq = dd.neg(dd.div(db, gap))         # 1 - t, as such
+            here = slice(start, start + rows.size)
+            start += rows.size
+            tq, cq = (t_all[0][here], t_all[1][here]), (c_all[0][here], c_all[1][here])
             tr, cr = dd.take(t, rows), dd.take(rest, rows)
             later = np.where((tq[0] > 0.5) & (tr[0] > 0.5), dd.greater(cr, cq),
                              dd.greater(tq, tr))
@@ -481,10 +498,12 @@ class Frame:
             plane[r] = q
         flip = t[0] > 0.5
         s = dd.where(flip, rest, t)
-        base = [np.where(flip, cb, ca) for ca, cb in zip(a, b, strict=True)]
-        far = [np.where(flip, ca, cb) for ca, cb in zip(a, b, strict=True)]
-        p = [dd.add(dd.from_float(ca), dd.mul(s, dd.two_sum(cb, -ca)))
-             for ca, cb in zip(base, far, strict=True)]
+        # the three coordinates in one batch: (3k,) rows x, then y, then z
+        base = np.concatenate([np.where(flip, cb, ca) for ca, cb in zip(a, b, strict=True)])
+        far = np.concatenate([np.where(flip, ca, cb) for ca, cb in zip(a, b, strict=True)])
+        p3 = dd.add(dd.from_float(base), dd.mul((np.tile(s[0], 3), np.tile(s[1], 3)),
+                                                dd.two_sum(far, -base)))
+        p = [(p3[0][i * k:(i + 1) * k], p3[1][i * k:(i + 1) * k]) for i in range(3)]
         qz = p[2]
         at_near = plane == NEAR
         if self.far is not None:
@@ -493,8 +512,9 @@ class Frame:
         qz = dd.where(at_near | (qz[0] < self.near), dd.from_float(np.full(k, self.near)),
                       qz)
         with np.errstate(over="ignore", under="ignore", invalid="ignore"):
-            xp = dd.div(p[0], qz)[0]
-            yp = dd.div(p[1], qz)[0]
+            both = dd.div((p3[0][:2 * k], p3[1][:2 * k]),
+                          (np.tile(qz[0], 2), np.tile(qz[1], 2)))[0]
+            xp, yp = both[:k], both[k:]
             # a quotient that overflows (a point rounding pushed far out, by a tiny
             # near plane) is inf in float64, which normalize's clamp brings back
             for c, num in ((xp, p[0][0]), (yp, p[1][0])):
