@@ -52,6 +52,10 @@ UNSURE_WITHIN = {np.dtype(np.float64): 2.0 ** -20, np.dtype(np.float32): 2.0 ** 
 #: float64 picture position (as a fraction of the picture) could pass this.
 REFINE_ABOVE = 1e-13
 
+#: clip() works through the edges in blocks of this many, so that its two dozen
+#: passes over them run in cache (each edge is clipped on its own: the same bits)
+CHUNK = 2 ** 17
+
 # per outcode: the plane of its lowest set bit, and whether it has more than one
 _LOWEST_PLANE = np.array([(c & -c).bit_length() - 1 if c else 0 for c in range(256)],
                          dtype=np.int64)
@@ -150,6 +154,32 @@ class Frame:
     def distances(self, x, y, z) -> np.ndarray:
         """(planes, n): signed distances of points (x, y, z : (n,)) to each plane."""
         d = np.empty((self.nplanes, len(x)), dtype=self.dtype)
+        self._distances_into(d, x, y, z)
+        return d
+
+    def classify(self, x: np.ndarray, y: np.ndarray,
+                 z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(distances, outcodes) of points x, y, z : (n,), as distances() and outcodes()
+        give them.
+
+        Returns
+        -------
+        dist : (planes, n) of self.dtype
+        code : (n,) uint8
+        """
+        n = len(x)
+        dist = np.empty((self.nplanes, n), dtype=self.dtype)
+        code = np.empty(n, dtype=np.uint8)
+        # a block at a time, so that the outcodes read the distances from cache
+        for s in range(0, n, CHUNK):
+            d = dist[:, s:s + CHUNK]
+            self._distances_into(d, x[s:s + CHUNK], y[s:s + CHUNK], z[s:s + CHUNK])
+            code[s:s + CHUNK] = self.outcodes(d)
+        return dist, code
+
+    def _distances_into(self, d: np.ndarray, x: np.ndarray, y: np.ndarray,
+                        z: np.ndarray) -> None:
+        """distances() written into d : (planes, n)."""
         # written into place: this runs over every point of every render
         np.subtract(z, self.near, out=d[NEAR])
         np.subtract(x, np.multiply(self.xmin, z, out=d[LEFT]), out=d[LEFT])
@@ -158,7 +188,6 @@ class Frame:
         np.subtract(np.multiply(self.ymax, z, out=d[TOP]), y, out=d[TOP])
         if self.far is not None:
             np.subtract(self.far, z, out=d[FAR])
-        return d
 
     @staticmethod
     def outcodes(dist: np.ndarray) -> np.ndarray:
@@ -200,6 +229,21 @@ class Frame:
         double-double, as 3D points in the scene's units (before its rescaling).
         What the depths of the clipped ends are computed from.
         """
+        m = len(ea)
+        if m <= CHUNK:
+            return self._clip_block(x, y, z, dist, pv, ea, eb, ca, cb, scale)
+        # every edge is clipped on its own: blocks keep the temporaries in cache
+        parts = [self._clip_block(x, y, z, dist, pv, ea[s:s + CHUNK], eb[s:s + CHUNK],
+                                  ca[s:s + CHUNK], cb[s:s + CHUNK], scale)
+                 for s in range(0, m, CHUNK)]
+        before = np.cumsum([0] + [len(p[1]) for p in parts[:-1]])
+        refined = (np.concatenate([p[5][0] + k for p, k in zip(parts, before, strict=True)]),
+                   np.concatenate([p[5][1] for p in parts]),
+                   np.concatenate([p[5][2] for p in parts]))
+        return (*(np.concatenate([p[j] for p in parts]) for j in range(5)), refined)
+
+    def _clip_block(self, x, y, z, dist, pv, ea, eb, ca, cb, scale):
+        """clip() of one block of edges."""
         t0, p0, g0 = self._entering(dist, ea, eb, ca)
         t1, p1, g1 = self._entering(dist, eb, ea, cb)
         either = 1 if not ca.any() else 0 if not cb.any() else None

@@ -136,8 +136,7 @@ def _render_float(model, edges, view, precision, strategy):
         raise ValueError("the window is too narrow for float32 at this position")
     p = np.ldexp(vertices, k) if k else vertices
     x, y, z = p.T.astype(dtype, order="C")          # one pass: three contiguous rows
-    dist = f.distances(x, y, z)
-    code = f.outcodes(dist)
+    dist, code = f.classify(x, y, z)
     inside = np.flatnonzero(code == 0)
 
     if strategy == "vertex":
@@ -166,8 +165,7 @@ def _render_float(model, edges, view, precision, strategy):
         # project both ends of every edge: the edge list's ends become the points
         flat = edges.ravel()
         x, y, z = x.take(flat), y.take(flat), z.take(flat)
-        dist = f.distances(x, y, z)
-        code = f.outcodes(dist)
+        dist, code = f.classify(x, y, z)
         ins = np.flatnonzero(code == 0)
         pv = np.zeros((len(x), 2), dtype=np.float64)
         pv[ins] = _project_mm(f, x, y, z, ins, view.scale)
