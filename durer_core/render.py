@@ -13,6 +13,7 @@ from functools import partial
 
 import numpy as np
 
+from . import clip
 from .clip import LIMIT, Frame
 from .depths import float_depths
 from .drawing import Drawing
@@ -178,19 +179,27 @@ def _render_float(model, edges, view, precision, strategy):
     return dots, inside.astype(np.int64), segs, seg_edges, clipped, moved
 
 
-def _project_every(f, x, y, z, scale) -> np.ndarray:
+def _project_every(f: Frame, x: np.ndarray, y: np.ndarray, z: np.ndarray,
+                   scale: float) -> np.ndarray:
     """(n, 2) mm of every point, with the same arithmetic as _project_mm: exact for
     the points inside the volume, meaningless (never read) for the others, whose z
     may be 0 or negative."""
+    out = np.empty((len(x), 2), dtype=np.float64)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        u, v = f.project(x, y, z)
-        return _to_mm(u, v, scale)
+        for s in range(0, len(x), clip.CHUNK):     # a block at a time: in cache
+            rows = slice(s, s + clip.CHUNK)
+            _to_mm(*f.project(x[rows], y[rows], z[rows]), scale, out=out[rows])
+    return out
 
 
-def _project_mm(f, x, y, z, rows, scale) -> np.ndarray:
+def _project_mm(f: Frame, x: np.ndarray, y: np.ndarray, z: np.ndarray, rows: np.ndarray,
+                scale: float) -> np.ndarray:
     """(k, 2) mm of the points `rows`, which lie inside the volume."""
-    u, v = f.project(x.take(rows), y.take(rows), z.take(rows))
-    return _to_mm(u, v, scale)
+    out = np.empty((len(rows), 2), dtype=np.float64)
+    for s in range(0, len(rows), clip.CHUNK):
+        r = rows[s:s + clip.CHUNK]
+        _to_mm(*f.project(x.take(r), y.take(r), z.take(r)), scale, out=out[s:s + clip.CHUNK])
+    return out
 
 
 def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
@@ -258,9 +267,11 @@ def _moved(rows, t, flip, refined):
     return rows, t, flip, (rows.take(refined[0]), refined[1], refined[2])
 
 
-def _to_mm(u, v, scale: float) -> np.ndarray:
-    """(n, 2) float64 millimetres from picture fractions."""
-    out = np.empty((len(u), 2), dtype=np.float64)
+def _to_mm(u: np.ndarray, v: np.ndarray, scale: float,
+           out: np.ndarray | None = None) -> np.ndarray:
+    """(n, 2) float64 millimetres from picture fractions (into out, when given)."""
+    if out is None:
+        out = np.empty((len(u), 2), dtype=np.float64)
     out[:, 0] = u
     out[:, 1] = v
     out *= scale
