@@ -21,7 +21,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
-from baseline import baseline  # noqa: E402
+from baseline import baseline, clip_floor  # noqa: E402
 from scenes import grid_scene, inside_scene, random_scene, straddle_scene  # noqa: E402
 
 import durer_core as dc  # noqa: E402
@@ -51,6 +51,34 @@ def targets(m: int, repeat: int) -> None:
         ok = "met" if tr / tb <= target else "MISSED"
         print(f"| {name} | {tb * 1e3:.1f} | {tr * 1e3:.1f} | {tr / tb:.2f}x | "
               f"<= {target:g}x {ok} |")
+    print()
+
+
+def straddling(sizes, repeat: int) -> None:
+    """render() on the scene where every edge straddles a plane, by size, against the
+    baseline and against the floor (the baseline plus one gather, one divide and the
+    projection of every edge's clipped end), all timed turn about in this process."""
+    print(f"## every edge straddles a plane: render() against the baseline and the "
+          f"floor (best of {repeat}, turn about)\n")
+    print("| edges | baseline ms | floor ms | render ms | floor / baseline | "
+          "render / baseline | render / floor | aim |")
+    print("|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for m in sizes:
+        v, e = straddle_scene(m)
+        model = dc.Model(v, e)
+        reps = max(1, 100_000 // m)           # small scenes: the best of several calls
+        times: dict[str, list[float]] = {"base": [], "floor": [], "render": []}
+        calls = {"base": lambda model=model: baseline(model.vertices, model.edges),
+                 "floor": lambda model=model: clip_floor(model.vertices, model.edges),
+                 "render": lambda model=model: dc.render(model)}
+        with np.errstate(divide="ignore", invalid="ignore"):
+            for _ in range(repeat):
+                for name, fn in calls.items():
+                    times[name].append(best_time(fn, reps))
+        tb, tf, tr = (min(times[k]) for k in ("base", "floor", "render"))
+        ok = "met" if tr / tb <= 3 else "missed"
+        print(f"| {m:,} | {tb * 1e3:.2f} | {tf * 1e3:.2f} | {tr * 1e3:.2f} | {tf / tb:.2f}x | "
+              f"{tr / tb:.2f}x | {tr / tf:.2f}x | <= 3x {ok} |")
     print()
 
 
@@ -106,9 +134,11 @@ def main() -> int:
           f"{platform.python_version()}, numpy {np.__version__}\n")
     if args.quick:
         targets(100_000, 3)
+        straddling([10_000, 100_000], 3)
         table([1_000, 10_000], 3, 1_000)
     else:
         targets(1_000_000, 7)
+        straddling([10_000, 100_000, 1_000_000], 7)
         table([1_000, 10_000, 100_000, 1_000_000], 5, 10_000)
     return 0
 
