@@ -18,8 +18,8 @@ from PySide6.QtWidgets import QComboBox, QLabel, QMainWindow, QMenu, QStyle, QTo
 
 import durer_core as dc
 
-from . import options as opts
-from .controller import Controller
+from .components import options as opts
+from .components.controller import Controller
 from .icons import standard_icon, turn_icon
 from .stepbox import MIN_STEP, StepBox
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from PySide6.QtCore import QObject, Signal
 
-from .controller import Changed, Controller, Note, Picture, Refusal, Rendering
+from .components.controller import Changed, Controller, Note, Picture, Refusal, Rendering
 
 
 class ControllerSignals(QObject):

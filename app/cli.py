@@ -25,11 +25,11 @@ from dataclasses import replace
 
 import durer_core as dc
 
-from . import checkcli, viewfields
-from . import options as opts
-from .controller import NO_FACES, Controller, Refusal
-from .formats import PICTURE_SUFFIXES, suffix_list
-from .viewstate import DEFAULT_STEP, drawing_to_json
+from .components import checkcli, viewfields
+from .components import options as opts
+from .components.controller import NO_FACES, Controller, Refusal
+from .components.formats import PICTURE_SUFFIXES, suffix_list
+from .components.viewstate import DEFAULT_STEP, drawing_to_json
 
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
@@ -525,7 +525,7 @@ def open_window(args):
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
-    from .memory import fix_mmap_threshold
+    from .components.memory import fix_mmap_threshold
     fix_mmap_threshold()       # before a big file is read (app/memory.py)
     try:
         return run(parse_args(argv))

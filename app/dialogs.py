@@ -25,8 +25,9 @@ from PySide6.QtWidgets import (
 
 import durer_core as dc
 
-from . import shelf, wrapping
-from .viewfields import view_of_texts
+from . import wrapping
+from .components import shelf
+from .components.viewfields import view_of_texts
 
 # Each field is labelled with the name its messages use (the core's View says "xmax
 # must be greater than xmin"; the command line's --window says XMIN,XMAX,YMIN,YMAX).

@@ -37,7 +37,7 @@ from PySide6.QtSvg import QSvgGenerator
 import durer_core as dc
 
 from . import style
-from .formats import suffix_list
+from .components.formats import suffix_list
 from .paper import PaperLook, paint_paper
 
 #: Device pixels per mm in every export: 254 dpi, so that 1 mm is exactly 10 px and

@@ -68,9 +68,9 @@ from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphic
 import durer_core as dc
 
 from . import style
-from .controller import STYLES
-from .hitindex import HitIndex
-from .tooltips import (
+from .components.controller import STYLES
+from .components.hitindex import HitIndex
+from .components.tooltips import (
     edge_tooltip,
     hidden_piece_tooltip,
     undrawn_edge_tooltip,

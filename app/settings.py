@@ -21,8 +21,8 @@ from PySide6.QtCore import QSettings
 
 import durer_core as dc
 
-from . import options as opts
-from .viewstate import DEFAULT_STEP, MAX_STEP, MIN_STEP
+from .components import options as opts
+from .components.viewstate import DEFAULT_STEP, MAX_STEP, MIN_STEP
 
 ORGANIZATION = "durer"
 APPLICATION = "durer"

@@ -20,8 +20,8 @@ from PySide6.QtWidgets import QApplication, QGraphicsView, QWidget
 
 import durer_core as dc
 
+from .components.formats import PICTURE_SUFFIXES, suffix_list
 from .export import real_stroke_widths
-from .formats import PICTURE_SUFFIXES, suffix_list
 
 SNAPSHOT_SIZE = QSize(1200, 900)
 

@@ -16,7 +16,7 @@ from PySide6.QtGui import QImage, QPaintEngine, QPainter
 from PySide6.QtWidgets import QGraphicsItem
 
 from . import style
-from .tooltips import format_coord, format_depth
+from .components.tooltips import format_coord, format_depth
 
 #: In an SVG each square is this many pixels of the image (fewer past SVG_IMAGE_PX a
 #: side): viewers that smooth a stretched image whatever it asks (librsvg, Chrome)

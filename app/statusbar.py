@@ -23,7 +23,7 @@ from PySide6.QtWidgets import QLabel, QStatusBar, QStyle, QStyleOption, QWidget
 
 import durer_core as dc
 
-from .messages import format_offset
+from .components.messages import format_offset
 from .wrapping import elide_line
 
 

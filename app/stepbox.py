@@ -20,7 +20,7 @@ from PySide6.QtWidgets import QDoubleSpinBox
 
 import durer_core as dc
 
-from .viewstate import MAX_STEP, MIN_STEP
+from .components.viewstate import MAX_STEP, MIN_STEP
 
 STEP_REFUSED = (f"step must be a number between {MIN_STEP:.6f} and {MAX_STEP:.6f} rad")
 SUFFIX = " rad"

@@ -27,24 +27,25 @@ from PySide6.QtWidgets import QApplication, QInputDialog, QMainWindow, QMessageB
 
 import durer_core as dc
 
-from . import dialogs, shelf, version, wrapping
-from . import options as opts
+from . import dialogs, version, wrapping
 from . import settings as prefs
 from .actions import Controls, keyboard_html
 from .adapter import ControllerSignals
-from .controller import Changed, Controller, Note, Picture, Refusal
+from .components import options as opts
+from .components import shelf
+from .components.controller import Changed, Controller, Note, Picture, Refusal
+from .components.formats import EXPORT_FILTER, MODEL_FILTER, SAVE_FILTER
+from .components.memory import fix_mmap_threshold
+from .components.options import DEFAULT_SQUARES
+from .components.roomstate import RoomState
+from .components.viewstate import SQUARES_RANGE
 from .dialogs import ViewDialog
 from .excepthook import install_excepthook, last_resort_hook
-from .formats import EXPORT_FILTER, MODEL_FILTER, SAVE_FILTER
 from .graphpaper import GraphPaper
 from .layers import Parts
-from .memory import fix_mmap_threshold
-from .options import DEFAULT_SQUARES
 from .play import FrameClock, Player
-from .roomstate import RoomState
 from .roomview import RoomView
 from .statusbar import StatusBar, StatusFields
-from .viewstate import SQUARES_RANGE
 from .worker import QtRunner
 
 __all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER",
@@ -526,8 +527,8 @@ class MainWindow(QMainWindow):
 
     def export(self, path: str) -> bool:
         """Export the picture square (app/export.py): .png, .svg or .pdf."""
+        from .components.messages import describe_file_error
         from .export import export_picture
-        from .messages import describe_file_error
         try:
             export_picture(self.paper, path)
         except (OSError, ValueError) as e:

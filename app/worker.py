@@ -24,7 +24,7 @@ from PySide6.QtWidgets import QProgressDialog, QWidget
 
 import durer_core as dc
 
-from .controller import Busy
+from .components.controller import Busy
 
 #: The progress dialog appears only for jobs longer than this (ms).
 SHOW_AFTER_MS = 300

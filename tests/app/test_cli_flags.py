@@ -12,10 +12,11 @@ from pathlib import Path
 import pytest
 
 import durer_core as dc
-from app import cli, viewfields
-from app import options as opts
+from app import cli
 from app import settings as prefs
-from app.controller import Controller
+from app.components import options as opts
+from app.components import viewfields
+from app.components.controller import Controller
 from app.dialogs import ViewDialog
 from app.window import MainWindow
 from app.wrapping import plain

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import durer_core as dc
-from app.controller import Changed, Controller, Note, Picture, Refusal, Rendering
+from app.components.controller import Changed, Controller, Note, Picture, Refusal, Rendering
 
 from .conftest import centred_cube, max_diff, write_tagged
 
@@ -24,7 +24,8 @@ def listen(c: Controller) -> list:
 
 
 def test_the_controller_and_the_cli_load_no_qt():
-    code = ("import sys, app.controller, app.viewstate, app.formats, app.cli; "
+    code = ("import sys, app.components.controller, app.components.viewstate, "
+            "app.components.formats, app.cli; "
             "print(sorted(m for m in sys.modules if m.startswith('PySide6')))")
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True,
                        text=True, timeout=60)

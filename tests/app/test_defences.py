@@ -8,8 +8,8 @@ from PySide6.QtWidgets import QFileDialog, QMessageBox
 
 import durer_core as dc
 from app import dialogs
-from app.controller import Controller, Refusal
-from app.formats import EXPORT_FILTER, SAVE_FILTER
+from app.components.controller import Controller, Refusal
+from app.components.formats import EXPORT_FILTER, SAVE_FILTER
 from app.window import MainWindow
 
 

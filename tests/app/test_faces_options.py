@@ -7,7 +7,7 @@ import numpy as np
 
 import durer_core as dc
 from app import cli
-from app.controller import NO_FACES, Changed, Controller, Picture, Refusal
+from app.components.controller import NO_FACES, Changed, Controller, Picture, Refusal
 from app.window import MainWindow
 
 

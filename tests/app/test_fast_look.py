@@ -109,7 +109,7 @@ def test_with_the_option_off_play_draws_the_full_picture(qtbot, bowl):
 
 
 def test_the_option_is_on_by_default():
-    from app import options as opts
+    from app.components import options as opts
     assert opts.Choices().fast_look is True
     assert opts.BY_KEY["fast_look"].renders is False
 

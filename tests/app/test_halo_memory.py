@@ -14,7 +14,7 @@ from PySide6.QtCore import QTimer
 from PySide6.QtGui import QImage
 
 import durer_core as dc
-from app import controller as controller_module
+from app.components import controller as controller_module
 from app.window import MainWindow
 
 PATH = Path(__file__).resolve().parents[2] / "models" / "generate.py"

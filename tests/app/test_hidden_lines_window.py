@@ -15,13 +15,13 @@ from PySide6.QtGui import QColor, QImage
 
 import durer_core as dc
 from app import cli
-from app import controller as ctl
-from app import options as opts
 from app import settings as prefs
-from app.controller import Controller
+from app.components import controller as ctl
+from app.components import options as opts
+from app.components.controller import Controller
+from app.components.tooltips import hidden_piece_tooltip
 from app.export import export_picture
 from app.layers import HIDDEN_DASHES
-from app.tooltips import hidden_piece_tooltip
 from app.window import MainWindow
 
 MODELS = Path(__file__).resolve().parents[2] / "models"

@@ -4,7 +4,7 @@ for every query, at any density, long segments included."""
 import numpy as np
 import pytest
 
-from app.hitindex import HitIndex, _distance2
+from app.components.hitindex import HitIndex, _distance2
 
 
 def brute_dot(dots, x, y, tol):

@@ -166,7 +166,7 @@ def test_hit_testing_in_both_looks(scene, look):
 def test_auto_picks_the_light_look_by_how_crowded_the_picture_is(scene):
     """Issue 25: the lute's 639 dots and segments got the book's 3 mm dots, which hide
     its 6 mm segments; the count alone (under 5000) said "book"."""
-    from app.controller import Controller
+    from app.components.controller import Controller
     from app.layers import CROWDED_DOTS, crowded
     layer = ArrayLayer(scene)
     for name, look in (("lute.durer", "light"), ("sphere.durer", "light"),

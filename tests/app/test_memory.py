@@ -9,7 +9,7 @@ SCRIPT = r"""
 import sys
 import numpy as np
 if sys.argv[1] == "fixed":
-    from app.memory import fix_mmap_threshold
+    from app.components.memory import fix_mmap_threshold
     assert fix_mmap_threshold()
 def rss_mb():
     for line in open("/proc/self/status"):
@@ -35,7 +35,7 @@ def test_a_freed_big_array_is_given_back_once_the_threshold_is_fixed():
 
 
 def test_the_window_fixes_it(qtbot):
-    from app import memory
+    from app.components import memory
     from app.window import MainWindow
     w = MainWindow(persist=False)
     qtbot.addWidget(w)

@@ -8,10 +8,10 @@ import pytest
 
 import durer_core as dc
 from app import actions, cli
-from app import options as opts
 from app import settings as prefs
-from app.controller import Controller, Refusal
-from app.viewstate import Pose
+from app.components import options as opts
+from app.components.controller import Controller, Refusal
+from app.components.viewstate import Pose
 from app.window import MainWindow
 
 from .conftest import write_tagged

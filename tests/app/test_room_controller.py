@@ -8,8 +8,8 @@ import time
 import numpy as np
 
 import durer_core as dc
-from app import controller as ctl
-from app.controller import Controller
+from app.components import controller as ctl
+from app.components.controller import Controller
 from app.window import MainWindow
 
 
@@ -92,7 +92,7 @@ def grid(n: int, z: float = 3.0) -> dc.Model:
 
 
 def reduced_controller(monkeypatch, limit=60, n=10):
-    from app import rendering
+    from app.components import rendering
     monkeypatch.setattr(rendering, "ROOM_EDGES", limit)
     c = Controller(grid(n))
     c.set_option("room", True)
@@ -135,7 +135,7 @@ def test_a_reduced_room_names_true_vertices_edges_and_picture_rows(monkeypatch):
 
 
 def test_hovering_the_reduced_room_says_what_the_picture_says(qtbot, monkeypatch):
-    from app import rendering
+    from app.components import rendering
     monkeypatch.setattr(rendering, "ROOM_EDGES", 60)
     w = MainWindow.from_model(grid(10))
     qtbot.addWidget(w)
@@ -157,7 +157,7 @@ def test_below_the_limit_the_room_is_not_reduced(monkeypatch):
 
 
 def test_a_reduced_room_is_rendered_through_the_runner(monkeypatch):
-    from app import rendering
+    from app.components import rendering
     monkeypatch.setattr(rendering, "ROOM_EDGES", 60)
     c = Controller(grid(10))
     titles = []

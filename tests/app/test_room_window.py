@@ -13,7 +13,7 @@ from PySide6.QtWidgets import QApplication
 import durer_core as dc
 from app import cli, statusbar, style
 from app import settings as prefs
-from app.messages import format_offset
+from app.components.messages import format_offset
 from app.window import MainWindow
 
 ROOT = Path(__file__).resolve().parents[2]

@@ -10,7 +10,7 @@ from PySide6.QtCore import QPointF
 
 import durer_core as dc
 from app import cli
-from app.controller import Controller, Note, Picture, Refusal
+from app.components.controller import Controller, Note, Picture, Refusal
 
 from .conftest import centred_cube, write_tagged
 

@@ -10,7 +10,7 @@ import pytest
 from PySide6.QtGui import QImage
 
 import durer_core as dc
-from app.controller import Controller
+from app.components.controller import Controller
 from app.window import MainWindow
 
 

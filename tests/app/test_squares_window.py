@@ -11,7 +11,7 @@ from PySide6.QtGui import QImage
 
 import durer_core as dc
 from app import cli
-from app.controller import Controller, Picture, Refusal
+from app.components.controller import Controller, Picture, Refusal
 from app.squareslayer import square_tooltip, squares_image
 
 MODELS = Path(__file__).resolve().parents[2] / "models"

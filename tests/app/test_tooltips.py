@@ -5,7 +5,7 @@ import math
 import pytest
 
 import durer_core as dc
-from app.tooltips import edge_tooltip, format_coord, format_mm, format_point3, vertex_tooltip
+from app.components.tooltips import edge_tooltip, format_coord, format_mm, format_point3, vertex_tooltip
 
 
 @pytest.mark.parametrize("x, text", [
@@ -78,7 +78,7 @@ def test_the_book_examples_with_depths():
 
 
 def test_unknown_depths_are_left_out_and_extremes_use_exponents():
-    from app.tooltips import format_depth
+    from app.components.tooltips import format_depth
     assert vertex_tooltip(0, (0, 0, 1), (50, 50), depth=float("nan")) == \
         "vertex 0  (0, 0, 1) → (50.00, 50.00) mm"
     assert "from the eye" not in edge_tooltip(0, (0, 1), ((0, 0), (1, 1)),

@@ -6,7 +6,7 @@ import pytest
 from PySide6.QtWidgets import QMenu
 
 import durer_core as dc
-from app import shelf
+from app.components import shelf
 
 MODELS = Path(__file__).resolve().parents[2] / "models"
 SHIPPED = sorted(p for p in MODELS.iterdir() if p.suffix.lower() in dc.MODEL_SUFFIXES)

@@ -15,7 +15,7 @@ import durer_core as dc
 from app import cli, statusbar, style
 from app import graphpaper as gp
 from app import paper as paper_mod
-from app.controller import Controller
+from app.components.controller import Controller
 from app.dialogs import ViewDialog
 from app.export import export_picture
 from app.window import SAVE_FILTER, MainWindow

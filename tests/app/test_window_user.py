@@ -405,7 +405,7 @@ def test_a_pdf_snapshot_has_the_paper_in_lines_too(qtbot, tmp_path):
 
 # -- 8. small things ---------------------------------------------------------------------
 def test_the_shelf_names_are_lower_case_like_the_files_say(qtbot):
-    from app import shelf
+    from app.components import shelf
     labels = [label for label, _ in shelf.shelf()]
     assert "octahedron" in labels
     # a capital only for an acronym ("UV sphere 16x12")
@@ -416,8 +416,9 @@ def test_export_and_save_suggest_a_name_by_one_rule_in_the_last_folder_used(
         qtbot, tmp_path, monkeypatch):
     import os
 
-    from app import dialogs, shelf
+    from app import dialogs
     from app import settings as prefs
+    from app.components import shelf
     w = MainWindow(persist=True)
     qtbot.addWidget(w)
     asked = []
@@ -450,7 +451,8 @@ def test_export_and_save_suggest_a_name_by_one_rule_in_the_last_folder_used(
 
 
 def test_output_folder_skips_the_shelf_and_what_is_gone(tmp_path, monkeypatch):
-    from app import dialogs, shelf
+    from app import dialogs
+    from app.components import shelf
     monkeypatch.chdir(tmp_path)
     assert dialogs.output_folder(shelf.FOLDER, "", None) == str(tmp_path)
     assert dialogs.output_folder(str(tmp_path / "gone"), shelf.FOLDER) == str(tmp_path)

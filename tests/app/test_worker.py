@@ -12,7 +12,7 @@ from PySide6.QtWidgets import QPushButton
 
 import durer_core as dc
 from app import worker
-from app.controller import Busy
+from app.components.controller import Busy
 from app.window import MainWindow
 
 
@@ -169,8 +169,8 @@ def test_a_stage_of_its_own_says_so_and_counts_afresh(win, qtbot, monkeypatch):
 
 
 def test_a_haloed_render_on_the_runner_makes_its_plan_as_a_stage(win, monkeypatch):
-    from app import controller as controller_module
-    from app import rendering
+    from app.components import controller as controller_module
+    from app.components import rendering
     monkeypatch.setattr(controller_module, "SLOW_EDGES", 0)
     stages = []
     real = win.runner.__call__

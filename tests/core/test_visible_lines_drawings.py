@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 
 import durer_core as dc
-from app.hitindex import HitIndex
-from app.viewstate import drawing_to_json
+from app.components.hitindex import HitIndex
+from app.components.viewstate import drawing_to_json
 
 MODELS = Path(__file__).resolve().parents[2] / "models"
 
