@@ -1,13 +1,19 @@
 """The house rules of app/, read from the source: only the core's public names, and
-the controller at the centre with no Qt in it."""
+the Qt-free part (app/components/: the controller at the centre) with no Qt in it."""
 
 import ast
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
 
 APP = Path(__file__).resolve().parents[2] / "app"
-MODULES = sorted(APP.glob("*.py"))
+MODULES = sorted(APP.rglob("*.py"))
+COMPONENTS = sorted((APP / "components").glob("*.py"))
+#: the widgets: every module of app/ outside components/ but app/__init__.py and cli.py,
+#: which components/ may not reach (they import Qt, or will)
+WIDGETS = {p.stem for p in APP.glob("*.py")} - {"__init__", "cli"}
 
 
 CORE = APP.parent / "durer_core"
@@ -69,18 +75,67 @@ def test_public_names_that_share_a_submodules_name_are_allowed(tmp_path):
     assert not {n for n in imports(f) if n.startswith("durer_core.")}
 
 
-@pytest.mark.parametrize("name", ["controller", "viewstate", "formats", "messages",
-                                  "tooltips", "cli", "options", "rendering", "roomstate"])
-def test_the_qt_free_modules_import_no_qt_at_the_top(name):
+def every_import(path: Path) -> set[str]:
+    """Every module `path` names in an import, at the top or inside a function, as an
+    absolute name (relative ones resolved against app.components)."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Import):
+            names.update(a.name for a in node.names)
+        elif isinstance(node, ast.ImportFrom):
+            if node.level == 0:
+                base = node.module or ""
+            else:
+                base = ".".join(["app", "components"][:3 - node.level])
+                base = ".".join(filter(None, [base, node.module]))
+            names.add(base)
+            names.update(f"{base}.{a.name}" for a in node.names)
+    return names
+
+
+def reaches_qt(name: str) -> bool:
+    top = name.split(".")
+    return (top[0] in {"PySide6", "shiboken6"}
+            or (top[0] == "app" and len(top) > 1 and top[1] in WIDGETS))
+
+
+@pytest.mark.parametrize("path", COMPONENTS, ids=lambda p: p.name)
+def test_nothing_in_components_imports_qt_or_a_widget(path):
+    # anywhere in the file, lazily inside a function too: components/ is Qt-free whole
+    bad = sorted(n for n in every_import(path) if reaches_qt(n))
+    assert not bad, f"app/components/{path.name} imports {bad}"
+
+
+@pytest.mark.parametrize("code, reached", [
+    ("from PySide6.QtCore import Qt\n", "PySide6.QtCore"),
+    ("def f():\n    import shiboken6\n", "shiboken6"),
+    ("from .. import style\n", "app.style"),
+    ("from ..window import MainWindow\n", "app.window"),
+    ("from app import graphpaper\n", "app.graphpaper"),
+])
+def test_the_qt_rule_sees_every_way_in(tmp_path, code, reached):
+    f = tmp_path / "m.py"
+    f.write_text(code)
+    assert reached in every_import(f) and reaches_qt(reached)
+
+
+def test_importing_all_of_components_loads_no_qt():
+    # tests/app/conftest.py has loaded Qt here, so ask a fresh interpreter
+    names = ", ".join(f"app.components.{p.stem}" for p in COMPONENTS if p.stem != "__init__")
+    code = (f"import sys, {names}; "
+            "print(sorted(m for m in sys.modules if m.split('.')[0] in ('PySide6', 'shiboken6')))")
+    r = subprocess.run([sys.executable, "-c", code], cwd=APP.parent, capture_output=True,
+                       text=True, timeout=60)
+    assert r.stdout.strip() == "[]", r.stderr
+
+
+def test_cli_imports_no_qt_at_the_top():
     # cli imports Qt lazily, inside the functions that open a window or a snapshot
-    tree = ast.parse((APP / f"{name}.py").read_text(encoding="utf-8"))
+    tree = ast.parse((APP / "cli.py").read_text(encoding="utf-8"))
     top = set()
     for node in tree.body:
         if isinstance(node, ast.Import):
             top.update(a.name for a in node.names)
         elif isinstance(node, ast.ImportFrom):
             top.add("." * node.level + (node.module or ""))
-    qt = {"PySide6", ".window", ".snapshot", ".export", ".adapter", ".actions",
-          ".graphpaper", ".settings", ".excepthook", ".dialogs", ".play", ".statusbar"}
-    assert not {n for n in top if n.split(".")[0] == "PySide6" or n in qt}
-
+    assert not {n for n in top if n.split(".")[0] == "PySide6" or n.lstrip(".") in WIDGETS}
