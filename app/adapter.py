@@ -1,4 +1,4 @@
-"""Turns the controller's announcements (plain callbacks, app/controller.py) into Qt
+"""Turns the controller's announcements (plain callbacks, app/components/controller.py) into Qt
 signals, so the widgets connect to them like to any other signal and the controller
 stays free of Qt."""
 

@@ -2,8 +2,8 @@
 [--precision P] [--window XMIN,XMAX,YMIN,YMAX] [--near N] [--far F] [--scale MM]
 [--snapshot FILE [--room]] [--export-json FILE].
 
-The display options' flags come from their rows (app/options.py); the window and
-planes are read by the Window and planes dialog's rules (app/viewfields.py).  A value
+The display options' flags come from their rows (app/components/options.py); the window and
+planes are read by the Window and planes dialog's rules (app/components/viewfields.py).  A value
 may start with a minus sign without "=" (--window -1,1,-1,1).  Everything goes
 through the controller, as the window's commands do: open, add, set_view, set_option, ...,
 applied once in one batch (Controller.batch: one render); a refusal is one line on
@@ -63,7 +63,7 @@ def invoked_as() -> str:
     return "python main.py" if not name or name.endswith(".py") or name == "-c" else name
 
 
-#: The rows (app/options.py) shown as `--hide KEY`: the toggles on by default.
+#: The rows (app/components/options.py) shown as `--hide KEY`: the toggles on by default.
 HIDE = tuple(o.key for o in opts.OPTIONS if o.flag == "--hide")
 
 
@@ -114,7 +114,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 #: View ▸ Window and planes… on the command line: (flag, metavar, help).  Read by the
-#: dialog's rules (app/viewfields.py) and checked by the core's dc.View as a whole.
+#: dialog's rules (app/components/viewfields.py) and checked by the core's dc.View as a whole.
 VIEW_FLAGS = (
     ("--window", "XMIN,XMAX,YMIN,YMAX",
      "the window in the picture plane z = 1: four numbers, comma-separated, making a "
@@ -461,7 +461,7 @@ def _snapshot(controller: Controller, path: str, room: bool = False) -> None:
 
 
 def run(args) -> int:
-    if args.check is not None:         # exit 0, 1, 2 or 3: see app/checkcli.py
+    if args.check is not None:         # exit 0, 1, 2 or 3: see app/components/checkcli.py
         return checkcli.run(args, PROG, UsageError, write_text)
     if args.export_json is not None:
         write_json(build_controller(args), args.export_json)
@@ -526,7 +526,7 @@ def open_window(args):
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
     from .components.memory import fix_mmap_threshold
-    fix_mmap_threshold()       # before a big file is read (app/memory.py)
+    fix_mmap_threshold()       # before a big file is read (app/components/memory.py)
     try:
         return run(parse_args(argv))
     except UsageError as e:

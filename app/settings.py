@@ -4,7 +4,7 @@ An explicit IniFormat (rather than the platform's native store) lets tests move 
 whole store to a temporary folder with QSettings.setPath(IniFormat, UserScope, dir).
 
 Every display option and its numbers are saved under their rows' preference keys
-(app/options.py); the others are the recent files, the folders, Keep file
+(app/components/options.py); the others are the recent files, the folders, Keep file
 coordinates, the Rotate plane and step and the window's geometry.  Every one is
 checked when read: a value that is not one (`show_dots=maybe`, `plane=up`,
 `geometry=hello`) gives its default, read_start() lists its key, and repair() takes it
@@ -186,7 +186,7 @@ def repair(keys) -> None:
 
 
 def write_choice(key: str, value) -> None:
-    """Save one option or number of the table (app/options.py) under its row's key;
+    """Save one option or number of the table (app/components/options.py) under its row's key;
     one without a preference key (the lamp) is not saved."""
     row = opts.BY_KEY.get(key) or opts.SETTING_BY_KEY[key]
     if row.pref_key:

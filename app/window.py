@@ -1,4 +1,4 @@
-"""The main window: a thin shell around the controller (app/controller.py).
+"""The main window: a thin shell around the controller (app/components/controller.py).
 
 It builds the controls (app/actions.py), the canvas (app/graphpaper.py), the status
 bar (app/statusbar.py) and the dialogs (app/dialogs.py); it forwards what the user
@@ -562,7 +562,7 @@ class MainWindow(QMainWindow):
         self.paper.zoom_by(factor)
 
     def set_option(self, name: str, value) -> None:
-        """A row of the options' table (app/options.py): a toggle or a choice."""
+        """A row of the options' table (app/components/options.py): a toggle or a choice."""
         self.controller.set_option(name, value)
         self._show_controls()          # a choice's group moved the tick before asking
 

@@ -3,8 +3,8 @@ No Qt here (--export-json runs this without loading Qt, and the tests drive it w
 no window).
 
 It owns the ViewState (loaded model, file, placement, rotation, view), the user's
-Choices (every display option and its numbers, app/options.py), the caches of the
-renders (app/rendering.py), the Rotate plane and step and the Picture on screen.  A
+Choices (every display option and its numbers, app/components/options.py), the caches of the
+renders (app/components/rendering.py), the Rotate plane and step and the Picture on screen.  A
 command works on a copy of the state (or new Choices), renders it, and adopts it only
 if the core accepts it; then it announces, to every subscribed callback, one of:
 
@@ -380,7 +380,7 @@ class Controller:
 
     @property
     def options(self) -> dict:
-        """Every display option of the table (app/options.py) as it stands, a copy:
+        """Every display option of the table (app/components/options.py) as it stands, a copy:
         set them with set_option."""
         return {o.key: getattr(self.choices, o.key) for o in opts.OPTIONS}
 
@@ -389,7 +389,7 @@ class Controller:
         return self.choices.style
 
     def set_option(self, name: str, value) -> bool:
-        """A display option of the table (app/options.py): a toggle (True/False) or a
+        """A display option of the table (app/components/options.py): a toggle (True/False) or a
         choice (one of its values).  One that only the paint shows changes the
         Choices and announces Changed("options"); one that changes the render (its
         row's `renders`) is drawn and adopted only if the core accepts it.  False when

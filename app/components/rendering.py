@@ -130,7 +130,7 @@ class Rendered:
 
 def render(state: ViewState, choices, caches: Caches = Caches(), progress=None,
            release=None) -> Rendered:
-    """Draw `state` with `choices` (app/options.py).  Raises the core's ValueError
+    """Draw `state` with `choices` (app/components/options.py).  Raises the core's ValueError
     (PoseError for a pose past the coordinate limit), and dc.Cancelled when
     progress(done, total) returns False.  release(): called before a new halo plan
     is made, when the old one (in `caches`) cannot serve: the caller drops its own

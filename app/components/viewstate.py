@@ -1,8 +1,8 @@
 """The pose and framing of what is shown, without Qt: the scene's models as loaded,
 where they are placed, how they are turned and the view.  The controller
-(app/controller.py) holds one and replaces it only by a copy the core could draw;
-what the user chose about the drawing is apart (app/options.py's Choices), and so is
-what renders computed (app/rendering.py's Caches).
+(app/components/controller.py) holds one and replaces it only by a copy the core could draw;
+what the user chose about the drawing is apart (app/components/options.py's Choices), and so is
+what renders computed (app/components/rendering.py's Caches).
 
 A scene is a list of models (Exercise 3.1(a)): the first one, `loaded`, is placed as
 a lone model would be, and every added one gets the same offset, so that the files'

@@ -1,4 +1,4 @@
-"""The hover index (app/hitindex.py) against brute force: the same dot and segment
+"""The hover index (app/components/hitindex.py) against brute force: the same dot and segment
 for every query, at any density, long segments included."""
 
 import numpy as np

@@ -54,7 +54,7 @@ def test_skipping_what_is_off_screen_changes_no_pixel(big_paper, monkeypatch, zo
 
 def _count(img: QImage, color: QColor, tol: int = 40) -> int:
     # the converted image must outlive the view of its pixels (constBits does not keep
-    # it alive: once freed memory is unmapped, app/memory.py, the view reads nothing)
+    # it alive: once freed memory is unmapped, app/components/memory.py, the view reads nothing)
     rgb = img.convertToFormat(QImage.Format.Format_RGB32)
     a = np.frombuffer(rgb.constBits(), np.uint8).reshape(img.height(), img.width(),
                                                            4)[:, :, :3].astype(int)

@@ -1,4 +1,4 @@
-"""app/memory.py: a freed picture's arrays go back to the system (issue 27, item 4)."""
+"""app/components/memory.py: a freed picture's arrays go back to the system (issue 27, item 4)."""
 
 import subprocess
 import sys

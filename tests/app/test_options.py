@@ -1,4 +1,4 @@
-"""The table of display options (app/options.py): the rows, the Choices made from
+"""The table of display options (app/components/options.py): the rows, the Choices made from
 them, and every option set, saved, and read back by a window that starts again."""
 
 import dataclasses
