@@ -9,15 +9,15 @@ Keyboard shortcuts all read it.  SETTINGS are the numbers that go with some opti
 (the feature angle, the number of squares, the lamp): a preference, a flag and the
 core's check each.
 
-`Choices` is made from both tables: one frozen dataclass with a field per row, changed
-with dataclasses.replace (`replace(choices, halo=True)`), so Open and Add keep every
-choice without a hand-made list.  See the README (The app, from file to pixels) for
-how to add a row.
+`Choices` holds a value for every row of both tables: one frozen dataclass with a field
+per row (a test checks them against the tables), changed with dataclasses.replace
+(`replace(choices, halo=True)`), so Open and Add keep every choice.  See the README
+(The app, from file to pixels) for how to add a row.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, make_dataclass
+from dataclasses import dataclass, fields
 from typing import Any, Callable
 
 import durer_core as dc
@@ -283,12 +283,32 @@ SETTINGS: tuple[Setting, ...] = (
 BY_KEY: dict[str, Option] = {o.key: o for o in OPTIONS}
 SETTING_BY_KEY: dict[str, Setting] = {s.key: s for s in SETTINGS}
 
-Choices = make_dataclass(
-    "Choices", [(row.key, type(row.default), field(default=row.default))
-                for row in (*OPTIONS, *SETTINGS)], frozen=True)
-Choices.__doc__ = ("What the user chose: one field per row of OPTIONS and SETTINGS, "
-                   "with its default; change it with dataclasses.replace.")
-Choices.__module__ = __name__
+def _default(key: str) -> Any:
+    """The default of the row named `key` (OPTIONS' or SETTINGS')."""
+    return (BY_KEY.get(key) or SETTING_BY_KEY[key]).default
+
+
+@dataclass(frozen=True)
+class Choices:
+    """What the user chose: one field per row of OPTIONS and SETTINGS, in their order,
+    with its default; change it with dataclasses.replace.  Written out so that a type
+    checker sees every field; tests/app/test_options.py checks it against the tables
+    (a new row needs its field here)."""
+    dots: bool = _default("dots")
+    segments: bool = _default("segments")
+    cull: bool = _default("cull")
+    features: bool = _default("features")
+    halo: bool = _default("halo")
+    squares: bool = _default("squares")
+    fast_look: bool = _default("fast_look")
+    style: str = _default("style")
+    precision: str = _default("precision")
+    hidden_lines: str = _default("hidden_lines")
+    room: bool = _default("room")
+    strategy: str = _default("strategy")
+    feature_angle: float = _default("feature_angle")
+    squares_n: int = _default("squares_n")
+    light: tuple = _default("light")
 
 
 def choices_of(values: dict) -> Choices:

@@ -34,6 +34,14 @@ def test_the_rows_are_one_of_each():
     assert opts.Choices().squares_n == opts.DEFAULT_SQUARES
 
 
+def test_choices_has_a_field_of_the_rows_type_and_default_for_each_row():
+    # Choices is written out for the type checker: it must say what the tables say
+    rows = [(r.key, type(r.default).__name__, r.default) for r in (*opts.OPTIONS, *opts.SETTINGS)]
+    got = [(f.name, f.type, f.default) for f in dataclasses.fields(opts.Choices)]
+    assert got == rows
+    assert dataclasses.fields(opts.Choices) and opts.Choices.__dataclass_params__.frozen
+
+
 def test_choices_are_one_frozen_value_changed_with_replace():
     c = opts.Choices()
     with pytest.raises(dataclasses.FrozenInstanceError):
