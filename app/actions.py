@@ -1,7 +1,9 @@
 """The window's controls: actions, menus, the toolbar with its step and plane boxes.
 
-Controls builds them on a QMainWindow and wires each one to a method of `intents`
-(the Intents below: what the user asked for).  It keeps no state of its own:
+Controls builds them on a QMainWindow and wires each one to what carries it out: the
+controller, the paper, the player or the room's panel directly, and the window (the
+Intents below) only for what needs it: a dialog, the settings, a Rotate click's
+moving look, the status bar.  It keeps no state of its own:
 show() makes every tick, box and label say what the controller holds.  Each action is
 added to the window itself too, so its shortcut works even when the menus and
 toolbars are hidden.
@@ -10,7 +12,7 @@ toolbars are hidden.
 from __future__ import annotations
 
 import os
-from typing import Protocol
+from typing import TYPE_CHECKING, Protocol
 
 from PySide6.QtCore import QSize, Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
@@ -22,6 +24,11 @@ from .components import options as opts
 from .components.controller import Controller
 from .icons import standard_icon, turn_icon
 from .stepbox import MIN_STEP, StepBox
+
+if TYPE_CHECKING:
+    from .graphpaper import GraphPaper
+    from .play import Player
+    from .roompanel import RoomPanel
 
 #: The plane selector's tooltips, for the toolbar box and the Rotate menu.
 PLANE_TIPS = {
@@ -86,46 +93,42 @@ def keyboard_html() -> str:
 
 
 class Intents(Protocol):
-    """What the controls ask for (MainWindow implements it)."""
+    """What the controls ask of the window (MainWindow implements it): what needs a
+    dialog, the user's settings (the recent files, the folders), the moving look of a
+    Rotate click, or the window itself.  Everything else goes straight to the
+    controller, the paper, the player or the room's panel."""
 
     def open_dialog(self) -> None: ...
     def open_model(self, path: str) -> bool: ...
     def clear_recent(self) -> None: ...
-    def reload(self) -> bool: ...
     def add_dialog(self) -> None: ...
-    def remove_model(self, index: int) -> bool: ...
     def save_dialog(self) -> None: ...
     def export_dialog(self) -> None: ...
     def close(self) -> bool: ...
-    def fit(self) -> None: ...
-    def true_scale(self) -> None: ...
-    def zoom_by(self, factor: float) -> None: ...
-    def set_option(self, name: str, value) -> None: ...
     def feature_angle_dialog(self) -> None: ...
     def squares_dialog(self) -> None: ...
-    def frame_model(self) -> bool: ...
-    def set_keep_file_coordinates(self, keep: bool) -> bool: ...
     def view_dialog(self) -> None: ...
     def rotate_step(self, sign: int = +1, count: int = 1) -> bool: ...
-    def toggle_play(self) -> None: ...
-    def reset_rotation(self) -> bool: ...
-    def set_plane(self, plane: str) -> None: ...
-    def set_step(self, radians: float) -> None: ...
     def about(self) -> None: ...
     def shortcuts_help(self) -> None: ...
-    def reset_observer(self) -> None: ...
-    def reset_position(self) -> bool: ...
     def say(self, message: str) -> None: ...
     def focus_paper(self) -> None: ...
+    def show_controls(self) -> None: ...
 
 
 class Controls:
     """Builds open_action, reload_action, ..., the menus, `toolbar`, `step_box` and
-    `plane_box` on `window`; their signals call `intents`."""
+    `plane_box` on `window`; their signals call `controller`, `paper`, `player` and
+    `room` where these carry the command out, `intents` where the window must."""
 
-    def __init__(self, window: QMainWindow, intents: Intents):
+    def __init__(self, window: QMainWindow, intents: Intents, controller: Controller,
+                 paper: GraphPaper, player: Player, room: RoomPanel) -> None:
         self._window = window
         self._intents = intents
+        self._controller = controller
+        self._paper = paper
+        self._player = player
+        self._room = room
         self._make_actions()
         self._make_menus()
         self._make_toolbar()
@@ -146,7 +149,7 @@ class Controls:
         return a
 
     def _make_actions(self) -> None:
-        i, sp = self._intents, QStyle.StandardPixmap
+        i, c, paper, sp = self._intents, self._controller, self._paper, QStyle.StandardPixmap
         suffixes = ", ".join(dc.MODEL_SUFFIXES)
         self.open_action = self._action("&Open model…", i.open_dialog,
                                         QKeySequence.StandardKey.Open,
@@ -156,7 +159,7 @@ class Controls:
                                        "Add another model file to the scene, moved like "
                                        "the first so that the files' positions hold "
                                        "(Exercise 3.1(a))")
-        self.reload_action = self._action("&Reload", i.reload, "F5",
+        self.reload_action = self._action("&Reload", c.reload, "F5",
                                           "Read the scene's files again (after editing them)",
                                           sp.SP_BrowserReload)
         self.save_action = self._action("&Save model as…", i.save_dialog,
@@ -168,18 +171,18 @@ class Controls:
                                           "(SVG and PDF at true scale)")
         self.quit_action = self._action("&Quit", i.close, "Ctrl+Q")
 
-        self.fit_action = self._action("&Fit", i.fit, "Ctrl+0",
+        self.fit_action = self._action("&Fit", paper.fit_picture, "Ctrl+0",
                                        "Fit the picture square to the window")
-        self.true_scale_action = self._action("&True scale", i.true_scale, "Ctrl+1",
+        self.true_scale_action = self._action("&True scale", paper.true_scale, "Ctrl+1",
                                               "1:1 — 10 mm on the paper measure 10 mm "
                                               "on your screen")
-        self.zoom_in_action = self._action("Zoom &in", lambda: i.zoom_by(1.25),
+        self.zoom_in_action = self._action("Zoom &in", lambda: paper.zoom_by(1.25),
                                            QKeySequence.StandardKey.ZoomIn)
         # Ctrl+= too: "+" is Shift+= on most keyboards, and people press Ctrl+=
         self.zoom_in_action.setShortcuts(
             QKeySequence.keyBindings(QKeySequence.StandardKey.ZoomIn)
             + [QKeySequence("Ctrl+=")])
-        self.zoom_out_action = self._action("Zoom &out", lambda: i.zoom_by(0.8),
+        self.zoom_out_action = self._action("Zoom &out", lambda: paper.zoom_by(0.8),
                                             QKeySequence.StandardKey.ZoomOut)
         self._make_option_actions()
         self.squares_n_action = self._action("Graph-paper s&quares…", i.squares_dialog, None,
@@ -189,11 +192,11 @@ class Controls:
                                                  None, "The largest angle between two faces' "
                                                  "normals (0 flat, 90 a cube's edge) at "
                                                  "which their edge is hidden")
-        self.frame_action = self._action("F&rame model", i.frame_model, "Ctrl+F",
+        self.frame_action = self._action("F&rame model", c.frame, "Ctrl+F",
                                          "Move the model (translate only) so that it sits "
                                          "in front of the eye and fills ~80 % of the window")
         self.keep_coords_action = self._action(
-            "&Keep file coordinates", i.set_keep_file_coordinates,
+            "&Keep file coordinates", c.set_keep_file_coordinates,
             tip="Draw models where their files put them, even behind the eye "
                 "(no automatic placement)", checkable=True)
         self.view_action = self._action("&Window and planes…", i.view_dialog,
@@ -207,15 +210,15 @@ class Controls:
         # in xy, +step turns the picture clockwise (x is mirrored in the picture)
         self.rotate_plus_action.setIcon(turn_icon(clockwise=True))
         self.rotate_minus_action.setIcon(turn_icon(clockwise=False))
-        self.play_action = self._action("Play", i.toggle_play, "Space",
+        self.play_action = self._action("Play", self._player.toggle, "Space",
                                         "Animate: one +step per tick, about 30 a second",
                                         sp.SP_MediaPlay)
-        self.reset_rotation_action = self._action("Reset rotation", i.reset_rotation,
+        self.reset_rotation_action = self._action("Reset rotation", c.reset,
                                                   "Ctrl+R", "Return to the loaded pose")
-        self.reset_observer_action = self._action("Reset &observer", i.reset_observer, None,
+        self.reset_observer_action = self._action("Reset &observer", self._room.reset_observer, None,
                                                   "Look at the room from Figure 3.7(a)'s "
                                                   "pose again")
-        self.reset_position_action = self._action("Reset &position", i.reset_position, None,
+        self.reset_position_action = self._action("Reset &position", c.reset_position, None,
                                                   "Undo the moves made with the arrow keys "
                                                   "in the room (Inline Exercise 3.1)")
         self.about_action = self._action("&About Dürer", i.about)
@@ -225,14 +228,14 @@ class Controls:
     def _make_option_actions(self) -> None:
         """One action per toggle of the table (self.KEY_action, checkable) and one
         group per choice (self.KEY_actions, value -> action), each wired to
-        intents.set_option(key, value); none for a row with no menu entry."""
+        set_option(key, value); none for a row with no menu entry."""
         self.option_actions: dict[str, QAction] = {}
         self.choice_actions: dict[str, dict[str, QAction]] = {}
         for row in opts.OPTIONS:
             if row.section is None:
                 continue
             if not row.is_choice:
-                a = self._action(row.text, lambda on, k=row.key: self._intents.set_option(k, on),
+                a = self._action(row.text, lambda on, k=row.key: self.set_option(k, on),
                                  row.shortcut, row.tip, checkable=True)
                 self.option_actions[row.key] = a
                 setattr(self, f"{row.key}_action", a)
@@ -248,12 +251,21 @@ class Controls:
                     a.setToolTip(tip)
                     a.setStatusTip(tip)
                 a.triggered.connect(
-                    lambda _on=False, k=row.key, v=value: self._intents.set_option(k, v))
+                    lambda _on=False, k=row.key, v=value: self.set_option(k, v))
                 self._window.addAction(a)
                 group.addAction(a)
                 actions[value] = a
             self.choice_actions[row.key] = actions
             setattr(self, f"{row.key}_actions", actions)
+
+    def set_option(self, key: str, value: object) -> bool:
+        """A row of the options' table (app/components/options.py): a toggle or a
+        choice, asked of the controller; then every tick again, since a choice's group
+        moved its tick before asking (a refusal puts the old one back).  False when
+        the controller refused it."""
+        ok = self._controller.set_option(key, value)
+        self._intents.show_controls()
+        return ok
 
     def _add_options(self, menu: QMenu, section: str, after: dict) -> None:
         """The table's rows of `section`, in its order: a toggle's action, a choice's
@@ -315,7 +327,7 @@ class Controls:
         for p in dc.PLANES:
             a = QAction(f"Plane {p}", self._window, checkable=True)
             a.setToolTip(PLANE_TIPS[p])
-            a.toggled.connect(lambda on, p=p: on and self._intents.set_plane(p))
+            a.toggled.connect(lambda on, p=p: on and self._controller.set_plane(p))
             group.addAction(a)
             m.addAction(a)
             self.plane_menu_actions[p] = a
@@ -347,7 +359,7 @@ class Controls:
         self.step_box.setToolTip(f"The angle of one Rotate click, in radians, from "
                                  f"{MIN_STEP:g} to 2π (Exercise 3.7 suggests 0.05); "
                                  "Return gives the keyboard back to the paper")
-        self.step_box.valueChanged.connect(self._intents.set_step)
+        self.step_box.valueChanged.connect(self._controller.set_step)
         self.step_box.refused.connect(self._intents.say)
         self.step_box.returned.connect(self._intents.focus_paper)
         tb.addWidget(self.step_box)
@@ -357,7 +369,7 @@ class Controls:
             self.plane_box.addItem(p)
             self.plane_box.setItemData(n, PLANE_TIPS[p], Qt.ItemDataRole.ToolTipRole)
         self.plane_box.setToolTip("The plane the Rotate buttons turn the model in")
-        self.plane_box.currentTextChanged.connect(self._intents.set_plane)
+        self.plane_box.currentTextChanged.connect(self._controller.set_plane)
         tb.addWidget(self.plane_box)
         tb.addSeparator()
         tb.addAction(self.play_action)
@@ -417,7 +429,7 @@ class Controls:
         for k, name in enumerate(names):
             a = m.addAction(f"&{k + 1}  {name}" if k < 9 else name)
             a.setEnabled(len(names) > 1)
-            a.triggered.connect(lambda _=False, k=k: self._intents.remove_model(k))
+            a.triggered.connect(lambda _=False, k=k: self._controller.remove(k))
         m.setEnabled(len(names) > 1)
 
     def commit_step(self) -> None:

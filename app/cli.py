@@ -450,7 +450,7 @@ def _snapshot(controller: Controller, path: str, room: bool = False) -> None:
     from .window import MainWindow
     window = MainWindow(controller, persist=False)
     if room:
-        window.set_room_shown(True)
+        window.controller.set_option("room", True)
     try:
         snapshot(window, path)
     except OSError as e:

@@ -32,7 +32,7 @@ def prepare(window: QWidget, size: QSize = SNAPSHOT_SIZE) -> None:
     if not window.isVisible():
         window.show()
     QApplication.processEvents()
-    window.fit()
+    window.paper.fit_picture()
     QApplication.processEvents()
 
 

@@ -37,14 +37,12 @@ from .components.controller import Changed, Controller, Note, Picture, Refusal
 from .components.formats import EXPORT_FILTER, MODEL_FILTER, SAVE_FILTER
 from .components.memory import fix_mmap_threshold
 from .components.options import DEFAULT_SQUARES
-from .components.roomstate import RoomState
 from .components.viewstate import SQUARES_RANGE
 from .dialogs import ViewDialog
 from .excepthook import install_excepthook, last_resort_hook
 from .graphpaper import GraphPaper
-from .layers import Parts
 from .play import FrameClock, Player
-from .roomview import RoomView
+from .roompanel import RoomPanel
 from .statusbar import StatusBar, StatusFields
 from .worker import QtRunner
 
@@ -106,7 +104,7 @@ class MainWindow(QMainWindow):
     """
 
     def __init__(self, controller: Controller | None = None, *, persist: bool = True,
-                 restore: bool = True, reset=(), choices=None, parent=None):
+                 restore: bool = True, reset=(), choices=None, parent=None) -> None:
         super().__init__(parent)
         fix_mmap_threshold()            # freed pictures go back to the system (memory.py)
         self._persist = persist
@@ -125,7 +123,7 @@ class MainWindow(QMainWindow):
         self._seen = controller.choices
         self._seen_turn = (controller.plane, controller.step)
         self.clock = FrameClock()
-        self.player = Player(self, self._tick, self._show_controls)
+        self.player = Player(self, self._tick, self.show_controls)
         self._fitted = False
         # the fast look while moving: the full picture REST_MS after the last step
         self._rest = QTimer(self)
@@ -139,31 +137,26 @@ class MainWindow(QMainWindow):
         self.paper.setAcceptDrops(False)
         self.paper.viewport().setAcceptDrops(False)
         self.setAcceptDrops(True)
-        # View > Show the room: the picture and, beside it, the apparatus (issue 15);
-        # the room's state is the Qt-free RoomState, the view only shows it
-        self.room = RoomState()
-        self.room_view = RoomView(self)
-        self.room_view.setAcceptDrops(False)
-        self.room_view.hide()
+        # View > Show the room: the picture and, beside it, the apparatus (issue 15),
+        # a panel of its own (app/roompanel.py) with the hover link between the views
         self.splitter = QSplitter(Qt.Orientation.Horizontal, self)
         self.splitter.addWidget(self.paper)
-        self.splitter.addWidget(self.room_view)
+        self.room_panel = RoomPanel(controller, self.paper, self.splitter, self._moving,
+                                    lambda: self._key_repeat.repeating, self)
+        #: the room's Qt-free state and its view, as the panel holds them
+        self.room, self.room_view = self.room_panel.state, self.room_panel.view
         self.splitter.setChildrenCollapsible(False)
         self.splitter.setStretchFactor(0, 1)     # resizing keeps the halves
         self.splitter.setStretchFactor(1, 1)
         self.setCentralWidget(self.splitter)
-        self.paper.item_hovered.connect(self._picture_hovered)
-        self.room_view.item_hovered.connect(self._room_hovered)
-        self.room_view.orbit_dragged.connect(self.orbit)
-        self.room_view.zoomed.connect(self.zoom_observer)
-        self.room_view.move_requested.connect(self.move_models)
         self.setStatusBar(StatusBar(self))         # elides a long message
         self.status = StatusFields(self.statusBar())
         self.paper.cursor_moved.connect(self.status.update_cursor)
         self.paper.painted.connect(self._painted)
         self.paper.viewport().installEventFilter(self)     # to blank the cursor on leave
 
-        self.controls = Controls(self, self)
+        self.controls = Controls(self, self, controller, self.paper, self.player,
+                                 self.room_panel)
         self.controls.recent_menu.aboutToShow.connect(self.rebuild_recent_menu)
         self.rebuild_recent_menu()
         self.controls.show_models(shelf.shelf())
@@ -257,11 +250,9 @@ class MainWindow(QMainWindow):
         self.status.update_notes(p.notes)
         if scale_changed:
             self.paper.fit_picture()
-        if self.room_shown():
-            self.room.show(p)
-            self._show_room()
+        self.room_panel.show_picture(p)
         self._show_title()
-        self._show_controls()
+        self.show_controls()
         if p.message:
             self.statusBar().showMessage(p.message, p.timeout_ms)
 
@@ -269,11 +260,11 @@ class MainWindow(QMainWindow):
         self.clock.end_busy()              # before a message box waits for the user
         try:
             if r.render_failed:
-                self.stop_play()
+                self.player.stop()
             self.statusBar().showMessage(r.status, r.timeout_ms)
             if r.title is not None:
                 self._error(r.title, r.text)
-            self._show_controls()          # a refused precision puts the old tick back
+            self.show_controls()          # a refused precision puts the old tick back
         finally:
             self.clock.end_busy()          # and again, whatever showing it did
 
@@ -286,128 +277,23 @@ class MainWindow(QMainWindow):
             self.paper.set_segments_visible(self.controller.options["segments"])
             self.paper.set_style(self.controller.style)
             self.paper.set_halo(self.controller.options["halo"], self.controller.picture.halo)
-            self._show_room_choice()
+            self.room_panel.show_choice()
             self._show_counts()
         elif c.what == "keep_file_coordinates" and self._persist:
             prefs.set_bool("keep_file_coordinates", self.controller.keep_file_coordinates)
         if c.what in ("plane", "step", "options"):
             self._save_settings()
-        self._show_controls()
+        self.show_controls()
 
     def _show_counts(self) -> None:
         p, o = self.controller.picture, self.controller.options
         self.status.update_drawing(p.models, p.drawing, o["dots"], o["segments"],
-                                   self.paper.layer.dots_left_out(), marks=self.room_shown())
+                                   self.paper.layer.dots_left_out(),
+                                   marks=self.room_panel.shown())
 
-    def _show_controls(self) -> None:
-        self.controls.show(self.controller, self.is_playing(), self.room_shown())
-
-    # -- the room (issue 15) --------------------------------------------------------------
-    def room_shown(self) -> bool:
-        """View > Show the room is on (the controller's choice; the room view is then
-        part of the window)."""
-        return bool(self.controller.options["room"])
-
-    def set_room_shown(self, on: bool) -> None:
-        """View > Show the room: split the window, the picture and the room beside it
-        (remembered)."""
-        self.controller.set_option("room", bool(on))
-
-    def _show_room_choice(self) -> None:
-        """Show or hide the room view as the controller's choice says."""
-        on = self.room_shown()
-        if on == (not self.room_view.isHidden()):
-            return
-        self.room_view.setVisible(on)
-        self.paper.report_items = on
-        if on:
-            if self.room.picture is not self.controller.picture:
-                self.room.show(self.controller.picture)     # else shown with it already
-                self._show_room()
-            # proportions, not pixels: the splitter may not be laid out yet
-            self.splitter.setSizes([10_000, 10_000])
-        else:
-            self.room.hover(None)
-            self.paper.layer.set_highlight()
-        QTimer.singleShot(0, self.paper.fit_picture)    # once the split is laid out
-
-    def _show_room(self) -> None:
-        """Show what RoomState holds: the room, then the hover (strings, highlights)."""
-        r = self.room
-        dots, segs = r.room_pickable()
-        rd = r.drawing
-        parts = Parts(rd.segment_part, rd.dot_part, r.room_dots_shown(), segs, dots,
-                      self._room_text)
-        eye = rd.drawing.dots[rd.drawing.dot_vertices == r.room.eye]
-        self.room_view.show_room(rd, parts, eye[0] if len(eye) else None)
-        self._show_hover()
-
-    def _show_hover(self) -> None:
-        r = self.room
-        self.paper.layer.set_highlight(*r.picture_rows(r.hovered))
-        dots, segs = r.room_rows(r.hovered)
-        self.room_view.layer.set_highlight(
-            dots, segs, None if r.overlay is None else r.overlay.segments)
-        # a hovered item's own strings take the place of the default ones
-        self.room_view.layer.set_hidden_parts(["string"] if r.hovered is not None else [])
-
-    def _room_text(self, kind: str, row: int) -> str | None:
-        """A room item's tooltip: the picture's for the same vertex or edge."""
-        item = self.room.room_item(kind, row)
-        if item is None:
-            return None
-        what, k, i = item
-        layer = self.paper.layer
-        return layer.vertex_text(k, i) if what == "vertex" else layer.edge_text(k, i)
-
-    def _picture_hovered(self, hit) -> None:
-        if self.room_shown():
-            if hit is not None and hit[0] == "square":
-                self.hover(hit)             # its ray, from the eye to what it touches
-            else:
-                self.hover(None if hit is None else self.room.picture_item(*hit))
-
-    def _room_hovered(self, hit) -> None:
-        if self.room_shown():
-            self.hover(None if hit is None else self.room.room_item(*hit))
-
-    def hover(self, item) -> None:
-        """Show the strings of a picture item (("vertex" | "edge", model, index)), or
-        the default ones (None), and highlight it in both views."""
-        if self.room.hover(item):
-            self._show_hover()
-
-    def orbit(self, dx: float, dy: float) -> None:
-        """A drag in the room (pixels): the observer orbits; nothing else changes."""
-        self._moving()
-        self.room.orbit(dx, dy)
-        self.controller.set_room_observer(self.room.observer)
-        self._show_room()
-
-    def zoom_observer(self, notches: float) -> None:
-        self._moving()
-        self.room.zoom(notches)
-        self.controller.set_room_observer(self.room.observer)
-        self._show_room()
-
-    def reset_observer(self) -> None:
-        """View > Reset observer: back to Figure 3.7(a)'s pose."""
-        if self.room.room is not None:
-            self.room.reset()
-            self.controller.set_room_observer(self.room.observer)
-            if self.room_shown():
-                self._show_room()
-
-    def move_models(self, axis: int, sign: int, fine: bool = False) -> bool:
-        """The room's arrow keys (Inline Exercise 3.1): every model one step along x,
-        y or z; the controller renders and the new Picture updates both views."""
-        if self._key_repeat.repeating:
-            self._moving()
-        return self.controller.move(axis, sign, fine)
-
-    def reset_position(self) -> bool:
-        """View > Reset position: undo the moves."""
-        return self.controller.reset_position()
+    def show_controls(self) -> None:
+        """Make every tick, box and label say what the controller holds."""
+        self.controls.show(self.controller, self.player.is_playing(), self.room_panel.shown())
 
     def _show_title(self) -> None:
         s = self.controller.state
@@ -429,8 +315,8 @@ class MainWindow(QMainWindow):
             self._check_play_speed()
 
     def _check_play_speed(self) -> None:
-        if self.is_playing() and self.clock.too_slow_to_play():
-            self.stop_play()
+        if self.player.is_playing() and self.clock.too_slow_to_play():
+            self.player.stop()
             exact = self.controller.choices.precision == "exact"
             self.statusBar().showMessage(
                 f"Play stopped: one frame took {self.clock.last_s:.1f} s "
@@ -441,16 +327,7 @@ class MainWindow(QMainWindow):
     def current_drawing(self) -> dc.Drawing:
         return self.controller.drawing
 
-    def displayed_model(self) -> dc.Model:
-        return self.controller.shown
-
-    def plane(self) -> str:
-        return self.controller.plane
-
-    def step(self) -> float:
-        return self.controller.step
-
-    # -- the user's intents (actions.Intents) ------------------------------------------
+    # -- what the controls ask of the window (actions.Intents) ------------------------------------------
     def open_dialog(self) -> None:
         start = prefs.last_folder() if self._persist else os.getcwd()
         path = dialogs.ask_open_path(self, start, MODEL_FILTER)
@@ -472,9 +349,6 @@ class MainWindow(QMainWindow):
         self.paper.fit_picture()
         return True
 
-    def reload(self) -> bool:
-        return self.controller.reload()
-
     def add_dialog(self) -> None:
         """File > Add model…: a file joins the scene (Exercise 3.1(a))."""
         start = prefs.last_folder() if self._persist else os.getcwd()
@@ -492,18 +366,12 @@ class MainWindow(QMainWindow):
         self.rebuild_recent_menu()
         return True
 
-    def remove_model(self, index: int) -> bool:
-        return self.controller.remove(index)
-
     def rebuild_recent_menu(self) -> None:
         self.controls.show_recent(prefs.recent_files() if self._persist else [])
 
     def clear_recent(self) -> None:
         prefs.clear_recent_files()
         self.rebuild_recent_menu()
-
-    def save_model_as(self, path: str) -> bool:
-        return self.controller.save(path)
 
     def save_dialog(self) -> None:
         """Ask for a name, suggesting a new one (cube-rotated.durer) in the last save
@@ -518,7 +386,7 @@ class MainWindow(QMainWindow):
             if not path:
                 return
             folder = os.path.dirname(os.path.abspath(path))
-            if self.save_model_as(path):
+            if self.controller.save(path):
                 if self._persist:
                     prefs.set_folder("save_folder", path)
                 return
@@ -552,23 +420,6 @@ class MainWindow(QMainWindow):
         s = prefs.settings()
         return dialogs.output_folder(s.value(own, ""), s.value(other, ""), prefs.last_folder())
 
-    def fit(self) -> None:
-        self.paper.fit_picture()
-
-    def true_scale(self) -> None:
-        self.paper.true_scale()
-
-    def zoom_by(self, factor: float) -> None:
-        self.paper.zoom_by(factor)
-
-    def set_option(self, name: str, value) -> None:
-        """A row of the options' table (app/components/options.py): a toggle or a choice."""
-        self.controller.set_option(name, value)
-        self._show_controls()          # a choice's group moved the tick before asking
-
-    def set_style(self, name: str) -> None:
-        self.controller.set_style(name)
-
     def feature_angle_dialog(self) -> None:
         """View > Feature angle…: the largest angle between two faces' normals at which
         their edge is hidden."""
@@ -586,30 +437,10 @@ class MainWindow(QMainWindow):
         if ok:
             self.controller.set_squares_n(n)
 
-    def frame_model(self) -> bool:
-        return self.controller.frame()
-
-    def set_keep_file_coordinates(self, keep: bool) -> bool:
-        return self.controller.set_keep_file_coordinates(keep)
-
     def view_dialog(self) -> None:
         dialog = ViewDialog(self.controller.state.view, self)
         if dialogs.run(dialog):
-            self.set_view(dialog.result_view())
-
-    def set_view(self, view: dc.View) -> bool:
-        return self.controller.set_view(view)
-
-    def set_precision(self, precision: str) -> bool:
-        ok = self.controller.set_precision(precision)
-        self._show_controls()          # the group moved the tick before asking
-        return ok
-
-    def set_plane(self, plane: str) -> None:
-        self.controller.set_plane(plane)
-
-    def set_step(self, radians: float) -> None:
-        self.controller.set_step(radians)
+            self.controller.set_view(dialog.result_view())
 
     def rotate_step(self, sign: int = +1, count: int = 1) -> bool:
         """What a Rotate click does (`count` clicks at once), with the step the box
@@ -654,34 +485,18 @@ class MainWindow(QMainWindow):
     def _come_to_rest(self) -> None:
         # a held key is not asked: its repeats restart the timer, and a release that
         # went to another window must not leave the fast look on
-        if self.is_playing():
+        if self.player.is_playing():
             self._rest.start()            # still moving: a frame slower than REST_MS
             return
         self._rest_now()
 
     def _rest_now(self) -> None:
         """The full picture at once (a single step), unless Play is moving it."""
-        if self.is_playing():
+        if self.player.is_playing():
             return
         self._rest.stop()
         self.paper.layer.set_fast(False)
         self.room_view.layer.set_fast(False)
-
-    def moving(self) -> bool:
-        """Whether the canvases paint the fast look now."""
-        return self.paper.layer.fast
-
-    def reset_rotation(self) -> bool:
-        return self.controller.reset()
-
-    def toggle_play(self) -> None:
-        self.player.toggle()
-
-    def stop_play(self) -> None:
-        self.player.stop()
-
-    def is_playing(self) -> bool:
-        return self.player.is_playing()
 
     def _tick(self) -> None:
         # a frame still on its way is not joined by another: this tick is skipped
@@ -762,7 +577,7 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event: QCloseEvent) -> None:
         self.runner.cancel()        # a job left running would outlive the window
-        self.stop_play()
+        self.player.stop()
         self.clock.end_busy()
         if self._persist:
             prefs.settings().setValue("geometry", self.saveGeometry())
@@ -774,7 +589,7 @@ class _KeyRepeat(QObject):
     application's key events for the window, since a held shortcut's QAction says
     nothing of it.  Auto-repeat presses set it; a real release clears it."""
 
-    def __init__(self, window: QMainWindow):
+    def __init__(self, window: QMainWindow) -> None:
         super().__init__(window)
         self._window = window
         self.repeating = False

@@ -37,7 +37,7 @@ def timed_click(w) -> float:
     t = time.perf_counter()
     w.rotate_step(+1)
     w.paper.viewport().repaint()
-    if w.room_shown():
+    if w.room_panel.shown():
         w.room_view.viewport().repaint()
     return time.perf_counter() - t
 
@@ -93,7 +93,7 @@ def cell(kind: str, edges: int, layer: str) -> dict:
     shown_stall = 0.0
     if layer == "room":                 # View > Show the room beside the picture
         with _Stall() as s:
-            w.set_room_shown(True)
+            w.controller.set_option("room", True)
             app.processEvents()
         shown_stall = s.longest
     w.paper.fit_picture()
@@ -265,7 +265,7 @@ def play_cell(kind: str, edges: int) -> dict:
             w.paper.viewport().repaint()
             ticks[fast].append(t1 - t)
             paints[fast].append(time.perf_counter() - t1)
-        assert w.moving() == fast
+        assert w.paper.layer.fast == fast
     w.player.stop()
 
     def ms(xs):

@@ -65,7 +65,7 @@ def window(qtbot):
     w.show()
     qtbot.waitExposed(w)
     yield w
-    w.stop_play()
+    w.player.stop()
 
 
 def max_diff(d1, d2) -> float:

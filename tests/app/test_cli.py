@@ -88,8 +88,8 @@ def test_export_json_rotate_is_n_clicks(tmp_path, qtbot):
     # ... and N clicks of the window's button give the very same numbers
     w = MainWindow(persist=False)
     qtbot.addWidget(w)
-    w.set_plane("yz")
-    w.set_precision("exact")
+    w.controller.set_plane("yz")
+    w.controls.set_option("precision", "exact")
     for _ in range(7):
         w.controls.rotate_minus_action.trigger()
     check_json(doc, w.current_drawing())
@@ -329,7 +329,7 @@ def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
     path = str(ROOT / "models" / "book-sample.durer")
     w = cli.open_window(cli.parse_args([path, "--plane", "yz", "--rotate", "2"]))
     qtbot.addWidget(w)
-    assert w.plane() == "yz" and w.controls.plane_box.currentText() == "yz"
+    assert w.controller.plane == "yz" and w.controls.plane_box.currentText() == "yz"
     assert w.controller.state.rotation.total("yz") == pytest.approx(0.1)
     assert np.any(w.controller.state.offset)                         # placed in front of the eye
     from app import settings as prefs

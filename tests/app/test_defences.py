@@ -144,6 +144,6 @@ def test_a_bug_in_a_reader_on_reload_is_a_refusal(win, monkeypatch, boxes):
     before = win.current_drawing()
     monkeypatch.setattr(dc, "load_model_with_notes",
                         lambda *a: (_ for _ in ()).throw(MemoryError()))
-    assert not win.reload()
+    assert not win.controller.reload()
     assert boxes[-1][0] == "Cannot reload model" and "MemoryError" in boxes[-1][1]
     assert win.current_drawing() is before

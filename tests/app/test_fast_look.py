@@ -42,7 +42,7 @@ def _pixels(w) -> np.ndarray:
 def _play_ticks(w, n: int) -> None:
     """n ticks of Play, each painted, as the timer would give them."""
     w.player.toggle()
-    assert w.is_playing()
+    assert w.player.is_playing()
     for _ in range(n):
         w._tick()
         w.paper.viewport().repaint()
@@ -58,16 +58,16 @@ def bowl():
 def test_the_picture_at_rest_after_play_is_bit_for_bit_a_still_window(qtbot, bowl, halo):
     still = _window(qtbot, bowl, halo=halo)
     assert still.rotate_step(+1, count=3)
-    assert not still.moving()
+    assert not still.paper.layer.fast
     want = _pixels(still)
 
     played = _window(qtbot, bowl, halo=halo)
     _play_ticks(played, 3)
-    assert played.moving()                  # the last frame was the fast one
+    assert played.paper.layer.fast                  # the last frame was the fast one
     fast = _pixels(played)
     assert np.array_equal(played.current_drawing().segments, still.current_drawing().segments)
     assert not np.array_equal(fast, want)   # the trade is visible
-    qtbot.waitUntil(lambda: not played.moving(), timeout=3 * window_module.REST_MS + 2000)
+    qtbot.waitUntil(lambda: not played.paper.layer.fast, timeout=3 * window_module.REST_MS + 2000)
     assert np.array_equal(_pixels(played), want)
 
 
@@ -92,11 +92,11 @@ def test_the_fast_look_paints_no_antialiased_ink(qtbot, bowl):
 def test_a_single_click_or_step_draws_the_full_picture(qtbot, bowl):
     w = _window(qtbot, bowl)
     assert w.rotate_step(+1)
-    assert not w.moving()
+    assert not w.paper.layer.fast
     _play_ticks(w, 2)
-    assert w.moving()
+    assert w.paper.layer.fast
     assert w.rotate_step(-1)                # a click after Play: full at once
-    assert not w.moving()
+    assert not w.paper.layer.fast
 
 
 def test_with_the_option_off_play_draws_the_full_picture(qtbot, bowl):
@@ -104,7 +104,7 @@ def test_with_the_option_off_play_draws_the_full_picture(qtbot, bowl):
     assert still.rotate_step(+1, count=2)
     played = _window(qtbot, bowl, fast_look=False)
     _play_ticks(played, 2)
-    assert not played.moving()
+    assert not played.paper.layer.fast
     assert np.array_equal(_pixels(played), _pixels(still))
 
 
@@ -127,17 +127,17 @@ def test_a_held_rotate_key_moves_its_repeats_only(qtbot, bowl):
     _key(w.paper, QEvent.Type.ShortcutOverride, False)      # the press
     before = w.current_drawing()
     rotate.trigger()
-    assert w.current_drawing() is not before and not w.moving()
+    assert w.current_drawing() is not before and not w.paper.layer.fast
     for _ in range(3):                                     # held: the auto-repeats
         _key(w.paper, QEvent.Type.KeyRelease, True)
         _key(w.paper, QEvent.Type.ShortcutOverride, True)
         rotate.trigger()
-        assert w.moving()
+        assert w.paper.layer.fast
     _key(w.paper, QEvent.Type.KeyRelease, False)           # let go
     assert not w._key_repeat.repeating
-    qtbot.waitUntil(lambda: not w.moving(), timeout=3 * window_module.REST_MS + 2000)
+    qtbot.waitUntil(lambda: not w.paper.layer.fast, timeout=3 * window_module.REST_MS + 2000)
     rotate.trigger()                                        # a click on the button
-    assert not w.moving()
+    assert not w.paper.layer.fast
 
 
 def test_a_key_held_in_another_window_does_not_count(qtbot, bowl):
@@ -150,9 +150,9 @@ def test_a_key_held_in_another_window_does_not_count(qtbot, bowl):
 
 def test_dragging_the_room_paints_it_fast_then_full(qtbot, bowl):
     w = _window(qtbot, bowl)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     qtbot.waitUntil(lambda: w.room_view.isVisible())
-    w.orbit(12.0, 5.0)
+    w.room_panel.orbit(12.0, 5.0)
     assert w.room_view.layer.fast and w.paper.layer.fast
     qtbot.waitUntil(lambda: not w.room_view.layer.fast,
                     timeout=3 * window_module.REST_MS + 2000)

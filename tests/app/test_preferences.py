@@ -46,7 +46,7 @@ def test_geometry_hello_does_not_stop_a_start_and_every_bad_one_is_reset_once(qt
     c = w.controller
     assert c.options["dots"] and not c.options["squares"] and c.choices.halo
     assert (c.plane, c.step, c.choices.precision, c.style) == ("xy", 0.05, "float64", "auto")
-    assert not w.room_shown()
+    assert not w.room_panel.shown()
     w.close()
     prefs.settings().sync()
     with open(path, encoding="utf-8") as f:
@@ -64,7 +64,7 @@ def test_the_command_line_window_says_so_too(qtbot):
     w = cli.open_window(cli.parse_args([]))
     qtbot.addWidget(w)
     assert w.statusBar().currentMessage().endswith("defaults: plane, step")
-    assert (w.plane(), w.step()) == ("xy", 0.05)
+    assert (w.controller.plane, w.controller.step) == ("xy", 0.05)
 
 
 def test_an_absurd_recent_files_list_is_reset(qtbot, tmp_path):

@@ -33,7 +33,7 @@ def test_the_room_is_made_on_the_worker_for_a_big_scene(qtbot, monkeypatch):
         threading.current_thread()) or real(*a, **k))
     w = MainWindow(persist=False)
     qtbot.addWidget(w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     assert not w.room_view.isHidden() and w.room.drawing is w.controller.picture.room.drawing
     w.rotate_step(+1)
     assert len(threads) == 2
@@ -55,9 +55,9 @@ def test_the_rooms_cost_is_in_the_render_time(monkeypatch):
 def test_the_observer_stays_where_the_user_put_it_until_the_scene_changes(qtbot, tmp_path):
     w = MainWindow(persist=False)
     qtbot.addWidget(w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     first = w.room.observer
-    w.orbit(40, -10)
+    w.room_panel.orbit(40, -10)
     moved = w.room.observer
     assert moved != first
     w.rotate_step(+1)
@@ -139,14 +139,14 @@ def test_hovering_the_reduced_room_says_what_the_picture_says(qtbot, monkeypatch
     monkeypatch.setattr(rendering, "ROOM_EDGES", 60)
     w = MainWindow.from_model(grid(10))
     qtbot.addWidget(w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     rd = w.room.drawing
     model = dc.ROOM_PARTS.index("model")
     row = int(np.flatnonzero(rd.segment_part == model)[-1])
     item = w.room.room_item("segment", row)
     assert item == ("edge", 0, int(rd.segment_source[row]))
-    assert w._room_text("segment", row) == w.paper.layer.edge_text(0, item[2])
-    w.orbit(30, 5)                                   # a new picture of the same room
+    assert w.room_panel._room_text("segment", row) == w.paper.layer.edge_text(0, item[2])
+    w.room_panel.orbit(30, 5)                                   # a new picture of the same room
     assert w.room.drawing.segment_source.max() < len(w.controller.picture.models[0].edges)
     assert (w.room.drawing.segment_part == model).sum() <= 60
 

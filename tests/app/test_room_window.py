@@ -23,7 +23,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def room_window(window):
     window.controls.room_action.trigger()
     QApplication.processEvents()
-    assert window.room_shown()
+    assert window.room_panel.shown()
     return window
 
 
@@ -61,22 +61,22 @@ def send_mouse(widget, kind, pos, buttons=Qt.MouseButton.NoButton,
 
 # -- the toggle ---------------------------------------------------------------------------
 def test_the_toggle_shows_and_hides_the_room_and_is_remembered(qtbot, window):
-    assert not window.room_shown() and not window.room_view.isVisible()
+    assert not window.room_panel.shown() and not window.room_view.isVisible()
     window.controls.room_action.trigger()
-    assert window.room_shown() and window.room_view.isVisible()
+    assert window.room_panel.shown() and window.room_view.isVisible()
     assert window.controls.room_action.isChecked()
     assert prefs.get_bool("show_room") is True
     # the room view is a reasonable half of the window, beside the paper
     assert window.room_view.width() > 0.3 * window.centralWidget().width()
     again = MainWindow()
     qtbot.addWidget(again)
-    assert again.room_shown() and again.controls.room_action.isChecked()
+    assert again.room_panel.shown() and again.controls.room_action.isChecked()
     window.controls.room_action.trigger()
-    assert not window.room_shown() and not window.room_view.isVisible()
+    assert not window.room_panel.shown() and not window.room_view.isVisible()
     assert prefs.get_bool("show_room") is False
     third = MainWindow()
     qtbot.addWidget(third)
-    assert not third.room_shown()
+    assert not third.room_panel.shown()
 
 
 def test_the_room_view_shows_the_cores_room_of_the_picture(room_window):
@@ -226,7 +226,7 @@ def test_the_wheel_zooms_and_reset_observer_returns_to_the_default(qtbot, room_w
     o0 = w.room.observer
     w.room_view.zoomed.emit(1.0)
     assert w.room.observer.distance < o0.distance
-    w.orbit(25, -12)
+    w.room_panel.orbit(25, -12)
     assert w.room.observer != o0
     w.controls.reset_observer_action.trigger()
     assert w.room.observer == dc.Observer.default(w.room.room)
@@ -235,7 +235,7 @@ def test_the_wheel_zooms_and_reset_observer_returns_to_the_default(qtbot, room_w
 
 def test_rotating_keeps_the_observer_and_opening_resets_it(room_window):
     w = room_window
-    w.orbit(30, 0)
+    w.room_panel.orbit(30, 0)
     o = w.room.observer
     w.rotate_step(+1)
     assert w.room.observer == o
@@ -272,7 +272,7 @@ def test_moves_translate_a_turned_scene_of_several_models(room_window):
     c.rotate(+1, 7)
     before = [m.vertices.copy() for m in c.picture.models]
     step = dc.move_step([e.model for e in c.state.entries()])
-    assert w.move_models(2, -1)
+    assert w.room_panel.move_models(2, -1)
     for b, m in zip(before, c.picture.models, strict=True):
         # a translation of the turned scene, whatever its pose (to rounding)
         np.testing.assert_allclose(m.vertices - b, np.tile([0.0, 0.0, -step], (len(b), 1)),
@@ -285,7 +285,7 @@ def test_reset_position_restores_the_drawing_bit_for_bit(qtbot, room_window):
     snap = snapshot_of(w.controller.drawing)
     assert not w.controls.reset_position_action.isEnabled()
     for axis, sign in ((0, +1), (0, +1), (1, -1), (2, +1)):
-        assert w.move_models(axis, sign)
+        assert w.room_panel.move_models(axis, sign)
     assert not np.array_equal(w.controller.drawing.dots, snap["dots"])
     w.controls.reset_position_action.trigger()
     assert not w.controller.state.moved.any()
@@ -299,7 +299,7 @@ def test_the_status_bar_says_when_every_or_no_vertex_gets_a_mark(qtbot, window):
     assert dc.mark_count(c.drawing, c.picture.models).every
     # only while the room is shown, where the models are moved (else it is noise)
     assert statusbar.MARKED_EVERY not in text()
-    window.set_room_shown(True)
+    window.controller.set_option("room", True)
     assert statusbar.MARKED_EVERY in text()
     n = 0
     while dc.mark_count(c.drawing, c.picture.models).every:
@@ -310,7 +310,7 @@ def test_the_status_bar_says_when_every_or_no_vertex_gets_a_mark(qtbot, window):
     # a long edge across the view whose ends are both outside it: no vertex is marked
     w = MainWindow.from_model(dc.Model([(-3.0, 0.1, 1.5), (3.0, 0.1, 1.5)], [(0, 1)]))
     qtbot.addWidget(w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     d = w.controller.drawing
     assert len(d.segments) == 1 and dc.mark_count(d, w.controller.picture.models).none
     assert statusbar.MARKED_NONE in w.status.counts.text()
@@ -346,7 +346,7 @@ def test_a_highlight_from_the_room_goes_when_the_room_moves_away_from_the_mouse(
     assert w.room.hovered is not None
     # the mouse leaves the room (onto the paper) without a leave event reaching it
     QCursor.setPos(w.paper.viewport().mapToGlobal(QPoint(5, 5)))
-    w.zoom_observer(3)                   # the room is drawn again under the mouse
+    w.room_panel.zoom_observer(3)                   # the room is drawn again under the mouse
     assert w.room.hovered is None
 
 

@@ -155,7 +155,7 @@ def test_hovering_a_square_draws_its_ray_in_the_room(window):
     c.set_option("squares", True)
     c.set_option("dots", False)
     c.set_option("segments", False)
-    window.set_room_shown(True)
+    window.controller.set_option("room", True)
     sq = c.picture.squares
     i, j = 50, 50                         # the middle of the cube's front face
     window.paper.hover_at(QPointF((j + 0.5) * sq.scale / sq.n, (i + 0.5) * sq.scale / sq.n))

@@ -101,7 +101,7 @@ def test_an_origin_centred_model_is_placed_in_front(window, monkeypatch):
     view = window.controller.state.view
     assert dc.needs_framing(loaded, view)
     assert np.array_equal(window.controller.state.offset, dc.frame_offset(loaded, view))
-    shown = window.displayed_model()
+    shown = window.controller.shown
     assert np.allclose(shown.bounding_box_center()[:2], 0.0)          # on the line of sight
     assert shown.vertices[:, 2].min() > view.near
     assert shown.edges.tolist() == loaded.edges.tolist()
@@ -127,7 +127,7 @@ def test_rotation_turns_the_placed_model_about_its_centre(window, tmp_path):
     v, e = centred_cube(side=3.0)
     window.open_model(write_tagged(tmp_path / "c.durer", v, e))
     placed = window.controller.state.placed()
-    window.set_plane("xz")
+    window.controller.set_plane("xz")
     window.rotate_step(+1, count=3)
     expected = dc.render(placed.rotated("xz", 0.15))
     assert max_diff(window.current_drawing(), expected) <= 1e-12
@@ -177,17 +177,17 @@ def test_reload_reads_the_edited_file_and_keeps_the_rotation(window, boxes, in_f
     # a file broken in the editor: a message, and the last good model stays
     before = window.current_drawing()
     Path(in_front).write_text(text.replace("edgeTable:", "edgeTable:\n9 0 99"))
-    assert not window.reload()
+    assert not window.controller.reload()
     assert len(boxes) == 1 and in_front in boxes[0][1]
     assert window.current_drawing() is before
 
 
 def test_a_failed_reload_replaces_the_reloaded_message(window, boxes, in_front):
     window.open_model(in_front)
-    assert window.reload()
+    assert window.controller.reload()
     assert window.statusBar().currentMessage().startswith("Reloaded tetra.durer")
     Path(in_front).write_text("name: broken\nvertTable:\n0 0 zero 1\n", encoding="utf-8")
-    assert not window.reload()
+    assert not window.controller.reload()
     message = window.statusBar().currentMessage()
     assert message.startswith("Reload failed: tetra.durer")      # not a stale "Reloaded"
     assert "Reloaded" not in message
@@ -195,7 +195,7 @@ def test_a_failed_reload_replaces_the_reloaded_message(window, boxes, in_front):
 
 
 def test_reload_of_the_built_in_cube_says_why_not(window):
-    assert not window.reload()
+    assert not window.controller.reload()
     assert "built-in" in window.statusBar().currentMessage()
 
 
@@ -259,13 +259,13 @@ def test_drops_reach_the_window_through_qt(window, in_front):
 
 
 def test_save_model_as_writes_the_displayed_model(window, monkeypatch, tmp_path):
-    window.frame_model()
+    window.controller.frame()
     window.rotate_step(+1, count=4)
     monkeypatch.setattr("app.dialogs.QFileDialog.getSaveFileName",
                         lambda *a: (str(tmp_path / "posed"), "Dürer model (*.durer)"))
     window.controls.save_action.trigger()
     back = dc.load_model(str(tmp_path / "posed.durer"))
-    shown = window.displayed_model()
+    shown = window.controller.shown
     assert np.array_equal(back.edges, shown.edges)
     assert np.abs(back.vertices - shown.vertices).max() <= 1e-12
     # and opening what was saved shows the same picture, unmoved
@@ -274,7 +274,7 @@ def test_save_model_as_writes_the_displayed_model(window, monkeypatch, tmp_path)
 
 
 def test_save_errors_go_to_a_message_box(window, boxes, tmp_path):
-    assert not window.save_model_as(str(tmp_path / "no" / "x.durer"))
+    assert not window.controller.save(str(tmp_path / "no" / "x.durer"))
     assert len(boxes) == 1 and "x.durer" in boxes[0][1]
 
 
@@ -285,7 +285,7 @@ def test_every_shipped_model_opens_and_rotates(window, boxes, name):
     d = window.current_drawing()
     assert len(d.dots) > 0 and len(d.segments) > 0
     for plane in ("xy", "yz", "xz"):
-        window.set_plane(plane)
+        window.controller.set_plane(plane)
         assert window.rotate_step(+1)
     assert boxes == []
 
@@ -311,7 +311,7 @@ def test_from_model_shows_a_model_as_if_opened_from_a_file(qtbot, tmp_path):
     assert w.paper.item_tooltip_at(QPointF(*d.dots[0])) == \
         opened.paper.item_tooltip_at(QPointF(*d.dots[0]))
     assert w.rotate_step(+1)
-    expected = dc.render(opened.displayed_model().rotated("xy", 0.05))
+    expected = dc.render(opened.controller.shown.rotated("xy", 0.05))
     assert max_diff(w.current_drawing(), expected) <= 1e-12
     assert not w.controls.reload_action.isEnabled()
 

@@ -80,9 +80,9 @@ def type_step(qtbot, w, text):
 def test_a_refused_step_says_why_and_the_box_shows_the_step_in_use(qtbot, text):
     w = make(qtbot)
     type_step(qtbot, w, "0.2")
-    assert w.step() == 0.2
+    assert w.controller.step == 0.2
     type_step(qtbot, w, text)
-    assert w.step() == 0.2
+    assert w.controller.step == 0.2
     assert w.statusBar().currentMessage() == \
         "step must be a number between 0.000001 and 6.283185 rad"
     assert w.controls.step_box.lineEdit().text() == "0.2 rad"
@@ -91,9 +91,9 @@ def test_a_refused_step_says_why_and_the_box_shows_the_step_in_use(qtbot, text):
 def test_exponents_and_tiny_steps_are_used_as_typed(qtbot):
     w = make(qtbot)
     type_step(qtbot, w, "1e-3")
-    assert w.step() == 1e-3 and w.controls.step_box.lineEdit().text() == "0.001 rad"
+    assert w.controller.step == 1e-3 and w.controls.step_box.lineEdit().text() == "0.001 rad"
     type_step(qtbot, w, "0.000001")
-    assert w.step() == 1e-6
+    assert w.controller.step == 1e-6
     assert w.rotate_step(-1)
     assert w.controller.state.rotation.total("xy") == -1e-6      # -step turns back
 
@@ -102,8 +102,8 @@ def test_the_controller_refuses_a_step_out_of_range(qtbot):
     w = make(qtbot)
     for bad in (-0.3, 0.0, 1e-7, 7.0, math.inf):
         with pytest.raises(ValueError):
-            w.set_step(bad)
-    assert w.step() == 0.05
+            w.controller.set_step(bad)
+    assert w.controller.step == 0.05
 
 
 # -- keys with the step box focused ----------------------------------------------------
@@ -139,7 +139,7 @@ def test_the_step_box_takes_every_printable_key_from_the_shortcuts(qtbot):
 def test_digits_are_still_typed_and_return_gives_focus_to_the_paper(qtbot):
     w = make(qtbot)
     type_step(qtbot, w, "0.25")
-    assert w.step() == 0.25
+    assert w.controller.step == 0.25
     assert w.paper.hasFocus() or QApplication.platformName() == "offscreen"   # see X11
     # not Qt's select-all, which let the next key replace the number
     assert not w.controls.step_box.lineEdit().hasSelectedText()
@@ -301,12 +301,12 @@ def test_right_click_on_the_paper_offers_fit_true_scale_frame_and_export(qtbot):
 
 def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
     w = make(qtbot, persist=True)
-    w.set_plane("yz")
+    w.controller.set_plane("yz")
     type_step(qtbot, w, "0,125")
     w.controls.dots_action.trigger()
     w.close()
     again = make(qtbot, persist=True)
-    assert (again.plane(), again.step()) == ("yz", 0.125)
+    assert (again.controller.plane, again.controller.step) == ("yz", 0.125)
     assert again.controller.options == {"dots": False, "segments": True, "cull": False,
                                         "features": False, "halo": False, "squares": False, "fast_look": True,
                                         "style": "auto", "precision": "float64",
@@ -317,7 +317,7 @@ def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
     assert again.controls.step_box.lineEdit().text() == "0.125 rad"
     # a window that does not persist (--snapshot) ignores them
     fresh = make(qtbot, persist=False)
-    assert (fresh.plane(), fresh.step(), fresh.controller.options["dots"]) == \
+    assert (fresh.controller.plane, fresh.controller.step, fresh.controller.options["dots"]) == \
         ("xy", 0.05, True)
     assert max_diff(fresh.current_drawing(), dc.render(dc.cube())) == 0
 
@@ -327,10 +327,10 @@ def test_counts_hint_and_timing_stay_readable_at_the_default_width(qtbot):
     w = make(qtbot)
     w.resize(DEFAULT_SIZE)
     far = dc.Model([(0, 0, -5), (1, 0, -5), (0, 1, -5)], [(0, 1), (1, 2)], name="behind")
-    w.set_keep_file_coordinates(True)
+    w.controller.set_keep_file_coordinates(True)
     w.controller.show_model(far)
     for plane in ("xy", "yz", "xz"):                  # more than half a turn, 3 planes
-        w.set_plane(plane)
+        w.controller.set_plane(plane)
         w.rotate_step(+1, count=25)
     w.statusBar().clearMessage()
     QApplication.processEvents()          # the repaint that completes the timing...

@@ -48,7 +48,7 @@ def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxe
         assert w.controls.precision_actions["float32"].actionGroup().checkedAction() \
             is w.controls.precision_actions["float64"]
     assert len(boxes) == 2                              # the second try was not ignored
-    w.set_view(dc.View())                               # any other change...
+    w.controller.set_view(dc.View())                               # any other change...
     w.controller.show_model(dc.cube())                  # ...then a model float32 can draw
     w.controls.precision_actions["float32"].trigger()
     assert w.controller.choices.precision == "float32" and checked(w) == ["float32"]
@@ -73,15 +73,15 @@ def test_a_comma_in_the_step_is_a_decimal_point_not_a_thousands_separator(qtbot)
     le.selectAll()
     qtbot.keyClicks(le, "0,3")
     qtbot.keyClick(le, Qt.Key.Key_Return)
-    assert w.step() == pytest.approx(0.3)
+    assert w.controller.step == pytest.approx(0.3)
 
 
 # -- 3. big pictures --------------------------------------------------------------------
 @pytest.mark.parametrize("scale", [1000.0, 1e6, 1e9])
 def test_big_pictures_fit_and_the_paper_reaches_past_them(qtbot, scale):
     w = make(qtbot)
-    assert w.set_view(dc.View(scale=scale))
-    w.fit()
+    assert w.controller.set_view(dc.View(scale=scale))
+    w.paper.fit_picture()
     r = w.paper.picture_rect()
     assert -r.left() == pytest.approx(0.14 * scale)                # margin follows scale
     assert w.paper.sceneRect().contains(r)
@@ -111,7 +111,7 @@ def _plum(c):
 
 def test_export_of_a_1000_mm_picture_is_the_book_figure_enlarged(qtbot, tmp_path):
     w = make(qtbot)
-    w.set_view(dc.View(scale=1000))
+    w.controller.set_view(dc.View(scale=1000))
     out = tmp_path / "big.png"
     export_picture(w.paper, str(out))
     img = QImage(str(out))
@@ -159,8 +159,8 @@ def test_status_tells_render_and_draw_time(qtbot):
 @pytest.mark.parametrize("precision", ["float32", "exact", "float64"])
 def test_the_timing_field_names_the_precision_in_use(qtbot, precision):
     w = make(qtbot)
-    w.set_precision("exact" if precision == "float64" else "float64")
-    assert w.set_precision(precision)
+    w.controls.set_option("precision", "exact" if precision == "float64" else "float64")
+    assert w.controls.set_option("precision", precision)
     text = w.status.timing.text()
     assert text.startswith(f"{precision}: render ") and " · draw " in text
     w.paper.painted.emit(0.01)                     # the repaint's update keeps the name
@@ -172,7 +172,7 @@ def test_play_stops_with_a_message_when_a_frame_is_too_slow(qtbot, monkeypatch):
     monkeypatch.setattr("app.play.PLAY_MAX_FRAME_S", 0.0)
     w = make(qtbot)
     w.controls.play_action.trigger()
-    qtbot.waitUntil(lambda: not w.is_playing(), timeout=3000)
+    qtbot.waitUntil(lambda: not w.player.is_playing(), timeout=3000)
     assert "Play stopped" in w.statusBar().currentMessage()
 
 
@@ -219,7 +219,7 @@ def test_play_stops_when_painting_a_frame_is_too_slow(qtbot):
     w.controls.play_action.trigger()
     w.rotate_step(+1)
     w.paper.painted.emit(0.8)                      # a 28 000-edge model's repaint
-    assert not w.is_playing()
+    assert not w.player.is_playing()
     assert "0.8 s" in w.statusBar().currentMessage()
 
 
@@ -229,7 +229,7 @@ def test_rotation_field_names_the_right_menu_and_shows_the_whole_text(qtbot):
     assert "Rotate ▸ Reset rotation" in w.status.rotation.toolTip()
     assert "View ▸ Reset" not in w.status.rotation.toolTip()
     w.rotate_step(+1)
-    w.set_plane("yz")
+    w.controller.set_plane("yz")
     w.rotate_step(+1)
     w.resize(480, 320)
     qtbot.waitUntil(lambda: w.width() <= 600)
@@ -284,7 +284,7 @@ def test_tooltip_of_a_placed_model_gives_the_file_coordinates(qtbot):
     i = int(d.dot_vertices[0])
     tip = w.paper.item_tooltip_at(QPointF(*d.dots[0]))
     file = ", ".join(f"{c:g}" for c in v[i])
-    shown = w.displayed_model().vertices[i]
+    shown = w.controller.shown.vertices[i]
     assert f"(file: {file})" in tip
     assert f"{shown[2]:g}" in tip                     # the moved z comes first
     # the cube, not moved, has no "file:" part
@@ -300,7 +300,7 @@ def test_an_empty_picture_says_so_with_a_hint(qtbot):
     assert w.controller.show_model(dc.Model(v, e))
     assert "nothing in view" in w.status.counts.text()
     assert "Frame model (Ctrl+F)" in w.status.counts.text()
-    w.frame_model()
+    w.controller.frame()
     assert "nothing in view" not in w.status.counts.text()
 
 
@@ -323,7 +323,7 @@ def test_a_model_too_big_to_place_opens_in_file_coordinates(qtbot, tmp_path, box
     assert not np.any(w.controller.state.offset)
     assert "file coordinates" in w.statusBar().currentMessage()
     assert "cannot be placed" in w.status.placement.text()
-    assert not w.frame_model() and not boxes          # on demand: a message, no box
+    assert not w.controller.frame() and not boxes          # on demand: a message, no box
     assert "Cannot frame" in w.statusBar().currentMessage()
 
 
@@ -370,10 +370,10 @@ def test_many_steps_are_exactly_the_clicks_and_one_turn_by_the_total():
 def test_save_offers_and_writes_only_the_tagged_format(qtbot, tmp_path, boxes):
     assert "All files" not in SAVE_FILTER and "*.durer" in SAVE_FILTER
     w = make(qtbot)
-    assert not w.save_model_as(str(tmp_path / "cube.obj"))
+    assert not w.controller.save(str(tmp_path / "cube.obj"))
     assert not (tmp_path / "cube.obj").exists()
     assert "tagged format" in boxes[0][1] and "save_model" not in boxes[0][1]
-    assert w.save_model_as(str(tmp_path / "cube"))
+    assert w.controller.save(str(tmp_path / "cube"))
     assert (tmp_path / "cube.durer").exists()
 
 

@@ -32,7 +32,7 @@ def test_rotate_button_draws_the_core_rotation_by_one_step(qtbot, window):
 def test_minus_step_in_another_plane_with_another_step(qtbot, window):
     window.controls.plane_box.setCurrentText("yz")
     window.controls.step_box.setValue(0.1)
-    assert window.plane() == "yz" and window.step() == pytest.approx(0.1)
+    assert window.controller.plane == "yz" and window.controller.step == pytest.approx(0.1)
     click(qtbot, window, window.controls.rotate_minus_action)
     click(qtbot, window, window.controls.rotate_minus_action)
     expected = dc.render(dc.cube().rotated("yz", -0.2))
@@ -42,7 +42,7 @@ def test_minus_step_in_another_plane_with_another_step(qtbot, window):
 
 def test_clicks_in_two_planes_premultiply_about_the_loaded_centre(qtbot, window):
     click(qtbot, window, window.controls.rotate_plus_action)                # xy
-    window.set_plane("xz")
+    window.controller.set_plane("xz")
     click(qtbot, window, window.controls.rotate_plus_action)
     r = dc.plane_rotation("xz", 0.05) @ dc.plane_rotation("xy", 0.05)
     expected = dc.render(dc.cube().transformed(r, dc.cube().bounding_box_center()))
@@ -66,7 +66,7 @@ def test_plus_step_in_xy_turns_the_picture_clockwise_as_the_tooltip_says(window)
     tip = window.controls.rotate_plus_action.toolTip()
     assert "clockwise" in tip and "counter" not in tip
     assert "counter-clockwise" in window.controls.rotate_minus_action.toolTip()
-    window.set_plane("yz")
+    window.controller.set_plane("yz")
     assert "xy" not in window.controls.rotate_plus_action.toolTip()
     assert "away" in window.controls.rotate_plus_action.toolTip()
 
@@ -74,7 +74,7 @@ def test_plus_step_in_xy_turns_the_picture_clockwise_as_the_tooltip_says(window)
 def test_plus_step_in_yz_raises_the_front_face(window):
     # the tooltip says the front rises: the front face's dots (vertices 0-3) go up
     front = window.current_drawing().dots[:4, 1].copy()
-    window.set_plane("yz")
+    window.controller.set_plane("yz")
     window.rotate_step(+1)
     assert (window.current_drawing().dots[:4, 1] > front).all()
 
@@ -115,10 +115,10 @@ def test_100000_clicks_equal_one_rotation_by_the_total_angle(window):
 def test_play_ticks_through_the_button_path_and_pause_stops_it(qtbot, window):
     first = window.current_drawing()
     window.controls.play_action.trigger()
-    assert window.is_playing() and window.controls.play_action.text() == "Pause"
+    assert window.player.is_playing() and window.controls.play_action.text() == "Pause"
     qtbot.waitUntil(lambda: window.controller.state.rotation.total("xy") >= 0.15 - 1e-12, timeout=3000)
     window.controls.play_action.trigger()
-    assert not window.is_playing() and window.controls.play_action.text() == "Play"
+    assert not window.player.is_playing() and window.controls.play_action.text() == "Play"
     steps = round(window.controller.state.rotation.total("xy") / 0.05)
     assert steps >= 3
     assert max_diff(window.current_drawing(), first) > 0.5
@@ -158,8 +158,8 @@ def test_a_refused_render_changes_nothing(qtbot, monkeypatch):
 
 def test_step_must_be_a_positive_angle(window):
     with pytest.raises(ValueError):
-        window.set_step(0.0)
+        window.controller.set_step(0.0)
     with pytest.raises(ValueError):
-        window.set_step(math.nan)
-    window.set_step(0.25)
+        window.controller.set_step(math.nan)
+    window.controller.set_step(0.25)
     assert window.controls.step_box.value() == pytest.approx(0.25)

@@ -58,7 +58,7 @@ def test_the_first_window_is_fitted_and_stays_so_when_resized(qtbot):
         w.resize(*size)
         qtbot.waitUntil(lambda size=size: w.width() == size[0])
         assert _fitted(w.paper), size
-    w.zoom_by(1.25)                                          # the user's zoom holds
+    w.paper.zoom_by(1.25)                                          # the user's zoom holds
     k = w.paper.px_per_mm()
     w.resize(800, 600)
     qtbot.waitUntil(lambda: w.width() == 800)
@@ -215,12 +215,12 @@ def test_0_3_rad_typed_in_full_is_the_step(qtbot):
     assert box.lineEdit().text() == "0.3 rad rad"        # the box keeps its own unit
     with qtbot.waitSignal(box.returned, timeout=1000):
         qtbot.keyClick(box.lineEdit(), Qt.Key.Key_Return)
-    assert w.step() == 0.3 and box.lineEdit().text() == "0.3 rad"
+    assert w.controller.step == 0.3 and box.lineEdit().text() == "0.3 rad"
     assert w.statusBar().currentMessage() == ""          # nothing refused
     for typed, step in (("0,25rad", 0.25), ("1e-3 rad", 1e-3), ("0.5", 0.5)):
         _type(qtbot, box, typed)
         qtbot.keyClick(box.lineEdit(), Qt.Key.Key_Return)
-        assert w.step() == step, typed
+        assert w.controller.step == step, typed
 
 
 def test_escape_puts_the_step_in_use_back_and_gives_the_keyboard_back(qtbot):
@@ -229,7 +229,7 @@ def test_escape_puts_the_step_in_use_back_and_gives_the_keyboard_back(qtbot):
     _type(qtbot, box, "0.7")
     with qtbot.waitSignal(box.returned, timeout=1000):
         qtbot.keyClick(box.lineEdit(), Qt.Key.Key_Escape)
-    assert box.lineEdit().text() == "0.05 rad" and w.step() == 0.05
+    assert box.lineEdit().text() == "0.05 rad" and w.controller.step == 0.05
     assert w.statusBar().currentMessage() == ""          # reverted, not refused
     assert w.paper.hasFocus() or QApplication.platformName() == "offscreen"   # see X11
 
@@ -252,17 +252,17 @@ def _active(qtbot, w):
 def test_hiding_the_room_while_it_has_the_keyboard_gives_it_to_the_paper(qtbot):
     w = make(qtbot)
     _active(qtbot, w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     w.room_view.setFocus()
     qtbot.waitUntil(w.room_view.hasFocus)
-    w.set_room_shown(False)
+    w.controller.set_option("room", False)
     assert QApplication.focusWidget() is w.paper
     assert not w.controls.step_box.lineEdit().hasSelectedText()
     # with the keyboard elsewhere, hiding the room leaves it there
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     w.controls.plane_box.setFocus()
     qtbot.waitUntil(w.controls.plane_box.hasFocus)
-    w.set_room_shown(False)
+    w.controller.set_option("room", False)
     assert QApplication.focusWidget() is w.controls.plane_box
 
 
@@ -272,11 +272,11 @@ def test_play_and_pause_keep_one_width_so_the_toolbar_does_not_shift(qtbot):
     button = tb.widgetForAction(w.controls.play_action)
     after = tb.widgetForAction(w.controls.reset_rotation_action)
     before = (button.width(), after.x())
-    w.toggle_play()
+    w.player.toggle()
     QApplication.processEvents()
     assert w.controls.play_action.text() == "Pause"
     assert (button.width(), after.x()) == before
-    w.stop_play()
+    w.player.stop()
     QApplication.processEvents()
     assert (button.width(), after.x()) == before
 

@@ -29,7 +29,7 @@ def test_title_and_status_bar_describe_the_cube(window):
 
 
 def test_tooltips_name_every_dot_and_segment(window):
-    d, model = window.current_drawing(), window.displayed_model()
+    d, model = window.current_drawing(), window.controller.shown
     for i, (x, y) in zip(d.dot_vertices, d.dots, strict=True):
         tip = window.paper.item_tooltip_at(QPointF(x, y))
         assert tip is not None and tip.startswith(f"vertex {i} ")

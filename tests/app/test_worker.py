@@ -23,7 +23,7 @@ def win(qtbot):
     w.show()
     qtbot.waitExposed(w)
     yield w
-    w.stop_play()
+    w.player.stop()
 
 
 def slow_job(seconds: float, log: list):
@@ -86,7 +86,7 @@ def test_a_cancelled_exact_render_changes_nothing(win, monkeypatch):
     before = win.current_drawing()
     monkeypatch.setattr(worker, "SHOW_AFTER_MS", 0)
     QTimer.singleShot(300, lambda: win.runner.dialog.findChild(QPushButton).click())
-    assert not win.set_precision("exact")
+    assert not win.controls.set_option("precision", "exact")
     assert win.current_drawing() is before
     assert win.controller.choices.precision == "float64"
     assert "cancelled: nothing changed" in win.statusBar().currentMessage()
@@ -132,8 +132,8 @@ def _busy_model():
 def test_a_quick_change_made_during_a_slow_render_is_not_undone_by_it(win):
     assert win.controller.show_model(_busy_model())
     # while the exact render runs, the user picks float32 (a quick render, no worker)
-    QTimer.singleShot(150, lambda: win.set_precision("float32"))
-    assert not win.set_precision("exact")
+    QTimer.singleShot(150, lambda: win.controls.set_option("precision", "float32"))
+    assert not win.controls.set_option("precision", "exact")
     assert win.controller.choices.precision == "float32"
     assert win.controls.precision_actions["float32"].isChecked()
     assert "A later change came first" in win.statusBar().currentMessage()
@@ -143,7 +143,7 @@ def test_closing_the_window_stops_its_job(win):
     assert win.controller.show_model(_busy_model())
     t = time.perf_counter()
     QTimer.singleShot(150, win.close)
-    assert not win.set_precision("exact")
+    assert not win.controls.set_option("precision", "exact")
     # the whole exact render takes about 6 s; a cancelled one ends within a batch of
     # edges and a paint (0.3 s alone, up to 1.1 s late in a loaded suite: 3 s is
     # far from both)

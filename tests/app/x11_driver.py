@@ -136,14 +136,14 @@ def drive_small_screen(app: QApplication, window: MainWindow, report: dict) -> N
     report["typed_text"] = edit.text()
     report["typed_rotation"] = window.controller.state.rotation.total("xy")
     report["typed_options"] = [window.controller.options[k] for k in ("dots", "segments")]
-    report["typed_playing"] = window.is_playing()
+    report["typed_playing"] = window.player.is_playing()
     report["still_in_step_box"] = edit.hasFocus()
     del state
 
     # Return commits it and gives the keyboard back to the paper...
     xdotool("key", "Return")
     report["paper_focused"] = wait_for(app, window.paper.hasFocus)
-    report["step"] = window.step()
+    report["step"] = window.controller.step
     report["step_text"] = edit.text()
     # ... where the single letters work again
     xdotool("key", "r")
@@ -155,7 +155,7 @@ def drive_small_screen(app: QApplication, window: MainWindow, report: dict) -> N
     xdotool("key", "space")
     report["space_plays"] = wait_for(app, window.is_playing)
     xdotool("key", "space")
-    report["space_pauses"] = wait_for(app, lambda: not window.is_playing())
+    report["space_pauses"] = wait_for(app, lambda: not window.player.is_playing())
     report["step_text_after_space"] = edit.text()
 
     # Escape drops what was typed and gives the keyboard back too (the pointer moves
@@ -166,7 +166,7 @@ def drive_small_screen(app: QApplication, window: MainWindow, report: dict) -> N
     xdotool("type", "0.9")
     xdotool("key", "Escape")
     report["escape_paper_focused"] = wait_for(app, window.paper.hasFocus)
-    report["escape_step"] = window.step()
+    report["escape_step"] = window.controller.step
     report["escape_text"] = edit.text()
 
     # Tab walks the window's controls: the step box and the plane box are on the way
