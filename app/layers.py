@@ -68,8 +68,8 @@ from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphic
 import durer_core as dc
 
 from . import style
-from .components.controller import STYLES
 from .components.hitindex import HitIndex
+from .components.options import STYLES
 from .components.tooltips import (
     edge_tooltip,
     hidden_piece_tooltip,

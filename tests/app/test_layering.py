@@ -75,9 +75,9 @@ def test_public_names_that_share_a_submodules_name_are_allowed(tmp_path):
     assert not {n for n in imports(f) if n.startswith("durer_core.")}
 
 
-def every_import(path: Path) -> set[str]:
+def every_import(path: Path, package: str = "app.components") -> set[str]:
     """Every module `path` names in an import, at the top or inside a function, as an
-    absolute name (relative ones resolved against app.components)."""
+    absolute name (relative ones resolved against `package`, the file's own)."""
     names = set()
     for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
         if isinstance(node, ast.Import):
@@ -86,7 +86,8 @@ def every_import(path: Path) -> set[str]:
             if node.level == 0:
                 base = node.module or ""
             else:
-                base = ".".join(["app", "components"][:3 - node.level])
+                parts = package.split(".")
+                base = ".".join(parts[:len(parts) + 1 - node.level])
                 base = ".".join(filter(None, [base, node.module]))
             names.add(base)
             names.update(f"{base}.{a.name}" for a in node.names)
@@ -139,3 +140,10 @@ def test_cli_imports_no_qt_at_the_top():
         elif isinstance(node, ast.ImportFrom):
             top.add("." * node.level + (node.module or ""))
     assert not {n for n in top if n.split(".")[0] == "PySide6" or n.lstrip(".") in WIDGETS}
+
+
+@pytest.mark.parametrize("name", ["layers", "graphpaper", "paper", "squareslayer", "roomview"])
+def test_the_canvases_do_not_import_the_controller(name):
+    # they draw what they are given; STYLES comes from the table of options
+    names = every_import(APP / f"{name}.py", package="app")
+    assert not {n for n in names if n.startswith("app.components.controller")}
