@@ -7,7 +7,9 @@ import os
 import durer_core as dc
 
 #: The shelf beside the app: <repository>/models.
-FOLDER = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "models")
+# models/ at the top of the tree: app/components/shelf.py is three levels down
+FOLDER = os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__)))),
+                      "models")
 
 
 def shelf(folder: str = FOLDER) -> list[tuple[str, str]]:
