@@ -10,7 +10,7 @@ VENV ?= .venv$(if $(filter-out python3,$(notdir $(PYTHON))),-$(notdir $(PYTHON))
 QT_PIN := $(if $(QT),'PySide6-Essentials==$(QT)')
 PY := $(VENV)/bin/python
 
-.PHONY: run lint test bench clean
+.PHONY: run lint test test-fast bench clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -27,13 +27,19 @@ $(VENV)/.stamp-test: pyproject.toml | $(PY)
 run: $(VENV)/.stamp-run
 	$(PY) main.py $(ARGS)
 
-# ruff (pinned in the test extra, configured in pyproject.toml) over the whole tree
+# ruff over the whole tree and mypy over durer_core/ and app/ (both pinned in the test
+# extra, configured in pyproject.toml)
 lint: $(VENV)/.stamp-test
 	$(VENV)/bin/ruff check .
+	$(VENV)/bin/mypy
 
 # lint first: CI runs `make test`, so it checks the style too
 test: lint
 	QT_QPA_PLATFORM=offscreen $(PY) -m pytest $(PYTEST_ARGS)
+
+# the quick loop while working: no lint, and the tests marked slow left out
+test-fast: $(VENV)/.stamp-test
+	QT_QPA_PLATFORM=offscreen $(PY) -m pytest -m "not slow" $(PYTEST_ARGS)
 
 $(VENV)/.stamp-bench: pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[test,bench]' $(QT_PIN)
@@ -43,4 +49,4 @@ bench: $(VENV)/.stamp-bench
 	$(PY) bench/run.py $(ARGS)
 
 clean:
-	rm -rf .venv .venv-* .pytest_cache .hypothesis
+	rm -rf .venv .venv-* .pytest_cache .hypothesis .mypy_cache

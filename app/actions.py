@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Protocol
 
 from PySide6.QtCore import QSize, Qt
 from PySide6.QtGui import QAction, QActionGroup, QKeySequence
-from PySide6.QtWidgets import QComboBox, QLabel, QMainWindow, QMenu, QStyle, QToolBar
+from PySide6.QtWidgets import QAbstractButton, QComboBox, QLabel, QMainWindow, QMenu, QStyle, QToolBar
 
 import durer_core as dc
 
@@ -327,7 +327,7 @@ class Controls:
         for p in dc.PLANES:
             a = QAction(f"Plane {p}", self._window, checkable=True)
             a.setToolTip(PLANE_TIPS[p])
-            a.toggled.connect(lambda on, p=p: on and self._controller.set_plane(p))
+            a.toggled.connect(lambda on, p=p: self._plane_ticked(on, p))
             group.addAction(a)
             m.addAction(a)
             self.plane_menu_actions[p] = a
@@ -341,6 +341,10 @@ class Controls:
         for a in (self.fit_action, self.true_scale_action, self.frame_action,
                   self.export_action):
             self.paper_menu.addAction(a)
+
+    def _plane_ticked(self, on: bool, plane: str) -> None:
+        if on:
+            self._controller.set_plane(plane)
 
     def _make_toolbar(self) -> None:
         from .style import keep_width
@@ -373,7 +377,9 @@ class Controls:
         tb.addWidget(self.plane_box)
         tb.addSeparator()
         tb.addAction(self.play_action)
-        keep_width(tb.widgetForAction(self.play_action), ("Play", "Pause"))   # no shift
+        play = tb.widgetForAction(self.play_action)
+        assert isinstance(play, QAbstractButton)         # a QToolButton
+        keep_width(play, ("Play", "Pause"))   # no shift
         tb.addAction(self.reset_rotation_action)
         tb.addSeparator()
         tb.addAction(self.fit_action)

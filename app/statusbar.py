@@ -24,6 +24,7 @@ from PySide6.QtWidgets import QLabel, QStatusBar, QStyle, QStyleOption, QWidget
 import durer_core as dc
 
 from .components.messages import format_offset
+from .components.viewstate import Pose
 from .wrapping import elide_line
 
 
@@ -313,7 +314,7 @@ class StatusFields:
             text = f"{model_counts} — {NOTHING_IN_VIEW}"
         self.counts.setText(text)
 
-    def update_rotation(self, rotation: dc.Rotation) -> None:
+    def update_rotation(self, rotation: Pose) -> None:
         self.rotation.setText(f"rotation: {rotation.describe()}")
 
     def update_placement(self, placed_by: str, offset, fill: float | None = None,

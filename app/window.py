@@ -149,8 +149,9 @@ class MainWindow(QMainWindow):
         self.splitter.setStretchFactor(0, 1)     # resizing keeps the halves
         self.splitter.setStretchFactor(1, 1)
         self.setCentralWidget(self.splitter)
-        self.setStatusBar(StatusBar(self))         # elides a long message
-        self.status = StatusFields(self.statusBar())
+        bar = StatusBar(self)                      # elides a long message
+        self.setStatusBar(bar)
+        self.status = StatusFields(bar)
         self.paper.cursor_moved.connect(self.status.update_cursor)
         self.paper.painted.connect(self._painted)
         self.paper.viewport().installEventFilter(self)     # to blank the cursor on leave
@@ -342,9 +343,10 @@ class MainWindow(QMainWindow):
         (the model, its rotation and placement, the recent list)."""
         if not self.controller.open(path):
             return False
-        if self._persist:
-            prefs.add_recent_file(self.controller.state.path)
-            prefs.set_last_folder(self.controller.state.path)
+        opened = self.controller.state.path     # set: a file was read
+        if self._persist and opened is not None:
+            prefs.add_recent_file(opened)
+            prefs.set_last_folder(opened)
         self.rebuild_recent_menu()
         self.paper.fit_picture()
         return True
@@ -593,7 +595,9 @@ class _KeyRepeat(QObject):
         super().__init__(window)
         self._window = window
         self.repeating = False
-        QApplication.instance().installEventFilter(self)
+        app = QApplication.instance()
+        assert app is not None, "a window needs its QApplication"
+        app.installEventFilter(self)
 
     def eventFilter(self, watched, event) -> bool:
         kind = event.type()

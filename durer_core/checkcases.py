@@ -38,7 +38,7 @@ def _pairs(points: np.ndarray) -> np.ndarray:
     return np.arange(len(points), dtype=np.int64).reshape(-1, 2)
 
 
-def _in_view(rng, n, z, reach=0.45):
+def _in_view(rng, n, z, reach: float = 0.45):
     """(n, 3) points at depths z : (n,) whose x/z and y/z lie within +-reach."""
     return np.stack([rng.uniform(-reach, reach, n) * z, rng.uniform(-reach, reach, n) * z, z],
                     axis=1)
@@ -150,7 +150,7 @@ def _nearly_side_plane() -> Case:
                 _pairs(p), view)
 
 
-def _spread(rng, n, m, reach=0.75):
+def _spread(rng, n, m, reach: float = 0.75):
     """(n, 3) points at depths 2..4 with x/z, y/z within +-reach (the book's window
     shows +-0.5: about a third of the random edges cross a side plane), and m edges."""
     return _in_view(rng, n, rng.uniform(2.0, 4.0, n), reach), _random_edges(rng, n, m)

@@ -24,6 +24,7 @@ import os
 import time
 import traceback
 import warnings
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
@@ -35,6 +36,7 @@ from .drawing import Drawing
 from .exact import ExactFrame
 from .model import Model
 from .render import render as dc_render
+from .view import View
 
 #: a renderer's call is repeated (for its time) until it has run this long, or 5 times
 _TIMED_S = 0.02
@@ -198,8 +200,8 @@ class CheckReport:
                 "cases": [c.as_dict(self.tolerance) for c in self.cases]}
 
 
-def check_renderer(render, tolerance: float = 1e-9, *, name: str | None = None,
-                   only=None) -> CheckReport:
+def check_renderer(render: Callable[[np.ndarray, np.ndarray, View], object], tolerance: float = 1e-9, *,
+                   name: str | None = None, only: Iterable[str] | None = None) -> CheckReport:
     """Put render(vertices, edges, view) through every named case (or those named in
     `only`) and grade it against the exact renderer within `tolerance` mm."""
     if not callable(render):

@@ -125,7 +125,7 @@ class Frame:
     """The view's numbers in one floating type, after the scene has been rescaled by
     a power of two (which changes no projection) so that no distance can overflow."""
 
-    def __init__(self, view, dtype, exponent: int):
+    def __init__(self, view, dtype, exponent: int) -> None:
         t = np.dtype(dtype).type
         self.dtype = np.dtype(dtype)
         self.exponent = exponent

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
@@ -55,6 +56,10 @@ class Drawing:
     depths: Any = field(default=None, repr=False)
     params: Any = field(default=None, repr=False)
     segment_cut: np.ndarray | None = None
+    if TYPE_CHECKING:       # caches each instance sets once (object.__setattr__): no fields
+        _depth_arrays: ClassVar[tuple[np.ndarray, np.ndarray, np.ndarray]]
+        _params: ClassVar[np.ndarray]
+        _bounds: ClassVar[tuple[np.ndarray, np.ndarray] | None]
 
     def __post_init__(self):
         object.__setattr__(self, "dots", _frozen(self.dots, np.float64, (2,)))
@@ -172,7 +177,7 @@ class Drawing:
         return int(self.segment_clipped.any(axis=1).sum())
 
 
-def composite(drawings) -> Drawing:
+def composite(drawings: Iterable[Drawing]) -> Drawing:
     """One Drawing of several made apart (Exercise 3.1(a)): the items of drawings[0],
     then those of drawings[1], ..., in order, with dot_sources (K,) and
     segment_sources (M,) saying which input each came from; dot_vertices and

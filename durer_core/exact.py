@@ -15,7 +15,7 @@ BATCH = 256
 
 
 class ExactFrame:
-    def __init__(self, view):
+    def __init__(self, view) -> None:
         self.xmin, self.xmax = Fraction(view.xmin), Fraction(view.xmax)
         self.ymin, self.ymax = Fraction(view.ymin), Fraction(view.ymax)
         self.near = Fraction(view.near)

@@ -22,7 +22,7 @@ from .validate import validate_feature_angle
 class _Runs:
     """The flat layout of model.faces."""
 
-    def __init__(self, model: Model):
+    def __init__(self, model: Model) -> None:
         faces = model.faces
         self.n = len(model.vertices)
         self.counts = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._typing import Progress
 from .drawing import Drawing
 from .progress import report
 
@@ -41,7 +42,7 @@ class Halo:
             their lengths)
     """
 
-    def __init__(self, drawing: Drawing, progress=None):
+    def __init__(self, drawing: Drawing, progress: Progress = None) -> None:
         """progress: None, or progress(done, total) -> bool | None, called as the
         plan is made (done counts its STEPS); returning False stops it with
         durer_core.Cancelled."""

@@ -12,6 +12,7 @@ other hand, and it would mirror the room.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: up is refused as parallel to the line of sight when the sine of the angle between
 #: them is below this: the observer's left would be mostly rounding.
@@ -37,7 +38,8 @@ def _unit(v: np.ndarray) -> np.ndarray:
     return v / np.sqrt(v @ v)
 
 
-def look_at(eye, target, up=(0, 1, 0)) -> tuple[np.ndarray, np.ndarray]:
+def look_at(eye: ArrayLike, target: ArrayLike,
+            up: ArrayLike = (0, 1, 0)) -> tuple[np.ndarray, np.ndarray]:
     """(R, t): R (3, 3) float64, a rotation (orthonormal, det +1), and t (3,) float64,
     such that P -> R @ P + t puts `eye` at the origin, `target` on the +z axis and
     `up` in the y >= 0 half of the plane x = 0 (toward +y on the picture).  Apply it

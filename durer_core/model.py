@@ -8,7 +8,10 @@ clockwise faces.  Test a face against the eye with our winding, not the book's.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: Coordinates larger than this in magnitude are refused.  Below it every scene
 #: renders without overflow (render() rescales by a power of two where needed).
@@ -38,8 +41,15 @@ class Model:
     """
 
     __slots__ = ("vertices", "edges", "faces", "name", "_max_abs", "_center")
+    vertices: np.ndarray
+    edges: np.ndarray
+    faces: tuple[np.ndarray, ...]
+    name: str
+    _max_abs: float
+    _center: tuple[np.ndarray, np.ndarray, np.ndarray]
 
-    def __init__(self, vertices, edges, faces=None, name: str = ""):
+    def __init__(self, vertices: ArrayLike, edges: ArrayLike, faces: Iterable[ArrayLike] | None = None,
+                 name: str = "") -> None:
         v = _as_coordinates(vertices)
         if v.shape in ((0,), (0, 0)):
             v = v.reshape(0, 3)
@@ -118,7 +128,7 @@ class Model:
             object.__setattr__(self, "_center", box)
             return box
 
-    def transformed(self, matrix, center=None) -> "Model":
+    def transformed(self, matrix: ArrayLike, center: ArrayLike | None = None) -> "Model":
         """A new Model with every vertex mapped to C + M (P - C).
 
         matrix : (3, 3) array-like;  center : (3,) or None for the bounding-box centre.
@@ -134,20 +144,20 @@ class Model:
         v = (self.vertices - c) @ m.T + c
         return self._moved(v)
 
-    def rotated(self, plane: str, angle: float, center=None) -> "Model":
+    def rotated(self, plane: str, angle: float, center: ArrayLike | None = None) -> "Model":
         """A new Model rotated by `angle` radians in `plane` ("xy", "yz" or "xz"),
         from the first axis toward the second, about `center` (default: the
         bounding-box centre)."""
         return self.transformed(plane_rotation(plane, angle), center)
 
-    def translated(self, offset) -> "Model":
+    def translated(self, offset: ArrayLike) -> "Model":
         """A new Model moved by offset : (3,)."""
         o = np.asarray(offset, dtype=np.float64)
         if o.shape != (3,) or not np.isfinite(o).all():
             raise ValueError(f"offset must be 3 finite numbers, got {o!r}")
         return self._moved(self.vertices + o)
 
-    def with_edges(self, edges) -> "Model":
+    def with_edges(self, edges: ArrayLike) -> "Model":
         """This model with `edges` : (m, 2) instead of its own; the vertices and the
         faces, validated already, are shared (feature edges of 1e6 faces must not
         pay for checking the faces again)."""
@@ -183,7 +193,7 @@ class Model:
         return m
 
 
-def concatenate(models, name: str | None = None) -> Model:
+def concatenate(models: Iterable[Model], name: str | None = None) -> Model:
     """One Model of several: their vertices in order, each one's edges and faces
     renumbered past the vertices before it.  name: default the models' names joined
     with " + " ("lute + candlestick")."""
@@ -206,7 +216,7 @@ def concatenate(models, name: str | None = None) -> Model:
     return Model(v, e, faces, name=name)
 
 
-def scene_center(models) -> np.ndarray:
+def scene_center(models: Iterable[Model]) -> np.ndarray:
     """(3,) float64: the centre of the bounding box of several models together (what
     the scene turns about); (0, 0, 0) when they have no vertices."""
     boxes = [b for b in (m.bounding_box() for m in models) if b is not None]

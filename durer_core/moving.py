@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._typing import Models
 from .drawing import Drawing
 from .model import Model
 
@@ -19,7 +20,7 @@ STEP = 1 / 20
 FINE = 1 / 200
 
 
-def move_step(models, fine: bool = False) -> float:
+def move_step(models: Models, fine: bool = False) -> float:
     """How far one arrow-key press moves the models: 1/20 of the diagonal of the
     bounding box of all their vertices (1/200 when fine).  A scene of one point (or
     none) has no diagonal; then the unit, the distance from E to the frame, stands in."""
@@ -56,7 +57,7 @@ class MarkCount:
         return self.total > 0 and self.marked == self.total
 
 
-def mark_count(drawing: Drawing, models) -> MarkCount:
+def mark_count(drawing: Drawing, models: Models) -> MarkCount:
     """How many of the models' vertices got a mark in `drawing` (one dot per vertex
     in view; with back faces culled, hidden vertices get none either)."""
     models = [models] if isinstance(models, Model) else list(models)

@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ._typing import ArrayLike
 from .drawing import Drawing
 from .lookat import look_at
 from .model import Model
@@ -183,7 +184,7 @@ def render_room(room: Room, observer: Observer, *, scale: float = 100.0,
                        room.vertex_source_model.take(v))
 
 
-def render_strings(strings, observer: Observer, *, scale: float = 100.0) -> Drawing:
+def render_strings(strings: ArrayLike, observer: Observer, *, scale: float = 100.0) -> Drawing:
     """strings : (k, 2, 3), e.g. from strings_for(), in the eye's coordinates ->
     their Drawing as `observer` sees them (segment_edges index the k strings), to
     overlay on render_room's picture while an item is hovered."""

@@ -46,7 +46,7 @@ class Rays:
     window (xmin, width, ymin, height), the window the centres were spread over:
     xs[j] = xmin + width (1 - (j + 1/2) / n), ys[i] = ymin + height (i + 1/2) / n."""
 
-    def __init__(self, xs, ys, near, far, window):
+    def __init__(self, xs, ys, near, far, window) -> None:
         self.xs, self.ys, self.near, self.far = xs, ys, near, far
         self.window = tuple(float(a) for a in window)
         self.n = len(xs)
@@ -184,7 +184,7 @@ class _Grid:
     ys[i] at Y = i.  X = (xr - x') sx - 1/2 (the picture's X is mirrored) and
     Y = (y' - ymin) sy - 1/2."""
 
-    def __init__(self, rays: Rays):
+    def __init__(self, rays: Rays) -> None:
         n = self.n = rays.n
         xmin, w, ymin, h = rays.window
         self.sx, self.sy = n / w, n / h
@@ -233,7 +233,7 @@ class _Projected:
     plane), how far off the picture it lies (|x'| or |y'|, `out`), and the largest
     of those plus 1 (`big`)."""
 
-    def __init__(self, verts, ahead, everything: bool, grid: _Grid):
+    def __init__(self, verts, ahead, everything: bool, grid: _Grid) -> None:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             px = verts[:, 0] / verts[:, 2]
             py = verts[:, 1] / verts[:, 2]

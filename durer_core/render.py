@@ -13,6 +13,7 @@ from functools import partial
 
 import numpy as np
 
+from ._typing import Progress
 from .clip import LIMIT, Frame
 from .depths import float_depths
 from .drawing import Drawing
@@ -29,7 +30,7 @@ _NOTHING_CLIPPED = (np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2), bo
                     (np.zeros(0, np.int64), np.zeros(0, np.int8), np.zeros((0, 3))))
 
 def render(model: Model, view: View | None = None, *, precision: str = "float64",
-           strategy: str = "vertex", progress=None,
+           strategy: str = "vertex", progress: Progress = None,
            cull_back_faces: bool = False) -> Drawing:
     """Project and clip `model` through `view` (default View()).
 

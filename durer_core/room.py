@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._typing import ArrayLike, Models
 from .drawing import Drawing
 from .model import MAX_COORDINATE, FaceRuns, Model
 from .view import View, picture_to_plane
@@ -169,7 +170,7 @@ def _well_inside(p: np.ndarray, poly: np.ndarray, eps: float) -> np.ndarray:
     return inside
 
 
-def default_strings(drawing: Drawing, models) -> np.ndarray:
+def default_strings(drawing: Drawing, models: Models) -> np.ndarray:
     """(s, 2) int64 (model, vertex): the vertices whose dots are corners of the convex
     hull of the picture's dots, at most MAX_STRINGS (Figure 3.7(a): for the book's
     cube in the default View, its four near corners, vertices 0 to 3)."""
@@ -215,7 +216,7 @@ def _rectangle(x0, x1, y0, y1, z) -> np.ndarray:
 _LOOP = np.array([(0, 1), (1, 2), (2, 3), (3, 0)], np.int64)
 
 
-def room(view: View, drawing: Drawing, models, strings=None) -> Room:
+def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None = None) -> Room:
     """The room of a scene rendered as drawing = render(models, view) (each model in
     the eye's coordinates, as rendered).
 
@@ -315,7 +316,8 @@ def room(view: View, drawing: Drawing, models, strings=None) -> Room:
                 _ro(pairs, np.int64).reshape(-1, 2), view, eye)
 
 
-def strings_for(view: View, drawing: Drawing, models, *, vertex=None, edge=None) -> np.ndarray:
+def strings_for(view: View, drawing: Drawing, models: Models, *,
+                vertex: tuple[int, int] | None = None, edge: tuple[int, int] | None = None) -> np.ndarray:
     """(k, 2, 3) float64: the strings of one picture item, each from E = (0, 0, 0)
     ([:, 0]) to a point of the scene ([:, 1]), in the eye's coordinates; what the
     room shows while that item is hovered.

@@ -7,7 +7,10 @@ coordinates, so errors do not pile up in the vertices.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .model import PLANES, Model, plane_rotation
 
@@ -15,7 +18,7 @@ from .model import PLANES, Model, plane_rotation
 class Rotation:
     """matrix : (3, 3) float64, orthonormal; the composition of all steps so far."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.reset()
 
     def reset(self) -> None:
@@ -42,7 +45,8 @@ class Rotation:
         return tuple(self._counts.items())
 
     @classmethod
-    def from_steps(cls, matrix, steps=()) -> "Rotation":
+    def from_steps(cls, matrix: ArrayLike, 
+                   steps: Iterable[tuple[tuple[str, float], int]] = ()) -> "Rotation":
         """A Rotation whose matrix is `matrix` (3, 3) and whose steps are `steps`
         (as steps() gives them): a snapshot made live again."""
         r = cls()
@@ -89,7 +93,7 @@ class Rotation:
         ax = ", ".join(f"{a:.2f}" for a in axis + 0.0)
         return f"{sums}; net {angle:.3f} rad about ({ax})"
 
-    def apply(self, model: Model, center=None) -> Model:
+    def apply(self, model: Model, center: ArrayLike | None = None) -> Model:
         """The model rotated about `center` : (3,) (default: its own bounding-box
         centre; a scene of several models turns about theirs together), in the room's
         axes."""

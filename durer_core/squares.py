@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._typing import ArrayLike, Models, Progress
 from .model import Model
 from .progress import report
 from .raycast import Rays, cast
@@ -53,8 +54,9 @@ class Squares:
     has_faces: bool
 
 
-def render_squares(models, view: View | None = None, n: int = 100, light=DEFAULT_LIGHT,
-                   ambient: float = 0.2, progress=None, *, accelerate: bool = True) -> Squares:
+def render_squares(models: Models, view: View | None = None, n: int = 100,
+                   light: ArrayLike = DEFAULT_LIGHT, ambient: float = 0.2,
+                   progress: Progress = None, *, accelerate: bool = True) -> Squares:
     """Cast one ray from the eye through the centre of each of n x n squares and
     shade each square by the first face it meets.
 
@@ -196,7 +198,7 @@ def _up_to_one(v: np.ndarray) -> np.ndarray:
     return np.ldexp(v, -e)
 
 
-def lamp_direction(light) -> np.ndarray:
+def lamp_direction(light: ArrayLike) -> np.ndarray:
     """(3,) float64: the unit vector toward the lamp `light` (3 finite numbers, not
     all 0, as validate_light checks); a ValueError that says what is wrong otherwise."""
     a = validate_light(light)
@@ -214,7 +216,8 @@ def _ambient(ambient) -> float:
     return a
 
 
-def square_ray(squares: Squares, view: View, i: int, j: int, reach: float | None = None):
+def square_ray(squares: Squares, view: View, i: int, j: int,
+               reach: float | None = None) -> np.ndarray:
     """(2, 3) float64: the graph-paper method's string for square [i, j], from the eye
     (the origin) to the point it touches, or, where it touches nothing, along the ray
     through the square's centre to depth `reach` (default: the far plane, else 10).

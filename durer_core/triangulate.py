@@ -32,7 +32,7 @@ class FaceTable:
     """The faces of one model in a flat layout: `flat` (every face's vertex indices,
     one face after another), `starts` and `counts` (f,) int64."""
 
-    def __init__(self, model: Model):
+    def __init__(self, model: Model) -> None:
         faces = model.faces
         self.counts = np.fromiter(map(len, faces), dtype=np.int64, count=len(faces))
         self.flat = np.concatenate(faces) if faces else np.zeros(0, np.int64)
@@ -52,7 +52,7 @@ class Prepared:
     big     : (b,) intp, the faces of more than 3 corners
     """
 
-    def __init__(self, model: Model):
+    def __init__(self, model: Model) -> None:
         r = self.table = FaceTable(model)
         f = len(r.counts)
         k = np.maximum(r.counts - 2, 0)

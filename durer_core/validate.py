@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from typing import Any
 
 import numpy as np
 
@@ -15,7 +16,7 @@ import numpy as np
 MAX_SQUARES = 2000
 
 
-def validate_feature_angle(angle) -> float:
+def validate_feature_angle(angle: Any) -> float:
     """The feature angle in degrees as a float: a finite number, 0 <= angle <= 180 (the
     largest angle between two faces' normals at which their edge is hidden)."""
     try:
@@ -29,7 +30,7 @@ def validate_feature_angle(angle) -> float:
     return a
 
 
-def validate_light(light) -> np.ndarray:
+def validate_light(light: Any) -> np.ndarray:
     """(3,) float64: `light`, the direction toward the lamp, checked: 3 finite
     numbers, not all 0 (its length does not matter)."""
     try:
@@ -44,7 +45,7 @@ def validate_light(light) -> np.ndarray:
     return a
 
 
-def validate_square_count(n) -> int:
+def validate_square_count(n: Any) -> int:
     """n, the squares along a side, as an int: a whole number (not a bool, not a
     float) from 1 to MAX_SQUARES."""
     if isinstance(n, (bool, np.bool_)) or not isinstance(n, numbers.Integral) \

@@ -7,6 +7,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: Relative tolerance for "the window is square" (the book requires width = height
 #: so that nothing is distorted).
@@ -79,7 +80,7 @@ def _set_float(view: View, name: str) -> None:
     object.__setattr__(view, name, f)
 
 
-def picture_to_plane(view: View, xy) -> np.ndarray:
+def picture_to_plane(view: View, xy: ArrayLike) -> np.ndarray:
     """The inverse of Listing 3.5: picture points xy : (k, 2) mm (or one (2,) point)
     -> (k, 3) float64 points (x, y, 1) on the frame's plane z = 1, the points the
     strings pass through.  X is mirrored as in the forward formula:

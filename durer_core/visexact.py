@@ -36,7 +36,7 @@ def _frac(row):
 class _Tri:
     """One triangle's sigma-signed side vectors, normal and |D|; sigma 0: edge-on."""
 
-    def __init__(self, corners, opposite):
+    def __init__(self, corners, opposite) -> None:
         v0, v1, v2 = (_frac(c) for c in corners)
         vs = (v0, v1, v2)
         # a side is crossed (counts as inside) when the other triangle sharing it

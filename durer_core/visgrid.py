@@ -110,7 +110,7 @@ class ItemCells:
 
     segs : (M, 2, 2) mm, the items' ends (a dot has both ends at its point)."""
 
-    def __init__(self, segs: np.ndarray, g: int, scale: float, pad: float):
+    def __init__(self, segs: np.ndarray, g: int, scale: float, pad: float) -> None:
         cell = scale / g
         x, y = segs[:, :, 0], segs[:, :, 1]
         c0, c1 = _cells(x.min(axis=1) - pad, x.max(axis=1) + pad, cell, g)
@@ -126,7 +126,7 @@ class TriangleCells:
     triangle, its column's rows (r0, r1) and its previous column's (pr0, pr1)."""
 
     def __init__(self, boxes: np.ndarray, pts: np.ndarray, g: int, scale: float, pad: float,
-                 depth: np.ndarray | None = None):
+                 depth: np.ndarray | None = None) -> None:
         cell = scale / g
         c0, c1 = _cells(boxes[:, 0], boxes[:, 1], cell, g)
         known = np.isfinite(pts).all(axis=(1, 2))

@@ -54,6 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import visgrid
+from ._typing import Models, Progress
 from .depths import norms
 from .drawing import Drawing
 from .model import Model
@@ -91,8 +92,8 @@ class VisibleLines:
     hidden_dot_face: np.ndarray
 
 
-def visible_lines(models, view: View | None = None, precision: str = "float64",
-                  progress=None, *, cull_back_faces: bool = False) -> VisibleLines:
+def visible_lines(models: Models, view: View | None = None, precision: str = "float64",
+                  progress: Progress = None, *, cull_back_faces: bool = False) -> VisibleLines:
     """The visible and hidden pieces of the scene's drawn edges (see the module).
 
     models    : a Model or a sequence of Models (the scene), as render_squares takes
@@ -135,7 +136,7 @@ def _ticker(progress):
         return None
     first = PROGRESS_TOTAL // 10
 
-    def tick(done, total):
+    def tick(done, total) -> None:
         report(progress, first + (PROGRESS_TOTAL - first) * done // max(total, 1),
                PROGRESS_TOTAL)
     return tick
@@ -242,7 +243,7 @@ class _Triangles:
     its rounding's weights W (|a| x |b| + |n|, componentwise), |D| and its error
     bound ED, and whether it reaches nearer than the near plane."""
 
-    def __init__(self, corners: np.ndarray, near: float):
+    def __init__(self, corners: np.ndarray, near: float) -> None:
         v0, v1, v2 = corners[:, 0], corners[:, 1], corners[:, 2]
         a, b = v1 - v0, v2 - v0
         n = np.cross(a, b)
@@ -363,7 +364,7 @@ def _strictly_inside(q: np.ndarray, p: np.ndarray, near: float) -> np.ndarray:
     return ok
 
 
-def _cut(fa, fb, lo, hi, alive, closed=False):
+def _cut(fa, fb, lo, hi, alive, closed: bool = False):
     """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
     bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
     the empty ones."""

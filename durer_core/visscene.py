@@ -36,7 +36,7 @@ class Scene:
     (T, 3).  incidence: sorted keys edge_gid * F + face_gid of every (edge, face)
     whose face has that edge as a side."""
 
-    def __init__(self, models, drawings, view: View):
+    def __init__(self, models, drawings, view: View) -> None:
         self.models, self.drawings, self.view = models, drawings, view
         self.scale = float(view.scale)
         big = max((m.max_abs for m in models), default=0.0)

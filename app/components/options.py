@@ -331,4 +331,4 @@ def keyboard_cell(*keys: str) -> tuple[str, str]:
     """(keys, commands) of Help ▸ Keyboard shortcuts for options: ("D / S",
     "Show dots / Show segments")."""
     rows = [BY_KEY[k] for k in keys]
-    return " / ".join(r.shortcut for r in rows), " / ".join(r.label for r in rows)
+    return " / ".join(r.shortcut or "" for r in rows), " / ".join(r.label for r in rows)

@@ -14,6 +14,8 @@ from __future__ import annotations
 import errno
 import os
 
+from .._typing import PathLike, Progress
+from ..model import Model
 from . import obj, off, ply, tagged
 from .atomic import replacing
 from .common import Reading, make_model, parse_decimal
@@ -35,7 +37,7 @@ def _extension(path) -> str:
     return os.path.splitext(os.fspath(path))[1].lower()
 
 
-def parse_bytes(data: bytes, ext: str, path="<bytes>", reading: Reading | None = None):
+def parse_bytes(data: bytes, ext: str, path: str = "<bytes>", reading: Reading | None = None):
     """The Model that a file with extension `ext` (".obj", ...) and content `data`
     holds; `path` is only used in messages.  Notes and progress calls go to
     `reading` when one is given."""
@@ -82,7 +84,7 @@ def _utf16_text(data: bytes) -> bool:
     return nul in ([False, True, False, True], [True, False, True, False])
 
 
-def load_model(path, progress=None):
+def load_model(path: PathLike, progress: Progress = None) -> Model:
     """Read a Model from `path`; the format is chosen by the extension.
 
     Malformed content raises ModelFormatError (a ValueError) naming the line;
@@ -93,7 +95,7 @@ def load_model(path, progress=None):
     return load_model_with_notes(path, progress)[0]
 
 
-def load_model_with_notes(path, progress=None) -> tuple:
+def load_model_with_notes(path: PathLike, progress: Progress = None) -> tuple[Model, list[FileNote]]:
     """(Model, notes) for `path`, as load_model reads it; notes is a list of FileNote,
     one for each kind of thing the file holds that was tolerated (a two-vertex OBJ
     face, rows beyond the PLY header's counts, UTF-16 text, ...), in file order."""
@@ -114,7 +116,7 @@ def load_model_with_notes(path, progress=None) -> tuple:
     return model, sorted(reading.notes, key=lambda n: (n.line is not None, n.line or 0))
 
 
-def save_model(model, path) -> None:
+def save_model(model: Model, path: PathLike) -> None:
     """Write `model` in the tagged format to `path` (.durer or .txt).
 
     The file is written next to its destination and renamed into place, so a save

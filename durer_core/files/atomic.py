@@ -28,6 +28,9 @@ import shutil
 import stat
 import tempfile
 import threading
+from collections.abc import Iterator
+
+from .._typing import PathLike
 
 _MAX_LINKS = 40                   # as Linux's own limit on following links
 _WIDEST_TAIL = ".partial-9999999999-999"   # the longest pid and counter we reserve room for
@@ -38,7 +41,7 @@ _claimed_lock = threading.Lock()
 
 
 @contextlib.contextmanager
-def replacing(path, suffix: str = ""):
+def replacing(path: PathLike, suffix: str = "") -> Iterator[str]:
     """Yield a fresh temporary path ending in `suffix` (for writers that choose the
     format by extension).  When the block succeeds, what it wrote goes to `path` by the
     rule above; when it raises, the temporary file is removed and `path` is left as it

@@ -62,7 +62,7 @@ class Reading:
     the progress calls (done and total in bytes of the file; a reader that cannot
     tell how far it is repeats the last offset it knew)."""
 
-    def __init__(self, path, total: int = 0, progress=None):
+    def __init__(self, path, total: int = 0, progress=None) -> None:
         self.path = str(path)
         self.total = total
         self.progress = progress
@@ -377,7 +377,7 @@ class LongRow:
     one at a time, or many at once in pieces of about PIECE bytes with a progress
     call after each, so that no list of all its tokens is ever made."""
 
-    def __init__(self, line: bytes, reading: Reading):
+    def __init__(self, line: bytes, reading: Reading) -> None:
         self.line, self.pos, self.reading = line, 0, reading
         self.base = reading.done      # about where the line starts in the file
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .._typing import PathLike
+
 
 def _where(path: str, line: int | None) -> str:
     return path if line is None else f"{path}:{line}"
@@ -22,7 +24,7 @@ class ModelFormatError(ValueError):
     compilers use, so that editors and terminals can jump to the line.
     """
 
-    def __init__(self, path, line: int | None, reason: str):
+    def __init__(self, path: PathLike, line: int | None, reason: str) -> None:
         self.path = str(path)
         self.line = line
         self.reason = reason

@@ -71,7 +71,7 @@ def _resolved(vertices, faces, edges, order) -> tuple:
     return vertices, c.union_edges(allp, n), c.split_faces(flat, sizes), ""
 
 
-def _check_xyz(xyz: np.ndarray, fail_row):
+def _check_xyz(xyz: np.ndarray, fail_row) -> None:
     bad = ~(np.isfinite(xyz).all(axis=1) & (np.abs(xyz) <= c.MAX_COORDINATE).all(axis=1))
     if bad.any():
         r = int(np.flatnonzero(bad)[0])
@@ -79,7 +79,7 @@ def _check_xyz(xyz: np.ndarray, fail_row):
                     f"numbers of magnitude at most {c.MAX_TEXT})")
 
 
-def _check_refs(flat, sizes, n, el, fail_row):
+def _check_refs(flat, sizes, n, el, fail_row) -> None:
     """flat (t,) indices of rows of `sizes` (f,); fail_row(row, message) raises."""
     bad = (flat < 0) | (flat >= n)
     if bad.any():
@@ -93,7 +93,7 @@ def _check_refs(flat, sizes, n, el, fail_row):
 class _BinaryBody:
     """The elements' rows packed one after the other, in the header's byte order."""
 
-    def __init__(self, data, offset, endian, path, reading):
+    def __init__(self, data, offset, endian, path, reading) -> None:
         self.data, self.off, self.e, self.path = data, offset, endian, path
         self.reading = reading
 
@@ -199,7 +199,7 @@ class _BinaryBody:
             out[i] = (flat, np.array(sizes[i], np.int64)) if el.props[i].count_code else flat
         return out
 
-    def _short(self, el, r):
+    def _short(self, el, r) -> None:
         self.fail(f"the file ends inside {el.name} {r} (expected {el.count} {el.name} rows)")
 
     def _fail_row(self, el):
@@ -228,10 +228,10 @@ class _BinaryBody:
         e = np.stack([np.asarray(got[i]) for i in ix], axis=1)
         return _edges_out(e, el, self._fail_row(el))
 
-    def skip(self, el):
+    def skip(self, el) -> None:
         self._rows(el, [])
 
-    def finish(self):
+    def finish(self) -> None:
         pass        # bytes after the last element are padding some writers add
 
 
@@ -296,7 +296,7 @@ def _as_int(a, el, fail_row):
 class _AsciiBody:
     """One element row per line, as every PLY writer puts them."""
 
-    def __init__(self, text, offset, header_lines, path, reading):
+    def __init__(self, text, offset, header_lines, path, reading) -> None:
         self.lines = text.split(b"\n")
         self.k = 0                      # next line to read
         self.first = header_lines + 1   # line number of self.lines[0]
@@ -367,7 +367,7 @@ class _AsciiBody:
                 self.extra.append(k)    # VCG and MeshLab write such rows
         return out, lines
 
-    def _long(self, row, el, r, k, wanted, convert, out):
+    def _long(self, row, el, r, k, wanted, convert, out) -> None:
         """_rows for one row on a line longer than LONG_LINE: the same checks in the
         same order, with a list's items read piece by piece (in bulk where they are
         plain integers) and kept in the narrowest type that holds them."""
@@ -398,7 +398,7 @@ class _AsciiBody:
         if not row.blank():
             self.extra.append(k)
 
-    def _float(self, tok, k, r, el, axis="x"):
+    def _float(self, tok, k, r, el, axis: str = "x"):
         x, err = c.float_field(tok, f"vertex {r}: {axis}")
         if err:
             self.fail(k, err)
@@ -456,7 +456,7 @@ class _AsciiBody:
             return np.array(pairs, np.int64).reshape(-1, 2)
         return resolve
 
-    def _in_range(self, rows, lines, n, what):
+    def _in_range(self, rows, lines, n, what) -> None:
         """Checked on Python ints first, so that a huge index is reported as written."""
         for r, row in enumerate(rows):
             if isinstance(row, np.ndarray):         # a long row's items
@@ -467,10 +467,10 @@ class _AsciiBody:
                     self.fail(lines[r], f"{what} {r} names vertex {v}, but the vertex element "
                                         f"has {c.vertex_span(n)}")
 
-    def skip(self, el):
+    def skip(self, el) -> None:
         self._rows(el, [], None)
 
-    def finish(self):
+    def finish(self) -> None:
         """Notes, once each, for the extra values and the rows past the counts."""
         if self.extra:
             n = len(self.extra)

@@ -87,7 +87,7 @@ def read_header(data: bytes, path) -> Header:
 class _Lines:
     """The header line by line: HANDLERS says what each keyword does."""
 
-    def __init__(self, path):
+    def __init__(self, path) -> None:
         self.path = path
         self.endian, self.fmt_seen = None, False
         self.elements: list[Element] = []
@@ -111,17 +111,17 @@ class _Lines:
         else:
             handler(self, k, toks)
 
-    def _comment(self, k, toks):
+    def _comment(self, k, toks) -> None:
         pass
 
-    def _format(self, k, toks):
+    def _format(self, k, toks) -> None:
         if len(toks) != 3 or toks[1] not in _FORMATS:
             self.fail(k, "bad format line (expected 'format ascii 1.0', 'format "
                          "binary_little_endian 1.0' or 'format binary_big_endian 1.0')")
         self.endian, self.fmt_seen = _FORMATS[toks[1]], True
         self.unknown_before = None
 
-    def _element(self, k, toks):
+    def _element(self, k, toks) -> None:
         n = c.parse_int(toks[2]) if len(toks) == 3 else None
         if n is None or n < 0:
             self.fail(k, "bad element line (expected 'element <name> <count>')")
@@ -132,7 +132,7 @@ class _Lines:
         self.elements.append(Element(name, n, k))
         self.unknown_before = None
 
-    def _property(self, k, toks):
+    def _property(self, k, toks) -> None:
         if self.unknown_before is not None:
             # the properties would go to the element before it: not a guess to make
             self.fail(*self.unknown_before)
@@ -151,7 +151,7 @@ class _Lines:
             self.fail(k, f"bad property line (expected 'property <type> <name>' with a type from "
                          f"{', '.join(TYPES)}, or 'property list ...')")
 
-    def _unknown(self, k, raw):
+    def _unknown(self, k, raw) -> None:
         shown = c.show(raw.strip())
         self.unknown_before = (k, f"unknown header line {shown} (expected format, element, "
                                   f"property, comment or end_header)")

@@ -40,7 +40,7 @@ class _Table:
     """One parsed table.  rows: (n, k) array (vertices float64, edges int64) or a
     list of (k,) int64 faces; lines: (n,) 1-based line of each row."""
 
-    def __init__(self, rows, lines, tag_line):
+    def __init__(self, rows, lines, tag_line) -> None:
         self.rows, self.lines, self.tag_line = rows, np.asarray(lines, np.int64), tag_line
 
     def span(self) -> str:
@@ -83,7 +83,7 @@ def _sections(text: bytes) -> list[tuple[int, str, bytes, int, bytes]]:
 class _Book:
     """The tags read so far, each checked as it comes; result() checks the whole."""
 
-    def __init__(self, path, total_lines: int, reading: c.Reading):
+    def __init__(self, path, total_lines: int, reading: c.Reading) -> None:
         self.path, self.total_lines, self.reading = path, total_lines, reading
         self.tables: dict[str, _Table] = {}
         self.counts: dict[str, tuple[int, int]] = {}     # tag -> (value, line)
