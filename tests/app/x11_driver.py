@@ -153,7 +153,7 @@ def drive_small_screen(app: QApplication, window: MainWindow, report: dict) -> N
     wait_for(app, lambda: abs(window.controller.state.rotation.total("xy")) < 1e-12)
     report["after_shift_r"] = window.controller.state.rotation.total("xy")
     xdotool("key", "space")
-    report["space_plays"] = wait_for(app, window.is_playing)
+    report["space_plays"] = wait_for(app, window.player.is_playing)
     xdotool("key", "space")
     report["space_pauses"] = wait_for(app, lambda: not window.player.is_playing())
     report["step_text_after_space"] = edit.text()
