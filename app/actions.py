@@ -49,7 +49,7 @@ TURN = {
 
 
 #: Help > Keyboard shortcuts: the README's table (section "Keyboard"), row by row;
-#: tests/app/test_window_issue10.py checks the two say the same.  The options' keys
+#: tests/app/test_window_menus.py checks the two say the same.  The options' keys
 #: and names come from their rows (app/components/options.py); a row with a shortcut that is not
 #: placed here gets a line of its own at the end.
 _LAYOUT = (

@@ -1,7 +1,7 @@
-"""All benchmarks (`make bench`): rendering, loading files, the window, the
-speed/accuracy trade with its plot (docs/bench-trade.png), the two methods of the
-chapter against each other with theirs (docs/bench-squares.png), and hidden lines
-with theirs (docs/bench-hidden.png).
+"""All benchmarks (`make bench`): rendering, loading files, the window (and how soon
+closing it stops a slow render), the speed/accuracy trade with its plot
+(docs/bench-trade.png), the two methods of the chapter against each other with theirs
+(docs/bench-squares.png), and hidden lines with theirs (docs/bench-hidden.png).
 
 `make bench ARGS=--quick` runs every table at its smaller sizes (a few minutes; the
 plots are left as they are): render and trade to 1e4 edges, faces at 1e5, the window
@@ -26,6 +26,7 @@ if __name__ == "__main__":
             ["bench_load.py"],
             ["bench_faces.py"] + (["--quick"] if quick else []),
             ["bench_window.py"] + (["--sizes", "1000,10000"] if quick else []),
+            ["bench_cancel.py"],
             ["bench_trade.py"] + (["--quick"] if quick else ["--plot", PLOT]),
             ["bench_squares.py"] + (["--quick"] if quick else ["--plot", SQUARES_PLOT]),
             ["bench_hidden.py"] + (["--quick"] if quick else ["--plot", HIDDEN_PLOT])]

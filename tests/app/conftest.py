@@ -1,9 +1,18 @@
-"""Fixtures for the window's tests: the user's settings never get touched."""
+"""Fixtures and helpers for the window's tests: the user's settings never get touched;
+a window (make_window, `window`), a paper (`paper`), a controller's announcements
+(listen) and the shipped models (MODELS) for every file."""
+
+from pathlib import Path
 
 import pytest
 from PySide6.QtCore import QSettings
+from PySide6.QtWidgets import QApplication
 
 from app import settings as prefs
+
+#: the top of the tree, and the model files it ships
+ROOT = Path(__file__).resolve().parents[2]
+MODELS = ROOT / "models"
 
 
 @pytest.fixture(autouse=True)
@@ -55,6 +64,55 @@ def boxes(monkeypatch):
     monkeypatch.setattr(wrapping, "show_error",
                         lambda parent, title, text: shown.append((title, text)))
     return shown
+
+
+def listen(c) -> list:
+    """Every announcement the controller `c` makes from now on, in order."""
+    events: list = []
+    c.subscribe(events.append)
+    return events
+
+
+def make_window(qtbot, model=None, *, persist: bool = False, width: int | None = None,
+                height: int = 700):
+    """A window shown and exposed: the book's cube, or `model` as if opened from a
+    file; with `persist` it reads and writes the (isolated) settings; `width` x `height`
+    when a width is given."""
+    from app.window import MainWindow
+    w = MainWindow(persist=persist) if model is None else MainWindow.from_model(model)
+    qtbot.addWidget(w)
+    w.show()
+    qtbot.waitExposed(w)
+    if width is not None:
+        w.resize(width, height)
+        qtbot.waitUntil(lambda: w.width() == width)
+    QApplication.processEvents()
+    return w
+
+
+def type_step(qtbot, w, text: str) -> None:
+    """Type `text` into the window's step box and press Return."""
+    from PySide6.QtCore import Qt
+    box = w.controls.step_box
+    box.setFocus()
+    box.lineEdit().selectAll()
+    qtbot.keyClicks(box.lineEdit(), text)
+    qtbot.keyClick(box.lineEdit(), Qt.Key.Key_Return)
+
+
+@pytest.fixture
+def paper(qtbot):
+    """A GraphPaper, 640 x 520 and shown, with the book's cube drawn and fitted."""
+    from app.graphpaper import GraphPaper
+    p = GraphPaper()
+    qtbot.addWidget(p)
+    p.resize(640, 520)
+    p.show()
+    qtbot.waitExposed(p)
+    m = dc.cube()
+    p.show_drawing(dc.render(m, dc.View()), m)
+    p.fit_picture()
+    return p
 
 
 @pytest.fixture

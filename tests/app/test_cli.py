@@ -18,7 +18,7 @@ from app import cli, style
 from app.snapshot import snapshot
 from app.window import MainWindow, last_resort_hook
 
-from .conftest import centred_cube, write_tagged
+from .conftest import MODELS, centred_cube, write_tagged
 
 ROOT = Path(__file__).resolve().parents[2]
 MAIN = str(ROOT / "main.py")
@@ -326,7 +326,7 @@ def test_headless_reason(env, reason):
 # -- the interactive window -----------------------------------------------------------
 def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
     monkeypatch.setattr(sys, "excepthook", sys.excepthook)
-    path = str(ROOT / "models" / "book-sample.durer")
+    path = str(MODELS / "book-sample.durer")
     w = cli.open_window(cli.parse_args([path, "--plane", "yz", "--rotate", "2"]))
     qtbot.addWidget(w)
     assert w.controller.plane == "yz" and w.controls.plane_box.currentText() == "yz"

@@ -14,7 +14,6 @@ import pytest
 import durer_core as dc
 from app import cli
 from app.export import export_picture
-from app.graphpaper import GraphPaper
 
 from .test_cli import one_line_error, run_main
 
@@ -106,13 +105,6 @@ def test_snapshot_through_a_dangling_link_creates_its_target(tmp_path):
     assert sorted(os.listdir(tmp_path)) == ["made.png", "shot.png"]
 
 
-@pytest.fixture
-def paper(qtbot):
-    p = GraphPaper()
-    qtbot.addWidget(p)
-    m = dc.cube()
-    p.show_drawing(dc.render(m, dc.View()), m)
-    return p
 
 
 def test_export_into_a_fifo_and_through_a_link(paper, tmp_path):

@@ -12,15 +12,11 @@ import pytest
 import durer_core as dc
 from app.components.controller import Changed, Controller, Note, Picture, Refusal, Rendering
 
-from .conftest import centred_cube, max_diff, write_tagged
+from .conftest import MODELS, centred_cube, listen, max_diff, write_tagged
 
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def listen(c: Controller) -> list:
-    events = []
-    c.subscribe(events.append)
-    return events
 
 
 def test_the_controller_and_the_cli_load_no_qt():
@@ -235,7 +231,7 @@ def test_open_and_reload_carry_the_files_notes_in_the_picture(tmp_path):
     assert c.reload() and c.picture.notes == ()
     path.write_bytes((TOLERATED / "two-vertex-face.obj").read_bytes())
     assert c.reload() and len(c.picture.notes) == 1
-    assert c.open(str(ROOT / "models" / "cube.durer")) and c.picture.notes == ()
+    assert c.open(str(MODELS / "cube.durer")) and c.picture.notes == ()
 
 
 def test_slow_work_goes_through_the_runner_and_a_stop_changes_nothing(tmp_path):

@@ -14,19 +14,6 @@ from app import style
 from app.graphpaper import FALLBACK_DPI, PX_PER_MM, GraphPaper, sane_dpi
 
 
-@pytest.fixture
-def paper(qtbot):
-    p = GraphPaper()
-    qtbot.addWidget(p)
-    p.resize(640, 520)
-    p.show()
-    qtbot.waitExposed(p)
-    m = dc.cube()
-    p.show_drawing(dc.render(m, dc.View()), m)
-    p.fit_picture()
-    return p
-
-
 def _vp(paper, x, y) -> QPointF:
     """Viewport pixel (float) of scene mm (x, y)."""
     return paper.viewportTransform().map(QPointF(x, y))

@@ -24,7 +24,8 @@ from app.export import export_picture
 from app.layers import HIDDEN_DASHES
 from app.window import MainWindow
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from .conftest import MODELS
+
 LUTE, CANDLE = str(MODELS / "lute.durer"), str(MODELS / "candlestick-front.durer")
 NONCONVEX = str(MODELS / "nonconvex.durer")
 

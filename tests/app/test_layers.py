@@ -11,6 +11,8 @@ from PySide6.QtWidgets import QGraphicsScene
 import durer_core as dc
 from app.layers import ArrayLayer
 
+from .conftest import MODELS
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -172,7 +174,7 @@ def test_auto_picks_the_light_look_by_how_crowded_the_picture_is(scene):
     for name, look in (("lute.durer", "light"), ("sphere.durer", "light"),
                        ("cube.durer", "book"), ("icosahedron.off", "book"),
                        ("tetrahedron.durer", "book")):
-        c = Controller(dc.load_model(ROOT / "models" / name))
+        c = Controller(dc.load_model(MODELS / name))
         layer.set_drawing(c.drawing, c.shown)
         assert layer.look == look, name
         assert len(c.drawing.dots) + len(c.drawing.segments) < 5000
@@ -185,7 +187,7 @@ def test_auto_picks_the_light_look_by_how_crowded_the_picture_is(scene):
     assert not crowded(np.zeros((0, 2, 2)), np.zeros((25, 2)), 100, 3.0)   # 20 mm
     assert not crowded(np.zeros((0, 2, 2)), np.zeros((0, 2)), 100, 3.0)
     # a picture enlarged is as crowded as the book's: the ink grows with it
-    lute = dc.load_model(ROOT / "models" / "lute.durer")
+    lute = dc.load_model(MODELS / "lute.durer")
     big = Controller(lute)
     big.set_view(dc.View(scale=1000.0))
     layer.set_drawing(big.drawing, big.shown)

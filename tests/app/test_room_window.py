@@ -16,6 +16,8 @@ from app import settings as prefs
 from app.components.messages import format_offset
 from app.window import MainWindow
 
+from .conftest import MODELS
+
 ROOT = Path(__file__).resolve().parents[2]
 
 
@@ -105,7 +107,7 @@ def test_both_views_update_on_rotate(room_window):
 
 def test_both_views_update_on_add_and_precision(room_window):
     w = room_window
-    assert w.controller.add(str(ROOT / "models" / "tetrahedron.durer"))
+    assert w.controller.add(str(MODELS / "tetrahedron.durer"))
     assert same_drawing(w.room_view.layer.drawing, expected_room(w)[1].drawing)
     assert set(w.room.room.source_model.tolist()) >= {0, 1}
     assert w.controller.set_precision("float32")
@@ -154,7 +156,7 @@ def test_hovering_a_clipped_segment_shows_where_its_strings_meet_the_volume(room
 
 def test_hover_in_either_view_names_the_same_vertex(qtbot, room_window):
     w = room_window
-    assert w.controller.add(str(ROOT / "models" / "tetrahedron.durer"))
+    assert w.controller.add(str(MODELS / "tetrahedron.durer"))
     d, rd = w.controller.drawing, w.room.drawing
     matched = 0
     for i in range(len(d.dots)):
@@ -239,7 +241,7 @@ def test_rotating_keeps_the_observer_and_opening_resets_it(room_window):
     o = w.room.observer
     w.rotate_step(+1)
     assert w.room.observer == o
-    assert w.open_model(str(ROOT / "models" / "lute.durer"))
+    assert w.open_model(str(MODELS / "lute.durer"))
     assert w.room.observer == dc.Observer.default(w.room.room)
 
 
@@ -268,7 +270,7 @@ def test_an_arrow_key_in_the_room_moves_every_model_by_one_step(qtbot, room_wind
 def test_moves_translate_a_turned_scene_of_several_models(room_window):
     w = room_window
     c = w.controller
-    assert c.add(str(ROOT / "models" / "tetrahedron.durer"))
+    assert c.add(str(MODELS / "tetrahedron.durer"))
     c.rotate(+1, 7)
     before = [m.vertices.copy() for m in c.picture.models]
     step = dc.move_step([e.model for e in c.state.entries()])

@@ -2,7 +2,6 @@
 rotation about the scene's centre, per-model drawings kept, tooltips, the command line."""
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,16 +11,11 @@ import durer_core as dc
 from app import cli
 from app.components.controller import Controller, Note, Picture, Refusal
 
-from .conftest import centred_cube, write_tagged
+from .conftest import MODELS, centred_cube, listen, write_tagged
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
 LUTE, FRONT = str(MODELS / "lute.durer"), str(MODELS / "candlestick-front.durer")
 
 
-def listen(c):
-    events = []
-    c.subscribe(events.append)
-    return events
 
 
 def composite_of(models, **kw):

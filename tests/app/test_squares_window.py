@@ -2,7 +2,6 @@
 paper, their tooltips, the room's ray, --squares, --light and the JSON's "squares"."""
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,14 +13,11 @@ from app import cli
 from app.components.controller import Controller, Picture, Refusal
 from app.squareslayer import square_tooltip, squares_image
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from .conftest import MODELS, listen
+
 ROOM, LUTE = str(MODELS / "room.durer"), str(MODELS / "lute.durer")
 
 
-def listen(c):
-    events = []
-    c.subscribe(events.append)
-    return events
 
 
 def test_the_option_renders_the_cores_squares_of_the_displayed_scene():

@@ -14,9 +14,7 @@ import durer_core as dc
 from app import settings as prefs
 from app.window import MainWindow
 
-from .conftest import centred_cube, max_diff, write_tagged
-
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from .conftest import MODELS, centred_cube, max_diff, write_tagged
 
 
 @pytest.fixture

@@ -8,7 +8,8 @@ from PySide6.QtWidgets import QMenu
 import durer_core as dc
 from app.components import shelf
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from .conftest import MODELS
+
 SHIPPED = sorted(p for p in MODELS.iterdir() if p.suffix.lower() in dc.MODEL_SUFFIXES)
 
 

@@ -139,15 +139,18 @@ def test_a_quick_change_made_during_a_slow_render_is_not_undone_by_it(win):
     assert "A later change came first" in win.statusBar().currentMessage()
 
 
-def test_closing_the_window_stops_its_job(win):
+def test_closing_the_window_stops_its_job(win, monkeypatch):
     assert win.controller.show_model(_busy_model())
-    t = time.perf_counter()
+    futures = []
+    submit = win.runner._pool.submit
+    monkeypatch.setattr(win.runner._pool, "submit",
+                        lambda *a: futures.append(submit(*a)) or futures[-1])
     QTimer.singleShot(150, win.close)
     assert not win.controls.set_option("precision", "exact")
-    # the whole exact render takes about 6 s; a cancelled one ends within a batch of
-    # edges and a paint (0.3 s alone, up to 1.1 s late in a loaded suite: 3 s is
-    # far from both)
-    assert time.perf_counter() - t < 3.0
+    # the job stopped at a progress report, not at its end: how soon (3 s at most, the
+    # whole render takes about 6) is bench/bench_cancel.py's; a bound here raced a
+    # loaded machine
+    assert len(futures) == 1 and isinstance(futures[0].exception(), dc.Cancelled)
     assert not win.runner.running
 
 

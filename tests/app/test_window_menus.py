@@ -1,0 +1,125 @@
+"""The menus: Help, the paper's context menu, the Precision ticks, and the settings
+remembered between runs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from PySide6.QtCore import QTimer
+from PySide6.QtGui import QContextMenuEvent
+from PySide6.QtWidgets import QApplication, QMenu
+
+import durer_core as dc
+from app import actions, version
+
+from .conftest import make_window as make
+from .conftest import max_diff, type_step
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def checked(w):
+    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
+
+
+# -- Help, the context menu, remembered settings ----------------------------------------
+def readme_keyboard_rows():
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text.split("### Keyboard", 1)[1].split("###", 1)[0]
+    rows = [line for line in section.splitlines() if line.startswith("|")][2:]
+    return [tuple(c.strip() for c in r.strip("|").split("|")) for r in rows]
+
+
+@pytest.mark.qt_log_ignore("This plugin does not support propagateSizeHints")
+def test_help_keyboard_shortcuts_is_the_readmes_table(qtbot):
+    assert readme_keyboard_rows() == list(actions.KEYBOARD)
+    w = make(qtbot)
+    # found by title: PySide6 6.8's QAction.menu() hands back a wrapper already deleted
+    help_menu = next(m for m in w.findChildren(QMenu) if m.title().replace("&", "") == "Help")
+    assert "Keyboard shortcuts" in [a.text().replace("&", "") for a in help_menu.actions()]
+    w.controls.shortcuts_action.trigger()
+    box = w._shortcuts_box
+    assert box.isVisible() and "Ctrl+Shift+W" in box.text()
+    box.close()
+    # and the table tells the truth about the actions' keys
+    c = w.controls
+    for action, keys in ((c.open_action, "Ctrl+O"), (c.reload_action, "F5"),
+                         (c.save_action, "Ctrl+Shift+S"), (c.export_action, "Ctrl+E"),
+                         (c.fit_action, "Ctrl+0"), (c.true_scale_action, "Ctrl+1"),
+                         (c.rotate_plus_action, "R"), (c.rotate_minus_action, "Shift+R"),
+                         (c.play_action, "Space"), (c.reset_rotation_action, "Ctrl+R"),
+                         (c.frame_action, "Ctrl+F"), (c.view_action, "Ctrl+Shift+W"),
+                         (c.dots_action, "D"), (c.segments_action, "S"),
+                         (c.quit_action, "Ctrl+Q")):
+        assert action.shortcut().toString() == keys
+
+
+def test_about_names_the_version(qtbot, monkeypatch):
+    import tomllib
+    want = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
+    assert version() == want
+    shown = []
+    monkeypatch.setattr("app.window.QMessageBox.about",
+                        lambda parent, title, text: shown.append(text))
+    make(qtbot).about()
+    assert f"Dürer</b> {want}" in shown[0]
+
+
+@pytest.mark.qt_log_ignore("This plugin does not support (raise|grabbing)")
+def test_right_click_on_the_paper_offers_fit_true_scale_frame_and_export(qtbot):
+    w = make(qtbot)
+    menu = w.controls.paper_menu
+    assert [a.text().replace("&", "") for a in menu.actions()] == \
+        ["Fit", "True scale", "Frame model", "Export picture…"]
+    shown = []
+
+    def close_it():
+        shown.append(QApplication.activePopupWidget())
+        menu.close()
+    QTimer.singleShot(100, close_it)
+    pos = w.paper.viewport().rect().center()
+    QApplication.sendEvent(w.paper.viewport(), QContextMenuEvent(
+        QContextMenuEvent.Reason.Mouse, pos, w.paper.viewport().mapToGlobal(pos)))
+    qtbot.waitUntil(lambda: bool(shown))
+    assert shown[0] is menu and isinstance(shown[0], QMenu)
+
+
+def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
+    w = make(qtbot, persist=True)
+    w.controller.set_plane("yz")
+    type_step(qtbot, w, "0,125")
+    w.controls.dots_action.trigger()
+    w.close()
+    again = make(qtbot, persist=True)
+    assert (again.controller.plane, again.controller.step) == ("yz", 0.125)
+    assert again.controller.options == {"dots": False, "segments": True, "cull": False,
+                                        "features": False, "halo": False, "squares": False, "fast_look": True,
+                                        "style": "auto", "precision": "float64",
+                                        "room": False, "strategy": "vertex",
+                         "hidden_lines": "shown"}
+    assert not again.controls.dots_action.isChecked()
+    assert again.controls.plane_box.currentText() == "yz"
+    assert again.controls.step_box.lineEdit().text() == "0.125 rad"
+    # a window that does not persist (--snapshot) ignores them
+    fresh = make(qtbot, persist=False)
+    assert (fresh.controller.plane, fresh.controller.step, fresh.controller.options["dots"]) == \
+        ("xy", 0.05, True)
+    assert max_diff(fresh.current_drawing(), dc.render(dc.cube())) == 0
+
+
+# -- 1. the Precision menu ticks exactly the scene's precision ----------------------
+def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxes):
+    huge = dc.Model([(0, 0, 2), (1e299, 0, 1e299)], [(0, 1)], name="huge")
+    w = make(qtbot, model=huge)
+    for _ in range(2):                                  # refused twice, both times clean
+        w.controls.precision_actions["float32"].trigger()
+        assert w.controller.choices.precision == "float64"
+        assert checked(w) == ["float64"]
+        assert w.controls.precision_actions["float32"].actionGroup().checkedAction() \
+            is w.controls.precision_actions["float64"]
+    assert len(boxes) == 2                              # the second try was not ignored
+    w.controller.set_view(dc.View())                               # any other change...
+    w.controller.show_model(dc.cube())                  # ...then a model float32 can draw
+    w.controls.precision_actions["float32"].trigger()
+    assert w.controller.choices.precision == "float32" and checked(w) == ["float32"]
