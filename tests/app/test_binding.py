@@ -14,6 +14,7 @@ import sys
 import textwrap
 
 import PySide6
+import pytest
 
 CALLS = 100_000
 
@@ -50,6 +51,7 @@ SCRIPT = textwrap.dedent(f"""
 """)
 
 
+@pytest.mark.slow
 def test_none_returning_calls_do_not_abort_the_interpreter(tmp_path):
     env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
     proc = subprocess.run([sys.executable, "-c", SCRIPT], capture_output=True, text=True,

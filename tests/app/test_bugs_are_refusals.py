@@ -72,6 +72,7 @@ def test_without_the_window_a_bug_still_propagates(monkeypatch):
     assert not any(isinstance(e, Refusal) for e in events)
 
 
+@pytest.mark.slow
 def test_a_bug_in_a_reader_on_reload_is_a_refusal(win, monkeypatch, boxes):
     from pathlib import Path
     path = str(Path(__file__).resolve().parents[2] / "models" / "cube.durer")

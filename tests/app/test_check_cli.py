@@ -31,6 +31,7 @@ def one_line(err: str) -> str:
     return lines[0]
 
 
+@pytest.mark.slow
 def test_listing_3_6_fails_with_status_1_and_a_table(tmp_path):
     out = tmp_path / "report.json"
     r = run_main("--check", "examples/listing_3_6.py:render", "--json", str(out))
@@ -50,6 +51,7 @@ def test_listing_3_6_fails_with_status_1_and_a_table(tmp_path):
     assert sum(c["passed"] for c in doc["cases"]) == 3
 
 
+@pytest.mark.slow
 def test_a_module_on_the_current_folder_with_a_tolerance(tmp_path):
     (tmp_path / "mine.py").write_text(FLOAT32)
     r = run_main("--check", "mine:render", "--tolerance", "1e-3", cwd=tmp_path)
@@ -59,6 +61,7 @@ def test_a_module_on_the_current_folder_with_a_tolerance(tmp_path):
     assert "tolerance 0.001 mm" in r.stdout.splitlines()[0]
 
 
+@pytest.mark.slow
 def test_a_correct_renderer_passes_with_status_0(capsys):
     assert cli.main(["--check", str(ROOT / "examples" / "clip_then_divide.py") + ":render"]) == 0
     out, err = capsys.readouterr()

@@ -112,6 +112,7 @@ def test_export_json_places_an_origin_centred_model(tmp_path):
     assert doc["models"] == ["centred"] and len(doc["dots"]) == 8
 
 
+@pytest.mark.slow
 def test_export_json_creates_no_qapplication(tmp_path):
     out = tmp_path / "d.json"
     code = ("import sys; from app.cli import main; rc = main(['--export-json', %r]); "
@@ -162,6 +163,7 @@ def test_missing_and_bad_model_files_exit_2(tmp_path, capsys):
     assert not (tmp_path / "d.json").exists() and not (tmp_path / "s.png").exists()
 
 
+@pytest.mark.slow
 def test_bad_arguments_in_a_real_process_exit_2_without_traceback():
     r = run_main("--rotate", "lots")
     assert r.returncode == 2
@@ -169,6 +171,7 @@ def test_bad_arguments_in_a_real_process_exit_2_without_traceback():
 
 
 # -- --snapshot -------------------------------------------------------------------------
+@pytest.mark.slow
 def test_snapshot_in_a_subprocess_is_1200_by_900(tmp_path):
     out = tmp_path / "shot.png"
     r = run_main("--snapshot", str(out), "--rotate", "2")
@@ -242,6 +245,7 @@ def headless_env(**changes):
     # missing): offscreen is appended to their choice, so Qt falls back, no abort
     {"QT_QPA_PLATFORM": "xcb", "DISPLAY": ":97", "WAYLAND_DISPLAY": None},
 ], ids=["offscreen", "no-display", "dead-display", "named-xcb-dead-display"])
+@pytest.mark.slow
 def test_headless_default_writes_durer_png_in_cwd(tmp_path, env):
     r = run_main(cwd=tmp_path, env=headless_env(**env))
     assert r.returncode == 0, r.stderr
@@ -281,6 +285,7 @@ def _run_code(code, args, cwd):
                           capture_output=True, text=True, timeout=60)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("args", [["--snapshot", "s.png"], []], ids=["snapshot", "headless"])
 def test_an_error_in_a_slot_on_the_snapshot_paths_is_one_line(tmp_path, args):
     r = _run_code(_RAISE_IN_A_SLOT, args, tmp_path)
@@ -291,6 +296,7 @@ def test_an_error_in_a_slot_on_the_snapshot_paths_is_one_line(tmp_path, args):
     assert (tmp_path / ("s.png" if args else "durer.png")).exists()
 
 
+@pytest.mark.slow
 def test_an_error_in_a_paint_override_during_a_snapshot_shows_no_traceback(tmp_path):
     r = _run_code(_RAISE_IN_A_PAINT_OVERRIDE, ["--snapshot", "s.png"], tmp_path)
     assert r.returncode in (0, 1), r.stderr          # 1: reported as a bug, one line
@@ -301,6 +307,7 @@ def test_an_error_in_a_paint_override_during_a_snapshot_shows_no_traceback(tmp_p
                      r.stderr, re.MULTILINE), r.stderr
 
 
+@pytest.mark.slow
 def test_headless_with_a_bad_model_exits_2(tmp_path):
     (tmp_path / "bad.obj").write_text("v 0 0 1\nl 1 9\n", encoding="utf-8")
     r = run_main("bad.obj", cwd=tmp_path, env=headless_env(QT_QPA_PLATFORM="offscreen"))
@@ -342,6 +349,7 @@ def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
     assert not np.any(w2.controller.state.offset) and w2.controls.keep_coords_action.isChecked()
 
 
+@pytest.mark.slow
 def test_rotate_draws_only_the_turned_pose(tmp_path):
     """--rotate is N clicks and then one render: a model whose file pose overflows
     float32 but whose turned pose does not is drawn (nothing renders the file pose)."""
@@ -368,6 +376,7 @@ def test_notes_go_to_stderr_and_the_exit_is_still_0(tmp_path, capsys):
     assert json.loads((tmp_path / "d.json").read_text())["models"] == ["vcg-extra-values"]
 
 
+@pytest.mark.slow
 def test_style_draws_the_snapshot_in_the_look_asked_for(tmp_path):
     shots = {}
     for look in ("book", "light"):

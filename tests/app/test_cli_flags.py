@@ -86,6 +86,7 @@ def test_light_says_what_it_expects(capsys, text, message):
     assert "could not convert" not in line
 
 
+@pytest.mark.slow
 def test_light_a_b_in_a_real_process():
     r = run_main("--light", "a,b", "--export-json", "-")
     assert r.returncode == 2 and r.stdout == ""
@@ -257,6 +258,7 @@ def test_a_bad_strategy_is_exit_2(capsys):
     assert "--strategy" in line and "'vertex', 'edge'" in line
 
 
+@pytest.mark.slow
 def test_strategy_in_a_real_process():
     edge = run_main("--strategy", "edge", "--export-json", "-")
     vertex = run_main("--export-json", "-")
@@ -309,6 +311,7 @@ def test_the_strategy_flag_wins_for_the_run_and_is_not_saved(qtbot):
 
 
 # -- an output that cannot be written ----------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.skipif(not os.path.isfile("/proc/version"), reason="no /proc/version here")
 def test_export_json_to_proc_version_says_why(capsys):
     before = Path("/proc/version").read_text(encoding="utf-8")

@@ -45,6 +45,7 @@ def test_export_json_into_a_fifo_reaches_its_reader(tmp_path, capsys):
     assert stat.S_ISFIFO(os.lstat(fifo).st_mode)
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not os.path.exists("/dev/stdout"), reason="no /dev/stdout")
 def test_export_json_to_dev_stdout_reaches_the_pipe():
     r = run_main("--export-json", "/dev/stdout")
@@ -78,6 +79,7 @@ def test_export_json_to_dev_full_is_exit_2(capsys):
     assert stat.S_ISCHR(os.stat("/dev/full").st_mode)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("flag", ["--export-json", "--snapshot"])
 def test_a_link_loop_is_the_systems_message_and_exit_2(tmp_path, capsys, flag):
     loop = tmp_path / "loop.png"
@@ -96,6 +98,7 @@ def test_snapshot_to_stdout_is_a_usage_error(tmp_path, capsys, monkeypatch):
     assert captured.out == "" and os.listdir(tmp_path) == []
 
 
+@pytest.mark.slow
 def test_snapshot_through_a_dangling_link_creates_its_target(tmp_path):
     link = tmp_path / "shot.png"
     link.symlink_to("made.png")

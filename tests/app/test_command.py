@@ -32,6 +32,7 @@ def durer() -> str:
     ["--export-json", "out.json", "--rotate", "3", "--plane", "yz", "--precision", "exact"],
     ["MODELS/book-sample.durer", "--export-json", "out.json"],
 ])
+@pytest.mark.slow
 def test_durer_writes_what_main_py_writes(durer, tmp_path, args):
     args = [a.replace("MODELS", str(ROOT / "models")) for a in args]
     outputs = []
@@ -45,6 +46,7 @@ def test_durer_writes_what_main_py_writes(durer, tmp_path, args):
     assert b'"segments"' in outputs[0][0]
 
 
+@pytest.mark.slow
 def test_durer_refuses_a_bad_file_like_main_py(durer, tmp_path):
     (tmp_path / "bad.obj").write_text("v 0 0 1\nl 1 9\n", encoding="utf-8")
     results = [run(argv + ["bad.obj", "--export-json", "o.json"], tmp_path)
@@ -55,6 +57,7 @@ def test_durer_refuses_a_bad_file_like_main_py(durer, tmp_path):
     assert not (tmp_path / "o.json").exists()
 
 
+@pytest.mark.slow
 def test_durer_names_itself_in_help_and_usage_errors(durer, tmp_path):
     r = run([durer, "--help"], tmp_path)
     assert r.returncode == 0 and r.stdout.startswith("usage: durer ")

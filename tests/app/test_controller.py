@@ -19,6 +19,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 
+@pytest.mark.slow
 def test_the_controller_and_the_cli_load_no_qt():
     code = ("import sys, app.components.controller, app.components.viewstate, "
             "app.components.formats, app.cli; "

@@ -54,6 +54,7 @@ def bowl():
     return generate.bowl(6000)          # past LIGHT_ABOVE: the light look
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("halo", [False, True])
 def test_the_picture_at_rest_after_play_is_bit_for_bit_a_still_window(qtbot, bowl, halo):
     still = _window(qtbot, bowl, halo=halo)

@@ -283,6 +283,7 @@ def _darkness(img) -> float:
     return sum(vals) / len(vals)
 
 
+@pytest.mark.slow
 def test_zoomed_far_out_the_paper_does_not_turn_grey(paper):
     paper.centerOn(-500, -500)               # plain paper, no drawing
     paper.zoom_by(PX_PER_MM / paper.px_per_mm())

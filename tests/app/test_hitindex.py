@@ -32,6 +32,7 @@ def scene(seed, n_dots, n_short, n_long, scale=100.0):
     return dots, np.concatenate([short, long])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n_dots, n_short, n_long", [(0, 0, 0), (8, 12, 0), (3, 0, 5),
                                                      (20_000, 60_000, 30), (50, 5, 200)])
 def test_the_index_finds_what_brute_force_finds(n_dots, n_short, n_long):

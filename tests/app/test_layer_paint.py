@@ -31,6 +31,7 @@ def _grab(paper) -> QImage:
     return paper.viewport().grab().toImage()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("zoom", [1.0, 10.0])
 @pytest.mark.parametrize("look", ["book", "light"])
 def test_skipping_what_is_off_screen_changes_no_pixel(big_paper, monkeypatch, zoom, look):
@@ -62,6 +63,7 @@ def _count(img: QImage, color: QColor, tol: int = 40) -> int:
     return int((np.abs(a - want).max(axis=2) <= tol).sum())
 
 
+@pytest.mark.slow
 def test_the_light_look_exports_thin_lines_and_small_dots(big_paper, tmp_path):
     book, light = tmp_path / "book.png", tmp_path / "light.png"
     big_paper.set_style("book")

@@ -120,6 +120,7 @@ def test_the_qt_rule_sees_every_way_in(tmp_path, code, reached):
     assert reached in every_import(f) and reaches_qt(reached)
 
 
+@pytest.mark.slow
 def test_importing_all_of_components_loads_no_qt():
     # tests/app/conftest.py has loaded Qt here, so ask a fresh interpreter
     names = ", ".join(f"app.components.{p.stem}" for p in COMPONENTS if p.stem != "__init__")

@@ -24,6 +24,7 @@ print(before - rss_mb())
 """
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not sys.platform.startswith("linux"), reason="glibc's malloc")
 def test_a_freed_big_array_is_given_back_once_the_threshold_is_fixed():
     def given_back(mode: str) -> float:

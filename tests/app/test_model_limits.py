@@ -23,6 +23,7 @@ def checked(w):
 
 
 # -- 4. unnamed models are called after their file -----------------------------------
+@pytest.mark.slow
 def test_an_unnamed_model_is_called_after_its_file(qtbot, tmp_path, monkeypatch):
     path = tmp_path / "house.obj"
     path.write_text("v 0 0 2\nv 1 0 2\nv 0 1 2\nl 1 2\nl 2 3\n", encoding="utf-8")
@@ -80,6 +81,7 @@ def test_rotate_count_is_bounded(capsys):
     assert "\n" not in err and "--rotate" in err
 
 
+@pytest.mark.slow
 def test_many_steps_are_exactly_the_clicks_and_one_turn_by_the_total():
     c = Controller()                     # what --rotate -100000 --plane xz drives
     c.set_plane("xz")

@@ -81,6 +81,7 @@ def _set(window, key, value):
         assert getattr(window.controller, f"set_{key}")(value)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("key", sorted(OTHER))
 def test_every_option_is_set_saved_and_read_back_after_a_restart(qtbot, key):
     w = MainWindow()
@@ -101,6 +102,7 @@ def test_every_option_is_set_saved_and_read_back_after_a_restart(qtbot, key):
         assert not again.room_view.isHidden()
 
 
+@pytest.mark.slow
 def test_the_graph_paper_method_is_restored_with_its_squares(qtbot):
     """show_squares was saved and never read: the method came back off."""
     w = MainWindow()
@@ -113,6 +115,7 @@ def test_the_graph_paper_method_is_restored_with_its_squares(qtbot):
     assert again.controller.options["squares"] and again.controller.picture.squares.n == 30
 
 
+@pytest.mark.slow
 def test_flags_win_for_the_run_and_are_not_saved(qtbot, tmp_path):
     prefs.write_choice("style", "book")
     prefs.set_rotate_settings("xz", 0.2)

@@ -117,6 +117,7 @@ def _plum(c):
         < 25 and abs(c.blue() - style.DOT_FILL.blue()) < 25
 
 
+@pytest.mark.slow
 def test_export_of_a_1000_mm_picture_is_the_book_figure_enlarged(qtbot, tmp_path):
     w = make(qtbot)
     w.controller.set_view(dc.View(scale=1000))

@@ -6,6 +6,7 @@ import threading
 import time
 
 import numpy as np
+import pytest
 
 import durer_core as dc
 from app.components import controller as ctl
@@ -25,6 +26,7 @@ def test_the_room_is_a_choice_and_its_pictures_come_with_the_render():
     assert c.set_option("room", False) and c.picture.room is None
 
 
+@pytest.mark.slow
 def test_the_room_is_made_on_the_worker_for_a_big_scene(qtbot, monkeypatch):
     monkeypatch.setattr(ctl, "SLOW_EDGES", 0)          # every scene counts as big
     threads = []

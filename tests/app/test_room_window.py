@@ -62,6 +62,7 @@ def send_mouse(widget, kind, pos, buttons=Qt.MouseButton.NoButton,
 
 
 # -- the toggle ---------------------------------------------------------------------------
+@pytest.mark.slow
 def test_the_toggle_shows_and_hides_the_room_and_is_remembered(qtbot, window):
     assert not window.room_panel.shown() and not window.room_view.isVisible()
     window.controls.room_action.trigger()
@@ -180,6 +181,7 @@ def test_hover_in_either_view_names_the_same_vertex(qtbot, room_window):
     assert matched >= 6
 
 
+@pytest.mark.slow
 def test_a_room_string_or_edge_names_the_pictures_item(room_window):
     w = room_window
     rd = w.room.drawing
@@ -197,6 +199,7 @@ def test_a_room_string_or_edge_names_the_pictures_item(room_window):
 
 
 # -- the observer ---------------------------------------------------------------------------
+@pytest.mark.slow
 def test_dragging_in_the_room_orbits_the_observer_and_changes_nothing_else(qtbot, room_window):
     w = room_window
     picture = w.controller.picture
@@ -223,6 +226,7 @@ def test_dragging_in_the_room_orbits_the_observer_and_changes_nothing_else(qtbot
     assert same_drawing(w.room_view.layer.drawing, expected_room(w)[1].drawing)
 
 
+@pytest.mark.slow
 def test_the_wheel_zooms_and_reset_observer_returns_to_the_default(qtbot, room_window):
     w = room_window
     o0 = w.room.observer
@@ -246,6 +250,7 @@ def test_rotating_keeps_the_observer_and_opening_resets_it(room_window):
 
 
 # -- moving (Inline Exercise 3.1) -----------------------------------------------------------
+@pytest.mark.slow
 def test_an_arrow_key_in_the_room_moves_every_model_by_one_step(qtbot, room_window):
     w = room_window
     loaded = w.controller.state.loaded
@@ -267,6 +272,7 @@ def test_an_arrow_key_in_the_room_moves_every_model_by_one_step(qtbot, room_wind
     assert w.controls.reset_position_action.isEnabled()
 
 
+@pytest.mark.slow
 def test_moves_translate_a_turned_scene_of_several_models(room_window):
     w = room_window
     c = w.controller
@@ -281,6 +287,7 @@ def test_moves_translate_a_turned_scene_of_several_models(room_window):
                                    rtol=0, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_reset_position_restores_the_drawing_bit_for_bit(qtbot, room_window):
     w = room_window
     w.rotate_step(+1)
@@ -296,6 +303,7 @@ def test_reset_position_restores_the_drawing_bit_for_bit(qtbot, room_window):
     assert not w.controls.reset_position_action.isEnabled()
 
 
+@pytest.mark.slow
 def test_the_status_bar_says_when_every_or_no_vertex_gets_a_mark(qtbot, window):
     c, text = window.controller, window.status.counts.text
     assert dc.mark_count(c.drawing, c.picture.models).every
@@ -326,6 +334,7 @@ def test_room_without_a_snapshot_is_a_usage_error(capsys, args):
     assert err.count("\n") == 1 and "--room needs --snapshot" in err
 
 
+@pytest.mark.slow
 def test_room_snapshot_shows_the_room_beside_the_picture(qtbot, tmp_path):
     out = tmp_path / "room.png"
     assert cli.main(["--room", "--snapshot", str(out)]) == 0
@@ -337,6 +346,7 @@ def test_room_snapshot_shows_the_room_beside_the_picture(qtbot, tmp_path):
     assert right > 20
 
 
+@pytest.mark.slow
 def test_a_highlight_from_the_room_goes_when_the_room_moves_away_from_the_mouse(qtbot, room_window):
     # a user rested the mouse on a string, rolled the wheel (the string slid away) and
     # moved on: the orange highlight stayed for the rest of the session
@@ -352,6 +362,7 @@ def test_a_highlight_from_the_room_goes_when_the_room_moves_away_from_the_mouse(
     assert w.room.hovered is None
 
 
+@pytest.mark.slow
 def test_moves_out_and_back_come_to_exactly_nothing(room_window):
     c = room_window.controller
     before = c.drawing

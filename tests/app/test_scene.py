@@ -228,6 +228,7 @@ def test_cli_add_of_a_missing_or_bad_file_is_exit_2(tmp_path, capsys):
     assert len(err) == 1 and "bad.obj" in err[0] and "bad.obj:1:" in err[0]
 
 
+@pytest.mark.slow
 def test_cli_halo_snapshot_differs_from_the_plain_one_only_near_the_lines(tmp_path):
     from PySide6.QtGui import QImage
     halo, plain = tmp_path / "h.png", tmp_path / "p.png"

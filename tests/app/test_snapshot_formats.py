@@ -35,6 +35,7 @@ def _pixels(path):
     return np.array(rows, dtype=float).reshape(img.height(), img.width(), 3)
 
 
+@pytest.mark.slow
 def test_an_svg_snapshot_is_written_as_export_writes_svg(qtbot, tmp_path):
     import os
     import re

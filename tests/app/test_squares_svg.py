@@ -21,6 +21,7 @@ def _pixels(path) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(img.height(), img.width(), 3)
 
 
+@pytest.mark.slow
 def test_the_squares_of_an_svg_are_flat_in_a_smoothing_viewer(qtbot, tmp_path):
     from app.snapshot import snapshot
     rsvg = shutil.which("rsvg-convert")

@@ -132,6 +132,7 @@ def test_the_squares_lie_where_their_centres_are_on_the_paper(room_in_squares):
     assert all(values[order[k]] <= values[order[k + 1]] + 2 for k in range(len(order) - 1))
 
 
+@pytest.mark.slow
 def test_hovering_a_square_says_what_the_string_touched(room_in_squares):
     window = room_in_squares
     c = window.controller

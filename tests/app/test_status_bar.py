@@ -80,6 +80,7 @@ def test_hidden_dots_and_segments_say_so(qtbot):
     assert "8 dots · 12 segments hidden" in w.status.counts.text()
 
 
+@pytest.mark.slow
 def test_a_size_set_from_outside_is_kept_even_beyond_the_screen(qtbot):
     # --snapshot sizes its offscreen window 1200 x 900, more than the 800 x 800
     # offscreen screen: fitting the screen is for the window's own first size only

@@ -213,6 +213,7 @@ def test_the_shelf_names_are_lower_case_like_the_files_say(qtbot):
     assert all(not la[0].isupper() or la.split()[0].isupper() for la in labels), labels
 
 
+@pytest.mark.slow
 def test_export_and_save_suggest_a_name_by_one_rule_in_the_last_folder_used(
         qtbot, tmp_path, monkeypatch):
 

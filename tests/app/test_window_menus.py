@@ -66,6 +66,7 @@ def test_about_names_the_version(qtbot, monkeypatch):
     assert f"Dürer</b> {want}" in shown[0]
 
 
+@pytest.mark.slow
 @pytest.mark.qt_log_ignore("This plugin does not support (raise|grabbing)")
 def test_right_click_on_the_paper_offers_fit_true_scale_frame_and_export(qtbot):
     w = make(qtbot)

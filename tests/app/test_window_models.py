@@ -17,6 +17,7 @@ def entries(window):
     return [(a.text(), a.data()) for a in window.controls.models_menu.actions()]
 
 
+@pytest.mark.slow
 def test_the_menu_lists_every_shipped_model_by_name_sorted(window):
     listed = entries(window)
     assert sorted(Path(p) for _, p in listed) == SHIPPED
@@ -36,6 +37,7 @@ def test_the_menu_lists_every_shipped_model_by_name_sorted(window):
     assert window.controls.models_menu.menuAction() in file_menu.actions()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_triggering_an_entry_opens_that_model(window, boxes, path):
     action = next(a for a in window.controls.models_menu.actions() if a.data() == str(path))

@@ -99,6 +99,7 @@ def test_typing_r_rotates(qtbot, window):
     assert window.controller.state.rotation.total("xy") == pytest.approx(0.05)
 
 
+@pytest.mark.slow
 def test_100000_clicks_equal_one_rotation_by_the_total_angle(window):
     # what one click does to the rotation, 100 000 times (without 100 000 repaints) ...
     clicks = dc.Rotation()

@@ -23,6 +23,7 @@ def test_status_tells_render_and_draw_time(qtbot):
     assert w.status.timing.text().startswith("float64: render ")
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("precision", ["float32", "exact", "float64"])
 def test_the_timing_field_names_the_precision_in_use(qtbot, precision):
     w = make(qtbot)

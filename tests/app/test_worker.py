@@ -129,6 +129,7 @@ def _busy_model():
     return dc.Model(rng.uniform(-1, 1, (2000, 3)) + [0, 0, 4], e[e[:, 0] != e[:, 1]])
 
 
+@pytest.mark.slow
 def test_a_quick_change_made_during_a_slow_render_is_not_undone_by_it(win):
     assert win.controller.show_model(_busy_model())
     # while the exact render runs, the user picks float32 (a quick render, no worker)

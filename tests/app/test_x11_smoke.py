@@ -88,6 +88,7 @@ def _run_driver(display: str, tmp_path: Path, *args: str, **extra_env: str
     return json.loads(lines[-1]), done
 
 
+@pytest.mark.slow
 def test_rotate_hover_and_quit_in_a_real_x_window(x_display, tmp_path):
     report, done = _run_driver(x_display, tmp_path)
     context = f"report {report}\nstderr:\n{done.stderr}"
@@ -123,6 +124,7 @@ def test_rotate_hover_and_quit_in_a_real_x_window(x_display, tmp_path):
     assert done.stderr.strip() == "", context
 
 
+@pytest.mark.slow
 def test_on_a_1366x768_screen_the_window_fits_and_the_step_box_takes_what_is_typed(
         small_x_display, tmp_path):
     """Issue 10: the first window fits the screen's available geometry, status bar
