@@ -1,9 +1,12 @@
 """The main window: a thin shell around the controller (app/components/controller.py).
 
-It builds the controls (app/actions.py), the canvas (app/graphpaper.py), the status
-bar (app/statusbar.py) and the dialogs (app/dialogs.py); it forwards what the user
-asks for to the controller and shows what the controller announces, through the
-Qt signals of app/adapter.py.  It holds no model, pose or view of its own.
+It builds the controls (app/actions.py), the canvas (app/graphpaper.py), the room's
+panel (app/roompanel.py), the status bar (app/statusbar.py) and the dialogs
+(app/dialogs.py), and shows what the controller announces, through the Qt signals of
+app/adapter.py.  The controls ask the controller, the paper, the player and the room's
+panel directly; the window does only what needs it (actions.Intents: the dialogs, the
+recent files, a Rotate click's moving look, the status bar).  It holds no model, pose
+or view of its own.
 
     from_model(model)    a window showing a dc.Model as if opened from a file
     rotate_step(sign)    one Rotate click: render and show
