@@ -8,7 +8,10 @@ clockwise faces.  Test a face against the eye with our winding, not the book's.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 #: Coordinates larger than this in magnitude are refused.  Below it every scene
 #: renders without overflow (render() rescales by a power of two where needed).
@@ -58,8 +61,15 @@ class Model:
     """
 
     __slots__ = ("vertices", "edges", "faces", "name", "_max_abs", "_center")
+    vertices: np.ndarray
+    edges: np.ndarray
+    faces: tuple[np.ndarray, ...]
+    name: str
+    _max_abs: float
+    _center: tuple[np.ndarray, np.ndarray, np.ndarray]
 
-    def __init__(self, vertices, edges, faces=None, name: str = ""):
+    def __init__(self, vertices: ArrayLike, edges: ArrayLike, faces: Iterable[ArrayLike] | None = None,
+                 name: str = "") -> None:
         v = _as_coordinates(vertices)
         if v.shape in ((0,), (0, 0)):
             v = v.reshape(0, 3)
@@ -150,7 +160,7 @@ class Model:
             object.__setattr__(self, "_center", box)
             return box
 
-    def transformed(self, matrix, center=None) -> "Model":
+    def transformed(self, matrix: ArrayLike, center: ArrayLike | None = None) -> "Model":
         """A new Model with every vertex P mapped to C + M (P - C).
 
         Parameters
@@ -182,7 +192,7 @@ class Model:
         v = (self.vertices - c) @ m.T + c
         return self._moved(v)
 
-    def rotated(self, plane: str, angle: float, center=None) -> "Model":
+    def rotated(self, plane: str, angle: float, center: ArrayLike | None = None) -> "Model":
         """A new Model rotated in a plane, from its first axis toward its second.
 
         Parameters
@@ -217,7 +227,7 @@ class Model:
             raise ValueError(f"offset must be 3 finite numbers, got {o!r}")
         return self._moved(self.vertices + o)
 
-    def with_edges(self, edges) -> "Model":
+    def with_edges(self, edges: ArrayLike) -> "Model":
         """This model with other edges.
 
         The vertices and the faces, validated already, are shared: feature edges of
@@ -264,7 +274,7 @@ class Model:
         return m
 
 
-def concatenate(models, name: str | None = None) -> Model:
+def concatenate(models: Iterable[Model], name: str | None = None) -> Model:
     """One Model of several.
 
     Parameters
@@ -303,7 +313,7 @@ def concatenate(models, name: str | None = None) -> Model:
     return Model(v, e, faces, name=name)
 
 
-def scene_center(models) -> np.ndarray:
+def scene_center(models: Iterable[Model]) -> np.ndarray:
     """The centre of the bounding box of several models together: what a scene turns about.
 
     Parameters

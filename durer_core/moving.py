@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._typing import Models
 from .drawing import Drawing
 from .model import Model
 
@@ -19,7 +20,7 @@ STEP = 1 / 20
 FINE = 1 / 200
 
 
-def move_step(models, fine: bool = False) -> float:
+def move_step(models: Models, fine: bool = False) -> float:
     """How far one arrow-key press moves the models (Inline Exercise 3.1).
 
     Parameters
@@ -76,7 +77,7 @@ class MarkCount:
         return self.total > 0 and self.marked == self.total
 
 
-def mark_count(drawing: Drawing, models) -> MarkCount:
+def mark_count(drawing: Drawing, models: Models) -> MarkCount:
     """How many of the models' vertices got a mark in a drawing.
 
     Parameters

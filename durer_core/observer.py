@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from ._typing import ArrayLike
 from .drawing import Drawing
 from .lookat import look_at
 from .model import Model
@@ -258,7 +259,7 @@ def render_room(room: Room, observer: Observer, *, scale: float = 100.0,
                        room.vertex_source_model.take(v))
 
 
-def render_strings(strings, observer: Observer, *, scale: float = 100.0) -> Drawing:
+def render_strings(strings: ArrayLike, observer: Observer, *, scale: float = 100.0) -> Drawing:
     """Strings as an observer sees them, to lay over `render_room`'s picture on hover.
 
     Parameters

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._typing import ArrayLike, Models
 from .drawing import Drawing
 from .model import MAX_COORDINATE, FaceRuns, Model
 from .view import View, picture_to_plane
@@ -179,7 +180,7 @@ def _well_inside(p: np.ndarray, poly: np.ndarray, eps: float) -> np.ndarray:
     return inside
 
 
-def default_strings(drawing: Drawing, models) -> np.ndarray:
+def default_strings(drawing: Drawing, models: Models) -> np.ndarray:
     """The vertices the room strings by default: the corners of the picture's outline.
 
     Parameters
@@ -236,7 +237,7 @@ def _rectangle(x0, x1, y0, y1, z) -> np.ndarray:
 _LOOP = np.array([(0, 1), (1, 2), (2, 3), (3, 0)], np.int64)
 
 
-def room(view: View, drawing: Drawing, models, strings=None) -> Room:
+def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None = None) -> Room:
     """The room of a rendered scene: Figures 3.3, 3.6 and 3.7(a) as one wireframe.
 
     The wall z = 0 around the eye E, a mark for E, the frame, the view volume's
@@ -353,7 +354,8 @@ def room(view: View, drawing: Drawing, models, strings=None) -> Room:
                 _ro(pairs, np.int64).reshape(-1, 2), view, eye)
 
 
-def strings_for(view: View, drawing: Drawing, models, *, vertex=None, edge=None) -> np.ndarray:
+def strings_for(view: View, drawing: Drawing, models: Models, *,
+                vertex: tuple[int, int] | None = None, edge: tuple[int, int] | None = None) -> np.ndarray:
     """The strings of one picture item: what the room shows while it is hovered.
 
     Give exactly one of `vertex` and `edge`.

@@ -7,7 +7,10 @@ coordinates, so errors do not pile up in the vertices.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .model import PLANES, Model, plane_rotation
 
@@ -25,7 +28,7 @@ class Rotation:
         Orthonormal: the composition of all steps so far.
     """
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.reset()
 
     def reset(self) -> None:
@@ -72,7 +75,8 @@ class Rotation:
         return tuple(self._counts.items())
 
     @classmethod
-    def from_steps(cls, matrix, steps=()) -> "Rotation":
+    def from_steps(cls, matrix: ArrayLike, 
+                   steps: Iterable[tuple[tuple[str, float], int]] = ()) -> "Rotation":
         """A snapshot made live again.
 
         Parameters
@@ -139,7 +143,7 @@ class Rotation:
         ax = ", ".join(f"{a:.2f}" for a in axis + 0.0)
         return f"{sums}; net {angle:.3f} rad about ({ax})"
 
-    def apply(self, model: Model, center=None) -> Model:
+    def apply(self, model: Model, center: ArrayLike | None = None) -> Model:
         """The model turned by the matrix about a centre.
 
         Parameters

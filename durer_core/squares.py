@@ -14,6 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._typing import ArrayLike, Models, Progress
 from .model import Model
 from .progress import report
 from .raycast import Rays, cast
@@ -71,8 +72,9 @@ class Squares:
         return squares_png(self)
 
 
-def render_squares(models, view: View | None = None, n: int = 100, light=DEFAULT_LIGHT,
-                   ambient: float = 0.2, progress=None, *, accelerate: bool = True) -> Squares:
+def render_squares(models: Models, view: View | None = None, n: int = 100,
+                   light: ArrayLike = DEFAULT_LIGHT, ambient: float = 0.2,
+                   progress: Progress = None, *, accelerate: bool = True) -> Squares:
     """Dürer's second method (§3.2): a ray through each square, shaded by the first face it meets.
 
     The ray-triangle test is watertight (a ray through a shared side or vertex hits
@@ -244,7 +246,7 @@ def _up_to_one(v: np.ndarray) -> np.ndarray:
     return np.ldexp(v, -e)
 
 
-def lamp_direction(light) -> np.ndarray:
+def lamp_direction(light: ArrayLike) -> np.ndarray:
     """The unit vector toward a lamp.
 
     Parameters
@@ -276,7 +278,8 @@ def _ambient(ambient) -> float:
     return a
 
 
-def square_ray(squares: Squares, view: View, i: int, j: int, reach: float | None = None):
+def square_ray(squares: Squares, view: View, i: int, j: int,
+               reach: float | None = None) -> np.ndarray:
     """The graph-paper method's string for one square, from the eye to what it touches.
 
     The ray's direction is (x', y', 1) with x', y' the square centre's Listing 3.5

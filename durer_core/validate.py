@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 import numbers
+from typing import Any
 
 import numpy as np
 
@@ -15,7 +16,7 @@ import numpy as np
 MAX_SQUARES = 2000
 
 
-def validate_feature_angle(angle) -> float:
+def validate_feature_angle(angle: Any) -> float:
     """Check a feature angle: the largest angle between two faces' normals that hides their edge.
 
     Parameters
@@ -44,7 +45,7 @@ def validate_feature_angle(angle) -> float:
     return a
 
 
-def validate_light(light) -> np.ndarray:
+def validate_light(light: Any) -> np.ndarray:
     """Check a lamp's direction: 3 finite numbers, not all 0 (its length does not matter).
 
     Parameters
@@ -73,7 +74,7 @@ def validate_light(light) -> np.ndarray:
     return a
 
 
-def validate_square_count(n) -> int:
+def validate_square_count(n: Any) -> int:
     """Check a number of squares along a side: a whole number from 1 to MAX_SQUARES.
 
     Parameters

@@ -54,6 +54,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import visgrid
+from ._typing import Models, Progress
 from .depths import norms
 from .drawing import Drawing
 from .model import Model
@@ -104,8 +105,8 @@ class VisibleLines:
         return drawing_svg(self.visible, hidden=self.hidden)
 
 
-def visible_lines(models, view: View | None = None, precision: str = "float64",
-                  progress=None, *, cull_back_faces: bool = False) -> VisibleLines:
+def visible_lines(models: Models, view: View | None = None, precision: str = "float64",
+                  progress: Progress = None, *, cull_back_faces: bool = False) -> VisibleLines:
     """Hidden lines: the visible and the hidden pieces of the scene's drawn edges.
 
     A point of an edge is hidden when a face of any model lies strictly between the
@@ -176,7 +177,7 @@ def _ticker(progress):
         return None
     first = PROGRESS_TOTAL // 10
 
-    def tick(done, total):
+    def tick(done, total) -> None:
         report(progress, first + (PROGRESS_TOTAL - first) * done // max(total, 1),
                PROGRESS_TOTAL)
     return tick
@@ -283,7 +284,7 @@ class _Triangles:
     its rounding's weights W (|a| x |b| + |n|, componentwise), |D| and its error
     bound ED, and whether it reaches nearer than the near plane."""
 
-    def __init__(self, corners: np.ndarray, near: float):
+    def __init__(self, corners: np.ndarray, near: float) -> None:
         v0, v1, v2 = corners[:, 0], corners[:, 1], corners[:, 2]
         a, b = v1 - v0, v2 - v0
         n = np.cross(a, b)
@@ -404,7 +405,7 @@ def _strictly_inside(q: np.ndarray, p: np.ndarray, near: float) -> np.ndarray:
     return ok
 
 
-def _cut(fa, fb, lo, hi, alive, closed=False):
+def _cut(fa, fb, lo, hi, alive, closed: bool = False):
     """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
     bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
     the empty ones."""

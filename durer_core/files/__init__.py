@@ -14,6 +14,8 @@ from __future__ import annotations
 import errno
 import os
 
+from .._typing import PathLike, Progress
+from ..model import Model
 from . import obj, off, ply, tagged
 from .atomic import replacing
 from .common import Reading, make_model, parse_decimal
@@ -36,7 +38,7 @@ def _extension(path) -> str:
     return os.path.splitext(os.fspath(path))[1].lower()
 
 
-def parse_bytes(data: bytes, ext: str, path="<bytes>", reading: Reading | None = None):
+def parse_bytes(data: bytes, ext: str, path: str = "<bytes>", reading: Reading | None = None):
     """The Model that a file with extension `ext` (".obj", ...) and content `data`
     holds; `path` is only used in messages.  Notes and progress calls go to
     `reading` when one is given."""
@@ -83,7 +85,7 @@ def _utf16_text(data: bytes) -> bool:
     return nul in ([False, True, False, True], [True, False, True, False])
 
 
-def load_model(path, progress=None):
+def load_model(path: PathLike, progress: Progress = None) -> Model:
     """Read a Model from a file; the format is chosen by the extension.
 
     Parameters
@@ -116,7 +118,7 @@ def load_model(path, progress=None):
     return load_model_with_notes(path, progress)[0]
 
 
-def load_model_with_notes(path, progress=None) -> tuple:
+def load_model_with_notes(path: PathLike, progress: Progress = None) -> tuple[Model, list[FileNote]]:
     """Read a Model as `load_model` does, and say what was tolerated.
 
     Parameters
@@ -155,7 +157,7 @@ def load_model_with_notes(path, progress=None) -> tuple:
     return model, sorted(reading.notes, key=lambda n: (n.line is not None, n.line or 0))
 
 
-def save_model(model, path) -> None:
+def save_model(model: Model, path: PathLike) -> None:
     """Write a model in the tagged format, atomically.
 
     The file is written next to its destination and renamed into place (see

@@ -1,10 +1,10 @@
-"""The hover index (app/hitindex.py) against brute force: the same dot and segment
+"""The hover index (app/components/hitindex.py) against brute force: the same dot and segment
 for every query, at any density, long segments included."""
 
 import numpy as np
 import pytest
 
-from app.hitindex import HitIndex, _distance2
+from app.components.hitindex import HitIndex, _distance2
 
 
 def brute_dot(dots, x, y, tol):
@@ -32,6 +32,7 @@ def scene(seed, n_dots, n_short, n_long, scale=100.0):
     return dots, np.concatenate([short, long])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("n_dots, n_short, n_long", [(0, 0, 0), (8, 12, 0), (3, 0, 5),
                                                      (20_000, 60_000, 30), (50, 5, 200)])
 def test_the_index_finds_what_brute_force_finds(n_dots, n_short, n_long):

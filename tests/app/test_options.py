@@ -1,4 +1,4 @@
-"""The table of display options (app/options.py): the rows, the Choices made from
+"""The table of display options (app/components/options.py): the rows, the Choices made from
 them, and every option set, saved, and read back by a window that starts again."""
 
 import dataclasses
@@ -8,10 +8,10 @@ import pytest
 
 import durer_core as dc
 from app import actions, cli
-from app import options as opts
 from app import settings as prefs
-from app.controller import Controller, Refusal
-from app.viewstate import Pose
+from app.components import options as opts
+from app.components.controller import Controller, Refusal
+from app.components.viewstate import Pose
 from app.window import MainWindow
 
 from .conftest import write_tagged
@@ -32,6 +32,14 @@ def test_the_rows_are_one_of_each():
     for s in opts.SETTINGS:
         assert s.check(s.default) == s.default
     assert opts.Choices().squares_n == opts.DEFAULT_SQUARES
+
+
+def test_choices_has_a_field_of_the_rows_type_and_default_for_each_row():
+    # Choices is written out for the type checker: it must say what the tables say
+    rows = [(r.key, type(r.default).__name__, r.default) for r in (*opts.OPTIONS, *opts.SETTINGS)]
+    got = [(f.name, f.type, f.default) for f in dataclasses.fields(opts.Choices)]
+    assert got == rows
+    assert dataclasses.fields(opts.Choices) and opts.Choices.__dataclass_params__.frozen
 
 
 def test_choices_are_one_frozen_value_changed_with_replace():
@@ -73,6 +81,7 @@ def _set(window, key, value):
         assert getattr(window.controller, f"set_{key}")(value)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("key", sorted(OTHER))
 def test_every_option_is_set_saved_and_read_back_after_a_restart(qtbot, key):
     w = MainWindow()
@@ -93,6 +102,7 @@ def test_every_option_is_set_saved_and_read_back_after_a_restart(qtbot, key):
         assert not again.room_view.isHidden()
 
 
+@pytest.mark.slow
 def test_the_graph_paper_method_is_restored_with_its_squares(qtbot):
     """show_squares was saved and never read: the method came back off."""
     w = MainWindow()
@@ -105,6 +115,7 @@ def test_the_graph_paper_method_is_restored_with_its_squares(qtbot):
     assert again.controller.options["squares"] and again.controller.picture.squares.n == 30
 
 
+@pytest.mark.slow
 def test_flags_win_for_the_run_and_are_not_saved(qtbot, tmp_path):
     prefs.write_choice("style", "book")
     prefs.set_rotate_settings("xz", 0.2)

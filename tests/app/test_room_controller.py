@@ -6,10 +6,11 @@ import threading
 import time
 
 import numpy as np
+import pytest
 
 import durer_core as dc
-from app import controller as ctl
-from app.controller import Controller
+from app.components import controller as ctl
+from app.components.controller import Controller
 from app.window import MainWindow
 
 
@@ -25,6 +26,7 @@ def test_the_room_is_a_choice_and_its_pictures_come_with_the_render():
     assert c.set_option("room", False) and c.picture.room is None
 
 
+@pytest.mark.slow
 def test_the_room_is_made_on_the_worker_for_a_big_scene(qtbot, monkeypatch):
     monkeypatch.setattr(ctl, "SLOW_EDGES", 0)          # every scene counts as big
     threads = []
@@ -33,7 +35,7 @@ def test_the_room_is_made_on_the_worker_for_a_big_scene(qtbot, monkeypatch):
         threading.current_thread()) or real(*a, **k))
     w = MainWindow(persist=False)
     qtbot.addWidget(w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     assert not w.room_view.isHidden() and w.room.drawing is w.controller.picture.room.drawing
     w.rotate_step(+1)
     assert len(threads) == 2
@@ -55,9 +57,9 @@ def test_the_rooms_cost_is_in_the_render_time(monkeypatch):
 def test_the_observer_stays_where_the_user_put_it_until_the_scene_changes(qtbot, tmp_path):
     w = MainWindow(persist=False)
     qtbot.addWidget(w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     first = w.room.observer
-    w.orbit(40, -10)
+    w.room_panel.orbit(40, -10)
     moved = w.room.observer
     assert moved != first
     w.rotate_step(+1)
@@ -92,7 +94,7 @@ def grid(n: int, z: float = 3.0) -> dc.Model:
 
 
 def reduced_controller(monkeypatch, limit=60, n=10):
-    from app import rendering
+    from app.components import rendering
     monkeypatch.setattr(rendering, "ROOM_EDGES", limit)
     c = Controller(grid(n))
     c.set_option("room", True)
@@ -135,18 +137,18 @@ def test_a_reduced_room_names_true_vertices_edges_and_picture_rows(monkeypatch):
 
 
 def test_hovering_the_reduced_room_says_what_the_picture_says(qtbot, monkeypatch):
-    from app import rendering
+    from app.components import rendering
     monkeypatch.setattr(rendering, "ROOM_EDGES", 60)
     w = MainWindow.from_model(grid(10))
     qtbot.addWidget(w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     rd = w.room.drawing
     model = dc.ROOM_PARTS.index("model")
     row = int(np.flatnonzero(rd.segment_part == model)[-1])
     item = w.room.room_item("segment", row)
     assert item == ("edge", 0, int(rd.segment_source[row]))
-    assert w._room_text("segment", row) == w.paper.layer.edge_text(0, item[2])
-    w.orbit(30, 5)                                   # a new picture of the same room
+    assert w.room_panel._room_text("segment", row) == w.paper.layer.edge_text(0, item[2])
+    w.room_panel.orbit(30, 5)                                   # a new picture of the same room
     assert w.room.drawing.segment_source.max() < len(w.controller.picture.models[0].edges)
     assert (w.room.drawing.segment_part == model).sum() <= 60
 
@@ -157,7 +159,7 @@ def test_below_the_limit_the_room_is_not_reduced(monkeypatch):
 
 
 def test_a_reduced_room_is_rendered_through_the_runner(monkeypatch):
-    from app import rendering
+    from app.components import rendering
     monkeypatch.setattr(rendering, "ROOM_EDGES", 60)
     c = Controller(grid(10))
     titles = []

@@ -13,8 +13,10 @@ from PySide6.QtWidgets import QApplication
 import durer_core as dc
 from app import cli, statusbar, style
 from app import settings as prefs
-from app.messages import format_offset
+from app.components.messages import format_offset
 from app.window import MainWindow
+
+from .conftest import MODELS
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -23,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 def room_window(window):
     window.controls.room_action.trigger()
     QApplication.processEvents()
-    assert window.room_shown()
+    assert window.room_panel.shown()
     return window
 
 
@@ -60,23 +62,24 @@ def send_mouse(widget, kind, pos, buttons=Qt.MouseButton.NoButton,
 
 
 # -- the toggle ---------------------------------------------------------------------------
+@pytest.mark.slow
 def test_the_toggle_shows_and_hides_the_room_and_is_remembered(qtbot, window):
-    assert not window.room_shown() and not window.room_view.isVisible()
+    assert not window.room_panel.shown() and not window.room_view.isVisible()
     window.controls.room_action.trigger()
-    assert window.room_shown() and window.room_view.isVisible()
+    assert window.room_panel.shown() and window.room_view.isVisible()
     assert window.controls.room_action.isChecked()
     assert prefs.get_bool("show_room") is True
     # the room view is a reasonable half of the window, beside the paper
     assert window.room_view.width() > 0.3 * window.centralWidget().width()
     again = MainWindow()
     qtbot.addWidget(again)
-    assert again.room_shown() and again.controls.room_action.isChecked()
+    assert again.room_panel.shown() and again.controls.room_action.isChecked()
     window.controls.room_action.trigger()
-    assert not window.room_shown() and not window.room_view.isVisible()
+    assert not window.room_panel.shown() and not window.room_view.isVisible()
     assert prefs.get_bool("show_room") is False
     third = MainWindow()
     qtbot.addWidget(third)
-    assert not third.room_shown()
+    assert not third.room_panel.shown()
 
 
 def test_the_room_view_shows_the_cores_room_of_the_picture(room_window):
@@ -105,7 +108,7 @@ def test_both_views_update_on_rotate(room_window):
 
 def test_both_views_update_on_add_and_precision(room_window):
     w = room_window
-    assert w.controller.add(str(ROOT / "models" / "tetrahedron.durer"))
+    assert w.controller.add(str(MODELS / "tetrahedron.durer"))
     assert same_drawing(w.room_view.layer.drawing, expected_room(w)[1].drawing)
     assert set(w.room.room.source_model.tolist()) >= {0, 1}
     assert w.controller.set_precision("float32")
@@ -154,7 +157,7 @@ def test_hovering_a_clipped_segment_shows_where_its_strings_meet_the_volume(room
 
 def test_hover_in_either_view_names_the_same_vertex(qtbot, room_window):
     w = room_window
-    assert w.controller.add(str(ROOT / "models" / "tetrahedron.durer"))
+    assert w.controller.add(str(MODELS / "tetrahedron.durer"))
     d, rd = w.controller.drawing, w.room.drawing
     matched = 0
     for i in range(len(d.dots)):
@@ -178,6 +181,7 @@ def test_hover_in_either_view_names_the_same_vertex(qtbot, room_window):
     assert matched >= 6
 
 
+@pytest.mark.slow
 def test_a_room_string_or_edge_names_the_pictures_item(room_window):
     w = room_window
     rd = w.room.drawing
@@ -195,6 +199,7 @@ def test_a_room_string_or_edge_names_the_pictures_item(room_window):
 
 
 # -- the observer ---------------------------------------------------------------------------
+@pytest.mark.slow
 def test_dragging_in_the_room_orbits_the_observer_and_changes_nothing_else(qtbot, room_window):
     w = room_window
     picture = w.controller.picture
@@ -221,12 +226,13 @@ def test_dragging_in_the_room_orbits_the_observer_and_changes_nothing_else(qtbot
     assert same_drawing(w.room_view.layer.drawing, expected_room(w)[1].drawing)
 
 
+@pytest.mark.slow
 def test_the_wheel_zooms_and_reset_observer_returns_to_the_default(qtbot, room_window):
     w = room_window
     o0 = w.room.observer
     w.room_view.zoomed.emit(1.0)
     assert w.room.observer.distance < o0.distance
-    w.orbit(25, -12)
+    w.room_panel.orbit(25, -12)
     assert w.room.observer != o0
     w.controls.reset_observer_action.trigger()
     assert w.room.observer == dc.Observer.default(w.room.room)
@@ -235,15 +241,16 @@ def test_the_wheel_zooms_and_reset_observer_returns_to_the_default(qtbot, room_w
 
 def test_rotating_keeps_the_observer_and_opening_resets_it(room_window):
     w = room_window
-    w.orbit(30, 0)
+    w.room_panel.orbit(30, 0)
     o = w.room.observer
     w.rotate_step(+1)
     assert w.room.observer == o
-    assert w.open_model(str(ROOT / "models" / "lute.durer"))
+    assert w.open_model(str(MODELS / "lute.durer"))
     assert w.room.observer == dc.Observer.default(w.room.room)
 
 
 # -- moving (Inline Exercise 3.1) -----------------------------------------------------------
+@pytest.mark.slow
 def test_an_arrow_key_in_the_room_moves_every_model_by_one_step(qtbot, room_window):
     w = room_window
     loaded = w.controller.state.loaded
@@ -265,27 +272,29 @@ def test_an_arrow_key_in_the_room_moves_every_model_by_one_step(qtbot, room_wind
     assert w.controls.reset_position_action.isEnabled()
 
 
+@pytest.mark.slow
 def test_moves_translate_a_turned_scene_of_several_models(room_window):
     w = room_window
     c = w.controller
-    assert c.add(str(ROOT / "models" / "tetrahedron.durer"))
+    assert c.add(str(MODELS / "tetrahedron.durer"))
     c.rotate(+1, 7)
     before = [m.vertices.copy() for m in c.picture.models]
     step = dc.move_step([e.model for e in c.state.entries()])
-    assert w.move_models(2, -1)
+    assert w.room_panel.move_models(2, -1)
     for b, m in zip(before, c.picture.models, strict=True):
         # a translation of the turned scene, whatever its pose (to rounding)
         np.testing.assert_allclose(m.vertices - b, np.tile([0.0, 0.0, -step], (len(b), 1)),
                                    rtol=0, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_reset_position_restores_the_drawing_bit_for_bit(qtbot, room_window):
     w = room_window
     w.rotate_step(+1)
     snap = snapshot_of(w.controller.drawing)
     assert not w.controls.reset_position_action.isEnabled()
     for axis, sign in ((0, +1), (0, +1), (1, -1), (2, +1)):
-        assert w.move_models(axis, sign)
+        assert w.room_panel.move_models(axis, sign)
     assert not np.array_equal(w.controller.drawing.dots, snap["dots"])
     w.controls.reset_position_action.trigger()
     assert not w.controller.state.moved.any()
@@ -294,12 +303,13 @@ def test_reset_position_restores_the_drawing_bit_for_bit(qtbot, room_window):
     assert not w.controls.reset_position_action.isEnabled()
 
 
+@pytest.mark.slow
 def test_the_status_bar_says_when_every_or_no_vertex_gets_a_mark(qtbot, window):
     c, text = window.controller, window.status.counts.text
     assert dc.mark_count(c.drawing, c.picture.models).every
     # only while the room is shown, where the models are moved (else it is noise)
     assert statusbar.MARKED_EVERY not in text()
-    window.set_room_shown(True)
+    window.controller.set_option("room", True)
     assert statusbar.MARKED_EVERY in text()
     n = 0
     while dc.mark_count(c.drawing, c.picture.models).every:
@@ -310,7 +320,7 @@ def test_the_status_bar_says_when_every_or_no_vertex_gets_a_mark(qtbot, window):
     # a long edge across the view whose ends are both outside it: no vertex is marked
     w = MainWindow.from_model(dc.Model([(-3.0, 0.1, 1.5), (3.0, 0.1, 1.5)], [(0, 1)]))
     qtbot.addWidget(w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     d = w.controller.drawing
     assert len(d.segments) == 1 and dc.mark_count(d, w.controller.picture.models).none
     assert statusbar.MARKED_NONE in w.status.counts.text()
@@ -324,6 +334,7 @@ def test_room_without_a_snapshot_is_a_usage_error(capsys, args):
     assert err.count("\n") == 1 and "--room needs --snapshot" in err
 
 
+@pytest.mark.slow
 def test_room_snapshot_shows_the_room_beside_the_picture(qtbot, tmp_path):
     out = tmp_path / "room.png"
     assert cli.main(["--room", "--snapshot", str(out)]) == 0
@@ -335,6 +346,7 @@ def test_room_snapshot_shows_the_room_beside_the_picture(qtbot, tmp_path):
     assert right > 20
 
 
+@pytest.mark.slow
 def test_a_highlight_from_the_room_goes_when_the_room_moves_away_from_the_mouse(qtbot, room_window):
     # a user rested the mouse on a string, rolled the wheel (the string slid away) and
     # moved on: the orange highlight stayed for the rest of the session
@@ -346,10 +358,11 @@ def test_a_highlight_from_the_room_goes_when_the_room_moves_away_from_the_mouse(
     assert w.room.hovered is not None
     # the mouse leaves the room (onto the paper) without a leave event reaching it
     QCursor.setPos(w.paper.viewport().mapToGlobal(QPoint(5, 5)))
-    w.zoom_observer(3)                   # the room is drawn again under the mouse
+    w.room_panel.zoom_observer(3)                   # the room is drawn again under the mouse
     assert w.room.hovered is None
 
 
+@pytest.mark.slow
 def test_moves_out_and_back_come_to_exactly_nothing(room_window):
     c = room_window.controller
     before = c.drawing

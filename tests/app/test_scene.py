@@ -2,7 +2,6 @@
 rotation about the scene's centre, per-model drawings kept, tooltips, the command line."""
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -10,18 +9,13 @@ from PySide6.QtCore import QPointF
 
 import durer_core as dc
 from app import cli
-from app.controller import Controller, Note, Picture, Refusal
+from app.components.controller import Controller, Note, Picture, Refusal
 
-from .conftest import centred_cube, write_tagged
+from .conftest import MODELS, centred_cube, listen, write_tagged
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
 LUTE, FRONT = str(MODELS / "lute.durer"), str(MODELS / "candlestick-front.durer")
 
 
-def listen(c):
-    events = []
-    c.subscribe(events.append)
-    return events
 
 
 def composite_of(models, **kw):
@@ -234,6 +228,7 @@ def test_cli_add_of_a_missing_or_bad_file_is_exit_2(tmp_path, capsys):
     assert len(err) == 1 and "bad.obj" in err[0] and "bad.obj:1:" in err[0]
 
 
+@pytest.mark.slow
 def test_cli_halo_snapshot_differs_from_the_plain_one_only_near_the_lines(tmp_path):
     from PySide6.QtGui import QImage
     halo, plain = tmp_path / "h.png", tmp_path / "p.png"

@@ -2,7 +2,6 @@
 paper, their tooltips, the room's ray, --squares, --light and the JSON's "squares"."""
 
 import json
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,17 +10,14 @@ from PySide6.QtGui import QImage
 
 import durer_core as dc
 from app import cli
-from app.controller import Controller, Picture, Refusal
+from app.components.controller import Controller, Picture, Refusal
 from app.squareslayer import square_tooltip, squares_image
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from .conftest import MODELS, listen
+
 ROOM, LUTE = str(MODELS / "room.durer"), str(MODELS / "lute.durer")
 
 
-def listen(c):
-    events = []
-    c.subscribe(events.append)
-    return events
 
 
 def test_the_option_renders_the_cores_squares_of_the_displayed_scene():
@@ -136,6 +132,7 @@ def test_the_squares_lie_where_their_centres_are_on_the_paper(room_in_squares):
     assert all(values[order[k]] <= values[order[k + 1]] + 2 for k in range(len(order) - 1))
 
 
+@pytest.mark.slow
 def test_hovering_a_square_says_what_the_string_touched(room_in_squares):
     window = room_in_squares
     c = window.controller
@@ -155,7 +152,7 @@ def test_hovering_a_square_draws_its_ray_in_the_room(window):
     c.set_option("squares", True)
     c.set_option("dots", False)
     c.set_option("segments", False)
-    window.set_room_shown(True)
+    window.controller.set_option("room", True)
     sq = c.picture.squares
     i, j = 50, 50                         # the middle of the cube's front face
     window.paper.hover_at(QPointF((j + 0.5) * sq.scale / sq.n, (i + 0.5) * sq.scale / sq.n))

@@ -6,9 +6,10 @@ import pytest
 from PySide6.QtWidgets import QMenu
 
 import durer_core as dc
-from app import shelf
+from app.components import shelf
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from .conftest import MODELS
+
 SHIPPED = sorted(p for p in MODELS.iterdir() if p.suffix.lower() in dc.MODEL_SUFFIXES)
 
 
@@ -16,6 +17,7 @@ def entries(window):
     return [(a.text(), a.data()) for a in window.controls.models_menu.actions()]
 
 
+@pytest.mark.slow
 def test_the_menu_lists_every_shipped_model_by_name_sorted(window):
     listed = entries(window)
     assert sorted(Path(p) for _, p in listed) == SHIPPED
@@ -35,6 +37,7 @@ def test_the_menu_lists_every_shipped_model_by_name_sorted(window):
     assert window.controls.models_menu.menuAction() in file_menu.actions()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_triggering_an_entry_opens_that_model(window, boxes, path):
     action = next(a for a in window.controls.models_menu.actions() if a.data() == str(path))

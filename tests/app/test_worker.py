@@ -12,7 +12,7 @@ from PySide6.QtWidgets import QPushButton
 
 import durer_core as dc
 from app import worker
-from app.controller import Busy
+from app.components.controller import Busy
 from app.window import MainWindow
 
 
@@ -23,7 +23,7 @@ def win(qtbot):
     w.show()
     qtbot.waitExposed(w)
     yield w
-    w.stop_play()
+    w.player.stop()
 
 
 def slow_job(seconds: float, log: list):
@@ -86,7 +86,7 @@ def test_a_cancelled_exact_render_changes_nothing(win, monkeypatch):
     before = win.current_drawing()
     monkeypatch.setattr(worker, "SHOW_AFTER_MS", 0)
     QTimer.singleShot(300, lambda: win.runner.dialog.findChild(QPushButton).click())
-    assert not win.set_precision("exact")
+    assert not win.controls.set_option("precision", "exact")
     assert win.current_drawing() is before
     assert win.controller.choices.precision == "float64"
     assert "cancelled: nothing changed" in win.statusBar().currentMessage()
@@ -129,25 +129,29 @@ def _busy_model():
     return dc.Model(rng.uniform(-1, 1, (2000, 3)) + [0, 0, 4], e[e[:, 0] != e[:, 1]])
 
 
+@pytest.mark.slow
 def test_a_quick_change_made_during_a_slow_render_is_not_undone_by_it(win):
     assert win.controller.show_model(_busy_model())
     # while the exact render runs, the user picks float32 (a quick render, no worker)
-    QTimer.singleShot(150, lambda: win.set_precision("float32"))
-    assert not win.set_precision("exact")
+    QTimer.singleShot(150, lambda: win.controls.set_option("precision", "float32"))
+    assert not win.controls.set_option("precision", "exact")
     assert win.controller.choices.precision == "float32"
     assert win.controls.precision_actions["float32"].isChecked()
     assert "A later change came first" in win.statusBar().currentMessage()
 
 
-def test_closing_the_window_stops_its_job(win):
+def test_closing_the_window_stops_its_job(win, monkeypatch):
     assert win.controller.show_model(_busy_model())
-    t = time.perf_counter()
+    futures = []
+    submit = win.runner._pool.submit
+    monkeypatch.setattr(win.runner._pool, "submit",
+                        lambda *a: futures.append(submit(*a)) or futures[-1])
     QTimer.singleShot(150, win.close)
-    assert not win.set_precision("exact")
-    # the whole exact render takes about 6 s; a cancelled one ends within a batch of
-    # edges and a paint (0.3 s alone, up to 1.1 s late in a loaded suite: 3 s is
-    # far from both)
-    assert time.perf_counter() - t < 3.0
+    assert not win.controls.set_option("precision", "exact")
+    # the job stopped at a progress report, not at its end: how soon (3 s at most, the
+    # whole render takes about 6) is bench/bench_cancel.py's; a bound here raced a
+    # loaded machine
+    assert len(futures) == 1 and isinstance(futures[0].exception(), dc.Cancelled)
     assert not win.runner.running
 
 
@@ -169,8 +173,8 @@ def test_a_stage_of_its_own_says_so_and_counts_afresh(win, qtbot, monkeypatch):
 
 
 def test_a_haloed_render_on_the_runner_makes_its_plan_as_a_stage(win, monkeypatch):
-    from app import controller as controller_module
-    from app import rendering
+    from app.components import controller as controller_module
+    from app.components import rendering
     monkeypatch.setattr(controller_module, "SLOW_EDGES", 0)
     stages = []
     real = win.runner.__call__
