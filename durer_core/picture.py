@@ -112,10 +112,10 @@ def _paper(scale: float) -> list[str]:
     every = 10.0 * ink if scale <= 1000 else 10.0 ** math.floor(math.log10(scale / 10))
     labels = []
     for k in range(1, int(scale // every) + 1):
-        v = _num(k * every)
-        labels.append(f'<text x="{v}" y="{_num(scale + 1.2 * size)}" text-anchor="middle">{v}</text>')
+        mark = _num(k * every)
+        labels.append(f'<text x="{mark}" y="{_num(scale + 1.2 * size)}" text-anchor="middle">{mark}</text>')
         labels.append(f'<text x="{_num(-0.5 * size)}" y="{_num(scale - k * every + 0.35 * size)}" '
-                      f'text-anchor="end">{v}</text>')
+                      f'text-anchor="end">{mark}</text>')
     labels.append(f'<text x="{_num(-0.5 * size)}" y="{_num(scale + 1.2 * size)}" '
                   'text-anchor="end">0</text>')
     out.append(f'<g font-family="sans-serif" font-size="{_num(size)}" fill="{LABEL}">'
