@@ -74,6 +74,8 @@ def build_parser() -> argparse.ArgumentParser:
                 epilog="In the window, the options given here win over your saved "
                        "preferences for this run and are not saved; --snapshot and "
                        "--export-json ignore the saved preferences.")
+    p.add_argument("--version", action="version", version=f"{PROG} {dc.__version__}",
+                   help="say the version and exit")
     p.add_argument("model", nargs="?", metavar="MODEL",
                    help="a model file (.durer, .txt, .obj, .off, .ply)")
     # None, not "xy": the window then keeps the plane the user left it in

@@ -42,6 +42,20 @@ from .validate import MAX_SQUARES, validate_feature_angle, validate_light, valid
 from .view import View, picture_to_plane
 from .visibility import VisibleLines, visible_lines
 
+
+def _version() -> str:
+    """The installed distribution's version (pyproject.toml's), as Help ▸ About reads it;
+    "0+unknown" in a tree that was never installed."""
+    from importlib.metadata import PackageNotFoundError, version
+    try:
+        return version("durer")
+    except PackageNotFoundError:
+        return "0+unknown"
+
+
+#: The version of the installed `durer` distribution, e.g. "0.1.0".
+__version__ = _version()
+
 __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "MODEL_SUFFIXES", "Model", "PLANES", "PRECISIONS",
            "Rotation", "SAVE_SUFFIXES", "STRATEGIES", "View", "composite", "concatenate", "cube",
