@@ -41,7 +41,7 @@ TURN = {
 }
 
 
-#: Help > Keyboard shortcuts: the README's table (section "Keyboard"), row by row;
+#: Help > Keyboard shortcuts: the documentation's table (docs/window.md, Keyboard), row by row;
 #: tests/app/test_window_issue10.py checks the two say the same.  The options' keys
 #: and names come from their rows (app/options.py); a row with a shortcut that is not
 #: placed here gets a line of its own at the end.

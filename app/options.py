@@ -11,7 +11,7 @@ core's check each.
 
 `Choices` is made from both tables: one frozen dataclass with a field per row, changed
 with dataclasses.replace (`replace(choices, halo=True)`), so Open and Add keep every
-choice without a hand-made list.  See the README (The app, from file to pixels) for
+choice without a hand-made list.  See docs/house.md (The app, from file to pixels) for
 how to add a row.
 """
 

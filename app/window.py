@@ -698,7 +698,7 @@ class MainWindow(QMainWindow):
         self.paper.setFocus(Qt.FocusReason.OtherFocusReason)
 
     def shortcuts_help(self) -> None:
-        """Help > Keyboard shortcuts: the README's table."""
+        """Help > Keyboard shortcuts: the documentation's table (docs/window.md)."""
         box = QMessageBox(QMessageBox.Icon.NoIcon, f"{APP_NAME} keyboard shortcuts",
                           keyboard_html(), QMessageBox.StandardButton.Close, self)
         box.setTextFormat(Qt.TextFormat.RichText)

@@ -378,13 +378,13 @@ def test_file_system_of():
     assert cli.file_system_of("/") not in (None, "proc")
 
 
-# -- --help and the README ------------------------------------------------------------------
-def test_help_and_the_readme_say_the_new_flags(capsys):
+# -- --help and the documentation (docs/window.md) ------------------------------------------
+def test_help_and_the_docs_say_the_new_flags(capsys):
     assert cli.main(["--help"]) == 0
     text = capsys.readouterr().out
-    readme = Path(cli.__file__).resolve().parents[1] / "README.md"
-    text_of_readme = readme.read_text(encoding="utf-8")
-    table = text_of_readme.split("### Command line", 1)[1].split("### Without a screen")[0]
+    page = Path(cli.__file__).resolve().parents[1] / "docs" / "window.md"
+    text_of_page = page.read_text(encoding="utf-8")
+    table = text_of_page.split("\n## Command line\n", 1)[1].split("\n## Without a screen\n")[0]
     for flag in ("--window XMIN,XMAX,YMIN,YMAX", "--near N", "--far F", "--scale MM",
                  "--strategy {vertex,edge}"):
         assert flag in text

@@ -238,16 +238,17 @@ def test_after_a_failed_open_the_next_starts_in_that_folder(qtbot, tmp_path, mon
 
 
 # -- Help, the context menu, remembered settings ----------------------------------------
-def readme_keyboard_rows():
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
-    section = text.split("### Keyboard", 1)[1].split("###", 1)[0]
+def docs_keyboard_rows():
+    """The table of the documentation's Keyboard section (docs/window.md)."""
+    text = (ROOT / "docs" / "window.md").read_text(encoding="utf-8")
+    section = text.split("\n## Keyboard\n", 1)[1].split("\n#", 1)[0]
     rows = [line for line in section.splitlines() if line.startswith("|")][2:]
     return [tuple(c.strip() for c in r.strip("|").split("|")) for r in rows]
 
 
 @pytest.mark.qt_log_ignore("This plugin does not support propagateSizeHints")
-def test_help_keyboard_shortcuts_is_the_readmes_table(qtbot):
-    assert readme_keyboard_rows() == list(actions.KEYBOARD)
+def test_help_keyboard_shortcuts_is_the_docs_table(qtbot):
+    assert docs_keyboard_rows() == list(actions.KEYBOARD)
     w = make(qtbot)
     # found by title: PySide6 6.8's QAction.menu() hands back a wrapper already deleted
     help_menu = next(m for m in w.findChildren(QMenu) if m.title().replace("&", "") == "Help")

@@ -325,9 +325,9 @@ def _hausdorff(s, t):
     return max(max(to_segment(p, t) for p in s), max(to_segment(p, s) for p in t))
 
 
-def test_the_readme_shows_the_card_listing_3_6_gets(listing):
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text(encoding="utf-8")
-    section = readme.split("## Your renderer, checked (for students)")[1].split("\n## ")[0]
+def test_the_docs_show_the_card_listing_3_6_gets(listing):
+    page = Path(__file__).resolve().parents[2] / "docs" / "students.md"
+    section = page.read_text(encoding="utf-8").split("# Your renderer, checked (for students)\n")[1]
     fences = section.split("```\n")
     table, blocks = fences[1], fences[3]
     assert table.splitlines()[0] == ("Checking examples/listing_3_6.py:render against the "
