@@ -10,7 +10,7 @@ VENV ?= .venv$(if $(filter-out python3,$(notdir $(PYTHON))),-$(notdir $(PYTHON))
 QT_PIN := $(if $(QT),'PySide6-Essentials==$(QT)')
 PY := $(VENV)/bin/python
 
-.PHONY: run lint test bench clean
+.PHONY: run lint test bench docs clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -42,5 +42,14 @@ $(VENV)/.stamp-bench: pyproject.toml | $(PY)
 bench: $(VENV)/.stamp-bench
 	$(PY) bench/run.py $(ARGS)
 
+$(VENV)/.stamp-docs: pyproject.toml | $(PY)
+	$(PY) -m pip install --quiet -e '.[docs]' $(QT_PIN)
+	touch $@
+
+# the site, in docs/_build/html; every warning is an error, all of them reported at once.
+# The example notebook is executed on the way (its outputs are made here, never committed).
+docs: $(VENV)/.stamp-docs
+	QT_QPA_PLATFORM=offscreen $(PY) -m sphinx -b html -W --keep-going -q docs docs/_build/html
+
 clean:
-	rm -rf .venv .venv-* .pytest_cache .hypothesis
+	rm -rf .venv .venv-* .pytest_cache .hypothesis docs/_build docs/jupyter_execute
