@@ -52,4 +52,4 @@ docs: $(VENV)/.stamp-docs
 	QT_QPA_PLATFORM=offscreen $(PY) -m sphinx -b html -W --keep-going -q docs docs/_build/html
 
 clean:
-	rm -rf .venv .venv-* .pytest_cache .hypothesis docs/_build docs/jupyter_execute
+	rm -rf .venv .venv-* .pytest_cache .hypothesis docs/_build
