@@ -11,7 +11,7 @@ core's check each.
 
 `Choices` holds a value for every row of both tables: one frozen dataclass with a field
 per row (a test checks them against the tables), changed with dataclasses.replace
-(`replace(choices, halo=True)`), so Open and Add keep every choice.  See the README
+(`replace(choices, halo=True)`), so Open and Add keep every choice.  See docs/house.md
 (The app, from file to pixels) for how to add a row.
 """
 
