@@ -38,6 +38,7 @@ from .squares import (
                     render_squares,
                     square_ray,
 )
+from .trade import Comparison, Trade, TradeRow, compare_with_exact, measure_trade
 from .validate import MAX_SQUARES, validate_feature_angle, validate_light, validate_square_count
 from .view import View, picture_to_plane
 from .visibility import VisibleLines, visible_lines
@@ -53,4 +54,5 @@ __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "MarkCount", "mark_count", "move_step",
            "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares", "square_ray", "lamp_direction",
            "DEFAULT_LIGHT", "validate_feature_angle", "validate_light", "validate_square_count",
-           "CheckReport", "check_renderer", "VisibleLines", "visible_lines"]
+           "CheckReport", "check_renderer", "VisibleLines", "visible_lines",
+           "Comparison", "Trade", "TradeRow", "compare_with_exact", "measure_trade"]
