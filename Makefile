@@ -17,11 +17,11 @@ $(PY):
 	$(PY) -m pip install --quiet --upgrade pip
 
 $(VENV)/.stamp-run: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e . $(QT_PIN)
+	$(PY) -m pip install --quiet -e '.[plot]' $(QT_PIN)
 	touch $@
 
 $(VENV)/.stamp-test: pyproject.toml | $(PY)
-	$(PY) -m pip install --quiet -e '.[test]' $(QT_PIN)
+	$(PY) -m pip install --quiet -e '.[test,plot]' $(QT_PIN)
 	touch $@
 
 run: $(VENV)/.stamp-run

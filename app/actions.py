@@ -112,6 +112,7 @@ class Intents(Protocol):
     def set_plane(self, plane: str) -> None: ...
     def set_step(self, radians: float) -> None: ...
     def about(self) -> None: ...
+    def trade_dialog(self) -> None: ...
     def shortcuts_help(self) -> None: ...
     def reset_observer(self) -> None: ...
     def reset_position(self) -> bool: ...
@@ -218,6 +219,9 @@ class Controls:
         self.reset_position_action = self._action("Reset &position", i.reset_position, None,
                                                   "Undo the moves made with the arrow keys "
                                                   "in the room (Inline Exercise 3.1)")
+        self.trade_action = self._action("Measure the &trade…", i.trade_dialog, None,
+                                         "Time the scene on screen in every strategy and "
+                                         "precision and compare each with exact")
         self.about_action = self._action("&About Dürer", i.about)
         self.shortcuts_action = self._action("&Keyboard shortcuts", i.shortcuts_help,
                                              tip="The keys of every command")
@@ -319,6 +323,9 @@ class Controls:
             group.addAction(a)
             m.addAction(a)
             self.plane_menu_actions[p] = a
+
+        m = mb.addMenu("&Tools")
+        m.addAction(self.trade_action)
 
         m = mb.addMenu("&Help")
         m.addAction(self.shortcuts_action)

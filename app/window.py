@@ -27,7 +27,7 @@ from PySide6.QtWidgets import QApplication, QInputDialog, QMainWindow, QMessageB
 
 import durer_core as dc
 
-from . import dialogs, shelf, version, wrapping
+from . import dialogs, shelf, tradedialog, version, wrapping
 from . import options as opts
 from . import settings as prefs
 from .actions import Controls, keyboard_html
@@ -704,6 +704,9 @@ class MainWindow(QMainWindow):
         box.setTextFormat(Qt.TextFormat.RichText)
         box.open()                        # not modal for the window: keep it beside it
         self._shortcuts_box = box
+
+    def trade_dialog(self) -> None:
+        tradedialog.open_trade_dialog(self)
 
     def about(self) -> None:
         QMessageBox.about(
