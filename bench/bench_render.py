@@ -1,11 +1,13 @@
 """Render benchmarks: render() against the no-clipping baseline, and the
-strategy x precision x size table with errors against the exact renderer.
+strategy x precision x size table with errors against the exact renderer
+(dc.measure_trade, as the window's Tools > Measure the trade).
 
     .venv/bin/python bench/bench_render.py [--quick]
 
 Times are the best of several runs (the machine is shared; the best run is the one
-least disturbed).  Errors are the largest and median distance in mm between a
-segment end and the exact (Fraction) answer, over a sample of edges.
+least disturbed).  Errors are the largest and median, over a sample of edges, of
+each edge's larger distance in mm between a segment end and the exact (Fraction)
+end (dc.compare_with_exact).
 """
 
 from __future__ import annotations
@@ -54,47 +56,35 @@ def targets(m: int, repeat: int) -> None:
     print()
 
 
-def errors(model: dc.Model, d: dc.Drawing, sample: np.ndarray, view: dc.View | None = None):
-    """(max, median end error in mm, disagreements) of `d` against exact over the
-    edges `sample`; a disagreement is an edge one side draws and the other does not
-    (allowed only within rounding of a plane)."""
-    sub = dc.Model(model.vertices, model.edges[sample])
-    ex = dc.render(sub, view, precision="exact")
-    got = dict(zip(d.segment_edges.tolist(), d.segments, strict=True))
-    want = {int(sample[j]): s for j, s in zip(ex.segment_edges.tolist(), ex.segments, strict=True)}
-    errs = [np.abs(got[e] - s).max() for e, s in want.items() if e in got]
-    in_sample = set(sample.tolist())
-    disagree = len(set(want) ^ (set(got) & in_sample))
-    if not errs:
-        return float("nan"), float("nan"), disagree
-    return float(np.max(errs)), float(np.median(errs)), disagree
+def _mm(x: float | None) -> str:
+    return "-" if x is None else f"{x:.2e}"
 
 
 def table(sizes, repeat: int, exact_limit: int) -> None:
+    """dc.measure_trade on random scenes: float times on the whole scene, errors over
+    1000 sampled edges; exact (the reference) timed on the whole scene up to
+    exact_limit edges."""
     print("## strategy x precision x size (random scenes crossing every plane)\n")
     print("| edges | strategy | precision | ms | max error mm | median error mm | "
           "drawn by one side only |")
     print("|---:|---|---|---:|---:|---:|---:|")
-    rng = np.random.default_rng(5)
     for m in sizes:
         v, e = random_scene(m)
         model = dc.Model(v, e)
-        sample = np.sort(rng.choice(m, size=min(m, 1000), replace=False))
-        for strategy in dc.STRATEGIES:
-            for precision in dc.PRECISIONS:
-                if precision == "exact" and m > exact_limit:
+        trade = dc.measure_trade(model, sample=1000, runs=repeat, seed=5)
+        for r in trade.rows:
+            if r.precision == "exact":         # the reference itself: time only
+                if m > exact_limit:
                     continue
-                reps = 1 if precision == "exact" else repeat
-                t = best_time(lambda model=model, precision=precision, strategy=strategy:
-                              dc.render(model, precision=precision, strategy=strategy), reps)
-                if precision == "exact":         # the reference itself: time only
-                    print(f"| {m:,} | {strategy} | {precision} | {t * 1e3:.1f} | "
-                          f"(reference) | (reference) | |")
-                    continue
-                d = dc.render(model, precision=precision, strategy=strategy)
-                mx, med, dis = errors(model, d, sample)
-                print(f"| {m:,} | {strategy} | {precision} | {t * 1e3:.1f} | "
-                      f"{mx:.2e} | {med:.2e} | {dis} |")
+                t = r.seconds if not r.estimated else best_time(
+                    lambda model=model, r=r: dc.render(model, precision="exact",
+                                                       strategy=r.strategy), 1)
+                print(f"| {m:,} | {r.strategy} | {r.precision} | {t * 1e3:.1f} | "
+                      f"(reference) | (reference) | |")
+                continue
+            print(f"| {m:,} | {r.strategy} | {r.precision} | {r.seconds * 1e3:.1f} | "
+                  f"{_mm(r.max_error_mm)} | {_mm(r.median_error_mm)} | "
+                  f"{r.wrongly_kept + r.wrongly_dropped} |", flush=True)
     print()
 
 

@@ -11,7 +11,8 @@ random order; every edge straddling a plane; the wavy grid in mesh order).  Each
 runs in a process of its own (its time and peak RSS cannot leak into the next) and is
 killed after 60 s.  Exact precision runs only up to 1e5 edges (about 60 us an edge).
 
-Errors: float32 and float64 against exact, over up to 1000 sampled edges of scenes
+Errors (dc.compare_with_exact, as the window's Tools > Measure the trade): float32
+and float64 against exact, over up to 1000 sampled edges of scenes
 that push each precision: random, a far model, a scene hugging the near plane, long
 edges clipped at the near plane through a 0.1-wide window, edges from near the eye to
 far away (their visible pieces a tiny fraction of them), and coordinates near 1e200.
@@ -201,7 +202,6 @@ def accuracy_scenes():
 
 def accuracy_table() -> None:
     import numpy as np
-    from bench_render import errors
 
     import durer_core as dc
     print("## Error against exact (mm; 1000 sampled edges; 'differ': edges one side draws "
@@ -220,10 +220,15 @@ def accuracy_table() -> None:
             except ValueError as e:
                 cells += [f"refused: {str(e).split(';')[0]}", "", ""]
                 continue
-            mx, med, dis = errors(model, d, sample, view)
-            cells += [f"{mx:.2e}", f"{med:.2e}", str(dis)]
+            c = dc.compare_with_exact(model, d, view, sample)
+            cells += [_mm(c.max_error_mm), _mm(c.median_error_mm),
+                      str(c.wrongly_kept + c.wrongly_dropped)]
         print(f"| {name} | " + " | ".join(cells) + " |", flush=True)
     print()
+
+
+def _mm(x: float | None) -> str:
+    return "-" if x is None else f"{x:.2e}"
 
 
 def plot(results: dict, sizes, path: str) -> None:
