@@ -103,7 +103,8 @@ def summary(trade: dc.Trade, name: str, view: dc.View) -> str:
     return (f"{what}{trade.vertices:,} vertices, {trade.edges:,} edges, the window "
             f"x {view.xmin:g}..{view.xmax:g}, y {view.ymin:g}..{view.ymax:g}, near "
             f"{view.near:g}. {sample} Times: the best of {trade.runs} run"
-            f"{'' if trade.runs == 1 else 's'} of the renderer on every edge (back-face "
+            f"{'' if trade.runs == 1 else 's'} (fewer for a cell slower than half a "
+            "second) of the renderer on every edge (back-face "
             "culling, feature edges and hidden lines are not part of it). An error is "
             "the larger distance of an edge's two ends from the exact ones; wrongly "
             "kept / dropped: sampled edges drawn that exact leaves out / left out that "
@@ -263,6 +264,8 @@ class TradeDialog(QDialog):
                     item.setFont(font)
                 if r.refused is not None and j == 4:
                     item.setToolTip(r.refused)
+                elif j == 2 and r.runs:
+                    item.setToolTip(f"the best of {r.runs} run{'' if r.runs == 1 else 's'}")
                 self.table.setItem(i, j, item)
         self.table.resizeColumnsToContents()
 

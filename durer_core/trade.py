@@ -32,8 +32,11 @@ from .view import View
 #: how many edges measure_trade compares with exact, unless told otherwise: exact
 #: takes some 0.1 s for them, and 1000 bring the median within a few per cent
 DEFAULT_SAMPLE = 1000
-#: how many times measure_trade renders each cell (it keeps the best)
+#: how many times measure_trade renders each cell (it keeps the best) ...
 DEFAULT_RUNS = 3
+#: ... unless the runs so far took this long (s): exact on a sample of a large scene
+#: takes a few tenths of a second a run, and its best of 3 would triple the wait
+CELL_BUDGET_S = 0.5
 
 Progress = Callable[[int, int], bool | None]
 
@@ -88,6 +91,7 @@ class TradeRow:
 
     seconds      : the best of the runs, for the whole model (None: refused); for
                    exact on a sample, estimated (see `estimated`)
+    runs         : how many renders that best is of (0: refused)
     estimated    : exact was timed on the sample and scaled to the whole model by
                    vertices + edges
     max_error_mm, median_error_mm : over the sampled edges both sides draw (exact:
@@ -101,6 +105,7 @@ class TradeRow:
     strategy: str
     precision: str
     seconds: float | None
+    runs: int
     estimated: bool
     max_error_mm: float | None
     median_error_mm: float | None
@@ -111,7 +116,7 @@ class TradeRow:
 
 
 #: Trade.csv()'s columns, in order
-CSV_COLUMNS = ("strategy", "precision", "seconds", "estimated", "max_error_mm",
+CSV_COLUMNS = ("strategy", "precision", "seconds", "runs", "estimated", "max_error_mm",
                "median_error_mm", "wrongly_kept", "wrongly_dropped", "compared", "refused")
 
 
@@ -122,7 +127,8 @@ class Trade:
     edges, vertices : the model's counts
     sample  : (k,) int64, the edges compared with exact, ascending (every edge when
               k == edges)
-    runs    : renders per cell (the best is kept)
+    runs    : renders asked for per cell (the best is kept; TradeRow.runs says how
+              many each had)
     rows    : one TradeRow per strategy and precision (STRATEGIES x PRECISIONS order)
     """
 
@@ -240,7 +246,8 @@ def measure_trade(model: Model, view: View | None = None, *, sample: int = DEFAU
     view : the View (default View())
     sample : how many edges to compare with exact (every edge when the model has no
              more); exact is timed on the whole model then, else on the sample
-    runs : renders per cell, the best kept (>= 1)
+    runs : renders per cell, the best kept (>= 1); fewer for a cell whose runs so
+           far took CELL_BUDGET_S
     seed : the sample's seed (sample_edges)
     progress : progress(done, total) -> bool | None, called as the cells go;
                returning False stops with Cancelled
@@ -273,28 +280,32 @@ def measure_trade(model: Model, view: View | None = None, *, sample: int = DEFAU
             return None
         return progress(done[0] + (per * k // of if of else 0), total)
 
-    def timed(call: Callable[[], Drawing]) -> tuple[float, Drawing]:
-        best, kept = math.inf, None
-        for _ in range(runs):
+    def timed(call: Callable[[], Drawing]) -> tuple[float, int, Drawing]:
+        best, spent, kept, count = math.inf, 0.0, None, 0
+        end = done[0] + per * runs
+        while count < runs:
             report(progress, done[0], total)
             t = time.perf_counter()
-            d = call()
-            best = min(best, time.perf_counter() - t)
-            kept = d
+            kept = call()
+            dt = time.perf_counter() - t
+            best, spent, count = min(best, dt), spent + dt, count + 1
             done[0] += per
+            if spent >= CELL_BUDGET_S:       # a slow cell: its noise is small anyway
+                break
+        done[0] = end
         assert kept is not None
-        return best, kept
+        return best, count, kept
 
     rows: dict[tuple[str, str], TradeRow] = {}
     reference: tuple[np.ndarray, np.ndarray] | None = None
     scale_up = (n + m) / max(1, len(sub.vertices) + len(sub.edges))
     for strategy in STRATEGIES:
-        s, ex = timed(lambda strategy=strategy: render(sub, view, precision="exact",
-                                                       strategy=strategy, progress=step))
+        s, count, ex = timed(lambda strategy=strategy: render(
+            sub, view, precision="exact", strategy=strategy, progress=step))
         if reference is None:
             reference = _segments_of(ex, len(edges))
         rows[(strategy, "exact")] = TradeRow(strategy, "exact", s if whole else s * scale_up,
-                                             not whole, 0.0, 0.0, 0, 0,
+                                             count, not whole, 0.0, 0.0, 0, 0,
                                              int(np.count_nonzero(reference[1])))
     assert reference is not None
     for strategy in STRATEGIES:
@@ -302,17 +313,17 @@ def measure_trade(model: Model, view: View | None = None, *, sample: int = DEFAU
             if precision == "exact":
                 continue
             try:
-                s, d = timed(lambda strategy=strategy, precision=precision: render(
+                s, count, d = timed(lambda strategy=strategy, precision=precision: render(
                     model, view, precision=precision, strategy=strategy, progress=step))
             except ValueError as e:           # float32's range, or a window too narrow
                 done[0] = _cell_end(done[0], per, runs)
-                rows[(strategy, precision)] = TradeRow(strategy, precision, None, False,
+                rows[(strategy, precision)] = TradeRow(strategy, precision, None, 0, False,
                                                        None, None, 0, 0, 0, str(e))
                 continue
             c = _compare(d, edges, *reference)
             del d
             rows[(strategy, precision)] = TradeRow(
-                strategy, precision, s, False, c.max_error_mm, c.median_error_mm,
+                strategy, precision, s, count, False, c.max_error_mm, c.median_error_mm,
                 c.wrongly_kept, c.wrongly_dropped, c.compared)
     report(progress, total, total)
     ordered = tuple(rows[(s, p)] for s in STRATEGIES for p in PRECISIONS)

@@ -133,6 +133,7 @@ def test_measure_trade_times_every_cell_and_grades_it_against_exact():
         (s, p) for s in dc.STRATEGIES for p in dc.PRECISIONS]
     for r in trade.rows:
         assert r.seconds > 0 and not r.estimated and r.refused is None
+        assert r.runs == 2          # a few ms a cell: every run is made
         if r.precision == "exact":
             assert (r.max_error_mm, r.median_error_mm, r.wrongly_kept, r.wrongly_dropped) == \
                 (0.0, 0.0, 0, 0)
@@ -178,8 +179,15 @@ def test_float32_refusing_the_coordinates_is_a_row_that_says_so():
     assert trade.row("vertex", "float64").max_error_mm == 0.0 or \
         trade.row("vertex", "float64").max_error_mm < 1e-12
     csv = trade.csv().splitlines()
-    assert csv[1].startswith("vertex,float32,,false,,,0,0,0,")
+    assert csv[1].startswith("vertex,float32,,0,false,,,0,0,0,")
     assert "overflow float32" in csv[1]
+
+
+def test_a_slow_cell_stops_repeating_once_it_took_the_budget(monkeypatch):
+    from durer_core import trade as trade_module
+    monkeypatch.setattr(trade_module, "CELL_BUDGET_S", 0.0)
+    trade = dc.measure_trade(_scene(), runs=3)
+    assert [r.runs for r in trade.rows] == [1] * 6 and trade.runs == 3
 
 
 def test_progress_counts_up_to_its_total_and_false_cancels():
@@ -202,12 +210,14 @@ def test_progress_counts_up_to_its_total_and_false_cancels():
 def test_csv_has_a_header_and_every_number_in_full():
     trade = dc.measure_trade(_scene(), runs=1)
     lines = trade.csv().splitlines()
-    assert lines[0] == ("strategy,precision,seconds,estimated,max_error_mm,median_error_mm,"
-                        "wrongly_kept,wrongly_dropped,compared,refused")
+    assert lines[0] == ("strategy,precision,seconds,runs,estimated,max_error_mm,"
+                        "median_error_mm,wrongly_kept,wrongly_dropped,compared,refused")
     assert len(lines) == 1 + len(trade.rows)
     for line, r in zip(lines[1:], trade.rows, strict=True):
         cells = line.split(",")
         assert cells[:2] == [r.strategy, r.precision]
-        assert float(cells[2]) == r.seconds and float(cells[4]) == r.max_error_mm
-        assert float(cells[5]) == r.median_error_mm
-        assert [int(c) for c in cells[6:9]] == [r.wrongly_kept, r.wrongly_dropped, r.compared]
+        assert float(cells[2]) == r.seconds and int(cells[3]) == r.runs == 1
+        assert cells[4] == "false" and float(cells[5]) == r.max_error_mm
+        assert float(cells[6]) == r.median_error_mm
+        assert [int(c) for c in cells[7:10]] == [r.wrongly_kept, r.wrongly_dropped, r.compared]
+        assert cells[10] == ""
