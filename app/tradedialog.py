@@ -78,7 +78,7 @@ def row_cells(trade: dc.Trade, r: dc.TradeRow) -> tuple[str, ...]:
     if r.refused is not None:
         return (r.strategy, r.precision, "refused", "—", r.refused, "—", "—", "—", "—")
     if r.estimated:
-        timed = f"{len(trade.sample):,} of {trade.edges:,} edges, scaled"
+        timed = f"{len(trade.sample):,} sampled edges, scaled"
         time = "≈ " + duration(r.seconds)
     else:
         timed = f"all {trade.edges:,} edges"
@@ -231,6 +231,9 @@ class TradeDialog(QDialog):
         model, view, name, drawn = self._scene()
         sample, runs = self.sample_box.value(), self.runs_box.value()
         self.measure_button.setEnabled(False)
+        if self.trade is None:
+            self.summary.setText(f"Measuring {name or 'the scene'} ({len(model.edges):,} "
+                                 "edges) in every strategy and precision…")
         try:
             trade = self.runner(lambda progress: dc.measure_trade(
                 model, view, sample=sample, runs=runs, progress=progress),
@@ -268,6 +271,20 @@ class TradeDialog(QDialog):
                     item.setToolTip(f"the best of {r.runs} run{'' if r.runs == 1 else 's'}")
                 self.table.setItem(i, j, item)
         self.table.resizeColumnsToContents()
+        # every row shown, no scroll bar: the table is short
+        t = self.table
+        height = (t.horizontalHeader().height() + 2 * t.frameWidth()
+                  + sum(t.rowHeight(i) for i in range(t.rowCount())))
+        if t.horizontalScrollBar().isVisible():
+            height += t.horizontalScrollBar().height()
+        t.setMinimumHeight(height)
+        # and every column, where the screen has room for them
+        width = sum(t.columnWidth(j) for j in range(t.columnCount())) + 2 * t.frameWidth()
+        screen = self.screen().availableGeometry().width() if self.screen() else width
+        margins = self.layout().contentsMargins()
+        want = min(width + margins.left() + margins.right() + 4, screen - 40)
+        if self.width() < want:
+            self.resize(want, self.height())
 
     def _draw_plot(self, trade: dc.Trade) -> None:
         if self.figure is None:

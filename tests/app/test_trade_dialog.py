@@ -126,7 +126,7 @@ def test_a_big_scene_is_compared_on_a_sample_and_the_dialog_says_how_many(win, m
     assert len(d.trade.sample) == 200 and d.trade.sampled
     assert f"over 200 edges sampled uniformly from {m_edges:,}" in d.summary.text()
     exact = _cells(d)[2]
-    assert exact[2].startswith("≈ ") and exact[3] == f"200 of {m_edges:,} edges, scaled"
+    assert exact[2].startswith("≈ ") and exact[3] == "200 sampled edges, scaled"
     # the errors are those of the sampled edges
     c = dc.compare_with_exact(win.controller.shown, dc.render(win.controller.shown,
                               win.controller.state.view, precision="float32"),
