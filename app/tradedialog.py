@@ -194,18 +194,19 @@ class TradeDialog(QDialog):
         self.copy_button.clicked.connect(self.copy_csv)
         self.save_button.clicked.connect(self.save_plot_dialog)
         buttons.rejected.connect(self.reject)
-        layout = QVBoxLayout(self)
+        layout = self._layout = QVBoxLayout(self)
         layout.addWidget(self.summary)
         layout.addWidget(self.table, 1)
         self.figure, self.canvas, self.plot_hint = self._make_plot()
-        layout.addWidget(self.canvas if self.canvas is not None else self.plot_hint, 2)
+        plot: QWidget = self.canvas if self.canvas is not None else self.plot_hint
+        layout.addWidget(plot, 2)
         layout.addWidget(self.note)
         layout.addLayout(controls)
         layout.addWidget(buttons)
         self.resize(860, 760)
         self._enable()
 
-    def _make_plot(self) -> tuple[Any, Any, QLabel | None]:
+    def _make_plot(self) -> tuple[Any, Any, Any]:
         found = matplotlib_canvas()
         if found is None:
             hint = QLabel(PLOT_HINT)
@@ -281,7 +282,7 @@ class TradeDialog(QDialog):
         # and every column, where the screen has room for them
         width = sum(t.columnWidth(j) for j in range(t.columnCount())) + 2 * t.frameWidth()
         screen = self.screen().availableGeometry().width() if self.screen() else width
-        margins = self.layout().contentsMargins()
+        margins = self._layout.contentsMargins()
         want = min(width + margins.left() + margins.right() + 4, screen - 40)
         if self.width() < want:
             self.resize(want, self.height())

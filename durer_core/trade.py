@@ -20,6 +20,7 @@ import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import partial
 
 import numpy as np
 
@@ -300,8 +301,8 @@ def measure_trade(model: Model, view: View | None = None, *, sample: int = DEFAU
     reference: tuple[np.ndarray, np.ndarray] | None = None
     scale_up = (n + m) / max(1, len(sub.vertices) + len(sub.edges))
     for strategy in STRATEGIES:
-        s, count, ex = timed(lambda strategy=strategy: render(
-            sub, view, precision="exact", strategy=strategy, progress=step))
+        s, count, ex = timed(partial(render, sub, view, precision="exact", strategy=strategy,
+                                     progress=step))
         if reference is None:
             reference = _segments_of(ex, len(edges))
         rows[(strategy, "exact")] = TradeRow(strategy, "exact", s if whole else s * scale_up,
@@ -313,8 +314,8 @@ def measure_trade(model: Model, view: View | None = None, *, sample: int = DEFAU
             if precision == "exact":
                 continue
             try:
-                s, count, d = timed(lambda strategy=strategy, precision=precision: render(
-                    model, view, precision=precision, strategy=strategy, progress=step))
+                s, count, d = timed(partial(render, model, view, precision=precision,
+                                            strategy=strategy, progress=step))
             except ValueError as e:           # float32's range, or a window too narrow
                 done[0] = _cell_end(done[0], per, runs)
                 rows[(strategy, precision)] = TradeRow(strategy, precision, None, 0, False,
