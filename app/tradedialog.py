@@ -141,13 +141,16 @@ def plot_points(trade: dc.Trade, which: str) -> dict[str, tuple[list, list, list
     return out
 
 
-def matplotlib_canvas() -> tuple[Any, Any] | None:
-    """(Figure, FigureCanvasQTAgg), imported now; None when matplotlib is missing."""
+def matplotlib_canvas() -> tuple[Any, Any] | str:
+    """(Figure, FigureCanvasQTAgg), imported now; else what to say instead of the
+    plot (PLOT_HINT when matplotlib is missing)."""
     try:
         from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
         from matplotlib.figure import Figure
     except ImportError:
-        return None
+        return PLOT_HINT
+    except Exception as e:        # noqa: BLE001 - a broken install: the table still works
+        return f"The plot could not be made here ({type(e).__name__}: {e}); the table is complete."
     return Figure, FigureCanvasQTAgg
 
 
@@ -208,8 +211,8 @@ class TradeDialog(QDialog):
 
     def _make_plot(self) -> tuple[Any, Any, Any]:
         found = matplotlib_canvas()
-        if found is None:
-            hint = QLabel(PLOT_HINT)
+        if isinstance(found, str):
+            hint = QLabel(found)
             hint.setWordWrap(True)
             return None, None, hint
         figure_class, canvas_class = found

@@ -249,13 +249,18 @@ def test_cancel_stops_the_measurement_and_measure_again_makes_it(win, monkeypatc
     assert win.findChildren(TradeDialog) == [d]
 
 
+@pytest.mark.parametrize("error, says", [
+    (ImportError, ["make run", "pip install 'durer[plot]'"]),
+    # a broken install (a Qt binding it cannot use, say): said, and the table works
+    (RuntimeError, ["The plot could not be made here (RuntimeError: broken matplotlib"]),
+])
 def test_without_matplotlib_the_dialog_shows_the_table_and_says_how_to_get_the_plot(
-        win, monkeypatch):
+        win, monkeypatch, error, says):
     real = builtins.__import__
 
     def no_matplotlib(name, *args, **kwargs):
         if name == "matplotlib" or name.startswith("matplotlib."):
-            raise ImportError(f"No module named {name!r}")
+            raise error(f"broken matplotlib: {name!r}")
         return real(name, *args, **kwargs)
     monkeypatch.setattr(builtins, "__import__", no_matplotlib)
     for name in [n for n in sys.modules if n == "matplotlib" or n.startswith("matplotlib.")]:
@@ -264,7 +269,7 @@ def test_without_matplotlib_the_dialog_shows_the_table_and_says_how_to_get_the_p
     assert d.canvas is None and d.figure is None
     assert d.plot_hint is not None and d.plot_hint.isVisible()
     hint = d.plot_hint.text()
-    assert "make run" in hint and "pip install 'durer[plot]'" in hint
+    assert all(part in hint for part in says), hint
     assert d.table.rowCount() == 6 and d.copy_button.isEnabled()
     assert not d.save_button.isEnabled()
 
