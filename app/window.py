@@ -30,7 +30,7 @@ from PySide6.QtWidgets import QApplication, QInputDialog, QMainWindow, QMessageB
 
 import durer_core as dc
 
-from . import dialogs, version, wrapping
+from . import dialogs, tradedialog, version, wrapping
 from . import settings as prefs
 from .actions import Controls, keyboard_html
 from .adapter import ControllerSignals
@@ -525,6 +525,9 @@ class MainWindow(QMainWindow):
         box.setTextFormat(Qt.TextFormat.RichText)
         box.open()                        # not modal for the window: keep it beside it
         self._shortcuts_box = box
+
+    def trade_dialog(self) -> None:
+        tradedialog.open_trade_dialog(self)
 
     def about(self) -> None:
         QMessageBox.about(
