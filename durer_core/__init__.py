@@ -7,6 +7,16 @@ Everything the app uses is named here; app/ never imports a submodule (a test ch
 """
 
 from .checkrenderer import CheckReport, check_renderer
+from .compare import (
+                    ERROR_LEVELS,
+                    ERROR_RANGE,
+                    DrawingComparison,
+                    compare_drawings,
+                    error_levels,
+                    read_segments,
+                    sample_edges,
+                    segment_distance,
+)
 from .drawing import Drawing, composite
 from .faces import feature_edge_indices, feature_edges
 from .files import (
@@ -53,4 +63,6 @@ __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "MarkCount", "mark_count", "move_step",
            "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares", "square_ray", "lamp_direction",
            "DEFAULT_LIGHT", "validate_feature_angle", "validate_light", "validate_square_count",
-           "CheckReport", "check_renderer", "VisibleLines", "visible_lines"]
+           "CheckReport", "check_renderer", "VisibleLines", "visible_lines",
+           "ERROR_LEVELS", "ERROR_RANGE", "DrawingComparison", "compare_drawings",
+           "error_levels", "read_segments", "sample_edges", "segment_distance"]
