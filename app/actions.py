@@ -54,6 +54,7 @@ _LAYOUT = (
     (("Ctrl+0", "Fit"), ("Ctrl+Shift+W", "Window and planes…")),
     (("Ctrl+1", "True scale"), ("dots", "segments")),
     (("Ctrl++ (or Ctrl+=) / Ctrl+−", "Zoom in / out"), ("Ctrl+Q", "Quit")),
+    (("F6", "Reload the compared renderer"), ("error",)),
 )
 
 
@@ -117,6 +118,9 @@ class Intents(Protocol):
     def reset_position(self) -> bool: ...
     def say(self, message: str) -> None: ...
     def focus_paper(self) -> None: ...
+    def compare_dialog(self) -> None: ...
+    def reload_renderer(self) -> None: ...
+    def stop_comparing(self) -> None: ...
 
 
 class Controls:
@@ -167,6 +171,20 @@ class Controls:
                                           "Save the picture square as PNG, SVG or PDF "
                                           "(SVG and PDF at true scale)")
         self.quit_action = self._action("&Quit", i.close, "Ctrl+Q")
+        # issue 29: a renderer of one's own, drawn over the reference (app/overlay.py)
+        self.compare_action = self._action(
+            "&Compare with a renderer…", i.compare_dialog, None,
+            "Draw the segments of your own render(vertices, edges, view) over the "
+            "picture, coloured by their distance from the exact answer (loading it runs "
+            "its code)")
+        self.reload_renderer_action = self._action(
+            "Reload the compared re&nderer", i.reload_renderer, "F6",
+            "Load the compared renderer's file again (after editing it) and draw its "
+            "answer")
+        self.stop_comparing_action = self._action(
+            "Stop com&paring", i.stop_comparing, None,
+            "Draw the picture alone again")
+        self.show_compare(None)
 
         self.fit_action = self._action("&Fit", i.fit, "Ctrl+0",
                                        "Fit the picture square to the window")
@@ -258,11 +276,20 @@ class Controls:
     def _add_options(self, menu: QMenu, section: str, after: dict) -> None:
         """The table's rows of `section`, in its order: a toggle's action, a choice's
         submenu; `after[key]`: the actions that follow a row (Feature angle…)."""
+        shared: dict[str, QMenu] = {}       # a submenu rows share (Arithmetic)
         for row in opts.OPTIONS:
             if row.section != section:
                 continue
             if row.is_choice:
-                sub = menu.addMenu(row.text)
+                sub = shared.get(row.submenu) if row.submenu else None
+                if sub is None:
+                    sub = menu.addMenu(row.submenu or row.text)
+                    sub.setToolTipsVisible(True)
+                    if row.submenu:
+                        shared[row.submenu] = sub
+                        self.submenus[row.submenu] = sub
+                else:
+                    sub.addSeparator()
                 for a in self.choice_actions[row.key].values():
                     sub.addAction(a)
             else:
@@ -271,6 +298,7 @@ class Controls:
                 menu.addAction(a)
 
     def _make_menus(self) -> None:
+        self.submenus: dict[str, QMenu] = {}       # by their text: "&Arithmetic"
         mb = self._window.menuBar()
         m = mb.addMenu("&File")
         m.addAction(self.open_action)
@@ -283,6 +311,10 @@ class Controls:
         self.remove_menu = QMenu("Re&move model", self._window)
         m.addMenu(self.remove_menu)
         m.addAction(self.reload_action)
+        m.addSeparator()
+        m.addAction(self.compare_action)
+        m.addAction(self.reload_renderer_action)
+        m.addAction(self.stop_comparing_action)
         m.addSeparator()
         m.addAction(self.save_action)
         m.addAction(self.export_action)
@@ -405,6 +437,16 @@ class Controls:
         self.play_action.setIcon(standard_icon(
             QStyle.StandardPixmap.SP_MediaPause if playing
             else QStyle.StandardPixmap.SP_MediaPlay))
+
+    def show_compare(self, name: str | None) -> None:
+        """File ▸ Reload the compared renderer and Stop comparing: for `name` (the
+        renderer compared, "examples/mine.py:render"), greyed out with none."""
+        self.reload_renderer_action.setEnabled(name is not None)
+        self.stop_comparing_action.setEnabled(name is not None)
+        tip = (f"Load {name} again (after editing it) and draw its answer" if name
+               else "Load the compared renderer's file again (after editing it)")
+        self.reload_renderer_action.setToolTip(tip)
+        self.reload_renderer_action.setStatusTip(tip)
 
     def _show_scene(self, names: list[str]) -> None:
         """File > Remove model: one entry per model of the scene (greyed out when it

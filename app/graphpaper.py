@@ -106,6 +106,9 @@ class GraphPaper(QGraphicsView):
         self._square_names: list[str] = []
         self._tip_shown = False      # the tooltip on screen is one of ours
         self.report_items = False    # emit item_hovered (a hit test per mouse move)
+        #: hook(scene_pos, tolerance mm, text or None) -> text or None: what the error
+        #: overlay adds to a tooltip (app/overlay.py), or None
+        self.tooltip_hook = None
         self._hovered = None
         self._scale = 100.0          # the picture square's side (drawing.scale)
         # zooming is done by hand (zoom_by / wheelEvent keep their own anchor); the
@@ -195,6 +198,8 @@ class GraphPaper(QGraphicsView):
             ij = self._squares.square_at(scene_pos.x(), scene_pos.y())
             if ij is not None:
                 text = square_tooltip(self._squares.squares, *ij, self._square_names)
+        if self.tooltip_hook is not None:
+            text = self.tooltip_hook(QPointF(scene_pos), PICK_PX / self.px_per_mm(), text)
         return text
 
     def show_squares(self, squares, names=()) -> None:

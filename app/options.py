@@ -25,6 +25,9 @@ import durer_core as dc
 #: The View menu's groups, in order; a row says in which one its action goes.
 SECTIONS = ("look", "view", "room")
 
+#: View ▸ Arithmetic: the submenu of the precision and the strategy.
+ARITHMETIC = "&Arithmetic"
+
 #: How the canvas draws (app/layers.py): "auto" picks the book's look for small
 #: pictures and a light one (1 px lines, small dots) for big ones.
 STYLES = ("auto", "book", "light")
@@ -53,6 +56,10 @@ class Option:
     pref        : the preference key (default: "show_KEY" for a toggle, KEY for a choice)
     section     : where in the View menu (SECTIONS), or None for a row with no menu
                   entry (yet): its flag and its preference only
+    submenu     : a choice's submenu, shared by the rows that name the same one (their
+                  groups of ticks one after the other, a separator between: View ▸
+                  Arithmetic holds precision and strategy); "" for one of its own
+                  called by its text
     """
     key: str
     text: str
@@ -67,6 +74,7 @@ class Option:
     help: str = ""
     pref: str = ""
     section: str | None = "look"
+    submenu: str = ""
 
     @property
     def is_choice(self) -> bool:
@@ -230,11 +238,18 @@ OPTIONS: tuple[Option, ...] = (
                   "Light (1 px lines, every dot)"),
            flag="--style", help="how dots and segments are drawn: the book's look, the "
            "light one of big models, or auto (by size; the default)"),
+    # View ▸ Arithmetic: the book's two trades (section 3.3.1 and the precision), one
+    # submenu of two groups of ticks
     Option("precision", "&Precision", "The renderer's arithmetic", "float64", True,
-           values=tuple(dc.PRECISIONS), value_tips=tuple(f"Render in {p}"
-                                                         for p in dc.PRECISIONS),
+           values=tuple(dc.PRECISIONS),
+           names=("float&32", "float&64", "e&xact (Fractions; slow)"),
+           value_tips=("Render in float32: fast, about 1e-4 mm off at worst on "
+                       "ordinary scenes",
+                       "Render in float64: within 1e-9 mm of the exact answer",
+                       "Render in Fractions, correctly rounded: right to the last bit, "
+                       "about 60 µs an edge"),
            flag="--precision", help="the renderer's arithmetic (default float64)",
-           section="view"),
+           section="view", submenu=ARITHMETIC),
     Option("hidden_lines", "&Hidden lines", "The parts of edges that faces hide "
            "(dc.visible_lines): shown as now, dashed, or removed", "shown", True,
            values=HIDDEN_LINES, names=("Shown", "Dashed", "Removed"),
@@ -250,14 +265,26 @@ OPTIONS: tuple[Option, ...] = (
            "(the apparatus seen from outside, from the default observer)",
            section="room"),
     # the book's trade-off (section 3.3.1): the same numbers either way, at another
-    # cost; a choice for the command line and the preferences, with no menu yet
+    # cost; View ▸ Arithmetic's second group
     Option("strategy", "&Strategy", "How the renderer projects", "vertex", True,
            values=tuple(dc.STRATEGIES),
-           names=("Project each vertex once", "Project both ends of every edge"),
+           names=("Per &vertex (project each vertex once)",
+                  "Per &edge (project both ends of every edge)"),
+           value_tips=("Project each vertex once and gather per edge (the default)",
+                       "Project both ends of every edge (section 3.3.1): the same "
+                       "picture to the bit, at another cost"),
            flag="--strategy", help="the renderer's strategy: vertex (project each vertex "
            "once and gather per edge; the default) or edge (both ends of every edge, "
            "section 3.3.1); the same picture to the bit, at another cost",
-           section=None),
+           section="view", submenu=ARITHMETIC),
+    # the trade made visible (issue 29): every dot and segment coloured by how far it
+    # is from the exact answer, computed on the worker (app/overlay.py); paint only
+    Option("error", "&Error against exact", "Colour every dot and segment by its "
+           "distance from the exact answer (1e-16 to 10 mm, a logarithmic scale); past "
+           "2,000 edges on a sample", False, False, "E", flag="--error-against-exact",
+           help="colour every dot and segment by its distance from the exact answer "
+           "(a logarithmic scale, 1e-16 to 10 mm, with a legend); in the window or a "
+           "--snapshot", pref="error_against_exact", section="view"),
 )
 
 #: View > Graph-paper method's default: 1 mm squares on the book's 100 mm picture.

@@ -40,6 +40,7 @@ from .graphpaper import GraphPaper
 from .layers import Parts
 from .memory import fix_mmap_threshold
 from .options import DEFAULT_SQUARES
+from .overlay import CompareDialog, Overlay
 from .play import FrameClock, Player
 from .roomstate import RoomState
 from .roomview import RoomView
@@ -167,6 +168,9 @@ class MainWindow(QMainWindow):
         self.rebuild_recent_menu()
         self.controls.show_models(shelf.shelf())
 
+        # View > Error against exact, File > Compare with a renderer (issue 29)
+        self.overlay = Overlay(self, self.paper, self.statusBar())
+
         self.signals = ControllerSignals(controller, self)
         self.signals.rendering.connect(lambda r: self.clock.before_render(r.precision))
         self.signals.picture.connect(self._show_picture)
@@ -261,6 +265,7 @@ class MainWindow(QMainWindow):
             self._show_room()
         self._show_title()
         self._show_controls()
+        self._show_overlay()
         if p.message:
             self.statusBar().showMessage(p.message, p.timeout_ms)
 
@@ -287,11 +292,43 @@ class MainWindow(QMainWindow):
             self.paper.set_halo(self.controller.options["halo"], self.controller.picture.halo)
             self._show_room_choice()
             self._show_counts()
+            self._show_overlay()
         elif c.what == "keep_file_coordinates" and self._persist:
             prefs.set_bool("keep_file_coordinates", self.controller.keep_file_coordinates)
         if c.what in ("plane", "step", "options"):
             self._save_settings()
         self._show_controls()
+
+    # -- issue 29: error against exact, compare with a renderer (app/overlay.py) ------
+    def _show_overlay(self) -> None:
+        o = self.controller.options
+        self.overlay.show(self.controller.picture, o["error"], self.paper.layer.look,
+                          o["dots"], o["segments"])
+
+    def compare_dialog(self) -> None:
+        """File > Compare with a renderer…: which function (loading it runs it)."""
+        dialog = CompareDialog(self.overlay.spec or "", self)
+        if dialogs.run(dialog):
+            self.overlay.compare_with(dialog.spec())
+
+    def compare_with(self, spec: str) -> bool:
+        return self.overlay.compare_with(spec)
+
+    def reload_renderer(self) -> None:
+        self.overlay.reload()
+
+    def stop_comparing(self) -> None:
+        self.overlay.stop_comparing()
+
+    def show_compare(self, name: str | None) -> None:
+        self.controls.show_compare(name)
+        self._show_title()
+
+    def show_title(self) -> None:
+        self._show_title()
+
+    def error(self, title: str, text: str) -> None:
+        self._error(title, text)
 
     def _show_counts(self) -> None:
         p, o = self.controller.picture, self.controller.options
@@ -410,7 +447,7 @@ class MainWindow(QMainWindow):
 
     def _show_title(self) -> None:
         s = self.controller.state
-        title = f"{s.name} ({self.controller.origin()}) — {APP_NAME}"
+        title = f"{s.name} ({self.controller.origin()}){self.overlay.title_note()} — {APP_NAME}"
         if title != self.windowTitle() and self.isVisible():
             # the title names what the canvas shows: paint the new picture first (a
             # haloed 1e6-edge one takes seconds; the title must not come before it)
@@ -761,6 +798,7 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event: QCloseEvent) -> None:
         self.runner.cancel()        # a job left running would outlive the window
+        self.overlay.close()
         self.stop_play()
         self.clock.end_busy()
         if self._persist:
