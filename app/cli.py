@@ -110,6 +110,11 @@ def build_parser() -> argparse.ArgumentParser:
                      help="write the drawing as JSON to FILE ('-' for stdout) and exit; "
                           "no window")
     checkcli.add_arguments(p)          # --check, --tolerance, --json
+    p.add_argument("--compare", metavar="MODULE_OR_FILE:FUNCTION", default=None,
+                   help="draw your own renderer's segments over the picture, coloured by "
+                        "their distance from the exact answer (File ▸ Compare with a "
+                        "renderer…): FUNCTION(vertices, edges, view) as --check takes it; "
+                        "in the window or a --snapshot. Loading it runs its code")
     return p
 
 
@@ -211,12 +216,43 @@ def parse_args(argv) -> argparse.Namespace:
         raise UsageError("--room needs --snapshot FILE (in the window: View ▸ Show the room)")
     if abs(args.rotate) > MAX_ROTATE:
         raise UsageError(f"--rotate {args.rotate}: at most {MAX_ROTATE:,} steps either way")
+    if args.compare is not None:
+        _check_compare_args(args)
     args.view = view_values(args)          # {field: value}, checked by dc.View
     try:
         checkcli.validate(args)
     except ValueError as e:
         raise UsageError(str(e)) from None
     return args
+
+
+def _check_compare_args(args) -> None:
+    """--compare's spec, and that it goes with a window or a snapshot (UsageError)."""
+    from .comparing import spec_error
+    problem = spec_error(args.compare)
+    if problem:
+        raise UsageError(f"--compare {problem}")
+    for flag, given in (("--check", args.check), ("--export-json", args.export_json)):
+        if given is not None:
+            raise UsageError(f"--compare draws in the window or a --snapshot: it does not "
+                             f"go with {flag}")
+
+
+def compared(args, controller: Controller):
+    """(function, spec) of --compare, loaded and tried on the scene, or None; a renderer
+    that cannot be loaded is a UsageError, one that raises or returns what cannot be
+    drawn a Failure (exit 2 each, with the reason)."""
+    if args.compare is None:
+        return None
+    from .comparing import load_renderer, run_renderer
+    try:
+        fn = load_renderer(args.compare)
+    except ValueError as e:
+        raise UsageError(f"--compare: {e}") from None
+    answer = run_renderer(fn, args.compare, controller.picture)
+    if answer.error:
+        raise Failure(f"--compare: {answer.error}")
+    return fn, args.compare
 
 
 def given_options(args) -> dict:
@@ -445,12 +481,16 @@ def _qt_app():
     return app
 
 
-def _snapshot(controller: Controller, path: str, room: bool = False) -> None:
+def _snapshot(controller: Controller, path: str, room: bool = False,
+              compare=None) -> None:
     from .snapshot import snapshot
     from .window import MainWindow
     window = MainWindow(controller, persist=False)
     if room:
         window.set_room_shown(True)
+    if compare is not None:
+        window.overlay.compare_with_function(*compare)
+    window.overlay.settle()          # the exact answer, the compared one: on the picture
     try:
         snapshot(window, path)
     except OSError as e:
@@ -468,9 +508,10 @@ def run(args) -> int:
         return 0
     if args.snapshot is not None:
         controller = build_controller(args)
+        compare = compared(args, controller)
         _prepare_platform(offscreen=True)
         _qt_app()
-        _snapshot(controller, args.snapshot, room=args.room)
+        _snapshot(controller, args.snapshot, room=args.room, compare=compare)
         return 0
 
     reason = headless_reason()
@@ -487,7 +528,7 @@ def run(args) -> int:
         app = _qt_app()
     if reason is not None:
         controller = build_controller(args)
-        _snapshot(controller, HEADLESS_FILE)
+        _snapshot(controller, HEADLESS_FILE, compare=compared(args, controller))
         print(f"{PROG}: no window: {reason}; wrote a snapshot of "
               f"{controller.state.name} to {os.path.abspath(HEADLESS_FILE)}",
               file=sys.stderr)
@@ -514,7 +555,10 @@ def open_window(args):
     saved = replace(start.choices, **{key: getattr(controller.choices, key)
                                       for key in given_options(args)})
     install_excepthook()
+    compare = compared(args, controller)       # exit 2 for one that fails, before a window
     window = MainWindow(controller, restore=False, reset=start.reset, choices=saved)
+    if compare is not None:
+        window.overlay.compare_with_function(*compare)
     path = controller.state.path
     if path:
         prefs.add_recent_file(path)

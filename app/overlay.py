@@ -243,7 +243,7 @@ class Overlay(QObject):
         return f" — comparing {self.spec}" if self.spec is not None else ""
 
     def status_text(self) -> str:
-        return self.label.text() if self.label.isVisible() else ""
+        return "" if self.label.isHidden() else self.label.text()
 
     # -- hover ------------------------------------------------------------------------
     def tooltip(self, scene_pos: QPointF, tolerance: float, text: str | None) -> str | None:

@@ -1,0 +1,167 @@
+"""View ▸ Error against exact (issue 29, item 1): the picture's dots and segments
+coloured by their distance from the exact answer, on a sample, on a thread; checked
+against the Fraction oracle here."""
+
+from fractions import Fraction as F
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPointF
+
+import durer_core as dc
+from app import errorcheck
+from app.controller import Controller
+from app.window import MainWindow
+from tests.core.oracle import interval, picture, point
+
+
+def _scene(n_edges=300, seed=5):
+    """Random edges around the eye's line of sight, many crossing the window's sides
+    and the near plane, in file coordinates (nothing moves them)."""
+    rng = np.random.default_rng(seed)
+    v = rng.uniform(-1.5, 1.5, (n_edges, 3)) + [0, 0, 1.2]
+    e = rng.integers(0, n_edges, (n_edges, 2))
+    return dc.Model(v, e[e[:, 0] != e[:, 1]])
+
+
+def _window(qtbot, model, precision="float32", limit=None):
+    w = MainWindow(Controller(model, keep_file_coordinates=True, precision=precision),
+                   persist=False)
+    qtbot.addWidget(w)
+    if limit is not None:
+        w.overlay.limit = limit
+    return w
+
+
+def _hausdorff(s, t):
+    """The farthest any point of segment s (2, 2) is from t, or of t from s (mm)."""
+    def to(p, q):
+        a, b = q
+        ab = b - a
+        den = ab @ ab
+        u = 0.0 if den == 0 else min(1.0, max(0.0, (p - a) @ ab / den))
+        return min(np.hypot(*(p - (a + u * ab))), np.hypot(*(p - a)), np.hypot(*(p - b)))
+    return max(to(s[0], t), to(s[1], t), to(t[0], s), to(t[1], s))
+
+
+def _exact_segment(model, view, e):
+    a, b = (tuple(F(x) for x in model.vertices[k].tolist()) for k in model.edges[e])
+    t = interval(view, a, b)
+    if t is None:
+        return None
+    return np.array([[float(c) for c in picture(view, point(a, b, s))] for s in t])
+
+
+def test_the_colours_are_the_decades_of_the_errors_the_oracle_gives(qtbot):
+    model = _scene()
+    limit = 200
+    w = _window(qtbot, model, limit=limit)
+    w.controls.option_actions["error"].trigger()
+    assert w.controller.choices.error
+    assert w.overlay.settle(120)
+    d = w.controller.drawing
+    view = w.controller.state.view
+    # the sample, as the issue says: every clipped edge up to the limit, the rest uniform
+    clipped = np.unique(d.segment_edges[d.segment_clipped.any(axis=1)])
+    sample = dc.sample_edges(len(model.edges), clipped, limit, seed=0)
+    assert len(clipped) < limit and set(clipped) <= set(sample.tolist())
+    want: dict[int, list] = {}
+    worst, one_side = 0.0, 0
+    for e in sample.tolist():
+        exact = _exact_segment(model, view, e)
+        rows = np.flatnonzero(d.segment_edges == e)
+        if exact is None or not len(rows):
+            one_side += (exact is None) != (not len(rows))
+            if len(rows):
+                want.setdefault(-1, []).append(d.segments[rows[0]])
+            continue
+        err = _hausdorff(d.segments[rows[0]], exact)
+        worst = max(worst, err)
+        level = int(np.clip(np.floor(np.log10(max(err, 1e-16) / 1e-16) + 1e-9), 0, 16))
+        want.setdefault(level, []).append(d.segments[rows[0]])
+    got = w.overlay.layer.colours
+    assert sorted(got) == sorted(want)
+    for level, segs in want.items():
+        a = np.array(sorted(map(tuple, np.reshape(segs, (-1, 4)))))
+        b = np.array(sorted(map(tuple, got[level].reshape(-1, 4))))
+        assert np.array_equal(a, b), level
+    assert 10 <= max(want) <= 13           # float32: 1e-6 ... 1e-3 mm
+    text = w.overlay.status_text()
+    assert f"{limit} of {len(model.edges)} edges" in text
+    assert errorcheck.format_mm(worst) in text
+    assert w.overlay.layer.missing.shape == (0, 2, 2) or one_side
+
+
+def test_float64_is_blue_and_the_tooltip_says_how_far(qtbot):
+    w = _window(qtbot, dc.cube(), precision="float64")
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(60)
+    assert set(w.overlay.layer.colours) <= {0, 1, 2, 3}         # 1e-16 ... 1e-13 mm
+    d = w.controller.drawing
+    mid = d.segments[3].mean(axis=0)
+    tip = w.paper.item_tooltip_at(QPointF(*mid))
+    assert tip.startswith("edge 3") and tip.splitlines()[-1].endswith("mm from exact")
+    dot = w.paper.item_tooltip_at(QPointF(*d.dots[0]))
+    assert dot.splitlines()[-1].endswith("mm from exact")
+    # off: nothing is painted over the picture, the tooltips are the picture's own
+    w.controls.option_actions["error"].trigger()
+    assert w.overlay.layer.colours == {} and not w.overlay.status_text()
+    assert "exact" not in w.paper.item_tooltip_at(QPointF(*mid))
+
+
+def test_it_follows_rotate_clicks_keeping_the_old_colours_until_the_new_answer(qtbot):
+    w = _window(qtbot, _scene(200, seed=8), precision="float32")
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(60)
+    first = w.overlay._checked
+    assert first.reference.picture is w.controller.picture
+    w.rotate_step(+1)
+    # at once: the new picture, coloured with the old answer (by edge); no exact-only
+    # marks of the old pose
+    assert w.overlay._checked is first and w.overlay.layer.colours
+    assert w.overlay.settle(60)
+    assert w.overlay._checked.reference.picture is w.controller.picture
+
+
+def test_the_exact_answer_is_on_a_thread_and_cancel_keeps_the_picture(qtbot):
+    w = _window(qtbot, _scene(3000, seed=2), precision="float32")
+    w.overlay.limit = 3000                         # a few seconds of Fractions
+    w.controller.set_option("error", True)
+    assert w.overlay.background.running           # the window is free meanwhile
+    assert w.rotate_step(+1)                       # a click is drawn at once
+    w.overlay.background.cancel()
+    assert not w.overlay.background.running
+    assert w.overlay.layer.colours == {}           # nothing known yet: nothing painted
+    assert "Stopped" in w.statusBar().currentMessage()
+
+
+def test_the_row_is_saved_and_has_its_flag_and_key():
+    from app import options as opts
+    row = opts.BY_KEY["error"]
+    assert (row.flag, row.shortcut, row.renders, row.section, row.pref_key) == \
+        ("--error-against-exact", "E", False, "view", "error_against_exact")
+
+
+def test_with_hidden_lines_the_pieces_get_their_edges_colours(qtbot):
+    m = dc.cube()
+    w = _window(qtbot, dc.Model(m.vertices + [0.2, 0.1, 1.8], m.edges, m.faces),
+                precision="float32")
+    w.controller.set_option("hidden_lines", "removed")
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(60)
+    got = w.overlay.layer.colours
+    assert sum(len(v) for v in got.values()) == len(w.controller.drawing.segments)
+    assert w.overlay.layer.missing.shape == (0, 2, 2)
+
+
+@pytest.mark.parametrize("look", ["book", "light"])
+def test_the_overlay_paints_in_either_look(qtbot, look, tmp_path):
+    w = _window(qtbot, _scene(100), precision="float32")
+    w.controller.set_option("style", look)
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(60)
+    from app.snapshot import snapshot
+    snapshot(w, str(tmp_path / "s.png"))
+    from PySide6.QtGui import QImage
+    img = QImage(str(tmp_path / "s.png"))
+    assert not img.isNull()
