@@ -265,25 +265,41 @@ def test_strategy_in_a_real_process():
     assert bad.returncode == 2 and "--strategy" in one_line_error(bad.stderr)
 
 
-def test_strategy_is_a_row_with_no_menu_entry(qtbot):
+def test_strategy_and_precision_are_view_arithmetic(qtbot):
+    # issue 29: the strategy, a row with no menu entry before, is View > Arithmetic's
+    # second group of ticks, under the precision's
     row = opts.BY_KEY["strategy"]
-    assert row.is_choice and row.values == dc.STRATEGIES and row.section is None
+    assert row.is_choice and row.values == dc.STRATEGIES and row.section == "view"
     assert row.flag == "--strategy" and row.pref_key == "strategy" and row.renders
     w = MainWindow()
     qtbot.addWidget(w)
-    assert "strategy" not in w.controls.choice_actions
-    assert not hasattr(w.controls, "strategy_actions")
-    texts = []
+    view = next(a.menu() for a in w.menuBar().actions() if a.text() == "&View")
+    sub = next(a.menu() for a in view.actions() if a.text() == "&Arithmetic")
+    assert "&Precision" not in [a.text() for a in view.actions()]
+    texts = [a.text() for a in sub.actions()]
+    assert texts == ["float&32", "float&64", "e&xact (Fractions; slow)", "",
+                     "Per &vertex (project each vertex once)",
+                     "Per &edge (project both ends of every edge)"]
+    assert [a.isChecked() for a in sub.actions() if a.text()] == \
+        [False, True, False, True, False]
+    w.controls.strategy_actions["edge"].trigger()
+    assert w.controller.choices.strategy == "edge"
+    assert w.controls.strategy_actions["edge"].isChecked()
+    assert not w.controls.strategy_actions["vertex"].isChecked()
+    assert w.controls.precision_actions["float64"].isChecked()     # two groups apart
+    w.close()
+    assert prefs.read_start().choices.strategy == "edge"
 
-    def walk(menu):
-        for a in menu.actions():
-            texts.append(a.text())
-            if a.menu():
-                walk(a.menu())
-    for top in w.menuBar().actions():
-        walk(top.menu())
-    assert row.text not in texts and not any(n in texts for n in row.menu_names())
-    assert "Drawing s&tyle" in texts and "&Precision" in texts     # the walk sees submenus
+
+def test_the_strategy_flag_reads_the_same_row_and_ticks_it(qtbot):
+    from app import cli
+    args = cli.parse_args(["--strategy", "edge"])
+    w = cli.open_window(args)
+    qtbot.addWidget(w)
+    assert w.controller.choices.strategy == "edge"
+    assert w.controls.strategy_actions["edge"].isChecked()
+    w.close()
+    assert prefs.read_start().choices.strategy == "vertex"      # a flag is not saved
 
 
 def test_the_strategy_is_remembered_and_a_bad_one_reset(qtbot):

@@ -51,7 +51,7 @@ def test_choices_are_one_frozen_value_changed_with_replace():
 OTHER = {"dots": False, "segments": False, "cull": True, "features": True, "halo": True,
          "squares": True, "fast_look": False, "style": "light", "precision": "float32", "room": True,
          "strategy": "edge", "feature_angle": 12.5, "squares_n": 40,
-         "hidden_lines": "dashed"}
+         "hidden_lines": "dashed", "error": True}
 
 
 def test_every_saved_row_has_another_value_here():
