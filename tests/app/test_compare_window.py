@@ -96,7 +96,7 @@ def test_listing_3_6_is_drawn_over_the_reference_its_wrong_segments_apart(qtbot,
     clipped = set(d.segment_edges[d.segment_clipped.any(axis=1)].tolist())
     assert clipped
     err, only = c.renderer.segments.lookup(theirs.segment_sources, theirs.segment_edges)
-    for e, x, o in zip(theirs.segment_edges.tolist(), err, only):
+    for e, x, o in zip(theirs.segment_edges.tolist(), err, only, strict=True):
         if e in clipped:
             assert o or x > 1.0
         elif not o:

@@ -43,7 +43,7 @@ def test_it_starts_with_the_books_cube_unmoved():
                                                          "precision": "float64",
                                                          "room": False,
                                                          "strategy": "vertex",
-                         "hidden_lines": "shown"})
+                         "hidden_lines": "shown", "error": False})
 
 
 def test_open_places_an_origin_centred_model_and_announces_it(tmp_path):
@@ -207,7 +207,7 @@ def test_settings_announce_a_change_once_and_refuse_nonsense():
     assert c.options == {"dots": False, "segments": True, "cull": False, "features": False,
                          "halo": False, "squares": False, "fast_look": True, "style": "auto",
                          "precision": "float64", "room": False, "strategy": "vertex",
-                         "hidden_lines": "shown"}
+                         "hidden_lines": "shown", "error": False}
     for bad in (lambda: c.set_plane("zz"), lambda: c.set_step(0.0),
                 lambda: c.set_step(float("nan")), lambda: c.set_option("haloes", True)):
         with pytest.raises(ValueError):

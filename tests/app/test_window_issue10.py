@@ -311,7 +311,7 @@ def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
                                         "features": False, "halo": False, "squares": False, "fast_look": True,
                                         "style": "auto", "precision": "float64",
                                         "room": False, "strategy": "vertex",
-                         "hidden_lines": "shown"}
+                         "hidden_lines": "shown", "error": False}
     assert not again.controls.dots_action.isChecked()
     assert again.controls.plane_box.currentText() == "yz"
     assert again.controls.step_box.lineEdit().text() == "0.125 rad"
