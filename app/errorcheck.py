@@ -261,14 +261,20 @@ def check(picture: Picture, limit: int = LIMIT, renderer=None, name: str = "",
     return Checked(ref, mine, answer, theirs)
 
 
-def status_text(result: Result, ref: Reference, who: str = "") -> str:
-    """The status bar's line: "float32 vs exact: worst 3.1e-05 mm; 2,000 of 10,000
-    edges and 3,611 vertices checked; 2 drawn by one side only"."""
+def checked_text(result: Result, ref: Reference) -> str:
+    """ "2,000 of 10,000 edges and 3,611 vertices" (what was checked)."""
     edges = (f"{result.edges_checked:,} of {ref.candidates:,} edges" if ref.sampled
              else f"{result.edges_checked:,} edge{'s' if result.edges_checked != 1 else ''}")
     if result.vertices_checked:
         edges += f" and {result.vertices_checked:,} vertices"
-    text = f"{who or 'vs exact'}: worst {format_mm(result.worst)}; {edges} checked"
+    return edges
+
+
+def status_text(result: Result, ref: Reference, who: str = "") -> str:
+    """The status bar's line: "float32 vs exact: worst 3.1e-05 mm, 2,000 of 10,000
+    edges and 3,611 vertices checked; 2 drawn by one side only"."""
+    text = (f"{who or 'vs exact'}: worst {format_mm(result.worst)}, "
+            f"{checked_text(result, ref)} checked")
     if result.one_side:
         text += f"; {result.one_side:,} drawn by one side only"
     return text
@@ -279,10 +285,10 @@ def format_mm(error: float) -> str:
     return "0 mm" if error == 0 else f"{error:.2g} mm" if error >= 0.01 else f"{error:.1e} mm"
 
 
-def error_line(error: float, only: bool, known: bool = True, exact_word: str = "exact") -> str:
-    """The tooltip's line for one item."""
+def error_line(error: float, only: bool, known: bool = True, who: str = "here") -> str:
+    """The tooltip's line for one item (`who` drew it: "here", "by it")."""
     if only:
-        return f"drawn here but not by the {exact_word} answer"
+        return f"drawn {who} but not by the exact answer"
     if not known or np.isnan(error):
         return "not checked (outside the sample)"
-    return f"{format_mm(error)} from {exact_word}"
+    return f"{format_mm(error)} from exact"

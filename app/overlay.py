@@ -41,7 +41,7 @@ from . import errorcheck
 from .background import Background
 from .comparing import load_renderer, spec_error
 from .controller import Picture
-from .errorcheck import Checked, error_line
+from .errorcheck import Checked, error_line, format_mm
 from .overlaylayer import OverlayLayer
 
 
@@ -57,7 +57,7 @@ class Overlay(QObject):
         self.background = Background(status_bar, self)
         self.background.cancelled = self._cancelled
         self.label = QLabel()
-        self.label.setMaximumWidth(640)
+        self.label.setMaximumWidth(560)
         self.label.setStyleSheet("QLabel { padding: 0 8px; }")
         status_bar.addPermanentWidget(self.label)
         self.label.hide()
@@ -175,14 +175,16 @@ class Overlay(QObject):
             self._fn, self._load = fn, False
         self._checked = checked
         answer = checked.answer
-        if answer is not None and answer.error:
+        failed = answer is not None and bool(answer.error)
+        if failed:
             self._fn = None                 # Reload (F6) tries again
+        self._paint()                       # the picture behind the box: without it
+        self._window.show_title()
+        if failed:
             self._window.error("The compared renderer failed",
                                f"{answer.error}\n\nThe picture is the reference renderer's "
                                "alone; fix the renderer and press F6 (Reload the compared "
                                "renderer).")
-        self._paint()
-        self._window.show_title()
         self._ask()
 
     def _failed(self, e: BaseException) -> None:
@@ -222,20 +224,36 @@ class Overlay(QObject):
         self._show_status(c)
 
     def _show_status(self, c: Checked | None) -> None:
+        """The status bar's field: how many items were checked, the worst error, how
+        many one side only draws; for the picture, the compared renderer, or both."""
+        mine = c.picture if c is not None and self.errors_on else None
+        theirs = c.renderer if c is not None and self.comparing else None
+        failed = (c is not None and self.spec is not None and c.answer is not None
+                  and bool(c.answer.error))
+        name = os.path.basename(self.spec or "")
+        precision = "" if c is None else c.reference.picture.choices.precision
         parts = []
-        if c is not None and self.errors_on and c.picture is not None:
-            parts.append(errorcheck.status_text(c.picture, c.reference,
-                                                f"{c.reference.picture.choices.precision} "
-                                                "vs exact"))
-        if c is not None and self.spec is not None and c.answer is not None:
-            if c.renderer is not None:
-                parts.append(errorcheck.status_text(c.renderer, c.reference,
-                                                    os.path.basename(self.spec)))
-            elif c.answer.error:
-                parts.append(f"{os.path.basename(self.spec)}: failed (see its message)")
-        text = " · ".join(parts)
+        if mine is not None:
+            parts.append(errorcheck.status_text(mine, c.reference, f"{precision} vs exact"))
+        if theirs is not None:
+            parts.append(errorcheck.status_text(theirs, c.reference, f"{name} vs exact"))
+        full = "\n".join(parts)
+        lines = []               # two lines at most, beside the bar's two rows
+        for who, r in ((precision, mine), (name, theirs)):
+            if r is not None:
+                lines.append(f"{who} vs exact: worst {format_mm(r.worst)}"
+                             + (f", {r.one_side:,} by one side only" if r.one_side else ""))
+        if lines:
+            done = c.picture if mine is not None else theirs
+            if len(lines) == 1:
+                lines.append(errorcheck.checked_text(done, c.reference) + " checked")
+            else:
+                lines[0] += f" ({errorcheck.checked_text(done, c.reference)})"
+        if failed:
+            lines.append(f"{name}: failed (see its message)")
+        text = "\n".join(lines[:2] if not failed else lines[:1] + lines[-1:])
         self.label.setText(text)
-        self.label.setToolTip(text)
+        self.label.setToolTip(full or text)
         self.label.setVisible(bool(text))
 
     def title_note(self) -> str:
@@ -287,7 +305,7 @@ class Overlay(QObject):
             lines.append("exact:  " + (_segment(ex.segments[mine[0]]) if len(mine) else "nothing"))
             if c.renderer is not None:
                 err, only = c.renderer.segments.lookup(np.array([k]), np.array([e]))
-                lines.append(error_line(float(err[0]), bool(only[0])))
+                lines.append(error_line(float(err[0]), bool(only[0]), who="by it"))
         return "\n".join(lines)
 
 

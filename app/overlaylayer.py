@@ -37,6 +37,10 @@ MAGENTA = QColor(200, 0, 200)
 SECOND = QColor(235, 120, 0)
 #: The compared renderer's lines, as a fraction of the picture's segment width.
 THIN = 0.4
+#: The light look's dots, in colour (px on screen): a little more than its own.
+LIGHT_DOT_PX = 3.0
+#: The light look's coloured lines on screen (px), over its 1 px ones.
+LIGHT_LINE_PX = 2.0
 
 
 def level_colour(level: int) -> QColor:
@@ -185,14 +189,17 @@ class OverlayLayer:
 
     # -- painting -------------------------------------------------------------------
     def _width(self, on_screen: bool) -> float:
+        """The picture's coloured lines: a little wider than its own (mm), or in the
+        light look LIGHT_LINE_PX on screen (−1)."""
         ink = style.ink_scale(self._scale)
         if self._look == "book":
             return style.SEGMENT_WIDTH_MM * ink * 1.15
-        return 0.0 if on_screen else 0.15      # 0: a cosmetic 1 px
+        return -1.0 if on_screen else 0.2
 
     def _pen(self, colour: QColor, width: float, dashed: bool = False) -> QPen:
-        pen = QPen(colour, width)
-        pen.setCosmetic(width == 0.0)
+        """width mm; 0 a cosmetic 1 px, −1 a cosmetic LIGHT_LINE_PX."""
+        pen = QPen(colour, LIGHT_LINE_PX if width < 0 else width)
+        pen.setCosmetic(width <= 0.0)
         pen.setCapStyle(Qt.PenCapStyle.RoundCap if width else Qt.PenCapStyle.FlatCap)
         if dashed:
             pen.setCapStyle(Qt.PenCapStyle.FlatCap)
@@ -207,14 +214,24 @@ class OverlayLayer:
                 painter.setPen(self._pen(MAGENTA if level < 0 else COLOURS[level], w))
                 _draw_lines(painter, lines)
             if len(self._missing_segs):
-                painter.setPen(self._pen(MAGENTA, max(w, 0.25), dashed=True))
+                painter.setPen(self._pen(MAGENTA, w if w != 0 else 0.25, dashed=True))
                 _draw_lines(painter, self._missing_segs)
         if self._dots_on:
             r = style.DOT_RADIUS_MM * style.ink_scale(self._scale) * (1.0 if self._look == "book"
-                                                                      else 0.35)
+                                                                      else 0.1)
             painter.setPen(Qt.PenStyle.NoPen)
             for level, pts in self._dot_groups:
-                painter.setBrush(MAGENTA if level < 0 else COLOURS[level])
+                colour = MAGENTA if level < 0 else COLOURS[level]
+                if self._look != "book":
+                    # the light look's dots are a few pixels: as many, in colour
+                    pen = QPen(colour, LIGHT_DOT_PX if on_screen else 2 * r)
+                    pen.setCosmetic(on_screen)
+                    pen.setCapStyle(Qt.PenCapStyle.SquareCap)
+                    painter.setPen(pen)
+                    painter.drawPoints(shiboken6.wrapInstance(pts.ctypes.data, QPointF),
+                                       len(pts))
+                    continue
+                painter.setBrush(colour)
                 for x, y in pts.tolist():
                     painter.drawEllipse(QPointF(x, y), r, r)
             if len(self._missing_dots):
@@ -222,7 +239,9 @@ class OverlayLayer:
                 painter.setPen(self._pen(MAGENTA, r / 3))
                 for x, y in self._missing_dots.tolist():
                     painter.drawEllipse(QPointF(x, y), r * 1.3, r * 1.3)
-        thin = style.SEGMENT_WIDTH_MM * style.ink_scale(self._scale) * THIN
+        # a renderer's lines are thinner than the picture's, in either look
+        thin = (style.SEGMENT_WIDTH_MM * style.ink_scale(self._scale) * THIN
+                if self._look == "book" else 0.0 if on_screen else 0.08)
         for level, lines in self._theirs_groups:
             colour = SECOND if level == -2 else MAGENTA if level < 0 else COLOURS[level]
             painter.setPen(self._pen(colour, thin))

@@ -102,7 +102,7 @@ def test_listing_3_6_is_drawn_over_the_reference_its_wrong_segments_apart(qtbot,
         elif not o:
             assert x < 1e-9
     assert max(colours) == 16 or -1 in colours
-    assert "listing_3_6.py:render: worst" in w.overlay.status_text()
+    assert "listing_3_6.py:render vs exact: worst" in w.overlay.status_text()
     # both answers in the tooltip of one of its segments
     row = int(np.flatnonzero(~only & (err > 1.0))[0]) if (~only & (err > 1.0)).any() else 0
     mid = theirs.segments[row].mean(axis=0)
