@@ -154,25 +154,28 @@ class Overlay(QObject):
                 and (not self.comparing or c.answer is not None) and not self._load)
         if have and not force:
             return False
-        if self.background.running:
+        if self.background.running and not force:
             return True                 # _done asks again for the picture then on screen
+        # forced (another renderer, F6): the running job is dropped, this one starts
         fn, load, spec, errors = self._fn, self._load, self.spec, self.errors_on
 
         def job(progress):
             renderer = fn
             if load:
                 renderer = load_renderer(spec)
-            return renderer, errorcheck.check(p, self.limit, renderer, spec or "",
-                                             errors, progress)
+            return (spec if load else None, renderer,
+                    errorcheck.check(p, self.limit, renderer, spec or "", errors, progress))
         what = "Loading and running " + os.path.basename(spec.split(":")[0]) + "…" \
             if load else "Computing the exact answer…"
         self.background.start(job, what, self._done, self._failed)
         return True
 
-    def _done(self, result) -> None:
-        fn, checked = result
-        if self.spec is not None and self._load:
+    def _done(self, result: tuple) -> None:
+        loaded, fn, checked = result
+        if loaded is not None and loaded == self.spec and self._load:
             self._fn, self._load = fn, False
+        if checked.answer is not None and checked.answer.name != self.spec:
+            checked = Checked(checked.reference, checked.picture, None, None)   # another's
         self._checked = checked
         answer = checked.answer
         failed = answer is not None and bool(answer.error)

@@ -205,3 +205,27 @@ def test_error_against_exact_flag_with_export_json_changes_nothing():
     a = run_main("--export-json", "-", "--error-against-exact")
     b = run_main("--export-json", "-")
     assert a.returncode == 0 and a.stdout == b.stdout and json.loads(a.stdout)
+
+
+def test_another_renderer_chosen_while_one_runs_is_the_one_drawn(qtbot, boxes):
+    w = _window(qtbot)
+    w.compare_with(f"{EXAMPLES / 'clip_then_divide.py'}:render")
+    w.compare_with(f"{EXAMPLES / 'listing_3_6.py'}:render")      # before the first is done
+    assert w.overlay.settle(60)
+    assert w.overlay._checked.answer.name.endswith("listing_3_6.py:render")
+    assert "listing_3_6.py:render" in w.windowTitle() and boxes == []
+
+
+def test_two_models_are_compared_each_by_its_own_edges(qtbot, boxes):
+    w = MainWindow(persist=False)
+    qtbot.addWidget(w)
+    root = EXAMPLES.parent / "models"
+    assert w.open_model(str(root / "lute.durer"))
+    assert w.add_model(str(root / "candlestick-front.durer"))
+    w.controller.set_option("error", True)
+    w.compare_with(f"{EXAMPLES / 'clip_then_divide.py'}:render")
+    assert w.overlay.settle(120)
+    c = w.overlay._checked
+    assert set(c.answer.drawing.segment_sources.tolist()) == {0, 1}
+    assert c.renderer.worst < 1e-9 and c.renderer.one_side == 0
+    assert c.picture.worst < 1e-9 and c.picture.one_side == 0
