@@ -1,8 +1,8 @@
 """The table of display options, and the user's choices as one frozen value (no Qt).
 
 Each row of OPTIONS is a toggle (View ▸ Show dots) or a choice of one value among
-several (View ▸ Precision): its key (the controller's `set_option(key, value)`), its
-menu text, shortcut and tip, whether it changes the render or only the paint, its
+several (View ▸ Arithmetic's precision): its key (the controller's `set_option(key,
+value)`), its menu text, shortcut and tip, whether it changes the render or only the paint, its
 preference key and default, and its command-line flag and help.  The controller, the
 menus and toolbar (and their ticks), the preferences, the command line and Help ▸
 Keyboard shortcuts all read it.  SETTINGS are the numbers that go with some options

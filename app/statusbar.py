@@ -251,7 +251,7 @@ class StatusFields:
                                     "were used (Rotate ▸ Reset rotation, Ctrl+R, returns "
                                     "to the loaded pose)")
         self.placement = ElidedLabel("")
-        self.timing = ElidedLabel("The renderer's arithmetic (View ▸ Precision) and how long "
+        self.timing = ElidedLabel("The renderer's arithmetic (View ▸ Arithmetic) and how long "
                                   "the last render took: the core's projection and "
                                   "clipping (render), then updating the canvas (draw)")
         self.cursor = ElidedLabel("The mouse position in picture millimetres (y up)")
