@@ -111,7 +111,8 @@ class Background(QObject):
 class _Job:
     """The thread's side: the job, its progress and its outcome."""
 
-    def __init__(self, job, label: str, done, failed):
+    def __init__(self, job: Callable[[Any], Any], label: str, done: Callable[[Any], None],
+                 failed: Callable[[BaseException], None]):
         self.label = label
         self.done_cb, self.failed = done, failed
         self.cancel = threading.Event()
@@ -127,7 +128,7 @@ class _Job:
         self.done, self.total = done, total
         return False if self.cancel.is_set() else None
 
-    def _run(self, job) -> None:
+    def _run(self, job: Callable[[Any], Any]) -> None:
         try:
             self.result = job(self._progress)
         except BaseException as e:           # noqa: BLE001 - handed to the GUI thread

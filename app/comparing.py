@@ -19,6 +19,7 @@ import os
 import sys
 import time
 import traceback
+from typing import Callable
 
 import numpy as np
 
@@ -38,7 +39,7 @@ def spec_error(spec: str) -> str | None:
     return None
 
 
-def load_renderer(spec: str):
+def load_renderer(spec: str) -> Callable:
     """The function `spec` names, its module loaded afresh (a module imported before
     is imported again, so an edited file is read anew); ValueError saying why not."""
     problem = spec_error(spec)
@@ -79,7 +80,7 @@ def _read_only(a: np.ndarray) -> np.ndarray:
     return a
 
 
-def run_renderer(fn, name: str, picture: Picture) -> Answer:
+def run_renderer(fn: Callable, name: str, picture: Picture) -> Answer:
     """Call fn on the scene as displayed; its segments as a Drawing numbered as the
     picture's, or the reason it has none (what it raised, a wrong shape, NaN).
 

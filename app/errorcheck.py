@@ -20,12 +20,17 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
+from typing import Callable
 
 import numpy as np
 
 import durer_core as dc
 
 from .controller import Picture
+from .rendering import HiddenLines
+
+#: progress(done, total) -> False to stop (dc.Cancelled is raised), else None
+Progress = Callable[[int, int], "bool | None"]
 
 #: Past this many edges, the exact answer is computed for a sample of this many.
 LIMIT = 2_000
@@ -45,7 +50,7 @@ class Keyed:
     span: int
 
     @staticmethod
-    def of(sources: np.ndarray, ids: np.ndarray, error: np.ndarray, only: np.ndarray,
+    def of(sources: np.ndarray | None, ids: np.ndarray, error: np.ndarray, only: np.ndarray,
            span: int) -> "Keyed":
         keep = ~np.isnan(error) | only
         keys = np.asarray(sources, np.int64)[keep] * span + np.asarray(ids, np.int64)[keep]
@@ -53,7 +58,7 @@ class Keyed:
         return Keyed(keys[order], np.asarray(error)[keep][order], np.asarray(only)[keep][order],
                      span)
 
-    def lookup(self, sources: np.ndarray, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    def lookup(self, sources: np.ndarray | None, ids: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(error (k,) NaN where not known, only (k,) bool) of the items (sources, ids)."""
         q = np.asarray(sources, np.int64) * self.span + np.asarray(ids, np.int64)
         error = np.full(len(q), np.nan)
@@ -133,11 +138,12 @@ class Checked:
     renderer: Result | None
 
 
-def _span(models) -> int:
+def _span(models: tuple) -> int:
     return 1 + max([1] + [max(len(m.vertices), len(m.edges)) for m in models])
 
 
-def reference(picture: Picture, limit: int = LIMIT, progress=None) -> Reference:
+def reference(picture: Picture, limit: int = LIMIT, progress: Progress | None = None
+              ) -> Reference:
     """The exact answer for a sample of the picture's edges (see the module).
 
     Parameters
@@ -156,7 +162,7 @@ def reference(picture: Picture, limit: int = LIMIT, progress=None) -> Reference:
     models, choices, d = picture.models, picture.choices, picture.drawing
     drawn_only = choices.features or choices.cull or picture.hidden is not None
     seg_sources, seg_edges = d.segment_sources, d.segment_edges
-    if picture.hidden is not None:
+    if isinstance(picture.hidden, HiddenLines):
         h = picture.hidden.hidden
         seg_sources = np.concatenate([seg_sources, h.segment_sources])
         seg_edges = np.concatenate([seg_edges, h.segment_edges])
@@ -230,7 +236,8 @@ def compare(ref: Reference, drawing: dc.Drawing, dots: bool = True) -> Result:
     missing = dc.Drawing(e.dots[c.dot_missing], e.dot_vertices[c.dot_missing],
                          e.segments[c.segment_missing], e.segment_edges[c.segment_missing],
                          e.segment_clipped[c.segment_missing], e.scale,
-                         e.dot_sources[c.dot_missing], e.segment_sources[c.segment_missing])
+                         np.asarray(e.dot_sources)[c.dot_missing],
+                         np.asarray(e.segment_sources)[c.segment_missing])
     return Result(Keyed.of(drawing.segment_sources, drawing.segment_edges, c.segment_error,
                            c.segment_only, span),
                   Keyed.of(drawing.dot_sources, drawing.dot_vertices, c.dot_error,
@@ -245,8 +252,8 @@ def picture_result(ref: Reference) -> Result:
     return compare(ref, drawing)
 
 
-def check(picture: Picture, limit: int = LIMIT, renderer=None, name: str = "",
-          errors: bool = True, progress=None) -> Checked:
+def check(picture: Picture, limit: int = LIMIT, renderer: Callable | None = None,
+          name: str = "", errors: bool = True, progress: Progress | None = None) -> Checked:
     """The reference for `picture`; the picture against it when `errors`; and, with a
     `renderer` (fn(vertices, edges, view)), its answer against it."""
     answer = None

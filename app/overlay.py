@@ -19,6 +19,7 @@ wrong shape gets a message box, and the picture stays as it is.
 from __future__ import annotations
 
 import os
+from typing import Any, Callable
 
 import numpy as np
 from PySide6.QtCore import QObject, QPointF
@@ -49,7 +50,7 @@ class Overlay(QObject):
     """window: what to tell (say(text), error(title, text), show_title()); paper: the
     GraphPaper to draw on; status_bar: where the job's progress and the result go."""
 
-    def __init__(self, window, paper, status_bar: QStatusBar):
+    def __init__(self, window: Any, paper: Any, status_bar: QStatusBar):
         super().__init__(window)
         self._window = window
         self._paper = paper
@@ -64,7 +65,7 @@ class Overlay(QObject):
         paper.tooltip_hook = self.tooltip
         self.errors_on = False
         self.spec: str | None = None        # the renderer compared (kept after a failure)
-        self._fn = None                     # its function, once loaded
+        self._fn: Callable | None = None    # its function, once loaded
         self._load = False                  # the next job loads it (afresh)
         self._picture: Picture | None = None
         self._look, self._dots, self._segments = "book", True, True
@@ -107,7 +108,7 @@ class Overlay(QObject):
         self._ask(force=True)
         return True
 
-    def compare_with_function(self, fn, name: str) -> None:
+    def compare_with_function(self, fn: Callable, name: str) -> None:
         """Compare with a function already loaded (--compare loads it first)."""
         self.spec, self._fn, self._load = name, fn, False
         self._window.show_compare(name)
@@ -159,14 +160,14 @@ class Overlay(QObject):
         # forced (another renderer, F6): the running job is dropped, this one starts
         fn, load, spec, errors = self._fn, self._load, self.spec, self.errors_on
 
-        def job(progress):
+        def job(progress: errorcheck.Progress) -> tuple:
             renderer = fn
-            if load:
+            if load and spec is not None:
                 renderer = load_renderer(spec)
             return (spec if load else None, renderer,
                     errorcheck.check(p, self.limit, renderer, spec or "", errors, progress))
-        what = "Loading and running " + os.path.basename(spec.split(":")[0]) + "…" \
-            if load else "Computing the exact answer…"
+        what = ("Loading and running " + os.path.basename((spec or "").split(":")[0]) + "…"
+                if load else "Computing the exact answer…")
         self.background.start(job, what, self._done, self._failed)
         return True
 
@@ -226,15 +227,18 @@ class Overlay(QObject):
                         self._dots, self._segments)
         self._show_status(c)
 
-    def _show_status(self, c: Checked | None) -> None:
+    def _show_status(self, c: Checked | None) -> None:  # noqa: C901 - one field's words
         """The status bar's field: how many items were checked, the worst error, how
         many one side only draws; for the picture, the compared renderer, or both."""
-        mine = c.picture if c is not None and self.errors_on else None
-        theirs = c.renderer if c is not None and self.comparing else None
-        failed = (c is not None and self.spec is not None and c.answer is not None
-                  and bool(c.answer.error))
+        if c is None:
+            self.label.setText("")
+            self.label.hide()
+            return
+        mine = c.picture if self.errors_on else None
+        theirs = c.renderer if self.comparing else None
+        failed = self.spec is not None and c.answer is not None and bool(c.answer.error)
         name = os.path.basename(self.spec or "")
-        precision = "" if c is None else c.reference.picture.choices.precision
+        precision = c.reference.picture.choices.precision
         parts = []
         if mine is not None:
             parts.append(errorcheck.status_text(mine, c.reference, f"{precision} vs exact"))
@@ -247,7 +251,8 @@ class Overlay(QObject):
                 lines.append(f"{who} vs exact: worst {format_mm(r.worst)}"
                              + (f", {r.one_side:,} by one side only" if r.one_side else ""))
         if lines:
-            done = c.picture if mine is not None else theirs
+            done = mine if mine is not None else theirs
+            assert done is not None
             if len(lines) == 1:
                 lines.append(errorcheck.checked_text(done, c.reference) + " checked")
             else:
@@ -287,14 +292,15 @@ class Overlay(QObject):
         kind, row = hit
         d = p.drawing
         if kind == "dot":
-            err, only = c.picture.dots.lookup(d.dot_sources[row:row + 1], d.dot_vertices[row:row + 1])
+            err, only = c.picture.dots.lookup(np.asarray(d.dot_sources)[row:row + 1],
+                                              d.dot_vertices[row:row + 1])
         else:
-            err, only = c.picture.segments.lookup(d.segment_sources[row:row + 1],
+            err, only = c.picture.segments.lookup(np.asarray(d.segment_sources)[row:row + 1],
                                                   d.segment_edges[row:row + 1])
         return f"{text}\n{error_line(float(err[0]), bool(only[0]))}"
 
     def _their_text(self, c: Checked, theirs: dc.Drawing, row: int) -> str:
-        k, e = int(theirs.segment_sources[row]), int(theirs.segment_edges[row])
+        k, e = int(np.asarray(theirs.segment_sources)[row]), int(theirs.segment_edges[row])
         seg = theirs.segments[row]
         ref = c.reference
         name = os.path.basename(self.spec or "")
@@ -312,7 +318,7 @@ class Overlay(QObject):
         return "\n".join(lines)
 
 
-def _segment(seg) -> str:
+def _segment(seg: np.ndarray) -> str:
     (x0, y0), (x1, y1) = np.asarray(seg).tolist()
     return f"({x0:.6g}, {y0:.6g}) → ({x1:.6g}, {y1:.6g}) mm"
 

@@ -17,11 +17,13 @@ drawLines call per colour:
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 import shiboken6
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QPainter, QPen
-from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem
+from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem, QWidget
 
 import durer_core as dc
 
@@ -58,7 +60,7 @@ def _lines(a: np.ndarray) -> np.ndarray:
 
 
 class _Item(QGraphicsItem):
-    def __init__(self, paint):
+    def __init__(self, paint: Callable[[QPainter, bool], None]):
         super().__init__()
         self._paint = paint
         self._rect = QRectF()
@@ -72,7 +74,8 @@ class _Item(QGraphicsItem):
     def boundingRect(self) -> QRectF:
         return self._rect
 
-    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem, widget=None) -> None:
+    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
+              widget: QWidget | None = None) -> None:
         self._paint(painter, widget is not None)
 
 
@@ -228,7 +231,7 @@ class OverlayLayer:
                     pen.setCosmetic(on_screen)
                     pen.setCapStyle(Qt.PenCapStyle.SquareCap)
                     painter.setPen(pen)
-                    painter.drawPoints(shiboken6.wrapInstance(pts.ctypes.data, QPointF),
+                    painter.drawPoints(shiboken6.wrapInstance(pts.ctypes.data, QPointF),  # type: ignore[call-overload]
                                        len(pts))
                     continue
                 painter.setBrush(colour)
@@ -297,7 +300,9 @@ class OverlayLayer:
 
 def _draw_lines(painter: QPainter, lines: np.ndarray) -> None:
     if len(lines):
-        painter.drawLines(shiboken6.wrapInstance(lines.ctypes.data, QLineF), len(lines))
+        # Qt reads the (n, 2, 2) float64 buffer as n QLineF, without a copy
+        painter.drawLines(shiboken6.wrapInstance(lines.ctypes.data, QLineF),  # type: ignore[call-overload]
+                          len(lines))
 
 
 def _text(painter: QPainter, text: str, x: float, y: float, height: float) -> None:

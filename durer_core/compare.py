@@ -17,6 +17,7 @@ File ▸ Compare with a renderer… a student's segments.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any, Callable
 
 import numpy as np
 
@@ -134,7 +135,7 @@ class DrawingComparison:
                    + self.dot_only.sum() + self.dot_missing.sum())
 
 
-def _keys(sources: np.ndarray, ids: np.ndarray, span: int) -> np.ndarray:
+def _keys(sources: np.ndarray | None, ids: np.ndarray, span: int) -> np.ndarray:
     return np.asarray(sources, np.int64) * span + np.asarray(ids, np.int64)
 
 
@@ -231,22 +232,20 @@ def compare_drawings(a: Drawing, b: Drawing, *, checked_edges: np.ndarray | None
     span = 1 + max(_largest(x) for x in (a.segment_edges, b.segment_edges, a.dot_vertices,
                                           b.dot_vertices, checked_edges, checked_vertices))
 
-    def keys_of(pairs):
-        if pairs is None:
-            return None
+    def keys_of(pairs: np.ndarray) -> np.ndarray:
         pairs = np.asarray(pairs, np.int64).reshape(-1, 2)
         return _keys(pairs[:, 0], pairs[:, 1], span)
 
     a_seg = _keys(a.segment_sources, a.segment_edges, span)
     b_seg = _keys(b.segment_sources, b.segment_edges, span)
     seg_error, seg_only, seg_match, seg_missing = _compare(
-        a_seg, b_seg, _checked(a_seg, keys_of(checked_edges)),
+        a_seg, b_seg, _checked(a_seg, None if checked_edges is None else keys_of(checked_edges)),
         lambda i, j: segment_distance(a.segments[i], b.segments[j]))
     a_dot = _keys(a.dot_sources, a.dot_vertices, span)
     b_dot = _keys(b.dot_sources, b.dot_vertices, span)
     if dots:
         dot_error, dot_only, dot_match, dot_missing = _compare(
-            a_dot, b_dot, _checked(a_dot, keys_of(checked_vertices)),
+            a_dot, b_dot, _checked(a_dot, None if checked_vertices is None else keys_of(checked_vertices)),
             lambda i, j: np.hypot(*(a.dots[i] - b.dots[j]).T) if len(i) else np.zeros(0))
     else:
         dot_error = np.full(len(a_dot), np.nan)
@@ -260,7 +259,7 @@ def compare_drawings(a: Drawing, b: Drawing, *, checked_edges: np.ndarray | None
                              dot_only, dot_match, dot_missing, n_edges, n_vertices)
 
 
-def _largest(ids) -> int:
+def _largest(ids: np.ndarray | None) -> int:
     """The largest index among `ids` ((k,) indices, or (k, 2) pairs: their second
     column), 0 for none."""
     if ids is None:
@@ -271,7 +270,9 @@ def _largest(ids) -> int:
     return int(ids.max()) if len(ids) else 0
 
 
-def _compare(a_keys, b_keys, a_checked, distance):
+def _compare(a_keys: np.ndarray, b_keys: np.ndarray, a_checked: np.ndarray,
+             distance: Callable[[np.ndarray, np.ndarray], np.ndarray]
+             ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     match = _match(a_keys, b_keys)
     match[~a_checked] = -1
     error = np.full(len(a_keys), np.nan)
@@ -282,7 +283,7 @@ def _compare(a_keys, b_keys, a_checked, distance):
     return error, only, match, missing
 
 
-def read_segments(answer, m: int) -> tuple[np.ndarray, np.ndarray]:
+def read_segments(answer: Any, m: int) -> tuple[np.ndarray, np.ndarray]:
     """What a renderer returned, as check_renderer reads it.
 
     Parameters
