@@ -260,7 +260,7 @@ class OverlayLayer:
         at the top, labelled every fourth decade; the one-side-only mark under it."""
         s = self._scale
         k = s / 100.0                  # sized with the picture, as the paper is
-        x0, bar_w = s + 2.5 * k, 2.5 * k
+        x0, bar_w = s + 1.5 * k, 2.5 * k
         y0, h = 0.30 * s, 0.62 * s
         step = h / dc.ERROR_LEVELS
         painter.setPen(Qt.PenStyle.NoPen)
@@ -280,22 +280,22 @@ class OverlayLayer:
             _text(painter, text, x0 + bar_w + 1.2 * k, y, 2.2 * k)
         _text(painter, "mm from", x0 - 0.3 * k, y0 + h + 4.6 * k, 2.2 * k)
         _text(painter, "exact", x0 - 0.3 * k, y0 + h + 2.0 * k, 2.2 * k)
-        # one side only: solid (drawn here only), dashed (by the exact answer only)
-        y = y0 - 3.0 * k
-        pen = QPen(MAGENTA, 0.6 * k)
-        painter.setPen(pen)
-        painter.drawLine(QLineF(x0, y, x0 + bar_w * 1.6, y))
-        _text(painter, "here only", x0 + bar_w * 1.6 + 0.8 * k, y, 2.0 * k)
-        y -= 3.0 * k
-        pen.setDashPattern([2.0, 1.5])
-        painter.setPen(pen)
-        painter.drawLine(QLineF(x0, y, x0 + bar_w * 1.6, y))
-        _text(painter, "exact only", x0 + bar_w * 1.6 + 0.8 * k, y, 2.0 * k)
+        # one side only: solid (drawn here only), dashed (by the exact answer only);
+        # all within the paper's margin, which export and Fit show
+        mark, gap, size = bar_w, 0.6 * k, 1.8 * k
+        keys = [(MAGENTA, 0.6 * k, False, "only here"), (MAGENTA, 0.6 * k, True, "exact only")]
         if self._theirs is not None:
-            y -= 3.0 * k
-            painter.setPen(QPen(SECOND, 0.4 * k))
-            painter.drawLine(QLineF(x0, y, x0 + bar_w * 1.6, y))
-            _text(painter, "yours", x0 + bar_w * 1.6 + 0.8 * k, y, 2.0 * k)
+            keys.append((SECOND, 0.4 * k, False, "yours"))
+        y = y0 - 3.0 * k
+        for colour, width, dashed, label in keys:
+            pen = QPen(colour, width)
+            pen.setCapStyle(Qt.PenCapStyle.FlatCap)
+            if dashed:
+                pen.setDashPattern([1.5, 1.0])
+            painter.setPen(pen)
+            painter.drawLine(QLineF(x0, y, x0 + mark, y))
+            _text(painter, label, x0 + mark + gap, y, size)
+            y -= 2.8 * k
 
 
 def _draw_lines(painter: QPainter, lines: np.ndarray) -> None:
