@@ -19,6 +19,8 @@ wrong shape gets a message box, and the picture stays as it is.
 from __future__ import annotations
 
 import os
+import weakref
+from dataclasses import replace
 from typing import Any, Callable
 
 import numpy as np
@@ -67,7 +69,8 @@ class Overlay(QObject):
         self.spec: str | None = None        # the renderer compared (kept after a failure)
         self._fn: Callable | None = None    # its function, once loaded
         self._load = False                  # the next job loads it (afresh)
-        self._picture: Picture | None = None
+        self._picture: Picture | None = None     # the one on screen, lightened
+        self._source: weakref.ref | None = None  # the one on screen itself
         self._look, self._dots, self._segments = "book", True, True
         self._checked: Checked | None = None
         self.limit = errorcheck.LIMIT
@@ -78,7 +81,11 @@ class Overlay(QObject):
         """A new picture, or new options (`errors`: View ▸ Error against exact; the
         drawing style's `look`, Show dots and Show segments): keep the colours, mapped
         onto it, and ask for its answer when it has none yet."""
-        self._picture = picture
+        if self._source is None or self._source() is not picture:
+            # a new picture: kept without its halo plan, squares and room, which only
+            # the canvas needs (a haloed click at 1e6 edges must not hold two plans)
+            self._source = weakref.ref(picture)
+            self._picture = replace(picture, halo=None, squares=None, room=None)
         self.errors_on = bool(errors)
         self._look, self._dots, self._segments = look, dots, segments
         self._paint()

@@ -121,7 +121,7 @@ def test_a_correct_renderer_agrees_and_follows_the_rotation(qtbot, boxes):
     w.rotate_step(+1)
     assert w.overlay.settle(60)
     again = w.overlay._checked
-    assert again.reference.picture is w.controller.picture
+    assert again.reference.picture.drawing is w.controller.picture.drawing
     assert not np.array_equal(again.answer.drawing.segments, first.segments)
     w.stop_comparing()
     assert w.overlay.layer.their_colours == {} and "comparing" not in w.windowTitle()

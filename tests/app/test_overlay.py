@@ -114,13 +114,13 @@ def test_it_follows_rotate_clicks_keeping_the_old_colours_until_the_new_answer(q
     w.controller.set_option("error", True)
     assert w.overlay.settle(60)
     first = w.overlay._checked
-    assert first.reference.picture is w.controller.picture
+    assert first.reference.picture.drawing is w.controller.picture.drawing
     w.rotate_step(+1)
     # at once: the new picture, coloured with the old answer (by edge); no exact-only
     # marks of the old pose
     assert w.overlay._checked is first and w.overlay.layer.colours
     assert w.overlay.settle(60)
-    assert w.overlay._checked.reference.picture is w.controller.picture
+    assert w.overlay._checked.reference.picture.drawing is w.controller.picture.drawing
 
 
 def test_the_exact_answer_is_on_a_thread_and_cancel_keeps_the_picture(qtbot):
@@ -165,3 +165,19 @@ def test_the_overlay_paints_in_either_look(qtbot, look, tmp_path):
     from PySide6.QtGui import QImage
     img = QImage(str(tmp_path / "s.png"))
     assert not img.isNull()
+
+
+def test_the_overlay_holds_no_halo_plan_of_its_own(qtbot):
+    # a haloed click at 1e6 edges must hold one plan (tests/app/test_halo_memory.py):
+    # what the overlay keeps of a picture has none, on or off
+    import gc
+    import weakref
+    w = _window(qtbot, dc.cube(), precision="float64")
+    w.controller.set_option("halo", True)
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(60)
+    old = weakref.ref(w.controller.picture.halo)
+    w.controller.set_option("halo", False)
+    gc.collect()
+    assert old() is None
+    assert w.overlay._checked.reference.picture.halo is None
