@@ -63,6 +63,7 @@ def test_the_cases_are_the_issues_fifteen():
         "an empty model", "1e5 random edges, for time")
 
 
+@pytest.mark.slow
 def test_listing_3_6_fails_every_case_that_needs_clipping(listing):
     assert failed(listing) == LISTING_FAILS
     assert not listing.passed
@@ -139,6 +140,7 @@ def test_dc_render_float64_passes(strategy):
     assert r.passed, r.text()
 
 
+@pytest.mark.slow
 def test_dc_render_exact_passes():
     r = dc.check_renderer(dc_render("exact"))
     assert r.passed, r.text()
@@ -146,6 +148,7 @@ def test_dc_render_exact_passes():
     assert max(c.max_error_mm for c in r.cases) == 0.0
 
 
+@pytest.mark.slow
 def test_float32_at_1e_3_fails_exactly_what_the_trade_table_puts_beyond_it():
     r = dc.check_renderer(dc_render("float32"), tolerance=1e-3)
     assert failed(r) == FLOAT32_FAILS
@@ -200,6 +203,7 @@ def test_an_edge_left_out_is_wrong_by_its_length():
                                                       - exact.segments[11, 0])))
 
 
+@pytest.mark.slow
 def test_ends_in_either_order():
     correct = example("clip_then_divide")
 
@@ -272,6 +276,7 @@ def test_an_answer_that_breaks_the_protocol_fails_that_case(answer, message):
     assert np.isnan(r.max_error_mm)
 
 
+@pytest.mark.slow
 def test_an_exception_fails_that_case_and_the_run_goes_on():
     def fussy(vertices, edges, view):
         if len(edges) == 0:

@@ -4,6 +4,7 @@ import math
 from fractions import Fraction as F
 
 import numpy as np
+import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
@@ -26,6 +27,7 @@ def test_two_sum_is_exact(a, b):
     assert s == np.float64(a) + np.float64(b)
 
 
+@pytest.mark.slow
 @given(moderate, moderate)
 def test_two_prod_is_exact(a, b):
     p, e = dd.two_prod(np.float64(a), np.float64(b))
@@ -45,6 +47,7 @@ def close(got: F, want: F, bits: int) -> bool:
     return abs(got - want) <= abs(want) * F(1, 2 ** bits)
 
 
+@pytest.mark.slow
 @given(moderate, moderate, moderate, moderate)
 def test_add_sub_mul_div_carry_about_106_bits(a, b, c, d):
     x = dd.two_sum(np.float64(a), np.float64(b) * 2.0 ** -60)     # a real pair

@@ -119,6 +119,7 @@ views = st.builds(lambda x0, y0, w, near, far: dc.View(xmin=x0, xmax=x0 + w, ymi
                   st.sampled_from([None, 6.0]))
 
 
+@pytest.mark.slow
 @settings(max_examples=150, deadline=None)
 @given(grid_scenes(), views, st.sampled_from(dc.STRATEGIES))
 def test_float64_depths_match_the_exact_oracle(model, view, strategy):
@@ -144,6 +145,7 @@ def test_float64_depths_match_the_exact_oracle(model, view, strategy):
                 assert d.segment_depths[j, k] == norms(v[None])[0]
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None)
 @given(grid_scenes(), views)
 def test_exact_precision_depths_are_correctly_rounded(model, view):
@@ -274,6 +276,7 @@ def test_scene_center_is_the_centre_of_all_models_together():
     assert dc.scene_center([]).tolist() == [0.0, 0.0, 0.0]
 
 
+@pytest.mark.slow
 @given(hnp.arrays(np.float64, 3, elements=st.floats(-1e300, 1e300, allow_nan=False)),
        hnp.arrays(np.float64, 3, elements=st.floats(-1e300, 1e300, allow_nan=False)))
 def test_the_integer_path_for_floats_agrees_with_fractions(p, q):

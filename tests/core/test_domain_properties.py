@@ -214,6 +214,7 @@ SLOW = settings(max_examples=int(os.environ.get("DURER_DOMAIN_EXAMPLES", 80)), d
                 suppress_health_check=[HealthCheck.filter_too_much, HealthCheck.too_slow])
 
 
+@pytest.mark.slow
 @SLOW
 @given(m=models(), v=views(), precision=st.sampled_from(["float32", "float64"]),
        strategy=st.sampled_from(dc.STRATEGIES), cull=st.booleans())
@@ -247,6 +248,7 @@ def eye_crossings(draw):
     return dc.Model(v, edges, [list(range(n))] if n >= 3 else None), view
 
 
+@pytest.mark.slow
 @SLOW
 @given(scene=eye_crossings(), strategy=st.sampled_from(dc.STRATEGIES), cull=st.booleans())
 def test_edges_through_the_eye_with_vast_windows_and_tiny_near_planes(scene, strategy, cull):
@@ -254,6 +256,7 @@ def test_edges_through_the_eye_with_vast_windows_and_tiny_near_planes(scene, str
     _checked_render(m, v, precision="float64", strategy=strategy, cull_back_faces=cull)
 
 
+@pytest.mark.slow
 @SLOW
 @given(scene=eye_crossings(), n=st.integers(1, 4))
 def test_faces_through_the_eye_in_vast_windows_give_finite_hits_or_none(scene, n):
@@ -262,12 +265,14 @@ def test_faces_through_the_eye_in_vast_windows_give_finite_hits_or_none(scene, n
     _checked_squares(m, v, n)
 
 
+@pytest.mark.slow
 @SLOW
 @given(m=models(max_vertices=3), v=views(), cull=st.booleans())
 def test_exact_render_of_tiny_models_is_finite_in_the_square(m, v, cull):
     _checked_render(m, v, precision="exact", cull_back_faces=cull)
 
 
+@pytest.mark.slow
 @SLOW
 @given(scene=st.lists(models(max_vertices=5), min_size=1, max_size=2), v=views(),
        n=st.integers(1, 4), accelerate=st.booleans())

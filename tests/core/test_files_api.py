@@ -119,6 +119,7 @@ def models(draw):
     return dc.Model(v, np.array(e, dtype=np.int64).reshape(-1, 2), faces, name=draw(names))
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None)
 @given(models())
 def test_round_trip_property(m):

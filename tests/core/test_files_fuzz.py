@@ -7,6 +7,7 @@ from contextlib import ExitStack
 from pathlib import Path
 from unittest import mock
 
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
@@ -120,6 +121,7 @@ def test_seeds_are_valid_except_the_book_as_printed():
         assert slow_only(ext, data) == got
 
 
+@pytest.mark.slow
 @settings(max_examples=2500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mutated())
 def test_mutated_files_give_a_model_or_a_format_error_and_both_paths_agree(case):
@@ -141,6 +143,7 @@ def tables(draw):
                                  "vertTable:\n0 0 0 1\n1 1 1 1\n2 2 2 2\nfaceTable:\n"])) + body + "\n"
 
 
+@pytest.mark.slow
 @settings(max_examples=1500, deadline=None)
 @given(tables())
 def test_bulk_numbers_read_exactly_as_the_slow_path(text):
@@ -148,6 +151,7 @@ def test_bulk_numbers_read_exactly_as_the_slow_path(text):
     assert outcome(".durer", data) == slow_only(".durer", data)
 
 
+@pytest.mark.slow
 @settings(max_examples=500, deadline=None)
 @given(st.lists(st.lists(token, min_size=0, max_size=6), min_size=1, max_size=6),
        st.sampled_from(["v", "f", "l"]))
@@ -168,6 +172,7 @@ def long_lines(ext, data, fast=True):
         return outcome(ext, data) if fast else slow_only(ext, data)
 
 
+@pytest.mark.slow
 @settings(max_examples=1500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mutated())
 def test_long_lines_read_piece_by_piece_as_short_ones_are_read(case):

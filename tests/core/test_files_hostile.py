@@ -242,6 +242,7 @@ LONG_LINES = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("kind", LONG_LINES)
 def test_a_16_mb_line_reports_progress_can_be_cancelled_and_takes_little_memory(kind):
     """At least one progress call per 8 MB, Cancel honoured inside the line, and a

@@ -198,6 +198,7 @@ def test_progress_returning_false_cancels(tmp_path, stop_at):
     assert not issubclass(dc.Cancelled, (ValueError, OSError))     # not a bad file
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ext, head, row, bad", [
     (".durer", "vertTable:\n", "{i} 0 0 1", "{i} 0 0 x"),
     (".obj", "", "v 0 0 1", "v 0 0 x"),

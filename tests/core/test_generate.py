@@ -52,6 +52,7 @@ def test_the_command_line_writes_a_file_that_loads_back(tmp_path, capsys):
         generate.main(["grid", "0", str(out)])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("faces", [100, 5_000, 40_000])
 def test_the_tubes_and_the_sphere_are_closed_wound_outward_and_in_view(faces):
     from .solids import closed_parts

@@ -79,6 +79,7 @@ def test_a_segment_doubled_has_no_halo():
     assert np.array_equal(halos[:, 0], halos[:, 1])                     # length 0
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None)
 @given(st.lists(st.tuples(st.integers(0, 6), st.integers(0, 6), st.integers(0, 6),
                           st.integers(0, 6)), min_size=1, max_size=12),

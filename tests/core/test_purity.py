@@ -3,7 +3,10 @@
 import subprocess
 import sys
 
+import pytest
 
+
+@pytest.mark.slow
 def test_importing_durer_core_imports_no_qt():
     code = ("import sys, durer_core\n"
             "d = durer_core.render(durer_core.cube())\n"

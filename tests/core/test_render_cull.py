@@ -38,6 +38,7 @@ def test_the_default_view_keeps_only_the_front_face(precision):
         np.testing.assert_array_equal(d.dots, plain.dots[:4])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("precision", dc.PRECISIONS)
 def test_the_cube_at_many_rotations_shows_its_front_faces_only(precision):
     seen = set()
@@ -168,6 +169,7 @@ def test_huge_and_tiny_coordinates_decide_as_exact():
         assert dc.render(m, v, cull_back_faces=True).segment_edges.tolist() == want, scale
 
 
+@pytest.mark.slow
 def test_many_faces_are_culled_without_a_loop_per_face():
     # 2e5 small squares facing the eye and 2e5 facing away, side by side
     n = 200_000

@@ -276,6 +276,7 @@ def test_subnormal_near_with_an_edge_through_the_eye(width):
     assert d.segments.tolist() in ([], [[[50.0, 50.0], [50.0, 50.0]]])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("precision", ["float64", "float32", "exact"])
 def test_render_reports_progress_and_can_be_cancelled(precision):
     from durer_core.progress import Cancelled

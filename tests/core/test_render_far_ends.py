@@ -134,6 +134,7 @@ def test_the_issue_s_edge_is_drawn_whole():
     assert flipped.segments.tolist() == [[[0.0, 50.0], [50.0, 50.0]]]
 
 
+@pytest.mark.slow
 def test_segment_params_follow_the_end_measured_from_the_nearer_vertex(families):
     # a clipped end's t is measured from the vertex it was interpolated from (flip):
     # segment_params give it from the edge's first vertex all the same, as exact does

@@ -34,6 +34,7 @@ def random_model(seed, n=40, m=120, spread=10.0):
     return dc.Model(v, np.stack([a, b], axis=1))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("view", VIEWS.values(), ids=VIEWS.keys())
 @pytest.mark.parametrize("strategy", dc.STRATEGIES)
 @pytest.mark.parametrize("precision", ["float64", "float32"])

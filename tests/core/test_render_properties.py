@@ -1,6 +1,7 @@
 """Invariants of render(), by hypothesis."""
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
@@ -41,6 +42,7 @@ def views(draw):
 props = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 
+@pytest.mark.slow
 @props
 @given(scenes(), views(), st.sampled_from(["float32", "float64"]))
 def test_reversing_an_edge_reverses_its_segment(model, view, precision):
@@ -54,6 +56,7 @@ def test_reversing_an_edge_reverses_its_segment(model, view, precision):
     assert np.array_equal(d.segment_clipped, r.segment_clipped[:, ::-1])
 
 
+@pytest.mark.slow
 @props
 @given(scenes(), views(), st.integers(-30, 30))
 def test_scaling_by_a_power_of_two_changes_nothing(model, view, k):
@@ -68,6 +71,7 @@ def test_scaling_by_a_power_of_two_changes_nothing(model, view, k):
     assert np.array_equal(a.segments, b.segments)
 
 
+@pytest.mark.slow
 @props
 @given(scenes(), views(), st.sampled_from(dc.PRECISIONS), st.sampled_from(dc.STRATEGIES))
 def test_every_output_lies_in_the_picture_square(model, view, precision, strategy):
@@ -77,6 +81,7 @@ def test_every_output_lies_in_the_picture_square(model, view, precision, strateg
     assert np.all(np.diff(d.segment_edges) > 0) and np.all(np.diff(d.dot_vertices) > 0)
 
 
+@pytest.mark.slow
 @props
 @given(scenes(), views(), st.sampled_from(["float32", "float64"]))
 def test_the_two_strategies_agree(model, view, precision):
@@ -86,6 +91,7 @@ def test_the_two_strategies_agree(model, view, precision):
         assert np.array_equal(getattr(a, name), getattr(b, name)), name
 
 
+@pytest.mark.slow
 @settings(max_examples=80, deadline=None)
 @given(scenes(max_vertices=8), views())
 def test_float64_within_the_bound_of_exact(model, view):

@@ -49,6 +49,7 @@ def worst_error(model, view, strategy="vertex"):
     return oracle.compare(model, view, d, "float64", skip_within=2.0 ** -60)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("side", SIDES)
 @pytest.mark.parametrize("view", VIEWS.values(), ids=VIEWS.keys())
 def test_nearly_in_plane_edges_are_within_1e_9_mm(view, side, monkeypatch):
@@ -181,6 +182,7 @@ WIDE = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("spread, view", WIDE.values(), ids=WIDE.keys())
 def test_the_general_bound_far_outside_the_1e_9_domain(spread, view):
     """The README's general bound, which oracle.bound and oracle.decision_bound

@@ -2,6 +2,7 @@
 well inside the extreme points' polygon before the walk changes no corner."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -43,6 +44,7 @@ def reference(dots, limit=MAX_STRINGS):
 coords = st.integers(-6, 6).map(float) | st.floats(-100, 100, allow_nan=False)
 
 
+@pytest.mark.slow
 @settings(max_examples=300, deadline=None)
 @given(st.lists(st.tuples(coords, coords), min_size=1, max_size=60),
        st.integers(3, 40))

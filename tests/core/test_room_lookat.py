@@ -11,6 +11,7 @@ coord = st.floats(-1e3, 1e3, allow_nan=False, allow_infinity=False)
 points = st.tuples(coord, coord, coord)
 
 
+@pytest.mark.slow
 @given(points, points, points)
 def test_look_at_is_a_proper_rotation_putting_the_observer_where_the_book_puts_its_eye(eye, target, up):
     e, g, u = (np.array(p) for p in (eye, target, up))

@@ -24,6 +24,7 @@ def test_steps_premultiply_in_room_axes():
     assert r.describe().startswith("xy +0.300, yz -0.200 rad; net ")
 
 
+@pytest.mark.slow
 def test_100000_clicks_equal_one_rotation_by_the_total():
     r = dc.Rotation()
     r.step("xy", 0.05, 100_000)
@@ -82,6 +83,7 @@ def test_framing_a_single_point_and_a_flat_model():
     assert np.abs(d.segments - [[[90, 10], [10, 90]]]).max() < 1e-9
 
 
+@pytest.mark.slow
 def test_describe_gives_the_net_turn_when_sums_do_not_tell_the_pose():
     r = dc.Rotation()
     r.step("xy", 0.05, 100_000)                 # 5000 rad = 795 turns and -1.416 rad

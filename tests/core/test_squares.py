@@ -42,11 +42,13 @@ def ray_point(i, j, z, n=DYADIC):
     return (float(x * F(z)), float(y * F(z)), float(z))
 
 
+@pytest.mark.slow
 def test_the_book_cube_square_by_square():
     sq = dc.render_squares(dc.cube(), n=50)
     assert oracle.check([dc.cube()], dc.View(), 50, sq) > 300
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("plane, angle", [("xz", 0.4), ("xy", 0.3), ("yz", -0.7), ("xz", 2.0)])
 def test_the_cube_turned(plane, angle):
     m = dc.cube().rotated(plane, angle).rotated("xy", 0.2)
@@ -72,6 +74,7 @@ def test_rays_through_the_cubes_edges_and_vertices(order):
         assert (rim != front).all()                 # every side face's index is lower
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("i, j, z", [(2, 5, 2.0), (4, 3, 1.5), (6, 1, 3.25)])
 def test_a_turned_cube_with_a_vertex_on_a_ray(i, j, z):
     m = pythagorean_cube(ray_point(i, j, z))
@@ -82,6 +85,7 @@ def test_a_turned_cube_with_a_vertex_on_a_ray(i, j, z):
     oracle.check([m16], dc.View(), 16, dc.render_squares(m16, n=16))
 
 
+@pytest.mark.slow
 def test_the_concave_block_and_its_hidden_step():
     m = dc.load_model(oracle_path("nonconvex.durer"))
     sq = dc.render_squares(m, n=30)
@@ -107,6 +111,7 @@ def random_soup(seed, triangles=12, dyadic=False):
     return dc.Model(v.reshape(-1, 3), np.zeros((0, 2), np.int64), faces)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(6))
 @pytest.mark.parametrize("view", [dc.View(), dc.View(xmin=-1, xmax=1, ymin=-0.5, ymax=1.5,
                                                      near=1.2, far=3.5)], ids=["book", "near and far"])
@@ -120,6 +125,7 @@ def test_random_soups(seed, view):
             assert np.array_equal(getattr(sq, name), getattr(slow, name)), name
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("offset", [0, 1], ids=["rays through the diagonals", "rays through the vertices"])
 def test_a_mesh_whose_triangles_meet_on_the_rays(offset):
     # x/z and y/z at multiples of 1/16: the rays are the odd multiples.  Cells of

@@ -120,6 +120,7 @@ def test_the_lamp_behind_the_cube_leaves_its_front_at_ambient():
     assert np.array_equal(a.face, b.face) and np.allclose(a.grey, b.grey, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_the_near_and_far_planes_cut_the_rays():
     c = dc.cube()                                        # z from 2.5 to 3.5
     whole = dc.render_squares(c, n=20)
@@ -186,6 +187,7 @@ def test_the_shelf_sphere_has_no_pinholes(angle):
     _silhouette_check(m, c, _inradius(m, c) * 0.999999, 0.8 * 1.000001, dc.View(), 241)
 
 
+@pytest.mark.slow
 def test_a_fine_sphere_has_no_pinholes_through_every_edge():
     # 20 000 small triangles: most squares' rays pass near shared sides and vertices
     c = np.array([0, 0, generate.DEPTH])
@@ -226,6 +228,7 @@ def soup(draw_values, count):
 coordinate = st.floats(-3, 3, allow_nan=False).map(lambda x: round(x * 8) / 8)
 
 
+@pytest.mark.slow
 @settings(max_examples=60, deadline=None)
 @given(st.integers(1, 6).flatmap(lambda k: st.tuples(st.just(k), st.lists(coordinate, min_size=9 * k,
                                                                            max_size=9 * k))),

@@ -8,6 +8,7 @@ import importlib.util
 from pathlib import Path
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -104,6 +105,7 @@ def test_a_corner_far_off_the_picture_loses_no_hit(seed, far_out):
         assert same(dc.render_squares(m, n=n), dc.render_squares(m, n=n, accelerate=False))
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None)
 @given(st.lists(st.integers(-24, 24), min_size=18, max_size=18), st.sampled_from([1.0, 2.0, 1.5]))
 def test_rays_along_the_sides_of_rows_bounded_triangles(corners, z):

@@ -91,6 +91,7 @@ def test_the_books_cube_hides_its_back_through_the_front_faces_diagonal():
     check_exact([dc.cube()], dc.View(), dc.visible_lines(dc.cube(), dc.View(), "exact"))
 
 
+@pytest.mark.slow
 def test_the_nonconvex_block_hides_the_face_culling_keeps():
     m = dc.load_model(MODELS / "nonconvex.durer")
     step = m.faces[4].tolist()
@@ -153,6 +154,7 @@ def two_boxes():
     return [a, b]
 
 
+@pytest.mark.slow
 def test_two_boxes_that_pass_through_each_other():
     models = two_boxes()
     vl = dc.visible_lines(models, dc.View(), precision="exact")
@@ -186,6 +188,7 @@ def random_scene(seed: int):
     return models
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(10))
 def test_random_scenes_exactly_as_the_oracle_says(seed):
     models = random_scene(seed)
@@ -230,6 +233,7 @@ def _nearer_hit(tris, p):
     return _hits(tris, p, 1e-9)[0]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("scene", ["spot", "lute+candlestick", "sphere"])
 def test_sample_points_of_visible_pieces_see_the_eye_and_hidden_ones_do_not(scene):
     if scene == "spot":
@@ -265,6 +269,7 @@ def test_sample_points_of_visible_pieces_see_the_eye_and_hidden_ones_do_not(scen
     assert min(checked) > 100 and unsure <= checked[1] // 100
 
 
+@pytest.mark.slow
 def test_a_back_face_hides_nothing_a_front_face_does_not_on_a_closed_mesh():
     m = dc.load_model(MODELS / "sphere.durer").rotated("xz", 0.2)
     front = dc.render(m, cull_back_faces=True)
@@ -391,6 +396,7 @@ def test_exact_pieces_are_the_exact_parameters_correctly_rounded():
     assert pieces(vl, 1, 0)[1] == (float(t0), float(t1), True)
 
 
+@pytest.mark.slow
 def test_progress_is_reported_and_can_cancel():
     m = dc.load_model(MODELS / "sphere.durer")
     seen = []
@@ -419,6 +425,7 @@ def test_an_empty_scene_and_one_out_of_view():
     assert len(vl.visible.segments) == len(vl.hidden.segments) == 0
 
 
+@pytest.mark.slow
 def test_a_closed_mesh_cut_open_by_the_near_plane_hides_with_its_back_faces():
     # float64 skips the back faces of closed surfaces wholly beyond the near plane;
     # one the near plane cuts open shows its inside, whose back faces hide the rest
