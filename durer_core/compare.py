@@ -105,7 +105,7 @@ class DrawingComparison:
         The row of b's segment of the same edge, or −1.
     segment_missing : (M_b,) bool
         b's segments whose edge a does not draw.
-    dot_error, dot_only, dot_match, dot_missing
+    dot_error, dot_only, dot_match, dot_missing : (K_a,) or (K_b,)
         The same for the dots (matched by vertex): the distance between the two.
     edges_checked, vertices_checked : int
         How many edges and vertices were compared.

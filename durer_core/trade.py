@@ -4,8 +4,9 @@
     c = compare_with_exact(model, drawing, view, sample)
 
 compare_with_exact grades a float render against the exact one (fractions.Fraction)
-over a sample of edges: each edge's error is the larger of the distances (mm) between
-its two drawn ends and the exact ends; an edge one side draws and the other does not
+over a sample of edges: each edge's error is the Hausdorff distance (mm) between its
+drawn segment and the exact one, as the overlay and check_renderer measure it (the
+farthest any point of either is from the other); an edge one side draws and the other does not
 is a wrong keep/drop decision.  measure_trade times each strategy and precision (best
 of a few runs) and grades each against exact on a uniform sample of edges.  Exact
 costs about 60 us an edge, so on a large scene it is timed on the sample alone and the
@@ -24,6 +25,7 @@ from functools import partial
 
 import numpy as np
 
+from .compare import sample_edges, segment_distance
 from .drawing import Drawing
 from .model import Model
 from .progress import report
@@ -44,13 +46,19 @@ Progress = Callable[[int, int], bool | None]
 
 @dataclass(frozen=True, eq=False)
 class Comparison:
-    """A drawing against the exact answer, over the sampled edges.
+    """A drawing against the exact answer, over the sampled edges (`compare_with_exact`).
 
-    sample      : (k,) int64, the model's edges compared, ascending
-    errors      : (k,) float64 mm, each edge's larger end distance from the exact
-                  end; nan where one side (or both) draws nothing of the edge
-    drawn       : (k,) bool, the drawing has a segment of the edge
-    exact_drawn : (k,) bool, the exact answer has one
+    Attributes
+    ----------
+    sample : (k,) int64
+        The model's edges compared, ascending.
+    errors : (k,) float64
+        mm: each edge's Hausdorff distance from the exact segment; NaN where one
+        side (or both) draws nothing of the edge.
+    drawn : (k,) bool
+        Whether the drawing has a segment of the edge.
+    exact_drawn : (k,) bool
+        Whether the exact answer has one.
     """
 
     sample: np.ndarray
@@ -88,19 +96,29 @@ class Comparison:
 
 @dataclass(frozen=True)
 class TradeRow:
-    """One strategy and precision, measured.
+    """One strategy and precision of a `Trade`, measured.
 
-    seconds      : the best of the runs, for the whole model (None: refused); for
-                   exact on a sample, estimated (see `estimated`)
-    runs         : how many renders that best is of (0: refused)
-    estimated    : exact was timed on the sample and scaled to the whole model by
-                   vertices + edges
-    max_error_mm, median_error_mm : over the sampled edges both sides draw (exact:
-                   0, it is the reference; None when refused or nothing is compared)
-    wrongly_kept, wrongly_dropped : sampled edges drawn that exact does not draw,
-                   and left out that exact draws
-    compared     : sampled edges both sides draw
-    refused      : the core's message when it refused this precision, else None
+    Attributes
+    ----------
+    strategy, precision : str
+        One of STRATEGIES and one of PRECISIONS.
+    seconds : float or None
+        The best of the runs, for the whole model (None: refused); for exact on a
+        sample, estimated (see `estimated`).
+    runs : int
+        How many renders that best is of (0: refused).
+    estimated : bool
+        Exact was timed on the sample and scaled to the whole model by vertices +
+        edges.
+    max_error_mm, median_error_mm : float or None
+        mm, over the sampled edges both sides draw (exact: 0, it is the reference;
+        None when refused or nothing is compared).
+    wrongly_kept, wrongly_dropped : int
+        Sampled edges drawn that exact does not draw, and left out that exact draws.
+    compared : int
+        Sampled edges both sides draw.
+    refused : str or None
+        The core's message when it refused this precision.
     """
 
     strategy: str
@@ -123,14 +141,19 @@ CSV_COLUMNS = ("strategy", "precision", "seconds", "runs", "estimated", "max_err
 
 @dataclass(frozen=True, eq=False)
 class Trade:
-    """measure_trade's answer.
+    """What `measure_trade` answers: a TradeRow per strategy and precision.
 
-    edges, vertices : the model's counts
-    sample  : (k,) int64, the edges compared with exact, ascending (every edge when
-              k == edges)
-    runs    : renders asked for per cell (the best is kept; TradeRow.runs says how
-              many each had)
-    rows    : one TradeRow per strategy and precision (STRATEGIES x PRECISIONS order)
+    Attributes
+    ----------
+    edges, vertices : int
+        The model's counts.
+    sample : (k,) int64
+        The edges compared with exact, ascending (every edge when k == edges).
+    runs : int
+        Renders asked for per cell (the best is kept; TradeRow.runs says how many
+        each had).
+    rows : tuple of TradeRow
+        One per strategy and precision, in STRATEGIES x PRECISIONS order.
     """
 
     edges: int
@@ -181,37 +204,21 @@ class Trade:
         return out.getvalue()
 
 
-def sample_edges(m: int, k: int = DEFAULT_SAMPLE, seed: int = 0) -> np.ndarray:
-    """(min(k, m),) int64: edges drawn uniformly without replacement from 0..m-1,
-    ascending; every edge when k >= m.
-
-    Parameters
-    ----------
-    m : the model's edge count
-    k : how many to draw (> 0)
-    seed : numpy's default_rng seed, so a measurement can be repeated
-    """
-    if k <= 0:
-        raise ValueError(f"the sample needs at least one edge, got {k}")
-    if k >= m:
-        return np.arange(m, dtype=np.int64)
-    rng = np.random.default_rng(seed)
-    return np.sort(rng.choice(m, size=k, replace=False)).astype(np.int64)
-
-
 def compare_with_exact(model: Model, drawing: Drawing, view: View | None = None,
                        sample: np.ndarray | None = None) -> Comparison:
-    """Grade `drawing` (a render of `model` through `view`) against the exact render
-    over the edges `sample`.
+    """Grade a render against the exact one, over a sample of its edges.
 
     Parameters
     ----------
-    model : the Model drawn
-    drawing : its render (segment_edges numbering model's edges, one segment at most
-              per edge, as render() gives)
-    view : the View it was drawn through (default View())
-    sample : (k,) int, the edges to compare (default every edge); exact costs about
-             60 us an edge
+    model : Model
+        The model drawn.
+    drawing : Drawing
+        Its render (segment_edges numbering model's edges, one segment at most per
+        edge, as render() gives).
+    view : View, optional
+        The View it was drawn through; default ``View()``.
+    sample : (k,) int, optional
+        The edges to compare; default every edge (exact costs about 60 us an edge).
 
     Returns
     -------
@@ -238,20 +245,28 @@ def compare_with_exact(model: Model, drawing: Drawing, view: View | None = None,
 def measure_trade(model: Model, view: View | None = None, *, sample: int = DEFAULT_SAMPLE,
                   runs: int = DEFAULT_RUNS, seed: int = 0,
                   progress: Progress | None = None) -> Trade:
-    """Time render() of `model` through `view` in every strategy and precision and
-    compare each with exact over `sample` edges drawn uniformly.
+    """The speed/accuracy trade of one scene: every strategy and precision, timed and graded.
+
+    Each cell is the best of a few renders, compared with exact over `sample` edges
+    drawn uniformly.
 
     Parameters
     ----------
-    model : the scene, as one Model
-    view : the View (default View())
-    sample : how many edges to compare with exact (every edge when the model has no
-             more); exact is timed on the whole model then, else on the sample
-    runs : renders per cell, the best kept (>= 1); fewer for a cell whose runs so
-           far took CELL_BUDGET_S
-    seed : the sample's seed (sample_edges)
-    progress : progress(done, total) -> bool | None, called as the cells go;
-               returning False stops with Cancelled
+    model : Model
+        The scene, as one Model.
+    view : View, optional
+        Default ``View()``.
+    sample : int
+        How many edges to compare with exact (every edge when the model has no
+        more): exact is timed on the whole model then, else on the sample.
+    runs : int
+        Renders per cell, the best kept (>= 1); fewer for a cell whose runs so far
+        took CELL_BUDGET_S.
+    seed : int
+        The sample's seed (`sample_edges`, with no edge put first).
+    progress : callable, optional
+        ``progress(done, total) -> bool | None``, called as the cells go; returning
+        False stops it with `Cancelled`.
 
     Returns
     -------
@@ -259,6 +274,8 @@ def measure_trade(model: Model, view: View | None = None, *, sample: int = DEFAU
 
     Raises
     ------
+    ValueError
+        For runs < 1 or a sample of no edge.
     Cancelled
         When progress returned False.
     """
@@ -266,7 +283,10 @@ def measure_trade(model: Model, view: View | None = None, *, sample: int = DEFAU
     if runs < 1:
         raise ValueError(f"runs must be at least 1, got {runs}")
     m, n = len(model.edges), len(model.vertices)
-    edges = sample_edges(m, sample, seed) if m else np.zeros(0, np.int64)
+    if sample <= 0:
+        raise ValueError(f"the sample needs at least one edge, got {sample}")
+    # uniform: the trade is of the whole scene (the overlay's sample puts clipped edges first)
+    edges = sample_edges(m, np.zeros(0, np.int64), sample, seed)
     whole = len(edges) == m
     # exact on the sampled edges alone, and only their vertices: at 1e6 edges the
     # Fractions of every vertex would take longer than the sample itself
@@ -377,5 +397,6 @@ def _compare(d: Drawing, sample: np.ndarray, exact_segs: np.ndarray,
     both = found & exact_has
     if both.any():
         got = np.asarray(d.segments)[pos[both]]
-        errors[both] = np.hypot(*(got - exact_segs[both]).transpose(2, 0, 1)).max(axis=1)
+        # the Hausdorff distance, as the overlay and check_renderer measure an edge
+        errors[both] = segment_distance(got, exact_segs[both])
     return Comparison(sample, errors, found, exact_has.copy())

@@ -50,7 +50,7 @@ def win(qtbot):
     w.show()
     qtbot.waitExposed(w)
     yield w
-    w.stop_play()
+    w.player.stop()
 
 
 def _open(win) -> TradeDialog:
@@ -62,7 +62,8 @@ def _open(win) -> TradeDialog:
 
 def _expected(model, view, precision, strategy):
     """(max, median, wrongly kept, wrongly dropped, compared) of dc.render against the
-    oracle's exact ends over every edge: an edge's error is its larger end distance."""
+    oracle's exact ends over every edge: an edge's error is its distance from the exact
+    segment (dc.segment_distance, tested on its own)."""
     d = dc.render(model, view, precision=precision, strategy=strategy)
     got = dict(zip(d.segment_edges.tolist(), d.segments, strict=True))
     pts = oracle.exact_scene(model.vertices.tolist())
@@ -78,8 +79,7 @@ def _expected(model, view, precision, strategy):
             continue
         want = np.array([[float(c) for c in oracle.picture(view, oracle.point(a, b, s))]
                          for s in t])
-        diff = got[j] - want
-        errors.append(max(np.hypot(*diff[0]), np.hypot(*diff[1])))
+        errors.append(float(dc.segment_distance(got[j][None], want[None])[0]))
     return max(errors), float(np.median(errors)), kept, dropped, len(errors)
 
 

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 import durer_core as dc
-from durer_core.trade import sample_edges
 
 from . import oracle
 
@@ -44,15 +43,16 @@ def _expected(model, view, drawing, sample):
         drawn.append(j in got)
         exact.append(want is not None)
         if j in got and want is not None:
-            d = got[j] - want
-            errors.append(max(np.hypot(d[0, 0], d[0, 1]), np.hypot(d[1, 0], d[1, 1])))
+            # the exact ends from the oracle; the distance as dc.segment_distance
+            # measures it (tested on its own in test_compare.py)
+            errors.append(float(dc.segment_distance(got[j][None], want[None])[0]))
         else:
             errors.append(np.nan)
     return np.array(errors), np.array(drawn), np.array(exact)
 
 
 @pytest.mark.parametrize("precision", ["float32", "float64"])
-def test_the_errors_are_each_edges_larger_end_distance_from_the_exact_ends(precision):
+def test_the_errors_are_each_edges_distance_from_the_exact_segment(precision):
     model, view = _scene(), dc.View()
     d = dc.render(model, view, precision=precision)
     sample = np.arange(len(model.edges))
@@ -115,14 +115,15 @@ def test_nothing_drawn_by_both_has_no_error_rather_than_nan():
     assert c.compared == 0 and c.max_error_mm is None and c.median_error_mm is None
 
 
-def test_sample_edges_is_uniform_without_replacement_sorted_and_repeatable():
-    s = sample_edges(1_000_000, 1000, seed=4)
+def test_the_trade_samples_uniformly_without_replacement_sorted_and_repeatably():
+    none_first = np.zeros(0, np.int64)
+    s = dc.sample_edges(1_000_000, none_first, 1000, seed=4)
     assert len(s) == len(np.unique(s)) == 1000 and np.all(np.diff(s) > 0)
     assert 0 <= s[0] and s[-1] < 1_000_000
-    np.testing.assert_array_equal(s, sample_edges(1_000_000, 1000, seed=4))
-    np.testing.assert_array_equal(sample_edges(7, 1000), np.arange(7))
+    np.testing.assert_array_equal(s, dc.sample_edges(1_000_000, none_first, 1000, seed=4))
+    np.testing.assert_array_equal(dc.sample_edges(7, none_first, 1000), np.arange(7))
     with pytest.raises(ValueError, match="at least one edge"):
-        sample_edges(10, 0)
+        dc.measure_trade(_scene(), sample=0)
 
 
 def test_measure_trade_times_every_cell_and_grades_it_against_exact():
@@ -158,7 +159,8 @@ def test_on_a_sample_exact_is_timed_on_it_and_scaled_to_the_whole_model():
     model, view = _scene(), dc.View()
     trade = dc.measure_trade(model, view, sample=10, runs=1, seed=2)
     assert trade.sampled
-    np.testing.assert_array_equal(trade.sample, sample_edges(len(model.edges), 10, seed=2))
+    uniform = dc.sample_edges(len(model.edges), np.zeros(0, np.int64), 10, seed=2)
+    np.testing.assert_array_equal(trade.sample, uniform)
     exact = trade.row("vertex", "exact")
     assert exact.estimated and exact.seconds > 0
     for p in ("float32", "float64"):
