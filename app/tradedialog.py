@@ -106,7 +106,8 @@ def summary(trade: dc.Trade, name: str, view: dc.View) -> str:
             f"{'' if trade.runs == 1 else 's'} (fewer for a cell slower than half a "
             "second) of the renderer on every edge (back-face "
             "culling, feature edges and hidden lines are not part of it). An error is "
-            "the larger distance of an edge's two ends from the exact ones; wrongly "
+            "the distance between an edge's segment and the exact one (the farthest "
+            "any point of either lies from the other); wrongly "
             "kept / dropped: sampled edges drawn that exact leaves out / left out that "
             "exact draws.")
 
