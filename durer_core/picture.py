@@ -39,6 +39,9 @@ DOT_OUTLINE = "darkmagenta"
 SEGMENT = "darkseagreen"
 HIDDEN = "#8fa88f"
 
+#: The grey of the frame around a PNG of the squares (0 black, 255 white).
+FRAME_GREY = 150
+
 #: The book's sizes, mm, for its 100 mm picture (app/style.py): bigger pictures
 #: scale them by scale / 100 so the figure looks the same, only larger.
 DOT_RADIUS_MM = 1.5
@@ -225,9 +228,12 @@ def squares_png(squares: Squares, min_side: int = 400) -> bytes:
     Returns
     -------
     bytes
-        A PNG file: row 0 of the image is the top row of squares (grey 1 is white).
+        A PNG file: row 0 of the image is the top row of squares (grey 1 is white),
+        inside a one-pixel frame of FRAME_GREY.
     """
     grey = np.asarray(squares.grey, np.float64)
     k = max(1, int(min_side) // max(1, grey.shape[0]))
     pixels = np.rint(np.clip(np.nan_to_num(grey, nan=1.0), 0.0, 1.0) * 255).astype(np.uint8)
-    return _png(np.repeat(np.repeat(pixels[::-1], k, axis=0), k, axis=1))
+    big = np.repeat(np.repeat(pixels[::-1], k, axis=0), k, axis=1)
+    # a one-pixel frame, as the picture square has, so white paper shows on a white page
+    return _png(np.pad(big, 1, constant_values=FRAME_GREY))

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import durer_core as dc
-from durer_core.picture import drawing_svg, squares_png
+from durer_core.picture import FRAME_GREY, drawing_svg, squares_png
 
 SVG = "{http://www.w3.org/2000/svg}"
 
@@ -129,8 +129,12 @@ def _read_png(data: bytes) -> np.ndarray:
 
 def test_squares_show_as_a_png_with_the_top_row_first():
     sq = dc.render_squares(_turned_cube(), dc.View(), n=20)
-    pixels = _read_png(sq._repr_png_())
-    assert pixels.shape == (400, 400)          # 20 px a square
+    framed = _read_png(sq._repr_png_())
+    assert framed.shape == (402, 402)          # 20 px a square, in a 1 px frame
+    inner = np.ones(framed.shape, bool)
+    inner[1:-1, 1:-1] = False
+    assert (framed[inner] == FRAME_GREY).all()
+    pixels = framed[1:-1, 1:-1]
     blocks = pixels[::20, ::20]
     np.testing.assert_array_equal(blocks, np.rint(sq.grey[::-1] * 255).astype(np.uint8))
     assert (pixels.reshape(20, 20, 20, 20) == blocks[:, None, :, None]).all()
@@ -138,7 +142,7 @@ def test_squares_show_as_a_png_with_the_top_row_first():
 
 def test_a_large_n_keeps_one_pixel_a_square():
     sq = dc.render_squares(_turned_cube(), dc.View(), n=500)
-    assert _read_png(squares_png(sq)).shape == (500, 500)
+    assert _read_png(squares_png(sq)).shape == (502, 502)
 
 
 @pytest.mark.skipif(shutil.which("rsvg-convert") is None, reason="needs librsvg's rsvg-convert")
