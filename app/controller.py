@@ -34,9 +34,11 @@ from .options import STYLES, Choices
 from .rendering import PoseError, render
 from .viewstate import DEFAULT_STEP, LOAD_ERRORS, MAX_STEP, MIN_STEP, Entry, Pose, ViewState
 
-#: A render of more edges than this, or any in exact precision, goes through the
-#: runner (the window's runs it on a worker thread, with a progress bar after 0.3 s);
-#: so does one with the room shown past rendering.ROOM_EDGES (its reduced copy).
+#: A render that asks more work than this (rendering.work: its edges, and what the
+#: room, halos, hidden lines and the graph-paper method add), or any in exact
+#: precision, goes through the runner (the window's runs it on a worker thread, with
+#: a progress bar after 0.3 s); so does one with the room shown past
+#: rendering.ROOM_EDGES (its reduced copy).
 SLOW_EDGES = 200_000
 
 
@@ -609,9 +611,7 @@ class Controller:
         def job(progress):
             return render(state, choices, caches, progress, release)
         try:
-            if (choices.precision == "exact" or state.edge_count() > SLOW_EDGES
-                    or (choices.squares and state.face_count() > SLOW_FACES)
-                    or (choices.room and state.edge_count() > rendering.ROOM_EDGES)):
+            if _slow(state, choices):
                 r = self.runner(job, f"Rendering in {choices.precision}…")
             else:                       # quick: no thread, no nested event loop
                 r = job(None)
@@ -667,6 +667,15 @@ def _picture(state: ViewState, choices: Choices, r, message: str = "",
     return Picture(r.drawing, r.shown, tuple(e.model if moved else None for e in entries),
                    tuple(e.name for e in entries), state, r.render_s, message, timeout_ms,
                    notes, choices, r.squares, r.halo, r.room, r.hidden)
+
+
+def _slow(state: ViewState, choices: Choices) -> bool:
+    """Whether a render of `state` with `choices` goes through the runner: by the work
+    it asks (rendering.work against SLOW_EDGES), the graph-paper method past
+    SLOW_FACES faces, a reduced room."""
+    return (rendering.work(state, choices) > SLOW_EDGES
+            or (choices.squares and state.face_count() > SLOW_FACES)
+            or (choices.room and state.edge_count() > rendering.ROOM_EDGES))
 
 
 def _failure(e: BaseException) -> str:

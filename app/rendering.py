@@ -56,6 +56,46 @@ class Caches:
 ROOM_EDGES = 50_000
 
 
+#: What a render asks of the core, counted in edges of a plain float64 render (one
+#: edge: 1).  Each costly row adds its own, per edge it works on: measured against the
+#: plain render in one process at 1e4 and 1e5 edges (the wavy grid and the bowl of
+#: spaghetti, 2 cores, loaded; docs/incoming/room.md), rounded up.
+HALO_WORK = 10          # dc.Halo: the depths, the sort, the shared ends (6x to 16x)
+HIDDEN_WORK = 20        # dc.visible_lines (10x to 20x)
+ROOM_WORK = 25          # per edge the room draws: dc.room, its hull, dc.render_room
+#: The graph-paper method's rays, per face (past controller.SLOW_FACES faces a
+#: render went to the worker before the work was counted: the same line).
+SQUARES_WORK = 2
+
+
+def work(state: ViewState, choices) -> float:
+    """How much a render of `state` with `choices` asks, in edges of a plain render:
+    the edges, plus each costly row's share (halos, hidden lines, the room of at most
+    ROOM_EDGES edges, the graph-paper method's faces); inf in exact precision (a
+    Fraction per coordinate).  The controller sends a render past its SLOW_EDGES to
+    the worker, whatever made it big.
+
+    Returns
+    -------
+    float
+        The work, >= the scene's edge count.
+    """
+    if choices.precision == "exact":
+        return float("inf")
+    edges = state.edge_count()
+    total = float(edges)
+    if choices.halo:
+        total += HALO_WORK * edges
+    if choices.hidden_lines != "shown":
+        total += HIDDEN_WORK * edges
+    if choices.room:
+        # the room draws the models and the picture on its frame: twice the edges it keeps
+        total += ROOM_WORK * 2 * min(edges, ROOM_EDGES)
+    if choices.squares:
+        total += SQUARES_WORK * state.face_count()
+    return total
+
+
 @dataclass(frozen=True, eq=False)
 class Reduction:
     """What a reduced room kept, to name true items: per model, the true vertex of
