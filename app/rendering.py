@@ -298,30 +298,27 @@ def reduce(state: ViewState, choices, d: dc.Drawing, shown: list, features: list
     shared among the models by their sizes, each model's feature edges first (at the
     feature angle in use) and then an even spread of the others, with the vertices
     they use and the picture's dots and segments of those; the room draws them without
-    faces.  Picture rows keep their order, so the drawing stays one."""
+    faces.  Picture rows keep their order, so the drawing stays one.  What depends
+    only on a loaded model (the choice, its renumbered edges, where each true vertex
+    and edge went) is found once (_selection); a pose only gathers."""
     total = sum(len(m.edges) for m in shown)
     models, vmaps, emaps, dot_rows, seg_rows = [], [], [], [], []
     dot_v, seg_e = [], []
+    alone = len(shown) == 1                 # every row is the one model's: no filtering
     for k, (entry, m) in enumerate(zip(state.entries(), shown, strict=True)):
         budget = max(1, ROOM_EDGES * len(m.edges) // total)
-        (keep, used), features = _selection(features, entry.model, budget,
-                                            choices.feature_angle)
-        models.append(dc.Model(m.vertices.take(used, axis=0),
-                               np.searchsorted(used, m.edges.take(keep, axis=0)), name=m.name))
-        vmaps.append(used)
-        emaps.append(keep)
-        rows = np.flatnonzero(d.dot_sources == k)
-        v = d.dot_vertices.take(rows)
-        at = np.minimum(np.searchsorted(used, v), max(len(used) - 1, 0))
-        ok = used.take(at) == v if len(used) else np.zeros(len(v), bool)
-        dot_rows.append(rows[ok])
-        dot_v.append(at[ok])
-        rows = np.flatnonzero(d.segment_sources == k)
-        e = d.segment_edges.take(rows)
-        at = np.minimum(np.searchsorted(keep, e), len(keep) - 1)
-        ok = keep.take(at) == e
-        seg_rows.append(rows[ok])
-        seg_e.append(at[ok])
+        sel, features = _selection(features, entry.model, budget, choices.feature_angle)
+        models.append(dc.Model(m.vertices.take(sel.used, axis=0), sel.edges, name=m.name))
+        vmaps.append(sel.used)
+        emaps.append(sel.keep)
+        for rows_out, at_out, sources, index, where in (
+                (dot_rows, dot_v, d.dot_sources, d.dot_vertices, sel.vertex_at),
+                (seg_rows, seg_e, d.segment_sources, d.segment_edges, sel.edge_at)):
+            rows = None if alone else np.flatnonzero(sources == k)
+            at = where.take(index if rows is None else index.take(rows))
+            ok = np.flatnonzero(at >= 0)
+            rows_out.append(ok if rows is None else rows.take(ok))
+            at_out.append(at.take(ok))
     dr = np.concatenate(dot_rows)
     sr = np.concatenate(seg_rows)
     reduced = dc.Drawing(d.dots.take(dr, axis=0), np.concatenate(dot_v),
@@ -333,10 +330,24 @@ def reduce(state: ViewState, choices, d: dc.Drawing, shown: list, features: list
         features
 
 
+@dataclass(frozen=True, eq=False)
+class Selection:
+    """What a loaded model's reduced copy keeps, found once per model, budget and
+    feature angle: keep (k,) int64 the kept edges, ascending; used (u,) int64 the
+    vertices they use, ascending; edges (k, 2) int64 the kept edges numbered among
+    `used`; vertex_at (n,) and edge_at (m,) int64, each true vertex's and edge's index
+    among the kept ones, -1 where left out (a pose gathers with them: no search)."""
+    keep: np.ndarray
+    used: np.ndarray
+    edges: np.ndarray
+    vertex_at: np.ndarray
+    edge_at: np.ndarray
+
+
 def _selection(features: list, model: dc.Model, budget: int, angle: float):
-    """((kept edges, the vertices they use), features): which of a loaded model's
-    edges its reduced copy keeps; found once per model, budget and angle and kept
-    with the feature edges it starts from (a rotate click does not choose again)."""
+    """(Selection, features): which of a loaded model's edges its reduced copy keeps;
+    found once per model, budget and angle and kept with the feature edges it starts
+    from (a rotate click does not choose again)."""
     key = ("room", budget, angle)
     for hit in features:
         if hit[0] is model and hit[1] == key:
@@ -348,7 +359,16 @@ def _selection(features: list, model: dc.Model, budget: int, angle: float):
         rest = np.setdiff1d(np.arange(len(model.edges), dtype=np.int64), feat,
                             assume_unique=True)
         keep = np.union1d(feat, rest.take(_spread(len(rest), budget - len(feat))))
-    chosen = (keep, np.unique(model.edges.take(keep, axis=0)))
+    keep = keep.astype(np.int64)
+    used = np.unique(model.edges.take(keep, axis=0)).astype(np.int64)
+    vertex_at = np.full(len(model.vertices), -1, np.int64)
+    vertex_at[used] = np.arange(len(used), dtype=np.int64)
+    edge_at = np.full(len(model.edges), -1, np.int64)
+    edge_at[keep] = np.arange(len(keep), dtype=np.int64)
+    edges = vertex_at.take(model.edges.take(keep, axis=0))
+    for a in (keep, used, edges, vertex_at, edge_at):
+        a.setflags(write=False)
+    chosen = Selection(keep, used, edges, vertex_at, edge_at)
     return chosen, features + [(model, key, chosen)]
 
 
