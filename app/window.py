@@ -629,15 +629,17 @@ class MainWindow(QMainWindow):
         canvas is not repainted (its old frame stays on screen: a haloed 1e6-edge
         frame is not painted twice for one click) and lets its halo plan and arrays
         go (the new plan is made meanwhile); they come back after, if the picture
-        stays."""
-        viewport = self.paper.viewport()
-        was_enabled = viewport.updatesEnabled()
-        viewport.setUpdatesEnabled(False)
+        stays.  The room view keeps its old frame too (a reduced room of 1e6 edges
+        repainted three times while the worker ran: 0.6 s of the GUI thread a click)."""
+        viewports = [v for v in (self.paper.viewport(), self.room_view.viewport())
+                     if v.updatesEnabled()]
+        for viewport in viewports:
+            viewport.setUpdatesEnabled(False)
         self.paper.layer.release_halo()
         try:
             return self.runner(job, title)
         finally:
-            if was_enabled:
+            for viewport in viewports:
                 viewport.setUpdatesEnabled(True)
             self.paper.set_halo(self.controller.options["halo"], self.controller.picture.halo)
 

@@ -16,6 +16,8 @@ and line slice by slice; `room` shows the room beside the picture (each click al
 makes the room's pictures and repaints the room view).  Then Play (`--only play` runs
 that table alone): a frame of the full picture and one of the fast look while moving
 (View > Fast look while moving), in turns in one process, a row per scene and size.
+Then Show the room (`--only room`): the plain window and the room beside it, a click's
+GUI stalls and the GUI thread's own CPU time, showing the room, dragging in it.
 """
 
 from __future__ import annotations
@@ -166,6 +168,109 @@ class _Stall:
         self._last = None
 
 
+def room_cell(kind: str, edges: int, layer: str) -> dict:
+    """In the cell's own process, the room's table (issue 23): the window at Fit, with
+    View > Show the room coming on when layer is "room" (its longest GUI stall, and
+    the GUI thread's CPU time for it), 10 rotate clicks (each: the median, the longest
+    stall, the GUI thread's CPU seconds), 10 drags in the room, peak RSS.  The GUI
+    thread's CPU time (time.thread_time) is what it worked, whatever else the machine
+    runs; a stall is wall clock, and grows with the load."""
+    import resource
+    import time
+
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    sys.path.insert(0, ROOT)
+    sys.path.insert(0, os.path.join(ROOT, "models"))
+    import generate
+    import numpy as np
+    from PySide6.QtWidgets import QApplication
+
+    from app.window import MainWindow
+
+    app = QApplication.instance() or QApplication([])
+    w = MainWindow.from_model(getattr(generate, kind)(edges))
+    w.resize(1200, 900)
+    w.show()
+    app.processEvents()
+    w.paper.fit_picture()
+    w.paper.viewport().repaint()
+    out: dict = {"edges": len(w.controller.shown.edges), "show_stall_ms": 0.0,
+                 "show_cpu_ms": 0.0, "drag_ms": 0.0, "drag_cpu_ms": 0.0}
+    if layer == "room":
+        cpu = time.thread_time()
+        with _Stall() as s:
+            w.set_room_shown(True)
+            app.processEvents()
+        out["show_stall_ms"] = 1e3 * s.longest
+        out["show_cpu_ms"] = 1e3 * (time.thread_time() - cpu)
+    clicks, cpus, stalls, work = [], [], [], []
+    for _ in range(10):
+        cpu, every = time.thread_time(), time.process_time()
+        with _Stall() as s:
+            clicks.append(timed_click(w))
+        cpus.append(time.thread_time() - cpu)
+        work.append(time.process_time() - every)      # the worker's too
+        stalls.append(s.longest)
+    if layer == "room":
+        drags, drag_cpus = [], []
+        for k in range(10):
+            cpu, t = time.thread_time(), time.perf_counter()
+            w.orbit(4.0 if k % 2 else -4.0, 1.0)
+            w.room_view.viewport().repaint()
+            drags.append(time.perf_counter() - t)
+            drag_cpus.append(time.thread_time() - cpu)
+        out["drag_ms"] = 1e3 * float(np.median(drags))
+        out["drag_cpu_ms"] = 1e3 * float(np.median(drag_cpus))
+    out.update(click_ms=1e3 * float(np.median(clicks)), click_cpu_ms=1e3 * float(np.median(cpus)),
+               click_all_cpu_ms=1e3 * float(np.median(work)),
+               stall_ms=1e3 * max(stalls),
+               rss_mb=resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)
+    return out
+
+
+def room_table(sizes) -> None:
+    """Show the room beside the plain window, a pair of rows per scene and size, with
+    the GUI thread's longest stalls and its own CPU time (issue 23's targets)."""
+    print("\n## Show the room: the plain window and the room beside it (medians of 10 "
+          "clicks; stall: the GUI thread's longest gap, wall clock; GUI CPU: its own "
+          "time, time.thread_time)\n")
+    print("| scene | canvas | edges | rotate click | room / plain | CPU a click (room / plain) "
+          "| GUI CPU a click | longest stall (clicks) | longest stall (show) | GUI CPU (show) "
+          "| drag in the room (GUI CPU) | peak RSS |")
+    print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for kind in ("grid", "bowl"):
+        for n in sizes:
+            plain = None
+            for layer in ("new", "room"):
+                cmd = [sys.executable, os.path.abspath(__file__), "--room-cell", kind, str(n),
+                       layer]
+                try:
+                    out = subprocess.run(cmd, capture_output=True, text=True,
+                                         timeout=2 * TIMEOUT_S, check=True).stdout
+                    r = json.loads(out.strip().splitlines()[-1])
+                except subprocess.TimeoutExpired:
+                    print(f"| {kind} | {layer} | {n:,} | skipped: over {2 * TIMEOUT_S} s "
+                          "| | | | | | | | |", flush=True)
+                    continue
+                except subprocess.CalledProcessError as e:
+                    print(f"| {kind} | {layer} | {n:,} | failed: {e.stderr.strip()[-80:]} "
+                          "| | | | | | | | |", flush=True)
+                    continue
+                if layer == "new":
+                    plain = r
+                room = layer == "room"
+                ratio = f"{r['click_ms'] / plain['click_ms']:.2f}x" if plain and room else ""
+                cpu = f"{r['click_all_cpu_ms']:.0f} ms"
+                if plain and room:
+                    cpu += f" ({r['click_all_cpu_ms'] / plain['click_all_cpu_ms']:.2f}x)"
+                print(f"| {kind} | {layer} | {r['edges']:,} | {r['click_ms']:.0f} ms | {ratio} "
+                      f"| {cpu} | {r['click_cpu_ms']:.0f} ms | {r['stall_ms']:.0f} ms | "
+                      + (f"{r['show_stall_ms']:.0f} ms | {r['show_cpu_ms']:.0f} ms | "
+                         f"{r['drag_ms']:.0f} ms ({r['drag_cpu_ms']:.0f} ms) | " if room
+                         else "| | | ")
+                      + f"{r['rss_mb']:.0f} MB |", flush=True)
+
+
 def file_cell(path: str) -> dict:
     """In the cell's own process: the whole app's sequence start -> open the file (on
     the worker, as File > Open does) -> 10 rotate clicks -> 20 hovers, and its peak RSS."""
@@ -314,10 +419,16 @@ def main() -> int:
     ap.add_argument("--cell", nargs=3, metavar=("KIND", "EDGES", "LAYER"), help=argparse.SUPPRESS)
     ap.add_argument("--file", help=argparse.SUPPRESS)
     ap.add_argument("--play", nargs=2, metavar=("KIND", "EDGES"), help=argparse.SUPPRESS)
-    ap.add_argument("--only", choices=("play",), help="run only this table")
+    ap.add_argument("--room-cell", nargs=3, metavar=("KIND", "EDGES", "LAYER"),
+                    help=argparse.SUPPRESS)
+    ap.add_argument("--only", choices=("play", "room"), help="run only this table")
     args = ap.parse_args()
     if args.play:
         print(json.dumps(play_cell(args.play[0], int(args.play[1]))))
+        return 0
+    if args.room_cell:
+        kind, edges, layer = args.room_cell
+        print(json.dumps(room_cell(kind, int(edges), layer)))
         return 0
     if args.file:
         print(json.dumps(file_cell(args.file)))
@@ -329,6 +440,9 @@ def main() -> int:
     sizes = [int(s) for s in args.sizes.split(",")]
     if args.only == "play":
         play_table(sizes)
+        return 0
+    if args.only == "room":
+        room_table(sizes)
         return 0
     print("## The window, offscreen, 1200 x 900 at Fit (medians; each cell its own process)\n")
     print("| scene | canvas | edges | open + first paint | rotate click | floor | click / floor "
@@ -356,6 +470,7 @@ def main() -> int:
                       f"({r['first_hover_ms']:.0f}) | {r['repaint_ms']:.0f} ms | "
                       f"{r['rss_mb']:.0f} MB |", flush=True)
     play_table(sizes)
+    room_table(sizes)
     if 1_000_000 in sizes:
         files_table()
     return 0
