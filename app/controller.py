@@ -599,6 +599,7 @@ class Controller:
         self._announce(Rendering(choices.precision))
         adopted = self._adopted
         caches = self.caches
+        asked = self.choices            # paint-only options changed meanwhile are kept
 
         def release():
             # the old picture's halo plan cannot serve the new one: let it go while the
@@ -639,6 +640,7 @@ class Controller:
             # latest word, and this older state must not undo it
             self._announce(Note("A later change came first: this one was not shown", 5000))
             return False
+        choices = _painted_meanwhile(choices, asked, self.choices)
         self.state, self.choices, self.caches = state, choices, r.caches
         self._adopted += 1
         self.picture = _picture(state, choices, r, message, timeout_ms)
@@ -667,6 +669,16 @@ def _picture(state: ViewState, choices: Choices, r, message: str = "",
     return Picture(r.drawing, r.shown, tuple(e.model if moved else None for e in entries),
                    tuple(e.name for e in entries), state, r.render_s, message, timeout_ms,
                    notes, choices, r.squares, r.halo, r.room, r.hidden)
+
+
+def _painted_meanwhile(rendered: Choices, asked: Choices, now: Choices) -> Choices:
+    """The Choices to adopt with a render made with `rendered` (asked for when the
+    controller's were `asked`): with the paint-only options (a row that does not
+    render: Show dots, the style) the user changed while it ran on the worker (its
+    progress dialog is not modal) as they are `now`."""
+    changed = {o.key: getattr(now, o.key) for o in opts.OPTIONS
+               if not o.renders and getattr(now, o.key) != getattr(asked, o.key)}
+    return replace(rendered, **changed) if changed else rendered
 
 
 def _slow(state: ViewState, choices: Choices) -> bool:

@@ -221,6 +221,9 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None,
         raise ValueError("the renderer produced a non-finite coordinate")
     room, observer = None, ()
     if choices.room:
+        stage = getattr(progress, "stage", None)
+        if stage is not None:
+            stage(ROOM_STAGE)         # not a dialog sitting at 100 % meanwhile
         room, features = _room(state, choices, d, shown, caches.observer, features)
         observer = (tuple(e.model for e in entries), state.view, room.observer)
     kept = Caches(tuple(drawn), tuple(features), squares, halo, observer,
@@ -471,6 +474,8 @@ def _squares(state: ViewState, choices, shown: list, made: tuple, progress) -> t
     return (key, sq, models)
 
 
+#: What the progress dialog says while the room's pictures are made.
+ROOM_STAGE = "Making the room…"
 #: What the progress dialog says while the halo plan is made.
 HALO_STAGE = "Making the halo plan…"
 

@@ -4,11 +4,15 @@ The controller runs the slow part of a command through a runner, runner(job, tit
 where job(progress) does the work and returns its result.  Without a window the
 runner just calls the job.  The window's runner, QtRunner, runs it on a worker
 thread and meanwhile keeps the window alive (it repaints, the clock ticks); after
-about 0.3 s a progress dialog shows how far the job is and offers Cancel, which makes
+about 0.3 s a progress dialog shows how far the job is (not while a menu is open: it
+waits until the menu closes) and offers Cancel, which makes
 the job's progress callback return False, so the core raises durer_core.Cancelled.
 A job of several stages says when the next begins with progress.stage(text) (the
 halo plan after the render): the dialog then says `text` and counts from nothing
 again, busy until the stage reports its own progress.
+The dialog is not modal: the window's menus stay usable meanwhile (Help opens at once
+while a 1e6-edge render with the room works), and another command that needs the
+worker is refused as busy.
 The command then goes on with the result (or the exception) exactly as if the job had
 run in place: the old model stays on screen until the new one is adopted, and a
 failed or cancelled job changes nothing.
@@ -17,10 +21,11 @@ failed or cancelled job changes nothing.
 from __future__ import annotations
 
 import threading
+import time
 from concurrent.futures import Future, ThreadPoolExecutor
 
 from PySide6.QtCore import QEventLoop, QObject, Qt, QTimer, Signal
-from PySide6.QtWidgets import QProgressDialog, QWidget
+from PySide6.QtWidgets import QApplication, QProgressDialog, QWidget
 
 import durer_core as dc
 
@@ -30,6 +35,8 @@ from .controller import Busy
 SHOW_AFTER_MS = 300
 #: How often the dialog reads the job's progress (ms).
 POLL_MS = 50
+#: Qt's own timer for showing the dialog, out of the way (poll() shows it).
+NEVER_MS = 2**31 - 1
 
 
 class _Done(QObject):
@@ -70,8 +77,16 @@ class QtRunner:
         done.finished.connect(loop.quit, Qt.ConnectionType.QueuedConnection)
         dialog = QProgressDialog(title, "Cancel", 0, 0, self._parent)
         dialog.setWindowTitle("Dürer")
-        dialog.setWindowModality(Qt.WindowModality.WindowModal)
-        dialog.setMinimumDuration(SHOW_AFTER_MS)
+        # not modal: the menus work while the job does (Help, the View menu's paint-only
+        # toggles); a command that needs the worker meanwhile is told it is busy, and a
+        # quicker one adopted meanwhile wins (the controller drops the older result).
+        # Shown without taking the focus, so an open menu stays open (issue 23, item 4)
+        dialog.setWindowModality(Qt.WindowModality.NonModal)
+        dialog.setAttribute(Qt.WidgetAttribute.WA_ShowWithoutActivating, True)
+        # shown by poll() after SHOW_AFTER_MS, not by Qt's own timer: never while a
+        # menu is open, which a new window would close under the user's pointer
+        dialog.setMinimumDuration(NEVER_MS)
+        started = time.monotonic()
         dialog.setAutoClose(False)
         dialog.setAutoReset(False)
         dialog.canceled.connect(cancel.set)
@@ -80,6 +95,9 @@ class QtRunner:
         def poll() -> None:
             if dialog.wasCanceled():        # the button, Escape, or cancel() itself
                 cancel.set()
+            if (not dialog.isVisible() and QApplication.activePopupWidget() is None
+                    and time.monotonic() - started >= SHOW_AFTER_MS / 1000):
+                dialog.show()
             label = state["label"]
             if label is not None and label != dialog.labelText():
                 dialog.setLabelText(label)

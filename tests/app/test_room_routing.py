@@ -95,3 +95,55 @@ def test_a_haloed_click_on_a_mid_sized_scene_runs_on_the_worker(qtbot, monkeypat
     w.rotate_step(+1)
     assert threads and all(t is not threading.main_thread() for t in threads)
     assert renders[-1] is not threading.main_thread()
+
+
+def test_a_paint_only_option_changed_while_a_render_runs_is_kept(monkeypatch):
+    """The progress dialog is not modal (issue 23, item 4): Show dots can be toggled
+    while the worker renders, and adopting the render does not put it back."""
+    c = Controller()
+    monkeypatch.setattr(ctl, "SLOW_EDGES", 0)
+
+    def runner(job, title):
+        c.set_option("dots", False)         # the user, meanwhile, in the View menu
+        c.set_style("light")
+        return job(None)
+    c.runner = runner
+    assert c.rotate(+1)
+    assert c.options["dots"] is False and c.style == "light"
+    assert c.picture.choices.dots is False and c.state.rotation.total("xy") == 0.05
+
+
+@pytest.mark.qt_log_ignore("This plugin does not support (raise|grabbing)")
+def test_the_progress_dialog_is_not_modal_and_waits_for_an_open_menu(qtbot, monkeypatch):
+    import time
+
+    from PySide6.QtCore import QPoint, Qt, QTimer
+    from PySide6.QtWidgets import QMenu
+
+    from app import worker
+    monkeypatch.setattr(worker, "SHOW_AFTER_MS", 0)
+    w = MainWindow(persist=False)
+    qtbot.addWidget(w)
+    w.show()
+    menu = next(m for m in w.findChildren(QMenu) if m.title().replace("&", "") == "Help")
+    seen = {}
+
+    def until(condition, timeout=10.0) -> bool:
+        end = time.monotonic() + timeout
+        while time.monotonic() < end and not condition():
+            time.sleep(0.02)
+        return condition()
+
+    def job(progress):
+        until(menu.isVisible)
+        time.sleep(0.3)                             # six polls of the dialog
+        seen["open"] = (menu.isVisible(), w.runner.dialog.isVisible())
+        seen["closed"] = until(lambda: not menu.isVisible())
+        seen["shown"] = until(w.runner.dialog.isVisible)
+        return "done"
+    QTimer.singleShot(0, lambda: menu.popup(w.mapToGlobal(QPoint(10, 10))))
+    QTimer.singleShot(1500, menu.close)
+    assert w.runner(job, "Working") == "done"
+    assert w.runner.dialog.windowModality() == Qt.WindowModality.NonModal
+    assert seen["open"] == (True, False)        # the menu open: no dialog over it yet
+    assert seen["closed"] and seen["shown"]     # then it shows
