@@ -6,6 +6,9 @@ QT_QPA_PLATFORM=xcb, and checks what it reports: one Rotate +step click drew the
 cube turned by one step, resting on a dot showed that dot's tooltip, and File > Quit
 closed the app with status 0.
 
+A third clicks Help while a room render works on the worker (issue 23): the menu
+opens at once.
+
 It needs Xvfb and xdotool (Debian: `apt-get install xvfb xdotool` and the xcb
 libraries the README lists; `.ci/run` installs them).  Without them it skips and says
 why, except in CI (CI=true), where a missing X server is a failure.
@@ -159,3 +162,17 @@ def test_on_a_1366x768_screen_the_window_fits_and_the_step_box_takes_what_is_typ
     assert report["resized"] and report["fitted_after_resize"], context
     assert report["closed"] and done.returncode == 0, context
     assert done.stderr.strip() == "", context
+
+
+def test_the_help_menu_opens_while_a_big_room_render_works(x_display, tmp_path):
+    """Issue 23, item 4: the progress dialog is not modal, so the menus work while the
+    worker renders (the window-modal dialog blocked the menu bar once it showed)."""
+    report, done = _run_driver(x_display, tmp_path, "room-menu")
+    context = f"report {report}\nstderr:\n{done.stderr}"
+    assert "error" not in report, context
+    assert report["room_shown"] and report["rotated"], context
+    assert report["running_at_click"], context              # the worker was rendering
+    assert report["menu_opened"] and report["running_when_opened"], context
+    assert report["menu_open_s"] < 1.0, context             # at once, not after the job
+    assert report["menu_still_open"], context               # adopting did not close it
+    assert report["closed"] and done.returncode == 0, context

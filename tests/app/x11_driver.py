@@ -2,7 +2,7 @@
 in a process of its own (Qt's platform is chosen once per process, and the rest of the
 suite is offscreen).
 
-    python tests/app/x11_driver.py [small-screen]   # DISPLAY set, QT_QPA_PLATFORM=xcb
+    python tests/app/x11_driver.py [small-screen | room-menu]   # DISPLAY set, xcb
 
 It starts the app as `python main.py` does, then moves and clicks the X pointer with
 xdotool, so the events come from the X server, not from Qt's own test helpers: it
@@ -11,7 +11,9 @@ tooltip, and quits through the File menu.  In the small-screen mode (a 1366 x 76
 Xvfb) it reports where the first window is, types "0.3 rad" in the step box (whose
 r, d, s and space must be typed, not obeyed), commits it with Return, presses R,
 Shift+R and Space on the paper, reverts a typed step with Escape, walks the controls
-with Tab, resizes the window and quits with Ctrl+Q.
+with Tab, resizes the window and quits with Ctrl+Q.  In the room-menu mode it shows
+a 60,000-edge grid with the room, clicks Rotate and, while the worker renders, opens
+the Help menu with the pointer (issue 23).
 It prints one JSON report on stdout and exits with the status of the application's event loop.
 
 Widgets are found the way a user finds them, by their visible text, so the driver
@@ -197,6 +199,71 @@ def drive_small_screen(app: QApplication, window: MainWindow, report: dict) -> N
     report["closed"] = wait_for(app, lambda: not window.isVisible())
 
 
+def drive_room_menu(app: QApplication, window: MainWindow, report: dict) -> None:
+    """Issue 23, item 4: with the room shown, a Rotate click on a scene past the room's
+    reduction goes to the worker; while it works (a slowed dc.render_room, so that it
+    surely works long enough), the Help menu clicked with the X pointer opens at once
+    and stays open, and the render is adopted after."""
+    sys.path.insert(0, os.path.join(os.path.dirname(os.path.dirname(os.path.dirname(
+        os.path.abspath(__file__)))), "models"))
+    import generate
+    report["exposed"] = wait_for(app, lambda: window.isVisible()
+                                 and window.windowHandle().isExposed())
+    window.controller.show_model(generate.grid(60_000))
+    window.set_room_shown(True)
+    report["room_shown"] = wait_for(app, lambda: not window.runner.running
+                                    and window.controller.picture.room is not None)
+    real = dc.render_room
+
+    def slow(*args, **kwargs):
+        time.sleep(WORK_S)
+        return real(*args, **kwargs)
+    dc.render_room = slow
+
+    bar = window.menuBar()
+    help_menu = next(m for m in window.findChildren(QMenu) if plain(m.title()) == "Help")
+    at = bar.mapToGlobal(bar.actionGeometry(help_menu.menuAction()).center())
+    seen: dict = {}
+
+    def click_help() -> None:
+        seen["clicked"], seen["running_at_click"] = time.monotonic(), window.runner.running
+        move_and_click(at)
+
+    def watch() -> None:
+        if help_menu.isVisible() and "opened" not in seen:
+            seen["opened"], seen["running_when_opened"] = (time.monotonic(),
+                                                           window.runner.running)
+    watcher = QTimer()
+    watcher.timeout.connect(watch)
+    watcher.start(10)
+    toolbar = window.findChild(QToolBar)
+    action = next(a for a in toolbar.actions() if plain(a.text()) == "Rotate +step")
+    button = toolbar.widgetForAction(action)
+    before = window.controller.state.rotation
+    QTimer.singleShot(int(1000 * WORK_S / 4), click_help)
+    move_and_click(button.mapToGlobal(button.rect().center()))
+    report["rotated"] = wait_for(app, lambda: window.controller.state.rotation != before,
+                                 6 * WORK_S)
+    watcher.stop()
+    dc.render_room = real
+    report["running_at_click"] = seen.get("running_at_click", False)
+    report["menu_opened"] = "opened" in seen
+    report["running_when_opened"] = seen.get("running_when_opened", False)
+    report["menu_open_s"] = seen["opened"] - seen["clicked"] if "opened" in seen else None
+    report["menu_still_open"] = help_menu.isVisible()
+    xdotool("key", "Escape")
+    wait_for(app, lambda: not help_menu.isVisible())
+    shot = os.environ.get("DURER_X11_SCREENSHOT")
+    if shot:
+        subprocess.run(["import", "-window", "root", shot], check=True, timeout=30)
+    xdotool("key", "ctrl+q")
+    report["closed"] = wait_for(app, lambda: not window.isVisible())
+
+
+#: How long the room-menu mode's slowed room render works (s).
+WORK_S = 3.0
+
+
 def main() -> int:
     """`python main.py` as a user starts it (cli.main: platform fallback, preferences,
     the window, the event loop), with the steps above scheduled once the window is
@@ -214,8 +281,8 @@ def main() -> int:
 
         def steps() -> None:
             try:
-                (drive_small_screen if mode == "small-screen" else drive)(app, window,
-                                                                             report)
+                {"small-screen": drive_small_screen, "room-menu": drive_room_menu}.get(
+                    mode, drive)(app, window, report)
             except Exception as e:      # noqa: BLE001 - reported, then the loop ends
                 report["error"] = f"{type(e).__name__}: {e}"
                 app.exit(4)
