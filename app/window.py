@@ -51,9 +51,6 @@ __all__ = ["MainWindow", "install_excepthook", "last_resort_hook", "SAVE_FILTER"
            "restore_preferences"]
 
 APP_NAME = "Dürer"
-#: Past this many segments in the picture, the room view follows a new picture in an
-#: event-loop turn of its own, after the paper has painted it (_follow_room).
-ROOM_LATER_SEGMENTS = 200_000
 #: The first window's size, when the screen has room for it.
 DEFAULT_SIZE = QSize(1100, 820)
 #: The full picture comes back this long after the last moving step (ms): longer
@@ -144,7 +141,6 @@ class MainWindow(QMainWindow):
         # View > Show the room: the picture and, beside it, the apparatus (issue 15);
         # the room's state is the Qt-free RoomState, the view only shows it
         self.room = RoomState()
-        self._room_pending: Picture | None = None      # a big picture's, for the next turn
         self.room_view = RoomView(self)
         self.room_view.setAcceptDrops(False)
         self.room_view.hide()
@@ -261,7 +257,8 @@ class MainWindow(QMainWindow):
         if scale_changed:
             self.paper.fit_picture()
         if self.room_shown():
-            self._follow_room(p)
+            self.room.show(p)
+            self._show_room()
         self._show_title()
         self._show_controls()
         if p.message:
@@ -324,39 +321,14 @@ class MainWindow(QMainWindow):
         self.paper.report_items = on
         if on:
             if self.room.picture is not self.controller.picture:
-                self._follow_room(self.controller.picture)  # else shown with it already
+                self.room.show(self.controller.picture)     # else shown with it already
+                self._show_room()
             # proportions, not pixels: the splitter may not be laid out yet
             self.splitter.setSizes([10_000, 10_000])
         else:
             self.room.hover(None)
             self.paper.layer.set_highlight()
         QTimer.singleShot(0, self.paper.fit_picture)    # once the split is laid out
-
-    def _follow_room(self, p: Picture) -> None:
-        """The room of a new Picture: at once, or, for a picture of more than
-        ROOM_LATER_SEGMENTS segments, in an event-loop turn of its own after the
-        paper's paint, so that neither stretch of GUI-thread work is longer than a
-        click without the room (issue 23: at 1e6 edges the paper's update and paint
-        and the room's, in one stretch, held the GUI 1.6 to 2 times as long)."""
-        if len(p.drawing.segments) <= ROOM_LATER_SEGMENTS:
-            self._room_pending = None
-            self.room.show(p)
-            self._show_room()
-            return
-        if self._room_pending is None:
-            QTimer.singleShot(0, self._show_pending_room)
-        self._room_pending = p
-
-    def _show_pending_room(self) -> None:
-        p, self._room_pending = self._room_pending, None
-        # a newer picture, or the room hidden meanwhile: nothing (or that one) to show
-        if p is not None and p is self.controller.picture and self.room_shown():
-            self.room.show(p)
-            self._show_room()
-
-    def room_pending(self) -> bool:
-        """A new picture's room is still to be shown (the next event-loop turn)."""
-        return self._room_pending is not None
 
     def _show_room(self) -> None:
         """Show what RoomState holds: the room, then the hover (strings, highlights)."""

@@ -168,19 +168,6 @@ class _Stall:
         self._last = None
 
 
-def room_click(app, w) -> float:
-    """Seconds from a Rotate click to both views painted, through the event loop as a
-    user's click goes (the room of a big picture follows in a turn of its own)."""
-    import time
-    t = time.perf_counter()
-    w.rotate_step(+1)
-    app.processEvents()                 # the paper's paint
-    while w.room_pending():
-        app.processEvents()             # the room's turn, then its paint
-    app.processEvents()
-    return time.perf_counter() - t
-
-
 def room_cell(kind: str, edges: int, layer: str) -> dict:
     """In the cell's own process, the room's table (issue 23): the window at Fit, with
     View > Show the room coming on when layer is "room" (its longest GUI stall, and
@@ -214,16 +201,13 @@ def room_cell(kind: str, edges: int, layer: str) -> dict:
         with _Stall() as s:
             w.set_room_shown(True)
             app.processEvents()
-            while w.room_pending():
-                app.processEvents()
-            app.processEvents()
         out["show_stall_ms"] = 1e3 * s.longest
         out["show_cpu_ms"] = 1e3 * (time.thread_time() - cpu)
     clicks, cpus, stalls, work = [], [], [], []
     for _ in range(10):
         cpu, every = time.thread_time(), time.process_time()
         with _Stall() as s:
-            clicks.append(room_click(app, w))
+            clicks.append(timed_click(w))
         cpus.append(time.thread_time() - cpu)
         work.append(time.process_time() - every)      # the worker's too
         stalls.append(s.longest)

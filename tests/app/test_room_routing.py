@@ -147,32 +147,3 @@ def test_the_progress_dialog_is_not_modal_and_waits_for_an_open_menu(qtbot, monk
     assert w.runner.dialog.windowModality() == Qt.WindowModality.NonModal
     assert seen["open"] == (True, False)        # the menu open: no dialog over it yet
     assert seen["closed"] and seen["shown"]     # then it shows
-
-
-def test_a_big_pictures_room_follows_in_a_turn_of_its_own(qtbot, monkeypatch):
-    """Past ROOM_LATER_SEGMENTS the room view takes the new picture after the paper's
-    turn (issue 23: one stretch of both held the GUI twice a plain click's)."""
-    from app import window as window_module
-    monkeypatch.setattr(window_module, "ROOM_LATER_SEGMENTS", 0)
-    painted = []
-    w = MainWindow(persist=False)
-    qtbot.addWidget(w)
-    w.set_room_shown(True)
-    qtbot.waitUntil(lambda: not w.room_pending())
-    assert w.room.picture is w.controller.picture
-    old = w.controller.picture
-    real = w.paper.layer.set_drawing
-    monkeypatch.setattr(w.paper.layer, "set_drawing",
-                        lambda *a, **k: painted.append("paper") or real(*a, **k))
-    real_room = w.room.show
-    monkeypatch.setattr(w.room, "show", lambda p: painted.append("room") or real_room(p))
-    w.rotate_step(+1)
-    assert w.room_pending() and w.room.picture is old and painted == ["paper"]
-    qtbot.waitUntil(lambda: not w.room_pending())
-    assert w.room.picture is w.controller.picture and painted == ["paper", "room"]
-    # a room hidden before its turn shows nothing
-    w.rotate_step(+1)
-    w.set_room_shown(False)
-    qtbot.waitUntil(lambda: not w.room_pending())
-    # (hiding it renders again: the room is a rendered row)
-    assert w.room.picture is not w.controller.picture and painted.count("room") == 1
