@@ -20,6 +20,7 @@ import numpy as np
 
 import durer_core as dc
 
+from .options import Choices
 from .viewstate import Entry, ViewState
 
 
@@ -68,7 +69,7 @@ ROOM_WORK = 25          # per edge the room draws: dc.room, its hull, dc.render_
 SQUARES_WORK = 2
 
 
-def work(state: ViewState, choices) -> float:
+def work(state: ViewState, choices: Choices) -> float:
     """How much a render of `state` with `choices` asks, in edges of a plain render:
     the edges, plus each costly row's share (halos, hidden lines, the room of at most
     ROOM_EDGES edges, the graph-paper method's faces); inf in exact precision (a
@@ -296,7 +297,8 @@ def _spread(n: int, k: int) -> np.ndarray:
     return (np.arange(k, dtype=np.int64) * n) // k
 
 
-def reduce(state: ViewState, choices, d: dc.Drawing, shown: list, features: list):
+def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
+           features: list) -> tuple[list, dc.Drawing, Reduction, list]:
     """(models, drawing, Reduction, features): about ROOM_EDGES of the scene's edges,
     shared among the models by their sizes, each model's feature edges first (at the
     feature angle in use) and then an even spread of the others, with the vertices
@@ -347,7 +349,8 @@ class Selection:
     edge_at: np.ndarray
 
 
-def _selection(features: list, model: dc.Model, budget: int, angle: float):
+def _selection(features: list, model: dc.Model, budget: int,
+               angle: float) -> tuple[Selection, list]:
     """(Selection, features): which of a loaded model's edges its reduced copy keeps;
     found once per model, budget and angle and kept with the feature edges it starts
     from (a rotate click does not choose again)."""

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import os
 import time
+from typing import Any, Callable
 
 from PySide6.QtCore import QByteArray, QEvent, QObject, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QCloseEvent
@@ -624,7 +625,7 @@ class MainWindow(QMainWindow):
             self._rest_now()
         return self.controller.rotate(sign, count)
 
-    def _run_job(self, job, title: str = "Working…"):
+    def _run_job(self, job: Callable[[Any], Any], title: str = "Working…") -> Any:
         """The controller's runner: the job on the worker (QtRunner).  Meanwhile the
         canvas is not repainted (its old frame stays on screen: a haloed 1e6-edge
         frame is not painted twice for one click) and lets its halo plan and arrays

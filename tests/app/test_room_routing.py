@@ -147,3 +147,23 @@ def test_the_progress_dialog_is_not_modal_and_waits_for_an_open_menu(qtbot, monk
     assert w.runner.dialog.windowModality() == Qt.WindowModality.NonModal
     assert seen["open"] == (True, False)        # the menu open: no dialog over it yet
     assert seen["closed"] and seen["shown"]     # then it shows
+
+
+def test_while_the_worker_renders_the_room_view_keeps_its_old_frame(qtbot, monkeypatch):
+    """As the paper does: at 1e6 edges the reduced room was painted again in the
+    worker's event loop, twice a click (0.6 s of GUI thread)."""
+    monkeypatch.setattr(ctl, "SLOW_EDGES", 0)
+    w = MainWindow(persist=False)
+    qtbot.addWidget(w)
+    w.set_room_shown(True)
+    seen = []
+    real = rendering.render
+
+    def watching(*a, **k):
+        seen.append((w.paper.viewport().updatesEnabled(),
+                     w.room_view.viewport().updatesEnabled()))
+        return real(*a, **k)
+    monkeypatch.setattr(ctl, "render", watching)
+    w.rotate_step(+1)
+    assert seen == [(False, False)]
+    assert w.paper.viewport().updatesEnabled() and w.room_view.viewport().updatesEnabled()
