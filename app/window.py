@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import os
 import time
+from typing import Any, Callable
 
 from PySide6.QtCore import QByteArray, QEvent, QObject, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QCloseEvent
@@ -498,20 +499,22 @@ class MainWindow(QMainWindow):
             self._rest_now()
         return self.controller.rotate(sign, count)
 
-    def _run_job(self, job, title: str = "Working…"):
+    def _run_job(self, job: Callable[[Any], Any], title: str = "Working…") -> Any:
         """The controller's runner: the job on the worker (QtRunner).  Meanwhile the
         canvas is not repainted (its old frame stays on screen: a haloed 1e6-edge
         frame is not painted twice for one click) and lets its halo plan and arrays
         go (the new plan is made meanwhile); they come back after, if the picture
-        stays."""
-        viewport = self.paper.viewport()
-        was_enabled = viewport.updatesEnabled()
-        viewport.setUpdatesEnabled(False)
+        stays.  The room view keeps its old frame too (a reduced room of 1e6 edges
+        repainted three times while the worker ran: 0.6 s of the GUI thread a click)."""
+        viewports = [v for v in (self.paper.viewport(), self.room_view.viewport())
+                     if v.updatesEnabled()]
+        for viewport in viewports:
+            viewport.setUpdatesEnabled(False)
         self.paper.layer.release_halo()
         try:
             return self.runner(job, title)
         finally:
-            if was_enabled:
+            for viewport in viewports:
                 viewport.setUpdatesEnabled(True)
             self.paper.set_halo(self.controller.options["halo"], self.controller.picture.halo)
 

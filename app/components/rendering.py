@@ -20,6 +20,7 @@ import numpy as np
 
 import durer_core as dc
 
+from .options import Choices
 from .viewstate import Entry, ViewState
 
 
@@ -54,6 +55,46 @@ class Caches:
 #: The room is a small view: past this many edges in the scene it draws a reduced
 #: copy of each model and of the picture on the frame (issue 23).
 ROOM_EDGES = 50_000
+
+
+#: What a render asks of the core, counted in edges of a plain float64 render (one
+#: edge: 1).  Each costly row adds its own, per edge it works on: measured against the
+#: plain render in one process at 1e4 and 1e5 edges (the wavy grid and the bowl of
+#: spaghetti, 2 cores, loaded; docs/incoming/room.md), rounded up.
+HALO_WORK = 10          # dc.Halo: the depths, the sort, the shared ends (6x to 16x)
+HIDDEN_WORK = 20        # dc.visible_lines (10x to 20x)
+ROOM_WORK = 25          # per edge the room draws: dc.room, its hull, dc.render_room
+#: The graph-paper method's rays, per face (past controller.SLOW_FACES faces a
+#: render went to the worker before the work was counted: the same line).
+SQUARES_WORK = 2
+
+
+def work(state: ViewState, choices: Choices) -> float:
+    """How much a render of `state` with `choices` asks, in edges of a plain render:
+    the edges, plus each costly row's share (halos, hidden lines, the room of at most
+    ROOM_EDGES edges, the graph-paper method's faces); inf in exact precision (a
+    Fraction per coordinate).  The controller sends a render past its SLOW_EDGES to
+    the worker, whatever made it big.
+
+    Returns
+    -------
+    float
+        The work, >= the scene's edge count.
+    """
+    if choices.precision == "exact":
+        return float("inf")
+    edges = state.edge_count()
+    total = float(edges)
+    if choices.halo:
+        total += HALO_WORK * edges
+    if choices.hidden_lines != "shown":
+        total += HIDDEN_WORK * edges
+    if choices.room:
+        # the room draws the models and the picture on its frame: twice the edges it keeps
+        total += ROOM_WORK * 2 * min(edges, ROOM_EDGES)
+    if choices.squares:
+        total += SQUARES_WORK * state.face_count()
+    return total
 
 
 @dataclass(frozen=True, eq=False)
@@ -181,6 +222,9 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None,
         raise ValueError("the renderer produced a non-finite coordinate")
     room, observer = None, ()
     if choices.room:
+        stage = getattr(progress, "stage", None)
+        if stage is not None:
+            stage(ROOM_STAGE)         # not a dialog sitting at 100 % meanwhile
         room, features = _room(state, choices, d, shown, caches.observer, features)
         observer = (tuple(e.model for e in entries), state.view, room.observer)
     kept = Caches(tuple(drawn), tuple(features), squares, halo, observer,
@@ -253,35 +297,33 @@ def _spread(n: int, k: int) -> np.ndarray:
     return (np.arange(k, dtype=np.int64) * n) // k
 
 
-def reduce(state: ViewState, choices, d: dc.Drawing, shown: list, features: list):
+def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
+           features: list) -> tuple[list, dc.Drawing, Reduction, list]:
     """(models, drawing, Reduction, features): about ROOM_EDGES of the scene's edges,
     shared among the models by their sizes, each model's feature edges first (at the
     feature angle in use) and then an even spread of the others, with the vertices
     they use and the picture's dots and segments of those; the room draws them without
-    faces.  Picture rows keep their order, so the drawing stays one."""
+    faces.  Picture rows keep their order, so the drawing stays one.  What depends
+    only on a loaded model (the choice, its renumbered edges, where each true vertex
+    and edge went) is found once (_selection); a pose only gathers."""
     total = sum(len(m.edges) for m in shown)
     models, vmaps, emaps, dot_rows, seg_rows = [], [], [], [], []
     dot_v, seg_e = [], []
+    alone = len(shown) == 1                 # every row is the one model's: no filtering
     for k, (entry, m) in enumerate(zip(state.entries(), shown, strict=True)):
         budget = max(1, ROOM_EDGES * len(m.edges) // total)
-        (keep, used), features = _selection(features, entry.model, budget,
-                                            choices.feature_angle)
-        models.append(dc.Model(m.vertices.take(used, axis=0),
-                               np.searchsorted(used, m.edges.take(keep, axis=0)), name=m.name))
-        vmaps.append(used)
-        emaps.append(keep)
-        rows = np.flatnonzero(d.dot_sources == k)
-        v = d.dot_vertices.take(rows)
-        at = np.minimum(np.searchsorted(used, v), max(len(used) - 1, 0))
-        ok = used.take(at) == v if len(used) else np.zeros(len(v), bool)
-        dot_rows.append(rows[ok])
-        dot_v.append(at[ok])
-        rows = np.flatnonzero(d.segment_sources == k)
-        e = d.segment_edges.take(rows)
-        at = np.minimum(np.searchsorted(keep, e), len(keep) - 1)
-        ok = keep.take(at) == e
-        seg_rows.append(rows[ok])
-        seg_e.append(at[ok])
+        sel, features = _selection(features, entry.model, budget, choices.feature_angle)
+        models.append(dc.Model(m.vertices.take(sel.used, axis=0), sel.edges, name=m.name))
+        vmaps.append(sel.used)
+        emaps.append(sel.keep)
+        for rows_out, at_out, sources, index, where in (
+                (dot_rows, dot_v, d.dot_sources, d.dot_vertices, sel.vertex_at),
+                (seg_rows, seg_e, d.segment_sources, d.segment_edges, sel.edge_at)):
+            rows = None if alone else np.flatnonzero(sources == k)
+            at = where.take(index if rows is None else index.take(rows))
+            ok = np.flatnonzero(at >= 0)
+            rows_out.append(ok if rows is None else rows.take(ok))
+            at_out.append(at.take(ok))
     dr = np.concatenate(dot_rows)
     sr = np.concatenate(seg_rows)
     reduced = dc.Drawing(d.dots.take(dr, axis=0), np.concatenate(dot_v),
@@ -293,10 +335,25 @@ def reduce(state: ViewState, choices, d: dc.Drawing, shown: list, features: list
         features
 
 
-def _selection(features: list, model: dc.Model, budget: int, angle: float):
-    """((kept edges, the vertices they use), features): which of a loaded model's
-    edges its reduced copy keeps; found once per model, budget and angle and kept
-    with the feature edges it starts from (a rotate click does not choose again)."""
+@dataclass(frozen=True, eq=False)
+class Selection:
+    """What a loaded model's reduced copy keeps, found once per model, budget and
+    feature angle: keep (k,) int64 the kept edges, ascending; used (u,) int64 the
+    vertices they use, ascending; edges (k, 2) int64 the kept edges numbered among
+    `used`; vertex_at (n,) and edge_at (m,) int64, each true vertex's and edge's index
+    among the kept ones, -1 where left out (a pose gathers with them: no search)."""
+    keep: np.ndarray
+    used: np.ndarray
+    edges: np.ndarray
+    vertex_at: np.ndarray
+    edge_at: np.ndarray
+
+
+def _selection(features: list, model: dc.Model, budget: int,
+               angle: float) -> tuple[Selection, list]:
+    """(Selection, features): which of a loaded model's edges its reduced copy keeps;
+    found once per model, budget and angle and kept with the feature edges it starts
+    from (a rotate click does not choose again)."""
     key = ("room", budget, angle)
     for hit in features:
         if hit[0] is model and hit[1] == key:
@@ -308,7 +365,16 @@ def _selection(features: list, model: dc.Model, budget: int, angle: float):
         rest = np.setdiff1d(np.arange(len(model.edges), dtype=np.int64), feat,
                             assume_unique=True)
         keep = np.union1d(feat, rest.take(_spread(len(rest), budget - len(feat))))
-    chosen = (keep, np.unique(model.edges.take(keep, axis=0)))
+    keep = keep.astype(np.int64)
+    used = np.unique(model.edges.take(keep, axis=0)).astype(np.int64)
+    vertex_at = np.full(len(model.vertices), -1, np.int64)
+    vertex_at[used] = np.arange(len(used), dtype=np.int64)
+    edge_at = np.full(len(model.edges), -1, np.int64)
+    edge_at[keep] = np.arange(len(keep), dtype=np.int64)
+    edges = vertex_at.take(model.edges.take(keep, axis=0))
+    for a in (keep, used, edges, vertex_at, edge_at):
+        a.setflags(write=False)
+    chosen = Selection(keep, used, edges, vertex_at, edge_at)
     return chosen, features + [(model, key, chosen)]
 
 
@@ -411,6 +477,8 @@ def _squares(state: ViewState, choices, shown: list, made: tuple, progress) -> t
     return (key, sq, models)
 
 
+#: What the progress dialog says while the room's pictures are made.
+ROOM_STAGE = "Making the room…"
 #: What the progress dialog says while the halo plan is made.
 HALO_STAGE = "Making the halo plan…"
 
