@@ -21,6 +21,8 @@ the drawing order of two segments that meet only at a vertex cannot matter ((c))
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from .drawing import Drawing
@@ -39,9 +41,12 @@ class Halo:
             to another segment sharing that end; -inf where none does (the halo's
             pull-back looks at the NEIGHBOURS nearest in direction on each side, and
             their lengths)
+
+    The plan keeps only the shared ends (the pull-back of any other is 0 whatever the
+    widths), each with its neighbours' cotangents and lengths.
     """
 
-    def __init__(self, drawing: Drawing, progress=None):
+    def __init__(self, drawing: Drawing, progress: Progress = None) -> None:
         """progress: None, or progress(done, total) -> bool | None, called as the
         plan is made (done counts its STEPS); returning False stops it with
         durer_core.Cancelled."""
@@ -49,34 +54,28 @@ class Halo:
             raise TypeError(f"Halo needs a Drawing, got {type(drawing).__name__}")
         report(progress, 0, STEPS)
         self.drawing = drawing
-        mid = drawing.segment_midpoint_depths
-        key = np.where(np.isnan(mid), np.inf, -mid)
         seg = drawing.segments
-        order = np.argsort(key, kind="stable")
-        ks = key.take(order)
-        if len(ks) > 1 and np.any(ks[1:] == ks[:-1]):
-            # ties: break them by place (a hash of the canonical ends, the smaller
-            # point first; two different segments of one depth and one hash keep the
-            # Drawing's order)
-            del order
-            flip = (seg[:, 1, 0] < seg[:, 0, 0]) | ((seg[:, 1, 0] == seg[:, 0, 0])
-                                                   & (seg[:, 1, 1] < seg[:, 0, 1]))
-            ends = np.where(flip[:, None, None], seg[:, ::-1], seg).reshape(-1, 4)
-            del flip
-            order = np.lexsort((_hash(ends), key))
-            del ends
-        del ks, key
-        self.order = order
+        self.order = _depth_order(drawing.segment_midpoint_depths, seg)
         report(progress, 1, STEPS)
-        # an end that clipping moved or hidden-line removal cut shares nothing
-        self._cot, self._reach = _neighbours(seg, drawing.segment_clipped | drawing.segment_cut,
-                                             progress=progress)
-        self.cot = self._cot.max(axis=2).astype(np.float64)
         d = seg[:, 1] - seg[:, 0]
         self._length = np.hypot(d[:, 0], d[:, 1])
+        # an end that clipping moved or hidden-line removal cut shares nothing
+        self._ends, self._cot, self._reach = _neighbours(
+            seg, d, self._length, drawing.segment_clipped | drawing.segment_cut,
+            progress=progress)
         with np.errstate(invalid="ignore", divide="ignore"):
-            self._unit = np.where(self._length[:, None] > 0, d / self._length[:, None], 0.0)
+            d /= self._length[:, None]
+        d[self._length == 0] = 0.0
+        self._unit = d
         report(progress, STEPS, STEPS)
+
+    @property
+    def cot(self) -> np.ndarray:
+        """(M, 2) float64: see the class."""
+        c = np.full(2 * len(self.order), -np.inf, np.float32)
+        if len(self._ends):
+            c[self._ends] = _max_rows(self._cot)
+        return c.reshape(-1, 2).astype(np.float64)
 
     def segments(self, halo_half: float, line_half: float, margin: float = 0.0) -> np.ndarray:
         """(M, 2, 2) float64: the halos, in `order`, each its segment shortened at the
@@ -85,26 +84,28 @@ class Halo:
         Widths are in the drawing's mm."""
         h, w, m = float(halo_half), float(line_half), float(margin)
         seg, u, n = self.drawing.segments, self._unit, self._length
+        # in float32, as the plan's cotangents and lengths are (a pull-back off by 1e-7
+        # of itself is far below a pixel): each shared end's pull-back, 0 elsewhere
+        pull = np.zeros(2 * len(seg), np.float32)
+        if len(self._ends):
+            pull[self._ends] = _pull_backs(self._cot, self._reach, h, w, m)
+        pull = pull.reshape(-1, 2)
         out = np.empty_like(seg)
         with np.errstate(invalid="ignore", over="ignore"):
-            # clear of each neighbour: by the angle, but never past its far end (a short
-            # stub along a long segment must not take the long one's whole halo)
-            each = np.minimum((w + m) + (h + w + m) * np.maximum(self._cot, 0.0),
-                              self._reach + (w + m))
-            each = np.where(self._cot > -np.inf, each, 0.0)
-            shared = (self._cot > -np.inf).any(axis=2)
-            pull = np.where(shared, np.maximum(each.max(axis=2), w + m), 0.0)
             gone = pull[:, 0] + pull[:, 1] >= n
-            out[:, 0] = seg[:, 0] + u * pull[:, :1]
-            out[:, 1] = seg[:, 1] - u * pull[:, 1:]
+            np.multiply(u, pull[:, :1], out=out[:, 0])
+            np.add(seg[:, 0], out[:, 0], out=out[:, 0])
+            np.multiply(u, pull[:, 1:], out=out[:, 1])
+            np.subtract(seg[:, 1], out[:, 1], out=out[:, 1])
+        del pull
         if gone.any():
-            mid = (seg[gone, 0] + seg[gone, 1]) / 2
-            out[gone, 0] = out[gone, 1] = mid
-        return np.ascontiguousarray(out.take(self.order, axis=0))
+            mid = (seg[:, 0] + seg[:, 1]) / 2
+            np.copyto(out, mid[:, None, :], where=gone[:, None, None])
+        return out.take(self.order, axis=0)
 
     def lines(self) -> np.ndarray:
         """(M, 2, 2) float64: the segments themselves, in `order`."""
-        return np.ascontiguousarray(self.drawing.segments.take(self.order, axis=0))
+        return self.drawing.segments.take(self.order, axis=0)
 
 
 #: How many neighbours on each side, in order of direction, each shared end looks at.
@@ -115,86 +116,249 @@ NEIGHBOURS = 2
 #: direction, each neighbour step, and the pull-back's lengths.
 STEPS = 4 + NEIGHBOURS
 
+Progress = Callable[[int, int], "bool | None"] | None
 
-def _neighbours(seg: np.ndarray, clipped: np.ndarray, k: int = NEIGHBOURS, progress=None):
-    """For each segment end, up to 2k other segments leaving the same picture point,
-    the k nearest in direction on either side: (cot, reach), each (M, 2, 2k) float32,
-    cot the cotangent of the angle to that neighbour (-inf where there is none) and
-    reach that neighbour's length.  Ends in `clipped` (moved by clipping, or cut
-    where a piece of an edge goes behind a face) share nothing.
 
-    The 2M ends are numbered 2i + e (end e of segment i), in int32 (exact below 2**31
-    ends), and each temporary goes as soon as it is used: at 1e6 segments the sorts
-    hold some 16 MB an array, not 32."""
+def _depth_order(mid: np.ndarray, seg: np.ndarray) -> np.ndarray:
+    """(M,) int64: the segments by the key -mid (NaN last), farthest first; ties
+    broken by a hash of the segment's canonical ends (the smaller point first; two
+    different segments of one depth and one hash keep the Drawing's order).
+
+    mid : (M,) float64 depths;  seg : (M, 2, 2) float64 the segments."""
+    key = np.where(np.isnan(mid), np.inf, -mid)
+    s = np.sort(key)                # a sort without its permutation: a fraction of one
+    tied = len(s) > 1 and bool(np.any(s[1:] == s[:-1]))
+    del s
+    if not tied:
+        return np.argsort(key)      # no two keys equal: every sort gives this order
+    flip = (seg[:, 1, 0] < seg[:, 0, 0]) | ((seg[:, 1, 0] == seg[:, 0, 0])
+                                           & (seg[:, 1, 1] < seg[:, 0, 1]))
+    ends = np.where(flip[:, None, None], seg[:, ::-1], seg).reshape(-1, 4)
+    del flip
+    return np.lexsort((_hash(ends), key))
+
+
+def _pull_backs(cot: np.ndarray, reach: np.ndarray, h: float, w: float,
+                m: float) -> np.ndarray:
+    """(S,) float32: how far each shared end's halo starts from it, for a halo of
+    half-width h around a line of half-width w, with margin m (mm).
+
+    cot, reach : (2k, S) float32, the plan's neighbours of each end (-inf: none).
+    Clear of each neighbour by the angle, but never past its far end (a short stub
+    along a long segment must not take the long one's whole halo), and at least
+    w + m.  Column by column, in place: the same float32 operations as over the
+    whole array at once, with temporaries of one column."""
+    a, b = w + m, h + w + m
+    pull = np.full(cot.shape[1], 0.0, np.float32)
+    each = np.empty(cot.shape[1], np.float32)
+    far = np.empty(cot.shape[1], np.float32)
+    with np.errstate(invalid="ignore", over="ignore"):
+        for c, r in zip(cot, reach, strict=True):
+            np.maximum(c, 0.0, out=each)
+            each *= b
+            each += a
+            np.add(r, a, out=far)
+            np.minimum(each, far, out=each)
+            np.copyto(each, 0.0, where=c == -np.inf)
+            np.maximum(pull, each, out=pull)
+        np.maximum(pull, a, out=pull)
+    return pull
+
+
+def _max_rows(a: np.ndarray) -> np.ndarray:
+    """(S,): the maximum over the rows of a (r, S)."""
+    out = a[0].copy()
+    for row in a[1:]:
+        np.maximum(out, row, out=out)
+    return out
+
+
+def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.ndarray,
+                k: int = NEIGHBOURS, progress: Progress = None
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each shared segment end, up to 2k other segments leaving the same picture
+    point, the k nearest in direction on either side: (ends, cot, reach), ends (S,)
+    the shared ends (end e of segment i numbered 2i + e), cot and reach (2k, S)
+    float32, cot the cotangent of the angle to that neighbour (-inf where there is
+    none) and reach that neighbour's length; the rows are step 1 forward, step 1
+    back, step 2 forward, ....
+
+    seg : (M, 2, 2) the segments, d : (M, 2) seg[:, 1] - seg[:, 0], length : (M,) its
+    lengths; ends in `clipped` (M, 2) (moved by clipping, or cut where a piece of an
+    edge goes behind a face) share nothing.
+
+    The work is done on the ends sorted by point and then by direction, where the
+    neighbour s places round is s places along (wrapping within its group), and the
+    angle from an end to the one s places back is that end's own angle s places
+    forward from there: each cotangent is found once, not twice.  Temporaries are
+    reused, each array's memory is touched as little as it can be (at 1e6 segments
+    fresh memory's page faults cost as much as the arithmetic)."""
     m = len(seg)
-    # float32: 2 x 2k numbers per segment end (64 MB at 1e6 segments, not 128); a
-    # pull-back off by 1e-7 of itself is far below a pixel
-    cot = np.full((m, 2, 2 * k), -np.inf, dtype=np.float32)
-    reach = np.zeros((m, 2, 2 * k), dtype=np.float32)
-    if m < 2:
-        return cot, reach
     idx = np.int32 if 2 * m < 2 ** 31 else np.int64
+    none = (np.zeros(0, idx), np.zeros((2 * k, 0), np.float32), np.zeros((2 * k, 0), np.float32))
+    if m < 2:
+        return none
     p = seg.reshape(-1, 2)                              # end e of segment i at 2i + e
-    away = (seg[:, ::-1] - seg).reshape(-1, 2)          # from that end along the segment
-    phi = np.arctan2(away[:, 1], away[:, 0])
-    length = np.hypot(away[0::2, 0], away[0::2, 1])     # (M,): segment i's, at 2i and 2i + 1
-    del away
-    ok = np.flatnonzero(~clipped.reshape(-1) & np.repeat(length > 0, 2)).astype(idx)
+    # the direction away from each end along its segment: d from end 0, -d from end 1
+    phi = np.empty(2 * m)
+    np.arctan2(d[:, 1], d[:, 0], out=phi[0::2])
+    np.arctan2(-d[:, 1], -d[:, 0], out=phi[1::2])
+    ok = ~clipped.reshape(-1)
+    ok &= np.repeat(length > 0, 2)
+    ok = np.flatnonzero(ok).astype(idx)
     if len(ok) < 2:
-        return cot, reach
-    # group ends by their picture point (through a hash: one integer sort, not a
-    # lexsort of two float keys), then within a group by direction
-    s = np.argsort(_hash(p[ok]))
-    ends = ok.take(s)
-    del ok, s
-    x, y = p[ends, 0], p[ends, 1]
-    new = np.ones(len(ends), bool)
-    new[1:] = (x[1:] != x[:-1]) | (y[1:] != y[:-1])
-    del x, y
-    group = np.cumsum(new, dtype=idx) - 1
-    del new
+        return none
+    # group ends by their picture point, then within a group by direction
+    ends, new = _by_point(p, ok)
+    del ok
     report(progress, 2, STEPS)
-    # the direction as a fraction of a turn below 1: group + turn sorts by both (two
-    # directions closer than the key can tell may swap: every gap is measured both
-    # ways round below, so that cannot matter)
-    turn = (phi[ends] + np.pi) / (2 * np.pi) * (1 - 2.0 ** -40)
-    s2 = np.argsort(group + turn)
-    del turn
-    ends, group = ends.take(s2), group.take(s2)
-    del s2
-    a = phi[ends]
-    del phi
-    report(progress, 3, STEPS)
-    start = np.flatnonzero(np.diff(group, prepend=-1) != 0).astype(idx)
-    size = np.diff(np.append(start, len(ends))).astype(idx)
+    # the direction as a fraction of a turn below 1: group + turn sorts by both, and a
+    # stable sort keeps two groups apart where rounding makes their keys meet (two
+    # directions closer than the key can tell keep the order they had)
+    turn = phi.take(ends)
+    turn += np.pi
+    turn /= 2 * np.pi
+    turn *= 1 - 2.0 ** -40
+    group = np.cumsum(new, dtype=idx)
+    group -= 1
+    turn += group
     del group
-    g = np.repeat(np.arange(len(start), dtype=idx), size)
-    first, count = start.take(g), size.take(g)
-    del g, start, size
-    pos = np.arange(len(ends), dtype=idx) - first
-    flat_cot, flat_reach = cot.reshape(-1, 2 * k), reach.reshape(-1, 2 * k)
-    col = 0
+    ends = ends.take(np.argsort(turn, kind="stable"))
+    del turn
+    report(progress, 3, STEPS)
+    # each group: where it starts and how many ends it holds; only groups of two or
+    # more are shared
+    start = np.flatnonzero(new).astype(idx)
+    del new
+    size = np.diff(np.append(start, idx(len(ends))))
+    many = size >= 2
+    if not many.all():
+        start, size = start[many], size[many]
+        within = np.arange(int(size.sum()), dtype=idx)
+        starts = np.cumsum(size, dtype=idx) - size      # the groups among those kept
+        within -= np.repeat(starts, size)
+        within += np.repeat(start, size)
+        ends = ends.take(within)
+        del within
+    else:
+        starts = start
+    del many, start
+    n = len(ends)
+    count = np.repeat(size, size)
+    pos = np.arange(n, dtype=idx)
+    pos -= np.repeat(starts, size)                      # each end's place in its group
+    del starts, size
+    a = phi.take(ends)
+    del phi
+    reach_of = length.take(ends >> 1).astype(np.float32)    # each kept end's segment's
+    cot = np.full((2 * k, n), -np.inf, dtype=np.float32)
+    reach = np.zeros((2 * k, n), dtype=np.float32)
     for step in range(1, k + 1):
         # the ends whose group has that many others (in a small group one may be met
         # from both sides: the pull-back takes a maximum, so twice is harmless)
-        has = np.flatnonzero(count - 1 >= step)
-        rows = ends.take(has)
-        for sign in (1, -1):
-            # the neighbour `step` places round in direction
-            nb = first.take(has) + (pos.take(has) + sign * step) % count.take(has)
-            gap = np.abs(a.take(nb) - a.take(has))
-            theta = np.minimum(gap, 2 * np.pi - gap)
-            del gap
-            with np.errstate(divide="ignore", invalid="ignore"):
-                c = np.where(theta > 0, np.cos(theta) / np.sin(np.maximum(theta, 1e-300)), np.inf)
-            del theta
-            flat_cot[rows, col] = c
-            flat_reach[rows, col] = length.take(ends.take(nb) >> 1)
-            del nb, c
-            col += 1
-        del has, rows
+        if step == 1:
+            has = None                                  # every kept end
+            c_, q, i = count, pos, np.arange(n, dtype=idx)
+        else:
+            has = np.flatnonzero(count > step).astype(idx)
+            c_, q, i = count.take(has), pos.take(has), has
+        # `step` places round, forward and back, wrapping within the group
+        ahead = i + step
+        ahead -= c_ * (q >= c_ - step)
+        back = i - step
+        back += c_ * (q < step)
+        del c_, q, i
+        theta = a.take(ahead)
+        theta -= a if has is None else a.take(has)
+        np.abs(theta, out=theta)
+        np.minimum(theta, 2 * np.pi - theta, out=theta)
+        c = _cot(theta)
+        del theta
+        row = 2 * (step - 1)
+        if has is None:
+            cot[row] = c
+            reach[row] = reach_of.take(ahead)
+            # the angle back to `back` is the one `back` has forward to this end
+            cot[row + 1] = cot[row].take(back)
+            reach[row + 1] = reach_of.take(back)
+        else:
+            cot[row, has] = c
+            reach[row, has] = reach_of.take(ahead)
+            cot[row + 1, has] = cot[row].take(back)
+            reach[row + 1, has] = reach_of.take(back)
+        del c, has, ahead, back
         report(progress, 3 + step, STEPS)
-    return cot, reach
+    return ends, cot, reach
+
+
+def _cot(theta: np.ndarray) -> np.ndarray:
+    """cos(theta) / sin(theta) for theta in [0, pi] (float64, in theta's place), inf
+    where theta is 0."""
+    s = np.maximum(theta, 1e-300)
+    np.sin(s, out=s)
+    zero = ~(theta > 0)
+    np.cos(theta, out=theta)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        theta /= s
+    theta[zero] = np.inf
+    return theta
+
+
+def _by_point(p: np.ndarray, ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(ends, new): the ends `ok` (rows of p (2M, 2)) sorted so that ends at one point
+    (bit for bit; -0.0 as 0.0) are together, and new (len(ok),) bool, True where a
+    point's run begins.
+
+    One sort of the 64-bit hash's top bits with the row beside them in its bottom
+    bits (a plain sort, several times quicker than an argsort); if two points share
+    those top bits (at 1e6 points, about one sort in ten), a sort by the points."""
+    n = len(ok)
+    bits = max(1, int(n - 1).bit_length())
+    h = _hash_columns(p[ok, 0], p[ok, 1])
+    low = np.uint64((1 << bits) - 1)
+    h &= ~low
+    h |= np.arange(n, dtype=np.uint64)
+    h.sort()
+    ends = ok.take((h & low).view(np.int64))
+    h >>= np.uint64(bits)
+    new = _runs(p, ends)
+    clash = new[1:] & (h[1:] == h[:-1])            # two points, one key
+    del h
+    if clash.any():
+        ends = ok.take(np.lexsort((p[ok, 1], p[ok, 0])))
+        new = _runs(p, ends)
+    return ends, new
+
+
+def _runs(p: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """(n,) bool: True where the point p[ends] differs from the one before."""
+    new = np.ones(len(ends), bool)
+    x = p[ends, 0]
+    np.not_equal(x[1:], x[:-1], out=new[1:])
+    y = p[ends, 1]
+    new[1:] |= y[1:] != y[:-1]
+    return new
+
+
+def _hash_columns(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """_hash of the rows (x, y), both (n,) float64, in x's and y's place."""
+    x += 0.0                                            # -0.0 -> 0.0
+    y += 0.0
+    h, t = x.view(np.uint64), y.view(np.uint64)
+    scratch = np.empty_like(h)
+    h *= np.uint64(0x9E3779B97F4A7C15)
+    _rotate(h, scratch)
+    t *= np.uint64(0x9E3779B97F4A7C15 + 2)
+    h ^= t
+    _rotate(h, scratch)
+    return h
+
+
+def _rotate(h: np.ndarray, scratch: np.ndarray) -> None:
+    """h = (h << 29) | (h >> 35), in place (scratch: an array like h, overwritten)."""
+    np.right_shift(h, np.uint64(35), out=scratch)
+    h <<= np.uint64(29)
+    h |= scratch
 
 
 def _hash(rows: np.ndarray) -> np.ndarray:

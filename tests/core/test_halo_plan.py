@@ -1,0 +1,107 @@
+"""dc.Halo's plan, made the quick way (the ends sorted once by point and direction, each
+angle's cotangent found once), against the plain way it was first written: the same
+cotangents, and so the same halos, bit for bit."""
+
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import durer_core as dc
+
+
+def plain_neighbours(seg, clipped, k=2):
+    """The first plan's neighbours: (M, 2, 2k) float32 cot and reach, one pass per
+    step and side, each angle found from both of its ends."""
+    m = len(seg)
+    cot = np.full((m, 2, 2 * k), -np.inf, dtype=np.float32)
+    reach = np.zeros((m, 2, 2 * k), dtype=np.float32)
+    p = seg.reshape(-1, 2)
+    away = (seg[:, ::-1] - seg).reshape(-1, 2)
+    phi = np.arctan2(away[:, 1], away[:, 0])
+    length = np.hypot(away[0::2, 0], away[0::2, 1])
+    ok = np.flatnonzero(~clipped.reshape(-1) & np.repeat(length > 0, 2))
+    if len(ok) < 2:
+        return cot, reach
+    ends = ok[np.lexsort((p[ok, 1], p[ok, 0]))]
+    x, y = p[ends, 0], p[ends, 1]
+    new = np.ones(len(ends), bool)
+    new[1:] = (x[1:] != x[:-1]) | (y[1:] != y[:-1])
+    group = np.cumsum(new) - 1
+    s2 = np.lexsort((phi[ends], group))
+    ends, group = ends[s2], group[s2]
+    a = phi[ends]
+    start = np.flatnonzero(np.diff(group, prepend=-1) != 0)
+    size = np.diff(np.append(start, len(ends)))
+    g = np.repeat(np.arange(len(start)), size)
+    first, count = start[g], size[g]
+    pos = np.arange(len(ends)) - first
+    flat_cot, flat_reach = cot.reshape(-1, 2 * k), reach.reshape(-1, 2 * k)
+    col = 0
+    for step in range(1, k + 1):
+        has = np.flatnonzero(count - 1 >= step)
+        for sign in (1, -1):
+            nb = first[has] + (pos[has] + sign * step) % count[has]
+            gap = np.abs(a[nb] - a[has])
+            theta = np.minimum(gap, 2 * np.pi - gap)
+            with np.errstate(divide="ignore", invalid="ignore"):
+                c = np.where(theta > 0, np.cos(theta) / np.sin(np.maximum(theta, 1e-300)), np.inf)
+            flat_cot[ends[has], col] = c
+            flat_reach[ends[has], col] = length[ends[nb] >> 1]
+            col += 1
+    return cot, reach
+
+
+def plain_halos(seg, clipped, order, h, w, m):
+    cot, reach = plain_neighbours(seg, clipped)
+    d = seg[:, 1] - seg[:, 0]
+    n = np.hypot(d[:, 0], d[:, 1])
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.where(n[:, None] > 0, d / n[:, None], 0.0)
+    with np.errstate(invalid="ignore", over="ignore"):
+        each = np.minimum((w + m) + (h + w + m) * np.maximum(cot, 0.0), reach + (w + m))
+        each = np.where(cot > -np.inf, each, 0.0)
+        shared = (cot > -np.inf).any(axis=2)
+        pull = np.where(shared, np.maximum(each.max(axis=2), w + m), 0.0)
+        gone = pull[:, 0] + pull[:, 1] >= n
+        out = np.empty_like(seg)
+        out[:, 0] = seg[:, 0] + u * pull[:, :1]
+        out[:, 1] = seg[:, 1] - u * pull[:, 1:]
+    out[gone, 0] = out[gone, 1] = (seg[gone, 0] + seg[gone, 1]) / 2
+    return cot.max(axis=2).astype(np.float64), out[order]
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(2, 12), st.integers(1, 40), st.integers(0, 2 ** 32 - 1),
+       st.floats(0.05, 3.0), st.floats(0.01, 1.0), st.booleans())
+def test_the_quick_plan_is_the_plain_one(points, edges, seed, h, w, clip):
+    # a few points shared by many segments (random directions: no two alike), some
+    # segments twice, some ends clipped
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(0, 100, (points, 2))
+    pairs = rng.integers(0, points, (edges, 2))
+    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    if len(pairs) == 0:
+        return
+    seg = pts[pairs]
+    clipped = (rng.random((len(seg), 2)) < 0.1) if clip else np.zeros((len(seg), 2), bool)
+    mid = rng.uniform(1, 9, len(seg))
+    d = dc.Drawing(np.zeros((0, 2)), np.zeros(0, np.int64), seg, np.arange(len(seg)), clipped,
+                   depths=(np.zeros(0), np.stack([mid, mid], axis=1), mid))
+    plan = dc.Halo(d)
+    cot, halos = plain_halos(seg, clipped, plan.order, h, w, 0.1 * w)
+    assert np.array_equal(plan.cot, cot)
+    assert np.array_equal(plan.segments(h, w, 0.1 * w), halos)
+
+
+def test_a_vertex_of_many_segments_keeps_two_neighbours_a_side():
+    # 40 segments from one point: the plan holds each end's 4 nearest in direction
+    rng = np.random.default_rng(7)
+    ang = rng.uniform(0, 2 * np.pi, 40)
+    seg = np.stack([np.full((40, 2), 50.0), 50 + 20 * np.stack([np.cos(ang), np.sin(ang)], 1)], 1)
+    mid = np.arange(40.0)
+    d = dc.Drawing(np.zeros((0, 2)), np.zeros(0, np.int64), seg, np.arange(40),
+                   np.zeros((40, 2), bool), depths=(np.zeros(0), np.stack([mid, mid], 1), mid))
+    plan = dc.Halo(d)
+    cot, halos = plain_halos(seg, np.zeros((40, 2), bool), plan.order, 1.0, 0.3, 0.05)
+    assert np.array_equal(plan.cot, cot)
+    assert np.array_equal(plan.segments(1.0, 0.3, 0.05), halos)
