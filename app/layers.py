@@ -62,7 +62,7 @@ from typing import Callable
 import numpy as np
 import shiboken6
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QImage, QPainter, QPen, QPixmap
+from PySide6.QtGui import QImage, QPainter, QPen, QPixmap, QTransform
 from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem, QWidget
 
 import durer_core as dc
@@ -224,7 +224,7 @@ class ArrayLayer:
         self._crowded = (len(self._points) + len(self._lines) <= LIGHT_ABOVE
                          and crowded(self._lines, self._points, drawing.scale,
                                      2 * style.DOT_RADIUS_MM * self._ink))
-        self._halo = self._halo_cache = None
+        self._halo = self._halo_cache = self._halo_image = None
         self._hl_points = np.zeros((0, 2))
         self._hl_lines = np.zeros((0, 2, 2))
         self._hl_strings = np.zeros((0, 2, 2))
@@ -274,7 +274,7 @@ class ArrayLayer:
         """Haloed lines (Exercise 3.4) on or off; plan: the drawing's dc.Halo when it
         was made already (else it is made at the first haloed paint)."""
         if plan is not None and plan is not self._halo and plan.drawing is self._drawing:
-            self._halo, self._halo_cache = plan, None
+            self._halo, self._halo_cache, self._halo_image = plan, None, None
         if bool(on) != self._halo_on:
             self._halo_on = bool(on)
             self._segment_item.update()
@@ -294,7 +294,7 @@ class ArrayLayer:
     def release_halo(self) -> None:
         """Let the haloed painting's plan and arrays go (a new plan is being made);
         set_halo gives a plan back, else the next haloed paint makes one."""
-        self._halo = self._halo_cache = None
+        self._halo = self._halo_cache = self._halo_image = None
 
     @property
     def drawing(self):
@@ -325,7 +325,7 @@ class ArrayLayer:
         self._hl_points = np.zeros((0, 2))
         self._hl_lines = self._hl_strings = np.zeros((0, 2, 2))
         self._bounds = self._index = None
-        self._halo = self._halo_cache = None
+        self._halo = self._halo_cache = self._halo_image = None
         self._ink = 1.0
         self._crowded = False
         self._segment_item.set_rect(QRectF())
@@ -396,43 +396,71 @@ class ArrayLayer:
         margin = HALO_MARGIN_PX * (px if on_screen else 25.4 / 254)
         key = (width, gap, margin)
         if self._halo_cache is None or self._halo_cache[0] != key:
+            self._halo_cache = self._halo_image = None      # before the new arrays are made
             halos = self._halo.segments(width / 2 + gap, width / 2, margin)
             self._halo_cache = (key, halos, self._halo.lines())
         _, halos, lines = self._halo_cache
         if fast:        # the same halos (no new plan while moving), thin lines over them
             pen = _light_pen(style.SEGMENT_LIGHT, LIGHT_LINE_PX, LIGHT_LINE_MM, True,
                              Qt.PenCapStyle.FlatCap)
-        keep = self._exposed_rows(lines, exposed)
-        if keep is not None:
-            halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
         device = painter.device()
         if isinstance(device, (QImage, QPixmap, QWidget)):
-            # on pixels: the segments on a layer of their own, the halos on it in the
-            # paper's colour without antialiasing, so that afterwards exactly their
-            # pixels can be made clear again: a halo then erases the ink drawn before it
-            # and nothing else (the paper, its grid, the picture's square and the
-            # squares show through).  An erasing composition mode would do the same at
-            # six times the cost: Qt has no fast path for it.
-            dpr = device.devicePixelRatioF()
-            layer = QImage(max(1, round(device.width() * dpr)), max(1, round(device.height() * dpr)),
-                           QImage.Format.Format_ARGB32_Premultiplied)
-            layer.setDevicePixelRatio(dpr)
-            layer.fill(Qt.GlobalColor.transparent)
-            lp = QPainter(layer)
-            lp.setRenderHints(painter.renderHints())
-            lp.setWorldTransform(painter.worldTransform())
-            self._draw_haloed(lp, pen, QPen(style.PAPER, width + 2 * gap), halos, lines,
-                              antialiased_halos=False)
-            lp.end()
-            px = np.frombuffer(layer.bits(), np.uint32, count=layer.width() * layer.height())
-            px[px == np.uint32(style.PAPER.rgba())] = 0
+            # on pixels: the segments on a layer of their own (_haloed_layer), drawn
+            # over what is below
+            if on_screen and isinstance(device, QWidget):
+                # the screen: the finished layer of an unchanged drawing, pen and view
+                # is kept (a repaint, a hover's, draws one image); made for the whole
+                # viewport, so that any exposed part of it can reuse it
+                look = (_pen_key(pen), _transform_key(painter.worldTransform()),
+                        device.width(), device.height(), device.devicePixelRatioF(),
+                        int(painter.renderHints().value), fast)
+                kept = self._halo_image
+                if kept is None or kept[0] is not self._halo_cache or kept[1] != look:
+                    self._halo_image = None     # the old one goes before the new is made
+                    whole = painter.worldTransform().inverted()[0].mapRect(
+                        QRectF(0, 0, device.width(), device.height()))
+                    kept = self._halo_image = (self._halo_cache, look, self._haloed_layer(
+                        painter, device, pen, width, gap, halos, lines, whole))
+                layer = kept[2]
+            else:
+                layer = self._haloed_layer(painter, device, pen, width, gap, halos, lines,
+                                           exposed)
             painter.save()
             painter.resetTransform()
             painter.drawImage(QPointF(0, 0), layer)
             painter.restore()
             return
+        keep = self._exposed_rows(lines, exposed)
+        if keep is not None:
+            halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
         # on paper that is not pixels (SVG, PDF): halos in the paper's colour
         self._draw_haloed(painter, pen, QPen(style.PAPER, width + 2 * gap), halos, lines)
+
+    def _haloed_layer(self, painter, device, pen: QPen, width: float, gap: float,
+                      halos: np.ndarray, lines: np.ndarray, exposed: QRectF) -> QImage:
+        """The haloed segments meeting `exposed` on a transparent layer of the device's
+        size, the halos on it in the paper's colour without antialiasing, so that
+        afterwards exactly their pixels can be made clear again: a halo then erases the
+        ink drawn before it and nothing else (the paper, its grid, the picture's square
+        and the squares show through).  An erasing composition mode would do the same
+        at six times the cost: Qt has no fast path for it."""
+        keep = self._exposed_rows(lines, exposed)
+        if keep is not None:
+            halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
+        dpr = device.devicePixelRatioF()
+        layer = QImage(max(1, round(device.width() * dpr)), max(1, round(device.height() * dpr)),
+                       QImage.Format.Format_ARGB32_Premultiplied)
+        layer.setDevicePixelRatio(dpr)
+        layer.fill(Qt.GlobalColor.transparent)
+        lp = QPainter(layer)
+        lp.setRenderHints(painter.renderHints())
+        lp.setWorldTransform(painter.worldTransform())
+        self._draw_haloed(lp, pen, QPen(style.PAPER, width + 2 * gap), halos, lines,
+                          antialiased_halos=False)
+        lp.end()
+        px = np.frombuffer(layer.bits(), np.uint32, count=layer.width() * layer.height())
+        px[px == np.uint32(style.PAPER.rgba())] = 0
+        return layer
 
     @staticmethod
     def _draw_haloed(painter, pen, halo_pen, halos, lines, antialiased_halos=True) -> None:
@@ -456,9 +484,7 @@ class ArrayLayer:
     def _exposed_rows(self, lines: np.ndarray, exposed: QRectF):
         """None when `exposed` holds the whole picture, else which of `lines` meet it."""
         pad = 2 * style.SEGMENT_WIDTH_MM * self._ink * (1 + 2 * HALO_GAP)
-        s = self._drawing.scale
-        if (exposed.left() <= -pad and exposed.top() <= -pad
-                and exposed.right() >= s + pad and exposed.bottom() >= s + pad):
+        if self._holds_all(exposed):
             return None
         lo, hi = np.minimum(lines[:, 0], lines[:, 1]), np.maximum(lines[:, 0], lines[:, 1])
         return ((hi[:, 0] >= exposed.left() - pad) & (lo[:, 0] <= exposed.right() + pad)
@@ -469,9 +495,7 @@ class ArrayLayer:
         the whole picture): painting the rest would be wasted when zoomed in."""
         lines = self._lines
         pad = 2 * style.SEGMENT_WIDTH_MM * self._ink      # the pen's reach past the line
-        s = self._drawing.scale                            # every segment is in [0, s]^2
-        if (exposed.left() <= -pad and exposed.top() <= -pad
-                and exposed.right() >= s + pad and exposed.bottom() >= s + pad):
+        if self._holds_all(exposed):
             return lines
         if self._bounds is None:
             self._bounds = (np.minimum(lines[:, 0], lines[:, 1]),
@@ -480,6 +504,16 @@ class ArrayLayer:
         keep = ((hi[:, 0] >= exposed.left() - pad) & (lo[:, 0] <= exposed.right() + pad)
                 & (hi[:, 1] >= exposed.top() - pad) & (lo[:, 1] <= exposed.bottom() + pad))
         return np.ascontiguousarray(lines[keep])
+
+    def _holds_all(self, exposed: QRectF) -> bool:
+        """Whether `exposed` holds every dot and segment end (the drawing's bounds): then
+        every segment's box meets it, and a filter by it would keep them all."""
+        b = self._drawing.bounds()
+        if b is None:
+            return True
+        (x0, y0), (x1, y1) = b[0].tolist(), b[1].tolist()
+        return (exposed.left() <= x0 and exposed.top() <= y0
+                and exposed.right() >= x1 and exposed.bottom() >= y1)
 
     def _paint_parts(self, painter) -> None:
         """The room: one drawLines per part, back to front, each in its own pen
@@ -746,6 +780,16 @@ class _HiddenPieces:
 #: The hidden pieces' pen: px wide on screen, its dashes and gaps in pen widths.
 HIDDEN_LINE_PX = 1.0
 HIDDEN_DASHES = [4.0, 3.0]
+
+
+def _pen_key(pen: QPen) -> tuple:
+    """What of a pen shows in the haloed layer."""
+    return (pen.color().rgba(), pen.widthF(), pen.isCosmetic(), pen.capStyle().value,
+            pen.joinStyle().value, pen.style().value)
+
+
+def _transform_key(t: QTransform) -> tuple:
+    return (t.m11(), t.m12(), t.m13(), t.m21(), t.m22(), t.m23(), t.m31(), t.m32(), t.m33())
 
 
 def _mm_per_px(painter) -> float:
