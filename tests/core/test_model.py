@@ -271,3 +271,19 @@ def test_a_nan_anywhere_shows_in_the_bounds():
         arrays[where].reshape(-1)[-1] = np.nan      # the last y of the last one
         lo, hi = dc.Drawing(**arrays).bounds()
         assert np.isnan(lo[1]) and np.isnan(hi[1])
+
+
+def test_transformed_in_blocks_is_one_product_bit_for_bit():
+    # more rows than a block (model.TRANSFORM_ROWS), and a remainder: the same numbers
+    # as (v - c) @ M.T + c in one product
+    from durer_core import model as model_module
+    rng = np.random.default_rng(3)
+    n = 2 * model_module.TRANSFORM_ROWS + 123
+    v = rng.normal(0, 50, (n, 3))
+    m = dc.Model(v, np.array([[0, 1]]))
+    r = np.array([[0.3, -0.2, 0.93], [0.1, 0.97, 0.2], [-0.95, 0.05, 0.31]])
+    c = np.array([1.5, -2.0, 3.0])
+    assert np.array_equal(m.transformed(r, center=c).vertices, (v - c) @ r.T + c)
+    assert np.array_equal(m.rotated("yz", 0.7).vertices,
+                          (v - m.bounding_box_center()) @ dc.plane_rotation("yz", 0.7).T
+                          + m.bounding_box_center())
