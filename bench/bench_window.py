@@ -15,7 +15,11 @@ lines on (Exercise 3.4): each click also sorts the segments by depth and paints 
 and line slice by slice; `room` shows the room beside the picture (each click also
 makes the room's pictures and repaints the room view).  Then Play (`--only play` runs
 that table alone): a frame of the full picture and one of the fast look while moving
-(View > Fast look while moving), in turns in one process, a row per scene and size.
+(View > Fast look while moving), in turns in one process, a row per scene and size,
+in wall-clock time and in CPU time (every thread's: on a loaded machine the wall clock
+counts the other processes' turns too).  And haloed lines against the plain picture
+(`--only halo`): rotate clicks and repaints with halos off and on, in turns in one
+process, with the peak RSS.
 """
 
 from __future__ import annotations
@@ -254,17 +258,19 @@ def play_cell(kind: str, edges: int) -> dict:
     w.player.toggle()
     w.player._timer.setInterval(1 << 30)
     ticks, paints = {True: [], False: []}, {True: [], False: []}
+    cpu: dict = {True: [], False: []}
     for turn in range(10):
         fast = turn % 2 == 0
         w.controller.set_option("fast_look", fast)
         w.paper.layer.set_fast(False)
         for _ in range(4):
-            t = time.perf_counter()
+            c, t = time.process_time(), time.perf_counter()
             w._tick()
             t1 = time.perf_counter()
             w.paper.viewport().repaint()
             ticks[fast].append(t1 - t)
             paints[fast].append(time.perf_counter() - t1)
+            cpu[fast].append(time.process_time() - c)
         assert w.moving() == fast
     w.player.stop()
 
@@ -275,6 +281,7 @@ def play_cell(kind: str, edges: int) -> dict:
             "full_paint_ms": ms(paints[False]), "fast_paint_ms": ms(paints[True]),
             "full_ms": ms(np.add(ticks[False], paints[False])),
             "fast_ms": ms(np.add(ticks[True], paints[True])),
+            "full_cpu_ms": ms(cpu[False]), "fast_cpu_ms": ms(cpu[True]),
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
 
 
@@ -284,8 +291,9 @@ def play_table(sizes) -> None:
           "frames each, taken in turns in one process; a frame is the tick, the same "
           "either way, and the paint)\n")
     print("| scene | edges | tick | paint: full | paint: fast | full / fast paint "
-          "| frame: full | frame: fast | frames a second (full → fast) | peak RSS |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+          "| frame: full | frame: fast | frames a second (full → fast) "
+          "| CPU a frame (full → fast) | frames a second by CPU | peak RSS |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
     for kind in ("grid", "bowl"):
         for n in sizes:
             cmd = [sys.executable, os.path.abspath(__file__), "--play", kind, str(n)]
@@ -294,17 +302,99 @@ def play_table(sizes) -> None:
                                      check=True).stdout
                 r = json.loads(out.strip().splitlines()[-1])
             except subprocess.TimeoutExpired:
-                print(f"| {kind} | {n:,} | skipped: over {TIMEOUT_S} s | | | | | | | |",
+                print(f"| {kind} | {n:,} | skipped: over {TIMEOUT_S} s | | | | | | | | | |",
                       flush=True)
                 continue
             except subprocess.CalledProcessError as e:
-                print(f"| {kind} | {n:,} | failed: {e.stderr.strip()[-80:]} | | | | | | | |",
+                print(f"| {kind} | {n:,} | failed: {e.stderr.strip()[-80:]} | | | | | | | | | |",
                       flush=True)
                 continue
             print(f"| {kind} | {r['edges']:,} | {r['tick_ms']:.0f} ms | "
                   f"{r['full_paint_ms']:.0f} ms | {r['fast_paint_ms']:.0f} ms | "
                   f"{r['full_paint_ms'] / r['fast_paint_ms']:.1f}x | {r['full_ms']:.0f} ms | "
                   f"{r['fast_ms']:.0f} ms | {1e3 / r['full_ms']:.0f} → {1e3 / r['fast_ms']:.0f} "
+                  f"| {r['full_cpu_ms']:.0f} → {r['fast_cpu_ms']:.0f} ms "
+                  f"| {1e3 / r['full_cpu_ms']:.0f} → {1e3 / r['fast_cpu_ms']:.0f} "
+                  f"| {r['rss_mb']:.0f} MB |", flush=True)
+
+
+def halo_cell(kind: str, edges: int) -> dict:
+    """In the cell's own process: rotate clicks and repaints with View > Haloed lines
+    off and on, in turns (one click of each, 6 turns), on the same scene; medians, in
+    wall-clock seconds and in the process's CPU seconds (every thread's: the render and
+    the halo plan run on the worker), and the peak RSS of the whole sequence."""
+    import resource
+    import time
+
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    sys.path.insert(0, ROOT)
+    sys.path.insert(0, os.path.join(ROOT, "models"))
+    import generate
+    import numpy as np
+    from PySide6.QtWidgets import QApplication
+
+    from app.window import MainWindow
+
+    app = QApplication.instance() or QApplication([])
+    w = MainWindow.from_model(getattr(generate, kind)(edges))
+    w.resize(1200, 900)
+    w.show()
+    app.processEvents()
+    w.paper.fit_picture()
+    w.paper.viewport().repaint()
+    out: dict = {"plain": {"click": [], "click_cpu": [], "paint": [], "paint_cpu": []},
+                 "halo": {"click": [], "click_cpu": [], "paint": [], "paint_cpu": []}}
+    for turn in range(12):
+        haloed = turn % 2 == 1
+        w.controller.set_option("halo", haloed)     # the plan for this picture: untimed
+        w.paper.viewport().repaint()
+        row = out["halo" if haloed else "plain"]
+        c = time.process_time()
+        row["click"].append(timed_click(w))
+        row["click_cpu"].append(time.process_time() - c)
+        c, t = time.process_time(), time.perf_counter()
+        w.paper.viewport().repaint()            # the unchanged drawing painted again
+        row["paint"].append(time.perf_counter() - t)
+        row["paint_cpu"].append(time.process_time() - c)
+    res = {"edges": len(w.controller.shown.edges),
+           "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+    for look, row in out.items():
+        for key, xs in row.items():
+            res[f"{look}_{key}_ms"] = 1e3 * float(np.median(xs))
+    return res
+
+
+def halo_table(sizes) -> None:
+    """Haloed lines against the plain picture, a row per scene and size (issue 27's
+    targets: a click within 3x the plain one, a repaint within 2x)."""
+    print("\n## Haloed lines against the plain picture (medians of 6 clicks and repaints "
+          "each, in turns in one process; wall clock, and CPU seconds of every thread)\n")
+    print("| scene | edges | click: plain | click: haloed | haloed / plain "
+          "| CPU: plain → haloed (ratio) | repaint: plain | repaint: haloed "
+          "| CPU: plain → haloed | peak RSS |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for kind in ("grid", "bowl"):
+        for n in sizes:
+            cmd = [sys.executable, os.path.abspath(__file__), "--halo", kind, str(n)]
+            try:
+                out = subprocess.run(cmd, capture_output=True, text=True,
+                                     timeout=4 * TIMEOUT_S, check=True).stdout
+                r = json.loads(out.strip().splitlines()[-1])
+            except subprocess.TimeoutExpired:
+                print(f"| {kind} | {n:,} | skipped: over {4 * TIMEOUT_S} s | | | | | | | |",
+                      flush=True)
+                continue
+            except subprocess.CalledProcessError as e:
+                print(f"| {kind} | {n:,} | failed: {e.stderr.strip()[-80:]} | | | | | | | |",
+                      flush=True)
+                continue
+            print(f"| {kind} | {r['edges']:,} | {r['plain_click_ms']:.0f} ms "
+                  f"| {r['halo_click_ms']:.0f} ms "
+                  f"| {r['halo_click_ms'] / r['plain_click_ms']:.1f}x "
+                  f"| {r['plain_click_cpu_ms']:.0f} → {r['halo_click_cpu_ms']:.0f} ms "
+                  f"({r['halo_click_cpu_ms'] / r['plain_click_cpu_ms']:.1f}x) "
+                  f"| {r['plain_paint_ms']:.1f} ms | {r['halo_paint_ms']:.1f} ms "
+                  f"| {r['plain_paint_cpu_ms']:.1f} → {r['halo_paint_cpu_ms']:.1f} ms "
                   f"| {r['rss_mb']:.0f} MB |", flush=True)
 
 
@@ -314,10 +404,14 @@ def main() -> int:
     ap.add_argument("--cell", nargs=3, metavar=("KIND", "EDGES", "LAYER"), help=argparse.SUPPRESS)
     ap.add_argument("--file", help=argparse.SUPPRESS)
     ap.add_argument("--play", nargs=2, metavar=("KIND", "EDGES"), help=argparse.SUPPRESS)
-    ap.add_argument("--only", choices=("play",), help="run only this table")
+    ap.add_argument("--halo", nargs=2, metavar=("KIND", "EDGES"), help=argparse.SUPPRESS)
+    ap.add_argument("--only", choices=("play", "halo"), help="run only this table")
     args = ap.parse_args()
     if args.play:
         print(json.dumps(play_cell(args.play[0], int(args.play[1]))))
+        return 0
+    if args.halo:
+        print(json.dumps(halo_cell(args.halo[0], int(args.halo[1]))))
         return 0
     if args.file:
         print(json.dumps(file_cell(args.file)))
@@ -329,6 +423,9 @@ def main() -> int:
     sizes = [int(s) for s in args.sizes.split(",")]
     if args.only == "play":
         play_table(sizes)
+        return 0
+    if args.only == "halo":
+        halo_table(sizes)
         return 0
     print("## The window, offscreen, 1200 x 900 at Fit (medians; each cell its own process)\n")
     print("| scene | canvas | edges | open + first paint | rotate click | floor | click / floor "
@@ -355,6 +452,7 @@ def main() -> int:
                       f"{r['click_ms'] / r['floor_ms']:.1f}x | {r['hover_ms']:.1f} ms "
                       f"({r['first_hover_ms']:.0f}) | {r['repaint_ms']:.0f} ms | "
                       f"{r['rss_mb']:.0f} MB |", flush=True)
+    halo_table(sizes)
     play_table(sizes)
     if 1_000_000 in sizes:
         files_table()

@@ -169,7 +169,10 @@ class Drawing:
     @property
     def n_clipped(self) -> int:
         """How many segments had at least one end moved by clipping."""
-        return int(self.segment_clipped.any(axis=1).sum())
+        c = self.segment_clipped
+        # two columns or'ed: any(axis=1) runs an inner loop of length 2, ten times slower
+        # (2 ms of a Play frame at 1e5 segments)
+        return int(np.count_nonzero(c[:, 0] | c[:, 1]))
 
 
 def composite(drawings) -> Drawing:
