@@ -86,22 +86,36 @@ class Halo:
         seg, u, n = self.drawing.segments, self._unit, self._length
         # in float32, as the plan's cotangents and lengths are (a pull-back off by 1e-7
         # of itself is far below a pixel): each shared end's pull-back, 0 elsewhere
-        pull = np.zeros(2 * len(seg), np.float32)
-        if len(self._ends):
-            pull[self._ends] = _pull_backs(self._cot, self._reach, h, w, m)
+        pull = np.full(2 * len(seg), 0.0, np.float32)
+        for lo, hi in _blocks(len(self._ends)):
+            pull[self._ends[lo:hi]] = _pull_backs(self._cot[:, lo:hi], self._reach[:, lo:hi],
+                                                  h, w, m)
         pull = pull.reshape(-1, 2)
+        # block by block: each segment moved in by its pull-backs, put in its place
+        # in `order`
         out = np.empty_like(seg)
+        if len(seg) == 0:
+            return out
+        place = np.empty(len(seg), np.intp)
+        place[self.order] = np.arange(len(seg))
+        o = np.empty((min(BLOCK, len(seg)), 2, 2))
+        t = np.empty(len(o))
         with np.errstate(invalid="ignore", over="ignore"):
-            gone = pull[:, 0] + pull[:, 1] >= n
-            np.multiply(u, pull[:, :1], out=out[:, 0])
-            np.add(seg[:, 0], out[:, 0], out=out[:, 0])
-            np.multiply(u, pull[:, 1:], out=out[:, 1])
-            np.subtract(seg[:, 1], out[:, 1], out=out[:, 1])
-        del pull
-        if gone.any():
-            mid = (seg[:, 0] + seg[:, 1]) / 2
-            np.copyto(out, mid[:, None, :], where=gone[:, None, None])
-        return out.take(self.order, axis=0)
+            for lo, hi in _blocks(len(seg)):
+                s, d, p, o, t = seg[lo:hi], u[lo:hi], pull[lo:hi], o[:hi - lo], t[:hi - lo]
+                # coordinate by coordinate: numpy's loops over a last axis of 2 are slow
+                for c in (0, 1):
+                    np.multiply(d[:, c], p[:, 0], out=t)
+                    np.add(s[:, 0, c], t, out=o[:, 0, c])
+                    np.multiply(d[:, c], p[:, 1], out=t)
+                    np.subtract(s[:, 1, c], t, out=o[:, 1, c])
+                gone = np.flatnonzero(p[:, 0] + p[:, 1] >= n[lo:hi])
+                if len(gone):
+                    for c in (0, 1):
+                        mid = (s[gone, 0, c] + s[gone, 1, c]) / 2
+                        o[gone, 0, c] = o[gone, 1, c] = mid
+                out[place[lo:hi]] = o
+        return out
 
     def lines(self) -> np.ndarray:
         """(M, 2, 2) float64: the segments themselves, in `order`."""
@@ -252,43 +266,56 @@ def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.
     del phi
     reach_of = length.take(ends >> 1).astype(np.float32)    # each kept end's segment's
     cot = np.full((2 * k, n), -np.inf, dtype=np.float32)
-    reach = np.zeros((2 * k, n), dtype=np.float32)
+    reach = np.full((2 * k, n), 0.0, dtype=np.float32)   # written now: see BLOCK
     for step in range(1, k + 1):
-        # the ends whose group has that many others (in a small group one may be met
-        # from both sides: the pull-back takes a maximum, so twice is harmless)
-        if step == 1:
-            has = None                                  # every kept end
-            c_, q, i = count, pos, np.arange(n, dtype=idx)
-        else:
-            has = np.flatnonzero(count > step).astype(idx)
-            c_, q, i = count.take(has), pos.take(has), has
-        # `step` places round, forward and back, wrapping within the group
-        ahead = i + step
-        ahead -= c_ * (q >= c_ - step)
-        back = i - step
-        back += c_ * (q < step)
-        del c_, q, i
-        theta = a.take(ahead)
-        theta -= a if has is None else a.take(has)
-        np.abs(theta, out=theta)
-        np.minimum(theta, 2 * np.pi - theta, out=theta)
-        c = _cot(theta)
-        del theta
         row = 2 * (step - 1)
-        if has is None:
-            cot[row] = c
-            reach[row] = reach_of.take(ahead)
-            # the angle back to `back` is the one `back` has forward to this end
-            cot[row + 1] = cot[row].take(back)
-            reach[row + 1] = reach_of.take(back)
-        else:
-            cot[row, has] = c
-            reach[row, has] = reach_of.take(ahead)
-            cot[row + 1, has] = cot[row].take(back)
-            reach[row + 1, has] = reach_of.take(back)
-        del c, has, ahead, back
+        # forward: the end `step` places round (wrapping within the group), for the
+        # ends whose group has that many others (in a small group one may be met from
+        # both sides: the pull-back takes a maximum, so twice is harmless)
+        for lo, hi in _blocks(n):
+            c_, q = count[lo:hi], pos[lo:hi]
+            i = np.arange(lo, hi, dtype=idx)
+            ahead = i + step
+            ahead -= c_ * (q >= c_ - step)
+            short = c_ <= step
+            np.copyto(ahead, i, where=short)
+            theta = a.take(ahead)
+            theta -= a[lo:hi]
+            np.abs(theta, out=theta)
+            np.minimum(theta, 2 * np.pi - theta, out=theta)
+            cot[row, lo:hi] = _cot(theta)
+            reach[row, lo:hi] = reach_of.take(ahead)
+            if short.any():
+                cot[row, lo:hi][short] = -np.inf
+                reach[row, lo:hi][short] = 0.0
+        # back: the angle to the end `step` places back is the one that end has
+        # forward to this one
+        for lo, hi in _blocks(n):
+            c_, q = count[lo:hi], pos[lo:hi]
+            i = np.arange(lo, hi, dtype=idx)
+            back = i - step
+            back += c_ * (q < step)
+            short = c_ <= step
+            np.copyto(back, i, where=short)
+            cot[row + 1, lo:hi] = cot[row].take(back)
+            reach[row + 1, lo:hi] = reach_of.take(back)
+            if short.any():
+                cot[row + 1, lo:hi][short] = -np.inf
+                reach[row + 1, lo:hi][short] = 0.0
         report(progress, 3 + step, STEPS)
     return ends, cot, reach
+
+
+#: The elementwise steps go through the arrays in blocks of this many items: their
+#: temporaries (64 KB of float64) stay in the cache and come from malloc's free
+#: lists, where a temporary the size of a whole array at 1e6 segments is fresh memory
+#: each time, its page faults costing about as much as the arithmetic on it.
+BLOCK = 8192
+
+
+def _blocks(n: int):
+    """(lo, hi) of the blocks of range(n)."""
+    return ((lo, min(n, lo + BLOCK)) for lo in range(0, n, BLOCK))
 
 
 def _cot(theta: np.ndarray) -> np.ndarray:
@@ -333,10 +360,12 @@ def _by_point(p: np.ndarray, ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 def _runs(p: np.ndarray, ends: np.ndarray) -> np.ndarray:
     """(n,) bool: True where the point p[ends] differs from the one before."""
     new = np.ones(len(ends), bool)
-    x = p[ends, 0]
-    np.not_equal(x[1:], x[:-1], out=new[1:])
-    y = p[ends, 1]
-    new[1:] |= y[1:] != y[:-1]
+    for lo, hi in _blocks(len(ends)):
+        q = p.take(ends[max(lo - 1, 0):hi], axis=0)     # with the point before the block
+        x, y = q[:, 0], q[:, 1]
+        out = new[max(lo, 1):hi]
+        np.not_equal(x[1:], x[:-1], out=out)
+        out |= y[1:] != y[:-1]
     return new
 
 
