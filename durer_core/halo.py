@@ -136,20 +136,31 @@ Progress = Callable[[int, int], "bool | None"] | None
 def _depth_order(mid: np.ndarray, seg: np.ndarray) -> np.ndarray:
     """(M,) int64: the segments by the key -mid (NaN last), farthest first; ties
     broken by a hash of the segment's canonical ends (the smaller point first; two
-    different segments of one depth and one hash keep the Drawing's order).
+    different segments of one depth and one hash keep the Drawing's order): the order
+    np.lexsort((hash, key)) gives, with the hashes found for the tied segments only.
 
     mid : (M,) float64 depths;  seg : (M, 2, 2) float64 the segments."""
     key = np.where(np.isnan(mid), np.inf, -mid)
-    s = np.sort(key)                # a sort without its permutation: a fraction of one
-    tied = len(s) > 1 and bool(np.any(s[1:] == s[:-1]))
-    del s
-    if not tied:
-        return np.argsort(key)      # no two keys equal: every sort gives this order
-    flip = (seg[:, 1, 0] < seg[:, 0, 0]) | ((seg[:, 1, 0] == seg[:, 0, 0])
-                                           & (seg[:, 1, 1] < seg[:, 0, 1]))
-    ends = np.where(flip[:, None, None], seg[:, ::-1], seg).reshape(-1, 4)
-    del flip
-    return np.lexsort((_hash(ends), key))
+    order = np.argsort(key, kind="stable")
+    ks = key.take(order)
+    del key
+    same = ks[1:] == ks[:-1]
+    del ks
+    if not same.any():
+        return order
+    # the runs of equal keys, each sorted by hash, the Drawing's order within a hash
+    tied = np.zeros(len(order), bool)
+    tied[1:] = same
+    tied[:-1] |= same
+    at = np.flatnonzero(tied)
+    run = np.cumsum(~same)[at - 1]              # the run each tied place is in
+    run[at == 0] = 0
+    rows = order.take(at)
+    t = seg.take(rows, axis=0)
+    flip = (t[:, 1, 0] < t[:, 0, 0]) | ((t[:, 1, 0] == t[:, 0, 0]) & (t[:, 1, 1] < t[:, 0, 1]))
+    ends = np.where(flip[:, None, None], t[:, ::-1], t).reshape(-1, 4)
+    order[at] = rows.take(np.lexsort((_hash(ends), run)))
+    return order
 
 
 def _pull_backs(cot: np.ndarray, reach: np.ndarray, h: float, w: float,

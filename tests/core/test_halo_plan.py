@@ -105,3 +105,22 @@ def test_a_vertex_of_many_segments_keeps_two_neighbours_a_side():
     cot, halos = plain_halos(seg, np.zeros((40, 2), bool), plan.order, 1.0, 0.3, 0.05)
     assert np.array_equal(plan.cot, cot)
     assert np.array_equal(plan.segments(1.0, 0.3, 0.05), halos)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 60), st.integers(1, 5), st.integers(0, 2 ** 32 - 1))
+def test_ties_in_depth_are_broken_as_one_lexsort_of_hash_and_depth(n, depths, seed):
+    # the plan hashes only the tied segments; the order is that of sorting every
+    # segment by (depth, hash of its canonical ends, its row)
+    from durer_core.halo import _hash
+    rng = np.random.default_rng(seed)
+    seg = rng.integers(0, 4, (n, 2, 2)).astype(float)
+    mid = rng.integers(0, depths, n).astype(float)
+    mid[rng.random(n) < 0.1] = np.nan
+    d = dc.Drawing(np.zeros((0, 2)), np.zeros(0, np.int64), seg, np.arange(n),
+                   np.zeros((n, 2), bool), depths=(np.zeros(0), np.stack([mid, mid], 1), mid))
+    key = np.where(np.isnan(mid), np.inf, -mid)
+    flip = (seg[:, 1, 0] < seg[:, 0, 0]) | ((seg[:, 1, 0] == seg[:, 0, 0])
+                                           & (seg[:, 1, 1] < seg[:, 0, 1]))
+    ends = np.where(flip[:, None, None], seg[:, ::-1], seg).reshape(-1, 4)
+    assert np.array_equal(dc.Halo(d).order, np.lexsort((_hash(ends), key)))
