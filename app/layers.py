@@ -464,19 +464,29 @@ class ArrayLayer:
 
     @staticmethod
     def _draw_haloed(painter, pen, halo_pen, halos, lines, antialiased_halos=True) -> None:
-        """Halo, then line, farthest first, slice by slice (HALO_EXACT_UPTO)."""
+        """Halo, then line, farthest first, slice by slice (HALO_EXACT_UPTO).  On pixels
+        (antialiased_halos False) a slice whose halos all have length 0 draws no halos:
+        a flat-capped stroke of length 0 paints no pixel (at 1e6 segments seen whole
+        every halo is shortened to nothing)."""
         halo_pen.setCosmetic(False)
         halo_pen.setCapStyle(Qt.PenCapStyle.FlatCap)
         n = len(lines)
         step = 1 if n <= HALO_EXACT_UPTO else -(-n // HALO_EXACT_UPTO)
+        starts = range(0, n, step)
+        some = np.ones(len(starts), bool)
+        if not antialiased_halos and n:
+            h = halos.reshape(-1, 4)
+            drawn = (h[:, 0] != h[:, 2]) | (h[:, 1] != h[:, 3])
+            some = np.logical_or.reduceat(drawn, np.arange(0, n, step))
         hp, lp, size = halos.ctypes.data, lines.ctypes.data, 32     # one QLineF: 4 doubles
         aa = QPainter.RenderHint.Antialiasing
         lines_aa = painter.testRenderHint(aa)
-        for i in range(0, n, step):
+        for i, halo in zip(starts, some.tolist(), strict=True):
             k = min(step, n - i)
-            painter.setRenderHint(aa, lines_aa and antialiased_halos)
-            painter.setPen(halo_pen)
-            painter.drawLines(shiboken6.wrapInstance(hp + i * size, QLineF), k)
+            if halo:
+                painter.setRenderHint(aa, lines_aa and antialiased_halos)
+                painter.setPen(halo_pen)
+                painter.drawLines(shiboken6.wrapInstance(hp + i * size, QLineF), k)
             painter.setRenderHint(aa, lines_aa)
             painter.setPen(pen)
             painter.drawLines(shiboken6.wrapInstance(lp + i * size, QLineF), k)
