@@ -285,10 +285,12 @@ def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.
         # both sides: the pull-back takes a maximum, so twice is harmless)
         for lo, hi in _blocks(n):
             c_, q = count[lo:hi], pos[lo:hi]
+            short = c_ <= step
+            if short.all():         # none here (-inf and 0 they are already)
+                continue
             i = np.arange(lo, hi, dtype=idx)
             ahead = i + step
             ahead -= c_ * (q >= c_ - step)
-            short = c_ <= step
             np.copyto(ahead, i, where=short)
             theta = a.take(ahead)
             theta -= a[lo:hi]
@@ -303,10 +305,12 @@ def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.
         # forward to this one
         for lo, hi in _blocks(n):
             c_, q = count[lo:hi], pos[lo:hi]
+            short = c_ <= step
+            if short.all():
+                continue
             i = np.arange(lo, hi, dtype=idx)
             back = i - step
             back += c_ * (q < step)
-            short = c_ <= step
             np.copyto(back, i, where=short)
             cot[row + 1, lo:hi] = cot[row].take(back)
             reach[row + 1, lo:hi] = reach_of.take(back)
