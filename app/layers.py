@@ -62,7 +62,7 @@ from typing import Callable
 import numpy as np
 import shiboken6
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
-from PySide6.QtGui import QImage, QPainter, QPen, QPixmap, QTransform
+from PySide6.QtGui import QImage, QPaintDevice, QPainter, QPen, QPixmap, QTransform
 from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem, QWidget
 
 import durer_core as dc
@@ -436,7 +436,8 @@ class ArrayLayer:
         # on paper that is not pixels (SVG, PDF): halos in the paper's colour
         self._draw_haloed(painter, pen, QPen(style.PAPER, width + 2 * gap), halos, lines)
 
-    def _haloed_layer(self, painter, device, pen: QPen, width: float, gap: float,
+    def _haloed_layer(self, painter: QPainter, device: QPaintDevice, pen: QPen, width: float,
+                      gap: float,
                       halos: np.ndarray, lines: np.ndarray, exposed: QRectF) -> QImage:
         """The haloed segments meeting `exposed` on a transparent layer of the device's
         size, the halos on it in the paper's colour without antialiasing, so that
@@ -463,7 +464,8 @@ class ArrayLayer:
         return layer
 
     @staticmethod
-    def _draw_haloed(painter, pen, halo_pen, halos, lines, antialiased_halos=True) -> None:
+    def _draw_haloed(painter: QPainter, pen: QPen, halo_pen: QPen, halos: np.ndarray,
+                     lines: np.ndarray, antialiased_halos: bool = True) -> None:
         """Halo, then line, farthest first, slice by slice (HALO_EXACT_UPTO).  On pixels
         (antialiased_halos False) a slice whose halos all have length 0 draws no halos:
         a flat-capped stroke of length 0 paints no pixel (at 1e6 segments seen whole

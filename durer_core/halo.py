@@ -21,7 +21,7 @@ the drawing order of two segments that meet only at a vertex cannot matter ((c))
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
@@ -328,7 +328,7 @@ def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.
 BLOCK = 8192
 
 
-def _blocks(n: int):
+def _blocks(n: int) -> Iterator[tuple[int, int]]:
     """(lo, hi) of the blocks of range(n)."""
     return ((lo, min(n, lo + BLOCK)) for lo in range(0, n, BLOCK))
 

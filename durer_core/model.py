@@ -9,6 +9,7 @@ clockwise faces.  Test a face against the eye with our winding, not the book's.
 from __future__ import annotations
 
 import numpy as np
+import numpy.typing as npt
 
 #: Coordinates larger than this in magnitude are refused.  Below it every scene
 #: renders without overflow (render() rescales by a power of two where needed).
@@ -122,7 +123,7 @@ class Model:
             object.__setattr__(self, "_center", box)
             return box
 
-    def transformed(self, matrix, center=None) -> "Model":
+    def transformed(self, matrix: npt.ArrayLike, center: npt.ArrayLike | None = None) -> "Model":
         """A new Model with every vertex mapped to C + M (P - C).
 
         matrix : (3, 3) array-like;  center : (3,) or None for the bounding-box centre.
