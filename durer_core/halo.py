@@ -275,7 +275,9 @@ def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.
     del starts, size
     a = phi.take(ends)
     del phi
-    reach_of = length.take(ends >> 1).astype(np.float32)    # each kept end's segment's
+    reach_of = np.empty(n, np.float32)                  # each kept end's segment's length
+    for lo, hi in _blocks(n):
+        reach_of[lo:hi] = length.take(ends[lo:hi] >> 1)
     cot = np.full((2 * k, n), -np.inf, dtype=np.float32)
     reach = np.full((2 * k, n), 0.0, dtype=np.float32)   # written now: see BLOCK
     for step in range(1, k + 1):
@@ -356,12 +358,18 @@ def _by_point(p: np.ndarray, ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     those top bits (at 1e6 points, about one sort in ten), a sort by the points."""
     n = len(ok)
     bits = max(1, int(n - 1).bit_length())
-    h = _hash_columns(p[ok, 0], p[ok, 1])
     low = np.uint64((1 << bits) - 1)
-    h &= ~low
-    h |= np.arange(n, dtype=np.uint64)
+    h = np.empty(n, np.uint64)
+    for lo, hi in _blocks(n):                       # block by block: see BLOCK
+        rows = ok[lo:hi]
+        k = _hash_columns(p[rows, 0], p[rows, 1])
+        k &= ~low
+        k |= np.arange(lo, hi, dtype=np.uint64)
+        h[lo:hi] = k
     h.sort()
-    ends = ok.take((h & low).view(np.int64))
+    ends = np.empty(n, ok.dtype)
+    for lo, hi in _blocks(n):
+        ends[lo:hi] = ok.take((h[lo:hi] & low).view(np.int64))
     h >>= np.uint64(bits)
     new = _runs(p, ends)
     clash = new[1:] & (h[1:] == h[:-1])            # two points, one key
