@@ -21,6 +21,8 @@ the drawing order of two segments that meet only at a vertex cannot matter ((c))
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 
 from ._typing import Progress
@@ -55,6 +57,11 @@ class Halo:
     ------
     TypeError
         When `drawing` is not a Drawing.
+
+    Notes
+    -----
+    The plan keeps only the shared ends (the pull-back of any other is 0 whatever the
+    widths), each with its neighbours' cotangents and lengths.
     """
 
     def __init__(self, drawing: Drawing, progress: Progress = None) -> None:
@@ -65,34 +72,28 @@ class Halo:
             raise TypeError(f"Halo needs a Drawing, got {type(drawing).__name__}")
         report(progress, 0, STEPS)
         self.drawing = drawing
-        mid = drawing.segment_midpoint_depths
-        key = np.where(np.isnan(mid), np.inf, -mid)
         seg = drawing.segments
-        order = np.argsort(key, kind="stable")
-        ks = key.take(order)
-        if len(ks) > 1 and np.any(ks[1:] == ks[:-1]):
-            # ties: break them by place (a hash of the canonical ends, the smaller
-            # point first; two different segments of one depth and one hash keep the
-            # Drawing's order)
-            del order
-            flip = (seg[:, 1, 0] < seg[:, 0, 0]) | ((seg[:, 1, 0] == seg[:, 0, 0])
-                                                   & (seg[:, 1, 1] < seg[:, 0, 1]))
-            ends = np.where(flip[:, None, None], seg[:, ::-1], seg).reshape(-1, 4)
-            del flip
-            order = np.lexsort((_hash(ends), key))
-            del ends
-        del ks, key
-        self.order = order
+        self.order = _depth_order(drawing.segment_midpoint_depths, seg)
         report(progress, 1, STEPS)
-        # an end that clipping moved or hidden-line removal cut shares nothing
-        self._cot, self._reach = _neighbours(seg, drawing.segment_clipped | drawing.segment_cut,
-                                             progress=progress)
-        self.cot = self._cot.max(axis=2).astype(np.float64)
         d = seg[:, 1] - seg[:, 0]
         self._length = np.hypot(d[:, 0], d[:, 1])
+        # an end that clipping moved or hidden-line removal cut shares nothing
+        self._ends, self._cot, self._reach = _neighbours(
+            seg, d, self._length, drawing.segment_clipped | drawing.segment_cut,
+            progress=progress)
         with np.errstate(invalid="ignore", divide="ignore"):
-            self._unit = np.where(self._length[:, None] > 0, d / self._length[:, None], 0.0)
+            d /= self._length[:, None]
+        d[self._length == 0] = 0.0
+        self._unit = d
         report(progress, STEPS, STEPS)
+
+    @property
+    def cot(self) -> np.ndarray:
+        """(M, 2) float64: see the class."""
+        c = np.full(2 * len(self.order), -np.inf, np.float32)
+        if len(self._ends):
+            c[self._ends] = _max_rows(self._cot)
+        return c.reshape(-1, 2).astype(np.float64)
 
     def segments(self, halo_half: float, line_half: float, margin: float = 0.0) -> np.ndarray:
         """The halos: each segment shortened at the ends it shares, in `order`.
@@ -112,26 +113,42 @@ class Halo:
         """
         h, w, m = float(halo_half), float(line_half), float(margin)
         seg, u, n = self.drawing.segments, self._unit, self._length
+        # in float32, as the plan's cotangents and lengths are (a pull-back off by 1e-7
+        # of itself is far below a pixel): each shared end's pull-back, 0 elsewhere
+        pull = np.full(2 * len(seg), 0.0, np.float32)
+        for lo, hi in _blocks(len(self._ends)):
+            pull[self._ends[lo:hi]] = _pull_backs(self._cot[:, lo:hi], self._reach[:, lo:hi],
+                                                  h, w, m)
+        pull = pull.reshape(-1, 2)
+        # block by block: each segment moved in by its pull-backs, put in its place
+        # in `order`
         out = np.empty_like(seg)
+        if len(seg) == 0:
+            return out
+        place = np.empty(len(seg), np.intp)
+        place[self.order] = np.arange(len(seg))
+        o = np.empty((min(BLOCK, len(seg)), 2, 2))
+        t = np.empty(len(o))
         with np.errstate(invalid="ignore", over="ignore"):
-            # clear of each neighbour: by the angle, but never past its far end (a short
-            # stub along a long segment must not take the long one's whole halo)
-            each = np.minimum((w + m) + (h + w + m) * np.maximum(self._cot, 0.0),
-                              self._reach + (w + m))
-            each = np.where(self._cot > -np.inf, each, 0.0)
-            shared = (self._cot > -np.inf).any(axis=2)
-            pull = np.where(shared, np.maximum(each.max(axis=2), w + m), 0.0)
-            gone = pull[:, 0] + pull[:, 1] >= n
-            out[:, 0] = seg[:, 0] + u * pull[:, :1]
-            out[:, 1] = seg[:, 1] - u * pull[:, 1:]
-        if gone.any():
-            mid = (seg[gone, 0] + seg[gone, 1]) / 2
-            out[gone, 0] = out[gone, 1] = mid
-        return np.ascontiguousarray(out.take(self.order, axis=0))
+            for lo, hi in _blocks(len(seg)):
+                s, d, p, o, t = seg[lo:hi], u[lo:hi], pull[lo:hi], o[:hi - lo], t[:hi - lo]
+                # coordinate by coordinate: numpy's loops over a last axis of 2 are slow
+                for c in (0, 1):
+                    np.multiply(d[:, c], p[:, 0], out=t)
+                    np.add(s[:, 0, c], t, out=o[:, 0, c])
+                    np.multiply(d[:, c], p[:, 1], out=t)
+                    np.subtract(s[:, 1, c], t, out=o[:, 1, c])
+                gone = np.flatnonzero(p[:, 0] + p[:, 1] >= n[lo:hi])
+                if len(gone):
+                    for c in (0, 1):
+                        mid = (s[gone, 0, c] + s[gone, 1, c]) / 2
+                        o[gone, 0, c] = o[gone, 1, c] = mid
+                out[place[lo:hi]] = o
+        return out
 
     def lines(self) -> np.ndarray:
         """The segments themselves, in `order`: (M, 2, 2) float64, mm."""
-        return np.ascontiguousarray(self.drawing.segments.take(self.order, axis=0))
+        return self.drawing.segments.take(self.order, axis=0)
 
 
 #: How many neighbours on each side, in order of direction, each shared end looks at.
@@ -142,86 +159,284 @@ NEIGHBOURS = 2
 #: direction, each neighbour step, and the pull-back's lengths.
 STEPS = 4 + NEIGHBOURS
 
+def _depth_order(mid: np.ndarray, seg: np.ndarray) -> np.ndarray:
+    """(M,) int64: the segments by the key -mid (NaN last), farthest first; ties
+    broken by a hash of the segment's canonical ends (the smaller point first; two
+    different segments of one depth and one hash keep the Drawing's order): the order
+    np.lexsort((hash, key)) gives, with the hashes found for the tied segments only.
 
-def _neighbours(seg: np.ndarray, clipped: np.ndarray, k: int = NEIGHBOURS, progress=None):
-    """For each segment end, up to 2k other segments leaving the same picture point,
-    the k nearest in direction on either side: (cot, reach), each (M, 2, 2k) float32,
-    cot the cotangent of the angle to that neighbour (-inf where there is none) and
-    reach that neighbour's length.  Ends in `clipped` (moved by clipping, or cut
-    where a piece of an edge goes behind a face) share nothing.
+    mid : (M,) float64 depths;  seg : (M, 2, 2) float64 the segments."""
+    key = np.where(np.isnan(mid), np.inf, -mid)
+    order = np.argsort(key, kind="stable")
+    ks = key.take(order)
+    del key
+    same = ks[1:] == ks[:-1]
+    del ks
+    if not same.any():
+        return order
+    # the runs of equal keys, each sorted by hash, the Drawing's order within a hash
+    tied = np.zeros(len(order), bool)
+    tied[1:] = same
+    tied[:-1] |= same
+    at = np.flatnonzero(tied)
+    run = np.cumsum(~same)[at - 1]              # the run each tied place is in
+    run[at == 0] = 0
+    rows = order.take(at)
+    t = seg.take(rows, axis=0)
+    flip = (t[:, 1, 0] < t[:, 0, 0]) | ((t[:, 1, 0] == t[:, 0, 0]) & (t[:, 1, 1] < t[:, 0, 1]))
+    ends = np.where(flip[:, None, None], t[:, ::-1], t).reshape(-1, 4)
+    order[at] = rows.take(np.lexsort((_hash(ends), run)))
+    return order
 
-    The 2M ends are numbered 2i + e (end e of segment i), in int32 (exact below 2**31
-    ends), and each temporary goes as soon as it is used: at 1e6 segments the sorts
-    hold some 16 MB an array, not 32."""
+
+def _pull_backs(cot: np.ndarray, reach: np.ndarray, h: float, w: float,
+                m: float) -> np.ndarray:
+    """(S,) float32: how far each shared end's halo starts from it, for a halo of
+    half-width h around a line of half-width w, with margin m (mm).
+
+    cot, reach : (2k, S) float32, the plan's neighbours of each end (-inf: none).
+    Clear of each neighbour by the angle, but never past its far end (a short stub
+    along a long segment must not take the long one's whole halo), and at least
+    w + m.  Column by column, in place: the same float32 operations as over the
+    whole array at once, with temporaries of one column."""
+    a, b = w + m, h + w + m
+    pull = np.full(cot.shape[1], 0.0, np.float32)
+    each = np.empty(cot.shape[1], np.float32)
+    far = np.empty(cot.shape[1], np.float32)
+    with np.errstate(invalid="ignore", over="ignore"):
+        for c, r in zip(cot, reach, strict=True):
+            np.maximum(c, 0.0, out=each)
+            each *= b
+            each += a
+            np.add(r, a, out=far)
+            np.minimum(each, far, out=each)
+            np.copyto(each, 0.0, where=c == -np.inf)
+            np.maximum(pull, each, out=pull)
+        np.maximum(pull, a, out=pull)
+    return pull
+
+
+def _max_rows(a: np.ndarray) -> np.ndarray:
+    """(S,): the maximum over the rows of a (r, S)."""
+    out = a[0].copy()
+    for row in a[1:]:
+        np.maximum(out, row, out=out)
+    return out
+
+
+def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.ndarray,
+                k: int = NEIGHBOURS, progress: Progress = None
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """For each shared segment end, up to 2k other segments leaving the same picture
+    point, the k nearest in direction on either side: (ends, cot, reach), ends (S,)
+    the shared ends (end e of segment i numbered 2i + e), cot and reach (2k, S)
+    float32, cot the cotangent of the angle to that neighbour (-inf where there is
+    none) and reach that neighbour's length; the rows are step 1 forward, step 1
+    back, step 2 forward, ....
+
+    seg : (M, 2, 2) the segments, d : (M, 2) seg[:, 1] - seg[:, 0], length : (M,) its
+    lengths; ends in `clipped` (M, 2) (moved by clipping, or cut where a piece of an
+    edge goes behind a face) share nothing.
+
+    The work is done on the ends sorted by point and then by direction, where the
+    neighbour s places round is s places along (wrapping within its group), and the
+    angle from an end to the one s places back is that end's own angle s places
+    forward from there: each cotangent is found once, not twice.  Temporaries are
+    reused, each array's memory is touched as little as it can be (at 1e6 segments
+    fresh memory's page faults cost as much as the arithmetic)."""
     m = len(seg)
-    # float32: 2 x 2k numbers per segment end (64 MB at 1e6 segments, not 128); a
-    # pull-back off by 1e-7 of itself is far below a pixel
-    cot = np.full((m, 2, 2 * k), -np.inf, dtype=np.float32)
-    reach = np.zeros((m, 2, 2 * k), dtype=np.float32)
-    if m < 2:
-        return cot, reach
     idx = np.int32 if 2 * m < 2 ** 31 else np.int64
+    none = (np.zeros(0, idx), np.zeros((2 * k, 0), np.float32), np.zeros((2 * k, 0), np.float32))
+    if m < 2:
+        return none
     p = seg.reshape(-1, 2)                              # end e of segment i at 2i + e
-    away = (seg[:, ::-1] - seg).reshape(-1, 2)          # from that end along the segment
-    phi = np.arctan2(away[:, 1], away[:, 0])
-    length = np.hypot(away[0::2, 0], away[0::2, 1])     # (M,): segment i's, at 2i and 2i + 1
-    del away
-    ok = np.flatnonzero(~clipped.reshape(-1) & np.repeat(length > 0, 2)).astype(idx)
+    # the direction away from each end along its segment: d from end 0, -d from end 1
+    phi = np.empty(2 * m)
+    np.arctan2(d[:, 1], d[:, 0], out=phi[0::2])
+    np.arctan2(-d[:, 1], -d[:, 0], out=phi[1::2])
+    ok = ~clipped.reshape(-1)
+    ok &= np.repeat(length > 0, 2)
+    ok = np.flatnonzero(ok).astype(idx)
     if len(ok) < 2:
-        return cot, reach
-    # group ends by their picture point (through a hash: one integer sort, not a
-    # lexsort of two float keys), then within a group by direction
-    s = np.argsort(_hash(p[ok]))
-    ends = ok.take(s)
-    del ok, s
-    x, y = p[ends, 0], p[ends, 1]
-    new = np.ones(len(ends), bool)
-    new[1:] = (x[1:] != x[:-1]) | (y[1:] != y[:-1])
-    del x, y
-    group = np.cumsum(new, dtype=idx) - 1
-    del new
+        return none
+    # group ends by their picture point, then within a group by direction
+    ends, new = _by_point(p, ok)
+    del ok
     report(progress, 2, STEPS)
-    # the direction as a fraction of a turn below 1: group + turn sorts by both (two
-    # directions closer than the key can tell may swap: every gap is measured both
-    # ways round below, so that cannot matter)
-    turn = (phi[ends] + np.pi) / (2 * np.pi) * (1 - 2.0 ** -40)
-    s2 = np.argsort(group + turn)
-    del turn
-    ends, group = ends.take(s2), group.take(s2)
-    del s2
-    a = phi[ends]
-    del phi
-    report(progress, 3, STEPS)
-    start = np.flatnonzero(np.diff(group, prepend=-1) != 0).astype(idx)
-    size = np.diff(np.append(start, len(ends))).astype(idx)
+    # the direction as a fraction of a turn below 1: group + turn sorts by both, and a
+    # stable sort keeps two groups apart where rounding makes their keys meet (two
+    # directions closer than the key can tell keep the order they had)
+    turn = phi.take(ends)
+    turn += np.pi
+    turn /= 2 * np.pi
+    turn *= 1 - 2.0 ** -40
+    group = np.cumsum(new, dtype=idx)
+    group -= 1
+    turn += group
     del group
-    g = np.repeat(np.arange(len(start), dtype=idx), size)
-    first, count = start.take(g), size.take(g)
-    del g, start, size
-    pos = np.arange(len(ends), dtype=idx) - first
-    flat_cot, flat_reach = cot.reshape(-1, 2 * k), reach.reshape(-1, 2 * k)
-    col = 0
+    ends = ends.take(np.argsort(turn, kind="stable"))
+    del turn
+    report(progress, 3, STEPS)
+    # each group: where it starts and how many ends it holds; only groups of two or
+    # more are shared
+    start = np.flatnonzero(new).astype(idx)
+    del new
+    size = np.diff(np.append(start, idx(len(ends))))
+    many = size >= 2
+    if not many.all():
+        start, size = start[many], size[many]
+        within = np.arange(int(size.sum()), dtype=idx)
+        starts = np.cumsum(size, dtype=idx) - size      # the groups among those kept
+        within -= np.repeat(starts, size)
+        within += np.repeat(start, size)
+        ends = ends.take(within)
+        del within
+    else:
+        starts = start
+    del many, start
+    n = len(ends)
+    count = np.repeat(size, size)
+    pos = np.arange(n, dtype=idx)
+    pos -= np.repeat(starts, size)                      # each end's place in its group
+    del starts, size
+    a = phi.take(ends)
+    del phi
+    reach_of = np.empty(n, np.float32)                  # each kept end's segment's length
+    for lo, hi in _blocks(n):
+        reach_of[lo:hi] = length.take(ends[lo:hi] >> 1)
+    cot = np.full((2 * k, n), -np.inf, dtype=np.float32)
+    reach = np.full((2 * k, n), 0.0, dtype=np.float32)   # written now: see BLOCK
     for step in range(1, k + 1):
-        # the ends whose group has that many others (in a small group one may be met
-        # from both sides: the pull-back takes a maximum, so twice is harmless)
-        has = np.flatnonzero(count - 1 >= step)
-        rows = ends.take(has)
-        for sign in (1, -1):
-            # the neighbour `step` places round in direction
-            nb = first.take(has) + (pos.take(has) + sign * step) % count.take(has)
-            gap = np.abs(a.take(nb) - a.take(has))
-            theta = np.minimum(gap, 2 * np.pi - gap)
-            del gap
-            with np.errstate(divide="ignore", invalid="ignore"):
-                c = np.where(theta > 0, np.cos(theta) / np.sin(np.maximum(theta, 1e-300)), np.inf)
-            del theta
-            flat_cot[rows, col] = c
-            flat_reach[rows, col] = length.take(ends.take(nb) >> 1)
-            del nb, c
-            col += 1
-        del has, rows
+        row = 2 * (step - 1)
+        # forward: the end `step` places round (wrapping within the group), for the
+        # ends whose group has that many others (in a small group one may be met from
+        # both sides: the pull-back takes a maximum, so twice is harmless)
+        for lo, hi in _blocks(n):
+            c_, q = count[lo:hi], pos[lo:hi]
+            short = c_ <= step
+            if short.all():         # none here (-inf and 0 they are already)
+                continue
+            i = np.arange(lo, hi, dtype=idx)
+            ahead = i + step
+            ahead -= c_ * (q >= c_ - step)
+            np.copyto(ahead, i, where=short)
+            theta = a.take(ahead)
+            theta -= a[lo:hi]
+            np.abs(theta, out=theta)
+            np.minimum(theta, 2 * np.pi - theta, out=theta)
+            cot[row, lo:hi] = _cot(theta)
+            reach[row, lo:hi] = reach_of.take(ahead)
+            if short.any():
+                cot[row, lo:hi][short] = -np.inf
+                reach[row, lo:hi][short] = 0.0
+        # back: the angle to the end `step` places back is the one that end has
+        # forward to this one
+        for lo, hi in _blocks(n):
+            c_, q = count[lo:hi], pos[lo:hi]
+            short = c_ <= step
+            if short.all():
+                continue
+            i = np.arange(lo, hi, dtype=idx)
+            back = i - step
+            back += c_ * (q < step)
+            np.copyto(back, i, where=short)
+            cot[row + 1, lo:hi] = cot[row].take(back)
+            reach[row + 1, lo:hi] = reach_of.take(back)
+            if short.any():
+                cot[row + 1, lo:hi][short] = -np.inf
+                reach[row + 1, lo:hi][short] = 0.0
         report(progress, 3 + step, STEPS)
-    return cot, reach
+    return ends, cot, reach
+
+
+#: The elementwise steps go through the arrays in blocks of this many items: their
+#: temporaries (64 KB of float64) stay in the cache and come from malloc's free
+#: lists, where a temporary the size of a whole array at 1e6 segments is fresh memory
+#: each time, its page faults costing about as much as the arithmetic on it.
+BLOCK = 8192
+
+
+def _blocks(n: int) -> Iterator[tuple[int, int]]:
+    """(lo, hi) of the blocks of range(n)."""
+    return ((lo, min(n, lo + BLOCK)) for lo in range(0, n, BLOCK))
+
+
+def _cot(theta: np.ndarray) -> np.ndarray:
+    """cos(theta) / sin(theta) for theta in [0, pi] (float64, in theta's place), inf
+    where theta is 0."""
+    s = np.maximum(theta, 1e-300)
+    np.sin(s, out=s)
+    zero = ~(theta > 0)
+    np.cos(theta, out=theta)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        theta /= s
+    theta[zero] = np.inf
+    return theta
+
+
+def _by_point(p: np.ndarray, ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(ends, new): the ends `ok` (rows of p (2M, 2)) sorted so that ends at one point
+    (bit for bit; -0.0 as 0.0) are together, and new (len(ok),) bool, True where a
+    point's run begins.
+
+    One sort of the 64-bit hash's top bits with the row beside them in its bottom
+    bits (a plain sort, several times quicker than an argsort); if two points share
+    those top bits (at 1e6 points, about one sort in ten), a sort by the points."""
+    n = len(ok)
+    bits = max(1, int(n - 1).bit_length())
+    low = np.uint64((1 << bits) - 1)
+    h = np.empty(n, np.uint64)
+    for lo, hi in _blocks(n):                       # block by block: see BLOCK
+        rows = ok[lo:hi]
+        k = _hash_columns(p[rows, 0], p[rows, 1])
+        k &= ~low
+        k |= np.arange(lo, hi, dtype=np.uint64)
+        h[lo:hi] = k
+    h.sort()
+    ends = np.empty(n, ok.dtype)
+    for lo, hi in _blocks(n):
+        ends[lo:hi] = ok.take((h[lo:hi] & low).view(np.int64))
+    h >>= np.uint64(bits)
+    new = _runs(p, ends)
+    clash = new[1:] & (h[1:] == h[:-1])            # two points, one key
+    del h
+    if clash.any():
+        ends = ok.take(np.lexsort((p[ok, 1], p[ok, 0])))
+        new = _runs(p, ends)
+    return ends, new
+
+
+def _runs(p: np.ndarray, ends: np.ndarray) -> np.ndarray:
+    """(n,) bool: True where the point p[ends] differs from the one before."""
+    new = np.ones(len(ends), bool)
+    for lo, hi in _blocks(len(ends)):
+        q = p.take(ends[max(lo - 1, 0):hi], axis=0)     # with the point before the block
+        x, y = q[:, 0], q[:, 1]
+        out = new[max(lo, 1):hi]
+        np.not_equal(x[1:], x[:-1], out=out)
+        out |= y[1:] != y[:-1]
+    return new
+
+
+def _hash_columns(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """_hash of the rows (x, y), both (n,) float64, in x's and y's place."""
+    x += 0.0                                            # -0.0 -> 0.0
+    y += 0.0
+    h, t = x.view(np.uint64), y.view(np.uint64)
+    scratch = np.empty_like(h)
+    h *= np.uint64(0x9E3779B97F4A7C15)
+    _rotate(h, scratch)
+    t *= np.uint64(0x9E3779B97F4A7C15 + 2)
+    h ^= t
+    _rotate(h, scratch)
+    return h
+
+
+def _rotate(h: np.ndarray, scratch: np.ndarray) -> None:
+    """h = (h << 29) | (h >> 35), in place (scratch: an array like h, overwritten)."""
+    np.right_shift(h, np.uint64(35), out=scratch)
+    h <<= np.uint64(29)
+    h |= scratch
 
 
 def _hash(rows: np.ndarray) -> np.ndarray:
