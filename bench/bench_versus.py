@@ -2,6 +2,7 @@
 
     .venv/bin/python bench/bench_versus.py REV      # e.g. a commit before a change
     .venv/bin/python bench/bench_versus.py REV --precision float32
+    .venv/bin/python bench/bench_versus.py REV --edges 10000 --runs 15 --cpu
 
 The revision's durer_core is taken from git (`git archive`) into a temporary folder
 and imported under another name, so both renderers run side by side, turn about, on
@@ -47,11 +48,16 @@ def main() -> int:
     ap.add_argument("--edges", type=int, default=1_000_000)
     ap.add_argument("--runs", type=int, default=9)
     ap.add_argument("--precision", choices=("float64", "float32"), default="float64")
+    ap.add_argument("--cpu", action="store_true",
+                    help="time CPU (process_time) rather than the wall clock: steadier "
+                         "on a shared, loaded machine")
     args = ap.parse_args()
+    clock = time.process_time if args.cpu else time.perf_counter
     with tempfile.TemporaryDirectory() as folder:
         old = load_revision(args.rev, folder)
         print(f"## render() now against {args.rev}, {args.edges:,} edges, "
-              f"{args.precision}, {args.runs} runs each, turn about\n")
+              f"{args.precision}, {args.runs} runs each, turn about"
+              f"{', CPU time' if args.cpu else ''}\n")
         print("| scene | then (best) | now (best) | now / then (median of pairs) |")
         print("|---|---:|---:|---:|")
         for name, make in (("mostly inside", inside_scene),
@@ -63,11 +69,11 @@ def main() -> int:
             for _ in range(args.runs):
                 for model, render, times in ((then_model, old.render, then),
                                              (now_model, new.render, now)):
-                    t = time.perf_counter()
+                    t = clock()
                     render(model, precision=args.precision)
-                    times.append(time.perf_counter() - t)
+                    times.append(clock() - t)
             ratios = sorted(b / a for a, b in zip(then, now, strict=True))
-            print(f"| {name} | {min(then) * 1e3:.0f} ms | {min(now) * 1e3:.0f} ms | "
+            print(f"| {name} | {min(then) * 1e3:.3g} ms | {min(now) * 1e3:.3g} ms | "
                   f"{ratios[len(ratios) // 2]:.2f}x |")
     return 0
 
