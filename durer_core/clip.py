@@ -24,6 +24,8 @@ point to each plane are computed once and shared by the outcodes and the clippin
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from functools import partial
 
 import numpy as np
 
@@ -52,14 +54,19 @@ UNSURE_WITHIN = {np.dtype(np.float64): 2.0 ** -20, np.dtype(np.float32): 2.0 ** 
 #: float64 picture position (as a fraction of the picture) could pass this.
 REFINE_ABOVE = 1e-13
 
-#: clip() works through the edges in blocks of this many, so that its two dozen
-#: passes over them run in cache (each edge is clipped on its own: the same bits)
+#: classify(), clip() and render()'s projection work through the points and the edges
+#: in blocks of this many, so that their passes run in cache (each point and each edge
+#: is decided on its own: any block size gives the same bits)
 CHUNK = 2 ** 17
 
 # per outcode: the plane of its lowest set bit, and whether it has more than one
 _LOWEST_PLANE = np.array([(c & -c).bit_length() - 1 if c else 0 for c in range(256)],
                          dtype=np.int64)
 _MANY_PLANES = np.array([bin(c).count("1") > 1 for c in range(256)])
+
+#: Frame.clip's result: (visible, ends, clipped, t, flip, (rows, end, points))
+Clipped = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                tuple[np.ndarray, np.ndarray, np.ndarray]]
 
 
 def _later(t, t_was):
@@ -213,7 +220,9 @@ class Frame:
         """Picture fractions (u, v) of points inside the volume (so z >= near > 0)."""
         return self.normalize(x / z, y / z)
 
-    def clip(self, x, y, z, dist, pv, ea, eb, ca, cb, scale):
+    def clip(self, x: np.ndarray, y: np.ndarray, z: np.ndarray, dist: np.ndarray,
+             pv: np.ndarray, ea: np.ndarray, eb: np.ndarray, ca: np.ndarray,
+             cb: np.ndarray, scale: float) -> Clipped:
         """Clip edges ea[i] -> eb[i] (indices into the points x, y, z : (n,), whose
         plane distances are `dist` and whose picture positions, where inside, are
         pv : (n, 2) mm) with outcodes ca, cb : (m,) not both 0 and sharing no bit:
@@ -240,9 +249,12 @@ class Frame:
         refined = (np.concatenate([p[5][0] + k for p, k in zip(parts, before, strict=True)]),
                    np.concatenate([p[5][1] for p in parts]),
                    np.concatenate([p[5][2] for p in parts]))
-        return (*(np.concatenate([p[j] for p in parts]) for j in range(5)), refined)
+        cat = [np.concatenate([p[j] for p in parts]) for j in range(5)]
+        return cat[0], cat[1], cat[2], cat[3], cat[4], refined
 
-    def _clip_block(self, x, y, z, dist, pv, ea, eb, ca, cb, scale):
+    def _clip_block(self, x: np.ndarray, y: np.ndarray, z: np.ndarray, dist: np.ndarray,
+                    pv: np.ndarray, ea: np.ndarray, eb: np.ndarray, ca: np.ndarray,
+                    cb: np.ndarray, scale: float) -> Clipped:
         """clip() of one block of edges."""
         t0, p0, g0 = self._entering(dist, ea, eb, ca)
         t1, p1, g1 = self._entering(dist, eb, ea, cb)
@@ -259,6 +271,8 @@ class Frame:
         par = np.zeros((k_, 2), dtype=self.dtype)
         flip = np.zeros((k_, 2), dtype=bool)
         fixed = []
+        sel: slice | np.ndarray
+        pick: Callable[[np.ndarray], np.ndarray]
         for k, (a, b, t, p, g, code) in enumerate(((ea, eb, t0, p0, g0, ca),
                                                    (eb, ea, t1, p1, g1, cb))):
             moved = p >= 0
@@ -271,7 +285,7 @@ class Frame:
             else:                                 # unmoved ends come from pv
                 still = np.flatnonzero(~moved)
                 ends[still, k] = pv.take(a.take(still), axis=0)
-                sel, pick = rows, (lambda arr, rows=rows: arr.take(rows))
+                sel, pick = rows, partial(np.take, indices=rows)
             u, v, tk, turn, fx = self._clipped_end(x, y, z, dist, pick(a), pick(b), pick(t),
                                                    pick(p), pick(g), pick(code))
             par[sel, k] = tk
@@ -286,8 +300,10 @@ class Frame:
             else:
                 ends[sel, k, 0] = np.multiply(u, scale, dtype=np.float64)
                 ends[sel, k, 1] = np.multiply(v, scale, dtype=np.float64)
+        refined: tuple[np.ndarray, np.ndarray, np.ndarray]
         if fixed:
-            refined = tuple(np.concatenate(col) for col in zip(*fixed, strict=True))
+            f_rows, f_end, f_points = (np.concatenate(col) for col in zip(*fixed, strict=True))
+            refined = (f_rows, f_end, f_points)
         else:
             refined = (np.zeros(0, np.int64), np.zeros(0, np.int8), np.zeros((0, 3)))
         return (visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1), par, flip, refined)
@@ -482,7 +498,8 @@ class Frame:
         yp[plane == TOP] = self.ymax
 
     # -- the double-double refinement -----------------------------------------------
-    def _dd_distances(self, planes: np.ndarray, p: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    def _dd_distances(self, planes: np.ndarray,
+                      p: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
         """The signed distances of points p (three (k,) arrays) each to its own plane
         (planes : (k,) int), in double-double: exact products and sums, so only the
         final rounding (about 2**-104 of the terms) is left.  One batch for every
@@ -500,7 +517,8 @@ class Frame:
         low = (planes == NEAR) | (planes == LEFT) | (planes == BOTTOM)
         return dd.sub(dd.where(low, coord, w), dd.where(low, w, coord))
 
-    def _refine(self, a, b, code):
+    def _refine(self, a: list[np.ndarray], b: list[np.ndarray],
+                code: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """(x/z, y/z, points (k, 3)) of the ends where edges a -> b enter the volume, in
         double-double from the original coordinates: t is the latest entry over the
         planes a is outside of (code : (k,) uint8), as in _entering, the point is
