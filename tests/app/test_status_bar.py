@@ -138,10 +138,12 @@ def QLabel_text(lab):
     return QLabel.text(lab)
 
 
-def test_zooming_by_keys_blanks_a_cursor_position_that_is_no_longer_true(qtbot):
+def test_zooming_by_keys_blanks_a_cursor_position_that_is_no_longer_true(qtbot, monkeypatch):
     w = make(qtbot)
+    # the mouse is not over the paper: said, not left to where an earlier test put it
+    monkeypatch.setattr("app.graphpaper.QCursor.pos", staticmethod(lambda: QPoint(-10_000, -10_000)))
     w.status.update_cursor(731.11, -460.0)
-    w.controls.zoom_in_action.trigger()                      # the mouse is not over the paper
+    w.controls.zoom_in_action.trigger()
     assert "—" in w.status.cursor.text()
 
 

@@ -44,7 +44,16 @@ def test_a_job_runs_on_a_worker_while_the_window_keeps_ticking(win):
     timer = QTimer()
     timer.timeout.connect(lambda: ticks.append(1))
     timer.start(20)
-    assert win.runner(slow_job(0.5, log), "Working") == "done"
+
+    def job(progress):
+        # until the GUI has ticked ten times (only a running event loop ticks), not
+        # for a fixed 0.5 s: 25 ticks were due in it, and a loaded machine gave 8
+        log.append(threading.current_thread().name)
+        deadline = time.monotonic() + 60
+        while len(ticks) < 10 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        return "done"
+    assert win.runner(job, "Working") == "done"
     timer.stop()
     assert log and log[0].startswith("durer-job")          # not the GUI thread
     assert len(ticks) >= 10                                 # the event loop ran meanwhile
