@@ -86,6 +86,7 @@ def test_a_report_that_cannot_be_written_says_why_as_every_output_does(tmp_path,
     assert err == f"durer: {out}: cannot write it: the folder {out.parent} does not exist"
 
 
+@pytest.mark.slow
 def test_a_file_beside_which_it_imports(tmp_path, capsys):
     (tmp_path / "helper.py").write_text(FLOAT32)
     (tmp_path / "student.py").write_text("from helper import render as draw\n")

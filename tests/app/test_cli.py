@@ -181,6 +181,7 @@ def test_snapshot_in_a_subprocess_is_1200_by_900(tmp_path):
     assert [p.name for p in tmp_path.iterdir()] == ["shot.png"]      # no temp file left
 
 
+@pytest.mark.slow
 def test_snapshot_svg_and_pdf(qtbot, tmp_path):
     w = MainWindow(persist=False)
     qtbot.addWidget(w)
@@ -197,6 +198,7 @@ def close(c: QColor, ref: QColor, tol=40) -> bool:
     return all(abs(a - b) <= tol for a, b in zip(c.getRgb()[:3], ref.getRgb()[:3], strict=True))
 
 
+@pytest.mark.slow
 def test_snapshot_pixels_show_the_cubes_edges_where_the_core_put_them(qtbot, tmp_path):
     w = MainWindow(persist=False)
     qtbot.addWidget(w)

@@ -49,6 +49,7 @@ def test_a_value_with_a_minus_sign_is_joined_to_its_option(argv, joined):
     assert cli.join_signed_values(argv, cli.build_parser()) == joined
 
 
+@pytest.mark.slow
 def test_negative_values_need_no_equals_sign(tmp_path):
     args = cli.parse_args(["--window", "-1,1,-1,1", "--light", "-0.3,0.6,-1",
                            "--rotate", "-2", "--win", "-1,1,-1,1"])
@@ -162,6 +163,7 @@ def test_a_view_the_core_refuses_is_exit_2_with_its_message(capsys, tmp_path, ar
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_a_refused_view_in_a_real_process():
     r = run_main("--window", "-1,1,-2,2", "--export-json", "-")
     assert r.returncode == 2 and r.stdout == ""
@@ -324,6 +326,7 @@ def test_export_json_to_proc_version_says_why(capsys):
     assert "No such file or directory" not in r.stderr
 
 
+@pytest.mark.slow
 def test_a_missing_folder_a_file_for_a_folder_and_a_folder_for_a_file(capsys, tmp_path):
     (tmp_path / "f").write_text("keep", encoding="utf-8")
     for out, why in ((tmp_path / "no" / "d.json", f"the folder {tmp_path / 'no'} does not "

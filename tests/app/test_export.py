@@ -243,6 +243,7 @@ def test_real_stroke_widths_leaves_scaling_strokes_alone():
     assert "non-scaling" not in out and 'vector-effect="none"' in out
 
 
+@pytest.mark.slow
 def test_svg_rendered_by_librsvg_looks_like_the_png_export(paper, tmp_path):
     rsvg = shutil.which("rsvg-convert")
     if rsvg is None:

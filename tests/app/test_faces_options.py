@@ -4,6 +4,7 @@
 import json
 
 import numpy as np
+import pytest
 
 import durer_core as dc
 from app import cli
@@ -67,6 +68,7 @@ def test_culling_a_model_without_faces_says_so_once():
     assert [e.message for e in events if isinstance(e, Picture)] == [NO_FACES, ""]
 
 
+@pytest.mark.slow
 def test_the_menu_toggles_click_and_are_remembered(qtbot):
     w = MainWindow(persist=True)
     qtbot.addWidget(w)
@@ -90,6 +92,7 @@ def test_the_menu_toggles_click_and_are_remembered(qtbot):
     assert len(plain.controller.drawing.segment_edges) == 12
 
 
+@pytest.mark.slow
 def test_the_status_bar_says_culling_changes_nothing(qtbot):
     c = dc.cube()
     w = MainWindow.from_model(dc.Model(c.vertices, c.edges, name="bare"))

@@ -100,6 +100,7 @@ def test_a_single_click_or_step_draws_the_full_picture(qtbot, bowl):
     assert not w.paper.layer.fast
 
 
+@pytest.mark.slow
 def test_with_the_option_off_play_draws_the_full_picture(qtbot, bowl):
     still = _window(qtbot, bowl, fast_look=False)
     assert still.rotate_step(+1, count=2)
@@ -122,6 +123,7 @@ def _key(widget, kind, repeat: bool) -> None:
                                              "r", repeat))
 
 
+@pytest.mark.slow
 def test_a_held_rotate_key_moves_its_repeats_only(qtbot, bowl):
     w = _window(qtbot, bowl)
     rotate = w.controls.rotate_plus_action
@@ -141,6 +143,7 @@ def test_a_held_rotate_key_moves_its_repeats_only(qtbot, bowl):
     assert not w.paper.layer.fast
 
 
+@pytest.mark.slow
 def test_a_key_held_in_another_window_does_not_count(qtbot, bowl):
     w = _window(qtbot, bowl)
     other = _window(qtbot, bowl)
@@ -149,6 +152,7 @@ def test_a_key_held_in_another_window_does_not_count(qtbot, bowl):
     assert other._key_repeat.repeating and not w._key_repeat.repeating
 
 
+@pytest.mark.slow
 def test_dragging_the_room_paints_it_fast_then_full(qtbot, bowl):
     w = _window(qtbot, bowl)
     w.controller.set_option("room", True)

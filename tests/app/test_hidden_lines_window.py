@@ -330,12 +330,14 @@ def test_cli_refuses_a_bad_hidden_lines_value(capsys):
     assert "--hidden-lines" in err and "dotted" in err
 
 
+@pytest.mark.slow
 def test_cli_snapshot_with_hidden_lines(tmp_path):
     out = tmp_path / "nonconvex.png"
     assert cli.main([NONCONVEX, "--hidden-lines", "dashed", "--snapshot", str(out)]) == 0
     assert QImage(str(out)).width() > 0
 
 
+@pytest.mark.slow
 def test_cli_svg_snapshot_dashes_keep_their_length_beside_the_width(tmp_path):
     out = tmp_path / "cube.svg"
     assert cli.main(["--rotate", "6", "--hidden-lines", "dashed", "--snapshot", str(out)]) == 0

@@ -85,6 +85,7 @@ def test_numbers_beside_the_axes_clear_half_an_arrowhead():
 
 
 # -- 3. big pictures --------------------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("scale", [1000.0, 1e6, 1e9])
 def test_big_pictures_fit_and_the_paper_reaches_past_them(qtbot, scale):
     w = make(qtbot)
@@ -140,6 +141,7 @@ def test_export_of_a_1000_mm_picture_is_the_book_figure_enlarged(qtbot, tmp_path
 
 
 # -- 15. zoom ----------------------------------------------------------------------------
+@pytest.mark.slow
 def test_ctrl_equals_zooms_in(qtbot):
     w = make(qtbot)
     keys = [k.toString(QKeySequence.SequenceFormat.PortableText)
@@ -155,6 +157,7 @@ def _label_pixels(img) -> int:
                and abs(img.pixelColor(x, y).blue() - c.blue()) < 20)
 
 
+@pytest.mark.slow
 def test_at_the_highest_zoom_the_paper_still_has_numbers(qtbot):
     w = make(qtbot)
     w.paper.centerOn(30.3, 30.3)

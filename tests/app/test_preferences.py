@@ -35,6 +35,7 @@ def test_one_bad_preference_falls_back_to_its_default(key):
     assert prefs.recent_files() == []
 
 
+@pytest.mark.slow
 def test_geometry_hello_does_not_stop_a_start_and_every_bad_one_is_reset_once(qtbot):
     path = write_ini(BAD | {"show_halo": "true"})        # and a good one stays
     w = MainWindow()
@@ -59,6 +60,7 @@ def test_geometry_hello_does_not_stop_a_start_and_every_bad_one_is_reset_once(qt
     assert again.controller.choices.halo
 
 
+@pytest.mark.slow
 def test_the_command_line_window_says_so_too(qtbot):
     write_ini({"step": "-1", "plane": "up"})
     w = cli.open_window(cli.parse_args([]))
@@ -77,6 +79,7 @@ def test_an_absurd_recent_files_list_is_reset(qtbot, tmp_path):
     assert prefs.recent_files() == files[:3]
 
 
+@pytest.mark.slow
 def test_a_saved_precision_the_model_cannot_take_still_opens_the_window(qtbot, tmp_path,
                                                                          boxes):
     """float32 saved, then a model float32 cannot hold: the window opens in float64
@@ -98,6 +101,7 @@ def test_a_saved_precision_the_model_cannot_take_still_opens_the_window(qtbot, t
     assert "precision=float32" in text and "show_halo=true" in text
 
 
+@pytest.mark.slow
 def test_saved_choices_are_drawn_by_the_window_with_its_progress(qtbot, tmp_path,
                                                                  monkeypatch):
     """A slow saved choice (exact precision) renders through the window's runner (a

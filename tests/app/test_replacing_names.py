@@ -43,6 +43,7 @@ def answer(monkeypatch, *replies):
 
 
 # -- 3. the final name is asked about -----------------------------------------------
+@pytest.mark.slow
 def test_export_asks_before_replacing_the_name_the_suffix_made(win, tmp_path, monkeypatch):
     precious = tmp_path / "precious.png"
     precious.write_bytes(b"keep me")
@@ -54,6 +55,7 @@ def test_export_asks_before_replacing_the_name_the_suffix_made(win, tmp_path, mo
     assert d.starts[1] == str(precious)          # No: back to the dialog, with that name
 
 
+@pytest.mark.slow
 def test_save_replaces_the_final_name_only_when_told_to(win, tmp_path, monkeypatch):
     precious = tmp_path / "precious.durer"
     precious.write_text("keep me")

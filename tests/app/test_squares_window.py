@@ -113,6 +113,7 @@ def room_in_squares(window):
     return window
 
 
+@pytest.mark.slow
 def test_the_squares_lie_where_their_centres_are_on_the_paper(room_in_squares):
     window = room_in_squares
     c = window.controller

@@ -113,6 +113,7 @@ def test_the_step_box_takes_every_printable_key_from_the_shortcuts(qtbot):
         assert not shortcut_override_taken(box, key, text, ctrl), text
 
 
+@pytest.mark.slow
 def test_digits_are_still_typed_and_return_gives_focus_to_the_paper(qtbot):
     w = make(qtbot)
     type_step(qtbot, w, "0.25")
@@ -126,6 +127,7 @@ def test_digits_are_still_typed_and_return_gives_focus_to_the_paper(qtbot):
 
 
 # -- 2. Rotate uses the angle the step box shows ------------------------------------
+@pytest.mark.slow
 def test_rotate_uses_a_typed_step_without_enter(qtbot):
     w = make(qtbot)
     le = w.controls.step_box.lineEdit()
@@ -138,6 +140,7 @@ def test_rotate_uses_a_typed_step_without_enter(qtbot):
     assert max_diff(w.current_drawing(), dc.render(dc.cube().rotated("xy", 0.2))) <= 1e-12
 
 
+@pytest.mark.slow
 def test_a_comma_in_the_step_is_a_decimal_point_not_a_thousands_separator(qtbot):
     w = make(qtbot)
     le = w.controls.step_box.lineEdit()
@@ -154,6 +157,7 @@ def _type(qtbot, box, text):
     qtbot.keyClicks(box.lineEdit(), text)
 
 
+@pytest.mark.slow
 def test_0_3_rad_typed_in_full_is_the_step(qtbot):
     w = make(qtbot)
     box = w.controls.step_box
@@ -169,6 +173,7 @@ def test_0_3_rad_typed_in_full_is_the_step(qtbot):
         assert w.controller.step == step, typed
 
 
+@pytest.mark.slow
 def test_escape_puts_the_step_in_use_back_and_gives_the_keyboard_back(qtbot):
     w = make(qtbot)
     box = w.controls.step_box
@@ -182,6 +187,7 @@ def test_escape_puts_the_step_in_use_back_and_gives_the_keyboard_back(qtbot):
     assert w.focusWidget() is w.paper
 
 
+@pytest.mark.slow
 def test_the_step_box_is_as_wide_as_a_step_people_type(qtbot):
     w = make(qtbot)
     box = w.controls.step_box

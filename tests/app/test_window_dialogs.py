@@ -55,6 +55,7 @@ def test_return_after_restore_defaults_presses_ok(qtbot):
     assert d.result_view() == dc.View()
 
 
+@pytest.mark.slow
 def test_save_suggests_a_new_name_in_the_last_save_folder(qtbot, tmp_path, monkeypatch):
     (tmp_path / "cube-rotated.durer").write_text("x")
     w = make(qtbot, persist=True)
@@ -70,6 +71,7 @@ def test_save_suggests_a_new_name_in_the_last_save_folder(qtbot, tmp_path, monke
     assert asked == [(str(tmp_path), "cube-rotated-2")]
 
 
+@pytest.mark.slow
 def test_the_save_dialog_comes_back_after_an_obj_name(qtbot, tmp_path, monkeypatch, boxes):
     w = make(qtbot)
     answers = [str(tmp_path / "m.obj"), str(tmp_path / "m.durer")]
@@ -79,6 +81,7 @@ def test_the_save_dialog_comes_back_after_an_obj_name(qtbot, tmp_path, monkeypat
     assert len(boxes) == 1 and ".obj" in boxes[0][1]
 
 
+@pytest.mark.slow
 def test_export_starts_in_the_last_export_folder(qtbot, tmp_path, monkeypatch):
     w = make(qtbot, persist=True)
     out = tmp_path / "pics"
@@ -94,6 +97,7 @@ def test_export_starts_in_the_last_export_folder(qtbot, tmp_path, monkeypatch):
     assert folders[1] == str(out) and (out / "a.png").exists()
 
 
+@pytest.mark.slow
 def test_after_a_failed_open_the_next_starts_in_that_folder(qtbot, tmp_path, monkeypatch,
                                                              boxes):
     w = make(qtbot, persist=True)

@@ -86,6 +86,7 @@ def test_right_click_on_the_paper_offers_fit_true_scale_frame_and_export(qtbot):
     assert shown[0] is menu and isinstance(shown[0], QMenu)
 
 
+@pytest.mark.slow
 def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
     w = make(qtbot, persist=True)
     w.controller.set_plane("yz")

@@ -113,6 +113,7 @@ def test_100000_clicks_equal_one_rotation_by_the_total_angle(window):
     assert window.controller.state.rotation.total("xy") == pytest.approx(5000.0, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_play_ticks_through_the_button_path_and_pause_stops_it(qtbot, window):
     first = window.current_drawing()
     window.controls.play_action.trigger()

@@ -36,6 +36,7 @@ def test_the_timing_field_names_the_precision_in_use(qtbot, precision):
     assert text.startswith(f"{precision}: render ") and " · draw " in text
 
 
+@pytest.mark.slow
 def test_play_stops_with_a_message_when_a_frame_is_too_slow(qtbot, monkeypatch):
     monkeypatch.setattr("app.play.PLAY_MAX_FRAME_S", 0.0)
     w = make(qtbot)

@@ -145,6 +145,7 @@ def test_export_png_svg_pdf(window, tmp_path):
     assert "Exported" in window.statusBar().currentMessage()
 
 
+@pytest.mark.slow
 def test_export_dialog_adds_the_chosen_suffix(window, tmp_path, monkeypatch):
     seen = {}
 

@@ -87,6 +87,7 @@ def test_a_second_job_while_one_runs_is_refused_not_queued(win):
     assert len(refused) == 1
 
 
+@pytest.mark.slow
 def test_a_cancelled_exact_render_changes_nothing(win, monkeypatch):
     rng = np.random.default_rng(0)
     e = rng.integers(0, 2000, (40_000, 2))
