@@ -18,6 +18,7 @@ def win(qtbot):
 
 
 # -- 8. the last line of defence --------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("error", [RecursionError("maximum recursion depth exceeded"),
                                    ZeroDivisionError("float division by zero"),
                                    MemoryError()])
@@ -44,6 +45,7 @@ def test_a_bug_in_the_renderer_is_a_refusal_and_the_picture_stays(win, monkeypat
     assert hooked == []
 
 
+@pytest.mark.slow
 def test_a_bug_in_the_graph_paper_method_is_a_refusal_too(win, monkeypatch, boxes):
     monkeypatch.setattr(dc, "render_squares", lambda *a, **k: 1 / 0)
     win.controls.squares_action.trigger()
@@ -52,6 +54,7 @@ def test_a_bug_in_the_graph_paper_method_is_a_refusal_too(win, monkeypatch, boxe
     assert "the renderer failed: ZeroDivisionError" in boxes[-1][1]
 
 
+@pytest.mark.slow
 def test_a_bug_in_a_reader_is_a_refusal(win, monkeypatch, boxes, tmp_path):
     path = tmp_path / "m.durer"
     path.write_text("x")

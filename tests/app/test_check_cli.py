@@ -69,6 +69,7 @@ def test_a_correct_renderer_passes_with_status_0(capsys):
     assert out.rstrip().endswith("Every case is within 1e-09 mm of the exact answer.")
 
 
+@pytest.mark.slow
 def test_json_to_stdout_puts_the_table_on_stderr(capsys):
     spec = str(ROOT / "examples" / "clip_then_divide.py") + ":render"
     assert cli.main(["--check", spec, "--json", "-", "--tolerance", "1e-6"]) == 0
@@ -78,6 +79,7 @@ def test_json_to_stdout_puts_the_table_on_stderr(capsys):
     assert "15 of 15 cases pass." in err
 
 
+@pytest.mark.slow
 def test_a_report_that_cannot_be_written_says_why_as_every_output_does(tmp_path, capsys):
     spec = str(ROOT / "examples" / "clip_then_divide.py") + ":render"
     out = tmp_path / "gone" / "r.json"

@@ -79,6 +79,7 @@ def test_export_json_is_the_cores_drawing_of_the_cube(tmp_path):
     assert doc["dots"][3]["mm"] == pytest.approx([30.0, 30.0], abs=1e-12)   # Figure 3.7b
 
 
+@pytest.mark.slow
 def test_export_json_rotate_is_n_clicks(tmp_path, qtbot):
     doc = read_json(tmp_path, "--rotate", "-7", "--plane", "yz", "--precision", "exact")
     r = dc.Rotation()
@@ -141,6 +142,7 @@ def test_help_exits_0(capsys):
     assert "--export-json" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_unwritable_output_exits_2(tmp_path, capsys):
     assert cli.main(["--export-json", str(tmp_path / "no" / "d.json")]) == 2
     assert str(tmp_path / "no" / "d.json") in one_line_error(capsys.readouterr().err)
@@ -333,6 +335,7 @@ def test_headless_reason(env, reason):
 
 
 # -- the interactive window -----------------------------------------------------------
+@pytest.mark.slow
 def test_the_window_a_model_argument_opens(qtbot, monkeypatch):
     monkeypatch.setattr(sys, "excepthook", sys.excepthook)
     path = str(MODELS / "book-sample.durer")

@@ -213,6 +213,7 @@ def test_the_dialog_takes_none_for_no_far_plane_as_the_command_line_does(qtbot):
     assert not dialog.isVisible() and dialog.result_view() == dc.View()
 
 
+@pytest.mark.slow
 def test_the_view_flags_win_in_the_window_too(qtbot):
     w = cli.open_window(cli.parse_args(["--window", "-1,1,-1,1", "--scale", "150"]))
     qtbot.addWidget(w)
@@ -270,6 +271,7 @@ def test_strategy_in_a_real_process():
     assert bad.returncode == 2 and "--strategy" in one_line_error(bad.stderr)
 
 
+@pytest.mark.slow
 def test_strategy_is_a_row_with_no_menu_entry(qtbot):
     row = opts.BY_KEY["strategy"]
     assert row.is_choice and row.values == dc.STRATEGIES and row.section is None
@@ -291,6 +293,7 @@ def test_strategy_is_a_row_with_no_menu_entry(qtbot):
     assert "Drawing s&tyle" in texts and "&Precision" in texts     # the walk sees submenus
 
 
+@pytest.mark.slow
 def test_the_strategy_is_remembered_and_a_bad_one_reset(qtbot):
     prefs.write_choice("strategy", "edge")
     assert prefs.read_start().choices.strategy == "edge"
@@ -303,6 +306,7 @@ def test_the_strategy_is_remembered_and_a_bad_one_reset(qtbot):
     assert start.choices.strategy == "vertex" and start.reset == ("strategy",)
 
 
+@pytest.mark.slow
 def test_the_strategy_flag_wins_for_the_run_and_is_not_saved(qtbot):
     prefs.write_choice("strategy", "edge")
     w = cli.open_window(cli.parse_args(["--strategy", "vertex"]))

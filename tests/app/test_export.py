@@ -107,6 +107,7 @@ def test_pdf_is_one_page_at_true_scale(paper, tmp_path):
     assert pt_per_px * px_per_mm * MM_PER_PT == pytest.approx(1.0, rel=1e-6)
 
 
+@pytest.mark.slow
 def test_png_is_254_dpi_and_shows_the_cube(paper, tmp_path):
     path = tmp_path / "cube.png"
     export_picture(paper, str(path))
@@ -118,6 +119,7 @@ def test_png_is_254_dpi_and_shows_the_cube(paper, tmp_path):
     _assert_cube_pixels(img, r, 10.0)
 
 
+@pytest.mark.slow
 def test_a_huge_picture_is_a_smaller_png_that_still_says_its_size(paper, tmp_path,
                                                                   monkeypatch):
     monkeypatch.setattr(export_module, "MAX_PNG_PX", 1500)      # keeps the test quick

@@ -72,6 +72,7 @@ def test_the_picture_at_rest_after_play_is_bit_for_bit_a_still_window(qtbot, bow
     assert np.array_equal(_pixels(played), want)
 
 
+@pytest.mark.slow
 def test_the_fast_look_paints_no_antialiased_ink(qtbot, bowl):
     """Aliased 1 px lines: the segments' pixels are their pen's colour or untouched; an
     antialiased frame has blends between the paper and the ink."""
@@ -90,6 +91,7 @@ def test_the_fast_look_paints_no_antialiased_ink(qtbot, bowl):
     assert len(full) > 10                   # antialiasing blends many levels
 
 
+@pytest.mark.slow
 def test_a_single_click_or_step_draws_the_full_picture(qtbot, bowl):
     w = _window(qtbot, bowl)
     assert w.rotate_step(+1)

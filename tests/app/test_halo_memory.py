@@ -52,6 +52,7 @@ def _watch(monkeypatch, on_new_plan):
     monkeypatch.setattr(dc, "Halo", Watched)
 
 
+@pytest.mark.slow
 def test_the_old_plan_is_gone_while_the_new_one_is_made(haloed, monkeypatch):
     old = weakref.ref(haloed.controller.picture.halo)
     alive = []
@@ -65,6 +66,7 @@ def test_the_old_plan_is_gone_while_the_new_one_is_made(haloed, monkeypatch):
     assert haloed.controller.picture.halo is not None     # the new one, with the picture
 
 
+@pytest.mark.slow
 def test_the_canvas_is_not_repainted_while_the_job_runs(haloed, monkeypatch, qtbot):
     paints = []
     haloed.paper.painted.connect(paints.append)
@@ -81,6 +83,7 @@ def test_the_canvas_is_not_repainted_while_the_job_runs(haloed, monkeypatch, qtb
     qtbot.waitUntil(lambda: len(paints) > seen["after"])      # then the new picture, once
 
 
+@pytest.mark.slow
 def test_a_refused_render_after_the_release_still_paints_the_old_halos(haloed, monkeypatch):
     want = _pixels(haloed)
 
@@ -94,6 +97,7 @@ def test_a_refused_render_after_the_release_still_paints_the_old_halos(haloed, m
     assert np.array_equal(_pixels(haloed), want)          # the plan made again, the same
 
 
+@pytest.mark.slow
 def test_the_title_changes_with_the_picture_not_before(haloed, tmp_path):
     """Opening another file: by the time the title names it, its picture is painted."""
     path = tmp_path / "other.durer"

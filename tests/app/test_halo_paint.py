@@ -149,6 +149,7 @@ def test_a_short_stub_along_a_segment_leaves_it_its_halo(paper):
         assert same(colour_at(img, at(x, Y0)), background(x, Y0))
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("a, b", [(10, 40), (10, 170), (5, 20), (0, 90)])
 def test_which_of_two_segments_at_a_vertex_is_drawn_first_changes_at_most_one_level(paper, a, b):
     # their halos never reach each other's lines; only where the two antialiased inks

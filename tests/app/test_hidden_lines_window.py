@@ -208,6 +208,7 @@ def inked_along(window, seg, blank: QImage) -> list[bool]:
     return out
 
 
+@pytest.mark.slow
 def test_the_menu_draws_hidden_pieces_dashed_or_not_at_all(cube_window):
     w = cube_window
     w.controls.hidden_lines_actions["removed"].trigger()
@@ -234,6 +235,7 @@ def test_the_menu_draws_hidden_pieces_dashed_or_not_at_all(cube_window):
     assert any(inked_along(w, seg, blank))
 
 
+@pytest.mark.slow
 def test_hovering_a_hidden_piece_names_its_edge_and_the_face_hiding_it(cube_window):
     w = cube_window
     w.controls.hidden_lines_actions["dashed"].trigger()
@@ -259,6 +261,7 @@ def test_the_hidden_piece_tooltip_text():
                     "hidden behind face 4 of model 1 (candlestick)")
 
 
+@pytest.mark.slow
 def test_the_choice_is_remembered(qtbot):
     w = MainWindow()
     qtbot.addWidget(w)
@@ -271,6 +274,7 @@ def test_the_choice_is_remembered(qtbot):
     assert w2.controller.picture.hidden.mode == "removed"
 
 
+@pytest.mark.slow
 def test_the_svg_export_draws_dashes_as_dashes(cube_window, tmp_path):
     w = cube_window
     plain = tmp_path / "plain.svg"

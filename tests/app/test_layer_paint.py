@@ -86,6 +86,7 @@ def test_the_light_look_exports_thin_lines_and_small_dots(big_paper, tmp_path):
     assert 1000 < thin < thick / 3
 
 
+@pytest.mark.slow
 def test_the_status_bar_says_when_the_light_look_leaves_the_dots_out(qtbot):
     from app.window import MainWindow
     w = MainWindow.from_model(grid_model(230))              # 52 900 dots

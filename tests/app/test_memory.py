@@ -35,6 +35,7 @@ def test_a_freed_big_array_is_given_back_once_the_threshold_is_fixed():
     assert given_back("default") < 1          # glibc kept it in its heap
 
 
+@pytest.mark.slow
 def test_the_window_fixes_it(qtbot):
     from app.components import memory
     from app.window import MainWindow

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QLabel
 
@@ -72,6 +73,7 @@ def test_a_path_too_long_for_a_box_loses_its_middle_and_details_give_it_whole(qt
     assert box.detailedText() == f"{path}: No such file or directory"
 
 
+@pytest.mark.slow
 def test_the_status_bar_elides_a_path_in_the_middle(qtbot):
     from PySide6.QtGui import QFontMetricsF
 

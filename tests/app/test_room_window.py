@@ -82,6 +82,7 @@ def test_the_toggle_shows_and_hides_the_room_and_is_remembered(qtbot, window):
     assert not third.room_panel.shown()
 
 
+@pytest.mark.slow
 def test_the_room_view_shows_the_cores_room_of_the_picture(room_window):
     w = room_window
     r, rd = expected_room(w)
@@ -92,6 +93,7 @@ def test_the_room_view_shows_the_cores_room_of_the_picture(room_window):
     assert sorted(w.room.room.strings[:, 1].tolist()) == [0, 1, 2, 3]
 
 
+@pytest.mark.slow
 def test_both_views_update_on_rotate(room_window):
     w = room_window
     before = w.room_view.layer.drawing
@@ -106,6 +108,7 @@ def test_both_views_update_on_rotate(room_window):
     assert len(pic) == len(w.controller.drawing.segments)
 
 
+@pytest.mark.slow
 def test_both_views_update_on_add_and_precision(room_window):
     w = room_window
     assert w.controller.add(str(MODELS / "tetrahedron.durer"))
@@ -116,6 +119,7 @@ def test_both_views_update_on_add_and_precision(room_window):
 
 
 # -- hover ----------------------------------------------------------------------------------
+@pytest.mark.slow
 def test_hovering_a_dot_in_the_picture_shows_its_string_in_the_room(qtbot, room_window):
     w = room_window
     d, models = w.controller.drawing, list(w.controller.picture.models)
@@ -140,6 +144,7 @@ def test_hovering_a_dot_in_the_picture_shows_its_string_in_the_room(qtbot, room_
     assert len(w.room_view.layer.highlight[2]) == 0
 
 
+@pytest.mark.slow
 def test_hovering_a_clipped_segment_shows_where_its_strings_meet_the_volume(room_window):
     w = room_window
     w.controller.set_view(dc.View(-0.15, 0.15, -0.15, 0.15))
@@ -239,6 +244,7 @@ def test_the_wheel_zooms_and_reset_observer_returns_to_the_default(qtbot, room_w
     assert same_drawing(w.room_view.layer.drawing, expected_room(w)[1].drawing)
 
 
+@pytest.mark.slow
 def test_rotating_keeps_the_observer_and_opening_resets_it(room_window):
     w = room_window
     w.room_panel.orbit(30, 0)

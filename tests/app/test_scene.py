@@ -154,6 +154,7 @@ def test_cull_says_no_faces_only_when_no_model_has_them(tmp_path):
 
 
 # -- the window ------------------------------------------------------------------------
+@pytest.mark.slow
 def test_add_and_remove_through_the_menus(window, monkeypatch):
     window.open_model(LUTE)
     monkeypatch.setattr("app.dialogs.QFileDialog.getOpenFileName",
@@ -178,6 +179,7 @@ def test_a_bad_added_file_changes_nothing(window, boxes, tmp_path):
     assert window.current_drawing() is before and window.controller.models == ["cube"]
 
 
+@pytest.mark.slow
 def test_tooltips_name_the_model_and_give_the_depth(window):
     cube = dc.cube()
     small = dc.Model(cube.vertices * [0.3, 0.3, 1.0] + [0.3, 0.0, 3.0], cube.edges,
@@ -206,6 +208,7 @@ def test_the_halo_toggle_reaches_the_canvas_and_is_remembered(window):
 
 
 # -- the command line ----------------------------------------------------------------------
+@pytest.mark.slow
 def test_cli_add_composites_and_the_json_names_the_models(tmp_path):
     out = tmp_path / "d.json"
     assert cli.main([LUTE, "--add", FRONT, "--export-json", str(out)]) == 0

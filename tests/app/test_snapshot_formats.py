@@ -78,6 +78,7 @@ def test_an_svg_snapshot_is_written_as_export_writes_svg(qtbot, tmp_path):
     assert strong < 0.004, strong                     # the same picture, text and all
 
 
+@pytest.mark.slow
 def test_a_pdf_snapshot_has_the_paper_in_lines_too(qtbot, tmp_path):
     import re
 

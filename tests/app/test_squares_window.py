@@ -163,6 +163,7 @@ def test_hovering_a_square_draws_its_ray_in_the_room(window):
     assert np.array_equal(ray[0], [0, 0, 0]) and np.array_equal(ray[1], sq.point[i, j])
 
 
+@pytest.mark.slow
 def test_the_menu_toggle_and_the_squares_dialog(window, monkeypatch):
     window.controls.squares_action.trigger()
     assert window.controller.options["squares"]
@@ -212,6 +213,7 @@ def test_cli_squares_of_a_faceless_model_is_exit_2(tmp_path, capsys):
     assert len(err) == 1 and dc.NO_FACES_MESSAGE in err[0]
 
 
+@pytest.mark.slow
 def test_cli_hide_and_snapshot(tmp_path):
     out = tmp_path / "s.png"
     assert cli.main([ROOM, "--squares", "20", "--hide", "dots", "--hide", "segments",

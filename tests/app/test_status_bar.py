@@ -41,6 +41,7 @@ def geometries(w) -> dict[str, QRect]:
 
 
 # -- the status bar ---------------------------------------------------------------------
+@pytest.mark.slow
 def test_counts_hint_and_timing_stay_readable_at_the_default_width(qtbot):
     w = make(qtbot)
     w.resize(DEFAULT_SIZE)
@@ -67,6 +68,7 @@ def test_counts_hint_and_timing_stay_readable_at_the_default_width(qtbot):
         assert bar.rect().contains(f.geometry())              # not cut at the edge
 
 
+@pytest.mark.slow
 def test_hidden_dots_and_segments_say_so(qtbot):
     w = make(qtbot)
     assert "8 dots · 12 segments" in w.status.counts.text()
@@ -94,6 +96,7 @@ def test_a_size_set_from_outside_is_kept_even_beyond_the_screen(qtbot):
 
 
 # -- 7, 13. the rotation field ---------------------------------------------------------
+@pytest.mark.slow
 def test_rotation_field_names_the_right_menu_and_shows_the_whole_text(qtbot):
     w = make(qtbot)
     assert "Rotate ▸ Reset rotation" in w.status.rotation.toolTip()
@@ -111,6 +114,7 @@ def test_rotation_field_names_the_right_menu_and_shows_the_whole_text(qtbot):
 
 
 # -- 8. long status texts elide, with the whole text to read ------------------------
+@pytest.mark.slow
 def test_a_long_message_elides_with_the_whole_text_in_the_tooltip(qtbot):
     w = make(qtbot)
     w.resize(700, 600)
@@ -148,6 +152,7 @@ def test_zooming_by_keys_blanks_a_cursor_position_that_is_no_longer_true(qtbot, 
 
 
 # -- 10. nothing in view / placement claims -------------------------------------------
+@pytest.mark.slow
 def test_an_empty_picture_says_so_with_a_hint(qtbot):
     v, e = centred_cube(1.0)
     w = make(qtbot)
@@ -159,6 +164,7 @@ def test_an_empty_picture_says_so_with_a_hint(qtbot):
     assert "nothing in view" not in w.status.counts.text()
 
 
+@pytest.mark.slow
 def test_a_tiny_model_placement_does_not_claim_80_percent(qtbot):
     s = 1e-9
     v = [(-s, -s, -s), (s, -s, -s), (s, s, s), (-s, s, s)]
@@ -197,6 +203,7 @@ def test_counts_have_thousands_separators():
     assert "999,000 dots not drawn · 1,001,112 segments" in f.counts.text()
 
 
+@pytest.mark.slow
 def test_a_1e6_edge_models_counts_rotation_and_placement_are_whole_at_1024_px(qtbot):
     w = make(qtbot, width=1024 - 16)              # a 1024 px screen, less the window's frame
     model = [SimpleNamespace(vertices=range(1_000_000), edges=range(1_001_112))]
@@ -216,6 +223,7 @@ def test_a_1e6_edge_models_counts_rotation_and_placement_are_whole_at_1024_px(qt
     assert w.status.counts.text().startswith("1,000,000 vertices · 1,001,112 edges")
 
 
+@pytest.mark.slow
 def test_a_message_has_its_own_place_and_no_field_moves_or_hides(qtbot):
     w = make(qtbot, width=1100)
     before = geometries(w)
@@ -237,6 +245,7 @@ def test_a_message_has_its_own_place_and_no_field_moves_or_hides(qtbot):
     assert shown_text(w.status.message) == ""
 
 
+@pytest.mark.slow
 def test_a_message_given_before_the_window_shows_does_not_cover_the_counts(qtbot):
     """At start the controller's first message came before show(): Qt showed the
     hidden counts again and drew the message over them."""
@@ -257,6 +266,7 @@ def test_a_message_given_before_the_window_shows_does_not_cover_the_counts(qtbot
     assert img.copy(QRect(at, label.size())) == label
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("width", [700, 480])
 def test_at_a_small_width_no_field_runs_off_the_edge(qtbot, width):
     w = make(qtbot, width=width, height=500)
@@ -270,6 +280,7 @@ def test_at_a_small_width_no_field_runs_off_the_edge(qtbot, width):
         assert fm.horizontalAdvance(shown_text(f)) <= f.contentsRect().width() + 1, name
 
 
+@pytest.mark.slow
 def test_the_cursor_field_blanks_when_a_menu_covers_the_paper(qtbot):
     w = make(qtbot)
     vp = w.paper.viewport()
@@ -287,6 +298,7 @@ def test_the_cursor_field_blanks_when_a_menu_covers_the_paper(qtbot):
     assert w.status.cursor.text() == "x —  y — mm"
 
 
+@pytest.mark.slow
 def test_hovering_over_a_field_gives_its_tooltip_even_with_a_message(qtbot):
     w = make(qtbot, width=700, height=500)
     long = "Exported /home/user/" + "folder/" * 20 + "cube-rotated.png"

@@ -53,6 +53,7 @@ def test_the_step_box_refuses_the_rest(text):
     assert stepbox.parse_step(text) is None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("text", ["100", "-0.3", "0.0000001", "1e-3x"])
 def test_a_refused_step_says_why_and_the_box_shows_the_step_in_use(qtbot, text):
     w = make(qtbot)
@@ -65,6 +66,7 @@ def test_a_refused_step_says_why_and_the_box_shows_the_step_in_use(qtbot, text):
     assert w.controls.step_box.lineEdit().text() == "0.2 rad"
 
 
+@pytest.mark.slow
 def test_exponents_and_tiny_steps_are_used_as_typed(qtbot):
     w = make(qtbot)
     type_step(qtbot, w, "1e-3")
@@ -75,6 +77,7 @@ def test_exponents_and_tiny_steps_are_used_as_typed(qtbot):
     assert w.controller.state.rotation.total("xy") == -1e-6      # -step turns back
 
 
+@pytest.mark.slow
 def test_the_controller_refuses_a_step_out_of_range(qtbot):
     w = make(qtbot)
     for bad in (-0.3, 0.0, 1e-7, 7.0, math.inf):
@@ -93,6 +96,7 @@ def shortcut_override_taken(box, key, text, modifiers=Qt.KeyboardModifier.NoModi
     return ev.isAccepted()
 
 
+@pytest.mark.slow
 def test_the_step_box_takes_every_printable_key_from_the_shortcuts(qtbot):
     """Issue 25 reverses issue 10's rule: while the box has the keyboard, R, Shift+R,
     Space, D and S are typed into it ("0.3 rad"), not obeyed.  Offscreen Qt sends no

@@ -115,6 +115,7 @@ def test_after_a_failed_open_the_next_starts_in_that_folder(qtbot, tmp_path, mon
 
 
 # -- 14. Save model as / the View dialog's numbers -----------------------------------
+@pytest.mark.slow
 def test_save_offers_and_writes_only_the_tagged_format(qtbot, tmp_path, boxes):
     assert "All files" not in SAVE_FILTER and "*.durer" in SAVE_FILTER
     w = make(qtbot)
@@ -125,6 +126,7 @@ def test_save_offers_and_writes_only_the_tagged_format(qtbot, tmp_path, boxes):
     assert (tmp_path / "cube.durer").exists()
 
 
+@pytest.mark.slow
 def test_a_no_suffix_name_from_the_dialog_gets_durer(qtbot, tmp_path, monkeypatch):
     w = make(qtbot)
     monkeypatch.setattr("app.dialogs.QFileDialog.getSaveFileName",

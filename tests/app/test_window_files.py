@@ -78,6 +78,7 @@ def test_a_bad_file_changes_nothing(window, monkeypatch, boxes, tmp_path):
     assert window.controller.state.placed_by == "auto" and window.status.placement.text() == placement
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name, error", [
     ("missing.durer", "No such file"), ("folder.durer", "directory"),
     ("model.stl", ".stl"), ("empty.obj", "empty.obj")])
@@ -121,6 +122,7 @@ def test_the_book_cube_is_never_moved(window):
     assert max_diff(window.current_drawing(), dc.render(dc.cube())) < 1e-12
 
 
+@pytest.mark.slow
 def test_rotation_turns_the_placed_model_about_its_centre(window, tmp_path):
     v, e = centred_cube(side=3.0)
     window.open_model(write_tagged(tmp_path / "c.durer", v, e))
@@ -131,6 +133,7 @@ def test_rotation_turns_the_placed_model_about_its_centre(window, tmp_path):
     assert max_diff(window.current_drawing(), expected) <= 1e-12
 
 
+@pytest.mark.slow
 def test_keep_file_coordinates(window, tmp_path, qtbot):
     v, e = centred_cube()
     path = write_tagged(tmp_path / "c.durer", v, e)
@@ -152,6 +155,7 @@ def test_keep_file_coordinates(window, tmp_path, qtbot):
                                                                window.controller.state.view))
 
 
+@pytest.mark.slow
 def test_frame_model_on_demand_keeps_the_rotation(window):
     window.rotate_step(+1)
     window.controls.frame_action.trigger()
@@ -197,6 +201,7 @@ def test_reload_of_the_built_in_cube_says_why_not(window):
     assert "built-in" in window.statusBar().currentMessage()
 
 
+@pytest.mark.slow
 def test_open_recent(window, tmp_path, in_front):
     paths = [write_tagged(tmp_path / f"m{i}.durer", [(0, 0, 2), (0.1, 0, 2)], [(0, 1)],
                           name=f"m{i}") for i in range(10)]
@@ -294,6 +299,7 @@ def test_reload_is_only_offered_for_a_file(window, in_front):
     assert window.controls.reload_action.isEnabled()
 
 
+@pytest.mark.slow
 def test_from_model_shows_a_model_as_if_opened_from_a_file(qtbot, tmp_path):
     v, e = centred_cube()
     path = write_tagged(tmp_path / "c.durer", v, e, name="centred")

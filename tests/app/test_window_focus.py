@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import pytest
 from PySide6.QtCore import QPoint, QRect
 from PySide6.QtWidgets import QApplication, QLabel
 
@@ -30,6 +31,7 @@ def _active(qtbot, w):
     qtbot.waitUntil(lambda: QApplication.activeWindow() is w)
 
 
+@pytest.mark.slow
 def test_hiding_the_room_while_it_has_the_keyboard_gives_it_to_the_paper(qtbot):
     w = make(qtbot)
     _active(qtbot, w)
@@ -47,6 +49,7 @@ def test_hiding_the_room_while_it_has_the_keyboard_gives_it_to_the_paper(qtbot):
     assert QApplication.focusWidget() is w.controls.plane_box
 
 
+@pytest.mark.slow
 def test_play_and_pause_keep_one_width_so_the_toolbar_does_not_shift(qtbot):
     w = make(qtbot, width=1300)
     tb = w.controls.toolbar

@@ -21,6 +21,7 @@ def checked(w):
 
 
 # -- a stale tooltip --------------------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.qt_log_ignore("This plugin does not support raise")
 def test_a_new_drawing_refreshes_or_hides_the_papers_tooltip(qtbot, monkeypatch):
     w = make(qtbot)
@@ -42,6 +43,7 @@ def test_a_new_drawing_refreshes_or_hides_the_papers_tooltip(qtbot, monkeypatch)
 
 
 # -- 9. tooltips of a moved model give the file's coordinates too ---------------------
+@pytest.mark.slow
 def test_tooltip_of_a_placed_model_gives_the_file_coordinates(qtbot):
     v, e = centred_cube(1.0)
     w = make(qtbot)

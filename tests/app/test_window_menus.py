@@ -31,6 +31,7 @@ def readme_keyboard_rows():
     return [tuple(c.strip() for c in r.strip("|").split("|")) for r in rows]
 
 
+@pytest.mark.slow
 @pytest.mark.qt_log_ignore("This plugin does not support propagateSizeHints")
 def test_help_keyboard_shortcuts_is_the_readmes_table(qtbot):
     assert readme_keyboard_rows() == list(actions.KEYBOARD)
@@ -55,6 +56,7 @@ def test_help_keyboard_shortcuts_is_the_readmes_table(qtbot):
         assert action.shortcut().toString() == keys
 
 
+@pytest.mark.slow
 def test_about_names_the_version(qtbot, monkeypatch):
     import tomllib
     want = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
@@ -111,6 +113,7 @@ def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
 
 
 # -- 1. the Precision menu ticks exactly the scene's precision ----------------------
+@pytest.mark.slow
 def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxes):
     huge = dc.Model([(0, 0, 2), (1e299, 0, 1e299)], [(0, 1)], name="huge")
     w = make(qtbot, model=huge)

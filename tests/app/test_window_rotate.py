@@ -20,6 +20,7 @@ def click(qtbot, window, action):
     qtbot.mouseClick(button, Qt.MouseButton.LeftButton)
 
 
+@pytest.mark.slow
 def test_rotate_button_draws_the_core_rotation_by_one_step(qtbot, window):
     before = window.current_drawing()
     click(qtbot, window, window.controls.rotate_plus_action)
@@ -29,6 +30,7 @@ def test_rotate_button_draws_the_core_rotation_by_one_step(qtbot, window):
     assert "xy +0.050 rad" in window.status.rotation.text()
 
 
+@pytest.mark.slow
 def test_minus_step_in_another_plane_with_another_step(qtbot, window):
     window.controls.plane_box.setCurrentText("yz")
     window.controls.step_box.setValue(0.1)
@@ -40,6 +42,7 @@ def test_minus_step_in_another_plane_with_another_step(qtbot, window):
     assert "yz -0.200 rad" in window.status.rotation.text()
 
 
+@pytest.mark.slow
 def test_clicks_in_two_planes_premultiply_about_the_loaded_centre(qtbot, window):
     click(qtbot, window, window.controls.rotate_plus_action)                # xy
     window.controller.set_plane("xz")
@@ -53,6 +56,7 @@ def test_clicks_in_two_planes_premultiply_about_the_loaded_centre(qtbot, window)
     assert "xy +0.050" in text and "xz +0.050" in text
 
 
+@pytest.mark.slow
 def test_plus_step_in_xy_turns_the_picture_clockwise_as_the_tooltip_says(window):
     # the cube's centre is on the line of sight, so an xy turn is a pure turn of the
     # picture about its centre: every dot's angle drops by the step (clockwise, y up)
@@ -71,6 +75,7 @@ def test_plus_step_in_xy_turns_the_picture_clockwise_as_the_tooltip_says(window)
     assert "away" in window.controls.rotate_plus_action.toolTip()
 
 
+@pytest.mark.slow
 def test_plus_step_in_yz_raises_the_front_face(window):
     # the tooltip says the front rises: the front face's dots (vertices 0-3) go up
     front = window.current_drawing().dots[:4, 1].copy()
@@ -79,6 +84,7 @@ def test_plus_step_in_yz_raises_the_front_face(window):
     assert (window.current_drawing().dots[:4, 1] > front).all()
 
 
+@pytest.mark.slow
 def test_shortcuts_are_the_documented_ones(window):
     def keys(a):
         return a.shortcut().toString(QKeySequence.SequenceFormat.PortableText)
@@ -91,6 +97,7 @@ def test_shortcuts_are_the_documented_ones(window):
     assert keys(window.controls.true_scale_action) == "Ctrl+1"
 
 
+@pytest.mark.slow
 def test_typing_r_rotates(qtbot, window):
     window.activateWindow()
     window.paper.setFocus()
@@ -158,6 +165,7 @@ def test_a_refused_render_changes_nothing(qtbot, monkeypatch):
     assert "float32" in w.statusBar().currentMessage()
 
 
+@pytest.mark.slow
 def test_step_must_be_a_positive_angle(window):
     with pytest.raises(ValueError):
         window.controller.set_step(0.0)

@@ -63,6 +63,7 @@ def _fitted(paper) -> bool:
                                                   vp.height() / r.height()))
 
 
+@pytest.mark.slow
 def test_the_first_window_is_fitted_and_stays_so_when_resized(qtbot):
     w = make(qtbot)
     qtbot.waitUntil(lambda: _fitted(w.paper))

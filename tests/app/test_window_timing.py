@@ -60,6 +60,7 @@ def test_exact_renders_show_a_busy_cursor(qtbot, monkeypatch):
     qtbot.waitUntil(lambda: calls == [Qt.CursorShape.WaitCursor, "restore"], timeout=3000)
 
 
+@pytest.mark.slow
 def test_a_repaint_of_the_old_frame_does_not_end_the_busy_cursor(qtbot, monkeypatch):
     # the worker's progress loop repaints the old picture while the exact render runs:
     # under load that repaint came first and took the cursor away (a flaky test above)

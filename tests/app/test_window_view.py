@@ -16,6 +16,7 @@ from app.graphpaper import sane_dpi
 from .conftest import max_diff
 
 
+@pytest.mark.slow
 def test_title_and_status_bar_describe_the_cube(window):
     assert window.windowTitle() == "cube (built in) — Dürer"
     assert window.status.counts.text() == ("8 vertices · 12 edges → "
@@ -28,6 +29,7 @@ def test_title_and_status_bar_describe_the_cube(window):
     assert window.status.cursor.text() == "x   12.35  y   -6.70 mm"
 
 
+@pytest.mark.slow
 def test_tooltips_name_every_dot_and_segment(window):
     d, model = window.current_drawing(), window.controller.shown
     for i, (x, y) in zip(d.dot_vertices, d.dots, strict=True):
@@ -42,6 +44,7 @@ def test_tooltips_name_every_dot_and_segment(window):
         assert tip is not None and tip.startswith(f"edge {j}: {a}–{b}")
 
 
+@pytest.mark.slow
 def test_tooltips_follow_a_rotation(window):
     window.rotate_step(+1)
     d = window.current_drawing()
@@ -51,6 +54,7 @@ def test_tooltips_follow_a_rotation(window):
     assert "(30.00, 30.00)" not in tip          # where vertex 0 was before
 
 
+@pytest.mark.slow
 def test_show_dots_and_segments_toggles(window):
     d = window.current_drawing()
     dot = QPointF(*d.dots[0])
@@ -67,6 +71,7 @@ def test_show_dots_and_segments_toggles(window):
     assert window.paper.item_tooltip_at(mid).startswith("edge")
 
 
+@pytest.mark.slow
 def test_fit_and_true_scale(window):
     window.paper.zoom_by(3.0)
     window.controls.fit_action.trigger()
@@ -105,6 +110,7 @@ def test_view_dialog_shows_the_core_error_and_stays_open(qtbot):
     assert dialog.result_view() == dc.View(near=0.01, far=3.0, scale=150.0)
 
 
+@pytest.mark.slow
 def test_view_dialog_changes_the_window(qtbot, window, monkeypatch):
     def edit(dialog):
         fill(dialog, xmin="-0.25", xmax="0.25", ymin="-0.25", ymax="0.25", far="3",
@@ -130,6 +136,7 @@ def test_a_cancelled_view_dialog_changes_nothing(window, monkeypatch):
 
 
 # -- export -----------------------------------------------------------------------------
+@pytest.mark.slow
 def test_export_png_svg_pdf(window, tmp_path):
     r = window.paper.picture_rect()
     png = tmp_path / "p.png"
@@ -159,6 +166,7 @@ def test_export_dialog_adds_the_chosen_suffix(window, tmp_path, monkeypatch):
     assert seen["start"].endswith("cube.png")
 
 
+@pytest.mark.slow
 def test_export_errors_go_to_a_message_box(window, tmp_path, monkeypatch):
     shown = []
     monkeypatch.setattr("app.wrapping.show_error",

@@ -39,6 +39,7 @@ def slow_job(seconds: float, log: list):
     return job
 
 
+@pytest.mark.slow
 def test_a_job_runs_on_a_worker_while_the_window_keeps_ticking(win):
     ticks, log = [], []
     timer = QTimer()
@@ -60,6 +61,7 @@ def test_a_job_runs_on_a_worker_while_the_window_keeps_ticking(win):
     assert not win.runner.running
 
 
+@pytest.mark.slow
 def test_the_progress_dialog_comes_after_a_while_and_cancel_stops_the_job(win):
     seen = {}
 
@@ -79,6 +81,7 @@ def test_a_quick_job_shows_no_dialog(win):
     assert not win.runner.dialog.isVisible()
 
 
+@pytest.mark.slow
 def test_a_second_job_while_one_runs_is_refused_not_queued(win):
     refused = []
     QTimer.singleShot(100, lambda: refused.append(
@@ -150,6 +153,7 @@ def test_a_quick_change_made_during_a_slow_render_is_not_undone_by_it(win):
     assert "A later change came first" in win.statusBar().currentMessage()
 
 
+@pytest.mark.slow
 def test_closing_the_window_stops_its_job(win, monkeypatch):
     assert win.controller.show_model(_busy_model())
     futures = []
@@ -165,6 +169,7 @@ def test_closing_the_window_stops_its_job(win, monkeypatch):
     assert not win.runner.running
 
 
+@pytest.mark.slow
 def test_a_stage_of_its_own_says_so_and_counts_afresh(win, qtbot, monkeypatch):
     """The halo plan after a render (issue 27): the dialog does not sit at 100 %."""
     monkeypatch.setattr(worker, "SHOW_AFTER_MS", 0)

@@ -99,6 +99,7 @@ def test_the_worst_edge_is_what_was_drawn_and_the_exact_answer(listing):
     assert r.max_error_mm == pytest.approx(_hausdorff(mine, exact.segments[k]), rel=1e-12)
 
 
+@pytest.mark.slow
 def test_divide_first_fails_where_an_edge_reaches_behind_the_near_plane(divide_first):
     assert failed(divide_first) == DIVIDE_FIRST_FAILS
     long = divide_first.case("long edges clipped at the near plane, 0.1-wide window")
@@ -134,6 +135,7 @@ def test_the_correct_student_renderer_passes():
     assert r.card() == "Every case is within 1e-09 mm of the exact answer."
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("strategy", dc.STRATEGIES)
 def test_dc_render_float64_passes(strategy):
     r = dc.check_renderer(dc_render("float64", strategy))
@@ -162,6 +164,7 @@ def test_float32_at_1e_3_fails_exactly_what_the_trade_table_puts_beyond_it():
     assert len(dc.check_renderer(dc_render("float32")).failures) >= 10
 
 
+@pytest.mark.slow
 def test_the_random_case_is_compared_on_a_sample_and_says_so():
     r = dc.check_renderer(dc_render(), only=["1e5 random edges, for time"])
     c = r.cases[0]
@@ -213,6 +216,7 @@ def test_ends_in_either_order():
     assert dc.check_renderer(reversed_ends).passed
 
 
+@pytest.mark.slow
 def test_edges_within_the_tolerance_of_the_window_may_go_either_way():
     # drop every edge lying exactly in a side plane: the exact answer draws them (the
     # boundary is inside), but a window 1e-9 mm smaller does not, so this is within

@@ -20,6 +20,7 @@ def value(pair) -> F:
     return F(float(pair[0])) + F(float(pair[1]))
 
 
+@pytest.mark.slow
 @given(floats, floats)
 def test_two_sum_is_exact(a, b):
     s, e = dd.two_sum(np.float64(a), np.float64(b))

@@ -198,6 +198,7 @@ def test_huge_and_tiny_coordinates_have_finite_depths():
         assert np.isfinite(d.segment_midpoint_depths).all()
 
 
+@pytest.mark.slow
 @given(st.floats(0, 1e308, allow_nan=False, allow_infinity=False))
 def test_sqrt_fraction_agrees_with_the_correctly_rounded_math_sqrt(x):
     assert sqrt_fraction(F(x)) == math.sqrt(x)
@@ -302,6 +303,7 @@ def _clipped_end_depth_errors(model, view, precision="float64"):
     return np.array(errs)
 
 
+@pytest.mark.slow
 def test_refined_ends_are_as_far_as_their_positions_say():
     """Where the clip's parameter is ill-conditioned (edges nearly in a side plane,
     long edges cut right at the eye) the picture position is refined in

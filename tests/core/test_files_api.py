@@ -130,6 +130,7 @@ def test_round_trip_property(m):
     assert back.vertices.view(np.int64).tolist() == m.vertices.view(np.int64).tolist()
 
 
+@pytest.mark.slow
 @settings(max_examples=200, deadline=None)
 @given(st.text(max_size=30))
 def test_name_escaping_is_one_line_without_hash_and_inverts(name):
@@ -180,6 +181,7 @@ def test_models_directory_has_the_exercise_models():
     assert {p.suffix for p in SHIPPED} >= {".durer", ".obj", ".off", ".ply"}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", SHIPPED, ids=lambda p: p.name)
 def test_every_shipped_model_loads_and_sits_in_front_of_the_eye(path):
     m = dc.load_model(path)

@@ -99,6 +99,7 @@ def ply_header_of_empty_elements(n: int) -> bytes:
               b"end_header\n0 0 1\n")
 
 
+@pytest.mark.slow
 def test_a_ply_header_of_many_elements_is_read_and_a_second_element_of_a_name_refused():
     assert outcome(ply_header_of_empty_elements(2000), ".ply") == "model"
     data = ply_header_of_empty_elements(2000).replace(b"element e1999 0", b"element e7 0")

@@ -69,6 +69,7 @@ def test_the_tubes_and_the_sphere_are_closed_wound_outward_and_in_view(faces):
     assert len(parts) >= 1 and len(closed_parts(t)) == strands
 
 
+@pytest.mark.slow
 def test_the_tubes_follow_the_bowls_strands():
     # thin: every tube vertex lies within the radius of its strand's polyline
     t = generate.tubes(20_000, seed=4, sides=5, radius=0.01)

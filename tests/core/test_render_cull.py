@@ -65,6 +65,7 @@ def test_the_cube_at_many_rotations_shows_its_front_faces_only(precision):
     assert seen == {1, 2, 3}                  # the poses show one, two and three faces
 
 
+@pytest.mark.slow
 def test_strategies_and_precisions_agree_on_a_random_scene():
     rng = np.random.default_rng(13)
     for _ in range(20):

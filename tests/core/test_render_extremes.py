@@ -188,6 +188,7 @@ def test_far_plane():
     assert np.abs(f.segments - d.segments).max() < 1e-12
 
 
+@pytest.mark.slow
 def test_oracle_on_extreme_scene():
     """A scene mixing all of the above, float64 against the oracle."""
     rng = np.random.default_rng(11)

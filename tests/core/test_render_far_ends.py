@@ -163,6 +163,7 @@ def test_float64_draws_every_piece_near_the_eye(families, view_name, far_exponen
     assert checked >= 250 and tiny >= (8 if far_exponent == 15 else 120), (checked, tiny)
 
 
+@pytest.mark.slow
 def test_both_strategies_agree_to_the_bit_on_far_ends(families):
     for m, view, _ in families.values():
         a, b = (dc.render(m, view, strategy=s) for s in dc.STRATEGIES)

@@ -51,6 +51,7 @@ def test_float_against_oracle(view, strategy, precision):
         assert worst <= 1e-9                   # the contract for coordinates within 10
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("view", VIEWS.values(), ids=VIEWS.keys())
 def test_exact_is_correctly_rounded(view):
     """The exact precision agrees with the oracle to the last bit, decisions included."""
@@ -82,6 +83,7 @@ def test_near_aperture_edges_float64():
     oracle.check_float64_contract(dc.Model(*near_aperture_scene(75)), view)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("k", [-1000, -1030, -1040])
 @pytest.mark.parametrize("precision", ["float64", "float32"])
 def test_float_against_oracle_at_subnormal_scale(k, precision):

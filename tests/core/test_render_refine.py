@@ -64,6 +64,7 @@ def test_nearly_in_plane_edges_are_within_1e_9_mm(view, side, monkeypatch):
         worst_error(m, view)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("view", VIEWS.values(), ids=VIEWS.keys())
 def test_edges_from_far_corners_through_the_aperture(view):
     """From the far corners of the |coordinate| <= 10 box, through the near plane

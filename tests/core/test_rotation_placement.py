@@ -157,6 +157,7 @@ def test_framing_refuses_the_limit_with_a_far_plane_too():
         dc.frame_offset(huge, dc.View(far=1e301))
 
 
+@pytest.mark.slow
 def test_framed_boxes_stay_between_near_and_far_to_the_last_bit():
     rng = np.random.default_rng(4)
     for _ in range(2000):

@@ -251,6 +251,7 @@ def test_bins_change_no_hit_and_agree_with_the_oracle(tri, n, view):
         oracle.check([m], view, n, fast)
 
 
+@pytest.mark.slow
 @settings(max_examples=30, deadline=None)
 @given(st.integers(0, 2 ** 32 - 1), st.integers(-40, 40))
 def test_a_power_of_two_scale_changes_nothing_but_depth(seed, e):
@@ -265,6 +266,7 @@ def test_a_power_of_two_scale_changes_nothing_but_depth(seed, e):
     assert np.array_equal(a.depth * s, b.depth)
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None)
 @given(st.integers(0, 2 ** 32 - 1))
 def test_thin_long_triangles_binned_row_by_row_lose_no_hit(seed):

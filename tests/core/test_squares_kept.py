@@ -63,6 +63,7 @@ def test_a_concave_face_is_clipped_in_each_pose():
         assert same(dc.render_squares(turned, n=40), dc.render_squares(fresh(turned), n=40))
 
 
+@pytest.mark.slow
 def test_the_kept_entries_go_with_their_faces_and_stay_few():
     gc.collect()
     before = len(tr._kept)
@@ -89,6 +90,7 @@ def test_a_tie_inside_one_model_goes_to_the_lowest_face():
             assert hit.sum() > 30 and (sq.face[hit] == 0).all()
 
 
+@pytest.mark.slow
 @settings(max_examples=25, deadline=None)
 @given(st.integers(0, 2 ** 32 - 1), st.sampled_from([1e3, 1e9, 1e13]))
 def test_a_corner_far_off_the_picture_loses_no_hit(seed, far_out):

@@ -65,6 +65,7 @@ def turned_cube():
 
 
 # -- the scenes ---------------------------------------------------------------
+@pytest.mark.slow
 @pytest.mark.parametrize("precision", ["float64", "exact", "float32"])
 def test_a_turned_cube_shows_exactly_the_edges_of_its_front_faces_whole(precision):
     m = turned_cube()
