@@ -49,6 +49,7 @@ def test_a_value_with_a_minus_sign_is_joined_to_its_option(argv, joined):
     assert cli.join_signed_values(argv, cli.build_parser()) == joined
 
 
+@pytest.mark.slow
 def test_negative_values_need_no_equals_sign(tmp_path):
     args = cli.parse_args(["--window", "-1,1,-1,1", "--light", "-0.3,0.6,-1",
                            "--rotate", "-2", "--win", "-1,1,-1,1"])
@@ -162,6 +163,7 @@ def test_a_view_the_core_refuses_is_exit_2_with_its_message(capsys, tmp_path, ar
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_a_refused_view_in_a_real_process():
     r = run_main("--window", "-1,1,-2,2", "--export-json", "-")
     assert r.returncode == 2 and r.stdout == ""
@@ -211,6 +213,7 @@ def test_the_dialog_takes_none_for_no_far_plane_as_the_command_line_does(qtbot):
     assert not dialog.isVisible() and dialog.result_view() == dc.View()
 
 
+@pytest.mark.slow
 def test_the_view_flags_win_in_the_window_too(qtbot):
     w = cli.open_window(cli.parse_args(["--window", "-1,1,-1,1", "--scale", "150"]))
     qtbot.addWidget(w)
@@ -268,6 +271,7 @@ def test_strategy_in_a_real_process():
     assert bad.returncode == 2 and "--strategy" in one_line_error(bad.stderr)
 
 
+@pytest.mark.slow
 def test_strategy_and_precision_are_view_arithmetic(qtbot):
     # issue 29: the strategy, a row with no menu entry before, is View > Arithmetic's
     # second group of ticks, under the precision's
@@ -294,6 +298,7 @@ def test_strategy_and_precision_are_view_arithmetic(qtbot):
     assert prefs.read_start().choices.strategy == "edge"
 
 
+@pytest.mark.slow
 def test_the_strategy_flag_reads_the_same_row_and_ticks_it(qtbot):
     from app import cli
     args = cli.parse_args(["--strategy", "edge"])
@@ -305,6 +310,7 @@ def test_the_strategy_flag_reads_the_same_row_and_ticks_it(qtbot):
     assert prefs.read_start().choices.strategy == "vertex"      # a flag is not saved
 
 
+@pytest.mark.slow
 def test_the_strategy_is_remembered_and_a_bad_one_reset(qtbot):
     prefs.write_choice("strategy", "edge")
     assert prefs.read_start().choices.strategy == "edge"
@@ -317,6 +323,7 @@ def test_the_strategy_is_remembered_and_a_bad_one_reset(qtbot):
     assert start.choices.strategy == "vertex" and start.reset == ("strategy",)
 
 
+@pytest.mark.slow
 def test_the_strategy_flag_wins_for_the_run_and_is_not_saved(qtbot):
     prefs.write_choice("strategy", "edge")
     w = cli.open_window(cli.parse_args(["--strategy", "vertex"]))
@@ -340,6 +347,7 @@ def test_export_json_to_proc_version_says_why(capsys):
     assert "No such file or directory" not in r.stderr
 
 
+@pytest.mark.slow
 def test_a_missing_folder_a_file_for_a_folder_and_a_folder_for_a_file(capsys, tmp_path):
     (tmp_path / "f").write_text("keep", encoding="utf-8")
     for out, why in ((tmp_path / "no" / "d.json", f"the folder {tmp_path / 'no'} does not "

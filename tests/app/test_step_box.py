@@ -53,6 +53,7 @@ def test_the_step_box_refuses_the_rest(text):
     assert stepbox.parse_step(text) is None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("text", ["100", "-0.3", "0.0000001", "1e-3x"])
 def test_a_refused_step_says_why_and_the_box_shows_the_step_in_use(qtbot, text):
     w = make(qtbot)
@@ -65,6 +66,7 @@ def test_a_refused_step_says_why_and_the_box_shows_the_step_in_use(qtbot, text):
     assert w.controls.step_box.lineEdit().text() == "0.2 rad"
 
 
+@pytest.mark.slow
 def test_exponents_and_tiny_steps_are_used_as_typed(qtbot):
     w = make(qtbot)
     type_step(qtbot, w, "1e-3")
@@ -75,6 +77,7 @@ def test_exponents_and_tiny_steps_are_used_as_typed(qtbot):
     assert w.controller.state.rotation.total("xy") == -1e-6      # -step turns back
 
 
+@pytest.mark.slow
 def test_the_controller_refuses_a_step_out_of_range(qtbot):
     w = make(qtbot)
     for bad in (-0.3, 0.0, 1e-7, 7.0, math.inf):
@@ -93,6 +96,7 @@ def shortcut_override_taken(box, key, text, modifiers=Qt.KeyboardModifier.NoModi
     return ev.isAccepted()
 
 
+@pytest.mark.slow
 def test_the_step_box_takes_every_printable_key_from_the_shortcuts(qtbot):
     """Issue 25 reverses issue 10's rule: while the box has the keyboard, R, Shift+R,
     Space, D and S are typed into it ("0.3 rad"), not obeyed.  Offscreen Qt sends no
@@ -113,6 +117,7 @@ def test_the_step_box_takes_every_printable_key_from_the_shortcuts(qtbot):
         assert not shortcut_override_taken(box, key, text, ctrl), text
 
 
+@pytest.mark.slow
 def test_digits_are_still_typed_and_return_gives_focus_to_the_paper(qtbot):
     w = make(qtbot)
     type_step(qtbot, w, "0.25")
@@ -126,6 +131,7 @@ def test_digits_are_still_typed_and_return_gives_focus_to_the_paper(qtbot):
 
 
 # -- 2. Rotate uses the angle the step box shows ------------------------------------
+@pytest.mark.slow
 def test_rotate_uses_a_typed_step_without_enter(qtbot):
     w = make(qtbot)
     le = w.controls.step_box.lineEdit()
@@ -138,6 +144,7 @@ def test_rotate_uses_a_typed_step_without_enter(qtbot):
     assert max_diff(w.current_drawing(), dc.render(dc.cube().rotated("xy", 0.2))) <= 1e-12
 
 
+@pytest.mark.slow
 def test_a_comma_in_the_step_is_a_decimal_point_not_a_thousands_separator(qtbot):
     w = make(qtbot)
     le = w.controls.step_box.lineEdit()
@@ -154,6 +161,7 @@ def _type(qtbot, box, text):
     qtbot.keyClicks(box.lineEdit(), text)
 
 
+@pytest.mark.slow
 def test_0_3_rad_typed_in_full_is_the_step(qtbot):
     w = make(qtbot)
     box = w.controls.step_box
@@ -169,6 +177,7 @@ def test_0_3_rad_typed_in_full_is_the_step(qtbot):
         assert w.controller.step == step, typed
 
 
+@pytest.mark.slow
 def test_escape_puts_the_step_in_use_back_and_gives_the_keyboard_back(qtbot):
     w = make(qtbot)
     box = w.controls.step_box
@@ -182,6 +191,7 @@ def test_escape_puts_the_step_in_use_back_and_gives_the_keyboard_back(qtbot):
     assert w.focusWidget() is w.paper
 
 
+@pytest.mark.slow
 def test_the_step_box_is_as_wide_as_a_step_people_type(qtbot):
     w = make(qtbot)
     box = w.controls.step_box

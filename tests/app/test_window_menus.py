@@ -32,6 +32,7 @@ def docs_keyboard_rows():
     return [tuple(c.strip() for c in r.strip("|").split("|")) for r in rows]
 
 
+@pytest.mark.slow
 @pytest.mark.qt_log_ignore("This plugin does not support propagateSizeHints")
 def test_help_keyboard_shortcuts_is_the_docs_table(qtbot):
     assert docs_keyboard_rows() == list(actions.KEYBOARD)
@@ -56,6 +57,7 @@ def test_help_keyboard_shortcuts_is_the_docs_table(qtbot):
         assert action.shortcut().toString() == keys
 
 
+@pytest.mark.slow
 def test_about_names_the_version(qtbot, monkeypatch):
     import tomllib
     want = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["version"]
@@ -87,6 +89,7 @@ def test_right_click_on_the_paper_offers_fit_true_scale_frame_and_export(qtbot):
     assert shown[0] is menu and isinstance(shown[0], QMenu)
 
 
+@pytest.mark.slow
 def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
     w = make(qtbot, persist=True)
     w.controller.set_plane("yz")
@@ -111,6 +114,7 @@ def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
 
 
 # -- 1. the Precision menu ticks exactly the scene's precision ----------------------
+@pytest.mark.slow
 def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxes):
     huge = dc.Model([(0, 0, 2), (1e299, 0, 1e299)], [(0, 1)], name="huge")
     w = make(qtbot, model=huge)

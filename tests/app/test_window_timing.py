@@ -36,6 +36,7 @@ def test_the_timing_field_names_the_precision_in_use(qtbot, precision):
     assert text.startswith(f"{precision}: render ") and " · draw " in text
 
 
+@pytest.mark.slow
 def test_play_stops_with_a_message_when_a_frame_is_too_slow(qtbot, monkeypatch):
     monkeypatch.setattr("app.play.PLAY_MAX_FRAME_S", 0.0)
     w = make(qtbot)
@@ -59,6 +60,7 @@ def test_exact_renders_show_a_busy_cursor(qtbot, monkeypatch):
     qtbot.waitUntil(lambda: calls == [Qt.CursorShape.WaitCursor, "restore"], timeout=3000)
 
 
+@pytest.mark.slow
 def test_a_repaint_of_the_old_frame_does_not_end_the_busy_cursor(qtbot, monkeypatch):
     # the worker's progress loop repaints the old picture while the exact render runs:
     # under load that repaint came first and took the cursor away (a flaky test above)

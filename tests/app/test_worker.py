@@ -39,18 +39,29 @@ def slow_job(seconds: float, log: list):
     return job
 
 
+@pytest.mark.slow
 def test_a_job_runs_on_a_worker_while_the_window_keeps_ticking(win):
     ticks, log = [], []
     timer = QTimer()
     timer.timeout.connect(lambda: ticks.append(1))
     timer.start(20)
-    assert win.runner(slow_job(0.5, log), "Working") == "done"
+
+    def job(progress):
+        # until the GUI has ticked ten times (only a running event loop ticks), not
+        # for a fixed 0.5 s: 25 ticks were due in it, and a loaded machine gave 8
+        log.append(threading.current_thread().name)
+        deadline = time.monotonic() + 60
+        while len(ticks) < 10 and time.monotonic() < deadline:
+            time.sleep(0.01)
+        return "done"
+    assert win.runner(job, "Working") == "done"
     timer.stop()
     assert log and log[0].startswith("durer-job")          # not the GUI thread
     assert len(ticks) >= 10                                 # the event loop ran meanwhile
     assert not win.runner.running
 
 
+@pytest.mark.slow
 def test_the_progress_dialog_comes_after_a_while_and_cancel_stops_the_job(win):
     seen = {}
 
@@ -70,6 +81,7 @@ def test_a_quick_job_shows_no_dialog(win):
     assert not win.runner.dialog.isVisible()
 
 
+@pytest.mark.slow
 def test_a_second_job_while_one_runs_is_refused_not_queued(win):
     refused = []
     QTimer.singleShot(100, lambda: refused.append(
@@ -78,6 +90,7 @@ def test_a_second_job_while_one_runs_is_refused_not_queued(win):
     assert len(refused) == 1
 
 
+@pytest.mark.slow
 def test_a_cancelled_exact_render_changes_nothing(win, monkeypatch):
     rng = np.random.default_rng(0)
     e = rng.integers(0, 2000, (40_000, 2))
@@ -140,6 +153,7 @@ def test_a_quick_change_made_during_a_slow_render_is_not_undone_by_it(win):
     assert "A later change came first" in win.statusBar().currentMessage()
 
 
+@pytest.mark.slow
 def test_closing_the_window_stops_its_job(win, monkeypatch):
     assert win.controller.show_model(_busy_model())
     futures = []
@@ -155,6 +169,7 @@ def test_closing_the_window_stops_its_job(win, monkeypatch):
     assert not win.runner.running
 
 
+@pytest.mark.slow
 def test_a_stage_of_its_own_says_so_and_counts_afresh(win, qtbot, monkeypatch):
     """The halo plan after a render (issue 27): the dialog does not sit at 100 %."""
     monkeypatch.setattr(worker, "SHOW_AFTER_MS", 0)
