@@ -203,7 +203,7 @@ def room_cell(kind: str, edges: int, layer: str) -> dict:
     if layer == "room":
         cpu = time.thread_time()
         with _Stall() as s:
-            w.set_room_shown(True)
+            w.controller.set_option("room", True)
             app.processEvents()
         out["show_stall_ms"] = 1e3 * s.longest
         out["show_cpu_ms"] = 1e3 * (time.thread_time() - cpu)

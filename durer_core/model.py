@@ -223,7 +223,7 @@ class Model:
         """
         return self.transformed(plane_rotation(plane, angle), center)
 
-    def translated(self, offset) -> "Model":
+    def translated(self, offset: ArrayLike) -> "Model":
         """A new Model moved by `offset`.
 
         Parameters

@@ -136,7 +136,7 @@ def test_the_exact_answer_is_on_a_thread_and_cancel_keeps_the_picture(qtbot):
 
 
 def test_the_row_is_saved_and_has_its_flag_and_key():
-    from app import options as opts
+    from app.components import options as opts
     row = opts.BY_KEY["error"]
     assert (row.flag, row.shortcut, row.renders, row.section, row.pref_key) == \
         ("--error-against-exact", "E", False, "view", "error_against_exact")

@@ -8,11 +8,11 @@ import threading
 import pytest
 
 import durer_core as dc
-from app import controller as ctl
-from app import rendering
-from app.controller import Controller
-from app.options import Choices
-from app.viewstate import ViewState
+from app.components import controller as ctl
+from app.components import rendering
+from app.components.controller import Controller
+from app.components.options import Choices
+from app.components.viewstate import ViewState
 from app.window import MainWindow
 
 
@@ -155,7 +155,7 @@ def test_while_the_worker_renders_the_room_view_keeps_its_old_frame(qtbot, monke
     monkeypatch.setattr(ctl, "SLOW_EDGES", 0)
     w = MainWindow(persist=False)
     qtbot.addWidget(w)
-    w.set_room_shown(True)
+    w.controller.set_option("room", True)
     seen = []
     real = rendering.render
 

@@ -210,7 +210,7 @@ def drive_room_menu(app: QApplication, window: MainWindow, report: dict) -> None
     report["exposed"] = wait_for(app, lambda: window.isVisible()
                                  and window.windowHandle().isExposed())
     window.controller.show_model(generate.grid(60_000))
-    window.set_room_shown(True)
+    window.controller.set_option("room", True)
     report["room_shown"] = wait_for(app, lambda: not window.runner.running
                                     and window.controller.picture.room is not None)
     real = dc.render_room
