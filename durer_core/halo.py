@@ -48,10 +48,6 @@ class Halo:
         Drawing's order, so that listing two segments the other way round cannot
         change a pixel (8-bit blending of two antialiased strokes rounds
         differently in either order).
-    cot : (M, 2) float64
-        For each segment end the cotangent of the smallest angle to another segment
-        sharing that end; -inf where none does (the pull-back looks at the
-        NEIGHBOURS nearest in direction on each side, and their lengths).
 
     Raises
     ------
@@ -89,7 +85,10 @@ class Halo:
 
     @property
     def cot(self) -> np.ndarray:
-        """(M, 2) float64: see the class."""
+        """(M, 2) float64: for each segment end the cotangent of the smallest angle to
+        another segment sharing that end; -inf where none does (the pull-back looks at
+        the NEIGHBOURS nearest in direction on each side, and their lengths). Computed
+        when asked, from the plan's shared ends."""
         c = np.full(2 * len(self.order), -np.inf, np.float32)
         if len(self._ends):
             c[self._ends] = _max_rows(self._cot)
