@@ -118,6 +118,13 @@ class ItemCells:
         self.pack = np.stack([item, row, r0, r1, pr0, pr1], axis=1).astype(np.int32)
         self.key = key
 
+    def without(self, drop: np.ndarray) -> ItemCells:
+        """The same cells less the entries drop (entries,) bool (the items culled)."""
+        out = object.__new__(ItemCells)
+        keep = ~drop
+        out.pack, out.key = self.pack[keep], self.key[keep]
+        return out
+
 
 class TriangleCells:
     """The cells each triangle covers (column by column where its projected corners
@@ -145,6 +152,15 @@ class TriangleCells:
         self.keys = key[order]
         self.comp = comp[order]
         self.pack = np.stack([tri, r0, r1, pr0, pr1], axis=1).astype(np.int32)[order]
+
+    def without(self, drop: np.ndarray) -> TriangleCells:
+        """The same cells less the entries drop (entries,) bool (the triangles
+        culled), still sorted."""
+        out = object.__new__(TriangleCells)
+        keep = ~drop
+        out.depth = self.depth
+        out.keys, out.comp, out.pack = self.keys[keep], self.comp[keep], self.pack[keep]
+        return out
 
     def find(self, keys: np.ndarray, depth: np.ndarray | None = None):
         """(start, count) of each cell key's run of entries (those nearer than depth,

@@ -53,7 +53,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import visgrid
+from . import visgrid, visocclude
 from .depths import norms
 from .drawing import Drawing
 from .model import Model
@@ -122,8 +122,11 @@ def visible_lines(models, view: View | None = None, precision: str = "float64",
     s = Scene(scene, drawings, view)
     if precision == "exact":
         from .visexact import exact_visible_lines
-        return exact_visible_lines(s, _pair_chunks(s, exact=True), _ticker(progress))
-    covered = _float_intervals(s, _pair_chunks(s, exact=False), _ticker(progress))
+        total, chunks, _ = _pair_chunks(s, exact=True)
+        return exact_visible_lines(s, (total, chunks), _ticker(progress))
+    tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)))
+    covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
+                               tri)
     out = _assemble(s, covered)
     report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
     return out
@@ -142,11 +145,13 @@ def _ticker(progress):
 
 
 # -- the pairs -----------------------------------------------------------------------
-def _pair_chunks(s: Scene, exact: bool):
-    """(pairs total, generator of (items, triangles, pairs looked at) chunks): the
-    pairs whose picture-space bounds share a cell and which could hide (the triangle
-    not wholly beyond the item).  In float64 only the segments and the lonely dots
-    are items."""
+def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
+    """(pairs total, generator of (items, triangles, pairs looked at) chunks,
+    culled): the pairs whose picture-space bounds share a cell and which could hide
+    (the triangle not wholly beyond the item).  In float64 only the segments and the
+    lonely dots are items, and (given tri) the depth map culls (visocclude.py):
+    culled = (items (k,), a triangle hiding each one's first end, and its second)
+    of the items hidden whole, which have no pairs; None in exact."""
     used = (np.arange(len(s.ends)) if exact else
             np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely)]))
     view, scale = s.view, s.scale
@@ -209,6 +214,10 @@ def _pair_chunks(s: Scene, exact: bool):
     iq = np.clip(np.ceil((iz - lo_z) / span * q) + 1, 0, q) / (2 * q + 4)
     cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
                                   tq)
+    culled = None
+    if not exact and tri is not None and visocclude.ENABLED:
+        items, cells, culled = _cull(s, tri, used, idx, pts[onscreen], zmin[idx] - slack[idx],
+                                     items, cells, g)
     found = visgrid.count_pairs(items, cells, iq)
     total = int(found[1].sum())
     # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
@@ -229,7 +238,49 @@ def _pair_chunks(s: Scene, exact: bool):
             ok &= (tb[:, 0] <= ib[:, 1]) & (tb[:, 1] >= ib[:, 0])
             ok &= (tb[:, 2] <= ib[:, 3]) & (tb[:, 3] >= ib[:, 2])
             yield used.take(it[ok]), idx.take(t[ok]), looked
-    return total, chunks()
+    return total, chunks(), culled
+
+
+def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.ndarray,
+          tz: np.ndarray, items: visgrid.ItemCells, cells: visgrid.TriangleCells,
+          g: int) -> tuple[visgrid.ItemCells, visgrid.TriangleCells,
+                           tuple[np.ndarray, np.ndarray, np.ndarray] | None]:
+    """Drop what the depth map says is hidden whole: the items (returned as
+    culled, with a triangle hiding each one's ends) and the triangles (which then
+    hide nothing more), from the grid's cells.
+
+    used : (N,) the items' numbers in the scene; idx, pts (T', 3, 2) mm, tz (T',)
+    scaled nearest depth (rounded down): the triangles on the grid."""
+    near = float(np.ldexp(s.view.near, s.k))
+    n_tri = len(s.corners)
+    on_grid = np.zeros(n_tri, bool)
+    on_grid[idx] = True
+    all_pts = np.full((n_tri, 3, 2), np.nan)
+    all_pts[idx] = pts
+    occluder = on_grid & tri.live & (s.corners[:, :, 2].min(axis=1) >= near)
+    occluder &= (s.tri_face_size == 3) & np.isfinite(all_pts).all(axis=(1, 2))
+    dm = visocclude.build(s.corners, occluder, all_pts, s.tri_inner, s.tri_twin, cells, idx,
+                          g, s.scale)
+    if dm is None:
+        return items, cells, None
+    iz = np.ldexp(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
+    gone = visocclude.deeper(dm, items.pack[:, 0], items.key, iz, len(used))
+    # the cells' entries are in order of cell: the triangles' rows, grouped, first
+    order = np.argsort(cells.pack[:, 0], kind="stable")
+    hid_t = visocclude.deeper(dm, cells.pack[order, 0], cells.keys[order], tz, len(idx))
+    items = items.without(gone[items.pack[:, 0]])
+    cells = cells.without(hid_t[cells.pack[:, 0]])
+    k = used[gone]
+    if not len(k):
+        return items, cells, None
+    # a triangle hiding each end, found once per vertex (an end clipping made is its own)
+    ev = s.end_vertex[np.minimum(k, s.n_seg - 1)] if s.n_seg else np.zeros((len(k), 2), np.int64)
+    ev = np.where((k < s.n_seg)[:, None], ev, s.vertex[k][:, None])
+    who = np.where(ev >= 0, s.model[k][:, None] * s.n_vertex + ev,
+                   -1 - (2 * np.arange(len(k))[:, None] + np.arange(2)))
+    _, first, back = np.unique(who.ravel(), return_index=True, return_inverse=True)
+    t_end = visocclude.hiding(dm, s.ends[k].reshape(-1, 2)[first])[back].reshape(-1, 2)
+    return items, cells, (k, t_end[:, 0], t_end[:, 1])
 
 
 def _reach(view: View) -> float:
@@ -268,12 +319,12 @@ def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      aa[:, 0] * bb[:, 1] + aa[:, 1] * bb[:, 0]], axis=1)
 
 
-def _float_intervals(s: Scene, chunked, tick):
+def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     """(item, lo, hi, triangle) of every nonempty interval of s that a triangle
-    hides, in float64 (pairs that never hide, own(), dropped)."""
-    total, chunks = chunked
+    hides, in float64 (pairs that never hide, own(), dropped); the items culled
+    hidden whole (chunked's third part) as the interval (0, 1)."""
+    total, chunks, culled = chunked
     near = float(np.ldexp(s.view.near, s.k))
-    tri = _Triangles(s.corners, near)
     # per triangle in one row (one gather per pair): C0 C1 C2 N W, |D|, its bound,
     # whether it crosses the near plane, and which sides are inner diagonals
     td = np.concatenate([*tri.C, tri.N, tri.W, tri.D[:, None], tri.ED[:, None],
@@ -284,6 +335,18 @@ def _float_intervals(s: Scene, chunked, tick):
     ab = np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k)
     out = [[], [], [], []]
     ends = [[], []]
+    if culled is not None:
+        k, t_a, t_b = culled
+        out[0].append(k)
+        out[1].append(np.zeros(len(k)))
+        out[2].append(np.ones(len(k)))
+        out[3].append(t_a)
+        # their vertices at unclipped ends are hidden (they lie behind the map too)
+        seg = np.flatnonzero(k < s.n_seg)
+        for j, tj in enumerate((t_a, t_b)):
+            rows = seg[s.end_vertex[k[seg], j] >= 0]
+            ends[0].append(s.model[k[rows]] * s.n_vertex + s.end_vertex[k[rows], j])
+            ends[1].append(tj[rows])
     done = 0
     for it, t, looked in chunks:
         live = tri.live.take(t)

@@ -86,7 +86,7 @@ class Scene:
         self._triangles()
 
     def _triangles(self) -> None:
-        corners, tm, tf, tv, tc, inc = [], [], [], [], [], []
+        corners, tm, tf, tv, tc, inc, tw, fs = [], [], [], [], [], [], [], []
         self.edge_offset = np.cumsum([0] + [len(m.edges) for m in self.models])
         self.face_offset = np.cumsum([0] + [len(m.faces) for m in self.models])
         self.n_faces = int(self.face_offset[-1])
@@ -99,12 +99,19 @@ class Scene:
             tm.append(np.full(len(tris), i, np.int64))
             tf.append(face_of)
             tv.append(tris)
-            tc.append(_neighbours(m, tris))
+            opp, twin = _neighbours(m, tris)
+            tc.append(opp)
+            tw.append(np.where(twin >= 0, twin + sum(len(x) for x in tv[:-1]), -1))
+            fs.append(table.counts[face_of])
             inc.append(_incidence(m, table, self.edge_offset[i], self.face_offset[i],
                                   self.n_faces))
         self.corners = _cat(corners, (3, 3), np.float64)
         self.tri_model, self.tri_face = _cat(tm, (), np.int64), _cat(tf, (), np.int64)
         self.tri_vertices = _cat(tv, (3,), np.int64)
+        # per side: the one other triangle that has it (-1 if none or several), and
+        # each triangle's face's number of corners
+        self.tri_twin = _cat(tw, (3,), np.int64)
+        self.tri_face_size = _cat(fs, (), np.int64)
         # per side: the opposite corner of the one other triangle sharing it (-1 if
         # none, or several), as an index into the scene's stacked vertices
         opp = _cat(tc, (3,), np.int64)
@@ -144,10 +151,11 @@ def _cat(parts, tail, dtype) -> np.ndarray:
     return np.concatenate(parts) if parts else np.zeros((0,) + tail, dtype)
 
 
-def _neighbours(m: Model, tris: np.ndarray) -> np.ndarray:
-    """(t, 3) int64: for each triangle's side opposite corner k (sides 1-2, 2-0,
-    0-1), the corner opposite it in the one other triangle of the model that has
-    that side; -1 where no other triangle, or more than one, has it."""
+def _neighbours(m: Model, tris: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(opposite, twin), each (t, 3) int64: for each triangle's side opposite corner
+    k (sides 1-2, 2-0, 0-1), the corner opposite it in the one other triangle of the
+    model that has that side, and that triangle; -1 where no other triangle, or more
+    than one, has it."""
     n = len(m.vertices)
     t = len(tris)
     sides = [(1, 2), (2, 0), (0, 1)]
@@ -157,6 +165,7 @@ def _neighbours(m: Model, tris: np.ndarray) -> np.ndarray:
     order = np.argsort(key, kind="stable")
     ks = key[order]
     out = np.full(3 * t, -1, np.int64)
+    twin = np.full(3 * t, -1, np.int64)
     if len(ks) > 1:
         same = ks[1:] == ks[:-1]
         # runs of exactly two: a pair i, i + 1 not joined to i - 1 or i + 2
@@ -165,7 +174,8 @@ def _neighbours(m: Model, tris: np.ndarray) -> np.ndarray:
         pair = np.flatnonzero(same & ~before & ~after)
         a, b = order[pair], order[pair + 1]
         out[a], out[b] = opp[b], opp[a]
-    return out.reshape(3, t).T.copy()
+        twin[a], twin[b] = b % t, a % t
+    return out.reshape(3, t).T.copy(), twin.reshape(3, t).T.copy()
 
 
 def _redundant(corners, tri_model, tri_vertices, offset, near) -> np.ndarray:

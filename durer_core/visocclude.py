@@ -1,0 +1,191 @@
+"""Occlusion culling for hidden lines: what is surely hidden, found on a coarse depth
+map, so that visible_lines need not pair it with the faces in front of it.
+
+The occluders.  Take the triangles that can hide (not edge-on, wholly beyond the
+near plane, of a face with three corners: a face's own sides are never hidden by
+it, so a face of more corners, which may be warped, is left out) and join two of
+them across each side the rule counts as crossed (shared, the line of sight
+passing from one to the other; visscene's tri_inner).  Each joined patch P covers a
+region of the picture, the union of its triangles' projections, whose outline lies
+on its sides that are not crossed (the others have P on both sides).  A square Q of
+the picture that holds no such side, and whose centre a triangle of P covers, lies
+inside that region; every ray through Q then meets P at a point X inside a
+triangle, or on a crossed side, no deeper than Z(Q, P), the largest corner depth
+of P's triangles over Q.  So every point behind Z(Q, P) that projects into Q is
+hidden, by the rule itself (X lies strictly between the eye and it, in a
+triangle's inside or on a crossed side, beyond the near plane; and it is no side of
+X's face, for it does not lie in that face's plane).  depth[Q] is the least such
+Z over the patches.
+
+What that buys.  A segment (or a dot) whose nearest point lies deeper than depth[Q]
+for every square Q it passes through is hidden whole.  A triangle whose nearest
+corner lies deeper than depth[Q] for every square its picture covers is itself
+hidden, and hides nothing more: a point it hides lies behind a point X of it, and
+whatever hides X lies in front of that point too.  Both are dropped before the
+pairs are found.  Every test is made with a margin far larger than rounding (the
+depths by a relative 1e-9, the picture by MARGIN of its size), so only what is
+hidden beyond doubt is dropped, and the float64 answer is the one testing every
+pair gives.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import visgrid
+from .visscene import _components
+
+#: Picture-space margin, a fraction of the picture's size.
+MARGIN = 1e-7
+#: Depth margin, relative.
+DEPTH = 1e-9
+#: Whether visible_lines culls at all (float64; the tests turn it off to compare).
+ENABLED = True
+
+
+class DepthMap:
+    """The depth map on the pairs' grid of G x G squares (square q = column * G +
+    row, as visgrid numbers its cells).
+
+    depth : (G * G,) scaled z behind which every point projecting into the square is
+            hidden (inf where none is known)
+    best  : (G * G,) int64, the patch that gives it (-1 where none)
+    keys, tris : (E,) sorted square * n_patch + patch, and the occluder of each
+    pts   : (T, 3, 2) mm, every triangle's projected corners (to name the one hiding
+            a point)"""
+
+    def __init__(self, g: int, scale: float, n_patch: int, depth: np.ndarray,
+                 best: np.ndarray, keys: np.ndarray, tris: np.ndarray, pts: np.ndarray):
+        self.g, self.scale, self.cell, self.n_patch = g, scale, scale / g, n_patch
+        self.depth, self.best, self.keys, self.tris, self.pts = depth, best, keys, tris, pts
+
+
+def build(corners: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.ndarray,
+          twin: np.ndarray, cells: visgrid.TriangleCells, cell_tri: np.ndarray, g: int,
+          scale: float) -> DepthMap | None:
+    """The depth map of the occluders (see the module), None if there are none.
+
+    corners  : (T, 3, 3) scaled eye coordinates of every triangle of the scene
+    occluder : (T,) bool, those that may occlude (not edge-on, wholly beyond the near
+               plane, of a three-cornered face, on the grid)
+    pts      : (T, 3, 2) mm, projected corners (finite for every occluder)
+    inner    : (T, 3) bool, the crossed sides (side k opposite corner k)
+    twin     : (T, 3) int64, the triangle across side k (-1 if none)
+    cells    : the triangles' cells on the pairs' grid (g x g over scale mm), whose
+               triangle numbers cell_tri (C,) maps to the scene's
+    """
+    occ = np.flatnonzero(occluder)
+    if not len(occ):
+        return None
+    cell = scale / g
+    pad = MARGIN * scale
+    # patches: occluders joined across crossed sides to occluders
+    local = np.full(len(corners), -1, np.int64)
+    local[occ] = np.arange(len(occ))
+    tw = twin[occ]
+    link = inner[occ] & (tw >= 0) & occluder[np.maximum(tw, 0)]
+    rows, ks = np.nonzero(link)
+    patch = _components(rows, local[tw[rows, ks]], len(occ)) if len(rows) else \
+        np.arange(len(occ))
+    _, patch = np.unique(patch, return_inverse=True)
+    n_patch = int(patch.max()) + 1
+    # every (square, occluder) the grid has: the deepest corner, and whether the
+    # occluder covers the square's centre by more than the margin
+    tri = cell_tri[cells.pack[:, 0]]
+    mine = np.flatnonzero(occluder[tri])
+    tri, sq = tri[mine], cells.keys[mine]
+    col, row = sq // g, sq % g
+    inside = _covers(pts[tri], (col + 0.5) * cell, (row + 0.5) * cell, pad)
+    key = sq * n_patch + patch[local[tri]]
+    zmax = corners[tri, :, 2].max(axis=1)
+    # the outlines: every side of an occluder not joined to another
+    bo, bk = np.nonzero(~link)
+    p = pts[occ[bo]]
+    ends = np.stack([p[np.arange(len(bo)), (bk + 1) % 3], p[np.arange(len(bo)), (bk + 2) % 3]],
+                    axis=1)
+    outline = visgrid.ItemCells(ends, g, scale, pad)
+    out_key = np.unique(outline.key * n_patch + patch[bo[outline.pack[:, 0]]])
+    order = np.argsort(key, kind="stable")
+    key, tri, inside, zmax = key[order], tri[order], inside[order], zmax[order]
+    first = np.ones(len(key), bool)
+    first[1:] = key[1:] != key[:-1]
+    starts = np.flatnonzero(first)
+    ukey = key[starts]
+    zk = np.maximum.reduceat(zmax, starts)
+    cin = np.logical_or.reduceat(inside, starts)
+    valid = cin & ~np.isin(ukey, out_key)
+    vk, vz = ukey[valid], zk[valid]
+    vsq = vk // n_patch
+    # per square the least depth: sorted by (square, depth), the first of each
+    o = np.lexsort((vz, vsq))
+    vsq, vz, vk = vsq[o], vz[o], vk[o]
+    f = np.ones(len(vsq), bool)
+    f[1:] = vsq[1:] != vsq[:-1]
+    depth = np.full(g * g, np.inf)
+    best = np.full(g * g, -1, np.int64)
+    depth[vsq[f]] = vz[f]
+    best[vsq[f]] = vk[f] % n_patch
+    return DepthMap(g, scale, n_patch, depth, best, key, tri, pts)
+
+
+def _covers(p: np.ndarray, cx: np.ndarray, cy: np.ndarray, pad: float) -> np.ndarray:
+    """(k,) bool: the points (cx, cy) mm lie inside the triangles p (k, 3, 2) mm by
+    more than pad (whichever way the triangle turns)."""
+    pos = np.ones(len(cx), bool)
+    neg = np.ones(len(cx), bool)
+    for i in range(3):
+        ax, ay = p[:, i, 0], p[:, i, 1]
+        ex, ey = p[:, (i + 1) % 3, 0] - ax, p[:, (i + 1) % 3, 1] - ay
+        c = (cx - ax) * ey - (cy - ay) * ex
+        m = pad * np.hypot(ex, ey)
+        pos &= c > m
+        neg &= c < -m
+    return pos | neg
+
+
+def deeper(dm: DepthMap, owner: np.ndarray, square: np.ndarray, zmin: np.ndarray,
+           n: int) -> np.ndarray:
+    """(n,) bool: the owners (0..n-1) whose squares (entries owner, square; owner
+    sorted) are all known, and shallower than zmin (n,) scaled: hidden whole."""
+    out = np.zeros(n, bool)
+    if not len(owner):
+        return out
+    first = np.ones(len(owner), bool)
+    first[1:] = owner[1:] != owner[:-1]
+    starts = np.flatnonzero(first)
+    worst = np.maximum.reduceat(dm.depth[square], starts)
+    who = owner[starts]
+    out[who] = zmin[who] > worst * (1 + DEPTH)
+    return out
+
+
+def hiding(dm: DepthMap, xy: np.ndarray) -> np.ndarray:
+    """(k,) int64: for points xy (k, 2) mm in squares the map knows, an occluder of
+    the square's patch that covers the point (the one covering it most deeply, to
+    be safe against rounding): a triangle that hides what lies there behind the map."""
+    if not len(xy):
+        return np.zeros(0, np.int64)
+    g = dm.g
+    col = np.clip(np.floor(xy[:, 0] / dm.cell), 0, g - 1).astype(np.int64)
+    row = np.clip(np.floor(xy[:, 1] / dm.cell), 0, g - 1).astype(np.int64)
+    sq = col * g + row
+    key = sq * dm.n_patch + dm.best[sq]
+    lo = np.searchsorted(dm.keys, key, "left")
+    n = np.searchsorted(dm.keys, key, "right") - lo
+    pt, k = visgrid._expand(n)
+    cand = dm.tris[lo[pt] + k]
+    p = dm.pts[cand]
+    score = np.full(len(cand), np.inf)
+    area = ((p[:, 1, 0] - p[:, 0, 0]) * (p[:, 2, 1] - p[:, 0, 1])
+            - (p[:, 1, 1] - p[:, 0, 1]) * (p[:, 2, 0] - p[:, 0, 0]))
+    sign = np.where(area < 0, -1.0, 1.0)
+    for i in range(3):
+        ax, ay = p[:, i, 0], p[:, i, 1]
+        ex, ey = p[:, (i + 1) % 3, 0] - ax, p[:, (i + 1) % 3, 1] - ay
+        c = (xy[pt, 0] - ax) * ey - (xy[pt, 1] - ay) * ex
+        score = np.minimum(score, -sign * c / np.maximum(np.hypot(ex, ey), 1e-300))
+    starts = np.concatenate([[0], np.cumsum(n)[:-1]])
+    top = np.maximum.reduceat(score, starts)
+    first = np.flatnonzero(score >= top[pt])
+    _, at = np.unique(pt[first], return_index=True)
+    return cand[first[at]]
