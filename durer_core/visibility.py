@@ -50,6 +50,7 @@ exact: the same functions in Fractions, every face tested (visexact.py).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -68,6 +69,17 @@ _U = 2.0 ** -53
 TOL = 2.0 ** -36
 #: Units of progress(done, total): the render is the first tenth.
 PROGRESS_TOTAL = 1000
+
+
+class Culled(NamedTuple):
+    """What the depth map dropped (visocclude.py): the items hidden whole (scene
+    item numbers), a triangle hiding each one's first end and one hiding its second
+    (the same for a dot), and the triangles hidden whole (scene triangle numbers)."""
+
+    items: np.ndarray
+    first: np.ndarray
+    second: np.ndarray
+    triangles: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -150,8 +162,8 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     culled): the pairs whose picture-space bounds share a cell and which could hide
     (the triangle not wholly beyond the item).  In float64 only the segments and the
     lonely dots are items, and (given tri) the depth map culls (visocclude.py):
-    culled = (items (k,), a triangle hiding each one's first end, and its second)
-    of the items hidden whole, which have no pairs; None in exact."""
+    culled (a Culled, or None) says what it dropped; the items hidden whole have no
+    pairs."""
     used = (np.arange(len(s.ends)) if exact else
             np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely)]))
     view, scale = s.view, s.scale
@@ -244,7 +256,7 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
 def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.ndarray,
           tz: np.ndarray, items: visgrid.ItemCells, cells: visgrid.TriangleCells,
           g: int) -> tuple[visgrid.ItemCells, visgrid.TriangleCells,
-                           tuple[np.ndarray, np.ndarray, np.ndarray] | None]:
+                           Culled | None]:
     """Drop what the depth map says is hidden whole: the items (returned as
     culled, with a triangle hiding each one's ends) and the triangles (which then
     hide nothing more), from the grid's cells.
@@ -271,8 +283,6 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     items = items.without(gone[items.pack[:, 0]])
     cells = cells.without(hid_t[cells.pack[:, 0]])
     k = used[gone]
-    if not len(k):
-        return items, cells, None
     # a triangle hiding each end, found once per vertex (an end clipping made is its own)
     ev = s.end_vertex[np.minimum(k, s.n_seg - 1)] if s.n_seg else np.zeros((len(k), 2), np.int64)
     ev = np.where((k < s.n_seg)[:, None], ev, s.vertex[k][:, None])
@@ -280,7 +290,7 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
                    -1 - (2 * np.arange(len(k))[:, None] + np.arange(2)))
     _, first, back = np.unique(who.ravel(), return_index=True, return_inverse=True)
     t_end = visocclude.hiding(dm, s.ends[k].reshape(-1, 2)[first])[back].reshape(-1, 2)
-    return items, cells, (k, t_end[:, 0], t_end[:, 1])
+    return items, cells, Culled(k, t_end[:, 0], t_end[:, 1], idx[hid_t])
 
 
 def _reach(view: View) -> float:
@@ -336,7 +346,7 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     out = [[], [], [], []]
     ends = [[], []]
     if culled is not None:
-        k, t_a, t_b = culled
+        k, t_a, t_b, _ = culled
         out[0].append(k)
         out[1].append(np.zeros(len(k)))
         out[2].append(np.ones(len(k)))
