@@ -184,6 +184,8 @@ def pairs(items: ItemCells, tris: TriangleCells, found):
     they do not share (so once for convex cell sets, and never not at all)."""
     start, per_entry = found
     ends = np.cumsum(per_entry)
+    # one row per field, gathered along each row (contiguous comparisons)
+    ipack, tpack = np.ascontiguousarray(items.pack.T), np.ascontiguousarray(tris.pack.T)
     lo = 0
     while lo < len(per_entry):
         # entries up to about CHUNK pairs (at least one entry)
@@ -191,11 +193,11 @@ def pairs(items: ItemCells, tris: TriangleCells, found):
         hi = max(lo + 1, int(np.searchsorted(ends, base + CHUNK, side="right")))
         entry, pos = _expand(per_entry[lo:hi])
         entry += lo
-        e = items.pack.take(entry, axis=0)
-        r = tris.pack.take(start.take(entry) + pos, axis=0)
-        keep = e[:, 1] == np.maximum(e[:, 2], r[:, 1])
-        keep &= np.maximum(e[:, 4], r[:, 3]) > np.minimum(e[:, 5], r[:, 4])
-        yield e[keep, 0].astype(np.int64), r[keep, 0].astype(np.int64), int(ends[hi - 1]) - base
+        e = ipack.take(entry, axis=1)
+        r = tpack.take(start.take(entry) + pos, axis=1)
+        keep = e[1] == np.maximum(e[2], r[1])
+        keep &= np.maximum(e[4], r[3]) > np.minimum(e[5], r[4])
+        yield e[0, keep].astype(np.int64), r[0, keep].astype(np.int64), int(ends[hi - 1]) - base
         lo = hi
 
 

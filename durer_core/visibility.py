@@ -178,6 +178,8 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
         keep &= zmin - slack <= far
     if not exact:                    # (the exact oracle tests every face, literally)
         keep &= ~s.tri_redundant
+        if tri is not None:          # seen edge-on: hides nothing
+            keep &= tri.live
     idx = np.flatnonzero(keep)
     front = zmin[idx] >= near
     boxes = np.zeros((len(idx), 4))
@@ -240,15 +242,17 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
                      np.minimum(e[:, 0, 1], e[:, 1, 1]) - pad_items,
                      np.maximum(e[:, 0, 1], e[:, 1, 1]) + pad_items,
                      np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
-                     * (1 + 1e-9 if exact else 1 + 8 * _U)], axis=1)
-    tbox = np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]], axis=1)
+                     * (1 + 1e-9 if exact else 1 + 8 * _U)])
+    tbox = np.ascontiguousarray(np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]],
+                                               axis=1).T)
 
     def chunks():
+        # (rows of numbers, gathered along each row: contiguous arithmetic)
         for it, t, looked in visgrid.pairs(items, cells, found):
-            ib, tb = ibox.take(it, axis=0), tbox.take(t, axis=0)
-            ok = tb[:, 4] < ib[:, 4]
-            ok &= (tb[:, 0] <= ib[:, 1]) & (tb[:, 1] >= ib[:, 0])
-            ok &= (tb[:, 2] <= ib[:, 3]) & (tb[:, 3] >= ib[:, 2])
+            ib, tb = ibox.take(it, axis=1), tbox.take(t, axis=1)
+            ok = tb[4] < ib[4]
+            ok &= (tb[0] <= ib[1]) & (tb[1] >= ib[0])
+            ok &= (tb[2] <= ib[3]) & (tb[3] >= ib[2])
             yield used.take(it[ok]), idx.take(t[ok]), looked
     return total, chunks(), culled
 
@@ -335,14 +339,16 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     hidden whole (chunked's third part) as the interval (0, 1)."""
     total, chunks, culled = chunked
     near = float(np.ldexp(s.view.near, s.k))
-    # per triangle in one row (one gather per pair): C0 C1 C2 N W, |D|, its bound,
-    # whether it crosses the near plane, and which sides are inner diagonals
+    # per triangle in one row (for the few segment ends tested): C0 C1 C2 N W, |D|,
+    # its bound, whether it crosses the near plane, and which sides are inner
     td = np.concatenate([*tri.C, tri.N, tri.W, tri.D[:, None], tri.ED[:, None],
                          tri.crossing[:, None], s.tri_inner], axis=1)
-    # the sides first (for every pair), the rest for the few that pass them
-    tc = np.ascontiguousarray(np.concatenate([*tri.C, s.tri_inner], axis=1))
-    tg = np.ascontiguousarray(td[:, 9:18])
-    ab = np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k)
+    # for the pairs, one row per number (gathered along each row, so that the
+    # arithmetic runs over contiguous memory): the sides first, for every pair; the
+    # rest for the few that pass them
+    tc = np.ascontiguousarray(np.concatenate([*tri.C, s.tri_inner], axis=1).T)
+    tg = np.ascontiguousarray(td[:, 9:18].T)
+    ab = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
     out = [[], [], [], []]
     ends = [[], []]
     if culled is not None:
@@ -358,31 +364,29 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
             ends[0].append(s.model[k[rows]] * s.n_vertex + s.end_vertex[k[rows], j])
             ends[1].append(tj[rows])
     done = 0
-    for it, t, looked in chunks:
-        live = tri.live.take(t)
-        it, t = it[live], t[live]
-        q, c = ab.take(it, axis=0), tc.take(t, axis=0)
-        a, b = q[:, :3], q[:, 3:]
+    for it, t, looked in chunks:              # (edge-on triangles were never paired)
+        q, c = ab.take(it, axis=1), tc.take(t, axis=1)
+        a, b = q[:3], q[3:]
         lo, hi = np.zeros(len(it)), np.ones(len(it))
         alive = np.ones(len(it), bool)
         for k in range(3):
-            cs = c[:, 3 * k:3 * k + 3]
-            lo, hi, _, _ = _cut(_dot(a, cs), _dot(b, cs), lo, hi, alive, c[:, 9 + k] > 0)
+            cs = c[3 * k:3 * k + 3]
+            lo, hi, _, _ = _cut(_dot3(a, cs), _dot3(b, cs), lo, hi, alive, c[9 + k] > 0)
         alive &= lo < hi
         rows = np.flatnonzero(alive)
         it, t, lo, hi = it.take(rows), t.take(rows), lo.take(rows), hi.take(rows)
-        a, b = a.take(rows, axis=0), b.take(rows, axis=0)
-        p = tg.take(t, axis=0)
+        a, b = a.take(rows, axis=1), b.take(rows, axis=1)
+        p = tg.take(t, axis=1)
         alive = np.ones(len(it), bool)
-        n, w, d, ed = p[:, 0:3], p[:, 3:6], p[:, 6], p[:, 7]
-        na, nb = _dot(a, n), _dot(b, n)
-        ga = na - d - (8 * _U * _dot(np.abs(a), w) + ed)
-        gb = nb - d - (8 * _U * _dot(np.abs(b), w) + ed)
+        n, w, d, ed = p[0:3], p[3:6], p[6], p[7]
+        na, nb = _dot3(a, n), _dot3(b, n)
+        ga = na - d - (8 * _U * _dot3(np.abs(a), w) + ed)
+        gb = nb - d - (8 * _U * _dot3(np.abs(b), w) + ed)
         lo, hi, _, _ = _cut(ga, gb, lo, hi, alive)
-        cross = p[:, 8] > 0
+        cross = p[8] > 0
         if cross.any():
-            ha = np.where(cross, d * a[:, 2] - near * na, 1.0)
-            hb = np.where(cross, d * b[:, 2] - near * nb, 1.0)
+            ha = np.where(cross, d * a[2] - near * na, 1.0)
+            hb = np.where(cross, d * b[2] - near * nb, 1.0)
             lo, hi, _, _ = _cut(ha, hb, lo, hi, alive, closed=True)
         alive &= lo < hi
         rows = np.flatnonzero(alive)
@@ -420,6 +424,18 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     return [np.concatenate([item.astype(np.int64), d_item]), np.concatenate([lo, np.zeros(len(d_item))]),
             np.concatenate([hi, np.ones(len(d_item))]),
             np.concatenate([t.astype(np.int64), tt[hit]])]
+
+
+def _dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(k,): a . b for a, b (3, k), one row per coordinate, summed x + y + z in that
+    order as visscene._dot does (so the two triangles sharing a side still get
+    exactly opposite values)."""
+    out = a[0] * b[0]
+    tmp = a[1] * b[1]
+    out += tmp
+    np.multiply(a[2], b[2], out=tmp)
+    out += tmp
+    return out
 
 
 def _strictly_inside(q: np.ndarray, p: np.ndarray, near: float) -> np.ndarray:
