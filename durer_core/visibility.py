@@ -456,8 +456,11 @@ def _cut(fa, fb, lo, hi, alive, closed=False):
     """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
     bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
     the empty ones."""
-    pa = np.where(closed, fa >= 0, fa > 0)
-    pb = np.where(closed, fb >= 0, fb > 0)
+    if closed is True or closed is False:
+        pa, pb = (fa >= 0, fb >= 0) if closed else (fa > 0, fb > 0)
+    else:
+        pa = np.where(closed, fa >= 0, fa > 0)
+        pb = np.where(closed, fb >= 0, fb > 0)
     rise, fall = ~pa & pb, pa & ~pb
     alive &= pa | pb
     with np.errstate(invalid="ignore", divide="ignore"):

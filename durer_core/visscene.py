@@ -83,6 +83,8 @@ class Scene:
         ends_key = np.unique(self.model[:self.n_seg, None] * self.n_vertex + self.end_vertex)
         self.dot_key = self.model[self.n_seg:] * self.n_vertex + self.vertex[self.n_seg:]
         self.lonely = ~np.isin(self.dot_key, ends_key)
+        self._item_gid: np.ndarray | None = None
+        self._tri_fgid: np.ndarray | None = None
         self._triangles()
 
     def _triangles(self) -> None:
@@ -134,16 +136,24 @@ class Scene:
     def own(self, items: np.ndarray, tris: np.ndarray) -> np.ndarray:
         """(k,) bool: the item is a side of the triangle's face, or a dot of one of
         its corners: pairs that never hide."""
-        key = self.edge_gid(items) * max(self.n_faces, 1) + (
-            self.face_offset[self.tri_model[tris]] + self.tri_face[tris])
+        if self._item_gid is None:
+            self._item_gid = self.edge_gid(np.arange(len(self.edge)))
+            self._tri_fgid = self.face_offset[self.tri_model] + self.tri_face
+        gid = self._item_gid.take(items)
+        key = gid * max(self.n_faces, 1) + self._tri_fgid.take(tris)
         inc = self.incidence
-        pos = np.minimum(np.searchsorted(inc, key), max(len(inc) - 1, 0))
-        side = (inc[pos] == key) & (self.edge[items] >= 0) if len(inc) else \
-            np.zeros(len(items), bool)
-        same = self.model[items] == self.tri_model[tris]
-        v = self.vertex[items][:, None]
-        corner = same & (v >= 0)[:, 0] & (self.tri_vertices[tris] == v).any(axis=1)
-        return side | corner
+        if len(inc):
+            pos = np.minimum(np.searchsorted(inc, key), len(inc) - 1)
+            out = (inc.take(pos) == key) & (gid >= 0)
+        else:
+            out = np.zeros(len(items), bool)
+        # a dot of one of the triangle's corners (the few dots only)
+        dots = np.flatnonzero(self.vertex.take(items) >= 0)
+        if len(dots):
+            i, t = items[dots], tris[dots]
+            v = self.vertex[i][:, None]
+            out[dots] |= (self.model[i] == self.tri_model[t]) & (self.tri_vertices[t] == v).any(axis=1)
+        return out
 
 
 def _cat(parts, tail, dtype) -> np.ndarray:
