@@ -4,11 +4,13 @@ reading visibility from the graph paper's squares and computing it exactly.
     .venv/bin/python bench/bench_hidden.py [--quick] [--plot docs/bench-hidden.png]
 
 Times: every cell runs in a process of its own (killed after TIMEOUT_S), the model
-built beforehand, best of 3 (one run past 5 s).  Because the machine is shared, each
-cell also times, in the same process, render() of the same scene and
-render_squares(n=200) of it, and gives visible_lines as ratios of those.  The 1e6
-rows run visible_lines on a worker thread with a progress callback, as the window
-does, and give the peak RSS of their process (the model included).
+built beforehand, best of 3 (one run past 5 s), in wall-clock seconds and in the
+process's CPU seconds (what the run itself cost, however busy the machine).
+Because the machine is shared, each cell also times, in the same process, render()
+of the same scene and render_squares(n=200) of it, and gives visible_lines as
+ratios of those.  The 1e6 rows run visible_lines on a worker thread with a progress
+callback, as the window does, and give the peak RSS of their process (the model
+included).
 
 The trade (Spot and the tubes): the squares sample visibility at n x n points.  Each
 drawn segment is sampled at SAMPLES points; a sample point is judged visible from
@@ -62,15 +64,19 @@ def make(scene: str, size: int):
 
 
 def _best(run, times=3):
+    """(best wall seconds, out), and the best CPU seconds of the process as _best.cpu
+    (the machine is shared: CPU time is what the run itself cost)."""
     import time
-    best = None
+    best = cpu = None
     for _ in range(times):
-        t = time.perf_counter()
+        t, c = time.perf_counter(), time.process_time()
         out = run()
-        s = time.perf_counter() - t
+        s, sc = time.perf_counter() - t, time.process_time() - c
         best = s if best is None else min(best, s)
+        cpu = sc if cpu is None else min(cpu, sc)
         if s > 5:
             break
+    _best.cpu = cpu
     return best, out
 
 
@@ -90,19 +96,20 @@ def time_cell(scene: str, size: int) -> dict:
         box = {}
 
         def work():
-            t = time.perf_counter()
+            t, c = time.perf_counter(), time.process_time()
             box["vl"] = dc.visible_lines(models, view, progress=lambda d, n: calls.append(d))
-            box["s"] = time.perf_counter() - t
+            box["s"], box["cpu"] = time.perf_counter() - t, time.process_time() - c
         th = threading.Thread(target=work)
         th.start()
         th.join()
-        s, vl = box["s"], box["vl"]
+        s, vl, cpu = box["s"], box["vl"], box["cpu"]
     else:
         s, vl = _best(lambda: dc.visible_lines(models, view))
+        cpu = _best.cpu
         calls = []
     r, _ = _best(lambda: [dc.render(m, view) for m in models])
     q, _ = _best(lambda: dc.render_squares(models, view, n=200), 1 if big else 3)
-    return {"s": s, "edges": edges, "faces": sum(len(m.faces) for m in models),
+    return {"s": s, "cpu": cpu, "edges": edges, "faces": sum(len(m.faces) for m in models),
             "render": r, "squares200": q, "visible": len(vl.visible.segments),
             "hidden": len(vl.hidden.segments), "progress_calls": len(calls),
             "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
@@ -184,16 +191,17 @@ def _s(s: float) -> str:
 
 def times_table(cells) -> None:
     print("## visible_lines against the targets\n")
-    print("| scene | faces | edges | visible_lines | ÷ render | ÷ squares n=200 | pieces "
+    print("| scene | faces | edges | visible_lines | CPU | ÷ render | ÷ squares n=200 | pieces "
           "visible / hidden | peak RSS |")
-    print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for scene, size in cells:
         r = in_a_process(["--cell", scene, str(size)])
         if r is None:
-            print(f"| {scene} | ~{size:,} | | over {TIMEOUT_S} s | | | | |", flush=True)
+            print(f"| {scene} | ~{size:,} | | over {TIMEOUT_S} s | | | | | |", flush=True)
             continue
         extra = f" (worker, {r['progress_calls']} progress calls)" if r["progress_calls"] else ""
         print(f"| {scene} | {r['faces']:,} | {r['edges']:,} | {_s(r['s'])}{extra} | "
+              f"{_s(r['cpu'])} | "
               f"{r['s'] / r['render']:.0f}× | {r['s'] / r['squares200']:.1f}× | "
               f"{r['visible']:,} / {r['hidden']:,} | {r['rss_mb']:.0f} MB |", flush=True)
     print()

@@ -47,17 +47,27 @@ class DepthMap:
     """The depth map on the pairs' grid of G x G squares (square q = column * G +
     row, as visgrid numbers its cells).
 
-    depth : (G * G,) scaled z behind which every point projecting into the square is
-            hidden (inf where none is known)
-    best  : (G * G,) int64, the patch that gives it (-1 where none)
+    squares : (Q,) sorted, the squares where a depth is known, and for each
+    depth : (Q,) the scaled z behind which every point projecting into the square is
+            hidden, and best (Q,) int64 the patch that gives it
     keys, tris : (E,) sorted square * n_patch + patch, and the occluder of each
     pts   : (T, 3, 2) mm, every triangle's projected corners (to name the one hiding
             a point)"""
 
-    def __init__(self, g: int, scale: float, n_patch: int, depth: np.ndarray,
-                 best: np.ndarray, keys: np.ndarray, tris: np.ndarray, pts: np.ndarray):
+    def __init__(self, g: int, scale: float, n_patch: int, squares: np.ndarray,
+                 depth: np.ndarray, best: np.ndarray, keys: np.ndarray, tris: np.ndarray,
+                 pts: np.ndarray):
         self.g, self.scale, self.cell, self.n_patch = g, scale, scale / g, n_patch
-        self.depth, self.best, self.keys, self.tris, self.pts = depth, best, keys, tris, pts
+        self.squares, self.depth, self.best = squares, depth, best
+        self.keys, self.tris, self.pts = keys, tris, pts
+
+    def at(self, square: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(depth, patch) (k,) of the squares (k,): inf and -1 where none is known."""
+        pos = np.minimum(np.searchsorted(self.squares, square), max(len(self.squares) - 1, 0))
+        known = (self.squares[pos] == square) if len(self.squares) else \
+            np.zeros(len(square), bool)
+        return (np.where(known, self.depth[pos] if len(self.squares) else np.inf, np.inf),
+                np.where(known, self.best[pos] if len(self.squares) else -1, -1))
 
 
 def build(corners: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.ndarray,
@@ -121,11 +131,7 @@ def build(corners: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.
     vsq, vz, vk = vsq[o], vz[o], vk[o]
     f = np.ones(len(vsq), bool)
     f[1:] = vsq[1:] != vsq[:-1]
-    depth = np.full(g * g, np.inf)
-    best = np.full(g * g, -1, np.int64)
-    depth[vsq[f]] = vz[f]
-    best[vsq[f]] = vk[f] % n_patch
-    return DepthMap(g, scale, n_patch, depth, best, key, tri, pts)
+    return DepthMap(g, scale, n_patch, vsq[f], vz[f], vk[f] % n_patch, key, tri, pts)
 
 
 def _covers(p: np.ndarray, cx: np.ndarray, cy: np.ndarray, pad: float) -> np.ndarray:
@@ -153,7 +159,7 @@ def deeper(dm: DepthMap, owner: np.ndarray, square: np.ndarray, zmin: np.ndarray
     first = np.ones(len(owner), bool)
     first[1:] = owner[1:] != owner[:-1]
     starts = np.flatnonzero(first)
-    worst = np.maximum.reduceat(dm.depth[square], starts)
+    worst = np.maximum.reduceat(dm.at(square)[0], starts)
     who = owner[starts]
     out[who] = zmin[who] > worst * (1 + DEPTH)
     return out
@@ -169,7 +175,7 @@ def hiding(dm: DepthMap, xy: np.ndarray) -> np.ndarray:
     col = np.clip(np.floor(xy[:, 0] / dm.cell), 0, g - 1).astype(np.int64)
     row = np.clip(np.floor(xy[:, 1] / dm.cell), 0, g - 1).astype(np.int64)
     sq = col * g + row
-    key = sq * dm.n_patch + dm.best[sq]
+    key = sq * dm.n_patch + dm.at(sq)[1]
     lo = np.searchsorted(dm.keys, key, "left")
     n = np.searchsorted(dm.keys, key, "right") - lo
     pt, k = visgrid._expand(n)
