@@ -104,9 +104,10 @@ def _entries(owner, col, r0, r1, g: int):
 
 
 class ItemCells:
-    """The cells each item passes through, one row of `pack` (entries, 6) int32 per
-    occupied cell: the item, the row, the rows its column spans (r0, r1) and those
-    the previous column spans (pr0, pr1); `key` (entries,) the cell, column * G + row.
+    """The cells each item passes through, one column of `pack` (6, entries) int32
+    per occupied cell (one row per field, so that a gather along it is contiguous):
+    the item, the row, the rows its column spans (r0, r1) and those the previous
+    column spans (pr0, pr1); `key` (entries,) the cell, column * G + row.
 
     segs : (M, 2, 2) mm, the items' ends (a dot has both ends at its point)."""
 
@@ -115,22 +116,23 @@ class ItemCells:
         x, y = segs[:, :, 0], segs[:, :, 1]
         c0, c1 = _cells(x.min(axis=1) - pad, x.max(axis=1) + pad, cell, g)
         item, key, row, r0, r1, pr0, pr1 = _entries(*_column_spans(x, y, c0, c1, cell, g, pad), g)
-        self.pack = np.stack([item, row, r0, r1, pr0, pr1], axis=1).astype(np.int32)
+        self.pack = np.stack([item, row, r0, r1, pr0, pr1]).astype(np.int32)
         self.key = key
 
     def without(self, drop: np.ndarray) -> ItemCells:
         """The same cells less the entries drop (entries,) bool (the items culled)."""
         out = object.__new__(ItemCells)
         keep = ~drop
-        out.pack, out.key = self.pack[keep], self.key[keep]
+        out.pack, out.key = self.pack[:, keep], self.key[keep]
         return out
 
 
 class TriangleCells:
     """The cells each triangle covers (column by column where its projected corners
     are known, pts (T, 3, 2) mm, NaN for one that crosses the near plane: then its
-    box, boxes (T, 4)), sorted by cell: keys, and pack (entries, 5) int32: the
-    triangle, its column's rows (r0, r1) and its previous column's (pr0, pr1)."""
+    box, boxes (T, 4)), sorted by cell: keys, and pack (5, entries) int32 (a row per
+    field): the triangle, its column's rows (r0, r1) and its previous column's (pr0,
+    pr1)."""
 
     def __init__(self, boxes: np.ndarray, pts: np.ndarray, g: int, scale: float, pad: float,
                  depth: np.ndarray | None = None):
@@ -151,7 +153,7 @@ class TriangleCells:
         order = np.argsort(comp, kind="stable")
         self.keys = key[order]
         self.comp = comp[order]
-        self.pack = np.stack([tri, r0, r1, pr0, pr1], axis=1).astype(np.int32)[order]
+        self.pack = np.stack([tri, r0, r1, pr0, pr1]).astype(np.int32)[:, order]
 
     def without(self, drop: np.ndarray) -> TriangleCells:
         """The same cells less the entries drop (entries,) bool (the triangles
@@ -159,7 +161,7 @@ class TriangleCells:
         out = object.__new__(TriangleCells)
         keep = ~drop
         out.depth = self.depth
-        out.keys, out.comp, out.pack = self.keys[keep], self.comp[keep], self.pack[keep]
+        out.keys, out.comp, out.pack = self.keys[keep], self.comp[keep], self.pack[:, keep]
         return out
 
     def find(self, keys: np.ndarray, depth: np.ndarray | None = None):
@@ -175,7 +177,7 @@ def count_pairs(items: ItemCells, tris: TriangleCells, depth: np.ndarray | None 
     """(start, count) (entries,) int64: the run of triangle entries in each item
     entry's cell (before dedup) nearer than the item's depth (items, in [0, 1),
     rounded up), if given."""
-    return tris.find(items.key, None if depth is None else depth[items.pack[:, 0]])
+    return tris.find(items.key, None if depth is None else depth[items.pack[0]])
 
 
 def pairs(items: ItemCells, tris: TriangleCells, found):
@@ -184,8 +186,7 @@ def pairs(items: ItemCells, tris: TriangleCells, found):
     they do not share (so once for convex cell sets, and never not at all)."""
     start, per_entry = found
     ends = np.cumsum(per_entry)
-    # one row per field, gathered along each row (contiguous comparisons)
-    ipack, tpack = np.ascontiguousarray(items.pack.T), np.ascontiguousarray(tris.pack.T)
+    ipack, tpack = items.pack, tris.pack
     lo = 0
     while lo < len(per_entry):
         # entries up to about CHUNK pairs (at least one entry)

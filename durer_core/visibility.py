@@ -136,7 +136,7 @@ def visible_lines(models, view: View | None = None, precision: str = "float64",
         from .visexact import exact_visible_lines
         total, chunks, _ = _pair_chunks(s, exact=True)
         return exact_visible_lines(s, (total, chunks), _ticker(progress))
-    tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)))
+    tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)), s.tri_inner)
     covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
                                tri)
     out = _assemble(s, covered)
@@ -280,12 +280,12 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     if dm is None:
         return items, cells, None
     iz = np.ldexp(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
-    gone = visocclude.deeper(dm, items.pack[:, 0], items.key, iz, len(used))
+    gone = visocclude.deeper(dm, items.pack[0], items.key, iz, len(used))
     # the cells' entries are in order of cell: the triangles' rows, grouped, first
-    order = np.argsort(cells.pack[:, 0], kind="stable")
-    hid_t = visocclude.deeper(dm, cells.pack[order, 0], cells.keys[order], tz, len(idx))
-    items = items.without(gone[items.pack[:, 0]])
-    cells = cells.without(hid_t[cells.pack[:, 0]])
+    order = np.argsort(cells.pack[0], kind="stable")
+    hid_t = visocclude.deeper(dm, cells.pack[0, order], cells.keys[order], tz, len(idx))
+    items = items.without(gone[items.pack[0]])
+    cells = cells.without(hid_t[cells.pack[0]])
     k = used[gone]
     # a triangle hiding each end, found once per vertex (an end clipping made is its own)
     ev = s.end_vertex[np.minimum(k, s.n_seg - 1)] if s.n_seg else np.zeros((len(k), 2), np.int64)
@@ -303,26 +303,35 @@ def _reach(view: View) -> float:
 
 # -- float64 -------------------------------------------------------------------------
 class _Triangles:
-    """Per triangle, sigma-signed: the side vectors C0, C1, C2 (T, 3), the normal N,
-    its rounding's weights W (|a| x |b| + |n|, componentwise), |D| and its error
-    bound ED, and whether it reaches nearer than the near plane."""
+    """Per triangle, sigma-signed, one row per number (so that gathering a row for
+    many pairs reads it contiguously): sides (12, T), the side vectors C0, C1, C2
+    (three rows each) and whether each side is crossed (three rows, 0 or 1); depth
+    (9, T), the normal N (three rows), its rounding's weights W (|a| x |b| + |n|,
+    componentwise; three rows), |D|, its error bound ED, and whether the triangle
+    reaches nearer than the near plane (0 or 1); live (T,), not seen edge-on."""
 
-    def __init__(self, corners: np.ndarray, near: float):
+    def __init__(self, corners: np.ndarray, near: float, inner: np.ndarray):
         v0, v1, v2 = corners[:, 0], corners[:, 1], corners[:, 2]
         a, b = v1 - v0, v2 - v0
         n = np.cross(a, b)
         w = np.abs(n) + _abs_cross(a, b)
         d = _dot(n, v0)
-        self.ED = 8 * _U * _dot(np.abs(v0), w)
+        ed = 8 * _U * _dot(np.abs(v0), w)
         sigma = np.sign(d)
-        sigma[np.abs(d) <= self.ED] = 0              # edge-on: hides nothing
+        sigma[np.abs(d) <= ed] = 0              # edge-on: hides nothing
         sg = sigma[:, None]
-        self.C = [sg * np.cross(v1, v2), sg * np.cross(v2, v0), sg * np.cross(v0, v1)]
-        self.N = sg * n
-        self.W = w
-        self.D = np.abs(d)
+        t = len(corners)
+        self.sides = np.empty((12, t))
+        for k, (p, q) in enumerate(((v1, v2), (v2, v0), (v0, v1))):
+            self.sides[3 * k:3 * k + 3] = (sg * np.cross(p, q)).T
+        self.sides[9:12] = inner.T
+        self.depth = np.empty((9, t))
+        self.depth[0:3] = (sg * n).T
+        self.depth[3:6] = w.T
+        self.depth[6] = np.abs(d)
+        self.depth[7] = ed
+        self.depth[8] = corners[:, :, 2].min(axis=1) < near
         self.live = sigma != 0
-        self.crossing = corners[:, :, 2].min(axis=1) < near
 
 
 def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -339,15 +348,7 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     hidden whole (chunked's third part) as the interval (0, 1)."""
     total, chunks, culled = chunked
     near = float(np.ldexp(s.view.near, s.k))
-    # per triangle in one row (for the few segment ends tested): C0 C1 C2 N W, |D|,
-    # its bound, whether it crosses the near plane, and which sides are inner
-    td = np.concatenate([*tri.C, tri.N, tri.W, tri.D[:, None], tri.ED[:, None],
-                         tri.crossing[:, None], s.tri_inner], axis=1)
-    # for the pairs, one row per number (gathered along each row, so that the
-    # arithmetic runs over contiguous memory): the sides first, for every pair; the
-    # rest for the few that pass them
-    tc = np.ascontiguousarray(np.concatenate([*tri.C, s.tri_inner], axis=1).T)
-    tg = np.ascontiguousarray(td[:, 9:18].T)
+    tc, tg = tri.sides, tri.depth
     ab = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
     out = [[], [], [], []]
     ends = [[], []]
@@ -400,7 +401,8 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
             rows = np.flatnonzero(seg)
             if len(rows):
                 q = np.ldexp(s.A[it[rows]] if k == 0 else s.B[it[rows]], s.k)
-                strict = _strictly_inside(q, td.take(t[rows], axis=0), near)
+                strict = _strictly_inside(q, tc.take(t[rows], axis=1), tg.take(t[rows], axis=1),
+                                          near)
                 rows = rows[strict & (s.end_vertex[it[rows], k] >= 0)]
                 ends[0].append(s.model[it[rows]] * s.n_vertex + s.end_vertex[it[rows], k])
                 ends[1].append(t[rows])
@@ -438,17 +440,19 @@ def _dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _strictly_inside(q: np.ndarray, p: np.ndarray, near: float) -> np.ndarray:
-    """(k,) bool: the points q (k, 3, scaled) are hidden by the triangles of rows p
-    (the packed table of _float_intervals): every function strictly positive (>= 0
-    across an inner diagonal, and for the near plane)."""
+def _strictly_inside(q: np.ndarray, sides: np.ndarray, depth: np.ndarray,
+                     near: float) -> np.ndarray:
+    """(k,) bool: the points q (k, 3, scaled) are hidden by the triangles whose rows
+    of _Triangles are sides (12, k) and depth (9, k): every function strictly
+    positive (>= 0 across an inner diagonal, and for the near plane)."""
+    qt = np.ascontiguousarray(q.T)
     ok = np.ones(len(q), bool)
     for k in range(3):
-        e = _dot(q, p[:, 3 * k:3 * k + 3])
-        ok &= np.where(p[:, 18 + k] > 0, e >= 0, e > 0)
-    na = _dot(q, p[:, 9:12])
-    ok &= na - p[:, 15] - (8 * _U * _dot(np.abs(q), p[:, 12:15]) + p[:, 16]) > 0
-    ok &= (p[:, 17] == 0) | (p[:, 15] * q[:, 2] - near * na >= 0)
+        e = _dot3(qt, sides[3 * k:3 * k + 3])
+        ok &= np.where(sides[9 + k] > 0, e >= 0, e > 0)
+    na = _dot3(qt, depth[0:3])
+    ok &= na - depth[6] - (8 * _U * _dot3(np.abs(qt), depth[3:6]) + depth[7]) > 0
+    ok &= (depth[8] == 0) | (depth[6] * q[:, 2] - near * na >= 0)
     return ok
 
 

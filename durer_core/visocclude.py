@@ -39,6 +39,8 @@ from .visscene import _components
 MARGIN = 1e-7
 #: Depth margin, relative.
 DEPTH = 1e-9
+#: Entries whose corners are gathered at once.
+CHUNK = 1 << 18
 #: Whether visible_lines culls at all (float64; the tests turn it off to compare).
 ENABLED = True
 
@@ -101,20 +103,23 @@ def build(corners: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.
     n_patch = int(patch.max()) + 1
     # every (square, occluder) the grid has: the deepest corner, and whether the
     # occluder covers the square's centre by more than the margin
-    tri = cell_tri[cells.pack[:, 0]]
+    tri = cell_tri[cells.pack[0]]
     mine = np.flatnonzero(occluder[tri])
     tri, sq = tri[mine], cells.keys[mine]
-    col, row = sq // g, sq % g
-    inside = _covers(pts[tri], (col + 0.5) * cell, (row + 0.5) * cell, pad)
+    inside = np.zeros(len(tri), bool)
+    for lo in range(0, len(tri), CHUNK):          # (corners gathered a chunk at a time)
+        t, q = tri[lo:lo + CHUNK], sq[lo:lo + CHUNK]
+        inside[lo:lo + CHUNK] = _covers(pts[t], (q // g + 0.5) * cell, (q % g + 0.5) * cell,
+                                        pad)
     key = sq * n_patch + patch[local[tri]]
-    zmax = corners[tri, :, 2].max(axis=1)
+    zmax = corners[occ, :, 2].max(axis=1)[local[tri]]
     # the outlines: every side of an occluder not joined to another
     bo, bk = np.nonzero(~link)
     p = pts[occ[bo]]
     ends = np.stack([p[np.arange(len(bo)), (bk + 1) % 3], p[np.arange(len(bo)), (bk + 2) % 3]],
                     axis=1)
     outline = visgrid.ItemCells(ends, g, scale, pad)
-    out_key = np.unique(outline.key * n_patch + patch[bo[outline.pack[:, 0]]])
+    out_key = np.unique(outline.key * n_patch + patch[bo[outline.pack[0]]])
     order = np.argsort(key, kind="stable")
     key, tri, inside, zmax = key[order], tri[order], inside[order], zmax[order]
     first = np.ones(len(key), bool)

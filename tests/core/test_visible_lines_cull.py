@@ -80,7 +80,7 @@ def scene(seed: int):
 def culled(models, view) -> tuple[Scene, visibility.Culled]:
     drawings = [dc.render(m, view) for m in models]
     s = Scene(models, drawings, view)
-    tri = visibility._Triangles(s.corners, float(np.ldexp(view.near, s.k)))
+    tri = visibility._Triangles(s.corners, float(np.ldexp(view.near, s.k)), s.tri_inner)
     _, chunks, c = visibility._pair_chunks(s, exact=False, tri=tri)
     for _ in chunks:
         pass
