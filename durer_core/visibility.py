@@ -268,15 +268,17 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     used : (N,) the items' numbers in the scene; idx, pts (T', 3, 2) mm, tz (T',)
     scaled nearest depth (rounded down): the triangles on the grid."""
     near = float(np.ldexp(s.view.near, s.k))
-    n_tri = len(s.corners)
-    on_grid = np.zeros(n_tri, bool)
-    on_grid[idx] = True
-    all_pts = np.full((n_tri, 3, 2), np.nan)
-    all_pts[idx] = pts
-    occluder = on_grid & tri.live & (s.corners[:, :, 2].min(axis=1) >= near)
-    occluder &= (s.tri_face_size == 3) & np.isfinite(all_pts).all(axis=(1, 2))
-    dm = visocclude.build(s.corners, occluder, all_pts, s.tri_inner, s.tri_twin, cells, idx,
-                          g, s.scale)
+    # the grid's own numbering of its triangles (idx), throughout
+    loc = np.full(len(s.corners), -1, np.int64)
+    loc[idx] = np.arange(len(idx))
+    z = s.corners[idx, :, 2]
+    occluder = tri.live[idx] & (z.min(axis=1) >= near) & (s.tri_face_size[idx] == 3)
+    occluder &= np.isfinite(pts).all(axis=(1, 2))
+    tw = s.tri_twin[idx]
+    twin = np.where(tw >= 0, loc[np.maximum(tw, 0)], -1)
+    dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin, cells, g,
+                          s.scale)
+    del loc, z, tw, twin
     if dm is None:
         return items, cells, None
     iz = np.ldexp(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
@@ -284,8 +286,7 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     # the cells' entries are in order of cell: the triangles' rows, grouped, first
     order = np.argsort(cells.pack[0], kind="stable")
     hid_t = visocclude.deeper(dm, cells.pack[0, order], cells.keys[order], tz, len(idx))
-    items = items.without(gone[items.pack[0]])
-    cells = cells.without(hid_t[cells.pack[0]])
+    del order
     k = used[gone]
     # a triangle hiding each end, found once per vertex (an end clipping made is its own)
     ev = s.end_vertex[np.minimum(k, s.n_seg - 1)] if s.n_seg else np.zeros((len(k), 2), np.int64)
@@ -293,7 +294,10 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     who = np.where(ev >= 0, s.model[k][:, None] * s.n_vertex + ev,
                    -1 - (2 * np.arange(len(k))[:, None] + np.arange(2)))
     _, first, back = np.unique(who.ravel(), return_index=True, return_inverse=True)
-    t_end = visocclude.hiding(dm, s.ends[k].reshape(-1, 2)[first])[back].reshape(-1, 2)
+    t_end = idx[visocclude.hiding(dm, s.ends[k].reshape(-1, 2)[first])[back].reshape(-1, 2)]
+    del dm
+    items = items.without(gone[items.pack[0]])
+    cells = cells.without(hid_t[cells.pack[0]])
     return items, cells, Culled(k, t_end[:, 0], t_end[:, 1], idx[hid_t])
 
 

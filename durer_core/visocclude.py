@@ -72,27 +72,26 @@ class DepthMap:
                 np.where(known, self.best[pos] if len(self.squares) else -1, -1))
 
 
-def build(corners: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.ndarray,
-          twin: np.ndarray, cells: visgrid.TriangleCells, cell_tri: np.ndarray, g: int,
+def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.ndarray,
+          twin: np.ndarray, cells: visgrid.TriangleCells, g: int,
           scale: float) -> DepthMap | None:
     """The depth map of the occluders (see the module), None if there are none.
+    Triangles are numbered as the grid's cells number them (T of them):
 
-    corners  : (T, 3, 3) scaled eye coordinates of every triangle of the scene
+    zmax     : (T,) scaled, each triangle's deepest corner
     occluder : (T,) bool, those that may occlude (not edge-on, wholly beyond the near
-               plane, of a three-cornered face, on the grid)
+               plane, of a three-cornered face)
     pts      : (T, 3, 2) mm, projected corners (finite for every occluder)
     inner    : (T, 3) bool, the crossed sides (side k opposite corner k)
-    twin     : (T, 3) int64, the triangle across side k (-1 if none)
-    cells    : the triangles' cells on the pairs' grid (g x g over scale mm), whose
-               triangle numbers cell_tri (C,) maps to the scene's
+    twin     : (T, 3) int64, the triangle across side k (-1 if none, or not on the grid)
+    cells    : the triangles' cells on the pairs' grid (g x g squares over scale mm)
     """
     occ = np.flatnonzero(occluder)
     if not len(occ):
         return None
     cell = scale / g
     pad = MARGIN * scale
-    # patches: occluders joined across crossed sides to occluders
-    local = np.full(len(corners), -1, np.int64)
+    local = np.full(len(occluder), -1, np.int64)
     local[occ] = np.arange(len(occ))
     tw = twin[occ]
     link = inner[occ] & (tw >= 0) & occluder[np.maximum(tw, 0)]
@@ -103,7 +102,7 @@ def build(corners: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.
     n_patch = int(patch.max()) + 1
     # every (square, occluder) the grid has: the deepest corner, and whether the
     # occluder covers the square's centre by more than the margin
-    tri = cell_tri[cells.pack[0]]
+    tri = cells.pack[0].astype(np.int64)
     mine = np.flatnonzero(occluder[tri])
     tri, sq = tri[mine], cells.keys[mine]
     inside = np.zeros(len(tri), bool)
@@ -112,7 +111,7 @@ def build(corners: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.
         inside[lo:lo + CHUNK] = _covers(pts[t], (q // g + 0.5) * cell, (q % g + 0.5) * cell,
                                         pad)
     key = sq * n_patch + patch[local[tri]]
-    zmax = corners[occ, :, 2].max(axis=1)[local[tri]]
+    zmax = zmax[tri]
     # the outlines: every side of an occluder not joined to another
     bo, bk = np.nonzero(~link)
     p = pts[occ[bo]]
