@@ -39,6 +39,12 @@ from .visscene import _components
 MARGIN = 1e-7
 #: Depth margin, relative.
 DEPTH = 1e-9
+#: No map when the occluders' typical width (twice the area over the longest side,
+#: in the picture) is under this share of a square: then a square hardly ever lies
+#: inside a patch (measured: the tubes' slivers, 0.13, give no square; the lute,
+#: Spot and the sphere, 0.5 to 0.7, give thousands), and building it costs for
+#: nothing.
+THIN = 0.25
 #: Entries whose corners are gathered at once.
 CHUNK = 1 << 18
 #: Whether visible_lines culls at all (float64; the tests turn it off to compare).
@@ -87,7 +93,7 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     cells    : the triangles' cells on the pairs' grid (g x g squares over scale mm)
     """
     occ = np.flatnonzero(occluder)
-    if not len(occ):
+    if not len(occ) or _width(pts[occ]) < THIN * scale / g:
         return None
     cell = scale / g
     pad = MARGIN * scale
@@ -136,6 +142,15 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     f = np.ones(len(vsq), bool)
     f[1:] = vsq[1:] != vsq[:-1]
     return DepthMap(g, scale, n_patch, vsq[f], vz[f], vk[f] % n_patch, key, tri, pts)
+
+
+def _width(p: np.ndarray) -> float:
+    """The median width (twice the area over the longest side) of the triangles
+    p (k, 3, 2) mm."""
+    a, b, c = p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], p[:, 2] - p[:, 1]
+    area = np.abs(a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0])
+    longest = np.sqrt(np.maximum(np.maximum((a * a).sum(1), (b * b).sum(1)), (c * c).sum(1)))
+    return float(np.median(area / np.maximum(longest, 1e-300)))
 
 
 def _covers(p: np.ndarray, cx: np.ndarray, cy: np.ndarray, pad: float) -> np.ndarray:

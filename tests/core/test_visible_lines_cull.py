@@ -84,7 +84,9 @@ def culled(models, view) -> tuple[Scene, visibility.Culled]:
     _, chunks, c = visibility._pair_chunks(s, exact=False, tri=tri)
     for _ in chunks:
         pass
-    assert c is not None
+    if c is None:                      # no map (nothing to occlude, or thin occluders)
+        z = np.zeros(0, np.int64)
+        c = visibility.Culled(z, z, z, z)
     return s, c
 
 
@@ -107,8 +109,10 @@ def _face_hides(models, k, f, p, near) -> bool:
 
 def check_sound(models, view, limit=None):
     """Everything culled (up to limit items, spread over them) is hidden whole by
-    the oracle, and the triangles named hide the ends they are named for; returns
-    how much was culled."""
+    the oracle, and the triangles named hide the ends they are named for; a
+    triangle culled is hidden at its corners, side midpoints and centroid where
+    they are in the picture (what lies outside it hides nothing drawn); returns how
+    much was culled."""
     from fractions import Fraction as F
     s, c = culled(models, view)
     near = F(view.near)
@@ -133,8 +137,12 @@ def check_sound(models, view, limit=None):
         corners = [tuple(F(float(x)) for x in models[int(s.tri_model[t])].vertices[v])
                    for v in s.tri_vertices[t].tolist()]
         centroid = tuple(sum(q[i] for q in corners) / 3 for i in range(3))
-        for p in corners + [centroid]:
-            assert oracle.hider(polys, p, near) is not None, (t, p)
+        mids = [tuple((a[i] + b[i]) / 2 for i in range(3))
+                for a, b in zip(corners, corners[1:] + corners[:1], strict=True)]
+        for p in corners + mids + [centroid]:
+            x, y = p[0] / p[2], p[1] / p[2]
+            if F(view.xmin) <= x <= F(view.xmax) and F(view.ymin) <= y <= F(view.ymax):
+                assert oracle.hider(polys, p, near) is not None, (t, p)
     return len(c.items), len(c.triangles)
 
 
