@@ -64,8 +64,8 @@ def make(scene: str, size: int):
 
 
 def _best(run, times=3):
-    """(best wall seconds, out), and the best CPU seconds of the process as _best.cpu
-    (the machine is shared: CPU time is what the run itself cost)."""
+    """(best wall seconds, out, best CPU seconds of the process): the machine is
+    shared, and CPU time is what the run itself cost."""
     import time
     best = cpu = None
     for _ in range(times):
@@ -76,8 +76,7 @@ def _best(run, times=3):
         cpu = sc if cpu is None else min(cpu, sc)
         if s > 5:
             break
-    _best.cpu = cpu
-    return best, out
+    return best, out, cpu
 
 
 def time_cell(scene: str, size: int) -> dict:
@@ -104,11 +103,10 @@ def time_cell(scene: str, size: int) -> dict:
         th.join()
         s, vl, cpu = box["s"], box["vl"], box["cpu"]
     else:
-        s, vl = _best(lambda: dc.visible_lines(models, view))
-        cpu = _best.cpu
+        s, vl, cpu = _best(lambda: dc.visible_lines(models, view))
         calls = []
-    r, _ = _best(lambda: [dc.render(m, view) for m in models])
-    q, _ = _best(lambda: dc.render_squares(models, view, n=200), 1 if big else 3)
+    r, _, _ = _best(lambda: [dc.render(m, view) for m in models])
+    q, _, _ = _best(lambda: dc.render_squares(models, view, n=200), 1 if big else 3)
     return {"s": s, "cpu": cpu, "edges": edges, "faces": sum(len(m.faces) for m in models),
             "render": r, "squares200": q, "visible": len(vl.visible.segments),
             "hidden": len(vl.hidden.segments), "progress_calls": len(calls),
@@ -121,8 +119,8 @@ def trade_cell(scene: str, n: int) -> dict:
     import durer_core as dc
     models = make(scene, 20_000 if scene == "tubes" else 0)
     view = dc.View()
-    s_lines, vl = _best(lambda: dc.visible_lines(models, view))
-    s_sq, sq = _best(lambda: dc.render_squares(models, view, n=n))
+    s_lines, vl, _ = _best(lambda: dc.visible_lines(models, view))
+    s_sq, sq, _ = _best(lambda: dc.render_squares(models, view, n=n))
     return {"n": n, "lines": s_lines, "squares": s_sq,
             "misjudged": misjudged(models, view, vl, sq)}
 
