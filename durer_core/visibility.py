@@ -43,7 +43,9 @@ in a face's plane, whose g is 0 up to rounding, is never hidden by it).  Hidden
 intervals closer than TOL (in s) are joined, and pieces shorter than TOL are dropped.
 The back faces of a closed surface wholly beyond the near plane are not tested: the
 eye is outside it, and a line of sight enters it through a front face before it
-leaves through a back one, so they hide nothing more.
+leaves through a back one, so they hide nothing more.  Before the pairs are found, a
+depth map on the same grid drops the segments, dots and triangles it shows hidden
+whole (visocclude.py): the answer is the one testing every pair gives.
 exact: the same functions in Fractions, every face tested (visexact.py).
 """
 
