@@ -194,7 +194,8 @@ def hiding(dm: DepthMap, xy: np.ndarray) -> np.ndarray:
     col = np.clip(np.floor(xy[:, 0] / dm.cell), 0, g - 1).astype(np.int64)
     row = np.clip(np.floor(xy[:, 1] / dm.cell), 0, g - 1).astype(np.int64)
     sq = col * g + row
-    key = sq * dm.n_patch + dm.at(sq)[1]
+    best = dm.at(sq)[1]
+    key = np.where(best >= 0, sq * dm.n_patch + best, -1)
     lo = np.searchsorted(dm.keys, key, "left")
     n = np.searchsorted(dm.keys, key, "right") - lo
     pt, k = visgrid._expand(n)
@@ -209,8 +210,14 @@ def hiding(dm: DepthMap, xy: np.ndarray) -> np.ndarray:
         ex, ey = p[:, (i + 1) % 3, 0] - ax, p[:, (i + 1) % 3, 1] - ay
         c = (xy[pt, 0] - ax) * ey - (xy[pt, 1] - ay) * ex
         score = np.minimum(score, -sign * c / np.maximum(np.hypot(ex, ey), 1e-300))
-    starts = np.concatenate([[0], np.cumsum(n)[:-1]])
-    top = np.maximum.reduceat(score, starts)
+    if not len(cand):
+        return np.full(len(xy), -1, np.int64)
+    starts = np.concatenate([[0], np.cumsum(n)[:-1]])[n > 0]
+    top = np.full(len(xy), -np.inf)
+    top[n > 0] = np.maximum.reduceat(score, starts)
     first = np.flatnonzero(score >= top[pt])
     _, at = np.unique(pt[first], return_index=True)
-    return cand[first[at]]
+    # (every point of a culled item lies in a known square, so every point has one)
+    out = np.full(len(xy), -1, np.int64)
+    out[pt[first[at]]] = cand[first[at]]
+    return out
