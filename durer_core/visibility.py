@@ -310,8 +310,9 @@ def _reach(view: View) -> float:
 # -- float64 -------------------------------------------------------------------------
 class _Triangles:
     """Per triangle, sigma-signed, one row per number (so that gathering a row for
-    many pairs reads it contiguously): sides (12, T), the side vectors C0, C1, C2
-    (three rows each) and whether each side is crossed (three rows, 0 or 1); depth
+    many pairs reads it contiguously): sides (9, T), the side vectors C0, C1, C2
+    (three rows each); inner (T,) uint8, whether each side is crossed (bit k for
+    side k); depth
     (9, T), the normal N (three rows), its rounding's weights W (|a| x |b| + |n|,
     componentwise; three rows), |D|, its error bound ED, and whether the triangle
     reaches nearer than the near plane (0 or 1); live (T,), not seen edge-on."""
@@ -327,10 +328,12 @@ class _Triangles:
         sigma[np.abs(d) <= ed] = 0              # edge-on: hides nothing
         sg = sigma[:, None]
         t = len(corners)
-        self.sides = np.empty((12, t))
+        self.sides = np.empty((9, t))
         for k, (p, q) in enumerate(((v1, v2), (v2, v0), (v0, v1))):
             self.sides[3 * k:3 * k + 3] = (sg * np.cross(p, q)).T
-        self.sides[9:12] = inner.T
+        # which sides are crossed, as bits 0, 1, 2 of one byte
+        self.inner = (inner.astype(np.uint8) << np.arange(3, dtype=np.uint8)).sum(
+            axis=1, dtype=np.uint8)
         self.depth = np.empty((9, t))
         self.depth[0:3] = (sg * n).T
         self.depth[3:6] = w.T
@@ -354,7 +357,7 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     hidden whole (chunked's third part) as the interval (0, 1)."""
     total, chunks, culled = chunked
     near = float(np.ldexp(s.view.near, s.k))
-    tc, tg = tri.sides, tri.depth
+    tc, tg, tin = tri.sides, tri.depth, tri.inner
     ab = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
     out = [[], [], [], []]
     ends = [[], []]
@@ -372,13 +375,14 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
             ends[1].append(tj[rows])
     done = 0
     for it, t, looked in chunks:              # (edge-on triangles were never paired)
-        q, c = ab.take(it, axis=1), tc.take(t, axis=1)
+        q, c, inn = ab.take(it, axis=1), tc.take(t, axis=1), tin.take(t)
         a, b = q[:3], q[3:]
         lo, hi = np.zeros(len(it)), np.ones(len(it))
         alive = np.ones(len(it), bool)
         for k in range(3):
             cs = c[3 * k:3 * k + 3]
-            lo, hi, _, _ = _cut(_dot3(a, cs), _dot3(b, cs), lo, hi, alive, c[9 + k] > 0)
+            lo, hi, _, _ = _cut(_dot3(a, cs), _dot3(b, cs), lo, hi, alive,
+                                (inn & (1 << k)) > 0)
         alive &= lo < hi
         rows = np.flatnonzero(alive)
         it, t, lo, hi = it.take(rows), t.take(rows), lo.take(rows), hi.take(rows)
@@ -407,8 +411,8 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
             rows = np.flatnonzero(seg)
             if len(rows):
                 q = np.ldexp(s.A[it[rows]] if k == 0 else s.B[it[rows]], s.k)
-                strict = _strictly_inside(q, tc.take(t[rows], axis=1), tg.take(t[rows], axis=1),
-                                          near)
+                strict = _strictly_inside(q, tc.take(t[rows], axis=1), tin.take(t[rows]),
+                                          tg.take(t[rows], axis=1), near)
                 rows = rows[strict & (s.end_vertex[it[rows], k] >= 0)]
                 ends[0].append(s.model[it[rows]] * s.n_vertex + s.end_vertex[it[rows], k])
                 ends[1].append(t[rows])
@@ -446,16 +450,16 @@ def _dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _strictly_inside(q: np.ndarray, sides: np.ndarray, depth: np.ndarray,
-                     near: float) -> np.ndarray:
+def _strictly_inside(q: np.ndarray, sides: np.ndarray, inner: np.ndarray,
+                     depth: np.ndarray, near: float) -> np.ndarray:
     """(k,) bool: the points q (k, 3, scaled) are hidden by the triangles whose rows
-    of _Triangles are sides (12, k) and depth (9, k): every function strictly
-    positive (>= 0 across an inner diagonal, and for the near plane)."""
+    of _Triangles are sides (9, k), inner (k,) and depth (9, k): every function
+    strictly positive (>= 0 across an inner diagonal, and for the near plane)."""
     qt = np.ascontiguousarray(q.T)
     ok = np.ones(len(q), bool)
     for k in range(3):
         e = _dot3(qt, sides[3 * k:3 * k + 3])
-        ok &= np.where(sides[9 + k] > 0, e >= 0, e > 0)
+        ok &= np.where((inner & (1 << k)) > 0, e >= 0, e > 0)
     na = _dot3(qt, depth[0:3])
     ok &= na - depth[6] - (8 * _U * _dot3(np.abs(qt), depth[3:6]) + depth[7]) > 0
     ok &= (depth[8] == 0) | (depth[6] * q[:, 2] - near * na >= 0)
