@@ -43,17 +43,20 @@ in a face's plane, whose g is 0 up to rounding, is never hidden by it).  Hidden
 intervals closer than TOL (in s) are joined, and pieces shorter than TOL are dropped.
 The back faces of a closed surface wholly beyond the near plane are not tested: the
 eye is outside it, and a line of sight enters it through a front face before it
-leaves through a back one, so they hide nothing more.
+leaves through a back one, so they hide nothing more.  Before the pairs are found, a
+depth map on the same grid drops the segments, dots and triangles it shows hidden
+whole (visocclude.py): the answer is the one testing every pair gives.
 exact: the same functions in Fractions, every face tested (visexact.py).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
-from . import visgrid
+from . import visgrid, visocclude
 from ._typing import Models, Progress
 from .depths import norms
 from .drawing import Drawing
@@ -69,6 +72,17 @@ _U = 2.0 ** -53
 TOL = 2.0 ** -36
 #: Units of progress(done, total): the render is the first tenth.
 PROGRESS_TOTAL = 1000
+
+
+class Culled(NamedTuple):
+    """What the depth map dropped (visocclude.py): the items hidden whole (scene
+    item numbers), a triangle hiding each one's first end and one hiding its second
+    (the same for a dot), and the triangles hidden whole (scene triangle numbers)."""
+
+    items: np.ndarray
+    first: np.ndarray
+    second: np.ndarray
+    triangles: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -164,8 +178,11 @@ def visible_lines(models: Models, view: View | None = None, precision: str = "fl
     s = Scene(scene, drawings, view)
     if precision == "exact":
         from .visexact import exact_visible_lines
-        return exact_visible_lines(s, _pair_chunks(s, exact=True), _ticker(progress))
-    covered = _float_intervals(s, _pair_chunks(s, exact=False), _ticker(progress))
+        total, chunks, _ = _pair_chunks(s, exact=True)
+        return exact_visible_lines(s, (total, chunks), _ticker(progress))
+    tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)), s.tri_inner)
+    covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
+                               tri)
     out = _assemble(s, covered)
     report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
     return out
@@ -184,11 +201,13 @@ def _ticker(progress):
 
 
 # -- the pairs -----------------------------------------------------------------------
-def _pair_chunks(s: Scene, exact: bool):
-    """(pairs total, generator of (items, triangles, pairs looked at) chunks): the
-    pairs whose picture-space bounds share a cell and which could hide (the triangle
-    not wholly beyond the item).  In float64 only the segments and the lonely dots
-    are items."""
+def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
+    """(pairs total, generator of (items, triangles, pairs looked at) chunks,
+    culled): the pairs whose picture-space bounds share a cell and which could hide
+    (the triangle not wholly beyond the item).  In float64 only the segments and the
+    lonely dots are items, and (given tri) the depth map culls (visocclude.py):
+    culled (a Culled, or None) says what it dropped; the items hidden whole have no
+    pairs."""
     used = (np.arange(len(s.ends)) if exact else
             np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely)]))
     view, scale = s.view, s.scale
@@ -203,6 +222,8 @@ def _pair_chunks(s: Scene, exact: bool):
         keep &= zmin - slack <= far
     if not exact:                    # (the exact oracle tests every face, literally)
         keep &= ~s.tri_redundant
+        if tri is not None:          # seen edge-on: hides nothing
+            keep &= tri.live
     idx = np.flatnonzero(keep)
     front = zmin[idx] >= near
     boxes = np.zeros((len(idx), 4))
@@ -251,6 +272,10 @@ def _pair_chunks(s: Scene, exact: bool):
     iq = np.clip(np.ceil((iz - lo_z) / span * q) + 1, 0, q) / (2 * q + 4)
     cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
                                   tq)
+    culled = None
+    if not exact and tri is not None and visocclude.ENABLED:
+        items, cells, culled = _cull(s, tri, used, idx, pts[onscreen], zmin[idx] - slack[idx],
+                                     items, cells, g)
     found = visgrid.count_pairs(items, cells, iq)
     total = int(found[1].sum())
     # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
@@ -261,17 +286,63 @@ def _pair_chunks(s: Scene, exact: bool):
                      np.minimum(e[:, 0, 1], e[:, 1, 1]) - pad_items,
                      np.maximum(e[:, 0, 1], e[:, 1, 1]) + pad_items,
                      np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
-                     * (1 + 1e-9 if exact else 1 + 8 * _U)], axis=1)
-    tbox = np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]], axis=1)
+                     * (1 + 1e-9 if exact else 1 + 8 * _U)])
+    tbox = np.ascontiguousarray(np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]],
+                                               axis=1).T)
 
     def chunks():
+        # (rows of numbers, gathered along each row: contiguous arithmetic)
         for it, t, looked in visgrid.pairs(items, cells, found):
-            ib, tb = ibox.take(it, axis=0), tbox.take(t, axis=0)
-            ok = tb[:, 4] < ib[:, 4]
-            ok &= (tb[:, 0] <= ib[:, 1]) & (tb[:, 1] >= ib[:, 0])
-            ok &= (tb[:, 2] <= ib[:, 3]) & (tb[:, 3] >= ib[:, 2])
+            ib, tb = ibox.take(it, axis=1), tbox.take(t, axis=1)
+            ok = tb[4] < ib[4]
+            ok &= (tb[0] <= ib[1]) & (tb[1] >= ib[0])
+            ok &= (tb[2] <= ib[3]) & (tb[3] >= ib[2])
             yield used.take(it[ok]), idx.take(t[ok]), looked
-    return total, chunks()
+    return total, chunks(), culled
+
+
+def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.ndarray,
+          tz: np.ndarray, items: visgrid.ItemCells, cells: visgrid.TriangleCells,
+          g: int) -> tuple[visgrid.ItemCells, visgrid.TriangleCells,
+                           Culled | None]:
+    """Drop what the depth map says is hidden whole: the items (returned as
+    culled, with a triangle hiding each one's ends) and the triangles (which then
+    hide nothing more), from the grid's cells.
+
+    used : (N,) the items' numbers in the scene; idx, pts (T', 3, 2) mm, tz (T',)
+    scaled nearest depth (rounded down): the triangles on the grid."""
+    near = float(np.ldexp(s.view.near, s.k))
+    # the grid's own numbering of its triangles (idx), throughout
+    loc = np.full(len(s.corners), -1, np.int64)
+    loc[idx] = np.arange(len(idx))
+    z = s.corners[idx, :, 2]
+    occluder = tri.live[idx] & (z.min(axis=1) >= near) & (s.tri_face_size[idx] == 3)
+    occluder &= np.isfinite(pts).all(axis=(1, 2))
+    tw = s.tri_twin[idx]
+    twin = np.where(tw >= 0, loc[np.maximum(tw, 0)], -1)
+    dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin, cells, g,
+                          s.scale)
+    del loc, z, tw, twin
+    if dm is None:
+        return items, cells, None
+    iz = np.ldexp(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
+    gone = visocclude.deeper(dm, items.pack[0], items.key, iz, len(used))
+    # the cells' entries are in order of cell: the triangles' rows, grouped, first
+    order = np.argsort(cells.pack[0], kind="stable")
+    hid_t = visocclude.deeper(dm, cells.pack[0, order], cells.keys[order], tz, len(idx))
+    del order
+    k = used[gone]
+    # a triangle hiding each end, found once per vertex (an end clipping made is its own)
+    ev = s.end_vertex[np.minimum(k, s.n_seg - 1)] if s.n_seg else np.zeros((len(k), 2), np.int64)
+    ev = np.where((k < s.n_seg)[:, None], ev, s.vertex[k][:, None])
+    who = np.where(ev >= 0, s.model[k][:, None] * s.n_vertex + ev,
+                   -1 - (2 * np.arange(len(k))[:, None] + np.arange(2)))
+    _, first, back = np.unique(who.ravel(), return_index=True, return_inverse=True)
+    t_end = idx[visocclude.hiding(dm, s.ends[k].reshape(-1, 2)[first])[back].reshape(-1, 2)]
+    del dm
+    items = items.without(gone[items.pack[0]])
+    cells = cells.without(hid_t[cells.pack[0]])
+    return items, cells, Culled(k, t_end[:, 0], t_end[:, 1], idx[hid_t])
 
 
 def _reach(view: View) -> float:
@@ -280,26 +351,38 @@ def _reach(view: View) -> float:
 
 # -- float64 -------------------------------------------------------------------------
 class _Triangles:
-    """Per triangle, sigma-signed: the side vectors C0, C1, C2 (T, 3), the normal N,
-    its rounding's weights W (|a| x |b| + |n|, componentwise), |D| and its error
-    bound ED, and whether it reaches nearer than the near plane."""
+    """Per triangle, sigma-signed, one row per number (so that gathering a row for
+    many pairs reads it contiguously): sides (9, T), the side vectors C0, C1, C2
+    (three rows each); inner (T,) uint8, whether each side is crossed (bit k for
+    side k); depth
+    (9, T), the normal N (three rows), its rounding's weights W (|a| x |b| + |n|,
+    componentwise; three rows), |D|, its error bound ED, and whether the triangle
+    reaches nearer than the near plane (0 or 1); live (T,), not seen edge-on."""
 
-    def __init__(self, corners: np.ndarray, near: float) -> None:
+    def __init__(self, corners: np.ndarray, near: float, inner: np.ndarray) -> None:
         v0, v1, v2 = corners[:, 0], corners[:, 1], corners[:, 2]
         a, b = v1 - v0, v2 - v0
         n = np.cross(a, b)
         w = np.abs(n) + _abs_cross(a, b)
         d = _dot(n, v0)
-        self.ED = 8 * _U * _dot(np.abs(v0), w)
+        ed = 8 * _U * _dot(np.abs(v0), w)
         sigma = np.sign(d)
-        sigma[np.abs(d) <= self.ED] = 0              # edge-on: hides nothing
+        sigma[np.abs(d) <= ed] = 0              # edge-on: hides nothing
         sg = sigma[:, None]
-        self.C = [sg * np.cross(v1, v2), sg * np.cross(v2, v0), sg * np.cross(v0, v1)]
-        self.N = sg * n
-        self.W = w
-        self.D = np.abs(d)
+        t = len(corners)
+        self.sides = np.empty((9, t))
+        for k, (p, q) in enumerate(((v1, v2), (v2, v0), (v0, v1))):
+            self.sides[3 * k:3 * k + 3] = (sg * np.cross(p, q)).T
+        # which sides are crossed, as bits 0, 1, 2 of one byte
+        self.inner = (inner.astype(np.uint8) << np.arange(3, dtype=np.uint8)).sum(
+            axis=1, dtype=np.uint8)
+        self.depth = np.empty((9, t))
+        self.depth[0:3] = (sg * n).T
+        self.depth[3:6] = w.T
+        self.depth[6] = np.abs(d)
+        self.depth[7] = ed
+        self.depth[8] = corners[:, :, 2].min(axis=1) < near
         self.live = sigma != 0
-        self.crossing = corners[:, :, 2].min(axis=1) < near
 
 
 def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -310,48 +393,53 @@ def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      aa[:, 0] * bb[:, 1] + aa[:, 1] * bb[:, 0]], axis=1)
 
 
-def _float_intervals(s: Scene, chunked, tick):
+def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     """(item, lo, hi, triangle) of every nonempty interval of s that a triangle
-    hides, in float64 (pairs that never hide, own(), dropped)."""
-    total, chunks = chunked
+    hides, in float64 (pairs that never hide, own(), dropped); the items culled
+    hidden whole (chunked's third part) as the interval (0, 1)."""
+    total, chunks, culled = chunked
     near = float(np.ldexp(s.view.near, s.k))
-    tri = _Triangles(s.corners, near)
-    # per triangle in one row (one gather per pair): C0 C1 C2 N W, |D|, its bound,
-    # whether it crosses the near plane, and which sides are inner diagonals
-    td = np.concatenate([*tri.C, tri.N, tri.W, tri.D[:, None], tri.ED[:, None],
-                         tri.crossing[:, None], s.tri_inner], axis=1)
-    # the sides first (for every pair), the rest for the few that pass them
-    tc = np.ascontiguousarray(np.concatenate([*tri.C, s.tri_inner], axis=1))
-    tg = np.ascontiguousarray(td[:, 9:18])
-    ab = np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k)
+    tc, tg, tin = tri.sides, tri.depth, tri.inner
+    ab = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
     out = [[], [], [], []]
     ends = [[], []]
+    if culled is not None:
+        k, t_a, t_b, _ = culled
+        out[0].append(k)
+        out[1].append(np.zeros(len(k)))
+        out[2].append(np.ones(len(k)))
+        out[3].append(t_a)
+        # their vertices at unclipped ends are hidden (they lie behind the map too)
+        seg = np.flatnonzero(k < s.n_seg)
+        for j, tj in enumerate((t_a, t_b)):
+            rows = seg[s.end_vertex[k[seg], j] >= 0]
+            ends[0].append(s.model[k[rows]] * s.n_vertex + s.end_vertex[k[rows], j])
+            ends[1].append(tj[rows])
     done = 0
-    for it, t, looked in chunks:
-        live = tri.live.take(t)
-        it, t = it[live], t[live]
-        q, c = ab.take(it, axis=0), tc.take(t, axis=0)
-        a, b = q[:, :3], q[:, 3:]
+    for it, t, looked in chunks:              # (edge-on triangles were never paired)
+        q, c, inn = ab.take(it, axis=1), tc.take(t, axis=1), tin.take(t)
+        a, b = q[:3], q[3:]
         lo, hi = np.zeros(len(it)), np.ones(len(it))
         alive = np.ones(len(it), bool)
         for k in range(3):
-            cs = c[:, 3 * k:3 * k + 3]
-            lo, hi, _, _ = _cut(_dot(a, cs), _dot(b, cs), lo, hi, alive, c[:, 9 + k] > 0)
+            cs = c[3 * k:3 * k + 3]
+            lo, hi, _, _ = _cut(_dot3(a, cs), _dot3(b, cs), lo, hi, alive,
+                                (inn & (1 << k)) > 0)
         alive &= lo < hi
         rows = np.flatnonzero(alive)
         it, t, lo, hi = it.take(rows), t.take(rows), lo.take(rows), hi.take(rows)
-        a, b = a.take(rows, axis=0), b.take(rows, axis=0)
-        p = tg.take(t, axis=0)
+        a, b = a.take(rows, axis=1), b.take(rows, axis=1)
+        p = tg.take(t, axis=1)
         alive = np.ones(len(it), bool)
-        n, w, d, ed = p[:, 0:3], p[:, 3:6], p[:, 6], p[:, 7]
-        na, nb = _dot(a, n), _dot(b, n)
-        ga = na - d - (8 * _U * _dot(np.abs(a), w) + ed)
-        gb = nb - d - (8 * _U * _dot(np.abs(b), w) + ed)
+        n, w, d, ed = p[0:3], p[3:6], p[6], p[7]
+        na, nb = _dot3(a, n), _dot3(b, n)
+        ga = na - d - (8 * _U * _dot3(np.abs(a), w) + ed)
+        gb = nb - d - (8 * _U * _dot3(np.abs(b), w) + ed)
         lo, hi, _, _ = _cut(ga, gb, lo, hi, alive)
-        cross = p[:, 8] > 0
+        cross = p[8] > 0
         if cross.any():
-            ha = np.where(cross, d * a[:, 2] - near * na, 1.0)
-            hb = np.where(cross, d * b[:, 2] - near * nb, 1.0)
+            ha = np.where(cross, d * a[2] - near * na, 1.0)
+            hb = np.where(cross, d * b[2] - near * nb, 1.0)
             lo, hi, _, _ = _cut(ha, hb, lo, hi, alive, closed=True)
         alive &= lo < hi
         rows = np.flatnonzero(alive)
@@ -365,7 +453,8 @@ def _float_intervals(s: Scene, chunked, tick):
             rows = np.flatnonzero(seg)
             if len(rows):
                 q = np.ldexp(s.A[it[rows]] if k == 0 else s.B[it[rows]], s.k)
-                strict = _strictly_inside(q, td.take(t[rows], axis=0), near)
+                strict = _strictly_inside(q, tc.take(t[rows], axis=1), tin.take(t[rows]),
+                                          tg.take(t[rows], axis=1), near)
                 rows = rows[strict & (s.end_vertex[it[rows], k] >= 0)]
                 ends[0].append(s.model[it[rows]] * s.n_vertex + s.end_vertex[it[rows], k])
                 ends[1].append(t[rows])
@@ -391,17 +480,31 @@ def _float_intervals(s: Scene, chunked, tick):
             np.concatenate([t.astype(np.int64), tt[hit]])]
 
 
-def _strictly_inside(q: np.ndarray, p: np.ndarray, near: float) -> np.ndarray:
-    """(k,) bool: the points q (k, 3, scaled) are hidden by the triangles of rows p
-    (the packed table of _float_intervals): every function strictly positive (>= 0
-    across an inner diagonal, and for the near plane)."""
+def _dot3(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(k,): a . b for a, b (3, k), one row per coordinate, summed x + y + z in that
+    order as visscene._dot does (so the two triangles sharing a side still get
+    exactly opposite values)."""
+    out = a[0] * b[0]
+    tmp = a[1] * b[1]
+    out += tmp
+    np.multiply(a[2], b[2], out=tmp)
+    out += tmp
+    return out
+
+
+def _strictly_inside(q: np.ndarray, sides: np.ndarray, inner: np.ndarray,
+                     depth: np.ndarray, near: float) -> np.ndarray:
+    """(k,) bool: the points q (k, 3, scaled) are hidden by the triangles whose rows
+    of _Triangles are sides (9, k), inner (k,) and depth (9, k): every function
+    strictly positive (>= 0 across an inner diagonal, and for the near plane)."""
+    qt = np.ascontiguousarray(q.T)
     ok = np.ones(len(q), bool)
     for k in range(3):
-        e = _dot(q, p[:, 3 * k:3 * k + 3])
-        ok &= np.where(p[:, 18 + k] > 0, e >= 0, e > 0)
-    na = _dot(q, p[:, 9:12])
-    ok &= na - p[:, 15] - (8 * _U * _dot(np.abs(q), p[:, 12:15]) + p[:, 16]) > 0
-    ok &= (p[:, 17] == 0) | (p[:, 15] * q[:, 2] - near * na >= 0)
+        e = _dot3(qt, sides[3 * k:3 * k + 3])
+        ok &= np.where((inner & (1 << k)) > 0, e >= 0, e > 0)
+    na = _dot3(qt, depth[0:3])
+    ok &= na - depth[6] - (8 * _U * _dot3(np.abs(qt), depth[3:6]) + depth[7]) > 0
+    ok &= (depth[8] == 0) | (depth[6] * q[:, 2] - near * na >= 0)
     return ok
 
 
@@ -409,8 +512,11 @@ def _cut(fa, fb, lo, hi, alive, closed: bool = False):
     """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
     bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
     the empty ones."""
-    pa = np.where(closed, fa >= 0, fa > 0)
-    pb = np.where(closed, fb >= 0, fb > 0)
+    if closed is True or closed is False:
+        pa, pb = (fa >= 0, fb >= 0) if closed else (fa > 0, fb > 0)
+    else:
+        pa = np.where(closed, fa >= 0, fa > 0)
+        pb = np.where(closed, fb >= 0, fb > 0)
     rise, fall = ~pa & pb, pa & ~pb
     alive &= pa | pb
     with np.errstate(invalid="ignore", divide="ignore"):

@@ -83,10 +83,12 @@ class Scene:
         ends_key = np.unique(self.model[:self.n_seg, None] * self.n_vertex + self.end_vertex)
         self.dot_key = self.model[self.n_seg:] * self.n_vertex + self.vertex[self.n_seg:]
         self.lonely = ~np.isin(self.dot_key, ends_key)
+        self._item_gid: np.ndarray | None = None
+        self._tri_fgid: np.ndarray | None = None
         self._triangles()
 
     def _triangles(self) -> None:
-        corners, tm, tf, tv, tc, inc = [], [], [], [], [], []
+        corners, tm, tf, tv, tc, inc, tw, fs = [], [], [], [], [], [], [], []
         self.edge_offset = np.cumsum([0] + [len(m.edges) for m in self.models])
         self.face_offset = np.cumsum([0] + [len(m.faces) for m in self.models])
         self.n_faces = int(self.face_offset[-1])
@@ -99,12 +101,19 @@ class Scene:
             tm.append(np.full(len(tris), i, np.int64))
             tf.append(face_of)
             tv.append(tris)
-            tc.append(_neighbours(m, tris))
+            opp, twin = _neighbours(m, tris)
+            tc.append(opp)
+            tw.append(np.where(twin >= 0, twin + sum(len(x) for x in tv[:-1]), -1))
+            fs.append(table.counts[face_of])
             inc.append(_incidence(m, table, self.edge_offset[i], self.face_offset[i],
                                   self.n_faces))
         self.corners = _cat(corners, (3, 3), np.float64)
         self.tri_model, self.tri_face = _cat(tm, (), np.int64), _cat(tf, (), np.int64)
         self.tri_vertices = _cat(tv, (3,), np.int64)
+        # per side: the one other triangle that has it (-1 if none or several), and
+        # each triangle's face's number of corners
+        self.tri_twin = _cat(tw, (3,), np.int64)
+        self.tri_face_size = _cat(fs, (), np.int64)
         # per side: the opposite corner of the one other triangle sharing it (-1 if
         # none, or several), as an index into the scene's stacked vertices
         opp = _cat(tc, (3,), np.int64)
@@ -127,16 +136,25 @@ class Scene:
     def own(self, items: np.ndarray, tris: np.ndarray) -> np.ndarray:
         """(k,) bool: the item is a side of the triangle's face, or a dot of one of
         its corners: pairs that never hide."""
-        key = self.edge_gid(items) * max(self.n_faces, 1) + (
-            self.face_offset[self.tri_model[tris]] + self.tri_face[tris])
+        if self._item_gid is None:
+            self._item_gid = self.edge_gid(np.arange(len(self.edge)))
+            self._tri_fgid = self.face_offset[self.tri_model] + self.tri_face
+        assert self._tri_fgid is not None           # made with _item_gid, just above
+        gid = self._item_gid.take(items)
+        key = gid * max(self.n_faces, 1) + self._tri_fgid.take(tris)
         inc = self.incidence
-        pos = np.minimum(np.searchsorted(inc, key), max(len(inc) - 1, 0))
-        side = (inc[pos] == key) & (self.edge[items] >= 0) if len(inc) else \
-            np.zeros(len(items), bool)
-        same = self.model[items] == self.tri_model[tris]
-        v = self.vertex[items][:, None]
-        corner = same & (v >= 0)[:, 0] & (self.tri_vertices[tris] == v).any(axis=1)
-        return side | corner
+        if len(inc):
+            pos = np.minimum(np.searchsorted(inc, key), len(inc) - 1)
+            out = (inc.take(pos) == key) & (gid >= 0)
+        else:
+            out = np.zeros(len(items), bool)
+        # a dot of one of the triangle's corners (the few dots only)
+        dots = np.flatnonzero(self.vertex.take(items) >= 0)
+        if len(dots):
+            i, t = items[dots], tris[dots]
+            v = self.vertex[i][:, None]
+            out[dots] |= (self.model[i] == self.tri_model[t]) & (self.tri_vertices[t] == v).any(axis=1)
+        return out
 
 
 def _cat(parts, tail, dtype) -> np.ndarray:
@@ -144,10 +162,11 @@ def _cat(parts, tail, dtype) -> np.ndarray:
     return np.concatenate(parts) if parts else np.zeros((0,) + tail, dtype)
 
 
-def _neighbours(m: Model, tris: np.ndarray) -> np.ndarray:
-    """(t, 3) int64: for each triangle's side opposite corner k (sides 1-2, 2-0,
-    0-1), the corner opposite it in the one other triangle of the model that has
-    that side; -1 where no other triangle, or more than one, has it."""
+def _neighbours(m: Model, tris: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(opposite, twin), each (t, 3) int64: for each triangle's side opposite corner
+    k (sides 1-2, 2-0, 0-1), the corner opposite it in the one other triangle of the
+    model that has that side, and that triangle; -1 where no other triangle, or more
+    than one, has it."""
     n = len(m.vertices)
     t = len(tris)
     sides = [(1, 2), (2, 0), (0, 1)]
@@ -157,6 +176,7 @@ def _neighbours(m: Model, tris: np.ndarray) -> np.ndarray:
     order = np.argsort(key, kind="stable")
     ks = key[order]
     out = np.full(3 * t, -1, np.int64)
+    twin = np.full(3 * t, -1, np.int64)
     if len(ks) > 1:
         same = ks[1:] == ks[:-1]
         # runs of exactly two: a pair i, i + 1 not joined to i - 1 or i + 2
@@ -165,7 +185,8 @@ def _neighbours(m: Model, tris: np.ndarray) -> np.ndarray:
         pair = np.flatnonzero(same & ~before & ~after)
         a, b = order[pair], order[pair + 1]
         out[a], out[b] = opp[b], opp[a]
-    return out.reshape(3, t).T.copy()
+        twin[a], twin[b] = b % t, a % t
+    return out.reshape(3, t).T.copy(), twin.reshape(3, t).T.copy()
 
 
 def _redundant(corners, tri_model, tri_vertices, offset, near) -> np.ndarray:
