@@ -5,8 +5,8 @@ a window (make_window, `window`), a paper (`paper`), a controller's announcement
 from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QSettings
-from PySide6.QtWidgets import QApplication
+from PySide6.QtCore import QPoint, QRect, QSettings
+from PySide6.QtWidgets import QApplication, QLabel
 
 from app import settings as prefs
 
@@ -133,3 +133,25 @@ def max_diff(d1, d2) -> float:
     assert np.array_equal(d1.segment_clipped, d2.segment_clipped)
     parts = [np.abs(d1.dots - d2.dots).ravel(), np.abs(d1.segments - d2.segments).ravel()]
     return float(np.concatenate(parts + [np.zeros(1)]).max())
+
+
+# -- what several window tests read off a window --------------------------------------
+def checked(w) -> list[str]:
+    """The precisions ticked in View > Arithmetic."""
+    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
+
+
+def shown_text(label: QLabel) -> str:
+    """What a field paints (its text() is the whole text)."""
+    return QLabel.text(label)
+
+
+def fields(w) -> dict:
+    s = w.status
+    return {"counts": s.counts, "timing": s.timing, "rotation": s.rotation,
+            "placement": s.placement, "cursor": s.cursor}
+
+
+def geometries(w) -> dict[str, QRect]:
+    QApplication.processEvents()
+    return {k: QRect(f.mapTo(w, QPoint()), f.size()) for k, f in fields(w).items()}

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QLabel
@@ -12,9 +10,6 @@ import durer_core as dc
 from app.dialogs import ViewDialog
 
 from .conftest import make_window as make
-
-ROOT = Path(__file__).resolve().parents[2]
-
 
 # -- messages wrap at spaces only --------------------------------------------------------
 LONG = ("Cannot open /home/user/models/book-sample-as-printed.durer: line 4: edge "

@@ -3,7 +3,6 @@ coordinate limit, --rotate's bound."""
 
 import json
 import os
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,12 +13,6 @@ from app.components.controller import Controller
 
 from .conftest import make_window as make
 from .conftest import max_diff, write_tagged
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def checked(w):
-    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
 
 
 # -- 4. unnamed models are called after their file -----------------------------------

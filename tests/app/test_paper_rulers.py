@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 from PySide6.QtCore import QPointF
 from PySide6.QtGui import QImage, QKeySequence
@@ -15,12 +13,6 @@ from app import style
 from app.export import export_picture
 
 from .conftest import make_window as make
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def checked(w):
-    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
 
 
 # -- the paper at about 30 px per mm ------------------------------------------------------

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
@@ -14,30 +13,8 @@ import durer_core as dc
 from app import statusbar
 from app.window import DEFAULT_SIZE, MainWindow
 
-from .conftest import centred_cube
+from .conftest import centred_cube, fields, geometries, shown_text
 from .conftest import make_window as make
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def checked(w):
-    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
-
-
-def shown_text(label: QLabel) -> str:
-    """What a field paints (its text() is the whole text)."""
-    return QLabel.text(label)
-
-
-def fields(w):
-    s = w.status
-    return {"counts": s.counts, "timing": s.timing, "rotation": s.rotation,
-            "placement": s.placement, "cursor": s.cursor}
-
-
-def geometries(w) -> dict[str, QRect]:
-    QApplication.processEvents()
-    return {k: QRect(f.mapTo(w, QPoint()), f.size()) for k, f in fields(w).items()}
 
 
 # -- the status bar ---------------------------------------------------------------------

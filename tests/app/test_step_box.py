@@ -3,40 +3,17 @@
 from __future__ import annotations
 
 import math
-from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QEvent, QPoint, QRect, Qt
+from PySide6.QtCore import QEvent, Qt
 from PySide6.QtGui import QKeyEvent
-from PySide6.QtWidgets import QApplication, QLabel
+from PySide6.QtWidgets import QApplication
 
 import durer_core as dc
 from app import stepbox
 
 from .conftest import make_window as make
 from .conftest import max_diff, type_step
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def checked(w):
-    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
-
-
-def shown_text(label: QLabel) -> str:
-    """What a field paints (its text() is the whole text)."""
-    return QLabel.text(label)
-
-
-def fields(w):
-    s = w.status
-    return {"counts": s.counts, "timing": s.timing, "rotation": s.rotation,
-            "placement": s.placement, "cursor": s.cursor}
-
-
-def geometries(w) -> dict[str, QRect]:
-    QApplication.processEvents()
-    return {k: QRect(f.mapTo(w, QPoint()), f.size()) for k, f in fields(w).items()}
 
 
 # -- the step box -----------------------------------------------------------------------

@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 import pytest
-from PySide6.QtCore import QPoint, QRect, Qt
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import QApplication, QDialogButtonBox, QLabel
 
 import durer_core as dc
@@ -16,28 +15,6 @@ from app.dialogs import ViewDialog
 from app.window import SAVE_FILTER, MainWindow
 
 from .conftest import make_window as make
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def checked(w):
-    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
-
-
-def shown_text(label: QLabel) -> str:
-    """What a field paints (its text() is the whole text)."""
-    return QLabel.text(label)
-
-
-def fields(w):
-    s = w.status
-    return {"counts": s.counts, "timing": s.timing, "rotation": s.rotation,
-            "placement": s.placement, "cursor": s.cursor}
-
-
-def geometries(w) -> dict[str, QRect]:
-    QApplication.processEvents()
-    return {k: QRect(f.mapTo(w, QPoint()), f.size()) for k, f in fields(w).items()}
 
 
 # -- dialogs ----------------------------------------------------------------------------

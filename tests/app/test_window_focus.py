@@ -3,26 +3,9 @@
 from __future__ import annotations
 
 import pytest
-from PySide6.QtCore import QPoint, QRect
-from PySide6.QtWidgets import QApplication, QLabel
+from PySide6.QtWidgets import QApplication
 
 from .conftest import make_window as make
-
-
-def shown_text(label: QLabel) -> str:
-    """What a field paints (its text() is the whole text)."""
-    return QLabel.text(label)
-
-
-def fields(w):
-    s = w.status
-    return {"counts": s.counts, "timing": s.timing, "rotation": s.rotation,
-            "placement": s.placement, "cursor": s.cursor}
-
-
-def geometries(w) -> dict[str, QRect]:
-    QApplication.processEvents()
-    return {k: QRect(f.mapTo(w, QPoint()), f.size()) for k, f in fields(w).items()}
 
 
 # -- 4. focus ----------------------------------------------------------------------------

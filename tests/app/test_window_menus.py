@@ -3,8 +3,6 @@ remembered between runs."""
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
 from PySide6.QtCore import QTimer
 from PySide6.QtGui import QContextMenuEvent
@@ -13,14 +11,8 @@ from PySide6.QtWidgets import QApplication, QMenu
 import durer_core as dc
 from app import actions, version
 
+from .conftest import ROOT, checked, max_diff, type_step
 from .conftest import make_window as make
-from .conftest import max_diff, type_step
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def checked(w):
-    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
 
 
 # -- Help, the context menu, remembered settings ----------------------------------------

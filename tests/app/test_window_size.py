@@ -2,33 +2,12 @@
 
 from __future__ import annotations
 
-from pathlib import Path
-
 import pytest
-from PySide6.QtCore import QPoint, QRect, QSize
-from PySide6.QtWidgets import QApplication, QLabel
+from PySide6.QtCore import QRect, QSize
 
 from app.window import DEFAULT_SIZE, fit_rect, fit_size
 
 from .conftest import make_window as make
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def shown_text(label: QLabel) -> str:
-    """What a field paints (its text() is the whole text)."""
-    return QLabel.text(label)
-
-
-def fields(w):
-    s = w.status
-    return {"counts": s.counts, "timing": s.timing, "rotation": s.rotation,
-            "placement": s.placement, "cursor": s.cursor}
-
-
-def geometries(w) -> dict[str, QRect]:
-    QApplication.processEvents()
-    return {k: QRect(f.mapTo(w, QPoint()), f.size()) for k, f in fields(w).items()}
 
 
 # -- the first window fits the screen ---------------------------------------------------

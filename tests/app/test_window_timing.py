@@ -1,6 +1,5 @@
 """Timing: render and draw times in the status bar, the busy cursor, Play that cannot keep up."""
 
-from pathlib import Path
 
 import pytest
 from PySide6.QtCore import Qt
@@ -8,12 +7,6 @@ from PySide6.QtCore import Qt
 from app import statusbar
 
 from .conftest import make_window as make
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
-def checked(w):
-    return [p for p, a in w.controls.precision_actions.items() if a.isChecked()]
 
 
 # -- 6. timing, busy cursor, Play that cannot keep up --------------------------------
