@@ -398,7 +398,7 @@ def _run_case(render, case: Case, ref: _Reference, tolerance: float) -> CaseResu
     try:
         answer, seconds = _timed(lambda: render(vertices, edges, case.view), caught)
     except (Exception, SystemExit) as e:    # noqa: BLE001 - the renderer's own bug: it fails
-        return _broken(base, _describe(e), None, caught)
+        return _broken(base, describe_exception(e), None, caught)
     try:
         segs, seg_e = _answer(answer, len(case.edges))
     except _Broken as e:
@@ -462,14 +462,30 @@ def _read_only(a: np.ndarray) -> np.ndarray:
     return a
 
 
-def _describe(e: BaseException) -> str:
-    """"Type: message (file:line)", the line being the deepest of the traceback that is
-    neither numpy's nor this file's: the renderer's own, or what it called."""
+def describe_exception(e: BaseException, skip_files: Iterable[str] = ()) -> str:
+    """What a renderer's exception says, and where in the renderer it was raised.
+
+    Parameters
+    ----------
+    e : BaseException
+        The exception, with its traceback.
+    skip_files : iterable of str
+        Files whose frames are not the place to name (the caller's own); numpy's
+        and this file's are always skipped.
+
+    Returns
+    -------
+    str
+        "Type: message (at file:line)", the line being the deepest of the traceback
+        in none of those files (the renderer's own, or what it called); the deepest
+        of all when every frame is in one of them.
+    """
     where = ""
     numpy_dir = os.path.dirname(np.__file__)
+    skipped = {os.path.abspath(f) for f in (__file__, *skip_files)}
     frames = traceback.extract_tb(e.__traceback__)
     frames = [f for f in frames if not f.filename.startswith(numpy_dir)
-              and os.path.abspath(f.filename) != os.path.abspath(__file__)] or frames
+              and os.path.abspath(f.filename) not in skipped] or frames
     if frames:
         f = frames[-1]
         path = f.filename

@@ -18,7 +18,6 @@ from __future__ import annotations
 import os
 import sys
 import time
-import traceback
 from typing import Callable
 
 import numpy as np
@@ -52,26 +51,6 @@ def load_renderer(spec: str) -> Callable:
         for name in [n for n in sys.modules if n == where or n.startswith(where + ".")]:
             del sys.modules[name]
     return checkcli.load(spec)
-
-
-def describe(e: BaseException) -> str:
-    """"Type: message (at file:line)", the line the deepest of the traceback outside
-    numpy and this file: the renderer's own."""
-    numpy_dir = os.path.dirname(np.__file__)
-    frames = [f for f in traceback.extract_tb(e.__traceback__)
-              if not f.filename.startswith(numpy_dir)
-              and os.path.abspath(f.filename) != os.path.abspath(__file__)]
-    where = ""
-    if frames:
-        f = frames[-1]
-        path = f.filename
-        try:
-            rel = os.path.relpath(path)
-            path = rel if not rel.startswith("..") else path
-        except ValueError:
-            pass
-        where = f" (at {path}:{f.lineno})"
-    return f"{type(e).__name__}: {e}{where}"
 
 
 def _read_only(a: np.ndarray) -> np.ndarray:
@@ -109,7 +88,7 @@ def run_renderer(fn: Callable, name: str, picture: Picture) -> Answer:
             out = fn(_read_only(vertices.astype(np.float64)),
                      _read_only(edges.astype(np.int64).reshape(-1, 2)), picture.state.view)
     except Exception as e:                    # noqa: BLE001 - their code: say what it raised
-        return Answer(name, None, f"{name} raised {describe(e)}")
+        return Answer(name, None, f"{name} raised {dc.describe_exception(e, skip_files=(__file__,))}")
     seconds = time.perf_counter() - t0
     try:
         segs, seg_e = dc.read_segments(out, len(edges))
