@@ -172,21 +172,14 @@ class _Stall:
         self._last = None
 
 
-def room_cell(kind: str, edges: int, layer: str) -> dict:
-    """In the cell's own process, the room's table (issue 23): the window at Fit, with
-    View > Show the room coming on when layer is "room" (its longest GUI stall, and
-    the GUI thread's CPU time for it), 10 rotate clicks (each: the median, the longest
-    stall, the GUI thread's CPU seconds), 10 drags in the room, peak RSS.  The GUI
-    thread's CPU time (time.thread_time) is what it worked, whatever else the machine
-    runs; a stall is wall clock, and grows with the load."""
-    import resource
-    import time
-
+def _fitted_window(kind: str, edges: int):
+    """(app, window) in the cell's own process: generate.KIND(edges) shown offscreen at
+    1200 x 900, the paper fitted and painted once, as the room, Play and halo cells
+    start."""
     os.environ["QT_QPA_PLATFORM"] = "offscreen"
     sys.path.insert(0, ROOT)
     sys.path.insert(0, os.path.join(ROOT, "models"))
     import generate
-    import numpy as np
     from PySide6.QtWidgets import QApplication
 
     from app.window import MainWindow
@@ -198,6 +191,22 @@ def room_cell(kind: str, edges: int, layer: str) -> dict:
     app.processEvents()
     w.paper.fit_picture()
     w.paper.viewport().repaint()
+    return app, w
+
+
+def room_cell(kind: str, edges: int, layer: str) -> dict:
+    """In the cell's own process, the room's table (issue 23): the window at Fit, with
+    View > Show the room coming on when layer is "room" (its longest GUI stall, and
+    the GUI thread's CPU time for it), 10 rotate clicks (each: the median, the longest
+    stall, the GUI thread's CPU seconds), 10 drags in the room, peak RSS.  The GUI
+    thread's CPU time (time.thread_time) is what it worked, whatever else the machine
+    runs; a stall is wall clock, and grows with the load."""
+    import resource
+    import time
+
+    import numpy as np
+
+    app, w = _fitted_window(kind, edges)
     out: dict = {"edges": len(w.controller.shown.edges), "show_stall_ms": 0.0,
                  "show_cpu_ms": 0.0, "drag_ms": 0.0, "drag_cpu_ms": 0.0}
     if layer == "room":
@@ -219,7 +228,7 @@ def room_cell(kind: str, edges: int, layer: str) -> dict:
         drags, drag_cpus = [], []
         for k in range(10):
             cpu, t = time.thread_time(), time.perf_counter()
-            w.orbit(4.0 if k % 2 else -4.0, 1.0)
+            w.room_panel.orbit(4.0 if k % 2 else -4.0, 1.0)
             w.room_view.viewport().repaint()
             drags.append(time.perf_counter() - t)
             drag_cpus.append(time.thread_time() - cpu)
@@ -343,22 +352,9 @@ def play_cell(kind: str, edges: int) -> dict:
     import resource
     import time
 
-    os.environ["QT_QPA_PLATFORM"] = "offscreen"
-    sys.path.insert(0, ROOT)
-    sys.path.insert(0, os.path.join(ROOT, "models"))
-    import generate
     import numpy as np
-    from PySide6.QtWidgets import QApplication
 
-    from app.window import MainWindow
-
-    app = QApplication.instance() or QApplication([])
-    w = MainWindow.from_model(getattr(generate, kind)(edges))
-    w.resize(1200, 900)
-    w.show()
-    app.processEvents()
-    w.paper.fit_picture()
-    w.paper.viewport().repaint()
+    app, w = _fitted_window(kind, edges)
     # playing, as far as the window can tell; the bench ticks by hand
     w.player.toggle()
     w.player._timer.setInterval(1 << 30)
@@ -431,22 +427,9 @@ def halo_cell(kind: str, edges: int) -> dict:
     import resource
     import time
 
-    os.environ["QT_QPA_PLATFORM"] = "offscreen"
-    sys.path.insert(0, ROOT)
-    sys.path.insert(0, os.path.join(ROOT, "models"))
-    import generate
     import numpy as np
-    from PySide6.QtWidgets import QApplication
 
-    from app.window import MainWindow
-
-    app = QApplication.instance() or QApplication([])
-    w = MainWindow.from_model(getattr(generate, kind)(edges))
-    w.resize(1200, 900)
-    w.show()
-    app.processEvents()
-    w.paper.fit_picture()
-    w.paper.viewport().repaint()
+    app, w = _fitted_window(kind, edges)
     out: dict = {"plain": {"click": [], "click_cpu": [], "paint": [], "paint_cpu": []},
                  "halo": {"click": [], "click_cpu": [], "paint": [], "paint_cpu": []}}
     for turn in range(12):
