@@ -151,18 +151,16 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
         return out
 
     # a point well inside the polygon of the extreme points is no corner: leave it out
-    # before the walk, which is a Python loop (at 1e6 dots it took most of a minute);
-    # the survivors of 8 directions again with 64, a polygon nearer the hull (a 1e6-edge
-    # grid's reduced room: 0.55 s of walk down to a few ms)
-    for directions in (_DIRECTIONS_8, _DIRECTIONS_64):
-        if len(order) <= 2 * len(directions):
-            break
-        along = pts[order] @ directions.T
-        ext = order[np.unique(np.concatenate([along.argmin(axis=0), along.argmax(axis=0)]))]
-        ext = ext[np.lexsort((pts[ext, 1], pts[ext, 0]))]
-        poly = chain(ext)[:-1] + chain(ext[::-1])[:-1]
-        if len(poly) >= 3:
-            order = order[~_well_inside(pts[order], pts[poly], eps)]
+    # before the walk, which is a Python loop (at 1e6 dots it took most of a minute).
+    # Only the axes' and diagonals' extremes, as before issue 23: a second pass with 64
+    # directions changed corners of hundreds of dots on a few lines (hypothesis found
+    # it), since the walk's tolerance for a straight turn depends on which dots it meets
+    along = pts[order] @ _DIRECTIONS_8.T
+    ext = order[np.unique(np.concatenate([along.argmin(axis=0), along.argmax(axis=0)]))]
+    ext = ext[np.lexsort((pts[ext, 1], pts[ext, 0]))]
+    poly = chain(ext)[:-1] + chain(ext[::-1])[:-1]
+    if len(poly) >= 3:
+        order = order[~_well_inside(pts[order], pts[poly], eps)]
     lower, upper = chain(order), chain(order[::-1])
     hull = np.array(lower[:-1] + upper[:-1], np.int64)
     if len(hull) <= limit:
@@ -177,16 +175,9 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
     return hull[np.unique(pick)]
 
 
-def _directions(k: int) -> np.ndarray:
-    """(k, 2) float64: k unit directions evenly over half a turn, (1, 0) first."""
-    t = np.arange(k) * (np.pi / k)
-    return np.stack([np.cos(t), np.sin(t)], axis=1)
-
-
-#: The directions whose extreme dots make the polygon hull_dots filters with: first
-#: the axes and diagonals (as before), then 32 (64 extreme dots) for what is left.
+#: The directions whose extreme dots make the polygon hull_dots filters with: the
+#: axes and the diagonals.
 _DIRECTIONS_8 = np.array([(1, 0), (0, 1), (1, 1), (1, -1)], np.float64)
-_DIRECTIONS_64 = _directions(32)
 
 
 def _well_inside(p: np.ndarray, poly: np.ndarray, eps: float) -> np.ndarray:

@@ -66,17 +66,7 @@ def test_a_grid_and_a_circle():
     assert hull_dots(r).tolist() == reference(r).tolist()
 
 
-@settings(max_examples=25, deadline=None)
-@given(st.lists(st.tuples(coords, coords), min_size=130, max_size=400),
-       st.integers(3, 40))
-def test_the_second_filter_of_64_directions_changes_no_corner(points, limit):
-    """Past 64 survivors of the first filter the second runs (issue 23: the reduced
-    room's 95,000 dots at 1e6 edges); many points on a few lines and circles."""
-    pts = np.array(points, np.float64)
-    assert hull_dots(pts, limit).tolist() == reference(pts, limit).tolist()
-
-
-def test_dots_near_a_circle_pass_the_first_filter_and_not_the_second():
+def test_dots_near_a_circle_keep_their_corners():
     rng = np.random.default_rng(5)
     t = rng.uniform(0, 2 * np.pi, 3000)
     r = 1 - rng.uniform(0, 1e-3, 3000) ** 2
