@@ -229,6 +229,12 @@ class TradeDialog(QDialog):
         if self.figure is None:
             self.save_button.setToolTip("The plot needs matplotlib: make run installs it")
 
+    def done(self, result: int) -> None:
+        # closed (Close, Escape, the window's close) while measuring: stop the job, or
+        # it would outlive the dialog and touch its deleted progress dialog
+        self.runner.cancel()
+        super().done(result)
+
     # -- measuring ------------------------------------------------------------------
     def measure(self) -> bool:
         """Measure the scene on screen now, on the worker; False when cancelled or

@@ -625,6 +625,8 @@ class MainWindow(QMainWindow):
 
     def closeEvent(self, event: QCloseEvent) -> None:
         self.runner.cancel()        # a job left running would outlive the window
+        for trade in self.findChildren(tradedialog.TradeDialog):
+            trade.runner.cancel()   # and so would the trade dialog's measurement
         self.overlay.close()
         self.player.stop()
         self.clock.end_busy()

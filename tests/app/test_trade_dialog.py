@@ -51,6 +51,9 @@ def win(qtbot):
     qtbot.waitExposed(w)
     yield w
     w.player.stop()
+    for d in w.findChildren(TradeDialog):
+        d.close()              # no dialog of this test keeps the focus for the next
+    w.close()                  # stops a measurement still running (as a user's close)
 
 
 def _open(win) -> TradeDialog:

@@ -6,7 +6,7 @@ import os
 
 import pytest
 from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QApplication, QDialogButtonBox, QLabel
+from PySide6.QtWidgets import QDialogButtonBox, QLabel
 
 import durer_core as dc
 from app import dialogs
@@ -27,7 +27,9 @@ def test_return_after_restore_defaults_presses_ok(qtbot):
         QDialogButtonBox.StandardButton.RestoreDefaults)
     qtbot.mouseClick(restore, Qt.MouseButton.LeftButton)
     assert d.edits["scale"].text() == "100"
-    qtbot.keyClick(QApplication.focusWidget() or d, Qt.Key.Key_Return)
+    # Return to what has the focus in the dialog (the application's focus widget may
+    # still be another test's window, not yet deleted)
+    qtbot.keyClick(d.focusWidget() or d, Qt.Key.Key_Return)
     assert d.result() == d.DialogCode.Accepted
     assert d.result_view() == dc.View()
 
