@@ -6,6 +6,7 @@ from __future__ import annotations
 import os
 import sys
 import traceback
+from typing import cast
 
 from PySide6.QtWidgets import QApplication
 
@@ -27,7 +28,9 @@ def last_resort_hook(kind, value, tb) -> None:
     if app is None or QApplication.platformName() in ("offscreen", "minimal"):
         return
     try:
-        wrapping.show_error(app.activeWindow(), "Unexpected error",
+        # instance() is typed as the QCoreApplication it may be; activeWindow() is
+        # QApplication's (a bare QCoreApplication raises here, which the except takes)
+        wrapping.show_error(cast(QApplication, app).activeWindow(), "Unexpected error",
                              f"Something went wrong that should not have:\n\n{line}\n\n"
                              "The window is still usable; please report this.")
     except Exception:       # noqa: BLE001 - the hook must never raise

@@ -29,6 +29,7 @@ from __future__ import annotations
 import math
 import os
 import re
+from typing import cast
 
 from PySide6.QtCore import QMarginsF, QRectF, QSize, QSizeF
 from PySide6.QtGui import QImage, QPageLayout, QPageSize, QPainter, QPdfWriter, QTransform
@@ -113,7 +114,8 @@ def _write_png(paper, path: str) -> None:
         _paint(paper, painter, ppm)
     finally:
         painter.end()
-    if not image.save(path, "PNG"):
+    # the stubs want bytes for the format; PySide6 takes only str (bytes raises)
+    if not image.save(path, cast(bytes, "PNG")):
         raise OSError(f"could not write the PNG image {path}")
 
 

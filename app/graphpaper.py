@@ -18,8 +18,9 @@ from __future__ import annotations
 
 import math
 import time
+from typing import cast
 
-from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QEvent, QPointF, QRect, QRectF, Qt, Signal
 from PySide6.QtGui import QCursor, QPainter, QTransform
 from PySide6.QtWidgets import QGraphicsScene, QGraphicsView, QToolTip
 
@@ -101,7 +102,7 @@ class GraphPaper(QGraphicsView):
         self._scene.setItemIndexMethod(QGraphicsScene.ItemIndexMethod.NoIndex)
         self.setScene(self._scene)
         self._layer = ArrayLayer(self._scene)
-        self._squares = SquaresItem()           # the scene owns it; we keep the reference
+        self._squares: SquaresItem = SquaresItem()         # the scene owns it; we keep the reference
         self._scene.addItem(self._squares)
         self._square_names: list[str] = []
         self._tip_shown = False      # the tooltip on screen is one of ours
@@ -321,10 +322,12 @@ class GraphPaper(QGraphicsView):
             self._dragging = False
         super().mouseReleaseEvent(event)
 
-    def drawBackground(self, painter: QPainter, rect: QRectF) -> None:
-        paint_paper(painter, rect, self._visible_rect(), self.px_per_mm(), self._scale)
+    def drawBackground(self, painter: QPainter, rect: QRectF | QRect) -> None:
+        # Qt passes the QRectF of the C++ signature; the stubs widen it to what PySide
+        # would convert
+        paint_paper(painter, cast(QRectF, rect), self._visible_rect(), self.px_per_mm(), self._scale)
 
-    def drawForeground(self, painter: QPainter, rect: QRectF) -> None:
+    def drawForeground(self, painter: QPainter, rect: QRectF | QRect) -> None:
         paint_rulers(painter, self._visible_rect(), self.px_per_mm(), self._scale)
 
     def _visible_rect(self) -> QRectF:

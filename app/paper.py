@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import cast
 
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QFontMetricsF, QPainter, QPen, QPolygonF, QTransform
@@ -82,7 +83,10 @@ def _is_multiple(k: int, step: float, coarser: float) -> bool:
 
 def _mix(a: QColor, b: QColor, t: float) -> QColor:
     t = min(1.0, max(0.0, t))
-    return QColor.fromRgbF(*(x + (y - x) * t for x, y in zip(a.getRgbF(), b.getRgbF(), strict=True)))
+    # the stubs type getRgbF() as object; it is the (r, g, b, a) tuple of floats
+    rgba_a = cast(tuple[float, float, float, float], a.getRgbF())
+    rgba_b = cast(tuple[float, float, float, float], b.getRgbF())
+    return QColor.fromRgbF(*(x + (y - x) * t for x, y in zip(rgba_a, rgba_b, strict=True)))
 
 
 def _family_color(level: float) -> QColor:

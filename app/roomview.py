@@ -17,7 +17,7 @@ controller commands:
 
 from __future__ import annotations
 
-from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QEvent, QPointF, QRect, QRectF, Qt, Signal
 from PySide6.QtGui import QColor, QCursor, QPainter, QPen, QTransform
 from PySide6.QtWidgets import QGraphicsScene, QGraphicsView, QSplitter, QWidget
 
@@ -119,10 +119,10 @@ class RoomView(QGraphicsView):
         super().resizeEvent(event)
         self._fit()
 
-    def drawBackground(self, painter: QPainter, rect: QRectF) -> None:
+    def drawBackground(self, painter: QPainter, rect: QRectF | QRect) -> None:
         painter.fillRect(rect, style.PAPER)
 
-    def drawForeground(self, painter: QPainter, rect: QRectF) -> None:
+    def drawForeground(self, painter: QPainter, rect: QRectF | QRect) -> None:
         # in the viewport's pixels: the labels keep their size whatever the room's
         painter.save()
         painter.resetTransform()
@@ -170,7 +170,8 @@ class RoomView(QGraphicsView):
             return None
         for i in range(split.count()):
             w = split.widget(i)
-            if w is not self and not w.isHidden() and w.focusPolicy() != Qt.FocusPolicy.NoFocus:
+            if (w is not None and w is not self and not w.isHidden()
+                    and w.focusPolicy() != Qt.FocusPolicy.NoFocus):
                 return w
         return None
 

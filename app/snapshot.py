@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import os
 from contextlib import contextmanager
+from typing import TYPE_CHECKING, cast
 
 from PySide6.QtCore import QMarginsF, QPoint, QRect, QSize, QSizeF
 from PySide6.QtGui import QColor, QImage, QPageLayout, QPageSize, QPainter, QPdfWriter
@@ -23,10 +24,13 @@ import durer_core as dc
 from .components.formats import PICTURE_SUFFIXES, suffix_list
 from .export import real_stroke_widths
 
+if TYPE_CHECKING:
+    from .window import MainWindow
+
 SNAPSHOT_SIZE = QSize(1200, 900)
 
 
-def prepare(window: QWidget, size: QSize = SNAPSHOT_SIZE) -> None:
+def prepare(window: MainWindow, size: QSize = SNAPSHOT_SIZE) -> None:
     """Lay the window out at `size` and fit the paper to the picture square."""
     window.resize(size)
     if not window.isVisible():
@@ -36,7 +40,7 @@ def prepare(window: QWidget, size: QSize = SNAPSHOT_SIZE) -> None:
     QApplication.processEvents()
 
 
-def snapshot(window: QWidget, path: str, size: QSize = SNAPSHOT_SIZE) -> None:
+def snapshot(window: MainWindow, path: str, size: QSize = SNAPSHOT_SIZE) -> None:
     """Render `window` to `path`; the suffix picks the format.
 
     Raises ValueError for an unknown suffix, OSError when the file cannot be written."""
@@ -70,7 +74,8 @@ def _png(window: QWidget, path: str, size: QSize) -> None:
     img = QImage(size, QImage.Format.Format_ARGB32_Premultiplied)
     img.fill(QColor("white"))
     _paint(window, img)
-    if not img.save(path, "PNG"):
+    # the stubs want bytes for the format; PySide6 takes only str (bytes raises)
+    if not img.save(path, cast(bytes, "PNG")):
         raise OSError(f"{path}: could not write the PNG")
 
 

@@ -75,7 +75,7 @@ class SquaresItem(QGraphicsItem):
                                  Qt.TransformationMode.FastTransformation)
         painter.drawImage(self._rect, image)
 
-    def square_at(self, x: float, y: float):
+    def square_at(self, x: float, y: float) -> tuple[int, int] | None:
         """(i, j) of the square under picture position (x, y) mm, or None."""
         sq = self._squares
         if sq is None or not self.isVisible():
