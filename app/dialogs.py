@@ -9,6 +9,7 @@ test replaces one function instead of a window's private method.
 from __future__ import annotations
 
 import os
+from typing import cast
 
 from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
@@ -19,6 +20,7 @@ from PySide6.QtWidgets import (
     QLabel,
     QLineEdit,
     QMessageBox,
+    QPushButton,
     QVBoxLayout,
     QWidget,
 )
@@ -54,6 +56,8 @@ class ViewDialog(QDialog):
     """Edits xmin, xmax, ymin, ymax, near, far (empty = none) and scale.  OK builds a
     dc.View; if the core refuses it, its message is shown and the dialog stays open."""
 
+    error_label: QLabel     # set in __init__, after the edits' slots that clear it
+
     def __init__(self, view: dc.View, parent=None):
         super().__init__(parent)
         self.setWindowTitle("Window and planes")
@@ -79,7 +83,8 @@ class ViewDialog(QDialog):
         # Return presses OK, also after Restore Defaults took the focus: no button but
         # OK may become the default by being clicked
         for b in buttons.buttons():
-            b.setAutoDefault(False)
+            # the box's standard buttons are QPushButtons; buttons() says QAbstractButton
+            cast(QPushButton, b).setAutoDefault(False)
         ok = buttons.button(QDialogButtonBox.StandardButton.Ok)
         ok.setDefault(True)
         buttons.accepted.connect(self.accept)
@@ -148,6 +153,8 @@ def parse_feature_angle(text: str) -> float:
 class FeatureAngleDialog(QDialog):
     """View > Feature angle…: one number, its range said in the prompt; OK with a
     number outside it shows why and the dialog stays open."""
+
+    error_label: QLabel     # set in __init__, after the edits' slots that clear it
 
     def __init__(self, degrees: float, parent=None):
         super().__init__(parent)

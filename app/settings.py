@@ -169,7 +169,8 @@ def read_start() -> Start:
             return default
 
     values = {}
-    for row in (*opts.OPTIONS, *opts.SETTINGS):
+    rows: tuple[opts.Option | opts.Setting, ...] = (*opts.OPTIONS, *opts.SETTINGS)
+    for row in rows:
         if row.pref_key:
             values[row.key] = read(row.pref_key, row.parse, row.default)
     others = {key: read(key, check, None) for key, check in OTHERS.items()}

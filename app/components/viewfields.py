@@ -8,6 +8,8 @@ refusal is the message.
 
 from __future__ import annotations
 
+from typing import Any
+
 import durer_core as dc
 
 #: dc.View's fields, in the dialog's order.
@@ -60,4 +62,6 @@ def view_of_texts(texts: dict) -> dc.View:
     """The view that every field's text ({field: text}, all of FIELDS) names;
     ValueError with a message for people (the first field that is not a number, or
     the core's refusal)."""
-    return dc.View(**{key: parse_field(key, texts[key]) for key in FIELDS})
+    # Any: far may be None and the others are floats, which no one value type says
+    fields: dict[str, Any] = {key: parse_field(key, texts[key]) for key in FIELDS}
+    return dc.View(**fields)

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 import os
 from dataclasses import dataclass, field, replace
+from typing import cast
 
 import numpy as np
 
@@ -283,7 +284,9 @@ def drawing_to_json(model_names, view: dc.View, d: dc.Drawing, squares=None,
     (d then holds the visible ones): written as "hidden", and every segment entry
     then also has "params", its two ends along its edge."""
     names = [model_names] if isinstance(model_names, str) else list(model_names)
-    dots = zip(d.dot_vertices.tolist(), d.dots.tolist(), d.dot_sources.tolist(),
+    # dot_sources and segment_sources are typed Optional for dc.Drawing's constructor;
+    # its __post_init__ fills a None in with zeros, so a Drawing always has them
+    dots = zip(d.dot_vertices.tolist(), d.dots.tolist(), _set(d.dot_sources).tolist(),
                d.dot_depths.tolist(), strict=True)
     pieces = hidden is not None
     return {
@@ -294,12 +297,17 @@ def drawing_to_json(model_names, view: dc.View, d: dc.Drawing, squares=None,
                  for i, (x, y), k, dep in dots],
         "segments": _segments_json(d, pieces),
     } | ({} if squares is None else {"squares": squares_to_json(squares)}) \
-        | ({"hidden": _segments_json(hidden, True)} if pieces else {})
+        | ({"hidden": _segments_json(hidden, True)} if hidden is not None else {})
+
+
+def _set(a: np.ndarray | None) -> np.ndarray:
+    """A dc.Drawing's sources array, which __post_init__ has set (see drawing_to_json)."""
+    return cast(np.ndarray, a)
 
 
 def _segments_json(d: dc.Drawing, with_params: bool) -> list:
     segs = zip(d.segment_edges.tolist(), d.segments.tolist(), d.segment_clipped.tolist(),
-               d.segment_sources.tolist(), d.segment_depths.tolist(),
+               _set(d.segment_sources).tolist(), d.segment_depths.tolist(),
                d.segment_params.tolist() if with_params else [None] * len(d.segments),
                strict=True)
     return [{"edge": int(j), "model": int(k), "mm": [[float(a), float(b)] for a, b in s],
