@@ -16,6 +16,7 @@ placement are whole from 1024 px wide.
 from __future__ import annotations
 
 import math
+from typing import cast
 
 from PySide6.QtCore import QSize, Qt
 from PySide6.QtGui import QFontMetricsF, QPainter
@@ -285,7 +286,8 @@ class StatusFields:
                            "refuse:\n" + "\n".join(str(note) for note in notes) if n else "")
         if self.notes.isHidden() == bool(n):
             self.notes.setVisible(bool(n))
-            self.notes.parentWidget().place()        # the counts give it room
+            # the counts give it room: its parent is the bar's _Rows (set_rows)
+            cast(_Rows, self.notes.parentWidget()).place()
 
     def update_drawing(self, model, d: dc.Drawing, dots_shown: bool = True,
                        segments_shown: bool = True, dots_left_out: bool = False,
@@ -295,7 +297,7 @@ class StatusFields:
         model: the dc.Model shown, or the scene's models (a sequence of them);
         marks: say when every vertex, or none, gets a mark (Inline Exercise 3.1: the
         window asks for it while the room is shown, where the models are moved)."""
-        marks = dc.mark_count(d, model) if marks else None
+        count = dc.mark_count(d, model) if marks else None
         if not isinstance(model, dc.Model):
             model = _Counts(model)
         dots = f"{len(d.dots):,} dots" + ("" if dots_shown else " hidden")
@@ -305,9 +307,9 @@ class StatusFields:
         model_counts = f"{len(model.vertices):,} vertices · {len(model.edges):,} edges"
         text = f"{model_counts} → {dots} · {segments} · {d.n_clipped:,} clipped"
         # Inline Exercise 3.1: the two cases the book asks the student to bring about
-        if marks is not None and marks.every:
+        if count is not None and count.every:
             text += f" · {MARKED_EVERY}"
-        elif marks is not None and marks.none and len(d.segments):
+        elif count is not None and count.none and len(d.segments):
             text += f" · {MARKED_NONE}"
         if len(model.vertices) and not len(d.dots) and not len(d.segments):
             # the zero counts say nothing the hint does not: room for the hint

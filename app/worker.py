@@ -23,6 +23,7 @@ from __future__ import annotations
 import threading
 import time
 from concurrent.futures import Future, ThreadPoolExecutor
+from typing import Any
 
 from PySide6.QtCore import QEventLoop, QObject, Qt, QTimer, Signal
 from PySide6.QtWidgets import QApplication, QProgressDialog, QWidget
@@ -59,7 +60,8 @@ class QtRunner:
         if self._running:
             raise Busy("another job is running")
         self._running = True
-        state = {"done": 0, "total": 0, "label": None}
+        # what the job's thread reports and poll() reads: counts, and the stage's text
+        state: dict[str, Any] = {"done": 0, "total": 0, "label": None}
         cancel = self._cancel = threading.Event()
 
         def progress(done, total):
@@ -70,7 +72,8 @@ class QtRunner:
             state["done"], state["total"], state["label"] = 0, 0, text
             if cancel.is_set():
                 raise dc.Cancelled("cancelled")
-        progress.stage = stage
+        # jobs look the stage up with getattr(progress, "stage", None)
+        progress.stage = stage          # type: ignore[attr-defined]  # a function's attribute
 
         done = _Done()
         loop = QEventLoop()
