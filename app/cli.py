@@ -22,6 +22,7 @@ import os
 import re
 import sys
 from dataclasses import replace
+from typing import TYPE_CHECKING, cast
 
 import durer_core as dc
 
@@ -30,6 +31,9 @@ from .components import options as opts
 from .components.controller import NO_FACES, Controller, Refusal
 from .components.formats import PICTURE_SUFFIXES, suffix_list
 from .components.viewstate import DEFAULT_STEP, drawing_to_json
+
+if TYPE_CHECKING:
+    from .components.rendering import HiddenLines
 
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
@@ -100,7 +104,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help=f"leave the {' or the '.join(HIDE)} out of the picture (View ▸ "
                         f"{labels}; repeatable), e.g. to see the squares alone")
     for setting in opts.SETTINGS:
-        p.add_argument(setting.flag, default=None, metavar=setting.metavar,
+        p.add_argument(_flag(setting), default=None, metavar=setting.metavar,
                        help=setting.help)
     for flag, metavar, text in VIEW_FLAGS:
         p.add_argument(flag, default=None, metavar=metavar, help=text)
@@ -157,7 +161,8 @@ def join_signed_values(argv, parser: argparse.ArgumentParser) -> list:
         named = [o for o in options if o.startswith(arg)] if arg.startswith("--") else []
         return len(named) == 1 and named[0] in takes_value
 
-    out, rest = [], list(argv)
+    out: list[str] = []
+    rest = list(argv)
     while rest:
         arg = rest.pop(0)
         if arg == "--":
@@ -193,6 +198,12 @@ def view_values(args) -> dict:
     return values
 
 
+def _flag(setting: opts.Setting) -> str:
+    """A setting's flag: every row of opts.SETTINGS has one (Setting types it
+    Optional, with None for none)."""
+    return cast(str, setting.flag)
+
+
 def parse_args(argv) -> argparse.Namespace:
     """The arguments, each checked as the controller would (the table's rows, the
     core's dc.validate_*): a settings' value is replaced by what it means."""
@@ -206,10 +217,10 @@ def parse_args(argv) -> argparse.Namespace:
             raise UsageError(f"--snapshot {args.snapshot}: the file must end in "
                              f"{suffix_list()}")
     for setting in opts.SETTINGS:
-        text = getattr(args, _dest(setting.flag))
+        text = getattr(args, _dest(_flag(setting)))
         if text is not None:
             try:
-                setattr(args, _dest(setting.flag), setting.parse(text))
+                setattr(args, _dest(_flag(setting)), setting.parse(text))
             except ValueError as e:
                 raise UsageError(f"{setting.flag} {text}: {e}") from None
     if args.room and args.snapshot is None:
@@ -262,7 +273,7 @@ def given_options(args) -> dict:
     flag also turns its option on: --squares N is the graph-paper method)."""
     given = {}
     for setting in opts.SETTINGS:
-        value = getattr(args, _dest(setting.flag))
+        value = getattr(args, _dest(_flag(setting)))
         if value is not None:
             given[setting.key] = value
     for row in opts.OPTIONS:
@@ -348,7 +359,8 @@ def _apply(c: Controller, args, step: float, refusals: list) -> None:
 
 def write_json(controller: Controller, path: str) -> None:
     s = controller.state
-    hidden = controller.picture.hidden      # hidden lines dashed or removed
+    # hidden lines dashed or removed: a HiddenLines or None (Picture types the field object)
+    hidden = cast("HiddenLines | None", controller.picture.hidden)
     doc = drawing_to_json(s.names, s.view, controller.drawing, controller.picture.squares,
                           hidden=None if hidden is None else hidden.hidden)
     write_text(path, json.dumps(doc, indent=1, allow_nan=False) + "\n")
