@@ -10,6 +10,8 @@ first query after a new drawing, so a rotate click does not pay for it.
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 
 #: Cells per picture side, at most; fewer when there are few items.
@@ -54,8 +56,10 @@ class HitIndex:
         self.dots = np.asarray(dots, dtype=np.float64).reshape(-1, 2)
         self.segments = np.asarray(segments, dtype=np.float64).reshape(-1, 2, 2)
         self.scale = float(scale)
-        self._dot_grid = self._seg_grid = None
-        self._long = None
+        # built by _build() on the first query
+        self._dot_grid: _Grid | None = None
+        self._seg_grid: _Grid | None = None
+        self._long: np.ndarray | None = None
 
     def _build(self) -> None:
         origin = np.zeros(2)
@@ -72,7 +76,7 @@ class HitIndex:
         cell = self.scale / n
         self._dot_grid = _Grid(self.dots, origin, cell, n)
         if len(s):
-            short = extent <= cell
+            short = cast(np.ndarray, extent) <= cell     # set above, as len(s) is
             self._short = np.flatnonzero(short)
             self._long = np.flatnonzero(~short)
             mid = (s[self._short, 0] + s[self._short, 1]) / 2
@@ -93,7 +97,7 @@ class HitIndex:
             return None
         if self._dot_grid is None:
             self._build()
-        rows = self._dot_grid.near(x, y, tolerance)
+        rows = cast(_Grid, self._dot_grid).near(x, y, tolerance)      # _build() set it
         if rows.size == 0:
             return None
         p = self.dots[rows]
@@ -108,9 +112,10 @@ class HitIndex:
             return None
         if self._seg_grid is None:
             self._build()
+        grid, long = cast(_Grid, self._seg_grid), cast(np.ndarray, self._long)  # _build() set them
         # a short segment lies within half a cell of its midpoint, each way
-        rows = self._short[self._seg_grid.near(x, y, tolerance + self._seg_grid.cell / 2)]
-        rows = np.concatenate([rows, self._long])
+        rows = self._short[grid.near(x, y, tolerance + grid.cell / 2)]
+        rows = np.concatenate([rows, long])
         if rows.size == 0:
             return None
         d2 = _distance2(self.segments[rows], x, y)

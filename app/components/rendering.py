@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, replace
+from typing import cast
 
 import numpy as np
 
@@ -203,11 +204,12 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None,
     same = bool(was) and len(was[0]) == len(parts) and all(
         a is b for a, b in zip(was[0], parts, strict=True))
     d = was[1] if same else dc.composite(parts)
-    whole, lines = d, ()
+    whole = d
+    lines: tuple = ()           # Caches.lines' (whole, key, HiddenLines), or ()
     if choices.hidden_lines != "shown":
         lines = _hidden_lines(state, choices, d, shown, caches.lines, features, progress)
         d = lines[2].visible
-    halo = ()
+    halo: tuple = ()            # Caches.halo's (dc.Drawing, dc.Halo), or ()
     if choices.halo:
         if caches.halo and caches.halo[0] is d:
             halo = caches.halo
@@ -220,7 +222,8 @@ def render(state: ViewState, choices, caches: Caches = Caches(), progress=None,
     if b is not None and not (np.isfinite(b[0]).all() and np.isfinite(b[1]).all()):
         # the core promises finite output; never let a NaN reach the screen
         raise ValueError("the renderer produced a non-finite coordinate")
-    room, observer = None, ()
+    room = None
+    observer: tuple = ()        # Caches.observer's (models, view, dc.Observer), or ()
     if choices.room:
         stage = getattr(progress, "stage", None)
         if stage is not None:
@@ -307,8 +310,11 @@ def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
     only on a loaded model (the choice, its renumbered edges, where each true vertex
     and edge went) is found once (_selection); a pose only gathers."""
     total = sum(len(m.edges) for m in shown)
-    models, vmaps, emaps, dot_rows, seg_rows = [], [], [], [], []
-    dot_v, seg_e = [], []
+    models, vmaps, emaps = [], [], []
+    dot_rows: list[np.ndarray] = []
+    seg_rows: list[np.ndarray] = []
+    dot_v: list[np.ndarray] = []
+    seg_e: list[np.ndarray] = []
     alone = len(shown) == 1                 # every row is the one model's: no filtering
     for k, (entry, m) in enumerate(zip(state.entries(), shown, strict=True)):
         budget = max(1, ROOM_EDGES * len(m.edges) // total)
@@ -329,7 +335,9 @@ def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
     reduced = dc.Drawing(d.dots.take(dr, axis=0), np.concatenate(dot_v),
                          d.segments.take(sr, axis=0), np.concatenate(seg_e),
                          d.segment_clipped.take(sr, axis=0), d.scale,
-                         d.dot_sources.take(dr), d.segment_sources.take(sr))
+                         # typed Optional for the constructor, set by its __post_init__
+                         cast(np.ndarray, d.dot_sources).take(dr),
+                         cast(np.ndarray, d.segment_sources).take(sr))
     kept = sum(len(e) for e in emaps)
     return models, reduced, Reduction(tuple(vmaps), tuple(emaps), dr, sr, kept, total), \
         features
