@@ -57,7 +57,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable
+from typing import Callable, cast
 
 import numpy as np
 import shiboken6
@@ -140,6 +140,12 @@ def _bounds(sorted_parts: np.ndarray) -> np.ndarray:
     return np.searchsorted(sorted_parts, np.arange(len(dc.ROOM_PARTS) + 1))
 
 
+def _qlines(address: int) -> QLineF:
+    """The QLineF at `address`, the first of a run drawLines reads (shiboken6's stubs
+    type wrapInstance's result as a Shiboken.Object; it is the type asked for)."""
+    return cast(QLineF, shiboken6.wrapInstance(address, QLineF))
+
+
 class _ArrayItem(QGraphicsItem):
     """One scene item that paints a whole array of dots or of segments."""
 
@@ -175,6 +181,13 @@ class _ArrayItem(QGraphicsItem):
 
 
 class ArrayLayer:
+    # per drawing, None until first needed (set_drawing and clear reset them)
+    _bounds: tuple[np.ndarray, np.ndarray] | None       # the segments' (lo, hi) corners
+    _index: HitIndex | None
+    _halo: dc.Halo | None
+    _halo_cache: tuple[tuple[float, float, float], np.ndarray, np.ndarray] | None
+    _halo_image: tuple[tuple, tuple, QImage] | None     # (_halo_cache, look, the layer)
+
     def __init__(self, scene: QGraphicsScene):
         self._scene = scene
         self._segment_item = _ArrayItem(self._paint_segments)
@@ -488,10 +501,10 @@ class ArrayLayer:
             if halo:
                 painter.setRenderHint(aa, lines_aa and antialiased_halos)
                 painter.setPen(halo_pen)
-                painter.drawLines(shiboken6.wrapInstance(hp + i * size, QLineF), k)
+                painter.drawLines(_qlines(hp + i * size), k)
             painter.setRenderHint(aa, lines_aa)
             painter.setPen(pen)
-            painter.drawLines(shiboken6.wrapInstance(lp + i * size, QLineF), k)
+            painter.drawLines(_qlines(lp + i * size), k)
 
     def _exposed_rows(self, lines: np.ndarray, exposed: QRectF):
         """None when `exposed` holds the whole picture, else which of `lines` meet it."""
