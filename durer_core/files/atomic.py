@@ -233,7 +233,7 @@ def _process_gone(pid: int) -> bool:
 def _windows_process_gone(pid: int) -> bool:     # pragma: no cover - not Windows here
     # (os.kill(pid, 0) would terminate the process on Windows)
     import ctypes
-    kernel32 = ctypes.windll.kernel32
+    kernel32 = ctypes.windll.kernel32    # type: ignore[attr-defined]  # windll: Windows' stubs only
     handle = kernel32.OpenProcess(0x1000, False, pid)   # PROCESS_QUERY_LIMITED_INFORMATION
     if not handle:
         return kernel32.GetLastError() == 87             # ERROR_INVALID_PARAMETER: no such pid

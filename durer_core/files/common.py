@@ -187,6 +187,8 @@ class LongInt(int):
     like any number out of range; str() gives its first digits and how many there
     are, since the whole would neither fit a message nor convert in linear time."""
 
+    text: str
+
     def __new__(cls, sign: str, digits: bytes):
         self = super().__new__(cls, int(sign + "1" + "0" * LONG_DIGITS))
         self.text = f"{sign}{digits[:20].decode()}... ({len(digits)} digits)"
@@ -301,14 +303,14 @@ def has_long_line(text: bytes) -> bool:
     return len(a) - last - 1 > limit
 
 
-def row_starts(counts: np.ndarray) -> np.ndarray:
+def row_starts(counts: np.ndarray | list[int]) -> np.ndarray:
     """(L,) int64: offset of each row's first value in the flat array."""
     counts = np.asarray(counts, dtype=np.int64)
     return np.cumsum(counts) - counts
 
 
 # -- edges and faces --------------------------------------------------------------
-def boundary_pairs(flat: np.ndarray, counts: np.ndarray) -> np.ndarray:
+def boundary_pairs(flat: np.ndarray, counts: np.ndarray | list[int]) -> np.ndarray:
     """(sum(counts), 2) int64: the sides of polygons given as one flat (t,) array
     of vertex indices and (f,) sizes, in order: (v0,v1), (v1,v2), ..., (vk,v0)."""
     flat = np.asarray(flat, dtype=np.int64)

@@ -54,9 +54,9 @@ def _fast(text: bytes, reading: c.Reading):
     if c.has_long_line(text):
         return None                 # before any copy: _slow reads it piece by piece
     t = b"\n" + text
-    bodies = {k: _STMT[k].findall(t) for k in (b"v", b"f", b"l")}
-    kinds = _statement_kinds(t, bodies)
-    bodies = {k: b"\n".join(r) for k, r in bodies.items()}
+    found = {k: _STMT[k].findall(t) for k in (b"v", b"f", b"l")}
+    kinds = _statement_kinds(t, found)
+    bodies = {k: b"\n".join(r) for k, r in found.items()}
     is_v = kinds == ord("v")
     if not is_v.any():
         return None
@@ -120,8 +120,8 @@ def _fast_vertices(v_text: bytes):
 def _fast_refs(refs_text: bytes, least: int, have: np.ndarray):
     """(indices from 0 (t,), size of each statement (s,)) for the bodies of the f or l
     statements, each of which has `have` vertices above it; or None."""
-    refs_text = _indices_only(refs_text)
-    parsed = None if refs_text is None else c.fast_int_rows(refs_text)
+    indices = _indices_only(refs_text)
+    parsed = None if indices is None else c.fast_int_rows(indices)
     if parsed is None:
         return None
     refs, rc = parsed
@@ -251,9 +251,13 @@ def _ref(tok: bytes, have: int, lineno: int, path, kw: str) -> int:
 
 def _slow(text: bytes, runs, path, reading: c.Reading):
     """(vertices (n, 3), pairs (m, 2), face indices (t,), face sizes (f,)), line by line."""
-    vertices, pairs, flat, counts = [], [], [], []
-    done_pairs, done_flat = [], []               # arrays, before pairs and flat
-    as_edges = []                                # lines of two-vertex f statements
+    vertices: list[list[float | None]] = []
+    pairs: list[tuple[int, int]] = []
+    flat: list[int] = []
+    counts: list[int] = []
+    done_pairs: list[np.ndarray] = []            # arrays, before pairs and flat
+    done_flat: list[np.ndarray] = []
+    as_edges: list[int] = []                     # lines of two-vertex f statements
     for lineno, line in _logical_lines(text, runs):
         reading.row(lineno)
         long = len(line) > c.LONG_LINE

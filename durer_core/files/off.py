@@ -193,6 +193,7 @@ def _long_face(line: bytes, j: int, nv: int, k: int, path, reading) -> np.ndarra
     order and with the messages of _slow; what follows them is not read."""
     row = c.LongRow(line, reading)
     first = row.next()
+    assert first is not None        # _nonblank gave the line: it has a first token
     size = c.parse_int(first)
     if size is None or size < 3:
         raise ModelFormatError(path, k + 1, f"face {j} starts with {c.show(first)} (expected "

@@ -10,6 +10,7 @@ stepped over without being interpreted, so an odd value there is harmless.
 from __future__ import annotations
 
 import struct
+from typing import NoReturn
 
 import numpy as np
 
@@ -28,6 +29,7 @@ def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
     if data.startswith(c.BOM):
         data = data[len(c.BOM):]
     head = read_header(data, path)
+    reader: _AsciiBody | _BinaryBody
     if head.endian is None:
         reader = _AsciiBody(c.as_text(data[head.body:]), head.body, head.lines, path, reading)
         check_counts(reader.room(), "lines", None, head.elements, path)
@@ -55,18 +57,20 @@ def _resolved(vertices, faces, edges, order) -> tuple:
     """The model's arrays once every element is read: `faces` and `edges` hold, per
     element, a function of the vertex count that checks and returns its indices."""
     n = len(vertices)
-    flat, sizes, pairs = [], [], []
+    flats: list[np.ndarray] = []
+    runs: list[np.ndarray] = []
+    pairs: list[np.ndarray] = []
     faces, edges = iter(faces), iter(edges)
     for name in order:                      # edges in the order of their elements
         if name == "face":
             f, s = next(faces)(n)
-            flat.append(f)
-            sizes.append(s)
+            flats.append(f)
+            runs.append(s)
             pairs.append(c.boundary_pairs(f, s))
         elif name == "edge":
             pairs.append(next(edges)(n))
-    flat = np.concatenate(flat) if flat else np.zeros(0, np.int64)
-    sizes = np.concatenate(sizes) if sizes else np.zeros(0, np.int64)
+    flat = np.concatenate(flats) if flats else np.zeros(0, np.int64)
+    sizes = np.concatenate(runs) if runs else np.zeros(0, np.int64)
     allp = np.concatenate(pairs) if pairs else np.zeros((0, 2), np.int64)
     return vertices, c.union_edges(allp, n), c.split_faces(flat, sizes), ""
 
@@ -100,7 +104,7 @@ class _BinaryBody:
     def offset(self) -> int:
         return self.off
 
-    def fail(self, what):
+    def fail(self, what: str) -> NoReturn:
         raise ModelFormatError(self.path, None, what)
 
     def _rows(self, el, wanted):
@@ -242,7 +246,8 @@ _MAX_ROW = 1 << 31
 def _flat(rows) -> np.ndarray:
     """(t,) int64: the rows' items one after the other; rows are lists of ints, or
     arrays for long rows."""
-    parts, run = [], []
+    parts: list[np.ndarray] = []
+    run: list[int] = []
     for row in rows:
         if isinstance(row, np.ndarray):
             parts += [np.array(run, np.int64), row.astype(np.int64)]
@@ -311,7 +316,7 @@ class _AsciiBody:
         """About where in the file the next row is."""
         return self.start + self.size * self.k // max(len(self.lines), 1)
 
-    def fail(self, k, what):
+    def fail(self, k: int, what: str) -> NoReturn:
         raise ModelFormatError(self.path, self.first + k, what)
 
     def _next(self, el, r):

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass, field
+from typing import NoReturn
 
 import numpy as np
 
@@ -89,14 +90,15 @@ class _Lines:
 
     def __init__(self, path) -> None:
         self.path = path
-        self.endian, self.fmt_seen = None, False
+        self.endian: str | None = None
+        self.fmt_seen = False
         self.elements: list[Element] = []
         self.names: set[str] = set()      # of the elements, so a second is found at once
         self.skipped: list[tuple[int, str]] = []
         self.unknown: list[tuple[int, str]] = []                # (line, error) of each
         self.unknown_before: tuple[int, str] | None = None   # since the last keyword line
 
-    def fail(self, k, what):
+    def fail(self, k: int, what: str) -> NoReturn:
         raise ModelFormatError(self.path, k, what)
 
     def line(self, k: int, raw: bytes) -> None:

@@ -183,7 +183,9 @@ def _blank_or_fail(body: bytes, first_line: int, path) -> None:
         return
     line = first_line + body.count(b"\n", 0, len(body) - len(stripped))
     row = stripped.split(b"\n", 1)[0].strip(c.WHITESPACE)
-    word = c.first_token(row).decode("utf-8", "replace")
+    token = c.first_token(row)
+    assert token is not None        # row starts with the first non-blank byte of body
+    word = token.decode("utf-8", "replace")
     if word in TAGS:
         raise ModelFormatError(path, line, f"'{word}' needs a colon (expected '{word}:')")
     raise ModelFormatError(path, line, f"the row {c.show(row)} is outside any table "
@@ -329,7 +331,8 @@ def _faces(body, first_line, tag_line, n, path, reading) -> _Table:
                     and ((refs >= 0) & (refs < n)).all()):
                 return _Table(c.split_faces(refs, used - 1), first_line + np.flatnonzero(counts),
                               tag_line)
-    rows, lines = [], []
+    rows: list[np.ndarray] = []
+    lines: list[int] = []
     for lineno, toks, long in _rows(body, first_line, path, "faceTable", reading):
         j = len(rows)
         _index(toks[0], j, lineno, path, "faceTable")
