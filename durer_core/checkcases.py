@@ -198,7 +198,7 @@ def _near_aperture() -> Case:
     rng = np.random.default_rng(11)
     near = 0.01
     view = View(xmin=0.95, xmax=1.05, ymin=-0.05, ymax=0.05, near=near)
-    rows = []
+    rows: list[np.ndarray] = []
     while len(rows) < 300:
         q = np.array([rng.uniform(0.95, 1.05) * near, rng.uniform(-0.05, 0.05) * near, near])
         d = rng.normal(size=3)

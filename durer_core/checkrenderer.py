@@ -28,6 +28,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -190,6 +191,7 @@ class CheckReport:
             for w in c.warnings:
                 lines.append(f"  numpy warned: {w}")
             if c.worst_edge is not None:
+                assert c.worst_vertices is not None     # _run_case sets both or neither
                 a, b = c.worst_vertices
                 lines.append(f"  worst edge: {c.worst_edge}, from {_point(a)} to {_point(b)}")
                 lines.append(f"    you drew:   {_segment(c.drawn)}")
@@ -386,7 +388,7 @@ class _Broken(Exception):
 
 
 def _run_case(render, case: Case, ref: _Reference, tolerance: float) -> CaseResult:
-    base = dict(name=case.name, about=case.about, edges=len(case.edges),
+    base: dict[str, Any] = dict(name=case.name, about=case.about, edges=len(case.edges),
                 checked=len(ref.checked),
                 reference="exact" if case.sample is None else
                 f"exact, on {len(ref.checked):,} edges sampled from {len(case.edges):,}",
@@ -467,7 +469,7 @@ def _describe(e: BaseException) -> str:
     neither numpy's nor this file's: the renderer's own, or what it called."""
     where = ""
     numpy_dir = os.path.dirname(np.__file__)
-    frames = traceback.extract_tb(e.__traceback__)
+    frames: list[traceback.FrameSummary] = traceback.extract_tb(e.__traceback__)
     frames = [f for f in frames if not f.filename.startswith(numpy_dir)
               and os.path.abspath(f.filename) != os.path.abspath(__file__)] or frames
     if frames:

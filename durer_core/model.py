@@ -122,7 +122,7 @@ class Model:
                 and len(self.faces) == len(other.faces)
                 and all(np.array_equal(a, b) for a, b in zip(self.faces, other.faces, strict=True)))
 
-    __hash__ = None
+    __hash__ = None     # type: ignore[assignment]  # unhashable; mypy wants a method
 
     # -- transforms ---------------------------------------------------------------
     def bounding_box_center(self) -> np.ndarray:
@@ -419,7 +419,7 @@ def _faces(faces, n: int) -> tuple:
             k = int(short[0])
             raise ValueError(f"face {k} must list at least 3 vertex indices, "
                              f"got {faces[k].tolist()}")
-        arrs = faces
+        arrs: FaceRuns | list[np.ndarray] = faces
     else:
         arrs = [np.asarray(f) for f in faces]
         for k, fa in enumerate(arrs):

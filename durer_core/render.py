@@ -111,6 +111,7 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
         # the culled render numbered the kept edges 0, 1, ...: give back the model's
         # own numbers (still ascending), and drop the dots of hidden vertices
         seg_e = kept.take(seg_e)
+        assert dotted is not None           # culled() gave it with kept
         show = dotted.take(dot_v)
         dots, dot_v = dots[show], dot_v[show]
         if precision == "exact":

@@ -57,7 +57,8 @@ def _expand(counts: np.ndarray):
     return owner, pos
 
 
-def _column_spans(x: np.ndarray, y: np.ndarray, c0, c1, cell: float, g: int, pad: float):
+def _column_spans(x: np.ndarray, y: np.ndarray, c0, c1, cell: float, g: int,
+                  pad: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Column spans of convex polygons given by their corners x, y (n, c) mm (a
     segment: c = 2), in columns c0..c1 (n,): (owner, column, first row, last row) per
     (polygon, column), in order of polygon then column.  The rows are those of the
