@@ -103,6 +103,7 @@ def item_sources(drawing: Drawing, models: list[Model]) -> tuple[np.ndarray, np.
     every item names a model of the list and a vertex or edge that model has (a
     drawing of other models would string to the wrong points); ValueError if not."""
     ds, ss = drawing.dot_sources, drawing.segment_sources
+    assert ds is not None and ss is not None    # Drawing.__post_init__ fills both
     if (ds.size or ss.size) and not models:
         raise ValueError("the drawing has items but the list of models is empty")
     for what, src, idx, count in (("dot", ds, drawing.dot_vertices, lambda m: len(m.vertices)),
@@ -406,7 +407,9 @@ def strings_for(view: View, drawing: Drawing, models: Models, *,
     if (vertex is None) == (edge is None):
         raise ValueError("give exactly one of vertex= and edge=")
     ds, ss = item_sources(drawing, models)
-    k, i = (int(x) for x in (vertex if vertex is not None else edge))
+    item = vertex if vertex is not None else edge
+    assert item is not None                     # exactly one of them: checked above
+    k, i = (int(x) for x in item)
     if not 0 <= k < len(models):
         raise ValueError(f"model {k}: there are {len(models)} models")
     m = models[k]

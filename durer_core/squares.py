@@ -223,7 +223,8 @@ def _fill(scene, preps, n_tris, verts, vfirst, tris, t, tri, xs, ys, k, n, lamp,
     arrays = [a.reshape((n, n) + a.shape[1:]) for a in (grey, face, model, point, depth)]
     for a in arrays:
         a.setflags(write=False)
-    return Squares(*arrays, n=n, scale=float(scale), has_faces=has_faces)
+    grey, face, model, point, depth = arrays    # five names: mypy counts no *list
+    return Squares(grey, face, model, point, depth, n=n, scale=float(scale), has_faces=has_faces)
 
 
 def _hit_points(t, d, k):

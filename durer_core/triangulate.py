@@ -65,7 +65,8 @@ class Prepared:
             fan = _fan(r, np.arange(f))
             self.face_of = np.repeat(np.arange(f, dtype=np.intp), k)
         # a column per corner, contiguous: the rays gather one corner at a time
-        self.fan = tuple(np.ascontiguousarray(fan[:, a], dtype=np.intp) for a in range(3))
+        f0, f1, f2 = (np.ascontiguousarray(fan[:, a], dtype=np.intp) for a in range(3))
+        self.fan = (f0, f1, f2)
         for a in (*self.fan, self.face_of, self.first, self.big):
             a.setflags(write=False)
 
@@ -82,7 +83,8 @@ class Prepared:
         for f in concave.tolist():
             idx = r.flat[r.starts[f]:r.starts[f] + r.counts[f]]
             tris[self.first[f]:self.first[f] + r.counts[f] - 2] = idx[ear_clip(vertices[idx])]
-        return tuple(np.ascontiguousarray(tris[:, a]) for a in range(3))
+        t0, t1, t2 = (np.ascontiguousarray(tris[:, a]) for a in range(3))
+        return t0, t1, t2
 
 
 _kept: OrderedDict = OrderedDict()
@@ -105,8 +107,12 @@ def prepared(model: Model) -> Prepared:
             _kept.move_to_end(key)
             return entry[3]
     p = Prepared(model)
+
+    def forget(r: weakref.ref, key: int = key) -> None:    # mypy cannot type a lambda with a default
+        _forget(key, r)
+
     with _lock:
-        ref = weakref.ref(faces[0], lambda r, key=key: _forget(key, r))
+        ref = weakref.ref(faces[0], forget)
         _kept[key] = (ref, weakref.ref(faces[-1]), len(faces), p)
         _kept.move_to_end(key)
         while len(_kept) > KEPT:
@@ -114,7 +120,7 @@ def prepared(model: Model) -> Prepared:
     return p
 
 
-def _forget(key: int, ref) -> None:
+def _forget(key: int, ref: weakref.ref) -> None:
     with _lock:
         entry = _kept.get(key)
         if entry is not None and entry[0] is ref:
@@ -192,7 +198,7 @@ def ear_clip(points: np.ndarray) -> np.ndarray:
         u, v = v, u
     xy = points[:, [u, v]].tolist()
     left = list(range(k))
-    out = []
+    out: list[tuple[int, ...]] = []
 
     def cross(a, b, c):
         return (xy[b][0] - xy[a][0]) * (xy[c][1] - xy[a][1]) - (xy[b][1] - xy[a][1]) * (xy[c][0] - xy[a][0])
@@ -211,6 +217,7 @@ def ear_clip(points: np.ndarray) -> np.ndarray:
                        for p in left if p not in (a, b, c) and xy[p] not in (xy[a], xy[b], xy[c])):
                 best = q
                 break
+        assert best is not None     # m > 3 candidates: the first one sets it
         a, b, c = left[best - 1], left[best], left[(best + 1) % m]
         out.append((a, b, c))
         left.pop(best)
