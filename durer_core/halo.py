@@ -22,6 +22,7 @@ the drawing order of two segments that meet only at a vertex cannot matter ((c))
 from __future__ import annotations
 
 from collections.abc import Iterator
+from typing import Any
 
 import numpy as np
 
@@ -114,7 +115,7 @@ class Halo:
         seg, u, n = self.drawing.segments, self._unit, self._length
         # in float32, as the plan's cotangents and lengths are (a pull-back off by 1e-7
         # of itself is far below a pixel): each shared end's pull-back, 0 elsewhere
-        pull = np.full(2 * len(seg), 0.0, np.float32)
+        pull: np.ndarray = np.full(2 * len(seg), 0.0, np.float32)     # (2M,), then (M, 2)
         for lo, hi in _blocks(len(self._ends)):
             pull[self._ends[lo:hi]] = _pull_backs(self._cot[:, lo:hi], self._reach[:, lo:hi],
                                                   h, w, m)
@@ -244,7 +245,7 @@ def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.
     reused, each array's memory is touched as little as it can be (at 1e6 segments
     fresh memory's page faults cost as much as the arithmetic)."""
     m = len(seg)
-    idx = np.int32 if 2 * m < 2 ** 31 else np.int64
+    idx: type[np.signedinteger[Any]] = np.int32 if 2 * m < 2 ** 31 else np.int64
     none = (np.zeros(0, idx), np.zeros((2 * k, 0), np.float32), np.zeros((2 * k, 0), np.float32))
     if m < 2:
         return none

@@ -248,7 +248,7 @@ class _Projected:
 def _front_boxes(seen: _Projected, corners, ids, grid: _Grid):
     """The bins of the triangles ids (their corners, three (m,)), wholly in front of
     the near plane: the grid bounds of their corners' projections."""
-    big = seen.big
+    big: float | np.ndarray = seen.big          # (m,) when each triangle has its pad
     pad_c, pad_r = grid.pads(big)
     if pad_c > 1e-3:
         # projections far off the window: each triangle its own pad, lest one far
@@ -266,7 +266,7 @@ def _front_boxes(seen: _Projected, corners, ids, grid: _Grid):
         np.maximum(hi, p2, out=hi)
         bounds += [lo, hi]
         del p2
-    r0, c0, nr, nc, good = grid.box(*bounds, pad_c, pad_r)
+    r0, c0, nr, nc, good = grid.box(bounds[0], bounds[1], bounds[2], bounds[3], pad_c, pad_r)
     del bounds
     tri = ids[good].astype(np.int32)
     tall = np.flatnonzero((nr > 1) & (nr * nc >= TALL))
@@ -277,7 +277,8 @@ def _front_boxes(seen: _Projected, corners, ids, grid: _Grid):
     pad = np.maximum(pad_c, pad_r)
     xs = [seen.X[c[sel]] for c in corners]
     ys = [seen.Y[c[sel]] for c in corners]
-    reach = 32 * _U * ((big[sel] if each else big) + grid.reach) ** 2 * grid.sx * grid.sy
+    # (ignored: when each, big is the (m,) array, which mypy cannot tell)
+    reach = 32 * _U * ((big[sel] if each else big) + grid.reach) ** 2 * grid.sx * grid.sy  # type: ignore[index]
     spans = _row_spans(xs, ys, tri[tall], r0[tall], c0[tall], nr[tall], nc[tall],
                        pad[sel] if each else pad, reach, grid.n)
     keep = np.ones(len(tri), bool)
@@ -385,17 +386,17 @@ def crossing_points(c: np.ndarray, near: float):
     it and of the points where the sides cross it (ok says which of the six are
     those), and a bound on |P|/near, which magnifies the crossing points' rounding.
     Hidden lines bound their triangles with it too (visgrid.crossing_bounds)."""
-    pts = [c[:, k] for k in range(3)]
-    ok = [c[:, k, 2] >= near for k in range(3)]
+    pts_k = [c[:, k] for k in range(3)]
+    ok_k = [c[:, k, 2] >= near for k in range(3)]
     for a, b in ((0, 1), (1, 2), (2, 0)):
         pa, pb = c[:, a], c[:, b]
         cross = (pa[:, 2] >= near) != (pb[:, 2] >= near)
         s = (near - pa[:, 2]) / np.where(cross, pb[:, 2] - pa[:, 2], 1.0)
         q = pa + s[:, None] * (pb - pa)
         q[:, 2] = near
-        pts.append(q)
-        ok.append(cross)
-    pts, ok = np.stack(pts, axis=1), np.stack(ok, axis=1)            # (m, 6, 3), (m, 6)
+        pts_k.append(q)
+        ok_k.append(cross)
+    pts, ok = np.stack(pts_k, axis=1), np.stack(ok_k, axis=1)        # (m, 6, 3), (m, 6)
     zc = np.where(ok, pts[:, :, 2], 1.0)
     px, py = pts[:, :, 0] / zc, pts[:, :, 1] / zc
     big = np.abs(c).max(axis=(1, 2)) / near if len(c) else np.zeros(0)

@@ -58,7 +58,7 @@ def _expand(counts: np.ndarray):
 
 
 def _column_spans(x: np.ndarray, y: np.ndarray, c0, c1, cell: float, g: int,
-                  pad: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+                  pad: float | np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Column spans of convex polygons given by their corners x, y (n, c) mm (a
     segment: c = 2), in columns c0..c1 (n,): (owner, column, first row, last row) per
     (polygon, column), in order of polygon then column.  The rows are those of the
@@ -135,7 +135,8 @@ class TriangleCells:
     field): the triangle, its column's rows (r0, r1) and its previous column's (pr0,
     pr1)."""
 
-    def __init__(self, boxes: np.ndarray, pts: np.ndarray, g: int, scale: float, pad: float,
+    def __init__(self, boxes: np.ndarray, pts: np.ndarray, g: int, scale: float,
+                 pad: float | np.ndarray,
                  depth: np.ndarray | None = None) -> None:
         cell = scale / g
         c0, c1 = _cells(boxes[:, 0], boxes[:, 1], cell, g)

@@ -401,8 +401,8 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     near = float(np.ldexp(s.view.near, s.k))
     tc, tg, tin = tri.sides, tri.depth, tri.inner
     ab = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
-    out = [[], [], [], []]
-    ends = [[], []]
+    out: list[list[np.ndarray]] = [[], [], [], []]
+    ends: list[list[np.ndarray]] = [[], []]
     if culled is not None:
         k, t_a, t_b, _ = culled
         out[0].append(k)
@@ -465,8 +465,9 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
         done += looked
         if tick is not None:
             tick(done, total)
-    out = [np.concatenate(x) if x else np.zeros(0) for x in out]
-    item, lo, hi, t = out
+    joined = [np.concatenate(x) if x else np.zeros(0) for x in out]
+    del out
+    item, lo, hi, t = joined
     # the hidden vertices at segment ends join the lonely dots as dot items
     key = np.concatenate(ends[0]) if ends[0] else np.zeros(0, np.int64)
     tt = np.concatenate(ends[1]) if ends[1] else np.zeros(0, np.int64)
