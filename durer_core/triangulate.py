@@ -200,7 +200,7 @@ def ear_clip(points: np.ndarray) -> np.ndarray:
     left = list(range(k))
     out: list[tuple[int, ...]] = []
 
-    def cross(a, b, c):
+    def cross(a: int, b: int, c: int) -> float:
         return (xy[b][0] - xy[a][0]) * (xy[c][1] - xy[a][1]) - (xy[b][1] - xy[a][1]) * (xy[c][0] - xy[a][0])
 
     while len(left) > 3:

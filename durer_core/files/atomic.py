@@ -105,7 +105,7 @@ def _final_target(path: str) -> str:
 
 
 @contextlib.contextmanager
-def _replace(target: str, suffix: str, mode: int | None):
+def _replace(target: str, suffix: str, mode: int | None) -> Iterator[str]:
     folder, name = os.path.split(os.path.abspath(target))
     if not os.path.basename(target):
         raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), target)
@@ -126,7 +126,7 @@ def _replace(target: str, suffix: str, mode: int | None):
 
 
 @contextlib.contextmanager
-def _in_place(target: str, suffix: str):
+def _in_place(target: str, suffix: str) -> Iterator[str]:
     """For what cannot be replaced: the writer writes a private temporary file, whose
     bytes are then written into `target` through open(), as any program would."""
     fd, tmp = tempfile.mkstemp(prefix="durer-partial-", suffix=suffix)
