@@ -105,7 +105,7 @@ def _final_target(path: str) -> str:
 
 
 @contextlib.contextmanager
-def _replace(target: str, suffix: str, mode: int | None):
+def _replace(target: str, suffix: str, mode: int | None) -> Iterator[str]:
     folder, name = os.path.split(os.path.abspath(target))
     if not os.path.basename(target):
         raise IsADirectoryError(errno.EISDIR, os.strerror(errno.EISDIR), target)
@@ -126,7 +126,7 @@ def _replace(target: str, suffix: str, mode: int | None):
 
 
 @contextlib.contextmanager
-def _in_place(target: str, suffix: str):
+def _in_place(target: str, suffix: str) -> Iterator[str]:
     """For what cannot be replaced: the writer writes a private temporary file, whose
     bytes are then written into `target` through open(), as any program would."""
     fd, tmp = tempfile.mkstemp(prefix="durer-partial-", suffix=suffix)
@@ -233,7 +233,7 @@ def _process_gone(pid: int) -> bool:
 def _windows_process_gone(pid: int) -> bool:     # pragma: no cover - not Windows here
     # (os.kill(pid, 0) would terminate the process on Windows)
     import ctypes
-    kernel32 = ctypes.windll.kernel32
+    kernel32 = ctypes.windll.kernel32    # type: ignore[attr-defined]  # windll: Windows' stubs only
     handle = kernel32.OpenProcess(0x1000, False, pid)   # PROCESS_QUERY_LIMITED_INFORMATION
     if not handle:
         return kernel32.GetLastError() == 87             # ERROR_INVALID_PARAMETER: no such pid
