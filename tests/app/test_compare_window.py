@@ -15,6 +15,9 @@ from app.window import MainWindow
 
 from .test_cli import one_line_error, run_main
 
+# seconds each (make test-fast leaves them out; make test and CI run them)
+pytestmark = pytest.mark.slow
+
 EXAMPLES = __import__("pathlib").Path(__file__).resolve().parents[2] / "examples"
 
 BROKEN = {

@@ -14,6 +14,9 @@ from app.components.controller import Controller
 from app.window import MainWindow
 from tests.core.oracle import interval, picture, point
 
+# seconds each (make test-fast leaves them out; make test and CI run them)
+pytestmark = pytest.mark.slow
+
 
 def _scene(n_edges=300, seed=5):
     """Random edges around the eye's line of sight, many crossing the window's sides

@@ -15,6 +15,9 @@ from app.components.options import Choices
 from app.components.viewstate import ViewState
 from app.window import MainWindow
 
+# seconds each (make test-fast leaves them out; make test and CI run them)
+pytestmark = pytest.mark.slow
+
 
 def state_of(model: dc.Model) -> ViewState:
     s = ViewState(loaded=model)

@@ -26,7 +26,8 @@ from app.window import MainWindow
 from ..core import oracle
 
 # the offscreen platform cannot raise a window or pass on size hints (a real one can)
-pytestmark = pytest.mark.qt_log_ignore("This plugin does not support (raise|propagateSizeHints)")
+pytestmark = [pytest.mark.qt_log_ignore("This plugin does not support (raise|propagateSizeHints)"),
+              pytest.mark.slow]      # seconds each: make test-fast leaves them out
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 

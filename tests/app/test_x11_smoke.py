@@ -27,6 +27,9 @@ import pytest
 
 import durer_core as dc
 
+# seconds each (make test-fast leaves them out; make test and CI run them)
+pytestmark = pytest.mark.slow
+
 DRIVER = Path(__file__).with_name("x11_driver.py")
 SCREEN = "1280x1024x24"
 #: A common laptop screen, smaller than the window's default size (issue 10).

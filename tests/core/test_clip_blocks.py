@@ -12,6 +12,9 @@ from durer_core import clip
 
 from .test_render_properties import scenes, views
 
+# seconds each (make test-fast leaves them out; make test and CI run them)
+pytestmark = pytest.mark.slow
+
 props = settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 
 FIELDS = ("dots", "dot_vertices", "segments", "segment_edges", "segment_clipped",

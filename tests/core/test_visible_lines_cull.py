@@ -15,6 +15,9 @@ from durer_core.visscene import Scene
 from tests.core import hidden_oracle as oracle
 from tests.core.test_visible_lines import check_close, pieces
 
+# seconds each (make test-fast leaves them out; make test and CI run them)
+pytestmark = pytest.mark.slow
+
 _BOX = [(0, 1, 2), (0, 2, 3), (4, 6, 5), (4, 7, 6), (0, 4, 5), (0, 5, 1),
         (1, 5, 6), (1, 6, 2), (2, 6, 7), (2, 7, 3), (3, 7, 4), (3, 4, 0)]
 

@@ -82,6 +82,7 @@ def test_every_cell_runs(monkeypatch):
     assert namespace["clipped"].segment_clipped.any()
 
 
+@pytest.mark.slow
 def test_in_a_kernel():
     nbclient = pytest.importorskip("nbclient", reason="the docs extra (make docs) brings nbclient")
     import nbformat
