@@ -3,8 +3,6 @@ held Rotate key, a drag in the room) the canvases paint without antialiasing in 
 lines, and the full picture comes back REST_MS after the last step, bit for bit what a
 window that never moved shows."""
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,10 +13,7 @@ from PySide6.QtWidgets import QApplication
 from app import window as window_module
 from app.window import MainWindow
 
-PATH = Path(__file__).resolve().parents[2] / "models" / "generate.py"
-spec = importlib.util.spec_from_file_location("generate", PATH)
-generate = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(generate)
+from ..scenes import generate
 
 
 def _window(qtbot, model, **options):

@@ -3,10 +3,8 @@ item 1, the window's side): while the new plan is made on the worker the old pic
 lets its plan and the layer's arrays go, and the canvas keeps its old frame unpainted."""
 
 import gc
-import importlib.util
 import time
 import weakref
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -17,10 +15,7 @@ import durer_core as dc
 from app.components import controller as controller_module
 from app.window import MainWindow
 
-PATH = Path(__file__).resolve().parents[2] / "models" / "generate.py"
-spec = importlib.util.spec_from_file_location("generate", PATH)
-generate = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(generate)
+from ..scenes import generate
 
 
 @pytest.fixture

@@ -2,8 +2,6 @@
 a hover's repaint of a part of the view, draws the kept image, bit for bit what a
 fresh paint draws; a new view, pen or drawing paints afresh."""
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,10 +11,7 @@ from PySide6.QtGui import QImage
 from app import layers
 from app.window import MainWindow
 
-PATH = Path(__file__).resolve().parents[2] / "models" / "generate.py"
-spec = importlib.util.spec_from_file_location("generate", PATH)
-generate = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(generate)
+from ..scenes import generate
 
 
 @pytest.fixture

@@ -1,17 +1,12 @@
 """models/generate.py: the big scenes, at the size asked for, in front of the eye."""
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import durer_core as dc
 
-PATH = Path(__file__).resolve().parents[2] / "models" / "generate.py"
-spec = importlib.util.spec_from_file_location("generate", PATH)
-generate = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(generate)
+from ..scenes import generate
 
 
 @pytest.mark.parametrize("edges", [1, 500, 20_000])

@@ -2,8 +2,6 @@
 the near and far planes, progress and cancel, closed spheres without pinholes, and
 properties (hypothesis): the bins never change a hit, nor does a power-of-two scale."""
 
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,12 +11,9 @@ from hypothesis import strategies as st
 import durer_core as dc
 from durer_core.triangulate import ear_clip, triangulate
 
+from ..scenes import MODELS, generate
 from . import squares_oracle as oracle
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
-spec = importlib.util.spec_from_file_location("generate", MODELS / "generate.py")
-generate = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(generate)
 NO_EDGES = np.zeros((0, 2), np.int64)
 
 

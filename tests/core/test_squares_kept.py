@@ -4,8 +4,6 @@ entries go with their faces and stay few; ties inside one model go to the lowest
 face; and the bins lose no hit when a corner projects far off the picture."""
 
 import gc
-import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -15,10 +13,8 @@ from hypothesis import strategies as st
 import durer_core as dc
 from durer_core import triangulate as tr
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
-spec = importlib.util.spec_from_file_location("generate", MODELS / "generate.py")
-generate = importlib.util.module_from_spec(spec)
-spec.loader.exec_module(generate)
+from ..scenes import MODELS, generate
+
 NO_EDGES = np.zeros((0, 2), np.int64)
 FIELDS = ("face", "model", "grey", "point", "depth")
 
