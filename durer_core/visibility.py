@@ -264,12 +264,12 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     # first and each item meets only those that reach nearer than it (conservative)
     tz = zmin[idx] - slack[idx]
     iz = np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
-    lo_z = min(float(tz.min(initial=0.0)), float(iz.min(initial=0.0)))
-    hi_z = max(float(tz.max(initial=1.0)), float(iz.max(initial=1.0)))
-    span = (hi_z - lo_z) or 1.0
-    q = 2.0 ** 26
-    tq = np.clip(np.floor((tz - lo_z) / span * q) - 1, 0, q) / (2 * q + 4)
-    iq = np.clip(np.ceil((iz - lo_z) / span * q) + 1, 0, q) / (2 * q + 4)
+    lo_z = min(float(np.min(tz, initial=0.0)), float(np.min(iz, initial=0.0)))
+    hi_z = max(float(np.max(tz, initial=1.0)), float(np.max(iz, initial=1.0)))
+    span: float = (hi_z - lo_z) or 1.0
+    levels = 2.0 ** 26
+    tq = np.clip(np.floor((tz - lo_z) / span * levels) - 1, 0, levels) / (2 * levels + 4)
+    iq = np.clip(np.ceil((iz - lo_z) / span * levels) + 1, 0, levels) / (2 * levels + 4)
     cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
                                   tq)
     culled = None

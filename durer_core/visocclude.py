@@ -105,7 +105,7 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     patch = _components(rows, local[tw[rows, ks]], len(occ)) if len(rows) else \
         np.arange(len(occ))
     _, patch = np.unique(patch, return_inverse=True)
-    n_patch = int(patch.max()) + 1
+    n_patch = int(np.max(patch)) + 1
     # every (square, occluder) the grid has: the deepest corner, and whether the
     # occluder covers the square's centre by more than the margin
     tri = cells.pack[0].astype(np.int64)
