@@ -163,15 +163,18 @@ def real_stroke_widths(svg: str) -> str:
     shares its pen: a group whose children are non-scaling gets its stroke-width
     divided by the matrix's scale, and the children lose the attribute.
 
-    A dashed pen's group (the hidden lines) gets its stroke-dasharray in the page's
-    units too: Qt writes the pen's pattern as it holds it, in pen widths, where SVG
-    reads lengths, so the pattern is multiplied by the stroke's width (the dashes are
-    then as long, beside the line's width, as on the screen and in the PNG)."""
+    A dashed pen's group (the hidden lines, the error legend's key) gets its
+    stroke-dasharray in the group's units, the pen's pattern (in pen widths) times the
+    width written: Qt writes the pattern times the pen's width, except for a pen under
+    half a unit wide, whose pattern it writes as it is (it tests the width rounded to
+    an integer for 0), and a cosmetic pen's in pixels (the dashes are then as long,
+    beside the line's width, as on the screen and in the PNG)."""
     out, pos = [], 0
     groups = list(_GROUP.finditer(svg))
     for n, g in enumerate(groups):
         end = groups[n + 1].start() if n + 1 < len(groups) else len(svg)
         head, body = g.group(0), svg[g.end():end]
+        k = 1.0
         if _NON_SCALING in body:
             m, w = _MATRIX.search(head), _WIDTH.search(head)
             if m and w:
@@ -180,7 +183,7 @@ def real_stroke_widths(svg: str) -> str:
                 head = (head[:w.start(1)] + f"{float(w.group(1)) / k:.6g}"
                         + head[w.end(1):])
             body = body.replace(_NON_SCALING, "")
-        out += [svg[pos:g.start()], _dashes_in_lengths(head), body]
+        out += [svg[pos:g.start()], _dashes_in_lengths(head, k), body]
         pos = end
     out.append(svg[pos:])
     return "".join(out)
@@ -189,18 +192,22 @@ def real_stroke_widths(svg: str) -> str:
 _DASHES = re.compile(r'stroke-dash(array|offset)="([^"]*)"')
 
 
-def _dashes_in_lengths(head: str) -> str:
-    """A group's stroke-dasharray and stroke-dashoffset, which Qt writes in pen widths,
-    multiplied by its stroke-width ("none" kept; a group without a width as it is)."""
+def _dashes_in_lengths(head: str, k: float) -> str:
+    """A group's stroke-dasharray and stroke-dashoffset as Qt meant them, in lengths,
+    for its stroke-width, which is Qt's divided by `k` ("none" kept; a group without
+    a width as it is)."""
     w = _WIDTH.search(head)
     if w is None or "stroke-dash" not in head:
         return head
-    width = float(w.group(1)) or 1.0          # a 0 width is Qt's 1 px cosmetic pen
+    width = float(w.group(1)) * k           # as Qt wrote it
+    # Qt's QSvgPaintEngine multiplies the pattern by the width unless the width rounds to 0
+    written = width if math.floor(width + 0.5) != 0 else 1.0
 
-    def scaled(m):
+    def scaled(m: re.Match[str]) -> str:
         if m.group(2).strip() in ("", "none"):
             return m.group(0)
-        values = [float(v) * width for v in re.split(r"[ ,]+", m.group(2).strip())]
+        values = [float(v) / written * width / k
+                  for v in re.split(r"[ ,]+", m.group(2).strip())]
         return f'stroke-dash{m.group(1)}="{",".join(f"{v:.6g}" for v in values)}"'
     return _DASHES.sub(scaled, head)
 

@@ -268,3 +268,37 @@ def test_svg_rendered_by_librsvg_looks_like_the_png_export(paper, tmp_path):
     for img in (png, svg):
         r, g, b = img[px[1], px[0]]
         assert abs(r - style.DOT_FILL.red()) < 30 and abs(b - style.DOT_FILL.blue()) < 30
+
+
+@pytest.mark.parametrize("width, cosmetic", [(0.1, False), (0.45, False), (0.6, False),
+                                             (2.0, False), (0.0, True), (1.0, True),
+                                             (1.5, True)])
+def test_svg_dashes_are_the_pens_pattern_times_the_width_written(qapp, width, cosmetic):
+    # QSvgGenerator multiplies a pen's pattern by its width unless the width rounds to
+    # 0 (then it writes the pattern as it is); a cosmetic pen's in pixels of a group
+    # whose width the export divides by its scale: each way, dashes / width = pattern
+    from PySide6.QtCore import QBuffer, QLineF, QSize
+    from PySide6.QtGui import QColor, QPainter, QPen
+    from PySide6.QtSvg import QSvgGenerator
+
+    from app.export import real_stroke_widths
+    buf = QBuffer()
+    buf.open(QBuffer.OpenModeFlag.WriteOnly)
+    gen = QSvgGenerator()
+    gen.setOutputDevice(buf)
+    gen.setSize(QSize(100, 100))
+    painter = QPainter(gen)
+    painter.scale(10, 10)
+    pen = QPen(QColor("red"), width)
+    pen.setCosmetic(cosmetic)
+    pen.setDashPattern([3.0, 1.5])
+    painter.setPen(pen)
+    painter.drawLine(QLineF(0, 0, 5, 5))
+    painter.end()
+    svg = real_stroke_widths(bytes(buf.data().data()).decode())
+    groups = re.findall(r'<g\b[^>]*stroke-dasharray="([^"]+)"[^>]*stroke-width="([^"]+)"',
+                        svg)
+    assert len(groups) == 1
+    dashes, written = groups[0]
+    assert [float(x) / float(written) for x in dashes.split(",")] == \
+        pytest.approx([3.0, 1.5], rel=1e-4)

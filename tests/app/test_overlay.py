@@ -184,3 +184,22 @@ def test_the_overlay_holds_no_halo_plan_of_its_own(qtbot):
     gc.collect()
     assert old() is None
     assert w.overlay._checked.reference.picture.halo is None
+
+
+def test_the_svg_legend_draws_its_exact_only_key_dashed(qtbot, tmp_path):
+    # Qt writes a real pen's dash pattern as lengths already (pattern x width): the
+    # export must not scale it again, or the key's dashes shrink to 0.36 of themselves
+    import re
+
+    from app.export import export_picture
+    w = _window(qtbot, _scene(100), precision="float32")
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(60)
+    out = tmp_path / "e.svg"
+    export_picture(w.paper, str(out))
+    groups = re.findall(r'<g\b[^>]*stroke-dasharray="([^"]+)"[^>]*stroke-width="([^"]+)"',
+                        out.read_text(encoding="utf-8"))
+    assert groups, "the legend's dashed key"
+    for dashes, width in groups:
+        numbers = [float(x) / float(width) for x in re.split(r"[ ,]+", dashes.strip())]
+        assert numbers == pytest.approx([1.5, 1.0], rel=1e-5)
