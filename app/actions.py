@@ -268,7 +268,8 @@ class Controls:
             for value, name, tip in zip(row.values, row.menu_names(), tips, strict=True):
                 # triggered, not toggled: it comes once the group has moved the tick,
                 # so a refusal can put the tick back (show) cleanly
-                a = QAction(name, self._window, checkable=True)
+                a = QAction(name, self._window)
+                a.setCheckable(True)
                 if tip:
                     a.setToolTip(tip)
                     a.setStatusTip(tip)
@@ -361,7 +362,8 @@ class Controls:
         group = QActionGroup(self._window)
         m.addSeparator()
         for p in dc.PLANES:
-            a = QAction(f"Plane {p}", self._window, checkable=True)
+            a = QAction(f"Plane {p}", self._window)
+            a.setCheckable(True)
             a.setToolTip(PLANE_TIPS[p])
             a.toggled.connect(lambda on, p=p: self._plane_ticked(on, p))
             group.addAction(a)

@@ -152,7 +152,7 @@ class GraphPaper(QGraphicsView):
         vp = self.viewport()
         pos = vp.mapFromGlobal(QCursor.pos())
         text = self.item_tooltip_at(self.scene_at(QPointF(pos))) \
-            if vp.rect().contains(pos) else None
+            if vp.rect().contains(QPointF(pos).toPoint()) else None
         if text:
             if text != QToolTip.text():
                 QToolTip.showText(QCursor.pos(), text, vp)
@@ -279,7 +279,7 @@ class GraphPaper(QGraphicsView):
         resize): the status bar must not keep the old position."""
         vp = self.viewport()
         pos = vp.mapFromGlobal(QCursor.pos())
-        if vp.underMouse() and vp.rect().contains(pos):
+        if vp.underMouse() and vp.rect().contains(QPointF(pos).toPoint()):
             p = self.scene_at(QPointF(pos))
             self.cursor_moved.emit(p.x(), p.y())
         else:

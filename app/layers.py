@@ -57,7 +57,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Callable, cast
+from typing import Any, Callable, cast
 
 import numpy as np
 import shiboken6
@@ -169,13 +169,15 @@ class _ArrayItem(QGraphicsItem):
     def paint(self, painter, option: QStyleOptionGraphicsItem, widget=None) -> None:
         # widget is the view's viewport on screen, None for scene.render() (export)
         on_screen = widget is not None
+        # cast: PySide6 6.8's stubs lack the attribute that every version has
+        exposed: QRectF = cast(Any, option).exposedRect
         if not (on_screen and self.fast):
-            self._paint(painter, option.exposedRect, on_screen)
+            self._paint(painter, exposed, on_screen)
             return
         painter.save()          # the fast look: the same calls, aliased
         painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)
         try:
-            self._paint(painter, option.exposedRect, on_screen)
+            self._paint(painter, exposed, on_screen)
         finally:
             painter.restore()
 

@@ -86,7 +86,8 @@ class RoomView(QGraphicsView):
         had, self._hovered = self._hovered, None
         vp = self.viewport()
         pos = vp.mapFromGlobal(QCursor.pos())
-        hit = self.item_at(QPointF(pos)) if self.underMouse() and vp.rect().contains(pos) else None
+        inside = self.underMouse() and vp.rect().contains(QPointF(pos).toPoint())
+        hit = self.item_at(QPointF(pos)) if inside else None
         if had is not None or hit is not None:
             self._hovered = hit
             self.item_hovered.emit(hit)

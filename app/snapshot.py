@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import os
 from contextlib import contextmanager
-from typing import TYPE_CHECKING, cast
+from typing import TYPE_CHECKING, Iterable, cast
 
 from PySide6.QtCore import QMarginsF, QPoint, QRect, QSize, QSizeF
 from PySide6.QtGui import QColor, QImage, QPageLayout, QPageSize, QPainter, QPdfWriter
@@ -83,8 +83,8 @@ def _png(window: QWidget, path: str, size: QSize) -> None:
 def _vector_paper(window: QWidget):
     """The canvases paint their paper afresh, in lines, rather than the bitmap they
     cache it in for the screen (a vector file would embed it, blurred)."""
-    views = [v for v in window.findChildren(QGraphicsView)
-             if v.cacheMode() != QGraphicsView.CacheModeFlag.CacheNone]
+    found: Iterable[QGraphicsView] = window.findChildren(QGraphicsView)  # (see window.py)
+    views = [v for v in found if v.cacheMode() != QGraphicsView.CacheModeFlag.CacheNone]
     for v in views:
         v.setCacheMode(QGraphicsView.CacheModeFlag.CacheNone)
     try:

@@ -23,9 +23,9 @@ from __future__ import annotations
 
 import os
 import time
-from typing import Any, Callable
+from typing import Any, Callable, Iterable
 
-from PySide6.QtCore import QByteArray, QEvent, QObject, QRect, QSize, Qt, QTimer
+from PySide6.QtCore import QByteArray, QEvent, QObject, QPoint, QPointF, QRect, QSize, Qt, QTimer
 from PySide6.QtGui import QCloseEvent
 from PySide6.QtWidgets import QApplication, QInputDialog, QMainWindow, QMessageBox, QSplitter, QWidget
 
@@ -189,8 +189,7 @@ class MainWindow(QMainWindow):
         # the size chosen here: one set from outside (--snapshot's) is left alone
         self._chosen_size = self.size()
         self.paper.setContextMenuPolicy(Qt.ContextMenuPolicy.CustomContextMenu)
-        self.paper.customContextMenuRequested.connect(
-            lambda pos: self.controls.paper_menu.popup(self.paper.viewport().mapToGlobal(pos)))
+        self.paper.customContextMenuRequested.connect(self._paper_menu)
         self._show_picture(controller.picture)
         self._show_change(Changed("options"))
         if choices is not None:
@@ -623,9 +622,15 @@ class MainWindow(QMainWindow):
         self.move(want.topLeft())
         QTimer.singleShot(0, self.paper.fit_picture)
 
+    def _paper_menu(self, pos: QPoint) -> None:
+        # through QPointF: PySide6 6.8's stubs read mapToGlobal(QPoint) as a QPointF
+        self.controls.paper_menu.popup(QPointF(self.paper.viewport().mapToGlobal(pos)).toPoint())
+
     def closeEvent(self, event: QCloseEvent) -> None:
         self.runner.cancel()        # a job left running would outlive the window
-        for trade in self.findChildren(tradedialog.TradeDialog):
+        # Iterable: the type PySide6 6.8's stubs give, list the newer ones'
+        trades: Iterable[tradedialog.TradeDialog] = self.findChildren(tradedialog.TradeDialog)
+        for trade in trades:
             trade.runner.cancel()   # and so would the trade dialog's measurement
         self.overlay.close()
         self.player.stop()
