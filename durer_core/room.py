@@ -135,34 +135,44 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
     order = first
     if len(order) <= 2:
         return np.sort(order).astype(np.int64)
-    span = float(np.abs(pts[order] - pts[order].mean(axis=0)).max())
+    q = pts[order]
+    span = float(np.abs(q - q.mean(axis=0)).max())
     # a turn below this (relative to the picture's extent) counts as straight
     eps = 1e-12 * span * span
+    # the walk in Python floats, not numpy scalars (the same IEEE products and
+    # differences, so the same turns): a tenth of the time at 3,000 dots
+    xs, ys = pts[:, 0].tolist(), pts[:, 1].tolist()
 
     def chain(idx):
         out: list[int] = []
         for i in idx:
+            bx, by = xs[i], ys[i]
             while len(out) >= 2:
-                o, a = pts[out[-2]], pts[out[-1]]
-                b = pts[i]
-                if (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]) > eps:
+                o, a = out[-2], out[-1]
+                ox, oy = xs[o], ys[o]
+                if (xs[a] - ox) * (by - oy) - (ys[a] - oy) * (bx - ox) > eps:
                     break
                 out.pop()
-            out.append(int(i))
+            out.append(i)
         return out
 
     # a point well inside the polygon of the extreme points is no corner: leave it out
     # before the walk, which is a Python loop (at 1e6 dots it took most of a minute).
     # Only the axes' and diagonals' extremes, as before issue 23: a second pass with 64
     # directions changed corners of hundreds of dots on a few lines (hypothesis found
-    # it), since the walk's tolerance for a straight turn depends on which dots it meets
-    along = pts[order] @ _DIRECTIONS_8.T
+    # it), since the walk's tolerance for a straight turn depends on which dots it meets.
+    # Their projections on (1, 0), (0, 1), (1, 1), (1, -1) column by column, the
+    # numbers a matrix product gave (x, y, x + y, x - y: one rounding each) without
+    # OpenBLAS's threads (40 ms at 1e5 dots on two busy cores, for 0.4 ms of work)
+    qx, qy = q[:, 0], q[:, 1]
+    along = np.stack([qx, qy, qx + qy, qx - qy], axis=1)
     ext = order[np.unique(np.concatenate([along.argmin(axis=0), along.argmax(axis=0)]))]
-    ext = ext[np.lexsort((pts[ext, 1], pts[ext, 0]))]
+    ext = ext[np.lexsort((pts[ext, 1], pts[ext, 0]))].tolist()
     poly = chain(ext)[:-1] + chain(ext[::-1])[:-1]
     if len(poly) >= 3:
-        order = order[~_well_inside(pts[order], pts[poly], eps)]
-    lower, upper = chain(order), chain(order[::-1])
+        order = order[~_well_inside(q, pts[poly], eps)]
+    idx = order.tolist()
+    lower, upper = chain(idx), chain(idx[::-1])
     hull = np.array(lower[:-1] + upper[:-1], np.int64)
     if len(hull) <= limit:
         return hull
@@ -174,11 +184,6 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
     pick = np.clip(np.searchsorted(at, steps), 1, len(at) - 1)
     pick = np.where(steps - at[pick - 1] <= at[pick] - steps, pick - 1, pick)
     return hull[np.unique(pick)]
-
-
-#: The directions whose extreme dots make the polygon hull_dots filters with: the
-#: axes and the diagonals.
-_DIRECTIONS_8 = np.array([(1, 0), (0, 1), (1, 1), (1, -1)], np.float64)
 
 
 def _well_inside(p: np.ndarray, poly: np.ndarray, eps: float) -> np.ndarray:
