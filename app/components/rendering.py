@@ -54,8 +54,19 @@ class Caches:
 
 
 #: The room is a small view: past this many edges in the scene it draws a reduced
-#: copy of each model and of the picture on the frame (issue 23).
+#: copy of each model and of the picture on the frame (issue 23) ...
 ROOM_EDGES = 50_000
+#: ... of this many of the scene's edges (never more than ROOM_EDGES).  A third of the
+#: room view's 600 px holds the models: 20,000 edges show the 1e6-edge grid's waves
+#: and the bowl's outline as 50,000 did, and the dots stay left out as the picture's
+#: light look leaves them (past its 50,000), while a rotate click pays for a room of
+#: 2.5 times fewer edges (issue 23's 1.5 times the plain click at 1e6).
+ROOM_KEPT = 20_000
+
+
+def room_budget() -> int:
+    """The edges a reduced room keeps: ROOM_KEPT, at most ROOM_EDGES."""
+    return min(ROOM_KEPT, ROOM_EDGES)
 
 
 #: What a render asks of the core, counted in edges of a plain float64 render (one
@@ -302,7 +313,7 @@ def _spread(n: int, k: int) -> np.ndarray:
 
 def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
            features: list) -> tuple[list, dc.Drawing, Reduction, list]:
-    """(models, drawing, Reduction, features): about ROOM_EDGES of the scene's edges,
+    """(models, drawing, Reduction, features): about room_budget() of the scene's edges,
     shared among the models by their sizes, each model's feature edges first (at the
     feature angle in use) and then an even spread of the others, with the vertices
     they use and the picture's dots and segments of those; the room draws them without
@@ -310,6 +321,7 @@ def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
     only on a loaded model (the choice, its renumbered edges, where each true vertex
     and edge went) is found once (_selection); a pose only gathers."""
     total = sum(len(m.edges) for m in shown)
+    keep = room_budget()
     models, vmaps, emaps = [], [], []
     dot_rows: list[np.ndarray] = []
     seg_rows: list[np.ndarray] = []
@@ -317,7 +329,7 @@ def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
     seg_e: list[np.ndarray] = []
     alone = len(shown) == 1                 # every row is the one model's: no filtering
     for k, (entry, m) in enumerate(zip(state.entries(), shown, strict=True)):
-        budget = max(1, ROOM_EDGES * len(m.edges) // total)
+        budget = max(1, keep * len(m.edges) // total)
         sel, features = _selection(features, entry.model, budget, choices.feature_angle)
         models.append(dc.Model(m.vertices.take(sel.used, axis=0), sel.edges, name=m.name))
         vmaps.append(sel.used)

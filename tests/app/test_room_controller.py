@@ -153,6 +153,35 @@ def test_hovering_the_reduced_room_says_what_the_picture_says(qtbot, monkeypatch
     assert (w.room.drawing.segment_part == model).sum() <= 60
 
 
+def test_past_the_limit_the_room_keeps_its_budget_of_edges(monkeypatch):
+    # the threshold and what a reduced room keeps are apart: a scene just past
+    # ROOM_EDGES keeps ROOM_KEPT of its edges (2.5 times fewer, by default, than the
+    # threshold), one at ROOM_EDGES is drawn whole
+    from app.components import rendering
+    monkeypatch.setattr(rendering, "ROOM_KEPT", 30)
+    c = reduced_controller(monkeypatch, limit=60)
+    total = len(c.picture.models[0].edges)
+    assert c.picture.room.reduction.kept == 30
+    assert (c.picture.room.room.part == dc.ROOM_PARTS.index("model")).sum() == 30
+    assert f"room: 30 of {total:,} edges" in c.picture.message
+    c = reduced_controller(monkeypatch, limit=total)
+    assert c.picture.room.reduction is None
+
+
+def test_a_scene_past_50000_edges_shows_a_room_of_20000():
+    # the default constants: the room of the 60,000-edge grid keeps 20,000 of its
+    # edges, and says so; the 50,000-edge one is drawn whole, as before
+    from ..scenes import generate
+    c = Controller(generate.grid(60_000))
+    c.set_option("room", True)
+    total = len(c.picture.models[0].edges)
+    assert total > 50_000 and c.picture.room.reduction.kept == 20_000
+    assert f"room: 20,000 of {total:,} edges" in c.picture.message
+    c = Controller(generate.grid(48_000))
+    c.set_option("room", True)
+    assert len(c.picture.models[0].edges) <= 50_000 and c.picture.room.reduction is None
+
+
 def test_below_the_limit_the_room_is_not_reduced(monkeypatch):
     c = reduced_controller(monkeypatch, limit=10_000)
     assert c.picture.room.reduction is None and "room:" not in c.picture.message
