@@ -327,21 +327,28 @@ def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
     seg_rows: list[np.ndarray] = []
     dot_v: list[np.ndarray] = []
     seg_e: list[np.ndarray] = []
-    alone = len(shown) == 1                 # every row is the one model's: no filtering
+    # a composite's rows come model by model: each model's are one slice of them
+    blocks = [_blocks(d.dot_sources, len(shown)), _blocks(d.segment_sources, len(shown))]
     for k, (entry, m) in enumerate(zip(state.entries(), shown, strict=True)):
         budget = max(1, keep * len(m.edges) // total)
         sel, features = _selection(features, entry.model, budget, choices.feature_angle)
         models.append(dc.Model(m.vertices.take(sel.used, axis=0), sel.edges, name=m.name))
         vmaps.append(sel.used)
         emaps.append(sel.keep)
-        for rows_out, at_out, sources, index, where in (
-                (dot_rows, dot_v, d.dot_sources, d.dot_vertices, sel.vertex_at),
-                (seg_rows, seg_e, d.segment_sources, d.segment_edges, sel.edge_at)):
-            rows = None if alone else np.flatnonzero(sources == k)
-            at = where.take(index if rows is None else index.take(rows))
-            ok = np.flatnonzero(at >= 0)
-            rows_out.append(ok if rows is None else rows.take(ok))
-            at_out.append(at.take(ok))
+        for rows_out, at_out, sources, index, where, kept_items, bounds in (
+                (dot_rows, dot_v, d.dot_sources, d.dot_vertices, sel.vertex_at, sel.used,
+                 blocks[0]),
+                (seg_rows, seg_e, d.segment_sources, d.segment_edges, sel.edge_at, sel.keep,
+                 blocks[1])):
+            if bounds is not None:
+                lo, hi = int(bounds[k]), int(bounds[k + 1])
+                rows, at = kept_rows(index[lo:hi], where, kept_items)
+                rows_out.append(rows + lo)
+            else:
+                mine = np.flatnonzero(sources == k)
+                rows, at = kept_rows(index.take(mine), where, kept_items)
+                rows_out.append(mine.take(rows))
+            at_out.append(at)
     dr = np.concatenate(dot_rows)
     sr = np.concatenate(seg_rows)
     reduced = dc.Drawing(d.dots.take(dr, axis=0), np.concatenate(dot_v),
@@ -353,6 +360,47 @@ def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
     kept = sum(len(e) for e in emaps)
     return models, reduced, Reduction(tuple(vmaps), tuple(emaps), dr, sr, kept, total), \
         features
+
+
+def _blocks(sources: np.ndarray | None, n: int) -> np.ndarray | None:
+    """(n + 1,) int64: where each model's rows start in a picture's dot_sources or
+    segment_sources (M,) when they are sorted (a composite's are: model by model), so
+    that model k's rows are the slice [b[k], b[k + 1]); None when they are not."""
+    assert sources is not None                # Drawing.__post_init__ fills them
+    if len(sources) > 1 and not (sources[1:] >= sources[:-1]).all():
+        return None
+    return np.searchsorted(sources, np.arange(n + 1, dtype=np.int64))
+
+
+def kept_rows(index: np.ndarray, where: np.ndarray,
+              kept: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, at): the rows of `index` (k,) int (a model's dot_vertices or segment_edges
+    in a picture) that name one of the `kept` (u,) items (ascending), ascending, and
+    the kept item each names, numbered among `kept` (where (n,) int64: each item's
+    number, -1 for one left out; where[kept] is arange(u)).  A render's rows come in
+    item order: then the kept items are looked up in them (binary search of the
+    20,000 kept, not a gather and a test of each of 1e6 rows, whose temporaries are
+    new pages of memory each click); otherwise each row is gathered."""
+    n = len(index)
+    rising = n < 2 or bool((index[1:] > index[:-1]).all())
+    if not rising and not (index[1:] >= index[:-1]).all():
+        at = where.take(index)
+        ok = np.flatnonzero(at >= 0)
+        return ok, at.take(ok)
+    if rising and n and int(index[0]) == 0 and int(index[-1]) == n - 1:
+        # every item from the first to the last in its own row: row i is item i
+        cut = int(np.searchsorted(kept, n))
+        return kept[:cut].copy(), np.arange(cut, dtype=np.int64)
+    lo = np.searchsorted(index, kept, "left")
+    count = np.searchsorted(index, kept, "right") - lo
+    if count.size == 0 or int(np.max(count)) <= 1:       # each item in one row at most
+        found = np.flatnonzero(count)
+        return lo.take(found), found
+    # an item in several rows (the pieces of a hidden-lines picture): all of them
+    starts = np.repeat(lo - (np.cumsum(count) - count), count)
+    total = int(count.sum())
+    return np.arange(total, dtype=np.int64) + starts, \
+        np.repeat(np.arange(len(kept), dtype=np.int64), count)
 
 
 @dataclass(frozen=True, eq=False)

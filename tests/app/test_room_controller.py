@@ -7,6 +7,8 @@ import time
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import durer_core as dc
 from app.components import controller as ctl
@@ -198,3 +200,50 @@ def test_a_reduced_room_is_rendered_through_the_runner(monkeypatch):
     c.set_option("room", True)
     c.rotate(+1)
     assert titles == ["Rendering in float64…"] * 2
+
+
+def gathered(index, where):
+    """kept_rows as the reduction found them before: every row gathered and tested."""
+    at = where.take(index)
+    ok = np.flatnonzero(at >= 0)
+    return ok, at.take(ok)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(1, 40), st.lists(st.integers(0, 39), max_size=80), st.data())
+def test_the_kept_rows_are_the_rows_gathered_and_tested(n, rows, data):
+    # sorted rows (a render's, with an edge's several pieces) and unsorted ones alike
+    from app.components.rendering import kept_rows
+    index = np.array([r % n for r in rows], np.int64)
+    if data.draw(st.booleans()):
+        index = np.sort(index)
+    kept = np.array(sorted(data.draw(st.sets(st.integers(0, n - 1)))), np.int64)
+    where = np.full(n, -1, np.int64)
+    where[kept] = np.arange(len(kept))
+    got, want = kept_rows(index, where, kept), gathered(index, where)
+    assert got[0].tolist() == want[0].tolist() and got[1].tolist() == want[1].tolist()
+
+
+def test_a_reduced_room_of_two_models_keeps_the_rows_a_gather_keeps(monkeypatch):
+    from app.components import rendering
+    c = reduced_controller(monkeypatch, limit=100, n=8)
+    c.add_model(grid(6, z=4.0))
+    r = c.picture.room.reduction
+    d = c.drawing
+    assert r is not None and len(c.picture.models) == 2
+    rows = []
+    for sources, index, maps, size in ((d.dot_sources, d.dot_vertices, r.vertices,
+                                        lambda m: len(m.vertices)),
+                                       (d.segment_sources, d.segment_edges, r.edges,
+                                        lambda m: len(m.edges))):
+        out = []
+        for k, (kept, m) in enumerate(zip(maps, c.picture.models, strict=True)):
+            where = np.full(size(m), -1, np.int64)
+            where[kept] = np.arange(len(kept))
+            mine = np.flatnonzero(sources == k)
+            ok, _ = gathered(index.take(mine), where)
+            out.append(mine.take(ok))
+        rows.append(np.concatenate(out))
+    assert r.dot_rows.tolist() == rows[0].tolist()
+    assert r.segment_rows.tolist() == rows[1].tolist()
+    assert rendering._blocks(d.segment_sources, 2) is not None     # the slices' path
