@@ -19,7 +19,7 @@ import numpy as np
 from ._typing import ArrayLike
 from .drawing import Drawing
 from .lookat import look_at
-from .model import Model
+from .model import TRANSFORM_ROWS, Model, _checked_coordinates
 from .render import render
 from .room import ROOM_PARTS, Room
 from .view import View
@@ -228,8 +228,23 @@ class RoomDrawing:
 
 
 def _seen(model: Model, observer: Observer) -> Model:
+    """`model` as the observer sees it: model.transformed(R, center=(0, 0, 0))
+    .translated(t), the same numbers (the same product, block by block, and the same
+    sums, each coordinate checked as both check it), in one new Model instead of two
+    (a reduced room of 1e6 edges has 100,000 vertices a rotate click)."""
     r, t = observer.transform()
-    return model.transformed(r, center=(0.0, 0.0, 0.0)).translated(t)
+    if not (np.isfinite(r).all() and np.isfinite(t).all()):
+        raise ValueError("the observer's transform is not finite")
+    c = np.zeros(3)
+    v = model.vertices - c
+    out = np.empty_like(v)
+    for lo in range(0, len(v), TRANSFORM_ROWS):
+        np.matmul(v[lo:lo + TRANSFORM_ROWS], r.T, out=out[lo:lo + TRANSFORM_ROWS])
+    del v
+    out += c
+    _checked_coordinates(out)
+    out += t
+    return model._moved(out)
 
 
 def render_room(room: Room, observer: Observer, *, scale: float = 100.0,

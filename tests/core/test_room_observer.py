@@ -199,3 +199,21 @@ def test_mark_count_tells_exercise_3_1a_from_3_1b():
     while not dc.mark_count(dc.render(moved), [moved]).none:
         moved, n = moved.translated((step, 0, 0)), n + 1
     assert 10 < n < 40
+
+
+@pytest.mark.parametrize("n", [0, 7, 40_000])
+def test_the_room_seen_is_the_model_turned_then_moved_to_the_bit(n):
+    # render_room's one pass gives what Model.transformed(R, centre 0) then
+    # .translated(t) gave, bit for bit (signed zeros too), across the product's blocks
+    from durer_core.observer import _seen
+    rng = np.random.default_rng(n)
+    v = rng.normal(size=(n, 3)) * 10
+    if n:
+        v[: n // 3] = np.where(rng.random((n // 3, 3)) < 0.5, -0.0, 0.0)
+    m = dc.Model(v, np.zeros((0, 2), np.int64))
+    for o in (dc.Observer((0.0, 0.0, 2.0), 0.6, 0.4, 5.0, 1.0, 0.01),
+              dc.Observer((0.0, 0.0, 0.0), 0.0, 0.0, 1.0, 1.0, 0.01)):
+        r, t = o.transform()
+        want = m.transformed(r, center=(0.0, 0.0, 0.0)).translated(t).vertices
+        got = _seen(m, o).vertices
+        assert got.tobytes() == want.tobytes()
