@@ -136,25 +136,29 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
     if len(order) <= 2:
         return np.sort(order).astype(np.int64)
     q = pts[order]
-    span = float(np.abs(q - q.mean(axis=0)).max())
+    m = q.mean(axis=0)
+    # the largest |q - m|, as np.abs(q - m).max() finds it: rounding is monotone, so
+    # it is at a column's least or greatest q (no array of n differences made)
+    lo, hi = q.min(axis=0), q.max(axis=0)
+    span = float(max(np.max(hi - m), np.max(m - lo)))
     # a turn below this (relative to the picture's extent) counts as straight
     eps = 1e-12 * span * span
-    # the walk in Python floats, not numpy scalars (the same IEEE products and
-    # differences, so the same turns): a tenth of the time at 3,000 dots
-    xs, ys = pts[:, 0].tolist(), pts[:, 1].tolist()
 
-    def chain(idx):
+    def chain(ix: list[int]) -> list[int]:
+        # in Python floats, not numpy scalars (the same IEEE products and
+        # differences, so the same turns): a tenth of the time
+        xs, ys = pts[ix, 0].tolist(), pts[ix, 1].tolist()
         out: list[int] = []
-        for i in idx:
-            bx, by = xs[i], ys[i]
+        for j in range(len(ix)):
+            bx, by = xs[j], ys[j]
             while len(out) >= 2:
                 o, a = out[-2], out[-1]
                 ox, oy = xs[o], ys[o]
                 if (xs[a] - ox) * (by - oy) - (ys[a] - oy) * (bx - ox) > eps:
                     break
                 out.pop()
-            out.append(i)
-        return out
+            out.append(j)
+        return [ix[j] for j in out]
 
     # a point well inside the polygon of the extreme points is no corner: leave it out
     # before the walk, which is a Python loop (at 1e6 dots it took most of a minute).
@@ -165,8 +169,10 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
     # numbers a matrix product gave (x, y, x + y, x - y: one rounding each) without
     # OpenBLAS's threads (40 ms at 1e5 dots on two busy cores, for 0.4 ms of work)
     qx, qy = q[:, 0], q[:, 1]
-    along = np.stack([qx, qy, qx + qy, qx - qy], axis=1)
-    ext = order[np.unique(np.concatenate([along.argmin(axis=0), along.argmax(axis=0)]))]
+    ext_at = [int(np.argmin(qx)), int(np.argmin(qy)), int(np.argmax(qx)), int(np.argmax(qy))]
+    for a in (qx + qy, qx - qy):
+        ext_at += [int(np.argmin(a)), int(np.argmax(a))]
+    ext = order[np.unique(np.array(ext_at, np.int64))]
     ext = ext[np.lexsort((pts[ext, 1], pts[ext, 0]))].tolist()
     poly = chain(ext)[:-1] + chain(ext[::-1])[:-1]
     if len(poly) >= 3:
@@ -188,10 +194,16 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
 
 def _well_inside(p: np.ndarray, poly: np.ndarray, eps: float) -> np.ndarray:
     """(n,) bool: the points p : (n, 2) on the inner side of every edge of the
-    counter-clockwise polygon poly : (k, 2) by more than eps (the walk's own test)."""
+    counter-clockwise polygon poly : (k, 2) by more than eps (the walk's own test),
+    in three arrays of n used again for every edge (not five new ones an edge)."""
     inside = np.ones(len(p), bool)
+    dy, dx, turn = np.empty(len(p)), np.empty(len(p)), np.empty(len(p))
     for o, a in zip(poly, np.roll(poly, -1, axis=0), strict=True):
-        inside &= (a[0] - o[0]) * (p[:, 1] - o[1]) - (a[1] - o[1]) * (p[:, 0] - o[0]) > eps
+        # (a[0] - o[0]) * (p_y - o[1]) - (a[1] - o[1]) * (p_x - o[0]) > eps
+        np.multiply(a[0] - o[0], np.subtract(p[:, 1], o[1], out=dy), out=turn)
+        np.multiply(a[1] - o[1], np.subtract(p[:, 0], o[0], out=dx), out=dx)
+        np.subtract(turn, dx, out=turn)
+        inside &= turn > eps
     return inside
 
 
