@@ -60,7 +60,8 @@ class Room:
         Each vertex's part (E is "eye").
     vertex_source : (n,) int64
         The model's vertex index for "model" vertices, the drawing's dot index for
-        the marks on the frame ("picture" vertices that are not segment ends), -1
+        the marks on the frame ("picture" vertices that are not segment ends of
+        their own: with `room`'s share_ends, segments end at marks too), -1
         otherwise.
     vertex_source_model : (n,) int64
         Which model, -1 where none.
@@ -243,6 +244,30 @@ def _string_pairs(strings, models: list[Model]) -> np.ndarray:
     return pairs
 
 
+def _end_marks(drawing: Drawing, models: list[Model], ds: np.ndarray,
+               ss: np.ndarray) -> np.ndarray:
+    """(M, 2) int64: for each end of each of the drawing's segments, the row of the
+    dot it ends at (its vertex's dot, when the end is not clipped and is that dot to
+    the bit), -1 where it ends elsewhere."""
+    M = len(drawing.segments)
+    out = np.full((M, 2), -1, np.int64)
+    for k, m in enumerate(models):
+        mine = np.flatnonzero(ss == k) if len(models) > 1 else np.arange(M)
+        dots = np.flatnonzero(ds == k) if len(models) > 1 else np.arange(len(ds))
+        if not (len(mine) and len(dots)):
+            continue
+        row_of = np.full(len(m.vertices), -1, np.int64)
+        row_of[drawing.dot_vertices.take(dots)] = dots
+        rows = row_of.take(m.edges.take(drawing.segment_edges.take(mine), axis=0))
+        found = rows >= 0
+        # the same bits (0.0 and -0.0 are two points here: their marks would differ)
+        ends = np.ascontiguousarray(drawing.segments.take(mine, axis=0)).view(np.int64)
+        at = np.ascontiguousarray(drawing.dots.take(np.where(found, rows, 0), axis=0))
+        same = (ends == at.view(np.int64)).all(axis=-1)
+        out[mine] = np.where(found & same & ~drawing.segment_clipped.take(mine, axis=0), rows, -1)
+    return out
+
+
 def volume_depth(view: View, models: list[Model]) -> tuple[float, bool]:
     """(z, closed): how deep the volume's edges are drawn, and whether they end at the
     far plane (which then gets its rectangle).  Far enough to pass the models (and
@@ -264,7 +289,8 @@ def _rectangle(x0, x1, y0, y1, z) -> np.ndarray:
 _LOOP = np.array([(0, 1), (1, 2), (2, 3), (3, 0)], np.int64)
 
 
-def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None = None) -> Room:
+def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None = None,
+         share_ends: bool = False) -> Room:
     """The room of a rendered scene: Figures 3.3, 3.6 and 3.7(a) as one wireframe.
 
     The wall z = 0 around the eye E, a mark for E, the frame, the view volume's
@@ -285,6 +311,12 @@ def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None
         (model, vertex) pairs, each one string from E to that vertex (it crosses
         z = 1 at the vertex's mark when the vertex is in view); default
         `default_strings`.
+    share_ends : bool
+        Let the picture's segments on the frame end at the marks of their vertices
+        where an end is that vertex's dot (unclipped, the same point to the bit),
+        instead of at vertices of their own: the same segments with fewer vertices
+        (and so no dot of their own in `render_room`).  Off by default: the room's
+        vertices are then what they always were.
 
     Returns
     -------
@@ -342,13 +374,26 @@ def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None
     join(NEAR, _LOOP + vertices(NEAR, _rectangle(x0 * nr, x1 * nr, y0 * nr, y1 * nr, nr)))
 
     marks = picture_to_plane(view, drawing.dots)
-    seg_ends = picture_to_plane(view, drawing.segments.reshape(-1, 2))
     K, M = len(marks), len(drawing.segments)
-    pic = vertices(PICTURE, np.concatenate([marks, seg_ends]),
-                   np.concatenate([np.arange(K, dtype=np.int64), np.full(2 * M, -1, np.int64)]),
-                   np.concatenate([ds, np.repeat(ss, 2)]))
-    join(PICTURE, pic + K + np.arange(2 * M, dtype=np.int64).reshape(-1, 2),
-         np.arange(M, dtype=np.int64), ss)
+    if share_ends:
+        # an end at its vertex's mark is that vertex; the others get their own
+        at = _end_marks(drawing, models, ds, ss)
+        own = at < 0
+        seg_ends = picture_to_plane(view, drawing.segments[own])
+        n_own = len(seg_ends)
+        pic = vertices(PICTURE, np.concatenate([marks, seg_ends]),
+                       np.concatenate([np.arange(K, dtype=np.int64), np.full(n_own, -1, np.int64)]),
+                       np.concatenate([ds, np.repeat(ss, 2).reshape(-1, 2)[own]]))
+        ends = pic + at
+        ends[own] = pic + K + np.arange(n_own, dtype=np.int64)
+        join(PICTURE, ends, np.arange(M, dtype=np.int64), ss)
+    else:
+        seg_ends = picture_to_plane(view, drawing.segments.reshape(-1, 2))
+        pic = vertices(PICTURE, np.concatenate([marks, seg_ends]),
+                       np.concatenate([np.arange(K, dtype=np.int64), np.full(2 * M, -1, np.int64)]),
+                       np.concatenate([ds, np.repeat(ss, 2)]))
+        join(PICTURE, pic + K + np.arange(2 * M, dtype=np.int64).reshape(-1, 2),
+             np.arange(M, dtype=np.int64), ss)
 
     offsets = []
     faces_flat, faces_counts = [], []

@@ -295,7 +295,10 @@ def _room(state: ViewState, choices, d: dc.Drawing, shown: list, kept: tuple,
     models_in, d_in = list(shown), d
     if sum(len(m.edges) for m in shown) > ROOM_EDGES:
         models_in, d_in, reduction, features = reduce(state, choices, d, shown, features)
-    room = dc.room(state.view, d_in, models_in)
+    # a reduced room is new: its picture's segments end at their vertices' marks (a
+    # third fewer vertices to turn, clip and draw a click); below ROOM_EDGES the room
+    # stays what it was, bit for bit
+    room = dc.room(state.view, d_in, models_in, share_ends=reduction is not None)
     models = [e.model for e in state.entries()]
     same = (bool(kept) and kept[1] == state.view and len(kept[0]) == len(models)
             and all(a is b for a, b in zip(kept[0], models, strict=True)))

@@ -286,3 +286,33 @@ def test_a_clipped_edge_of_the_second_model_strings_to_that_model():
         assert np.linalg.norm(np.cross(end - p, q - p)) < 1e-12
         mark = dc.picture_to_plane(v, d.segments[row, j])[0]
         np.testing.assert_allclose(end / end[2], mark, rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("model", [dc.cube(), dc.cube().translated((0.9, 0.3, 0)),
+                                   dc.cube().translated((0.0, -0.0, 0.0))],
+                         ids=["cube", "clipped cube", "signed zeros"])
+def test_shared_ends_draw_the_same_picture_on_the_frame_with_fewer_vertices(model):
+    view = dc.View()
+    d = dc.render(model, view)
+    whole, shared = dc.room(view, d, [model]), dc.room(view, d, [model], share_ends=True)
+    pic = dc.ROOM_PARTS.index("picture")
+    for r in (whole, shared):
+        assert (r.part == pic).sum() == len(d.segments)
+    ends = [r.model.vertices[r.model.edges[r.edges_of("picture")]] for r in (whole, shared)]
+    assert ends[0].tobytes() == ends[1].tobytes()
+    # an unclipped end is its vertex's mark; a clipped one keeps a vertex of its own
+    own = int(d.segment_clipped.sum())
+    assert len(whole.model.vertices) - len(shared.model.vertices) == 2 * len(d.segments) - own
+    marks = np.flatnonzero((shared.vertex_part == pic) & (shared.vertex_source >= 0))
+    assert len(marks) == len(d.dots)
+    e = shared.model.edges[shared.edges_of("picture")]
+    assert np.isin(e[~d.segment_clipped], marks).all()
+    assert not np.isin(e[d.segment_clipped], marks).any()
+    # the room drawn: the same segments, the marks' dots the same
+    o = dc.Observer.default(whole)
+    assert dc.Observer.default(shared) == o
+    a, b = dc.render_room(whole, o), dc.render_room(shared, o)
+    assert a.drawing.segments.tobytes() == b.drawing.segments.tobytes()
+    assert np.array_equal(a.segment_source, b.segment_source)
+    shown = [rd.drawing.dots[(rd.dot_part == pic) & (rd.dot_source >= 0)] for rd in (a, b)]
+    assert shown[0].tobytes() == shown[1].tobytes()
