@@ -90,7 +90,11 @@ class RoomView(QGraphicsView):
         if had is not None or hit is not None:
             self._hovered = hit
             self.item_hovered.emit(hit)
-        self.viewport().update()
+        # no viewport().update() of its own: the layer's items, changed with the
+        # drawing, have the scene update the whole viewport (FullViewportUpdate) in
+        # the same event-loop turn as the paper; one more here painted the room view
+        # a second time after every new picture made in place (a scene rendered on
+        # the worker still gets two: see docs/benchmarks.md, "Show the room")
 
     def _fit(self) -> None:
         """The observer's whole picture square, fitted and centred: y up, as the paper."""

@@ -38,14 +38,42 @@ TIMEOUT_S = 60
 
 
 def timed_click(w) -> float:
-    """Seconds from a Rotate click to the painted frame."""
+    """Seconds from a Rotate click to the painted frame: each view painted once.  The
+    paper's repaint() flushes the whole window's dirty region, the room view's too
+    (as the event loop's one update does), so the room view is repainted only when
+    that did not paint it (before, it was painted twice a click, the second time
+    for nothing)."""
     import time
     t = time.perf_counter()
     w.rotate_step(+1)
+    room = w.room_panel.shown()
+    seen = _Paints(w.room_view.viewport()) if room else None
     w.paper.viewport().repaint()
-    if w.room_panel.shown():
-        w.room_view.viewport().repaint()
+    if seen is not None:
+        seen.stop()
+        if not seen.count:
+            w.room_view.viewport().repaint()
     return time.perf_counter() - t
+
+
+def _Paints(widget):
+    """Counts the paint events `widget` gets until stop() (an event filter)."""
+    from PySide6.QtCore import QEvent, QObject
+
+    class Paints(QObject):
+        def __init__(self):
+            super().__init__()
+            self.count = 0
+            widget.installEventFilter(self)
+
+        def eventFilter(self, obj, event) -> bool:
+            if event.type() == QEvent.Type.Paint:
+                self.count += 1
+            return False
+
+        def stop(self) -> None:
+            widget.removeEventFilter(self)
+    return Paints()
 
 
 def timed_hovers(w, n: int = 20) -> list[float]:

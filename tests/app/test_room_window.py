@@ -376,3 +376,34 @@ def test_moves_out_and_back_come_to_exactly_nothing(room_window):
         assert c.move(0, sign)
     assert not c.state.moved.any()
     assert np.array_equal(c.drawing.segments, before.segments)
+
+
+def test_a_new_picture_paints_the_room_view_once(room_window):
+    # the layer's changed items have the scene repaint the room view with the paper;
+    # the view's own update() besides painted it a second time after every click
+    from PySide6.QtCore import QObject
+
+    class Paints(QObject):
+        def __init__(self):
+            super().__init__()
+            self.count = {}
+
+        def eventFilter(self, obj, event):
+            if event.type() == QEvent.Type.Paint:
+                self.count[obj] = self.count.get(obj, 0) + 1
+            return False
+
+    w = room_window
+    w.show()
+    for _ in range(3):
+        QApplication.processEvents()
+    seen = Paints()
+    room, paper = w.room_view.viewport(), w.paper.viewport()
+    for v in (room, paper):
+        v.installEventFilter(seen)
+    for _ in range(2):
+        seen.count.clear()
+        assert w.rotate_step(+1)
+        for _ in range(5):
+            QApplication.processEvents()
+        assert seen.count.get(paper) == 1 and seen.count.get(room) == 1
