@@ -221,12 +221,19 @@ class ArrayLayer:
             self._points = np.ascontiguousarray(drawing.dots, dtype=np.float64)
             self._hit_dot_rows = self._hit_segment_rows = None
         else:
-            # sorted by part, so that each part is one run and one drawLines call
-            order = np.argsort(parts.segment_part, kind="stable")
-            self._lines = np.ascontiguousarray(drawing.segments[order], dtype=np.float64)
-            self._segment_bounds = _bounds(parts.segment_part[order])
+            # sorted by part, so that each part is one run and one drawLines call (a
+            # room's segments come so: then as they are; the parts as int8, whose
+            # stable sort numpy does by radix, the same order)
+            sp = parts.segment_part
+            if len(sp) > 1 and not (sp[1:] >= sp[:-1]).all():
+                order = np.argsort(sp.astype(np.int8), kind="stable")
+                self._lines = np.ascontiguousarray(drawing.segments[order], dtype=np.float64)
+                sp = sp[order]
+            else:
+                self._lines = np.ascontiguousarray(drawing.segments, dtype=np.float64)
+            self._segment_bounds = _bounds(sp)
             kept = np.flatnonzero(parts.dots_shown)
-            kept = kept[np.argsort(parts.dot_part[kept], kind="stable")]
+            kept = kept[np.argsort(parts.dot_part[kept].astype(np.int8), kind="stable")]
             self._points = np.ascontiguousarray(drawing.dots[kept], dtype=np.float64)
             self._dot_bounds = _bounds(parts.dot_part[kept])
             self._hit_dot_rows = np.flatnonzero(parts.dot_pick & parts.dots_shown)

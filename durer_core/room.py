@@ -419,7 +419,10 @@ def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None
     rm = Model(np.concatenate(verts), np.concatenate([b[0] for b in blocks]), faces, name=name)
 
     def cat(parts, i):
-        return _ro(np.concatenate([b[i] for b in parts]), np.int64)
+        # a new array already: read-only without another copy
+        a = np.concatenate([b[i] for b in parts]).astype(np.int64, copy=False)
+        a.setflags(write=False)
+        return a
 
     return Room(rm, cat(blocks, 1), cat(blocks, 2), cat(blocks, 3),
                 cat(vinfo, 0), cat(vinfo, 1), cat(vinfo, 2),

@@ -166,7 +166,8 @@ class RoomState:
         picture item (room_item is not None), the ones hover looks for."""
         rd = self.drawing
         dots = (rd.dot_part == MODEL) | ((rd.dot_part == PICTURE) & (rd.dot_source >= 0))
-        segs = np.isin(rd.segment_part, (MODEL, STRING, PICTURE))
+        part = rd.segment_part
+        segs = (part == MODEL) | (part == STRING) | (part == PICTURE)   # np.isin sorts
         return dots, segs
 
     def room_dots_shown(self) -> np.ndarray:

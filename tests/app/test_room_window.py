@@ -407,3 +407,28 @@ def test_a_new_picture_paints_the_room_view_once(room_window):
         for _ in range(5):
             QApplication.processEvents()
         assert seen.count.get(paper) == 1 and seen.count.get(room) == 1
+
+
+@pytest.mark.parametrize("shuffled", [False, True])
+def test_the_layer_runs_the_parts_as_a_stable_sort_by_part_does(qapp, shuffled):
+    # a room's segments come sorted by part and are drawn as they are; any other
+    # order is sorted (its int8 radix sort: the order of a stable sort of the parts)
+    from PySide6.QtWidgets import QGraphicsScene
+
+    from app.layers import ArrayLayer, Parts
+    rng = np.random.default_rng(1)
+    part = np.sort(rng.integers(0, len(dc.ROOM_PARTS), 300))
+    if shuffled:
+        part = rng.permutation(part)
+    segs = rng.uniform(0, 100, (300, 2, 2))
+    dpart = rng.integers(0, len(dc.ROOM_PARTS), 50)
+    d = dc.Drawing(rng.uniform(0, 100, (50, 2)), np.arange(50), segs, np.arange(300),
+                   np.zeros((300, 2), bool), 100.0)
+    layer = ArrayLayer(QGraphicsScene())
+    layer.set_drawing(d, [], parts=Parts(part, dpart, np.ones(50, bool), np.ones(300, bool),
+                                         np.ones(50, bool), lambda kind, row: None))
+    order = np.argsort(part, kind="stable")
+    assert layer._lines.tobytes() == segs[order].tobytes()
+    assert layer._segment_bounds.tolist() == np.searchsorted(
+        part[order], np.arange(len(dc.ROOM_PARTS) + 1)).tolist()
+    assert layer._points.tobytes() == d.dots[np.argsort(dpart, kind="stable")].tobytes()
