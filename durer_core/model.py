@@ -497,7 +497,7 @@ def _as_index_array(a, what: str) -> np.ndarray:
             raise ValueError(f"{what}: an index is far too large ({np.abs(arr).max():g})")
     if arr.dtype.kind == "u" and arr.max() > np.iinfo(np.int64).max:
         raise ValueError(f"{what}: an index is far too large ({int(arr.max())})")
-    return arr.astype(np.int64)
+    return arr.astype(np.int64, copy=False)   # Model copies it read-only anyway
 
 
 def _check_indices(idx: np.ndarray, n: int, what: str, row_label: bool = True) -> None:
