@@ -112,7 +112,9 @@ def item_sources(drawing: Drawing, models: list[Model]) -> tuple[np.ndarray, np.
         if src.size and (src.min() < 0 or src.max() >= len(models)):
             raise ValueError(f"a {what} names model {int(src.max())}, but there are {len(models)}")
         sizes = np.array([count(m) for m in models], np.int64)
-        if idx.size and ((idx < 0) | (idx >= sizes.take(src))).any():
+        # one model: its size, not an array of it per item (the same test)
+        bound = sizes[0] if len(models) == 1 else sizes.take(src)
+        if idx.size and (np.min(idx) < 0 or (idx >= bound).any()):
             i = int(np.flatnonzero((idx < 0) | (idx >= sizes.take(src)))[0])
             raise ValueError(f"{what} {i} names item {int(idx[i])} of model {int(src[i])}, "
                              "which it does not have: was the drawing made from these models?")

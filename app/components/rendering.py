@@ -370,6 +370,8 @@ def _blocks(sources: np.ndarray | None, n: int) -> np.ndarray | None:
     segment_sources (M,) when they are sorted (a composite's are: model by model), so
     that model k's rows are the slice [b[k], b[k + 1]); None when they are not."""
     assert sources is not None                # Drawing.__post_init__ fills them
+    if n == 1:                                # every row is the one model's
+        return np.array([0, len(sources)], np.int64)
     if len(sources) > 1 and not (sources[1:] >= sources[:-1]).all():
         return None
     return np.searchsorted(sources, np.arange(n + 1, dtype=np.int64))
