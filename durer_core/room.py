@@ -172,7 +172,8 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
     # numbers a matrix product gave (x, y, x + y, x - y: one rounding each) without
     # OpenBLAS's threads (40 ms at 1e5 dots on two busy cores, for 0.4 ms of work)
     qx, qy = q[:, 0], q[:, 1]
-    ext_at = [int(np.argmin(qx)), int(np.argmin(qy)), int(np.argmax(qx)), int(np.argmax(qy))]
+    # both columns' first least and greatest at once (no contiguous copy of each)
+    ext_at = q.argmin(axis=0).tolist() + q.argmax(axis=0).tolist()
     for a in (qx + qy, qx - qy):
         ext_at += [int(np.argmin(a)), int(np.argmax(a))]
     ext = order[np.unique(np.array(ext_at, np.int64))]
@@ -254,19 +255,22 @@ def _end_marks(drawing: Drawing, models: list[Model], ds: np.ndarray,
     M = len(drawing.segments)
     out = np.full((M, 2), -1, np.int64)
     for k, m in enumerate(models):
-        mine = np.flatnonzero(ss == k) if len(models) > 1 else np.arange(M)
-        dots = np.flatnonzero(ds == k) if len(models) > 1 else np.arange(len(ds))
-        if not (len(mine) and len(dots)):
+        if len(models) == 1:                    # every row is its: the arrays themselves
+            mine, dots = slice(None), np.arange(len(ds))
+        else:
+            mine, dots = np.flatnonzero(ss == k), np.flatnonzero(ds == k)
+        segs = drawing.segments[mine]
+        if not (len(segs) and len(dots)):
             continue
         row_of = np.full(len(m.vertices), -1, np.int64)
-        row_of[drawing.dot_vertices.take(dots)] = dots
-        rows = row_of.take(m.edges.take(drawing.segment_edges.take(mine), axis=0))
+        row_of[drawing.dot_vertices[dots]] = dots
+        rows = row_of.take(m.edges.take(drawing.segment_edges[mine], axis=0))
         found = rows >= 0
         # the same bits (0.0 and -0.0 are two points here: their marks would differ)
-        ends = np.ascontiguousarray(drawing.segments.take(mine, axis=0)).view(np.int64)
+        ends = np.ascontiguousarray(segs).view(np.int64)
         at = np.ascontiguousarray(drawing.dots.take(np.where(found, rows, 0), axis=0))
         same = (ends == at.view(np.int64)).all(axis=-1)
-        out[mine] = np.where(found & same & ~drawing.segment_clipped.take(mine, axis=0), rows, -1)
+        out[mine] = np.where(found & same & ~drawing.segment_clipped[mine], rows, -1)
     return out
 
 

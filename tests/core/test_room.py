@@ -316,3 +316,14 @@ def test_shared_ends_draw_the_same_picture_on_the_frame_with_fewer_vertices(mode
     assert np.array_equal(a.segment_source, b.segment_source)
     shown = [rd.drawing.dots[(rd.dot_part == pic) & (rd.dot_source >= 0)] for rd in (a, b)]
     assert shown[0].tobytes() == shown[1].tobytes()
+
+
+def test_shared_ends_of_two_models_draw_the_same_picture_on_the_frame():
+    view = dc.View()
+    models = [dc.cube(), dc.cube().translated((0.7, 0.2, 1.0))]
+    d = dc.composite([dc.render(m, view) for m in models])
+    whole, shared = dc.room(view, d, models), dc.room(view, d, models, share_ends=True)
+    ends = [r.model.vertices[r.model.edges[r.edges_of("picture")]] for r in (whole, shared)]
+    assert ends[0].tobytes() == ends[1].tobytes()
+    own = int(d.segment_clipped.sum())
+    assert len(whole.model.vertices) - len(shared.model.vertices) == 2 * len(d.segments) - own
