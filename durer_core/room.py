@@ -255,6 +255,7 @@ def _end_marks(drawing: Drawing, models: list[Model], ds: np.ndarray,
     M = len(drawing.segments)
     out = np.full((M, 2), -1, np.int64)
     for k, m in enumerate(models):
+        mine: slice | np.ndarray
         if len(models) == 1:                    # every row is its: the arrays themselves
             mine, dots = slice(None), np.arange(len(ds))
         else:
