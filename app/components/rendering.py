@@ -57,11 +57,14 @@ class Caches:
 #: copy of each model and of the picture on the frame (issue 23) ...
 ROOM_EDGES = 50_000
 #: ... of this many of the scene's edges (never more than ROOM_EDGES).  A third of the
-#: room view's 600 px holds the models: 20,000 edges show the 1e6-edge grid's waves
-#: and the bowl's outline as 50,000 did, and the dots stay left out as the picture's
-#: light look leaves them (past its 50,000), while a rotate click pays for a room of
-#: 2.5 times fewer edges (issue 23's 1.5 times the plain click at 1e6).
-ROOM_KEPT = 20_000
+#: room view's 600 px holds the models: 15,000 edges show the 1e6-edge grid's waves
+#: and the bowl's outline as 50,000 did (snapshots compared), while a rotate click pays
+#: for a room of 3.3 times fewer edges (issue 23: at most 1.5 times the plain click at
+#: 1e6; with 20,000 the grid's was 1.3-1.6 times on the loaded machine, with 15,000
+#: 1.3-1.4).  Their dots (about 58,000 of the grid's, models and marks) stay past the
+#: 50,000 beyond which the light look leaves dots out, while all of the picture is in
+#: view; at 10,000 the room's dots would be drawn, a blob.
+ROOM_KEPT = 15_000
 
 
 def room_budget() -> int:
@@ -384,7 +387,7 @@ def kept_rows(index: np.ndarray, where: np.ndarray,
     the kept item each names, numbered among `kept` (where (n,) int64: each item's
     number, -1 for one left out; where[kept] is arange(u)).  A render's rows come in
     item order: then the kept items are looked up in them (binary search of the
-    20,000 kept, not a gather and a test of each of 1e6 rows, whose temporaries are
+    15,000 kept, not a gather and a test of each of 1e6 rows, whose temporaries are
     new pages of memory each click); otherwise each row is gathered."""
     n = len(index)
     rising = n < 2 or bool((index[1:] > index[:-1]).all())

@@ -170,15 +170,15 @@ def test_past_the_limit_the_room_keeps_its_budget_of_edges(monkeypatch):
     assert c.picture.room.reduction is None
 
 
-def test_a_scene_past_50000_edges_shows_a_room_of_20000():
-    # the default constants: the room of the 60,000-edge grid keeps 20,000 of its
+def test_a_scene_past_50000_edges_shows_a_room_of_15000():
+    # the default constants: the room of the 60,000-edge grid keeps 15,000 of its
     # edges, and says so; the 50,000-edge one is drawn whole, as before
     from ..scenes import generate
     c = Controller(generate.grid(60_000))
     c.set_option("room", True)
     total = len(c.picture.models[0].edges)
-    assert total > 50_000 and c.picture.room.reduction.kept == 20_000
-    assert f"room: 20,000 of {total:,} edges" in c.picture.message
+    assert total > 50_000 and c.picture.room.reduction.kept == 15_000
+    assert f"room: 15,000 of {total:,} edges" in c.picture.message
     c = Controller(generate.grid(48_000))
     c.set_option("room", True)
     assert len(c.picture.models[0].edges) <= 50_000 and c.picture.room.reduction is None
