@@ -60,8 +60,9 @@ ROOM_EDGES = 50_000
 #: room view's 600 px holds the models: 15,000 edges show the 1e6-edge grid's waves
 #: and the bowl's outline as 50,000 did (snapshots compared), while a rotate click pays
 #: for a room of 3.3 times fewer edges (issue 23: at most 1.5 times the plain click at
-#: 1e6; with 20,000 the grid's was 1.3-1.6 times on the loaded machine, with 15,000
-#: 1.3-1.4).  Their dots (about 58,000 of the grid's, models and marks) stay past the
+#: 1e6; in one process, in turns, on the loaded machine, the grid's was 1.28-1.58
+#: times with 20,000 and 1.18-1.31 times with 15,000; the bowl's 1.1 either way).
+#: Their dots (about 58,000 of the grid's, models and marks) stay past the
 #: 50,000 beyond which the light look leaves dots out, while all of the picture is in
 #: view; at 10,000 the room's dots would be drawn, a blob.
 ROOM_KEPT = 15_000
