@@ -60,7 +60,8 @@ class Room:
         Each vertex's part (E is "eye").
     vertex_source : (n,) int64
         The model's vertex index for "model" vertices, the drawing's dot index for
-        the marks on the frame ("picture" vertices that are not segment ends), -1
+        the marks on the frame ("picture" vertices that are not segment ends of
+        their own: with `room`'s share_ends, segments end at marks too), -1
         otherwise.
     vertex_source_model : (n,) int64
         Which model, -1 where none.
@@ -111,7 +112,9 @@ def item_sources(drawing: Drawing, models: list[Model]) -> tuple[np.ndarray, np.
         if src.size and (src.min() < 0 or src.max() >= len(models)):
             raise ValueError(f"a {what} names model {int(src.max())}, but there are {len(models)}")
         sizes = np.array([count(m) for m in models], np.int64)
-        if idx.size and ((idx < 0) | (idx >= sizes.take(src))).any():
+        # one model: its size, not an array of it per item (the same test)
+        bound = sizes[0] if len(models) == 1 else sizes.take(src)
+        if idx.size and (np.min(idx) < 0 or (idx >= bound).any()):
             i = int(np.flatnonzero((idx < 0) | (idx >= sizes.take(src)))[0])
             raise ValueError(f"{what} {i} names item {int(idx[i])} of model {int(src[i])}, "
                              "which it does not have: was the drawing made from these models?")
@@ -135,34 +138,51 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
     order = first
     if len(order) <= 2:
         return np.sort(order).astype(np.int64)
-    span = float(np.abs(pts[order] - pts[order].mean(axis=0)).max())
+    q = pts[order]
+    m = q.mean(axis=0)
+    # the largest |q - m|, as np.abs(q - m).max() finds it: rounding is monotone, so
+    # it is at a column's least or greatest q (no array of n differences made)
+    lo, hi = q.min(axis=0), q.max(axis=0)
+    span = float(max(np.max(hi - m), np.max(m - lo)))
     # a turn below this (relative to the picture's extent) counts as straight
     eps = 1e-12 * span * span
 
-    def chain(idx):
+    def chain(ix: list[int]) -> list[int]:
+        # in Python floats, not numpy scalars (the same IEEE products and
+        # differences, so the same turns): a tenth of the time
+        xs, ys = pts[ix, 0].tolist(), pts[ix, 1].tolist()
         out: list[int] = []
-        for i in idx:
+        for j in range(len(ix)):
+            bx, by = xs[j], ys[j]
             while len(out) >= 2:
-                o, a = pts[out[-2]], pts[out[-1]]
-                b = pts[i]
-                if (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0]) > eps:
+                o, a = out[-2], out[-1]
+                ox, oy = xs[o], ys[o]
+                if (xs[a] - ox) * (by - oy) - (ys[a] - oy) * (bx - ox) > eps:
                     break
                 out.pop()
-            out.append(int(i))
-        return out
+            out.append(j)
+        return [ix[j] for j in out]
 
     # a point well inside the polygon of the extreme points is no corner: leave it out
     # before the walk, which is a Python loop (at 1e6 dots it took most of a minute).
     # Only the axes' and diagonals' extremes, as before issue 23: a second pass with 64
     # directions changed corners of hundreds of dots on a few lines (hypothesis found
-    # it), since the walk's tolerance for a straight turn depends on which dots it meets
-    along = pts[order] @ _DIRECTIONS_8.T
-    ext = order[np.unique(np.concatenate([along.argmin(axis=0), along.argmax(axis=0)]))]
-    ext = ext[np.lexsort((pts[ext, 1], pts[ext, 0]))]
+    # it), since the walk's tolerance for a straight turn depends on which dots it meets.
+    # Their projections on (1, 0), (0, 1), (1, 1), (1, -1) column by column, the
+    # numbers a matrix product gave (x, y, x + y, x - y: one rounding each) without
+    # OpenBLAS's threads (40 ms at 1e5 dots on two busy cores, for 0.4 ms of work)
+    qx, qy = q[:, 0], q[:, 1]
+    # both columns' first least and greatest at once (no contiguous copy of each)
+    ext_at = q.argmin(axis=0).tolist() + q.argmax(axis=0).tolist()
+    for a in (qx + qy, qx - qy):
+        ext_at += [int(np.argmin(a)), int(np.argmax(a))]
+    ext = order[np.unique(np.array(ext_at, np.int64))]
+    ext = ext[np.lexsort((pts[ext, 1], pts[ext, 0]))].tolist()
     poly = chain(ext)[:-1] + chain(ext[::-1])[:-1]
     if len(poly) >= 3:
-        order = order[~_well_inside(pts[order], pts[poly], eps)]
-    lower, upper = chain(order), chain(order[::-1])
+        order = order[~_well_inside(q, pts[poly], eps)]
+    idx = order.tolist()
+    lower, upper = chain(idx), chain(idx[::-1])
     hull = np.array(lower[:-1] + upper[:-1], np.int64)
     if len(hull) <= limit:
         return hull
@@ -176,17 +196,18 @@ def hull_dots(dots: np.ndarray, limit: int = MAX_STRINGS) -> np.ndarray:
     return hull[np.unique(pick)]
 
 
-#: The directions whose extreme dots make the polygon hull_dots filters with: the
-#: axes and the diagonals.
-_DIRECTIONS_8 = np.array([(1, 0), (0, 1), (1, 1), (1, -1)], np.float64)
-
-
 def _well_inside(p: np.ndarray, poly: np.ndarray, eps: float) -> np.ndarray:
     """(n,) bool: the points p : (n, 2) on the inner side of every edge of the
-    counter-clockwise polygon poly : (k, 2) by more than eps (the walk's own test)."""
+    counter-clockwise polygon poly : (k, 2) by more than eps (the walk's own test),
+    in three arrays of n used again for every edge (not five new ones an edge)."""
     inside = np.ones(len(p), bool)
+    dy, dx, turn = np.empty(len(p)), np.empty(len(p)), np.empty(len(p))
     for o, a in zip(poly, np.roll(poly, -1, axis=0), strict=True):
-        inside &= (a[0] - o[0]) * (p[:, 1] - o[1]) - (a[1] - o[1]) * (p[:, 0] - o[0]) > eps
+        # (a[0] - o[0]) * (p_y - o[1]) - (a[1] - o[1]) * (p_x - o[0]) > eps
+        np.multiply(a[0] - o[0], np.subtract(p[:, 1], o[1], out=dy), out=turn)
+        np.multiply(a[1] - o[1], np.subtract(p[:, 0], o[0], out=dx), out=dx)
+        np.subtract(turn, dx, out=turn)
+        inside &= turn > eps
     return inside
 
 
@@ -226,6 +247,34 @@ def _string_pairs(strings, models: list[Model]) -> np.ndarray:
     return pairs
 
 
+def _end_marks(drawing: Drawing, models: list[Model], ds: np.ndarray,
+               ss: np.ndarray) -> np.ndarray:
+    """(M, 2) int64: for each end of each of the drawing's segments, the row of the
+    dot it ends at (its vertex's dot, when the end is not clipped and is that dot to
+    the bit), -1 where it ends elsewhere."""
+    M = len(drawing.segments)
+    out = np.full((M, 2), -1, np.int64)
+    for k, m in enumerate(models):
+        mine: slice | np.ndarray
+        if len(models) == 1:                    # every row is its: the arrays themselves
+            mine, dots = slice(None), np.arange(len(ds))
+        else:
+            mine, dots = np.flatnonzero(ss == k), np.flatnonzero(ds == k)
+        segs = drawing.segments[mine]
+        if not (len(segs) and len(dots)):
+            continue
+        row_of = np.full(len(m.vertices), -1, np.int64)
+        row_of[drawing.dot_vertices[dots]] = dots
+        rows = row_of.take(m.edges.take(drawing.segment_edges[mine], axis=0))
+        found = rows >= 0
+        # the same bits (0.0 and -0.0 are two points here: their marks would differ)
+        ends = np.ascontiguousarray(segs).view(np.int64)
+        at = np.ascontiguousarray(drawing.dots.take(np.where(found, rows, 0), axis=0))
+        same = (ends == at.view(np.int64)).all(axis=-1)
+        out[mine] = np.where(found & same & ~drawing.segment_clipped[mine], rows, -1)
+    return out
+
+
 def volume_depth(view: View, models: list[Model]) -> tuple[float, bool]:
     """(z, closed): how deep the volume's edges are drawn, and whether they end at the
     far plane (which then gets its rectangle).  Far enough to pass the models (and
@@ -247,7 +296,8 @@ def _rectangle(x0, x1, y0, y1, z) -> np.ndarray:
 _LOOP = np.array([(0, 1), (1, 2), (2, 3), (3, 0)], np.int64)
 
 
-def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None = None) -> Room:
+def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None = None,
+         share_ends: bool = False) -> Room:
     """The room of a rendered scene: Figures 3.3, 3.6 and 3.7(a) as one wireframe.
 
     The wall z = 0 around the eye E, a mark for E, the frame, the view volume's
@@ -268,6 +318,12 @@ def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None
         (model, vertex) pairs, each one string from E to that vertex (it crosses
         z = 1 at the vertex's mark when the vertex is in view); default
         `default_strings`.
+    share_ends : bool
+        Let the picture's segments on the frame end at the marks of their vertices
+        where an end is that vertex's dot (unclipped, the same point to the bit),
+        instead of at vertices of their own: the same segments with fewer vertices
+        (and so no dot of their own in `render_room`).  Off by default: the room's
+        vertices are then what they always were.
 
     Returns
     -------
@@ -325,13 +381,26 @@ def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None
     join(NEAR, _LOOP + vertices(NEAR, _rectangle(x0 * nr, x1 * nr, y0 * nr, y1 * nr, nr)))
 
     marks = picture_to_plane(view, drawing.dots)
-    seg_ends = picture_to_plane(view, drawing.segments.reshape(-1, 2))
     K, M = len(marks), len(drawing.segments)
-    pic = vertices(PICTURE, np.concatenate([marks, seg_ends]),
-                   np.concatenate([np.arange(K, dtype=np.int64), np.full(2 * M, -1, np.int64)]),
-                   np.concatenate([ds, np.repeat(ss, 2)]))
-    join(PICTURE, pic + K + np.arange(2 * M, dtype=np.int64).reshape(-1, 2),
-         np.arange(M, dtype=np.int64), ss)
+    if share_ends:
+        # an end at its vertex's mark is that vertex; the others get their own
+        at = _end_marks(drawing, models, ds, ss)
+        own = at < 0
+        seg_ends = picture_to_plane(view, drawing.segments[own])
+        n_own = len(seg_ends)
+        pic = vertices(PICTURE, np.concatenate([marks, seg_ends]),
+                       np.concatenate([np.arange(K, dtype=np.int64), np.full(n_own, -1, np.int64)]),
+                       np.concatenate([ds, np.repeat(ss, 2).reshape(-1, 2)[own]]))
+        ends = pic + at
+        ends[own] = pic + K + np.arange(n_own, dtype=np.int64)
+        join(PICTURE, ends, np.arange(M, dtype=np.int64), ss)
+    else:
+        seg_ends = picture_to_plane(view, drawing.segments.reshape(-1, 2))
+        pic = vertices(PICTURE, np.concatenate([marks, seg_ends]),
+                       np.concatenate([np.arange(K, dtype=np.int64), np.full(2 * M, -1, np.int64)]),
+                       np.concatenate([ds, np.repeat(ss, 2)]))
+        join(PICTURE, pic + K + np.arange(2 * M, dtype=np.int64).reshape(-1, 2),
+             np.arange(M, dtype=np.int64), ss)
 
     offsets = []
     faces_flat, faces_counts = [], []
@@ -357,7 +426,10 @@ def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None
     rm = Model(np.concatenate(verts), np.concatenate([b[0] for b in blocks]), faces, name=name)
 
     def cat(parts, i):
-        return _ro(np.concatenate([b[i] for b in parts]), np.int64)
+        # a new array already: read-only without another copy
+        a = np.concatenate([b[i] for b in parts]).astype(np.int64, copy=False)
+        a.setflags(write=False)
+        return a
 
     return Room(rm, cat(blocks, 1), cat(blocks, 2), cat(blocks, 3),
                 cat(vinfo, 0), cat(vinfo, 1), cat(vinfo, 2),

@@ -54,8 +54,23 @@ class Caches:
 
 
 #: The room is a small view: past this many edges in the scene it draws a reduced
-#: copy of each model and of the picture on the frame (issue 23).
+#: copy of each model and of the picture on the frame (issue 23) ...
 ROOM_EDGES = 50_000
+#: ... of this many of the scene's edges (never more than ROOM_EDGES).  A third of the
+#: room view's 600 px holds the models: 15,000 edges show the 1e6-edge grid's waves
+#: and the bowl's outline as 50,000 did (snapshots compared), while a rotate click pays
+#: for a room of 3.3 times fewer edges (issue 23: at most 1.5 times the plain click at
+#: 1e6; in one process, in turns, on the loaded machine, the grid's was 1.28-1.58
+#: times with 20,000 and 1.18-1.31 times with 15,000; the bowl's 1.1 either way).
+#: Their dots (about 58,000 of the grid's, models and marks) stay past the
+#: 50,000 beyond which the light look leaves dots out, while all of the picture is in
+#: view; at 10,000 the room's dots would be drawn, a blob.
+ROOM_KEPT = 15_000
+
+
+def room_budget() -> int:
+    """The edges a reduced room keeps: ROOM_KEPT, at most ROOM_EDGES."""
+    return min(ROOM_KEPT, ROOM_EDGES)
 
 
 #: What a render asks of the core, counted in edges of a plain float64 render (one
@@ -284,7 +299,10 @@ def _room(state: ViewState, choices, d: dc.Drawing, shown: list, kept: tuple,
     models_in, d_in = list(shown), d
     if sum(len(m.edges) for m in shown) > ROOM_EDGES:
         models_in, d_in, reduction, features = reduce(state, choices, d, shown, features)
-    room = dc.room(state.view, d_in, models_in)
+    # a reduced room is new: its picture's segments end at their vertices' marks (a
+    # third fewer vertices to turn, clip and draw a click); below ROOM_EDGES the room
+    # stays what it was, bit for bit
+    room = dc.room(state.view, d_in, models_in, share_ends=reduction is not None)
     models = [e.model for e in state.entries()]
     same = (bool(kept) and kept[1] == state.view and len(kept[0]) == len(models)
             and all(a is b for a, b in zip(kept[0], models, strict=True)))
@@ -302,7 +320,7 @@ def _spread(n: int, k: int) -> np.ndarray:
 
 def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
            features: list) -> tuple[list, dc.Drawing, Reduction, list]:
-    """(models, drawing, Reduction, features): about ROOM_EDGES of the scene's edges,
+    """(models, drawing, Reduction, features): about room_budget() of the scene's edges,
     shared among the models by their sizes, each model's feature edges first (at the
     feature angle in use) and then an even spread of the others, with the vertices
     they use and the picture's dots and segments of those; the room draws them without
@@ -310,26 +328,34 @@ def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
     only on a loaded model (the choice, its renumbered edges, where each true vertex
     and edge went) is found once (_selection); a pose only gathers."""
     total = sum(len(m.edges) for m in shown)
+    keep = room_budget()
     models, vmaps, emaps = [], [], []
     dot_rows: list[np.ndarray] = []
     seg_rows: list[np.ndarray] = []
     dot_v: list[np.ndarray] = []
     seg_e: list[np.ndarray] = []
-    alone = len(shown) == 1                 # every row is the one model's: no filtering
+    # a composite's rows come model by model: each model's are one slice of them
+    blocks = [_blocks(d.dot_sources, len(shown)), _blocks(d.segment_sources, len(shown))]
     for k, (entry, m) in enumerate(zip(state.entries(), shown, strict=True)):
-        budget = max(1, ROOM_EDGES * len(m.edges) // total)
+        budget = max(1, keep * len(m.edges) // total)
         sel, features = _selection(features, entry.model, budget, choices.feature_angle)
         models.append(dc.Model(m.vertices.take(sel.used, axis=0), sel.edges, name=m.name))
         vmaps.append(sel.used)
         emaps.append(sel.keep)
-        for rows_out, at_out, sources, index, where in (
-                (dot_rows, dot_v, d.dot_sources, d.dot_vertices, sel.vertex_at),
-                (seg_rows, seg_e, d.segment_sources, d.segment_edges, sel.edge_at)):
-            rows = None if alone else np.flatnonzero(sources == k)
-            at = where.take(index if rows is None else index.take(rows))
-            ok = np.flatnonzero(at >= 0)
-            rows_out.append(ok if rows is None else rows.take(ok))
-            at_out.append(at.take(ok))
+        for rows_out, at_out, sources, index, where, kept_items, bounds in (
+                (dot_rows, dot_v, d.dot_sources, d.dot_vertices, sel.vertex_at, sel.used,
+                 blocks[0]),
+                (seg_rows, seg_e, d.segment_sources, d.segment_edges, sel.edge_at, sel.keep,
+                 blocks[1])):
+            if bounds is not None:
+                lo, hi = int(bounds[k]), int(bounds[k + 1])
+                rows, at = kept_rows(index[lo:hi], where, kept_items)
+                rows_out.append(rows + lo)
+            else:
+                mine = np.flatnonzero(sources == k)
+                rows, at = kept_rows(index.take(mine), where, kept_items)
+                rows_out.append(mine.take(rows))
+            at_out.append(at)
     dr = np.concatenate(dot_rows)
     sr = np.concatenate(seg_rows)
     reduced = dc.Drawing(d.dots.take(dr, axis=0), np.concatenate(dot_v),
@@ -341,6 +367,49 @@ def reduce(state: ViewState, choices: Choices, d: dc.Drawing, shown: list,
     kept = sum(len(e) for e in emaps)
     return models, reduced, Reduction(tuple(vmaps), tuple(emaps), dr, sr, kept, total), \
         features
+
+
+def _blocks(sources: np.ndarray | None, n: int) -> np.ndarray | None:
+    """(n + 1,) int64: where each model's rows start in a picture's dot_sources or
+    segment_sources (M,) when they are sorted (a composite's are: model by model), so
+    that model k's rows are the slice [b[k], b[k + 1]); None when they are not."""
+    assert sources is not None                # Drawing.__post_init__ fills them
+    if n == 1:                                # every row is the one model's
+        return np.array([0, len(sources)], np.int64)
+    if len(sources) > 1 and not (sources[1:] >= sources[:-1]).all():
+        return None
+    return np.searchsorted(sources, np.arange(n + 1, dtype=np.int64))
+
+
+def kept_rows(index: np.ndarray, where: np.ndarray,
+              kept: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(rows, at): the rows of `index` (k,) int (a model's dot_vertices or segment_edges
+    in a picture) that name one of the `kept` (u,) items (ascending), ascending, and
+    the kept item each names, numbered among `kept` (where (n,) int64: each item's
+    number, -1 for one left out; where[kept] is arange(u)).  A render's rows come in
+    item order: then the kept items are looked up in them (binary search of the
+    15,000 kept, not a gather and a test of each of 1e6 rows, whose temporaries are
+    new pages of memory each click); otherwise each row is gathered."""
+    n = len(index)
+    rising = n < 2 or bool((index[1:] > index[:-1]).all())
+    if not rising and not (index[1:] >= index[:-1]).all():
+        at = where.take(index)
+        ok = np.flatnonzero(at >= 0)
+        return ok, at.take(ok)
+    if rising and n and int(index[0]) == 0 and int(index[-1]) == n - 1:
+        # every item from the first to the last in its own row: row i is item i
+        cut = int(np.searchsorted(kept, n))
+        return kept[:cut].copy(), np.arange(cut, dtype=np.int64)
+    lo = np.searchsorted(index, kept, "left")
+    count = np.searchsorted(index, kept, "right") - lo
+    if count.size == 0 or int(np.max(count)) <= 1:       # each item in one row at most
+        found = np.flatnonzero(count)
+        return lo.take(found), found
+    # an item in several rows (the pieces of a hidden-lines picture): all of them
+    starts = np.repeat(lo - (np.cumsum(count) - count), count)
+    total = int(count.sum())
+    return np.arange(total, dtype=np.int64) + starts, \
+        np.repeat(np.arange(len(kept), dtype=np.int64), count)
 
 
 @dataclass(frozen=True, eq=False)
