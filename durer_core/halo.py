@@ -57,8 +57,13 @@ class Halo:
 
     Notes
     -----
-    The plan keeps only the shared ends (the pull-back of any other is 0 whatever the
-    widths), each with its neighbours' cotangents and lengths.
+    The plan finds the shared ends (the pull-back of any other is 0 whatever the
+    widths).  Their neighbours in direction, with their cotangents and lengths, are
+    found when `segments` first needs them: a halo whose segment is no longer than
+    the least pull-back its ends can have (``line_half + margin`` at a shared end)
+    is shortened to nothing whatever its neighbours, and at a million edges seen
+    whole nearly every halo is; the neighbours of every shared end are then found
+    once and kept.
     """
 
     def __init__(self, drawing: Drawing, progress: Progress = None) -> None:
@@ -72,16 +77,14 @@ class Halo:
         seg = drawing.segments
         self.order = _depth_order(drawing.segment_midpoint_depths, seg)
         report(progress, 1, STEPS)
-        d = seg[:, 1] - seg[:, 0]
-        self._length = np.hypot(d[:, 0], d[:, 1])
+        self._length = _lengths(seg)
+        report(progress, 2, STEPS)
         # an end that clipping moved or hidden-line removal cut shares nothing
-        self._ends, self._cot, self._reach = _neighbours(
-            seg, d, self._length, drawing.segment_clipped | drawing.segment_cut,
-            progress=progress)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            d /= self._length[:, None]
-        d[self._length == 0] = 0.0
-        self._unit = d
+        self._ends, self._group, self._size = _shared_ends(
+            seg, self._length, drawing.segment_clipped | drawing.segment_cut, progress)
+        # made when first needed (_around, _all_neighbours)
+        self._dir: tuple[np.ndarray, ...] | None = None
+        self._all: tuple[np.ndarray, np.ndarray] | None = None
         report(progress, STEPS, STEPS)
 
     @property
@@ -92,7 +95,8 @@ class Halo:
         when asked, from the plan's shared ends."""
         c = np.full(2 * len(self.order), -np.inf, np.float32)
         if len(self._ends):
-            c[self._ends] = _max_rows(self._cot)
+            cot, _ = self._all_neighbours()
+            c[self._around()[0]] = _max_rows(cot)
         return c.reshape(-1, 2).astype(np.float64)
 
     def segments(self, halo_half: float, line_half: float, margin: float = 0.0) -> np.ndarray:
@@ -112,33 +116,31 @@ class Halo:
             (a flat-capped stroke of length 0 paints nothing).
         """
         h, w, m = float(halo_half), float(line_half), float(margin)
-        seg, u, n = self.drawing.segments, self._unit, self._length
-        # in float32, as the plan's cotangents and lengths are (a pull-back off by 1e-7
-        # of itself is far below a pixel): each shared end's pull-back, 0 elsewhere
-        pull: np.ndarray = np.full(2 * len(seg), 0.0, np.float32)     # (2M,), then (M, 2)
-        for lo, hi in _blocks(len(self._ends)):
-            pull[self._ends[lo:hi]] = _pull_backs(self._cot[:, lo:hi], self._reach[:, lo:hi],
-                                                  h, w, m)
-        pull = pull.reshape(-1, 2)
-        # block by block: each segment moved in by its pull-backs, put in its place
-        # in `order`
+        seg, n = self.drawing.segments, self._length
         out = np.empty_like(seg)
         if len(seg) == 0:
             return out
+        pull = self._pulls(h, w, m)
+        # block by block: each segment moved in by its pull-backs, put in its place
+        # in `order`
         place = np.empty(len(seg), np.intp)
         place[self.order] = np.arange(len(seg))
         o = np.empty((min(BLOCK, len(seg)), 2, 2))
         t = np.empty(len(o))
-        with np.errstate(invalid="ignore", over="ignore"):
+        with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             for lo, hi in _blocks(len(seg)):
-                s, d, p, o, t = seg[lo:hi], u[lo:hi], pull[lo:hi], o[:hi - lo], t[:hi - lo]
+                s, p, o, t = seg[lo:hi], pull[lo:hi], o[:hi - lo], t[:hi - lo]
+                nb = n[lo:hi]
+                d = s[:, 1] - s[:, 0]           # the unit direction of each segment
+                d /= nb[:, None]
+                d[nb == 0] = 0.0
                 # coordinate by coordinate: numpy's loops over a last axis of 2 are slow
                 for c in (0, 1):
                     np.multiply(d[:, c], p[:, 0], out=t)
                     np.add(s[:, 0, c], t, out=o[:, 0, c])
                     np.multiply(d[:, c], p[:, 1], out=t)
                     np.subtract(s[:, 1, c], t, out=o[:, 1, c])
-                gone = np.flatnonzero(p[:, 0] + p[:, 1] >= n[lo:hi])
+                gone = np.flatnonzero(p[:, 0] + p[:, 1] >= nb)
                 if len(gone):
                     for c in (0, 1):
                         mid = (s[gone, 0, c] + s[gone, 1, c]) / 2
@@ -150,14 +152,62 @@ class Halo:
         """The segments themselves, in `order`: (M, 2, 2) float64, mm."""
         return self.drawing.segments.take(self.order, axis=0)
 
+    def _pulls(self, h: float, w: float, m: float) -> np.ndarray:
+        """(M, 2) float32: how far each end's halo starts from it, or for a segment
+        whose halo is shortened to nothing whatever its neighbours, the least its
+        shared ends' can be (a + a or a + 0 >= its length, a = w + m in float32: the
+        pull-backs found in full would be as large, and `segments` would put the
+        halo at its midpoint all the same)."""
+        ends = self._ends
+        pull = np.zeros(2 * len(self.order), np.float32)
+        if len(ends) == 0:
+            return pull.reshape(-1, 2)
+        pull[ends] = np.float32(w + m)          # _pull_backs' floor, as it rounds it
+        pull = pull.reshape(-1, 2)
+        with np.errstate(invalid="ignore"):
+            need = ~(pull[:, 0] + pull[:, 1] >= self._length)
+        if not need.any():
+            return pull
+        flat = pull.reshape(-1)
+        at, _, count, pos, _ = self._around()
+        want = np.repeat(need, 2).take(at)      # the shared ends of those segments
+        rows = np.flatnonzero(want)
+        if 2 * len(rows) >= len(at) or self._all is not None:
+            cot, reach = self._all_neighbours()
+            for lo, hi in _blocks(len(at)):
+                flat[at[lo:hi]] = _pull_backs(cot[:, lo:hi], reach[:, lo:hi], h, w, m)
+        else:
+            for lo, hi in _blocks(len(rows)):
+                r = rows[lo:hi]
+                cot, reach = _neighbours_of(r, *self._around()[1:])
+                flat[at.take(r)] = _pull_backs(cot, reach, h, w, m)
+        return pull
+
+    def _around(self) -> tuple[np.ndarray, ...]:
+        """(ends, a, count, pos, reach): the shared ends sorted by point and then by
+        direction, each one's direction (float64, radians), its point's number of
+        shared ends and its place among them, and its segment's length (float32)."""
+        if self._dir is None:
+            self._dir = _by_direction(self.drawing.segments, self._length, self._ends,
+                                      self._group, self._size)
+        return self._dir
+
+    def _all_neighbours(self) -> tuple[np.ndarray, np.ndarray]:
+        """(cot, reach), (2k, S) float32, of every shared end in _around's order."""
+        if self._all is None:
+            _, a, count, pos, reach_of = self._around()
+            self._all = _neighbours(a, count, pos, reach_of)
+        return self._all
+
 
 #: How many neighbours on each side, in order of direction, each shared end looks at.
 NEIGHBOURS = 2
 
 
-#: The steps progress counts: the depth order, the ends grouped by point, by
-#: direction, each neighbour step, and the pull-back's lengths.
-STEPS = 4 + NEIGHBOURS
+#: The steps progress counts: the depth order, the lengths, the ends grouped by
+#: point, the shared points kept.
+STEPS = 5
+
 
 def _depth_order(mid: np.ndarray, seg: np.ndarray) -> np.ndarray:
     """(M,) int64: the segments by the key -mid (NaN last), farthest first; ties
@@ -165,9 +215,12 @@ def _depth_order(mid: np.ndarray, seg: np.ndarray) -> np.ndarray:
     different segments of one depth and one hash keep the Drawing's order): the order
     np.lexsort((hash, key)) gives, with the hashes found for the tied segments only.
 
-    mid : (M,) float64 depths;  seg : (M, 2, 2) float64 the segments."""
+    mid : (M,) float64 depths;  seg : (M, 2, 2) float64 the segments.
+
+    One quicksort (several times quicker than a stable sort); the order it leaves
+    among equal keys is then set by (hash, row)."""
     key = np.where(np.isnan(mid), np.inf, -mid)
-    order = np.argsort(key, kind="stable")
+    order = np.argsort(key)
     ks = key.take(order)
     del key
     same = ks[1:] == ks[:-1]
@@ -185,8 +238,17 @@ def _depth_order(mid: np.ndarray, seg: np.ndarray) -> np.ndarray:
     t = seg.take(rows, axis=0)
     flip = (t[:, 1, 0] < t[:, 0, 0]) | ((t[:, 1, 0] == t[:, 0, 0]) & (t[:, 1, 1] < t[:, 0, 1]))
     ends = np.where(flip[:, None, None], t[:, ::-1], t).reshape(-1, 4)
-    order[at] = rows.take(np.lexsort((_hash(ends), run)))
+    order[at] = rows.take(np.lexsort((rows, _hash(ends), run)))
     return order
+
+
+def _lengths(seg: np.ndarray) -> np.ndarray:
+    """(M,) float64: the segments' lengths, hypot of seg[:, 1] - seg[:, 0]."""
+    n = np.empty(len(seg))
+    for lo, hi in _blocks(len(seg)):
+        d = seg[lo:hi, 1] - seg[lo:hi, 0]
+        np.hypot(d[:, 0], d[:, 1], out=n[lo:hi])
+    return n
 
 
 def _pull_backs(cot: np.ndarray, reach: np.ndarray, h: float, w: float,
@@ -224,86 +286,105 @@ def _max_rows(a: np.ndarray) -> np.ndarray:
     return out
 
 
-def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.ndarray,
-                k: int = NEIGHBOURS, progress: Progress = None
-                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For each shared segment end, up to 2k other segments leaving the same picture
-    point, the k nearest in direction on either side: (ends, cot, reach), ends (S,)
-    the shared ends (end e of segment i numbered 2i + e), cot and reach (2k, S)
-    float32, cot the cotangent of the angle to that neighbour (-inf where there is
-    none) and reach that neighbour's length; the rows are step 1 forward, step 1
-    back, step 2 forward, ....
+def _index_type(m: int) -> type[np.signedinteger[Any]]:
+    """The integer type that numbers the 2m ends of m segments."""
+    return np.int32 if 2 * m < 2 ** 31 else np.int64
 
-    seg : (M, 2, 2) the segments, d : (M, 2) seg[:, 1] - seg[:, 0], length : (M,) its
-    lengths; ends in `clipped` (M, 2) (moved by clipping, or cut where a piece of an
-    edge goes behind a face) share nothing.
 
-    The work is done on the ends sorted by point and then by direction, where the
-    neighbour s places round is s places along (wrapping within its group), and the
-    angle from an end to the one s places back is that end's own angle s places
-    forward from there: each cotangent is found once, not twice.  Temporaries are
-    reused, each array's memory is touched as little as it can be (at 1e6 segments
-    fresh memory's page faults cost as much as the arithmetic)."""
+def _shared_ends(seg: np.ndarray, length: np.ndarray, clipped: np.ndarray,
+                 progress: Progress = None) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The segment ends shared with another segment, grouped by picture point:
+    (ends, group, size), ends (S,) (end e of segment i numbered 2i + e) point by
+    point, group (G,) the number each shared point has among all points met (shared
+    or not: the direction key of `_by_direction` holds it) and size (G,) how many
+    ends it holds (two or more).
+
+    seg : (M, 2, 2) the segments, length : (M,) their lengths; ends in `clipped`
+    (M, 2) (moved by clipping, or cut where a piece of an edge goes behind a face)
+    and ends of segments of length 0 share nothing."""
     m = len(seg)
-    idx: type[np.signedinteger[Any]] = np.int32 if 2 * m < 2 ** 31 else np.int64
-    none = (np.zeros(0, idx), np.zeros((2 * k, 0), np.float32), np.zeros((2 * k, 0), np.float32))
+    idx = _index_type(m)
+    none = (np.zeros(0, idx), np.zeros(0, idx), np.zeros(0, idx))
     if m < 2:
         return none
     p = seg.reshape(-1, 2)                              # end e of segment i at 2i + e
-    # the direction away from each end along its segment: d from end 0, -d from end 1
-    phi = np.empty(2 * m)
-    np.arctan2(d[:, 1], d[:, 0], out=phi[0::2])
-    np.arctan2(-d[:, 1], -d[:, 0], out=phi[1::2])
     ok = ~clipped.reshape(-1)
     ok &= np.repeat(length > 0, 2)
     ok = np.flatnonzero(ok).astype(idx)
     if len(ok) < 2:
         return none
-    # group ends by their picture point, then within a group by direction
     ends, new = _by_point(p, ok)
     del ok
-    report(progress, 2, STEPS)
-    # the direction as a fraction of a turn below 1: group + turn sorts by both, and a
-    # stable sort keeps two groups apart where rounding makes their keys meet (two
-    # directions closer than the key can tell keep the order they had)
-    turn = phi.take(ends)
-    turn += np.pi
-    turn /= 2 * np.pi
-    turn *= 1 - 2.0 ** -40
-    group = np.cumsum(new, dtype=idx)
-    group -= 1
-    turn += group
-    del group
-    ends = ends.take(np.argsort(turn, kind="stable"))
-    del turn
     report(progress, 3, STEPS)
-    # each group: where it starts and how many ends it holds; only groups of two or
-    # more are shared
     start = np.flatnonzero(new).astype(idx)
     del new
     size = np.diff(np.append(start, idx(len(ends))))
+    group = np.arange(len(start), dtype=idx)
     many = size >= 2
     if not many.all():
-        start, size = start[many], size[many]
+        start, size, group = start[many], size[many], group[many]
         within = np.arange(int(size.sum()), dtype=idx)
         starts = np.cumsum(size, dtype=idx) - size      # the groups among those kept
         within -= np.repeat(starts, size)
         within += np.repeat(start, size)
         ends = ends.take(within)
-        del within
-    else:
-        starts = start
-    del many, start
-    n = len(ends)
+    report(progress, 4, STEPS)
+    return ends, group, size
+
+
+def _by_direction(seg: np.ndarray, length: np.ndarray, ends: np.ndarray, group: np.ndarray,
+                  size: np.ndarray) -> tuple[np.ndarray, ...]:
+    """(ends, a, count, pos, reach): `_shared_ends`' ends sorted within each point by
+    the direction away from the end along its segment, a (S,) float64 that direction
+    (radians), count (S,) how many ends the point holds, pos (S,) the end's place
+    among them, reach (S,) float32 its segment's length.
+
+    The direction as a fraction of a turn below 1, plus the point's number: a stable
+    sort of that sorts by both, and keeps two points apart where rounding makes
+    their keys meet (two directions closer than the key can tell keep the order
+    they had)."""
+    m, n = len(seg), len(ends)
+    idx = ends.dtype.type
+    phi = np.empty(2 * m)       # the direction away from each end: d from end 0, -d from 1
+    for lo, hi in _blocks(m):
+        d = seg[lo:hi, 1] - seg[lo:hi, 0]
+        np.arctan2(d[:, 1], d[:, 0], out=phi[2 * lo:2 * hi:2])
+        np.arctan2(-d[:, 1], -d[:, 0], out=phi[2 * lo + 1:2 * hi:2])
+    b = phi.take(ends)
+    del phi
+    turn = b + np.pi
+    turn /= 2 * np.pi
+    turn *= 1 - 2.0 ** -40
+    turn += np.repeat(group, size)
+    by = np.argsort(turn, kind="stable")
+    del turn
+    ends = ends.take(by)
+    a = b.take(by)
+    del b, by
     count = np.repeat(size, size)
     pos = np.arange(n, dtype=idx)
-    pos -= np.repeat(starts, size)                      # each end's place in its group
-    del starts, size
-    a = phi.take(ends)
-    del phi
-    reach_of = np.empty(n, np.float32)                  # each kept end's segment's length
+    pos -= np.repeat(np.cumsum(size, dtype=idx) - size, size)   # each end's place
+    reach = np.empty(n, np.float32)                     # each end's segment's length
     for lo, hi in _blocks(n):
-        reach_of[lo:hi] = length.take(ends[lo:hi] >> 1)
+        reach[lo:hi] = length.take(ends[lo:hi] >> 1)
+    return ends, a, count, pos, reach
+
+
+def _neighbours(a: np.ndarray, count: np.ndarray, pos: np.ndarray, reach_of: np.ndarray,
+                k: int = NEIGHBOURS) -> tuple[np.ndarray, np.ndarray]:
+    """(cot, reach), (2k, S) float32: for each shared end (`_by_direction`'s a, count,
+    pos, reach_of), up to 2k other ends at its point, the k nearest in direction on
+    either side: cot the cotangent of the angle to that neighbour (-inf where there
+    is none) and reach that neighbour's segment's length (0 where none); the rows
+    are step 1 forward, step 1 back, step 2 forward, ....
+
+    The neighbour s places round is s places along (wrapping within its point), and
+    the angle from an end to the one s places back is that end's own angle s places
+    forward from there: each cotangent is found once, not twice.  Temporaries are
+    reused, each array's memory is touched as little as it can be (at 1e6 segments
+    fresh memory's page faults cost as much as the arithmetic)."""
+    n = len(a)
+    idx = pos.dtype.type
     cot = np.full((2 * k, n), -np.inf, dtype=np.float32)
     reach = np.full((2 * k, n), 0.0, dtype=np.float32)   # written now: see BLOCK
     for step in range(1, k + 1):
@@ -345,8 +426,36 @@ def _neighbours(seg: np.ndarray, d: np.ndarray, length: np.ndarray, clipped: np.
             if short.any():
                 cot[row + 1, lo:hi][short] = -np.inf
                 reach[row + 1, lo:hi][short] = 0.0
-        report(progress, 3 + step, STEPS)
-    return ends, cot, reach
+    return cot, reach
+
+
+def _neighbours_of(rows: np.ndarray, a: np.ndarray, count: np.ndarray, pos: np.ndarray,
+                   reach_of: np.ndarray, k: int = NEIGHBOURS) -> tuple[np.ndarray, np.ndarray]:
+    """`_neighbours`' (cot, reach) columns of the ends `rows` (r,) only, (2k, r): each
+    angle found from this end (|x - y| is |y - x|, so the same bits)."""
+    c_, q = count.take(rows), pos.take(rows)
+    cot = np.full((2 * k, len(rows)), -np.inf, dtype=np.float32)
+    reach = np.full((2 * k, len(rows)), 0.0, dtype=np.float32)
+    here = a.take(rows)
+    for step in range(1, k + 1):
+        short = c_ <= step
+        if short.all():
+            continue
+        ahead = rows + step
+        ahead -= c_ * (q >= c_ - step)
+        back = rows - step
+        back += c_ * (q < step)
+        for row, other in ((2 * (step - 1), ahead), (2 * step - 1, back)):
+            np.copyto(other, rows, where=short)
+            theta = a.take(other)
+            theta -= here
+            np.abs(theta, out=theta)
+            np.minimum(theta, 2 * np.pi - theta, out=theta)
+            cot[row] = _cot(theta)
+            reach[row] = reach_of.take(other)
+            cot[row][short] = -np.inf
+            reach[row][short] = 0.0
+    return cot, reach
 
 
 #: The elementwise steps go through the arrays in blocks of this many items: their
