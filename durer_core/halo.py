@@ -83,7 +83,8 @@ class Halo:
         self._ends, self._group, self._size = _shared_ends(
             seg, self._length, drawing.segment_clipped | drawing.segment_cut, progress)
         # made when first needed (_around, _all_neighbours)
-        self._dir: tuple[np.ndarray, ...] | None = None
+        self._dir: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None \
+            = None
         self._all: tuple[np.ndarray, np.ndarray] | None = None
         report(progress, STEPS, STEPS)
 
@@ -159,17 +160,16 @@ class Halo:
         pull-backs found in full would be as large, and `segments` would put the
         halo at its midpoint all the same)."""
         ends = self._ends
-        pull = np.zeros(2 * len(self.order), np.float32)
+        flat = np.zeros(2 * len(self.order), np.float32)
+        pull = flat.reshape(-1, 2)
         if len(ends) == 0:
-            return pull.reshape(-1, 2)
-        pull[ends] = np.float32(w + m)          # _pull_backs' floor, as it rounds it
-        pull = pull.reshape(-1, 2)
+            return pull
+        flat[ends] = np.float32(w + m)          # _pull_backs' floor, as it rounds it
         with np.errstate(invalid="ignore"):
             need = ~(pull[:, 0] + pull[:, 1] >= self._length)
         if not need.any():
             return pull
-        flat = pull.reshape(-1)
-        at, _, count, pos, _ = self._around()
+        at, a, count, pos, reach_of = self._around()
         want = np.repeat(need, 2).take(at)      # the shared ends of those segments
         rows = np.flatnonzero(want)
         if 2 * len(rows) >= len(at) or self._all is not None:
@@ -179,11 +179,11 @@ class Halo:
         else:
             for lo, hi in _blocks(len(rows)):
                 r = rows[lo:hi]
-                cot, reach = _neighbours_of(r, *self._around()[1:])
+                cot, reach = _neighbours_of(r, a, count, pos, reach_of)
                 flat[at.take(r)] = _pull_backs(cot, reach, h, w, m)
         return pull
 
-    def _around(self) -> tuple[np.ndarray, ...]:
+    def _around(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(ends, a, count, pos, reach): the shared ends sorted by point and then by
         direction, each one's direction (float64, radians), its point's number of
         shared ends and its place among them, and its segment's length (float32)."""
@@ -333,7 +333,8 @@ def _shared_ends(seg: np.ndarray, length: np.ndarray, clipped: np.ndarray,
 
 
 def _by_direction(seg: np.ndarray, length: np.ndarray, ends: np.ndarray, group: np.ndarray,
-                  size: np.ndarray) -> tuple[np.ndarray, ...]:
+                  size: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(ends, a, count, pos, reach): `_shared_ends`' ends sorted within each point by
     the direction away from the end along its segment, a (S,) float64 that direction
     (radians), count (S,) how many ends the point holds, pos (S,) the end's place
