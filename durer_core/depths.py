@@ -42,29 +42,65 @@ def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip, re
     where the end did not move); refined = (segments (r,), end (r,), points (r, 3)),
     the clipped ends whose picture positions were recomputed in double-double, and
     the 3D points they were computed at.
+
+    Block by block (the same numbers as over the whole arrays at once: every step is
+    row by row), so that at 1e6 segments the temporaries are a block's, not a
+    hundred megabytes of fresh memory; the segments clipping moved are then done
+    again with their moved ends.
     """
-    dot = norms(vertices.take(dot_vertices, axis=0))
-    ends = edges.take(segment_edges, axis=0)
-    a = vertices.take(ends[:, 0], axis=0)
-    b = vertices.take(ends[:, 1], axis=0)
-    if len(rows):
-        t = np.asarray(t, dtype=np.float64)
-        ar, br = a[rows], b[rows]
-        # each end from the vertex it was interpolated from, so an end that did not
-        # move is that vertex exactly
-        for k, (own, other) in enumerate(((ar, br), (br, ar))):
-            f = flip[:, k:k + 1]
-            base = np.where(f, other, own)
-            q = base + t[:, k:k + 1] * (np.where(f, own, other) - base)
-            (a if k == 0 else b)[rows] = q
-        seg, end, points = refined
-        if len(seg):
-            a[seg[end == 0]] = points[end == 0]
-            b[seg[end == 1]] = points[end == 1]
-    seg = np.stack([norms(a), norms(b)], axis=1)
-    # coordinates are at most 1e300, so the sum cannot overflow
-    mid = norms((a + b) * 0.5)
+    vertices = np.asarray(vertices, dtype=np.float64)
+    dot = np.empty(len(dot_vertices))
+    for lo, hi in _blocks(len(dot_vertices)):
+        dot[lo:hi] = norms(vertices.take(dot_vertices[lo:hi], axis=0))
+    m = len(segment_edges)
+    seg, mid = np.empty((m, 2)), np.empty(m)
+    for lo, hi in _blocks(m):
+        ends = edges.take(segment_edges[lo:hi], axis=0)
+        _segment_depths(vertices.take(ends[:, 0], axis=0), vertices.take(ends[:, 1], axis=0),
+                        seg[lo:hi], mid[lo:hi])
+    s_ref, end, points = refined
+    fix = np.union1d(np.asarray(rows, np.int64), np.asarray(s_ref, np.int64))
+    if len(fix):
+        ends = edges.take(segment_edges.take(fix), axis=0)
+        a = vertices.take(ends[:, 0], axis=0)
+        b = vertices.take(ends[:, 1], axis=0)
+        if len(rows):
+            at = np.searchsorted(fix, rows)
+            t = np.asarray(t, dtype=np.float64)
+            ar, br = a[at], b[at]
+            # each end from the vertex it was interpolated from, so an end that did not
+            # move is that vertex exactly
+            for k, (own, other) in enumerate(((ar, br), (br, ar))):
+                f = flip[:, k:k + 1]
+                base = np.where(f, other, own)
+                q = base + t[:, k:k + 1] * (np.where(f, own, other) - base)
+                (a if k == 0 else b)[at] = q
+        if len(s_ref):
+            a[np.searchsorted(fix, s_ref[end == 0])] = points[end == 0]
+            b[np.searchsorted(fix, s_ref[end == 1])] = points[end == 1]
+        fs, fm = np.empty((len(fix), 2)), np.empty(len(fix))
+        _segment_depths(a, b, fs, fm)
+        seg[fix], mid[fix] = fs, fm
     return dot, seg, mid
+
+
+def _segment_depths(a: np.ndarray, b: np.ndarray, seg: np.ndarray, mid: np.ndarray) -> None:
+    """seg (k, 2) = |a|, |b| and mid (k,) = |(a + b) / 2|, a and b (k, 3) float64."""
+    seg[:, 0] = norms(a)
+    seg[:, 1] = norms(b)
+    # coordinates are at most 1e300, so the sum cannot overflow
+    a += b
+    a *= 0.5
+    mid[:] = norms(a)
+
+
+#: The rows of a block of float_depths (its temporaries stay small: see halo.BLOCK).
+BLOCK = 8192
+
+
+def _blocks(n: int):
+    """(lo, hi) of the blocks of range(n)."""
+    return ((lo, min(n, lo + BLOCK)) for lo in range(0, n, BLOCK))
 
 
 def exact_distance(p) -> float:

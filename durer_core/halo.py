@@ -100,7 +100,8 @@ class Halo:
             c[self._around()[0]] = _max_rows(cot)
         return c.reshape(-1, 2).astype(np.float64)
 
-    def segments(self, halo_half: float, line_half: float, margin: float = 0.0) -> np.ndarray:
+    def segments(self, halo_half: float, line_half: float, margin: float = 0.0,
+                 out: np.ndarray | None = None) -> np.ndarray:
         """The halos: each segment shortened at the ends it shares, in `order`.
 
         Parameters
@@ -109,16 +110,24 @@ class Halo:
             Half the widths of the halo and of the line, mm.
         margin : float
             Added room for antialiasing, mm.
+        out : (M, 2, 2) float64, optional
+            Written with the halos and returned (an array of a previous picture,
+            whose memory is then used again rather than fresh).
 
         Returns
         -------
         (M, 2, 2) float64
             mm; a halo shortened to nothing has both ends at its segment's midpoint
             (a flat-capped stroke of length 0 paints nothing).
+
+        Raises
+        ------
+        ValueError
+            When `out` is not a C-contiguous float64 array of shape (M, 2, 2).
         """
         h, w, m = float(halo_half), float(line_half), float(margin)
         seg, n = self.drawing.segments, self._length
-        out = np.empty_like(seg)
+        out = _out(out, seg.shape)
         if len(seg) == 0:
             return out
         pull = self._pulls(h, w, m)
@@ -132,6 +141,14 @@ class Halo:
             for lo, hi in _blocks(len(seg)):
                 s, p, o, t = seg[lo:hi], pull[lo:hi], o[:hi - lo], t[:hi - lo]
                 nb = n[lo:hi]
+                gone = p[:, 0] + p[:, 1] >= nb
+                if gone.all():          # every halo here at its midpoint (most, at 1e6)
+                    for c in (0, 1):
+                        np.add(s[:, 0, c], s[:, 1, c], out=t)
+                        t /= 2
+                        o[:, 0, c] = o[:, 1, c] = t
+                    out[place[lo:hi]] = o
+                    continue
                 d = s[:, 1] - s[:, 0]           # the unit direction of each segment
                 d /= nb[:, None]
                 d[nb == 0] = 0.0
@@ -141,17 +158,19 @@ class Halo:
                     np.add(s[:, 0, c], t, out=o[:, 0, c])
                     np.multiply(d[:, c], p[:, 1], out=t)
                     np.subtract(s[:, 1, c], t, out=o[:, 1, c])
-                gone = np.flatnonzero(p[:, 0] + p[:, 1] >= nb)
-                if len(gone):
+                at = np.flatnonzero(gone)
+                if len(at):
                     for c in (0, 1):
-                        mid = (s[gone, 0, c] + s[gone, 1, c]) / 2
-                        o[gone, 0, c] = o[gone, 1, c] = mid
+                        mid = (s[at, 0, c] + s[at, 1, c]) / 2
+                        o[at, 0, c] = o[at, 1, c] = mid
                 out[place[lo:hi]] = o
         return out
 
-    def lines(self) -> np.ndarray:
-        """The segments themselves, in `order`: (M, 2, 2) float64, mm."""
-        return self.drawing.segments.take(self.order, axis=0)
+    def lines(self, out: np.ndarray | None = None) -> np.ndarray:
+        """The segments themselves, in `order`: (M, 2, 2) float64, mm (written into
+        `out` when given, as in `segments`)."""
+        seg = self.drawing.segments
+        return np.take(seg, self.order, axis=0, out=_out(out, seg.shape))
 
     def _pulls(self, h: float, w: float, m: float) -> np.ndarray:
         """(M, 2) float32: how far each end's halo starts from it, or for a segment
@@ -283,6 +302,18 @@ def _max_rows(a: np.ndarray) -> np.ndarray:
     out = a[0].copy()
     for row in a[1:]:
         np.maximum(out, row, out=out)
+    return out
+
+
+def _out(out: np.ndarray | None, shape: tuple[int, ...]) -> np.ndarray:
+    """`out` when it is a C-contiguous float64 array of this shape, a new array when
+    it is None; ValueError otherwise."""
+    if out is None:
+        return np.empty(shape)
+    if out.shape != shape or out.dtype != np.float64 or not out.flags.c_contiguous \
+            or not out.flags.writeable:
+        raise ValueError(f"out must be a writable C-contiguous float64 array of shape "
+                         f"{shape}, got {out.dtype} {out.shape}")
     return out
 
 
