@@ -131,23 +131,20 @@ class Halo:
         if len(seg) == 0:
             return out
         pull = self._pulls(h, w, m)
-        # block by block: each segment moved in by its pull-backs, put in its place
-        # in `order`
-        place = np.empty(len(seg), np.intp)
-        place[self.order] = np.arange(len(seg))
-        o = np.empty((min(BLOCK, len(seg)), 2, 2))
-        t = np.empty(len(o))
+        # block by block of `order`: each segment moved in by its pull-backs
+        t = np.empty(min(BLOCK, len(seg)))
         with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
             for lo, hi in _blocks(len(seg)):
-                s, p, o, t = seg[lo:hi], pull[lo:hi], o[:hi - lo], t[:hi - lo]
-                nb = n[lo:hi]
+                rows = self.order[lo:hi]
+                s, p, nb = seg.take(rows, axis=0), pull.take(rows, axis=0), n.take(rows)
+                o, t = out[lo:hi], t[:hi - lo]
                 gone = p[:, 0] + p[:, 1] >= nb
                 if gone.all():          # every halo here at its midpoint (most, at 1e6)
                     for c in (0, 1):
                         np.add(s[:, 0, c], s[:, 1, c], out=t)
                         t /= 2
-                        o[:, 0, c] = o[:, 1, c] = t
-                    out[place[lo:hi]] = o
+                        o[:, 0, c] = t
+                        o[:, 1, c] = t
                     continue
                 d = s[:, 1] - s[:, 0]           # the unit direction of each segment
                 d /= nb[:, None]
@@ -163,7 +160,6 @@ class Halo:
                     for c in (0, 1):
                         mid = (s[at, 0, c] + s[at, 1, c]) / 2
                         o[at, 0, c] = o[at, 1, c] = mid
-                out[place[lo:hi]] = o
         return out
 
     def lines(self, out: np.ndarray | None = None) -> np.ndarray:
