@@ -517,12 +517,24 @@ class ArrayLayer:
         hp, lp, size = halos.ctypes.data, lines.ctypes.data, 32     # one QLineF: 4 doubles
         aa = QPainter.RenderHint.Antialiasing
         lines_aa = painter.testRenderHint(aa)
-        for i, halo in zip(starts, some.tolist(), strict=True):
+        # a run of slices without halos is one drawLines when the pen is one Qt draws
+        # line by line (its cosmetic stroker, for a cosmetic pen of at most 1 px): the
+        # same pixels in fewer calls (the 1e6 grid seen whole: one call, not 2000)
+        merge = pen.isCosmetic() and pen.widthF() <= 1.0
+        slices = list(zip(starts, some.tolist(), strict=True))
+        j = 0
+        while j < len(slices):
+            i, halo = slices[j]
+            j += 1
             k = min(step, n - i)
             if halo:
                 painter.setRenderHint(aa, lines_aa and antialiased_halos)
                 painter.setPen(halo_pen)
                 painter.drawLines(_qlines(hp + i * size), k)
+            elif merge:
+                while j < len(slices) and not slices[j][1]:
+                    j += 1
+                k = (n if j == len(slices) else slices[j][0]) - i
             painter.setRenderHint(aa, lines_aa)
             painter.setPen(pen)
             painter.drawLines(_qlines(lp + i * size), k)
