@@ -187,7 +187,6 @@ class ArrayLayer:
     _halo: dc.Halo | None
     _halo_cache: tuple[tuple[float, float, float], np.ndarray, np.ndarray] | None
     _halo_image: tuple[tuple, tuple, QImage] | None     # (_halo_cache, look, the layer)
-    _spare: tuple[np.ndarray, np.ndarray] | None        # a dropped plan's halos and lines
 
     def __init__(self, scene: QGraphicsScene):
         self._scene = scene
@@ -238,7 +237,7 @@ class ArrayLayer:
         self._crowded = (len(self._points) + len(self._lines) <= LIGHT_ABOVE
                          and crowded(self._lines, self._points, drawing.scale,
                                      2 * style.DOT_RADIUS_MM * self._ink))
-        self._drop_halo()
+        self._halo = self._halo_cache = self._halo_image = None
         self._hl_points = np.zeros((0, 2))
         self._hl_lines = np.zeros((0, 2, 2))
         self._hl_strings = np.zeros((0, 2, 2))
@@ -288,8 +287,7 @@ class ArrayLayer:
         """Haloed lines (Exercise 3.4) on or off; plan: the drawing's dc.Halo when it
         was made already (else it is made at the first haloed paint)."""
         if plan is not None and plan is not self._halo and plan.drawing is self._drawing:
-            self._drop_halo()
-            self._halo = plan
+            self._halo, self._halo_cache, self._halo_image = plan, None, None
         if bool(on) != self._halo_on:
             self._halo_on = bool(on)
             self._segment_item.update()
@@ -308,16 +306,7 @@ class ArrayLayer:
 
     def release_halo(self) -> None:
         """Let the haloed painting's plan and arrays go (a new plan is being made);
-        set_halo gives a plan back, else the next haloed paint makes one.  The arrays'
-        memory is kept for the next plan's halos and lines (at 1e6 segments, 64 MB
-        that need not be fresh memory again, whose page faults cost more than
-        writing it)."""
-        self._drop_halo()
-
-    def _drop_halo(self) -> None:
-        """Let the plan and its painting go, keeping the arrays as _spare."""
-        if self._halo_cache is not None:
-            self._spare = self._halo_cache[1], self._halo_cache[2]
+        set_halo gives a plan back, else the next haloed paint makes one."""
         self._halo = self._halo_cache = self._halo_image = None
 
     @property
@@ -349,7 +338,7 @@ class ArrayLayer:
         self._hl_points = np.zeros((0, 2))
         self._hl_lines = self._hl_strings = np.zeros((0, 2, 2))
         self._bounds = self._index = None
-        self._halo = self._halo_cache = self._halo_image = self._spare = None
+        self._halo = self._halo_cache = self._halo_image = None
         self._ink = 1.0
         self._crowded = False
         self._segment_item.set_rect(QRectF())
@@ -420,18 +409,13 @@ class ArrayLayer:
         margin = HALO_MARGIN_PX * (px if on_screen else 25.4 / 254)
         key = (width, gap, margin)
         if self._halo_cache is None or self._halo_cache[0] != key:
-            # the new arrays written into the old ones' memory when they fit: the same
-            # plan's at another zoom (whose lines stay), else a dropped plan's
-            old, spare = self._halo_cache, self._spare
-            self._halo_cache = self._halo_image = self._spare = None
-            shape = self._drawing.segments.shape
-            reuse: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
-            if old is not None:
-                reuse = (old[1], old[2])
-            elif spare is not None and spare[0].shape == shape:
-                reuse = spare
-            halos = self._halo.segments(width / 2 + gap, width / 2, margin, out=reuse[0])
-            lines = old[2] if old is not None else self._halo.lines(out=reuse[1])
+            # the same plan at another zoom: its lines stay, and the new halos are
+            # written into the old ones' memory (not 32 MB more at 1e6 meanwhile)
+            old = self._halo_cache
+            self._halo_cache = self._halo_image = None
+            halos = self._halo.segments(width / 2 + gap, width / 2, margin,
+                                        out=None if old is None else old[1])
+            lines = self._halo.lines() if old is None else old[2]
             self._halo_cache = (key, halos, lines)
         _, halos, lines = self._halo_cache
         if fast:        # the same halos (no new plan while moving), thin lines over them

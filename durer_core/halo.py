@@ -82,9 +82,9 @@ class Halo:
         # an end that clipping moved or hidden-line removal cut shares nothing
         self._ends, self._group, self._size = _shared_ends(
             seg, self._length, drawing.segment_clipped | drawing.segment_cut, progress)
-        # made when first needed (_around, _all_neighbours)
-        self._dir: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None \
-            = None
+        # made when first needed (_sort, _all_neighbours)
+        self._sorted = False
+        self._dir: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
         self._all: tuple[np.ndarray, np.ndarray] | None = None
         report(progress, STEPS, STEPS)
 
@@ -97,7 +97,7 @@ class Halo:
         c = np.full(2 * len(self.order), -np.inf, np.float32)
         if len(self._ends):
             cot, _ = self._all_neighbours()
-            c[self._around()[0]] = _max_rows(cot)
+            c[self._ends] = _max_rows(cot)
         return c.reshape(-1, 2).astype(np.float64)
 
     def segments(self, halo_half: float, line_half: float, margin: float = 0.0,
@@ -184,34 +184,44 @@ class Halo:
             need = ~(pull[:, 0] + pull[:, 1] >= self._length)
         if not need.any():
             return pull
-        at, a, count, pos, reach_of = self._around()
-        want = np.repeat(need, 2).take(at)      # the shared ends of those segments
-        rows = np.flatnonzero(want)
-        if 2 * len(rows) >= len(at) or self._all is not None:
+        want = np.repeat(need, 2)               # the ends of those segments
+        full = self._all is not None
+        if not full:
+            self._sort()
+            rows = np.flatnonzero(want.take(self._ends))    # the shared ones
+            full = 2 * len(rows) >= len(self._ends)
+        at = self._ends
+        if full:
             cot, reach = self._all_neighbours()
             for lo, hi in _blocks(len(at)):
                 flat[at[lo:hi]] = _pull_backs(cot[:, lo:hi], reach[:, lo:hi], h, w, m)
         else:
+            assert self._dir is not None
             for lo, hi in _blocks(len(rows)):
                 r = rows[lo:hi]
-                cot, reach = _neighbours_of(r, a, count, pos, reach_of)
+                cot, reach = _neighbours_of(r, *self._dir)
                 flat[at.take(r)] = _pull_backs(cot, reach, h, w, m)
         return pull
 
-    def _around(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """(ends, a, count, pos, reach): the shared ends sorted by point and then by
-        direction, each one's direction (float64, radians), its point's number of
-        shared ends and its place among them, and its segment's length (float32)."""
-        if self._dir is None:
-            self._dir = _by_direction(self.drawing.segments, self._length, self._ends,
-                                      self._group, self._size)
-        return self._dir
+    def _sort(self) -> None:
+        """The shared ends sorted by point and then by direction, once; _dir then
+        holds `_by_direction`'s (a, count, pos, reach) of them until the neighbours
+        of all are found."""
+        if not self._sorted:
+            self._ends, *rest = _by_direction(self.drawing.segments, self._length,
+                                              self._ends, self._group, self._size)
+            self._dir = (rest[0], rest[1], rest[2], rest[3])
+            self._group = self._size = self._group[:0]
+            self._sorted = True
 
     def _all_neighbours(self) -> tuple[np.ndarray, np.ndarray]:
-        """(cot, reach), (2k, S) float32, of every shared end in _around's order."""
+        """(cot, reach), (2k, S) float32, of every shared end (in _ends' order, by
+        direction), found once (and _dir let go)."""
         if self._all is None:
-            _, a, count, pos, reach_of = self._around()
-            self._all = _neighbours(a, count, pos, reach_of)
+            self._sort()
+            assert self._dir is not None
+            self._all = _neighbours(*self._dir)
+            self._dir = None
         return self._all
 
 
