@@ -501,10 +501,9 @@ class ArrayLayer:
         hp, lp, size = halos.ctypes.data, lines.ctypes.data, 32     # one QLineF: 4 doubles
         aa = QPainter.RenderHint.Antialiasing
         lines_aa = painter.testRenderHint(aa)
-        # a run of slices without halos is one drawLines when the pen is one Qt draws
-        # line by line (its cosmetic stroker, for a cosmetic pen of at most 1 px): the
-        # same pixels in fewer calls (the 1e6 grid seen whole: one call, not 2000)
-        merge = pen.isCosmetic() and pen.widthF() <= 1.0
+        # a run of slices without halos is one drawLines when Qt draws the pen line by
+        # line: the same pixels in fewer calls (the 1e6 grid seen whole: one, not 2000)
+        merge = _line_by_line(pen)
         slices = list(zip(starts, some.tolist(), strict=True))
         j = 0
         while j < len(slices):
@@ -838,6 +837,14 @@ def _mm_per_px(painter) -> float:
     """Scene mm per device pixel at the painter's scale (a cosmetic size in mm)."""
     t = painter.worldTransform()
     return 1.0 / max(math.hypot(t.m11(), t.m12()), 1e-12)
+
+
+def _line_by_line(pen: QPen) -> bool:
+    """Whether Qt's raster engine draws each line of one drawLines call with this pen
+    on its own, as if each were a call of its own: a cosmetic pen of at most 1 px
+    goes to its cosmetic stroker, line by line (a wider pen is stroked as one path
+    per 16 lines, whose overlaps are not blended twice)."""
+    return pen.isCosmetic() and pen.widthF() <= 1.0
 
 
 def _light_pen(color, px: float, mm: float, on_screen: bool, cap) -> QPen:

@@ -161,3 +161,34 @@ def test_which_of_two_segments_at_a_vertex_is_drawn_first_changes_at_most_one_le
         return np.frombuffer(img.constBits(), np.uint8).reshape(
             img.height(), img.width(), 4)[:, :, :3].astype(int)
     assert np.abs(arr(one) - arr(two)).max() <= 1
+
+
+@pytest.mark.parametrize("zoom", [1.0, 4.0])
+def test_slices_without_halos_drawn_in_one_call_paint_the_same_pixels(qtbot, monkeypatch, zoom):
+    # a 20,000-edge grid seen whole at 1 px lines: most of its 2000 depth slices have no
+    # halo (each shortened to nothing), and a run of them is one drawLines; slice by
+    # slice, as before, every pixel is the same
+    from app import layers
+
+    from ..scenes import generate
+    m = generate.grid(20000)
+    d = dc.render(m)
+    images = []
+    for merge in (True, False):
+        monkeypatch.setattr(layers, "_line_by_line", lambda pen, merge=merge: merge)
+        p = GraphPaper()
+        qtbot.addWidget(p)
+        p.resize(500, 400)
+        p.show()
+        qtbot.waitExposed(p)
+        p.set_halo(True)
+        p.show_drawing(d, m)
+        p.fit_picture()
+        p.zoom_by(zoom)
+        p.viewport().repaint()
+        img = p.viewport().grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+        images.append(np.frombuffer(img.constBits(), np.uint32,
+                                    count=img.width() * img.height()).copy())
+        assert p.layer.look == "light"
+    assert np.array_equal(images[0], images[1])
+    assert len(np.unique(images[0])) > 3            # lines were drawn

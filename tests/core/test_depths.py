@@ -340,3 +340,29 @@ def test_float32_clipped_depths_come_from_a_float32_parameter():
     errs = _clipped_end_depth_errors(m, dc.View(), "float32")
     assert len(errs) > 500
     assert 1e-8 < errs.max() <= 4e-6, errs.max()
+
+
+def test_block_by_block_depths_are_those_of_the_whole_arrays():
+    # more segments than a block, many moved by clipping (some refined): every depth
+    # is what the whole-array formula gives, bit for bit
+    from durer_core import depths
+
+    from ..scenes import generate
+    m = generate.bowl(30000)
+    view = dc.View(xmin=-0.15, xmax=0.15, ymin=-0.15, ymax=0.15)
+    d = dc.render(m.rotated("yz", 0.4), view)
+    vertices, edges, dot_v, seg_e, rows, t, flip, refined = d.depths.args
+    assert len(seg_e) > depths.BLOCK and len(rows) > 100
+    ends = edges.take(seg_e, axis=0)
+    a, b = vertices[ends[:, 0]], vertices[ends[:, 1]]
+    ar, br = a[rows], b[rows]
+    for k, (own, other) in enumerate(((ar, br), (br, ar))):
+        f = flip[:, k:k + 1]
+        base = np.where(f, other, own)
+        (a if k == 0 else b)[rows] = base + t[:, k:k + 1] * (np.where(f, own, other) - base)
+    s, end, points = refined
+    a[s[end == 0]] = points[end == 0]
+    b[s[end == 1]] = points[end == 1]
+    assert np.array_equal(d.dot_depths, norms(vertices[dot_v]))
+    assert np.array_equal(d.segment_depths, np.stack([norms(a), norms(b)], axis=1))
+    assert np.array_equal(d.segment_midpoint_depths, norms((a + b) * 0.5))

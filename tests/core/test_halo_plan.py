@@ -3,6 +3,7 @@ angle's cotangent found once), against the plain way it was first written: the s
 cotangents, and so the same halos, bit for bit."""
 
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -124,3 +125,63 @@ def test_ties_in_depth_are_broken_as_one_lexsort_of_hash_and_depth(n, depths, se
                                            & (seg[:, 1, 1] < seg[:, 0, 1]))
     ends = np.where(flip[:, None, None], seg[:, ::-1], seg).reshape(-1, 4)
     assert np.array_equal(dc.Halo(d).order, np.lexsort((_hash(ends), key)))
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(2, 30), st.integers(1, 80), st.integers(0, 2 ** 32 - 1),
+       st.floats(0.2, 20.0), st.booleans())
+def test_halos_shortened_to_nothing_whatever_their_neighbours_need_none(points, edges, seed,
+                                                                       a, clip):
+    # wide pens beside short segments: the plan finds the neighbours of only the ends
+    # whose halo may show (or of all, when that is most); the halos are the plain
+    # plan's all the same, asked for first or after the cotangents
+    rng = np.random.default_rng(seed)
+    pts = rng.uniform(0, 40, (points, 2))
+    pairs = rng.integers(0, points, (edges, 2))
+    pairs = pairs[pairs[:, 0] != pairs[:, 1]]
+    if len(pairs) == 0:
+        return
+    seg = pts[pairs]
+    clipped = (rng.random((len(seg), 2)) < 0.1) if clip else np.zeros((len(seg), 2), bool)
+    mid = rng.integers(1, 4, len(seg)).astype(float)           # ties in depth too
+    d = dc.Drawing(np.zeros((0, 2)), np.zeros(0, np.int64), seg, np.arange(len(seg)), clipped,
+                   depths=(np.zeros(0), np.stack([mid, mid], axis=1), mid))
+    h, w, m = 2 * a, a / 2, a / 2
+    fresh, told = dc.Halo(d), dc.Halo(d)
+    cot, halos = plain_halos(seg, clipped, fresh.order, h, w, m)
+    assert np.array_equal(fresh.segments(h, w, m), halos)
+    assert np.array_equal(told.cot, cot)
+    assert np.array_equal(told.segments(h, w, m), halos)
+    assert np.array_equal(fresh.segments(h / 9, w / 9, m / 9),
+                          plain_halos(seg, clipped, fresh.order, h / 9, w / 9, m / 9)[1])
+
+
+def test_many_ties_in_depth_are_broken_as_one_lexsort_of_hash_and_depth():
+    # thousands of segments on a few depths: the quicksort leaves each run of equal
+    # depths in an order of its own, which the hashes and rows then set
+    from durer_core.halo import _hash
+    rng = np.random.default_rng(3)
+    n = 20000
+    seg = rng.integers(0, 50, (n, 2, 2)).astype(float)
+    mid = rng.integers(0, 7, n).astype(float)
+    mid[rng.random(n) < 0.05] = np.nan
+    d = dc.Drawing(np.zeros((0, 2)), np.zeros(0, np.int64), seg, np.arange(n),
+                   np.zeros((n, 2), bool), depths=(np.zeros(0), np.stack([mid, mid], 1), mid))
+    key = np.where(np.isnan(mid), np.inf, -mid)
+    flip = (seg[:, 1, 0] < seg[:, 0, 0]) | ((seg[:, 1, 0] == seg[:, 0, 0])
+                                           & (seg[:, 1, 1] < seg[:, 0, 1]))
+    ends = np.where(flip[:, None, None], seg[:, ::-1], seg).reshape(-1, 4)
+    assert np.array_equal(dc.Halo(d).order, np.lexsort((_hash(ends), key)))
+
+
+def test_halos_and_lines_written_into_a_given_array():
+    d = dc.render(dc.cube())
+    plan = dc.Halo(d)
+    buf, lines = np.full((12, 2, 2), np.nan), np.full((12, 2, 2), np.nan)
+    assert plan.segments(1.0, 0.3, 0.1, out=buf) is buf
+    assert np.array_equal(buf, plan.segments(1.0, 0.3, 0.1))
+    assert plan.lines(out=lines) is lines and np.array_equal(lines, plan.lines())
+    for bad in (np.zeros((11, 2, 2)), np.zeros((12, 2, 2), np.float32),
+                np.zeros((12, 2, 4))[:, :, ::2]):
+        with pytest.raises(ValueError, match="out must be"):
+            plan.segments(1.0, 0.3, out=bad)
