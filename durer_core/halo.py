@@ -197,9 +197,10 @@ class Halo:
                 flat[at[lo:hi]] = _pull_backs(cot[:, lo:hi], reach[:, lo:hi], h, w, m)
         else:
             assert self._dir is not None
+            kept = _kept_rows(self._dir[1])
             for lo, hi in _blocks(len(rows)):
                 r = rows[lo:hi]
-                cot, reach = _neighbours_of(r, *self._dir)
+                cot, reach = _neighbours_of(r, *self._dir, kept)
                 flat[at.take(r)] = _pull_backs(cot, reach, h, w, m)
         return pull
 
@@ -215,8 +216,8 @@ class Halo:
             self._sorted = True
 
     def _all_neighbours(self) -> tuple[np.ndarray, np.ndarray]:
-        """(cot, reach), (2k, S) float32, of every shared end (in _ends' order, by
-        direction), found once (and _dir let go)."""
+        """(cot, reach), (r, S) float32 (`_neighbours`), of every shared end (in _ends'
+        order, by direction), found once (and _dir let go)."""
         if self._all is None:
             self._sort()
             assert self._dir is not None
@@ -281,7 +282,7 @@ def _pull_backs(cot: np.ndarray, reach: np.ndarray, h: float, w: float,
     """(S,) float32: how far each shared end's halo starts from it, for a halo of
     half-width h around a line of half-width w, with margin m (mm).
 
-    cot, reach : (2k, S) float32, the plan's neighbours of each end (-inf: none).
+    cot, reach : (r, S) float32, the plan's neighbours of each end (-inf: none).
     Clear of each neighbour by the angle, but never past its far end (a short stub
     along a long segment must not take the long one's whole halo), and at least
     w + m.  Column by column, in place: the same float32 operations as over the
@@ -408,13 +409,22 @@ def _by_direction(seg: np.ndarray, length: np.ndarray, ends: np.ndarray, group: 
     return ends, a, count, pos, reach
 
 
+def _kept_rows(count: np.ndarray, k: int = NEIGHBOURS) -> int:
+    """How many of the 2k rows of neighbours to find: min(2k, c - 1), c the most ends
+    at one point.  At a point of c ends the rows from c - 1 on are each an earlier
+    row again (step s forward is step c - s back) or none (s >= c), and a pull-back
+    takes the maximum over the rows: at the bowl's points of two ends one row of
+    four is all there is, at the grid's of four, three."""
+    return min(2 * k, int(np.max(count, initial=1)) - 1) if len(count) else 0
+
+
 def _neighbours(a: np.ndarray, count: np.ndarray, pos: np.ndarray, reach_of: np.ndarray,
                 k: int = NEIGHBOURS) -> tuple[np.ndarray, np.ndarray]:
-    """(cot, reach), (2k, S) float32: for each shared end (`_by_direction`'s a, count,
-    pos, reach_of), up to 2k other ends at its point, the k nearest in direction on
-    either side: cot the cotangent of the angle to that neighbour (-inf where there
-    is none) and reach that neighbour's segment's length (0 where none); the rows
-    are step 1 forward, step 1 back, step 2 forward, ....
+    """(cot, reach), (r, S) float32 (r = _kept_rows(count)): for each shared end
+    (`_by_direction`'s a, count, pos, reach_of), up to 2k other ends at its point, the
+    k nearest in direction on either side: cot the cotangent of the angle to that
+    neighbour (-inf where there is none) and reach that neighbour's segment's length
+    (0 where none); the rows are step 1 forward, step 1 back, step 2 forward, ....
 
     The neighbour s places round is s places along (wrapping within its point), and
     the angle from an end to the one s places back is that end's own angle s places
@@ -423,10 +433,13 @@ def _neighbours(a: np.ndarray, count: np.ndarray, pos: np.ndarray, reach_of: np.
     fresh memory's page faults cost as much as the arithmetic)."""
     n = len(a)
     idx = pos.dtype.type
-    cot = np.full((2 * k, n), -np.inf, dtype=np.float32)
-    reach = np.full((2 * k, n), 0.0, dtype=np.float32)   # written now: see BLOCK
+    kept = _kept_rows(count, k)
+    cot = np.full((kept, n), -np.inf, dtype=np.float32)
+    reach = np.full((kept, n), 0.0, dtype=np.float32)   # written now: see BLOCK
     for step in range(1, k + 1):
         row = 2 * (step - 1)
+        if row >= kept:
+            break
         # forward: the end `step` places round (wrapping within the group), for the
         # ends whose group has that many others (in a small group one may be met from
         # both sides: the pull-back takes a maximum, so twice is harmless)
@@ -448,6 +461,8 @@ def _neighbours(a: np.ndarray, count: np.ndarray, pos: np.ndarray, reach_of: np.
             if short.any():
                 cot[row, lo:hi][short] = -np.inf
                 reach[row, lo:hi][short] = 0.0
+        if row + 1 >= kept:
+            break
         # back: the angle to the end `step` places back is the one that end has
         # forward to this one
         for lo, hi in _blocks(n):
@@ -468,12 +483,14 @@ def _neighbours(a: np.ndarray, count: np.ndarray, pos: np.ndarray, reach_of: np.
 
 
 def _neighbours_of(rows: np.ndarray, a: np.ndarray, count: np.ndarray, pos: np.ndarray,
-                   reach_of: np.ndarray, k: int = NEIGHBOURS) -> tuple[np.ndarray, np.ndarray]:
-    """`_neighbours`' (cot, reach) columns of the ends `rows` (r,) only, (2k, r): each
-    angle found from this end (|x - y| is |y - x|, so the same bits)."""
+                   reach_of: np.ndarray, kept: int, k: int = NEIGHBOURS
+                   ) -> tuple[np.ndarray, np.ndarray]:
+    """`_neighbours`' (cot, reach) columns of the ends `rows` (r,) only, (kept, r)
+    (kept = _kept_rows(count)): each angle found from this end (|x - y| is |y - x|,
+    so the same bits)."""
     c_, q = count.take(rows), pos.take(rows)
-    cot = np.full((2 * k, len(rows)), -np.inf, dtype=np.float32)
-    reach = np.full((2 * k, len(rows)), 0.0, dtype=np.float32)
+    cot = np.full((kept, len(rows)), -np.inf, dtype=np.float32)
+    reach = np.full((kept, len(rows)), 0.0, dtype=np.float32)
     here = a.take(rows)
     for step in range(1, k + 1):
         short = c_ <= step
@@ -484,6 +501,8 @@ def _neighbours_of(rows: np.ndarray, a: np.ndarray, count: np.ndarray, pos: np.n
         back = rows - step
         back += c_ * (q < step)
         for row, other in ((2 * (step - 1), ahead), (2 * step - 1, back)):
+            if row >= kept:
+                break
             np.copyto(other, rows, where=short)
             theta = a.take(other)
             theta -= here
