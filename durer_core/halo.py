@@ -547,7 +547,8 @@ def _by_point(p: np.ndarray, ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
     One sort of the 64-bit hash's top bits with the row beside them in its bottom
     bits (a plain sort, several times quicker than an argsort); if two points share
-    those top bits (at 1e6 points, about one sort in ten), a sort by the points."""
+    those top bits (at 1e6 points, about one sort in ten), the points in the order
+    np.lexsort((y, x)) of the ends would give (`_by_place`)."""
     n = len(ok)
     bits = max(1, int(n - 1).bit_length())
     low = np.uint64((1 << bits) - 1)
@@ -565,11 +566,63 @@ def _by_point(p: np.ndarray, ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     h >>= np.uint64(bits)
     new = _runs(p, ends)
     clash = new[1:] & (h[1:] == h[:-1])            # two points, one key
-    del h
     if clash.any():
-        ends = ok.take(np.lexsort((p[ok, 1], p[ok, 0])))
-        new = _runs(p, ends)
+        return _by_place(p, ends, h, clash)
     return ends, new
+
+
+def _by_place(p: np.ndarray, ends: np.ndarray, key: np.ndarray,
+              clash: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """_by_point's (ends, new) when two points share a key: the ends in the order of
+    ends.take(np.lexsort((p[ends, 1], p[ends, 0]))) for ends sorted ascending, bit for
+    bit, without that lexsort of every end (0.9 s at 2e6 ends).
+
+    p (2M, 2) the points; ends (n,) sorted by (key, end); key (n,) each one's key;
+    clash (n - 1,) where a point begins inside a run of one key.  The runs of a key
+    that holds two points are sorted by (x, y, end), which makes every point's ends
+    one run, in ascending order; then the points are put in order of (x, y): one
+    quicksort by x, and a lexsort of the few points of one x by (y, end)."""
+    ends = ends.copy()
+    first = np.ones(len(ends), bool)
+    first[1:] = key[1:] != key[:-1]
+    run = np.cumsum(first) - 1
+    bad = np.zeros(int(run[-1]) + 1, bool)
+    bad[run[1:][clash]] = True
+    sel = np.flatnonzero(bad[run])
+    if 4 * len(sel) > len(ends):        # many keys shared (not a hash's): the lexsort
+        ends = np.sort(ends)
+        ends = ends.take(np.lexsort((p[ends, 1], p[ends, 0])))
+        return ends, _runs(p, ends)
+    sub = ends.take(sel)
+    q = p.take(sub, axis=0)
+    ends[sel] = sub.take(np.lexsort((sub, q[:, 1], q[:, 0], run.take(sel))))
+    new = _runs(p, ends)
+    start = np.flatnonzero(new)
+    size = np.diff(np.append(start, len(ends)))
+    lead = ends.take(start)                     # each point's first (smallest) end
+    g = p.take(lead, axis=0)
+    gx, gy = g[:, 0], g[:, 1]
+    by = np.argsort(gx)
+    sx = gx.take(by)
+    nan = np.isnan(sx)
+    eq = (sx[1:] == sx[:-1]) | (nan[1:] & nan[:-1])         # as a sort compares them
+    if eq.any():
+        tied = np.zeros(len(by), bool)
+        tied[1:] = eq
+        tied[:-1] |= eq
+        at = np.flatnonzero(tied)
+        same = np.cumsum(~eq)[at - 1]
+        same[at == 0] = 0
+        rows = by.take(at)
+        by[at] = rows.take(np.lexsort((lead.take(rows), gy.take(rows), same)))
+    size = size.take(by)
+    within = np.arange(len(ends), dtype=ends.dtype)
+    placed = np.cumsum(size) - size
+    within -= np.repeat(placed, size).astype(ends.dtype)
+    within += np.repeat(start.take(by), size).astype(ends.dtype)
+    new = np.zeros(len(ends), bool)
+    new[placed] = True
+    return ends.take(within), new
 
 
 def _runs(p: np.ndarray, ends: np.ndarray) -> np.ndarray:

@@ -185,3 +185,35 @@ def test_halos_and_lines_written_into_a_given_array():
                 np.zeros((12, 2, 4))[:, :, ::2]):
         with pytest.raises(ValueError, match="out must be"):
             plan.segments(1.0, 0.3, out=bad)
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(2, 60), st.integers(2, 400), st.integers(1, 4), st.integers(0, 2 ** 32 - 1))
+def test_points_sharing_a_key_are_put_in_the_order_of_one_lexsort(points, n, keys, seed):
+    # when two points share the hash's top bits the ends are put in the order a
+    # lexsort by (x, y) gives them, made from the hash's order without that lexsort;
+    # here keys of a few values (so most points share one), -0.0, nan and inf among
+    # the coordinates
+    from durer_core.halo import _by_place, _runs
+    rng = np.random.default_rng(seed)
+    pts = rng.integers(-3, 3, (points, 2)).astype(float)
+    pts[pts == 0] *= rng.choice([1.0, -1.0], size=int((pts == 0).sum()))
+    odd = rng.random((points, 2))
+    pts[odd < 0.05] = np.nan
+    pts[odd > 0.97] = np.inf
+    p = pts[rng.integers(0, points, n)]
+    ok = np.flatnonzero(rng.random(n) < 0.9).astype(np.int32)
+    if len(ok) < 2:
+        return
+    q = np.nan_to_num(p[ok] + 0.0, nan=0.5, posinf=9.0)
+    key = (q[:, 0] * 7 + q[:, 1]).astype(np.int64) % keys      # equal points, equal keys
+    order = np.lexsort((ok, key))
+    ends, key = ok[order], key[order]
+    new = _runs(p, ends)
+    clash = new[1:] & (key[1:] == key[:-1])
+    if not clash.any():
+        return
+    got, got_new = _by_place(p, ends, key, clash)
+    want = ok.take(np.lexsort((p[ok, 1], p[ok, 0])))
+    assert np.array_equal(got, want)
+    assert np.array_equal(got_new, _runs(p, want))
