@@ -31,6 +31,23 @@ def norms(p: np.ndarray) -> np.ndarray:
     return n
 
 
+class FloatDepths:
+    """The depths of a float render, computed when first asked for (`Drawing`'s
+    `depths`): called, all three as `float_depths` gives them; `midpoints()`, the
+    midpoint depths alone (all a haloed drawing's order needs: at 1e6 segments a
+    third of the work).  `args` are float_depths' arguments."""
+
+    def __init__(self, *args) -> None:
+        self.args = args
+
+    def __call__(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        return float_depths(*self.args)
+
+    def midpoints(self) -> np.ndarray:
+        """(M,) float64: float_depths(*args)[2], bit for bit, without the rest."""
+        return _float_depths(*self.args, ends=False)[2]
+
+
 def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip, refined):
     """(dot depths (K,), segment depths (M, 2), midpoint depths (M,)), float64.
 
@@ -48,22 +65,31 @@ def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip, re
     hundred megabytes of fresh memory; the segments clipping moved are then done
     again with their moved ends.
     """
+    return _float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip,
+                         refined)
+
+
+def _float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip, refined, *,
+                  ends: bool = True):
+    """float_depths; with ends False, (None, None, midpoint depths) only."""
     vertices = np.asarray(vertices, dtype=np.float64)
-    dot = np.empty(len(dot_vertices))
-    for lo, hi in _blocks(len(dot_vertices)):
-        dot[lo:hi] = norms(vertices.take(dot_vertices[lo:hi], axis=0))
+    dot = seg = None
+    if ends:
+        dot = np.empty(len(dot_vertices))
+        for lo, hi in _blocks(len(dot_vertices)):
+            dot[lo:hi] = norms(vertices.take(dot_vertices[lo:hi], axis=0))
     m = len(segment_edges)
-    seg, mid = np.empty((m, 2)), np.empty(m)
+    seg, mid = (np.empty((m, 2)) if ends else None), np.empty(m)
     for lo, hi in _blocks(m):
-        ends = edges.take(segment_edges[lo:hi], axis=0)
-        _segment_depths(vertices.take(ends[:, 0], axis=0), vertices.take(ends[:, 1], axis=0),
-                        seg[lo:hi], mid[lo:hi])
+        pair = edges.take(segment_edges[lo:hi], axis=0)
+        _segment_depths(vertices.take(pair[:, 0], axis=0), vertices.take(pair[:, 1], axis=0),
+                        None if seg is None else seg[lo:hi], mid[lo:hi])
     s_ref, end, points = refined
     fix = np.union1d(np.asarray(rows, np.int64), np.asarray(s_ref, np.int64))
     if len(fix):
-        ends = edges.take(segment_edges.take(fix), axis=0)
-        a = vertices.take(ends[:, 0], axis=0)
-        b = vertices.take(ends[:, 1], axis=0)
+        pair = edges.take(segment_edges.take(fix), axis=0)
+        a = vertices.take(pair[:, 0], axis=0)
+        b = vertices.take(pair[:, 1], axis=0)
         if len(rows):
             at = np.searchsorted(fix, rows)
             t = np.asarray(t, dtype=np.float64)
@@ -78,16 +104,21 @@ def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip, re
         if len(s_ref):
             a[np.searchsorted(fix, s_ref[end == 0])] = points[end == 0]
             b[np.searchsorted(fix, s_ref[end == 1])] = points[end == 1]
-        fs, fm = np.empty((len(fix), 2)), np.empty(len(fix))
+        fs, fm = (np.empty((len(fix), 2)) if ends else None), np.empty(len(fix))
         _segment_depths(a, b, fs, fm)
-        seg[fix], mid[fix] = fs, fm
+        if seg is not None:
+            seg[fix] = fs
+        mid[fix] = fm
     return dot, seg, mid
 
 
-def _segment_depths(a: np.ndarray, b: np.ndarray, seg: np.ndarray, mid: np.ndarray) -> None:
-    """seg (k, 2) = |a|, |b| and mid (k,) = |(a + b) / 2|, a and b (k, 3) float64."""
-    seg[:, 0] = norms(a)
-    seg[:, 1] = norms(b)
+def _segment_depths(a: np.ndarray, b: np.ndarray, seg: np.ndarray | None,
+                    mid: np.ndarray) -> None:
+    """seg (k, 2) = |a|, |b| (unless seg is None) and mid (k,) = |(a + b) / 2|, a and b
+    (k, 3) float64 (a is overwritten)."""
+    if seg is not None:
+        seg[:, 0] = norms(a)
+        seg[:, 1] = norms(b)
     # coordinates are at most 1e300, so the sum cannot overflow
     a += b
     a *= 0.5

@@ -44,7 +44,8 @@ class Drawing:
     depths : optional
         The distances from the eye: None (unknown: NaN), a (dot (K,), segment
         (M, 2), midpoint (M,)) triple, or a function of no arguments returning one,
-        called when first asked for.
+        called when first asked for (if it has a ``midpoints()`` method too, that
+        gives the midpoint depths alone when only they are asked for).
     params : optional
         Where along its edge each segment's two ends lie: None (0 and 1, NaN at an
         end clipping moved: unknown), an (M, 2) array, or a function returning one.
@@ -75,6 +76,7 @@ class Drawing:
     segment_cut: np.ndarray | None = None
     if TYPE_CHECKING:       # caches each instance sets once (object.__setattr__): no fields
         _depth_arrays: ClassVar[tuple[np.ndarray, np.ndarray, np.ndarray]]
+        _midpoint_depths: ClassVar[np.ndarray]
         _params: ClassVar[np.ndarray]
         _bounds: ClassVar[tuple[np.ndarray, np.ndarray] | None]
 
@@ -153,7 +155,22 @@ class Drawing:
     def segment_midpoint_depths(self) -> np.ndarray:
         """(M,) float64: the distance from the eye of the 3D point halfway between each
         segment's drawn ends."""
-        return self._depths()[2]
+        try:
+            return self._depth_arrays[2]
+        except AttributeError:
+            pass
+        try:
+            return self._midpoint_depths
+        except AttributeError:
+            pass
+        alone = getattr(self.depths, "midpoints", None)
+        if alone is None:
+            return self._depths()[2]
+        mid = _frozen(alone(), np.float64, ())
+        if len(mid) != len(self.segments):
+            raise ValueError("Drawing depths disagree in length with its items")
+        object.__setattr__(self, "_midpoint_depths", mid)
+        return mid
 
     @property
     def has_depths(self) -> bool:

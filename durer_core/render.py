@@ -16,7 +16,7 @@ import numpy as np
 from . import clip
 from ._typing import Progress
 from .clip import LIMIT, Frame
-from .depths import float_depths
+from .depths import FloatDepths
 from .drawing import Drawing
 from .exact import render_exact
 from .faces import culled
@@ -120,7 +120,7 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
         depths = exact
     else:
         # computed when first asked for (hover, haloed lines, JSON), not on every click
-        depths = partial(float_depths, model.vertices, model.edges, dot_v, seg_e, *moved)
+        depths = FloatDepths(model.vertices, model.edges, dot_v, seg_e, *moved)
         params = partial(_float_params, len(segs), *moved)
     return Drawing(dots, dot_v, segs, seg_e, seg_c, scale=view.scale, depths=depths,
                    params=params)

@@ -366,3 +366,20 @@ def test_block_by_block_depths_are_those_of_the_whole_arrays():
     assert np.array_equal(d.dot_depths, norms(vertices[dot_v]))
     assert np.array_equal(d.segment_depths, np.stack([norms(a), norms(b)], axis=1))
     assert np.array_equal(d.segment_midpoint_depths, norms((a + b) * 0.5))
+
+
+def test_the_midpoint_depths_alone_are_those_of_all_three():
+    # a haloed drawing asks only for the midpoints: computed alone, they are the ones
+    # the three together give, bit for bit, and the others are not computed for them
+    from ..scenes import generate
+    m = generate.grid(20000)
+    view = dc.View(xmin=-0.2, xmax=0.2, ymin=-0.2, ymax=0.2)
+    alone, both = dc.render(m, view), dc.render(m, view)
+    mid = alone.segment_midpoint_depths
+    assert not hasattr(alone, "_depth_arrays")
+    assert both.segment_depths.shape == (len(both.segments), 2)     # all three made
+    assert hasattr(both, "_depth_arrays")
+    assert np.array_equal(mid, both.segment_midpoint_depths)
+    assert np.array_equal(alone.segment_depths, both.segment_depths)
+    assert np.array_equal(alone.segment_midpoint_depths, mid) and not mid.flags.writeable
+    assert alone.segment_clipped.any()
