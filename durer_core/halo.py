@@ -62,8 +62,8 @@ class Halo:
     found when `segments` first needs them: a halo whose segment is no longer than
     the least pull-back its ends can have (``line_half + margin`` at a shared end)
     is shortened to nothing whatever its neighbours, and at a million edges seen
-    whole nearly every halo is; the neighbours of every shared end are then found
-    once and kept.
+    whole nearly every halo is.  When half the shared ends or more need them, the
+    neighbours of all are found once and kept; else those few are found each time.
     """
 
     def __init__(self, drawing: Drawing, progress: Progress = None) -> None:
