@@ -418,9 +418,14 @@ class ArrayLayer:
         margin = HALO_MARGIN_PX * (px if on_screen else 25.4 / 254)
         key = (width, gap, margin)
         if self._halo_cache is None or self._halo_cache[0] != key:
-            self._halo_cache = self._halo_image = None      # before the new arrays are made
-            halos = self._halo.segments(width / 2 + gap, width / 2, margin)
-            self._halo_cache = (key, halos, self._halo.lines())
+            # the same plan at another zoom: its lines stay, and the new halos are
+            # written into the old ones' memory (not 32 MB more at 1e6 meanwhile)
+            old = self._halo_cache
+            self._halo_cache = self._halo_image = None
+            halos = self._halo.segments(width / 2 + gap, width / 2, margin,
+                                        out=None if old is None else old[1])
+            lines = self._halo.lines() if old is None else old[2]
+            self._halo_cache = (key, halos, lines)
         _, halos, lines = self._halo_cache
         if fast:        # the same halos (no new plan while moving), thin lines over them
             pen = _light_pen(style.SEGMENT_LIGHT, LIGHT_LINE_PX, LIGHT_LINE_MM, True,
@@ -505,12 +510,23 @@ class ArrayLayer:
         hp, lp, size = halos.ctypes.data, lines.ctypes.data, 32     # one QLineF: 4 doubles
         aa = QPainter.RenderHint.Antialiasing
         lines_aa = painter.testRenderHint(aa)
-        for i, halo in zip(starts, some.tolist(), strict=True):
+        # a run of slices without halos is one drawLines when Qt draws the pen line by
+        # line: the same pixels in fewer calls (the 1e6 grid seen whole: one, not 2000)
+        merge = _line_by_line(pen)
+        slices = list(zip(starts, some.tolist(), strict=True))
+        j = 0
+        while j < len(slices):
+            i, halo = slices[j]
+            j += 1
             k = min(step, n - i)
             if halo:
                 painter.setRenderHint(aa, lines_aa and antialiased_halos)
                 painter.setPen(halo_pen)
                 painter.drawLines(_qlines(hp + i * size), k)
+            elif merge:
+                while j < len(slices) and not slices[j][1]:
+                    j += 1
+                k = (n if j == len(slices) else slices[j][0]) - i
             painter.setRenderHint(aa, lines_aa)
             painter.setPen(pen)
             painter.drawLines(_qlines(lp + i * size), k)
@@ -830,6 +846,14 @@ def _mm_per_px(painter) -> float:
     """Scene mm per device pixel at the painter's scale (a cosmetic size in mm)."""
     t = painter.worldTransform()
     return 1.0 / max(math.hypot(t.m11(), t.m12()), 1e-12)
+
+
+def _line_by_line(pen: QPen) -> bool:
+    """Whether Qt's raster engine draws each line of one drawLines call with this pen
+    on its own, as if each were a call of its own: a cosmetic pen of at most 1 px
+    goes to its cosmetic stroker, line by line (a wider pen is stroked as one path
+    per 16 lines, whose overlaps are not blended twice)."""
+    return pen.isCosmetic() and pen.widthF() <= 1.0
 
 
 def _light_pen(color, px: float, mm: float, on_screen: bool, cap) -> QPen:
