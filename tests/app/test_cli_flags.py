@@ -10,6 +10,7 @@ import sys
 from pathlib import Path
 
 import pytest
+from PySide6.QtWidgets import QMenu
 
 import durer_core as dc
 from app import cli
@@ -280,8 +281,10 @@ def test_strategy_and_precision_are_view_arithmetic(qtbot):
     assert row.flag == "--strategy" and row.pref_key == "strategy" and row.renders
     w = MainWindow()
     qtbot.addWidget(w)
-    view = next(a.menu() for a in w.menuBar().actions() if a.text() == "&View")
-    sub = next(a.menu() for a in view.actions() if a.text() == "&Arithmetic")
+    # the menus by title, not QAction.menu(): PySide6 6.8's wrapper of it is stale
+    menus = {m.title(): m for m in w.findChildren(QMenu)}
+    view, sub = menus["&View"], menus["&Arithmetic"]
+    assert sub.menuAction() in view.actions()
     assert "&Precision" not in [a.text() for a in view.actions()]
     texts = [a.text() for a in sub.actions()]
     assert texts == ["float&32", "float&64", "e&xact (Fractions; slow)", "",
