@@ -119,6 +119,8 @@ class MainWindow(QMainWindow):
         # loading and slow renders run on a worker, the window alive meanwhile
         self.runner = QtRunner(self)
         controller.runner = self._run_job
+        #: the canvases' viewports a worker job held still, until its picture is shown
+        self._held_viewports: list[QWidget] = []
         controller.last_resort = True          # a bug in the core is a refusal here
         reset = list(reset)
         if persist and restore:
@@ -259,6 +261,7 @@ class MainWindow(QMainWindow):
         if scale_changed:
             self.paper.fit_picture()
         self.room_panel.show_picture(p)
+        self._release_viewports()
         self._show_title()
         self.show_controls()
         self._show_overlay()
@@ -509,13 +512,30 @@ class MainWindow(QMainWindow):
                      if v.updatesEnabled()]
         for viewport in viewports:
             viewport.setUpdatesEnabled(False)
+        self._held_viewports += viewports
         self.paper.layer.release_halo()
         try:
             return self.runner(job, title)
         finally:
-            for viewport in viewports:
-                viewport.setUpdatesEnabled(True)
             self.paper.set_halo(self.controller.options["halo"], self.controller.picture.halo)
+            # updates come back once the new picture is shown (_show_picture): enabled
+            # before it, the window's repaint went first and the scenes' changes, queued
+            # behind it, painted each view again; a job that adopts nothing gets them
+            # back on the next turn of the event loop
+            QTimer.singleShot(0, self._release_viewports)
+
+    def _release_viewports(self) -> None:
+        held, self._held_viewports = self._held_viewports, []
+        if not held:
+            return
+        # a scene hands its changes to its views two queued calls later: delivered
+        # now, while the views still ignore them, they do not come after the one
+        # repaint that enabling the viewports asks (which paints everything anyway)
+        for scene in (self.paper.scene(), self.room_view.scene()):
+            for _ in range(2):
+                QApplication.sendPostedEvents(scene, QEvent.Type.MetaCall)
+        for viewport in held:
+            viewport.setUpdatesEnabled(True)
 
     # -- the fast look while moving (issue 27) --------------------------------------
     def _moving(self) -> None:

@@ -6,7 +6,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt
 from PySide6.QtGui import QCursor, QImage, QMouseEvent
 from PySide6.QtWidgets import QApplication
 
@@ -378,26 +378,24 @@ def test_moves_out_and_back_come_to_exactly_nothing(room_window):
     assert np.array_equal(c.drawing.segments, before.segments)
 
 
-def test_a_new_picture_paints_the_room_view_once(room_window):
-    # the layer's changed items have the scene repaint the room view with the paper;
-    # the view's own update() besides painted it a second time after every click
-    from PySide6.QtCore import QObject
+class _Paints(QObject):
+    """Counts the paint events of the widgets it filters."""
 
-    class Paints(QObject):
-        def __init__(self):
-            super().__init__()
-            self.count = {}
+    def __init__(self):
+        super().__init__()
+        self.count = {}
 
-        def eventFilter(self, obj, event):
-            if event.type() == QEvent.Type.Paint:
-                self.count[obj] = self.count.get(obj, 0) + 1
-            return False
+    def eventFilter(self, obj, event):
+        if event.type() == QEvent.Type.Paint:
+            self.count[obj] = self.count.get(obj, 0) + 1
+        return False
 
-    w = room_window
+
+def _paints_once_a_click(w):
     w.show()
     for _ in range(3):
         QApplication.processEvents()
-    seen = Paints()
+    seen = _Paints()
     room, paper = w.room_view.viewport(), w.paper.viewport()
     for v in (room, paper):
         v.installEventFilter(seen)
@@ -407,6 +405,20 @@ def test_a_new_picture_paints_the_room_view_once(room_window):
         for _ in range(5):
             QApplication.processEvents()
         assert seen.count.get(paper) == 1 and seen.count.get(room) == 1
+
+
+def test_a_new_picture_paints_the_room_view_once(room_window):
+    # the layer's changed items have the scene repaint the room view with the paper;
+    # the view's own update() besides painted it a second time after every click
+    _paints_once_a_click(room_window)
+
+
+def test_a_picture_from_the_worker_paints_each_view_once(room_window, monkeypatch):
+    # the viewports were enabled again before the adoption: the window's repaint went
+    # first and the room scene's changes, queued behind it, painted the room again
+    from app.components import controller
+    monkeypatch.setattr(controller, "SLOW_EDGES", 0)        # every render on the worker
+    _paints_once_a_click(room_window)
 
 
 @pytest.mark.parametrize("shuffled", [False, True])
