@@ -74,15 +74,29 @@ TOL = 2.0 ** -36
 PROGRESS_TOTAL = 1000
 
 
+class Behind(NamedTuple):
+    """The segments hidden whole by their own closed surface (Scene.behind_segments;
+    scene item numbers), and a triangle hiding each one's start."""
+
+    items: np.ndarray
+    triangles: np.ndarray
+
+
 class Culled(NamedTuple):
     """What the depth map dropped (visocclude.py): the items hidden whole (scene
     item numbers), a triangle hiding each one's first end and one hiding its second
-    (the same for a dot), and the triangles hidden whole (scene triangle numbers)."""
+    (the same for a dot), and the triangles hidden whole (scene triangle numbers);
+    behind, the segments their own closed surface hides whole (not the map)."""
 
     items: np.ndarray
     first: np.ndarray
     second: np.ndarray
     triangles: np.ndarray
+    behind: Behind | None = None
+
+
+#: Cull the segments their own closed surface hides whole (Scene.behind_segments).
+BEHIND = True
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,8 +222,11 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     lonely dots are items, and (given tri) the depth map culls (visocclude.py):
     culled (a Culled, or None) says what it dropped; the items hidden whole have no
     pairs."""
+    behind_seg, behind_comp = (s.behind_segments(tri.live) if tri is not None and BEHIND
+                               and not exact else (np.zeros(s.n_seg, bool), None))
+    # (a segment's number among the items used is its number in the scene)
     used = (np.arange(len(s.ends)) if exact else
-            np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely)]))
+            np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely_without(behind_seg))]))
     view, scale = s.view, s.scale
     c = s.corners
     near = float(np.ldexp(view.near, s.k)) * (1 - 1e-12)
@@ -272,12 +289,6 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     iq = np.clip(np.ceil((iz - lo_z) / span * levels) + 1, 0, levels) / (2 * levels + 4)
     cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
                                   tq)
-    culled = None
-    if not exact and tri is not None and visocclude.ENABLED:
-        items, cells, culled = _cull(s, tri, used, idx, pts[onscreen], zmin[idx] - slack[idx],
-                                     items, cells, g)
-    found = visgrid.count_pairs(items, cells, iq)
-    total = int(found[1].sum())
     # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
     # wholly beyond the item's farthest point cannot hide it)
     e = s.ends[used]
@@ -289,16 +300,104 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
                      * (1 + 1e-9 if exact else 1 + 8 * _U)])
     tbox = np.ascontiguousarray(np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]],
                                                axis=1).T)
+    culled = None
+    if not exact and tri is not None and visocclude.ENABLED:
+        items, cells, culled = _cull(s, tri, used, idx, pts[onscreen], zmin[idx] - slack[idx],
+                                     items, cells, g)
+    behind = None
+    if behind_seg.any():
+        assert tri is not None                      # (behind_seg is all False without)
+        assert behind_comp is not None
+        items, behind = _behind(s, tri, (behind_seg, behind_comp), culled, items, cells, idx,
+                                g)
+    found = visgrid.count_pairs(items, cells, iq)
+    total = int(found[1].sum())
 
     def chunks():
         # (rows of numbers, gathered along each row: contiguous arithmetic)
         for it, t, looked in visgrid.pairs(items, cells, found):
-            ib, tb = ibox.take(it, axis=1), tbox.take(t, axis=1)
-            ok = tb[4] < ib[4]
-            ok &= (tb[0] <= ib[1]) & (tb[1] >= ib[0])
-            ok &= (tb[2] <= ib[3]) & (tb[3] >= ib[2])
+            ok = _box_test(ibox.take(it, axis=1), tbox.take(t, axis=1))
             yield used.take(it[ok]), idx.take(t[ok]), looked
+    if behind is not None:
+        z = np.zeros(0, np.int64)
+        culled = (Culled(z, z, z, z) if culled is None else culled)._replace(behind=behind)
     return total, chunks(), culled
+
+
+def _box_test(ib: np.ndarray, tb: np.ndarray) -> np.ndarray:
+    """(k,) bool: the triangle reaches nearer than the item's farthest point and
+    their picture boxes overlap (ib, tb (5, k): xlo, xhi, ylo, yhi, depth)."""
+    ok = tb[4] < ib[4]
+    ok &= (tb[0] <= ib[1]) & (tb[1] >= ib[0])
+    ok &= (tb[2] <= ib[3]) & (tb[3] >= ib[2])
+    return ok
+
+
+def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
+            culled: Culled | None, items: visgrid.ItemCells, cells: visgrid.TriangleCells,
+            idx: np.ndarray, g: int) -> tuple[visgrid.ItemCells, Behind | None]:
+    """Drop from the grid the segments their own closed surface hides whole, each
+    with a triangle hiding its start.  The candidates (behind: Scene.behind_segments's
+    mask and surfaces; those the map culled are gone already) are tested against the
+    front triangles of their own surface in the cells they pass through only, a few
+    each; those whose intervals, joined as _runs joins them, cover the whole segment
+    are dropped (the full set of pairs would cover it too: the answer is unchanged).
+    The others (a surface that passes through itself, rounding at a grazing
+    outline) keep their pairs.  idx: the grid's triangles' scene numbers."""
+    mask, comp = behind
+    cand = mask.copy()
+    if culled is not None:
+        cand[culled.items[culled.items < s.n_seg]] = False
+    if not cand.any():
+        return items, None
+    # the grid's entries of the front triangles of those surfaces, by (surface, cell)
+    tt = idx.take(cells.pack[0])
+    tc = s.tri_comp.take(tt)
+    wanted = np.zeros(int(s.tri_comp.max()) + 1, bool)
+    wanted[comp[cand]] = True
+    front = np.flatnonzero(wanted[tc] & ~s.tri_redundant.take(tt) & tri.live.take(tt))
+    gg = g * g
+    key = tc[front] * gg + cells.keys[front]
+    order = np.argsort(key, kind="stable")
+    key, tt = key[order], tt[front[order]]
+    del tc, front, order
+    # the candidates' cells (entries in order of item: a segment's number among the
+    # items is its number in the scene), and the run of those triangles in each
+    own = np.flatnonzero(cand[np.minimum(items.pack[0], s.n_seg - 1)]
+                         & (items.pack[0] < s.n_seg))
+    it_e = items.pack[0, own].astype(np.int64)
+    want = comp[it_e] * gg + items.key[own]
+    lo = np.searchsorted(key, want, "left")
+    per = np.searchsorted(key, want, "right") - lo
+    ab = _scaled_ends(s)
+    near = float(np.ldexp(s.view.near, s.k))
+    got: list[list[np.ndarray]] = [[], [], [], []]
+    ends = np.cumsum(per)
+    a = 0
+    while a < len(own):
+        # entries up to about CHUNK pairs, cut where the item changes
+        base = int(ends[a - 1]) if a else 0
+        b = max(a + 1, int(np.searchsorted(ends, base + visgrid.CHUNK, side="right")))
+        while b < len(own) and it_e[b] == it_e[b - 1]:
+            b += 1
+        e, pos = visgrid._expand(per[a:b])
+        e += a
+        i2, t2, l2, h2 = _hide(s, tri, ab, near, it_e[e], tt[lo[e] + pos])
+        for lst, arr in zip(got, _runs(i2, l2, h2, t2, TOL), strict=True):
+            lst.append(arr)
+        a = b
+    if not got[0]:
+        return items, None
+    item, rlo, rhi, t = (np.concatenate(x) for x in got)
+    # covered: one run per item, from the start to the end (as _assemble rounds them)
+    one = np.ones(len(item), bool)
+    one[1:] = item[1:] != item[:-1]
+    one[:-1] &= item[1:] != item[:-1]
+    whole = one & (rlo <= TOL) & (rhi >= 1 - TOL)
+    item, t = item[whole], t[whole]
+    sure = np.zeros(len(s.ends), bool)
+    sure[item] = True
+    return items.without(sure[items.pack[0]]), Behind(item, t)
 
 
 def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.ndarray,
@@ -393,6 +492,49 @@ def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      aa[:, 0] * bb[:, 1] + aa[:, 1] * bb[:, 0]], axis=1)
 
 
+def _hide(s: Scene, tri: _Triangles, ab: np.ndarray, near: float, it: np.ndarray,
+          t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(item, triangle, lo, hi) (k,): the pairs (it, t) (k,) whose triangle hides the
+    nonempty interval (lo, hi) of the item's s, the others (and own()) dropped; ab
+    (6, N) the items' scaled ends A, B, a row per coordinate."""
+    tc, tg, tin = tri.sides, tri.depth, tri.inner
+    q, c, inn = ab.take(it, axis=1), tc.take(t, axis=1), tin.take(t)
+    a, b = q[:3], q[3:]
+    lo, hi = np.zeros(len(it)), np.ones(len(it))
+    alive = np.ones(len(it), bool)
+    for k in range(3):
+        cs = c[3 * k:3 * k + 3]
+        lo, hi, _, _ = _cut(_dot3(a, cs), _dot3(b, cs), lo, hi, alive,
+                            (inn & (1 << k)) > 0)
+    alive &= lo < hi
+    rows = np.flatnonzero(alive)
+    it, t, lo, hi = it.take(rows), t.take(rows), lo.take(rows), hi.take(rows)
+    a, b = a.take(rows, axis=1), b.take(rows, axis=1)
+    p = tg.take(t, axis=1)
+    alive = np.ones(len(it), bool)
+    n, w, d, ed = p[0:3], p[3:6], p[6], p[7]
+    na, nb = _dot3(a, n), _dot3(b, n)
+    ga = na - d - (8 * _U * _dot3(np.abs(a), w) + ed)
+    gb = nb - d - (8 * _U * _dot3(np.abs(b), w) + ed)
+    lo, hi, _, _ = _cut(ga, gb, lo, hi, alive)
+    cross = p[8] > 0
+    if cross.any():
+        ha = np.where(cross, d * a[2] - near * na, 1.0)
+        hb = np.where(cross, d * b[2] - near * nb, 1.0)
+        lo, hi, _, _ = _cut(ha, hb, lo, hi, alive, closed=True)
+    alive &= lo < hi
+    rows = np.flatnonzero(alive)
+    it, t, lo, hi = it[rows], t[rows], lo[rows], hi[rows]
+    mine = s.own(it, t)
+    keep = ~mine
+    return it[keep], t[keep], lo[keep], hi[keep]
+
+
+def _scaled_ends(s: Scene) -> np.ndarray:
+    """(6, N): the items' ends A, B times 2**k, a row per coordinate."""
+    return np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
+
+
 def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     """(item, lo, hi, triangle) of every nonempty interval of s that a triangle
     hides, in float64 (pairs that never hide, own(), dropped); the items culled
@@ -400,11 +542,12 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     total, chunks, culled = chunked
     near = float(np.ldexp(s.view.near, s.k))
     tc, tg, tin = tri.sides, tri.depth, tri.inner
-    ab = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
+    ab = _scaled_ends(s)
     out: list[list[np.ndarray]] = [[], [], [], []]
     ends: list[list[np.ndarray]] = [[], []]
+    behind = None if culled is None else culled.behind
     if culled is not None:
-        k, t_a, t_b, _ = culled
+        k, t_a, t_b = culled.items, culled.first, culled.second
         out[0].append(k)
         out[1].append(np.zeros(len(k)))
         out[2].append(np.ones(len(k)))
@@ -415,37 +558,14 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
             rows = seg[s.end_vertex[k[seg], j] >= 0]
             ends[0].append(s.model[k[rows]] * s.n_vertex + s.end_vertex[k[rows], j])
             ends[1].append(tj[rows])
+    if behind is not None:                    # hidden whole by their own surface
+        out[0].append(behind.items)
+        out[1].append(np.zeros(len(behind.items)))
+        out[2].append(np.ones(len(behind.items)))
+        out[3].append(behind.triangles)
     done = 0
     for it, t, looked in chunks:              # (edge-on triangles were never paired)
-        q, c, inn = ab.take(it, axis=1), tc.take(t, axis=1), tin.take(t)
-        a, b = q[:3], q[3:]
-        lo, hi = np.zeros(len(it)), np.ones(len(it))
-        alive = np.ones(len(it), bool)
-        for k in range(3):
-            cs = c[3 * k:3 * k + 3]
-            lo, hi, _, _ = _cut(_dot3(a, cs), _dot3(b, cs), lo, hi, alive,
-                                (inn & (1 << k)) > 0)
-        alive &= lo < hi
-        rows = np.flatnonzero(alive)
-        it, t, lo, hi = it.take(rows), t.take(rows), lo.take(rows), hi.take(rows)
-        a, b = a.take(rows, axis=1), b.take(rows, axis=1)
-        p = tg.take(t, axis=1)
-        alive = np.ones(len(it), bool)
-        n, w, d, ed = p[0:3], p[3:6], p[6], p[7]
-        na, nb = _dot3(a, n), _dot3(b, n)
-        ga = na - d - (8 * _U * _dot3(np.abs(a), w) + ed)
-        gb = nb - d - (8 * _U * _dot3(np.abs(b), w) + ed)
-        lo, hi, _, _ = _cut(ga, gb, lo, hi, alive)
-        cross = p[8] > 0
-        if cross.any():
-            ha = np.where(cross, d * a[2] - near * na, 1.0)
-            hb = np.where(cross, d * b[2] - near * nb, 1.0)
-            lo, hi, _, _ = _cut(ha, hb, lo, hi, alive, closed=True)
-        alive &= lo < hi
-        rows = np.flatnonzero(alive)
-        it, t, lo, hi = it[rows], t[rows], lo[rows], hi[rows]
-        mine = s.own(it, t)
-        it, t, lo, hi = it[~mine], t[~mine], lo[~mine], hi[~mine]
+        it, t, lo, hi = _hide(s, tri, ab, near, it, t)
         # a segment end strictly inside what the triangle hides is a hidden vertex
         # (the hidden set is open: then the interval reaches the end)
         for k, at in enumerate((lo == 0, hi == 1)):

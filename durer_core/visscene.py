@@ -124,14 +124,68 @@ class Scene:
                                      self.k)
         self.tri_inner = _crossed_sides(self.corners, self.tri_opp, self.all_vertices)
         near = float(np.ldexp(self.view.near, self.k))
-        self.tri_redundant = _redundant(self.corners, self.tri_model, self.tri_vertices,
-                                        self.vertex_offset, near)
+        self.tri_redundant, self.tri_comp = _redundant(self.corners, self.tri_model,
+                                                       self.tri_vertices, self.vertex_offset,
+                                                       near)
         self.incidence = np.sort(_cat(inc, (), np.int64))
 
     def edge_gid(self, items: np.ndarray) -> np.ndarray:
         """(k,) the items' edges numbered over the scene (-1 for dots)."""
         e = self.edge[items]
         return np.where(e >= 0, self.edge_offset[self.model[items]] + e, -1)
+
+    def behind_segments(self, live: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """((n_seg,) bool, (n_seg,) int64): the segments hidden whole, ends apart, by the closed surface
+        they lie on: their edge is a side of exactly two triangles, both back faces of
+        a closed surface wholly beyond the near plane (tri_redundant) none of whose
+        triangles is seen edge-on (live (T,) False).
+
+        Why: just before a point P inside such an edge, the line of sight is on the
+        inner side of both triangles' planes (their outward normals point away from
+        the eye), so inside the surface whether the edge is convex or not; the eye
+        being outside, the line entered it at a point strictly nearer than P, through
+        a front triangle or a side two front ones share (crossed, so inside: hidden),
+        or a corner (one point of the edge at most).  A fold between a front and a
+        back triangle is passed, not crossed, and with no triangle edge-on no line
+        runs along one.  The ends are vertices that may lie on the outline: they are
+        decided as dots.  The second array: each such segment's surface (tri_comp)."""
+        n_seg = self.n_seg
+        out = np.zeros(n_seg, bool)
+        if not n_seg or not len(self.corners):
+            return out, np.zeros(n_seg, np.int64)
+        bad = np.bincount(self.tri_comp[~live], minlength=int(self.tri_comp.max()) + 1) > 0
+        sure = self.tri_redundant & ~bad[self.tri_comp]
+        if not sure.any():
+            return out, np.zeros(n_seg, np.int64)
+        n = int(self.vertex_offset[-1])
+        v = self.tri_vertices + self.vertex_offset[self.tri_model][:, None]
+        a, b = v.reshape(-1), v[:, [1, 2, 0]].reshape(-1)
+        side = np.minimum(a, b) * n + np.maximum(a, b)
+        side_sure = np.repeat(sure, 3)
+        order = np.argsort(side, kind="stable")
+        side, side_sure = side[order], side_sure[order]
+        # the edge's own vertices (a clipped segment's too), numbered over the scene
+        ge = np.empty((n_seg, 2), np.int64)
+        for k, m in enumerate(self.models):
+            rows = np.flatnonzero(self.model[:n_seg] == k)
+            if len(rows):
+                ge[rows] = m.edges.take(self.edge[rows], axis=0) + self.vertex_offset[k]
+        key = ge.min(axis=1) * n + ge.max(axis=1)
+        lo, hi = np.searchsorted(side, key, "left"), np.searchsorted(side, key, "right")
+        cnt = hi - lo
+        n_sure = np.cumsum(np.r_[0, side_sure])
+        comp = self.tri_comp[order[np.minimum(lo, len(order) - 1)] // 3]
+        return (cnt == 2) & (n_sure[hi] - n_sure[lo] == 2), comp
+
+    def lonely_without(self, dropped: np.ndarray) -> np.ndarray:
+        """(n_dots,) bool: the dots at no end of a segment but those dropped
+        (n_seg,) bool: they must be tested as items of their own."""
+        if not dropped.any():
+            return self.lonely
+        kept = ~dropped
+        ends_key = np.unique(self.model[:self.n_seg][kept, None] * self.n_vertex
+                             + self.end_vertex[kept])
+        return ~np.isin(self.dot_key, ends_key)
 
     def own(self, items: np.ndarray, tris: np.ndarray) -> np.ndarray:
         """(k,) bool: the item is a side of the triangle's face, or a dot of one of
@@ -189,16 +243,18 @@ def _neighbours(m: Model, tris: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return out.reshape(3, t).T.copy(), twin.reshape(3, t).T.copy()
 
 
-def _redundant(corners, tri_model, tri_vertices, offset, near) -> np.ndarray:
-    """(T,) bool: the back faces that can hide nothing a front face does not, so
+def _redundant(corners, tri_model, tri_vertices, offset,
+               near) -> tuple[np.ndarray, np.ndarray]:
+    """((T,) bool, (T,) int64): the back faces that can hide nothing a front face does not, so
     need not be tested: those of a closed surface wound one way throughout (every
     side met once in each direction), in front of the near plane all of it (so the
     eye is outside it and nothing cuts it open).  Along a line of sight from outside,
     the surface is entered through a front face before it is left through a back one.
-    Each connected part is judged alone, its outside told by its signed volume."""
+    Each connected part is judged alone, its outside told by its signed volume; the
+    second array labels each triangle's connected part."""
     out = np.zeros(len(corners), bool)
     if not len(corners):
-        return out
+        return out, np.zeros(0, np.int64)
     v = tri_vertices + offset[tri_model][:, None]          # scene-wide vertex numbers
     n = int(offset[-1])
     a = v.reshape(-1)
@@ -227,7 +283,7 @@ def _redundant(corners, tri_model, tri_vertices, offset, near) -> np.ndarray:
     d = vol                                            # det(V0, V1, V2) = n . V0
     outward = np.sign(total)[tri_comp]
     # front: the outward normal toward the eye, n . V0 < 0 (outward sign applied)
-    return good[tri_comp] & (d * outward > 0)
+    return good[tri_comp] & (d * outward > 0), tri_comp
 
 
 def _components(a: np.ndarray, b: np.ndarray, n: int) -> np.ndarray:
