@@ -300,6 +300,11 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
                      * (1 + 1e-9 if exact else 1 + 8 * _U)])
     tbox = np.ascontiguousarray(np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]],
                                                axis=1).T)
+    # in float32, rounded outward (lows down, highs up; the triangles' depth down and
+    # the items' up): a pair they reject the float64 boxes reject too, and gathering
+    # half the bytes for every pair sharing a cell is most of the test's cost
+    ibox = _outward32(ibox, (False, True, False, True, True))
+    tbox = _outward32(tbox, (False, True, False, True, False))
     culled = None
     if not exact and tri is not None and visocclude.ENABLED:
         items, cells, culled = _cull(s, tri, used, idx, pts[onscreen], zmin[idx] - slack[idx],
@@ -322,6 +327,16 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
         z = np.zeros(0, np.int64)
         culled = (Culled(z, z, z, z) if culled is None else culled)._replace(behind=behind)
     return total, chunks(), culled
+
+
+def _outward32(rows: np.ndarray, up: tuple[bool, ...]) -> np.ndarray:
+    """(r, k) float32: the rows (r, k) float64 rounded up where up[i], else down."""
+    out = rows.astype(np.float32)
+    for i, u in enumerate(up):
+        f = out[i]
+        bad = np.flatnonzero(f < rows[i] if u else f > rows[i])
+        f[bad] = np.nextafter(f[bad], np.float32(np.inf if u else -np.inf))
+    return out
 
 
 def _box_test(ib: np.ndarray, tb: np.ndarray) -> np.ndarray:
@@ -351,16 +366,16 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
     if not cand.any():
         return items, None
     # the grid's entries of the front triangles of those surfaces, by (surface, cell)
-    tt = idx.take(cells.pack[0])
-    tc = s.tri_comp.take(tt)
     wanted = np.zeros(int(s.tri_comp.max()) + 1, bool)
     wanted[comp[cand]] = True
-    front = np.flatnonzero(wanted[tc] & ~s.tri_redundant.take(tt) & tri.live.take(tt))
+    mine = wanted[s.tri_comp] & ~s.tri_redundant & tri.live
+    front = np.flatnonzero(mine.take(idx).take(cells.pack[0]))
+    tt = idx.take(cells.pack[0].take(front))
     gg = g * g
-    key = tc[front] * gg + cells.keys[front]
+    key = s.tri_comp.take(tt) * gg + cells.keys[front]
     order = np.argsort(key, kind="stable")
-    key, tt = key[order], tt[front[order]]
-    del tc, front, order
+    key, tt = key[order], tt[order]
+    del front, order
     # the candidates' cells (entries in order of item: a segment's number among the
     # items is its number in the scene), and the run of those triangles in each
     own = np.flatnonzero(cand[np.minimum(items.pack[0], s.n_seg - 1)]
@@ -648,11 +663,12 @@ def _cut(fa, fb, lo, hi, alive, closed: bool = False):
 
 def _runs(item, lo, hi, tri, tol):
     """Join each item's intervals into runs: (item, lo, hi, the triangle hiding the
-    run's start) per run, sorted by item then lo; intervals closer than tol join."""
+    run's start, to 2**-40) per run, sorted by item then lo; intervals closer than tol
+    join."""
     if not len(item):
         z = np.zeros(0)
         return item.astype(np.int64), z, z, item.astype(np.int64)
-    order = np.lexsort((lo, item))
+    order = _order(item, lo)
     item, lo, hi, tri = item[order].astype(np.int64), lo[order], hi[order], tri[order]
     # a running maximum of hi within each item, on integers: item in the high bits,
     # hi in 2**-40 steps below (tol is coarser, so the rounding cannot matter)
@@ -665,7 +681,21 @@ def _runs(item, lo, hi, tri, tol):
     start[1:] = (item[1:] != item[:-1]) | (
         lo[1:] > (prev[1:] - (item[1:] << 41)) * 2.0 ** -40 + tol)
     first = np.flatnonzero(start)
-    return item[first], lo[first], np.maximum.reduceat(hi, first), tri[first]
+    return (item[first], np.minimum.reduceat(lo, first), np.maximum.reduceat(hi, first),
+            tri[first])
+
+
+def _order(item: np.ndarray, lo: np.ndarray) -> np.ndarray:
+    """(k,) the order by item, then lo.  Where the items come grouped in order (as
+    each chunk's pairs do), one sort of an integer key: the item's rank in the high
+    bits, lo in 2**-40 steps below (ties within a step in any order: tol is coarser,
+    and _runs takes each run's least lo); else lexsort."""
+    if len(item) > 1 and bool((item[1:] >= item[:-1]).all()):
+        rank = np.zeros(len(item), np.int64)
+        np.cumsum(item[1:] != item[:-1], out=rank[1:])
+        if rank[-1] < 2 ** 22:
+            return np.argsort((rank << 41) + np.floor(lo * 2.0 ** 40).astype(np.int64))
+    return np.lexsort((lo, item))
 
 
 def _assemble(s: Scene, covered) -> VisibleLines:
