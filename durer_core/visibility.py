@@ -578,21 +578,29 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
         out[1].append(np.zeros(len(behind.items)))
         out[2].append(np.ones(len(behind.items)))
         out[3].append(behind.triangles)
+    known = np.zeros(len(s.models) * s.n_vertex, bool)     # hidden vertices found
     done = 0
     for it, t, looked in chunks:              # (edge-on triangles were never paired)
         it, t, lo, hi = _hide(s, tri, ab, near, it, t)
         # a segment end strictly inside what the triangle hides is a hidden vertex
         # (the hidden set is open: then the interval reaches the end)
+        # (once per vertex: behind a crowd of faces, each would name it again)
         for k, at in enumerate((lo == 0, hi == 1)):
             seg = at & (it < s.n_seg)
             rows = np.flatnonzero(seg)
             if len(rows):
+                ev = s.end_vertex[it[rows], k]
+                key = s.model[it[rows]] * s.n_vertex + ev
+                rows, key = rows[ev >= 0], key[ev >= 0]
+                new = ~known[key]
+                rows, key = rows[new], key[new]
                 q = np.ldexp(s.A[it[rows]] if k == 0 else s.B[it[rows]], s.k)
                 strict = _strictly_inside(q, tc.take(t[rows], axis=1), tin.take(t[rows]),
                                           tg.take(t[rows], axis=1), near)
-                rows = rows[strict & (s.end_vertex[it[rows], k] >= 0)]
-                ends[0].append(s.model[it[rows]] * s.n_vertex + s.end_vertex[it[rows], k])
-                ends[1].append(t[rows])
+                key, first = np.unique(key[strict], return_index=True)
+                known[key] = True
+                ends[0].append(key)
+                ends[1].append(t[rows[strict][first]])
         # joined at once: an item's pairs come mostly in one chunk, and a line behind
         # a crowd of faces would otherwise keep one interval per face
         for lst, arr in zip(out, _runs(it, lo, hi, t, TOL), strict=True):
