@@ -95,7 +95,8 @@ class Culled(NamedTuple):
     behind: Behind | None = None
 
 
-#: Cull the segments their own closed surface hides whole (Scene.behind_segments).
+#: Drop the segments their own closed surface hides whole (Scene.behind_segments),
+#: where the depth map is not built (the tests turn it off to compare).
 BEHIND = True
 
 
@@ -222,11 +223,9 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     lonely dots are items, and (given tri) the depth map culls (visocclude.py):
     culled (a Culled, or None) says what it dropped; the items hidden whole have no
     pairs."""
-    behind_seg, behind_comp = (s.behind_segments(tri.live) if tri is not None and BEHIND
-                               and not exact else (np.zeros(s.n_seg, bool), None))
     # (a segment's number among the items used is its number in the scene)
     used = (np.arange(len(s.ends)) if exact else
-            np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely_without(behind_seg))]))
+            np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely)]))
     view, scale = s.view, s.scale
     c = s.corners
     near = float(np.ldexp(view.near, s.k)) * (1 - 1e-12)
@@ -286,9 +285,34 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     span: float = (hi_z - lo_z) or 1.0
     levels = 2.0 ** 26
     tq = np.clip(np.floor((tz - lo_z) / span * levels) - 1, 0, levels) / (2 * levels + 4)
-    iq = np.clip(np.ceil((iz - lo_z) / span * levels) + 1, 0, levels) / (2 * levels + 4)
     cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
                                   tq)
+    culled = None
+    if not exact and tri is not None and visocclude.ENABLED:
+        items, cells, culled = _cull(s, tri, used, idx, pts[onscreen], zmin[idx] - slack[idx],
+                                     items, cells, g)
+    behind = None
+    # (where the map is built it culls most of them already, and what is left, at the
+    # outlines, costs more to drop than its pairs do: measured on the sphere and Spot)
+    if not exact and tri is not None and BEHIND and culled is None:
+        mask, comp = s.behind_segments(tri.live)
+        if mask.any():
+            items, behind = _behind(s, tri, (mask, comp), culled, items, cells,
+                                    (idx, boxes, g))
+    grids = [items]
+    if behind is not None:
+        # the dots all of whose segments were dropped so are items of their own (a
+        # segment the map culled names its ends hidden)
+        dropped = np.zeros(s.n_seg, bool)
+        dropped[behind.items] = True
+        extra = s.n_seg + np.flatnonzero(s.lonely_without(dropped) & ~s.lonely)
+        if len(extra):
+            more = visgrid.ItemCells(s.ends[extra], g, scale, pad_items)
+            more.pack[0] += len(used)
+            grids.append(more)
+            used = np.concatenate([used, extra])
+    iz = np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+    iq = np.clip(np.ceil((iz - lo_z) / span * levels) + 1, 0, levels) / (2 * levels + 4)
     # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
     # wholly beyond the item's farthest point cannot hide it)
     e = s.ends[used]
@@ -296,8 +320,7 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
                      np.maximum(e[:, 0, 0], e[:, 1, 0]) + pad_items,
                      np.minimum(e[:, 0, 1], e[:, 1, 1]) - pad_items,
                      np.maximum(e[:, 0, 1], e[:, 1, 1]) + pad_items,
-                     np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
-                     * (1 + 1e-9 if exact else 1 + 8 * _U)])
+                     iz * (1 + 1e-9 if exact else 1 + 8 * _U)])
     tbox = np.ascontiguousarray(np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]],
                                                axis=1).T)
     # in float32, rounded outward (lows down, highs up; the triangles' depth down and
@@ -305,24 +328,15 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     # half the bytes for every pair sharing a cell is most of the test's cost
     ibox = _outward32(ibox, (False, True, False, True, True))
     tbox = _outward32(tbox, (False, True, False, True, False))
-    culled = None
-    if not exact and tri is not None and visocclude.ENABLED:
-        items, cells, culled = _cull(s, tri, used, idx, pts[onscreen], zmin[idx] - slack[idx],
-                                     items, cells, g)
-    behind = None
-    if behind_seg.any():
-        assert tri is not None                      # (behind_seg is all False without)
-        assert behind_comp is not None
-        items, behind = _behind(s, tri, (behind_seg, behind_comp), culled, items, cells, idx,
-                                g)
-    found = visgrid.count_pairs(items, cells, iq)
-    total = int(found[1].sum())
+    founds = [visgrid.count_pairs(gr, cells, iq) for gr in grids]
+    total = sum(int(f[1].sum()) for f in founds)
 
     def chunks():
         # (rows of numbers, gathered along each row: contiguous arithmetic)
-        for it, t, looked in visgrid.pairs(items, cells, found):
-            ok = _box_test(ibox.take(it, axis=1), tbox.take(t, axis=1))
-            yield used.take(it[ok]), idx.take(t[ok]), looked
+        for gr, found in zip(grids, founds, strict=True):
+            for it, t, looked in visgrid.pairs(gr, cells, found):
+                ok = _box_test(ibox.take(it, axis=1), tbox.take(t, axis=1))
+                yield used.take(it[ok]), idx.take(t[ok]), looked
     if behind is not None:
         z = np.zeros(0, np.int64)
         culled = (Culled(z, z, z, z) if culled is None else culled)._replace(behind=behind)
@@ -339,6 +353,14 @@ def _outward32(rows: np.ndarray, up: tuple[bool, ...]) -> np.ndarray:
     return out
 
 
+def _overlap(ends: np.ndarray, boxes: np.ndarray) -> np.ndarray:
+    """(k,) bool: the picture boxes of the segments ends (k, 2, 2) mm and boxes (k, 4)
+    (xlo, xhi, ylo, yhi; padded) overlap."""
+    x0, x1, y0, y1 = ends[:, 0, 0], ends[:, 1, 0], ends[:, 0, 1], ends[:, 1, 1]
+    return ((boxes[:, 0] <= np.maximum(x0, x1)) & (boxes[:, 1] >= np.minimum(x0, x1))
+            & (boxes[:, 2] <= np.maximum(y0, y1)) & (boxes[:, 3] >= np.minimum(y0, y1)))
+
+
 def _box_test(ib: np.ndarray, tb: np.ndarray) -> np.ndarray:
     """(k,) bool: the triangle reaches nearer than the item's farthest point and
     their picture boxes overlap (ib, tb (5, k): xlo, xhi, ylo, yhi, depth)."""
@@ -350,7 +372,7 @@ def _box_test(ib: np.ndarray, tb: np.ndarray) -> np.ndarray:
 
 def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
             culled: Culled | None, items: visgrid.ItemCells, cells: visgrid.TriangleCells,
-            idx: np.ndarray, g: int) -> tuple[visgrid.ItemCells, Behind | None]:
+            grid: tuple[np.ndarray, np.ndarray, int]) -> tuple[visgrid.ItemCells, Behind | None]:
     """Drop from the grid the segments their own closed surface hides whole, each
     with a triangle hiding its start.  The candidates (behind: Scene.behind_segments's
     mask and surfaces; those the map culled are gone already) are tested against the
@@ -358,29 +380,34 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
     each; those whose intervals, joined as _runs joins them, cover the whole segment
     are dropped (the full set of pairs would cover it too: the answer is unchanged).
     The others (a surface that passes through itself, rounding at a grazing
-    outline) keep their pairs.  idx: the grid's triangles' scene numbers."""
+    outline) keep their pairs.  grid: the grid's triangles' scene numbers (T',) and
+    picture boxes (T', 4) mm, and G."""
     mask, comp = behind
+    idx, boxes, g = grid
     cand = mask.copy()
     if culled is not None:
         cand[culled.items[culled.items < s.n_seg]] = False
     if not cand.any():
         return items, None
-    # the grid's entries of the front triangles of those surfaces, by (surface, cell)
-    wanted = np.zeros(int(s.tri_comp.max()) + 1, bool)
-    wanted[comp[cand]] = True
-    mine = wanted[s.tri_comp] & ~s.tri_redundant & tri.live
-    front = np.flatnonzero(mine.take(idx).take(cells.pack[0]))
-    tt = idx.take(cells.pack[0].take(front))
-    gg = g * g
-    key = s.tri_comp.take(tt) * gg + cells.keys[front]
-    order = np.argsort(key, kind="stable")
-    key, tt = key[order], tt[order]
-    del front, order
     # the candidates' cells (entries in order of item: a segment's number among the
-    # items is its number in the scene), and the run of those triangles in each
+    # items is its number in the scene)
     own = np.flatnonzero(cand[np.minimum(items.pack[0], s.n_seg - 1)]
                          & (items.pack[0] < s.n_seg))
     it_e = items.pack[0, own].astype(np.int64)
+    gg = g * g
+    # the grid's entries there of the front triangles of those surfaces, by
+    # (surface, cell), and the run of them in each candidate's cell
+    wanted = np.zeros(int(s.tri_comp.max()) + 1, bool)
+    wanted[comp[cand]] = True
+    mine = wanted[s.tri_comp] & ~s.tri_redundant & tri.live
+    there = np.zeros(gg, bool)
+    there[items.key[own]] = True
+    front = np.flatnonzero(there[cells.keys] & mine.take(idx).take(cells.pack[0]))
+    tl = cells.pack[0].take(front).astype(np.int64)         # the grid's numbering
+    key = s.tri_comp.take(idx.take(tl)) * gg + cells.keys[front]
+    order = np.argsort(key, kind="stable")
+    key, tl = key[order], tl[order]
+    del front, order, there
     want = comp[it_e] * gg + items.key[own]
     lo = np.searchsorted(key, want, "left")
     per = np.searchsorted(key, want, "right") - lo
@@ -397,7 +424,9 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
             b += 1
         e, pos = visgrid._expand(per[a:b])
         e += a
-        i2, t2, l2, h2 = _hide(s, tri, ab, near, it_e[e], tt[lo[e] + pos])
+        i, t = it_e[e], tl[lo[e] + pos]
+        ok = _overlap(s.ends[i], boxes[t])        # (dropping more would only keep more)
+        i2, t2, l2, h2 = _hide(s, tri, ab, near, i[ok], idx.take(t[ok]))
         for lst, arr in zip(got, _runs(i2, l2, h2, t2, TOL), strict=True):
             lst.append(arr)
         a = b
