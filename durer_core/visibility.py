@@ -45,7 +45,10 @@ The back faces of a closed surface wholly beyond the near plane are not tested: 
 eye is outside it, and a line of sight enters it through a front face before it
 leaves through a back one, so they hide nothing more.  Before the pairs are found, a
 depth map on the same grid drops the segments, dots and triangles it shows hidden
-whole (visocclude.py): the answer is the one testing every pair gives.
+whole (visocclude.py): the answer is the one testing every pair gives.  Where the
+map is not built, a segment between two back faces of a closed surface is first
+tested against its own surface's front triangles in its cells only, and dropped
+when they cover it whole (_behind): the answer is again unchanged.
 exact: the same functions in Fractions, every face tested (visexact.py).
 """
 
