@@ -684,7 +684,7 @@ def _strictly_inside(q: np.ndarray, sides: np.ndarray, inner: np.ndarray,
     return ok
 
 
-def _cut(fa, fb, lo, hi, alive, closed: bool = False):
+def _cut(fa, fb, lo, hi, alive, closed: bool | np.ndarray = False):
     """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
     bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
     the empty ones."""
