@@ -45,7 +45,10 @@ The back faces of a closed surface wholly beyond the near plane are not tested: 
 eye is outside it, and a line of sight enters it through a front face before it
 leaves through a back one, so they hide nothing more.  Before the pairs are found, a
 depth map on the same grid drops the segments, dots and triangles it shows hidden
-whole (visocclude.py): the answer is the one testing every pair gives.
+whole (visocclude.py): the answer is the one testing every pair gives.  Where the
+map is not built, a segment between two back faces of a closed surface is first
+tested against its own surface's front triangles in its cells only, and dropped
+when they cover it whole (_behind): the answer is again unchanged.
 exact: the same functions in Fractions, every face tested (visexact.py).
 """
 
@@ -74,15 +77,30 @@ TOL = 2.0 ** -36
 PROGRESS_TOTAL = 1000
 
 
+class Behind(NamedTuple):
+    """The segments hidden whole by their own closed surface (Scene.behind_segments;
+    scene item numbers), and a triangle hiding each one's start."""
+
+    items: np.ndarray
+    triangles: np.ndarray
+
+
 class Culled(NamedTuple):
     """What the depth map dropped (visocclude.py): the items hidden whole (scene
     item numbers), a triangle hiding each one's first end and one hiding its second
-    (the same for a dot), and the triangles hidden whole (scene triangle numbers)."""
+    (the same for a dot), and the triangles hidden whole (scene triangle numbers);
+    behind, the segments their own closed surface hides whole (not the map)."""
 
     items: np.ndarray
     first: np.ndarray
     second: np.ndarray
     triangles: np.ndarray
+    behind: Behind | None = None
+
+
+#: Drop the segments their own closed surface hides whole (Scene.behind_segments),
+#: where the depth map is not built (the tests turn it off to compare).
+BEHIND = True
 
 
 @dataclass(frozen=True, eq=False)
@@ -208,6 +226,7 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     lonely dots are items, and (given tri) the depth map culls (visocclude.py):
     culled (a Culled, or None) says what it dropped; the items hidden whole have no
     pairs."""
+    # (a segment's number among the items used is its number in the scene)
     used = (np.arange(len(s.ends)) if exact else
             np.concatenate([np.arange(s.n_seg), s.n_seg + np.flatnonzero(s.lonely)]))
     view, scale = s.view, s.scale
@@ -269,15 +288,34 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     span: float = (hi_z - lo_z) or 1.0
     levels = 2.0 ** 26
     tq = np.clip(np.floor((tz - lo_z) / span * levels) - 1, 0, levels) / (2 * levels + 4)
-    iq = np.clip(np.ceil((iz - lo_z) / span * levels) + 1, 0, levels) / (2 * levels + 4)
     cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
                                   tq)
     culled = None
     if not exact and tri is not None and visocclude.ENABLED:
         items, cells, culled = _cull(s, tri, used, idx, pts[onscreen], zmin[idx] - slack[idx],
                                      items, cells, g)
-    found = visgrid.count_pairs(items, cells, iq)
-    total = int(found[1].sum())
+    behind = None
+    # (where the map is built it culls most of them already, and what is left, at the
+    # outlines, costs more to drop than its pairs do: measured on the sphere and Spot)
+    if not exact and tri is not None and BEHIND and culled is None:
+        mask, comp = s.behind_segments(tri.live)
+        if mask.any():
+            items, behind = _behind(s, tri, (mask, comp), culled, items, cells,
+                                    (idx, boxes, g))
+    grids = [items]
+    if behind is not None:
+        # the dots all of whose segments were dropped so are items of their own (a
+        # segment the map culled names its ends hidden)
+        dropped = np.zeros(s.n_seg, bool)
+        dropped[behind.items] = True
+        extra = s.n_seg + np.flatnonzero(s.lonely_without(dropped) & ~s.lonely)
+        if len(extra):
+            more = visgrid.ItemCells(s.ends[extra], g, scale, pad_items)
+            more.pack[0] += len(used)
+            grids.append(more)
+            used = np.concatenate([used, extra])
+    iz = np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+    iq = np.clip(np.ceil((iz - lo_z) / span * levels) + 1, 0, levels) / (2 * levels + 4)
     # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
     # wholly beyond the item's farthest point cannot hide it)
     e = s.ends[used]
@@ -285,20 +323,128 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
                      np.maximum(e[:, 0, 0], e[:, 1, 0]) + pad_items,
                      np.minimum(e[:, 0, 1], e[:, 1, 1]) - pad_items,
                      np.maximum(e[:, 0, 1], e[:, 1, 1]) + pad_items,
-                     np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
-                     * (1 + 1e-9 if exact else 1 + 8 * _U)])
+                     iz * (1 + 1e-9 if exact else 1 + 8 * _U)])
     tbox = np.ascontiguousarray(np.concatenate([boxes, (zmin[idx] - slack[idx])[:, None]],
                                                axis=1).T)
+    # in float32, rounded outward (lows down, highs up; the triangles' depth down and
+    # the items' up): a pair they reject the float64 boxes reject too, and gathering
+    # half the bytes for every pair sharing a cell is most of the test's cost
+    ibox = _outward32(ibox, (False, True, False, True, True))
+    tbox = _outward32(tbox, (False, True, False, True, False))
+    founds = [visgrid.count_pairs(gr, cells, iq) for gr in grids]
+    total = sum(int(f[1].sum()) for f in founds)
 
     def chunks():
         # (rows of numbers, gathered along each row: contiguous arithmetic)
-        for it, t, looked in visgrid.pairs(items, cells, found):
-            ib, tb = ibox.take(it, axis=1), tbox.take(t, axis=1)
-            ok = tb[4] < ib[4]
-            ok &= (tb[0] <= ib[1]) & (tb[1] >= ib[0])
-            ok &= (tb[2] <= ib[3]) & (tb[3] >= ib[2])
-            yield used.take(it[ok]), idx.take(t[ok]), looked
+        for gr, found in zip(grids, founds, strict=True):
+            for it, t, looked in visgrid.pairs(gr, cells, found):
+                ok = _box_test(ibox.take(it, axis=1), tbox.take(t, axis=1))
+                yield used.take(it[ok]), idx.take(t[ok]), looked
+    if behind is not None:
+        z = np.zeros(0, np.int64)
+        culled = (Culled(z, z, z, z) if culled is None else culled)._replace(behind=behind)
     return total, chunks(), culled
+
+
+def _outward32(rows: np.ndarray, up: tuple[bool, ...]) -> np.ndarray:
+    """(r, k) float32: the rows (r, k) float64 rounded up where up[i], else down."""
+    out = rows.astype(np.float32)
+    for i, u in enumerate(up):
+        f = out[i]
+        bad = np.flatnonzero(f < rows[i] if u else f > rows[i])
+        f[bad] = np.nextafter(f[bad], np.float32(np.inf if u else -np.inf))
+    return out
+
+
+def _overlap(ends: np.ndarray, boxes: np.ndarray) -> np.ndarray:
+    """(k,) bool: the picture boxes of the segments ends (k, 2, 2) mm and boxes (k, 4)
+    (xlo, xhi, ylo, yhi; padded) overlap."""
+    x0, x1, y0, y1 = ends[:, 0, 0], ends[:, 1, 0], ends[:, 0, 1], ends[:, 1, 1]
+    return ((boxes[:, 0] <= np.maximum(x0, x1)) & (boxes[:, 1] >= np.minimum(x0, x1))
+            & (boxes[:, 2] <= np.maximum(y0, y1)) & (boxes[:, 3] >= np.minimum(y0, y1)))
+
+
+def _box_test(ib: np.ndarray, tb: np.ndarray) -> np.ndarray:
+    """(k,) bool: the triangle reaches nearer than the item's farthest point and
+    their picture boxes overlap (ib, tb (5, k): xlo, xhi, ylo, yhi, depth)."""
+    ok = tb[4] < ib[4]
+    ok &= (tb[0] <= ib[1]) & (tb[1] >= ib[0])
+    ok &= (tb[2] <= ib[3]) & (tb[3] >= ib[2])
+    return ok
+
+
+def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
+            culled: Culled | None, items: visgrid.ItemCells, cells: visgrid.TriangleCells,
+            grid: tuple[np.ndarray, np.ndarray, int]) -> tuple[visgrid.ItemCells, Behind | None]:
+    """Drop from the grid the segments their own closed surface hides whole, each
+    with a triangle hiding its start.  The candidates (behind: Scene.behind_segments's
+    mask and surfaces; those the map culled are gone already) are tested against the
+    front triangles of their own surface in the cells they pass through only, a few
+    each; those whose intervals, joined as _runs joins them, cover the whole segment
+    are dropped (the full set of pairs would cover it too: the answer is unchanged).
+    The others (a surface that passes through itself, rounding at a grazing
+    outline) keep their pairs.  grid: the grid's triangles' scene numbers (T',) and
+    picture boxes (T', 4) mm, and G."""
+    mask, comp = behind
+    idx, boxes, g = grid
+    cand = mask.copy()
+    if culled is not None:
+        cand[culled.items[culled.items < s.n_seg]] = False
+    if not cand.any():
+        return items, None
+    # the candidates' cells (entries in order of item: a segment's number among the
+    # items is its number in the scene)
+    own = np.flatnonzero(cand[np.minimum(items.pack[0], s.n_seg - 1)]
+                         & (items.pack[0] < s.n_seg))
+    it_e = items.pack[0, own].astype(np.int64)
+    gg = g * g
+    # the grid's entries there of the front triangles of those surfaces, by
+    # (surface, cell), and the run of them in each candidate's cell
+    wanted = np.zeros(int(s.tri_comp.max()) + 1, bool)
+    wanted[comp[cand]] = True
+    mine = wanted[s.tri_comp] & ~s.tri_redundant & tri.live
+    there = np.zeros(gg, bool)
+    there[items.key[own]] = True
+    front = np.flatnonzero(there[cells.keys] & mine.take(idx).take(cells.pack[0]))
+    tl = cells.pack[0].take(front).astype(np.int64)         # the grid's numbering
+    key = s.tri_comp.take(idx.take(tl)) * gg + cells.keys[front]
+    order = np.argsort(key, kind="stable")
+    key, tl = key[order], tl[order]
+    del front, order, there
+    want = comp[it_e] * gg + items.key[own]
+    lo = np.searchsorted(key, want, "left")
+    per = np.searchsorted(key, want, "right") - lo
+    ab = _scaled_ends(s)
+    near = float(np.ldexp(s.view.near, s.k))
+    got: list[list[np.ndarray]] = [[], [], [], []]
+    ends = np.cumsum(per)
+    a = 0
+    while a < len(own):
+        # entries up to about CHUNK pairs, cut where the item changes
+        base = int(ends[a - 1]) if a else 0
+        b = max(a + 1, int(np.searchsorted(ends, base + visgrid.CHUNK, side="right")))
+        while b < len(own) and it_e[b] == it_e[b - 1]:
+            b += 1
+        e, pos = visgrid._expand(per[a:b])
+        e += a
+        i, t = it_e[e], tl[lo[e] + pos]
+        ok = _overlap(s.ends[i], boxes[t])        # (dropping more would only keep more)
+        i2, t2, l2, h2 = _hide(s, tri, ab, near, i[ok], idx.take(t[ok]))
+        for lst, arr in zip(got, _runs(i2, l2, h2, t2, TOL), strict=True):
+            lst.append(arr)
+        a = b
+    if not got[0]:
+        return items, None
+    item, rlo, rhi, t = (np.concatenate(x) for x in got)
+    # covered: one run per item, from the start to the end (as _assemble rounds them)
+    one = np.ones(len(item), bool)
+    one[1:] = item[1:] != item[:-1]
+    one[:-1] &= item[1:] != item[:-1]
+    whole = one & (rlo <= TOL) & (rhi >= 1 - TOL)
+    item, t = item[whole], t[whole]
+    sure = np.zeros(len(s.ends), bool)
+    sure[item] = True
+    return items.without(sure[items.pack[0]]), Behind(item, t)
 
 
 def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.ndarray,
@@ -393,6 +539,49 @@ def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
                      aa[:, 0] * bb[:, 1] + aa[:, 1] * bb[:, 0]], axis=1)
 
 
+def _hide(s: Scene, tri: _Triangles, ab: np.ndarray, near: float, it: np.ndarray,
+          t: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(item, triangle, lo, hi) (k,): the pairs (it, t) (k,) whose triangle hides the
+    nonempty interval (lo, hi) of the item's s, the others (and own()) dropped; ab
+    (6, N) the items' scaled ends A, B, a row per coordinate."""
+    tc, tg, tin = tri.sides, tri.depth, tri.inner
+    q, c, inn = ab.take(it, axis=1), tc.take(t, axis=1), tin.take(t)
+    a, b = q[:3], q[3:]
+    lo, hi = np.zeros(len(it)), np.ones(len(it))
+    alive = np.ones(len(it), bool)
+    for k in range(3):
+        cs = c[3 * k:3 * k + 3]
+        lo, hi, _, _ = _cut(_dot3(a, cs), _dot3(b, cs), lo, hi, alive,
+                            (inn & (1 << k)) > 0)
+    alive &= lo < hi
+    rows = np.flatnonzero(alive)
+    it, t, lo, hi = it.take(rows), t.take(rows), lo.take(rows), hi.take(rows)
+    a, b = a.take(rows, axis=1), b.take(rows, axis=1)
+    p = tg.take(t, axis=1)
+    alive = np.ones(len(it), bool)
+    n, w, d, ed = p[0:3], p[3:6], p[6], p[7]
+    na, nb = _dot3(a, n), _dot3(b, n)
+    ga = na - d - (8 * _U * _dot3(np.abs(a), w) + ed)
+    gb = nb - d - (8 * _U * _dot3(np.abs(b), w) + ed)
+    lo, hi, _, _ = _cut(ga, gb, lo, hi, alive)
+    cross = p[8] > 0
+    if cross.any():
+        ha = np.where(cross, d * a[2] - near * na, 1.0)
+        hb = np.where(cross, d * b[2] - near * nb, 1.0)
+        lo, hi, _, _ = _cut(ha, hb, lo, hi, alive, closed=True)
+    alive &= lo < hi
+    rows = np.flatnonzero(alive)
+    it, t, lo, hi = it[rows], t[rows], lo[rows], hi[rows]
+    mine = s.own(it, t)
+    keep = ~mine
+    return it[keep], t[keep], lo[keep], hi[keep]
+
+
+def _scaled_ends(s: Scene) -> np.ndarray:
+    """(6, N): the items' ends A, B times 2**k, a row per coordinate."""
+    return np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
+
+
 def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     """(item, lo, hi, triangle) of every nonempty interval of s that a triangle
     hides, in float64 (pairs that never hide, own(), dropped); the items culled
@@ -400,11 +589,12 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     total, chunks, culled = chunked
     near = float(np.ldexp(s.view.near, s.k))
     tc, tg, tin = tri.sides, tri.depth, tri.inner
-    ab = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
+    ab = _scaled_ends(s)
     out: list[list[np.ndarray]] = [[], [], [], []]
     ends: list[list[np.ndarray]] = [[], []]
+    behind = None if culled is None else culled.behind
     if culled is not None:
-        k, t_a, t_b, _ = culled
+        k, t_a, t_b = culled.items, culled.first, culled.second
         out[0].append(k)
         out[1].append(np.zeros(len(k)))
         out[2].append(np.ones(len(k)))
@@ -415,49 +605,34 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
             rows = seg[s.end_vertex[k[seg], j] >= 0]
             ends[0].append(s.model[k[rows]] * s.n_vertex + s.end_vertex[k[rows], j])
             ends[1].append(tj[rows])
+    if behind is not None:                    # hidden whole by their own surface
+        out[0].append(behind.items)
+        out[1].append(np.zeros(len(behind.items)))
+        out[2].append(np.ones(len(behind.items)))
+        out[3].append(behind.triangles)
+    known = np.zeros(len(s.models) * s.n_vertex, bool)     # hidden vertices found
     done = 0
     for it, t, looked in chunks:              # (edge-on triangles were never paired)
-        q, c, inn = ab.take(it, axis=1), tc.take(t, axis=1), tin.take(t)
-        a, b = q[:3], q[3:]
-        lo, hi = np.zeros(len(it)), np.ones(len(it))
-        alive = np.ones(len(it), bool)
-        for k in range(3):
-            cs = c[3 * k:3 * k + 3]
-            lo, hi, _, _ = _cut(_dot3(a, cs), _dot3(b, cs), lo, hi, alive,
-                                (inn & (1 << k)) > 0)
-        alive &= lo < hi
-        rows = np.flatnonzero(alive)
-        it, t, lo, hi = it.take(rows), t.take(rows), lo.take(rows), hi.take(rows)
-        a, b = a.take(rows, axis=1), b.take(rows, axis=1)
-        p = tg.take(t, axis=1)
-        alive = np.ones(len(it), bool)
-        n, w, d, ed = p[0:3], p[3:6], p[6], p[7]
-        na, nb = _dot3(a, n), _dot3(b, n)
-        ga = na - d - (8 * _U * _dot3(np.abs(a), w) + ed)
-        gb = nb - d - (8 * _U * _dot3(np.abs(b), w) + ed)
-        lo, hi, _, _ = _cut(ga, gb, lo, hi, alive)
-        cross = p[8] > 0
-        if cross.any():
-            ha = np.where(cross, d * a[2] - near * na, 1.0)
-            hb = np.where(cross, d * b[2] - near * nb, 1.0)
-            lo, hi, _, _ = _cut(ha, hb, lo, hi, alive, closed=True)
-        alive &= lo < hi
-        rows = np.flatnonzero(alive)
-        it, t, lo, hi = it[rows], t[rows], lo[rows], hi[rows]
-        mine = s.own(it, t)
-        it, t, lo, hi = it[~mine], t[~mine], lo[~mine], hi[~mine]
+        it, t, lo, hi = _hide(s, tri, ab, near, it, t)
         # a segment end strictly inside what the triangle hides is a hidden vertex
         # (the hidden set is open: then the interval reaches the end)
+        # (once per vertex: behind a crowd of faces, each would name it again)
         for k, at in enumerate((lo == 0, hi == 1)):
             seg = at & (it < s.n_seg)
             rows = np.flatnonzero(seg)
             if len(rows):
+                ev = s.end_vertex[it[rows], k]
+                key = s.model[it[rows]] * s.n_vertex + ev
+                rows, key = rows[ev >= 0], key[ev >= 0]
+                new = ~known[key]
+                rows, key = rows[new], key[new]
                 q = np.ldexp(s.A[it[rows]] if k == 0 else s.B[it[rows]], s.k)
                 strict = _strictly_inside(q, tc.take(t[rows], axis=1), tin.take(t[rows]),
                                           tg.take(t[rows], axis=1), near)
-                rows = rows[strict & (s.end_vertex[it[rows], k] >= 0)]
-                ends[0].append(s.model[it[rows]] * s.n_vertex + s.end_vertex[it[rows], k])
-                ends[1].append(t[rows])
+                key, first = np.unique(key[strict], return_index=True)
+                known[key] = True
+                ends[0].append(key)
+                ends[1].append(t[rows[strict][first]])
         # joined at once: an item's pairs come mostly in one chunk, and a line behind
         # a crowd of faces would otherwise keep one interval per face
         for lst, arr in zip(out, _runs(it, lo, hi, t, TOL), strict=True):
@@ -509,7 +684,7 @@ def _strictly_inside(q: np.ndarray, sides: np.ndarray, inner: np.ndarray,
     return ok
 
 
-def _cut(fa, fb, lo, hi, alive, closed: bool = False):
+def _cut(fa, fb, lo, hi, alive, closed: bool | np.ndarray = False):
     """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
     bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
     the empty ones."""
@@ -528,11 +703,12 @@ def _cut(fa, fb, lo, hi, alive, closed: bool = False):
 
 def _runs(item, lo, hi, tri, tol):
     """Join each item's intervals into runs: (item, lo, hi, the triangle hiding the
-    run's start) per run, sorted by item then lo; intervals closer than tol join."""
+    run's start, to 2**-40) per run, sorted by item then lo; intervals closer than tol
+    join."""
     if not len(item):
         z = np.zeros(0)
         return item.astype(np.int64), z, z, item.astype(np.int64)
-    order = np.lexsort((lo, item))
+    order = _order(item, lo)
     item, lo, hi, tri = item[order].astype(np.int64), lo[order], hi[order], tri[order]
     # a running maximum of hi within each item, on integers: item in the high bits,
     # hi in 2**-40 steps below (tol is coarser, so the rounding cannot matter)
@@ -545,7 +721,21 @@ def _runs(item, lo, hi, tri, tol):
     start[1:] = (item[1:] != item[:-1]) | (
         lo[1:] > (prev[1:] - (item[1:] << 41)) * 2.0 ** -40 + tol)
     first = np.flatnonzero(start)
-    return item[first], lo[first], np.maximum.reduceat(hi, first), tri[first]
+    return (item[first], np.minimum.reduceat(lo, first), np.maximum.reduceat(hi, first),
+            tri[first])
+
+
+def _order(item: np.ndarray, lo: np.ndarray) -> np.ndarray:
+    """(k,) the order by item, then lo.  Where the items come grouped in order (as
+    each chunk's pairs do), one sort of an integer key: the item's rank in the high
+    bits, lo in 2**-40 steps below (ties within a step in any order: tol is coarser,
+    and _runs takes each run's least lo); else lexsort."""
+    if len(item) > 1 and bool((item[1:] >= item[:-1]).all()):
+        rank = np.zeros(len(item), np.int64)
+        np.cumsum(item[1:] != item[:-1], out=rank[1:])
+        if rank[-1] < 2 ** 22:
+            return np.argsort((rank << 41) + np.floor(lo * 2.0 ** 40).astype(np.int64))
+    return np.lexsort((lo, item))
 
 
 def _assemble(s: Scene, covered) -> VisibleLines:
