@@ -664,7 +664,7 @@ def _picture(state: ViewState, choices: Choices, r, message: str = "",
     entries = state.entries()
     notes = tuple(n for e in entries for n in e.notes)
     if r.room is not None and r.room.note:
-        # "room: 50,000 of 1,001,112 edges": the room view draws a reduced copy
+        # "room: 15,000 of 1,001,112 edges": the room view draws a reduced copy
         message = f"{message} · {r.room.note}" if message else r.room.note
     return Picture(r.drawing, r.shown, tuple(e.model if moved else None for e in entries),
                    tuple(e.name for e in entries), state, r.render_s, message, timeout_ms,
