@@ -64,6 +64,8 @@ class Halo:
     is shortened to nothing whatever its neighbours, and at a million edges seen
     whole nearly every halo is.  When half the shared ends or more need them, the
     neighbours of all are found once and kept; else those few are found each time.
+    At a point of two ends each end's one neighbour is the other: those need no sort
+    by direction (at the bowl of strands nearly every shared point is such).
     """
 
     def __init__(self, drawing: Drawing, progress: Progress = None) -> None:
@@ -85,7 +87,7 @@ class Halo:
         # made when first needed (_sort, _all_neighbours)
         self._sorted = False
         self._dir: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None = None
-        self._all: tuple[np.ndarray, np.ndarray] | None = None
+        self._all: list[tuple[np.ndarray, np.ndarray, np.ndarray]] | None = None
         report(progress, STEPS, STEPS)
 
     @property
@@ -96,8 +98,8 @@ class Halo:
         when asked, from the plan's shared ends."""
         c = np.full(2 * len(self.order), -np.inf, np.float32)
         if len(self._ends):
-            cot, _ = self._all_neighbours()
-            c[self._ends] = _max_rows(cot)
+            for ends, cot, _ in self._all_neighbours():
+                c[ends] = _max_rows(cot)
         return c.reshape(-1, 2).astype(np.float64)
 
     def segments(self, halo_half: float, line_half: float, margin: float = 0.0,
@@ -187,15 +189,16 @@ class Halo:
         want = np.repeat(need, 2)               # the ends of those segments
         full = self._all is not None
         if not full:
-            self._sort()
             rows = np.flatnonzero(want.take(self._ends))    # the shared ones
             full = 2 * len(rows) >= len(self._ends)
-        at = self._ends
         if full:
-            cot, reach = self._all_neighbours()
-            for lo, hi in _blocks(len(at)):
-                flat[at[lo:hi]] = _pull_backs(cot[:, lo:hi], reach[:, lo:hi], h, w, m)
+            for at, cot, reach in self._all_neighbours():
+                for lo, hi in _blocks(len(at)):
+                    flat[at[lo:hi]] = _pull_backs(cot[:, lo:hi], reach[:, lo:hi], h, w, m)
         else:
+            self._sort()                        # (the same ends in another order)
+            rows = np.flatnonzero(want.take(self._ends))
+            at = self._ends
             assert self._dir is not None
             kept = _kept_rows(self._dir[1])
             for lo, hi in _blocks(len(rows)):
@@ -215,13 +218,32 @@ class Halo:
             self._group = self._size = self._group[:0]
             self._sorted = True
 
-    def _all_neighbours(self) -> tuple[np.ndarray, np.ndarray]:
-        """(cot, reach), (r, S) float32 (`_neighbours`), of every shared end (in _ends'
-        order, by direction), found once (and _dir let go)."""
+    def _all_neighbours(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """Every shared end's neighbours, found once (and _dir let go), in parts
+        (ends (S,), cot (r, S), reach (r, S) float32, as `_neighbours` gives them).
+
+        Before the direction sort: the points of two ends apart (`_pairs`: each end's
+        one neighbour is the other, so they need no sort; at the bowl nearly every
+        shared point), then the rest sorted by direction.  After it (a few ends'
+        neighbours were found first): all of them in _ends' order."""
         if self._all is None:
-            self._sort()
-            assert self._dir is not None
-            self._all = _neighbours(*self._dir)
+            if self._sorted:
+                assert self._dir is not None
+                self._all = [(self._ends, *_neighbours(*self._dir))]
+            else:
+                two = self._size == 2
+                pairs = _pairs(self.drawing.segments, self._length, self._ends,
+                               self._size, two)
+                if two.all():
+                    self._all = [pairs]
+                else:
+                    ends, group, size = _groups(self._ends, self._group, self._size, ~two)
+                    ends, a, count, pos, reach = _by_direction(
+                        self.drawing.segments, self._length, ends, group, size)
+                    self._all = [pairs, (ends, *_neighbours(a, count, pos, reach))]
+                    self._ends = np.concatenate([pairs[0], ends])
+                self._group = self._size = self._group[:0]
+                self._sorted = True
             self._dir = None
         return self._all
 
@@ -384,13 +406,19 @@ def _by_direction(seg: np.ndarray, length: np.ndarray, ends: np.ndarray, group: 
     they had)."""
     m, n = len(seg), len(ends)
     idx = ends.dtype.type
-    phi = np.empty(2 * m)       # the direction away from each end: d from end 0, -d from 1
-    for lo, hi in _blocks(m):
-        d = seg[lo:hi, 1] - seg[lo:hi, 0]
-        np.arctan2(d[:, 1], d[:, 0], out=phi[2 * lo:2 * hi:2])
-        np.arctan2(-d[:, 1], -d[:, 0], out=phi[2 * lo + 1:2 * hi:2])
-    b = phi.take(ends)
-    del phi
+    if n > m:       # most ends (the grid's): every end's direction, then theirs
+        phi = np.empty(2 * m)   # the direction away from each end: d from end 0, -d from 1
+        for lo, hi in _blocks(m):
+            d = seg[lo:hi, 1] - seg[lo:hi, 0]
+            np.arctan2(d[:, 1], d[:, 0], out=phi[2 * lo:2 * hi:2])
+            np.arctan2(-d[:, 1], -d[:, 0], out=phi[2 * lo + 1:2 * hi:2])
+        b = phi.take(ends)
+        del phi
+    else:           # a few (the bowl's points of three or more ends): theirs alone
+        b = np.empty(n)
+        for lo, hi in _blocks(n):
+            e = ends[lo:hi]
+            b[lo:hi] = _direction(seg, e >> 1, e & 1)
     turn = b + np.pi
     turn /= 2 * np.pi
     turn *= 1 - 2.0 ** -40
@@ -416,6 +444,59 @@ def _kept_rows(count: np.ndarray, k: int = NEIGHBOURS) -> int:
     takes the maximum over the rows: at the bowl's points of two ends one row of
     four is all there is, at the grid's of four, three."""
     return min(2 * k, int(np.max(count, initial=1)) - 1) if len(count) else 0
+
+
+def _groups(ends: np.ndarray, group: np.ndarray, size: np.ndarray, keep: np.ndarray
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """`_shared_ends`' (ends, group, size) of the points `keep` (G,) bool only."""
+    start = np.cumsum(size) - size
+    size = size[keep]
+    within = np.arange(int(size.sum()), dtype=ends.dtype)
+    within -= np.repeat((np.cumsum(size) - size).astype(ends.dtype), size)
+    within += np.repeat(start[keep].astype(ends.dtype), size)
+    return ends.take(within), group[keep], size
+
+
+def _pairs(seg: np.ndarray, length: np.ndarray, ends: np.ndarray, size: np.ndarray,
+           two: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(ends (2P,), cot (1, 2P), reach (1, 2P) float32): the neighbours of the ends at
+    the P points `two` (G,) bool of `_shared_ends`' (ends, size) that hold two ends:
+    each end's one neighbour is the other (`_neighbours`' further rows there are the
+    same one again or none, and a pull-back is their maximum), so the first ends of
+    the pairs, then the second, with the pair's one cotangent, found as `_neighbours`
+    finds it (the direction as `_by_direction`'s, |x - y| being |y - x|), and the
+    other's segment's length."""
+    first = (np.cumsum(size) - size)[two]
+    p = len(first)
+    e = np.empty(2 * p, ends.dtype)
+    e[:p] = ends.take(first)
+    e[p:] = ends.take(first + 1)
+    cot = np.empty((1, 2 * p), np.float32)
+    reach = np.empty((1, 2 * p), np.float32)
+    for lo, hi in _blocks(p):
+        e0, e1 = e[lo:hi], e[p + lo:p + hi]
+        s0, s1 = e0 >> 1, e1 >> 1
+        theta = _direction(seg, s0, e0 & 1)
+        theta -= _direction(seg, s1, e1 & 1)
+        np.abs(theta, out=theta)
+        np.minimum(theta, 2 * np.pi - theta, out=theta)
+        c = _cot(theta)
+        cot[0, lo:hi] = c
+        cot[0, p + lo:p + hi] = c
+        reach[0, lo:hi] = length.take(s1)
+        reach[0, p + lo:p + hi] = length.take(s0)
+    return e, cot, reach
+
+
+def _direction(seg: np.ndarray, rows: np.ndarray, end: np.ndarray) -> np.ndarray:
+    """(n,) float64: the direction (radians) away from end `end` (n,) (0 or 1) along
+    segment `rows` (n,), as `_by_direction` finds it (arctan2 of d from end 0, of -d
+    from end 1)."""
+    s = seg.take(rows, axis=0)
+    d = s[:, 1] - s[:, 0]
+    back = end.astype(bool)
+    np.negative(d, out=d, where=back[:, None])
+    return np.arctan2(d[:, 1], d[:, 0])
 
 
 def _neighbours(a: np.ndarray, count: np.ndarray, pos: np.ndarray, reach_of: np.ndarray,

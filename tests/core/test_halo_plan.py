@@ -217,3 +217,35 @@ def test_points_sharing_a_key_are_put_in_the_order_of_one_lexsort(points, n, key
     want = ok.take(np.lexsort((p[ok, 1], p[ok, 0])))
     assert np.array_equal(got, want)
     assert np.array_equal(got_new, _runs(p, want))
+
+
+@settings(max_examples=80, deadline=None)
+@given(st.integers(2, 40), st.integers(0, 6), st.integers(0, 2 ** 32 - 1),
+       st.floats(0.05, 3.0), st.booleans(), st.booleans())
+def test_points_of_two_ends_find_their_neighbour_without_the_direction_sort(
+        vertices, branches, seed, a, clip, few_first):
+    # strands, as the bowl's: nearly every shared point holds two ends, whose one
+    # neighbour each is the other; a few branches make points of three or more, and
+    # a strand may close on itself; their halos are the plain plan's, asked for first
+    # at a width where few halos show (the few ends' neighbours found alone) or not
+    rng = np.random.default_rng(seed)
+    pts = np.cumsum(rng.uniform(-5, 5, (vertices, 2)), axis=0)
+    pairs = [(i, i + 1) for i in range(vertices - 1)]
+    pairs += [tuple(rng.integers(0, vertices, 2)) for _ in range(branches)]
+    pairs = np.array([p for p in pairs if p[0] != p[1]])
+    seg = pts[pairs]
+    clipped = (rng.random((len(seg), 2)) < 0.1) if clip else np.zeros((len(seg), 2), bool)
+    mid = rng.uniform(1, 9, len(seg))
+    d = dc.Drawing(np.zeros((0, 2)), np.zeros(0, np.int64), seg, np.arange(len(seg)), clipped,
+                   depths=(np.zeros(0), np.stack([mid, mid], axis=1), mid))
+    h, w, m = 2 * a, a / 2, a / 4
+    plan, told = dc.Halo(d), dc.Halo(d)
+    if few_first:       # pens so wide that most halos are shortened to nothing
+        big = 40 * a
+        assert np.array_equal(plan.segments(2 * big, big / 2, big / 4),
+                              plain_halos(seg, clipped, plan.order, 2 * big, big / 2, big / 4)[1])
+    cot, halos = plain_halos(seg, clipped, plan.order, h, w, m)
+    assert np.array_equal(plan.segments(h, w, m), halos)
+    assert np.array_equal(plan.cot, cot)
+    assert np.array_equal(told.cot, cot)
+    assert np.array_equal(told.segments(h, w, m), halos)
