@@ -189,6 +189,9 @@ class Halo:
         want = np.repeat(need, 2)               # the ends of those segments
         full = self._all is not None
         if not full:
+            if not self._pairs_apart():
+                self._sort()                    # it will be sorted whichever is found
+            sorted_ = self._sorted
             rows = np.flatnonzero(want.take(self._ends))    # the shared ones
             full = 2 * len(rows) >= len(self._ends)
         if full:
@@ -196,8 +199,9 @@ class Halo:
                 for lo, hi in _blocks(len(at)):
                     flat[at[lo:hi]] = _pull_backs(cot[:, lo:hi], reach[:, lo:hi], h, w, m)
         else:
-            self._sort()                        # (the same ends in another order)
-            rows = np.flatnonzero(want.take(self._ends))
+            if not sorted_:
+                self._sort()                    # the same ends in another order
+                rows = np.flatnonzero(want.take(self._ends))
             at = self._ends
             assert self._dir is not None
             kept = _kept_rows(self._dir[1])
@@ -218,15 +222,23 @@ class Halo:
             self._group = self._size = self._group[:0]
             self._sorted = True
 
+    def _pairs_apart(self) -> bool:
+        """Whether the neighbours of all, when found, find the points of two ends
+        apart (not sorted yet, and half the shared ends or more are at such)."""
+        return not self._sorted and 4 * int(np.count_nonzero(self._size == 2)) >= len(self._ends)
+
     def _all_neighbours(self) -> list[tuple[np.ndarray, np.ndarray, np.ndarray]]:
         """Every shared end's neighbours, found once (and _dir let go), in parts
         (ends (S,), cot (r, S), reach (r, S) float32, as `_neighbours` gives them).
 
-        Before the direction sort: the points of two ends apart (`_pairs`: each end's
-        one neighbour is the other, so they need no sort; at the bowl nearly every
-        shared point), then the rest sorted by direction.  After it (a few ends'
-        neighbours were found first): all of them in _ends' order."""
+        Where half the shared ends or more are at points of two: those apart
+        (`_pairs`: each end's one neighbour is the other, so they need no sort; at
+        the bowl nearly every shared point), then the rest sorted by direction.
+        Else, or after the direction sort (a few ends' neighbours were found
+        first): all of them in _ends' order."""
         if self._all is None:
+            if not self._pairs_apart():
+                self._sort()        # few pairs (the grid's edge): all by direction
             if self._sorted:
                 assert self._dir is not None
                 self._all = [(self._ends, *_neighbours(*self._dir))]
