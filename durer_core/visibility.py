@@ -290,14 +290,16 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     tq = np.clip(np.floor((tz - lo_z) / span * levels) - 1, 0, levels) / (2 * levels + 4)
     cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
                                   tq)
-    culled = None
+    culled, fine = None, False
     if not exact and tri is not None and visocclude.ENABLED:
-        items, cells, culled = _cull(s, tri, used, idx, pts[onscreen], zmin[idx] - slack[idx],
-                                     items, cells, g)
+        items, cells, culled, fine = _cull(s, tri, used, idx, pts[onscreen],
+                                           zmin[idx] - slack[idx], items, cells, g,
+                                           pad_tri[onscreen], pad_items)
     behind = None
-    # (where the map is built it culls most of them already, and what is left, at the
-    # outlines, costs more to drop than its pairs do: measured on the sphere and Spot)
-    if not exact and tri is not None and BEHIND and culled is None:
+    # (where the map is built on the pairs' grid it culls most of them already, and
+    # what is left, at the outlines, costs more to drop than its pairs do: measured
+    # on the sphere and Spot; a fine map, for thin tubes, leaves most of them)
+    if not exact and tri is not None and BEHIND and (culled is None or fine):
         mask, comp = s.behind_segments(tri.live)
         if mask.any():
             items, behind = _behind(s, tri, (mask, comp), culled, items, cells,
@@ -449,8 +451,9 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
 
 def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.ndarray,
           tz: np.ndarray, items: visgrid.ItemCells, cells: visgrid.TriangleCells,
-          g: int) -> tuple[visgrid.ItemCells, visgrid.TriangleCells,
-                           Culled | None]:
+          g: int, pad: np.ndarray, pad_items: float) -> tuple[visgrid.ItemCells,
+                                                              visgrid.TriangleCells,
+                                                              Culled | None, bool]:
     """Drop what the depth map says is hidden whole: the items (returned as
     culled, with a triangle hiding each one's ends) and the triangles (which then
     hide nothing more), from the grid's cells.
@@ -466,17 +469,33 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     occluder &= np.isfinite(pts).all(axis=(1, 2))
     tw = s.tri_twin[idx]
     twin = np.where(tw >= 0, loc[np.maximum(tw, 0)], -1)
-    dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin, cells, g,
-                          s.scale)
+    dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin,
+                          (cells.pack[0], cells.keys), g, s.scale)
+    fine = None
+    if dm is None:
+        # too thin for the pairs' grid: a finer map, where it pays (visocclude.FINE_*)
+        gf = visocclude.fine_size(occluder, pts, g, s.scale, len(used))
+        if gf:
+            fine = visocclude.occluder_squares(np.flatnonzero(occluder), pts, gf, s.scale,
+                                               pad)
+            dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin,
+                                  fine, gf, s.scale)
     del loc, z, tw, twin
     if dm is None:
-        return items, cells, None
+        return items, cells, None, False
     iz = np.ldexp(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
-    gone = visocclude.deeper(dm, items.pack[0], items.key, iz, len(used))
-    # the cells' entries are in order of cell: the triangles' rows, grouped, first
-    order = np.argsort(cells.pack[0], kind="stable")
-    hid_t = visocclude.deeper(dm, cells.pack[0, order], cells.keys[order], tz, len(idx))
-    del order
+    if fine is None:
+        gone = visocclude.deeper(dm, items.pack[0], items.key, iz, len(used))
+        # the cells' entries are in order of cell: the triangles' rows, grouped, first
+        order = np.argsort(cells.pack[0], kind="stable")
+        hid_t = visocclude.deeper(dm, cells.pack[0, order], cells.keys[order], tz, len(idx))
+        del order
+    else:
+        gone = visocclude.deeper_items(dm, s.ends[used], iz, pad_items)
+        # (in order of triangle already; only the occluders have squares there, and
+        # the other triangles are kept)
+        hid_t = visocclude.deeper(dm, fine[0], fine[1], tz, len(idx))
+        del fine
     k = used[gone]
     # a triangle hiding each end, found once per vertex (an end clipping made is its own)
     ev = s.end_vertex[np.minimum(k, s.n_seg - 1)] if s.n_seg else np.zeros((len(k), 2), np.int64)
@@ -485,10 +504,11 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
                    -1 - (2 * np.arange(len(k))[:, None] + np.arange(2)))
     _, first, back = np.unique(who.ravel(), return_index=True, return_inverse=True)
     t_end = idx[visocclude.hiding(dm, s.ends[k].reshape(-1, 2)[first])[back].reshape(-1, 2)]
+    fine_map = dm.g != g
     del dm
     items = items.without(gone[items.pack[0]])
     cells = cells.without(hid_t[cells.pack[0]])
-    return items, cells, Culled(k, t_end[:, 0], t_end[:, 1], idx[hid_t])
+    return items, cells, Culled(k, t_end[:, 0], t_end[:, 1], idx[hid_t]), fine_map
 
 
 def _reach(view: View) -> float:

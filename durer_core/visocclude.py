@@ -45,6 +45,16 @@ DEPTH = 1e-9
 #: Spot and the sphere, 0.5 to 0.7, give thousands), and building it costs for
 #: nothing.
 THIN = 0.25
+#: A finer map, for a big scene whose occluders are too thin for the pairs' grid:
+#: squares about FINE_WIDTH typical occluder widths across (a power of two finer
+#: than the pairs' grid, at most FINE_MAX a side), built only from FINE_ITEMS
+#: items on.  Why big scenes only: the pairs sharing a cell grow as the square of the
+#: items there (a line of sight crosses ever more thin tubes), so what the map
+#: culls pays more the bigger the scene, while building it costs about the same per
+#: triangle (measured on the tubes: see docs/benchmarks.md).
+FINE_WIDTH = 1.0
+FINE_MAX = 2048
+FINE_ITEMS = 300_000
 #: Entries whose corners are gathered at once.
 CHUNK = 1 << 18
 #: Whether visible_lines culls at all (float64; the tests turn it off to compare).
@@ -79,7 +89,7 @@ class DepthMap:
 
 
 def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.ndarray,
-          twin: np.ndarray, cells: visgrid.TriangleCells, g: int,
+          twin: np.ndarray, cells: tuple[np.ndarray, np.ndarray], g: int,
           scale: float) -> DepthMap | None:
     """The depth map of the occluders (see the module), None if there are none.
     Triangles are numbered as the grid's cells number them (T of them):
@@ -90,7 +100,9 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     pts      : (T, 3, 2) mm, projected corners (finite for every occluder)
     inner    : (T, 3) bool, the crossed sides (side k opposite corner k)
     twin     : (T, 3) int64, the triangle across side k (-1 if none, or not on the grid)
-    cells    : the triangles' cells on the pairs' grid (g x g squares over scale mm)
+    cells    : (triangle, square) (E,) each, the squares of a g x g map over scale mm
+               that each triangle covers (padded outward; the pairs' grid's cells, or
+               a finer map's occluder_squares)
     """
     occ = np.flatnonzero(occluder)
     if not len(occ) or _width(pts[occ]) < THIN * scale / g:
@@ -108,9 +120,10 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     n_patch = int(np.max(patch)) + 1
     # every (square, occluder) the grid has: the deepest corner, and whether the
     # occluder covers the square's centre by more than the margin
-    tri = cells.pack[0].astype(np.int64)
+    tri = cells[0].astype(np.int64)
     mine = np.flatnonzero(occluder[tri])
-    tri, sq = tri[mine], cells.keys[mine]
+    tri, sq = tri[mine], cells[1][mine]
+    del mine
     inside = np.zeros(len(tri), bool)
     for lo in range(0, len(tri), CHUNK):          # (corners gathered a chunk at a time)
         t, q = tri[lo:lo + CHUNK], sq[lo:lo + CHUNK]
@@ -142,6 +155,63 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     f = np.ones(len(vsq), bool)
     f[1:] = vsq[1:] != vsq[:-1]
     return DepthMap(g, scale, n_patch, vsq[f], vz[f], vk[f] % n_patch, key, tri, pts)
+
+
+def fine_size(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float,
+              n_items: int) -> int:
+    """The side (squares) of the finer map for occluders (T,) bool with projected
+    corners pts (T, 3, 2) mm, when the pairs' grid (g a side) is too coarse for them
+    and the scene is big enough (n_items items) for one to pay; 0 for none."""
+    occ = np.flatnonzero(occluder)
+    if n_items < FINE_ITEMS or not len(occ):
+        return 0
+    width = _width(pts[occ])
+    gf = g
+    while gf < FINE_MAX and scale / gf > width / FINE_WIDTH:
+        gf *= 2
+    gf = min(gf, FINE_MAX)
+    return gf if gf > g and width >= THIN * scale / gf else 0
+
+
+def occluder_squares(occ: np.ndarray, pts: np.ndarray, g: int, scale: float,
+                     pad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(triangle, square) int64, in order of triangle: every square of a g x g map
+    that each occluder occ (k,) sorted (numbers among pts (T, 3, 2) mm, all finite
+    there) covers, padded outward by pad (T,) mm, found column by column as
+    visgrid.TriangleCells finds them, a chunk of triangles at a time (no rows for
+    the pairs: a fine map has ten times the entries of the pairs' grid)."""
+    cell = scale / g
+    tris, squares = [], []
+    for lo in range(0, len(occ), CHUNK // 4):
+        o = occ[lo:lo + CHUNK // 4]
+        x, y, d = pts[o, :, 0], pts[o, :, 1], pad[o]
+        c0, c1 = visgrid._cells(x.min(axis=1) - d, x.max(axis=1) + d, cell, g)
+        x4 = np.concatenate([x, x[:, :1]], axis=1)
+        y4 = np.concatenate([y, y[:, :1]], axis=1)
+        owner, col, r0, r1 = visgrid._column_spans(x4, y4, c0, c1, cell, g, d)
+        entry, k = visgrid._expand(np.maximum(r1 - r0 + 1, 0))
+        tris.append(o[owner[entry]])
+        squares.append(col[entry] * g + r0[entry] + k)
+    if not tris:
+        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+    return np.concatenate(tris), np.concatenate(squares)
+
+
+def deeper_items(dm: DepthMap, segs: np.ndarray, zmin: np.ndarray, pad: float) -> np.ndarray:
+    """(N,) bool: the items segs (N, 2, 2) mm whose every square of the map (passed
+    through, padded outward by pad mm, as visgrid.ItemCells finds them) is known and
+    shallower than their nearest point zmin (N,) scaled: hidden whole.  A chunk of
+    items at a time."""
+    g, cell = dm.g, dm.cell
+    out = np.zeros(len(segs), bool)
+    for lo in range(0, len(segs), CHUNK // 4):
+        x, y = segs[lo:lo + CHUNK // 4, :, 0], segs[lo:lo + CHUNK // 4, :, 1]
+        c0, c1 = visgrid._cells(x.min(axis=1) - pad, x.max(axis=1) + pad, cell, g)
+        owner, col, r0, r1 = visgrid._column_spans(x, y, c0, c1, cell, g, pad)
+        entry, k = visgrid._expand(np.maximum(r1 - r0 + 1, 0))
+        out[lo:lo + len(x)] = deeper(dm, owner[entry], col[entry] * g + r0[entry] + k,
+                                     zmin[lo:lo + len(x)], len(x))
+    return out
 
 
 def _width(p: np.ndarray) -> float:
