@@ -120,33 +120,46 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     n_patch = int(np.max(patch)) + 1
     # every (square, occluder) the grid has: the deepest corner, and whether the
     # occluder covers the square's centre by more than the margin
-    tri = cells[0].astype(np.int64)
-    mine = np.flatnonzero(occluder[tri])
-    tri, sq = tri[mine], cells[1][mine]
+    tri, sq = cells
+    mine = occluder[tri]
+    if not mine.all():
+        tri, sq = tri[mine], sq[mine]
     del mine
+    # sorted by (square, patch), a row at a time (a fine map has some ten million
+    # entries: each copy of a row costs a hundred megabytes)
+    key = sq.astype(np.int64) * n_patch + patch[local[tri]]
+    order = np.argsort(key, kind="stable")
+    key = key[order]
+    tri = tri[order]                              # (int32 where the grid's rows are)
+    sq = sq[order]
+    del order
     inside = np.zeros(len(tri), bool)
     for lo in range(0, len(tri), CHUNK):          # (corners gathered a chunk at a time)
         t, q = tri[lo:lo + CHUNK], sq[lo:lo + CHUNK]
         inside[lo:lo + CHUNK] = _covers(pts[t], (q // g + 0.5) * cell, (q % g + 0.5) * cell,
                                         pad)
-    key = sq * n_patch + patch[local[tri]]
-    zmax = zmax[tri]
-    # the outlines: every side of an occluder not joined to another
+    del sq
+    first = np.ones(len(key), bool)
+    first[1:] = key[1:] != key[:-1]
+    starts = np.flatnonzero(first)
+    del first
+    ukey = key[starts]
+    zk = np.maximum.reduceat(zmax[tri], starts)
+    valid = np.logical_or.reduceat(inside, starts)
+    del inside, starts
+    # the outlines: every side of an occluder not joined to another; a (square,
+    # patch) an outline passes through is not valid
     bo, bk = np.nonzero(~link)
     p = pts[occ[bo]]
     ends = np.stack([p[np.arange(len(bo)), (bk + 1) % 3], p[np.arange(len(bo)), (bk + 2) % 3]],
                     axis=1)
-    outline = visgrid.ItemCells(ends, g, scale, pad)
-    out_key = np.unique(outline.key * n_patch + patch[bo[outline.pack[0]]])
-    order = np.argsort(key, kind="stable")
-    key, tri, inside, zmax = key[order], tri[order], inside[order], zmax[order]
-    first = np.ones(len(key), bool)
-    first[1:] = key[1:] != key[:-1]
-    starts = np.flatnonzero(first)
-    ukey = key[starts]
-    zk = np.maximum.reduceat(zmax, starts)
-    cin = np.logical_or.reduceat(inside, starts)
-    valid = cin & ~np.isin(ukey, out_key)
+    del p
+    for lo in range(0, len(ends), CHUNK // 4):
+        owner, osq = segment_squares(ends[lo:lo + CHUNK // 4], g, scale, pad)
+        okey = osq * n_patch + patch[bo[lo + owner]]
+        pos = np.minimum(np.searchsorted(ukey, okey), max(len(ukey) - 1, 0))
+        if len(ukey):
+            valid[pos[ukey[pos] == okey]] = False
     vk, vz = ukey[valid], zk[valid]
     vsq = vk // n_patch
     # per square the least depth: sorted by (square, depth), the first of each
@@ -175,7 +188,7 @@ def fine_size(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float,
 
 def occluder_squares(occ: np.ndarray, pts: np.ndarray, g: int, scale: float,
                      pad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """(triangle, square) int64, in order of triangle: every square of a g x g map
+    """(triangle, square) int32, in order of triangle: every square of a g x g map
     that each occluder occ (k,) sorted (numbers among pts (T, 3, 2) mm, all finite
     there) covers, padded outward by pad (T,) mm, found column by column as
     visgrid.TriangleCells finds them, a chunk of triangles at a time (no rows for
@@ -190,11 +203,24 @@ def occluder_squares(occ: np.ndarray, pts: np.ndarray, g: int, scale: float,
         y4 = np.concatenate([y, y[:, :1]], axis=1)
         owner, col, r0, r1 = visgrid._column_spans(x4, y4, c0, c1, cell, g, d)
         entry, k = visgrid._expand(np.maximum(r1 - r0 + 1, 0))
-        tris.append(o[owner[entry]])
-        squares.append(col[entry] * g + r0[entry] + k)
+        tris.append(o[owner[entry]].astype(np.int32))
+        squares.append((col[entry] * g + r0[entry] + k).astype(np.int32))
     if not tris:
-        return np.zeros(0, np.int64), np.zeros(0, np.int64)
+        return np.zeros(0, np.int32), np.zeros(0, np.int32)
     return np.concatenate(tris), np.concatenate(squares)
+
+
+def segment_squares(segs: np.ndarray, g: int, scale: float,
+                    pad: float) -> tuple[np.ndarray, np.ndarray]:
+    """(owner, square) int64, in order of owner: every square of a g x g map the
+    segments segs (N, 2, 2) mm pass through, padded outward by pad mm (as
+    visgrid.ItemCells finds them, without the rows the pairs need)."""
+    cell = scale / g
+    x, y = segs[:, :, 0], segs[:, :, 1]
+    c0, c1 = visgrid._cells(x.min(axis=1) - pad, x.max(axis=1) + pad, cell, g)
+    owner, col, r0, r1 = visgrid._column_spans(x, y, c0, c1, cell, g, pad)
+    entry, k = visgrid._expand(np.maximum(r1 - r0 + 1, 0))
+    return owner[entry], col[entry] * g + r0[entry] + k
 
 
 def deeper_items(dm: DepthMap, segs: np.ndarray, zmin: np.ndarray, pad: float) -> np.ndarray:
@@ -202,15 +228,12 @@ def deeper_items(dm: DepthMap, segs: np.ndarray, zmin: np.ndarray, pad: float) -
     through, padded outward by pad mm, as visgrid.ItemCells finds them) is known and
     shallower than their nearest point zmin (N,) scaled: hidden whole.  A chunk of
     items at a time."""
-    g, cell = dm.g, dm.cell
+    g = dm.g
     out = np.zeros(len(segs), bool)
     for lo in range(0, len(segs), CHUNK // 4):
-        x, y = segs[lo:lo + CHUNK // 4, :, 0], segs[lo:lo + CHUNK // 4, :, 1]
-        c0, c1 = visgrid._cells(x.min(axis=1) - pad, x.max(axis=1) + pad, cell, g)
-        owner, col, r0, r1 = visgrid._column_spans(x, y, c0, c1, cell, g, pad)
-        entry, k = visgrid._expand(np.maximum(r1 - r0 + 1, 0))
-        out[lo:lo + len(x)] = deeper(dm, owner[entry], col[entry] * g + r0[entry] + k,
-                                     zmin[lo:lo + len(x)], len(x))
+        owner, sq = segment_squares(segs[lo:lo + CHUNK // 4], g, dm.scale, pad)
+        n = len(segs[lo:lo + CHUNK // 4])
+        out[lo:lo + n] = deeper(dm, owner, sq, zmin[lo:lo + n], n)
     return out
 
 
