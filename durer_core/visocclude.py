@@ -129,7 +129,7 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     # entries: each copy of a row costs a hundred megabytes)
     key = sq.astype(np.int64) * n_patch + patch[local[tri]]
     order = np.argsort(key, kind="stable")
-    key = key[order]
+    key.sort()                                    # (in place: the same values)
     tri = tri[order]                              # (int32 where the grid's rows are)
     sq = sq[order]
     del order
@@ -266,14 +266,22 @@ def deeper(dm: DepthMap, owner: np.ndarray, square: np.ndarray, zmin: np.ndarray
     """(n,) bool: the owners (0..n-1) whose squares (entries owner, square; owner
     sorted) are all known, and shallower than zmin (n,) scaled: hidden whole."""
     out = np.zeros(n, bool)
-    if not len(owner):
-        return out
-    first = np.ones(len(owner), bool)
-    first[1:] = owner[1:] != owner[:-1]
-    starts = np.flatnonzero(first)
-    worst = np.maximum.reduceat(dm.at(square)[0], starts)
-    who = owner[starts]
-    out[who] = zmin[who] > worst * (1 + DEPTH)
+    # a chunk of entries at a time, cut where the owner changes (a fine map's
+    # triangles have some ten million)
+    lo = 0
+    while lo < len(owner):
+        hi = min(lo + CHUNK * 4, len(owner))
+        if hi < len(owner):
+            hi = max(int(np.searchsorted(owner, owner[hi], "left")), lo + 1)
+            hi = int(np.searchsorted(owner, owner[hi - 1], "right"))
+        o = owner[lo:hi]
+        first = np.ones(len(o), bool)
+        first[1:] = o[1:] != o[:-1]
+        starts = np.flatnonzero(first)
+        worst = np.maximum.reduceat(dm.at(square[lo:hi])[0], starts)
+        who = o[starts]
+        out[who] = zmin[who] > worst * (1 + DEPTH)
+        lo = hi
     return out
 
 
