@@ -51,10 +51,12 @@ THIN = 0.25
 #: items on.  Why big scenes only: the pairs sharing a cell grow as the square of the
 #: items there (a line of sight crosses ever more thin tubes), so what the map
 #: culls pays more the bigger the scene, while building it costs about the same per
-#: triangle (measured on the tubes: see docs/benchmarks.md).
+#: triangle.  Measured on the tubes, CPU with the map against without, same
+#: process: 1e5 edges 3.6 s / 3.1 s, 1.5e5 4.7 s / 4.9 s, 3e5 12.2 s / 21.3 s,
+#: 1e6 34 s / 345 s (docs/benchmarks.md).
 FINE_WIDTH = 1.0
 FINE_MAX = 2048
-FINE_ITEMS = 300_000
+FINE_ITEMS = 200_000
 #: Entries whose corners are gathered at once.
 CHUNK = 1 << 18
 #: Whether visible_lines culls at all (float64; the tests turn it off to compare).
