@@ -129,7 +129,10 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     del mine
     # sorted by (square, patch), a row at a time (a fine map has some ten million
     # entries: each copy of a row costs a hundred megabytes)
-    key = sq.astype(np.int64) * n_patch + patch[local[tri]]
+    key = np.empty(len(tri), np.int64)
+    for lo in range(0, len(tri), CHUNK):
+        key[lo:lo + CHUNK] = (sq[lo:lo + CHUNK].astype(np.int64) * n_patch
+                              + patch[local[tri[lo:lo + CHUNK]]])
     order = np.argsort(key, kind="stable")
     key.sort()                                    # (in place: the same values)
     tri = tri[order]                              # (int32 where the grid's rows are)
