@@ -45,6 +45,18 @@ DEPTH = 1e-9
 #: Spot and the sphere, 0.5 to 0.7, give thousands), and building it costs for
 #: nothing.
 THIN = 0.25
+#: A finer map, for a big scene whose occluders are too thin for the pairs' grid:
+#: squares about FINE_WIDTH typical occluder widths across (a power of two finer
+#: than the pairs' grid, at most FINE_MAX a side), built only from FINE_ITEMS
+#: items on.  Why big scenes only: the pairs sharing a cell grow as the square of the
+#: items there (a line of sight crosses ever more thin tubes), so what the map
+#: culls pays more the bigger the scene, while building it costs about the same per
+#: triangle.  Measured on the tubes, CPU with the map against without, same
+#: process: 1e5 edges 3.6 s / 3.1 s, 1.5e5 4.7 s / 4.9 s, 3e5 12.2 s / 21.3 s,
+#: 1e6 34 s / 345 s (docs/benchmarks.md).
+FINE_WIDTH = 1.0
+FINE_MAX = 2048
+FINE_ITEMS = 200_000
 #: Entries whose corners are gathered at once.
 CHUNK = 1 << 18
 #: Whether visible_lines culls at all (float64; the tests turn it off to compare).
@@ -79,7 +91,7 @@ class DepthMap:
 
 
 def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.ndarray,
-          twin: np.ndarray, cells: visgrid.TriangleCells, g: int,
+          twin: np.ndarray, cells: tuple[np.ndarray, np.ndarray], g: int,
           scale: float) -> DepthMap | None:
     """The depth map of the occluders (see the module), None if there are none.
     Triangles are numbered as the grid's cells number them (T of them):
@@ -90,7 +102,9 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     pts      : (T, 3, 2) mm, projected corners (finite for every occluder)
     inner    : (T, 3) bool, the crossed sides (side k opposite corner k)
     twin     : (T, 3) int64, the triangle across side k (-1 if none, or not on the grid)
-    cells    : the triangles' cells on the pairs' grid (g x g squares over scale mm)
+    cells    : (triangle, square) (E,) each, the squares of a g x g map over scale mm
+               that each triangle covers (padded outward; the pairs' grid's cells, or
+               a finer map's occluder_squares)
     """
     occ = np.flatnonzero(occluder)
     if not len(occ) or _width(pts[occ]) < THIN * scale / g:
@@ -108,32 +122,49 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     n_patch = int(np.max(patch)) + 1
     # every (square, occluder) the grid has: the deepest corner, and whether the
     # occluder covers the square's centre by more than the margin
-    tri = cells.pack[0].astype(np.int64)
-    mine = np.flatnonzero(occluder[tri])
-    tri, sq = tri[mine], cells.keys[mine]
+    tri, sq = cells
+    mine = occluder[tri]
+    if not mine.all():
+        tri, sq = tri[mine], sq[mine]
+    del mine
+    # sorted by (square, patch), a row at a time (a fine map has some ten million
+    # entries: each copy of a row costs a hundred megabytes)
+    key = np.empty(len(tri), np.int64)
+    for lo in range(0, len(tri), CHUNK):
+        key[lo:lo + CHUNK] = (sq[lo:lo + CHUNK].astype(np.int64) * n_patch
+                              + patch[local[tri[lo:lo + CHUNK]]])
+    order = np.argsort(key, kind="stable")
+    key.sort()                                    # (in place: the same values)
+    tri = tri[order]                              # (int32 where the grid's rows are)
+    sq = sq[order]
+    del order
     inside = np.zeros(len(tri), bool)
     for lo in range(0, len(tri), CHUNK):          # (corners gathered a chunk at a time)
         t, q = tri[lo:lo + CHUNK], sq[lo:lo + CHUNK]
         inside[lo:lo + CHUNK] = _covers(pts[t], (q // g + 0.5) * cell, (q % g + 0.5) * cell,
                                         pad)
-    key = sq * n_patch + patch[local[tri]]
-    zmax = zmax[tri]
-    # the outlines: every side of an occluder not joined to another
+    del sq
+    first = np.ones(len(key), bool)
+    first[1:] = key[1:] != key[:-1]
+    starts = np.flatnonzero(first)
+    del first
+    ukey = key[starts]
+    zk = np.maximum.reduceat(zmax[tri], starts)
+    valid = np.logical_or.reduceat(inside, starts)
+    del inside, starts
+    # the outlines: every side of an occluder not joined to another; a (square,
+    # patch) an outline passes through is not valid
     bo, bk = np.nonzero(~link)
     p = pts[occ[bo]]
     ends = np.stack([p[np.arange(len(bo)), (bk + 1) % 3], p[np.arange(len(bo)), (bk + 2) % 3]],
                     axis=1)
-    outline = visgrid.ItemCells(ends, g, scale, pad)
-    out_key = np.unique(outline.key * n_patch + patch[bo[outline.pack[0]]])
-    order = np.argsort(key, kind="stable")
-    key, tri, inside, zmax = key[order], tri[order], inside[order], zmax[order]
-    first = np.ones(len(key), bool)
-    first[1:] = key[1:] != key[:-1]
-    starts = np.flatnonzero(first)
-    ukey = key[starts]
-    zk = np.maximum.reduceat(zmax, starts)
-    cin = np.logical_or.reduceat(inside, starts)
-    valid = cin & ~np.isin(ukey, out_key)
+    del p
+    for lo in range(0, len(ends), CHUNK // 4):
+        owner, osq = segment_squares(ends[lo:lo + CHUNK // 4], g, scale, pad)
+        okey = osq * n_patch + patch[bo[lo + owner]]
+        pos = np.minimum(np.searchsorted(ukey, okey), max(len(ukey) - 1, 0))
+        if len(ukey):
+            valid[pos[ukey[pos] == okey]] = False
     vk, vz = ukey[valid], zk[valid]
     vsq = vk // n_patch
     # per square the least depth: sorted by (square, depth), the first of each
@@ -142,6 +173,73 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     f = np.ones(len(vsq), bool)
     f[1:] = vsq[1:] != vsq[:-1]
     return DepthMap(g, scale, n_patch, vsq[f], vz[f], vk[f] % n_patch, key, tri, pts)
+
+
+def fine_size(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float,
+              n_items: int) -> int:
+    """The side (squares) of the finer map for occluders (T,) bool with projected
+    corners pts (T, 3, 2) mm, when the pairs' grid (g a side) is too coarse for them
+    and the scene is big enough (n_items items) for one to pay; 0 for none."""
+    occ = np.flatnonzero(occluder)
+    if n_items < FINE_ITEMS or not len(occ):
+        return 0
+    width = _width(pts[occ])
+    gf = g
+    while gf < FINE_MAX and scale / gf > width / FINE_WIDTH:
+        gf *= 2
+    gf = min(gf, FINE_MAX)
+    return gf if gf > g and width >= THIN * scale / gf else 0
+
+
+def occluder_squares(occ: np.ndarray, pts: np.ndarray, g: int, scale: float,
+                     pad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(triangle, square) int32, in order of triangle: every square of a g x g map
+    that each occluder occ (k,) sorted (numbers among pts (T, 3, 2) mm, all finite
+    there) covers, padded outward by pad (T,) mm, found column by column as
+    visgrid.TriangleCells finds them, a chunk of triangles at a time (no rows for
+    the pairs: a fine map has ten times the entries of the pairs' grid)."""
+    cell = scale / g
+    tris, squares = [], []
+    for lo in range(0, len(occ), CHUNK // 4):
+        o = occ[lo:lo + CHUNK // 4]
+        x, y, d = pts[o, :, 0], pts[o, :, 1], pad[o]
+        c0, c1 = visgrid._cells(x.min(axis=1) - d, x.max(axis=1) + d, cell, g)
+        x4 = np.concatenate([x, x[:, :1]], axis=1)
+        y4 = np.concatenate([y, y[:, :1]], axis=1)
+        owner, col, r0, r1 = visgrid._column_spans(x4, y4, c0, c1, cell, g, d)
+        entry, k = visgrid._expand(np.maximum(r1 - r0 + 1, 0))
+        tris.append(o[owner[entry]].astype(np.int32))
+        squares.append((col[entry] * g + r0[entry] + k).astype(np.int32))
+    if not tris:
+        return np.zeros(0, np.int32), np.zeros(0, np.int32)
+    return np.concatenate(tris), np.concatenate(squares)
+
+
+def segment_squares(segs: np.ndarray, g: int, scale: float,
+                    pad: float) -> tuple[np.ndarray, np.ndarray]:
+    """(owner, square) int64, in order of owner: every square of a g x g map the
+    segments segs (N, 2, 2) mm pass through, padded outward by pad mm (as
+    visgrid.ItemCells finds them, without the rows the pairs need)."""
+    cell = scale / g
+    x, y = segs[:, :, 0], segs[:, :, 1]
+    c0, c1 = visgrid._cells(x.min(axis=1) - pad, x.max(axis=1) + pad, cell, g)
+    owner, col, r0, r1 = visgrid._column_spans(x, y, c0, c1, cell, g, pad)
+    entry, k = visgrid._expand(np.maximum(r1 - r0 + 1, 0))
+    return owner[entry], col[entry] * g + r0[entry] + k
+
+
+def deeper_items(dm: DepthMap, segs: np.ndarray, zmin: np.ndarray, pad: float) -> np.ndarray:
+    """(N,) bool: the items segs (N, 2, 2) mm whose every square of the map (passed
+    through, padded outward by pad mm, as visgrid.ItemCells finds them) is known and
+    shallower than their nearest point zmin (N,) scaled: hidden whole.  A chunk of
+    items at a time."""
+    g = dm.g
+    out = np.zeros(len(segs), bool)
+    for lo in range(0, len(segs), CHUNK // 4):
+        owner, sq = segment_squares(segs[lo:lo + CHUNK // 4], g, dm.scale, pad)
+        n = len(segs[lo:lo + CHUNK // 4])
+        out[lo:lo + n] = deeper(dm, owner, sq, zmin[lo:lo + n], n)
+    return out
 
 
 def _width(p: np.ndarray) -> float:
@@ -173,14 +271,22 @@ def deeper(dm: DepthMap, owner: np.ndarray, square: np.ndarray, zmin: np.ndarray
     """(n,) bool: the owners (0..n-1) whose squares (entries owner, square; owner
     sorted) are all known, and shallower than zmin (n,) scaled: hidden whole."""
     out = np.zeros(n, bool)
-    if not len(owner):
-        return out
-    first = np.ones(len(owner), bool)
-    first[1:] = owner[1:] != owner[:-1]
-    starts = np.flatnonzero(first)
-    worst = np.maximum.reduceat(dm.at(square)[0], starts)
-    who = owner[starts]
-    out[who] = zmin[who] > worst * (1 + DEPTH)
+    # a chunk of entries at a time, cut where the owner changes (a fine map's
+    # triangles have some ten million)
+    lo = 0
+    while lo < len(owner):
+        hi = min(lo + CHUNK * 4, len(owner))
+        if hi < len(owner):
+            hi = max(int(np.searchsorted(owner, owner[hi], "left")), lo + 1)
+            hi = int(np.searchsorted(owner, owner[hi - 1], "right"))
+        o = owner[lo:hi]
+        first = np.ones(len(o), bool)
+        first[1:] = o[1:] != o[:-1]
+        starts = np.flatnonzero(first)
+        worst = np.maximum.reduceat(dm.at(square[lo:hi])[0], starts)
+        who = o[starts]
+        out[who] = zmin[who] > worst * (1 + DEPTH)
+        lo = hi
     return out
 
 
