@@ -30,10 +30,11 @@ def test_the_tubes_get_no_map_on_the_pairs_grid_below_the_size_rule():
 
 
 def test_the_fine_map_culls_the_thin_tubes_soundly(fine_always):
-    m = generate.tubes(3_000)
+    # 1,516 faces: the oracle's cost grows fast with them (18 s an edge at 2,274)
+    m = generate.tubes(2_000)
     view = dc.View()
     n_items, _ = check_sound([m], view, limit=4)
-    assert n_items >= 50, n_items             # (88 of 3,420 edges; none without it)
+    assert n_items >= 20, n_items             # (37 edges; none without the map)
     vl, plain = dc.visible_lines(m, view), without_culling([m], view)
     assert all_pieces(vl) == all_pieces(plain)
     for name in ("visible", "hidden"):
