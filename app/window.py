@@ -121,6 +121,7 @@ class MainWindow(QMainWindow):
         controller.runner = self._run_job
         #: the canvases' viewports a worker job held still, until its picture is shown
         self._held_viewports: list[QWidget] = []
+        self._held_job = 0                       # the last job that held them
         controller.last_resort = True          # a bug in the core is a refusal here
         reset = list(reset)
         if persist and restore:
@@ -513,6 +514,8 @@ class MainWindow(QMainWindow):
         for viewport in viewports:
             viewport.setUpdatesEnabled(False)
         self._held_viewports += viewports
+        self._held_job += 1
+        this_job = self._held_job
         self.paper.layer.release_halo()
         try:
             return self.runner(job, title)
@@ -521,10 +524,15 @@ class MainWindow(QMainWindow):
             # updates come back once the new picture is shown (_show_picture): enabled
             # before it, the window's repaint went first and the scenes' changes, queued
             # behind it, painted each view again; a job that adopts nothing gets them
-            # back on the next turn of the event loop
-            QTimer.singleShot(0, self._release_viewports)
+            # back on the next turn of the event loop, unless another job holds them by
+            # then (a click right after: the paper painted its old frame mid-render)
+            QTimer.singleShot(0, lambda: self._release_viewports(this_job))
 
-    def _release_viewports(self) -> None:
+    def _release_viewports(self, job: int | None = None) -> None:
+        """Enable the viewports a worker job held still (all, or only if `job` is
+        still the last one that held them)."""
+        if job is not None and job != self._held_job:
+            return
         held, self._held_viewports = self._held_viewports, []
         if not held:
             return

@@ -444,3 +444,30 @@ def test_the_layer_runs_the_parts_as_a_stable_sort_by_part_does(qapp, shuffled):
     assert layer._segment_bounds.tolist() == np.searchsorted(
         part[order], np.arange(len(dc.ROOM_PARTS) + 1)).tolist()
     assert layer._points.tobytes() == d.dots[np.argsort(dpart, kind="stable")].tobytes()
+
+
+def test_a_click_right_after_a_worker_click_keeps_the_old_frame_while_it_renders(
+        window, monkeypatch):
+    # the first job's "enable them again" came on the next turn of the event loop,
+    # inside the second job's wait, and painted the old frame mid-render (every
+    # click twice at 1e6 when clicks follow each other)
+    import time
+
+    from app.components import controller
+    monkeypatch.setattr(controller, "SLOW_EDGES", 0)        # every render on the worker
+    real = dc.render
+    monkeypatch.setattr(dc, "render", lambda *a, **k: time.sleep(0.3) or real(*a, **k))
+    w = window
+    w.show()
+    for _ in range(3):
+        QApplication.processEvents()
+    seen = _Paints()
+    paper = w.paper.viewport()
+    paper.installEventFilter(seen)
+    assert w.rotate_step(+1)
+    paper.repaint()                     # as bench_window's click: no event loop between
+    seen.count.clear()
+    assert w.rotate_step(+1)
+    assert seen.count.get(paper, 0) == 0
+    paper.repaint()
+    assert seen.count.get(paper) == 1
