@@ -17,19 +17,18 @@ drawLines call per colour:
 
 from __future__ import annotations
 
-from typing import Callable
-
 import numpy as np
 import shiboken6
 from PySide6.QtCore import QLineF, QPointF, QRectF, Qt
 from PySide6.QtGui import QColor, QFont, QPainter, QPen
-from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphicsItem, QWidget
+from PySide6.QtWidgets import QGraphicsScene
 
 import durer_core as dc
 
 from . import style
 from .components.errorcheck import Result
 from .components.hitindex import HitIndex
+from .layers import _ArrayItem, _qlines
 
 #: Above the picture's dots, below the hover highlight.
 OVERLAY_Z = (style.DOT_Z + style.HIGHLIGHT_Z) / 2
@@ -59,31 +58,13 @@ def _lines(a: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a, dtype=np.float64).reshape(-1, 2, 2)
 
 
-class _Item(QGraphicsItem):
-    def __init__(self, paint: Callable[[QPainter, bool], None]):
-        super().__init__()
-        self._paint = paint
-        self._rect = QRectF()
-
-    def set_rect(self, rect: QRectF) -> None:
-        if rect != self._rect:
-            self.prepareGeometryChange()
-            self._rect = QRectF(rect)
-        self.update()
-
-    def boundingRect(self) -> QRectF:
-        return self._rect
-
-    def paint(self, painter: QPainter, option: QStyleOptionGraphicsItem,
-              widget: QWidget | None = None) -> None:
-        self._paint(painter, widget is not None)
-
-
 class OverlayLayer:
     """What app/overlay.py shows on the paper's scene."""
 
     def __init__(self, scene: QGraphicsScene):
-        self._item = _Item(self._paint)
+        # the canvas's own item (its rect, its exposed-rect option); the overlay
+        # paints it whole
+        self._item = _ArrayItem(lambda painter, _exposed, on_screen: self._paint(painter, on_screen))
         self._item.setZValue(OVERLAY_Z)
         scene.addItem(self._item)
         self.clear()
@@ -301,8 +282,7 @@ class OverlayLayer:
 def _draw_lines(painter: QPainter, lines: np.ndarray) -> None:
     if len(lines):
         # Qt reads the (n, 2, 2) float64 buffer as n QLineF, without a copy
-        painter.drawLines(shiboken6.wrapInstance(lines.ctypes.data, QLineF),  # type: ignore[call-overload]
-                          len(lines))
+        painter.drawLines(_qlines(lines.ctypes.data), len(lines))
 
 
 def _text(painter: QPainter, text: str, x: float, y: float, height: float) -> None:
