@@ -164,7 +164,7 @@ class Controls:
                                        "Add another model file to the scene, moved like "
                                        "the first so that the files' positions hold "
                                        "(Exercise 3.1(a))")
-        self.reload_action = self._action("&Reload", c.reload, "F5",
+        self.reload_action = self._action("Reloa&d", c.reload, "F5",
                                           "Read the scene's files again (after editing them)",
                                           sp.SP_BrowserReload)
         self.save_action = self._action("&Save model as…", i.save_dialog,
@@ -195,7 +195,7 @@ class Controls:
         self.true_scale_action = self._action("&True scale", paper.true_scale, "Ctrl+1",
                                               "1:1 — 10 mm on the paper measure 10 mm "
                                               "on your screen")
-        self.zoom_in_action = self._action("Zoom &in", lambda: paper.zoom_by(1.25),
+        self.zoom_in_action = self._action("&Zoom in", lambda: paper.zoom_by(1.25),
                                            QKeySequence.StandardKey.ZoomIn)
         # Ctrl+= too: "+" is Shift+= on most keyboards, and people press Ctrl+=
         self.zoom_in_action.setShortcuts(
@@ -218,26 +218,26 @@ class Controls:
             "&Keep file coordinates", c.set_keep_file_coordinates,
             tip="Draw models where their files put them, even behind the eye "
                 "(no automatic placement)", checkable=True)
-        self.view_action = self._action("&Window and planes…", i.view_dialog,
+        self.view_action = self._action("Window and &planes…", i.view_dialog,
                                         "Ctrl+Shift+W",
                                         "Edit the window, the near and far planes and the "
                                         "picture's size")
-        self.rotate_plus_action = self._action("Rotate +step", lambda: i.rotate_step(+1),
+        self.rotate_plus_action = self._action("&Rotate +step", lambda: i.rotate_step(+1),
                                                "R")
-        self.rotate_minus_action = self._action("Rotate −step", lambda: i.rotate_step(-1),
+        self.rotate_minus_action = self._action("Rotate −st&ep", lambda: i.rotate_step(-1),
                                                 "Shift+R")
         # in xy, +step turns the picture clockwise (x is mirrored in the picture)
         self.rotate_plus_action.setIcon(turn_icon(clockwise=True))
         self.rotate_minus_action.setIcon(turn_icon(clockwise=False))
-        self.play_action = self._action("Play", self._player.toggle, "Space",
+        self.play_action = self._action("&Play", self._player.toggle, "Space",
                                         "Animate: one +step per tick, about 30 a second",
                                         sp.SP_MediaPlay)
-        self.reset_rotation_action = self._action("Reset rotation", c.reset,
+        self.reset_rotation_action = self._action("Reset ro&tation", c.reset,
                                                   "Ctrl+R", "Return to the loaded pose")
-        self.reset_observer_action = self._action("Reset &observer", self._room.reset_observer, None,
+        self.reset_observer_action = self._action("Reset o&bserver", self._room.reset_observer, None,
                                                   "Look at the room from Figure 3.7(a)'s "
                                                   "pose again")
-        self.reset_position_action = self._action("Reset &position", c.reset_position, None,
+        self.reset_position_action = self._action("Reset pos&ition", c.reset_position, None,
                                                   "Undo the moves made with the arrow keys "
                                                   "in the room (Inline Exercise 3.1)")
         self.trade_action = self._action("Measure the &trade…", i.trade_dialog, None,
@@ -319,13 +319,13 @@ class Controls:
         mb = self._window.menuBar()
         m = mb.addMenu("&File")
         m.addAction(self.open_action)
-        self.recent_menu = QMenu("Open &Recent", self._window)
+        self.recent_menu = QMenu("Open Recen&t", self._window)
         m.addMenu(self.recent_menu)
         self.models_menu = QMenu("&Models", self._window)
         self.models_menu.setToolTipsVisible(True)
         m.addMenu(self.models_menu)
         m.addAction(self.add_action)
-        self.remove_menu = QMenu("Re&move model", self._window)
+        self.remove_menu = QMenu("Remo&ve model", self._window)
         m.addMenu(self.remove_menu)
         m.addAction(self.reload_action)
         m.addSeparator()
@@ -362,7 +362,9 @@ class Controls:
         group = QActionGroup(self._window)
         m.addSeparator()
         for p in dc.PLANES:
-            a = QAction(f"Plane {p}", self._window)
+            # the mnemonic: the plane's second letter, xz's first (xy, yz, xz: y, z, x)
+            k = 0 if p == "xz" else 1
+            a = QAction(f"Plane {p[:k]}&{p[k:]}", self._window)
             a.setCheckable(True)
             a.setToolTip(PLANE_TIPS[p])
             a.toggled.connect(lambda on, p=p: self._plane_ticked(on, p))
@@ -460,7 +462,7 @@ class Controls:
             a.setStatusTip(a.toolTip())
         # the cube has no file
         self.reload_action.setEnabled(any(e.path for e in controller.state.entries()))
-        self.play_action.setText("Pause" if playing else "Play")
+        self.play_action.setText("&Pause" if playing else "&Play")
         self.play_action.setIcon(standard_icon(
             QStyle.StandardPixmap.SP_MediaPause if playing
             else QStyle.StandardPixmap.SP_MediaPlay))
@@ -484,7 +486,7 @@ class Controls:
         m = self.remove_menu
         m.clear()
         for k, name in enumerate(names):
-            a = m.addAction(f"&{k + 1}  {name}" if k < 9 else name)
+            a = m.addAction(f"&{k + 1}  {_literal(name)}" if k < 9 else _literal(name))
             a.setEnabled(len(names) > 1)
             a.triggered.connect(lambda _=False, k=k: self._controller.remove(k))
         m.setEnabled(len(names) > 1)
@@ -500,7 +502,7 @@ class Controls:
         m.clear()
         for n, path in enumerate(files, 1):
             exists = os.path.isfile(path)
-            label = f"&{n}  {os.path.basename(path)}" + ("" if exists else "  (missing)")
+            label = f"&{n}  {_literal(os.path.basename(path))}" + ("" if exists else "  (missing)")
             a = m.addAction(label)
             a.setToolTip(path)
             a.setStatusTip(path)
@@ -510,7 +512,7 @@ class Controls:
         if not files:
             m.addAction("(no recent files)").setEnabled(False)
         m.addSeparator()
-        clear = m.addAction("Clear list")
+        clear = m.addAction("&Clear list")
         clear.setEnabled(bool(files))
         clear.triggered.connect(self._intents.clear_recent)
 
@@ -520,13 +522,18 @@ class Controls:
         m = self.models_menu
         m.clear()
         for label, path in entries:
-            a = m.addAction(label)
+            a = m.addAction(_literal(label))
             a.setToolTip(path)
             a.setStatusTip(path)
             a.setData(path)
             a.triggered.connect(lambda _=False, p=path: self._intents.open_model(p))
         if not entries:
             m.addAction("(no models found)").setEnabled(False)
+
+
+def _literal(name: str) -> str:
+    """`name` as a menu shows it: a file "R&D.obj" must not lose its '&' to a mnemonic."""
+    return name.replace("&", "&&")
 
 
 def _tick_one(actions: dict[str, QAction], key: str) -> None:

@@ -26,7 +26,7 @@ import durer_core as dc
 SECTIONS = ("look", "view", "room")
 
 #: View ▸ Arithmetic: the submenu of the precision and the strategy.
-ARITHMETIC = "&Arithmetic"
+ARITHMETIC = "Arith&metic"
 
 #: How the canvas draws (app/layers.py): "auto" picks the book's look for small
 #: pictures and a light one (1 px lines, small dots) for big ones.
@@ -215,7 +215,7 @@ OPTIONS: tuple[Option, ...] = (
     Option("cull", "&Cull back faces", "Draw only the faces that face the eye "
            "(Exercise 3.3)", False, True, flag="--cull-back-faces",
            help="draw only the faces that face the eye (Exercise 3.3)"),
-    Option("features", "&Feature edges only", "Hide the edges between two faces whose "
+    Option("features", "Feat&ure edges only", "Hide the edges between two faces whose "
            "normals are within the feature angle (a triangulation's diagonals)", False, True,
            flag="--feature-edges",
            help="hide the edges between two faces whose normals are within the feature angle"),
@@ -232,10 +232,10 @@ OPTIONS: tuple[Option, ...] = (
     Option("fast_look", "Fast &look while moving", "While the picture moves (Play, a held "
            "Rotate key, dragging the room), draw it without antialiasing in thin lines; "
            "the full picture once it rests", True, False, pref="fast_while_moving"),
-    Option("style", "Drawing s&tyle", "How dots and segments are drawn", "auto", False,
+    Option("style", "Drawing st&yle", "How dots and segments are drawn", "auto", False,
            values=STYLES,
-           names=("Automatic (by size)", "The book's (round dots, thick lines)",
-                  "Light (1 px lines, every dot)"),
+           names=("&Automatic (by size)", "The &book's (round dots, thick lines)",
+                  "&Light (1 px lines, every dot)"),
            flag="--style", help="how dots and segments are drawn: the book's look, the "
            "light one of big models, or auto (by size; the default)"),
     # View ▸ Arithmetic: the book's two trades (section 3.3.1 and the precision), one
@@ -250,16 +250,16 @@ OPTIONS: tuple[Option, ...] = (
                        "about 60 µs an edge"),
            flag="--precision", help="the renderer's arithmetic (default float64)",
            section="view", submenu=ARITHMETIC),
-    Option("hidden_lines", "&Hidden lines", "The parts of edges that faces hide "
+    Option("hidden_lines", "Hidde&n lines", "The parts of edges that faces hide "
            "(dc.visible_lines): shown as now, dashed, or removed", "shown", True,
-           values=HIDDEN_LINES, names=("Shown", "Dashed", "Removed"),
+           values=HIDDEN_LINES, names=("&Shown", "&Dashed", "&Removed"),
            value_tips=("Draw every edge whole, hidden or not (the book's picture)",
                        "Draw the hidden parts of edges dashed",
                        "Leave the hidden parts of edges out: what Dürer drew"),
            flag="--hidden-lines", help="the parts of edges that faces hide: shown (the "
            "default), dashed, or removed (exact hidden lines, dc.visible_lines)"),
     # its pictures are made with the render (on the worker for big scenes)
-    Option("room", "Show the &room", "Beside the picture, the apparatus seen from outside: "
+    Option("room", "Sho&w the room", "Beside the picture, the apparatus seen from outside: "
            "the eye, the frame, the models and the strings (Figures 3.3, 3.7(a))", False,
            True, flag="--room", help="with --snapshot: show the room beside the picture "
            "(the apparatus seen from outside, from the default observer)",

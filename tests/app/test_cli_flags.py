@@ -283,7 +283,7 @@ def test_strategy_and_precision_are_view_arithmetic(qtbot):
     qtbot.addWidget(w)
     # the menus by title, not QAction.menu(): PySide6 6.8's wrapper of it is stale
     menus = {m.title(): m for m in w.findChildren(QMenu)}
-    view, sub = menus["&View"], menus["&Arithmetic"]
+    view, sub = menus["&View"], menus["Arith&metic"]
     assert sub.menuAction() in view.actions()
     assert "&Precision" not in [a.text() for a in view.actions()]
     texts = [a.text() for a in sub.actions()]

@@ -121,3 +121,43 @@ def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxe
     w.controller.show_model(dc.cube())                  # ...then a model float32 can draw
     w.controls.precision_actions["float32"].trigger()
     assert w.controller.choices.precision == "float32" and checked(w) == ["float32"]
+
+
+def mnemonic(text: str) -> str | None:
+    """The letter after a single '&' ('&&' is a literal ampersand), lower-cased."""
+    k = text.replace("&&", "").find("&")
+    return None if k < 0 else text.replace("&&", "")[k + 1].lower()
+
+
+def test_every_menu_item_has_a_mnemonic_of_its_own(qtbot):
+    # Alt+V then a letter must reach one item: two items on one letter make Qt cycle
+    # between them and a user's key press land on the wrong one
+    w = make(qtbot)
+    menus = [m for m in w.findChildren(QMenu) if m.actions()] + [w.controls.paper_menu]
+    assert {m.title().replace("&", "") for m in menus} >= {
+        "File", "View", "Rotate", "Tools", "Help", "Drawing style", "Hidden lines", "Arithmetic"}
+    for menu in menus:
+        acts = [a for a in menu.actions() if not a.isSeparator() and a.isVisible()]
+        items = [a.text() for a in acts]
+        letters = [mnemonic(t) for t in items if mnemonic(t)]
+        assert len(set(letters)) == len(letters), (menu.title(), items)
+        assert all(letter.isalnum() for letter in letters), (menu.title(), items)
+        # the shelf's entries and greyed placeholders ("(no recent files)") may go without
+        if menu.title() != "&Models":
+            assert all(mnemonic(a.text()) for a in acts if a.isEnabled()), (menu.title(), items)
+    bar = [a.text() for a in w.menuBar().actions()]
+    assert len({mnemonic(t) for t in bar}) == len(bar)
+
+
+def test_an_ampersand_in_a_file_name_is_shown_not_taken_for_a_mnemonic(qtbot, tmp_path):
+    w = make(qtbot, persist=True)
+    path = tmp_path / "R&D cube.durer"
+    cube = dc.cube()
+    dc.save_model(dc.Model(cube.vertices, cube.edges, cube.faces, name="R&D cube"), str(path))
+    w.open_model(str(path))
+    qtbot.waitUntil(lambda: "R&D cube" in w.windowTitle())
+    recent = next(m for m in w.findChildren(QMenu) if m.title().replace("&", "") == "Open Recent")
+    first = recent.actions()[0]
+    assert first.text() == "&1  R&&D cube.durer" and mnemonic(first.text()) == "1"
+    removing = next(m for m in w.findChildren(QMenu) if m.title().replace("&", "") == "Remove model")
+    assert [a.text() for a in removing.actions()] == ["&1  R&&D cube"]

@@ -124,10 +124,10 @@ def test_100000_clicks_equal_one_rotation_by_the_total_angle(window):
 def test_play_ticks_through_the_button_path_and_pause_stops_it(qtbot, window):
     first = window.current_drawing()
     window.controls.play_action.trigger()
-    assert window.player.is_playing() and window.controls.play_action.text() == "Pause"
+    assert window.player.is_playing() and window.controls.play_action.text().replace("&", "") == "Pause"
     qtbot.waitUntil(lambda: window.controller.state.rotation.total("xy") >= 0.15 - 1e-12, timeout=3000)
     window.controls.play_action.trigger()
-    assert not window.player.is_playing() and window.controls.play_action.text() == "Play"
+    assert not window.player.is_playing() and window.controls.play_action.text().replace("&", "") == "Play"
     steps = round(window.controller.state.rotation.total("xy") / 0.05)
     assert steps >= 3
     assert max_diff(window.current_drawing(), first) > 0.5
