@@ -22,7 +22,7 @@ import os
 import re
 import sys
 from dataclasses import replace
-from typing import TYPE_CHECKING, cast
+from typing import cast
 
 import durer_core as dc
 
@@ -31,9 +31,6 @@ from .components import options as opts
 from .components.controller import NO_FACES, Controller, Refusal
 from .components.formats import PICTURE_SUFFIXES, suffix_list
 from .components.viewstate import DEFAULT_STEP, drawing_to_json
-
-if TYPE_CHECKING:
-    from .components.rendering import HiddenLines
 
 PROG = "durer"
 HEADLESS_FILE = "durer.png"
@@ -359,8 +356,7 @@ def _apply(c: Controller, args, step: float, refusals: list) -> None:
 
 def write_json(controller: Controller, path: str) -> None:
     s = controller.state
-    # hidden lines dashed or removed: a HiddenLines or None (Picture types the field object)
-    hidden = cast("HiddenLines | None", controller.picture.hidden)
+    hidden = controller.picture.hidden      # hidden lines dashed or removed, else None
     doc = drawing_to_json(s.names, s.view, controller.drawing, controller.picture.squares,
                           hidden=None if hidden is None else hidden.hidden)
     write_text(path, json.dumps(doc, indent=1, allow_nan=False) + "\n")

@@ -87,10 +87,10 @@ class Picture:
     timeout_ms: int = 0
     notes: tuple = ()
     choices: Choices = Choices()
-    squares: object = None
-    halo: object = None
-    room: object = None
-    hidden: object = None        # rendering.HiddenLines: hidden lines dashed or removed
+    squares: dc.Squares | None = None
+    halo: dc.Halo | None = None
+    room: rendering.RoomPicture | None = None
+    hidden: rendering.HiddenLines | None = None   # hidden lines dashed or removed
 
     @property
     def model(self) -> dc.Model:

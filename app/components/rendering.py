@@ -178,8 +178,8 @@ class Rendered:
     drawing: dc.Drawing
     shown: tuple
     render_s: float
-    squares: object
-    halo: object
+    squares: dc.Squares | None
+    halo: dc.Halo | None
     caches: Caches
     room: RoomPicture | None = None
     hidden: HiddenLines | None = None
