@@ -218,7 +218,7 @@ def test_open_recent(window, tmp_path, in_front):
     entries[3].trigger()                                   # m6
     assert window.controller.state.path == paths[6]
     assert prefs.recent_files()[:2] == [paths[6], paths[9]]
-    clear = [a for a in window.controls.recent_menu.actions() if a.text() == "Clear list"][0]
+    clear = [a for a in window.controls.recent_menu.actions() if a.text() == "&Clear list"][0]
     clear.trigger()
     assert prefs.recent_files() == []
 

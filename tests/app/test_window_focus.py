@@ -41,7 +41,7 @@ def test_play_and_pause_keep_one_width_so_the_toolbar_does_not_shift(qtbot):
     before = (button.width(), after.x())
     w.player.toggle()
     QApplication.processEvents()
-    assert w.controls.play_action.text() == "Pause"
+    assert w.controls.play_action.text() == "&Pause" and button.text() == "Pause"
     assert (button.width(), after.x()) == before
     w.player.stop()
     QApplication.processEvents()
