@@ -52,10 +52,11 @@ $(VENV)/.stamp-docs: pyproject.toml | $(PY)
 	$(PY) -m pip install --quiet -e '.[docs]' $(QT_PIN)
 	touch $@
 
-# the site, in docs/_build/html; every warning is an error, all of them reported at once.
+# the site, in docs/_build/html; every warning is an error, all of them reported at once;
+# -E reads every page afresh, so a warning of one run is reported again by the next.
 # The example notebook is executed on the way (its outputs are made here, never committed).
 docs: $(VENV)/.stamp-docs
-	QT_QPA_PLATFORM=offscreen $(PY) -m sphinx -b html -W --keep-going -q docs docs/_build/html
+	QT_QPA_PLATFORM=offscreen $(PY) -m sphinx -b html -E -W --keep-going -q docs docs/_build/html
 
 clean:
 	rm -rf .venv .venv-* .pytest_cache .hypothesis .mypy_cache docs/_build
