@@ -6,7 +6,7 @@
 Everything the app uses is named here; app/ never imports a submodule (a test checks).
 """
 
-from .checkrenderer import CheckReport, check_renderer, describe_exception
+from .checkrenderer import CaseResult, CheckReport, check_renderer, describe_exception
 from .compare import (
                     ERROR_LEVELS,
                     ERROR_RANGE,
@@ -78,7 +78,8 @@ __all__ = ["Cancelled", "Drawing", "Halo", "FileNote", "MAX_COORDINATE",
            "MarkCount", "mark_count", "move_step",
            "MAX_SQUARES", "NO_FACES_MESSAGE", "Squares", "render_squares", "square_ray", "lamp_direction",
            "DEFAULT_LIGHT", "validate_feature_angle", "validate_light", "validate_square_count",
-           "CheckReport", "check_renderer", "describe_exception", "VisibleLines", "visible_lines",
+           "CheckReport", "CaseResult", "check_renderer", "describe_exception",
+           "VisibleLines", "visible_lines",
            "Comparison", "Trade", "TradeRow", "compare_with_exact", "measure_trade",
            "ERROR_LEVELS", "ERROR_RANGE", "DrawingComparison", "compare_drawings",
            "error_levels", "read_segments", "sample_edges", "segment_distance"]

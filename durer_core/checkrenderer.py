@@ -47,20 +47,45 @@ _WARM_S = 0.5
 
 @dataclass(frozen=True)
 class CaseResult:
-    """One case's grade.  Segments are ((X0, Y0), (X1, Y1)) in mm, or None for nothing.
+    """One case's grade, in `CheckReport.cases` (and `.case(name)`, `.failures`).
 
-    checked         : how many of the case's edges were compared with the exact answer
-    reference       : what they were compared with ("exact", or "exact, on a sample")
-    max_error_mm    : the largest error over the checked edges (0 when none; nan when
-                      the renderer gave no usable answer)
-    worst_edge      : the edge of that error (None when no edge is wrong at all)
-    drawn, expected : for the worst edge, what the renderer drew and the exact answer
-    wrongly_kept    : edges drawn that should not be (the exact answer draws nothing)
-    wrongly_dropped : edges left out that should be drawn
-    non_finite      : segments with a NaN or an infinity in them
-    exception       : "Type: message (where)" when the call failed or its answer broke
-                      the protocol, else None
-    seconds, render_seconds : the renderer's time and dc.render's (float64) on the case
+    Attributes
+    ----------
+    name, about : str
+        The case (one of CASE_NAMES) and what it is, in a sentence.
+    passed : bool
+    edges : int
+        The case's edges.
+    checked : int
+        How many of them were compared with the exact answer.
+    reference : str
+        What they were compared with: "exact", or "exact, on N edges sampled from M".
+    max_error_mm : float
+        The largest error over the checked edges, mm: 0 when none; nan when the
+        renderer gave no usable answer.
+    worst_edge : int or None
+        The edge of that error (None when no edge is wrong at all).
+    worst_vertices : ((x, y, z), (x, y, z)) or None
+        That edge's two vertices, model units.
+    drawn, expected : ((X0, Y0), (X1, Y1)) or None
+        For the worst edge, what the renderer drew and the exact answer, mm (None for
+        nothing drawn).
+    wrongly_kept : int
+        Edges drawn that should not be (the exact answer draws nothing).
+    wrongly_dropped : int
+        Edges left out that should be drawn.
+    non_finite : int
+        Segments with a NaN or an infinity in them.
+    exception : str or None
+        "Type: message (where)" when the call failed or its answer broke the
+        protocol, else None.
+    seconds : float or None
+        The renderer's time on the case (its best of a few calls), s; None when it
+        raised.
+    render_seconds : float
+        dc.render's (float64) on the same case, s.
+    warnings : tuple of str
+        What numpy warned during the renderer's calls, each once.
     """
 
     name: str
@@ -84,13 +109,25 @@ class CaseResult:
 
     @property
     def time_ratio(self) -> float | None:
-        """The renderer's time over dc.render's on the same case."""
+        """float or None: the renderer's time over dc.render's on the same case (None
+        when it has no time)."""
         if self.seconds is None or self.render_seconds <= 0:
             return None
         return self.seconds / self.render_seconds
 
     def problems(self, tolerance: float) -> list[str]:
-        """What went wrong, in sentences (empty when the case passed)."""
+        """What went wrong, in sentences.
+
+        Parameters
+        ----------
+        tolerance : float
+            mm: an error above it is one.
+
+        Returns
+        -------
+        list of str
+            Empty when the case passed.
+        """
         out = []
         if self.exception:
             out.append(self.exception)
@@ -109,6 +146,20 @@ class CaseResult:
         return out
 
     def as_dict(self, tolerance: float) -> dict:
+        """The case as JSON-ready data, as ``--check --json`` writes it.
+
+        Parameters
+        ----------
+        tolerance : float
+            mm, the report's: it words `problems`.
+
+        Returns
+        -------
+        dict
+            The fields by name (worst_vertices as worst_edge_vertices, NaN and inf as
+            None),
+            time_ratio and problems.
+        """
         return {"case": self.name, "about": self.about, "passed": self.passed,
                 "edges": self.edges, "checked": self.checked, "reference": self.reference,
                 "max_error_mm": _num(self.max_error_mm), "worst_edge": self.worst_edge,
@@ -149,14 +200,37 @@ class CheckReport:
         return tuple(c for c in self.cases if not c.passed)
 
     def case(self, name: str) -> CaseResult:
-        """The result of the case called `name`; KeyError, listing the cases, if none is."""
+        """The result of the case called `name`.
+
+        Parameters
+        ----------
+        name : str
+            One of CASE_NAMES.
+
+        Returns
+        -------
+        CaseResult
+
+        Raises
+        ------
+        KeyError
+            When no case of the report is called `name`; the message lists the cases.
+        """
         for c in self.cases:
             if c.name == name:
                 return c
         raise KeyError(f"no case named {name!r}; the cases are: {', '.join(CASE_NAMES)}")
 
     def table(self) -> str:
-        """The cases as a table, one line each, and a last line with the count."""
+        """The cases as a table for people.
+
+        Returns
+        -------
+        str
+            A header, then a line per case (its result, largest error in mm, edges
+            wrongly kept and dropped, NaN/inf segments, time against dc.render,
+            exception), and a last line with the count.
+        """
         head = ("case", "result", "max error mm", "kept", "dropped", "NaN/inf", "time",
                 "exception")
         rows = [head]
@@ -179,8 +253,14 @@ class CheckReport:
         return "\n".join(lines)
 
     def card(self) -> str:
-        """The report card: for each failing case, what it is, what went wrong, and
-        for its worst edge what was drawn and what the right answer is."""
+        """The report card for people.
+
+        Returns
+        -------
+        str
+            For each failing case, what it is, what went wrong, and for its worst edge
+            what was drawn and what the right answer is; one sentence when all pass.
+        """
         if self.passed:
             return (f"Every case is within {self.tolerance:g} mm of the exact answer.")
         parts = []
@@ -204,13 +284,26 @@ class CheckReport:
         return "\n\n".join(parts)
 
     def text(self) -> str:
-        """The whole report for people: a heading, the table and the report card."""
+        """The whole report for people.
+
+        Returns
+        -------
+        str
+            A heading, `table()` and `card()`.
+        """
         head = (f"Checking {self.renderer} against the exact renderer, tolerance "
                 f"{self.tolerance:g} mm")
         return f"{head}\n\n{self.table()}\n\n{self.card()}\n"
 
     def as_dict(self) -> dict:
-        """The report as JSON-ready data, as ``--check --json`` writes it."""
+        """The report as JSON-ready data, as ``--check --json`` writes it.
+
+        Returns
+        -------
+        dict
+            renderer, tolerance_mm, passed, and cases: each case's
+            `CaseResult.as_dict`.
+        """
         return {"renderer": self.renderer, "tolerance_mm": self.tolerance,
                 "passed": self.passed,
                 "cases": [c.as_dict(self.tolerance) for c in self.cases]}

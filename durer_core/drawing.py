@@ -203,10 +203,13 @@ class Drawing:
         return b
 
     def fill(self) -> float:
-        """How much of the picture square's side the drawing spans, 0..1.
+        """How much of the picture square's side the drawing spans.
 
-        The larger of the width and height of what is drawn, over scale; 0 when
-        nothing is.
+        Returns
+        -------
+        float
+            0..1: the larger of the width and height of what is drawn, over scale; 0
+            when nothing is.
         """
         b = self.bounds()
         if b is None:

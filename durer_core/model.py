@@ -24,7 +24,8 @@ TRANSFORM_ROWS = 16384
 #: The planes a rotation can turn in, each as (first axis, second axis): "xy" turns
 #: x toward y (the book's footnote 6).
 _PLANE_AXES = {"xy": (0, 1), "yz": (1, 2), "xz": (0, 2)}
-#: Their names, in the order menus list them.
+#: The planes a rotation can turn in, in the order menus list them ("xy" turns x
+#: toward y).
 PLANES = tuple(_PLANE_AXES)
 
 
@@ -234,6 +235,12 @@ class Model:
         Returns
         -------
         Model
+
+        Raises
+        ------
+        ValueError
+            For an offset that is not 3 finite numbers, or a moved coordinate past
+            MAX_COORDINATE.
         """
         o = np.asarray(offset, dtype=np.float64)
         if o.shape != (3,) or not np.isfinite(o).all():
@@ -254,6 +261,12 @@ class Model:
         Returns
         -------
         Model
+
+        Raises
+        ------
+        ValueError
+            For edges that are not (m, 2) whole indices of the vertices, or an edge
+            from a vertex to itself.
         """
         e = _as_index_array(edges, "edges")
         if e.shape in ((0,), (0, 0)):

@@ -120,7 +120,17 @@ class Observer:
         return replace(pose, half_width=half if half > 0 else 1.0)
 
     def reset(self, room: Room) -> "Observer":
-        """The default pose (and window) for `room`: "Reset observer"."""
+        """The default pose (and window) for `room`: "Reset observer".
+
+        Parameters
+        ----------
+        room : Room
+
+        Returns
+        -------
+        Observer
+            ``Observer.default(room)``.
+        """
         return Observer.default(room)
 
     def orbit(self, d_azimuth: float, d_elevation: float = 0.0) -> "Observer":
@@ -136,6 +146,11 @@ class Observer:
         Returns
         -------
         Observer
+
+        Raises
+        ------
+        ValueError
+            For an angle that is not finite.
         """
         da, de = float(d_azimuth), float(d_elevation)
         if not (math.isfinite(da) and math.isfinite(de)):
@@ -149,12 +164,20 @@ class Observer:
     def zoom(self, factor: float) -> "Observer":
         """The observer closer (factor < 1) or farther (factor > 1) from the target.
 
-        The distance becomes distance * factor, never nearer the target than the near
-        plane; the window stays, so the room grows.
+        Parameters
+        ----------
+        factor : float
+            The distance becomes distance * factor, never nearer the target than the
+            near plane; the window stays, so the room grows.
 
         Returns
         -------
         Observer
+
+        Raises
+        ------
+        ValueError
+            For a factor that is not a positive finite number.
         """
         f = float(factor)
         if not (math.isfinite(f) and f > 0):
@@ -223,7 +246,23 @@ class RoomDrawing:
     dot_source_model: np.ndarray
 
     def segments_of(self, part: str) -> np.ndarray:
-        """The rows of drawing.segments that belong to one part of ROOM_PARTS: (k,) int64."""
+        """The segments of one part of the room.
+
+        Parameters
+        ----------
+        part : str
+            One of ROOM_PARTS.
+
+        Returns
+        -------
+        (k,) int64
+            Rows of drawing.segments, ascending.
+
+        Raises
+        ------
+        ValueError
+            For a part not in ROOM_PARTS.
+        """
         return np.flatnonzero(self.segment_part == ROOM_PARTS.index(part))
 
 
@@ -265,6 +304,12 @@ def render_room(room: Room, observer: Observer, *, scale: float = 100.0,
     Returns
     -------
     RoomDrawing
+
+    Raises
+    ------
+    ValueError
+        For a precision not listed or a scale View refuses, or when the room as the
+        observer sees it has a coordinate past MAX_COORDINATE.
     """
     d = render(_seen(room.model, observer), observer.view(scale), precision=precision,
                cull_back_faces=cull_back_faces)

@@ -118,6 +118,13 @@ def frame_model(model: Model, view: View, fill: float = 0.8) -> Model:
     Returns
     -------
     Model
+        `model` itself when it has no vertices.
+
+    Raises
+    ------
+    ValueError
+        As `frame_offset`: for `fill` outside (0, 1], or when the placed model would
+        pass MAX_COORDINATE.
     """
     if len(model.vertices) == 0:
         return model

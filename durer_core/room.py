@@ -85,7 +85,23 @@ class Room:
     eye: int = 0
 
     def edges_of(self, part: str) -> np.ndarray:
-        """The indices of the edges of one part of ROOM_PARTS, ascending: (k,) int64."""
+        """The edges of one part of the room.
+
+        Parameters
+        ----------
+        part : str
+            One of ROOM_PARTS.
+
+        Returns
+        -------
+        (k,) int64
+            Indices into model.edges, ascending.
+
+        Raises
+        ------
+        ValueError
+            For a part not in ROOM_PARTS.
+        """
         return np.flatnonzero(self.part == ROOM_PARTS.index(part))
 
 

@@ -95,11 +95,27 @@ class Rotation:
         return r
 
     def total(self, plane: str) -> float:
-        """float: the sum of the angles stepped in `plane`, radians."""
+        """The sum of the angles stepped in `plane`.
+
+        Parameters
+        ----------
+        plane : str
+            One of PLANES.
+
+        Returns
+        -------
+        float
+            Radians; 0.0 for a plane never stepped.
+        """
         return float(sum(a * n for (p, a), n in self._counts.items() if p == plane))
 
     def is_identity(self) -> bool:
-        """Whether the matrix is exactly the identity (no step, or none left)."""
+        """Whether the matrix is exactly the identity (no step, or none left).
+
+        Returns
+        -------
+        bool
+        """
         return bool(np.array_equal(self.matrix, np.eye(3)))
 
     def net(self) -> tuple[float, np.ndarray]:
@@ -129,9 +145,12 @@ class Rotation:
     def describe(self) -> str:
         """The turn for people: "none", "xy +0.350 rad", or sums and the net turn.
 
-        When the per-plane sums do not tell the pose (turns in several planes do not
-        commute, or more than a full turn), those sums and the net turn:
-        "xy +0.100, yz -0.050 rad; net 0.112 rad about (0.45, -0.89, 0.00)".
+        Returns
+        -------
+        str
+            The per-plane sums; where they do not tell the pose (turns in several
+            planes, which do not commute, or one sum beyond +-pi), the net turn too:
+            "xy +0.100, yz -0.050 rad; net 0.112 rad about (0.45, -0.89, 0.00)".
         """
         used = [p for p in PLANES if any(pp == p and n for (pp, _), n in self._counts.items())]
         if not used:

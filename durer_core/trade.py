@@ -170,6 +170,17 @@ class Trade:
     def row(self, strategy: str, precision: str) -> TradeRow:
         """The row of `strategy` and `precision`.
 
+        Parameters
+        ----------
+        strategy : str
+            One of STRATEGIES.
+        precision : str
+            One of PRECISIONS.
+
+        Returns
+        -------
+        TradeRow
+
         Raises
         ------
         KeyError
@@ -181,8 +192,14 @@ class Trade:
         raise KeyError(f"no row for strategy {strategy!r} and precision {precision!r}")
 
     def csv(self) -> str:
-        """The rows as CSV, a header line first (CSV_COLUMNS); numbers in full
-        (repr), an empty cell for None."""
+        """The rows as CSV.
+
+        Returns
+        -------
+        str
+            A header line (CSV_COLUMNS), then a line per row: numbers in full (repr),
+            true or false, an empty cell for None.
+        """
         out = io.StringIO()
         out.write(",".join(CSV_COLUMNS) + "\n")
         for r in self.rows:

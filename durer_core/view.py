@@ -94,7 +94,13 @@ class View:
         return self.xmax - self.xmin
 
     def as_dict(self) -> dict:
-        """The seven settings by name, as the JSON and the preferences store them."""
+        """The seven settings by name, as the JSON and the preferences store them.
+
+        Returns
+        -------
+        dict
+            xmin, xmax, ymin, ymax, near, scale : float; far : float or None.
+        """
         return {"xmin": self.xmin, "xmax": self.xmax, "ymin": self.ymin, "ymax": self.ymax,
                 "near": self.near, "far": self.far, "scale": self.scale}
 

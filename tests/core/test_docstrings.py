@@ -69,3 +69,40 @@ def test_a_public_function_says_what_it_returns(name):
     doc = _doc(name)
     assert _section(doc, "Returns") is not None or _section(doc, "Yields") is not None, \
         f"dc.{name} has no Returns section"
+
+
+def _methods():
+    """(Class.name, function) of each public method a class of dc.__all__ defines itself."""
+    for name in dc.__all__:
+        cls = getattr(dc, name)
+        if not inspect.isclass(cls) or issubclass(cls, BaseException):
+            continue
+        for attr, f in vars(cls).items():
+            f = f.__func__ if isinstance(f, (staticmethod, classmethod)) else f
+            if not attr.startswith("_") and inspect.isfunction(f):
+                yield f"{name}.{attr}", f
+
+
+#: Halo.lines gets its sections on the branch that owns halo.py (halo4); strict, so that
+#: this entry fails once they are there and must go
+_PENDING = {"Halo.lines"}
+
+
+@pytest.mark.parametrize("name, f", [pytest.param(
+    n, f, marks=[pytest.mark.xfail(strict=True, reason="halo.py is edited elsewhere")]
+    if n in _PENDING else []) for n, f in _methods()], ids=lambda x: x if isinstance(x, str) else "")
+def test_a_public_method_has_its_sections(name, f):
+    """Methods too (issue 31 item 3): their parameters in Parameters, what they return
+    in Returns, as the functions'."""
+    doc = inspect.getdoc(f) or ""
+    assert doc and doc.splitlines()[0].strip(), f"{name} has no one-line summary"
+    sig = inspect.signature(f)
+    if _parameters(f):
+        body = _section(doc, "Parameters")
+        assert body is not None, f"{name} has no Parameters section"
+        for p in _parameters(f):
+            assert any(line.split(":")[0].replace(" ", "").split(",").count(p)
+                       for line in body.splitlines() if ":" in line and not line.startswith(" ")), \
+                f"{name} does not document {p!r}"
+    if sig.return_annotation not in (None, "None"):
+        assert _section(doc, "Returns") is not None, f"{name} has no Returns section"
