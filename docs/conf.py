@@ -10,6 +10,7 @@ from __future__ import annotations
 import os
 import re
 import sys
+from html import unescape
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parent
@@ -21,6 +22,9 @@ os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + [p for p in [os.environ
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 import durer_core as dc  # noqa: E402  (after sys.path)
+
+sys.path.insert(0, str(DOCS))
+import constants  # noqa: E402  (docs/constants.py: the constants' #: comments)
 
 project = "Dürer"
 author = "the Dürer project"
@@ -100,6 +104,48 @@ def _absolute_values(app, what, name, obj, options, lines: list[str]) -> None:
     lines[:] = [_escape_bars(line) for line in lines]
 
 
+def _constant_doc(app, what, name, obj, options, lines: list[str]) -> None:
+    """A constant of the core is documented by the `#:` comment where it is made (autodoc
+    would look for one only in durer_core/__init__.py, find none, and show the docstring
+    of its type: "Built-in immutable sequence.", "int([x]) -> integer")."""
+    if what != "data" or not name.startswith("durer_core."):
+        return
+    from sphinx.util import logging
+    short = name.removeprefix("durer_core.")
+    found = constants.comment(short)
+    if not found:
+        module, line = constants.defining_module(short)
+        logging.getLogger(__name__).warning(
+            f"dc.{short} has no #: comment above its assignment ({module}, line {line})")
+    lines[:] = found + [""] if found else []
+
+
+def _builtin_docstrings(app, exception) -> None:
+    """The API page shows no builtin type's docstring (a constant that lost its comment)."""
+    if exception is not None or app.builder.format != "html":
+        return
+    from sphinx.util import logging
+    page = Path(app.outdir) / "api.html"
+    if not page.exists():
+        logging.getLogger(__name__).warning("api.html was not written")
+        return
+    # compared as words, so that markup, entities and smart quotes do not hide one
+    def words(text: str) -> str:
+        return " " + " ".join(re.findall(r"\w+", text)) + " "
+    shown = words(unescape(re.sub(r"<[^>]*>", " ", page.read_text(encoding="utf-8"))))
+    for name in dc.__all__:
+        obj = getattr(dc, name)
+        if callable(obj) or name.startswith("_"):
+            continue
+        first = (type(obj).__doc__ or "").strip().splitlines()
+        if first and words(first[0]) in shown:
+            logging.getLogger(__name__).warning(
+                f"api.html shows the docstring of {type(obj).__name__} ({first[0]!r}), "
+                f"not dc.{name}'s own")
+
+
 def setup(app) -> None:
     app.connect("builder-inited", _check_api_page)
+    app.connect("autodoc-process-docstring", _constant_doc)      # before the bars are escaped
     app.connect("autodoc-process-docstring", _absolute_values)
+    app.connect("build-finished", _builtin_docstrings)
