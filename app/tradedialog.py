@@ -10,8 +10,10 @@ table and says how to get the plot.
 
 from __future__ import annotations
 
+import html
 import math
 import os
+import sys
 from collections.abc import Callable
 from typing import Any
 
@@ -35,9 +37,8 @@ from . import dialogs, wrapping
 from .components.controller import Busy
 from .worker import QtRunner
 
-#: What the dialog says where matplotlib is missing.
-PLOT_HINT = ("The plot needs matplotlib, which is not installed here: <b>make run</b> "
-             "installs it, or <b>pip install 'durer[plot]'</b>.")
+#: The folder holding app/: a checkout when its Makefile and pyproject.toml are there.
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 #: The table's columns.
 COLUMNS = ("strategy", "precision", "time", "timed on", "max error (mm)",
            "median error (mm)", "wrongly kept", "wrongly dropped", "compared")
@@ -142,14 +143,47 @@ def plot_points(trade: dc.Trade, which: str) -> dict[str, tuple[list, list, list
     return out
 
 
+def is_checkout(root: str = ROOT) -> bool:
+    """True when `root` (the folder holding app/) is a source checkout (its Makefile and
+    pyproject.toml beside it), not an installed copy in site-packages."""
+    return all(os.path.isfile(os.path.join(root, f)) for f in ("Makefile", "pyproject.toml"))
+
+
+def plot_hint(checkout: bool, python: str) -> str:
+    """What the dialog says where matplotlib is missing (rich text): how to get it for
+    the way Dürer was started.
+
+    Parameters
+    ----------
+    checkout : bool
+        Dürer runs from a source checkout (``python main.py``, ``make run``), not from
+        a ``pip install``.
+    python : str
+        The interpreter running it (sys.executable): matplotlib must go into that one.
+
+    Returns
+    -------
+    str
+        One paragraph, the commands in bold.
+    """
+    exe = html.escape(python if " " not in python else f'"{python}"', quote=False)
+    add = f"<b>{exe} -m pip install matplotlib</b> adds it to this one"
+    where = f"The plot needs matplotlib, which is not installed for this Python ({exe}): "
+    if checkout:
+        return (where + "in the checkout, <b>make run</b> installs it into .venv/ and "
+                "starts Dürer from there, or " + add + ".")
+    return where + add + " (as installing Dürer with its plot extra would: <b>pip " \
+        "install '.[plot]'</b> in its checkout)."
+
+
 def matplotlib_canvas() -> tuple[Any, Any] | str:
     """(Figure, FigureCanvasQTAgg), imported now; else what to say instead of the
-    plot (PLOT_HINT when matplotlib is missing)."""
+    plot (plot_hint's words when matplotlib is missing)."""
     try:
         from matplotlib.backends.backend_qtagg import FigureCanvasQTAgg
         from matplotlib.figure import Figure
     except ImportError:
-        return PLOT_HINT
+        return plot_hint(is_checkout(), sys.executable)
     except Exception as e:        # noqa: BLE001 - a broken install: the table still works
         return f"The plot could not be made here ({type(e).__name__}: {e}); the table is complete."
     return Figure, FigureCanvasQTAgg
@@ -227,7 +261,8 @@ class TradeDialog(QDialog):
         self.copy_button.setEnabled(done)
         self.save_button.setEnabled(done and self.figure is not None)
         if self.figure is None:
-            self.save_button.setToolTip("The plot needs matplotlib: make run installs it")
+            self.save_button.setToolTip("The plot needs matplotlib: the note above says "
+                                        "how to get it")
 
     def done(self, result: int) -> None:
         # closed (Close, Escape, the window's close) while measuring: stop the job, or

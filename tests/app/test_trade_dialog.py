@@ -254,7 +254,8 @@ def test_cancel_stops_the_measurement_and_measure_again_makes_it(win, monkeypatc
 
 
 @pytest.mark.parametrize("error, says", [
-    (ImportError, ["make run", "pip install 'durer[plot]'"]),
+    # run from this checkout: what works here (durer itself is not on PyPI)
+    (ImportError, ["<b>make run</b> installs it", f"{sys.executable} -m pip install matplotlib"]),
     # a broken install (a Qt binding it cannot use, say): said, and the table works
     (RuntimeError, ["The plot could not be made here (RuntimeError: broken matplotlib"]),
 ])
@@ -276,6 +277,23 @@ def test_without_matplotlib_the_dialog_shows_the_table_and_says_how_to_get_the_p
     assert all(part in hint for part in says), hint
     assert d.table.rowCount() == 6 and d.copy_button.isEnabled()
     assert not d.save_button.isEnabled()
+
+
+def test_the_plot_hint_names_what_works_where_durer_runs(tmp_path):
+    # a checkout (python main.py, make run) has make run; an installed copy has pip,
+    # for the very Python that runs it; neither names a 'durer' on PyPI, which is
+    # not there to install
+    assert tradedialog.is_checkout(ROOT)
+    assert not tradedialog.is_checkout(str(tmp_path))
+    here = tradedialog.plot_hint(True, "/opt/py/bin/python3")
+    there = tradedialog.plot_hint(False, "/opt/py/bin/python3")
+    assert "<b>make run</b>" in here and "make run" not in there
+    for hint in (here, there):
+        assert "<b>/opt/py/bin/python3 -m pip install matplotlib</b>" in hint
+        assert "durer[plot]" not in hint
+    assert "'.[plot]'" in there
+    spaced = tradedialog.plot_hint(False, "C:/Program Files/Python/python.exe")
+    assert '<b>"C:/Program Files/Python/python.exe" -m pip install matplotlib</b>' in spaced
 
 
 def test_importing_the_app_and_opening_the_window_does_not_import_matplotlib():
