@@ -10,8 +10,9 @@ drawLines call per colour:
   ones; those not checked (outside the sample) are left as they are;
 - in MAGENTA what one side draws and the other does not: solid, drawn here but not by
   the exact answer; dashed (segments) or a ring (dots), drawn by the exact answer only;
-- a compared renderer's segments, thin, in the colour of their error, or in SECOND
-  (orange) where not checked, with its own one-side-only marks;
+- a compared renderer's segments, thin, in the colour of their error, or in UNCHECKED
+  (a neutral grey, off the blue-to-red scale) where not checked, with its own
+  one-side-only marks;
 - the legend, right of the picture square: a bar of the levels, 1e-16 … 10 mm.
 """
 
@@ -34,8 +35,10 @@ from .layers import _ArrayItem, _qlines
 OVERLAY_Z = (style.DOT_Z + style.HIGHLIGHT_Z) / 2
 #: Drawn by one side only.
 MAGENTA = QColor(200, 0, 200)
-#: A compared renderer's segments where they are not checked.
-SECOND = QColor(235, 120, 0)
+#: A compared renderer's segments where they are not checked: a grey, far from every
+#: decade's colour (tests/app/test_overlay.py measures the distances), which the
+#: orange it was (235, 120, 0) was not: 1e-2 mm's is (242, 133, 24)
+UNCHECKED = QColor(105, 105, 105)
 #: The compared renderer's lines, as a fraction of the picture's segment width.
 THIN = 0.4
 #: The light look's dots, in colour (px on screen): a little more than its own.
@@ -227,7 +230,7 @@ class OverlayLayer:
         thin = (style.SEGMENT_WIDTH_MM * style.ink_scale(self._scale) * THIN
                 if self._look == "book" else 0.0 if on_screen else 0.08)
         for level, lines in self._theirs_groups:
-            colour = SECOND if level == -2 else MAGENTA if level < 0 else COLOURS[level]
+            colour = UNCHECKED if level == -2 else MAGENTA if level < 0 else COLOURS[level]
             painter.setPen(self._pen(colour, thin))
             _draw_lines(painter, lines)
         if len(self._theirs_missing):
@@ -262,21 +265,31 @@ class OverlayLayer:
         _text(painter, "mm from", x0 - 0.3 * k, y0 + h + 4.6 * k, 2.2 * k)
         _text(painter, "exact", x0 - 0.3 * k, y0 + h + 2.0 * k, 2.2 * k)
         # one side only: solid (drawn here only), dashed (by the exact answer only);
-        # all within the paper's margin, which export and Fit show
+        # all within the paper's margin, which export and Fit show: a label's second
+        # line starts under its mark, as "mm from exact" does under the bar
         mark, gap, size = bar_w, 0.6 * k, 1.8 * k
-        keys = [(MAGENTA, 0.6 * k, False, "only here"), (MAGENTA, 0.6 * k, True, "exact only")]
-        if self._theirs is not None:
-            keys.append((SECOND, 0.4 * k, False, "yours"))
         y = y0 - 3.0 * k
-        for colour, width, dashed, label in keys:
-            pen = QPen(colour, width)
+        for colour, width, dashed, label in self.legend_keys():
+            pen = QPen(colour, width * k)
             pen.setCapStyle(Qt.PenCapStyle.FlatCap)
             if dashed:
                 pen.setDashPattern([1.5, 1.0])
             painter.setPen(pen)
             painter.drawLine(QLineF(x0, y, x0 + mark, y))
-            _text(painter, label, x0 + mark + gap, y, size)
+            first, _, rest = label.partition(" | ")
+            _text(painter, first, x0 + mark + gap, y, size)
+            if rest:
+                y -= 2.3 * k
+                _text(painter, rest, x0, y, size)
             y -= 2.8 * k
+
+    def legend_keys(self) -> list[tuple[QColor, float, bool, str]]:
+        """The legend's keys under its bar: (colour, width in mm at scale 100, dashed,
+        label; " | " breaks a label onto a second line)."""
+        keys = [(MAGENTA, 0.6, False, "only here"), (MAGENTA, 0.6, True, "exact only")]
+        if self._theirs is not None:
+            keys.append((UNCHECKED, 0.4, False, "yours, | not checked"))
+        return keys
 
 
 def _draw_lines(painter: QPainter, lines: np.ndarray) -> None:

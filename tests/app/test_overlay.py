@@ -203,3 +203,36 @@ def test_the_svg_legend_draws_its_exact_only_key_dashed(qtbot, tmp_path):
     for dashes, width in groups:
         numbers = [float(x) / float(width) for x in re.split(r"[ ,]+", dashes.strip())]
         assert numbers == pytest.approx([1.5, 1.0], rel=1e-5)
+
+
+def _lab(rgb):
+    """CIELAB of sRGB colours (…, 3) 0..255 (D65): distances in it are what an eye sees
+    apart (ΔE 2.3 is just noticeable; two decades side by side are some 6 apart)."""
+    c = np.asarray(rgb, float) / 255
+    c = np.where(c <= 0.04045, c / 12.92, ((c + 0.055) / 1.055) ** 2.4)
+    xyz = c @ np.array([[0.4124, 0.3576, 0.1805], [0.2126, 0.7152, 0.0722],
+                        [0.0193, 0.1192, 0.9505]]).T / [0.95047, 1.0, 1.08883]
+    f = np.where(xyz > (6 / 29) ** 3, np.cbrt(xyz), xyz / (3 * (6 / 29) ** 2) + 4 / 29)
+    return np.stack([116 * f[..., 1] - 16, 500 * (f[..., 0] - f[..., 1]),
+                     200 * (f[..., 1] - f[..., 2])], axis=-1)
+
+
+def test_no_legend_key_looks_like_a_decade_and_unchecked_renderer_lines_are_its_grey(qtbot):
+    # the compared renderer's unchecked key was orange (235, 120, 0), 5 ΔE from the
+    # 1e-2 mm decade's (242, 133, 24): an unchecked segment read as "1e-2 mm off"
+    from PySide6.QtWidgets import QGraphicsScene
+
+    from app import overlaylayer as ol
+    scene = QGraphicsScene()
+    layer = ol.OverlayLayer(scene)
+    d = dc.render(dc.cube(), dc.View())
+    layer.show(d, "book", None, d, None, fresh=True)      # a renderer, nothing checked
+    keys = layer.legend_keys()
+    assert [label for *_, label in keys] == ["only here", "exact only", "yours, | not checked"]
+    decades = _lab([c.getRgb()[:3] for c in ol.COLOURS])
+    for colour, _w, _dashed, label in keys:
+        far = np.linalg.norm(decades - _lab(colour.getRgb()[:3]), axis=1)
+        assert far.min() > 25, (label, colour.getRgb(), int(far.argmin()), far.min())
+    # what the key says is what is painted: every unchecked segment, in its colour
+    assert list(layer.their_colours) == [-2] and len(layer.their_colours[-2]) == len(d.segments)
+    assert keys[-1][0] == ol.UNCHECKED
