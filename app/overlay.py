@@ -47,6 +47,13 @@ from .components.controller import Picture
 from .components.errorcheck import Checked, error_line, format_mm
 from .overlaylayer import OverlayLayer
 
+#: The message after Cancel: short enough for the message field of a 1024 px wide
+#: window; the status field says whose numbers and colours are shown (STALE).
+STOPPED = "Stopped: colours not updated"
+#: The status field's words for numbers (and colours) of an earlier picture than the
+#: one on screen: while its answer is computed, or after Cancel.
+STALE = "of the previous picture"
+
 
 class Overlay(QObject):
     """window: what to tell (say(text), error(title, text), show_title()); paper: the
@@ -176,6 +183,8 @@ class Overlay(QObject):
         what = ("Loading and running " + os.path.basename((spec or "").split(":")[0]) + "…"
                 if load else "Computing the exact answer…")
         self.background.start(job, what, self._done, self._failed)
+        if self._checked is not None and self._picture is not None:
+            self._show_status(self._checked)     # "checking this one", not "stopped"
         return True
 
     def _done(self, result: tuple) -> None:
@@ -200,8 +209,8 @@ class Overlay(QObject):
 
     def _failed(self, e: BaseException) -> None:
         if isinstance(e, dc.Cancelled):
-            self._window.say("Error against exact: cancelled (the colours are an earlier "
-                             "picture's)")
+            self._window.say(STOPPED)
+            self._paint()
             return
         if self._load:                       # it could not be loaded
             self._load = False
@@ -214,8 +223,7 @@ class Overlay(QObject):
 
     def _cancelled(self) -> None:
         self._load = False
-        self._window.say("Stopped: the colours on the paper are an earlier picture's "
-                         "(the next change asks again)")
+        self._window.say(STOPPED)
         self._paint()
 
     # -- showing --------------------------------------------------------------------
@@ -257,16 +265,27 @@ class Overlay(QObject):
             if r is not None:
                 lines.append(f"{who} vs exact: worst {format_mm(r.worst)}"
                              + (f", {r.one_side:,} by one side only" if r.one_side else ""))
+        # an earlier picture's numbers (a rotate click, then Cancel) say so, in place
+        # of what was checked, so the field grows no wider
+        stale = c.reference.picture is not self._picture
+        waiting = "checking this one" if self.background.running else "stopped"
         if lines:
             done = mine if mine is not None else theirs
             assert done is not None
             if len(lines) == 1:
-                lines.append(errorcheck.checked_text(done, c.reference) + " checked")
+                lines.append(f"{STALE}: {waiting}" if stale else
+                             errorcheck.checked_text(done, c.reference) + " checked")
+            elif stale:
+                lines = [f"{line} (previous picture)" for line in lines]
             else:
                 lines[0] += f" ({errorcheck.checked_text(done, c.reference)})"
         if failed:
             lines.append(f"{name}: failed (see its message)")
         text = "\n".join(lines[:2] if not failed else lines[:1] + lines[-1:])
+        if stale and full:
+            now = ("its own answer is being computed" if self.background.running else
+                   "its own was stopped; the next change asks again")
+            full = f"For the previous picture, not the one on screen ({now}):\n{full}"
         self.label.setText(text)
         self.label.setToolTip(full or text)
         self.label.setVisible(bool(text))

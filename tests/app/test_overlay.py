@@ -138,6 +138,42 @@ def test_the_exact_answer_is_on_a_thread_and_cancel_keeps_the_picture(qtbot):
     assert "Stopped" in w.statusBar().currentMessage()
 
 
+def test_after_cancel_the_field_says_its_numbers_are_the_previous_pictures(qtbot):
+    # a rotate click, then Cancel: the field kept the previous pose's numbers as if
+    # they were this one's, and the message ("Stopped: the colours on the paper are an
+    # earlier picture's (the next change asks again)") was cut to "Stopped: the
+    # colours on the p…" in a 1024 px wide window
+    from PySide6.QtWidgets import QLabel
+    w = _window(qtbot, _scene(3000, seed=2), precision="float32", limit=200)
+    w.resize(1024, 768)
+    w.show()
+    qtbot.waitExposed(w)
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(60)
+    checked = w.overlay.status_text()
+    assert checked.splitlines()[1] == "200 of 2,999 edges and 374 vertices checked"
+    w.overlay.limit = 3000                         # a few seconds of Fractions
+    assert w.rotate_step(+1)
+    assert w.overlay.background.running
+    assert w.overlay.status_text().splitlines() == [checked.splitlines()[0],
+                                                    "of the previous picture: checking this one"]
+    w.overlay.background.cancel()
+    qtbot.wait(50)
+    assert w.overlay.layer.colours                 # the old colours, on the new pose
+    assert w.overlay.status_text().splitlines() == [checked.splitlines()[0],
+                                                    "of the previous picture: stopped"]
+    assert w.overlay.label.toolTip().startswith("For the previous picture, not the one on "
+                                                "screen (its own was stopped")
+    message = w.statusBar().message
+    assert message.message() == "Stopped: colours not updated"
+    assert QLabel.text(message) == message.message(), "elided"
+    # the next change asks again, and the field is this picture's once it is done
+    w.overlay.limit = 200
+    assert w.rotate_step(+1)
+    assert w.overlay.settle(60)
+    assert w.overlay.status_text().splitlines()[1].endswith(" checked")
+
+
 def test_the_row_is_saved_and_has_its_flag_and_key():
     from app.components import options as opts
     row = opts.BY_KEY["error"]
