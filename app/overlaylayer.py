@@ -153,7 +153,18 @@ class OverlayLayer:
 
     @property
     def missing(self) -> np.ndarray:
+        """(k, 2, 2) mm: the exact segments the picture leaves out (drawn dashed)."""
         return self._missing_segs
+
+    @property
+    def missing_dots(self) -> np.ndarray:
+        """(k, 2) mm: the exact dots the picture leaves out (drawn as rings)."""
+        return self._missing_dots
+
+    @property
+    def their_missing(self) -> np.ndarray:
+        """(k, 2, 2) mm: the exact segments a compared renderer leaves out (dashed)."""
+        return self._theirs_missing
 
     # -- hover ----------------------------------------------------------------------
     def their_row_at(self, x: float, y: float, tolerance: float) -> int | None:

@@ -14,6 +14,7 @@ from app.components.controller import Controller
 from app.window import MainWindow
 
 from .test_cli import one_line_error, run_main
+from .test_overlay import _exact_segment, _hausdorff, _magenta, render_mm
 
 # seconds each (make test-fast leaves them out; make test and CI run them)
 pytestmark = pytest.mark.slow
@@ -142,10 +143,29 @@ def test_a_renderer_that_drops_edges_has_them_drawn_dashed(qtbot, boxes, tmp_pat
             s, e = c.render(vertices, edges, view)
             return s[e % 2 == 0], e[e % 2 == 0]
         """), encoding="utf-8")
-    w = _window(qtbot, dc.cube())
+    model = dc.cube()
+    w = _window(qtbot, model)
     w.compare_with(f"{path}:render")
     assert w.overlay.settle(60)
-    assert len(w.overlay.layer._theirs_missing) == 6           # the odd edges
+    marks = w.overlay.layer.their_missing
+    assert len(marks) == 6                                     # the odd edges
+    view = w.controller.state.view
+    for e in range(1, 12, 2):                # each the exact segment (the oracle's)
+        exact = _exact_segment(model, view, e)
+        assert min(_hausdorff(m, exact) for m in marks) < 1e-9
+    # painted dashed: along the middle of each, magenta dashes over the picture's own
+    # segment, with gaps between them (a solid line would be "drawn by it only")
+    k = 20.0
+    lo, hi = marks.min(axis=(0, 1)) - 1, marks.max(axis=(0, 1)) + 1
+    on = _magenta(render_mm(w, lo, hi, k))
+    for s in marks:
+        t = np.linspace(0.2, 0.8, int(np.hypot(*(s[1] - s[0])) * k))
+        p = s[0] + t[:, None] * (s[1] - s[0])
+        hit = on[((p[:, 1] - lo[1]) * k).astype(int), ((p[:, 0] - lo[0]) * k).astype(int)]
+        runs = np.count_nonzero(np.diff(hit.astype(int)) == 1)
+        # a dash and a gap are some 1.2 mm: ~0.5 dashes a mm of the middle 60 %
+        assert 0.35 < hit.mean() < 0.85 and runs >= max(3, 0.3 * np.hypot(*(s[1] - s[0]))), \
+            (hit.mean(), runs)
 
 
 def test_the_dialog_says_that_loading_runs_the_code(qtbot):

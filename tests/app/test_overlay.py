@@ -69,7 +69,7 @@ def test_the_colours_are_the_decades_of_the_errors_the_oracle_gives(qtbot):
     sample = dc.sample_edges(len(model.edges), clipped, limit, seed=0)
     assert len(clipped) < limit and set(clipped) <= set(sample.tolist())
     want: dict[int, list] = {}
-    worst, one_side = 0.0, 0
+    worst, one_side, exact_only = 0.0, 0, []
     for e in sample.tolist():
         exact = _exact_segment(model, view, e)
         rows = np.flatnonzero(d.segment_edges == e)
@@ -77,6 +77,8 @@ def test_the_colours_are_the_decades_of_the_errors_the_oracle_gives(qtbot):
             one_side += (exact is None) != (not len(rows))
             if len(rows):
                 want.setdefault(-1, []).append(d.segments[rows[0]])
+            elif exact is not None:
+                exact_only.append(exact)
             continue
         err = _hausdorff(d.segments[rows[0]], exact)
         worst = max(worst, err)
@@ -93,6 +95,68 @@ def test_the_colours_are_the_decades_of_the_errors_the_oracle_gives(qtbot):
     assert f"{limit} of {len(model.edges)} edges" in text
     assert errorcheck.format_mm(worst) in text
     assert w.overlay.layer.missing.shape == (0, 2, 2) or one_side
+    # the dashed marks are the oracle's segments the picture leaves out, each once
+    # (none on this scene; test_the_edges_float32_drops_… has some)
+    missing = w.overlay.layer.missing
+    assert len(missing) == len(exact_only)
+    for s in exact_only:
+        assert min(_hausdorff(m, s) for m in missing) < 1e-9
+
+
+def _level(err):
+    """The decade of an error (mm), as the legend reads it: level L from 1e-16·10^L."""
+    return int(np.clip(np.floor(np.log10(max(err, 1e-16) / 1e-16) + 1e-9), 0, 16))
+
+
+def _rows(points):
+    """Dots (k, 2) as sorted rows, to compare sets of them."""
+    return sorted(map(tuple, np.asarray(points, float).reshape(-1, 2).tolist()))
+
+
+def test_the_dots_colours_are_the_decades_of_the_errors_the_oracle_gives(qtbot):
+    # every vertex is checked (300, under the limit): a dot's error is its distance
+    # from the exact picture of its vertex, here in Fractions; a dot of a vertex
+    # outside the exact view volume is "only here" (−1), and an exact dot the picture
+    # leaves out is a ring
+    from tests.core.oracle import inside
+    # and 40 vertices a hair from the window's right side, half inside, half outside
+    # (by 1e-9 of x): float32 dots them all, the exact answer only the inner half
+    rng = np.random.default_rng(4)
+    z = rng.uniform(1, 3, 40)
+    edge = np.stack([0.5 * z * np.repeat([1 - 1e-9, 1 + 1e-9], 20),
+                     rng.uniform(-0.4, 0.4, 40) * z, z], axis=1)
+    scene = _scene()
+    model = dc.Model(np.vstack([scene.vertices, edge]), scene.edges)
+    w = _window(qtbot, model)
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(120)
+    d = w.controller.drawing
+    view = w.controller.state.view
+    want: dict[int, list] = {}
+    rings = []
+    dotted = set(d.dot_vertices.tolist())
+    for i, xyz in enumerate(model.vertices.tolist()):
+        q = tuple(F(c) for c in xyz)
+        rows = np.flatnonzero(d.dot_vertices == i)
+        if not inside(view, q):
+            if len(rows):
+                want.setdefault(-1, []).append(d.dots[rows[0]])
+            continue
+        exact = np.array([float(c) for c in picture(view, q)])
+        if i not in dotted:
+            rings.append(exact)
+            continue
+        want.setdefault(_level(float(np.hypot(*(d.dots[rows[0]] - exact)))), []).append(
+            d.dots[rows[0]])
+    got = w.overlay.layer.dot_colours
+    assert sorted(got) == sorted(want)
+    for level, dots in want.items():
+        assert _rows(got[level]) == _rows(dots), level
+    assert 8 <= max(k for k in want if k >= 0) <= 13          # float32: 1e-8 ... 1e-3 mm
+    assert sum(len(v) for v in want.values()) == len(d.dots)  # every dot has its colour
+    np.testing.assert_allclose(np.reshape(_rows(w.overlay.layer.missing_dots), (-1, 2)),
+                               np.reshape(_rows(rings), (-1, 2)), rtol=0, atol=1e-9)
+    assert len(want[-1]) >= 20                                # the outer half at least
 
 
 def test_float64_is_blue_and_the_tooltip_says_how_far(qtbot):
@@ -272,3 +336,70 @@ def test_no_legend_key_looks_like_a_decade_and_unchecked_renderer_lines_are_its_
     # what the key says is what is painted: every unchecked segment, in its colour
     assert list(layer.their_colours) == [-2] and len(layer.their_colours[-2]) == len(d.segments)
     assert keys[-1][0] == ol.UNCHECKED
+
+
+#: Three long edges crossing the near plane into a 0.1-wide window (from bench/scenes.py's
+#: near_aperture_scene(3000, seed=9): its edges 2598, 2507, 1309), which float32 drops
+#: and the exact answer draws, 0.15-0.55 mm of each.
+NEAR_APERTURE = np.array([
+    [5.187930084490951, -4.710855865698045, -1.5660927375203448],
+    [-4.58589676113482, 4.165716680370115, 1.3867804454254882],
+    [4.4822205853686095, -1.8494594311440362, -8.419947144749836],
+    [-5.127128018381988, 2.116430659247772, 9.637391657289848],
+    [-2.0160517559085456, 3.7712795188436643, -2.2411913488429316],
+    [2.9787042552018876, -5.567553418498623, 3.3110817059734003]])
+NEAR_VIEW = dc.View(xmin=0.95, xmax=1.05, ymin=-0.05, ymax=0.05, near=1e-3)
+
+
+def _magenta(img):
+    """(h, w) bool: the pixels of a QImage that are the overlay's MAGENTA (200, 0, 200),
+    give or take antialiasing."""
+    from PySide6.QtGui import QImage
+    a = img.convertToFormat(QImage.Format.Format_RGB32)
+    px = np.frombuffer(a.constBits(), np.uint8).reshape(a.height(), a.bytesPerLine() // 4, 4)
+    b, g, r = (px[:, :a.width(), k].astype(int) for k in range(3))
+    return (np.abs(r - 200) < 50) & (g < 70) & (np.abs(b - 200) < 50)
+
+
+def render_mm(w, lo, hi, px_per_mm):
+    """The paper's scene from lo to hi (mm, (2,) each) as a QImage, px_per_mm pixels a
+    millimetre; row r is y = lo[1] + r / px_per_mm (the scene's own axes)."""
+    from PySide6.QtCore import QRectF
+    from PySide6.QtGui import QColor, QImage, QPainter
+    size = np.ceil((np.asarray(hi) - lo) * px_per_mm).astype(int)
+    img = QImage(int(size[0]), int(size[1]), QImage.Format.Format_ARGB32)
+    img.fill(QColor("white"))
+    p = QPainter(img)
+    w.paper.scene().render(p, QRectF(0, 0, float(size[0]), float(size[1])),
+                           QRectF(lo[0], lo[1], size[0] / px_per_mm, size[1] / px_per_mm))
+    p.end()
+    return img
+
+
+def test_the_edges_float32_drops_near_the_eye_are_painted_exact_only(qtbot):
+    # the picture leaves out what the exact answer draws: the auditor found this
+    # asserted only as "missing is empty or one side draws something"
+    model = dc.Model(NEAR_APERTURE, np.arange(6).reshape(3, 2))
+    w = _window(qtbot, model, precision="float32")
+    assert w.controller.set_view(NEAR_VIEW)
+    d = w.controller.drawing
+    exact = [_exact_segment(model, NEAR_VIEW, e) for e in range(3)]
+    assert all(s is not None for s in exact) and not len(d.segments)    # dropped, all
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(60)
+    missing = w.overlay.layer.missing
+    assert len(missing) == 3
+    for s in exact:                         # each exact segment is one of the marks
+        assert min(_hausdorff(m, s) for m in missing) < 1e-9
+    assert "3 by one side only" in w.overlay.status_text()
+    # painted: magenta along the longest (0.55 mm at the window's right side)
+    s = max(exact, key=lambda s: np.hypot(*(s[1] - s[0])))
+    lo, hi = s.min(axis=0) - 0.3, s.max(axis=0) + 0.3
+    k = 200.0
+    on = _magenta(render_mm(w, lo, hi, k))
+    t = np.linspace(0.25, 0.75, 21)
+    along = s[0] + t[:, None] * (s[1] - s[0])
+    r, c = ((along[:, 1] - lo[1]) * k).astype(int), ((along[:, 0] - lo[0]) * k).astype(int)
+    assert on[r, c].all()
+    w.controller.set_option("error", False)
+    assert not _magenta(render_mm(w, lo, hi, k)).any()      # the overlay's, not the picture's
