@@ -4,9 +4,10 @@ with the exact answer, and the answer (no Qt).
     check(picture, limit, renderer=None, progress=None) -> Checked
 
 For the Picture on screen: the exact answer (dc.render in "exact") of a sample of its
-edges (every one up to LIMIT; past it every clipped edge up to the limit and the rest
-uniformly, dc.sample_edges) and of their vertices, then the picture's dots and
-segments against it, and a renderer's (a student's function) segments against it.
+edges (every one up to LIMIT; past it every clipped edge of every model up to the
+limit and the rest uniformly over all the models' edges, dc.sample_edges) and of their
+vertices, then the picture's dots and segments against it, and a renderer's (a
+student's function) segments against it.
 The results are kept by (model, edge) and (model, vertex), so they colour any later
 drawing of the same scene (a rotate click: the old colours until the new answer).
 
@@ -150,7 +151,9 @@ def reference(picture: Picture, limit: int = LIMIT, progress: Progress | None = 
     ----------
     picture : Picture
     limit : int
-        At most this many edges in all (shared among the models by their sizes).
+        At most this many edges in all: every model's clipped edges first, then the
+        rest uniformly over all the models' (see _sample); every vertex when the
+        models have no more than this many in all, else the sampled edges' ends.
     progress : callable, optional
         progress(done, total) -> False to stop (dc.Cancelled is raised).
 
@@ -176,14 +179,12 @@ def reference(picture: Picture, limit: int = LIMIT, progress: Progress | None = 
         cut = d.segment_clipped.any(axis=1) & (d.segment_sources == k)
         clipped.append(np.unique(d.segment_edges[cut]))
     total = sum(len(c) for c in candidates)
+    samples = _sample(candidates, clipped, limit)
+    every_vertex = sum(len(m.vertices) for m in models) <= limit
     parts, edge_pairs, vertex_pairs, plans = [], [], [], []
-    for k, (m, cand, cut) in enumerate(zip(models, candidates, clipped, strict=True)):
-        budget = len(cand) if total <= limit else max(1, limit * len(cand) // total)
-        sample = cand.take(dc.sample_edges(len(cand), np.flatnonzero(np.isin(cand, cut)),
-                                           budget, seed=k))
+    for k, (m, sample) in enumerate(zip(models, samples, strict=True)):
         needed = np.unique(m.edges.take(sample, axis=0))
-        dots = np.arange(len(m.vertices), dtype=np.int64) if len(m.vertices) <= limit \
-            else needed
+        dots = np.arange(len(m.vertices), dtype=np.int64) if every_vertex else needed
         if choices.cull:
             dots = np.intersect1d(dots, d.dot_vertices[d.dot_sources == k])
         plans.append((m, sample, np.union1d(needed, dots), dots))
@@ -207,6 +208,37 @@ def reference(picture: Picture, limit: int = LIMIT, progress: Progress | None = 
     return Reference(picture, exact, np.concatenate(edge_pairs).astype(np.int64).reshape(-1, 2),
                      np.concatenate(vertex_pairs).astype(np.int64).reshape(-1, 2), total,
                      time.perf_counter() - t0)
+
+
+def _sample(candidates: list[np.ndarray], clipped: list[np.ndarray], limit: int
+            ) -> list[np.ndarray]:
+    """Which edges of each model to check: all of them up to `limit` in all; past it
+    the clipped ones of every model first (up to the limit; past it that many spread
+    evenly over them), then the rest drawn uniformly from every model's together
+    (dc.sample_edges over the models' candidates one after the other).
+
+    Parameters
+    ----------
+    candidates : list of (c_k,) int64
+        Each model's edges that may be checked, ascending.
+    clipped : list of (j_k,) int64
+        Each model's edges that clipping moved an end of.
+    limit : int
+        At most this many edges in all.
+
+    Returns
+    -------
+    list of (s_k,) int64
+        Each model's sampled edges, ascending; the s_k add up to min(limit, Σ c_k).
+    """
+    sizes = np.array([len(c) for c in candidates], dtype=np.int64)
+    starts = np.concatenate([[0], np.cumsum(sizes)])
+    first = np.concatenate([np.zeros(0, np.int64)] + [
+        start + np.flatnonzero(np.isin(cand, cut))
+        for start, cand, cut in zip(starts[:-1], candidates, clipped, strict=True)])
+    pick = dc.sample_edges(int(starts[-1]), first, limit, seed=0)
+    return [cand.take(pick[(pick >= lo) & (pick < hi)] - lo)
+            for cand, lo, hi in zip(candidates, starts[:-1], starts[1:], strict=True)]
 
 
 def _float_sample(ref: Reference) -> dc.Drawing:

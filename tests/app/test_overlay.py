@@ -403,3 +403,52 @@ def test_the_edges_float32_drops_near_the_eye_are_painted_exact_only(qtbot):
     assert on[r, c].all()
     w.controller.set_option("error", False)
     assert not _magenta(render_mm(w, lo, hi, k)).any()      # the overlay's, not the picture's
+
+
+def _two_models(n_a, n_b, seed=1):
+    """Model A: n_a edges well inside the view, none clipped; model B: n_b edges each
+    crossing the window's right side (every one clipped)."""
+    rng = np.random.default_rng(seed)
+    va = rng.uniform(-0.3, 0.3, (n_a, 3)) + [0, 0, 5]
+    ea = np.stack([np.arange(n_a), (np.arange(n_a) + 1 + rng.integers(0, n_a - 1, n_a)) % n_a], 1)
+    z = rng.uniform(2, 4, (n_b, 1))
+    inner = np.hstack([rng.uniform(-0.2, 0.2, (n_b, 2)) * z, z])
+    outer = np.hstack([rng.uniform(0.7, 0.9, (n_b, 1)) * z, rng.uniform(-0.2, 0.2, (n_b, 1)) * z, z])
+    eb = np.stack([np.arange(n_b), n_b + np.arange(n_b)], 1)
+    return dc.Model(va, ea), dc.Model(np.vstack([inner, outer]), eb)
+
+
+@pytest.mark.parametrize("n_b, limit", [(120, 200), (300, 200)])
+def test_with_two_models_every_clipped_edge_comes_first_then_the_rest_uniformly(n_b, limit):
+    # the limit was split by the models' sizes: B's 500 clipped edges of 500 got 48
+    # checked while 1,951 of A's unclipped were
+    a, b = _two_models(1000, n_b)
+    c = Controller(a, keep_file_coordinates=True)
+    assert c.add_model(b)
+    p = c.picture
+    d = p.drawing
+    cut = d.segment_clipped.any(axis=1)
+    assert not cut[d.segment_sources == 0].any()
+    assert set(d.segment_edges[cut & (d.segment_sources == 1)].tolist()) == set(range(n_b))
+    ref = errorcheck.reference(p, limit)
+    got = [sorted(ref.checked_edges[ref.checked_edges[:, 0] == k, 1].tolist()) for k in (0, 1)]
+    # all of A's and B's edges one after the other: B's clipped ones first, the rest
+    # drawn uniformly from both (here: from A, B has no unclipped edge)
+    want = dc.sample_edges(1000 + n_b, 1000 + np.arange(n_b), limit, seed=0)
+    assert got == [want[want < 1000].tolist(), (want[want >= 1000] - 1000).tolist()]
+    assert len(got[1]) == min(n_b, limit) and len(got[0]) == limit - len(got[1])
+    assert ref.candidates == 1000 + n_b and ref.sampled
+
+
+def test_the_rest_of_the_sample_is_shared_uniformly_over_the_models():
+    # no clipped edge: each edge of either model equally likely, so the models' shares
+    # follow their sizes (1:3) as a uniform draw does, not a fixed split
+    a, _ = _two_models(1000, 2, seed=2)
+    c3, _ = _two_models(3000, 2, seed=3)
+    c = Controller(a, keep_file_coordinates=True)
+    assert c.add_model(c3)
+    ref = errorcheck.reference(c.picture, 400)
+    k = ref.checked_edges[:, 0]
+    want = dc.sample_edges(4000, np.zeros(0, np.int64), 400, seed=0)
+    assert (k == 0).sum() == (want < 1000).sum() and (k == 1).sum() == (want >= 1000).sum()
+    assert 60 <= (k == 0).sum() <= 140
