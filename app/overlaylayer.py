@@ -7,7 +7,9 @@ level (dc.error_levels: one colour per decade from 1e-16 to 10 mm, blue to red),
 drawLines call per colour:
 
 - the picture's segments and dots, each in the colour of its error, over the green
-  ones; those not checked (outside the sample) are left as they are;
+  ones; those not checked (outside the sample) are left as they are; while a
+  renderer is compared, its segments in REFERENCE grey instead (one set of error
+  colours at a time: the renderer's);
 - in MAGENTA what one side draws and the other does not: solid, drawn here but not by
   the exact answer; dashed (segments) or a ring (dots), drawn by the exact answer only;
 - a compared renderer's segments, thin, in the colour of their error, or in UNCHECKED
@@ -39,6 +41,12 @@ MAGENTA = QColor(200, 0, 200)
 #: decade's colour (tests/app/test_overlay.py measures the distances), which the
 #: orange it was (235, 120, 0) was not: 1e-2 mm's is (242, 133, 24)
 UNCHECKED = QColor(105, 105, 105)
+#: The reference picture's segments while a renderer is compared: a light grey, off
+#: the scale and lighter than UNCHECKED, so that only the renderer's lines carry error
+#: colours and their blends with it are greys, not other decades' colours.
+REFERENCE = QColor(192, 192, 192)
+#: Its level in the groups (−1 one side only, −2 unchecked).
+REFERENCE_LEVEL = -4
 #: The compared renderer's lines, as a fraction of the picture's segment width.
 THIN = 0.4
 #: The light look's dots, in colour (px on screen): a little more than its own.
@@ -103,7 +111,13 @@ class OverlayLayer:
         self._legend = picture is not None or theirs is not None
         self._seg_groups, self._dot_groups = [], []
         self._missing_segs, self._missing_dots = np.zeros((0, 2, 2)), np.zeros((0, 2))
-        if picture is not None:
+        if theirs is not None:
+            # one set of error colours at a time: a renderer's thin lines over the
+            # picture's colours blended into other decades' (red over green read as
+            # orange); the reference is drawn grey beneath them, its numbers in the
+            # status bar and its tooltips
+            self._seg_groups = [(REFERENCE_LEVEL, _lines(drawing.segments))]
+        elif picture is not None:
             err, only = picture.segments.lookup(drawing.segment_sources, drawing.segment_edges)
             self._seg_groups = _groups(drawing.segments, err, only)
             err, only = picture.dots.lookup(drawing.dot_sources, drawing.dot_vertices)
@@ -140,7 +154,8 @@ class OverlayLayer:
     @property
     def colours(self) -> dict:
         """{level: (k, 2, 2) segments} painted in each colour (−1: drawn by one side
-        only), for tests."""
+        only; REFERENCE_LEVEL: the whole picture, grey, while a renderer is compared),
+        for tests."""
         return {k: a for k, a in self._seg_groups}
 
     @property
@@ -209,7 +224,8 @@ class OverlayLayer:
         w = self._width(on_screen)
         if self._segments_on:
             for level, lines in self._seg_groups:
-                painter.setPen(self._pen(MAGENTA if level < 0 else COLOURS[level], w))
+                painter.setPen(self._pen(REFERENCE if level == REFERENCE_LEVEL else MAGENTA
+                                         if level < 0 else COLOURS[level], w))
                 _draw_lines(painter, lines)
             if len(self._missing_segs):
                 painter.setPen(self._pen(MAGENTA, w if w != 0 else 0.25, dashed=True))
@@ -297,10 +313,12 @@ class OverlayLayer:
     def legend_keys(self) -> list[tuple[QColor, float, bool, str]]:
         """The legend's keys under its bar: (colour, width in mm at scale 100, dashed,
         label; " | " breaks a label onto a second line)."""
-        keys = [(MAGENTA, 0.6, False, "only here"), (MAGENTA, 0.6, True, "exact only")]
-        if self._theirs is not None:
-            keys.append((UNCHECKED, 0.4, False, "yours, | not checked"))
-        return keys
+        if self._theirs is None:
+            return [(MAGENTA, 0.6, False, "only here"), (MAGENTA, 0.6, True, "exact only")]
+        # comparing: the magenta marks and the colours are the renderer's alone
+        return [(MAGENTA, 0.4, False, "yours only"), (MAGENTA, 0.4, True, "exact only"),
+                (UNCHECKED, 0.4, False, "yours, | not checked"),
+                (REFERENCE, 0.7, False, "reference")]
 
 
 def _draw_lines(painter: QPainter, lines: np.ndarray) -> None:

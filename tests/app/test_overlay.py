@@ -328,14 +328,23 @@ def test_no_legend_key_looks_like_a_decade_and_unchecked_renderer_lines_are_its_
     d = dc.render(dc.cube(), dc.View())
     layer.show(d, "book", None, d, None, fresh=True)      # a renderer, nothing checked
     keys = layer.legend_keys()
-    assert [label for *_, label in keys] == ["only here", "exact only", "yours, | not checked"]
+    assert [label for *_, label in keys] == ["yours only", "exact only", "yours, | not checked",
+                                             "reference"]
+    alone = ol.OverlayLayer(scene)                        # the picture alone, no renderer
+    alone.show(d, "book", None, None, None, fresh=True)
+    assert [label for *_, label in alone.legend_keys()] == ["only here", "exact only"]
     decades = _lab([c.getRgb()[:3] for c in ol.COLOURS])
-    for colour, _w, _dashed, label in keys:
+    for colour, _w, _dashed, label in keys + alone.legend_keys():
         far = np.linalg.norm(decades - _lab(colour.getRgb()[:3]), axis=1)
         assert far.min() > 25, (label, colour.getRgb(), int(far.argmin()), far.min())
-    # what the key says is what is painted: every unchecked segment, in its colour
+    # the two greys apart from each other and from magenta
+    greys = _lab([ol.UNCHECKED.getRgb()[:3], ol.REFERENCE.getRgb()[:3], ol.MAGENTA.getRgb()[:3]])
+    assert min(np.linalg.norm(greys[i] - greys[j]) for i, j in ((0, 1), (0, 2), (1, 2))) > 25
+    # what the keys say is what is painted: every unchecked segment of the renderer,
+    # and the reference beneath, each in its key's colour
     assert list(layer.their_colours) == [-2] and len(layer.their_colours[-2]) == len(d.segments)
-    assert keys[-1][0] == ol.UNCHECKED
+    assert keys[2][0] == ol.UNCHECKED and keys[3][0] == ol.REFERENCE
+    assert list(layer.colours) == [ol.REFERENCE_LEVEL]
 
 
 #: Three long edges crossing the near plane into a 0.1-wide window (from bench/scenes.py's
@@ -452,3 +461,28 @@ def test_the_rest_of_the_sample_is_shared_uniformly_over_the_models():
     want = dc.sample_edges(4000, np.zeros(0, np.int64), 400, seed=0)
     assert (k == 0).sum() == (want < 1000).sum() and (k == 1).sum() == (want >= 1000).sum()
     assert 60 <= (k == 0).sum() <= 140
+
+
+def test_while_comparing_only_the_renderers_lines_carry_error_colours(qtbot):
+    # with Error against exact and Compare both on, the renderer's thin lines over the
+    # picture's colours blended into other decades' (red over green looked orange):
+    # the reference is drawn grey beneath them, its errors still in the status bar
+    import pathlib
+
+    from app import overlaylayer as ol
+    w = _window(qtbot, _scene(200, seed=8), precision="float32")
+    w.controller.set_option("error", True)
+    assert w.overlay.settle(60)
+    coloured = w.overlay.layer.colours
+    assert coloured and all(k >= -1 for k in coloured)
+    examples = pathlib.Path(__file__).resolve().parents[2] / "examples"
+    assert w.compare_with(f"{examples / 'clip_then_divide.py'}:render")
+    assert w.overlay.settle(60)
+    d = w.controller.drawing
+    grey = w.overlay.layer.colours
+    assert list(grey) == [ol.REFERENCE_LEVEL] and len(grey[ol.REFERENCE_LEVEL]) == len(d.segments)
+    assert w.overlay.layer.dot_colours == {} and not len(w.overlay.layer.missing)
+    assert w.overlay.layer.their_colours                  # the renderer's, by decade
+    assert "float32 vs exact: worst" in w.overlay.status_text()
+    w.stop_comparing()
+    assert sorted(w.overlay.layer.colours) == sorted(coloured)
