@@ -17,6 +17,7 @@ import sys
 from collections.abc import Callable
 from typing import Any
 
+from PySide6.QtCore import Qt
 from PySide6.QtGui import QFont, QGuiApplication
 from PySide6.QtWidgets import (
     QDialog,
@@ -249,6 +250,8 @@ class TradeDialog(QDialog):
         if isinstance(found, str):
             hint = QLabel(found)
             hint.setWordWrap(True)
+            # its command can be selected and copied
+            hint.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
             return None, None, hint
         figure_class, canvas_class = found
         figure = figure_class(figsize=(6, 4), layout="constrained")

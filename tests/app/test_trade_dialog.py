@@ -275,6 +275,8 @@ def test_without_matplotlib_the_dialog_shows_the_table_and_says_how_to_get_the_p
     assert d.plot_hint is not None and d.plot_hint.isVisible()
     hint = d.plot_hint.text()
     assert all(part in hint for part in says), hint
+    from PySide6.QtCore import Qt
+    assert d.plot_hint.textInteractionFlags() & Qt.TextInteractionFlag.TextSelectableByMouse
     assert d.table.rowCount() == 6 and d.copy_button.isEnabled()
     assert not d.save_button.isEnabled()
 
