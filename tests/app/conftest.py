@@ -2,17 +2,13 @@
 a window (make_window, `window`), a paper (`paper`), a controller's announcements
 (listen) and the shipped models (MODELS) for every file."""
 
-from pathlib import Path
-
 import pytest
 from PySide6.QtCore import QPoint, QRect, QSettings
 from PySide6.QtWidgets import QApplication, QLabel
 
 from app import settings as prefs
 
-#: the top of the tree, and the model files it ships
-ROOT = Path(__file__).resolve().parents[2]
-MODELS = ROOT / "models"
+from ..scenes import MODELS, ROOT  # noqa: F401 - the tree's paths, for every window test
 
 
 @pytest.fixture(autouse=True)

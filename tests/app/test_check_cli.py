@@ -5,14 +5,14 @@ import json
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
 
 import durer_core as dc
 from app import cli
 
-ROOT = Path(__file__).resolve().parents[2]
+from .conftest import ROOT
+
 MAIN = str(ROOT / "main.py")
 FLOAT32 = ("import durer_core as dc\n\n\ndef render(vertices, edges, view):\n"
            "    return dc.render(dc.Model(vertices, edges), view, precision='float32')\n")

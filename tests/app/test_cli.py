@@ -18,9 +18,8 @@ from app import cli, style
 from app.snapshot import snapshot
 from app.window import MainWindow, last_resort_hook
 
-from .conftest import MODELS, centred_cube, write_tagged
+from .conftest import MODELS, ROOT, centred_cube, write_tagged
 
-ROOT = Path(__file__).resolve().parents[2]
 MAIN = str(ROOT / "main.py")
 
 

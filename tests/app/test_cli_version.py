@@ -2,12 +2,11 @@
 
 import subprocess
 import sys
-from pathlib import Path
 
 import durer_core as dc
 from app import cli, version
 
-ROOT = Path(__file__).resolve().parents[2]
+from .conftest import ROOT
 
 
 def test_version_flag(capsys):

@@ -10,7 +10,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from .conftest import MODELS, ROOT
+
 DURER = Path(sys.executable).with_name("durer")
 
 
@@ -34,7 +35,7 @@ def durer() -> str:
 ])
 @pytest.mark.slow
 def test_durer_writes_what_main_py_writes(durer, tmp_path, args):
-    args = [a.replace("MODELS", str(ROOT / "models")) for a in args]
+    args = [a.replace("MODELS", str(MODELS)) for a in args]
     outputs = []
     for i, argv in enumerate(([durer], [sys.executable, str(ROOT / "main.py")])):
         cwd = tmp_path / str(i)

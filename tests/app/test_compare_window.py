@@ -13,12 +13,13 @@ import durer_core as dc
 from app.components.controller import Controller
 from app.window import MainWindow
 
+from .conftest import MODELS, ROOT
 from .test_cli import one_line_error, run_main
 
 # seconds each (make test-fast leaves them out; make test and CI run them)
 pytestmark = pytest.mark.slow
 
-EXAMPLES = __import__("pathlib").Path(__file__).resolve().parents[2] / "examples"
+EXAMPLES = ROOT / "examples"
 
 BROKEN = {
     "raises": "def render(vertices, edges, view):\n    return 1 / 0\n",
@@ -222,9 +223,8 @@ def test_another_renderer_chosen_while_one_runs_is_the_one_drawn(qtbot, boxes):
 def test_two_models_are_compared_each_by_its_own_edges(qtbot, boxes):
     w = MainWindow(persist=False)
     qtbot.addWidget(w)
-    root = EXAMPLES.parent / "models"
-    assert w.open_model(str(root / "lute.durer"))
-    assert w.add_model(str(root / "candlestick-front.durer"))
+    assert w.open_model(str(MODELS / "lute.durer"))
+    assert w.add_model(str(MODELS / "candlestick-front.durer"))
     w.controller.set_option("error", True)
     w.compare_with(f"{EXAMPLES / 'clip_then_divide.py'}:render")
     assert w.overlay.settle(120)

@@ -12,11 +12,7 @@ import pytest
 import durer_core as dc
 from app.components.controller import Changed, Controller, Note, Picture, Refusal, Rendering
 
-from .conftest import MODELS, centred_cube, listen, max_diff, write_tagged
-
-ROOT = Path(__file__).resolve().parents[2]
-
-
+from .conftest import MODELS, ROOT, centred_cube, listen, max_diff, write_tagged
 
 
 @pytest.mark.slow

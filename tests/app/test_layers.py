@@ -1,8 +1,6 @@
 """ArrayLayer: every dot and segment painted from the Drawing's arrays, hovered through
 a grid index, in the book's look or the light one."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from PySide6.QtCore import QPointF
@@ -12,8 +10,6 @@ import durer_core as dc
 from app.layers import ArrayLayer
 
 from .conftest import MODELS
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture

@@ -15,6 +15,8 @@ from app.components.options import Choices
 from app.components.viewstate import ViewState
 from app.window import MainWindow
 
+from ..scenes import generate
+
 # seconds each (make test-fast leaves them out; make test and CI run them)
 pytestmark = pytest.mark.slow
 
@@ -76,10 +78,6 @@ def test_a_costly_row_sends_a_scene_the_edge_count_keeps_in_place_to_the_runner(
 def test_a_haloed_click_on_a_mid_sized_scene_runs_on_the_worker(qtbot, monkeypatch):
     """20,000 edges: below SLOW_EDGES, so the plain click stays on the GUI thread, but
     its halo plan costs ten plain renders: the worker makes it."""
-    import sys
-    from pathlib import Path
-    sys.path.insert(0, str(Path(__file__).parents[2] / "models"))
-    import generate
     m = generate.grid(20_000)
     assert len(m.edges) < ctl.SLOW_EDGES
     threads = []

@@ -2,8 +2,6 @@
 Inline Exercise 3.1's moves and the --room snapshot.  Every expected value comes from
 the core (dc.room, dc.render_room, dc.strings_for, dc.move_step, dc.mark_count)."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QObject, QPoint, QPointF, Qt
@@ -17,8 +15,6 @@ from app.components.messages import format_offset
 from app.window import MainWindow
 
 from .conftest import MODELS
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 @pytest.fixture

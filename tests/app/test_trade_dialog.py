@@ -24,12 +24,11 @@ from app.tradedialog import TradeDialog
 from app.window import MainWindow
 
 from ..core import oracle
+from .conftest import ROOT
 
 # the offscreen platform cannot raise a window or pass on size hints (a real one can)
 pytestmark = [pytest.mark.qt_log_ignore("This plugin does not support (raise|propagateSizeHints)"),
               pytest.mark.slow]      # seconds each: make test-fast leaves them out
-
-ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 
 
 def _scene():

@@ -3,7 +3,6 @@ file-system errors, the save round trip (bit for bit) and atomic saving."""
 
 import os
 import pickle
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -13,9 +12,8 @@ from hypothesis import strategies as st
 import durer_core as dc
 from durer_core.files import tagged
 
+from ..scenes import MODELS
 from .solids import closed_parts
-
-ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_exported_from_the_core():
@@ -171,7 +169,7 @@ def test_save_into_a_missing_directory_is_an_os_error(tmp_path):
 
 
 # -- the shipped models ------------------------------------------------------------
-SHIPPED = sorted(p for p in (ROOT / "models").iterdir() if p.suffix.lower() in dc.MODEL_SUFFIXES)
+SHIPPED = sorted(p for p in MODELS.iterdir() if p.suffix.lower() in dc.MODEL_SUFFIXES)
 
 
 def test_models_directory_has_the_exercise_models():
@@ -200,7 +198,7 @@ def test_every_shipped_model_loads_and_sits_in_front_of_the_eye(path):
 
 
 def test_box_is_1_by_2_by_3():
-    m = dc.load_model(ROOT / "models" / "box-1x2x3.durer")
+    m = dc.load_model(MODELS / "box-1x2x3.durer")
     v = m.vertices
     assert (v.max(axis=0) - v.min(axis=0)).tolist() == [1.0, 2.0, 3.0]
     assert len(m.edges) == 12 and len(m.faces) == 6

@@ -14,7 +14,8 @@ from hypothesis import strategies as st
 import durer_core as dc
 from durer_core.files import Reading, common, obj, off, parse_bytes, ply
 
-ROOT = Path(__file__).resolve().parents[2]
+from ..scenes import MODELS
+
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
 
 
@@ -30,18 +31,18 @@ def _binary_ply(e):
 
 
 SEEDS = [
-    (".durer", (ROOT / "models" / "cube.durer").read_bytes()),
-    (".durer", (ROOT / "models" / "book-sample.durer").read_bytes()),
+    (".durer", (MODELS / "cube.durer").read_bytes()),
+    (".durer", (MODELS / "book-sample.durer").read_bytes()),
     (".durer", (FIXTURES / "book-sample-as-printed.durer").read_bytes()),
     (".durer", b"\xef\xbb\xbfname: t\r\nvertTable:\r\n0\t0 0 1\r\n1 1 0 1 # \xe9\r\n2 0 1 1\r\n"
                b"nEdges: 2\r\nedgeTable:\r\n0 0 1\r\n1 1 2\r\nfaceTable:\r\n0 0 1 2\r\n"),
-    (".obj", (ROOT / "models" / "octahedron.obj").read_bytes()),
+    (".obj", (MODELS / "octahedron.obj").read_bytes()),
     (".obj", b"o q\nv 0 0 1 1 0 0\nv 1 0 1\nv 1 1 1\nv 0 1 1\nvt 0 0\nf 1/1 2/1 3/1\n"
              b"f -4//1 -2 -1\nl 1 3 \\\n 2\ng x\n"),
-    (".off", (ROOT / "models" / "icosahedron.off").read_bytes()),
+    (".off", (MODELS / "icosahedron.off").read_bytes()),
     (".off", b"COFF 4 2 0\n0 0 1 255 0 0 255\n1 0 1 0 0 0 255\n1 1 1 0 0 0 255\n"
              b"0 1 1 0 0 0 255\n3 0 1 2 1.0 0 0\n4 0 1 2 3\n"),
-    (".ply", (ROOT / "models" / "house.ply").read_bytes()),
+    (".ply", (MODELS / "house.ply").read_bytes()),
     (".ply", _binary_ply("<")),
     (".ply", _binary_ply(">")),
 ]

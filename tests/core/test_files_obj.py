@@ -1,15 +1,11 @@
 """OBJ as Blender, MeshLab, CAD exporters and hand editors write it."""
 
-from pathlib import Path
-
 import pytest
 
 import durer_core as dc
 
+from ..scenes import MODELS
 from .files_helpers import error_as, load_as
-
-ROOT = Path(__file__).resolve().parents[2]
-
 
 QUAD = "v 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
 
@@ -80,7 +76,7 @@ def test_degenerate_face_side_is_not_an_edge(tmp_path):
 
 
 def test_shipped_octahedron():
-    m = dc.load_model(ROOT / "models" / "octahedron.obj")
+    m = dc.load_model(MODELS / "octahedron.obj")
     assert (len(m.vertices), len(m.edges), len(m.faces)) == (6, 12, 8)
     assert m.name == "octahedron"
 

@@ -1,14 +1,12 @@
 """OFF and its variants as MeshLab, Geomview and CAD exporters write them."""
 
-from pathlib import Path
-
 import pytest
 
 import durer_core as dc
 
+from ..scenes import MODELS
 from .files_helpers import error_as, load_as
 
-ROOT = Path(__file__).resolve().parents[2]
 VERTS = ["0 0 1", "1 0 1", "1 1 1", "0 1 1"]
 
 
@@ -66,7 +64,7 @@ def test_vertices_only(tmp_path):
 
 
 def test_shipped_icosahedron():
-    m = dc.load_model(ROOT / "models" / "icosahedron.off")
+    m = dc.load_model(MODELS / "icosahedron.off")
     assert (len(m.vertices), len(m.edges), len(m.faces)) == (12, 30, 20)
 
 

@@ -2,15 +2,14 @@
 elements real exporters add."""
 
 import struct
-from pathlib import Path
 
 import pytest
 
 import durer_core as dc
 
+from ..scenes import MODELS
 from .files_helpers import error_as, load_as
 
-ROOT = Path(__file__).resolve().parents[2]
 VERTS = [(0, 0, 1), (1, 0, 1), (1, 1, 1), (0, 1, 1), (0.5, 0.5, 2)]
 FACES = [(0, 1, 2, 3), (0, 1, 4), (1, 2, 4)]           # a quad and two triangles
 
@@ -112,7 +111,7 @@ def test_vertices_only(tmp_path):
 
 
 def test_shipped_house():
-    m = dc.load_model(ROOT / "models" / "house.ply")
+    m = dc.load_model(MODELS / "house.ply")
     assert (len(m.vertices), len(m.edges), len(m.faces)) == (9, 16, 9)
 
 

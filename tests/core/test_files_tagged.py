@@ -9,10 +9,10 @@ import pytest
 
 import durer_core as dc
 
+from ..scenes import MODELS
 from .files_helpers import error_as, load_as
 from .files_helpers import write as write_file
 
-ROOT = Path(__file__).resolve().parents[2]
 FIXTURES = Path(__file__).resolve().parent / "fixtures"
 
 CUBE_ROWS = """\
@@ -55,7 +55,7 @@ def error(tmp_path, text, name="m.durer"):
 
 # -- good files ---------------------------------------------------------------------
 def test_shipped_cube_is_the_core_cube_with_faces():
-    m = dc.load_model(ROOT / "models" / "cube.durer")
+    m = dc.load_model(MODELS / "cube.durer")
     assert m == dc.cube()
     assert len(m.faces) == 6
 
@@ -123,7 +123,7 @@ def test_book_sample_as_printed_names_vertex_8_on_its_line():
 
 
 def test_book_sample_corrected_is_a_unit_cube_about_the_eye():
-    m = dc.load_model(ROOT / "models" / "book-sample.durer")
+    m = dc.load_model(MODELS / "book-sample.durer")
     v, e = m.vertices, m.edges
     assert sorted(map(tuple, v.tolist())) == [(x, y, z) for x in (-.5, .5) for y in (-.5, .5)
                                               for z in (-.5, .5)]

@@ -1,13 +1,12 @@
 """The room (issue 15): the apparatus of Figures 3.3, 3.6 and 3.7(a) as one Model."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 import durer_core as dc
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from ..scenes import MODELS
+
 PART = {name: k for k, name in enumerate(dc.ROOM_PARTS)}
 
 

@@ -1,14 +1,14 @@
 """The observer who looks at the room, the room's picture, and Inline Exercise 3.1's moves."""
 
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import durer_core as dc
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from ..scenes import MODELS
+
 PART = {name: k for k, name in enumerate(dc.ROOM_PARTS)}
 
 

@@ -2,16 +2,15 @@
 committed files are exactly what the script writes."""
 
 import importlib.util
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 import durer_core as dc
 
+from ..scenes import MODELS
 from .solids import closed_parts
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
 spec = importlib.util.spec_from_file_location("shelf", MODELS / "shelf.py")
 shelf = importlib.util.module_from_spec(spec)
 spec.loader.exec_module(shelf)

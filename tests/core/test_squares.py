@@ -9,6 +9,7 @@ import pytest
 
 import durer_core as dc
 
+from ..scenes import MODELS
 from . import squares_oracle as oracle
 
 # n = 8 in the book's window puts every ray at x', y' in {±1/16, ±3/16, ±5/16, ±7/16}:
@@ -94,8 +95,7 @@ def test_the_concave_block_and_its_hidden_step():
 
 
 def oracle_path(name):
-    from pathlib import Path
-    return Path(__file__).resolve().parents[2] / "models" / name
+    return MODELS / name
 
 
 def random_soup(seed, triangles=12, dyadic=False):

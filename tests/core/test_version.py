@@ -2,12 +2,11 @@
 
 import importlib.metadata
 import tomllib
-from pathlib import Path
 
 import durer_core as dc
 from durer_core import _version
 
-ROOT = Path(__file__).resolve().parents[2]
+from ..scenes import ROOT
 
 
 def test_the_version_is_pyprojects():

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 from fractions import Fraction as F
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -11,7 +10,7 @@ import pytest
 import durer_core as dc
 from tests.core import hidden_oracle as oracle
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from ..scenes import MODELS
 
 
 def pieces(vl: dc.VisibleLines, k: int, e: int):

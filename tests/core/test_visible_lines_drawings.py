@@ -4,7 +4,6 @@ Drawings: composite, Halo, the hit index and the JSON."""
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import numpy as np
 
@@ -12,7 +11,7 @@ import durer_core as dc
 from app.components.hitindex import HitIndex
 from app.components.viewstate import drawing_to_json
 
-MODELS = Path(__file__).resolve().parents[2] / "models"
+from ..scenes import MODELS
 
 
 def lute_scene():
