@@ -9,6 +9,8 @@ import durer_core as dc
 from app.components.controller import Controller, Refusal
 from app.window import MainWindow
 
+from .conftest import MODELS, listen
+
 
 @pytest.fixture
 def win(qtbot):
@@ -17,7 +19,7 @@ def win(qtbot):
     return w
 
 
-# -- 8. the last line of defence --------------------------------------------------------
+# -- the last line of defence -----------------------------------------------------------
 @pytest.mark.slow
 @pytest.mark.parametrize("error", [RecursionError("maximum recursion depth exceeded"),
                                    ZeroDivisionError("float division by zero"),
@@ -67,8 +69,7 @@ def test_a_bug_in_a_reader_is_a_refusal(win, monkeypatch, boxes, tmp_path):
 def test_without_the_window_a_bug_still_propagates(monkeypatch):
     """The command line reports it as an internal error (exit 1), not as a refusal."""
     c = Controller()
-    events = []
-    c.subscribe(events.append)
+    events = listen(c)
     monkeypatch.setattr(dc, "render", lambda *a, **k: 1 / 0)
     with pytest.raises(ZeroDivisionError):
         c.rotate(+1)
@@ -77,8 +78,7 @@ def test_without_the_window_a_bug_still_propagates(monkeypatch):
 
 @pytest.mark.slow
 def test_a_bug_in_a_reader_on_reload_is_a_refusal(win, monkeypatch, boxes):
-    from pathlib import Path
-    path = str(Path(__file__).resolve().parents[2] / "models" / "cube.durer")
+    path = str(MODELS / "cube.durer")
     assert win.open_model(path)
     before = win.current_drawing()
     monkeypatch.setattr(dc, "load_model_with_notes",

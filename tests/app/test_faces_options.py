@@ -11,6 +11,8 @@ from app import cli
 from app.components.controller import NO_FACES, Changed, Controller, Picture, Refusal
 from app.window import MainWindow
 
+from .conftest import listen
+
 
 def _tri_cube():
     c = dc.cube()
@@ -21,8 +23,7 @@ def _tri_cube():
 
 def test_cull_renders_a_copy_and_adopts_it():
     c = Controller()
-    events = []
-    c.subscribe(events.append)
+    events = listen(c)
     assert c.set_option("cull", True)
     assert [type(e) for e in events][-2:] == [Picture, Changed]
     assert c.options["cull"] and c.choices.cull
@@ -47,8 +48,7 @@ def test_features_number_segments_as_the_shown_models_edges():
 
 def test_a_bad_feature_angle_is_refused_and_changes_nothing():
     c = Controller()
-    events = []
-    c.subscribe(events.append)
+    events = listen(c)
     assert not c.set_feature_angle(181)
     assert isinstance(events[-1], Refusal) and "181" in events[-1].status
     assert c.feature_angle == 1.0
@@ -57,8 +57,7 @@ def test_a_bad_feature_angle_is_refused_and_changes_nothing():
 def test_culling_a_model_without_faces_says_so_once():
     c = dc.cube()
     ctl = Controller(dc.Model(c.vertices, c.edges, name="bare"))
-    events = []
-    ctl.subscribe(events.append)
+    events = listen(ctl)
     before = ctl.drawing
     assert ctl.set_option("cull", True)
     said = [e.message for e in events if isinstance(e, Picture)]

@@ -14,7 +14,7 @@ from app.components.controller import Controller, Refusal
 from app.components.viewstate import Pose
 from app.window import MainWindow
 
-from .conftest import write_tagged
+from .conftest import listen, write_tagged
 
 
 def test_the_rows_are_one_of_each():
@@ -236,8 +236,7 @@ def test_the_command_line_reads_each_file_once_and_renders_once(tmp_path, monkey
 
 def test_the_batch_is_one_render_and_a_refusal_undoes_all_of_it():
     c = Controller()
-    events = []
-    c.subscribe(events.append)
+    events = listen(c)
     before = (c.state, c.choices, c.picture)
     with c.batch():
         c.set_option("cull", True)
@@ -247,8 +246,7 @@ def test_the_batch_is_one_render_and_a_refusal_undoes_all_of_it():
     assert c.choices.cull and c.state.rotation.total("yz") == pytest.approx(0.1)
     assert sum(1 for e in events if type(e).__name__ == "Picture") == 1
     big = Controller(dc.Model([(-1e300, -1e300, 1.0), (1e300, 1e300, 2.0)], [(0, 1)]))
-    events = []
-    big.subscribe(events.append)
+    events = listen(big)
     before = (big.state, big.choices, big.picture)
     with big.batch():
         big.set_option("cull", True)
