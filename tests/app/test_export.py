@@ -24,7 +24,7 @@ MM_PER_PT = 25.4 / 72
 
 
 @pytest.fixture
-def paper(qtbot):
+def export_paper(qtbot):
     p = GraphPaper()
     qtbot.addWidget(p)
     p.resize(300, 200)            # the export does not depend on the window
@@ -55,11 +55,11 @@ def _assert_cube_pixels(img: QImage, rect: QRectF, px_per_mm: float):
     assert _close(at(47.5, 52.5), style.PAPER, tol=20)
 
 
-def test_svg_is_at_true_scale(paper, tmp_path):
+def test_svg_is_at_true_scale(export_paper, tmp_path):
     path = tmp_path / "cube.svg"
-    export_picture(paper, str(path))
+    export_picture(export_paper, str(path))
     root = ElementTree.parse(path).getroot()
-    r = paper.picture_rect()
+    r = export_paper.picture_rect()
     w_mm = float(re.fullmatch(r"([\d.]+)mm", root.get("width")).group(1))
     h_mm = float(re.fullmatch(r"([\d.]+)mm", root.get("height")).group(1))
     assert w_mm == pytest.approx(r.width(), abs=0.2)
@@ -81,15 +81,15 @@ def _pdf_pages(data: bytes):
     return re.findall(rb"/MediaBox\s*\[\s*([\d.\s-]+)\]", data)
 
 
-def test_pdf_is_one_page_at_true_scale(paper, tmp_path):
+def test_pdf_is_one_page_at_true_scale(export_paper, tmp_path):
     path = tmp_path / "cube.pdf"
-    export_picture(paper, str(path))
+    export_picture(export_paper, str(path))
     data = path.read_bytes()
     assert data.startswith(b"%PDF")
     boxes = _pdf_pages(data)
     assert len(boxes) == 1
     x0, y0, x1, y1 = (float(v) for v in boxes[0].split())
-    r = paper.picture_rect()
+    r = export_paper.picture_rect()
     assert (x1 - x0) * MM_PER_PT == pytest.approx(r.width(), abs=0.5)
     assert (y1 - y0) * MM_PER_PT == pytest.approx(r.height(), abs=0.5)
     # The page's content maps device pixels to points and the scene's mm to device
@@ -108,61 +108,61 @@ def test_pdf_is_one_page_at_true_scale(paper, tmp_path):
 
 
 @pytest.mark.slow
-def test_png_is_254_dpi_and_shows_the_cube(paper, tmp_path):
+def test_png_is_254_dpi_and_shows_the_cube(export_paper, tmp_path):
     path = tmp_path / "cube.png"
-    export_picture(paper, str(path))
+    export_picture(export_paper, str(path))
     img = QImage(str(path))
     assert not img.isNull()
-    r = paper.picture_rect()
+    r = export_paper.picture_rect()
     assert (img.width(), img.height()) == (round(r.width() * 10), round(r.height() * 10))
     assert img.dotsPerMeterX() == img.dotsPerMeterY() == 10000       # 254 dpi
     _assert_cube_pixels(img, r, 10.0)
 
 
 @pytest.mark.slow
-def test_a_huge_picture_is_a_smaller_png_that_still_says_its_size(paper, tmp_path,
+def test_a_huge_picture_is_a_smaller_png_that_still_says_its_size(export_paper, tmp_path,
                                                                   monkeypatch):
     monkeypatch.setattr(export_module, "MAX_PNG_PX", 1500)      # keeps the test quick
     m = dc.cube()
-    paper.show_drawing(dc.render(m, dc.View(scale=300)), m)
+    export_paper.show_drawing(dc.render(m, dc.View(scale=300)), m)
     path = tmp_path / "big.png"
-    export_picture(paper, str(path))
+    export_picture(export_paper, str(path))
     img = QImage(str(path))
     assert max(img.width(), img.height()) == 1500
     # Its recorded resolution still gives the picture's size in mm.
     assert img.width() / img.dotsPerMeterX() * 1000 == pytest.approx(
-        paper.picture_rect().width(), rel=1e-3)
+        export_paper.picture_rect().width(), rel=1e-3)
 
 
-def test_hidden_dots_stay_hidden_in_the_export(paper, tmp_path):
-    paper.set_dots_visible(False)
+def test_hidden_dots_stay_hidden_in_the_export(export_paper, tmp_path):
+    export_paper.set_dots_visible(False)
     path = tmp_path / "no-dots.png"
-    export_picture(paper, str(path))
+    export_picture(export_paper, str(path))
     img = QImage(str(path))
-    r = paper.picture_rect()
+    r = export_paper.picture_rect()
     # The middle of vertex 0's dot shows the segments that meet there instead.
     c = img.pixelColor(math.floor((70 - r.left()) * 10), math.floor((r.bottom() - 30) * 10))
     assert _close(c, style.SEGMENT_COLOR) and not _close(c, style.DOT_FILL)
 
 
 @pytest.mark.parametrize("name", ["UPPER.PNG", "Mixed.Svg", "x.PdF"])
-def test_the_extension_is_case_insensitive(paper, tmp_path, name):
-    export_picture(paper, str(tmp_path / name))
+def test_the_extension_is_case_insensitive(export_paper, tmp_path, name):
+    export_picture(export_paper, str(tmp_path / name))
     assert (tmp_path / name).stat().st_size > 1000
 
 
 @pytest.mark.parametrize("name", ["cube.jpg", "cube", "cube.png.txt"])
-def test_an_unknown_extension_names_the_known_ones(paper, tmp_path, name):
+def test_an_unknown_extension_names_the_known_ones(export_paper, tmp_path, name):
     with pytest.raises(ValueError) as info:
-        export_picture(paper, str(tmp_path / name))
+        export_picture(export_paper, str(tmp_path / name))
     assert all(ext in str(info.value) for ext in (".png", ".svg", ".pdf"))
     assert list(tmp_path.iterdir()) == []
 
 
-def test_the_file_gets_ordinary_permissions(paper, tmp_path):
+def test_the_file_gets_ordinary_permissions(export_paper, tmp_path):
     umask = os.umask(0o022)
     try:
-        export_picture(paper, str(tmp_path / "p.svg"))
+        export_picture(export_paper, str(tmp_path / "p.svg"))
     finally:
         os.umask(umask)
     assert (tmp_path / "p.svg").stat().st_mode & 0o777 == 0o644
@@ -175,7 +175,7 @@ def _old_file(tmp_path, name):
 
 
 @pytest.mark.parametrize("name", ["a.png", "a.svg", "a.pdf"])
-def test_a_failed_replace_leaves_the_old_file_and_no_litter(paper, tmp_path, monkeypatch,
+def test_a_failed_replace_leaves_the_old_file_and_no_litter(export_paper, tmp_path, monkeypatch,
                                                             name):
     old = _old_file(tmp_path, name)
 
@@ -184,21 +184,21 @@ def test_a_failed_replace_leaves_the_old_file_and_no_litter(paper, tmp_path, mon
 
     monkeypatch.setattr(export_module.os, "replace", fail)
     with pytest.raises(OSError):
-        export_picture(paper, str(old))
+        export_picture(export_paper, str(old))
     assert old.read_bytes() == b"the previous export"
     assert [p.name for p in tmp_path.iterdir()] == [name]
 
 
-def test_a_failed_png_encode_leaves_the_old_file(paper, tmp_path, monkeypatch):
+def test_a_failed_png_encode_leaves_the_old_file(export_paper, tmp_path, monkeypatch):
     old = _old_file(tmp_path, "a.png")
     monkeypatch.setattr(export_module.QImage, "save", lambda self, *a: False)
     with pytest.raises(OSError, match="PNG"):
-        export_picture(paper, str(old))
+        export_picture(export_paper, str(old))
     assert old.read_bytes() == b"the previous export"
     assert [p.name for p in tmp_path.iterdir()] == ["a.png"]
 
 
-def test_painting_that_raises_leaves_the_old_file(paper, tmp_path, monkeypatch):
+def test_painting_that_raises_leaves_the_old_file(export_paper, tmp_path, monkeypatch):
     old = _old_file(tmp_path, "a.svg")
 
     def boom(*args):
@@ -206,14 +206,14 @@ def test_painting_that_raises_leaves_the_old_file(paper, tmp_path, monkeypatch):
 
     monkeypatch.setattr(export_module, "paint_paper", boom)
     with pytest.raises(RuntimeError):
-        export_picture(paper, str(old))
+        export_picture(export_paper, str(old))
     assert old.read_bytes() == b"the previous export"
     assert [p.name for p in tmp_path.iterdir()] == ["a.svg"]
 
 
-def test_a_missing_folder_is_an_oserror(paper, tmp_path):
+def test_a_missing_folder_is_an_oserror(export_paper, tmp_path):
     with pytest.raises(OSError):
-        export_picture(paper, str(tmp_path / "no" / "such" / "dir" / "a.png"))
+        export_picture(export_paper, str(tmp_path / "no" / "such" / "dir" / "a.png"))
 
 
 # -- issue 10: the SVG looks the same outside Qt ------------------------------------------
@@ -224,9 +224,9 @@ def _pixels(path) -> np.ndarray:
     return np.array(rows, dtype=float).reshape(img.height(), img.width(), 3)
 
 
-def test_svg_strokes_have_real_widths_not_non_scaling_ones(paper, tmp_path):
+def test_svg_strokes_have_real_widths_not_non_scaling_ones(export_paper, tmp_path):
     out = tmp_path / "p.svg"
-    export_picture(paper, str(out))
+    export_picture(export_paper, str(out))
     text = out.read_text(encoding="utf-8")
     assert "non-scaling-stroke" not in text
     # the grid's 0.12 mm hairlines: 0.12 units in a group drawn at 10 units per mm
@@ -246,15 +246,15 @@ def test_real_stroke_widths_leaves_scaling_strokes_alone():
 
 
 @pytest.mark.slow
-def test_svg_rendered_by_librsvg_looks_like_the_png_export(paper, tmp_path):
+def test_svg_rendered_by_librsvg_looks_like_the_png_export(export_paper, tmp_path):
     rsvg = shutil.which("rsvg-convert")
     if rsvg is None:
         why = "rsvg-convert not installed (apt-get install librsvg2-bin)"
         if os.environ.get("CI"):
             pytest.fail(f"{why}; CI must compare the SVG with librsvg")
         pytest.skip(why)
-    export_picture(paper, str(tmp_path / "p.svg"))
-    export_picture(paper, str(tmp_path / "p.png"))
+    export_picture(export_paper, str(tmp_path / "p.svg"))
+    export_picture(export_paper, str(tmp_path / "p.png"))
     subprocess.run([rsvg, "--dpi-x", "254", "--dpi-y", "254", "--background-color",
                     "white", "-o", str(tmp_path / "r.png"), str(tmp_path / "p.svg")],
                    check=True, timeout=60)

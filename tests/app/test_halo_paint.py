@@ -27,7 +27,7 @@ def drawing(segments, mid_depths):
 
 
 @pytest.fixture
-def paper(qtbot):
+def halo_paper(qtbot):
     p = GraphPaper()
     qtbot.addWidget(p)
     p.resize(600, 600)
@@ -75,11 +75,11 @@ CROSS = [[[30.3, Y0], [70.3, Y0]], [[X0, 30.3], [X0, 70.3]]]          # horizont
 
 
 @pytest.mark.parametrize("near", [0, 1])
-def test_the_nearer_of_two_crossing_segments_cuts_the_farther(paper, near):
-    background = blank(paper)
+def test_the_nearer_of_two_crossing_segments_cuts_the_farther(halo_paper, near):
+    background = blank(halo_paper)
     depths = [5.0, 5.0]
     depths[near] = 2.0
-    img, at = grab(paper, drawing(CROSS, depths))
+    img, at = grab(halo_paper, drawing(CROSS, depths))
     assert is_ink(colour_at(img, at(X0, Y0)))                 # the crossing: the nearer's ink
     # 0.7 mm from the crossing, inside the nearer's halo (0.9 mm) and outside its line
     along = {0: [(X0 - 0.7, Y0), (X0 + 0.7, Y0)], 1: [(X0, Y0 - 0.7), (X0, Y0 + 0.7)]}
@@ -92,21 +92,21 @@ def test_the_nearer_of_two_crossing_segments_cuts_the_farther(paper, near):
     assert is_ink(colour_at(img, at(35.3, Y0))) and is_ink(colour_at(img, at(X0, 35.3)))
 
 
-def test_a_halo_cuts_segments_only_never_the_paper_or_the_picture_square(paper):
+def test_a_halo_cuts_segments_only_never_the_paper_or_the_picture_square(halo_paper):
     # a near segment along the picture square's bottom edge and over grid lines: its
     # halo must leave the paper exactly as it was, only the line itself is new
-    paper.centerOn(QPointF(50, 5))
-    background = blank(paper)
+    halo_paper.centerOn(QPointF(50, 5))
+    background = blank(halo_paper)
     seg = [[[20.0, 0.0], [80.0, 0.0]], [[20.0, 10.0], [80.0, 10.0]]]
-    img, at = grab(paper, drawing(seg, [2.0, 2.0]))
+    img, at = grab(halo_paper, drawing(seg, [2.0, 2.0]))
     for x in (30.0, 50.5, 70.0):
         for y in (0.7, -0.7, 10.7, 9.3):      # inside the halos (0.9 mm), outside the lines
             assert same(colour_at(img, at(x, y)), background(x, y), tol=2), (x, y)
 
 
-def test_without_halos_both_crossing_segments_are_whole(paper):
-    paper.set_halo(False)
-    img, at = grab(paper, drawing(CROSS, [5.0, 2.0]))
+def test_without_halos_both_crossing_segments_are_whole(halo_paper):
+    halo_paper.set_halo(False)
+    img, at = grab(halo_paper, drawing(CROSS, [5.0, 2.0]))
     for x, y in [(X0 - 0.7, Y0), (X0 + 0.7, Y0), (X0, Y0 - 0.7), (X0, Y0 + 0.7)]:
         assert is_ink(colour_at(img, at(x, y)))
 
@@ -118,11 +118,11 @@ def star(angles_deg, depths, centre=(50.0, 50.0), length=15.0):
     return drawing(seg, depths)
 
 
-def test_around_a_shared_vertex_every_line_keeps_its_ink(paper):
+def test_around_a_shared_vertex_every_line_keeps_its_ink(halo_paper):
     # five segments from one vertex, two of them 25 degrees apart, at different depths:
     # an unshortened halo of a nearer one would eat the farther ones near the vertex
     angles = [0, 25, 100, 200, 300]
-    img, at = grab(paper, star(angles, [6.0, 2.0, 4.0, 3.0, 5.0]))
+    img, at = grab(halo_paper, star(angles, [6.0, 2.0, 4.0, 3.0, 5.0]))
     for a in angles:
         for r in (0.4, 1.0, 2.0, 3.0, 5.0):
             x = 50 + r * math.cos(math.radians(a))
@@ -131,31 +131,31 @@ def test_around_a_shared_vertex_every_line_keeps_its_ink(paper):
 
 
 @pytest.mark.parametrize("depths", [(3.0, 3.0), (2.0, 4.0), (4.0, 2.0)])
-def test_the_order_of_two_segments_meeting_at_a_vertex_changes_no_pixel(paper, depths):
+def test_the_order_of_two_segments_meeting_at_a_vertex_changes_no_pixel(halo_paper, depths):
     a, b = 10, 40
-    one, _ = grab(paper, star([a, b], list(depths)))
-    two, _ = grab(paper, star([b, a], list(depths[::-1])))
+    one, _ = grab(halo_paper, star([a, b], list(depths)))
+    two, _ = grab(halo_paper, star([b, a], list(depths[::-1])))
     assert one == two
 
 
 
-def test_a_short_stub_along_a_segment_leaves_it_its_halo(paper):
+def test_a_short_stub_along_a_segment_leaves_it_its_halo(halo_paper):
     # the near vertical segment, and a 3 mm stub from its top end back along it (an
     # edge seen end-on next to it): the far horizontal one must still be cut
-    background = blank(paper)
+    background = blank(halo_paper)
     seg = CROSS + [[[X0, 70.3], [X0, 67.3]]]
-    img, at = grab(paper, drawing(seg, [5.0, 2.0, 1.0]))
+    img, at = grab(halo_paper, drawing(seg, [5.0, 2.0, 1.0]))
     for x in (X0 - 0.7, X0 + 0.7):
         assert same(colour_at(img, at(x, Y0)), background(x, Y0))
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("a, b", [(10, 40), (10, 170), (5, 20), (0, 90)])
-def test_which_of_two_segments_at_a_vertex_is_drawn_first_changes_at_most_one_level(paper, a, b):
+def test_which_of_two_segments_at_a_vertex_is_drawn_first_changes_at_most_one_level(halo_paper, a, b):
     # their halos never reach each other's lines; only where the two antialiased inks
     # overlap at the vertex can 8-bit blending round one level differently
-    one, _ = grab(paper, star([a, b], [2.0, 4.0]))
-    two, _ = grab(paper, star([a, b], [4.0, 2.0]))
+    one, _ = grab(halo_paper, star([a, b], [2.0, 4.0]))
+    two, _ = grab(halo_paper, star([a, b], [4.0, 2.0]))
 
     def arr(img):
         return np.frombuffer(img.constBits(), np.uint8).reshape(
