@@ -10,7 +10,8 @@ import pytest
 
 APP = Path(__file__).resolve().parents[2] / "app"
 MODULES = sorted(APP.rglob("*.py"))
-COMPONENTS = sorted((APP / "components").glob("*.py"))
+#: the Qt-free part, subpackages included
+COMPONENTS = sorted((APP / "components").rglob("*.py"))
 #: the widgets: every module of app/ outside components/ but app/__init__.py and cli.py,
 #: which components/ may not reach (they import Qt, or will)
 WIDGETS = {p.stem for p in APP.glob("*.py")} - {"__init__", "cli"}
@@ -75,6 +76,18 @@ def test_public_names_that_share_a_submodules_name_are_allowed(tmp_path):
     assert not {n for n in imports(f) if n.startswith("durer_core.")}
 
 
+def module_of(path: Path) -> str:
+    """The dotted name of the module at `path` (a package for its __init__.py)."""
+    parts = path.relative_to(APP.parent).with_suffix("").parts
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def package_of(path: Path) -> str:
+    """The package `path`'s relative imports start from."""
+    name = module_of(path)
+    return name if path.stem == "__init__" else name.rpartition(".")[0]
+
+
 def every_import(path: Path, package: str = "app.components") -> set[str]:
     """Every module `path` names in an import, at the top or inside a function, as an
     absolute name (relative ones resolved against `package`, the file's own)."""
@@ -100,30 +113,40 @@ def reaches_qt(name: str) -> bool:
             or (top[0] == "app" and len(top) > 1 and top[1] in WIDGETS))
 
 
-@pytest.mark.parametrize("path", COMPONENTS, ids=lambda p: p.name)
+@pytest.mark.parametrize("path", COMPONENTS, ids=lambda p: str(p.relative_to(APP)))
 def test_nothing_in_components_imports_qt_or_a_widget(path):
     # anywhere in the file, lazily inside a function too: components/ is Qt-free whole
-    bad = sorted(n for n in every_import(path) if reaches_qt(n))
-    assert not bad, f"app/components/{path.name} imports {bad}"
+    bad = sorted(n for n in every_import(path, package_of(path)) if reaches_qt(n))
+    assert not bad, f"app/{path.relative_to(APP)} imports {bad}"
 
 
-@pytest.mark.parametrize("code, reached", [
-    ("from PySide6.QtCore import Qt\n", "PySide6.QtCore"),
-    ("def f():\n    import shiboken6\n", "shiboken6"),
-    ("from .. import style\n", "app.style"),
-    ("from ..window import MainWindow\n", "app.window"),
-    ("from app import graphpaper\n", "app.graphpaper"),
+def test_a_module_in_a_subpackage_of_components_is_read_from_its_own_package():
+    deep = APP / "components" / "sub" / "m.py"
+    assert module_of(deep) == "app.components.sub.m"
+    assert package_of(deep) == "app.components.sub"
+    assert package_of(APP / "components" / "sub" / "__init__.py") == "app.components.sub"
+    assert package_of(APP / "components" / "controller.py") == "app.components"
+
+
+@pytest.mark.parametrize("code, package, reached", [
+    ("from PySide6.QtCore import Qt\n", "app.components", "PySide6.QtCore"),
+    ("def f():\n    import shiboken6\n", "app.components", "shiboken6"),
+    ("from .. import style\n", "app.components", "app.style"),
+    ("from ..window import MainWindow\n", "app.components", "app.window"),
+    ("from app import graphpaper\n", "app.components", "app.graphpaper"),
+    ("from ...window import MainWindow\n", "app.components.sub", "app.window"),
+    ("from ... import style\n", "app.components.sub", "app.style"),
 ])
-def test_the_qt_rule_sees_every_way_in(tmp_path, code, reached):
+def test_the_qt_rule_sees_every_way_in(tmp_path, code, package, reached):
     f = tmp_path / "m.py"
     f.write_text(code)
-    assert reached in every_import(f) and reaches_qt(reached)
+    assert reached in every_import(f, package) and reaches_qt(reached)
 
 
 @pytest.mark.slow
 def test_importing_all_of_components_loads_no_qt():
     # tests/app/conftest.py has loaded Qt here, so ask a fresh interpreter
-    names = ", ".join(f"app.components.{p.stem}" for p in COMPONENTS if p.stem != "__init__")
+    names = ", ".join(module_of(p) for p in COMPONENTS if p.stem != "__init__")
     code = (f"import sys, {names}; "
             "print(sorted(m for m in sys.modules if m.split('.')[0] in ('PySide6', 'shiboken6')))")
     r = subprocess.run([sys.executable, "-c", code], cwd=APP.parent, capture_output=True,
