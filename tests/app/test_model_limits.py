@@ -15,7 +15,7 @@ from .conftest import make_window as make
 from .conftest import max_diff, write_tagged
 
 
-# -- 4. unnamed models are called after their file -----------------------------------
+# -- unnamed models are called after their file --------------------------------------
 @pytest.mark.slow
 def test_an_unnamed_model_is_called_after_its_file(qtbot, tmp_path, monkeypatch):
     path = tmp_path / "house.obj"
@@ -35,7 +35,7 @@ def test_an_unnamed_model_is_called_after_its_file(qtbot, tmp_path, monkeypatch)
     assert json.loads(out.read_text())["models"] == ["house"]
 
 
-# -- 11. models that cannot be placed, rotations that would overflow -----------------
+# -- models that cannot be placed, rotations that would overflow ---------------------
 def test_a_model_too_big_to_place_opens_in_file_coordinates(qtbot, tmp_path, boxes):
     path = write_tagged(tmp_path / "max.durer",
                         [(-1e300, -1e300, -1e300), (1e300, 1e300, 1e300)], [(0, 1)])
@@ -67,7 +67,7 @@ def test_cli_rotation_past_the_limit_is_one_line_exit_2(tmp_path, capsys):
     assert "\n" not in err and "cannot rotate it that far" in err
 
 
-# -- 12. --rotate: a bound and a fast path ---------------------------------------------
+# -- --rotate: a bound and a fast path -------------------------------------------------
 def test_rotate_count_is_bounded(capsys):
     assert cli.main(["--rotate", "100000000000", "--export-json", "-"]) == 2
     err = capsys.readouterr().err.strip()

@@ -76,7 +76,7 @@ def test_numbers_beside_the_axes_clear_half_an_arrowhead():
     assert paper._label_gap(paper.SCREEN) > paper._arrow_size(paper.SCREEN)[1]
 
 
-# -- 3. big pictures --------------------------------------------------------------------
+# -- big pictures -----------------------------------------------------------------------
 @pytest.mark.slow
 @pytest.mark.parametrize("scale", [1000.0, 1e6, 1e9])
 def test_big_pictures_fit_and_the_paper_reaches_past_them(qtbot, scale):
@@ -132,7 +132,7 @@ def test_export_of_a_1000_mm_picture_is_the_book_figure_enlarged(qtbot, tmp_path
     assert paper_px >= 0.9 * len(xs)
 
 
-# -- 15. zoom ----------------------------------------------------------------------------
+# -- zoom --------------------------------------------------------------------------------
 @pytest.mark.slow
 def test_ctrl_equals_zooms_in(qtbot):
     w = make(qtbot)

@@ -1,7 +1,6 @@
 """Save and Export ask before replacing the final name (the one the suffix made), and
 only then (issue 21, item 3)."""
 
-
 import pytest
 from PySide6.QtWidgets import QFileDialog, QMessageBox
 
@@ -42,7 +41,7 @@ def answer(monkeypatch, *replies):
     return asked
 
 
-# -- 3. the final name is asked about -----------------------------------------------
+# -- the final name is asked about --------------------------------------------------
 @pytest.mark.slow
 def test_export_asks_before_replacing_the_name_the_suffix_made(win, tmp_path, monkeypatch):
     precious = tmp_path / "precious.png"

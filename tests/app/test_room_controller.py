@@ -79,7 +79,7 @@ def test_a_room_toggle_keeps_the_pictures_drawing_and_its_halo_plan():
     assert c.drawing is d and c.picture.halo is halo
 
 
-# -- item 2: a reduced room past ROOM_EDGES ------------------------------------------------
+# -- a reduced room past ROOM_EDGES --------------------------------------------------------
 def grid(n: int, z: float = 3.0) -> dc.Model:
     """An n x n grid of flat triangulated squares at depth z: its feature edges are
     its boundary, the diagonals and inner lines are not."""

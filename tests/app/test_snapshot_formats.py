@@ -7,7 +7,7 @@ import pytest
 from app.window import MainWindow
 
 
-# -- 6. --snapshot x.svg -----------------------------------------------------------------
+# -- --snapshot x.svg --------------------------------------------------------------------
 def _pixels(path):
     import numpy as np
     from PySide6.QtGui import QImage

@@ -72,7 +72,7 @@ def test_a_size_set_from_outside_is_kept_even_beyond_the_screen(qtbot):
     assert w.size() == QSize(1200, 900)
 
 
-# -- 7, 13. the rotation field ---------------------------------------------------------
+# -- the rotation field ----------------------------------------------------------------
 @pytest.mark.slow
 def test_rotation_field_names_the_right_menu_and_shows_the_whole_text(qtbot):
     w = make(qtbot)
@@ -90,7 +90,7 @@ def test_rotation_field_names_the_right_menu_and_shows_the_whole_text(qtbot):
         assert w.status.rotation.toolTip().startswith(full)
 
 
-# -- 8. long status texts elide, with the whole text to read ------------------------
+# -- long status texts elide, with the whole text to read ---------------------------
 @pytest.mark.slow
 def test_a_long_message_elides_with_the_whole_text_in_the_tooltip(qtbot):
     w = make(qtbot)
@@ -128,7 +128,7 @@ def test_zooming_by_keys_blanks_a_cursor_position_that_is_no_longer_true(qtbot, 
     assert "—" in w.status.cursor.text()
 
 
-# -- 10. nothing in view / placement claims -------------------------------------------
+# -- nothing in view / placement claims -----------------------------------------------
 @pytest.mark.slow
 def test_an_empty_picture_says_so_with_a_hint(qtbot):
     v, e = centred_cube(1.0)
@@ -151,7 +151,7 @@ def test_a_tiny_model_placement_does_not_claim_80_percent(qtbot):
     assert "80 %" not in tip and "less than 1 %" in tip
 
 
-# -- 3. the status bar -------------------------------------------------------------------
+# -- row widths and counts ---------------------------------------------------------------
 def test_row_widths_share_a_row_and_never_run_off_it():
     assert statusbar.row_widths(1000, [None, 200, 300]) == [500, 200, 300]
     # too narrow for the fixed fields and the rest's minimum: they shrink in proportion

@@ -107,7 +107,7 @@ def test_digits_are_still_typed_and_return_gives_focus_to_the_paper(qtbot):
     assert w.controls.step_box.lineEdit().text() == "0.25 rad"
 
 
-# -- 2. Rotate uses the angle the step box shows ------------------------------------
+# -- Rotate uses the angle the step box shows ---------------------------------------
 @pytest.mark.slow
 def test_rotate_uses_a_typed_step_without_enter(qtbot):
     w = make(qtbot)
@@ -131,7 +131,7 @@ def test_a_comma_in_the_step_is_a_decimal_point_not_a_thousands_separator(qtbot)
     assert w.controller.step == pytest.approx(0.3)
 
 
-# -- 1. typing in the step box -----------------------------------------------------------
+# -- typing in the step box --------------------------------------------------------------
 def _type(qtbot, box, text):
     box.setFocus()
     box.selectAll()                 # Ctrl+A in a spin box: the number, not its suffix

@@ -93,7 +93,7 @@ def test_after_a_failed_open_the_next_starts_in_that_folder(qtbot, tmp_path, mon
     assert len(boxes) == 1 and starts[1] == str(tmp_path)
 
 
-# -- 14. Save model as / the View dialog's numbers -----------------------------------
+# -- Save model as / the View dialog's numbers ---------------------------------------
 @pytest.mark.slow
 def test_save_offers_and_writes_only_the_tagged_format(qtbot, tmp_path, boxes):
     assert "All files" not in SAVE_FILTER and "*.durer" in SAVE_FILTER
@@ -131,7 +131,7 @@ def test_view_dialog_note_has_normal_contrast(qtbot):
     assert notes and all("mid" not in lab.styleSheet() for lab in notes)
 
 
-# -- 5. dialogs --------------------------------------------------------------------------
+# -- the feature angle dialog, the Window and planes dialog ------------------------------
 @pytest.mark.qt_log_ignore("This plugin does not support propagateSizeHints")
 def test_the_feature_angle_dialog_says_its_range_and_refuses_what_is_outside(qtbot):
     from app.dialogs import FEATURE_ANGLE_RANGE, FeatureAngleDialog, parse_feature_angle
@@ -189,7 +189,7 @@ def test_the_window_and_planes_error_names_a_field_as_its_label_does(qtbot):
     assert all(name in labels for name in ("xmin", "xmax", "ymin", "ymax"))
 
 
-# -- 8. small things ---------------------------------------------------------------------
+# -- the shelf's names, the names Export and Save suggest --------------------------------
 def test_the_shelf_names_are_lower_case_like_the_files_say(qtbot):
     from app.components import shelf
     labels = [label for label, _ in shelf.shelf()]

@@ -8,7 +8,7 @@ from PySide6.QtWidgets import QApplication
 from .conftest import make_window as make
 
 
-# -- 4. focus ----------------------------------------------------------------------------
+# -- the keyboard's focus, a toolbar that keeps still ------------------------------------
 def _active(qtbot, w):
     w.activateWindow()
     qtbot.waitUntil(lambda: QApplication.activeWindow() is w)

@@ -34,7 +34,7 @@ def test_a_new_drawing_refreshes_or_hides_the_papers_tooltip(qtbot, monkeypatch)
         assert QToolTip.text() == now != first
 
 
-# -- 9. tooltips of a moved model give the file's coordinates too ---------------------
+# -- tooltips of a moved model give the file's coordinates too ------------------------
 @pytest.mark.slow
 def test_tooltip_of_a_placed_model_gives_the_file_coordinates(qtbot):
     v, e = centred_cube(1.0)

@@ -105,7 +105,7 @@ def test_plane_step_and_toggles_are_remembered_between_runs(qtbot):
     assert max_diff(fresh.current_drawing(), dc.render(dc.cube())) == 0
 
 
-# -- 1. the Precision menu ticks exactly the scene's precision ----------------------
+# -- the Precision menu ticks exactly the scene's precision -------------------------
 @pytest.mark.slow
 def test_a_refused_precision_leaves_one_tick_and_float32_works_later(qtbot, boxes):
     huge = dc.Model([(0, 0, 2), (1e299, 0, 1e299)], [(0, 1)], name="huge")

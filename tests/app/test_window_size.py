@@ -35,7 +35,7 @@ def test_the_window_fits_the_available_geometry(qtbot):
     assert w.rect().contains(w.statusBar().geometry())
 
 
-# -- 2. Fit is a mode ----------------------------------------------------------------------
+# -- Fit is a mode -------------------------------------------------------------------------
 def _fitted(paper) -> bool:
     r, vp = paper.picture_rect(), paper.viewport().rect()
     return paper.px_per_mm() == pytest.approx(min(vp.width() / r.width(),

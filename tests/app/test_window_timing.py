@@ -1,6 +1,5 @@
 """Timing: render and draw times in the status bar, the busy cursor, Play that cannot keep up."""
 
-
 import pytest
 from PySide6.QtCore import Qt
 
@@ -9,7 +8,7 @@ from app import statusbar
 from .conftest import make_window as make
 
 
-# -- 6. timing, busy cursor, Play that cannot keep up --------------------------------
+# -- timing, busy cursor, Play that cannot keep up -----------------------------------
 def test_status_tells_render_and_draw_time(qtbot):
     w = make(qtbot)
     assert " · draw " in w.status.timing.text()

@@ -10,7 +10,7 @@ A third clicks Help while a room render works on the worker (issue 23): the menu
 opens at once.
 
 It needs Xvfb and xdotool (Debian: `apt-get install xvfb xdotool` and the xcb
-libraries the README lists; `.ci/run` installs them).  Without them it skips and says
+libraries docs/getting-started.md lists; `.ci/run` installs them).  Without them it skips and says
 why, except in CI (CI=true), where a missing X server is a failure.
 """
 

@@ -1,6 +1,6 @@
 """dc.check_renderer: the three student renderers of examples/ fail exactly the cases
 they should, with the right messages; dc.render passes in float64 and exact, and
-float32 at 1e-3 mm fails exactly where the README's trade table says; the protocol's
+float32 at 1e-3 mm fails exactly where docs/benchmarks.md's trade table says; the protocol's
 failures are that case's, and the run goes on."""
 
 import importlib.util

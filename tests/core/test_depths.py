@@ -330,7 +330,7 @@ def test_refined_ends_are_as_far_as_their_positions_say():
 
 def test_float32_clipped_depths_come_from_a_float32_parameter():
     """float32 clips in float32: its clipped ends' depths are as far off as its picture
-    positions, about 1e-6 relative (the README says so), not float64's 1e-15."""
+    positions, about 1e-6 relative (docs/core.md says so), not float64's 1e-15."""
     import sys
     from pathlib import Path
     sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "bench"))

@@ -22,7 +22,7 @@ from durer_core.triangulate import ear_clip
 TRAPS = {"over": "raise", "divide": "raise", "invalid": "raise"}
 
 
-# -- item 5: the RecursionError ------------------------------------------------------------
+# -- coordinates near 1e300 render instead of recursing ------------------------------------
 def test_the_issues_scene_renders_instead_of_recursing():
     m = dc.Model([[-6e10, -6e10, -1e10], [4e9, 6e9, 4e9]], [[0, 1]])
     v = dc.View(-2e299, 0, -1e299, 1e299, near=1e-300)
@@ -144,7 +144,7 @@ def _checked_squares(models, view, n, **kw):
     return sq
 
 
-# -- item 7: the property test -----------------------------------------------------------
+# -- floats over the whole range, as a property ------------------------------------------
 def _spread(lo_exp, hi_exp, signed=True, top=1e300):
     """Floats spread evenly over the decimal exponents lo_exp..hi_exp, with the
     extremes themselves (0 only when signed, the largest clamped to `top`)."""

@@ -155,7 +155,7 @@ def test_utf16_big_endian_and_a_broken_one(tmp_path):
                                                "but is not UTF-16 text")
 
 
-def test_what_the_readme_calls_ignored_stays_silent(tmp_path):
+def test_what_the_model_files_page_calls_ignored_stays_silent(tmp_path):
     obj = "mtllib a.mtl\nv 0 0 1 1 0 0\nv 1 0 1\nv 0 1 1\nvt 0 0\nvn 0 0 1\ng x\ns 1\nf 1/1/1 2/1/1 3/1/1\n"
     assert dc.load_model_with_notes(write(tmp_path, obj, "m.obj"))[1] == []
     off = "COFF\n3 1 3\n0 0 1 255 0 0\n1 0 1 0 255 0\n0 1 1 0 0 255\n3 0 1 2 1.0 0 0\n"

@@ -104,7 +104,7 @@ def check(model, view, drawing, pieces, depths=True):
             assert err <= TOLERANCE_MM, f"edge {j} end {k}: off by {err:g} mm"
             if depths:
                 want = exact_depth(ends[k])
-                # as good as the position: the README's bound, and a few ulps
+                # as good as the position: docs/core.md's bound, and a few ulps
                 lim = 1e-13 * want * (view.xmax - view.xmin) + 4e-16 * want
                 got_d = drawing.segment_depths[row, k]
                 assert abs(got_d - want) <= lim, f"edge {j} end {k}: depth {got_d!r} != {want!r}"

@@ -186,7 +186,7 @@ WIDE = {
 @pytest.mark.slow
 @pytest.mark.parametrize("spread, view", WIDE.values(), ids=WIDE.keys())
 def test_the_general_bound_far_outside_the_1e_9_domain(spread, view):
-    """The README's general bound, which oracle.bound and oracle.decision_bound
+    """The general bound of docs/core.md, which oracle.bound and oracle.decision_bound
     state, on scenes that magnify everything: huge coordinates seen from right at
     the eye, narrow and far off-centre windows."""
     checked = 0
