@@ -6,14 +6,20 @@ Two meshes of 1e6 faces each, made afresh:
   sphere-q   a UV sphere of 1000 x 1000 quads, open at the poles (every fold under
              0.4 degrees: only the two rims remain)
 and prints the best of three times of dc.feature_edges (angle 1) and of
-dc.render(..., cull_back_faces=True) beside a plain render.  The target is 2 s for
-feature_edges.
+dc.render(..., cull_back_faces=True) beside a plain render, and feature_edges' CPU
+time.  feature_edges must take at most 2 s on each (BOUND_S; the grid is the same
+coplanar 500 x 1000 grid as tests/core/test_feature_edges.py's million-face test,
+which checks what is kept), counted in the process's CPU time, so that what other
+programs on a shared machine do does not count (it runs on one thread, so on a quiet
+machine that is its wall time): the script exits 1 past it.  With --quick (1e5
+faces, one timing each) the bound is not checked; it is for 1e6 faces.
 """
 
 from __future__ import annotations
 
 import os
 import sys
+import time
 
 import numpy as np
 
@@ -23,6 +29,9 @@ from durer_core.model import FaceRuns  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from bench_render import best_time  # noqa: E402
+
+#: seconds dc.feature_edges may take on each mesh of 1e6 faces, best of three
+BOUND_S = 2.0
 
 
 def _edges_of(flat, k):
@@ -56,12 +65,23 @@ def sphere_quads(nu=1000, nv=1000):
     return dc.Model(v, _edges_of(flat, 4), FaceRuns(flat, np.full(len(flat) // 4, 4)))
 
 
-if __name__ == "__main__":
+def best_cpu_time(fn, repeat: int) -> float:
+    """The least CPU time (s) of this process over `repeat` calls of `fn`."""
+    times = []
+    for _ in range(repeat):
+        t = time.process_time()
+        fn()
+        times.append(time.process_time() - t)
+    return min(times)
+
+
+def main(quick: bool) -> int:
+    """Print the table; 1 if feature_edges took more than BOUND_S on a full-size mesh."""
     # --quick: 1e5 faces each (a tenth of each side's cells), one timing each
-    quick = sys.argv[1:2] == ["--quick"]
     shrink, runs = (10, 1) if quick else (1, 3)
     print(f"{'mesh':<10} {'faces':>9} {'edges':>9} {'feature_edges':>14} "
-          f"{'kept':>9} {'render':>8} {'culled':>8}")
+          f"{'kept':>9} {'render':>8} {'culled':>8} {'feature cpu':>12}")
+    over = []
     for name, make, size in (("grid-tri", grid_tri, (500 // shrink, 1000)),
                              ("sphere-q", sphere_quads, (1000 // shrink, 1000))):
         m = make(*size)
@@ -69,5 +89,20 @@ if __name__ == "__main__":
         tf = best_time(lambda m=m: dc.feature_edges(m), runs)
         tr = best_time(lambda m=m: dc.render(m), runs)
         tc = best_time(lambda m=m: dc.render(m, cull_back_faces=True), runs)
+        cpu = best_cpu_time(lambda m=m: dc.feature_edges(m), runs)
         print(f"{name:<10} {len(m.faces):>9,} {len(m.edges):>9,} {tf:>13.2f}s "
-              f"{kept:>9,} {tr:>7.2f}s {tc:>7.2f}s", flush=True)
+              f"{kept:>9,} {tr:>7.2f}s {tc:>7.2f}s {cpu:>11.2f}s", flush=True)
+        if not quick and cpu > BOUND_S:
+            over.append(f"{name} {cpu:.2f} s")
+    if quick:
+        print(f"(--quick: the {BOUND_S:g} s bound on feature_edges is for 1e6 faces, "
+              "not checked)")
+    elif over:
+        print(f"feature_edges over its {BOUND_S:g} s bound (CPU): {', '.join(over)}")
+    else:
+        print(f"feature_edges within its {BOUND_S:g} s bound (CPU) on both meshes")
+    return 1 if over else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:2] == ["--quick"]))

@@ -1,5 +1,6 @@
-"""All benchmarks (`make bench`): rendering, loading files, the window (and how soon
-closing it stops a slow render), the speed/accuracy trade with its plot
+"""All benchmarks (`make bench`): rendering, loading files, the window (how soon
+closing it stops a slow render, how soon Cancel and the menus answer while it works),
+the speed/accuracy trade with its plot
 (docs/bench-trade.png), the two methods of the chapter against each other with theirs
 (docs/bench-squares.png), and hidden lines with theirs (docs/bench-hidden.png).
 
@@ -27,6 +28,7 @@ if __name__ == "__main__":
             ["bench_faces.py"] + (["--quick"] if quick else []),
             ["bench_window.py"] + (["--sizes", "1000,10000"] if quick else []),
             ["bench_cancel.py"],
+            ["bench_responsive.py"],
             ["bench_trade.py"] + (["--quick"] if quick else ["--plot", PLOT]),
             ["bench_squares.py"] + (["--quick"] if quick else ["--plot", SQUARES_PLOT]),
             ["bench_hidden.py"] + (["--quick"] if quick else ["--plot", HIDDEN_PLOT])]

@@ -9,7 +9,6 @@ import io
 import os
 import subprocess
 import sys
-import time
 import xml.etree.ElementTree as ET
 
 import numpy as np
@@ -233,11 +232,10 @@ def test_cancel_stops_the_measurement_and_measure_again_makes_it(win, monkeypatc
     poll = QTimer()
     poll.timeout.connect(press_cancel_once_shown)
     poll.start(50)
-    t = time.perf_counter()
     d = _open(win)
     poll.stop()
     assert "value" in seen                        # it was shown, and Cancel pressed
-    assert time.perf_counter() - t < 10.0
+    # how soon (within 10 s of the menu item) is bench/bench_responsive.py's
     assert d.trade is None and d.table.rowCount() == 0
     assert d.note.text() == "Cancelled: nothing measured."
     assert not d.copy_button.isEnabled() and not d.save_button.isEnabled()

@@ -7,7 +7,8 @@ cube turned by one step, resting on a dot showed that dot's tooltip, and File > 
 closed the app with status 0.
 
 A third clicks Help while a room render works on the worker (issue 23): the menu
-opens at once.
+opens while it works and stays open (how soon, within 1 s, bench/bench_responsive.py
+measures).
 
 It needs Xvfb and xdotool (Debian: `apt-get install xvfb xdotool` and the xcb
 libraries docs/getting-started.md lists; `.ci/run` installs them).  Without them it skips and says
@@ -178,6 +179,6 @@ def test_the_help_menu_opens_while_a_big_room_render_works(x_display, tmp_path):
     assert report["room_shown"] and report["rotated"], context
     assert report["running_at_click"], context              # the worker was rendering
     assert report["menu_opened"] and report["running_when_opened"], context
-    assert report["menu_open_s"] < 1.0, context             # at once, not after the job
+    # opened before the job ended; how soon (within 1 s) is bench/bench_responsive.py's
     assert report["menu_still_open"], context               # adopting did not close it
     assert report["closed"] and done.returncode == 0, context
