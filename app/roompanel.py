@@ -95,6 +95,7 @@ class RoomPanel:
         r = self.state
         dots, segs = r.room_pickable()
         rd = r.drawing
+        assert rd is not None and r.room is not None    # room_pickable() needs them too
         parts = Parts(rd.segment_part, rd.dot_part, r.room_dots_shown(), segs, dots,
                       self._room_text)
         eye = rd.drawing.dots[rd.drawing.dot_vertices == r.room.eye]

@@ -137,9 +137,9 @@ class RoomPicture:
     observer (dc.Observer), drawing (dc.RoomDrawing, the room as the observer sees it,
     its sources naming true vertices, edges and picture rows), reduction (a Reduction,
     None when nothing was left out), cull (the render culled back faces)."""
-    room: object
-    observer: object
-    drawing: object
+    room: dc.Room
+    observer: dc.Observer
+    drawing: dc.RoomDrawing
     reduction: Reduction | None = None
     cull: bool = False
 
@@ -147,7 +147,7 @@ class RoomPicture:
     def note(self) -> str:
         return "" if self.reduction is None else self.reduction.note
 
-    def render(self, observer):
+    def render(self, observer: dc.Observer) -> dc.RoomDrawing:
         """The room from another observer (a drag, the wheel), sources named truly."""
         return true_sources(dc.render_room(self.room, observer,
                                            cull_back_faces=self.cull), self.reduction)
@@ -455,7 +455,7 @@ def _selection(features: list, model: dc.Model, budget: int,
     return chosen, features + [(model, key, chosen)]
 
 
-def true_sources(rd, reduction: Reduction | None):
+def true_sources(rd: dc.RoomDrawing, reduction: Reduction | None) -> dc.RoomDrawing:
     """The dc.RoomDrawing `rd` of a reduced room with its sources naming the true
     models' vertices and edges and the true picture's rows (as an unreduced room's
     do); `rd` itself when nothing was reduced."""

@@ -13,9 +13,17 @@ Items are named as the picture's tooltips name them, ("vertex", model, index) or
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, cast
+
 import numpy as np
 
 import durer_core as dc
+
+if TYPE_CHECKING:                 # the controller imports nothing of the room's
+    from .controller import Picture
+
+#: A picture item: ("vertex" | "edge" | "square", model or square row, index).
+Item = tuple[str, int, int]
 
 WALL, EYE, FRAME, VOLUME, NEAR, PICTURE, STRING, MODEL = (
     dc.ROOM_PARTS.index(p) for p in ("wall", "eye", "frame", "volume", "near", "picture",
@@ -40,18 +48,18 @@ class RoomState:
     overlay    : their dc.Drawing as the observer sees them (dc.render_strings), or None
     """
 
-    def __init__(self):
-        self.picture = None
-        self.room = None
-        self.observer = None
-        self.drawing = None
-        self.hovered = None
-        self.strings = None
-        self.overlay = None
-        self._scene_key = None
+    def __init__(self) -> None:
+        self.picture: Picture | None = None
+        self.room: dc.Room | None = None
+        self.observer: dc.Observer | None = None
+        self.drawing: dc.RoomDrawing | None = None
+        self.hovered: Item | None = None
+        self.strings: np.ndarray | None = None
+        self.overlay: dc.Drawing | None = None
+        self._scene_key: tuple | None = None
 
     # -- what is shown ----------------------------------------------------------------
-    def show(self, picture) -> None:
+    def show(self, picture: Picture) -> None:
         """The room of a new Picture (any change: open, add, rotate, move, view...):
         the one the controller made with the render when the Picture has it (on the
         worker for big scenes), else made here."""
@@ -77,6 +85,8 @@ class RoomState:
         self._render_strings()
 
     def _render(self) -> None:
+        # show() came first: a picture, its room and an observer are there
+        assert self.picture is not None and self.room is not None and self.observer is not None
         if self.picture.room is not None:       # the controller's room, maybe reduced
             self.drawing = self.picture.room.render(self.observer)
             return
@@ -91,6 +101,7 @@ class RoomState:
             return
         kind, k, i = self.hovered
         p = self.picture
+        assert p is not None and self.observer is not None   # show() came first
         if kind == "square":
             # the graph-paper method's string through that square's centre
             sq = p.squares
@@ -104,7 +115,8 @@ class RoomState:
                                       **{kind: (k, i)})
         self.overlay = dc.render_strings(self.strings, self.observer)
 
-    def _exists(self, item) -> bool:
+    def _exists(self, item: Item) -> bool:
+        assert self.picture is not None     # show() came first
         kind, k, i = item
         if kind == "square":
             sq = self.picture.squares
@@ -115,7 +127,7 @@ class RoomState:
         return 0 <= i < len(models[k].vertices if kind == "vertex" else models[k].edges)
 
     # -- hover ------------------------------------------------------------------------
-    def hover(self, item) -> bool:
+    def hover(self, item: Item | None) -> bool:
         """Show the strings of `item` (("vertex" | "edge", model, index), or None for
         the default strings).  True when that changed what is shown."""
         if item is not None:
@@ -130,18 +142,23 @@ class RoomState:
             self._render_strings()
         return True
 
-    def picture_item(self, kind: str, row: int):
+    def picture_item(self, kind: str, row: int) -> Item:
         """The item of the picture's dot or segment `row` (kind "dot" or "segment")."""
+        assert self.picture is not None     # show() came first
         d = self.picture.drawing
+        # typed Optional for dc.Drawing's constructor; its __post_init__ fills them in
+        dot_sources, segment_sources = cast(np.ndarray, d.dot_sources), \
+            cast(np.ndarray, d.segment_sources)
         if kind == "dot":
-            return ("vertex", int(d.dot_sources[row]), int(d.dot_vertices[row]))
-        return ("edge", int(d.segment_sources[row]), int(d.segment_edges[row]))
+            return ("vertex", int(dot_sources[row]), int(d.dot_vertices[row]))
+        return ("edge", int(segment_sources[row]), int(d.segment_edges[row]))
 
-    def room_item(self, kind: str, row: int):
+    def room_item(self, kind: str, row: int) -> Item | None:
         """What the room drawing's dot or segment `row` shows of the scene, named as
         the picture names it: a model's vertex or edge, a mark on the frame (its
         vertex), a segment of the picture on the frame (its edge), a string (its
         vertex); None for the apparatus (wall, E, frame, volume, near plane)."""
+        assert self.drawing is not None and self.picture is not None   # show() came first
         rd, d = self.drawing, self.picture.drawing
         if kind == "dot":
             part, src, k = int(rd.dot_part[row]), int(rd.dot_source[row]), \
@@ -165,6 +182,7 @@ class RoomState:
         """(dots (K,) bool, segments (M,) bool): the room drawing's items that name a
         picture item (room_item is not None), the ones hover looks for."""
         rd = self.drawing
+        assert rd is not None               # show() came first
         dots = (rd.dot_part == MODEL) | ((rd.dot_part == PICTURE) & (rd.dot_source >= 0))
         part = rd.segment_part
         segs = (part == MODEL) | (part == STRING) | (part == PICTURE)   # np.isin sorts
@@ -175,12 +193,14 @@ class RoomState:
         vertices, E and the marks on the frame (a room render has a dot for every
         vertex of the apparatus too: the wall's corners, the picture's segment ends...)."""
         rd = self.drawing
+        assert rd is not None and self.room is not None   # show() came first
         eye = rd.drawing.dot_vertices == self.room.eye   # not the eye mark's arm ends
         marks = (rd.dot_part == PICTURE) & (rd.dot_source >= 0)
         return (rd.dot_part == MODEL) | eye | marks
 
-    def picture_rows(self, item) -> tuple[np.ndarray, np.ndarray]:
+    def picture_rows(self, item: Item | None) -> tuple[np.ndarray, np.ndarray]:
         """(dot rows, segment rows) of the picture's Drawing that show `item`."""
+        assert self.picture is not None     # show() came first
         d = self.picture.drawing
         if item is None or item[0] == "square":
             return np.zeros(0, np.int64), np.zeros(0, np.int64)
@@ -191,10 +211,11 @@ class RoomState:
         return np.zeros(0, np.int64), \
             np.flatnonzero((d.segment_sources == k) & (d.segment_edges == i))
 
-    def room_rows(self, item) -> tuple[np.ndarray, np.ndarray]:
+    def room_rows(self, item: Item | None) -> tuple[np.ndarray, np.ndarray]:
         """(dot rows, segment rows) of the room drawing that show `item`: the model's
         vertex or edge itself and its mark or segment on the frame."""
         rd = self.drawing
+        assert rd is not None               # show() came first
         if item is None or item[0] == "square":
             return np.zeros(0, np.int64), np.zeros(0, np.int64)
         kind, k, i = item
@@ -212,17 +233,20 @@ class RoomState:
     def orbit(self, dx_px: float, dy_px: float) -> None:
         """A drag of (dx, dy) screen pixels: the room turns with the mouse (dragging
         right brings the observer round to its left, down raises it)."""
+        assert self.observer is not None    # show() came first
         self._observe(self.observer.orbit(dx_px * ORBIT_PER_PX, dy_px * ORBIT_PER_PX))
 
     def zoom(self, notches: float) -> None:
         """The wheel: one notch forward (+1) comes 1.2 times nearer."""
+        assert self.observer is not None    # show() came first
         self._observe(self.observer.zoom(ZOOM_PER_NOTCH ** float(notches)))
 
     def reset(self) -> None:
         """View > Reset observer: Figure 3.7(a)'s pose for this room."""
+        assert self.observer is not None and self.room is not None   # show() came first
         self._observe(self.observer.reset(self.room))
 
-    def _observe(self, observer) -> None:
+    def _observe(self, observer: dc.Observer) -> None:
         self.observer = observer
         if self.picture is not None:
             self._render()
