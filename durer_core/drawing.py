@@ -7,9 +7,10 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
 
 
-def _frozen(a, dtype, shape_tail) -> np.ndarray:
+def _frozen(a: ArrayLike, dtype: DTypeLike, shape_tail: tuple[int, ...]) -> np.ndarray:
     a = np.ascontiguousarray(a, dtype=dtype).reshape((-1,) + shape_tail)
     a.setflags(write=False)
     return a
@@ -80,23 +81,26 @@ class Drawing:
         _params: ClassVar[np.ndarray]
         _bounds: ClassVar[tuple[np.ndarray, np.ndarray] | None]
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         object.__setattr__(self, "dots", _frozen(self.dots, np.float64, (2,)))
         object.__setattr__(self, "dot_vertices", _frozen(self.dot_vertices, np.int64, ()))
         object.__setattr__(self, "segments", _frozen(self.segments, np.float64, (2, 2)))
         object.__setattr__(self, "segment_edges", _frozen(self.segment_edges, np.int64, ()))
         object.__setattr__(self, "segment_clipped", _frozen(self.segment_clipped, bool, (2,)))
+        # the optional ones: None becomes zeros (a Drawing always has them after this)
+        sources = []
         for name, n in (("dot_sources", len(self.dots)),
                         ("segment_sources", len(self.segments))):
             a = getattr(self, name)
-            object.__setattr__(self, name, _frozen(np.zeros(n, np.int64) if a is None else a,
-                                                   np.int64, ()))
+            a = _frozen(np.zeros(n, np.int64) if a is None else a, np.int64, ())
+            object.__setattr__(self, name, a)
+            sources.append(a)
         cut = self.segment_cut
-        object.__setattr__(self, "segment_cut", _frozen(
-            np.zeros((len(self.segments), 2), bool) if cut is None else cut, bool, (2,)))
-        if not (len(self.dots) == len(self.dot_vertices) == len(self.dot_sources)
+        cut = _frozen(np.zeros((len(self.segments), 2), bool) if cut is None else cut, bool, (2,))
+        object.__setattr__(self, "segment_cut", cut)
+        if not (len(self.dots) == len(self.dot_vertices) == len(sources[0])
                 and len(self.segments) == len(self.segment_edges) == len(self.segment_clipped)
-                == len(self.segment_sources) == len(self.segment_cut)):
+                == len(sources[1]) == len(cut)):
             raise ValueError("Drawing arrays disagree in length")
 
     # -- distances from the eye (Exercise 3.1) ---------------------------------------
@@ -264,17 +268,17 @@ def composite(drawings: Iterable[Drawing]) -> Drawing:
     if len(drawings) == 1:
         return drawings[0]
 
-    def cat(name, empty_tail, dtype):
+    def cat(name: str, empty_tail: tuple[int, ...], dtype: DTypeLike) -> np.ndarray:
         parts = [getattr(d, name) for d in drawings]
         return np.concatenate(parts) if parts else np.zeros((0,) + empty_tail, dtype)
 
-    def tags(counts):
+    def tags(counts: list[int]) -> np.ndarray:
         return np.repeat(np.arange(len(drawings), dtype=np.int64), counts)
 
-    def depths():
+    def depths() -> tuple[np.ndarray, ...]:
         return tuple(np.concatenate([d._depths()[i] for d in drawings]) for i in range(3))
 
-    def params():
+    def params() -> np.ndarray:
         return np.concatenate([d.segment_params for d in drawings])
 
     known = all(d.has_depths for d in drawings)

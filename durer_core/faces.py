@@ -11,9 +11,11 @@ lo * n + hi.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from fractions import Fraction
 
 import numpy as np
+from numpy.typing import DTypeLike
 
 from .model import Model
 from .validate import validate_feature_angle
@@ -42,7 +44,7 @@ def _edge_keys(edges: np.ndarray, n: int) -> np.ndarray:
     return edges.min(axis=1) * n + edges.max(axis=1)
 
 
-def _scaled(vertices: np.ndarray, dtype) -> np.ndarray:
+def _scaled(vertices: np.ndarray, dtype: DTypeLike) -> np.ndarray:
     """The vertices times a power of two that brings the largest to [0.5, 1): the
     signs and directions of the cross and dot products below do not change (barring
     underflow), and products of three coordinates cannot overflow near 1e300."""
@@ -78,7 +80,7 @@ def _cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _visible_faces_float(model: Model, r: _Runs, dtype) -> np.ndarray:
+def _visible_faces_float(model: Model, r: _Runs, dtype: DTypeLike) -> np.ndarray:
     """(f,) bool: (P0 - E) . n < 0 with E = 0 and n = (P1 - P0) x (P2 - P0), or the
     Newell normal where the first three vertices are collinear (n = 0)."""
     p = _scaled(model.vertices, dtype)
@@ -108,11 +110,11 @@ def _visible_faces_exact(model: Model) -> np.ndarray:
     return out
 
 
-def _sub(a, b):
+def _sub(a: Sequence[Fraction], b: Sequence[Fraction]) -> tuple[Fraction, ...]:
     return (a[0] - b[0], a[1] - b[1], a[2] - b[2])
 
 
-def _cross(a, b):
+def _cross(a: Sequence[Fraction], b: Sequence[Fraction]) -> tuple[Fraction, ...]:
     return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
@@ -142,7 +144,8 @@ def culled(model: Model, precision: str) -> tuple[np.ndarray, np.ndarray]:
     return np.flatnonzero(keep), dot
 
 
-def _sides_of_edges(model: Model, r: _Runs):
+def _sides_of_edges(model: Model, r: _Runs) -> tuple[np.ndarray, np.ndarray, np.ndarray,
+                                                    np.ndarray, np.ndarray]:
     """Which faces' sides each edge is, by one sort of the sides' keys: (order of the
     sides, start of each run of one key in that order, the run's length, for each
     edge the run it looks up, whether that run is its key)."""

@@ -19,7 +19,7 @@ from numpy.typing import ArrayLike
 PARALLEL_SINE = 1e-9
 
 
-def _point(a, name: str) -> np.ndarray:
+def _point(a: ArrayLike, name: str) -> np.ndarray:
     try:
         p = np.asarray(a, dtype=np.float64)
     except (TypeError, ValueError):

@@ -8,7 +8,8 @@ clockwise faces.  Test a face against the eye with our winding, not the book's.
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
+from typing import NoReturn
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -103,17 +104,17 @@ class Model:
         """float: the largest |coordinate| (0 for an empty model), kept from validation."""
         return self._max_abs
 
-    def __setattr__(self, key, value):
+    def __setattr__(self, key: str, value: object) -> NoReturn:
         raise AttributeError("Model is immutable: build a new one")
 
-    def __delattr__(self, key):
+    def __delattr__(self, key: str) -> NoReturn:
         raise AttributeError("Model is immutable: build a new one")
 
     def __repr__(self) -> str:
         return (f"Model(name={self.name!r}, vertices={len(self.vertices)}, "
                 f"edges={len(self.edges)}, faces={len(self.faces)})")
 
-    def __eq__(self, other) -> bool:
+    def __eq__(self, other: object) -> bool:
         if not isinstance(other, Model):
             return NotImplemented
         return (self.name == other.name
@@ -153,7 +154,7 @@ class Model:
         lo, hi, _ = self._box()
         return lo.copy(), hi.copy()
 
-    def _box(self):
+    def _box(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         try:
             return self._center
         except AttributeError:            # once per model: every rotate click asks
@@ -385,7 +386,7 @@ class FaceRuns:
     flat : (t,) int, counts : (f,) int with counts.sum() == t
     """
 
-    def __init__(self, flat, counts):
+    def __init__(self, flat: ArrayLike, counts: ArrayLike) -> None:
         self.flat = np.asarray(flat)
         self.counts = np.asarray(counts, dtype=np.int64).reshape(-1)
         self.ends = np.cumsum(self.counts)
@@ -399,11 +400,11 @@ class FaceRuns:
         k = range(len(self))[k]
         return self.flat[self.ends[k] - self.counts[k]:self.ends[k]]
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[np.ndarray]:
         return (self[k] for k in range(len(self)))
 
 
-def _faces(faces, n: int) -> tuple:
+def _faces(faces: Iterable[ArrayLike] | None, n: int) -> tuple:
     """Validate faces in bulk (files carry hundreds of thousands) and return them as
     read-only views of one int64 array."""
     if faces is None:
@@ -467,7 +468,7 @@ def _checked_coordinates(v: np.ndarray) -> float:
     return max_abs
 
 
-def _as_coordinates(a) -> np.ndarray:
+def _as_coordinates(a: ArrayLike) -> np.ndarray:
     """(n, 3) float64 from an array-like of real numbers, with a clear ValueError."""
     arr = a if isinstance(a, np.ndarray) else _asarray(a, "vertices")
     if arr.dtype.kind not in "biuf":
@@ -475,14 +476,14 @@ def _as_coordinates(a) -> np.ndarray:
     return arr.astype(np.float64, copy=False)
 
 
-def _asarray(a, what: str) -> np.ndarray:
+def _asarray(a: ArrayLike, what: str) -> np.ndarray:
     try:
         return np.asarray(a)
     except (OverflowError, TypeError, ValueError) as e:
         raise ValueError(f"{what} must be an array of numbers ({e})") from None
 
 
-def _as_index_array(a, what: str) -> np.ndarray:
+def _as_index_array(a: ArrayLike, what: str) -> np.ndarray:
     arr = a if isinstance(a, np.ndarray) else _asarray(a, what)
     if arr.size == 0:
         if arr.dtype.kind not in "biuf" and arr.dtype != object:

@@ -70,7 +70,7 @@ class Observer:
     half_width: float
     near: float
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         t = tuple(float(x) for x in self.target)
         if len(t) != 3 or not all(map(math.isfinite, t)):
             raise ValueError(f"target must be 3 finite numbers, got {self.target!r}")

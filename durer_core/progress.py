@@ -8,6 +8,8 @@ cancels: the call then raises Cancelled and returns nothing.
 
 from __future__ import annotations
 
+from ._typing import Progress
+
 
 class Cancelled(Exception):
     """A progress callback returned False, so the call stopped early and returned nothing.
@@ -17,7 +19,7 @@ class Cancelled(Exception):
     """
 
 
-def report(progress, done: int, total: int) -> None:
+def report(progress: Progress, done: int, total: int) -> None:
     """Call progress(done, total), if there is one; raise Cancelled when it says stop."""
     if progress is not None and progress(done, total) is False:
         raise Cancelled(f"cancelled at {done} of {total}")

@@ -65,7 +65,7 @@ class View:
     far: float | None = None
     scale: float = 100.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("xmin", "xmax", "ymin", "ymax", "near", "scale"):
             _set_float(self, name)
         if self.far is not None:

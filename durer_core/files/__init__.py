@@ -34,11 +34,11 @@ __all__ = ["MODEL_SUFFIXES", "SAVE_SUFFIXES", "FileNote", "ModelFormatError", "R
            "load_model", "load_model_with_notes", "parse_bytes", "parse_decimal", "replacing", "save_model"]
 
 
-def _extension(path) -> str:
+def _extension(path: PathLike) -> str:
     return os.path.splitext(os.fspath(path))[1].lower()
 
 
-def parse_bytes(data: bytes, ext: str, path: str = "<bytes>", reading: Reading | None = None):
+def parse_bytes(data: bytes, ext: str, path: str = "<bytes>", reading: Reading | None = None) -> Model:
     """The Model that a file with extension `ext` (".obj", ...) and content `data`
     holds; `path` is only used in messages.  Notes and progress calls go to
     `reading` when one is given."""
@@ -57,7 +57,7 @@ def parse_bytes(data: bytes, ext: str, path: str = "<bytes>", reading: Reading |
     return model
 
 
-def _utf8(data: bytes, ext: str, path, reading: Reading) -> bytes:
+def _utf8(data: bytes, ext: str, path: PathLike, reading: Reading) -> bytes:
     """UTF-16 text with a byte-order mark (what Notepad's "Unicode" saves) as UTF-8,
     with a note; UTF-16 without a mark cannot be told from binary, and is refused."""
     if data[:2] in (b"\xff\xfe", b"\xfe\xff"):

@@ -16,9 +16,12 @@ for the newline, several times quicker on big files.
 from __future__ import annotations
 
 import re
+from collections.abc import Callable, Iterable, Iterator
 
 import numpy as np
+from numpy.typing import ArrayLike, DTypeLike
 
+from .._typing import PathLike, Progress
 from ..model import MAX_COORDINATE, FaceRuns, Model
 from ..progress import report
 from .errors import FileNote, ModelFormatError
@@ -62,7 +65,7 @@ class Reading:
     the progress calls (done and total in bytes of the file; a reader that cannot
     tell how far it is repeats the last offset it knew)."""
 
-    def __init__(self, path, total: int = 0, progress=None) -> None:
+    def __init__(self, path: PathLike, total: int = 0, progress: Progress = None) -> None:
         self.path = str(path)
         self.total = total
         self.progress = progress
@@ -189,7 +192,7 @@ class LongInt(int):
 
     text: str
 
-    def __new__(cls, sign: str, digits: bytes):
+    def __new__(cls, sign: str, digits: bytes) -> LongInt:
         self = super().__new__(cls, int(sign + "1" + "0" * LONG_DIGITS))
         self.text = f"{sign}{digits[:20].decode()}... ({len(digits)} digits)"
         return self
@@ -237,7 +240,7 @@ def float_field(tok: bytes, what: str) -> tuple[float | None, str | None]:
 
 
 # -- bulk parsing -----------------------------------------------------------------
-def fast_float_rows(text: bytes):
+def fast_float_rows(text: bytes) -> tuple[np.ndarray, np.ndarray] | None:
     """Parse every line of `text` as whitespace-separated decimal numbers.
 
     Returns (values (t,) float64, counts (L,) int64) where L is the number of lines
@@ -263,7 +266,7 @@ def fast_float_rows(text: bytes):
     return vals[~np.isnan(vals)], counts
 
 
-def fast_int_rows(text: bytes):
+def fast_int_rows(text: bytes) -> tuple[np.ndarray, np.ndarray] | None:
     """As fast_float_rows for decimal integers: (values (t,) int64, counts (L,)) or
     None.  Integers beyond int64 also give None (the slow path reports them)."""
     # fromstring reads a lone "-" or "+" as 0: leave those to the slow path.
@@ -341,7 +344,8 @@ def split_faces(flat: np.ndarray, counts: np.ndarray) -> FaceRuns:
     return FaceRuns(np.asarray(flat, dtype=np.int64), counts)
 
 
-def make_model(path, vertices, edges, faces, name: str) -> Model:
+def make_model(path: PathLike, vertices: ArrayLike, edges: ArrayLike, faces: Iterable[ArrayLike] | None,
+               name: str) -> Model:
     """Build the Model from arrays the reader has already validated line by line.
     Model checks again; should it still object, that is reported as a format error
     rather than leaking a bare ValueError."""
@@ -370,7 +374,7 @@ def _token_bounds(piece: bytes) -> tuple[np.ndarray, np.ndarray]:
     return change[0::2], change[1::2]
 
 
-def index_dtype(n: int):
+def index_dtype(n: int) -> type[np.unsignedinteger] | type[np.int64]:
     """The narrowest unsigned type that holds 0..n-1: a long row's indices are kept
     in it while the row is read, so that they take no more room than its text (a
     token of an index below 256 takes at least 2 bytes, below 65 536 at least 2, ...)."""
@@ -412,7 +416,7 @@ class LongRow:
         self.pos = m.end()
         return m.group(1)
 
-    def _pieces(self, n: int | None):
+    def _pieces(self, n: int | None) -> Iterator[bytes]:
         """The text of the next n tokens (all that are left when n is None), a piece
         at a time; pos moves past each piece as it is given."""
         line, left = self.line, n
@@ -444,7 +448,10 @@ class LongRow:
         """Take the next n tokens unread; returns how many there were (n or fewer)."""
         return sum(len(_token_bounds(piece)[0]) for piece in self._pieces(n))
 
-    def ints(self, n: int | None, check, bulk, prepare=None, dtype=np.int64) -> np.ndarray:
+    def ints(self, n: int | None, check: Callable[[bytes], int],
+             bulk: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
+             prepare: Callable[[bytes], bytes | None] | None = None,
+             dtype: DTypeLike = np.int64) -> np.ndarray:
         """The next n tokens (all that are left when n is None) as check(token) -> int
         reads each one, raising for a bad one: check is the definition.
 
@@ -457,7 +464,7 @@ class LongRow:
         for piece in self._pieces(n):
             text = piece if prepare is None else prepare(piece)
             parsed = None if text is None else fast_int_rows(text)
-            vals = None
+            vals: np.ndarray | list[int] | None = None
             if parsed is not None:
                 vals, ok = bulk(parsed[0])
                 if not ok.all():

@@ -35,7 +35,7 @@ class ModelFormatError(ValueError):
         self.reason = reason
         super().__init__(f"{_where(self.path, line)}: {reason}")
 
-    def __reduce__(self):
+    def __reduce__(self) -> tuple[type[ModelFormatError], tuple[str, int | None, str]]:
         # Exceptions are pickled through their args; ours has three.
         return (type(self), (self.path, self.line, self.reason))
 
