@@ -30,7 +30,10 @@ PRECISIONS = ("float32", "float64", "exact")
 #: Project each vertex once and gather per edge, or both ends of every edge (§3.3.1).
 STRATEGIES = ("vertex", "edge")
 #: (rows, t, flip, refined) of a render in which clipping moved no end
-_NOTHING_CLIPPED = (np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2), bool),
+#: (rows (c,), t (c, 2), flip (c, 2), refined (rows (r,), end (r,), points (r, 3))):
+#: the ends clipping moved, numbered by the drawing's segments (see _segments)
+Moved = tuple[np.ndarray, np.ndarray, np.ndarray, tuple[np.ndarray, np.ndarray, np.ndarray]]
+_NOTHING_CLIPPED: Moved = (np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2), bool),
                     (np.zeros(0, np.int64), np.zeros(0, np.int8), np.zeros((0, 3))))
 
 def render(model: Model, view: View | None = None, *, precision: str = "float64",
@@ -127,7 +130,7 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
 
 
 def _float_params(m: int, rows: np.ndarray, t: np.ndarray, flip: np.ndarray,
-                  refined=None) -> np.ndarray:
+                  refined: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """(m, 2): each segment's ends along its edge, from the first vertex, given the
     rows clipping moved and their t and flip (as float_depths takes them: each t
     measured from the vertex the end was interpolated from, its own unless flipped)."""
@@ -168,7 +171,8 @@ def _scene_exponent(model: Model, view: View, precision: str) -> int:
     return 0
 
 
-def _render_float(model, edges, view, precision, strategy):
+def _render_float(model: Model, edges: np.ndarray, view: View, precision: str, strategy: str
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, Moved]:
     vertices = model.vertices
     dtype = np.float32 if precision == "float32" else np.float64
     k = _scene_exponent(model, view, precision)
@@ -242,7 +246,10 @@ def _project_mm(f: Frame, x: np.ndarray, y: np.ndarray, z: np.ndarray, rows: np.
     return out
 
 
-def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
+def _segments(f: Frame, x: np.ndarray, y: np.ndarray, z: np.ndarray, dist: np.ndarray,
+              pv: np.ndarray, pairs: np.ndarray | None, ea: np.ndarray, eb: np.ndarray,
+              codes: np.ndarray, scale: float
+              ) -> tuple[np.ndarray, np.ndarray, np.ndarray, Moved]:
     """Segments of edges ea[i] -> eb[i] over points x, y, z : (n,), in edge order.
 
     pv    : (n, 2) mm of the points, valid where they are inside
@@ -262,15 +269,15 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
     cmask = ~accept & ((pair & (pair >> 8) & 0xFF) == 0)
     cand = np.flatnonzero(cmask)
     if len(cand) == m:                   # every edge needs clipping: no gathers
-        vis, seg_c, cclip, *ct = f.clip(x, y, z, dist, pv, ea, eb, codes[:, 0],
-                                        codes[:, 1], scale)
+        vis, seg_c, cclip, t, flip, refined = f.clip(x, y, z, dist, pv, ea, eb, codes[:, 0],
+                                                     codes[:, 1], scale)
     else:
         cc = codes.take(cand, axis=0)
-        vis, seg_c, cclip, *ct = f.clip(x, y, z, dist, pv, ea.take(cand), eb.take(cand),
-                                        cc[:, 0], cc[:, 1], scale)
+        vis, seg_c, cclip, t, flip, refined = f.clip(x, y, z, dist, pv, ea.take(cand),
+                                                     eb.take(cand), cc[:, 0], cc[:, 1], scale)
     cvis = cand[vis]
     if len(cvis) == m:                   # everything was clipped and is visible
-        return seg_c, cvis, cclip, _moved(np.arange(m), *ct)
+        return seg_c, cvis, cclip, _moved(np.arange(m), t, flip, refined)
     n_acc = int(np.count_nonzero(accept))
     keep = accept.copy()
     keep[cvis] = True
@@ -286,7 +293,7 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
         else:
             r = cvis
         clipped[r] = cclip
-        return segs, seg_edges, clipped, _moved(r, *ct)
+        return segs, seg_edges, clipped, _moved(r, t, flip, refined)
     # mostly clipped or dropped: gather only the accepted edges
     rank = np.cumsum(keep) - 1
     acc = np.flatnonzero(accept)
@@ -298,10 +305,11 @@ def _segments(f, x, y, z, dist, pv, pairs, ea, eb, codes, scale):
     r = rank.take(cvis)
     segs[r] = seg_c
     clipped[r] = cclip
-    return segs, seg_edges, clipped, _moved(r, *ct)
+    return segs, seg_edges, clipped, _moved(r, t, flip, refined)
 
 
-def _moved(rows, t, flip, refined):
+def _moved(rows: np.ndarray, t: np.ndarray, flip: np.ndarray,
+           refined: tuple[np.ndarray, np.ndarray, np.ndarray]) -> Moved:
     """Frame.clip's account of the moved ends, numbered by the drawing's segments
     (rows: the segment of each clipped edge)."""
     return rows, t, flip, (rows.take(refined[0]), refined[1], refined[2])

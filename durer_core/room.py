@@ -11,9 +11,12 @@ room (observer.render_room) can be told apart and hovered without any geometry.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any, cast
 
 import numpy as np
+from numpy.typing import DTypeLike
 
 from ._typing import ArrayLike, Models
 from .drawing import Drawing
@@ -34,7 +37,7 @@ PASS_FACTOR = 1.1
 MIN_DEPTH = 2.0
 
 
-def _ro(a, dtype) -> np.ndarray:
+def _ro(a: ArrayLike, dtype: DTypeLike) -> np.ndarray:
     a = np.array(a, dtype=dtype)
     a.setflags(write=False)
     return a
@@ -89,7 +92,7 @@ class Room:
         return np.flatnonzero(self.part == ROOM_PARTS.index(part))
 
 
-def _as_models(models) -> list[Model]:
+def _as_models(models: Models) -> list[Model]:
     if isinstance(models, Model):
         return [models]
     models = list(models)
@@ -233,9 +236,10 @@ def default_strings(drawing: Drawing, models: Models) -> np.ndarray:
     return pairs[np.lexsort((pairs[:, 1], pairs[:, 0]))].reshape(-1, 2)
 
 
-def _string_pairs(strings, models: list[Model]) -> np.ndarray:
+def _string_pairs(strings: ArrayLike, models: list[Model]) -> np.ndarray:
     try:
-        pairs = np.asarray(list(strings), dtype=np.int64).reshape(-1, 2)
+        # list(): a generator of pairs too; a scalar's TypeError is the message below
+        pairs = np.asarray(list(cast(Iterable[Any], strings)), dtype=np.int64).reshape(-1, 2)
     except (TypeError, ValueError):
         raise ValueError("strings must be (model, vertex) pairs of integers") from None
     for k, v in pairs.tolist():
@@ -288,7 +292,7 @@ def volume_depth(view: View, models: list[Model]) -> tuple[float, bool]:
     return min(depth, MAX_COORDINATE / reach), False
 
 
-def _rectangle(x0, x1, y0, y1, z) -> np.ndarray:
+def _rectangle(x0: float, x1: float, y0: float, y1: float, z: float) -> np.ndarray:
     """(4, 3): the corners counter-clockwise from (x0, y0), all at depth z."""
     return np.array([(x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z)], np.float64)
 
@@ -351,7 +355,8 @@ def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None
     verts: list[np.ndarray] = []
     vinfo: list[tuple] = []                     # (part, source, source_model) arrays
 
-    def vertices(part, v, src=None, sm=None) -> int:
+    def vertices(part: int, v: ArrayLike, src: np.ndarray | None = None,
+                 sm: np.ndarray | None = None) -> int:
         v = np.asarray(v, np.float64).reshape(-1, 3)
         first = sum(len(b) for b in verts)
         verts.append(v)
@@ -362,7 +367,8 @@ def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None
 
     edges: dict[int, list[tuple]] = {p: [] for p in range(len(ROOM_PARTS))}
 
-    def join(part, e, src=None, sm=None) -> None:
+    def join(part: int, e: ArrayLike, src: np.ndarray | None = None,
+             sm: np.ndarray | None = None) -> None:
         e = np.asarray(e, np.int64).reshape(-1, 2)
         none = np.full(len(e), -1, np.int64)
         edges[part].append((e, np.full(len(e), part, np.int64),
@@ -425,7 +431,7 @@ def room(view: View, drawing: Drawing, models: Models, strings: ArrayLike | None
     name = "room of " + ", ".join(m.name or "a model" for m in models) if models else "room"
     rm = Model(np.concatenate(verts), np.concatenate([b[0] for b in blocks]), faces, name=name)
 
-    def cat(parts, i):
+    def cat(parts: list[tuple], i: int) -> np.ndarray:
         # a new array already: read-only without another copy
         a = np.concatenate([b[i] for b in parts]).astype(np.int64, copy=False)
         a.setflags(write=False)

@@ -18,7 +18,7 @@ from ._typing import ArrayLike, Models, Progress
 from .model import Model
 from .progress import report
 from .raycast import Rays, cast
-from .triangulate import newell, prepared
+from .triangulate import Prepared, newell, prepared
 from .validate import validate_light, validate_square_count
 from .view import View
 
@@ -26,6 +26,9 @@ from .view import View
 NO_FACES_MESSAGE = "the graph-paper method needs faces; this model has none"
 #: The default lamp, in the eye's coordinates: above the eye and behind it.
 DEFAULT_LIGHT = (0.3, 0.6, -1.0)
+
+#: a scene's triangles: their three corners, (T,) intp indices into its vertices
+Triangles = tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
 @dataclass(frozen=True, eq=False)
@@ -158,7 +161,8 @@ def render_squares(models: Models, view: View | None = None, n: int = 100,
                  has_faces)
 
 
-def _joined(scene, own, n_tris, k):
+def _joined(scene: list[Model], own: list[Triangles], n_tris: list[int], k: int
+            ) -> tuple[np.ndarray, dict[int, int], Triangles]:
     """(vertices (V, 3) float64 scaled by 2**k, where each model's start in them,
     three (T,) intp corners): the scene's models one after another, each one's
     triangles renumbered past the vertices before it (one model with faces, the
@@ -170,13 +174,15 @@ def _joined(scene, own, n_tris, k):
         return (np.ldexp(v, k) if k else v), {i: 0}, own[i]
     verts = np.concatenate([np.ldexp(m.vertices, k) for m in scene] + [np.zeros((0, 3))])
     first = np.cumsum([0] + [len(m.vertices) for m in scene])[:-1].tolist()
-    tris = tuple(np.concatenate([c[a] + s for c, s in zip(own, first, strict=True)] + [np.zeros(0, np.intp)])
-                 for a in range(3))
-    return verts, dict(enumerate(first)), tris
+    tris = [np.concatenate([c[a] + s for c, s in zip(own, first, strict=True)] + [np.zeros(0, np.intp)])
+            for a in range(3)]
+    return verts, dict(enumerate(first)), (tris[0], tris[1], tris[2])
 
 
-def _fill(scene, preps, n_tris, verts, vfirst, tris, t, tri, xs, ys, k, n, lamp, ambient, scale,
-          has_faces) -> Squares:
+def _fill(scene: list[Model], preps: list[Prepared], n_tris: list[int], verts: np.ndarray,
+          vfirst: dict[int, int], tris: Triangles, t: np.ndarray, tri: np.ndarray,
+          xs: np.ndarray, ys: np.ndarray, k: int, n: int, lamp: np.ndarray, ambient: float,
+          scale: float, has_faces: bool) -> Squares:
     """The Squares from each square's nearest z (scaled by 2**k) and triangle."""
     hit = np.flatnonzero(tri >= 0)
     d = np.stack([xs[hit % n], ys[hit // n], np.ones(len(hit))], axis=1)
@@ -212,13 +218,14 @@ def _fill(scene, preps, n_tris, verts, vfirst, tris, t, tri, xs, ys, k, n, lamp,
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
     normal[np.einsum("ij,ij->i", normal, ps) > 0] *= -1       # toward the eye
     shade = ambient + (1 - ambient) * np.maximum(0.0, normal @ lamp)
-    grey = np.ones(n * n)
+    # flat now, (n, n) below: typed as arrays of any shape
+    grey: np.ndarray = np.ones(n * n)
     grey[hit] = np.clip(shade, 0.0, 1.0)
-    face = np.full(n * n, -1, np.int64)
-    model = np.full(n * n, -1, np.int64)
+    face: np.ndarray = np.full(n * n, -1, np.int64)
+    model: np.ndarray = np.full(n * n, -1, np.int64)
     face[hit], model[hit] = h_face, h_model
-    point = np.full((n * n, 3), np.nan)
-    depth = np.full(n * n, np.inf)
+    point: np.ndarray = np.full((n * n, 3), np.nan)
+    depth: np.ndarray = np.full(n * n, np.inf)
     point[hit], depth[hit] = at, dist
     arrays = [a.reshape((n, n) + a.shape[1:]) for a in (grey, face, model, point, depth)]
     for a in arrays:
@@ -227,7 +234,7 @@ def _fill(scene, preps, n_tris, verts, vfirst, tris, t, tri, xs, ys, k, n, lamp,
     return Squares(grey, face, model, point, depth, n=n, scale=float(scale), has_faces=has_faces)
 
 
-def _hit_points(t, d, k):
+def _hit_points(t: np.ndarray, d: np.ndarray, k: int) -> tuple[np.ndarray, np.ndarray]:
     """(point (h, 3), depth (h,)) of hits at scaled depth t (h,) along rays d (h, 3),
     d_z = 1: inf where a number overflows (the caller drops those).  |d| is taken as
     max|d| >= 1 times the length of d / max|d|, which cannot overflow."""
@@ -269,7 +276,7 @@ def lamp_direction(light: ArrayLike) -> np.ndarray:
     return a / np.linalg.norm(a)
 
 
-def _ambient(ambient) -> float:
+def _ambient(ambient: float) -> float:
     try:
         a = float(ambient)
     except (TypeError, ValueError):
