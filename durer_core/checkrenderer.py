@@ -28,9 +28,10 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from fractions import Fraction
 from functools import lru_cache
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .checkcases import CASE_NAMES, Case, cases
 from .drawing import Drawing
@@ -43,6 +44,8 @@ from .view import View
 _TIMED_S = 0.02
 #: ... and at least twice when the first call took less than this
 _WARM_S = 0.5
+
+_T = TypeVar("_T")
 
 
 @dataclass(frozen=True)
@@ -300,7 +303,8 @@ def _reference(index: int) -> _Reference:
     return _Reference(index, checked, segs, has, seconds)
 
 
-def _exact(case: Case, frame: ExactFrame | None, edges: np.ndarray):
+def _exact(case: Case, frame: ExactFrame | None, edges: np.ndarray
+           ) -> tuple[np.ndarray, np.ndarray]:
     """(segments (k, 2, 2) mm, has (k,) bool): `edges` clipped exactly by `frame` (None:
     an empty volume) and mapped to the picture by the case's own view."""
     segs = np.zeros((len(edges), 2, 2))
@@ -326,7 +330,7 @@ def _exact(case: Case, frame: ExactFrame | None, edges: np.ndarray):
 
 
 @lru_cache(maxsize=64)
-def _band_frames(index: int, tolerance: float):
+def _band_frames(index: int, tolerance: float) -> tuple[ExactFrame | None, ExactFrame | None]:
     """The exact frames of the case's window grown and shrunk by the tolerance: each
     side moved by tolerance / scale of the window's width (None: nothing left)."""
     view = _cases()[index].view
@@ -336,7 +340,7 @@ def _band_frames(index: int, tolerance: float):
 
 
 @lru_cache(maxsize=8192)
-def _band(index: int, tolerance: float, edge: int):
+def _band(index: int, tolerance: float, edge: int) -> tuple[np.ndarray | None, ...]:
     """(G, S) for one edge: its exact segment (2, 2) mm, or None, through the window
     grown and shrunk by the tolerance, mapped by the case's own view."""
     case = _cases()[index]
@@ -371,7 +375,7 @@ def _outside_grown(case: Case, edges: np.ndarray, tolerance: float) -> np.ndarra
     return out
 
 
-def _moved(view, margin: Fraction) -> ExactFrame | None:
+def _moved(view: View, margin: Fraction) -> ExactFrame | None:
     """The view's exact frame with each side of its window moved out by `margin`
     (in, when negative); None when moving in leaves no window."""
     f = ExactFrame(view)
@@ -387,7 +391,8 @@ class _Broken(Exception):
     """The renderer's answer breaks the protocol (the message says how)."""
 
 
-def _run_case(render, case: Case, ref: _Reference, tolerance: float) -> CaseResult:
+def _run_case(render: Callable[[np.ndarray, np.ndarray, View], object], case: Case,
+              ref: _Reference, tolerance: float) -> CaseResult:
     base: dict[str, Any] = dict(name=case.name, about=case.about, edges=len(case.edges),
                 checked=len(ref.checked),
                 reference="exact" if case.sample is None else
@@ -428,17 +433,17 @@ def _run_case(render, case: Case, ref: _Reference, tolerance: float) -> CaseResu
                       exception=None, seconds=seconds, warnings=_unique(caught))
 
 
-def _broken(base: dict, message: str, seconds, caught) -> CaseResult:
+def _broken(base: dict, message: str, seconds: float | None, caught: list[str]) -> CaseResult:
     return CaseResult(**base, passed=False, max_error_mm=math.nan, worst_edge=None,
                       worst_vertices=None, drawn=None, expected=None, wrongly_kept=0,
                       wrongly_dropped=0, non_finite=0, exception=message, seconds=seconds,
                       warnings=_unique(caught))
 
 
-def _timed(call, caught: list | None = None):
+def _timed(call: Callable[[], _T], caught: list[str] | None = None) -> tuple[_T, float]:
     """(the first call's result, the best time of a few calls).  numpy's warnings are
     recorded in `caught`, not raised (they are symptoms; what they cause is graded)."""
-    best, result = math.inf, None
+    best, first = math.inf, []                # first: the first call's result
     total, runs = 0.0, 0
     # twice at least when it is quick, so that a first call's warming up (numpy's
     # first use of a function, the caches) is not what is timed
@@ -453,9 +458,9 @@ def _timed(call, caught: list | None = None):
                 if caught is not None:
                     caught.extend(str(w.message) for w in seen)
         if runs == 0:
-            result = r
+            first.append(r)
         best, total, runs = min(best, dt), total + dt, runs + 1
-    return result, best
+    return first[0], best
 
 
 def _read_only(a: np.ndarray) -> np.ndarray:
@@ -500,7 +505,7 @@ def describe_exception(e: BaseException, skip_files: Iterable[str] = ()) -> str:
     return f"{type(e).__name__}: {e}{where}"
 
 
-def _answer(answer, m: int) -> tuple[np.ndarray, np.ndarray]:
+def _answer(answer: object, m: int) -> tuple[np.ndarray, np.ndarray]:
     """(segments (k, 2, 2) float64, segment_edges (k,) int64) from a renderer's answer,
     or _Broken saying what is wrong with it."""
     if isinstance(answer, Drawing):
@@ -533,7 +538,8 @@ def _answer(answer, m: int) -> tuple[np.ndarray, np.ndarray]:
 
 
 # -- grading ------------------------------------------------------------------------
-def _grade(segs, seg_e, ref: _Reference, tolerance: float, broken_edges):
+def _grade(segs: np.ndarray, seg_e: np.ndarray, ref: _Reference, tolerance: float,
+           broken_edges: np.ndarray) -> tuple[float, int, int, int | None, tuple | None]:
     """(max error mm, wrongly kept, wrongly dropped, worst row of ref or None, what was
     drawn for it) for finite segments (k, 2, 2) of edges seg_e (k,).  Edges with a
     non-finite segment (broken_edges) are counted there, not as dropped.
@@ -577,10 +583,11 @@ def _grade(segs, seg_e, ref: _Reference, tolerance: float, broken_edges):
         mine = np.flatnonzero(r == worst)
         if len(mine):
             what = _pair(d[mine[np.argmax(per_segment[mine])]])
-    return float(errors.max(initial=0.0)), kept, dropped, worst, what
+    return float(np.max(errors, initial=0.0)), kept, dropped, worst, what
 
 
-def _may_be_rescued(wrong, d, r, ref: _Reference, tolerance: float) -> np.ndarray:
+def _may_be_rescued(wrong: np.ndarray, d: np.ndarray, r: np.ndarray, ref: _Reference,
+                    tolerance: float) -> np.ndarray:
     """The rows of `wrong` that the band might put right: not certainly outside the
     grown window, and with every end drawn within 2 tolerances of the picture square
     (what the grown window shows reaches no farther than one)."""
@@ -595,7 +602,9 @@ def _may_be_rescued(wrong, d, r, ref: _Reference, tolerance: float) -> np.ndarra
     return wrong[~hopeless[wrong]]
 
 
-def _errors(d, r, drawn, n_has, grown, shrunk, tolerance):
+def _errors(d: np.ndarray, r: np.ndarray, drawn: np.ndarray, n_has: np.ndarray,
+            grown: tuple[np.ndarray, np.ndarray], shrunk: tuple[np.ndarray, np.ndarray],
+            tolerance: float) -> tuple[np.ndarray, np.ndarray]:
     """((c,) error of each checked edge, (k,) error of each drawn segment d (k, 2, 2)
     of row r (k,)), against G = grown and S = shrunk, each (segments, has); n_has
     (c,) says where the exact answer has a segment."""
@@ -619,7 +628,7 @@ def _errors(d, r, drawn, n_has, grown, shrunk, tolerance):
     return errors, per_segment
 
 
-def _to_segment(p, s):
+def _to_segment(p: np.ndarray, s: np.ndarray) -> np.ndarray:
     """(k,): the distance of points p (k, 2) from segments s (k, 2, 2)."""
     if len(p) == 0:
         return np.zeros(0)
@@ -637,32 +646,32 @@ def _to_segment(p, s):
 
 
 # -- text -----------------------------------------------------------------------------
-def _pair(seg) -> tuple:
+def _pair(seg: ArrayLike) -> tuple:
     return tuple(tuple(float(c) for c in end) for end in np.asarray(seg).tolist())
 
 
-def _num(x):
+def _num(x: float | None) -> float | None:
     return None if x is None or not math.isfinite(x) else x
 
 
-def _nums(t):
+def _nums(t: tuple | None) -> list | None:
     if t is None:
         return None
     return [_nums(x) if isinstance(x, tuple) else _num(x) for x in t]
 
 
-def _point(p) -> str:
+def _point(p: Iterable[float]) -> str:
     return "(" + ", ".join(f"{c:.6g}" for c in p) + ")"
 
 
-def _segment(seg) -> str:
+def _segment(seg: tuple | None) -> str:
     if seg is None:
         return "nothing"
     (x0, y0), (x1, y1) = seg
     return f"({x0:.9g}, {y0:.9g}) to ({x1:.9g}, {y1:.9g}) mm"
 
 
-def _unique(items) -> tuple[str, ...]:
+def _unique(items: Iterable[str]) -> tuple[str, ...]:
     return tuple(dict.fromkeys(items))
 
 
