@@ -396,8 +396,8 @@ class Frame:
             # a cheap bound for every end, the tighter one for the few it flags
             rows = np.flatnonzero(self._error_bound(gap, qz, span) > REFINE_ABOVE)
             if rows.size:
-                sub = [[c.take(rows) for c in q] for q in (a, b)]
-                est = self._error_estimate(*sub, s.take(rows), plane.take(rows),
+                sub_a, sub_b = ([c.take(rows) for c in q] for q in (a, b))
+                est = self._error_estimate(sub_a, sub_b, s.take(rows), plane.take(rows),
                                            gap.take(rows), qz.take(rows), span.take(rows))
                 rows = rows[est > REFINE_ABOVE]
             if rows.size:

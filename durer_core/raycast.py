@@ -326,8 +326,8 @@ def _row_spans(xs, ys, tri, r0, c0, nr, nc, pad, reach, n):
     for t3, want, fill in ((lo_t, -1.0, -np.inf), (hi_t, 1.0, np.inf)):
         on = kind == want
         some = on.any(axis=1)
-        for k in (np.argmax(on, axis=1), 2 - np.argmax(on[:, ::-1], axis=1)):
-            lines.append((np.where(some, slope[rows, k], 0.0), np.where(some, t3[rows, k], fill)))
+        for col in (np.argmax(on, axis=1), 2 - np.argmax(on[:, ::-1], axis=1)):
+            lines.append((np.where(some, slope[rows, col], 0.0), np.where(some, t3[rows, col], fill)))
     del slope, lo_t, hi_t, kind
     # longest first: the triangles with a row at offset o are then a prefix
     order = np.argsort(-nr[sure], kind="stable")

@@ -12,6 +12,7 @@ The counts may share the header's line ("OFF 8 6 12"); the edge count is ignored
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -21,7 +22,7 @@ from .errors import ModelFormatError
 _HEADER = re.compile(rb"(ST)?(C)?(N)?(4)?(n)?OFF")
 
 
-def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
+def parse(data: bytes, path: str, reading: c.Reading | None = None) -> tuple:
     """(vertices (n, 3) float64, edges (m, 2) int64, faces FaceRuns, "")."""
     reading = reading or c.Reading(path, len(data))
     lines = c.strip_comments(c.as_text(data)).split(b"\n")
@@ -35,19 +36,19 @@ def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
     return vertices, c.union_edges(pairs, nv), c.split_faces(flat, sizes), ""
 
 
-def _nonblank(lines, start):
+def _nonblank(lines: list[bytes], start: int) -> Iterator[tuple[int, bytes]]:
     """(index, line) of each non-blank line from lines[start] on."""
     for k in range(start, len(lines)):
         if lines[k] and not lines[k].isspace():
             yield k, lines[k]
 
 
-def _eof(lines) -> int:
+def _eof(lines: list[bytes]) -> int:
     """Number of the last line (a final newline does not start one)."""
     return len(lines) - 1 if len(lines) > 1 and not lines[-1] else len(lines)
 
 
-def _header(lines, path):
+def _header(lines: list[bytes], path: str) -> tuple[int, int, int, int]:
     """(nv, nf, index of the first vertex line, line number of the counts)."""
     rows = _nonblank(lines, 0)
     first = next(rows, None)
@@ -71,30 +72,32 @@ def _header(lines, path):
             raise ModelFormatError(path, k + 1, "the file ends after the header "
                                                 "(expected the counts: vertices faces edges)")
         k, rest = nxt[0], nxt[1].split(None, 3)
-    line = k + 1
+    counts_at = k + 1
     nums = [c.parse_int(t) for t in rest[:3]]
-    if len(rest) not in (2, 3) or any(n is None or n < 0 for n in nums):
+    counts = [n for n in nums if n is not None and n >= 0]
+    if len(rest) not in (2, 3) or len(counts) < len(nums):
         shown = " ".join(t.decode("utf-8", "backslashreplace") for t in rest)
         if len(shown) > 60:
             shown = shown[:57] + "..."
-        raise ModelFormatError(path, line, f"the counts '{shown}' are not 'vertices faces edges' "
-                                           f"(expected two or three whole numbers like 8 6 12)")
-    nv, nf = nums[0], nums[1]
+        raise ModelFormatError(path, counts_at, f"the counts '{shown}' are not 'vertices faces edges' "
+                                                f"(expected two or three whole numbers like 8 6 12)")
+    nv, nf = counts[0], counts[1]
     if nv == 0:
-        raise ModelFormatError(path, line, "the counts say 0 vertices: no vertices "
+        raise ModelFormatError(path, counts_at, "the counts say 0 vertices: no vertices "
                                "(expected at least one)")
     # Every vertex and face needs a line; a larger claim is wrong, and refusing it
     # here means nothing is ever sized by it.
     left = _eof(lines) - (k + 1)
     if nv + nf > left:
-        raise ModelFormatError(path, line, f"the counts claim {c.count(nv, 'vertices')} and "
-                                           f"{c.count(nf, 'faces')}, but only "
-                                           f"{c.count(left, 'lines')} follow (expected one line "
-                                           f"for each)")
-    return nv, nf, k + 1, line
+        raise ModelFormatError(path, counts_at, f"the counts claim {c.count(nv, 'vertices')} and "
+                                                f"{c.count(nf, 'faces')}, but only "
+                                                f"{c.count(left, 'lines')} follow (expected one line "
+                                                f"for each)")
+    return nv, nf, k + 1, counts_at
 
 
-def _fast(lines, body, nv, nf):
+def _fast(lines: list[bytes], body: int, nv: int, nf: int
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray] | None:
     """The same as _slow for files with no blank lines inside the tables, or None."""
     if max(map(len, lines[body:]), default=0) > c.LONG_LINE:
         return None                 # before any copy: _slow reads it piece by piece
@@ -127,10 +130,13 @@ def _fast(lines, body, nv, nf):
     return vertices, flat, sizes
 
 
-def _slow(lines, body, nv, nf, counts_line, path, reading):
+def _slow(lines: list[bytes], body: int, nv: int, nf: int, counts_line: int, path: str,
+          reading: c.Reading) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(vertices (n, 3), face indices (t,), face sizes (f,)), row by row."""
-    vertices, flat, sizes = [], [], []
-    done_flat = []                              # arrays, before flat
+    vertices: list[list[float]] = []
+    flat: list[int] = []
+    sizes: list[int] = []
+    done_flat: list[np.ndarray] = []            # arrays, before flat
     rows = _nonblank(lines, body)
     for i in range(nv):
         reading.row(i)
@@ -148,6 +154,7 @@ def _slow(lines, body, nv, nf, counts_line, path, reading):
             x, err = c.float_field(tok, f"vertex {i}: {axis}")
             if err:
                 raise ModelFormatError(path, k + 1, err)
+            assert x is not None                # float_field: a value or an error
             xyz.append(x)
         vertices.append(xyz)
     for j in range(nf):
@@ -188,7 +195,7 @@ def _slow(lines, body, nv, nf, counts_line, path, reading):
             np.concatenate(done_flat).astype(np.int64), np.array(sizes, dtype=np.int64))
 
 
-def _long_face(line: bytes, j: int, nv: int, k: int, path, reading) -> np.ndarray:
+def _long_face(line: bytes, j: int, nv: int, k: int, path: str, reading: c.Reading) -> np.ndarray:
     """Face j's (size,) indices from a line longer than LONG_LINE, checked in the
     order and with the messages of _slow; what follows them is not read."""
     row = c.LongRow(line, reading)
@@ -203,7 +210,7 @@ def _long_face(line: bytes, j: int, nv: int, k: int, path, reading) -> np.ndarra
         raise ModelFormatError(path, k + 1, f"face {j} says {size} vertices but lists "
                                             f"{listed} (expected {size} indices)")
 
-    def check(tok):
+    def check(tok: bytes) -> int:
         v = c.parse_int(tok)
         if v is None or not 0 <= v < nv:
             what = c.show(tok) if v is None else str(v)

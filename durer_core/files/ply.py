@@ -19,6 +19,10 @@ from .errors import ModelFormatError
 from .plyheader import FACE_LISTS as _FACE_LISTS
 from .plyheader import check_counts, read_header
 
+#: a binary element's property: a scalar's (count,) values, a list's (flat (t,) items,
+#: (count,) sizes)
+Column = np.ndarray | tuple[np.ndarray, np.ndarray]
+
 
 def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
     """(vertices (n, 3) float64, edges (m, 2) int64, faces FaceRuns, "").
@@ -158,7 +162,7 @@ class _BinaryBody:
             if p.count_code and (arr[f"n{i}"] != dt[f"p{i}"].shape[0]).any():
                 return None
         self.off += el.count * dt.itemsize
-        out = {}
+        out: dict[int, Column] = {}
         for i in wanted:
             if el.props[i].count_code:
                 v = arr[f"p{i}"]
@@ -169,8 +173,8 @@ class _BinaryBody:
 
     def _row_by_row(self, el, wanted):
         data, off = self.data, self.off
-        vals = {i: [] for i in wanted}
-        sizes = {i: [] for i in wanted}
+        vals: dict[int, list[np.ndarray]] = {i: [] for i in wanted}
+        sizes: dict[int, list[int]] = {i: [] for i in wanted}
         for r in range(el.count):
             self.reading.row(r)
             for i, p in enumerate(el.props):
@@ -197,7 +201,7 @@ class _BinaryBody:
                         vals[i].append(np.frombuffer(data, self.e + p.code, 1, off))
                     off += w
         self.off = off
-        out = {}
+        out: dict[int, Column] = {}
         for i in wanted:
             flat = np.concatenate(vals[i]) if vals[i] else np.zeros(0)
             out[i] = (flat, np.array(sizes[i], np.int64)) if el.props[i].count_code else flat
@@ -337,7 +341,7 @@ class _AsciiBody:
 
     def _rows(self, el, wanted, convert):
         """Per wanted property index: list of (line, tokens) of every row."""
-        out = {i: [] for i in wanted}
+        out: dict[int, list] = {i: [] for i in wanted}    # values, or lists of them
         lines = []
         for r in range(el.count):
             self.reading.row(r)

@@ -266,12 +266,13 @@ def _vertices(body, first_line, tag_line, _n, path, reading) -> _Table:
     if fast is not None and not _INDEX_NOT_DIGITS.search(b"\n" + body):
         vals, counts = fast
         if ((counts == 0) | (counts == 4)).all():
-            rows = vals.reshape(-1, 4)
-            xyz = rows[:, 1:]
-            if (np.array_equal(rows[:, 0], np.arange(len(rows)))
-                    and np.isfinite(xyz).all() and (np.abs(xyz) <= c.MAX_COORDINATE).all()):
-                return _Table(np.ascontiguousarray(xyz), first_line + np.flatnonzero(counts), tag_line)
-    rows, lines = [], []
+            grid = vals.reshape(-1, 4)
+            coords = grid[:, 1:]
+            if (np.array_equal(grid[:, 0], np.arange(len(grid)))
+                    and np.isfinite(coords).all() and (np.abs(coords) <= c.MAX_COORDINATE).all()):
+                return _Table(np.ascontiguousarray(coords), first_line + np.flatnonzero(counts), tag_line)
+    rows: list[list[float | None]] = []
+    lines: list[int] = []
     for lineno, toks, long in _rows(body, first_line, path, "vertTable", reading):
         toks, fields = _all_tokens(toks, long, 4)
         if fields != 4:
@@ -294,12 +295,13 @@ def _edges(body, first_line, tag_line, n, path, reading) -> _Table:
     if fast is not None:
         vals, counts = fast
         if ((counts == 0) | (counts == 3)).all():
-            rows = vals.reshape(-1, 3)
-            e = rows[:, 1:]
-            if (np.array_equal(rows[:, 0], np.arange(len(rows)))
+            grid = vals.reshape(-1, 3)
+            e = grid[:, 1:]
+            if (np.array_equal(grid[:, 0], np.arange(len(grid)))
                     and ((e >= 0) & (e < n)).all() and (e[:, 0] != e[:, 1]).all()):
                 return _Table(np.ascontiguousarray(e), first_line + np.flatnonzero(counts), tag_line)
-    rows, lines = [], []
+    rows: list[tuple[int, int]] = []
+    lines: list[int] = []
     for lineno, toks, long in _rows(body, first_line, path, "edgeTable", reading):
         toks, fields = _all_tokens(toks, long, 3)
         if fields != 3:

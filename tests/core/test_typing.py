@@ -60,3 +60,17 @@ def test_there_is_something_to_check():
 @pytest.mark.parametrize("name", sorted(CALLABLES))
 def test_the_public_api_is_annotated_whole(name):
     assert not missing(CALLABLES[name]), f"dc.{name} lacks annotations: {missing(CALLABLES[name])}"
+
+
+def test_mypy_checks_every_body_and_every_def_of_the_public_modules():
+    """pyproject.toml's mypy section: check_untyped_defs for all, and no module that
+    defines a name of dc.__all__ among those let off disallow_untyped_defs."""
+    import tomllib
+    mypy = tomllib.loads((CORE.parent / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["mypy"]
+    assert mypy.get("check_untyped_defs") is True
+    let_off = {m for o in mypy.get("overrides", []) if o.get("disallow_untyped_defs") is False
+               for m in ([o["module"]] if isinstance(o["module"], str) else o["module"])}
+    public = {getattr(dc, n).__module__ for n in dc.__all__
+              if getattr(getattr(dc, n), "__module__", "").startswith("durer_core")}
+    assert "durer_core.render" in public
+    assert not public & let_off, f"public modules with unannotated defs: {sorted(public & let_off)}"
