@@ -38,13 +38,13 @@ def _pairs(points: np.ndarray) -> np.ndarray:
     return np.arange(len(points), dtype=np.int64).reshape(-1, 2)
 
 
-def _in_view(rng, n, z, reach: float = 0.45):
+def _in_view(rng: np.random.Generator, n: int, z: np.ndarray, reach: float = 0.45) -> np.ndarray:
     """(n, 3) points at depths z : (n,) whose x/z and y/z lie within +-reach."""
     return np.stack([rng.uniform(-reach, reach, n) * z, rng.uniform(-reach, reach, n) * z, z],
                     axis=1)
 
 
-def _random_edges(rng, n_vertices, m):
+def _random_edges(rng: np.random.Generator, n_vertices: int, m: int) -> np.ndarray:
     a = rng.integers(0, n_vertices, m)
     b = (a + rng.integers(1, n_vertices, m)) % n_vertices       # never a self-loop
     return np.stack([a, b], axis=1).astype(np.int64)
@@ -150,7 +150,8 @@ def _nearly_side_plane() -> Case:
                 _pairs(p), view)
 
 
-def _spread(rng, n, m, reach: float = 0.75):
+def _spread(rng: np.random.Generator, n: int, m: int, reach: float = 0.75
+            ) -> tuple[np.ndarray, np.ndarray]:
     """(n, 3) points at depths 2..4 with x/z, y/z within +-reach (the book's window
     shows +-0.5: about a third of the random edges cross a side plane), and m edges."""
     return _in_view(rng, n, rng.uniform(2.0, 4.0, n), reach), _random_edges(rng, n, m)

@@ -12,9 +12,13 @@ precision they are the correctly rounded square roots of the exact squared dista
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator, Sequence
 from fractions import Fraction
 
 import numpy as np
+
+#: the clipped ends recomputed in double-double: (segments (r,), end (r,), points (r, 3))
+Refined = tuple[np.ndarray, np.ndarray, np.ndarray]
 
 
 def norms(p: np.ndarray) -> np.ndarray:
@@ -37,8 +41,10 @@ class FloatDepths:
     midpoint depths alone (all a haloed drawing's order needs: at 1e6 segments a
     third of the work).  `args` are float_depths' arguments."""
 
-    def __init__(self, *args) -> None:
-        self.args = args
+    def __init__(self, vertices: np.ndarray, edges: np.ndarray, dot_vertices: np.ndarray,
+                 segment_edges: np.ndarray, rows: np.ndarray, t: np.ndarray, flip: np.ndarray,
+                 refined: Refined) -> None:
+        self.args = (vertices, edges, dot_vertices, segment_edges, rows, t, flip, refined)
 
     def __call__(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         return float_depths(*self.args)
@@ -48,7 +54,9 @@ class FloatDepths:
         return _float_depths(*self.args, ends=False)[2]
 
 
-def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip, refined):
+def float_depths(vertices: np.ndarray, edges: np.ndarray, dot_vertices: np.ndarray,
+                 segment_edges: np.ndarray, rows: np.ndarray, t: np.ndarray, flip: np.ndarray,
+                 refined: Refined) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """(dot depths (K,), segment depths (M, 2), midpoint depths (M,)), float64.
 
     vertices : (n, 3), edges : (m, 2) the rendered model's; dot_vertices (K,) and
@@ -65,12 +73,16 @@ def float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip, re
     hundred megabytes of fresh memory; the segments clipping moved are then done
     again with their moved ends.
     """
-    return _float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip,
-                         refined)
+    dot, seg, mid = _float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip,
+                                  refined)
+    assert dot is not None and seg is not None      # with ends: all three
+    return dot, seg, mid
 
 
-def _float_depths(vertices, edges, dot_vertices, segment_edges, rows, t, flip, refined, *,
-                  ends: bool = True):
+def _float_depths(vertices: np.ndarray, edges: np.ndarray, dot_vertices: np.ndarray,
+                  segment_edges: np.ndarray, rows: np.ndarray, t: np.ndarray, flip: np.ndarray,
+                  refined: Refined, *, ends: bool = True
+                  ) -> tuple[np.ndarray | None, np.ndarray | None, np.ndarray]:
     """float_depths; with ends False, (None, None, midpoint depths) only."""
     vertices = np.asarray(vertices, dtype=np.float64)
     dot = seg = None
@@ -129,17 +141,17 @@ def _segment_depths(a: np.ndarray, b: np.ndarray, seg: np.ndarray | None,
 BLOCK = 8192
 
 
-def _blocks(n: int):
+def _blocks(n: int) -> Iterator[tuple[int, int]]:
     """(lo, hi) of the blocks of range(n)."""
     return ((lo, min(n, lo + BLOCK)) for lo in range(0, n, BLOCK))
 
 
-def exact_distance(p) -> float:
+def exact_distance(p: Sequence[Fraction | int]) -> float:
     """The correctly rounded float64 of |p|, p three Fractions (or ints)."""
     return sqrt_fraction(sum((Fraction(c) ** 2 for c in p), Fraction(0)))
 
 
-def float_point_distance(p, q=None) -> float:
+def float_point_distance(p: Sequence[float], q: Sequence[float] | None = None) -> float:
     """The correctly rounded float64 of |p| (or of |(p + q) / 2|, the midpoint), p and q
     three floats each: in integers, since a float is n / 2**k exactly (Fraction would
     spend most of its time on gcds the powers of two make needless)."""

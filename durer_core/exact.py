@@ -3,26 +3,32 @@ correctly rounded to float64.  Slow (a Python loop per edge): it is the oracle."
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from fractions import Fraction
 
 import numpy as np
 
+from ._typing import Progress
 from .depths import exact_distance, float_point_distance
 from .progress import report
+from .view import View
+
+#: a point of the scene, three Fractions (x, y, z)
+Point = Sequence[Fraction]
 
 #: Edges between two progress reports (about 15 ms of exact arithmetic).
 BATCH = 256
 
 
 class ExactFrame:
-    def __init__(self, view) -> None:
+    def __init__(self, view: View) -> None:
         self.xmin, self.xmax = Fraction(view.xmin), Fraction(view.xmax)
         self.ymin, self.ymax = Fraction(view.ymin), Fraction(view.ymax)
         self.near = Fraction(view.near)
         self.far = None if view.far is None else Fraction(view.far)
         self.scale = Fraction(view.scale)
 
-    def distances(self, p):
+    def distances(self, p: Point) -> list[Fraction]:
         x, y, z = p
         d = [z - self.near, x - self.xmin * z, self.xmax * z - x,
              y - self.ymin * z, self.ymax * z - y]
@@ -30,17 +36,17 @@ class ExactFrame:
             d.append(self.far - z)
         return d
 
-    def inside(self, p) -> bool:
+    def inside(self, p: Point) -> bool:
         return all(d >= 0 for d in self.distances(p))
 
-    def picture(self, p) -> tuple[float, float]:
+    def picture(self, p: Point) -> tuple[float, float]:
         """Correctly rounded picture coordinates (mm) of a point in the volume."""
         x, y, z = p
         X = self.scale * (1 - (x / z - self.xmin) / (self.xmax - self.xmin))
         Y = self.scale * (y / z - self.ymin) / (self.ymax - self.ymin)
         return float(X), float(Y)
 
-    def clip(self, a, b):
+    def clip(self, a: Point, b: Point) -> tuple[Fraction, Fraction] | None:
         """The part of segment a-b inside the volume, as (t0, t1) parameters from a
         (0 <= t0 < t1 <= 1), or None when it has no positive length."""
         if a == b:
@@ -56,7 +62,9 @@ class ExactFrame:
         return (t0, t1) if t0 < t1 else None
 
 
-def render_exact(vertices: np.ndarray, edges: np.ndarray, view, progress=None):
+def render_exact(vertices: np.ndarray, edges: np.ndarray, view: View, progress: Progress = None
+                 ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                            tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray]:
     """Returns (dots, dot_vertices, segments, segment_edges, segment_clipped, depths,
     params), depths being (dot depths (K,), segment depths (M, 2), midpoint depths
     (M,)), each the correctly rounded distance of the exact point from the eye, and

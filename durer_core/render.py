@@ -101,6 +101,9 @@ def render(model: Model, view: View | None = None, *, precision: str = "float64"
     if cull_back_faces and model.faces:
         kept, dotted = culled(model, precision)
         edges = edges.take(kept, axis=0)
+    # Drawing's depths and params: the arrays, or what computes them when first asked
+    depths: object
+    params: object
     if precision == "exact":
         dots, dot_v, segs, seg_e, seg_c, exact, params = render_exact(model.vertices, edges,
                                                                       view, progress)

@@ -451,7 +451,7 @@ class LongRow:
     def ints(self, n: int | None, check: Callable[[bytes], int],
              bulk: Callable[[np.ndarray], tuple[np.ndarray, np.ndarray]],
              prepare: Callable[[bytes], bytes | None] | None = None,
-             dtype: DTypeLike = np.int64) -> np.ndarray:
+             dtype: DTypeLike | None = np.int64) -> np.ndarray:
         """The next n tokens (all that are left when n is None) as check(token) -> int
         reads each one, raising for a bad one: check is the definition.
 

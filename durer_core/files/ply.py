@@ -10,21 +10,31 @@ stepped over without being interpreted, so an odd value there is harmless.
 from __future__ import annotations
 
 import struct
-from typing import NoReturn
+from collections.abc import Callable
+from typing import Any, NoReturn
 
 import numpy as np
 
 from . import common as c
 from .errors import ModelFormatError
 from .plyheader import FACE_LISTS as _FACE_LISTS
-from .plyheader import check_counts, read_header
+from .plyheader import Element, check_counts, read_header
 
 #: a binary element's property: a scalar's (count,) values, a list's (flat (t,) items,
 #: (count,) sizes)
 Column = np.ndarray | tuple[np.ndarray, np.ndarray]
+#: fail_row(row, message): raise the message for that row of an element
+FailRow = Callable[[int, str], NoReturn]
+#: a face element, read: given the vertex count, its checked (indices (t,), sizes (f,))
+FaceResolver = Callable[[int], tuple[np.ndarray, np.ndarray]]
+#: an edge element, read: given the vertex count, its checked (m, 2) vertex pairs
+EdgeResolver = Callable[[int], np.ndarray]
+#: how an ASCII row's token is read: convert(token, line index, row, element[, name]),
+#: a float or an int
+Convert = Callable[..., Any]
 
 
-def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
+def parse(data: bytes, path: str, reading: c.Reading | None = None) -> tuple:
     """(vertices (n, 3) float64, edges (m, 2) int64, faces FaceRuns, "").
 
     Elements come in any order: faces and edges are checked against the vertices once
@@ -42,7 +52,9 @@ def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
         check_counts(len(data) - head.body, "bytes", head.endian, head.elements, path)
     for line, note in head.skipped:
         reading.note(line, note)
-    vertices, faces, edges = None, [], []
+    vertices = None
+    faces: list[FaceResolver] = []
+    edges: list[EdgeResolver] = []
     for el in head.elements:
         reading.step(reader.offset())
         if el.name == "vertex":
@@ -57,29 +69,31 @@ def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
     return _resolved(vertices, faces, edges, [el.name for el in head.elements])
 
 
-def _resolved(vertices, faces, edges, order) -> tuple:
+def _resolved(vertices: np.ndarray | None, faces: list[FaceResolver], edges: list[EdgeResolver],
+              order: list[str]) -> tuple:
     """The model's arrays once every element is read: `faces` and `edges` hold, per
     element, a function of the vertex count that checks and returns its indices."""
+    assert vertices is not None         # the header has a vertex element: read_header checks
     n = len(vertices)
     flats: list[np.ndarray] = []
     runs: list[np.ndarray] = []
     pairs: list[np.ndarray] = []
-    faces, edges = iter(faces), iter(edges)
+    face_els, edge_els = iter(faces), iter(edges)
     for name in order:                      # edges in the order of their elements
         if name == "face":
-            f, s = next(faces)(n)
+            f, s = next(face_els)(n)
             flats.append(f)
             runs.append(s)
             pairs.append(c.boundary_pairs(f, s))
         elif name == "edge":
-            pairs.append(next(edges)(n))
+            pairs.append(next(edge_els)(n))
     flat = np.concatenate(flats) if flats else np.zeros(0, np.int64)
     sizes = np.concatenate(runs) if runs else np.zeros(0, np.int64)
     allp = np.concatenate(pairs) if pairs else np.zeros((0, 2), np.int64)
     return vertices, c.union_edges(allp, n), c.split_faces(flat, sizes), ""
 
 
-def _check_xyz(xyz: np.ndarray, fail_row) -> None:
+def _check_xyz(xyz: np.ndarray, fail_row: FailRow) -> None:
     bad = ~(np.isfinite(xyz).all(axis=1) & (np.abs(xyz) <= c.MAX_COORDINATE).all(axis=1))
     if bad.any():
         r = int(np.flatnonzero(bad)[0])
@@ -87,7 +101,7 @@ def _check_xyz(xyz: np.ndarray, fail_row) -> None:
                     f"numbers of magnitude at most {c.MAX_TEXT})")
 
 
-def _check_refs(flat, sizes, n, el, fail_row) -> None:
+def _check_refs(flat: np.ndarray, sizes: np.ndarray, n: int, el: str, fail_row: FailRow) -> None:
     """flat (t,) indices of rows of `sizes` (f,); fail_row(row, message) raises."""
     bad = (flat < 0) | (flat >= n)
     if bad.any():
@@ -101,7 +115,7 @@ def _check_refs(flat, sizes, n, el, fail_row) -> None:
 class _BinaryBody:
     """The elements' rows packed one after the other, in the header's byte order."""
 
-    def __init__(self, data, offset, endian, path, reading) -> None:
+    def __init__(self, data: bytes, offset: int, endian: str, path: str, reading: c.Reading) -> None:
         self.data, self.off, self.e, self.path = data, offset, endian, path
         self.reading = reading
 
@@ -111,7 +125,7 @@ class _BinaryBody:
     def fail(self, what: str) -> NoReturn:
         raise ModelFormatError(self.path, None, what)
 
-    def _rows(self, el, wanted):
+    def _rows(self, el: Element, wanted: list[int]) -> dict[int, Column]:
         """{property index: values} for the wanted properties of every row of el:
         scalars as (count,) arrays, lists as (flat (t,), sizes (count,))."""
         if all(p.count_code is None for p in el.props):
@@ -121,7 +135,7 @@ class _BinaryBody:
         got = self._uniform(el, wanted)
         return got if got is not None else self._row_by_row(el, wanted)
 
-    def _frombuffer(self, el, dt):
+    def _frombuffer(self, el: Element, dt: np.dtype) -> np.ndarray:
         need = el.count * dt.itemsize
         if self.off + need > len(self.data):
             self.fail(f"the file ends inside element '{el.name}' (expected "
@@ -131,7 +145,7 @@ class _BinaryBody:
         self.off += need
         return arr
 
-    def _uniform(self, el, wanted):
+    def _uniform(self, el: Element, wanted: list[int]) -> dict[int, Column] | None:
         """Every list as long as in the first row (all triangles, say): one numpy read."""
         if el.count == 0:
             return {i: (np.zeros(0, np.int64), np.zeros(0, np.int64)) if p.count_code
@@ -171,7 +185,7 @@ class _BinaryBody:
                 out[i] = arr[f"p{i}"]
         return out
 
-    def _row_by_row(self, el, wanted):
+    def _row_by_row(self, el: Element, wanted: list[int]) -> dict[int, Column]:
         data, off = self.data, self.off
         vals: dict[int, list[np.ndarray]] = {i: [] for i in wanted}
         sizes: dict[int, list[int]] = {i: [] for i in wanted}
@@ -207,14 +221,16 @@ class _BinaryBody:
             out[i] = (flat, np.array(sizes[i], np.int64)) if el.props[i].count_code else flat
         return out
 
-    def _short(self, el, r) -> None:
+    def _short(self, el: Element, r: int) -> NoReturn:
         self.fail(f"the file ends inside {el.name} {r} (expected {el.count} {el.name} rows)")
 
-    def _fail_row(self, el):
-        return lambda r, what: self.fail(f"{what} (in the binary {el.name} data)")
+    def _fail_row(self, el: Element) -> FailRow:
+        def fail(r: int, what: str) -> NoReturn:
+            self.fail(f"{what} (in the binary {el.name} data)")
+        return fail
 
-    def vertices(self, el):
-        ix = [el.prop(a)[0] for a in "xyz"]
+    def vertices(self, el: Element) -> np.ndarray:
+        ix = [_index(el, a) for a in "xyz"]
         got = self._rows(el, ix)
         with np.errstate(invalid="ignore"):
             # a signalling NaN among float32 bits warns as it becomes a float64 NaN,
@@ -223,20 +239,20 @@ class _BinaryBody:
         _check_xyz(xyz, self._fail_row(el))
         return xyz
 
-    def faces(self, el):
+    def faces(self, el: Element) -> FaceResolver:
         """A function of the vertex count: the checked (indices (t,), sizes (f,))."""
-        i, _ = el.prop(*_FACE_LISTS)
+        i = _index(el, *_FACE_LISTS)
         flat, sizes = self._rows(el, [i])[i]
         return _faces_out(flat, sizes, el, self._fail_row(el))
 
-    def edges(self, el):
+    def edges(self, el: Element) -> EdgeResolver:
         """A function of the vertex count: the checked (m, 2) vertex pairs."""
-        ix = [el.prop("vertex1")[0], el.prop("vertex2")[0]]
+        ix = [_index(el, "vertex1"), _index(el, "vertex2")]
         got = self._rows(el, ix)
         e = np.stack([np.asarray(got[i]) for i in ix], axis=1)
         return _edges_out(e, el, self._fail_row(el))
 
-    def skip(self, el) -> None:
+    def skip(self, el: Element) -> None:
         self._rows(el, [])
 
     def finish(self) -> None:
@@ -247,7 +263,7 @@ class _BinaryBody:
 _MAX_ROW = 1 << 31
 
 
-def _flat(rows) -> np.ndarray:
+def _flat(rows: list[list[int] | np.ndarray]) -> np.ndarray:
     """(t,) int64: the rows' items one after the other; rows are lists of ints, or
     arrays for long rows."""
     parts: list[np.ndarray] = []
@@ -267,7 +283,15 @@ def _sc(code: str) -> str:
     return {"i1": "b", "u1": "B", "i2": "h", "u2": "H", "i4": "i", "u4": "I"}[code]
 
 
-def _faces_out(flat, sizes, el, fail_row):
+def _index(el: Element, *names: str) -> int:
+    """The index of el's first property with one of `names`, which read_header has
+    checked is there."""
+    i, _ = el.prop(*names)
+    assert i is not None
+    return i
+
+
+def _faces_out(flat: np.ndarray, sizes: np.ndarray, el: Element, fail_row: FailRow) -> FaceResolver:
     """Faces checked for what needs no vertex count; the rest when it is known."""
     sizes = np.asarray(sizes, np.int64)
     small = sizes < 3
@@ -276,22 +300,22 @@ def _faces_out(flat, sizes, el, fail_row):
         fail_row(r, f"face {r} has {int(sizes[r])} vertices (expected at least 3)")
     flat = _as_int(flat, el, fail_row)
 
-    def resolve(n):
+    def resolve(n: int) -> tuple[np.ndarray, np.ndarray]:
         _check_refs(flat, sizes, n, "face", fail_row)
         return flat, sizes
     return resolve
 
 
-def _edges_out(e, el, fail_row):
+def _edges_out(e: np.ndarray, el: Element, fail_row: FailRow) -> EdgeResolver:
     e = _as_int(e, el, fail_row).reshape(-1, 2)
 
-    def resolve(n):
+    def resolve(n: int) -> np.ndarray:
         _check_refs(e.reshape(-1), np.full(len(e), 2), n, "edge", fail_row)
         return e
     return resolve
 
 
-def _as_int(a, el, fail_row):
+def _as_int(a: np.ndarray, el: Element, fail_row: FailRow) -> np.ndarray:
     a = np.asarray(a)
     if a.dtype.kind == "f":
         # np.round only once all are finite: on a signalling NaN it warns
@@ -305,7 +329,8 @@ def _as_int(a, el, fail_row):
 class _AsciiBody:
     """One element row per line, as every PLY writer puts them."""
 
-    def __init__(self, text, offset, header_lines, path, reading) -> None:
+    def __init__(self, text: bytes, offset: int, header_lines: int, path: str,
+                 reading: c.Reading) -> None:
         self.lines = text.split(b"\n")
         self.k = 0                      # next line to read
         self.first = header_lines + 1   # line number of self.lines[0]
@@ -323,7 +348,7 @@ class _AsciiBody:
     def fail(self, k: int, what: str) -> NoReturn:
         raise ModelFormatError(self.path, self.first + k, what)
 
-    def _next(self, el, r):
+    def _next(self, el: Element, r: int) -> tuple[int, list[bytes] | c.LongRow]:
         """(index, tokens) of the next non-blank line; a LongRow for a long line."""
         while self.k < len(self.lines):
             line = self.lines[self.k]
@@ -339,10 +364,11 @@ class _AsciiBody:
         self.fail(last - 1, f"the file ends after {r} of the {el.count} {el.name} rows "
                             f"(expected one line for each)")
 
-    def _rows(self, el, wanted, convert):
+    def _rows(self, el: Element, wanted: list[int], convert: Convert
+              ) -> tuple[dict[int, list], list[int]]:
         """Per wanted property index: list of (line, tokens) of every row."""
         out: dict[int, list] = {i: [] for i in wanted}    # values, or lists of them
-        lines = []
+        lines: list[int] = []
         for r in range(el.count):
             self.reading.row(r)
             k, toks = self._next(el, r)
@@ -376,7 +402,8 @@ class _AsciiBody:
                 self.extra.append(k)    # VCG and MeshLab write such rows
         return out, lines
 
-    def _long(self, row, el, r, k, wanted, convert, out) -> None:
+    def _long(self, row: c.LongRow, el: Element, r: int, k: int, wanted: list[int],
+              convert: Convert, out: dict[int, list]) -> None:
         """_rows for one row on a line longer than LONG_LINE: the same checks in the
         same order, with a list's items read piece by piece (in bulk where they are
         plain integers) and kept in the narrowest type that holds them."""
@@ -407,23 +434,25 @@ class _AsciiBody:
         if not row.blank():
             self.extra.append(k)
 
-    def _float(self, tok, k, r, el, axis: str = "x"):
+    def _float(self, tok: bytes, k: int, r: int, el: Element, axis: str = "x") -> float | None:
         x, err = c.float_field(tok, f"vertex {r}: {axis}")
         if err:
             self.fail(k, err)
         return x
 
-    def _int(self, tok, k, r, el, _name=None):
+    def _int(self, tok: bytes, k: int, r: int, el: Element, _name: str | None = None) -> int:
         v = c.parse_int(tok)
         if v is None:
             self.fail(k, f"{el.name} {r} names vertex {c.show(tok)}, which is not a whole number")
         return v
 
-    def _fail_row(self, lines):
-        return lambda r, what: self.fail(lines[r], what)
+    def _fail_row(self, lines: list[int]) -> FailRow:
+        def fail(r: int, what: str) -> NoReturn:
+            self.fail(lines[r], what)
+        return fail
 
-    def vertices(self, el):
-        ix = [el.prop(a)[0] for a in "xyz"]
+    def vertices(self, el: Element) -> np.ndarray:
+        ix = [_index(el, a) for a in "xyz"]
         start = self.k
         rows = self.lines[start:start + el.count]
         fast = None if max(map(len, rows), default=0) > c.LONG_LINE else \
@@ -439,9 +468,9 @@ class _AsciiBody:
         got, _ = self._rows(el, ix, self._float)
         return np.array([got[i] for i in ix], dtype=np.float64).T.reshape(-1, 3)
 
-    def faces(self, el):
+    def faces(self, el: Element) -> FaceResolver:
         """A function of the vertex count: the checked (indices (t,), sizes (f,))."""
-        i, _ = el.prop(*_FACE_LISTS)
+        i = _index(el, *_FACE_LISTS)
         got, lines = self._rows(el, [i], self._int)
         rows = got[i]
         small = next((r for r, row in enumerate(rows) if len(row) < 3), None)
@@ -449,23 +478,23 @@ class _AsciiBody:
             self.fail(lines[small], f"face {small} has {len(rows[small])} vertices "
                                     f"(expected at least 3)")
 
-        def resolve(n):
+        def resolve(n: int) -> tuple[np.ndarray, np.ndarray]:
             self._in_range(rows, lines, n, "face")
             return _flat(rows), np.array([len(r) for r in rows], np.int64)
         return resolve
 
-    def edges(self, el):
+    def edges(self, el: Element) -> EdgeResolver:
         """A function of the vertex count: the checked (m, 2) vertex pairs."""
-        ix = [el.prop("vertex1")[0], el.prop("vertex2")[0]]
+        ix = [_index(el, "vertex1"), _index(el, "vertex2")]
         got, lines = self._rows(el, ix, self._int)
         pairs = list(zip(got[ix[0]], got[ix[1]], strict=True))
 
-        def resolve(n):
+        def resolve(n: int) -> np.ndarray:
             self._in_range(pairs, lines, n, "edge")
             return np.array(pairs, np.int64).reshape(-1, 2)
         return resolve
 
-    def _in_range(self, rows, lines, n, what) -> None:
+    def _in_range(self, rows: list, lines: list[int], n: int, what: str) -> None:
         """Checked on Python ints first, so that a huge index is reported as written."""
         for r, row in enumerate(rows):
             if isinstance(row, np.ndarray):         # a long row's items
@@ -476,8 +505,8 @@ class _AsciiBody:
                     self.fail(lines[r], f"{what} {r} names vertex {v}, but the vertex element "
                                         f"has {c.vertex_span(n)}")
 
-    def skip(self, el) -> None:
-        self._rows(el, [], None)
+    def skip(self, el: Element) -> None:
+        self._rows(el, [], self._int)       # nothing wanted: never converts
 
     def finish(self) -> None:
         """Notes, once each, for the extra values and the rows past the counts."""

@@ -49,7 +49,7 @@ class Element:
     line: int
     props: list[Prop] = field(default_factory=list)
 
-    def prop(self, *names):
+    def prop(self, *names: str) -> tuple[int, Prop] | tuple[None, None]:
         """(index, Prop) of the first property with one of `names`, or (None, None)."""
         for i, p in enumerate(self.props):
             if p.name in names:
@@ -66,7 +66,7 @@ class Header:
     skipped: list[tuple[int, str]]  # (line, note) for each unknown line skipped
 
 
-def read_header(data: bytes, path) -> Header:
+def read_header(data: bytes, path: str) -> Header:
     """The validated header of `data`; ModelFormatError naming the line otherwise."""
     eol = next((e for e in (b"\r\n", b"\n", b"\r") if data.startswith(b"ply" + e)), None)
     if eol is None:
@@ -88,7 +88,7 @@ def read_header(data: bytes, path) -> Header:
 class _Lines:
     """The header line by line: HANDLERS says what each keyword does."""
 
-    def __init__(self, path) -> None:
+    def __init__(self, path: str) -> None:
         self.path = path
         self.endian: str | None = None
         self.fmt_seen = False
@@ -113,17 +113,17 @@ class _Lines:
         else:
             handler(self, k, toks)
 
-    def _comment(self, k, toks) -> None:
+    def _comment(self, k: int, toks: list[bytes]) -> None:
         pass
 
-    def _format(self, k, toks) -> None:
+    def _format(self, k: int, toks: list[bytes]) -> None:
         if len(toks) != 3 or toks[1] not in _FORMATS:
             self.fail(k, "bad format line (expected 'format ascii 1.0', 'format "
                          "binary_little_endian 1.0' or 'format binary_big_endian 1.0')")
         self.endian, self.fmt_seen = _FORMATS[toks[1]], True
         self.unknown_before = None
 
-    def _element(self, k, toks) -> None:
+    def _element(self, k: int, toks: list[bytes]) -> None:
         n = c.parse_int(toks[2]) if len(toks) == 3 else None
         if n is None or n < 0:
             self.fail(k, "bad element line (expected 'element <name> <count>')")
@@ -134,7 +134,7 @@ class _Lines:
         self.elements.append(Element(name, n, k))
         self.unknown_before = None
 
-    def _property(self, k, toks) -> None:
+    def _property(self, k: int, toks: list[bytes]) -> None:
         if self.unknown_before is not None:
             # the properties would go to the element before it: not a guess to make
             self.fail(*self.unknown_before)
@@ -153,7 +153,7 @@ class _Lines:
             self.fail(k, f"bad property line (expected 'property <type> <name>' with a type from "
                          f"{', '.join(TYPES)}, or 'property list ...')")
 
-    def _unknown(self, k, raw) -> None:
+    def _unknown(self, k: int, raw: bytes) -> None:
         shown = c.show(raw.strip())
         self.unknown_before = (k, f"unknown header line {shown} (expected format, element, "
                                   f"property, comment or end_header)")
@@ -199,7 +199,8 @@ HANDLERS = {b"format": _Lines._format, b"element": _Lines._element,
             b"obj_info": _Lines._comment}
 
 
-def check_counts(room: int, unit: str, endian, elements, path) -> None:
+def check_counts(room: int, unit: str, endian: str | None, elements: list[Element],
+                 path: str) -> None:
     """Refuse, before reading anything, counts that the rest of the file cannot hold:
     a binary row needs at least its scalars and list lengths, an ASCII row a line."""
     need = 0
