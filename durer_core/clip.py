@@ -30,6 +30,7 @@ from functools import partial
 import numpy as np
 
 from . import ddouble as dd
+from .view import View
 
 NEAR, LEFT, RIGHT, BOTTOM, TOP, FAR = range(6)
 
@@ -69,7 +70,7 @@ Clipped = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray,
                 tuple[np.ndarray, np.ndarray, np.ndarray]]
 
 
-def _later(t, t_was):
+def _later(t: np.ndarray, t_was: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(later, close): whether parameters t lie later along their edges than t_was,
     and the rows where the two are close and past the middle, where t has lost the
     digits that tell them apart (to be compared as 1 - t = -db / (da - db))."""
@@ -82,7 +83,8 @@ def _later(t, t_was):
     return later, close
 
 
-def _rest(flat, n, plane, other, gap):
+def _rest(flat: np.ndarray, n: int, plane: np.ndarray, other: np.ndarray,
+          gap: np.ndarray) -> np.ndarray:
     """1 - t = -d_other / gap for ends clipped at `plane` (int8 (k,), -1 where the end
     did not move: 1 there), `other` the indices of their edges' other ends: the
     parameter from the other vertex, read afresh from the distances (flat, n points a
@@ -93,7 +95,9 @@ def _rest(flat, n, plane, other, gap):
     return np.where(moved, -(d / np.where(moved, gap, -1)), 1).astype(gap.dtype)
 
 
-def _visible(flat, n, ea, eb, t0, p0, g0, t1, p1, g1, either):
+def _visible(flat: np.ndarray, n: int, ea: np.ndarray, eb: np.ndarray, t0: np.ndarray,
+             p0: np.ndarray, g0: np.ndarray, t1: np.ndarray, p1: np.ndarray, g1: np.ndarray,
+             either: int | None) -> np.ndarray:
     """(m,) bool: whether the piece of each edge a -> b (indices ea, eb into the
     points, whose distances to the planes are flat, n points a plane) inside the
     volume has positive length, from _entering's t, plane and gap of each end (t0,
@@ -136,7 +140,7 @@ class Frame:
     """The view's numbers in one floating type, after the scene has been rescaled by
     a power of two (which changes no projection) so that no distance can overflow."""
 
-    def __init__(self, view, dtype, exponent: int) -> None:
+    def __init__(self, view: View, dtype: type[np.floating], exponent: int) -> None:
         t = np.dtype(dtype).type
         self.dtype = np.dtype(dtype)
         self.exponent = exponent
@@ -158,7 +162,7 @@ class Frame:
         self.reach = max(abs(float(self.xmin)), abs(float(self.xmax)),
                          abs(float(self.ymin)), abs(float(self.ymax)))
 
-    def distances(self, x, y, z) -> np.ndarray:
+    def distances(self, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> np.ndarray:
         """(planes, n): signed distances of points (x, y, z : (n,)) to each plane."""
         d = np.empty((self.nplanes, len(x)), dtype=self.dtype)
         self._distances_into(d, x, y, z)
@@ -204,7 +208,7 @@ class Frame:
             code |= (dist[p] < 0).view(np.uint8) << np.uint8(p)
         return code
 
-    def normalize(self, xp, yp) -> tuple[np.ndarray, np.ndarray]:
+    def normalize(self, xp: np.ndarray, yp: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Listing 3.5 without the scale: picture fractions in [0, 1] from x/z, y/z."""
         # xp, yp are fresh temporaries of ours: work in place
         np.clip(xp, self.xmin, self.xmax, out=xp)        # one pass, not two
@@ -216,7 +220,7 @@ class Frame:
         yp /= self.height
         return xp, yp
 
-    def project(self, x, y, z) -> tuple[np.ndarray, np.ndarray]:
+    def project(self, x: np.ndarray, y: np.ndarray, z: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Picture fractions (u, v) of points inside the volume (so z >= near > 0)."""
         return self.normalize(x / z, y / z)
 
@@ -308,7 +312,8 @@ class Frame:
             refined = (np.zeros(0, np.int64), np.zeros(0, np.int8), np.zeros((0, 3)))
         return (visible, ends, np.stack([p0 >= 0, p1 >= 0], axis=1), par, flip, refined)
 
-    def _entering(self, dist, ea, eb, code):
+    def _entering(self, dist: np.ndarray, ea: np.ndarray, eb: np.ndarray, code: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """For each edge a -> b, the largest parameter t (from a) at which it enters a
         plane that a is outside of, that plane (-1 where a is inside all), and
         da - db < 0, the ends' distances to it apart, negated (-1 where a is inside
@@ -367,7 +372,11 @@ class Frame:
         gap[rows] = gp
         return t, plane, gap
 
-    def _clipped_end(self, x, y, z, dist, ea, eb, t, plane, gap, code):
+    def _clipped_end(self, x: np.ndarray, y: np.ndarray, z: np.ndarray, dist: np.ndarray,
+                     ea: np.ndarray, eb: np.ndarray, t: np.ndarray, plane: np.ndarray,
+                     gap: np.ndarray, code: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray,
+                                tuple[np.ndarray, np.ndarray]]:
         """(u, v, s, turn, refined) for the point where edge a -> b (indices ea, eb :
         (k,) into the points, whose distances to the planes are `dist`) enters
         `plane`: at t from a, with `gap` = da - db < 0 (as _entering gives them) and a
@@ -381,12 +390,12 @@ class Frame:
         turn = np.flatnonzero(t > 1 - FLIP_BELOW)
         s = t
         if turn.size:                         # few, as a rule: swap them in place
-            own, other = ea.take(turn), eb.take(turn)
+            own_end, other_end = ea.take(turn), eb.take(turn)
             s = t.copy()
-            s[turn] = _rest(dist.reshape(-1), dist.shape[1], plane.take(turn), other,
+            s[turn] = _rest(dist.reshape(-1), dist.shape[1], plane.take(turn), other_end,
                             gap.take(turn))
             ea, eb = ea.copy(), eb.copy()
-            ea[turn], eb[turn] = other, own
+            ea[turn], eb[turn] = other_end, own_end
         a = [c.take(ea) for c in (x, y, z)]
         b = [c.take(eb) for c in (x, y, z)]
         xp, yp, qz, span = self._interpolate(a, b, s, plane)
@@ -412,7 +421,9 @@ class Frame:
         u, v = self.normalize(xp, yp)
         return u, v, s, turn, (rows, points)
 
-    def _error_estimate(self, a, b, s, plane, gap, qz, span):
+    def _error_estimate(self, a: list[np.ndarray], b: list[np.ndarray], s: np.ndarray,
+                        plane: np.ndarray, gap: np.ndarray, qz: np.ndarray,
+                        span: np.ndarray) -> np.ndarray:
         """(k,): a bound, to first order, on the float64 error of clipped ends' x/z and
         y/z over the window's width: 8 u span (s + (Ta + s Tb) / G) (1 + R) / (z w),
         u = 2**-53.
@@ -434,14 +445,14 @@ class Frame:
                           abs(self.ymax), 0.0]).take(plane)
         const = np.array([self.near, 0, 0, 0, 0, self.far or 0]).take(plane)
 
-        def terms(q):
+        def terms(q: list[np.ndarray]) -> np.ndarray:
             coord = np.where(xs, np.abs(q[0]), np.where(ys, np.abs(q[1]), np.abs(q[2])))
             return coord + bound * np.abs(q[2]) + const
         # an estimate that overflows (a subnormal gap or near plane) just says "refine"
         with np.errstate(over="ignore", divide="ignore"):
             return self._magnified(s - (terms(a) + s * terms(b)) / gap, qz, span)  # gap < 0
 
-    def _error_bound(self, gap, qz, span):
+    def _error_bound(self, gap: np.ndarray, qz: np.ndarray, span: np.ndarray) -> np.ndarray:
         """(k,): _error_estimate or more, from what every end has at hand: for every
         plane T <= |d| + 2 R |z| + 2 max(near, far) (since |x| <= |d| + |xmin z|, and
         alike), s <= 1 and |da| + |db| = G, and |za| + |zb| <= 2 (qz + span) (qz lies
@@ -455,7 +466,7 @@ class Frame:
             np.subtract(2, cond, out=cond)                          # gap < 0
             return self._magnified(cond, qz, span)
 
-    def _magnified(self, cond, qz, span):
+    def _magnified(self, cond: np.ndarray, qz: np.ndarray, span: np.ndarray) -> np.ndarray:
         """8 u span cond (1 + R) / (z w), in place in cond."""
         with np.errstate(over="ignore"):
             cond *= span
@@ -463,7 +474,8 @@ class Frame:
             cond /= qz
         return cond
 
-    def _interpolate(self, a, b, t, plane):
+    def _interpolate(self, a: list[np.ndarray], b: list[np.ndarray], t: np.ndarray,
+                     plane: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(x/z, y/z, z, span) of the point a + t (b - a), in this frame's type, with
         a, b lists of the (k,) coordinate arrays of the ends; span is max |b - a|
         over the coordinates."""
@@ -488,7 +500,7 @@ class Frame:
         self._snap(xp, yp, plane)
         return xp, yp, qz, span
 
-    def _snap(self, xp, yp, plane) -> None:
+    def _snap(self, xp: np.ndarray, yp: np.ndarray, plane: np.ndarray) -> None:
         """Put each end exactly on the side plane it was clipped at.  (normalize then
         clamps every end into the window, which brings back one that rounding pushed
         out, or whose quotient overflowed to inf.)"""

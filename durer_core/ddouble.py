@@ -17,26 +17,30 @@ not happen for the numbers that matter.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
+
+#: a double-double array: (hi, lo), float64 arrays of one shape
+DD = tuple[np.ndarray, np.ndarray]
 
 _SPLITTER = 134217729.0            # 2**27 + 1
 _SPLIT_MAX = 2.0 ** 995
 _DOWN, _UP = 2.0 ** -28, 2.0 ** 28
 
 
-def two_sum(a, b):
+def two_sum(a: np.ndarray, b: np.ndarray) -> DD:
     """(s, e) with s = fl(a + b) and s + e = a + b exactly."""
     s = a + b
     bb = s - a
     return s, (a - (s - bb)) + (b - bb)
 
 
-def _fast_two_sum(a, b):
+def _fast_two_sum(a: np.ndarray, b: np.ndarray) -> DD:
     """two_sum for |a| >= |b| (or a == 0)."""
     s = a + b
     return s, b - (s - a)
 
 
-def split(a):
+def split(a: ArrayLike) -> DD:
     """(hi, lo) with hi + lo = a exactly and each of hi, lo fitting in 26 bits; a
     non-finite a gives (a, 0), so that it reaches the result rather than looping."""
     a = np.asarray(a, dtype=np.float64)
@@ -52,13 +56,13 @@ def split(a):
     return _split_finite(a)
 
 
-def _split_finite(a):
+def _split_finite(a: np.ndarray) -> DD:
     c = _SPLITTER * a
     hi = c - (c - a)
     return hi, a - hi
 
 
-def two_prod(a, b):
+def two_prod(a: np.ndarray, b: np.ndarray) -> DD:
     """(p, e) with p = fl(a b) and p + e = a b exactly (barring underflow)."""
     p = a * b
     ah, al = split(a)
@@ -66,16 +70,16 @@ def two_prod(a, b):
     return p, ((ah * bh - p) + ah * bl + al * bh) + al * bl
 
 
-def from_float(a):
+def from_float(a: ArrayLike) -> DD:
     a = np.asarray(a, dtype=np.float64)
     return a, np.zeros_like(a)
 
 
-def neg(a):
+def neg(a: DD) -> DD:
     return -a[0], -a[1]
 
 
-def add(a, b):
+def add(a: DD, b: DD) -> DD:
     """a + b, with an error of about 2**-104 |a + b| even under cancellation."""
     s, e = two_sum(a[0], b[0])
     t, f = two_sum(a[1], b[1])
@@ -85,24 +89,24 @@ def add(a, b):
     return _fast_two_sum(s, e)
 
 
-def sub(a, b):
+def sub(a: DD, b: DD) -> DD:
     return add(a, neg(b))
 
 
-def mul(a, b):
+def mul(a: DD, b: DD) -> DD:
     p, e = two_prod(a[0], b[0])
     e = e + (a[0] * b[1] + a[1] * b[0])
     return _fast_two_sum(p, e)
 
 
-def mul_float(a, f):
+def mul_float(a: DD, f: np.ndarray) -> DD:
     """a times the float64 (array) f."""
     p, e = two_prod(a[0], f)
     e = e + a[1] * f
     return _fast_two_sum(p, e)
 
 
-def div(a, b):
+def div(a: DD, b: DD) -> DD:
     """a / b (b nonzero), by three rounds of long division.  Where the quotient
     overflows (or an input is not finite) the result is float64's a / b, with lo 0."""
     q1 = a[0] / b[0]
@@ -119,14 +123,14 @@ def div(a, b):
     return add((q1, q2), from_float(q3))
 
 
-def greater(a, b):
+def greater(a: DD, b: DD) -> np.ndarray:
     """a > b, elementwise (both normalized)."""
     return (a[0] > b[0]) | ((a[0] == b[0]) & (a[1] > b[1]))
 
 
-def where(cond, a, b):
+def where(cond: np.ndarray, a: DD, b: DD) -> DD:
     return np.where(cond, a[0], b[0]), np.where(cond, a[1], b[1])
 
 
-def take(a, rows):
+def take(a: DD, rows: np.ndarray) -> DD:
     return a[0].take(rows), a[1].take(rows)

@@ -24,8 +24,15 @@ test, and so every hit, is the same as testing every pair.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from ._typing import Progress
 from .progress import report
+
+#: three (T,) intp arrays: each triangle's corners, indices into the vertices
+Triangles = tuple[np.ndarray, np.ndarray, np.ndarray]
+#: bins: (triangle, first row, first column, rows, columns), each (m,) int32
+Bins = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 #: (square, triangle) pairs tested at once: about 15 float64 temporaries each, so
 #: some 30 MB at a time whatever the scene.
@@ -46,14 +53,15 @@ class Rays:
     window (xmin, width, ymin, height), the window the centres were spread over:
     xs[j] = xmin + width (1 - (j + 1/2) / n), ys[i] = ymin + height (i + 1/2) / n."""
 
-    def __init__(self, xs, ys, near, far, window) -> None:
+    def __init__(self, xs: np.ndarray, ys: np.ndarray, near: float, far: float | None,
+                 window: tuple[float, float, float, float]) -> None:
         self.xs, self.ys, self.near, self.far = xs, ys, near, far
         self.window = tuple(float(a) for a in window)
         self.n = len(xs)
 
 
-def cast(verts: np.ndarray, tris, rays: Rays, accelerate: bool = True,
-         progress=None) -> tuple[np.ndarray, np.ndarray]:
+def cast(verts: np.ndarray, tris: Triangles, rays: Rays, accelerate: bool = True,
+         progress: Progress = None) -> tuple[np.ndarray, np.ndarray]:
     """(t (n*n,), triangle (n*n,) intp): for each square (i * n + j) the z of its
     nearest hit and which triangle, inf and -1 where nothing is hit.
 
@@ -98,7 +106,7 @@ def cast(verts: np.ndarray, tris, rays: Rays, accelerate: bool = True,
 
 
 def hits(a: np.ndarray, b: np.ndarray, c: np.ndarray, dx: np.ndarray, dy: np.ndarray, near: float,
-         far) -> tuple[np.ndarray, np.ndarray]:
+         far: float | None) -> tuple[np.ndarray, np.ndarray]:
     """(t (k,), hit (k,) bool) for k (triangle, ray) pairs: a, b, c (k, 3) the
     corners, the rays (dx, dy, 1).  t is the hit's z (its distance along d); a hit
     counts where near <= t (and t <= far)."""
@@ -123,7 +131,8 @@ def hits(a: np.ndarray, b: np.ndarray, c: np.ndarray, dx: np.ndarray, dy: np.nda
     return t, inside
 
 
-def _keep_nearest(best_t, best_tri, sq, t, tri) -> None:
+def _keep_nearest(best_t: np.ndarray, best_tri: np.ndarray, sq: np.ndarray, t: np.ndarray,
+                  tri: np.ndarray) -> None:
     """Fold the hits (square sq, z t, triangle tri) into the running best per square:
     the smallest t, and at equal t the lowest triangle.  The rule does not depend on
     the order hits come in, so chunks and bins cannot change the answer."""
@@ -137,7 +146,7 @@ def _keep_nearest(best_t, best_tri, sq, t, tri) -> None:
     np.minimum.at(best_tri, sq[win], tri[win])
 
 
-def _bins(verts: np.ndarray, tris, rays: Rays):
+def _bins(verts: np.ndarray, tris: Triangles, rays: Rays) -> Bins:
     """(triangle, first row, first column, rows, columns) (m,) int32 for the m
     triangles (or rows of them) whose padded picture-space bounds hold at least one
     square's centre; BLOCK triangles at a time, so that memory stays bounded.
@@ -171,8 +180,14 @@ def _bins(verts: np.ndarray, tris, rays: Rays):
             c = np.stack([np.take(verts, t[rest], axis=0) for t in cs], axis=1)
             parts.append(_crossing_boxes(c, rest + lo, grid, near, rays.far))
     if not parts:
-        return tuple(np.zeros(0, np.int32) for _ in range(5))
-    return tuple(np.concatenate(a) for a in zip(*parts, strict=True))
+        return _no_bins()
+    cat = [np.concatenate(a) for a in zip(*parts, strict=True)]
+    return cat[0], cat[1], cat[2], cat[3], cat[4]
+
+
+def _no_bins() -> Bins:
+    return (np.zeros(0, np.int32), np.zeros(0, np.int32), np.zeros(0, np.int32),
+            np.zeros(0, np.int32), np.zeros(0, np.int32))
 
 
 #: Triangles binned at once: some 20 temporaries of 8 bytes each, 40 MB.
@@ -193,7 +208,7 @@ class _Grid:
         # the rays' own x' and y', and the window's (for the grid units)
         self.reach = max(np.abs(rays.xs).max(), np.abs(rays.ys).max()) + abs(xmin) + abs(ymin) + w + h
 
-    def pads(self, big):
+    def pads(self, big: float | np.ndarray) -> tuple[float | np.ndarray, float | np.ndarray]:
         """(columns, rows): the pads in grid units for triangles whose corners' |x'|,
         |y'| stay below big - 1: more than the rounding of the projections, of the
         grid units and of the hit test can move a hit, a few units of the largest
@@ -201,13 +216,15 @@ class _Grid:
         pad = 128 * _U * (big + self.reach) + 1e-7 * (self.step if self.step > 0 else 1.0)
         return pad * self.sx + 8 * _U * self.n, pad * self.sy + 8 * _U * self.n
 
-    def cols(self, x):
+    def cols(self, x: np.ndarray) -> np.ndarray:
         return (self.xr - x) * self.sx - 0.5
 
-    def rows(self, y):
+    def rows(self, y: np.ndarray) -> np.ndarray:
         return (y - self.ymin) * self.sy - 0.5
 
-    def box(self, xlo, xhi, ylo, yhi, pad_c, pad_r):
+    def box(self, xlo: np.ndarray, xhi: np.ndarray, ylo: np.ndarray, yhi: np.ndarray,
+            pad_c: ArrayLike, pad_r: ArrayLike
+            ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """(first row, first column, rows, columns) int32 and which were kept
         (intp): from grid-unit bounds (m,), the centres within the pads of them (NaN
         and inf bound nothing away).  Takes the bounds' memory for its own."""
@@ -233,7 +250,7 @@ class _Projected:
     plane), how far off the picture it lies (|x'| or |y'|, `out`), and the largest
     of those plus 1 (`big`)."""
 
-    def __init__(self, verts, ahead, everything: bool, grid: _Grid) -> None:
+    def __init__(self, verts: np.ndarray, ahead: np.ndarray, everything: bool, grid: _Grid) -> None:
         with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
             px = verts[:, 0] / verts[:, 2]
             py = verts[:, 1] / verts[:, 2]
@@ -241,11 +258,11 @@ class _Projected:
             px[~ahead] = 0.0
             py[~ahead] = 0.0
         self.out = np.maximum(np.abs(px), np.abs(py))
-        self.big = float(self.out.max(initial=0.0)) + 1
+        self.big = float(np.max(self.out, initial=0.0)) + 1
         self.X, self.Y = grid.cols(px), grid.rows(py)
 
 
-def _front_boxes(seen: _Projected, corners, ids, grid: _Grid):
+def _front_boxes(seen: _Projected, corners: list[np.ndarray], ids: np.ndarray, grid: _Grid) -> Bins:
     """The bins of the triangles ids (their corners, three (m,)), wholly in front of
     the near plane: the grid bounds of their corners' projections."""
     big: float | np.ndarray = seen.big          # (m,) when each triangle has its pad
@@ -284,10 +301,13 @@ def _front_boxes(seen: _Projected, corners, ids, grid: _Grid):
     keep = np.ones(len(tri), bool)
     keep[tall[spans[5]]] = False              # bounded row by row instead
     box = (a[keep] for a in (tri, r0, c0, nr, nc))
-    return tuple(np.concatenate([a, b]) for a, b in zip(box, spans[:5], strict=True))
+    cat = [np.concatenate([a, b]) for a, b in zip(box, spans[:5], strict=True)]
+    return cat[0], cat[1], cat[2], cat[3], cat[4]
 
 
-def _row_spans(xs, ys, tri, r0, c0, nr, nc, pad, reach, n):
+def _row_spans(xs: list[np.ndarray], ys: list[np.ndarray], tri: np.ndarray, r0: np.ndarray,
+               c0: np.ndarray, nr: np.ndarray, nc: np.ndarray, pad: float | np.ndarray,
+               reach: float | np.ndarray, n: int) -> tuple[np.ndarray, ...]:
     """The rows of triangles (corners xs, ys, each three (m,) in grid units; boxes
     r0, c0, nr, nc) as entries (triangle, row, first column, 1, columns) int32, and
     which of the m were so bounded (intp): a triangle too thin to tell its winding
@@ -358,7 +378,8 @@ def _active(nr_desc: np.ndarray) -> list[int]:
     return (len(nr_desc) - np.searchsorted(nr_desc[::-1], o, side="right")).tolist()
 
 
-def _crossing_boxes(c: np.ndarray, idx, grid: _Grid, near: float, far):
+def _crossing_boxes(c: np.ndarray, idx: np.ndarray, grid: _Grid, near: float,
+                    far: float | None) -> Bins:
     """The bins of triangles idx (corners c (m, 3, 3)) not wholly in front of the
     near plane: none for those wholly behind it (or beyond the far plane), and for
     those that cross it the bounds of the corners in front and of the points where
@@ -380,7 +401,8 @@ def _crossing_boxes(c: np.ndarray, idx, grid: _Grid, near: float, far):
     return idx[good].astype(np.int32), r0, c0, nr, nc
 
 
-def crossing_points(c: np.ndarray, near: float):
+def crossing_points(c: np.ndarray, near: float
+                    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(px (m, 6), py (m, 6), ok (m, 6), big (m,)) of triangles with corners c
     (m, 3, 3) that cross the near plane: the projections of the corners in front of
     it and of the points where the sides cross it (ok says which of the six are

@@ -9,6 +9,7 @@ and any unknown statement.
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 
 import numpy as np
 
@@ -27,7 +28,7 @@ _SEPARATORS = [bytes([b]) for b in c.WHITESPACE]
 _SLASHES = re.compile(rb"/[^ \t\r\x0b\x0c\n]*")
 
 
-def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
+def parse(data: bytes, path: str, reading: c.Reading | None = None) -> tuple:
     """(vertices (n, 3) float64, edges (m, 2) int64, faces FaceRuns, name).
 
     edges: the `l` segments, two-vertex `f` statements and the sides of the faces,
@@ -48,7 +49,8 @@ def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
 
 
 # -- the fast path: all v, f and l statements at once -------------------------------
-def _fast(text: bytes, reading: c.Reading):
+def _fast(text: bytes, reading: c.Reading
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
     """(vertices, pairs (m, 2) in statement order, face indices, face sizes) as _slow
     gives them, or None when anything is irregular (then _slow decides)."""
     if c.has_long_line(text):
@@ -67,7 +69,8 @@ def _fast(text: bytes, reading: c.Reading):
     reading.step(done)
     seen_before = np.cumsum(is_v)               # v statements up to each statement
     order = np.arange(len(kinds))
-    pairs, keys = [], []
+    pairs: list[np.ndarray] = []
+    keys: list[np.ndarray] = []
     face_flat, face_counts = np.zeros(0, np.int64), np.zeros(0, np.int64)
     for kw, least in ((b"f", 3), (b"l", 2)):
         sel = kinds == ord(kw)
@@ -103,7 +106,7 @@ def _statement_kinds(t: bytes, bodies: dict) -> np.ndarray:
     return np.frombuffer(b"".join(k for k, _ in _ANY.findall(t)), dtype=np.uint8)
 
 
-def _fast_vertices(v_text: bytes):
+def _fast_vertices(v_text: bytes) -> np.ndarray | None:
     """(n, 3) float64 from the bodies of the v statements, or None."""
     parsed = c.fast_float_rows(v_text)
     if parsed is None:
@@ -117,7 +120,8 @@ def _fast_vertices(v_text: bytes):
     return vertices
 
 
-def _fast_refs(refs_text: bytes, least: int, have: np.ndarray):
+def _fast_refs(refs_text: bytes, least: int, have: np.ndarray
+               ) -> tuple[np.ndarray, np.ndarray] | None:
     """(indices from 0 (t,), size of each statement (s,)) for the bodies of the f or l
     statements, each of which has `have` vertices above it; or None."""
     indices = _indices_only(refs_text)
@@ -144,7 +148,8 @@ def _indices_only(refs_text: bytes) -> bytes | None:
     return refs_text
 
 
-def _polyline_pairs(resolved, rc, seq):
+def _polyline_pairs(resolved: np.ndarray, rc: np.ndarray, seq: np.ndarray
+                    ) -> tuple[np.ndarray, np.ndarray]:
     """The segments of `l` polylines and the statement number of each."""
     last = c.row_starts(rc) + rc - 1     # no segment from a polyline's end onward
     ok = np.ones(len(resolved), dtype=bool)
@@ -152,7 +157,7 @@ def _polyline_pairs(resolved, rc, seq):
     return np.stack([resolved[:-1], resolved[1:]], axis=1)[ok[:-1]], seq[ok]
 
 
-def _in_statement_order(pairs, keys) -> np.ndarray:
+def _in_statement_order(pairs: list[np.ndarray], keys: list[np.ndarray]) -> np.ndarray:
     if not pairs:
         return np.zeros((0, 2), np.int64)
     allp, allk = np.concatenate(pairs), np.concatenate(keys)
@@ -220,7 +225,7 @@ def join_continuations(text: bytes) -> tuple[bytes, tuple[list, list]]:
 
 
 # -- the slow path: line by line; it defines what is accepted ----------------------
-def _logical_lines(text: bytes, runs):
+def _logical_lines(text: bytes, runs: tuple[list, list]) -> Iterator[tuple[int, bytes]]:
     """(first physical line, content) of each line of the joined text."""
     lines, counts = runs
     i = before = 0
@@ -231,7 +236,7 @@ def _logical_lines(text: bytes, runs):
         yield j + 1 + before, line
 
 
-def _ref(tok: bytes, have: int, lineno: int, path, kw: str) -> int:
+def _ref(tok: bytes, have: int, lineno: int, path: str, kw: str) -> int:
     head = tok.split(b"/", 1)[0] if b"/" in tok else tok
     i = c.parse_int(head)
     if i is None:
@@ -249,7 +254,8 @@ def _ref(tok: bytes, have: int, lineno: int, path, kw: str) -> int:
     return j
 
 
-def _slow(text: bytes, runs, path, reading: c.Reading):
+def _slow(text: bytes, runs: tuple[list, list], path: str, reading: c.Reading
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """(vertices (n, 3), pairs (m, 2), face indices (t,), face sizes (f,)), line by line."""
     vertices: list[list[float | None]] = []
     pairs: list[tuple[int, int]] = []
@@ -302,13 +308,13 @@ def _slow(text: bytes, runs, path, reading: c.Reading):
             elif len(toks) - 1 < least:
                 raise ModelFormatError(path, lineno, f"'{k}' lists {c.count(len(toks) - 1, 'vertices')} "
                                                      f"(expected at least {least})")
-            refs = [_ref(t, len(vertices), lineno, path, k) for t in toks[1:]]
+            ids = [_ref(t, len(vertices), lineno, path, k) for t in toks[1:]]
             if kw == b"f":
-                flat.extend(refs)
-                counts.append(len(refs))
-                pairs.extend(zip(refs, refs[1:] + refs[:1], strict=True))
+                flat.extend(ids)
+                counts.append(len(ids))
+                pairs.extend(zip(ids, ids[1:] + ids[:1], strict=True))
             else:
-                pairs.extend(zip(refs, refs[1:], strict=False))   # a polyline: one pair fewer
+                pairs.extend(zip(ids, ids[1:], strict=False))   # a polyline: one pair fewer
     if as_edges:
         more = len(as_edges) - 1
         also = f", here and on {more} more {'line' if more == 1 else 'lines'}" if more else ""
@@ -321,7 +327,8 @@ def _slow(text: bytes, runs, path, reading: c.Reading):
             np.concatenate(done_flat).astype(np.int64), np.array(counts, dtype=np.int64))
 
 
-def _long_refs(line: bytes, kw: bytes, have: int, lineno: int, path, reading, as_edges):
+def _long_refs(line: bytes, kw: bytes, have: int, lineno: int, path: str, reading: c.Reading,
+               as_edges: list[int]) -> tuple[np.ndarray, bytes]:
     """(indices from 0 (k,), the statement read as) for an f or l statement on a line
     longer than LONG_LINE, checked in the order and with the messages of _slow."""
     row = c.LongRow(line, reading)
@@ -335,7 +342,7 @@ def _long_refs(line: bytes, kw: bytes, have: int, lineno: int, path, reading, as
         raise ModelFormatError(path, lineno, f"'{k}' lists {c.count(n, 'vertices')} "
                                              f"(expected at least {least})")
 
-    def bulk(v):
+    def bulk(v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         return np.where(v > 0, v - 1, have + v), (v != 0) & (v >= -have) & (v <= have)
     refs = row.ints(None, lambda tok: _ref(tok, have, lineno, path, k), bulk, _indices_only,
                     c.index_dtype(have))

@@ -19,9 +19,13 @@ from __future__ import annotations
 
 import difflib
 import re
+from collections.abc import Iterator
+from typing import NoReturn
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from ..model import Model
 from . import common as c
 from .errors import ModelFormatError
 
@@ -40,7 +44,8 @@ class _Table:
     """One parsed table.  rows: (n, k) array (vertices float64, edges int64) or a
     list of (k,) int64 faces; lines: (n,) 1-based line of each row."""
 
-    def __init__(self, rows, lines, tag_line) -> None:
+    def __init__(self, rows: np.ndarray | list[np.ndarray] | c.FaceRuns, lines: ArrayLike,
+                 tag_line: int) -> None:
         self.rows, self.lines, self.tag_line = rows, np.asarray(lines, np.int64), tag_line
 
     def span(self) -> str:
@@ -49,7 +54,7 @@ class _Table:
         return f"lines {self.lines[0]}\u2013{self.lines[-1]}"
 
 
-def parse(data: bytes, path, reading: c.Reading | None = None) -> tuple:
+def parse(data: bytes, path: str, reading: c.Reading | None = None) -> tuple:
     """(vertices (n, 3) float64, edges (m, 2) int64, faces FaceRuns or a list of (k,)
     int64 arrays, name): the tables exactly as the file gives them."""
     reading = reading or c.Reading(path, len(data))
@@ -83,7 +88,7 @@ def _sections(text: bytes) -> list[tuple[int, str, bytes, int, bytes]]:
 class _Book:
     """The tags read so far, each checked as it comes; result() checks the whole."""
 
-    def __init__(self, path, total_lines: int, reading: c.Reading) -> None:
+    def __init__(self, path: str, total_lines: int, reading: c.Reading) -> None:
         self.path, self.total_lines, self.reading = path, total_lines, reading
         self.tables: dict[str, _Table] = {}
         self.counts: dict[str, tuple[int, int]] = {}     # tag -> (value, line)
@@ -91,7 +96,7 @@ class _Book:
         self.name = ""
         self.n_vertices: int | None = None
 
-    def fail(self, line, reason):
+    def fail(self, line: int, reason: str) -> NoReturn:
         raise ModelFormatError(self.path, line, reason)
 
     def take(self, line: int, tag: str, value: bytes, body: bytes) -> None:
@@ -118,8 +123,9 @@ class _Book:
             self.fail(line, f"'{tag}:' comes before the vertTable: (expected the vertices "
                             f"first, so that the {TABLES[tag]} can name them)")
         reader = {"vertTable": _vertices, "edgeTable": _edges, "faceTable": _faces}[tag]
-        self.tables[tag] = reader(body, line + 1, line, self.n_vertices, self.path,
-                                   self.reading)
+        # the vertTable's reader takes no count; the others come after it (checked above)
+        n = 0 if self.n_vertices is None else self.n_vertices
+        self.tables[tag] = reader(body, line + 1, line, n, self.path, self.reading)
         if tag == "vertTable":
             self.n_vertices = len(self.tables[tag].rows)
             if self.n_vertices == 0:
@@ -154,7 +160,7 @@ def _unknown_tag(tag: str) -> str:
     return f"unknown tag '{tag}:' ({hint}tags are case-sensitive: {', '.join(t + ':' for t in TAGS)})"
 
 
-def _name(value: bytes, path, line) -> str:
+def _name(value: bytes, path: str, line: int) -> str:
     try:
         s = value.decode("utf-8")
     except UnicodeDecodeError:
@@ -163,7 +169,7 @@ def _name(value: bytes, path, line) -> str:
     return unescape_name(s)
 
 
-def _count(tag, value: bytes, total_lines: int, path, line) -> int:
+def _count(tag: str, value: bytes, total_lines: int, path: str, line: int) -> int:
     n = c.parse_int(value)
     if n is None or n < 0:
         raise ModelFormatError(path, line, f"{tag}: {c.show(value)} is not a count "
@@ -176,7 +182,7 @@ def _count(tag, value: bytes, total_lines: int, path, line) -> int:
     return n
 
 
-def _blank_or_fail(body: bytes, first_line: int, path) -> None:
+def _blank_or_fail(body: bytes, first_line: int, path: str) -> None:
     """Text that belongs to no table must be blank."""
     stripped = body.lstrip(c.WHITESPACE)
     if not stripped:
@@ -192,7 +198,7 @@ def _blank_or_fail(body: bytes, first_line: int, path) -> None:
                                        f"(expected it below a vertTable:, edgeTable: or faceTable: line)")
 
 
-def _word_check(toks, lineno, path, table: str, expected: int):
+def _word_check(toks: list[bytes], lineno: int, path: str, table: str, expected: int) -> None:
     """A table row that starts with a word is most likely a tag without its colon,
     a misspelt tag or stray text."""
     word = toks[0].decode("utf-8", "replace")
@@ -204,7 +210,7 @@ def _word_check(toks, lineno, path, table: str, expected: int):
                                              f"tag such as 'edgeTable:')")
 
 
-def _index(tok: bytes, expected: int, lineno: int, path, table: str) -> None:
+def _index(tok: bytes, expected: int, lineno: int, path: str, table: str) -> None:
     i = c.parse_int(tok)
     if i is None:
         raise ModelFormatError(path, lineno, f"the {table} row index {c.show(tok)} is not a whole "
@@ -215,7 +221,7 @@ def _index(tok: bytes, expected: int, lineno: int, path, table: str) -> None:
                                f"(expected {expected}: rows are numbered 0, 1, 2, ... in order)")
 
 
-def _vertex_ref(tok: bytes, n: int, lineno: int, path, what: str) -> int:
+def _vertex_ref(tok: bytes, n: int, lineno: int, path: str, what: str) -> int:
     v = c.parse_int(tok)
     if v is None:
         raise ModelFormatError(path, lineno, f"{what} names vertex {c.show(tok)}, which is not a "
@@ -227,7 +233,8 @@ def _vertex_ref(tok: bytes, n: int, lineno: int, path, what: str) -> int:
 
 
 # -- tables: a fast path over regular rows, then the line-by-line definition -------
-def _rows(body: bytes, first_line: int, path, table: str, reading: c.Reading):
+def _rows(body: bytes, first_line: int, path: str, table: str, reading: c.Reading
+          ) -> Iterator[tuple[int, list[bytes], c.LongRow | None]]:
     """(line number, tokens, long row) of each non-blank row of a table's body, after
     checking it does not start with a word (a tag without its colon, or stray text).
     A row longer than LONG_LINE comes as a LongRow past its first token, which is
@@ -251,7 +258,8 @@ def _rows(body: bytes, first_line: int, path, table: str, reading: c.Reading):
             reading.row(j)
 
 
-def _all_tokens(toks, row, expected: int):
+def _all_tokens(toks: list[bytes], row: c.LongRow | None, expected: int
+                ) -> tuple[list[bytes] | None, int]:
     """The row's tokens, when it has `expected` of them; else just their number."""
     if row is None:
         return toks, len(toks)
@@ -261,7 +269,8 @@ def _all_tokens(toks, row, expected: int):
     return None, n if n < expected else 1 + row.count()
 
 
-def _vertices(body, first_line, tag_line, _n, path, reading) -> _Table:
+def _vertices(body: bytes, first_line: int, tag_line: int, _n: int, path: str,
+              reading: c.Reading) -> _Table:
     fast = c.fast_float_rows(body)
     if fast is not None and not _INDEX_NOT_DIGITS.search(b"\n" + body):
         vals, counts = fast
@@ -274,10 +283,11 @@ def _vertices(body, first_line, tag_line, _n, path, reading) -> _Table:
     rows: list[list[float | None]] = []
     lines: list[int] = []
     for lineno, toks, long in _rows(body, first_line, path, "vertTable", reading):
-        toks, fields = _all_tokens(toks, long, 4)
-        if fields != 4:
+        full, fields = _all_tokens(toks, long, 4)
+        if fields != 4 or full is None:      # None: only when the count is off
             raise ModelFormatError(path, lineno, f"a vertTable row has {c.count(fields, 'fields')} "
                                                  f"(expected 4: index x y z)")
+        toks = full
         _index(toks[0], len(rows), lineno, path, "vertTable")
         xyz = []
         for axis, tok in zip("xyz", toks[1:], strict=True):
@@ -290,7 +300,8 @@ def _vertices(body, first_line, tag_line, _n, path, reading) -> _Table:
     return _Table(np.array(rows, dtype=np.float64).reshape(-1, 3), lines, tag_line)
 
 
-def _edges(body, first_line, tag_line, n, path, reading) -> _Table:
+def _edges(body: bytes, first_line: int, tag_line: int, n: int, path: str,
+           reading: c.Reading) -> _Table:
     fast = c.fast_int_rows(body)
     if fast is not None:
         vals, counts = fast
@@ -303,10 +314,11 @@ def _edges(body, first_line, tag_line, n, path, reading) -> _Table:
     rows: list[tuple[int, int]] = []
     lines: list[int] = []
     for lineno, toks, long in _rows(body, first_line, path, "edgeTable", reading):
-        toks, fields = _all_tokens(toks, long, 3)
-        if fields != 3:
+        full, fields = _all_tokens(toks, long, 3)
+        if fields != 3 or full is None:      # None: only when the count is off
             raise ModelFormatError(path, lineno, f"an edgeTable row has {c.count(fields, 'fields')} "
                                                  f"(expected 3: index vertex vertex)")
+        toks = full
         j = len(rows)
         _index(toks[0], j, lineno, path, "edgeTable")
         a = _vertex_ref(toks[1], n, lineno, path, f"edge {j}")
@@ -319,7 +331,8 @@ def _edges(body, first_line, tag_line, n, path, reading) -> _Table:
     return _Table(np.array(rows, dtype=np.int64).reshape(-1, 2), lines, tag_line)
 
 
-def _faces(body, first_line, tag_line, n, path, reading) -> _Table:
+def _faces(body: bytes, first_line: int, tag_line: int, n: int, path: str,
+           reading: c.Reading) -> _Table:
     fast = c.fast_int_rows(body)
     if fast is not None:
         vals, counts = fast
@@ -346,8 +359,9 @@ def _faces(body, first_line, tag_line, n, path, reading) -> _Table:
             rows.append(np.array([_vertex_ref(t, n, lineno, path, f"face {j}") for t in toks[1:]],
                                  dtype=np.int64))
         else:
-            refs = long.ints(None, lambda t, j=j, lineno=lineno: _vertex_ref(t, n, lineno, path, f"face {j}"),
-                             lambda v: (v, (v >= 0) & (v < n)), dtype=c.index_dtype(n))
+            def check(t: bytes, j: int = j, lineno: int = lineno) -> int:
+                return _vertex_ref(t, n, lineno, path, f"face {j}")
+            refs = long.ints(None, check, lambda v: (v, (v >= 0) & (v < n)), dtype=c.index_dtype(n))
             rows.append(refs.astype(np.int64))
         lines.append(lineno)
     return _Table(rows, lines, tag_line)
@@ -372,7 +386,7 @@ def escape_name(name: str) -> str:
 
 def unescape_name(s: str) -> str:
     """Inverse of escape_name; a backslash not starting one of its escapes is kept."""
-    def sub(m):
+    def sub(m: re.Match[str]) -> str:
         e = m.group(1)
         if e == "\\":
             return "\\"
@@ -381,7 +395,7 @@ def unescape_name(s: str) -> str:
     return _NAME_ESCAPE.sub(sub, s)
 
 
-def write(model) -> bytes:
+def write(model: Model) -> bytes:
     """The model in the tagged format; floats as repr, so they read back bit for bit."""
     out = ["# Duerer model file (CGPP 3e section 3.5 tagged format)"]
     if model.name:
