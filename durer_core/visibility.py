@@ -198,9 +198,12 @@ def visible_lines(models: Models, view: View | None = None, precision: str = "fl
         from .visexact import exact_visible_lines
         total, chunks, _ = _pair_chunks(s, exact=True)
         return exact_visible_lines(s, (total, chunks), _ticker(progress))
+    del drawings                     # (the scene has what it needs of them)
     tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)), s.tri_inner)
     covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
                                tri)
+    del tri                          # (the assembly's peak is the run's: make room)
+    s.drop_triangles()
     out = _assemble(s, covered)
     report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
     return out
@@ -775,7 +778,10 @@ def _assemble(s: Scene, covered) -> VisibleLines:
     last = np.ones(len(ritem), bool)
     last[:-1] = ritem[1:] != ritem[:-1]
     prev_hi = np.where(first, 0.0, np.roll(rhi, 1))
-    whole = np.setdiff1d(np.arange(s.n_seg), ritem)
+    # (a mask, not setdiff1d: its two hash uniques cost 1.3 s at 1e6 pieces)
+    has_run = np.zeros(s.n_seg, bool)
+    has_run[ritem] = True
+    whole = np.flatnonzero(~has_run)
     v_item = np.concatenate([ritem, ritem[last], whole])
     v0 = np.concatenate([prev_hi, rhi[last], np.zeros(len(whole))])
     v1 = np.concatenate([rlo, np.ones(int(last.sum())), np.ones(len(whole))])

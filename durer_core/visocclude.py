@@ -59,6 +59,8 @@ FINE_MAX = 2048
 FINE_ITEMS = 200_000
 #: Entries whose corners are gathered at once.
 CHUNK = 1 << 18
+#: Maps of up to this many squares keep every square's depth (DepthMap.depth_at).
+DENSE = 1 << 22
 #: Whether visible_lines culls at all (float64; the tests turn it off to compare).
 ENABLED = True
 
@@ -80,6 +82,18 @@ class DepthMap:
         self.g, self.scale, self.cell, self.n_patch = g, scale, scale / g, n_patch
         self.squares, self.depth, self.best = squares, depth, best
         self.keys, self.tris, self.pts = keys, tris, pts
+        # every square's depth (inf where none is known), for the culling's many
+        # look-ups: a gather, not a search (up to DENSE squares, 32 MB)
+        self.dense: np.ndarray | None = None
+        if g * g <= DENSE:
+            self.dense = np.full(g * g, np.inf)
+            self.dense[squares] = depth
+
+    def depth_at(self, square: np.ndarray) -> np.ndarray:
+        """(k,) the depth of the squares (k,) (in 0 .. g*g-1): inf where none is known."""
+        if self.dense is None:
+            return self.at(square)[0]
+        return self.dense.take(square)
 
     def at(self, square: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(depth, patch) (k,) of the squares (k,): inf and -1 where none is known."""
@@ -133,11 +147,22 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     for lo in range(0, len(tri), CHUNK):
         key[lo:lo + CHUNK] = (sq[lo:lo + CHUNK].astype(np.int64) * n_patch
                               + patch[local[tri[lo:lo + CHUNK]]])
-    order = np.argsort(key, kind="stable")
-    key.sort()                                    # (in place: the same values)
-    tri = tri[order]                              # (int32 where the grid's rows are)
-    sq = sq[order]
-    del order
+    bits = int(len(occluder)).bit_length()
+    if (g * g * n_patch) < (1 << (63 - bits)):
+        # the triangle in the low bits, and one sort of plain integers (some ten
+        # times faster than argsort, and no gathers by the order after it)
+        key <<= bits
+        key |= tri
+        key.sort()
+        tri = (key & ((1 << bits) - 1)).astype(tri.dtype)
+        key >>= bits
+        sq = (key // n_patch).astype(sq.dtype)
+    else:
+        order = np.argsort(key, kind="stable")
+        key.sort()                                # (in place: the same values)
+        tri = tri[order]                          # (int32 where the grid's rows are)
+        sq = sq[order]
+        del order
     inside = np.zeros(len(tri), bool)
     for lo in range(0, len(tri), CHUNK):          # (corners gathered a chunk at a time)
         t, q = tri[lo:lo + CHUNK], sq[lo:lo + CHUNK]
@@ -283,7 +308,7 @@ def deeper(dm: DepthMap, owner: np.ndarray, square: np.ndarray, zmin: np.ndarray
         first = np.ones(len(o), bool)
         first[1:] = o[1:] != o[:-1]
         starts = np.flatnonzero(first)
-        worst = np.maximum.reduceat(dm.at(square[lo:hi])[0], starts)
+        worst = np.maximum.reduceat(dm.depth_at(square[lo:hi]), starts)
         who = o[starts]
         out[who] = zmin[who] > worst * (1 + DEPTH)
         lo = hi

@@ -80,9 +80,8 @@ class Scene:
               for m, d in zip(models, drawings, strict=True)]
         self.end_vertex = cat(ev, (2,), np.int64)
         self.n_vertex = max((len(m.vertices) for m in models), default=0) + 1
-        ends_key = np.unique(self.model[:self.n_seg, None] * self.n_vertex + self.end_vertex)
         self.dot_key = self.model[self.n_seg:] * self.n_vertex + self.vertex[self.n_seg:]
-        self.lonely = ~np.isin(self.dot_key, ends_key)
+        self.lonely = self._lonely(np.ones(self.n_seg, bool))
         self._item_gid: np.ndarray | None = None
         self._tri_fgid: np.ndarray | None = None
         self._triangles()
@@ -128,6 +127,17 @@ class Scene:
                                                        self.tri_vertices, self.vertex_offset,
                                                        near)
         self.incidence = np.sort(_cat(inc, (), np.int64))
+
+    def drop_triangles(self) -> None:
+        """Let go of what only the pairs need (the triangles' geometry and
+        neighbours, the incidences, the render's drawings) before the pieces are
+        assembled: some 450 MB at 1e6 edges, the peak's share.  Kept: the items,
+        and each triangle's model and face (to name the face hiding a piece)."""
+        for name in ("corners", "tri_vertices", "tri_twin", "tri_face_size", "tri_opp",
+                     "all_vertices", "tri_inner", "tri_redundant", "tri_comp",
+                     "incidence", "drawings"):
+            setattr(self, name, None)
+        self._item_gid = self._tri_fgid = None
 
     def edge_gid(self, items: np.ndarray) -> np.ndarray:
         """(k,) the items' edges numbered over the scene (-1 for dots)."""
@@ -182,10 +192,16 @@ class Scene:
         (n_seg,) bool: they must be tested as items of their own."""
         if not dropped.any():
             return self.lonely
-        kept = ~dropped
-        ends_key = np.unique(self.model[:self.n_seg][kept, None] * self.n_vertex
-                             + self.end_vertex[kept])
-        return ~np.isin(self.dot_key, ends_key)
+        return self._lonely(~dropped)
+
+    def _lonely(self, kept: np.ndarray) -> np.ndarray:
+        """(n_dots,) bool: the dots at no end of the segments kept (n_seg,) bool (a
+        mask over the vertices' keys, not unique and isin: 2 M keys at 1e6 edges)."""
+        at_end = np.zeros(len(self.models) * self.n_vertex + 1, bool)
+        # (+ 1: a clipped end's vertex -1 gives its model's unused key just below)
+        at_end[(self.model[:self.n_seg][kept, None] * self.n_vertex
+                + self.end_vertex[kept]).ravel() + 1] = True
+        return ~at_end[self.dot_key + 1]
 
     def own(self, items: np.ndarray, tris: np.ndarray) -> np.ndarray:
         """(k,) bool: the item is a side of the triangle's face, or a dot of one of
