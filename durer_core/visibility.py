@@ -199,6 +199,7 @@ def visible_lines(models: Models, view: View | None = None, precision: str = "fl
         total, chunks, _ = _pair_chunks(s, exact=True)
         return exact_visible_lines(s, (total, chunks), _ticker(progress))
     del drawings                     # (the scene has what it needs of them)
+    s.drawings = None
     tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)), s.tri_inner)
     covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
                                tri)
@@ -479,8 +480,9 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
         # too thin for the pairs' grid: a finer map, where it pays (visocclude.FINE_*)
         gf = visocclude.fine_size(occluder, pts, g, s.scale, len(used))
         if gf:
-            fine = visocclude.occluder_squares(np.flatnonzero(occluder), pts, gf, s.scale,
-                                               pad)
+            fine = list(visocclude.occluder_squares(np.flatnonzero(occluder), pts, gf,
+                                                    s.scale, pad))
+            # (build takes the list's arrays: a hundred megabytes at 1e6 edges)
             dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin,
                                   fine, gf, s.scale)
     del loc, z, tw, twin
@@ -494,11 +496,11 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
         hid_t = visocclude.deeper(dm, cells.pack[0, order], cells.keys[order], tz, len(idx))
         del order
     else:
+        # (from the map's own entries, which only the occluders have: the other
+        # triangles are kept; then only those hiding() reads are kept)
+        hid_t = dm.deeper_triangles(tz)
+        dm.keep_best()
         gone = visocclude.deeper_items(dm, s.ends[used], iz, pad_items)
-        # (in order of triangle already; only the occluders have squares there, and
-        # the other triangles are kept)
-        hid_t = visocclude.deeper(dm, fine[0], fine[1], tz, len(idx))
-        del fine
     k = used[gone]
     # a triangle hiding each end, found once per vertex (an end clipping made is its own)
     ev = s.end_vertex[np.minimum(k, s.n_seg - 1)] if s.n_seg else np.zeros((len(k), 2), np.int64)
@@ -761,12 +763,17 @@ def _order(item: np.ndarray, lo: np.ndarray) -> np.ndarray:
     return np.lexsort((lo, item))
 
 
-def _assemble(s: Scene, covered) -> VisibleLines:
+def _assemble(s: Scene, covered: list[np.ndarray]) -> VisibleLines:
+    """The pieces and dots from covered, _float_intervals' list (emptied: the
+    assembly is the run's peak, and each copy of those rows is some 60 MB at 1e6)."""
     item, lo, hi, tri = covered
+    covered.clear()
     is_dot = item >= s.n_seg
     d_item, d_tri = item[is_dot], tri[is_dot]
     item, lo, hi, tri = item[~is_dot], lo[~is_dot], hi[~is_dot], tri[~is_dot]
+    del is_dot
     ritem, rlo, rhi, rtri = _runs(item, lo, hi, tri, TOL)
+    del item, lo, hi, tri
     rlo = np.where(rlo <= TOL, 0.0, rlo)
     rhi = np.where(rhi >= 1 - TOL, 1.0, rhi)
     keep = rhi - rlo > TOL
@@ -807,11 +814,13 @@ def _assemble(s: Scene, covered) -> VisibleLines:
 def _pieces(s: Scene, item, s0, s1):
     """The pieces item[i] from s0[i] to s1[i] (along the clipped segment): (item,
     ends (P, 2, 2) mm, clipped (P, 2), cut (P, 2), params (P, 2), points (P, 2, 3))."""
-    ends = s.ends[item].copy()
-    clipped = s.clipped[item].copy()
+    # (gathers are copies already; the points gathered straight into their rows)
+    ends = s.ends[item]
+    clipped = s.clipped[item]
     p = s.params[item]
-    A, B = s.A[item], s.B[item]
-    pts = np.stack([A, B], axis=1)
+    pts = np.empty((len(item), 2, 3))
+    np.take(s.A, item, axis=0, out=pts[:, 0], mode="clip")
+    np.take(s.B, item, axis=0, out=pts[:, 1], mode="clip")
     params = p.copy()
     cut = np.zeros((len(item), 2), bool)
     for k, sv in enumerate((s0, s1)):
@@ -819,7 +828,8 @@ def _pieces(s: Scene, item, s0, s1):
         if not len(inner):
             continue
         t = sv[inner]
-        q = A[inner] + t[:, None] * (B[inner] - A[inner])
+        a, b = s.A[item[inner]], s.B[item[inner]]
+        q = a + t[:, None] * (b - a)
         pts[inner, k] = q
         ends[inner, k] = _project(s.view, q)
         clipped[inner, k] = False

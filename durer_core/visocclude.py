@@ -30,6 +30,8 @@ pair gives.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 
 from . import visgrid
@@ -95,6 +97,30 @@ class DepthMap:
             return self.at(square)[0]
         return self.dense.take(square)
 
+    def deeper_triangles(self, zmin: np.ndarray) -> np.ndarray:
+        """(T,) bool: the triangles (numbered as the map's entries number them; zmin
+        (T,) scaled, each one's nearest corner) whose every square on the map is
+        known and shallower than zmin: hidden whole (deeper(), from the map's own
+        entries, in any order: a scatter of the worst square per triangle)."""
+        worst = np.full(len(zmin), -np.inf)
+        has = np.zeros(len(zmin), bool)
+        for lo in range(0, len(self.keys), CHUNK * 4):
+            t = self.tris[lo:lo + CHUNK * 4]
+            np.maximum.at(worst, t, self.depth_at(self.keys[lo:lo + CHUNK * 4] // self.n_patch))
+            has[t] = True
+        return has & (zmin > worst * (1 + DEPTH))
+
+    def keep_best(self) -> None:
+        """Keep of the entries only those of each square's best patch (what
+        hiding() reads): a fine map's others are most of its memory."""
+        best = np.full(self.g * self.g, -1, np.int64)
+        best[self.squares] = self.best
+        mine = np.zeros(len(self.keys), bool)
+        for lo in range(0, len(self.keys), CHUNK):     # (a chunk at a time: 12 M at 1e6)
+            k = self.keys[lo:lo + CHUNK]
+            mine[lo:lo + CHUNK] = best.take(k // self.n_patch) == k % self.n_patch
+        self.keys, self.tris = self.keys[mine], self.tris[mine]
+
     def at(self, square: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(depth, patch) (k,) of the squares (k,): inf and -1 where none is known."""
         pos = np.minimum(np.searchsorted(self.squares, square), max(len(self.squares) - 1, 0))
@@ -105,7 +131,7 @@ class DepthMap:
 
 
 def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.ndarray,
-          twin: np.ndarray, cells: tuple[np.ndarray, np.ndarray], g: int,
+          twin: np.ndarray, cells: tuple[np.ndarray, np.ndarray] | list[np.ndarray], g: int,
           scale: float) -> DepthMap | None:
     """The depth map of the occluders (see the module), None if there are none.
     Triangles are numbered as the grid's cells number them (T of them):
@@ -118,7 +144,8 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     twin     : (T, 3) int64, the triangle across side k (-1 if none, or not on the grid)
     cells    : (triangle, square) (E,) each, the squares of a g x g map over scale mm
                that each triangle covers (padded outward; the pairs' grid's cells, or
-               a finer map's occluder_squares)
+               a finer map's occluder_squares; a list is emptied, its arrays
+               dropped as soon as they are sorted)
     """
     occ = np.flatnonzero(occluder)
     if not len(occ) or _width(pts[occ]) < THIN * scale / g:
@@ -137,6 +164,8 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     # every (square, occluder) the grid has: the deepest corner, and whether the
     # occluder covers the square's centre by more than the margin
     tri, sq = cells
+    if isinstance(cells, list):
+        cells.clear()                             # (ours now: freed once sorted)
     mine = occluder[tri]
     if not mine.all():
         tri, sq = tri[mine], sq[mine]
@@ -153,10 +182,11 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
         # times faster than argsort, and no gathers by the order after it)
         key <<= bits
         key |= tri
+        del tri, sq
         key.sort()
-        tri = (key & ((1 << bits) - 1)).astype(tri.dtype)
+        tri = (key & ((1 << bits) - 1)).astype(np.int32 if bits < 32 else np.int64)
         key >>= bits
-        sq = (key // n_patch).astype(sq.dtype)
+        sq = key // n_patch
     else:
         order = np.argsort(key, kind="stable")
         key.sort()                                # (in place: the same values)
@@ -174,7 +204,7 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     starts = np.flatnonzero(first)
     del first
     ukey = key[starts]
-    zk = np.maximum.reduceat(zmax[tri], starts)
+    zk = _reduceat_chunked(np.maximum, lambda a, b: zmax.take(tri[a:b]), starts, len(tri))
     valid = np.logical_or.reduceat(inside, starts)
     del inside, starts
     # the outlines: every side of an occluder not joined to another; a (square,
@@ -198,6 +228,21 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     f = np.ones(len(vsq), bool)
     f[1:] = vsq[1:] != vsq[:-1]
     return DepthMap(g, scale, n_patch, vsq[f], vz[f], vk[f] % n_patch, key, tri, pts)
+
+
+def _reduceat_chunked(ufunc: np.ufunc, values: Callable[[int, int], np.ndarray],
+                      starts: np.ndarray, n: int) -> np.ndarray:
+    """ufunc.reduceat(values(0, n), starts) for starts (k,) sorted from 0, the
+    values (a, b) -> (b - a,) made a run of about CHUNK at a time (not all n)."""
+    out = np.empty(len(starts), np.float64)
+    i = 0
+    while i < len(starts):
+        j = int(np.searchsorted(starts, starts[i] + CHUNK, "right"))
+        j = max(j, i + 1)
+        end = int(starts[j]) if j < len(starts) else n
+        out[i:j] = ufunc.reduceat(values(int(starts[i]), end), starts[i:j] - starts[i])
+        i = j
+    return out
 
 
 def fine_size(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float,
