@@ -54,6 +54,7 @@ exact: the same functions in Fractions, every face tested (visexact.py).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -97,6 +98,10 @@ class Culled(NamedTuple):
     triangles: np.ndarray
     behind: Behind | None = None
 
+
+#: The pairs' grid of the items and triangles kept (None: all): _pair_chunks' grid.
+_Grid = Callable[[np.ndarray | None, np.ndarray | None],
+                 tuple[visgrid.ItemCells, visgrid.TriangleCells]]
 
 #: Drop the segments their own closed surface hides whole (Scene.behind_segments),
 #: where the depth map is not built (the tests turn it off to compare).
@@ -281,7 +286,6 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     idx, boxes = idx[onscreen], np.clip(boxes[onscreen], 0.0, scale)
     pad_items = 1e-9 * scale * (1e3 if exact else 1)
     g = visgrid.grid_size(boxes, len(used), scale)
-    items = visgrid.ItemCells(s.ends[used], g, scale, pad_items)
     # depths as fractions below 1/2 of the scene's range, triangles' nearest rounded
     # down and items' farthest rounded up, so that a cell's triangles sort nearest
     # first and each item meets only those that reach nearer than it (conservative)
@@ -292,13 +296,36 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     span: float = (hi_z - lo_z) or 1.0
     levels = 2.0 ** 26
     tq = np.clip(np.floor((tz - lo_z) / span * levels) - 1, 0, levels) / (2 * levels + 4)
-    cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
-                                  tq)
+    pts, pad_tri = pts[onscreen], pad_tri[onscreen]
+
+    def grid(keep_items: np.ndarray | None,
+             keep_tris: np.ndarray | None) -> tuple[visgrid.ItemCells, visgrid.TriangleCells]:
+        # the pairs' grid of the items and triangles kept (all for None), numbered
+        # as they are among all: the entries of the whole grid's without() them, in
+        # the same order (made after a fine map's culling, the grid of what it left
+        # costs a fifth of the whole one's time and memory at 1e6 edges)
+        if keep_items is None:
+            ic = visgrid.ItemCells(s.ends[used], g, scale, pad_items)
+        else:
+            rows = np.flatnonzero(keep_items)
+            ic = visgrid.ItemCells(s.ends[used[rows]], g, scale, pad_items)
+            ic.pack[0] = rows[ic.pack[0]]
+        if keep_tris is None:
+            tc = visgrid.TriangleCells(boxes, pts, g, scale, pad_tri, tq)
+        else:
+            rows = np.flatnonzero(keep_tris)
+            tc = visgrid.TriangleCells(boxes[rows], pts[rows], g, scale, pad_tri[rows],
+                                       tq[rows])
+            tc.pack[0] = rows[tc.pack[0]]
+            tc.depth = tq
+        return ic, tc
+
     culled, fine = None, False
     if not exact and tri is not None and visocclude.ENABLED:
-        items, cells, culled, fine = _cull(s, tri, used, idx, pts[onscreen],
-                                           zmin[idx] - slack[idx], items, cells, g,
-                                           pad_tri[onscreen], pad_items)
+        items, cells, culled, fine = _cull(s, tri, used, idx, pts, zmin[idx] - slack[idx],
+                                           grid, g, pad_tri, pad_items)
+    else:
+        items, cells = grid(None, None)
     behind = None
     # (where the map is built on the pairs' grid it culls most of them already, and
     # what is left, at the outlines, costs more to drop than its pairs do: measured
@@ -454,16 +481,16 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
 
 
 def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.ndarray,
-          tz: np.ndarray, items: visgrid.ItemCells, cells: visgrid.TriangleCells,
-          g: int, pad: np.ndarray, pad_items: float) -> tuple[visgrid.ItemCells,
-                                                              visgrid.TriangleCells,
-                                                              Culled | None, bool]:
-    """Drop what the depth map says is hidden whole: the items (returned as
-    culled, with a triangle hiding each one's ends) and the triangles (which then
-    hide nothing more), from the grid's cells.
+          tz: np.ndarray, grid: _Grid, g: int, pad: np.ndarray,
+          pad_items: float) -> tuple[visgrid.ItemCells, visgrid.TriangleCells,
+                                     Culled | None, bool]:
+    """The pairs' grid less what the depth map says is hidden whole: the items
+    (returned as culled, with a triangle hiding each one's ends) and the triangles
+    (which then hide nothing more).
 
     used : (N,) the items' numbers in the scene; idx, pts (T', 3, 2) mm, tz (T',)
-    scaled nearest depth (rounded down): the triangles on the grid."""
+    scaled nearest depth (rounded down): the triangles on the grid; grid(keep_items,
+    keep_tris) makes the pairs' grid of those kept ((N,), (T',) bool; None: all)."""
     near = float(np.ldexp(s.view.near, s.k))
     # the grid's own numbering of its triangles (idx), throughout
     loc = np.full(len(s.corners), -1, np.int64)
@@ -473,8 +500,13 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     occluder &= np.isfinite(pts).all(axis=(1, 2))
     tw = s.tri_twin[idx]
     twin = np.where(tw >= 0, loc[np.maximum(tw, 0)], -1)
-    dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin,
-                          (cells.pack[0], cells.keys), g, s.scale)
+    items = cells = None
+    dm = None
+    if visocclude.wide(occluder, pts, g, s.scale):
+        # (the coarse map is made from the grid's own cells)
+        items, cells = grid(None, None)
+        dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin,
+                              (cells.pack[0], cells.keys), g, s.scale)
     fine = None
     if dm is None:
         # too thin for the pairs' grid: a finer map, where it pays (visocclude.FINE_*)
@@ -487,9 +519,12 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
                                   fine, gf, s.scale)
     del loc, z, tw, twin
     if dm is None:
+        if items is None or cells is None:
+            items, cells = grid(None, None)
         return items, cells, None, False
     iz = np.ldexp(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
     if fine is None:
+        assert items is not None and cells is not None     # (the coarse map's grid)
         gone = visocclude.deeper(dm, items.pack[0], items.key, iz, len(used))
         # the cells' entries are in order of cell: the triangles' rows, grouped, first
         order = np.argsort(cells.pack[0], kind="stable")
@@ -511,8 +546,11 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     t_end = idx[visocclude.hiding(dm, s.ends[k].reshape(-1, 2)[first])[back].reshape(-1, 2)]
     fine_map = dm.g != g
     del dm
-    items = items.without(gone[items.pack[0]])
-    cells = cells.without(hid_t[cells.pack[0]])
+    if items is None or cells is None:
+        items, cells = grid(~gone, ~hid_t)
+    else:
+        items = items.without(gone[items.pack[0]])
+        cells = cells.without(hid_t[cells.pack[0]])
     return items, cells, Culled(k, t_end[:, 0], t_end[:, 1], idx[hid_t]), fine_map
 
 

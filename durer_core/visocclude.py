@@ -148,7 +148,7 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
                dropped as soon as they are sorted)
     """
     occ = np.flatnonzero(occluder)
-    if not len(occ) or _width(pts[occ]) < THIN * scale / g:
+    if not wide(occluder, pts, g, scale):
         return None
     cell = scale / g
     pad = MARGIN * scale
@@ -243,6 +243,14 @@ def _reduceat_chunked(ufunc: np.ufunc, values: Callable[[int, int], np.ndarray],
         out[i:j] = ufunc.reduceat(values(int(starts[i]), end), starts[i:j] - starts[i])
         i = j
     return out
+
+
+def wide(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float) -> bool:
+    """Whether a map of g x g squares is built for the occluders (T,) bool with
+    projected corners pts (T, 3, 2) mm: there are some, and they are not too thin
+    for its squares (THIN)."""
+    occ = np.flatnonzero(occluder)
+    return bool(len(occ)) and _width(pts[occ]) >= THIN * scale / g
 
 
 def fine_size(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float,
