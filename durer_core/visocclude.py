@@ -30,8 +30,6 @@ pair gives.
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 import numpy as np
 
 from . import visgrid
@@ -186,40 +184,55 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
         key.sort()
         tri = (key & ((1 << bits) - 1)).astype(np.int32 if bits < 32 else np.int64)
         key >>= bits
-        sq = key // n_patch
     else:
         order = np.argsort(key, kind="stable")
         key.sort()                                # (in place: the same values)
         tri = tri[order]                          # (int32 where the grid's rows are)
-        sq = sq[order]
-        del order
-    inside = np.zeros(len(tri), bool)
-    for lo in range(0, len(tri), CHUNK):          # (corners gathered a chunk at a time)
-        t, q = tri[lo:lo + CHUNK], sq[lo:lo + CHUNK]
-        inside[lo:lo + CHUNK] = _covers(pts[t], (q // g + 0.5) * cell, (q % g + 0.5) * cell,
-                                        pad)
-    del sq
+        del order, sq
     first = np.ones(len(key), bool)
     first[1:] = key[1:] != key[:-1]
     starts = np.flatnonzero(first)
     del first
     ukey = key[starts]
-    zk = _reduceat_chunked(np.maximum, lambda a, b: zmax.take(tri[a:b]), starts, len(tri))
-    valid = np.logical_or.reduceat(inside, starts)
-    del inside, starts
-    # the outlines: every side of an occluder not joined to another; a (square,
-    # patch) an outline passes through is not valid
+    # the outlines first: every side of an occluder not joined to another; a
+    # (square, patch) an outline passes through is not valid (their keys sorted, and
+    # looked up in order: a search in order costs a tenth of one at random)
     bo, bk = np.nonzero(~link)
     p = pts[occ[bo]]
     ends = np.stack([p[np.arange(len(bo)), (bk + 1) % 3], p[np.arange(len(bo)), (bk + 2) % 3]],
                     axis=1)
     del p
+    okeys = [np.zeros(0, np.int64)]
     for lo in range(0, len(ends), CHUNK // 4):
         owner, osq = segment_squares(ends[lo:lo + CHUNK // 4], g, scale, pad)
-        okey = osq * n_patch + patch[bo[lo + owner]]
-        pos = np.minimum(np.searchsorted(ukey, okey), max(len(ukey) - 1, 0))
-        if len(ukey):
-            valid[pos[ukey[pos] == okey]] = False
+        okeys.append(osq * n_patch + patch[bo[lo + owner]])
+    okey = np.sort(np.concatenate(okeys))
+    del okeys, ends
+    valid = np.ones(len(ukey), bool)
+    if len(okey):
+        pos = np.minimum(np.searchsorted(okey, ukey), len(okey) - 1)
+        valid &= okey[pos] != ukey
+        del pos
+    # then, of the (square, patch) left only (most a thin patch's outline crosses),
+    # whether a triangle covers the square's centre by more than the margin, and
+    # the deepest corner of all its triangles there
+    counts = np.diff(np.append(starts, len(key)))
+    sel = np.flatnonzero(np.repeat(valid, counts))
+    del counts
+    group = np.searchsorted(starts, sel, "right") - 1
+    del starts
+    inside = np.zeros(len(sel), bool)
+    zk = np.full(len(ukey), -np.inf)
+    for lo in range(0, len(sel), CHUNK):          # (corners gathered a chunk at a time)
+        e = sel[lo:lo + CHUNK]
+        t, q = tri[e], key[e] // n_patch
+        inside[lo:lo + CHUNK] = _covers(pts[t], (q // g + 0.5) * cell, (q % g + 0.5) * cell,
+                                        pad)
+        np.maximum.at(zk, group[lo:lo + CHUNK], zmax.take(t))
+    covered = np.zeros(len(ukey), bool)
+    covered[group[inside]] = True
+    valid &= covered
+    del sel, group, inside, covered
     vk, vz = ukey[valid], zk[valid]
     vsq = vk // n_patch
     # per square the least depth: sorted by (square, depth), the first of each
@@ -228,21 +241,6 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     f = np.ones(len(vsq), bool)
     f[1:] = vsq[1:] != vsq[:-1]
     return DepthMap(g, scale, n_patch, vsq[f], vz[f], vk[f] % n_patch, key, tri, pts)
-
-
-def _reduceat_chunked(ufunc: np.ufunc, values: Callable[[int, int], np.ndarray],
-                      starts: np.ndarray, n: int) -> np.ndarray:
-    """ufunc.reduceat(values(0, n), starts) for starts (k,) sorted from 0, the
-    values (a, b) -> (b - a,) made a run of about CHUNK at a time (not all n)."""
-    out = np.empty(len(starts), np.float64)
-    i = 0
-    while i < len(starts):
-        j = int(np.searchsorted(starts, starts[i] + CHUNK, "right"))
-        j = max(j, i + 1)
-        end = int(starts[j]) if j < len(starts) else n
-        out[i:j] = ufunc.reduceat(values(int(starts[i]), end), starts[i:j] - starts[i])
-        i = j
-    return out
 
 
 def wide(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float) -> bool:
