@@ -50,6 +50,21 @@ def _cells(lo: np.ndarray, hi: np.ndarray, cell: float, g: int):
     return a, b
 
 
+def stable_argsort(key: np.ndarray) -> np.ndarray:
+    """(n,) int64: np.argsort(key, kind="stable") of integers key (n,), the same
+    order; where the keys are not negative and leave room, by one sort of the keys
+    with each one's index in the low bits (several times faster than argsort)."""
+    n = len(key)
+    bits = max(n - 1, 1).bit_length()
+    if n and int(key.min()) >= 0 and int(key.max()) < (1 << (63 - bits)):
+        packed = key.astype(np.int64) << bits
+        packed |= np.arange(n, dtype=np.int64)
+        packed.sort()
+        packed &= (1 << bits) - 1
+        return packed
+    return np.argsort(key, kind="stable")
+
+
 def _expand(counts: np.ndarray):
     """(owner, position within owner) for sum(counts) slots."""
     owner = np.repeat(np.arange(len(counts), dtype=np.int64), counts)

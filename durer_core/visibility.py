@@ -441,7 +441,7 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
     front = np.flatnonzero(there[cells.keys] & mine.take(idx).take(cells.pack[0]))
     tl = cells.pack[0].take(front).astype(np.int64)         # the grid's numbering
     key = s.tri_comp.take(idx.take(tl)) * gg + cells.keys[front]
-    order = np.argsort(key, kind="stable")
+    order = visgrid.stable_argsort(key)
     key, tl = key[order], tl[order]
     del front, order, there
     want = comp[it_e] * gg + items.key[own]
@@ -527,7 +527,7 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
         assert items is not None and cells is not None     # (the coarse map's grid)
         gone = visocclude.deeper(dm, items.pack[0], items.key, iz, len(used))
         # the cells' entries are in order of cell: the triangles' rows, grouped, first
-        order = np.argsort(cells.pack[0], kind="stable")
+        order = visgrid.stable_argsort(cells.pack[0])
         hid_t = visocclude.deeper(dm, cells.pack[0, order], cells.keys[order], tz, len(idx))
         del order
     else:
@@ -709,7 +709,7 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     # the hidden vertices at segment ends join the lonely dots as dot items
     key = np.concatenate(ends[0]) if ends[0] else np.zeros(0, np.int64)
     tt = np.concatenate(ends[1]) if ends[1] else np.zeros(0, np.int64)
-    order = np.argsort(s.dot_key, kind="stable")
+    order = visgrid.stable_argsort(s.dot_key)
     pos = np.searchsorted(s.dot_key[order], key)
     pos = np.minimum(pos, max(len(order) - 1, 0))
     hit = (s.dot_key[order][pos] == key) if len(order) else np.zeros(0, bool)

@@ -13,7 +13,7 @@ import numpy as np
 from .model import Model
 from .triangulate import FaceTable, triangulate
 from .view import View
-from .visgrid import _expand
+from .visgrid import _expand, stable_argsort
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -172,7 +172,7 @@ class Scene:
         a, b = v.reshape(-1), v[:, [1, 2, 0]].reshape(-1)
         side = np.minimum(a, b) * n + np.maximum(a, b)
         side_sure = np.repeat(sure, 3)
-        order = np.argsort(side, kind="stable")
+        order = stable_argsort(side)
         side, side_sure = side[order], side_sure[order]
         # the edge's own vertices (a clipped segment's too), numbered over the scene
         ge = np.empty((n_seg, 2), np.int64)
@@ -243,7 +243,7 @@ def _neighbours(m: Model, tris: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     key = np.concatenate([np.minimum(tris[:, i], tris[:, j]) * n + np.maximum(tris[:, i], tris[:, j])
                           for i, j in sides])
     opp = np.concatenate([tris[:, k] for k in range(3)])
-    order = np.argsort(key, kind="stable")
+    order = stable_argsort(key)
     ks = key[order]
     out = np.full(3 * t, -1, np.int64)
     twin = np.full(3 * t, -1, np.int64)
@@ -276,7 +276,7 @@ def _redundant(corners, tri_model, tri_vertices, offset,
     a = v.reshape(-1)
     b = v[:, [1, 2, 0]].reshape(-1)
     directed = a * n + b
-    order = np.argsort(directed)
+    order = stable_argsort(directed)
     sd = directed[order]
     once = np.ones(len(sd), bool)
     once[1:] &= sd[1:] != sd[:-1]
@@ -347,7 +347,7 @@ def _incidence(m: Model, table: FaceTable, e0: int, f0: int, n_faces: int) -> np
     a, b = flat, flat.take(nxt)
     side = np.minimum(a, b) * n + np.maximum(a, b)
     face = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
-    order = np.argsort(side, kind="stable")
+    order = stable_argsort(side)
     side, face = side[order], face[order]
     ekey = m.edges.min(axis=1) * n + m.edges.max(axis=1)
     lo, hi = np.searchsorted(side, ekey, "left"), np.searchsorted(side, ekey, "right")
