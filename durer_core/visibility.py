@@ -641,8 +641,12 @@ def _hide(s: Scene, tri: _Triangles, ab: np.ndarray, near: float, it: np.ndarray
 
 
 def _scaled_ends(s: Scene) -> np.ndarray:
-    """(6, N): the items' ends A, B times 2**k, a row per coordinate."""
-    return np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
+    """(6, N): the items' ends A, B times 2**k, a row per coordinate (made once a
+    scene: _behind and the pairs both read them)."""
+    if s.scaled_ends is None:
+        s.scaled_ends = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1),
+                                                      s.k).T)
+    return s.scaled_ends
 
 
 def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):

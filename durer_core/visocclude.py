@@ -235,12 +235,17 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     del sel, group, inside, covered
     vk, vz = ukey[valid], zk[valid]
     vsq = vk // n_patch
-    # per square the least depth: sorted by (square, depth), the first of each
-    o = np.lexsort((vz, vsq))
-    vsq, vz, vk = vsq[o], vz[o], vk[o]
-    f = np.ones(len(vsq), bool)
-    f[1:] = vsq[1:] != vsq[:-1]
-    return DepthMap(g, scale, n_patch, vsq[f], vz[f], vk[f] % n_patch, key, tri, pts)
+    # per square the least depth, and the first patch (the least number) giving it
+    # (vk is sorted: by square, then patch)
+    least = np.full(g * g, np.inf)
+    np.minimum.at(least, vsq, vz)
+    at_least = np.flatnonzero(vz == least[vsq])
+    f = np.ones(len(at_least), bool)
+    f[1:] = vsq[at_least[1:]] != vsq[at_least[:-1]]
+    best = at_least[f]
+    del least, at_least, f
+    return DepthMap(g, scale, n_patch, vsq[best], vz[best], vk[best] % n_patch, key, tri,
+                    pts)
 
 
 def wide(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float) -> bool:

@@ -83,6 +83,8 @@ class Scene:
         self.dot_key = self.model[self.n_seg:] * self.n_vertex + self.vertex[self.n_seg:]
         self.lonely = self._lonely(np.ones(self.n_seg, bool))
         self._item_gid: np.ndarray | None = None
+        #: (6, N) the items' ends scaled, a row per coordinate (visibility's to make)
+        self.scaled_ends: np.ndarray | None = None
         self._tri_fgid: np.ndarray | None = None
         self._triangles()
 
@@ -135,7 +137,7 @@ class Scene:
         and each triangle's model and face (to name the face hiding a piece)."""
         for name in ("corners", "tri_vertices", "tri_twin", "tri_face_size", "tri_opp",
                      "all_vertices", "tri_inner", "tri_redundant", "tri_comp",
-                     "incidence", "drawings"):
+                     "incidence", "drawings", "scaled_ends"):
             setattr(self, name, None)
         self._item_gid = self._tri_fgid = None
 
@@ -228,7 +230,12 @@ class Scene:
 
 
 def _cat(parts, tail, dtype) -> np.ndarray:
+    """One array of the parts (as dtype, each reshaped to (-1,) + tail); a single
+    part as it is when it needs no conversion (the scene's arrays are read only:
+    half a gigabyte of copies at 1e6 edges saved)."""
     parts = [np.asarray(p, dtype=dtype).reshape((-1,) + tail) for p in parts]
+    if len(parts) == 1:
+        return parts[0]
     return np.concatenate(parts) if parts else np.zeros((0,) + tail, dtype)
 
 
