@@ -10,7 +10,8 @@ Because the machine is shared, each cell also times, in the same process, render
 of the same scene and render_squares(n=200) of it, and gives visible_lines as
 ratios of those.  The 1e6 rows run visible_lines on a worker thread with a progress
 callback, as the window does, and give the peak RSS of their process (the model
-included).
+included), and that peak as visible_lines returned (rss_lines_mb: render_squares,
+timed after it with the answer held, may peak higher).
 
 The trade (Spot and the tubes): the squares sample visibility at n x n points.  Each
 drawn segment is sampled at SAMPLES points; a sample point is judged visible from
@@ -105,12 +106,16 @@ def time_cell(scene: str, size: int) -> dict:
     else:
         s, vl, cpu = _best(lambda: dc.visible_lines(models, view))
         calls = []
+    # the peak so far is visible_lines' own (the model included): render_squares,
+    # next, may peak higher with the answer still held
+    rss_lines = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
     r, _, _ = _best(lambda: [dc.render(m, view) for m in models])
     q, _, _ = _best(lambda: dc.render_squares(models, view, n=200), 1 if big else 3)
     return {"s": s, "cpu": cpu, "edges": edges, "faces": sum(len(m.faces) for m in models),
             "render": r, "squares200": q, "visible": len(vl.visible.segments),
             "hidden": len(vl.hidden.segments), "progress_calls": len(calls),
-            "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024}
+            "rss_mb": resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024,
+            "rss_lines_mb": rss_lines}
 
 
 def trade_cell(scene: str, n: int) -> dict:
