@@ -54,6 +54,7 @@ exact: the same functions in Fractions, every face tested (visexact.py).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -97,6 +98,10 @@ class Culled(NamedTuple):
     triangles: np.ndarray
     behind: Behind | None = None
 
+
+#: The pairs' grid of the items and triangles kept (None: all): _pair_chunks' grid.
+_Grid = Callable[[np.ndarray | None, np.ndarray | None],
+                 tuple[visgrid.ItemCells, visgrid.TriangleCells]]
 
 #: Drop the segments their own closed surface hides whole (Scene.behind_segments),
 #: where the depth map is not built (the tests turn it off to compare).
@@ -198,9 +203,13 @@ def visible_lines(models: Models, view: View | None = None, precision: str = "fl
         from .visexact import exact_visible_lines
         total, chunks, _ = _pair_chunks(s, exact=True)
         return exact_visible_lines(s, (total, chunks), _ticker(progress))
+    del drawings                     # (the scene has what it needs of them)
+    s.drawings = None
     tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)), s.tri_inner)
     covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
                                tri)
+    del tri                          # (the assembly's peak is the run's: make room)
+    s.drop_triangles()
     out = _assemble(s, covered)
     report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
     return out
@@ -277,7 +286,6 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     idx, boxes = idx[onscreen], np.clip(boxes[onscreen], 0.0, scale)
     pad_items = 1e-9 * scale * (1e3 if exact else 1)
     g = visgrid.grid_size(boxes, len(used), scale)
-    items = visgrid.ItemCells(s.ends[used], g, scale, pad_items)
     # depths as fractions below 1/2 of the scene's range, triangles' nearest rounded
     # down and items' farthest rounded up, so that a cell's triangles sort nearest
     # first and each item meets only those that reach nearer than it (conservative)
@@ -288,13 +296,36 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     span: float = (hi_z - lo_z) or 1.0
     levels = 2.0 ** 26
     tq = np.clip(np.floor((tz - lo_z) / span * levels) - 1, 0, levels) / (2 * levels + 4)
-    cells = visgrid.TriangleCells(boxes, pts[onscreen], g, scale, pad_tri[onscreen],
-                                  tq)
+    pts, pad_tri = pts[onscreen], pad_tri[onscreen]
+
+    def grid(keep_items: np.ndarray | None,
+             keep_tris: np.ndarray | None) -> tuple[visgrid.ItemCells, visgrid.TriangleCells]:
+        # the pairs' grid of the items and triangles kept (all for None), numbered
+        # as they are among all: the entries of the whole grid's without() them, in
+        # the same order (made after a fine map's culling, the grid of what it left
+        # costs a fifth of the whole one's time and memory at 1e6 edges)
+        if keep_items is None:
+            ic = visgrid.ItemCells(s.ends[used], g, scale, pad_items)
+        else:
+            rows = np.flatnonzero(keep_items)
+            ic = visgrid.ItemCells(s.ends[used[rows]], g, scale, pad_items)
+            ic.pack[0] = rows[ic.pack[0]]
+        if keep_tris is None:
+            tc = visgrid.TriangleCells(boxes, pts, g, scale, pad_tri, tq)
+        else:
+            rows = np.flatnonzero(keep_tris)
+            tc = visgrid.TriangleCells(boxes[rows], pts[rows], g, scale, pad_tri[rows],
+                                       tq[rows])
+            tc.pack[0] = rows[tc.pack[0]]
+            tc.depth = tq
+        return ic, tc
+
     culled, fine = None, False
     if not exact and tri is not None and visocclude.ENABLED:
-        items, cells, culled, fine = _cull(s, tri, used, idx, pts[onscreen],
-                                           zmin[idx] - slack[idx], items, cells, g,
-                                           pad_tri[onscreen], pad_items)
+        items, cells, culled, fine = _cull(s, tri, used, idx, pts, zmin[idx] - slack[idx],
+                                           grid, g, pad_tri, pad_items)
+    else:
+        items, cells = grid(None, None)
     behind = None
     # (where the map is built on the pairs' grid it culls most of them already, and
     # what is left, at the outlines, costs more to drop than its pairs do: measured
@@ -410,7 +441,7 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
     front = np.flatnonzero(there[cells.keys] & mine.take(idx).take(cells.pack[0]))
     tl = cells.pack[0].take(front).astype(np.int64)         # the grid's numbering
     key = s.tri_comp.take(idx.take(tl)) * gg + cells.keys[front]
-    order = np.argsort(key, kind="stable")
+    order = visgrid.stable_argsort(key)
     key, tl = key[order], tl[order]
     del front, order, there
     want = comp[it_e] * gg + items.key[own]
@@ -450,16 +481,16 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
 
 
 def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.ndarray,
-          tz: np.ndarray, items: visgrid.ItemCells, cells: visgrid.TriangleCells,
-          g: int, pad: np.ndarray, pad_items: float) -> tuple[visgrid.ItemCells,
-                                                              visgrid.TriangleCells,
-                                                              Culled | None, bool]:
-    """Drop what the depth map says is hidden whole: the items (returned as
-    culled, with a triangle hiding each one's ends) and the triangles (which then
-    hide nothing more), from the grid's cells.
+          tz: np.ndarray, grid: _Grid, g: int, pad: np.ndarray,
+          pad_items: float) -> tuple[visgrid.ItemCells, visgrid.TriangleCells,
+                                     Culled | None, bool]:
+    """The pairs' grid less what the depth map says is hidden whole: the items
+    (returned as culled, with a triangle hiding each one's ends) and the triangles
+    (which then hide nothing more).
 
     used : (N,) the items' numbers in the scene; idx, pts (T', 3, 2) mm, tz (T',)
-    scaled nearest depth (rounded down): the triangles on the grid."""
+    scaled nearest depth (rounded down): the triangles on the grid; grid(keep_items,
+    keep_tris) makes the pairs' grid of those kept ((N,), (T',) bool; None: all)."""
     near = float(np.ldexp(s.view.near, s.k))
     # the grid's own numbering of its triangles (idx), throughout
     loc = np.full(len(s.corners), -1, np.int64)
@@ -469,33 +500,42 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     occluder &= np.isfinite(pts).all(axis=(1, 2))
     tw = s.tri_twin[idx]
     twin = np.where(tw >= 0, loc[np.maximum(tw, 0)], -1)
-    dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin,
-                          (cells.pack[0], cells.keys), g, s.scale)
+    items = cells = None
+    dm = None
+    if visocclude.wide(occluder, pts, g, s.scale):
+        # (the coarse map is made from the grid's own cells)
+        items, cells = grid(None, None)
+        dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin,
+                              (cells.pack[0], cells.keys), g, s.scale)
     fine = None
     if dm is None:
         # too thin for the pairs' grid: a finer map, where it pays (visocclude.FINE_*)
         gf = visocclude.fine_size(occluder, pts, g, s.scale, len(used))
         if gf:
-            fine = visocclude.occluder_squares(np.flatnonzero(occluder), pts, gf, s.scale,
-                                               pad)
+            fine = list(visocclude.occluder_squares(np.flatnonzero(occluder), pts, gf,
+                                                    s.scale, pad))
+            # (build takes the list's arrays: a hundred megabytes at 1e6 edges)
             dm = visocclude.build(z.max(axis=1), occluder, pts, s.tri_inner[idx], twin,
                                   fine, gf, s.scale)
     del loc, z, tw, twin
     if dm is None:
+        if items is None or cells is None:
+            items, cells = grid(None, None)
         return items, cells, None, False
     iz = np.ldexp(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
     if fine is None:
+        assert items is not None and cells is not None     # (the coarse map's grid)
         gone = visocclude.deeper(dm, items.pack[0], items.key, iz, len(used))
         # the cells' entries are in order of cell: the triangles' rows, grouped, first
-        order = np.argsort(cells.pack[0], kind="stable")
+        order = visgrid.stable_argsort(cells.pack[0])
         hid_t = visocclude.deeper(dm, cells.pack[0, order], cells.keys[order], tz, len(idx))
         del order
     else:
+        # (from the map's own entries, which only the occluders have: the other
+        # triangles are kept; then only those hiding() reads are kept)
+        hid_t = dm.deeper_triangles(tz)
+        dm.keep_best()
         gone = visocclude.deeper_items(dm, s.ends[used], iz, pad_items)
-        # (in order of triangle already; only the occluders have squares there, and
-        # the other triangles are kept)
-        hid_t = visocclude.deeper(dm, fine[0], fine[1], tz, len(idx))
-        del fine
     k = used[gone]
     # a triangle hiding each end, found once per vertex (an end clipping made is its own)
     ev = s.end_vertex[np.minimum(k, s.n_seg - 1)] if s.n_seg else np.zeros((len(k), 2), np.int64)
@@ -506,8 +546,11 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
     t_end = idx[visocclude.hiding(dm, s.ends[k].reshape(-1, 2)[first])[back].reshape(-1, 2)]
     fine_map = dm.g != g
     del dm
-    items = items.without(gone[items.pack[0]])
-    cells = cells.without(hid_t[cells.pack[0]])
+    if items is None or cells is None:
+        items, cells = grid(~gone, ~hid_t)
+    else:
+        items = items.without(gone[items.pack[0]])
+        cells = cells.without(hid_t[cells.pack[0]])
     return items, cells, Culled(k, t_end[:, 0], t_end[:, 1], idx[hid_t]), fine_map
 
 
@@ -598,8 +641,12 @@ def _hide(s: Scene, tri: _Triangles, ab: np.ndarray, near: float, it: np.ndarray
 
 
 def _scaled_ends(s: Scene) -> np.ndarray:
-    """(6, N): the items' ends A, B times 2**k, a row per coordinate."""
-    return np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1), s.k).T)
+    """(6, N): the items' ends A, B times 2**k, a row per coordinate (made once a
+    scene: _behind and the pairs both read them)."""
+    if s.scaled_ends is None:
+        s.scaled_ends = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1),
+                                                      s.k).T)
+    return s.scaled_ends
 
 
 def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
@@ -666,7 +713,7 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
     # the hidden vertices at segment ends join the lonely dots as dot items
     key = np.concatenate(ends[0]) if ends[0] else np.zeros(0, np.int64)
     tt = np.concatenate(ends[1]) if ends[1] else np.zeros(0, np.int64)
-    order = np.argsort(s.dot_key, kind="stable")
+    order = visgrid.stable_argsort(s.dot_key)
     pos = np.searchsorted(s.dot_key[order], key)
     pos = np.minimum(pos, max(len(order) - 1, 0))
     hit = (s.dot_key[order][pos] == key) if len(order) else np.zeros(0, bool)
@@ -758,12 +805,17 @@ def _order(item: np.ndarray, lo: np.ndarray) -> np.ndarray:
     return np.lexsort((lo, item))
 
 
-def _assemble(s: Scene, covered) -> VisibleLines:
+def _assemble(s: Scene, covered: list[np.ndarray]) -> VisibleLines:
+    """The pieces and dots from covered, _float_intervals' list (emptied: the
+    assembly is the run's peak, and each copy of those rows is some 60 MB at 1e6)."""
     item, lo, hi, tri = covered
+    covered.clear()
     is_dot = item >= s.n_seg
     d_item, d_tri = item[is_dot], tri[is_dot]
     item, lo, hi, tri = item[~is_dot], lo[~is_dot], hi[~is_dot], tri[~is_dot]
+    del is_dot
     ritem, rlo, rhi, rtri = _runs(item, lo, hi, tri, TOL)
+    del item, lo, hi, tri
     rlo = np.where(rlo <= TOL, 0.0, rlo)
     rhi = np.where(rhi >= 1 - TOL, 1.0, rhi)
     keep = rhi - rlo > TOL
@@ -775,7 +827,10 @@ def _assemble(s: Scene, covered) -> VisibleLines:
     last = np.ones(len(ritem), bool)
     last[:-1] = ritem[1:] != ritem[:-1]
     prev_hi = np.where(first, 0.0, np.roll(rhi, 1))
-    whole = np.setdiff1d(np.arange(s.n_seg), ritem)
+    # (a mask, not setdiff1d: its two hash uniques cost 1.3 s at 1e6 pieces)
+    has_run = np.zeros(s.n_seg, bool)
+    has_run[ritem] = True
+    whole = np.flatnonzero(~has_run)
     v_item = np.concatenate([ritem, ritem[last], whole])
     v0 = np.concatenate([prev_hi, rhi[last], np.zeros(len(whole))])
     v1 = np.concatenate([rlo, np.ones(int(last.sum())), np.ones(len(whole))])
@@ -801,11 +856,13 @@ def _assemble(s: Scene, covered) -> VisibleLines:
 def _pieces(s: Scene, item, s0, s1):
     """The pieces item[i] from s0[i] to s1[i] (along the clipped segment): (item,
     ends (P, 2, 2) mm, clipped (P, 2), cut (P, 2), params (P, 2), points (P, 2, 3))."""
-    ends = s.ends[item].copy()
-    clipped = s.clipped[item].copy()
+    # (gathers are copies already; the points gathered straight into their rows)
+    ends = s.ends[item]
+    clipped = s.clipped[item]
     p = s.params[item]
-    A, B = s.A[item], s.B[item]
-    pts = np.stack([A, B], axis=1)
+    pts = np.empty((len(item), 2, 3))
+    np.take(s.A, item, axis=0, out=pts[:, 0], mode="clip")
+    np.take(s.B, item, axis=0, out=pts[:, 1], mode="clip")
     params = p.copy()
     cut = np.zeros((len(item), 2), bool)
     for k, sv in enumerate((s0, s1)):
@@ -813,7 +870,8 @@ def _pieces(s: Scene, item, s0, s1):
         if not len(inner):
             continue
         t = sv[inner]
-        q = A[inner] + t[:, None] * (B[inner] - A[inner])
+        a, b = s.A[item[inner]], s.B[item[inner]]
+        q = a + t[:, None] * (b - a)
         pts[inner, k] = q
         ends[inner, k] = _project(s.view, q)
         clipped[inner, k] = False

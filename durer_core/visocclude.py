@@ -59,6 +59,8 @@ FINE_MAX = 2048
 FINE_ITEMS = 200_000
 #: Entries whose corners are gathered at once.
 CHUNK = 1 << 18
+#: Maps of up to this many squares keep every square's depth (DepthMap.depth_at).
+DENSE = 1 << 22
 #: Whether visible_lines culls at all (float64; the tests turn it off to compare).
 ENABLED = True
 
@@ -80,6 +82,42 @@ class DepthMap:
         self.g, self.scale, self.cell, self.n_patch = g, scale, scale / g, n_patch
         self.squares, self.depth, self.best = squares, depth, best
         self.keys, self.tris, self.pts = keys, tris, pts
+        # every square's depth (inf where none is known), for the culling's many
+        # look-ups: a gather, not a search (up to DENSE squares, 32 MB)
+        self.dense: np.ndarray | None = None
+        if g * g <= DENSE:
+            self.dense = np.full(g * g, np.inf)
+            self.dense[squares] = depth
+
+    def depth_at(self, square: np.ndarray) -> np.ndarray:
+        """(k,) the depth of the squares (k,) (in 0 .. g*g-1): inf where none is known."""
+        if self.dense is None:
+            return self.at(square)[0]
+        return self.dense.take(square)
+
+    def deeper_triangles(self, zmin: np.ndarray) -> np.ndarray:
+        """(T,) bool: the triangles (numbered as the map's entries number them; zmin
+        (T,) scaled, each one's nearest corner) whose every square on the map is
+        known and shallower than zmin: hidden whole (deeper(), from the map's own
+        entries, in any order: a scatter of the worst square per triangle)."""
+        worst = np.full(len(zmin), -np.inf)
+        has = np.zeros(len(zmin), bool)
+        for lo in range(0, len(self.keys), CHUNK * 4):
+            t = self.tris[lo:lo + CHUNK * 4]
+            np.maximum.at(worst, t, self.depth_at(self.keys[lo:lo + CHUNK * 4] // self.n_patch))
+            has[t] = True
+        return has & (zmin > worst * (1 + DEPTH))
+
+    def keep_best(self) -> None:
+        """Keep of the entries only those of each square's best patch (what
+        hiding() reads): a fine map's others are most of its memory."""
+        best = np.full(self.g * self.g, -1, np.int64)
+        best[self.squares] = self.best
+        mine = np.zeros(len(self.keys), bool)
+        for lo in range(0, len(self.keys), CHUNK):     # (a chunk at a time: 12 M at 1e6)
+            k = self.keys[lo:lo + CHUNK]
+            mine[lo:lo + CHUNK] = best.take(k // self.n_patch) == k % self.n_patch
+        self.keys, self.tris = self.keys[mine], self.tris[mine]
 
     def at(self, square: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(depth, patch) (k,) of the squares (k,): inf and -1 where none is known."""
@@ -91,7 +129,7 @@ class DepthMap:
 
 
 def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.ndarray,
-          twin: np.ndarray, cells: tuple[np.ndarray, np.ndarray], g: int,
+          twin: np.ndarray, cells: tuple[np.ndarray, np.ndarray] | list[np.ndarray], g: int,
           scale: float) -> DepthMap | None:
     """The depth map of the occluders (see the module), None if there are none.
     Triangles are numbered as the grid's cells number them (T of them):
@@ -104,10 +142,11 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     twin     : (T, 3) int64, the triangle across side k (-1 if none, or not on the grid)
     cells    : (triangle, square) (E,) each, the squares of a g x g map over scale mm
                that each triangle covers (padded outward; the pairs' grid's cells, or
-               a finer map's occluder_squares)
+               a finer map's occluder_squares; a list is emptied, its arrays
+               dropped as soon as they are sorted)
     """
     occ = np.flatnonzero(occluder)
-    if not len(occ) or _width(pts[occ]) < THIN * scale / g:
+    if not wide(occluder, pts, g, scale):
         return None
     cell = scale / g
     pad = MARGIN * scale
@@ -123,6 +162,8 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     # every (square, occluder) the grid has: the deepest corner, and whether the
     # occluder covers the square's centre by more than the margin
     tri, sq = cells
+    if isinstance(cells, list):
+        cells.clear()                             # (ours now: freed once sorted)
     mine = occluder[tri]
     if not mine.all():
         tri, sq = tri[mine], sq[mine]
@@ -133,46 +174,86 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     for lo in range(0, len(tri), CHUNK):
         key[lo:lo + CHUNK] = (sq[lo:lo + CHUNK].astype(np.int64) * n_patch
                               + patch[local[tri[lo:lo + CHUNK]]])
-    order = np.argsort(key, kind="stable")
-    key.sort()                                    # (in place: the same values)
-    tri = tri[order]                              # (int32 where the grid's rows are)
-    sq = sq[order]
-    del order
-    inside = np.zeros(len(tri), bool)
-    for lo in range(0, len(tri), CHUNK):          # (corners gathered a chunk at a time)
-        t, q = tri[lo:lo + CHUNK], sq[lo:lo + CHUNK]
-        inside[lo:lo + CHUNK] = _covers(pts[t], (q // g + 0.5) * cell, (q % g + 0.5) * cell,
-                                        pad)
-    del sq
+    bits = int(len(occluder)).bit_length()
+    if (g * g * n_patch) < (1 << (63 - bits)):
+        # the triangle in the low bits, and one sort of plain integers (some ten
+        # times faster than argsort, and no gathers by the order after it)
+        key <<= bits
+        key |= tri
+        del tri, sq
+        key.sort()
+        tri = (key & ((1 << bits) - 1)).astype(np.int32 if bits < 32 else np.int64)
+        key >>= bits
+    else:
+        order = np.argsort(key, kind="stable")
+        key.sort()                                # (in place: the same values)
+        tri = tri[order]                          # (int32 where the grid's rows are)
+        del order, sq
     first = np.ones(len(key), bool)
     first[1:] = key[1:] != key[:-1]
     starts = np.flatnonzero(first)
     del first
     ukey = key[starts]
-    zk = np.maximum.reduceat(zmax[tri], starts)
-    valid = np.logical_or.reduceat(inside, starts)
-    del inside, starts
-    # the outlines: every side of an occluder not joined to another; a (square,
-    # patch) an outline passes through is not valid
+    # the outlines first: every side of an occluder not joined to another; a
+    # (square, patch) an outline passes through is not valid (their keys sorted, and
+    # looked up in order: a search in order costs a tenth of one at random)
     bo, bk = np.nonzero(~link)
     p = pts[occ[bo]]
     ends = np.stack([p[np.arange(len(bo)), (bk + 1) % 3], p[np.arange(len(bo)), (bk + 2) % 3]],
                     axis=1)
     del p
+    okeys = [np.zeros(0, np.int64)]
     for lo in range(0, len(ends), CHUNK // 4):
         owner, osq = segment_squares(ends[lo:lo + CHUNK // 4], g, scale, pad)
-        okey = osq * n_patch + patch[bo[lo + owner]]
-        pos = np.minimum(np.searchsorted(ukey, okey), max(len(ukey) - 1, 0))
-        if len(ukey):
-            valid[pos[ukey[pos] == okey]] = False
+        okeys.append(osq * n_patch + patch[bo[lo + owner]])
+    okey = np.sort(np.concatenate(okeys))
+    del okeys, ends
+    valid = np.ones(len(ukey), bool)
+    if len(okey):
+        pos = np.minimum(np.searchsorted(okey, ukey), len(okey) - 1)
+        valid &= okey[pos] != ukey
+        del pos
+    # then, of the (square, patch) left only (most a thin patch's outline crosses),
+    # whether a triangle covers the square's centre by more than the margin, and
+    # the deepest corner of all its triangles there
+    counts = np.diff(np.append(starts, len(key)))
+    sel = np.flatnonzero(np.repeat(valid, counts))
+    del counts
+    group = np.searchsorted(starts, sel, "right") - 1
+    del starts
+    inside = np.zeros(len(sel), bool)
+    zk = np.full(len(ukey), -np.inf)
+    for lo in range(0, len(sel), CHUNK):          # (corners gathered a chunk at a time)
+        e = sel[lo:lo + CHUNK]
+        t, q = tri[e], key[e] // n_patch
+        inside[lo:lo + CHUNK] = _covers(pts[t], (q // g + 0.5) * cell, (q % g + 0.5) * cell,
+                                        pad)
+        np.maximum.at(zk, group[lo:lo + CHUNK], zmax.take(t))
+    covered = np.zeros(len(ukey), bool)
+    covered[group[inside]] = True
+    valid &= covered
+    del sel, group, inside, covered
     vk, vz = ukey[valid], zk[valid]
     vsq = vk // n_patch
-    # per square the least depth: sorted by (square, depth), the first of each
-    o = np.lexsort((vz, vsq))
-    vsq, vz, vk = vsq[o], vz[o], vk[o]
-    f = np.ones(len(vsq), bool)
-    f[1:] = vsq[1:] != vsq[:-1]
-    return DepthMap(g, scale, n_patch, vsq[f], vz[f], vk[f] % n_patch, key, tri, pts)
+    # per square the least depth, and the first patch (the least number) giving it
+    # (vk is sorted: by square, then patch)
+    least = np.full(g * g, np.inf)
+    np.minimum.at(least, vsq, vz)
+    at_least = np.flatnonzero(vz == least[vsq])
+    f = np.ones(len(at_least), bool)
+    f[1:] = vsq[at_least[1:]] != vsq[at_least[:-1]]
+    best = at_least[f]
+    del least, at_least, f
+    return DepthMap(g, scale, n_patch, vsq[best], vz[best], vk[best] % n_patch, key, tri,
+                    pts)
+
+
+def wide(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float) -> bool:
+    """Whether a map of g x g squares is built for the occluders (T,) bool with
+    projected corners pts (T, 3, 2) mm: there are some, and they are not too thin
+    for its squares (THIN)."""
+    occ = np.flatnonzero(occluder)
+    return bool(len(occ)) and _width(pts[occ]) >= THIN * scale / g
 
 
 def fine_size(occluder: np.ndarray, pts: np.ndarray, g: int, scale: float,
@@ -283,7 +364,7 @@ def deeper(dm: DepthMap, owner: np.ndarray, square: np.ndarray, zmin: np.ndarray
         first = np.ones(len(o), bool)
         first[1:] = o[1:] != o[:-1]
         starts = np.flatnonzero(first)
-        worst = np.maximum.reduceat(dm.at(square[lo:hi])[0], starts)
+        worst = np.maximum.reduceat(dm.depth_at(square[lo:hi]), starts)
         who = o[starts]
         out[who] = zmin[who] > worst * (1 + DEPTH)
         lo = hi

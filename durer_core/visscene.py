@@ -13,7 +13,7 @@ import numpy as np
 from .model import Model
 from .triangulate import FaceTable, triangulate
 from .view import View
-from .visgrid import _expand
+from .visgrid import _expand, stable_argsort
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -80,10 +80,11 @@ class Scene:
               for m, d in zip(models, drawings, strict=True)]
         self.end_vertex = cat(ev, (2,), np.int64)
         self.n_vertex = max((len(m.vertices) for m in models), default=0) + 1
-        ends_key = np.unique(self.model[:self.n_seg, None] * self.n_vertex + self.end_vertex)
         self.dot_key = self.model[self.n_seg:] * self.n_vertex + self.vertex[self.n_seg:]
-        self.lonely = ~np.isin(self.dot_key, ends_key)
+        self.lonely = self._lonely(np.ones(self.n_seg, bool))
         self._item_gid: np.ndarray | None = None
+        #: (6, N) the items' ends scaled, a row per coordinate (visibility's to make)
+        self.scaled_ends: np.ndarray | None = None
         self._tri_fgid: np.ndarray | None = None
         self._triangles()
 
@@ -129,6 +130,17 @@ class Scene:
                                                        near)
         self.incidence = np.sort(_cat(inc, (), np.int64))
 
+    def drop_triangles(self) -> None:
+        """Let go of what only the pairs need (the triangles' geometry and
+        neighbours, the incidences, the render's drawings) before the pieces are
+        assembled: some 450 MB at 1e6 edges, the peak's share.  Kept: the items,
+        and each triangle's model and face (to name the face hiding a piece)."""
+        for name in ("corners", "tri_vertices", "tri_twin", "tri_face_size", "tri_opp",
+                     "all_vertices", "tri_inner", "tri_redundant", "tri_comp",
+                     "incidence", "drawings", "scaled_ends"):
+            setattr(self, name, None)
+        self._item_gid = self._tri_fgid = None
+
     def edge_gid(self, items: np.ndarray) -> np.ndarray:
         """(k,) the items' edges numbered over the scene (-1 for dots)."""
         e = self.edge[items]
@@ -162,7 +174,7 @@ class Scene:
         a, b = v.reshape(-1), v[:, [1, 2, 0]].reshape(-1)
         side = np.minimum(a, b) * n + np.maximum(a, b)
         side_sure = np.repeat(sure, 3)
-        order = np.argsort(side, kind="stable")
+        order = stable_argsort(side)
         side, side_sure = side[order], side_sure[order]
         # the edge's own vertices (a clipped segment's too), numbered over the scene
         ge = np.empty((n_seg, 2), np.int64)
@@ -182,10 +194,16 @@ class Scene:
         (n_seg,) bool: they must be tested as items of their own."""
         if not dropped.any():
             return self.lonely
-        kept = ~dropped
-        ends_key = np.unique(self.model[:self.n_seg][kept, None] * self.n_vertex
-                             + self.end_vertex[kept])
-        return ~np.isin(self.dot_key, ends_key)
+        return self._lonely(~dropped)
+
+    def _lonely(self, kept: np.ndarray) -> np.ndarray:
+        """(n_dots,) bool: the dots at no end of the segments kept (n_seg,) bool (a
+        mask over the vertices' keys, not unique and isin: 2 M keys at 1e6 edges)."""
+        at_end = np.zeros(len(self.models) * self.n_vertex + 1, bool)
+        # (+ 1: a clipped end's vertex -1 gives its model's unused key just below)
+        at_end[(self.model[:self.n_seg][kept, None] * self.n_vertex
+                + self.end_vertex[kept]).ravel() + 1] = True
+        return ~at_end[self.dot_key + 1]
 
     def own(self, items: np.ndarray, tris: np.ndarray) -> np.ndarray:
         """(k,) bool: the item is a side of the triangle's face, or a dot of one of
@@ -212,7 +230,12 @@ class Scene:
 
 
 def _cat(parts, tail, dtype) -> np.ndarray:
+    """One array of the parts (as dtype, each reshaped to (-1,) + tail); a single
+    part as it is when it needs no conversion (the scene's arrays are read only:
+    half a gigabyte of copies at 1e6 edges saved)."""
     parts = [np.asarray(p, dtype=dtype).reshape((-1,) + tail) for p in parts]
+    if len(parts) == 1:
+        return parts[0]
     return np.concatenate(parts) if parts else np.zeros((0,) + tail, dtype)
 
 
@@ -227,7 +250,7 @@ def _neighbours(m: Model, tris: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     key = np.concatenate([np.minimum(tris[:, i], tris[:, j]) * n + np.maximum(tris[:, i], tris[:, j])
                           for i, j in sides])
     opp = np.concatenate([tris[:, k] for k in range(3)])
-    order = np.argsort(key, kind="stable")
+    order = stable_argsort(key)
     ks = key[order]
     out = np.full(3 * t, -1, np.int64)
     twin = np.full(3 * t, -1, np.int64)
@@ -260,7 +283,7 @@ def _redundant(corners, tri_model, tri_vertices, offset,
     a = v.reshape(-1)
     b = v[:, [1, 2, 0]].reshape(-1)
     directed = a * n + b
-    order = np.argsort(directed)
+    order = stable_argsort(directed)
     sd = directed[order]
     once = np.ones(len(sd), bool)
     once[1:] &= sd[1:] != sd[:-1]
@@ -331,7 +354,7 @@ def _incidence(m: Model, table: FaceTable, e0: int, f0: int, n_faces: int) -> np
     a, b = flat, flat.take(nxt)
     side = np.minimum(a, b) * n + np.maximum(a, b)
     face = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
-    order = np.argsort(side, kind="stable")
+    order = stable_argsort(side)
     side, face = side[order], face[order]
     ekey = m.edges.min(axis=1) * n + m.edges.max(axis=1)
     lo, hi = np.searchsorted(side, ekey, "left"), np.searchsorted(side, ekey, "right")
