@@ -87,13 +87,16 @@ def exact_visible_lines(s, chunked, tick):
     f = ExactFrame(s.view)
     near = Fraction(s.view.near)
     # every item's exact clipped ends: the clip's parameters along the edge (t0, t1)
-    ends3, ts = [], []
+    ends3: list[tuple[tuple, tuple]] = []
+    ts: list[tuple[Fraction, Fraction] | None] = []
     for i in range(len(s.ends)):
         m = s.models[s.model[i]]
         if i < s.n_seg:
             e = m.edges[s.edge[i]]
             a, b = _frac(m.vertices[e[0]].tolist()), _frac(m.vertices[e[1]].tolist())
-            t0, t1 = f.clip(a, b)
+            clip = f.clip(a, b)
+            assert clip is not None      # the render kept this edge: some of it is in view
+            t0, t1 = clip
             ends3.append((tuple(x + t0 * (y - x) for x, y in zip(a, b, strict=True)),
                           tuple(x + t1 * (y - x) for x, y in zip(a, b, strict=True))))
             ts.append((t0, t1))
@@ -146,7 +149,7 @@ def exact_visible_lines(s, chunked, tick):
 def _runs(intervals):
     """The union of open intervals, as (lo, hi, the triangle hiding its start) runs
     in order; intervals that touch are one run (the point between is a single point)."""
-    out = []
+    out: list[list] = []
     for lo, hi, t in sorted(intervals):
         if out and lo <= out[-1][1]:
             out[-1][1] = max(out[-1][1], hi)

@@ -54,7 +54,7 @@ exact: the same functions in Fractions, every face tested (visexact.py).
 
 from __future__ import annotations
 
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -69,6 +69,13 @@ from .progress import report
 from .render import PRECISIONS, render
 from .view import View
 from .visscene import Scene, _dot
+
+#: the pairs' progress: (done, total)
+Tick = Callable[[int, int], None]
+#: (pairs total, chunks of (items, triangles, pairs looked at), what the map culled)
+Chunked = tuple[int, Iterator[tuple[np.ndarray, np.ndarray, int]], "Culled | None"]
+#: (item, ends (P, 2, 2) mm, clipped (P, 2), cut (P, 2), params (P, 2), points (P, 2, 3))
+Pieces = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]
 
 _U = 2.0 ** -53
 #: Hidden intervals of one segment closer than this (a fraction of the clipped
@@ -215,20 +222,20 @@ def visible_lines(models: Models, view: View | None = None, precision: str = "fl
     return out
 
 
-def _ticker(progress):
+def _ticker(progress: Progress) -> Tick | None:
     """progress for the pairs: their share (done, total) mapped onto the last 9/10."""
     if progress is None:
         return None
     first = PROGRESS_TOTAL // 10
 
-    def tick(done, total) -> None:
+    def tick(done: int, total: int) -> None:
         report(progress, first + (PROGRESS_TOTAL - first) * done // max(total, 1),
                PROGRESS_TOTAL)
     return tick
 
 
 # -- the pairs -----------------------------------------------------------------------
-def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
+def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None) -> Chunked:
     """(pairs total, generator of (items, triangles, pairs looked at) chunks,
     culled): the pairs whose picture-space bounds share a cell and which could hide
     (the triangle not wholly beyond the item).  In float64 only the segments and the
@@ -367,7 +374,7 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None):
     founds = [visgrid.count_pairs(gr, cells, iq) for gr in grids]
     total = sum(int(f[1].sum()) for f in founds)
 
-    def chunks():
+    def chunks() -> Iterator[tuple[np.ndarray, np.ndarray, int]]:
         # (rows of numbers, gathered along each row: contiguous arithmetic)
         for gr, found in zip(grids, founds, strict=True):
             for it, t, looked in visgrid.pairs(gr, cells, found):
@@ -649,7 +656,8 @@ def _scaled_ends(s: Scene) -> np.ndarray:
     return s.scaled_ends
 
 
-def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
+def _float_intervals(s: Scene, chunked: Chunked, tick: Tick | None,
+                     tri: _Triangles) -> list[np.ndarray]:
     """(item, lo, hi, triangle) of every nonempty interval of s that a triangle
     hides, in float64 (pairs that never hide, own(), dropped); the items culled
     hidden whole (chunked's third part) as the interval (0, 1)."""
@@ -684,16 +692,16 @@ def _float_intervals(s: Scene, chunked, tick, tri: _Triangles):
         # a segment end strictly inside what the triangle hides is a hidden vertex
         # (the hidden set is open: then the interval reaches the end)
         # (once per vertex: behind a crowd of faces, each would name it again)
-        for k, at in enumerate((lo == 0, hi == 1)):
+        for end, at in enumerate((lo == 0, hi == 1)):
             seg = at & (it < s.n_seg)
             rows = np.flatnonzero(seg)
             if len(rows):
-                ev = s.end_vertex[it[rows], k]
+                ev = s.end_vertex[it[rows], end]
                 key = s.model[it[rows]] * s.n_vertex + ev
                 rows, key = rows[ev >= 0], key[ev >= 0]
                 new = ~known[key]
                 rows, key = rows[new], key[new]
-                q = np.ldexp(s.A[it[rows]] if k == 0 else s.B[it[rows]], s.k)
+                q = np.ldexp(s.A[it[rows]] if end == 0 else s.B[it[rows]], s.k)
                 strict = _strictly_inside(q, tc.take(t[rows], axis=1), tin.take(t[rows]),
                                           tg.take(t[rows], axis=1), near)
                 key, first = np.unique(key[strict], return_index=True)
@@ -751,7 +759,9 @@ def _strictly_inside(q: np.ndarray, sides: np.ndarray, inner: np.ndarray,
     return ok
 
 
-def _cut(fa, fb, lo, hi, alive, closed: bool | np.ndarray = False):
+def _cut(fa: np.ndarray, fb: np.ndarray, lo: np.ndarray, hi: np.ndarray, alive: np.ndarray,
+         closed: bool | np.ndarray = False
+         ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
     bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
     the empty ones."""
@@ -768,7 +778,8 @@ def _cut(fa, fb, lo, hi, alive, closed: bool | np.ndarray = False):
             pa, pb)
 
 
-def _runs(item, lo, hi, tri, tol):
+def _runs(item: np.ndarray, lo: np.ndarray, hi: np.ndarray, tri: np.ndarray, tol: float
+          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Join each item's intervals into runs: (item, lo, hi, the triangle hiding the
     run's start, to 2**-40) per run, sorted by item then lo; intervals closer than tol
     join."""
@@ -853,7 +864,7 @@ def _assemble(s: Scene, covered: list[np.ndarray]) -> VisibleLines:
                         s.tri_face[ht])
 
 
-def _pieces(s: Scene, item, s0, s1):
+def _pieces(s: Scene, item: np.ndarray, s0: np.ndarray, s1: np.ndarray) -> Pieces:
     """The pieces item[i] from s0[i] to s1[i] (along the clipped segment): (item,
     ends (P, 2, 2) mm, clipped (P, 2), cut (P, 2), params (P, 2), points (P, 2, 3))."""
     # (gathers are copies already; the points gathered straight into their rows)
@@ -894,13 +905,13 @@ def _project(view: View, q: np.ndarray) -> np.ndarray:
     return np.clip(out, 0.0, view.scale)
 
 
-def _drawing(s: Scene, pieces, dot_rows) -> Drawing:
+def _drawing(s: Scene, pieces: Pieces, dot_rows: np.ndarray) -> Drawing:
     item, ends, clipped, cut, params, pts = pieces
     d_items = dot_rows + s.n_seg
     dots = s.ends[d_items, 0]
     dot_pts = s.A[d_items]
 
-    def depths():
+    def depths() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         with np.errstate(over="ignore"):
             mid = norms((pts[:, 0] + pts[:, 1]) * 0.5)
         return (norms(dot_pts), np.stack([norms(pts[:, 0]), norms(pts[:, 1])], axis=1)
