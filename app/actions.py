@@ -27,6 +27,7 @@ from .stepbox import MIN_STEP, StepBox
 
 if TYPE_CHECKING:
     from .graphpaper import GraphPaper
+    from .overlay import Overlay
     from .play import Player
     from .roompanel import RoomPanel
 
@@ -117,8 +118,6 @@ class Intents(Protocol):
     def focus_paper(self) -> None: ...
     def show_controls(self) -> None: ...
     def compare_dialog(self) -> None: ...
-    def reload_renderer(self) -> None: ...
-    def stop_comparing(self) -> None: ...
 
 
 class Controls:
@@ -127,13 +126,14 @@ class Controls:
     `room` where these carry the command out, `intents` where the window must."""
 
     def __init__(self, window: QMainWindow, intents: Intents, controller: Controller,
-                 paper: GraphPaper, player: Player, room: RoomPanel) -> None:
+                 paper: GraphPaper, player: Player, room: RoomPanel, overlay: Overlay) -> None:
         self._window = window
         self._intents = intents
         self._controller = controller
         self._paper = paper
         self._player = player
         self._room = room
+        self._overlay = overlay
         self._make_actions()
         self._make_menus()
         self._make_toolbar()
@@ -182,11 +182,11 @@ class Controls:
             "picture, coloured by their distance from the exact answer (loading it runs "
             "its code)")
         self.reload_renderer_action = self._action(
-            "Reload the compared re&nderer", i.reload_renderer, "F6",
+            "Reload the compared re&nderer", self._overlay.reload, "F6",
             "Load the compared renderer's file again (after editing it) and draw its "
             "answer")
         self.stop_comparing_action = self._action(
-            "Stop com&paring", i.stop_comparing, None,
+            "Stop com&paring", self._overlay.stop_comparing, None,
             "Draw the picture alone again")
         self.show_compare(None)
 

@@ -164,14 +164,14 @@ class MainWindow(QMainWindow):
         self.paper.painted.connect(self._painted)
         self.paper.viewport().installEventFilter(self)     # to blank the cursor on leave
 
+        # View > Error against exact, File > Compare with a renderer (issue 29)
+        self.overlay = Overlay(self, self.paper, self.statusBar())
+
         self.controls = Controls(self, self, controller, self.paper, self.player,
-                                 self.room_panel)
+                                 self.room_panel, self.overlay)
         self.controls.recent_menu.aboutToShow.connect(self.rebuild_recent_menu)
         self.rebuild_recent_menu()
         self.controls.show_models(shelf.shelf())
-
-        # View > Error against exact, File > Compare with a renderer (issue 29)
-        self.overlay = Overlay(self, self.paper, self.statusBar())
 
         self.signals = ControllerSignals(controller, self)
         self.signals.rendering.connect(lambda r: self.clock.before_render(r.precision))
@@ -263,7 +263,7 @@ class MainWindow(QMainWindow):
             self.paper.fit_picture()
         self.room_panel.show_picture(p)
         self._release_viewports()
-        self._show_title()
+        self.show_title()
         self.show_controls()
         self._show_overlay()
         if p.message:
@@ -276,7 +276,7 @@ class MainWindow(QMainWindow):
                 self.player.stop()
             self.statusBar().showMessage(r.status, r.timeout_ms)
             if r.title is not None:
-                self._error(r.title, r.text)
+                self.error(r.title, r.text)
             self.show_controls()          # a refused precision puts the old tick back
         finally:
             self.clock.end_busy()          # and again, whatever showing it did
@@ -311,24 +311,9 @@ class MainWindow(QMainWindow):
         if dialogs.run(dialog):
             self.overlay.compare_with(dialog.spec())
 
-    def compare_with(self, spec: str) -> bool:
-        return self.overlay.compare_with(spec)
-
-    def reload_renderer(self) -> None:
-        self.overlay.reload()
-
-    def stop_comparing(self) -> None:
-        self.overlay.stop_comparing()
-
     def show_compare(self, name: str | None) -> None:
         self.controls.show_compare(name)
-        self._show_title()
-
-    def show_title(self) -> None:
-        self._show_title()
-
-    def error(self, title: str, text: str) -> None:
-        self._error(title, text)
+        self.show_title()
 
     def _show_counts(self) -> None:
         p, o = self.controller.picture, self.controller.options
@@ -340,7 +325,8 @@ class MainWindow(QMainWindow):
         """Make every tick, box and label say what the controller holds."""
         self.controls.show(self.controller, self.player.is_playing(), self.room_panel.shown())
 
-    def _show_title(self) -> None:
+    def show_title(self) -> None:
+        """The title names the shown scene, where it came from and what is compared."""
         s = self.controller.state
         title = f"{s.name} ({self.controller.origin()}){self.overlay.title_note()} — {APP_NAME}"
         if title != self.windowTitle() and self.isVisible():
@@ -446,7 +432,7 @@ class MainWindow(QMainWindow):
         try:
             export_picture(self.paper, path)
         except (OSError, ValueError) as e:
-            self._error("Cannot export", describe_file_error(path, e))
+            self.error("Cannot export", describe_file_error(path, e))
             return False
         self.statusBar().showMessage(f"Exported {path}", 5000)
         return True
@@ -604,7 +590,8 @@ class MainWindow(QMainWindow):
             "<p>Every dot and segment is what <tt>durer_core.render()</tt> returned; "
             "hover one to see where it came from.</p>")
 
-    def _error(self, title: str, text: str) -> None:
+    def error(self, title: str, text: str) -> None:
+        """A message box: `title`, and `text` wrapped as every message of the window is."""
         # breaks at spaces only, long paths elided in the middle (app/wrapping.py)
         wrapping.show_error(self, title, text)
 

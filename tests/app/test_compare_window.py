@@ -60,7 +60,7 @@ def test_a_broken_renderer_gets_a_message_and_the_picture_stays(qtbot, boxes, tm
     path.write_text(BROKEN[kind], encoding="utf-8")
     w = _window(qtbot)
     before = w.controller.drawing
-    assert w.compare_with(f"{path}:render")
+    assert w.overlay.compare_with(f"{path}:render")
     assert w.overlay.settle(60)
     assert len(boxes) == 1 and SAYS[kind] in boxes[0][1] and str(path) in boxes[0][1]
     assert w.controller.drawing is before
@@ -78,18 +78,18 @@ def test_a_renderer_that_cannot_be_loaded_says_why(qtbot, boxes, tmp_path):
     path = tmp_path / "bad.py"
     path.write_text("def render(:\n", encoding="utf-8")
     w = _window(qtbot)
-    w.compare_with(f"{path}:render")
+    w.overlay.compare_with(f"{path}:render")
     assert w.overlay.settle(60)
     assert boxes and boxes[0][0] == "Cannot load the renderer" and "SyntaxError" in boxes[0][1]
     boxes.clear()
-    w.compare_with("nowhere/at/all.py:render")
+    w.overlay.compare_with("nowhere/at/all.py:render")
     assert w.overlay.settle(60)
     assert boxes and "no such file" in boxes[0][1]
 
 
 def test_listing_3_6_is_drawn_over_the_reference_its_wrong_segments_apart(qtbot, boxes):
     w = _window(qtbot)
-    assert w.compare_with(f"{EXAMPLES / 'listing_3_6.py'}:render")
+    assert w.overlay.compare_with(f"{EXAMPLES / 'listing_3_6.py'}:render")
     assert w.overlay.settle(60)
     assert boxes == []
     c = w.overlay._checked
@@ -117,7 +117,7 @@ def test_listing_3_6_is_drawn_over_the_reference_its_wrong_segments_apart(qtbot,
 
 def test_a_correct_renderer_agrees_and_follows_the_rotation(qtbot, boxes):
     w = _window(qtbot)
-    w.compare_with(f"{EXAMPLES / 'clip_then_divide.py'}:render")
+    w.overlay.compare_with(f"{EXAMPLES / 'clip_then_divide.py'}:render")
     assert w.overlay.settle(60)
     r = w.overlay._checked.renderer
     assert r.worst < 1e-9 and r.one_side == 0
@@ -128,7 +128,7 @@ def test_a_correct_renderer_agrees_and_follows_the_rotation(qtbot, boxes):
     again = w.overlay._checked
     assert again.reference.picture.drawing is w.controller.picture.drawing
     assert not np.array_equal(again.answer.drawing.segments, first.segments)
-    w.stop_comparing()
+    w.overlay.stop_comparing()
     assert w.overlay.layer.their_colours == {} and "comparing" not in w.windowTitle()
     assert not w.controls.reload_renderer_action.isEnabled()
 
@@ -146,7 +146,7 @@ def test_a_renderer_that_drops_edges_has_them_drawn_dashed(qtbot, boxes, tmp_pat
         """), encoding="utf-8")
     model = dc.cube()
     w = _window(qtbot, model)
-    w.compare_with(f"{path}:render")
+    w.overlay.compare_with(f"{path}:render")
     assert w.overlay.settle(60)
     marks = w.overlay.layer.their_missing
     assert len(marks) == 6                                     # the odd edges
@@ -187,7 +187,7 @@ def test_a_renderer_that_hangs_can_be_cancelled(qtbot, boxes, tmp_path):
     path.write_text("import time\ndef render(vertices, edges, view):\n"
                     "    time.sleep(30)\n", encoding="utf-8")
     w = _window(qtbot)
-    w.compare_with(f"{path}:render")
+    w.overlay.compare_with(f"{path}:render")
     qtbot.wait(400)
     assert w.overlay.background.running
     assert not w.overlay.background._button.isHidden()       # its Cancel, in the bar
@@ -233,8 +233,8 @@ def test_error_against_exact_flag_with_export_json_changes_nothing():
 
 def test_another_renderer_chosen_while_one_runs_is_the_one_drawn(qtbot, boxes):
     w = _window(qtbot)
-    w.compare_with(f"{EXAMPLES / 'clip_then_divide.py'}:render")
-    w.compare_with(f"{EXAMPLES / 'listing_3_6.py'}:render")      # before the first is done
+    w.overlay.compare_with(f"{EXAMPLES / 'clip_then_divide.py'}:render")
+    w.overlay.compare_with(f"{EXAMPLES / 'listing_3_6.py'}:render")      # before the first is done
     assert w.overlay.settle(60)
     assert w.overlay._checked.answer.name.endswith("listing_3_6.py:render")
     assert "listing_3_6.py:render" in w.windowTitle() and boxes == []
@@ -246,7 +246,7 @@ def test_two_models_are_compared_each_by_its_own_edges(qtbot, boxes):
     assert w.open_model(str(MODELS / "lute.durer"))
     assert w.add_model(str(MODELS / "candlestick-front.durer"))
     w.controller.set_option("error", True)
-    w.compare_with(f"{EXAMPLES / 'clip_then_divide.py'}:render")
+    w.overlay.compare_with(f"{EXAMPLES / 'clip_then_divide.py'}:render")
     assert w.overlay.settle(120)
     c = w.overlay._checked
     assert set(c.answer.drawing.segment_sources.tolist()) == {0, 1}

@@ -476,7 +476,7 @@ def test_while_comparing_only_the_renderers_lines_carry_error_colours(qtbot):
     coloured = w.overlay.layer.colours
     assert coloured and all(k >= -1 for k in coloured)
     examples = pathlib.Path(__file__).resolve().parents[2] / "examples"
-    assert w.compare_with(f"{examples / 'clip_then_divide.py'}:render")
+    assert w.overlay.compare_with(f"{examples / 'clip_then_divide.py'}:render")
     assert w.overlay.settle(60)
     d = w.controller.drawing
     grey = w.overlay.layer.colours
@@ -484,5 +484,5 @@ def test_while_comparing_only_the_renderers_lines_carry_error_colours(qtbot):
     assert w.overlay.layer.dot_colours == {} and not len(w.overlay.layer.missing)
     assert w.overlay.layer.their_colours                  # the renderer's, by decade
     assert "float32 vs exact: worst" in w.overlay.status_text()
-    w.stop_comparing()
+    w.overlay.stop_comparing()
     assert sorted(w.overlay.layer.colours) == sorted(coloured)
