@@ -68,6 +68,7 @@ from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphic
 import durer_core as dc
 
 from . import style
+from .components import buried as _buried
 from .components.hitindex import HitIndex
 from .components.options import STYLES
 from .components.tooltips import (
@@ -96,6 +97,12 @@ HALO_GAP = 1.0
 HALO_EXACT_UPTO = 2_000
 #: What a halo keeps clear of the lines sharing its ends, for antialiasing (px).
 HALO_MARGIN_PX = 1.5
+#: From this many segments on, the haloed layer leaves out what no pixel would show
+#: (app/components/buried.py: a segment under later halos); fewer cost too little.
+BURY_FROM = 50_000
+#: How far from its segment a cosmetic line of at most 1 px touches pixel centres (px;
+#: Qt's: 1.40 antialiased, 0.89 aliased, tests/app/test_buried.py).
+LINE_REACH_PX = 2.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -189,6 +196,7 @@ class ArrayLayer:
     _halo: dc.Halo | None
     _halo_cache: tuple[tuple[float, float, float], np.ndarray, np.ndarray] | None
     _halo_image: tuple[tuple, tuple, QImage] | None     # (_halo_cache, look, the layer)
+    _bury_scratch: _buried.Scratch | None = None        # memory kept between paints
 
     def __init__(self, scene: QGraphicsScene):
         self._scene = scene
@@ -483,8 +491,12 @@ class ArrayLayer:
         lp = QPainter(layer)
         lp.setRenderHints(painter.renderHints())
         lp.setWorldTransform(painter.worldTransform())
-        self._draw_haloed(lp, pen, QPen(style.PAPER, width + 2 * gap), halos, lines,
-                          antialiased_halos=False)
+        halo_pen = QPen(style.PAPER, width + 2 * gap)
+        shown = self._unburied(lp, layer, pen, width + 2 * gap, halos, lines)
+        if shown is None:
+            self._draw_haloed(lp, pen, halo_pen, halos, lines, antialiased_halos=False)
+        else:
+            self._draw_runs(lp, pen, halo_pen, *shown)
         lp.end()
         px = np.frombuffer(layer.bits(), np.uint32, count=layer.width() * layer.height())
         px[px == np.uint32(style.PAPER.rgba())] = 0
@@ -530,6 +542,75 @@ class ArrayLayer:
             painter.setRenderHint(aa, lines_aa)
             painter.setPen(pen)
             painter.drawLines(_qlines(lp + i * size), k)
+
+    def _unburied(self, painter: QPainter, layer: QImage, pen: QPen, halo_width: float,
+                  halos: np.ndarray, lines: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+        """(halos, halo_bounds, lines, line_bounds) of the segments some pixel of the
+        layer shows (`_draw_runs`' arguments: halos of length 0 left out too), or None
+        to draw them all.  Only where it is proved to change no pixel: on a layer of
+        BURY_FROM segments or more, with antialiased lines of a pen Qt draws line by
+        line, seen without rotation or shear.  (A wider pen is stroked 16 lines at a
+        time, and an aliased cosmetic line skips its first pixel when the line before
+        it in the call ended there: leaving lines out would change which overlap.)"""
+        n = len(lines)
+        t = painter.deviceTransform()
+        if (n < BURY_FROM or not _line_by_line(pen)
+                or not painter.testRenderHint(QPainter.RenderHint.Antialiasing)
+                or t.type().value > QTransform.TransformationType.TxScale.value
+                or abs(t.m11()) != abs(t.m22()) or t.m11() == 0):
+            return None
+        step = 1 if n <= HALO_EXACT_UPTO else -(-n // HALO_EXACT_UPTO)
+        if self._bury_scratch is None:
+            self._bury_scratch = _buried.Scratch()
+        gone = _buried.buried(halos, lines, step, (layer.width(), layer.height()),
+                              (t.m11(), t.dx(), t.m22(), t.dy()),
+                              halo_width * abs(t.m11()) / 2, LINE_REACH_PX,
+                              self._bury_scratch)
+        if not gone.any():
+            return None
+        h = halos.reshape(-1, 4)
+        kept = ~gone
+        halo_kept = kept & ((h[:, 0] != h[:, 2]) | (h[:, 1] != h[:, 3]))
+        starts = np.arange(0, n, step)
+        hb = np.zeros(len(starts) + 1, np.int64)
+        lb = np.zeros(len(starts) + 1, np.int64)
+        np.cumsum(np.add.reduceat(halo_kept, starts), out=hb[1:])
+        np.cumsum(np.add.reduceat(kept, starts), out=lb[1:])
+        return (np.ascontiguousarray(halos[halo_kept]), hb,
+                np.ascontiguousarray(lines[kept]), lb)
+
+    @staticmethod
+    def _draw_runs(painter: QPainter, pen: QPen, halo_pen: QPen, halos: np.ndarray,
+                   halo_bounds: np.ndarray, lines: np.ndarray,
+                   line_bounds: np.ndarray) -> None:
+        """`_draw_haloed` on pixels with slice s's halos halos[halo_bounds[s]:
+        halo_bounds[s + 1]] and its lines likewise: halos (aliased), then lines, slice
+        by slice, a run of slices without halos in one drawLines (the pen is one Qt
+        draws line by line)."""
+        halo_pen.setCosmetic(False)
+        halo_pen.setCapStyle(Qt.PenCapStyle.FlatCap)
+        aa = QPainter.RenderHint.Antialiasing
+        lines_aa = painter.testRenderHint(aa)
+        hp, lp, size = halos.ctypes.data, lines.ctypes.data, 32
+        hb, lb = halo_bounds.tolist(), line_bounds.tolist()
+        last = len(hb) - 1
+
+        def draw_lines(lo: int, hi: int) -> None:
+            if hi > lo:
+                painter.setRenderHint(aa, lines_aa)
+                painter.setPen(pen)
+                painter.drawLines(_qlines(lp + lo * size), hi - lo)
+
+        pending = 0         # the lines not drawn yet start here
+        for s in range(last):
+            if hb[s + 1] > hb[s]:
+                draw_lines(pending, lb[s])      # the slices before, none with halos
+                painter.setRenderHint(aa, False)
+                painter.setPen(halo_pen)
+                painter.drawLines(_qlines(hp + hb[s] * size), hb[s + 1] - hb[s])
+                pending = lb[s]
+        draw_lines(pending, lb[last])
 
     def _exposed_rows(self, lines: np.ndarray, exposed: QRectF):
         """None when `exposed` holds the whole picture, else which of `lines` meet it."""
