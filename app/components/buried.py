@@ -31,6 +31,8 @@ least `later` over squares of 2**k pixels (`_least`).
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 
 #: A halo narrower than this (px) gets no sure pixels.
@@ -111,16 +113,15 @@ def buried(halos: np.ndarray, lines: np.ndarray, step: int, size: tuple[int, int
     later.fill(NONE)
     inside = later[:h, :w]
     inside.fill(-1)
-    flat = buf[:w2 * h2]
     sx, dx, sy, dy = (float(v) for v in scale)
     junk = h2 * w2 - 1              # a pixel past the edge, written and never read
     written = 0
     for lo, hi in _blocks(n):
         if hi <= (1.0 - WITNESSES) * n:
             continue
-        written += _sure(halos[lo:hi], lo, step, sx, dx, sy, dy, w, h, w2, flat, junk)
-    flat[junk] = NONE
-    if written < w * h // 4:        # too few sure pixels to bury much: not worth the test
+        written += _sure(halos[lo:hi], lo, step, sx, dx, sy, dy, w, h, w2, buf, junk)
+    buf[junk] = NONE
+    if written < _box_area(inside >= 0) // 4:  # halos too thin on the ground to bury much
         return out
     table = _least(buf, w2, h2)
     for lo, hi in _blocks(n):
@@ -129,11 +130,21 @@ def buried(halos: np.ndarray, lines: np.ndarray, step: int, size: tuple[int, int
     return out
 
 
-def _blocks(n: int):
+def _blocks(n: int) -> Iterator[tuple[int, int]]:
+    """(lo, hi) of the blocks of range(n)."""
     return ((lo, min(n, lo + BLOCK)) for lo in range(0, n, BLOCK))
 
 
-def _px(seg: np.ndarray, sx: float, dx: float, sy: float, dy: float):
+def _box_area(mask: np.ndarray) -> int:
+    """The area of the box of the True pixels of `mask` (h, w) bool; 0 when none."""
+    rows, cols = np.flatnonzero(mask.any(axis=1)), np.flatnonzero(mask.any(axis=0))
+    if len(rows) == 0:
+        return 0
+    return int(rows[-1] - rows[0] + 1) * int(cols[-1] - cols[0] + 1)
+
+
+def _px(seg: np.ndarray, sx: float, dx: float, sy: float,
+        dy: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """x0, y0, x1, y1 (n,) float64 each, pixels."""
     p = seg.reshape(-1, 4)
     return p[:, 0] * sx + dx, p[:, 1] * sy + dy, p[:, 2] * sx + dx, p[:, 3] * sy + dy
@@ -141,8 +152,11 @@ def _px(seg: np.ndarray, sx: float, dx: float, sy: float, dy: float):
 
 def _sure(halos: np.ndarray, first: int, step: int, sx: float, dx: float, sy: float,
           dy: float, w: int, h: int, w2: int, later: np.ndarray, junk: int) -> int:
-    """Write the slice of each halo of this block (rows first...) at its sure pixels of
-    `later` ((h2 * w2,) int16, rows w2 apart); returns how many were written."""
+    """Write the slice of each of these halos (rows first, first + 1, ... of the
+    drawing's, (n, 2, 2) mm) at its sure pixels in `later` ((h2 * w2,) int16, rows w2
+    apart; `junk` a pixel past its edge to send the unused columns to); returns how
+    many pixels were written.  One pixel a column of the major axis, COLUMNS columns
+    at a time in a (COLUMNS, n) layout (numpy's loops then run along n)."""
     x0, y0, x1, y1 = _px(halos, sx, dx, sy, dy)
     ax, ay = np.abs(x1 - x0), np.abs(y1 - y0)
     xm = ax >= ay
@@ -163,7 +177,6 @@ def _sure(halos: np.ndarray, first: int, step: int, sx: float, dx: float, sy: fl
     slope = (v1 - v0)[rows] / (u1 - u0)[rows]
     # the axis at column c's centre: v0 + (c + 0.5 - u0) slope = b + c slope
     b = v0[rows] + (0.5 - u0[rows]) * slope
-    # in the (COLUMNS, n) layout numpy's loops run along n, not along 8 columns
     cs = np.where(xm[rows], 1, w2).astype(np.int64)
     rs = np.where(xm[rows], w2, 1).astype(np.int64)
     value = ((rows + first) // step).astype(np.int16)
@@ -180,10 +193,11 @@ def _sure(halos: np.ndarray, first: int, step: int, sx: float, dx: float, sy: fl
         later[idx] = value
         written += int(np.minimum(k - start, COLUMNS).clip(0).sum())
         start += COLUMNS
-        more = k > start
+        more = k > start                # the longer halos' next columns
         if not more.any():
             return written
-        k, c0, slope, b, cs, rs, value = (a[more] for a in (k, c0, slope, b, cs, rs, value))
+        k, c0, slope, b = k[more], c0[more], slope[more], b[more]
+        cs, rs, value = cs[more], rs[more], value[more]
 
 
 def _least(buf: np.ndarray, w2: int, h2: int) -> np.ndarray:
