@@ -555,10 +555,14 @@ class ArrayLayer:
         it in the call ended there: leaving lines out would change which overlap.)"""
         n = len(lines)
         t = painter.deviceTransform()
-        if (n < BURY_FROM or not _line_by_line(pen)
+        if (n < BURY_FROM or not _line_by_line(pen) or layer.devicePixelRatio() != 1.0
                 or not painter.testRenderHint(QPainter.RenderHint.Antialiasing)
                 or t.type().value > QTransform.TransformationType.TxScale.value
                 or abs(t.m11()) != abs(t.m22()) or t.m11() == 0):
+            return None
+        h = halos.reshape(-1, 4)
+        shows = (h[:, 0] != h[:, 2]) | (h[:, 1] != h[:, 3])
+        if not shows.any():             # no halo to bury with (the grid seen whole)
             return None
         step = 1 if n <= HALO_EXACT_UPTO else -(-n // HALO_EXACT_UPTO)
         if self._bury_scratch is None:
@@ -569,9 +573,8 @@ class ArrayLayer:
                               self._bury_scratch)
         if not gone.any():
             return None
-        h = halos.reshape(-1, 4)
         kept = ~gone
-        halo_kept = kept & ((h[:, 0] != h[:, 2]) | (h[:, 1] != h[:, 3]))
+        halo_kept = kept & shows
         starts = np.arange(0, n, step)
         hb = np.zeros(len(starts) + 1, np.int64)
         lb = np.zeros(len(starts) + 1, np.int64)
