@@ -447,24 +447,31 @@ def play_table(sizes) -> None:
                   f"| {r['rss_mb']:.0f} MB |", flush=True)
 
 
-def halo_cell(kind: str, edges: int) -> dict:
+def halo_cell(kind: str, edges: int, looks: tuple[str, ...] = ("plain", "halo")) -> dict:
     """In the cell's own process: rotate clicks and repaints with View > Haloed lines
     off and on, in turns (one click of each, 6 turns), on the same scene; medians, in
     wall-clock seconds and in the process's CPU seconds (every thread's: the render and
-    the halo plan run on the worker), and the peak RSS of the whole sequence."""
+    the halo plan run on the worker), and the peak RSS of the whole sequence.  A look
+    "whole" is haloed with nothing left out (app.layers.BURY_FROM past the scene's
+    size: `--halo-whole`, what the buried segments save)."""
     import resource
     import time
 
     import numpy as np
 
     app, w = _fitted_window(kind, edges)
-    out: dict = {"plain": {"click": [], "click_cpu": [], "paint": [], "paint_cpu": []},
-                 "halo": {"click": [], "click_cpu": [], "paint": [], "paint_cpu": []}}
-    for turn in range(12):
-        haloed = turn % 2 == 1
+    # the cell's ROOT's app, put first on sys.path by _fitted_window
+    from app import layers
+    bury_from = layers.BURY_FROM
+    out: dict = {look: {"click": [], "click_cpu": [], "paint": [], "paint_cpu": []}
+                 for look in looks}
+    for turn in range(6 * len(looks)):
+        look = looks[turn % len(looks)]
+        haloed = look != "plain"
+        layers.BURY_FROM = 1 << 62 if look == "whole" else bury_from
         w.controller.set_option("halo", haloed)     # the plan for this picture: untimed
         w.paper.viewport().repaint()
-        row = out["halo" if haloed else "plain"]
+        row = out[look]
         c = time.process_time()
         row["click"].append(timed_click(w))
         row["click_cpu"].append(time.process_time() - c)
@@ -523,6 +530,9 @@ def main() -> int:
     ap.add_argument("--room-cell", nargs=3, metavar=("KIND", "EDGES", "LAYER"),
                     help=argparse.SUPPRESS)
     ap.add_argument("--halo", nargs=2, metavar=("KIND", "EDGES"), help=argparse.SUPPRESS)
+    ap.add_argument("--halo-whole", nargs=2, metavar=("KIND", "EDGES"),
+                    help="one haloed-lines cell with a third look in the turns: haloed, "
+                    "nothing left out (prints JSON)")
     ap.add_argument("--only", choices=("play", "halo", "room"), help="run only this table")
     args = ap.parse_args()
     if args.play:
@@ -534,6 +544,10 @@ def main() -> int:
         return 0
     if args.halo:
         print(json.dumps(halo_cell(args.halo[0], int(args.halo[1]))))
+        return 0
+    if args.halo_whole:
+        print(json.dumps(halo_cell(args.halo_whole[0], int(args.halo_whole[1]),
+                                   ("plain", "halo", "whole"))))
         return 0
     if args.file:
         print(json.dumps(file_cell(args.file)))
