@@ -34,7 +34,9 @@ flat-capped stroke in the paper's colour, shortened where it shares an end, then
 itself.  Up to HALO_EXACT_UPTO segments, segment by segment; past it in that many
 depth slices (halos then lines, slice by slice): within a slice, lines of about the
 same depth do not cut each other, which keeps a frame of 1e6 segments to a few
-thousand paint calls.
+thousand paint calls.  On pixels, past BURY_FROM segments, those whose halo and line
+only touch pixels a nearer slice's halo covers afterwards are left out: an opaque halo
+resets its pixels, so they change none (components/buried.py).
 
 Two looks: the book's (0.6 mm green segments with round caps, 1.5 mm plum dots) while
 the picture is roomy, and a light one (1 px lines, 2 px square see-through dots; on
