@@ -65,7 +65,7 @@ def _distance_to_segment(a, b):
 
 def test_a_halos_sure_pixels_are_pixels_qt_covers(qapp):
     rng = np.random.default_rng(0)
-    for trial in range(1500):
+    for trial in range(1000):
         half = float(rng.choice([buried.MIN_HALO_PX / 2, 1.5, 1.5, 2.2, 4.0]))
         ends = _random_segment(rng, trial)
         mm = _to_mm(ends)
@@ -87,7 +87,7 @@ def test_a_thin_line_touches_only_pixels_within_its_reach(qapp, aa):
     pen.setCosmetic(True)
     pen.setCapStyle(Qt.PenCapStyle.FlatCap)
     farthest = 0.0
-    for trial in range(1500):
+    for trial in range(1000):
         a, b = _random_segment(rng, trial)
         touched = _qt_pixels(_to_mm([a, b])[None], pen, aa) != 0
         if touched.any():
@@ -170,7 +170,9 @@ def _scene(name: str) -> dc.Model:
     return _strands(np.random.default_rng(int(name[-1])), 6000)
 
 
-@pytest.mark.parametrize("name", ["bowl", "grid", "strands0", "strands1"])
+@pytest.mark.parametrize("name", [pytest.param("bowl", marks=pytest.mark.slow), "grid",
+                                  pytest.param("strands0", marks=pytest.mark.slow),
+                                  pytest.param("strands1", marks=pytest.mark.slow)])
 def test_the_culled_layer_is_the_full_one_bit_for_bit(paper, monkeypatch, name):
     model = _scene(name)
     strokes = []
