@@ -196,7 +196,7 @@ class ArrayLayer:
     _bounds: tuple[np.ndarray, np.ndarray] | None       # the segments' (lo, hi) corners
     _index: HitIndex | None
     _halo: dc.Halo | None
-    _halo_cache: tuple[tuple[float, float, float], np.ndarray, np.ndarray] | None
+    _halo_cache: tuple[tuple[float, float, float], np.ndarray, _Lines] | None
     _halo_image: tuple[tuple, tuple, QImage] | None     # (_halo_cache, look, the layer)
     _bury_scratch: _buried.Scratch | None = None        # memory kept between paints
 
@@ -434,7 +434,7 @@ class ArrayLayer:
             self._halo_cache = self._halo_image = None
             halos = self._halo.segments(width / 2 + gap, width / 2, margin,
                                         out=None if old is None else old[1])
-            lines = self._halo.lines() if old is None else old[2]
+            lines = _Lines(self._halo) if old is None else old[2]
             self._halo_cache = (key, halos, lines)
         _, halos, lines = self._halo_cache
         if fast:        # the same halos (no new plan while moving), thin lines over them
@@ -467,24 +467,29 @@ class ArrayLayer:
             painter.drawImage(QPointF(0, 0), layer)
             painter.restore()
             return
-        keep = self._exposed_rows(lines, exposed)
+        segments = lines.get()
+        keep = self._exposed_rows(segments, exposed)
         if keep is not None:
-            halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
+            halos = np.ascontiguousarray(halos[keep])
+            segments = np.ascontiguousarray(segments[keep])
         # on paper that is not pixels (SVG, PDF): halos in the paper's colour
-        self._draw_haloed(painter, pen, QPen(style.PAPER, width + 2 * gap), halos, lines)
+        self._draw_haloed(painter, pen, QPen(style.PAPER, width + 2 * gap), halos, segments)
 
     def _haloed_layer(self, painter: QPainter, device: QPaintDevice, pen: QPen, width: float,
-                      gap: float,
-                      halos: np.ndarray, lines: np.ndarray, exposed: QRectF) -> QImage:
+                      gap: float, halos: np.ndarray, in_order: _Lines,
+                      exposed: QRectF) -> QImage:
         """The haloed segments meeting `exposed` on a transparent layer of the device's
         size, the halos on it in the paper's colour without antialiasing, so that
         afterwards exactly their pixels can be made clear again: a halo then erases the
         ink drawn before it and nothing else (the paper, its grid, the picture's square
         and the squares show through).  An erasing composition mode would do the same
         at six times the cost: Qt has no fast path for it."""
-        keep = self._exposed_rows(lines, exposed)
-        if keep is not None:
-            halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
+        lines: np.ndarray | _Lines = in_order      # made only when needed whole
+        if not self._holds_all(exposed):
+            keep = self._exposed_rows(in_order.get(), exposed)
+            if keep is not None:
+                halos = np.ascontiguousarray(halos[keep])
+                lines = np.ascontiguousarray(in_order.get()[keep])
         dpr = device.devicePixelRatioF()
         layer = QImage(max(1, round(device.width() * dpr)), max(1, round(device.height() * dpr)),
                        QImage.Format.Format_ARGB32_Premultiplied)
@@ -496,7 +501,9 @@ class ArrayLayer:
         halo_pen = QPen(style.PAPER, width + 2 * gap)
         shown = self._unburied(lp, layer, pen, width + 2 * gap, halos, lines)
         if shown is None:
-            self._draw_haloed(lp, pen, halo_pen, halos, lines, antialiased_halos=False)
+            self._draw_haloed(lp, pen, halo_pen, halos,
+                              lines.get() if isinstance(lines, _Lines) else lines,
+                              antialiased_halos=False)
         else:
             self._draw_runs(lp, pen, halo_pen, *shown)
         lp.end()
@@ -546,7 +553,7 @@ class ArrayLayer:
             painter.drawLines(_qlines(lp + i * size), k)
 
     def _unburied(self, painter: QPainter, layer: QImage, pen: QPen, halo_width: float,
-                  halos: np.ndarray, lines: np.ndarray
+                  halos: np.ndarray, lines: np.ndarray | _Lines
                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
         """(halos, halo_bounds, lines, line_bounds) of the segments some pixel of the
         layer shows (`_draw_runs`' arguments: halos of length 0 left out too), or None
@@ -569,7 +576,8 @@ class ArrayLayer:
         step = 1 if n <= HALO_EXACT_UPTO else -(-n // HALO_EXACT_UPTO)
         if self._bury_scratch is None:
             self._bury_scratch = _buried.Scratch()
-        gone = _buried.buried(halos, lines, step, (layer.width(), layer.height()),
+        block = lines.block if isinstance(lines, _Lines) else lines
+        gone = _buried.buried(halos, block, step, (layer.width(), layer.height()),
                               (t.m11(), t.dx(), t.m22(), t.dy()),
                               halo_width * abs(t.m11()) / 2, LINE_REACH_PX,
                               self._bury_scratch)
@@ -582,8 +590,9 @@ class ArrayLayer:
         lb = np.zeros(len(starts) + 1, np.int64)
         np.cumsum(np.add.reduceat(halo_kept, starts), out=hb[1:])
         np.cumsum(np.add.reduceat(kept, starts), out=lb[1:])
-        return (np.ascontiguousarray(halos[halo_kept]), hb,
-                np.ascontiguousarray(lines[kept]), lb)
+        drawn = (lines.rows(np.flatnonzero(kept)) if isinstance(lines, _Lines)
+                 else np.ascontiguousarray(lines[kept]))
+        return np.ascontiguousarray(halos[halo_kept]), hb, drawn, lb
 
     @staticmethod
     def _draw_runs(painter: QPainter, pen: QPen, halo_pen: QPen, halos: np.ndarray,
@@ -889,6 +898,37 @@ class ArrayLayer:
         h = getattr(self, "_hidden_pieces", None)
         if h is not None:
             h.item.setVisible(h.lines is not None and self._segment_item.isVisible())
+
+
+class _Lines:
+    """A plan's lines in its order (dc.Halo.lines), made whole only when first needed:
+    a haloed layer that leaves buried segments out reads them block by block and
+    copies only those it draws (at 1e6 segments 32 MB of fresh memory not touched)."""
+
+    def __init__(self, plan: dc.Halo) -> None:
+        self._plan = plan
+        self._lines: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self._plan.order)
+
+    def get(self) -> np.ndarray:
+        """(M, 2, 2) float64 mm, all of them (made once)."""
+        if self._lines is None:
+            self._lines = self._plan.lines()
+        return self._lines
+
+    def block(self, lo: int, hi: int) -> np.ndarray:
+        """(hi - lo, 2, 2): lines lo to hi, the same values as get()[lo:hi]."""
+        if self._lines is not None:
+            return self._lines[lo:hi]
+        return np.take(self._plan.drawing.segments, self._plan.order[lo:hi], axis=0)
+
+    def rows(self, at: np.ndarray) -> np.ndarray:
+        """(k, 2, 2), C-contiguous: the lines at places `at` (k,) of the order."""
+        if self._lines is not None:
+            return np.ascontiguousarray(self._lines[at])
+        return np.take(self._plan.drawing.segments, self._plan.order.take(at), axis=0)
 
 
 # -- View ▸ Hidden lines ▸ Dashed: the hidden pieces, a layer of their own -------------

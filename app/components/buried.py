@@ -31,7 +31,7 @@ least `later` over squares of 2**k pixels (`_least`).
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import numpy as np
 
@@ -70,7 +70,8 @@ class Scratch:
         return self._buf[:n]
 
 
-def buried(halos: np.ndarray, lines: np.ndarray, step: int, size: tuple[int, int],
+def buried(halos: np.ndarray, lines: np.ndarray | Callable[[int, int], np.ndarray],
+           step: int, size: tuple[int, int],
            scale: tuple[float, float, float, float], halo_half: float, reach: float,
            scratch: Scratch | None = None) -> np.ndarray:
     """(M,) bool: the segments whose halo and line change no pixel of the haloed layer.
@@ -78,7 +79,8 @@ def buried(halos: np.ndarray, lines: np.ndarray, step: int, size: tuple[int, int
     Parameters
     ----------
     halos, lines : (M, 2, 2) float64
-        The halos and the lines, in draw order, scene units (mm).
+        The halos and the lines, in draw order, scene units (mm); `lines` may be a
+        function giving lines[lo:hi] (the lines need not be made all at once).
     step : int
         Segments per depth slice: row k is in slice k // step (at most 32,766 slices).
     size : (width, height)
@@ -98,7 +100,7 @@ def buried(halos: np.ndarray, lines: np.ndarray, step: int, size: tuple[int, int
         True for a segment to leave out; all False when the slices do not fit int16,
         or no halo surely covers a pixel.
     """
-    n = len(lines)
+    n = len(halos)
     w, h = int(size[0]), int(size[1])
     out = np.zeros(n, bool)
     slices = -(-n // max(1, step)) if n else 0
@@ -124,8 +126,9 @@ def buried(halos: np.ndarray, lines: np.ndarray, step: int, size: tuple[int, int
     if written < _box_area(inside >= 0) // 4:  # halos too thin on the ground to bury much
         return out
     table = _least(buf, w2, h2)
+    block = lines if callable(lines) else (lambda lo, hi: lines[lo:hi])
     for lo, hi in _blocks(n):
-        out[lo:hi] = _covered(lines[lo:hi], lo, step, sx, dx, sy, dy, reach, w, h, w2,
+        out[lo:hi] = _covered(block(lo, hi), lo, step, sx, dx, sy, dy, reach, w, h, w2,
                               h2, table)
     return out
 
