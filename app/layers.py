@@ -34,7 +34,9 @@ flat-capped stroke in the paper's colour, shortened where it shares an end, then
 itself.  Up to HALO_EXACT_UPTO segments, segment by segment; past it in that many
 depth slices (halos then lines, slice by slice): within a slice, lines of about the
 same depth do not cut each other, which keeps a frame of 1e6 segments to a few
-thousand paint calls.
+thousand paint calls.  On pixels, past BURY_FROM segments, those whose halo and line
+only touch pixels a nearer slice's halo covers afterwards are left out: an opaque halo
+resets its pixels, so they change none (components/buried.py).
 
 Two looks: the book's (0.6 mm green segments with round caps, 1.5 mm plum dots) while
 the picture is roomy, and a light one (1 px lines, 2 px square see-through dots; on
@@ -68,6 +70,7 @@ from PySide6.QtWidgets import QGraphicsItem, QGraphicsScene, QStyleOptionGraphic
 import durer_core as dc
 
 from . import style
+from .components import buried as _buried
 from .components.hitindex import HitIndex
 from .components.options import STYLES
 from .components.tooltips import (
@@ -96,6 +99,12 @@ HALO_GAP = 1.0
 HALO_EXACT_UPTO = 2_000
 #: What a halo keeps clear of the lines sharing its ends, for antialiasing (px).
 HALO_MARGIN_PX = 1.5
+#: From this many segments on, the haloed layer leaves out what no pixel would show
+#: (app/components/buried.py: a segment under later halos); fewer cost too little.
+BURY_FROM = 50_000
+#: How far from its segment a cosmetic line of at most 1 px touches pixel centres (px;
+#: Qt's: 1.40 antialiased, 0.89 aliased, tests/app/test_buried.py).
+LINE_REACH_PX = 2.0
 
 
 @dataclass(frozen=True, eq=False)
@@ -187,8 +196,9 @@ class ArrayLayer:
     _bounds: tuple[np.ndarray, np.ndarray] | None       # the segments' (lo, hi) corners
     _index: HitIndex | None
     _halo: dc.Halo | None
-    _halo_cache: tuple[tuple[float, float, float], np.ndarray, np.ndarray] | None
+    _halo_cache: tuple[tuple[float, float, float], np.ndarray, _Lines] | None
     _halo_image: tuple[tuple, tuple, QImage] | None     # (_halo_cache, look, the layer)
+    _bury_scratch: _buried.Scratch | None = None        # memory kept between paints
 
     def __init__(self, scene: QGraphicsScene):
         self._scene = scene
@@ -424,7 +434,7 @@ class ArrayLayer:
             self._halo_cache = self._halo_image = None
             halos = self._halo.segments(width / 2 + gap, width / 2, margin,
                                         out=None if old is None else old[1])
-            lines = self._halo.lines() if old is None else old[2]
+            lines = _Lines(self._halo) if old is None else old[2]
             self._halo_cache = (key, halos, lines)
         _, halos, lines = self._halo_cache
         if fast:        # the same halos (no new plan while moving), thin lines over them
@@ -457,24 +467,29 @@ class ArrayLayer:
             painter.drawImage(QPointF(0, 0), layer)
             painter.restore()
             return
-        keep = self._exposed_rows(lines, exposed)
+        segments = lines.get()
+        keep = self._exposed_rows(segments, exposed)
         if keep is not None:
-            halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
+            halos = np.ascontiguousarray(halos[keep])
+            segments = np.ascontiguousarray(segments[keep])
         # on paper that is not pixels (SVG, PDF): halos in the paper's colour
-        self._draw_haloed(painter, pen, QPen(style.PAPER, width + 2 * gap), halos, lines)
+        self._draw_haloed(painter, pen, QPen(style.PAPER, width + 2 * gap), halos, segments)
 
     def _haloed_layer(self, painter: QPainter, device: QPaintDevice, pen: QPen, width: float,
-                      gap: float,
-                      halos: np.ndarray, lines: np.ndarray, exposed: QRectF) -> QImage:
+                      gap: float, halos: np.ndarray, in_order: _Lines,
+                      exposed: QRectF) -> QImage:
         """The haloed segments meeting `exposed` on a transparent layer of the device's
         size, the halos on it in the paper's colour without antialiasing, so that
         afterwards exactly their pixels can be made clear again: a halo then erases the
         ink drawn before it and nothing else (the paper, its grid, the picture's square
         and the squares show through).  An erasing composition mode would do the same
         at six times the cost: Qt has no fast path for it."""
-        keep = self._exposed_rows(lines, exposed)
-        if keep is not None:
-            halos, lines = np.ascontiguousarray(halos[keep]), np.ascontiguousarray(lines[keep])
+        lines: np.ndarray | _Lines = in_order      # made only when needed whole
+        if not self._holds_all(exposed):
+            keep = self._exposed_rows(in_order.get(), exposed)
+            if keep is not None:
+                halos = np.ascontiguousarray(halos[keep])
+                lines = np.ascontiguousarray(in_order.get()[keep])
         dpr = device.devicePixelRatioF()
         layer = QImage(max(1, round(device.width() * dpr)), max(1, round(device.height() * dpr)),
                        QImage.Format.Format_ARGB32_Premultiplied)
@@ -483,8 +498,14 @@ class ArrayLayer:
         lp = QPainter(layer)
         lp.setRenderHints(painter.renderHints())
         lp.setWorldTransform(painter.worldTransform())
-        self._draw_haloed(lp, pen, QPen(style.PAPER, width + 2 * gap), halos, lines,
-                          antialiased_halos=False)
+        halo_pen = QPen(style.PAPER, width + 2 * gap)
+        shown = self._unburied(lp, layer, pen, width + 2 * gap, halos, lines)
+        if shown is None:
+            self._draw_haloed(lp, pen, halo_pen, halos,
+                              lines.get() if isinstance(lines, _Lines) else lines,
+                              antialiased_halos=False)
+        else:
+            self._draw_runs(lp, pen, halo_pen, *shown)
         lp.end()
         px = np.frombuffer(layer.bits(), np.uint32, count=layer.width() * layer.height())
         px[px == np.uint32(style.PAPER.rgba())] = 0
@@ -530,6 +551,80 @@ class ArrayLayer:
             painter.setRenderHint(aa, lines_aa)
             painter.setPen(pen)
             painter.drawLines(_qlines(lp + i * size), k)
+
+    def _unburied(self, painter: QPainter, layer: QImage, pen: QPen, halo_width: float,
+                  halos: np.ndarray, lines: np.ndarray | _Lines
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] | None:
+        """(halos, halo_bounds, lines, line_bounds) of the segments some pixel of the
+        layer shows (`_draw_runs`' arguments: halos of length 0 left out too), or None
+        to draw them all.  Only where it is proved to change no pixel: on a layer of
+        BURY_FROM segments or more, with antialiased lines of a pen Qt draws line by
+        line, seen without rotation or shear.  (A wider pen is stroked 16 lines at a
+        time, and an aliased cosmetic line skips its first pixel when the line before
+        it in the call ended there: leaving lines out would change which overlap.)"""
+        n = len(lines)
+        t = painter.deviceTransform()
+        if (n < BURY_FROM or not _line_by_line(pen) or layer.devicePixelRatio() != 1.0
+                or not painter.testRenderHint(QPainter.RenderHint.Antialiasing)
+                or t.type().value > QTransform.TransformationType.TxScale.value
+                or abs(t.m11()) != abs(t.m22()) or t.m11() == 0):
+            return None
+        h = halos.reshape(-1, 4)
+        shows = (h[:, 0] != h[:, 2]) | (h[:, 1] != h[:, 3])
+        if not shows.any():             # no halo to bury with (the grid seen whole)
+            return None
+        step = 1 if n <= HALO_EXACT_UPTO else -(-n // HALO_EXACT_UPTO)
+        if self._bury_scratch is None:
+            self._bury_scratch = _buried.Scratch()
+        block = lines.block if isinstance(lines, _Lines) else lines
+        gone = _buried.buried(halos, block, step, (layer.width(), layer.height()),
+                              (t.m11(), t.dx(), t.m22(), t.dy()),
+                              halo_width * abs(t.m11()) / 2, LINE_REACH_PX,
+                              self._bury_scratch)
+        if not gone.any():
+            return None
+        kept = ~gone
+        halo_kept = kept & shows
+        starts = np.arange(0, n, step)
+        hb = np.zeros(len(starts) + 1, np.int64)
+        lb = np.zeros(len(starts) + 1, np.int64)
+        np.cumsum(np.add.reduceat(halo_kept, starts), out=hb[1:])
+        np.cumsum(np.add.reduceat(kept, starts), out=lb[1:])
+        drawn = (lines.rows(np.flatnonzero(kept)) if isinstance(lines, _Lines)
+                 else np.ascontiguousarray(lines[kept]))
+        return np.ascontiguousarray(halos[halo_kept]), hb, drawn, lb
+
+    @staticmethod
+    def _draw_runs(painter: QPainter, pen: QPen, halo_pen: QPen, halos: np.ndarray,
+                   halo_bounds: np.ndarray, lines: np.ndarray,
+                   line_bounds: np.ndarray) -> None:
+        """`_draw_haloed` on pixels with slice s's halos halos[halo_bounds[s]:
+        halo_bounds[s + 1]] and its lines likewise: halos (aliased), then lines, slice
+        by slice, a run of slices without halos in one drawLines (the pen is one Qt
+        draws line by line)."""
+        halo_pen.setCosmetic(False)
+        halo_pen.setCapStyle(Qt.PenCapStyle.FlatCap)
+        aa = QPainter.RenderHint.Antialiasing
+        lines_aa = painter.testRenderHint(aa)
+        hp, lp, size = halos.ctypes.data, lines.ctypes.data, 32
+        hb, lb = halo_bounds.tolist(), line_bounds.tolist()
+        last = len(hb) - 1
+
+        def draw_lines(lo: int, hi: int) -> None:
+            if hi > lo:
+                painter.setRenderHint(aa, lines_aa)
+                painter.setPen(pen)
+                painter.drawLines(_qlines(lp + lo * size), hi - lo)
+
+        pending = 0         # the lines not drawn yet start here
+        for s in range(last):
+            if hb[s + 1] > hb[s]:
+                draw_lines(pending, lb[s])      # the slices before, none with halos
+                painter.setRenderHint(aa, False)
+                painter.setPen(halo_pen)
+                painter.drawLines(_qlines(hp + hb[s] * size), hb[s + 1] - hb[s])
+                pending = lb[s]
+        draw_lines(pending, lb[last])
 
     def _exposed_rows(self, lines: np.ndarray, exposed: QRectF):
         """None when `exposed` holds the whole picture, else which of `lines` meet it."""
@@ -803,6 +898,37 @@ class ArrayLayer:
         h = getattr(self, "_hidden_pieces", None)
         if h is not None:
             h.item.setVisible(h.lines is not None and self._segment_item.isVisible())
+
+
+class _Lines:
+    """A plan's lines in its order (dc.Halo.lines), made whole only when first needed:
+    a haloed layer that leaves buried segments out reads them block by block and
+    copies only those it draws (at 1e6 segments 32 MB of fresh memory not touched)."""
+
+    def __init__(self, plan: dc.Halo) -> None:
+        self._plan = plan
+        self._lines: np.ndarray | None = None
+
+    def __len__(self) -> int:
+        return len(self._plan.order)
+
+    def get(self) -> np.ndarray:
+        """(M, 2, 2) float64 mm, all of them (made once)."""
+        if self._lines is None:
+            self._lines = self._plan.lines()
+        return self._lines
+
+    def block(self, lo: int, hi: int) -> np.ndarray:
+        """(hi - lo, 2, 2): lines lo to hi, the same values as get()[lo:hi]."""
+        if self._lines is not None:
+            return self._lines[lo:hi]
+        return np.take(self._plan.drawing.segments, self._plan.order[lo:hi], axis=0)
+
+    def rows(self, at: np.ndarray) -> np.ndarray:
+        """(k, 2, 2), C-contiguous: the lines at places `at` (k,) of the order."""
+        if self._lines is not None:
+            return np.ascontiguousarray(self._lines[at])
+        return np.take(self._plan.drawing.segments, self._plan.order.take(at), axis=0)
 
 
 # -- View ▸ Hidden lines ▸ Dashed: the hidden pieces, a layer of their own -------------
