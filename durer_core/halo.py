@@ -125,7 +125,7 @@ class Halo:
         Raises
         ------
         ValueError
-            When `out` is not a C-contiguous float64 array of shape (M, 2, 2).
+            When `out` is not a writable C-contiguous float64 array of shape (M, 2, 2).
         """
         h, w, m = float(halo_half), float(line_half), float(margin)
         seg, n = self.drawing.segments, self._length
@@ -165,8 +165,23 @@ class Halo:
         return out
 
     def lines(self, out: np.ndarray | None = None) -> np.ndarray:
-        """The segments themselves, in `order`: (M, 2, 2) float64, mm (written into
-        `out` when given, as in `segments`)."""
+        """The segments themselves, in `order`.
+
+        Parameters
+        ----------
+        out : (M, 2, 2) float64, optional
+            Written and returned, as in `segments`.
+
+        Returns
+        -------
+        (M, 2, 2) float64
+            mm.
+
+        Raises
+        ------
+        ValueError
+            When `out` is not a writable C-contiguous float64 array of shape (M, 2, 2).
+        """
         seg = self.drawing.segments
         return np.take(seg, self.order, axis=0, out=_out(out, seg.shape))
 
@@ -347,7 +362,7 @@ def _max_rows(a: np.ndarray) -> np.ndarray:
 
 
 def _out(out: np.ndarray | None, shape: tuple[int, ...]) -> np.ndarray:
-    """`out` when it is a C-contiguous float64 array of this shape, a new array when
+    """`out` when it is a writable C-contiguous float64 array of this shape, a new array when
     it is None; ValueError otherwise."""
     if out is None:
         return np.empty(shape)

@@ -83,9 +83,8 @@ def _methods():
                 yield f"{name}.{attr}", f
 
 
-#: Halo.lines gets its sections on the branch that owns halo.py (halo4); strict, so that
-#: this entry fails once they are there and must go
-_PENDING = {"Halo.lines"}
+#: methods whose sections are still to write (strict: an entry fails once they are there)
+_PENDING: set[str] = set()
 
 
 @pytest.mark.parametrize("name, f", [pytest.param(
