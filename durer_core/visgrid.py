@@ -45,9 +45,16 @@ def grid_size(boxes: np.ndarray, n_items: int, scale: float) -> int:
 
 def _cells(lo: np.ndarray, hi: np.ndarray, cell: float, g: int):
     """First and last cell index (int64) of the spans [lo, hi] mm, inside 0..g-1."""
-    a = np.clip(np.floor(lo / cell), 0, g - 1).astype(np.int64)
-    b = np.clip(np.floor(hi / cell), 0, g - 1).astype(np.int64)
-    return a, b
+    return _cell_index(lo, cell, g), _cell_index(hi, cell, g)
+
+
+def _cell_index(v: np.ndarray, cell: float, g: int) -> np.ndarray:
+    """(k,) int64: the cells floor(v / cell) clamped to 0..g-1 (in place on one
+    temporary: these run over millions of entries)."""
+    t = np.divide(v, cell)
+    np.floor(t, out=t)
+    np.clip(t, 0, g - 1, out=t)
+    return t.astype(np.int64)
 
 
 def stable_argsort(key: np.ndarray) -> np.ndarray:
@@ -85,21 +92,42 @@ def _column_spans(x: np.ndarray, y: np.ndarray, c0, c1, cell: float, g: int,
     xl, xr = col * cell - pad, (col + 1) * cell + pad
     ylo = np.full(len(owner), np.inf)
     yhi = np.full(len(owner), -np.inf)
-    xs, ys = x[owner], y[owner]
     corners = x.shape[1]
+    # what depends on the side only is computed per polygon, then gathered; the
+    # rest in place on a few temporaries (the same operations, the same bits, as
+    # s0 = clip((xl - xa) / dx, 0, 1), y0 = ya + s0 dy, ... per entry)
+    s_ = np.empty(len(owner))
+    y0 = np.empty(len(owner))
+    y1 = np.empty(len(owner))
     for a in range(corners if corners > 2 else 1):
         b = (a + 1) % corners
-        xa, xb, ya, yb = xs[:, a], xs[:, b], ys[:, a], ys[:, b]
+        xa, xb, ya, yb = x[:, a], x[:, b], y[:, a], y[:, b]
         dx = xb - xa
         flat = dx == 0
         safe = np.where(flat, 1.0, dx)
-        s0 = np.where(flat, 0.0, np.clip((xl - xa) / safe, 0.0, 1.0))
-        s1 = np.where(flat, 1.0, np.clip((xr - xa) / safe, 0.0, 1.0))
-        meets = (np.minimum(xa, xb) <= xr) & (np.maximum(xa, xb) >= xl)
-        dy = yb - ya
-        y0, y1 = ya + s0 * dy, ya + s1 * dy
-        np.minimum(ylo, np.where(meets, np.minimum(y0, y1), np.inf), out=ylo)
-        np.maximum(yhi, np.where(meets, np.maximum(y0, y1), -np.inf), out=yhi)
+        xa_e, safe_e = xa.take(owner), safe.take(owner)
+        ya_e, dy_e = ya.take(owner), (yb - ya).take(owner)
+        flat_e = np.flatnonzero(flat.take(owner)) if flat.any() else None
+        for xe, lim, yy in ((xl, 0.0, y0), (xr, 1.0, y1)):
+            np.subtract(xe, xa_e, out=s_)
+            s_ /= safe_e
+            np.maximum(s_, 0.0, out=s_)           # (clip, as two passes: faster)
+            np.minimum(s_, 1.0, out=s_)
+            if flat_e is not None:
+                s_[flat_e] = lim
+            np.multiply(s_, dy_e, out=yy)
+            yy += ya_e
+        del xa_e, safe_e, ya_e, dy_e
+        # the side meets the column (xl..xr) where its x-range does
+        miss = np.minimum(xa, xb).take(owner) <= xr
+        miss &= np.maximum(xa, xb).take(owner) >= xl
+        np.logical_not(miss, out=miss)
+        np.minimum(y0, y1, out=s_)
+        np.copyto(s_, np.inf, where=miss)
+        np.minimum(ylo, s_, out=ylo)
+        np.maximum(y0, y1, out=s_)
+        np.copyto(s_, -np.inf, where=miss)
+        np.maximum(yhi, s_, out=yhi)
     empty = ~(ylo <= yhi)
     ylo[empty], yhi[empty] = 0.0, -2 * cell          # no row: r1 < r0
     r0, r1 = _cells(ylo - pad, yhi + pad, cell, g)
@@ -159,8 +187,13 @@ class TriangleCells:
         x = np.where(known[:, None], pts[:, :, 0], boxes[:, [0, 1, 1]])
         # an unknown triangle: its box as a polygon (two corners repeated)
         y = np.where(known[:, None], pts[:, :, 1], boxes[:, [2, 2, 3]])
-        x4 = np.concatenate([x, np.where(known, x[:, 0], boxes[:, 0])[:, None]], axis=1)
-        y4 = np.concatenate([y, np.where(known, y[:, 0], boxes[:, 3])[:, None]], axis=1)
+        if known.all():
+            # (a triangle's fourth corner, its first again, adds a point its first
+            # side has: the same rows from three sides)
+            x4, y4 = x, y
+        else:
+            x4 = np.concatenate([x, np.where(known, x[:, 0], boxes[:, 0])[:, None]], axis=1)
+            y4 = np.concatenate([y, np.where(known, y[:, 0], boxes[:, 3])[:, None]], axis=1)
         tri, key, row, r0, r1, pr0, pr1 = _entries(*_column_spans(x4, y4, c0, c1, cell, g,
                                                                   pad), g)
         # within a cell, nearest first: an item then meets only the triangles that

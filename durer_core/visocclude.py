@@ -285,9 +285,9 @@ def occluder_squares(occ: np.ndarray, pts: np.ndarray, g: int, scale: float,
         o = occ[lo:lo + CHUNK // 4]
         x, y, d = pts[o, :, 0], pts[o, :, 1], pad[o]
         c0, c1 = visgrid._cells(x.min(axis=1) - d, x.max(axis=1) + d, cell, g)
-        x4 = np.concatenate([x, x[:, :1]], axis=1)
-        y4 = np.concatenate([y, y[:, :1]], axis=1)
-        owner, col, r0, r1 = visgrid._column_spans(x4, y4, c0, c1, cell, g, d)
+        # (three sides: the fourth of TriangleCells' polygons, a corner to itself,
+        # adds a point the first side has, the same bits)
+        owner, col, r0, r1 = visgrid._column_spans(x, y, c0, c1, cell, g, d)
         entry, k = visgrid._expand(np.maximum(r1 - r0 + 1, 0))
         tris.append(o[owner[entry]].astype(np.int32))
         squares.append((col[entry] * g + r0[entry] + k).astype(np.int32))
