@@ -148,10 +148,11 @@ def _entries(owner, col, r0, r1, g: int):
 
 
 class ItemCells:
-    """The cells each item passes through, one column of `pack` (6, entries) int32
+    """The cells each item passes through, one column of `pack` (5, entries) int32
     per occupied cell (one row per field, so that a gather along it is contiguous):
-    the item, the row, the rows its column spans (r0, r1) and those the previous
-    column spans (pr0, pr1); `key` (entries,) the cell, column * G + row.
+    the item, the row, the first row its column spans (r0) and the rows the
+    previous column spans (pr0, pr1; what pairs() reads: its column's last row is
+    not kept); `key` (entries,) the cell, column * G + row.
 
     segs : (M, 2, 2) mm, the items' ends (a dot has both ends at its point)."""
 
@@ -160,7 +161,7 @@ class ItemCells:
         x, y = segs[:, :, 0], segs[:, :, 1]
         c0, c1 = _cells(x.min(axis=1) - pad, x.max(axis=1) + pad, cell, g)
         item, key, row, r0, r1, pr0, pr1 = _entries(*_column_spans(x, y, c0, c1, cell, g, pad), g)
-        self.pack = np.stack([item, row, r0, r1, pr0, pr1]).astype(np.int32)
+        self.pack = np.stack([item, row, r0, pr0, pr1]).astype(np.int32)
         self.key = key
 
     def without(self, drop: np.ndarray) -> ItemCells:
@@ -174,9 +175,9 @@ class ItemCells:
 class TriangleCells:
     """The cells each triangle covers (column by column where its projected corners
     are known, pts (T, 3, 2) mm, NaN for one that crosses the near plane: then its
-    box, boxes (T, 4)), sorted by cell: keys, and pack (5, entries) int32 (a row per
-    field): the triangle, its column's rows (r0, r1) and its previous column's (pr0,
-    pr1)."""
+    box, boxes (T, 4)), sorted by cell: keys, and pack (4, entries) int32 (a row per
+    field): the triangle, its column's first row (r0) and its previous column's
+    rows (pr0, pr1)."""
 
     def __init__(self, boxes: np.ndarray, pts: np.ndarray, g: int, scale: float,
                  pad: float | np.ndarray,
@@ -203,7 +204,7 @@ class TriangleCells:
         order = np.argsort(comp, kind="stable")
         self.keys = key[order]
         self.comp = comp[order]
-        self.pack = np.stack([tri, r0, r1, pr0, pr1]).astype(np.int32)[:, order]
+        self.pack = np.stack([tri, r0, pr0, pr1]).astype(np.int32)[:, order]
 
     def without(self, drop: np.ndarray) -> TriangleCells:
         """The same cells less the entries drop (entries,) bool (the triangles
@@ -247,7 +248,7 @@ def pairs(items: ItemCells, tris: TriangleCells, found):
         e = ipack.take(entry, axis=1)
         r = tpack.take(start.take(entry) + pos, axis=1)
         keep = e[1] == np.maximum(e[2], r[1])
-        keep &= np.maximum(e[4], r[3]) > np.minimum(e[5], r[4])
+        keep &= np.maximum(e[3], r[2]) > np.minimum(e[4], r[3])
         yield e[0, keep].astype(np.int64), r[0, keep].astype(np.int64), int(ends[hi - 1]) - base
         lo = hi
 

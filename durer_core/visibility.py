@@ -68,7 +68,7 @@ from .model import Model
 from .progress import report
 from .render import PRECISIONS, render
 from .view import View
-from .visscene import Scene, _dot
+from .visscene import Scene, _dot, scaled
 
 #: the pairs' progress: (done, total)
 Tick = Callable[[int, int], None]
@@ -297,7 +297,7 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None) -> Chunke
     # down and items' farthest rounded up, so that a cell's triangles sort nearest
     # first and each item meets only those that reach nearer than it (conservative)
     tz = zmin[idx] - slack[idx]
-    iz = np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+    iz = scaled(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
     lo_z = min(float(np.min(tz, initial=0.0)), float(np.min(iz, initial=0.0)))
     hi_z = max(float(np.max(tz, initial=1.0)), float(np.max(iz, initial=1.0)))
     span: float = (hi_z - lo_z) or 1.0
@@ -354,7 +354,7 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None) -> Chunke
             more.pack[0] += len(used)
             grids.append(more)
             used = np.concatenate([used, extra])
-    iz = np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+    iz = scaled(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
     iq = np.clip(np.ceil((iz - lo_z) / span * levels) + 1, 0, levels) / (2 * levels + 4)
     # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
     # wholly beyond the item's farthest point cannot hide it)
@@ -529,7 +529,7 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
         if items is None or cells is None:
             items, cells = grid(None, None)
         return items, cells, None, False
-    iz = np.ldexp(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
+    iz = scaled(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
     if fine is None:
         assert items is not None and cells is not None     # (the coarse map's grid)
         gone = visocclude.deeper(dm, items.pack[0], items.key, iz, len(used))
@@ -651,8 +651,13 @@ def _scaled_ends(s: Scene) -> np.ndarray:
     """(6, N): the items' ends A, B times 2**k, a row per coordinate (made once a
     scene: _behind and the pairs both read them)."""
     if s.scaled_ends is None:
-        s.scaled_ends = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1),
-                                                      s.k).T)
+        ab = np.empty((6, len(s.A)))
+        for k, p in enumerate((s.A, s.B)):     # (straight into the rows)
+            if -1000 < s.k < 1000:             # (as visscene.scaled: the same bits)
+                np.multiply(p.T, 2.0 ** s.k, out=ab[3 * k:3 * k + 3])
+            else:
+                ab[3 * k:3 * k + 3] = np.ldexp(p.T, s.k)
+        s.scaled_ends = ab
     return s.scaled_ends
 
 
@@ -701,7 +706,7 @@ def _float_intervals(s: Scene, chunked: Chunked, tick: Tick | None,
                 rows, key = rows[ev >= 0], key[ev >= 0]
                 new = ~known[key]
                 rows, key = rows[new], key[new]
-                q = np.ldexp(s.A[it[rows]] if end == 0 else s.B[it[rows]], s.k)
+                q = scaled(s.A[it[rows]] if end == 0 else s.B[it[rows]], s.k)
                 strict = _strictly_inside(q, tc.take(t[rows], axis=1), tin.take(t[rows]),
                                           tg.take(t[rows], axis=1), near)
                 key, first = np.unique(key[strict], return_index=True)

@@ -16,6 +16,15 @@ from .view import View
 from .visgrid import _expand, stable_argsort
 
 
+def scaled(x: np.ndarray, k: int) -> np.ndarray:
+    """x * 2**k, the same bits as np.ldexp(x, k) (a product by a power of two is
+    exact, or correctly rounded below the normal range, as ldexp is), at a fraction
+    of its cost: ldexp is a call per number."""
+    if -1000 < k < 1000:
+        return np.multiply(x, 2.0 ** k)
+    return np.ldexp(x, k)
+
+
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(k,) row-wise a . b, always summed x + y + z in that order (so that the two
     triangles sharing a side get exactly opposite e_k)."""
@@ -98,7 +107,7 @@ class Scene:
                 continue
             table = FaceTable(m)
             tris, face_of = triangulate(m)
-            corners.append(np.ldexp(m.vertices, self.k)[tris])
+            corners.append(scaled(m.vertices, self.k).take(tris, axis=0))
             tm.append(np.full(len(tris), i, np.int64))
             tf.append(face_of)
             tv.append(tris)
@@ -121,8 +130,8 @@ class Scene:
         self.vertex_offset = np.cumsum([0] + [len(m.vertices) for m in self.models])
         base = self.vertex_offset[self.tri_model][:, None]
         self.tri_opp = np.where(opp >= 0, opp + base, -1)
-        self.all_vertices = np.ldexp(_cat([m.vertices for m in self.models], (3,), np.float64),
-                                     self.k)
+        self.all_vertices = scaled(_cat([m.vertices for m in self.models], (3,), np.float64),
+                                   self.k)
         self.tri_inner = _crossed_sides(self.corners, self.tri_opp, self.all_vertices)
         near = float(np.ldexp(self.view.near, self.k))
         self.tri_redundant, self.tri_comp = _redundant(self.corners, self.tri_model,
