@@ -255,11 +255,12 @@ def pairs(items: ItemCells, tris: TriangleCells, found):
 
 # The picture-space bounds of triangles, as the squares binned them before they moved to
 # grid units (raycast.py): hidden lines pad them by their own rounding bound.
-def front_bounds(c: np.ndarray):
+def front_bounds(xp: np.ndarray, yp: np.ndarray):
     """(xlo, xhi, ylo, yhi, |P|/z bound) (m,) of triangles wholly in front of the
-    near plane: the bounds of their corners' projections."""
-    px = [c[:, k, 0] / c[:, k, 2] for k in range(3)]
-    py = [c[:, k, 1] / c[:, k, 2] for k in range(3)]
+    near plane, given their corners' projections xp = x / z, yp = y / z (m, 3): the
+    bounds of those (computed by the caller once: it keeps them as the corners)."""
+    px = [xp[:, k] for k in range(3)]
+    py = [yp[:, k] for k in range(3)]
     xlo, xhi = np.minimum(np.minimum(px[0], px[1]), px[2]), np.maximum(np.maximum(px[0], px[1]), px[2])
     ylo, yhi = np.minimum(np.minimum(py[0], py[1]), py[2]), np.maximum(np.maximum(py[0], py[1]), py[2])
     big = np.maximum(np.maximum(np.abs(xlo), np.abs(xhi)), np.maximum(np.abs(ylo), np.abs(yhi))) + 1

@@ -265,25 +265,32 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None) -> Chunke
     pad_tri = np.zeros(len(idx))
     pts = np.full((len(idx), 3, 2), np.nan)
     with np.errstate(all="ignore"):
-        for sel, fn in ((front, lambda q: visgrid.front_bounds(q)),
-                        (~front, lambda q: visgrid.crossing_bounds(q, near))):
-            if sel.any():
-                xlo, xhi, ylo, yhi, bigp = fn(c[idx[sel]])
-                w, h = view.width, view.ymax - view.ymin
-                pad = scale * (64 * _U * (bigp + _reach(view)) / w) + 1e-9 * scale
-                if exact:
-                    pad = pad * 1e3 + 1e-7 * scale
-                bx = np.stack([scale * (1 - (xhi - view.xmin) / w) - pad,
-                               scale * (1 - (xlo - view.xmin) / w) + pad,
-                               scale * (ylo - view.ymin) / h - pad,
-                               scale * (yhi - view.ymin) / h + pad], axis=1)
-                boxes[sel] = bx
-                pad_tri[sel] = pad
-                if sel is front:
-                    q = c[idx[sel]]
-                    xp, yp = q[:, :, 0] / q[:, :, 2], q[:, :, 1] / q[:, :, 2]
-                    pts[sel] = np.stack([scale * (1 - (xp - view.xmin) / w),
-                                         scale * (yp - view.ymin) / h], axis=2)
+        w, h = view.width, view.ymax - view.ymin
+        for sel in (front, ~front):
+            if not sel.any():
+                continue
+            rows = idx[sel]
+            if sel is front:
+                # the corners' projections, once: the bounds and the corners both
+                zc = c[rows, :, 2]
+                xp, yp = c[rows, :, 0] / zc, c[rows, :, 1] / zc
+                del zc
+                xlo, xhi, ylo, yhi, bigp = visgrid.front_bounds(xp, yp)
+            else:
+                xlo, xhi, ylo, yhi, bigp = visgrid.crossing_bounds(c[rows], near)
+            pad = scale * (64 * _U * (bigp + _reach(view)) / w) + 1e-9 * scale
+            if exact:
+                pad = pad * 1e3 + 1e-7 * scale
+            bx = np.stack([scale * (1 - (xhi - view.xmin) / w) - pad,
+                           scale * (1 - (xlo - view.xmin) / w) + pad,
+                           scale * (ylo - view.ymin) / h - pad,
+                           scale * (yhi - view.ymin) / h + pad], axis=1)
+            boxes[sel] = bx
+            pad_tri[sel] = pad
+            if sel is front:
+                pts[sel] = np.stack([scale * (1 - (xp - view.xmin) / w),
+                                     scale * (yp - view.ymin) / h], axis=2)
+                del xp, yp
         boxes = np.nan_to_num(boxes, nan=0.0, posinf=2 * scale, neginf=-scale)
         # corners far off the picture: the box (clamped) does instead
         pts[~(np.abs(pts) < 1e6 * scale).all(axis=(1, 2))] = np.nan

@@ -56,9 +56,14 @@ class Scene:
             va, vb = m.vertices.take(e[:, 0], axis=0), m.vertices.take(e[:, 1], axis=0)
             p = d.segment_params
             c = d.segment_clipped
-            # each clipped end from its own vertex, as the depths are
-            aa = np.where(c[:, :1], va + p[:, :1] * (vb - va), va)
-            bb = np.where(c[:, 1:], vb + (1 - p[:, 1:]) * (va - vb), vb)
+            # each clipped end from its own vertex, as the depths are (computed
+            # for the clipped rows only: the same numbers, without six temporaries
+            # of the whole drawing's size)
+            ra, rb = np.flatnonzero(c[:, 0]), np.flatnonzero(c[:, 1])
+            na = va[ra] + p[ra, :1] * (vb[ra] - va[ra])
+            nb = vb[rb] + (1 - p[rb, 1:]) * (va[rb] - vb[rb])
+            va[ra], vb[rb] = na, nb                   # (the gathers are ours)
+            aa, bb = va, vb
             ends.append(d.segments)
             a.append(aa)
             b.append(bb)
