@@ -61,15 +61,23 @@ def stable_argsort(key: np.ndarray) -> np.ndarray:
     """(n,) int64: np.argsort(key, kind="stable") of integers key (n,), the same
     order; where the keys are not negative and leave room, by one sort of the keys
     with each one's index in the low bits (several times faster than argsort)."""
+    return stable_sort(key)[1]
+
+
+def stable_sort(key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(key[order], order), order = stable_argsort(key) of integers key (n,): the
+    sorted keys from the same sort where it packs them (no gather by the order)."""
     n = len(key)
     bits = max(n - 1, 1).bit_length()
     if n and int(key.min()) >= 0 and int(key.max()) < (1 << (63 - bits)):
         packed = key.astype(np.int64) << bits
         packed |= np.arange(n, dtype=np.int64)
         packed.sort()
-        packed &= (1 << bits) - 1
-        return packed
-    return np.argsort(key, kind="stable")
+        order = packed & ((1 << bits) - 1)
+        packed >>= bits
+        return packed.astype(key.dtype, copy=False), order
+    order = np.argsort(key, kind="stable")
+    return key[order], order
 
 
 def _expand(counts: np.ndarray):

@@ -455,8 +455,8 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
     front = np.flatnonzero(there[cells.keys] & mine.take(idx).take(cells.pack[0]))
     tl = cells.pack[0].take(front).astype(np.int64)         # the grid's numbering
     key = s.tri_comp.take(idx.take(tl)) * gg + cells.keys[front]
-    order = visgrid.stable_argsort(key)
-    key, tl = key[order], tl[order]
+    key, order = visgrid.stable_sort(key)
+    tl = tl[order]
     del front, order, there
     want = comp[it_e] * gg + items.key[own]
     lo = np.searchsorted(key, want, "left")

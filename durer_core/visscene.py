@@ -13,7 +13,7 @@ import numpy as np
 from .model import Model
 from .triangulate import FaceTable, triangulate
 from .view import View
-from .visgrid import _expand, stable_argsort
+from .visgrid import _expand, stable_sort
 
 
 def scaled(x: np.ndarray, k: int) -> np.ndarray:
@@ -188,8 +188,8 @@ class Scene:
         a, b = v.reshape(-1), v[:, [1, 2, 0]].reshape(-1)
         side = np.minimum(a, b) * n + np.maximum(a, b)
         side_sure = np.repeat(sure, 3)
-        order = stable_argsort(side)
-        side, side_sure = side[order], side_sure[order]
+        side, order = stable_sort(side)
+        side_sure = side_sure[order]
         # the edge's own vertices (a clipped segment's too), numbered over the scene
         ge = np.empty((n_seg, 2), np.int64)
         for k, m in enumerate(self.models):
@@ -264,8 +264,7 @@ def _neighbours(m: Model, tris: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     key = np.concatenate([np.minimum(tris[:, i], tris[:, j]) * n + np.maximum(tris[:, i], tris[:, j])
                           for i, j in sides])
     opp = np.concatenate([tris[:, k] for k in range(3)])
-    order = stable_argsort(key)
-    ks = key[order]
+    ks, order = stable_sort(key)
     out = np.full(3 * t, -1, np.int64)
     twin = np.full(3 * t, -1, np.int64)
     if len(ks) > 1:
@@ -297,8 +296,7 @@ def _redundant(corners, tri_model, tri_vertices, offset,
     a = v.reshape(-1)
     b = v[:, [1, 2, 0]].reshape(-1)
     directed = a * n + b
-    order = stable_argsort(directed)
-    sd = directed[order]
+    sd, order = stable_sort(directed)
     once = np.ones(len(sd), bool)
     once[1:] &= sd[1:] != sd[:-1]
     once[:-1] &= sd[:-1] != sd[1:]
@@ -368,8 +366,8 @@ def _incidence(m: Model, table: FaceTable, e0: int, f0: int, n_faces: int) -> np
     a, b = flat, flat.take(nxt)
     side = np.minimum(a, b) * n + np.maximum(a, b)
     face = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
-    order = stable_argsort(side)
-    side, face = side[order], face[order]
+    side, order = stable_sort(side)
+    face = face[order]
     ekey = m.edges.min(axis=1) * n + m.edges.max(axis=1)
     lo, hi = np.searchsorted(side, ekey, "left"), np.searchsorted(side, ekey, "right")
     edge, pos = _expand(hi - lo)
