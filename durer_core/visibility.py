@@ -68,7 +68,7 @@ from .model import Model
 from .progress import report
 from .render import PRECISIONS, render
 from .view import View
-from .visscene import Scene, _dot, scaled
+from .visscene import BLOCK, Scene, _dot, scaled
 
 #: the pairs' progress: (done, total)
 Tick = Callable[[int, int], None]
@@ -583,6 +583,21 @@ class _Triangles:
     reaches nearer than the near plane (0 or 1); live (T,), not seen edge-on."""
 
     def __init__(self, corners: np.ndarray, near: float, inner: np.ndarray) -> None:
+        t = len(corners)
+        self.sides = np.empty((9, t))
+        self.depth = np.empty((9, t))
+        self.live = np.empty(t, bool)
+        # a block of triangles at a time: the same numbers row by row, and the
+        # temporaries small enough to be reused (at 1e6 edges, whole-size ones
+        # came to a gigabyte of fresh memory)
+        for lo in range(0, t, BLOCK):
+            self._fill(corners[lo:lo + BLOCK], near, slice(lo, lo + BLOCK))
+        # which sides are crossed, as bits 0, 1, 2 of one byte
+        self.inner = (inner.astype(np.uint8) << np.arange(3, dtype=np.uint8)).sum(
+            axis=1, dtype=np.uint8)
+
+    def _fill(self, corners: np.ndarray, near: float, rows: slice) -> None:
+        """The columns rows of sides, depth and live from these triangles' corners."""
         v0, v1, v2 = corners[:, 0], corners[:, 1], corners[:, 2]
         a, b = v1 - v0, v2 - v0
         n = np.cross(a, b)
@@ -592,20 +607,14 @@ class _Triangles:
         sigma = np.sign(d)
         sigma[np.abs(d) <= ed] = 0              # edge-on: hides nothing
         sg = sigma[:, None]
-        t = len(corners)
-        self.sides = np.empty((9, t))
         for k, (p, q) in enumerate(((v1, v2), (v2, v0), (v0, v1))):
-            self.sides[3 * k:3 * k + 3] = (sg * np.cross(p, q)).T
-        # which sides are crossed, as bits 0, 1, 2 of one byte
-        self.inner = (inner.astype(np.uint8) << np.arange(3, dtype=np.uint8)).sum(
-            axis=1, dtype=np.uint8)
-        self.depth = np.empty((9, t))
-        self.depth[0:3] = (sg * n).T
-        self.depth[3:6] = w.T
-        self.depth[6] = np.abs(d)
-        self.depth[7] = ed
-        self.depth[8] = corners[:, :, 2].min(axis=1) < near
-        self.live = sigma != 0
+            self.sides[3 * k:3 * k + 3, rows] = (sg * np.cross(p, q)).T
+        self.depth[0:3, rows] = (sg * n).T
+        self.depth[3:6, rows] = w.T
+        self.depth[6, rows] = np.abs(d)
+        self.depth[7, rows] = ed
+        self.depth[8, rows] = corners[:, :, 2].min(axis=1) < near
+        self.live[rows] = sigma != 0
 
 
 def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

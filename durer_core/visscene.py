@@ -25,6 +25,11 @@ def scaled(x: np.ndarray, k: int) -> np.ndarray:
     return np.ldexp(x, k)
 
 
+#: Rows whose temporaries are made at once, where each row's numbers are its own
+#: (some megabytes a temporary: reused, not fresh memory each time).
+BLOCK = 1 << 16
+
+
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(k,) row-wise a . b, always summed x + y + z in that order (so that the two
     triangles sharing a side get exactly opposite e_k)."""
@@ -310,7 +315,10 @@ def _redundant(corners, tri_model, tri_vertices, offset,
     k = int(comp.max()) + 1
     bad = np.bincount(comp[a[~paired]], minlength=k) > 0
     c = corners
-    vol = np.einsum("ij,ij->i", c[:, 0], np.cross(c[:, 1], c[:, 2]))
+    vol = np.empty(len(c))
+    for lo in range(0, len(c), BLOCK):              # (small temporaries, reused)
+        b_ = c[lo:lo + BLOCK]
+        vol[lo:lo + BLOCK] = np.einsum("ij,ij->i", b_[:, 0], np.cross(b_[:, 1], b_[:, 2]))
     total = np.bincount(tri_comp, weights=vol, minlength=k)
     zmin = np.full(k, np.inf)
     np.minimum.at(zmin, tri_comp, c[:, :, 2].min(axis=1))
@@ -347,13 +355,13 @@ def _crossed_sides(corners: np.ndarray, opp: np.ndarray, verts: np.ndarray) -> n
     side, it is on the outline, and visible."""
     out = np.zeros(opp.shape, bool)
     for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
-        rows = np.flatnonzero(opp[:, k] >= 0)
-        if not len(rows):
-            continue
-        c = np.cross(corners[rows, i], corners[rows, j])
-        mine = _dot(c, corners[rows, k])
-        other = _dot(c, verts[opp[rows, k]])
-        out[rows, k] = ((mine > 0) & (other < 0)) | ((mine < 0) & (other > 0))
+        every = np.flatnonzero(opp[:, k] >= 0)
+        for lo in range(0, len(every), BLOCK):      # (small temporaries, reused)
+            rows = every[lo:lo + BLOCK]
+            c = np.cross(corners[rows, i], corners[rows, j])
+            mine = _dot(c, corners[rows, k])
+            other = _dot(c, verts[opp[rows, k]])
+            out[rows, k] = ((mine > 0) & (other < 0)) | ((mine < 0) & (other > 0))
     return out
 
 
