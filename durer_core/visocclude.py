@@ -218,9 +218,10 @@ def build(zmax: np.ndarray, occluder: np.ndarray, pts: np.ndarray, inner: np.nda
     # the deepest corner of all its triangles there
     counts = np.diff(np.append(starts, len(key)))
     sel = np.flatnonzero(np.repeat(valid, counts))
-    del counts
-    group = np.searchsorted(starts, sel, "right") - 1
-    del starts
+    # each one's (square, patch): the valid ones in order, each as often as it has
+    # entries (what a search of sel among the starts finds, without the search)
+    group = np.repeat(np.flatnonzero(valid), counts[valid])
+    del counts, starts
     inside = np.zeros(len(sel), bool)
     zk = np.full(len(ukey), -np.inf)
     for lo in range(0, len(sel), CHUNK):          # (corners gathered a chunk at a time)
