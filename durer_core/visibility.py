@@ -785,18 +785,24 @@ def _cut(fa: np.ndarray, fb: np.ndarray, lo: np.ndarray, hi: np.ndarray, alive: 
          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
     bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
-    the empty ones."""
+    the empty ones.  lo and hi (0 <= lo, hi <= 1) are updated in place and
+    returned, with whether fa and fb are positive."""
     if closed is True or closed is False:
         pa, pb = (fa >= 0, fb >= 0) if closed else (fa > 0, fb > 0)
     else:
         pa = np.where(closed, fa >= 0, fa > 0)
         pb = np.where(closed, fb >= 0, fb > 0)
-    rise, fall = ~pa & pb, pa & ~pb
     alive &= pa | pb
+    # the root fa / (fa - fb) where f changes sign (1 elsewhere, never used); where
+    # it rises there lo = max(lo, root), where it falls hi = min(hi, root): as
+    # max(lo, 0) = lo and min(hi, 1) = hi, the same numbers as taking 0 and 1 there
+    r = fa - fb
+    np.copyto(r, 1.0, where=pa == pb)
     with np.errstate(invalid="ignore", divide="ignore"):
-        r = fa / np.where(rise | fall, fa - fb, 1.0)
-    return (np.maximum(lo, np.where(rise, r, 0.0)), np.minimum(hi, np.where(fall, r, 1.0)),
-            pa, pb)
+        np.divide(fa, r, out=r)
+    np.maximum(lo, r, out=lo, where=pb > pa)
+    np.minimum(hi, r, out=hi, where=pa > pb)
+    return lo, hi, pa, pb
 
 
 def _runs(item: np.ndarray, lo: np.ndarray, hi: np.ndarray, tri: np.ndarray, tol: float
