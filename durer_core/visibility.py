@@ -54,7 +54,9 @@ exact: the same functions in Fractions, every face tested (visexact.py).
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -201,25 +203,60 @@ def visible_lines(models: Models, view: View | None = None, precision: str = "fl
         if not isinstance(m, Model):
             raise TypeError(f"visible_lines() needs Models, got {type(m).__name__} at {k}")
     view = View() if view is None else view
-    report(progress, 0, PROGRESS_TOTAL)
-    drawings = [render(m, view, precision=precision, cull_back_faces=cull_back_faces)
-                for m in scene]
-    report(progress, PROGRESS_TOTAL // 10, PROGRESS_TOTAL)
-    s = Scene(scene, drawings, view)
-    if precision == "exact":
-        from .visexact import exact_visible_lines
-        total, chunks, _ = _pair_chunks(s, exact=True)
-        return exact_visible_lines(s, (total, chunks), _ticker(progress))
-    del drawings                     # (the scene has what it needs of them)
-    s.drawings = None
-    tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)), s.tri_inner)
-    covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
-                               tri)
-    del tri                          # (the assembly's peak is the run's: make room)
-    s.drop_triangles()
-    out = _assemble(s, covered)
-    report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
-    return out
+    with _small_pages():
+        report(progress, 0, PROGRESS_TOTAL)
+        drawings = [render(m, view, precision=precision, cull_back_faces=cull_back_faces)
+                    for m in scene]
+        report(progress, PROGRESS_TOTAL // 10, PROGRESS_TOTAL)
+        s = Scene(scene, drawings, view)
+        if precision == "exact":
+            from .visexact import exact_visible_lines
+            total, chunks, _ = _pair_chunks(s, exact=True)
+            return exact_visible_lines(s, (total, chunks), _ticker(progress))
+        del drawings                     # (the scene has what it needs of them)
+        s.drawings = None
+        tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)), s.tri_inner)
+        covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
+                                   tri)
+        del tri                          # (the assembly's peak is the run's: make room)
+        s.drop_triangles()
+        out = _assemble(s, covered)
+        report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
+        return out
+
+
+#: Whether numpy may advise the kernel to back visible_lines' arrays with huge
+#: pages (its default for arrays of 4 MB and more).  Off: on the bench's machine (a
+#: virtual machine whose kernel compacts memory on the spot to find a huge page,
+#: transparent_hugepage/defrag = madvise) a fresh big array cost 1 to 10 ms a
+#: megabyte with the advice and under 1 ms without, and the 1e6-edge tubes 22 to
+#: 25 s of CPU with it against 16 to 19 s without (docs/benchmarks.md).  Only the
+#: speed changes, never an answer.
+HUGEPAGES = False
+_pages_lock = threading.Lock()
+_pages_users = [0, True]          # (runs inside _small_pages, numpy's setting before)
+
+
+@contextmanager
+def _small_pages() -> Iterator[None]:
+    """numpy's huge-page advice off while visible_lines runs (HUGEPAGES), restored
+    when the last run at once leaves (runs on several threads share one setting)."""
+    setter = getattr(getattr(np, "_core", None), "multiarray", None)
+    setter = getattr(setter, "_set_madvise_hugepage", None)
+    if HUGEPAGES or setter is None:
+        yield
+        return
+    with _pages_lock:
+        if _pages_users[0] == 0:
+            _pages_users[1] = bool(setter(False))
+        _pages_users[0] += 1
+    try:
+        yield
+    finally:
+        with _pages_lock:
+            _pages_users[0] -= 1
+            if _pages_users[0] == 0:
+                setter(_pages_users[1])
 
 
 def _ticker(progress: Progress) -> Tick | None:
