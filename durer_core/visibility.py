@@ -203,7 +203,7 @@ def visible_lines(models: Models, view: View | None = None, precision: str = "fl
         if not isinstance(m, Model):
             raise TypeError(f"visible_lines() needs Models, got {type(m).__name__} at {k}")
     view = View() if view is None else view
-    with _small_pages():
+    with _small_pages(sum(len(m.edges) for m in scene)):
         report(progress, 0, PROGRESS_TOTAL)
         drawings = [render(m, view, precision=precision, cull_back_faces=cull_back_faces)
                     for m in scene]
@@ -231,19 +231,22 @@ def visible_lines(models: Models, view: View | None = None, precision: str = "fl
 #: transparent_hugepage/defrag = madvise) a fresh big array cost 1 to 10 ms a
 #: megabyte with the advice and under 1 ms without, and the 1e6-edge tubes 22 to
 #: 25 s of CPU with it against 16 to 19 s without (docs/benchmarks.md).  Only the
-#: speed changes, never an answer.
+#: speed changes, never an answer.  Only from PAGES_FROM edges on: a smaller scene
+#: reuses what memory it frees, and its gathers may gain from the bigger pages.
 HUGEPAGES = False
+PAGES_FROM = 300_000
 _pages_lock = threading.Lock()
 _pages_users = [0, True]          # (runs inside _small_pages, numpy's setting before)
 
 
 @contextmanager
-def _small_pages() -> Iterator[None]:
-    """numpy's huge-page advice off while visible_lines runs (HUGEPAGES), restored
-    when the last run at once leaves (runs on several threads share one setting)."""
+def _small_pages(edges: int) -> Iterator[None]:
+    """numpy's huge-page advice off while visible_lines runs on a scene of edges
+    edges (HUGEPAGES, PAGES_FROM), restored when the last run at once leaves (runs
+    on several threads share one setting)."""
     setter = getattr(getattr(np, "_core", None), "multiarray", None)
     setter = getattr(setter, "_set_madvise_hugepage", None)
-    if HUGEPAGES or setter is None:
+    if HUGEPAGES or edges < PAGES_FROM or setter is None:
         yield
         return
     with _pages_lock:

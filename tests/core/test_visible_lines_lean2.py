@@ -144,6 +144,7 @@ def _advice() -> bool:
 def test_huge_pages_are_off_during_a_run_and_restored(before, monkeypatch):
     from numpy._core import multiarray
     old = multiarray._set_madvise_hugepage(before)
+    monkeypatch.setattr(visibility, "PAGES_FROM", 0)           # (the cube is small)
     try:
         seen = []
         dc.visible_lines(dc.cube(), dc.View(), progress=lambda d, n: seen.append(_advice()))
@@ -152,9 +153,10 @@ def test_huge_pages_are_off_during_a_run_and_restored(before, monkeypatch):
         with pytest.raises(dc.Cancelled):
             dc.visible_lines(dc.cube(), dc.View(), progress=lambda d, n: False)
         assert _advice() is before
-        monkeypatch.setattr(visibility, "HUGEPAGES", True)       # left alone
-        seen.clear()
-        dc.visible_lines(dc.cube(), dc.View(), progress=lambda d, n: seen.append(_advice()))
-        assert seen and all(s is before for s in seen)
+        for name, value in (("PAGES_FROM", 100), ("HUGEPAGES", True)):     # left alone
+            monkeypatch.setattr(visibility, name, value)
+            seen.clear()
+            dc.visible_lines(dc.cube(), dc.View(), progress=lambda d, n: seen.append(_advice()))
+            assert seen and all(s is before for s in seen)
     finally:
         multiarray._set_madvise_hugepage(old)
