@@ -102,6 +102,9 @@ class Scene:
         self.dot_key = self.model[self.n_seg:] * self.n_vertex + self.vertex[self.n_seg:]
         self.lonely = self._lonely(np.ones(self.n_seg, bool))
         self._item_gid: np.ndarray | None = None
+        self._item_sv: np.ndarray | None = None
+        self._tri_sv: np.ndarray | None = None
+        self._tri_three: np.ndarray | None = None
         #: (6, N) the items' ends scaled, a row per coordinate (visibility's to make)
         self.scaled_ends: np.ndarray | None = None
         self._tri_fgid: np.ndarray | None = None
@@ -159,6 +162,7 @@ class Scene:
                      "incidence", "drawings", "scaled_ends"):
             setattr(self, name, None)
         self._item_gid = self._tri_fgid = None
+        self._item_sv = self._tri_sv = self._tri_three = None
 
     def edge_gid(self, items: np.ndarray) -> np.ndarray:
         """(k,) the items' edges numbered over the scene (-1 for dots)."""
@@ -228,17 +232,27 @@ class Scene:
         """(k,) bool: the item is a side of the triangle's face, or a dot of one of
         its corners: pairs that never hide."""
         if self._item_gid is None:
-            self._item_gid = self.edge_gid(np.arange(len(self.edge)))
-            self._tri_fgid = self.face_offset[self.tri_model] + self.tri_face
-        assert self._tri_fgid is not None           # made with _item_gid, just above
+            self._own_tables()
+        assert self._tri_fgid is not None and self._item_gid is not None
+        assert self._item_sv is not None and self._tri_sv is not None
+        assert self._tri_three is not None          # made with _item_gid, just above
         gid = self._item_gid.take(items)
-        key = gid * max(self.n_faces, 1) + self._tri_fgid.take(tris)
+        out = np.zeros(len(items), bool)
+        # a face of three corners has for sides exactly the pairs of its corners:
+        # an edge of two distinct vertices is one when both are the triangle's
+        # (a gather and compare, not a search among the incidences)
+        u = self._item_sv.take(items, axis=0)
+        quick = self._tri_three.take(tris) & (u[:, 0] != u[:, 1]) & (gid >= 0)
+        rows = np.flatnonzero(quick)
+        if len(rows):
+            tv, ur = self._tri_sv.take(tris[rows], axis=0), u[rows]
+            out[rows] = ((tv == ur[:, :1]).any(axis=1)) & ((tv == ur[:, 1:]).any(axis=1))
+        rows = np.flatnonzero(~quick & (gid >= 0))
         inc = self.incidence
-        if len(inc):
+        if len(rows) and len(inc):
+            key = gid[rows] * max(self.n_faces, 1) + self._tri_fgid.take(tris[rows])
             pos = np.minimum(np.searchsorted(inc, key), len(inc) - 1)
-            out = (inc.take(pos) == key) & (gid >= 0)
-        else:
-            out = np.zeros(len(items), bool)
+            out[rows] = inc.take(pos) == key
         # a dot of one of the triangle's corners (the few dots only)
         dots = np.flatnonzero(self.vertex.take(items) >= 0)
         if len(dots):
@@ -246,6 +260,24 @@ class Scene:
             v = self.vertex[i][:, None]
             out[dots] |= (self.model[i] == self.tri_model[t]) & (self.tri_vertices[t] == v).any(axis=1)
         return out
+
+    def _own_tables(self) -> None:
+        """own()'s look-ups: each item's edge numbered over the scene and its two
+        vertices (-1 for a dot), each triangle's face numbered over the scene, its
+        corners, and whether its face has three corners (vertices numbered over
+        the scene)."""
+        self._item_gid = self.edge_gid(np.arange(len(self.edge)))
+        self._tri_fgid = self.face_offset[self.tri_model] + self.tri_face
+        small = np.int32 if int(self.vertex_offset[-1]) < 2 ** 31 else np.int64
+        sv = np.full((len(self.edge), 2), -1, small)
+        for k, m in enumerate(self.models):
+            rows = np.flatnonzero((self.model == k) & (self.edge >= 0))
+            if len(rows):
+                sv[rows] = m.edges.take(self.edge[rows], axis=0) + self.vertex_offset[k]
+        self._item_sv = sv
+        self._tri_sv = (self.tri_vertices + self.vertex_offset[self.tri_model][:, None]
+                        ).astype(small)
+        self._tri_three = self.tri_face_size == 3
 
 
 def _cat(parts, tail, dtype) -> np.ndarray:
