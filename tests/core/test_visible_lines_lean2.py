@@ -160,3 +160,46 @@ def test_huge_pages_are_off_during_a_run_and_restored(before, monkeypatch):
             assert seen and all(s is before for s in seen)
     finally:
         multiarray._set_madvise_hugepage(old)
+
+
+def _own_before(s, items, tris):
+    """Scene.own as it was: every segment's pair searched among the incidences."""
+    gid = s.edge_gid(items)
+    key = gid * max(s.n_faces, 1) + s.face_offset[s.tri_model[tris]] + s.tri_face[tris]
+    inc = s.incidence
+    pos = np.minimum(np.searchsorted(inc, key), len(inc) - 1)
+    out = (inc[pos] == key) & (gid >= 0)
+    dots = np.flatnonzero(s.vertex[items] >= 0)
+    i, t = items[dots], tris[dots]
+    out[dots] |= (s.model[i] == s.tri_model[t]) & (s.tri_vertices[t] == s.vertex[i][:, None]).any(axis=1)
+    return out
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.integers(0, 2 ** 31))
+def test_own_by_corners_is_the_incidence_search(seed):
+    # triangles (the tubes, a pyramid with an edge of no face and a triangle with a
+    # repeated corner) and faces of more corners (the cube's squares): every pair
+    # of an item and a triangle, and random ones
+    from durer_core.render import render
+    from durer_core.visscene import Scene
+    from tests.scenes import generate
+    pyramid = dc.Model([[0, 0, 3], [1, 0, 3], [0, 1, 3], [0, 0, 4], [5, 5, 5]],
+                       [[0, 1], [1, 2], [2, 0], [0, 3], [1, 3], [2, 3], [4, 0]],
+                       [[0, 1, 2], [0, 1, 3], [1, 2, 3], [2, 0, 3], [0, 0, 1]])
+    models = [generate.tubes(200, seed=seed % 7), dc.cube(), pyramid]
+    view = dc.View()
+    s = Scene(models, [render(m, view) for m in models], view)
+    rng = np.random.default_rng(seed)
+    n, t = len(s.edge), len(s.corners)
+    items = np.concatenate([np.repeat(np.arange(n), 3), rng.integers(0, n, 5000)])
+    tris = np.concatenate([rng.integers(0, t, 3 * n), rng.integers(0, t, 5000)])
+    # and the pairs most likely own: each segment against the triangles of its model
+    for k in range(len(models)):
+        mine = np.flatnonzero(s.tri_model == k)
+        it = np.flatnonzero(s.model == k)
+        items = np.concatenate([items, np.repeat(it, len(mine))])
+        tris = np.concatenate([tris, np.tile(mine, len(it))])
+    want = _own_before(s, items, tris)
+    assert want.any() and not want.all()
+    assert np.array_equal(s.own(items, tris), want)
