@@ -45,24 +45,39 @@ def grid_size(boxes: np.ndarray, n_items: int, scale: float) -> int:
 
 def _cells(lo: np.ndarray, hi: np.ndarray, cell: float, g: int):
     """First and last cell index (int64) of the spans [lo, hi] mm, inside 0..g-1."""
-    a = np.clip(np.floor(lo / cell), 0, g - 1).astype(np.int64)
-    b = np.clip(np.floor(hi / cell), 0, g - 1).astype(np.int64)
-    return a, b
+    return _cell_index(lo, cell, g), _cell_index(hi, cell, g)
+
+
+def _cell_index(v: np.ndarray, cell: float, g: int) -> np.ndarray:
+    """(k,) int64: the cells floor(v / cell) clamped to 0..g-1 (in place on one
+    temporary: these run over millions of entries)."""
+    t = np.divide(v, cell)
+    np.floor(t, out=t)
+    np.clip(t, 0, g - 1, out=t)
+    return t.astype(np.int64)
 
 
 def stable_argsort(key: np.ndarray) -> np.ndarray:
     """(n,) int64: np.argsort(key, kind="stable") of integers key (n,), the same
     order; where the keys are not negative and leave room, by one sort of the keys
     with each one's index in the low bits (several times faster than argsort)."""
+    return stable_sort(key)[1]
+
+
+def stable_sort(key: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(key[order], order), order = stable_argsort(key) of integers key (n,): the
+    sorted keys from the same sort where it packs them (no gather by the order)."""
     n = len(key)
     bits = max(n - 1, 1).bit_length()
     if n and int(key.min()) >= 0 and int(key.max()) < (1 << (63 - bits)):
         packed = key.astype(np.int64) << bits
         packed |= np.arange(n, dtype=np.int64)
         packed.sort()
-        packed &= (1 << bits) - 1
-        return packed
-    return np.argsort(key, kind="stable")
+        order = packed & ((1 << bits) - 1)
+        packed >>= bits
+        return packed.astype(key.dtype, copy=False), order
+    order = np.argsort(key, kind="stable")
+    return key[order], order
 
 
 def _expand(counts: np.ndarray):
@@ -85,21 +100,42 @@ def _column_spans(x: np.ndarray, y: np.ndarray, c0, c1, cell: float, g: int,
     xl, xr = col * cell - pad, (col + 1) * cell + pad
     ylo = np.full(len(owner), np.inf)
     yhi = np.full(len(owner), -np.inf)
-    xs, ys = x[owner], y[owner]
     corners = x.shape[1]
+    # what depends on the side only is computed per polygon, then gathered; the
+    # rest in place on a few temporaries (the same operations, the same bits, as
+    # s0 = clip((xl - xa) / dx, 0, 1), y0 = ya + s0 dy, ... per entry)
+    s_ = np.empty(len(owner))
+    y0 = np.empty(len(owner))
+    y1 = np.empty(len(owner))
     for a in range(corners if corners > 2 else 1):
         b = (a + 1) % corners
-        xa, xb, ya, yb = xs[:, a], xs[:, b], ys[:, a], ys[:, b]
+        xa, xb, ya, yb = x[:, a], x[:, b], y[:, a], y[:, b]
         dx = xb - xa
         flat = dx == 0
         safe = np.where(flat, 1.0, dx)
-        s0 = np.where(flat, 0.0, np.clip((xl - xa) / safe, 0.0, 1.0))
-        s1 = np.where(flat, 1.0, np.clip((xr - xa) / safe, 0.0, 1.0))
-        meets = (np.minimum(xa, xb) <= xr) & (np.maximum(xa, xb) >= xl)
-        dy = yb - ya
-        y0, y1 = ya + s0 * dy, ya + s1 * dy
-        np.minimum(ylo, np.where(meets, np.minimum(y0, y1), np.inf), out=ylo)
-        np.maximum(yhi, np.where(meets, np.maximum(y0, y1), -np.inf), out=yhi)
+        xa_e, safe_e = xa.take(owner), safe.take(owner)
+        ya_e, dy_e = ya.take(owner), (yb - ya).take(owner)
+        flat_e = np.flatnonzero(flat.take(owner)) if flat.any() else None
+        for xe, lim, yy in ((xl, 0.0, y0), (xr, 1.0, y1)):
+            np.subtract(xe, xa_e, out=s_)
+            s_ /= safe_e
+            np.maximum(s_, 0.0, out=s_)           # (clip, as two passes: faster)
+            np.minimum(s_, 1.0, out=s_)
+            if flat_e is not None:
+                s_[flat_e] = lim
+            np.multiply(s_, dy_e, out=yy)
+            yy += ya_e
+        del xa_e, safe_e, ya_e, dy_e
+        # the side meets the column (xl..xr) where its x-range does
+        miss = np.minimum(xa, xb).take(owner) <= xr
+        miss &= np.maximum(xa, xb).take(owner) >= xl
+        np.logical_not(miss, out=miss)
+        np.minimum(y0, y1, out=s_)
+        np.copyto(s_, np.inf, where=miss)
+        np.minimum(ylo, s_, out=ylo)
+        np.maximum(y0, y1, out=s_)
+        np.copyto(s_, -np.inf, where=miss)
+        np.maximum(yhi, s_, out=yhi)
     empty = ~(ylo <= yhi)
     ylo[empty], yhi[empty] = 0.0, -2 * cell          # no row: r1 < r0
     r0, r1 = _cells(ylo - pad, yhi + pad, cell, g)
@@ -120,10 +156,11 @@ def _entries(owner, col, r0, r1, g: int):
 
 
 class ItemCells:
-    """The cells each item passes through, one column of `pack` (6, entries) int32
+    """The cells each item passes through, one column of `pack` (5, entries) int32
     per occupied cell (one row per field, so that a gather along it is contiguous):
-    the item, the row, the rows its column spans (r0, r1) and those the previous
-    column spans (pr0, pr1); `key` (entries,) the cell, column * G + row.
+    the item, the row, the first row its column spans (r0) and the rows the
+    previous column spans (pr0, pr1; what pairs() reads: its column's last row is
+    not kept); `key` (entries,) the cell, column * G + row.
 
     segs : (M, 2, 2) mm, the items' ends (a dot has both ends at its point)."""
 
@@ -132,7 +169,7 @@ class ItemCells:
         x, y = segs[:, :, 0], segs[:, :, 1]
         c0, c1 = _cells(x.min(axis=1) - pad, x.max(axis=1) + pad, cell, g)
         item, key, row, r0, r1, pr0, pr1 = _entries(*_column_spans(x, y, c0, c1, cell, g, pad), g)
-        self.pack = np.stack([item, row, r0, r1, pr0, pr1]).astype(np.int32)
+        self.pack = np.stack([item, row, r0, pr0, pr1]).astype(np.int32)
         self.key = key
 
     def without(self, drop: np.ndarray) -> ItemCells:
@@ -146,9 +183,9 @@ class ItemCells:
 class TriangleCells:
     """The cells each triangle covers (column by column where its projected corners
     are known, pts (T, 3, 2) mm, NaN for one that crosses the near plane: then its
-    box, boxes (T, 4)), sorted by cell: keys, and pack (5, entries) int32 (a row per
-    field): the triangle, its column's rows (r0, r1) and its previous column's (pr0,
-    pr1)."""
+    box, boxes (T, 4)), sorted by cell: keys, and pack (4, entries) int32 (a row per
+    field): the triangle, its column's first row (r0) and its previous column's
+    rows (pr0, pr1)."""
 
     def __init__(self, boxes: np.ndarray, pts: np.ndarray, g: int, scale: float,
                  pad: float | np.ndarray,
@@ -159,8 +196,13 @@ class TriangleCells:
         x = np.where(known[:, None], pts[:, :, 0], boxes[:, [0, 1, 1]])
         # an unknown triangle: its box as a polygon (two corners repeated)
         y = np.where(known[:, None], pts[:, :, 1], boxes[:, [2, 2, 3]])
-        x4 = np.concatenate([x, np.where(known, x[:, 0], boxes[:, 0])[:, None]], axis=1)
-        y4 = np.concatenate([y, np.where(known, y[:, 0], boxes[:, 3])[:, None]], axis=1)
+        if known.all():
+            # (a triangle's fourth corner, its first again, adds a point its first
+            # side has: the same rows from three sides)
+            x4, y4 = x, y
+        else:
+            x4 = np.concatenate([x, np.where(known, x[:, 0], boxes[:, 0])[:, None]], axis=1)
+            y4 = np.concatenate([y, np.where(known, y[:, 0], boxes[:, 3])[:, None]], axis=1)
         tri, key, row, r0, r1, pr0, pr1 = _entries(*_column_spans(x4, y4, c0, c1, cell, g,
                                                                   pad), g)
         # within a cell, nearest first: an item then meets only the triangles that
@@ -170,7 +212,7 @@ class TriangleCells:
         order = np.argsort(comp, kind="stable")
         self.keys = key[order]
         self.comp = comp[order]
-        self.pack = np.stack([tri, r0, r1, pr0, pr1]).astype(np.int32)[:, order]
+        self.pack = np.stack([tri, r0, pr0, pr1]).astype(np.int32)[:, order]
 
     def without(self, drop: np.ndarray) -> TriangleCells:
         """The same cells less the entries drop (entries,) bool (the triangles
@@ -214,18 +256,19 @@ def pairs(items: ItemCells, tris: TriangleCells, found):
         e = ipack.take(entry, axis=1)
         r = tpack.take(start.take(entry) + pos, axis=1)
         keep = e[1] == np.maximum(e[2], r[1])
-        keep &= np.maximum(e[4], r[3]) > np.minimum(e[5], r[4])
+        keep &= np.maximum(e[3], r[2]) > np.minimum(e[4], r[3])
         yield e[0, keep].astype(np.int64), r[0, keep].astype(np.int64), int(ends[hi - 1]) - base
         lo = hi
 
 
 # The picture-space bounds of triangles, as the squares binned them before they moved to
 # grid units (raycast.py): hidden lines pad them by their own rounding bound.
-def front_bounds(c: np.ndarray):
+def front_bounds(xp: np.ndarray, yp: np.ndarray):
     """(xlo, xhi, ylo, yhi, |P|/z bound) (m,) of triangles wholly in front of the
-    near plane: the bounds of their corners' projections."""
-    px = [c[:, k, 0] / c[:, k, 2] for k in range(3)]
-    py = [c[:, k, 1] / c[:, k, 2] for k in range(3)]
+    near plane, given their corners' projections xp = x / z, yp = y / z (m, 3): the
+    bounds of those (computed by the caller once: it keeps them as the corners)."""
+    px = [xp[:, k] for k in range(3)]
+    py = [yp[:, k] for k in range(3)]
     xlo, xhi = np.minimum(np.minimum(px[0], px[1]), px[2]), np.maximum(np.maximum(px[0], px[1]), px[2])
     ylo, yhi = np.minimum(np.minimum(py[0], py[1]), py[2]), np.maximum(np.maximum(py[0], py[1]), py[2])
     big = np.maximum(np.maximum(np.abs(xlo), np.abs(xhi)), np.maximum(np.abs(ylo), np.abs(yhi))) + 1

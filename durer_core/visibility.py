@@ -54,7 +54,9 @@ exact: the same functions in Fractions, every face tested (visexact.py).
 
 from __future__ import annotations
 
+import threading
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import NamedTuple
 
@@ -68,7 +70,7 @@ from .model import Model
 from .progress import report
 from .render import PRECISIONS, render
 from .view import View
-from .visscene import Scene, _dot
+from .visscene import BLOCK, Scene, _dot, scaled
 
 #: the pairs' progress: (done, total)
 Tick = Callable[[int, int], None]
@@ -201,25 +203,63 @@ def visible_lines(models: Models, view: View | None = None, precision: str = "fl
         if not isinstance(m, Model):
             raise TypeError(f"visible_lines() needs Models, got {type(m).__name__} at {k}")
     view = View() if view is None else view
-    report(progress, 0, PROGRESS_TOTAL)
-    drawings = [render(m, view, precision=precision, cull_back_faces=cull_back_faces)
-                for m in scene]
-    report(progress, PROGRESS_TOTAL // 10, PROGRESS_TOTAL)
-    s = Scene(scene, drawings, view)
-    if precision == "exact":
-        from .visexact import exact_visible_lines
-        total, chunks, _ = _pair_chunks(s, exact=True)
-        return exact_visible_lines(s, (total, chunks), _ticker(progress))
-    del drawings                     # (the scene has what it needs of them)
-    s.drawings = None
-    tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)), s.tri_inner)
-    covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
-                               tri)
-    del tri                          # (the assembly's peak is the run's: make room)
-    s.drop_triangles()
-    out = _assemble(s, covered)
-    report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
-    return out
+    with _small_pages(sum(len(m.edges) for m in scene)):
+        report(progress, 0, PROGRESS_TOTAL)
+        drawings = [render(m, view, precision=precision, cull_back_faces=cull_back_faces)
+                    for m in scene]
+        report(progress, PROGRESS_TOTAL // 10, PROGRESS_TOTAL)
+        s = Scene(scene, drawings, view)
+        if precision == "exact":
+            from .visexact import exact_visible_lines
+            total, chunks, _ = _pair_chunks(s, exact=True)
+            return exact_visible_lines(s, (total, chunks), _ticker(progress))
+        del drawings                     # (the scene has what it needs of them)
+        s.drawings = None
+        tri = _Triangles(s.corners, float(np.ldexp(s.view.near, s.k)), s.tri_inner)
+        covered = _float_intervals(s, _pair_chunks(s, exact=False, tri=tri), _ticker(progress),
+                                   tri)
+        del tri                          # (the assembly's peak is the run's: make room)
+        s.drop_triangles()
+        out = _assemble(s, covered)
+        report(progress, PROGRESS_TOTAL, PROGRESS_TOTAL)
+        return out
+
+
+#: Whether numpy may advise the kernel to back visible_lines' arrays with huge
+#: pages (its default for arrays of 4 MB and more).  Off: on the bench's machine (a
+#: virtual machine whose kernel compacts memory on the spot to find a huge page,
+#: transparent_hugepage/defrag = madvise) a fresh big array cost 1 to 10 ms a
+#: megabyte with the advice and under 1 ms without, and the 1e6-edge tubes 22 to
+#: 25 s of CPU with it against 16 to 19 s without (docs/benchmarks.md).  Only the
+#: speed changes, never an answer.  Only from PAGES_FROM edges on: a smaller scene
+#: reuses what memory it frees, and its gathers may gain from the bigger pages.
+HUGEPAGES = False
+PAGES_FROM = 300_000
+_pages_lock = threading.Lock()
+_pages_users = [0, True]          # (runs inside _small_pages, numpy's setting before)
+
+
+@contextmanager
+def _small_pages(edges: int) -> Iterator[None]:
+    """numpy's huge-page advice off while visible_lines runs on a scene of edges
+    edges (HUGEPAGES, PAGES_FROM), restored when the last run at once leaves (runs
+    on several threads share one setting)."""
+    setter = getattr(getattr(np, "_core", None), "multiarray", None)
+    setter = getattr(setter, "_set_madvise_hugepage", None)
+    if HUGEPAGES or edges < PAGES_FROM or setter is None:
+        yield
+        return
+    with _pages_lock:
+        if _pages_users[0] == 0:
+            _pages_users[1] = bool(setter(False))
+        _pages_users[0] += 1
+    try:
+        yield
+    finally:
+        with _pages_lock:
+            _pages_users[0] -= 1
+            if _pages_users[0] == 0:
+                setter(_pages_users[1])
 
 
 def _ticker(progress: Progress) -> Tick | None:
@@ -265,25 +305,32 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None) -> Chunke
     pad_tri = np.zeros(len(idx))
     pts = np.full((len(idx), 3, 2), np.nan)
     with np.errstate(all="ignore"):
-        for sel, fn in ((front, lambda q: visgrid.front_bounds(q)),
-                        (~front, lambda q: visgrid.crossing_bounds(q, near))):
-            if sel.any():
-                xlo, xhi, ylo, yhi, bigp = fn(c[idx[sel]])
-                w, h = view.width, view.ymax - view.ymin
-                pad = scale * (64 * _U * (bigp + _reach(view)) / w) + 1e-9 * scale
-                if exact:
-                    pad = pad * 1e3 + 1e-7 * scale
-                bx = np.stack([scale * (1 - (xhi - view.xmin) / w) - pad,
-                               scale * (1 - (xlo - view.xmin) / w) + pad,
-                               scale * (ylo - view.ymin) / h - pad,
-                               scale * (yhi - view.ymin) / h + pad], axis=1)
-                boxes[sel] = bx
-                pad_tri[sel] = pad
-                if sel is front:
-                    q = c[idx[sel]]
-                    xp, yp = q[:, :, 0] / q[:, :, 2], q[:, :, 1] / q[:, :, 2]
-                    pts[sel] = np.stack([scale * (1 - (xp - view.xmin) / w),
-                                         scale * (yp - view.ymin) / h], axis=2)
+        w, h = view.width, view.ymax - view.ymin
+        for sel in (front, ~front):
+            if not sel.any():
+                continue
+            rows = idx[sel]
+            if sel is front:
+                # the corners' projections, once: the bounds and the corners both
+                zc = c[rows, :, 2]
+                xp, yp = c[rows, :, 0] / zc, c[rows, :, 1] / zc
+                del zc
+                xlo, xhi, ylo, yhi, bigp = visgrid.front_bounds(xp, yp)
+            else:
+                xlo, xhi, ylo, yhi, bigp = visgrid.crossing_bounds(c[rows], near)
+            pad = scale * (64 * _U * (bigp + _reach(view)) / w) + 1e-9 * scale
+            if exact:
+                pad = pad * 1e3 + 1e-7 * scale
+            bx = np.stack([scale * (1 - (xhi - view.xmin) / w) - pad,
+                           scale * (1 - (xlo - view.xmin) / w) + pad,
+                           scale * (ylo - view.ymin) / h - pad,
+                           scale * (yhi - view.ymin) / h + pad], axis=1)
+            boxes[sel] = bx
+            pad_tri[sel] = pad
+            if sel is front:
+                pts[sel] = np.stack([scale * (1 - (xp - view.xmin) / w),
+                                     scale * (yp - view.ymin) / h], axis=2)
+                del xp, yp
         boxes = np.nan_to_num(boxes, nan=0.0, posinf=2 * scale, neginf=-scale)
         # corners far off the picture: the box (clamped) does instead
         pts[~(np.abs(pts) < 1e6 * scale).all(axis=(1, 2))] = np.nan
@@ -297,7 +344,7 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None) -> Chunke
     # down and items' farthest rounded up, so that a cell's triangles sort nearest
     # first and each item meets only those that reach nearer than it (conservative)
     tz = zmin[idx] - slack[idx]
-    iz = np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+    iz = scaled(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
     lo_z = min(float(np.min(tz, initial=0.0)), float(np.min(iz, initial=0.0)))
     hi_z = max(float(np.max(tz, initial=1.0)), float(np.max(iz, initial=1.0)))
     span: float = (hi_z - lo_z) or 1.0
@@ -354,7 +401,7 @@ def _pair_chunks(s: Scene, exact: bool, tri: _Triangles | None = None) -> Chunke
             more.pack[0] += len(used)
             grids.append(more)
             used = np.concatenate([used, extra])
-    iz = np.ldexp(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
+    iz = scaled(np.maximum(s.A[used, 2], s.B[used, 2]), s.k)
     iq = np.clip(np.ceil((iz - lo_z) / span * levels) + 1, 0, levels) / (2 * levels + 4)
     # one gather per side of a pair: the boxes, and how deep each reaches (a triangle
     # wholly beyond the item's farthest point cannot hide it)
@@ -448,8 +495,8 @@ def _behind(s: Scene, tri: _Triangles, behind: tuple[np.ndarray, np.ndarray],
     front = np.flatnonzero(there[cells.keys] & mine.take(idx).take(cells.pack[0]))
     tl = cells.pack[0].take(front).astype(np.int64)         # the grid's numbering
     key = s.tri_comp.take(idx.take(tl)) * gg + cells.keys[front]
-    order = visgrid.stable_argsort(key)
-    key, tl = key[order], tl[order]
+    key, order = visgrid.stable_sort(key)
+    tl = tl[order]
     del front, order, there
     want = comp[it_e] * gg + items.key[own]
     lo = np.searchsorted(key, want, "left")
@@ -529,7 +576,7 @@ def _cull(s: Scene, tri: _Triangles, used: np.ndarray, idx: np.ndarray, pts: np.
         if items is None or cells is None:
             items, cells = grid(None, None)
         return items, cells, None, False
-    iz = np.ldexp(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
+    iz = scaled(np.minimum(s.A[used, 2], s.B[used, 2]), s.k)
     if fine is None:
         assert items is not None and cells is not None     # (the coarse map's grid)
         gone = visocclude.deeper(dm, items.pack[0], items.key, iz, len(used))
@@ -576,6 +623,21 @@ class _Triangles:
     reaches nearer than the near plane (0 or 1); live (T,), not seen edge-on."""
 
     def __init__(self, corners: np.ndarray, near: float, inner: np.ndarray) -> None:
+        t = len(corners)
+        self.sides = np.empty((9, t))
+        self.depth = np.empty((9, t))
+        self.live = np.empty(t, bool)
+        # a block of triangles at a time: the same numbers row by row, and the
+        # temporaries small enough to be reused (at 1e6 edges, whole-size ones
+        # came to a gigabyte of fresh memory)
+        for lo in range(0, t, BLOCK):
+            self._fill(corners[lo:lo + BLOCK], near, slice(lo, lo + BLOCK))
+        # which sides are crossed, as bits 0, 1, 2 of one byte
+        self.inner = (inner.astype(np.uint8) << np.arange(3, dtype=np.uint8)).sum(
+            axis=1, dtype=np.uint8)
+
+    def _fill(self, corners: np.ndarray, near: float, rows: slice) -> None:
+        """The columns rows of sides, depth and live from these triangles' corners."""
         v0, v1, v2 = corners[:, 0], corners[:, 1], corners[:, 2]
         a, b = v1 - v0, v2 - v0
         n = np.cross(a, b)
@@ -585,20 +647,14 @@ class _Triangles:
         sigma = np.sign(d)
         sigma[np.abs(d) <= ed] = 0              # edge-on: hides nothing
         sg = sigma[:, None]
-        t = len(corners)
-        self.sides = np.empty((9, t))
         for k, (p, q) in enumerate(((v1, v2), (v2, v0), (v0, v1))):
-            self.sides[3 * k:3 * k + 3] = (sg * np.cross(p, q)).T
-        # which sides are crossed, as bits 0, 1, 2 of one byte
-        self.inner = (inner.astype(np.uint8) << np.arange(3, dtype=np.uint8)).sum(
-            axis=1, dtype=np.uint8)
-        self.depth = np.empty((9, t))
-        self.depth[0:3] = (sg * n).T
-        self.depth[3:6] = w.T
-        self.depth[6] = np.abs(d)
-        self.depth[7] = ed
-        self.depth[8] = corners[:, :, 2].min(axis=1) < near
-        self.live = sigma != 0
+            self.sides[3 * k:3 * k + 3, rows] = (sg * np.cross(p, q)).T
+        self.depth[0:3, rows] = (sg * n).T
+        self.depth[3:6, rows] = w.T
+        self.depth[6, rows] = np.abs(d)
+        self.depth[7, rows] = ed
+        self.depth[8, rows] = corners[:, :, 2].min(axis=1) < near
+        self.live[rows] = sigma != 0
 
 
 def _abs_cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -651,8 +707,13 @@ def _scaled_ends(s: Scene) -> np.ndarray:
     """(6, N): the items' ends A, B times 2**k, a row per coordinate (made once a
     scene: _behind and the pairs both read them)."""
     if s.scaled_ends is None:
-        s.scaled_ends = np.ascontiguousarray(np.ldexp(np.concatenate([s.A, s.B], axis=1),
-                                                      s.k).T)
+        ab = np.empty((6, len(s.A)))
+        for k, p in enumerate((s.A, s.B)):     # (straight into the rows)
+            if -1000 < s.k < 1000:             # (as visscene.scaled: the same bits)
+                np.multiply(p.T, 2.0 ** s.k, out=ab[3 * k:3 * k + 3])
+            else:
+                ab[3 * k:3 * k + 3] = np.ldexp(p.T, s.k)
+        s.scaled_ends = ab
     return s.scaled_ends
 
 
@@ -701,7 +762,7 @@ def _float_intervals(s: Scene, chunked: Chunked, tick: Tick | None,
                 rows, key = rows[ev >= 0], key[ev >= 0]
                 new = ~known[key]
                 rows, key = rows[new], key[new]
-                q = np.ldexp(s.A[it[rows]] if end == 0 else s.B[it[rows]], s.k)
+                q = scaled(s.A[it[rows]] if end == 0 else s.B[it[rows]], s.k)
                 strict = _strictly_inside(q, tc.take(t[rows], axis=1), tin.take(t[rows]),
                                           tg.take(t[rows], axis=1), near)
                 key, first = np.unique(key[strict], return_index=True)
@@ -764,18 +825,24 @@ def _cut(fa: np.ndarray, fb: np.ndarray, lo: np.ndarray, hi: np.ndarray, alive: 
          ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """Intersect the intervals (lo, hi) of s with {f(s) > 0} (>= 0 where closed: a
     bool or (k,) bool), f linear with f(0) = fa and f(1) = fb; alive (in place) loses
-    the empty ones."""
+    the empty ones.  lo and hi (0 <= lo, hi <= 1) are updated in place and
+    returned, with whether fa and fb are positive."""
     if closed is True or closed is False:
         pa, pb = (fa >= 0, fb >= 0) if closed else (fa > 0, fb > 0)
     else:
         pa = np.where(closed, fa >= 0, fa > 0)
         pb = np.where(closed, fb >= 0, fb > 0)
-    rise, fall = ~pa & pb, pa & ~pb
     alive &= pa | pb
+    # the root fa / (fa - fb) where f changes sign (1 elsewhere, never used); where
+    # it rises there lo = max(lo, root), where it falls hi = min(hi, root): as
+    # max(lo, 0) = lo and min(hi, 1) = hi, the same numbers as taking 0 and 1 there
+    r = fa - fb
+    np.copyto(r, 1.0, where=pa == pb)
     with np.errstate(invalid="ignore", divide="ignore"):
-        r = fa / np.where(rise | fall, fa - fb, 1.0)
-    return (np.maximum(lo, np.where(rise, r, 0.0)), np.minimum(hi, np.where(fall, r, 1.0)),
-            pa, pb)
+        np.divide(fa, r, out=r)
+    np.maximum(lo, r, out=lo, where=pb > pa)
+    np.minimum(hi, r, out=hi, where=pa > pb)
+    return lo, hi, pa, pb
 
 
 def _runs(item: np.ndarray, lo: np.ndarray, hi: np.ndarray, tri: np.ndarray, tol: float

@@ -13,7 +13,21 @@ import numpy as np
 from .model import Model
 from .triangulate import FaceTable, triangulate
 from .view import View
-from .visgrid import _expand, stable_argsort
+from .visgrid import _expand, stable_sort
+
+
+def scaled(x: np.ndarray, k: int) -> np.ndarray:
+    """x * 2**k, the same bits as np.ldexp(x, k) (a product by a power of two is
+    exact, or correctly rounded below the normal range, as ldexp is), at a fraction
+    of its cost: ldexp is a call per number."""
+    if -1000 < k < 1000:
+        return np.multiply(x, 2.0 ** k)
+    return np.ldexp(x, k)
+
+
+#: Rows whose temporaries are made at once, where each row's numbers are its own
+#: (some megabytes a temporary: reused, not fresh memory each time).
+BLOCK = 1 << 16
 
 
 def _dot(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -47,9 +61,14 @@ class Scene:
             va, vb = m.vertices.take(e[:, 0], axis=0), m.vertices.take(e[:, 1], axis=0)
             p = d.segment_params
             c = d.segment_clipped
-            # each clipped end from its own vertex, as the depths are
-            aa = np.where(c[:, :1], va + p[:, :1] * (vb - va), va)
-            bb = np.where(c[:, 1:], vb + (1 - p[:, 1:]) * (va - vb), vb)
+            # each clipped end from its own vertex, as the depths are (computed
+            # for the clipped rows only: the same numbers, without six temporaries
+            # of the whole drawing's size)
+            ra, rb = np.flatnonzero(c[:, 0]), np.flatnonzero(c[:, 1])
+            na = va[ra] + p[ra, :1] * (vb[ra] - va[ra])
+            nb = vb[rb] + (1 - p[rb, 1:]) * (va[rb] - vb[rb])
+            va[ra], vb[rb] = na, nb                   # (the gathers are ours)
+            aa, bb = va, vb
             ends.append(d.segments)
             a.append(aa)
             b.append(bb)
@@ -83,6 +102,9 @@ class Scene:
         self.dot_key = self.model[self.n_seg:] * self.n_vertex + self.vertex[self.n_seg:]
         self.lonely = self._lonely(np.ones(self.n_seg, bool))
         self._item_gid: np.ndarray | None = None
+        self._item_sv: np.ndarray | None = None
+        self._tri_sv: np.ndarray | None = None
+        self._tri_three: np.ndarray | None = None
         #: (6, N) the items' ends scaled, a row per coordinate (visibility's to make)
         self.scaled_ends: np.ndarray | None = None
         self._tri_fgid: np.ndarray | None = None
@@ -98,7 +120,7 @@ class Scene:
                 continue
             table = FaceTable(m)
             tris, face_of = triangulate(m)
-            corners.append(np.ldexp(m.vertices, self.k)[tris])
+            corners.append(scaled(m.vertices, self.k).take(tris, axis=0))
             tm.append(np.full(len(tris), i, np.int64))
             tf.append(face_of)
             tv.append(tris)
@@ -121,8 +143,8 @@ class Scene:
         self.vertex_offset = np.cumsum([0] + [len(m.vertices) for m in self.models])
         base = self.vertex_offset[self.tri_model][:, None]
         self.tri_opp = np.where(opp >= 0, opp + base, -1)
-        self.all_vertices = np.ldexp(_cat([m.vertices for m in self.models], (3,), np.float64),
-                                     self.k)
+        self.all_vertices = scaled(_cat([m.vertices for m in self.models], (3,), np.float64),
+                                   self.k)
         self.tri_inner = _crossed_sides(self.corners, self.tri_opp, self.all_vertices)
         near = float(np.ldexp(self.view.near, self.k))
         self.tri_redundant, self.tri_comp = _redundant(self.corners, self.tri_model,
@@ -140,6 +162,7 @@ class Scene:
                      "incidence", "drawings", "scaled_ends"):
             setattr(self, name, None)
         self._item_gid = self._tri_fgid = None
+        self._item_sv = self._tri_sv = self._tri_three = None
 
     def edge_gid(self, items: np.ndarray) -> np.ndarray:
         """(k,) the items' edges numbered over the scene (-1 for dots)."""
@@ -174,8 +197,8 @@ class Scene:
         a, b = v.reshape(-1), v[:, [1, 2, 0]].reshape(-1)
         side = np.minimum(a, b) * n + np.maximum(a, b)
         side_sure = np.repeat(sure, 3)
-        order = stable_argsort(side)
-        side, side_sure = side[order], side_sure[order]
+        side, order = stable_sort(side)
+        side_sure = side_sure[order]
         # the edge's own vertices (a clipped segment's too), numbered over the scene
         ge = np.empty((n_seg, 2), np.int64)
         for k, m in enumerate(self.models):
@@ -209,17 +232,27 @@ class Scene:
         """(k,) bool: the item is a side of the triangle's face, or a dot of one of
         its corners: pairs that never hide."""
         if self._item_gid is None:
-            self._item_gid = self.edge_gid(np.arange(len(self.edge)))
-            self._tri_fgid = self.face_offset[self.tri_model] + self.tri_face
-        assert self._tri_fgid is not None           # made with _item_gid, just above
+            self._own_tables()
+        assert self._tri_fgid is not None and self._item_gid is not None
+        assert self._item_sv is not None and self._tri_sv is not None
+        assert self._tri_three is not None          # made with _item_gid, just above
         gid = self._item_gid.take(items)
-        key = gid * max(self.n_faces, 1) + self._tri_fgid.take(tris)
+        out = np.zeros(len(items), bool)
+        # a face of three corners has for sides exactly the pairs of its corners:
+        # an edge of two distinct vertices is one when both are the triangle's
+        # (a gather and compare, not a search among the incidences)
+        u = self._item_sv.take(items, axis=0)
+        quick = self._tri_three.take(tris) & (u[:, 0] != u[:, 1]) & (gid >= 0)
+        rows = np.flatnonzero(quick)
+        if len(rows):
+            tv, ur = self._tri_sv.take(tris[rows], axis=0), u[rows]
+            out[rows] = ((tv == ur[:, :1]).any(axis=1)) & ((tv == ur[:, 1:]).any(axis=1))
+        rows = np.flatnonzero(~quick & (gid >= 0))
         inc = self.incidence
-        if len(inc):
+        if len(rows) and len(inc):
+            key = gid[rows] * max(self.n_faces, 1) + self._tri_fgid.take(tris[rows])
             pos = np.minimum(np.searchsorted(inc, key), len(inc) - 1)
-            out = (inc.take(pos) == key) & (gid >= 0)
-        else:
-            out = np.zeros(len(items), bool)
+            out[rows] = inc.take(pos) == key
         # a dot of one of the triangle's corners (the few dots only)
         dots = np.flatnonzero(self.vertex.take(items) >= 0)
         if len(dots):
@@ -227,6 +260,24 @@ class Scene:
             v = self.vertex[i][:, None]
             out[dots] |= (self.model[i] == self.tri_model[t]) & (self.tri_vertices[t] == v).any(axis=1)
         return out
+
+    def _own_tables(self) -> None:
+        """own()'s look-ups: each item's edge numbered over the scene and its two
+        vertices (-1 for a dot), each triangle's face numbered over the scene, its
+        corners, and whether its face has three corners (vertices numbered over
+        the scene)."""
+        self._item_gid = self.edge_gid(np.arange(len(self.edge)))
+        self._tri_fgid = self.face_offset[self.tri_model] + self.tri_face
+        small = np.int32 if int(self.vertex_offset[-1]) < 2 ** 31 else np.int64
+        sv = np.full((len(self.edge), 2), -1, small)
+        for k, m in enumerate(self.models):
+            rows = np.flatnonzero((self.model == k) & (self.edge >= 0))
+            if len(rows):
+                sv[rows] = m.edges.take(self.edge[rows], axis=0) + self.vertex_offset[k]
+        self._item_sv = sv
+        self._tri_sv = (self.tri_vertices + self.vertex_offset[self.tri_model][:, None]
+                        ).astype(small)
+        self._tri_three = self.tri_face_size == 3
 
 
 def _cat(parts, tail, dtype) -> np.ndarray:
@@ -250,8 +301,7 @@ def _neighbours(m: Model, tris: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     key = np.concatenate([np.minimum(tris[:, i], tris[:, j]) * n + np.maximum(tris[:, i], tris[:, j])
                           for i, j in sides])
     opp = np.concatenate([tris[:, k] for k in range(3)])
-    order = stable_argsort(key)
-    ks = key[order]
+    ks, order = stable_sort(key)
     out = np.full(3 * t, -1, np.int64)
     twin = np.full(3 * t, -1, np.int64)
     if len(ks) > 1:
@@ -283,8 +333,7 @@ def _redundant(corners, tri_model, tri_vertices, offset,
     a = v.reshape(-1)
     b = v[:, [1, 2, 0]].reshape(-1)
     directed = a * n + b
-    order = stable_argsort(directed)
-    sd = directed[order]
+    sd, order = stable_sort(directed)
     once = np.ones(len(sd), bool)
     once[1:] &= sd[1:] != sd[:-1]
     once[:-1] &= sd[:-1] != sd[1:]
@@ -298,7 +347,10 @@ def _redundant(corners, tri_model, tri_vertices, offset,
     k = int(comp.max()) + 1
     bad = np.bincount(comp[a[~paired]], minlength=k) > 0
     c = corners
-    vol = np.einsum("ij,ij->i", c[:, 0], np.cross(c[:, 1], c[:, 2]))
+    vol = np.empty(len(c))
+    for lo in range(0, len(c), BLOCK):              # (small temporaries, reused)
+        b_ = c[lo:lo + BLOCK]
+        vol[lo:lo + BLOCK] = np.einsum("ij,ij->i", b_[:, 0], np.cross(b_[:, 1], b_[:, 2]))
     total = np.bincount(tri_comp, weights=vol, minlength=k)
     zmin = np.full(k, np.inf)
     np.minimum.at(zmin, tri_comp, c[:, :, 2].min(axis=1))
@@ -335,13 +387,13 @@ def _crossed_sides(corners: np.ndarray, opp: np.ndarray, verts: np.ndarray) -> n
     side, it is on the outline, and visible."""
     out = np.zeros(opp.shape, bool)
     for k, (i, j) in enumerate(((1, 2), (2, 0), (0, 1))):
-        rows = np.flatnonzero(opp[:, k] >= 0)
-        if not len(rows):
-            continue
-        c = np.cross(corners[rows, i], corners[rows, j])
-        mine = _dot(c, corners[rows, k])
-        other = _dot(c, verts[opp[rows, k]])
-        out[rows, k] = ((mine > 0) & (other < 0)) | ((mine < 0) & (other > 0))
+        every = np.flatnonzero(opp[:, k] >= 0)
+        for lo in range(0, len(every), BLOCK):      # (small temporaries, reused)
+            rows = every[lo:lo + BLOCK]
+            c = np.cross(corners[rows, i], corners[rows, j])
+            mine = _dot(c, corners[rows, k])
+            other = _dot(c, verts[opp[rows, k]])
+            out[rows, k] = ((mine > 0) & (other < 0)) | ((mine < 0) & (other > 0))
     return out
 
 
@@ -354,8 +406,8 @@ def _incidence(m: Model, table: FaceTable, e0: int, f0: int, n_faces: int) -> np
     a, b = flat, flat.take(nxt)
     side = np.minimum(a, b) * n + np.maximum(a, b)
     face = np.repeat(np.arange(len(counts), dtype=np.int64), counts)
-    order = stable_argsort(side)
-    side, face = side[order], face[order]
+    side, order = stable_sort(side)
+    face = face[order]
     ekey = m.edges.min(axis=1) * n + m.edges.max(axis=1)
     lo, hi = np.searchsorted(side, ekey, "left"), np.searchsorted(side, ekey, "right")
     edge, pos = _expand(hi - lo)
