@@ -579,8 +579,9 @@ def open_window(args):
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
-    from .components.memory import fix_mmap_threshold
+    from .components.memory import fix_mmap_threshold, no_huge_page_advice
     fix_mmap_threshold()       # before a big file is read (app/components/memory.py)
+    no_huge_page_advice()
     try:
         return run(parse_args(argv))
     except UsageError as e:

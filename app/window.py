@@ -39,7 +39,7 @@ from .components import options as opts
 from .components import shelf
 from .components.controller import Changed, Controller, Note, Picture, Refusal
 from .components.formats import EXPORT_FILTER, MODEL_FILTER, SAVE_FILTER
-from .components.memory import fix_mmap_threshold
+from .components.memory import fix_mmap_threshold, no_huge_page_advice
 from .components.options import DEFAULT_SQUARES
 from .components.viewstate import SQUARES_RANGE
 from .dialogs import ViewDialog
@@ -112,6 +112,7 @@ class MainWindow(QMainWindow):
                  restore: bool = True, reset=(), choices=None, parent=None) -> None:
         super().__init__(parent)
         fix_mmap_threshold()            # freed pictures go back to the system (memory.py)
+        no_huge_page_advice()           # and fresh arrays cost no compaction (memory.py)
         self._persist = persist
         if controller is None:
             controller = Controller()

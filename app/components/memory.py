@@ -8,6 +8,13 @@ from the heap, whose freed holes it keeps, and the window's resident memory grew
 some 50 MB a click at 1e6 edges (285, 340, 387 MB after three clicks of the grid;
 208 MB each time with the threshold fixed).  Setting the threshold once turns that
 adjustment off.  Elsewhere than glibc this does nothing.
+
+Each such block is fresh memory, and numpy advises the kernel to back every array of
+4 MB or more with huge pages.  Where the kernel honours that advice by compacting memory
+on the spot (Linux's default, transparent_hugepage/defrag = madvise), a fresh array can
+cost several times its arithmetic: a haloed rotate click at 1e6 edges took 2.1–2.2 s of
+CPU with the advice and 1.7–1.8 s without, a plain one 0.7–1.2 s of wall clock against
+0.56–0.63 (bench_window.py --halo bowl 1000000, in turns).  The window turns it off.
 """
 
 from __future__ import annotations
@@ -21,6 +28,7 @@ M_MMAP_THRESHOLD = -3
 MMAP_THRESHOLD = 128 * 1024
 
 _done = False
+_pages_done = False
 
 
 def fix_mmap_threshold() -> bool:
@@ -40,3 +48,19 @@ def fix_mmap_threshold() -> bool:
     mallopt.restype = ctypes.c_int
     _done = bool(mallopt(M_MMAP_THRESHOLD, MMAP_THRESHOLD))
     return _done
+
+
+def no_huge_page_advice() -> bool:
+    """Stop numpy advising huge pages for its big arrays (once per process; only speed
+    changes); True when numpy has the switch (a private one: without it, nothing)."""
+    global _pages_done
+    if _pages_done:
+        return True
+    import numpy as np
+    multiarray = getattr(getattr(np, "_core", None), "multiarray", None)
+    setter = getattr(multiarray, "_set_madvise_hugepage", None)
+    if setter is None:
+        return False
+    setter(False)
+    _pages_done = True
+    return True
