@@ -65,14 +65,16 @@ def sphere_quads(nu=1000, nv=1000):
     return dc.Model(v, _edges_of(flat, 4), FaceRuns(flat, np.full(len(flat) // 4, 4)))
 
 
-def best_cpu_time(fn, repeat: int) -> float:
-    """The least CPU time (s) of this process over `repeat` calls of `fn`."""
-    times = []
+def best_wall_and_cpu(fn, repeat: int) -> tuple[float, float]:
+    """The least wall time and the least CPU time of this process (s) over the same
+    `repeat` calls of `fn`."""
+    wall, cpu = [], []
     for _ in range(repeat):
-        t = time.process_time()
+        t, c = time.perf_counter(), time.process_time()
         fn()
-        times.append(time.process_time() - t)
-    return min(times)
+        wall.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    return min(wall), min(cpu)
 
 
 def main(quick: bool) -> int:
@@ -86,10 +88,9 @@ def main(quick: bool) -> int:
                              ("sphere-q", sphere_quads, (1000 // shrink, 1000))):
         m = make(*size)
         kept = len(dc.feature_edges(m).edges)
-        tf = best_time(lambda m=m: dc.feature_edges(m), runs)
+        tf, cpu = best_wall_and_cpu(lambda m=m: dc.feature_edges(m), runs)
         tr = best_time(lambda m=m: dc.render(m), runs)
         tc = best_time(lambda m=m: dc.render(m, cull_back_faces=True), runs)
-        cpu = best_cpu_time(lambda m=m: dc.feature_edges(m), runs)
         print(f"{name:<10} {len(m.faces):>9,} {len(m.edges):>9,} {tf:>13.2f}s "
               f"{kept:>9,} {tr:>7.2f}s {tc:>7.2f}s {cpu:>11.2f}s", flush=True)
         if not quick and cpu > BOUND_S:
