@@ -135,7 +135,7 @@ def _strands(rng, count: int, points: int = 12) -> dc.Model:
 
 
 @pytest.fixture
-def paper(qtbot):
+def haloed_paper(qtbot):
     p = GraphPaper()
     qtbot.addWidget(p)
     p.resize(700, 560)
@@ -173,7 +173,7 @@ def _scene(name: str) -> dc.Model:
 @pytest.mark.parametrize("name", [pytest.param("bowl", marks=pytest.mark.slow), "grid",
                                   pytest.param("strands0", marks=pytest.mark.slow),
                                   pytest.param("strands1", marks=pytest.mark.slow)])
-def test_the_culled_layer_is_the_full_one_bit_for_bit(paper, monkeypatch, name):
+def test_the_culled_layer_is_the_full_one_bit_for_bit(haloed_paper, monkeypatch, name):
     model = _scene(name)
     strokes = []
     draw_runs = layers.ArrayLayer._draw_runs
@@ -184,28 +184,28 @@ def test_the_culled_layer_is_the_full_one_bit_for_bit(paper, monkeypatch, name):
     monkeypatch.setattr(layers.ArrayLayer, "_draw_runs", staticmethod(counting))
     for turn, zoom in ((0.0, 1.0), (0.4, 1.0), (0.0, 3.0), (0.0, 0.4)):
         d = dc.render(model.rotated("xy", turn))
-        paper.show_drawing(d, model)
-        paper.fit_picture()
-        paper.scale(zoom, zoom)
+        haloed_paper.show_drawing(d, model)
+        haloed_paper.fit_picture()
+        haloed_paper.scale(zoom, zoom)
         strokes.clear()
-        full = _layer(paper, 10**12, monkeypatch)
+        full = _layer(haloed_paper, 10**12, monkeypatch)
         assert not strokes
-        culled = _layer(paper, 0, monkeypatch)
+        culled = _layer(haloed_paper, 0, monkeypatch)
         assert culled == full, (name, turn, zoom)
         if name == "bowl" and zoom == 1.0:      # dense at Fit: most segments left out
             assert strokes and strokes[0] < len(d.segments) / 2, strokes
 
 
-def test_a_thin_picture_is_drawn_whole(paper, monkeypatch):
+def test_a_thin_picture_is_drawn_whole(haloed_paper, monkeypatch):
     """Few halos cover a pixel (the grid seen whole has none): nothing to leave out, and
     the sure pixels' count says so before any segment is tested."""
     seg = np.array([[[10.0 + i, 10.0], [10.0 + i, 90.0]] for i in range(0, 80, 8)])
-    paper.show_drawing(_drawing(seg, np.arange(len(seg), dtype=float)), dc.cube())
-    paper.fit_picture()
+    haloed_paper.show_drawing(_drawing(seg, np.arange(len(seg), dtype=float)), dc.cube())
+    haloed_paper.fit_picture()
     called = []
     monkeypatch.setattr(layers.ArrayLayer, "_draw_runs",
                         staticmethod(lambda *a: called.append(a)))
-    _layer(paper, 0, monkeypatch)
+    _layer(haloed_paper, 0, monkeypatch)
     assert not called
 
 
