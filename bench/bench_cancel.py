@@ -28,11 +28,12 @@ from app.window import MainWindow  # noqa: E402
 BOUND_S = 3.0
 
 
-def busy_model() -> dc.Model:
-    """The test's model: 40 000 random edges on 2000 vertices in front of the eye."""
+def busy_model(vertices: int = 2000) -> dc.Model:
+    """The tests' model: 40 000 random edges on `vertices` vertices in front of the eye
+    (2000 for test_worker's exact render, 20 000 for test_trade_dialog's Cancel)."""
     rng = np.random.default_rng(0)
-    e = rng.integers(0, 2000, (40_000, 2))
-    return dc.Model(rng.uniform(-1, 1, (2000, 3)) + [0, 0, 4], e[e[:, 0] != e[:, 1]])
+    e = rng.integers(0, vertices, (40_000, 2))
+    return dc.Model(rng.uniform(-1, 1, (vertices, 3)) + [0, 0, 4], e[e[:, 0] != e[:, 1]])
 
 
 def close_during_exact_render() -> float:

@@ -31,14 +31,15 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, ROOT)
 
-import numpy as np  # noqa: E402
 from PySide6.QtCore import QTimer, QtMsgType, qInstallMessageHandler  # noqa: E402
 from PySide6.QtWidgets import QApplication, QPushButton  # noqa: E402
 
-import durer_core as dc  # noqa: E402
 from app import tradedialog, worker  # noqa: E402
 from app.tradedialog import TradeDialog  # noqa: E402
 from app.window import MainWindow  # noqa: E402
+
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+from bench_cancel import busy_model  # noqa: E402  (the tests' busy model, one place)
 
 #: seconds from Tools ▸ Measure the trade… to the cancelled dialog, at most
 CANCEL_BOUND_S = 10.0
@@ -48,19 +49,12 @@ DRIVER = os.path.join(ROOT, "tests", "app", "x11_driver.py")
 RUNS = 3
 
 
-def busy_model() -> dc.Model:
-    """The test's model: about 40 000 random edges on 20 000 vertices in front of the eye."""
-    rng = np.random.default_rng(0)
-    e = rng.integers(0, 20_000, (40_000, 2))
-    return dc.Model(rng.uniform(-1, 1, (20_000, 3)) + [0, 0, 4], e[e[:, 0] != e[:, 1]])
-
-
 def cancel_the_trade() -> float:
     """Seconds from Tools ▸ Measure the trade… to the dialog back, cancelled, Cancel
     pressed on the progress dialog as soon as it shows (polled every 50 ms)."""
     w = MainWindow(persist=False)
     w.show()
-    assert w.controller.show_model(busy_model())
+    assert w.controller.show_model(busy_model(20_000))
     pressed = []
 
     def press_cancel_once_shown() -> None:
